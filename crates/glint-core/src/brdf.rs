@@ -12,7 +12,8 @@
 //!
 //! Numerical forms (the literal chapter code loses all accuracy for large
 //! alpha in f32, and has 0/0 and pow(0,0) traps):
-//! - `cos^α θ = exp(α/2 · log1p(−sin²θ))` with `sin²θ = |m × N|²`;
+//! - `cos^α θ = exp(α/2 · log1p(−sin²θ))` with `sin²θ = |m × N|²` (and
+//!   `exp(α · log cos θ)` towards the horizon);
 //! - the sampler draws `sin²θm = −expm1(2/(α+2) · ln ξ)` instead of
 //!   `cos θm = ξ^{1/(α+2)}`;
 //! - alpha is clamped to [0, [`ALPHA_MAX`]].
@@ -107,17 +108,23 @@ pub fn sin2_between(a: Vec3, b: Vec3) -> f32 {
     a.cross(b).length_squared().min(1.0)
 }
 
-/// `cos^α θ = (1 − sin²θ)^{α/2} = exp(α/2 · log1p(−sin²θ))`, with
-/// `cos^0 = 1` (also at the horizon, where the literal `pow(0, 0)` is 1 in
-/// Rust but 0 on GPUs) and 0 at and beyond the horizon for α > 0.
-pub fn pow_cos(sin2: f32, alpha: f32) -> f32 {
+/// `cos^α θ`, from whichever of `cos θ` and `sin²θ` is accurate:
+/// `exp(α/2 · log1p(−sin²θ))` near the pole (where `cos θ` rounds to 1),
+/// `exp(α · log(cos θ))` towards the horizon (where `1 − sin²θ` cancels).
+/// `cos^0 = 1` everywhere (the literal `pow(0, 0)` is 1 in Rust but 0 on
+/// GPUs) and, for α > 0, 0 at and beyond the horizon.
+pub fn pow_cos(cos: f32, sin2: f32, alpha: f32) -> f32 {
     if alpha == 0.0 {
         return 1.0;
     }
-    if sin2 >= 1.0 {
+    if cos <= 0.0 || sin2 >= 1.0 {
         return 0.0;
     }
-    math::exp(0.5 * alpha * math::log1p(-sin2))
+    if sin2 < 0.5 {
+        math::exp(0.5 * alpha * math::log1p(-sin2))
+    } else {
+        math::exp(alpha * math::log(cos))
+    }
 }
 
 /// Phong NDF (Walter et al. 2007, eq. 30; the chapter's `DistributionPhong`):
@@ -129,7 +136,7 @@ pub fn distribution_phong(n: Vec3, m: Vec3, alpha: f32) -> f32 {
         return 0.0;
     }
     let sin2 = sin2_between(m, n);
-    (alpha + 2.0) / (2.0 * PI) * pow_cos(sin2, alpha)
+    (alpha + 2.0) / (2.0 * PI) * pow_cos(m_dot_n, sin2, alpha)
 }
 
 /// Smith G1 for the Phong NDF through Walter et al. 2007's rational fit to
@@ -195,6 +202,11 @@ impl Lobes {
 
 /// The chapter's `EvalScattering`, lobe by lobe: `(N·L)·Kd/π` and
 /// `D·G·F / (4·max(N·V, ε))`. Zero when L or V is below the surface.
+///
+/// `Ks = 0` switches the specular lobe off (Schlick's F would still rise to
+/// 1 at grazing): that is what a Lambertian material means, what the
+/// Cornell reference requires, and what keeps eval consistent with the
+/// sampler, which never picks the specular lobe when `|Ks| = 0`.
 pub fn eval_scattering_lobes(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> Lobes {
     let n_dot_l = l.dot(n);
     let n_dot_v = v.dot(n);
@@ -241,6 +253,12 @@ pub fn pdf_specular(n: Vec3, m: Vec3, v: Vec3, alpha: f32) -> f32 {
 /// surface, `|L + V| ≈ 0`, m behind N, or a black material. It is *not*
 /// renormalised for the specular samples that [`sample_brdf`] rejects, so
 /// its integral over the sphere is the probability of a valid sample.
+///
+/// Conditioning: near grazing the half vector of L and V amplifies an error
+/// in |V| (or |L|) by 1/(2 N·V); with f32 unit vectors (|V| − 1 up to 3e-8)
+/// the pdf of a needle lobe (α = 1e6) at θV = 89.9° is then uncertain by
+/// ~1%. [`eval_scattering`] shares the same half vector, so the sample
+/// weight `f/p` (where D cancels) is unaffected.
 pub fn pdf_brdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> f32 {
     let Some(pd) = mat.diffuse_probability() else {
         return 0.0;

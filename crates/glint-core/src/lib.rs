@@ -6,6 +6,7 @@
 //! - [`sampling`]: warps (hemisphere, cone, triangle) and frames.
 
 pub mod brdf;
+pub mod chi2;
 pub mod math;
 pub mod rng;
 pub mod sampling;

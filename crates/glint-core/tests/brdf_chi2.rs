@@ -1,0 +1,205 @@
+//! χ² tests of `sample_brdf` against `pdf_brdf`, and negative tests that a
+//! wrong pdf or a wrong treatment of invalid samples is caught.
+
+use glint_core::brdf::{Material, distribution_phong, half_vector, pdf_brdf, sample_brdf};
+use glint_core::chi2::{Chi2Binning, Chi2Result, chi2_test, sidak};
+use glint_core::glam::Vec3;
+use glint_core::rng::SampleStream;
+use rayon::prelude::*;
+
+const SAMPLES: u32 = 1_000_000;
+const ALPHAS: [f32; 6] = [1.0, 10.0, 100.0, 1e3, 1e4, 1e6];
+const THETAS_DEG: [f32; 5] = [0.0, 30.0, 60.0, 85.0, 89.9];
+
+/// The view direction at `theta_deg` from N, as an f32 vector whose norm is
+/// 1 to ~1e-12 (searched over nearby z; θ moves by < 0.001°).
+///
+/// Why: near grazing the half vector of two almost opposite directions
+/// amplifies any error in |V| by 1/(2 cos θV). At θV = 89.9° and α = 1e6 a
+/// plain f32 `normalize` (|V| − 1 ≈ 3e-8) shifts the lobe's pdf integral by
+/// ~1%, which 1M samples resolve: the test would measure the rounding of its
+/// own input rather than the sampler. The renderer is not affected (the
+/// sample weight `f/p` has D cancelled), and `pdf_brdf` documents it.
+fn view(theta_deg: f32) -> Vec3 {
+    let t = f64::from(theta_deg).to_radians();
+    if t == 0.0 {
+        return Vec3::Z;
+    }
+    let z0 = t.cos() as f32;
+    let mut best = (f64::INFINITY, Vec3::ZERO);
+    for k in -200_000i32..=200_000 {
+        let z = f32::from_bits((z0.to_bits() as i32 + k) as u32);
+        let x = (1.0 - f64::from(z).powi(2)).sqrt() as f32;
+        let err = (f64::from(x).powi(2) + f64::from(z).powi(2) - 1.0).abs();
+        if err < best.0 {
+            best = (err, Vec3::new(x, 0.0, z));
+        }
+    }
+    best.1
+}
+
+fn material(pd: f32, alpha: f32) -> Material {
+    // |Kd| / (|Kd| + |Ks|) = pd with |Kd| + |Ks| = √3.
+    Material {
+        kd: Vec3::splat(pd),
+        ks: Vec3::splat(1.0 - pd),
+        alpha,
+        emission: Vec3::ZERO,
+    }
+}
+
+fn uniforms(seed: u32, i: u32) -> [f32; 3] {
+    let mut s = SampleStream::new(seed, i, 0);
+    [s.next_f32(), s.next_f32(), s.next_f32()]
+}
+
+fn binning_for(v: Vec3, mat: &Material) -> Chi2Binning {
+    if mat.ks == Vec3::ZERO {
+        Chi2Binning::for_lobe(Vec3::Z, 0.0)
+    } else {
+        Chi2Binning::for_lobe(Vec3::new(-v.x, -v.y, v.z), mat.alpha)
+    }
+}
+
+fn run_case(mat: Material, theta_deg: f32, seed: u32) -> Chi2Result {
+    let n = Vec3::Z;
+    let v = view(theta_deg);
+    chi2_test(
+        &|i| sample_brdf(n, v, &mat, uniforms(seed, i)).map(|s| s.l),
+        &|l| pdf_brdf(n, l, v, &mat),
+        &binning_for(v, &mat),
+        SAMPLES,
+    )
+}
+
+/// Every case of the issue: alpha × θ_V × pd ∈ {0, 0.5}, plus pure diffuse
+/// (pd = 1, where alpha plays no part) per θ_V. The family rejects a
+/// correct sampler with probability 0.01 (Šidák-corrected per case).
+#[test]
+fn sample_brdf_matches_pdf_brdf_chi2() {
+    let mut cases = Vec::new();
+    for &alpha in &ALPHAS {
+        for &theta in &THETAS_DEG {
+            for pd in [0.0, 0.5] {
+                cases.push((material(pd, alpha), theta));
+            }
+        }
+    }
+    for &theta in &THETAS_DEG {
+        cases.push((material(1.0, 1.0), theta));
+    }
+    let level = sidak(0.01, cases.len());
+    let results: Vec<_> = cases
+        .par_iter()
+        .enumerate()
+        .map(|(k, (mat, theta))| (*mat, *theta, run_case(*mat, *theta, 1000 + k as u32)))
+        .collect();
+    let mut failures = Vec::new();
+    let (mut p_min, mut p_max) = (1.0f64, 0.0f64);
+    for (mat, theta, r) in &results {
+        p_min = p_min.min(r.p_value);
+        p_max = p_max.max(r.p_value);
+        if r.p_value < level {
+            failures.push(format!(
+                "alpha={} theta={} pd={:.1}: p={:.3e} chi2={:.1} dof={} invalid {}/{:.0}",
+                mat.alpha,
+                theta,
+                mat.diffuse_probability().unwrap(),
+                r.p_value,
+                r.statistic,
+                r.dof,
+                r.invalid_observed,
+                r.invalid_expected
+            ));
+        }
+    }
+    eprintln!(
+        "chi2: {} cases, p in [{p_min:.3e}, {p_max:.3}], per-case level {level:.2e}",
+        results.len()
+    );
+    assert!(
+        failures.is_empty(),
+        "χ² rejects (level {level:.2e}):\n{}",
+        failures.join("\n")
+    );
+}
+
+/// At grazing incidence nearly half the specular draws are invalid, and the
+/// invalid cell's expected count comes from ∫pdf: check both are large and
+/// agree, so the normalisation check is not vacuous.
+#[test]
+fn invalid_cell_is_exercised_at_grazing() {
+    let r = run_case(material(0.0, 1.0), 89.9, 7);
+    let frac = r.invalid_observed as f64 / f64::from(SAMPLES);
+    assert!(
+        frac > 0.3,
+        "expected many invalid samples at 89.9°, got {frac}"
+    );
+    // 5σ of a binomial count with p ≈ 0.5 and N = 1e6 is ≈ 2500.
+    assert!(
+        (r.invalid_observed as f64 - r.invalid_expected).abs() < 2500.0,
+        "invalid observed {} vs expected {:.0} (∫pdf = {:.5})",
+        r.invalid_observed,
+        r.invalid_expected,
+        r.pdf_integral
+    );
+}
+
+/// A pdf without the reflection Jacobian 1/(4 V·m) must be rejected: the
+/// statistic is then off by orders of magnitude, far below any level.
+#[test]
+fn chi2_rejects_pdf_missing_jacobian() {
+    let n = Vec3::Z;
+    for (alpha, theta) in [(10.0, 30.0), (1e3, 60.0)] {
+        let mat = material(0.0, alpha);
+        let v = view(theta);
+        let wrong_pdf = |l: Vec3| {
+            let Some(m) = half_vector(l, v) else {
+                return 0.0;
+            };
+            if l.z <= 0.0 || m.z <= 0.0 {
+                return 0.0;
+            }
+            distribution_phong(n, m, alpha) * m.z
+        };
+        let r = chi2_test(
+            &|i| sample_brdf(n, v, &mat, uniforms(5, i)).map(|s| s.l),
+            &wrong_pdf,
+            &binning_for(v, &mat),
+            SAMPLES,
+        );
+        assert!(
+            r.p_value < 1e-6,
+            "missing Jacobian not detected at alpha={alpha}: p = {}",
+            r.p_value
+        );
+    }
+}
+
+/// A sampler that redraws until it gets a valid direction (renormalising
+/// the pdf implicitly) must be rejected where invalid draws are common.
+#[test]
+fn chi2_rejects_sampler_that_resamples_invalid_draws() {
+    let n = Vec3::Z;
+    let mat = material(0.0, 10.0);
+    let v = view(60.0);
+    let resampling = |i: u32| {
+        for attempt in 0..64 {
+            if let Some(s) = sample_brdf(n, v, &mat, uniforms(11 + attempt, i)) {
+                return Some(s.l);
+            }
+        }
+        None
+    };
+    let r = chi2_test(
+        &resampling,
+        &|l| pdf_brdf(n, l, v, &mat),
+        &binning_for(v, &mat),
+        SAMPLES,
+    );
+    assert!(
+        r.p_value < 1e-6,
+        "resampling of invalid draws not detected: p = {}",
+        r.p_value
+    );
+}
