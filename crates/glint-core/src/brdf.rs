@@ -214,6 +214,12 @@ pub fn eval_scattering_lobes(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> Lobes
         return Lobes::default();
     }
     let diffuse = n_dot_l * (mat.kd / PI);
+    if mat.ks == Vec3::ZERO {
+        return Lobes {
+            diffuse,
+            specular: Vec3::ZERO,
+        };
+    }
     let Some(m) = half_vector(l, v) else {
         return Lobes {
             diffuse,
