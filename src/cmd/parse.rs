@@ -1,0 +1,50 @@
+//! Parsers for command-line values, with errors that say how to fix them.
+
+use glint_core::glam::Vec3;
+
+/// `r,g,b` as three finite, non-negative numbers.
+pub fn rgb(s: &str) -> Result<Vec3, String> {
+    let parts: Vec<&str> = s.split(',').map(str::trim).collect();
+    if parts.len() != 3 {
+        return Err(format!(
+            "'{s}' is not a colour: expected three numbers r,g,b such as 0.5,0.5,0.5"
+        ));
+    }
+    let mut c = [0.0f32; 3];
+    for (i, p) in parts.iter().enumerate() {
+        let v: f32 = p
+            .parse()
+            .map_err(|_| format!("'{p}' in '{s}' is not a number"))?;
+        if !v.is_finite() || v < 0.0 {
+            return Err(format!(
+                "colour component {v} in '{s}' must be finite and ≥ 0"
+            ));
+        }
+        c[i] = v;
+    }
+    Ok(Vec3::from_array(c))
+}
+
+/// A finite, non-negative number (NaN and Inf rejected).
+pub fn non_negative(s: &str) -> Result<f32, String> {
+    let v: f32 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not a number"))?;
+    if !v.is_finite() || v < 0.0 {
+        return Err(format!("{s} must be a finite number ≥ 0"));
+    }
+    Ok(v)
+}
+
+/// An angle in degrees in [0, 90).
+pub fn view_angle(s: &str) -> Result<f32, String> {
+    let v: f32 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}' is not an angle in degrees"))?;
+    if !(0.0..90.0).contains(&v) {
+        return Err(format!("view angle {v}° must be in [0, 90)"));
+    }
+    Ok(v)
+}
