@@ -3,12 +3,29 @@
 //! - [`brdf`]: the chapter's Cook–Torrance BRDF, its sampler, pdf and MIS weights;
 //! - [`math`]: the exp/log family, written so the WGSL mirror can match it bit for bit;
 //! - [`rng`]: counter-based random streams shared with the GPU;
-//! - [`sampling`]: warps (hemisphere, cone, triangle) and frames.
+//! - [`sampling`]: warps (hemisphere, cone, triangle) and frames;
+//! - [`chi2`]: the χ² harness for samplers;
+//! - [`scene`], [`camera`], [`ray`], [`bvh`], [`light`]: what is rendered;
+//! - [`file`], [`gltf_import`], [`builtin`]: loading scenes;
+//! - [`integrator`], [`film`]: the path tracer and its accumulation buffer;
+//! - [`image_io`]: EXR/PNG output.
 
 pub mod brdf;
+pub mod builtin;
+pub mod bvh;
+pub mod camera;
 pub mod chi2;
+pub mod error;
+pub mod file;
+pub mod film;
+pub mod gltf_import;
+pub mod image_io;
+pub mod integrator;
+pub mod light;
 pub mod math;
+pub mod ray;
 pub mod rng;
 pub mod sampling;
+pub mod scene;
 
 pub use glam;

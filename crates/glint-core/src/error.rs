@@ -1,0 +1,37 @@
+//! Errors of scene loading and rendering: each says what was wrong and how
+//! to fix it.
+
+use std::path::PathBuf;
+
+#[derive(Debug, thiserror::Error)]
+pub enum SceneError {
+    #[error(
+        "cannot read {path}: {source} (check the path; relative paths resolve against the scene file)"
+    )]
+    Io {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: malformed TOML: {message}")]
+    Toml { path: String, message: String },
+    #[error("{path}: cannot load glTF: {message}")]
+    Gltf { path: String, message: String },
+    #[error("{path}: cannot load OBJ: {message}")]
+    Obj { path: String, message: String },
+    #[error("{path}: {message}")]
+    Unsupported { path: String, message: String },
+    #[error("material '{name}': {field} must be finite and non-negative")]
+    InvalidMaterial { name: String, field: &'static str },
+    #[error(
+        "scene has no light: give some material a non-zero `emission` (or a glTF emissiveFactor)"
+    )]
+    NoLight,
+    #[error("scene has no camera: add a [camera] table (or a perspective camera node in the glTF)")]
+    NoCamera,
+    #[error("{0}")]
+    Invalid(String),
+    #[error(
+        "unknown scene '{0}': give a built-in name (mirrors, mirrors-meshes, two-spheres, cornell) or a .toml/.gltf/.glb file"
+    )]
+    UnknownScene(String),
+}

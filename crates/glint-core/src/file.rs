@@ -1,0 +1,491 @@
+//! glint's own scene format (TOML), human-editable and round-tripping
+//! (load → save gives the same file model), and the loader that turns it,
+//! a glTF file or a built-in name into a [`Scene`].
+//!
+//! ```toml
+//! [camera]
+//! position = [0.0, 0.2, 3.4]
+//! look_at = [0.0, -0.1, 0.0]
+//! yfov_deg = 40.0
+//!
+//! [materials.white]
+//! kd = [0.7, 0.7, 0.7]
+//!
+//! [materials.light]
+//! emission = [12.0, 12.0, 12.0]
+//!
+//! [[quads]]          # parallelogram corner, corner+u, corner+u+v, corner+v; front = u × v
+//! corner = [-0.3, 0.99, -0.3]
+//! u = [0.6, 0.0, 0.0]
+//! v = [0.0, 0.0, 0.6]
+//! material = "light"
+//!
+//! [[spheres]]
+//! center = [0.0, 0.0, 0.0]
+//! radius = 0.3
+//! material = "white"
+//!
+//! [[meshes]]          # .obj, .gltf or .glb; relative to this file
+//! file = "../meshes/bunny.obj"
+//! material = "white"  # overrides the file's materials (required for OBJ)
+//! translate = [0.0, -0.3, 0.0]
+//! rotate_deg = [0.0, 30.0, 0.0]
+//! scale = [0.04, 0.04, 0.04]
+//! ```
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use glam::{EulerRot, Mat3, Mat4, Quat, Vec3};
+use serde::{Deserialize, Serialize};
+
+use crate::brdf::Material;
+use crate::camera::Camera;
+use crate::error::SceneError;
+use crate::scene::{Scene, Sphere, Triangle};
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneFile {
+    pub camera: Option<CameraDesc>,
+    #[serde(default)]
+    pub materials: BTreeMap<String, MaterialDesc>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub spheres: Vec<SphereDesc>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub quads: Vec<QuadDesc>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub boxes: Vec<BoxDesc>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub meshes: Vec<MeshDesc>,
+}
+
+fn default_up() -> [f32; 3] {
+    [0.0, 1.0, 0.0]
+}
+fn one() -> f32 {
+    1.0
+}
+fn ones() -> [f32; 3] {
+    [1.0; 3]
+}
+fn is_false(b: &bool) -> bool {
+    !*b
+}
+fn is_zero3(v: &[f32; 3]) -> bool {
+    *v == [0.0; 3]
+}
+fn is_one3(v: &[f32; 3]) -> bool {
+    *v == [1.0; 3]
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraDesc {
+    pub position: [f32; 3],
+    pub look_at: [f32; 3],
+    #[serde(default = "default_up")]
+    pub up: [f32; 3],
+    /// Vertical field of view in degrees.
+    pub yfov_deg: f32,
+    /// Width / height of the default image.
+    #[serde(default = "one")]
+    pub aspect: f32,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialDesc {
+    #[serde(default, skip_serializing_if = "is_zero3")]
+    pub kd: [f32; 3],
+    #[serde(default, skip_serializing_if = "is_zero3")]
+    pub ks: [f32; 3],
+    #[serde(default = "one")]
+    pub alpha: f32,
+    #[serde(default, skip_serializing_if = "is_zero3")]
+    pub emission: [f32; 3],
+    /// Emit from both faces of triangles (default: front face only).
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub double_sided: bool,
+}
+
+impl MaterialDesc {
+    pub fn material(&self) -> Material {
+        Material {
+            kd: self.kd.into(),
+            ks: self.ks.into(),
+            alpha: self.alpha,
+            emission: self.emission.into(),
+        }
+    }
+    pub fn from_material(m: &Material, double_sided: bool) -> Self {
+        Self {
+            kd: m.kd.into(),
+            ks: m.ks.into(),
+            alpha: m.alpha,
+            emission: m.emission.into(),
+            double_sided,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SphereDesc {
+    pub center: [f32; 3],
+    pub radius: f32,
+    pub material: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct QuadDesc {
+    pub corner: [f32; 3],
+    pub u: [f32; 3],
+    pub v: [f32; 3],
+    pub material: String,
+}
+
+/// An axis-aligned box with outward-facing sides.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxDesc {
+    pub min: [f32; 3],
+    pub max: [f32; 3],
+    pub material: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MeshDesc {
+    pub file: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
+    #[serde(default, skip_serializing_if = "is_zero3")]
+    pub translate: [f32; 3],
+    /// Euler angles in degrees, applied X, then Y, then Z.
+    #[serde(default, skip_serializing_if = "is_zero3")]
+    pub rotate_deg: [f32; 3],
+    #[serde(default = "ones", skip_serializing_if = "is_one3")]
+    pub scale: [f32; 3],
+}
+
+impl MeshDesc {
+    /// M = T · R · S.
+    pub fn matrix(&self) -> Mat4 {
+        let r = self.rotate_deg.map(f32::to_radians);
+        Mat4::from_scale_rotation_translation(
+            self.scale.into(),
+            Quat::from_euler(EulerRot::ZYX, r[2], r[1], r[0]),
+            self.translate.into(),
+        )
+    }
+}
+
+impl SceneFile {
+    pub fn parse(text: &str, path: &str) -> Result<Self, SceneError> {
+        toml::from_str(text).map_err(|e| SceneError::Toml {
+            path: path.to_string(),
+            message: e.to_string(),
+        })
+    }
+
+    pub fn to_toml(&self) -> String {
+        toml::to_string_pretty(self).expect("a SceneFile always serialises")
+    }
+}
+
+/// Where a scene's files come from: a directory on disk or the binary.
+#[derive(Clone, Debug)]
+pub enum Source {
+    Dir(PathBuf),
+    Builtin,
+}
+
+impl Source {
+    fn read(&self, rel: &str) -> Result<(Vec<u8>, Option<PathBuf>), SceneError> {
+        match self {
+            Source::Dir(dir) => {
+                let p = dir.join(rel);
+                let bytes = std::fs::read(&p).map_err(|source| SceneError::Io {
+                    path: p.clone(),
+                    source,
+                })?;
+                Ok((bytes, Some(p)))
+            }
+            Source::Builtin => crate::builtin::file(rel)
+                .map(|b| (b.to_vec(), None))
+                .ok_or_else(|| {
+                    SceneError::Invalid(format!("built-in scene refers to a missing file '{rel}'"))
+                }),
+        }
+    }
+}
+
+/// Options of [`load_scene`].
+#[derive(Clone, Debug, Default)]
+pub struct LoadOptions {
+    /// The glTF camera (node or camera name) to use; the first by default.
+    pub camera: Option<String>,
+}
+
+/// Loads a built-in scene by name, or a `.toml`, `.gltf` or `.glb` file.
+pub fn load_scene(spec: &str, opts: &LoadOptions) -> Result<Scene, SceneError> {
+    if let Some((name, text)) = crate::builtin::scene(spec) {
+        return if name.ends_with(".gltf") {
+            crate::gltf_import::load_gltf(
+                text.as_bytes(),
+                &format!("built-in {spec}"),
+                &Source::Builtin,
+                opts,
+            )
+        } else {
+            let file = SceneFile::parse(text, &format!("built-in {spec}"))?;
+            build_scene(&file, &Source::Builtin, &format!("built-in {spec}"))
+        };
+    }
+    let path = Path::new(spec);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    match ext.as_deref() {
+        Some("toml") => {
+            let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+                path: path.into(),
+                source,
+            })?;
+            let file = SceneFile::parse(&text, spec)?;
+            build_scene(&file, &Source::Dir(dir), spec)
+        }
+        Some("gltf") | Some("glb") => {
+            let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
+                path: path.into(),
+                source,
+            })?;
+            crate::gltf_import::load_gltf(&bytes, spec, &Source::Dir(dir), opts)
+        }
+        _ if !path.exists() => Err(SceneError::UnknownScene(spec.to_string())),
+        _ => Err(SceneError::Unsupported {
+            path: spec.to_string(),
+            message: "unknown scene format: use .toml, .gltf or .glb".into(),
+        }),
+    }
+}
+
+/// Geometry and materials collected while building a scene.
+#[derive(Default)]
+pub(crate) struct Builder {
+    pub materials: Vec<(String, Material)>,
+    pub double_sided: Vec<bool>,
+    pub triangles: Vec<Triangle>,
+    pub spheres: Vec<Sphere>,
+    pub warnings: Vec<String>,
+}
+
+impl Builder {
+    pub fn add_material(&mut self, name: String, m: Material, double_sided: bool) -> u32 {
+        self.materials.push((name, m));
+        self.double_sided.push(double_sided);
+        (self.materials.len() - 1) as u32
+    }
+
+    pub fn warn_once(&mut self, w: String) {
+        if !self.warnings.contains(&w) {
+            self.warnings.push(w);
+        }
+    }
+
+    pub fn push_triangle(&mut self, p: [Vec3; 3], n: Option<[Vec3; 3]>, material: u32) {
+        let ds = self.double_sided[material as usize];
+        self.triangles.push(Triangle::new(p, n, material, ds));
+    }
+
+    pub fn finish(self, camera: Option<Camera>) -> Result<Scene, SceneError> {
+        let camera = camera.ok_or(SceneError::NoCamera)?;
+        Scene::new(
+            camera,
+            self.materials,
+            self.spheres,
+            self.triangles,
+            self.warnings,
+        )
+    }
+}
+
+fn build_scene(file: &SceneFile, source: &Source, path: &str) -> Result<Scene, SceneError> {
+    let mut b = Builder::default();
+    let mut ids = BTreeMap::new();
+    for (name, m) in &file.materials {
+        ids.insert(
+            name.clone(),
+            b.add_material(name.clone(), m.material(), m.double_sided),
+        );
+    }
+    let lookup = |name: &str, what: &str| -> Result<u32, SceneError> {
+        ids.get(name).copied().ok_or_else(|| {
+            let known: Vec<&str> = file.materials.keys().map(String::as_str).collect();
+            SceneError::Invalid(format!(
+                "{path}: {what} uses material '{name}', which is not defined (known: {})",
+                known.join(", ")
+            ))
+        })
+    };
+    for s in &file.spheres {
+        let material = lookup(&s.material, "a sphere")?;
+        b.spheres.push(Sphere {
+            center: s.center,
+            radius: s.radius,
+            material,
+            ..Default::default()
+        });
+    }
+    for q in &file.quads {
+        let m = lookup(&q.material, "a quad")?;
+        let (c, u, v) = (Vec3::from(q.corner), Vec3::from(q.u), Vec3::from(q.v));
+        b.push_triangle([c, c + u, c + u + v], None, m);
+        b.push_triangle([c, c + u + v, c + v], None, m);
+    }
+    for bx in &file.boxes {
+        let m = lookup(&bx.material, "a box")?;
+        let (lo, hi) = (Vec3::from(bx.min), Vec3::from(bx.max));
+        let d = hi - lo;
+        let faces = [
+            (lo, Vec3::new(0.0, 0.0, d.z), Vec3::new(0.0, d.y, 0.0)),
+            (
+                Vec3::new(hi.x, lo.y, lo.z),
+                Vec3::new(0.0, d.y, 0.0),
+                Vec3::new(0.0, 0.0, d.z),
+            ),
+            (lo, Vec3::new(d.x, 0.0, 0.0), Vec3::new(0.0, 0.0, d.z)),
+            (
+                Vec3::new(lo.x, hi.y, lo.z),
+                Vec3::new(0.0, 0.0, d.z),
+                Vec3::new(d.x, 0.0, 0.0),
+            ),
+            (lo, Vec3::new(0.0, d.y, 0.0), Vec3::new(d.x, 0.0, 0.0)),
+            (
+                Vec3::new(lo.x, lo.y, hi.z),
+                Vec3::new(d.x, 0.0, 0.0),
+                Vec3::new(0.0, d.y, 0.0),
+            ),
+        ];
+        for (c, u, v) in faces {
+            b.push_triangle([c, c + u, c + u + v], None, m);
+            b.push_triangle([c, c + u + v, c + v], None, m);
+        }
+    }
+    for mesh in &file.meshes {
+        let override_mat = mesh
+            .material
+            .as_deref()
+            .map(|n| lookup(n, "a mesh"))
+            .transpose()?;
+        let xf = mesh.matrix();
+        let lower = mesh.file.to_ascii_lowercase();
+        let (bytes, full) = source.read(&mesh.file)?;
+        if lower.ends_with(".obj") {
+            let m = override_mat.ok_or_else(|| {
+                SceneError::Invalid(format!(
+                    "{path}: OBJ mesh '{}' needs `material = \"...\"` (its .mtl is not read)",
+                    mesh.file
+                ))
+            })?;
+            load_obj(&bytes, &mesh.file, &xf, m, &mut b)?;
+        } else if lower.ends_with(".gltf") || lower.ends_with(".glb") {
+            let dir = match (&full, source) {
+                (Some(p), _) => Source::Dir(p.parent().map(Path::to_path_buf).unwrap_or_default()),
+                (None, s) => s.clone(),
+            };
+            crate::gltf_import::append_gltf(&bytes, &mesh.file, &dir, &xf, override_mat, &mut b)?;
+        } else {
+            return Err(SceneError::Unsupported {
+                path: mesh.file.clone(),
+                message: "unknown mesh format: use .obj, .gltf or .glb".into(),
+            });
+        }
+    }
+    let camera = match &file.camera {
+        Some(c) => Some(
+            Camera::look_at(c.position.into(), c.look_at.into(), c.up.into(), c.yfov_deg.to_radians(), c.aspect)
+                .filter(|_| c.yfov_deg > 0.0 && c.yfov_deg < 180.0 && c.aspect > 0.0)
+                .ok_or_else(|| {
+                    SceneError::Invalid(format!(
+                        "{path}: camera needs position ≠ look_at, up not parallel to the view, 0 < yfov_deg < 180 and aspect > 0"
+                    ))
+                })?,
+        ),
+        None => None,
+    };
+    b.finish(camera)
+}
+
+/// Triangles of an OBJ file (tobj), transformed by `xf`; normals are used
+/// when the file has them.
+fn load_obj(
+    bytes: &[u8],
+    name: &str,
+    xf: &Mat4,
+    material: u32,
+    b: &mut Builder,
+) -> Result<(), SceneError> {
+    let opts = tobj::LoadOptions {
+        triangulate: true,
+        single_index: true,
+        ..Default::default()
+    };
+    let (models, _) = tobj::load_obj_buf(&mut std::io::Cursor::new(bytes), &opts, |_| {
+        Ok((Vec::new(), Default::default()))
+    })
+    .map_err(|e| SceneError::Obj {
+        path: name.to_string(),
+        message: e.to_string(),
+    })?;
+    let nxf = Mat3::from_mat4(*xf).inverse().transpose();
+    let flip = xf.determinant() < 0.0;
+    for model in &models {
+        let m = &model.mesh;
+        let nverts = m.positions.len() / 3;
+        let pos = |i: u32| -> Result<Vec3, SceneError> {
+            let i = i as usize;
+            if i >= nverts {
+                return Err(SceneError::Obj {
+                    path: name.to_string(),
+                    message: format!("face index {} is beyond the {nverts} vertices", i + 1),
+                });
+            }
+            let p = Vec3::new(
+                m.positions[3 * i],
+                m.positions[3 * i + 1],
+                m.positions[3 * i + 2],
+            );
+            if !p.is_finite() {
+                return Err(SceneError::Obj {
+                    path: name.to_string(),
+                    message: format!("vertex {} is not finite", i + 1),
+                });
+            }
+            Ok(xf.transform_point3(p))
+        };
+        let has_n = m.normals.len() == m.positions.len();
+        for f in m.indices.chunks_exact(3) {
+            let mut p = [pos(f[0])?, pos(f[1])?, pos(f[2])?];
+            let mut n = has_n.then(|| {
+                [f[0], f[1], f[2]].map(|i| {
+                    let i = i as usize;
+                    (nxf * Vec3::new(m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]))
+                        .normalize_or_zero()
+                })
+            });
+            if flip {
+                p.swap(1, 2);
+                if let Some(n) = n.as_mut() {
+                    n.swap(1, 2);
+                }
+            }
+            b.push_triangle(p, n, material);
+        }
+    }
+    Ok(())
+}

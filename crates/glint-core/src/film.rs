@@ -1,0 +1,104 @@
+//! The accumulation buffer of a progressive render: per-pixel f64 sums of
+//! the samples and of their squares (for standard errors), one sample per
+//! pixel per pass, with non-finite samples dropped and counted.
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use crate::integrator::{TraceSettings, trace_pixel};
+use crate::scene::Scene;
+
+#[derive(Clone, Debug)]
+pub struct Film {
+    pub width: u32,
+    pub height: u32,
+    pub sum: Vec<[f64; 3]>,
+    pub sum_sq: Vec<[f64; 3]>,
+    /// Samples taken per pixel (dropped ones included: they count as 0).
+    pub passes: u32,
+    /// Samples that evaluated to NaN/Inf and were replaced by 0.
+    pub dropped: u64,
+}
+
+/// Largest image side glint renders (the memory of a 16384² film is 6 GiB
+/// of f64 sums: beyond that, a typo is likelier than intent).
+pub const MAX_SIDE: u32 = 16384;
+
+impl Film {
+    pub fn new(width: u32, height: u32) -> Self {
+        let n = (width as usize) * (height as usize);
+        Self {
+            width,
+            height,
+            sum: vec![[0.0; 3]; n],
+            sum_sq: vec![[0.0; 3]; n],
+            passes: 0,
+            dropped: 0,
+        }
+    }
+
+    /// Adds pass number `self.passes` of one sample per pixel, in parallel
+    /// over rows.
+    pub fn add_pass(&mut self, scene: &Scene, settings: &TraceSettings) {
+        let (w, h, pass) = (self.width, self.height, self.passes);
+        let dropped: u64 = self
+            .sum
+            .par_chunks_mut(w as usize)
+            .zip(self.sum_sq.par_chunks_mut(w as usize))
+            .enumerate()
+            .map(|(y, (row, row_sq))| {
+                let mut dropped = 0;
+                for x in 0..w {
+                    let c = trace_pixel(scene, settings, x, y as u32, w, h, pass);
+                    let c = if c.is_finite() {
+                        c
+                    } else {
+                        dropped += 1;
+                        Vec3::ZERO
+                    };
+                    let (s, s2) = (&mut row[x as usize], &mut row_sq[x as usize]);
+                    for k in 0..3 {
+                        let v = f64::from(c[k]);
+                        s[k] += v;
+                        s2[k] += v * v;
+                    }
+                }
+                dropped
+            })
+            .sum();
+        self.dropped += dropped;
+        self.passes += 1;
+    }
+
+    /// The image: sum / passes, row 0 at the top.
+    pub fn mean(&self) -> Vec<[f32; 3]> {
+        let n = f64::from(self.passes.max(1));
+        self.sum.iter().map(|s| s.map(|v| (v / n) as f32)).collect()
+    }
+
+    /// Per-pixel variance of the mean (sample variance / passes).
+    pub fn variance_of_mean(&self) -> Vec<[f32; 3]> {
+        let n = f64::from(self.passes.max(2));
+        self.sum
+            .iter()
+            .zip(&self.sum_sq)
+            .map(|(s, s2)| {
+                let mut out = [0.0f32; 3];
+                for k in 0..3 {
+                    let m = s[k] / n;
+                    out[k] = (((s2[k] / n - m * m).max(0.0)) * n / (n - 1.0) / n) as f32;
+                }
+                out
+            })
+            .collect()
+    }
+}
+
+/// Renders `spp` passes into a new film.
+pub fn render(scene: &Scene, settings: &TraceSettings, width: u32, height: u32, spp: u32) -> Film {
+    let mut film = Film::new(width, height);
+    for _ in 0..spp {
+        film.add_pass(scene, settings);
+    }
+    film
+}

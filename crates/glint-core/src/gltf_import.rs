@@ -1,0 +1,322 @@
+//! glTF 2.0 import (`gltf` crate), following the spec: node hierarchy
+//! transforms (world = parent · T·R·S), normals by the inverse transpose,
+//! windings flipped under a negative determinant, triangle primitives only,
+//! perspective cameras, and metallic-roughness materials mapped onto the
+//! chapter's model:
+//!
+//! - `Kd = baseColor · (1 − metallic)`
+//! - `Ks = lerp(F0, baseColor, metallic)`, `F0 = 0.04 · specularFactor · specularColorFactor`
+//!   (`KHR_materials_specular`; 0.04 without it)
+//! - Beckmann `αb = roughness²`, Phong `alpha = 2/αb² − 2` (Walter et al.
+//!   2007, §5.2), clamped to [0, `ALPHA_MAX`]
+//! - emission = `emissiveFactor × KHR_materials_emissive_strength.emissiveStrength`
+//!
+//! Every feature it ignores (textures, transmission, unknown extensions,
+//! alpha blending) is reported once, by name, in the scene's warnings.
+
+use glam::{Mat3, Mat4, Vec3};
+
+use crate::brdf::{ALPHA_MAX, Material};
+use crate::camera::Camera;
+use crate::error::SceneError;
+use crate::file::{Builder, LoadOptions, Source};
+use crate::scene::Scene;
+
+/// Extensions whose meaning is implemented.
+const SUPPORTED_EXTENSIONS: [&str; 2] =
+    ["KHR_materials_specular", "KHR_materials_emissive_strength"];
+
+/// Phong exponent for a glTF roughness: `2/αb² − 2` with `αb = r²`.
+pub fn alpha_from_roughness(r: f32) -> f32 {
+    let ab = r.clamp(0.0, 1.0) * r.clamp(0.0, 1.0);
+    let ab2 = ab * ab;
+    if ab2 <= 2.0 / (ALPHA_MAX + 2.0) {
+        ALPHA_MAX
+    } else {
+        (2.0 / ab2 - 2.0).clamp(0.0, ALPHA_MAX)
+    }
+}
+
+fn gerr(path: &str, e: impl std::fmt::Display) -> SceneError {
+    SceneError::Gltf {
+        path: path.to_string(),
+        message: e.to_string(),
+    }
+}
+
+fn open(
+    bytes: &[u8],
+    path: &str,
+    source: &Source,
+) -> Result<(gltf::Document, Vec<gltf::buffer::Data>), SceneError> {
+    let g = gltf::Gltf::from_slice(bytes).map_err(|e| gerr(path, e))?;
+    let base = match source {
+        Source::Dir(d) => Some(d.as_path()),
+        Source::Builtin => None,
+    };
+    let buffers = gltf::import_buffers(&g.document, base, g.blob.clone()).map_err(|e| {
+        gerr(
+            path,
+            format!("{e} (external buffers resolve against the .gltf file's folder)"),
+        )
+    })?;
+    Ok((g.document, buffers))
+}
+
+/// Loads a whole glTF scene (camera included).
+pub fn load_gltf(
+    bytes: &[u8],
+    path: &str,
+    source: &Source,
+    opts: &LoadOptions,
+) -> Result<Scene, SceneError> {
+    let (doc, buffers) = open(bytes, path, source)?;
+    let mut b = Builder::default();
+    let camera = append_document(
+        &doc,
+        &buffers,
+        path,
+        &Mat4::IDENTITY,
+        None,
+        &mut b,
+        opts.camera.as_deref(),
+        true,
+    )?;
+    b.finish(camera)
+}
+
+/// Appends a glTF file's triangles (transformed by `xf`) to a TOML scene,
+/// with its own materials or `override_mat`; its cameras are ignored.
+pub(crate) fn append_gltf(
+    bytes: &[u8],
+    path: &str,
+    source: &Source,
+    xf: &Mat4,
+    override_mat: Option<u32>,
+    b: &mut Builder,
+) -> Result<(), SceneError> {
+    let (doc, buffers) = open(bytes, path, source)?;
+    append_document(&doc, &buffers, path, xf, override_mat, b, None, false)?;
+    Ok(())
+}
+
+#[allow(clippy::too_many_arguments)]
+fn append_document(
+    doc: &gltf::Document,
+    buffers: &[gltf::buffer::Data],
+    path: &str,
+    xf: &Mat4,
+    override_mat: Option<u32>,
+    b: &mut Builder,
+    camera_name: Option<&str>,
+    want_camera: bool,
+) -> Result<Option<Camera>, SceneError> {
+    for ext in doc.extensions_used() {
+        if !SUPPORTED_EXTENSIONS.contains(&ext) {
+            b.warn_once(format!(
+                "{path}: extension {ext} is not supported and is ignored"
+            ));
+        }
+    }
+    let mut mat_ids = Vec::new();
+    if override_mat.is_none() {
+        for (i, m) in doc.materials().enumerate() {
+            let name = m
+                .name()
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("material{i}"));
+            let (mat, ds) = map_material(&m, &name, path, b);
+            mat_ids.push(b.add_material(name, mat, ds));
+        }
+    }
+    let mut default_mat = None;
+    let scene = doc
+        .default_scene()
+        .or_else(|| doc.scenes().next())
+        .ok_or_else(|| gerr(path, "the file has no scene"))?;
+    let mut cameras: Vec<(String, Camera)> = Vec::new();
+    let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, *xf)).collect();
+    stack.reverse();
+    while let Some((node, parent)) = stack.pop() {
+        let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        if !world.is_finite() {
+            return Err(gerr(
+                path,
+                format!(
+                    "node '{}' has a non-finite transform",
+                    node.name().unwrap_or("?")
+                ),
+            ));
+        }
+        if let Some(cam) = node.camera() {
+            match cam.projection() {
+                gltf::camera::Projection::Perspective(p) => {
+                    let aspect = p.aspect_ratio().unwrap_or(1.0);
+                    if let Some(c) = Camera::from_world_matrix(&world, p.yfov(), aspect) {
+                        let name = cam.name().or(node.name()).unwrap_or("camera").to_string();
+                        cameras.push((name, c));
+                    }
+                }
+                gltf::camera::Projection::Orthographic(_) => {
+                    b.warn_once(format!(
+                        "{path}: orthographic camera '{}' is not supported and is ignored",
+                        cam.name().unwrap_or("?")
+                    ));
+                }
+            }
+        }
+        if let Some(mesh) = node.mesh() {
+            let nxf = Mat3::from_mat4(world).inverse().transpose();
+            let flip = world.determinant() < 0.0;
+            let mesh_name = mesh.name().unwrap_or("unnamed").to_string();
+            for (pi, prim) in mesh.primitives().enumerate() {
+                if prim.mode() != gltf::mesh::Mode::Triangles {
+                    return Err(SceneError::Unsupported {
+                        path: path.to_string(),
+                        message: format!(
+                            "mesh '{mesh_name}' primitive {pi} has mode {:?}: only triangles are supported",
+                            prim.mode()
+                        ),
+                    });
+                }
+                let material = match override_mat {
+                    Some(m) => m,
+                    None => match prim.material().index() {
+                        Some(i) => mat_ids[i],
+                        None => *default_mat.get_or_insert_with(|| {
+                            b.add_material(
+                                "gltf-default".into(),
+                                Material {
+                                    kd: Vec3::ONE,
+                                    ks: Vec3::splat(0.04),
+                                    alpha: 0.0,
+                                    emission: Vec3::ZERO,
+                                },
+                                false,
+                            )
+                        }),
+                    },
+                };
+                let reader = prim.reader(|buf| buffers.get(buf.index()).map(|d| &d.0[..]));
+                let positions: Vec<Vec3> = reader
+                    .read_positions()
+                    .ok_or_else(|| {
+                        gerr(
+                            path,
+                            format!("mesh '{mesh_name}' primitive {pi} has no POSITION"),
+                        )
+                    })?
+                    .map(Vec3::from)
+                    .collect();
+                if let Some(bad) = positions.iter().position(|p| !p.is_finite()) {
+                    return Err(gerr(
+                        path,
+                        format!("mesh '{mesh_name}' primitive {pi}: position {bad} is not finite"),
+                    ));
+                }
+                let normals: Option<Vec<Vec3>> =
+                    reader.read_normals().map(|n| n.map(Vec3::from).collect());
+                let indices: Vec<u32> = match reader.read_indices() {
+                    Some(ix) => ix.into_u32().collect(),
+                    None => (0..positions.len() as u32).collect(),
+                };
+                if let Some(&bad) = indices.iter().find(|&&i| i as usize >= positions.len()) {
+                    return Err(gerr(
+                        path,
+                        format!(
+                            "mesh '{mesh_name}' primitive {pi}: index {bad} is beyond its {} vertices",
+                            positions.len()
+                        ),
+                    ));
+                }
+                if indices.len() % 3 != 0 {
+                    return Err(gerr(
+                        path,
+                        format!(
+                            "mesh '{mesh_name}' primitive {pi}: index count {} is not a multiple of 3",
+                            indices.len()
+                        ),
+                    ));
+                }
+                for f in indices.chunks_exact(3) {
+                    let mut p = [0, 1, 2].map(|k| world.transform_point3(positions[f[k] as usize]));
+                    let mut n = normals
+                        .as_ref()
+                        .map(|ns| [0, 1, 2].map(|k| (nxf * ns[f[k] as usize]).normalize_or_zero()));
+                    if flip {
+                        p.swap(1, 2);
+                        if let Some(n) = n.as_mut() {
+                            n.swap(1, 2);
+                        }
+                    }
+                    b.push_triangle(p, n, material);
+                }
+            }
+        }
+        let children: Vec<_> = node.children().map(|c| (c, world)).collect();
+        stack.extend(children.into_iter().rev());
+    }
+    if !want_camera {
+        return Ok(None);
+    }
+    match camera_name {
+        Some(name) => cameras
+            .into_iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, c)| Some(c))
+            .ok_or_else(|| {
+                SceneError::Invalid(format!("{path}: no perspective camera named '{name}'"))
+            }),
+        None => Ok(cameras.into_iter().next().map(|(_, c)| c)),
+    }
+}
+
+fn map_material(m: &gltf::Material, name: &str, path: &str, b: &mut Builder) -> (Material, bool) {
+    let pbr = m.pbr_metallic_roughness();
+    let textures = [
+        ("baseColorTexture", pbr.base_color_texture().is_some()),
+        (
+            "metallicRoughnessTexture",
+            pbr.metallic_roughness_texture().is_some(),
+        ),
+        ("normalTexture", m.normal_texture().is_some()),
+        ("occlusionTexture", m.occlusion_texture().is_some()),
+        ("emissiveTexture", m.emissive_texture().is_some()),
+    ];
+    for (t, present) in textures {
+        if present {
+            b.warn_once(format!("{path}: material '{name}': {t} is ignored (textures are not supported; its factor is used)"));
+        }
+    }
+    if m.transmission().is_some() {
+        b.warn_once(format!(
+            "{path}: material '{name}': KHR_materials_transmission is ignored (glint has no BTDF)"
+        ));
+    }
+    if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
+        b.warn_once(format!(
+            "{path}: material '{name}': alphaMode {:?} is ignored (treated as opaque)",
+            m.alpha_mode()
+        ));
+    }
+    let base = Vec3::from_slice(&pbr.base_color_factor()[..3]);
+    let metallic = pbr.metallic_factor();
+    let (spec_factor, spec_color) = match m.specular() {
+        Some(s) => (s.specular_factor(), Vec3::from(s.specular_color_factor())),
+        None => (1.0, Vec3::ONE),
+    };
+    let f0 = 0.04 * spec_factor * spec_color;
+    let kd = base * (1.0 - metallic);
+    let ks = f0.lerp(base, metallic);
+    let alpha = alpha_from_roughness(pbr.roughness_factor());
+    let emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
+    (
+        Material {
+            kd,
+            ks,
+            alpha,
+            emission,
+        },
+        m.double_sided(),
+    )
+}

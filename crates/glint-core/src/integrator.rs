@@ -1,0 +1,152 @@
+//! The path tracer: iterative, with an explicit shadow ray to one emitter
+//! per bounce and multiple importance sampling between that light sample
+//! and the BRDF sample (Veach 1997, ch. 9), with the weights the user picks.
+
+use glam::Vec3;
+use serde::{Deserialize, Serialize};
+
+use crate::brdf::{MisMode, eval_scattering, mis_weight, pdf_brdf, sample_brdf};
+use crate::ray::Ray;
+use crate::rng::SampleStream;
+use crate::scene::{NO_LIGHT, Scene};
+
+/// Random dimensions: 2 for the pixel position, then per bounce 1 to choose
+/// an emitter, 2 for the point on it, 3 for the BRDF and 1 for Russian
+/// roulette. Shared with `shaders/pathtrace.wgsl`.
+pub const DIMS_CAMERA: u32 = 2;
+pub const DIMS_PER_BOUNCE: u32 = 7;
+
+/// How paths are traced. `max_depth` counts path segments as Mitsuba does:
+/// 1 = emitters seen directly, 2 = direct lighting, d = at most d − 1
+/// bounces. The default (65) with Russian roulette from depth 5 is
+/// unbiased for every scene glint ships.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TraceSettings {
+    pub mis: MisMode,
+    pub max_depth: u32,
+    pub rr_depth: u32,
+    pub seed: u32,
+}
+
+pub const DEFAULT_MAX_DEPTH: u32 = 65;
+pub const DEFAULT_RR_DEPTH: u32 = 5;
+
+impl Default for TraceSettings {
+    fn default() -> Self {
+        Self {
+            mis: MisMode::Power,
+            max_depth: DEFAULT_MAX_DEPTH,
+            rr_depth: DEFAULT_RR_DEPTH,
+            seed: 0,
+        }
+    }
+}
+
+/// Distance by which secondary rays leave a surface, relative to the
+/// magnitude of the point's coordinates (floating-point spacing there).
+const RAY_EPS: f32 = 1e-4;
+
+fn offset(p: Vec3, n: Vec3) -> Vec3 {
+    p + n * (RAY_EPS * p.abs().max_element().max(1.0))
+}
+
+/// Radiance along the primary ray of `pixel` (index `y·width + x`) in pass
+/// `pass`, with `(u, v)` from the pixel's own random numbers.
+pub fn trace_pixel(
+    scene: &Scene,
+    s: &TraceSettings,
+    x: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    pass: u32,
+) -> Vec3 {
+    let mut rng = SampleStream::new(s.seed, y * width + x, pass);
+    let u = (x as f32 + rng.next_f32()) / width as f32;
+    let v = (y as f32 + rng.next_f32()) / height as f32;
+    let ray = scene.camera.ray(u, v, width as f32 / height as f32);
+    trace(scene, s, ray, &mut rng)
+}
+
+/// Radiance arriving along −`ray.dir` at its origin.
+pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStream) -> Vec3 {
+    let mut radiance = Vec3::ZERO;
+    let mut throughput = Vec3::ONE;
+    // The previous vertex and its BRDF pdf, for weighting emitters hit by
+    // BRDF sampling; `None` for the camera ray (a delta: weight 1).
+    let mut prev: Option<(Vec3, f32)> = None;
+    let light_sampling = s.mis != MisMode::None;
+    for depth in 1..=s.max_depth {
+        let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) else {
+            break;
+        };
+        let sp = scene.surface(&ray, &hit);
+        let wo = -ray.dir;
+        let front = wo.dot(sp.ng) > 0.0;
+        let mat = &scene.materials[sp.material as usize];
+
+        if sp.light != NO_LIGHT && (front || sp.double_sided) {
+            let w = match prev {
+                Some((p_prev, pdf_brdf_prev)) if light_sampling => {
+                    let p_light = scene.lights.pdf(scene, sp.light, p_prev, sp.p, sp.ng);
+                    mis_weight(s.mis, pdf_brdf_prev, p_light)
+                }
+                _ => 1.0,
+            };
+            radiance += throughput * mat.emission * w;
+        }
+        if depth == s.max_depth {
+            break;
+        }
+        let base = DIMS_CAMERA + (depth - 1) * DIMS_PER_BOUNCE;
+        let (ng, ns) = if front {
+            (sp.ng, sp.ns)
+        } else {
+            (-sp.ng, -sp.ns)
+        };
+        let p = offset(sp.p, ng);
+
+        if light_sampling {
+            let u =
+                [rng.at(base), rng.at(base + 1), rng.at(base + 2)].map(crate::rng::u32_to_unit_f32);
+            if let Some(ls) = scene.lights.sample(scene, p, u) {
+                if ls.radiance != Vec3::ZERO && ls.wi.dot(ng) > 0.0 {
+                    let f = eval_scattering(ns, ls.wi, wo, mat);
+                    if f != Vec3::ZERO {
+                        let shadow = Ray {
+                            origin: p,
+                            dir: ls.wi,
+                        };
+                        if !scene.occluded(&shadow, 0.0, ls.dist * (1.0 - 1e-4)) {
+                            let w = mis_weight(s.mis, ls.pdf, pdf_brdf(ns, ls.wi, wo, mat));
+                            radiance += throughput * f * ls.radiance * (w / ls.pdf);
+                        }
+                    }
+                }
+            }
+        }
+
+        let u =
+            [rng.at(base + 3), rng.at(base + 4), rng.at(base + 5)].map(crate::rng::u32_to_unit_f32);
+        let Some(bs) = sample_brdf(ns, wo, mat, u) else {
+            break;
+        };
+        if bs.l.dot(ng) <= 0.0 {
+            break;
+        }
+        throughput *= bs.weight;
+        if depth >= s.rr_depth {
+            let q = throughput.max_element().min(0.95);
+            if !(crate::rng::u32_to_unit_f32(rng.at(base + 6)) < q) {
+                break;
+            }
+            throughput /= q;
+        }
+        prev = Some((p, bs.pdf));
+        ray = Ray {
+            origin: p,
+            dir: bs.l,
+        };
+    }
+    radiance
+}

@@ -1,0 +1,177 @@
+//! Rays and their intersection with the scene's spheres and triangles.
+
+use glam::Vec3;
+
+use crate::scene::{Scene, Sphere, Triangle};
+
+#[derive(Clone, Copy, Debug)]
+pub struct Ray {
+    pub origin: Vec3,
+    pub dir: Vec3,
+}
+
+/// What a ray hit: the primitive, its distance and barycentrics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum HitKind {
+    Sphere(u32),
+    Triangle(u32),
+}
+
+#[derive(Clone, Copy, Debug)]
+pub struct Hit {
+    pub t: f32,
+    pub kind: HitKind,
+    /// Barycentrics (b1, b2) of a triangle hit.
+    pub b1: f32,
+    pub b2: f32,
+}
+
+/// The shading frame at a hit.
+#[derive(Clone, Copy, Debug)]
+pub struct SurfacePoint {
+    pub p: Vec3,
+    /// Geometric normal, unit, as stored (front side of the primitive).
+    pub ng: Vec3,
+    /// Shading normal, unit, on the same side as `ng`.
+    pub ns: Vec3,
+    pub material: u32,
+    pub light: u32,
+    pub double_sided: bool,
+}
+
+/// Ray–sphere intersection, the nearest t in (t_min, t_max), with the
+/// numerically robust quadratic of pbrt-v4 §6.2.2 (b² − 4ac computed from
+/// the distance to the chord's midpoint).
+pub fn intersect_sphere(ray: &Ray, s: &Sphere, t_min: f32, t_max: f32) -> Option<f32> {
+    let c = Vec3::from(s.center);
+    let oc = ray.origin - c;
+    let b = oc.dot(ray.dir);
+    let perp = oc - b * ray.dir;
+    let disc = s.radius * s.radius - perp.length_squared();
+    if disc < 0.0 {
+        return None;
+    }
+    let q = -b - b.signum() * disc.sqrt();
+    let cc = oc.length_squared() - s.radius * s.radius;
+    let (mut t0, mut t1) = (q, if q != 0.0 { cc / q } else { q });
+    if t0 > t1 {
+        std::mem::swap(&mut t0, &mut t1);
+    }
+    if t0 > t_min && t0 < t_max {
+        Some(t0)
+    } else if t1 > t_min && t1 < t_max {
+        Some(t1)
+    } else {
+        None
+    }
+}
+
+/// Möller–Trumbore ray–triangle intersection: (t, b1, b2).
+pub fn intersect_triangle(
+    ray: &Ray,
+    tri: &Triangle,
+    t_min: f32,
+    t_max: f32,
+) -> Option<(f32, f32, f32)> {
+    let [p0, p1, p2] = tri.vertices();
+    let e1 = p1 - p0;
+    let e2 = p2 - p0;
+    let pv = ray.dir.cross(e2);
+    let det = e1.dot(pv);
+    if det.abs() < 1e-20 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let tv = ray.origin - p0;
+    let b1 = tv.dot(pv) * inv;
+    if !(0.0..=1.0).contains(&b1) {
+        return None;
+    }
+    let qv = tv.cross(e1);
+    let b2 = ray.dir.dot(qv) * inv;
+    if b2 < 0.0 || b1 + b2 > 1.0 {
+        return None;
+    }
+    let t = e2.dot(qv) * inv;
+    if t > t_min && t < t_max {
+        Some((t, b1, b2))
+    } else {
+        None
+    }
+}
+
+impl Scene {
+    /// The nearest hit along `ray` in (t_min, t_max).
+    pub fn intersect(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        let mut t_best = t_max;
+        for (i, s) in self.spheres.iter().enumerate() {
+            if let Some(t) = intersect_sphere(ray, s, t_min, t_best) {
+                t_best = t;
+                best = Some(Hit {
+                    t,
+                    kind: HitKind::Sphere(i as u32),
+                    b1: 0.0,
+                    b2: 0.0,
+                });
+            }
+        }
+        if let Some(bvh) = &self.bvh {
+            if let Some(h) = bvh.intersect(&self.triangles, ray, t_min, t_best) {
+                best = Some(h);
+            }
+        }
+        best
+    }
+
+    /// Whether anything blocks the segment from `ray.origin` to distance `t_max`.
+    pub fn occluded(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
+        if self
+            .spheres
+            .iter()
+            .any(|s| intersect_sphere(ray, s, t_min, t_max).is_some())
+        {
+            return true;
+        }
+        match &self.bvh {
+            Some(bvh) => bvh.occluded(&self.triangles, ray, t_min, t_max),
+            None => false,
+        }
+    }
+
+    pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
+        let p = ray.origin + ray.dir * hit.t;
+        match hit.kind {
+            HitKind::Sphere(i) => {
+                let s = &self.spheres[i as usize];
+                let n = (p - Vec3::from(s.center)).normalize();
+                SurfacePoint {
+                    p,
+                    ng: n,
+                    ns: n,
+                    material: s.material,
+                    light: s.light,
+                    double_sided: false,
+                }
+            }
+            HitKind::Triangle(i) => {
+                let t = &self.triangles[i as usize];
+                let ng = t.area_normal().normalize();
+                let b0 = 1.0 - hit.b1 - hit.b2;
+                let ns =
+                    (Vec3::from(t.n0) * b0 + Vec3::from(t.n1) * hit.b1 + Vec3::from(t.n2) * hit.b2)
+                        .try_normalize()
+                        .unwrap_or(ng);
+                let ns = if ns.dot(ng) < 0.0 { -ns } else { ns };
+                SurfacePoint {
+                    p,
+                    ng,
+                    ns,
+                    material: t.material,
+                    light: t.light,
+                    double_sided: t.double_sided != 0,
+                }
+            }
+        }
+    }
+}
