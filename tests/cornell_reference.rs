@@ -1,0 +1,134 @@
+//! glint's check against a peer: the CPU render of `cornell-variant.gltf`
+//! against Mitsuba 3's converged reference (65536 spp), with the test and
+//! tolerances that `tests/data/cornell-variant/README.md` suggests.
+
+use std::path::Path;
+
+use glint_core::file::{LoadOptions, load_scene};
+use glint_core::film::render;
+use glint_core::image_io::read_exr;
+use glint_core::integrator::TraceSettings;
+
+const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/cornell-variant");
+const W: u32 = 160;
+const H: u32 = 120;
+
+fn mask() -> Vec<bool> {
+    let img = image::open(Path::new(DIR).join("light-mask.png"))
+        .expect("light-mask.png")
+        .to_luma8();
+    assert_eq!((img.width(), img.height()), (W, H));
+    img.pixels().map(|p| p.0[0] > 127).collect()
+}
+
+fn channel_means(px: &[[f32; 3]], mask: &[bool]) -> [f64; 3] {
+    let mut s = [0.0f64; 3];
+    let mut n = 0.0;
+    for (p, &m) in px.iter().zip(mask) {
+        if !m {
+            for k in 0..3 {
+                s[k] += f64::from(p[k]);
+            }
+            n += 1.0;
+        }
+    }
+    s.map(|v| v / n)
+}
+
+/// 8×8 block means of blocks touching no masked pixel: (block index, RGB).
+fn block_means(px: &[[f32; 3]], mask: &[bool]) -> Vec<(usize, [f64; 3])> {
+    let mut out = Vec::new();
+    for by in 0..(H / 8) as usize {
+        for bx in 0..(W / 8) as usize {
+            let mut s = [0.0f64; 3];
+            let mut touched = false;
+            for y in by * 8..by * 8 + 8 {
+                for x in bx * 8..bx * 8 + 8 {
+                    let i = y * W as usize + x;
+                    touched |= mask[i];
+                    for k in 0..3 {
+                        s[k] += f64::from(px[i][k]);
+                    }
+                }
+            }
+            if !touched {
+                out.push((by * 20 + bx, s.map(|v| v / 64.0)));
+            }
+        }
+    }
+    out
+}
+
+/// The README's test: channel means within 0.5% of the reference's, and
+/// every unmasked 8×8 block within 0.001 + 3% per channel. A 1024-spp
+/// Mitsuba render uses 20% of the block tolerance; at 512 spp the block
+/// noise is ~1.4× that, still well inside; path truncation to 8 bounces,
+/// gamma, a specular lobe or a mirrored image fail it.
+#[test]
+fn cpu_render_matches_mitsuba_reference() {
+    let scene_path = Path::new(DIR).join("cornell-variant.gltf");
+    let scene =
+        load_scene(scene_path.to_str().unwrap(), &LoadOptions::default()).expect("scene loads");
+    assert!(
+        scene.warnings.is_empty(),
+        "unexpected warnings: {:?}",
+        scene.warnings
+    );
+    assert_eq!(
+        scene.triangles.len(),
+        40,
+        "the README counts 40 world-space triangles"
+    );
+    let film = render(
+        &scene,
+        &TraceSettings {
+            seed: 1,
+            ..Default::default()
+        },
+        W,
+        H,
+        512,
+    );
+    let img = film.mean();
+    assert_eq!(film.dropped, 0);
+
+    let (rw, rh, reference) =
+        read_exr(&Path::new(DIR).join("reference.exr")).expect("reference.exr");
+    assert_eq!((rw, rh), (W, H));
+    let mask = mask();
+    assert_eq!(mask.iter().filter(|&&m| m).count(), 174);
+
+    let ours = channel_means(&img, &mask);
+    let theirs = channel_means(&reference, &mask);
+    for k in 0..3 {
+        let rel = (ours[k] - theirs[k]).abs() / theirs[k];
+        assert!(
+            rel < 0.005,
+            "channel {k}: mean {:.5} vs reference {:.5} ({:.2}%)",
+            ours[k],
+            theirs[k],
+            100.0 * rel
+        );
+    }
+    let ob = block_means(&img, &mask);
+    let rb = block_means(&reference, &mask);
+    assert_eq!(ob.len(), 296);
+    let mut worst = 0.0f64;
+    for ((i, o), (_, r)) in ob.iter().zip(&rb) {
+        for k in 0..3 {
+            let tol = 0.001 + 0.03 * r[k];
+            let used = (o[k] - r[k]).abs() / tol;
+            worst = worst.max(used);
+            assert!(
+                used <= 1.0,
+                "block {i} channel {k}: {:.5} vs reference {:.5} (tolerance {tol:.5})",
+                o[k],
+                r[k]
+            );
+        }
+    }
+    eprintln!(
+        "cornell-variant: channel means {ours:.5?} vs {theirs:.5?}; worst block uses {:.0}% of its tolerance",
+        100.0 * worst
+    );
+}

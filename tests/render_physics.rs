@@ -1,0 +1,366 @@
+//! The CPU renderer proves itself on small images: a furnace with a known
+//! answer, direct lighting with a closed form, MIS modes that agree in the
+//! mean and differ in variance, and bit-reproducibility.
+
+use glint_core::brdf::{Material, MisMode};
+use glint_core::camera::Camera;
+use glint_core::file::{LoadOptions, load_scene};
+use glint_core::film::{Film, render};
+use glint_core::glam::Vec3;
+use glint_core::integrator::TraceSettings;
+use glint_core::scene::{Scene, Sphere, Triangle};
+
+fn quad(c: Vec3, u: Vec3, v: Vec3, m: u32) -> [Triangle; 2] {
+    [
+        Triangle::new([c, c + u, c + u + v], None, m, false),
+        Triangle::new([c, c + u + v, c + v], None, m, false),
+    ]
+}
+
+/// The closed box [-1,1]³ with inward-facing walls of one material.
+fn closed_box(m: u32) -> Vec<Triangle> {
+    let (x, y, z) = (Vec3::X * 2.0, Vec3::Y * 2.0, Vec3::Z * 2.0);
+    let lo = Vec3::splat(-1.0);
+    let mut t = Vec::new();
+    t.extend(quad(lo, z, x, m)); // floor, +y
+    t.extend(quad(Vec3::new(-1.0, 1.0, -1.0), x, z, m)); // ceiling, -y
+    t.extend(quad(lo, x, y, m)); // back, +z
+    t.extend(quad(Vec3::new(-1.0, -1.0, 1.0), y, x, m)); // front, -z
+    t.extend(quad(lo, y, z, m)); // left, +x
+    t.extend(quad(Vec3::new(1.0, -1.0, -1.0), z, y, m)); // right, -x
+    t
+}
+
+/// Mean of the green channel over all pixels, and its standard error
+/// (one channel: in grey scenes the three are the same samples, and their
+/// errors are not independent).
+fn image_mean(film: &Film) -> (f64, f64) {
+    let (m, v) = (film.mean(), film.variance_of_mean());
+    let n = m.len() as f64;
+    let mean = m.iter().map(|x| f64::from(x[1])).sum::<f64>() / n;
+    let var: f64 = v.iter().map(|x| f64::from(x[1])).sum::<f64>() / (n * n);
+    (mean, var.sqrt())
+}
+
+/// Nori's furnace: in a closed room of albedo a whose walls all emit Le,
+/// every pixel converges to Le / (1 − a). 8 cases (2 albedos × 4 MIS
+/// modes); |t| < 3.2 is the two-sided 1% level Šidák-corrected for 8 tests.
+#[test]
+fn furnace_converges_to_le_over_one_minus_albedo() {
+    let le = 0.5f32;
+    for a in [0.5f32, 0.8] {
+        for mis in MisMode::ALL {
+            let mat = Material {
+                kd: Vec3::splat(a),
+                ks: Vec3::ZERO,
+                alpha: 1.0,
+                emission: Vec3::splat(le),
+            };
+            let cam = Camera::look_at(
+                Vec3::new(0.1, 0.2, 0.5),
+                Vec3::new(-0.3, -0.2, -1.0),
+                Vec3::Y,
+                1.2,
+                1.0,
+            )
+            .unwrap();
+            let scene = Scene::new(
+                cam,
+                vec![("wall".into(), mat)],
+                vec![],
+                closed_box(0),
+                vec![],
+            )
+            .unwrap();
+            let film = render(
+                &scene,
+                &TraceSettings {
+                    mis,
+                    seed: 7,
+                    ..Default::default()
+                },
+                16,
+                16,
+                128,
+            );
+            let (mean, se) = image_mean(&film);
+            let expect = f64::from(le / (1.0 - a));
+            let t = (mean - expect) / se;
+            assert!(
+                t.abs() < 3.2,
+                "a={a} mis={}: mean {mean:.5} ± {se:.5}, expected {expect:.5} (t = {t:.2})",
+                mis.name()
+            );
+        }
+    }
+}
+
+fn looking_down_at_origin() -> Camera {
+    // A narrow view of the plane's point under the light: 0.2° across.
+    Camera::look_at(
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::ZERO,
+        Vec3::Z,
+        0.2f32.to_radians(),
+        1.0,
+    )
+    .unwrap()
+}
+
+/// Irradiance at a point at distance c below the corner of a parallel
+/// a×b rectangle of radiance L: E = L·(A/√(1+A²)·atan(B/√(1+A²)) +
+/// B/√(1+B²)·atan(A/√(1+B²)))/2, A = a/c, B = b/c (the point-to-rectangle
+/// form factor, Howell's catalogue C-12, times π L; → πL/4 for an
+/// infinite quadrant).
+fn irradiance_corner(a: f64, b: f64, c: f64, l: f64) -> f64 {
+    let (aa, bb) = (a / c, b / c);
+    let (sa, sb) = ((1.0 + aa * aa).sqrt(), (1.0 + bb * bb).sqrt());
+    0.5 * l * (aa / sa * (bb / sa).atan() + bb / sb * (aa / sb).atan())
+}
+
+/// A diffuse plane (Kd = 0.5) under (i) an emitting sphere of radius r at
+/// height d, where L_out = Kd·Le·(r/d)², and (ii) a square emitter of side
+/// s at height h, where E is four corner rectangles. Rendered radiance
+/// must lie within 4 standard errors (normal approximation; 8 cases).
+#[test]
+fn direct_lighting_matches_closed_forms() {
+    let kd = 0.5f32;
+    let le = 4.0f32;
+    let plane = |m: u32| {
+        quad(
+            Vec3::new(-50.0, 0.0, -50.0),
+            Vec3::Z * 100.0,
+            Vec3::X * 100.0,
+            m,
+        )
+    };
+    for mis in MisMode::ALL {
+        let floor = Material {
+            kd: Vec3::splat(kd),
+            ks: Vec3::ZERO,
+            alpha: 1.0,
+            emission: Vec3::ZERO,
+        };
+        let light = Material {
+            kd: Vec3::ZERO,
+            ks: Vec3::ZERO,
+            alpha: 1.0,
+            emission: Vec3::splat(le),
+        };
+        let settings = TraceSettings {
+            mis,
+            seed: 3,
+            ..Default::default()
+        };
+
+        let (r, d) = (0.5f32, 2.0f32);
+        let sphere = Sphere {
+            center: [0.0, d, 0.0],
+            radius: r,
+            material: 1,
+            ..Default::default()
+        };
+        let scene = Scene::new(
+            looking_down_at_origin(),
+            vec![("floor".into(), floor), ("light".into(), light)],
+            vec![sphere],
+            plane(0).to_vec(),
+            vec![],
+        )
+        .unwrap();
+        let film = render(&scene, &settings, 4, 4, 4096);
+        let (mean, se) = image_mean(&film);
+        let expect = f64::from(kd * le * (r / d).powi(2));
+        eprintln!(
+            "sphere light, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
+            mis.name()
+        );
+        assert!(
+            (mean - expect).abs() < 4.0 * se,
+            "sphere light, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
+            mis.name()
+        );
+
+        let (s, h) = (1.0f32, 1.5f32);
+        let mut tris = plane(0).to_vec();
+        tris.extend(quad(
+            Vec3::new(-s / 2.0, h, -s / 2.0),
+            Vec3::X * s,
+            Vec3::Z * s,
+            1,
+        ));
+        let scene = Scene::new(
+            looking_down_at_origin(),
+            vec![("floor".into(), floor), ("light".into(), light)],
+            vec![],
+            tris,
+            vec![],
+        )
+        .unwrap();
+        let film = render(&scene, &settings, 4, 4, 4096);
+        let (mean, se) = image_mean(&film);
+        let e = 4.0
+            * irradiance_corner(
+                f64::from(s) / 2.0,
+                f64::from(s) / 2.0,
+                f64::from(h),
+                f64::from(le),
+            );
+        let expect = f64::from(kd) / std::f64::consts::PI * e;
+        eprintln!(
+            "quad light, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
+            mis.name()
+        );
+        assert!(
+            (mean - expect).abs() < 4.0 * se,
+            "quad light, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
+            mis.name()
+        );
+    }
+}
+
+const W: u32 = 48;
+const H: u32 = 48;
+const SPP: u32 = 256;
+
+fn mirrors_films() -> (Scene, Vec<(MisMode, Film)>) {
+    let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
+    let films = MisMode::ALL
+        .iter()
+        .enumerate()
+        .map(|(k, &mis)| {
+            (
+                mis,
+                render(
+                    &scene,
+                    &TraceSettings {
+                        mis,
+                        seed: 100 + k as u32,
+                        ..Default::default()
+                    },
+                    W,
+                    H,
+                    SPP,
+                ),
+            )
+        })
+        .collect();
+    (scene, films)
+}
+
+/// Pixels whose primary ray (through the centre) hits one of `materials`.
+fn region(scene: &Scene, materials: &[&str]) -> Vec<usize> {
+    let ids: Vec<u32> = materials
+        .iter()
+        .map(|m| scene.material_index(m).unwrap() as u32)
+        .collect();
+    let mut out = Vec::new();
+    for y in 0..H {
+        for x in 0..W {
+            let ray = scene.camera.ray(
+                (x as f32 + 0.5) / W as f32,
+                (y as f32 + 0.5) / H as f32,
+                1.0,
+            );
+            if let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) {
+                if ids.contains(&scene.surface(&ray, &hit).material) {
+                    out.push((y * W + x) as usize);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// All four modes estimate the same image: 8×8-block means agree with the
+/// power heuristic's within 4 combined standard errors in ≥ 97% of blocks
+/// and within 8 everywhere (equal weights are heavy-tailed, so their
+/// variance estimate is itself noisy), and the overall means within 4σ.
+/// Meanwhile balance and power have lower variance than equal weights on
+/// the reflective sphere and table, as the chapter shows.
+#[test]
+fn mis_modes_agree_in_mean_and_differ_in_variance() {
+    let (scene, films) = mirrors_films();
+    let power = &films[3].1;
+    let blocks = |f: &Film| -> Vec<(f64, f64)> {
+        let (m, v) = (f.mean(), f.variance_of_mean());
+        let mut out = Vec::new();
+        for by in 0..(H / 8) as usize {
+            for bx in 0..(W / 8) as usize {
+                let (mut s, mut var) = (0.0, 0.0);
+                for y in by * 8..by * 8 + 8 {
+                    for x in bx * 8..bx * 8 + 8 {
+                        let i = y * W as usize + x;
+                        s += f64::from(m[i][1]);
+                        var += f64::from(v[i][1]);
+                    }
+                }
+                out.push((s / 64.0, var.sqrt() / 64.0));
+            }
+        }
+        out
+    };
+    let pb = blocks(power);
+    for (mis, film) in &films[..3] {
+        let b = blocks(film);
+        let z: Vec<f64> = b
+            .iter()
+            .zip(&pb)
+            .map(|(a, p)| (a.0 - p.0).abs() / (a.1 * a.1 + p.1 * p.1).sqrt())
+            .collect();
+        let within = z.iter().filter(|&&z| z < 4.0).count() as f64 / z.len() as f64;
+        let worst = z.iter().cloned().fold(0.0, f64::max);
+        assert!(
+            within >= 0.97 && worst < 8.0,
+            "mis {} vs power: {:.0}% of blocks within 4σ, worst {worst:.1}σ",
+            mis.name(),
+            100.0 * within
+        );
+        let (ma, sa) = image_mean(film);
+        let (mp, sp) = image_mean(power);
+        let zt = (ma - mp).abs() / (sa * sa + sp * sp).sqrt();
+        assert!(
+            zt < 4.0,
+            "mis {}: image mean {ma:.5} vs power {mp:.5} ({zt:.1}σ)",
+            mis.name()
+        );
+    }
+    let glossy = region(&scene, &["metal", "table"]);
+    assert!(
+        glossy.len() > 100,
+        "the sphere and table cover {} pixels",
+        glossy.len()
+    );
+    let region_var = |f: &Film| -> f64 {
+        let v = f.variance_of_mean();
+        glossy
+            .iter()
+            .map(|&i| v[i].iter().map(|&c| f64::from(c)).sum::<f64>())
+            .sum::<f64>()
+            / glossy.len() as f64
+    };
+    let (ve, vb, vp) = (
+        region_var(&films[1].1),
+        region_var(&films[2].1),
+        region_var(&films[3].1),
+    );
+    eprintln!("variance on sphere+table: equal {ve:.3e}, balance {vb:.3e}, power {vp:.3e}");
+    assert!(
+        vb < ve && vp < ve,
+        "variance: equal {ve:.3e}, balance {vb:.3e}, power {vp:.3e}"
+    );
+}
+
+#[test]
+fn same_seed_is_bit_identical_and_another_differs() {
+    let scene = load_scene("two-spheres", &LoadOptions::default()).unwrap();
+    let s = TraceSettings {
+        seed: 5,
+        ..Default::default()
+    };
+    let a = render(&scene, &s, 24, 24, 4);
+    let b = render(&scene, &s, 24, 24, 4);
+    assert_eq!(a.sum, b.sum, "same seed, different image");
+    let c = render(&scene, &TraceSettings { seed: 6, ..s }, 24, 24, 4);
+    assert_ne!(a.sum, c.sum, "different seeds gave the same image");
+}
