@@ -1,0 +1,261 @@
+//! Scene loading: glTF import mapped exactly as the spec and the issue say,
+//! the TOML format's round trip, clear errors, and the BVH against brute force.
+
+use std::path::PathBuf;
+
+use glint_core::brdf::ALPHA_MAX;
+use glint_core::error::SceneError;
+use glint_core::file::{LoadOptions, SceneFile, load_scene};
+use glint_core::glam::{Vec3, vec3};
+use glint_core::gltf_import::alpha_from_roughness;
+use glint_core::ray::Ray;
+use glint_core::rng::SampleStream;
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("glint-test-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// One triangle (and optionally a POINTS primitive) in an external .bin.
+fn write_gltf(dir: &std::path::Path, mode: Option<u32>) -> PathBuf {
+    let positions: [f32; 9] = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+    let bytes: Vec<u8> = positions.iter().flat_map(|f| f.to_le_bytes()).collect();
+    std::fs::write(dir.join("tri.bin"), &bytes).unwrap();
+    let mode = mode
+        .map(|m| format!(r#", "mode": {m}"#))
+        .unwrap_or_default();
+    // Hierarchy: `parent` translates by (0, 0, −5) and rotates 90° about +Y
+    // (quaternion [0, √½, 0, √½]); child `tri` translates by (1, 0, 0) and
+    // scales by 2. The camera node sits at (0, 0, 3) under the root.
+    let json = format!(
+        r#"{{
+  "asset": {{"version": "2.0"}},
+  "extensionsUsed": ["KHR_materials_specular", "KHR_materials_emissive_strength", "KHR_lights_punctual"],
+  "scene": 0,
+  "scenes": [{{"nodes": [0, 2]}}],
+  "nodes": [
+    {{"name": "parent", "translation": [0, 0, -5], "rotation": [0, 0.70710678, 0, 0.70710678], "children": [1]}},
+    {{"name": "tri", "mesh": 0, "translation": [1, 0, 0], "scale": [2, 2, 2]}},
+    {{"name": "cam", "camera": 0, "translation": [0, 0, 3]}}
+  ],
+  "cameras": [{{"name": "main", "type": "perspective", "perspective": {{"yfov": 0.7, "aspectRatio": 1.5, "znear": 0.01}}}}],
+  "meshes": [{{"name": "m", "primitives": [{{"attributes": {{"POSITION": 0}}, "material": 0{mode}}}]}}],
+  "materials": [{{
+    "name": "glow",
+    "pbrMetallicRoughness": {{"baseColorFactor": [0.8, 0.4, 0.2, 1], "metallicFactor": 0.25, "roughnessFactor": 0.5}},
+    "emissiveFactor": [1, 0.5, 0.25],
+    "extensions": {{
+      "KHR_materials_emissive_strength": {{"emissiveStrength": 4}},
+      "KHR_materials_specular": {{"specularFactor": 0.5, "specularColorFactor": [1, 0.5, 0.25]}}
+    }}
+  }}],
+  "buffers": [{{"uri": "tri.bin", "byteLength": 36}}],
+  "bufferViews": [{{"buffer": 0, "byteLength": 36}}],
+  "accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}}]
+}}"#
+    );
+    let p = dir.join("scene.gltf");
+    std::fs::write(&p, json).unwrap();
+    p
+}
+
+fn close(a: Vec3, b: Vec3) -> bool {
+    (a - b).abs().max_element() < 1e-5
+}
+
+#[test]
+fn gltf_import_maps_transforms_camera_and_materials() {
+    let dir = temp_dir("gltf");
+    let path = write_gltf(&dir, None);
+    let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).expect("loads");
+
+    // World = parent · child: p ↦ T(0,0,−5) · R_y(90°) · (T(1,0,0) · S(2) · p).
+    // R_y(90°) maps +X to −Z and +Y to +Y: (0,0,0) ↦ (1,0,0) ↦ (0,0,−1) ↦
+    // (0,0,−6); (1,0,0) ↦ (3,0,0) ↦ (0,0,−8); (0,1,0) ↦ (1,2,0) ↦ (0,2,−6).
+    let t = &scene.triangles[0];
+    let [a, b, c] = t.vertices();
+    assert!(close(a, vec3(0.0, 0.0, -6.0)), "{a}");
+    assert!(close(b, vec3(0.0, 0.0, -8.0)), "{b}");
+    assert!(close(c, vec3(0.0, 2.0, -6.0)), "{c}");
+
+    let cam = &scene.camera;
+    assert!(close(cam.position, vec3(0.0, 0.0, 3.0)));
+    assert!(close(cam.forward, -Vec3::Z) && close(cam.up, Vec3::Y) && close(cam.right, Vec3::X));
+    assert_eq!((cam.yfov, cam.aspect), (0.7, 1.5));
+
+    let m = scene.materials[0];
+    let base = vec3(0.8, 0.4, 0.2);
+    let f0 = 0.04 * 0.5 * vec3(1.0, 0.5, 0.25);
+    assert_eq!(m.kd, base * 0.75);
+    assert_eq!(m.ks, f0.lerp(base, 0.25));
+    assert_eq!(m.emission, vec3(4.0, 2.0, 1.0));
+    // roughness 0.5: αb = 0.25, alpha = 2/0.0625 − 2 = 30.
+    assert_eq!(m.alpha, 30.0);
+    assert_eq!(scene.lights.lights.len(), 1);
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("KHR_lights_punctual")),
+        "unsupported extension not reported: {:?}",
+        scene.warnings
+    );
+}
+
+#[test]
+fn gltf_points_primitive_is_an_error_naming_it() {
+    let dir = temp_dir("points");
+    let path = write_gltf(&dir, Some(0));
+    let err = load_scene(path.to_str().unwrap(), &LoadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("mesh 'm' primitive 0") && err.contains("Points"),
+        "{err}"
+    );
+}
+
+#[test]
+fn roughness_maps_to_walter_alpha_with_a_documented_maximum() {
+    assert_eq!(alpha_from_roughness(1.0), 0.0);
+    assert_eq!(alpha_from_roughness(0.0), ALPHA_MAX);
+    assert!((alpha_from_roughness(0.1) - (2.0 / 1e-4 - 2.0)).abs() < 1.0);
+}
+
+#[test]
+fn toml_scene_round_trips() {
+    for name in ["mirrors", "mirrors-meshes", "two-spheres"] {
+        let text = glint_core::builtin::scene(name).unwrap().1;
+        let file = SceneFile::parse(text, name).unwrap();
+        let saved = file.to_toml();
+        let again = SceneFile::parse(&saved, "saved").unwrap();
+        assert_eq!(file, again, "{name} does not round-trip:\n{saved}");
+        assert_eq!(saved, again.to_toml());
+    }
+}
+
+#[test]
+fn builtin_scenes_load_and_only_mesh_scenes_have_a_bvh() {
+    for name in glint_core::builtin::names() {
+        let s = load_scene(name, &LoadOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert!(!s.lights.is_empty());
+        assert!(s.warnings.is_empty(), "{name}: {:?}", s.warnings);
+    }
+    let dir = temp_dir("spheres");
+    let p = dir.join("spheres.toml");
+    std::fs::write(
+        &p,
+        "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n\n[materials.l]\nemission = [1, 1, 1]\n\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"l\"\n",
+    )
+    .unwrap();
+    let s = load_scene(p.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert!(
+        s.bvh.is_none() && s.triangles.is_empty(),
+        "a spheres-only scene must build no BVH"
+    );
+}
+
+#[test]
+fn bad_scenes_give_clear_errors() {
+    let dir = temp_dir("bad");
+    let cases = [
+        (
+            "nolight.toml",
+            "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n[materials.a]\nkd = [0.5, 0.5, 0.5]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"a\"\n",
+            "scene has no light",
+        ),
+        (
+            "typo.toml",
+            "[camera]\nposition = [0, 0, 3]\nlookat = [0, 0, 0]\n",
+            "unknown field `lookat`",
+        ),
+        (
+            "nan.toml",
+            "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n[materials.a]\nkd = [nan, 0.5, 0.5]\nemission = [1, 1, 1]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"a\"\n",
+            "material 'a': kd must be finite",
+        ),
+        (
+            "undefined.toml",
+            "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"b\"\n",
+            "material 'b', which is not defined",
+        ),
+        (
+            "nocam.toml",
+            "[materials.l]\nemission = [1, 1, 1]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"l\"\n",
+            "scene has no camera",
+        ),
+        (
+            "missing.toml",
+            "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n[materials.l]\nemission = [1, 1, 1]\n[[meshes]]\nfile = \"nope.obj\"\nmaterial = \"l\"\n",
+            "nope.obj",
+        ),
+    ];
+    for (file, text, needle) in cases {
+        let p = dir.join(file);
+        std::fs::write(&p, text).unwrap();
+        let err = load_scene(p.to_str().unwrap(), &LoadOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains(needle),
+            "{file}: error '{err}' does not say '{needle}'"
+        );
+    }
+    assert!(matches!(
+        load_scene("no-such-scene", &LoadOptions::default()),
+        Err(SceneError::UnknownScene(_))
+    ));
+}
+
+/// The BVH finds exactly the nearest triangle brute force finds, for rays
+/// through the bunny and teapot scene from everywhere.
+#[test]
+fn bvh_matches_brute_force() {
+    let scene = load_scene("mirrors-meshes", &LoadOptions::default()).unwrap();
+    let bvh = scene.bvh.as_ref().unwrap();
+    let mut hits = 0;
+    for i in 0..20_000u32 {
+        let mut r = SampleStream::new(9, i, 0);
+        let o = vec3(
+            r.next_f32() * 1.8 - 0.9,
+            r.next_f32() * 1.8 - 0.9,
+            r.next_f32() * 1.8 - 0.9,
+        );
+        let target = vec3(
+            r.next_f32() * 0.8 - 0.4,
+            r.next_f32() * 0.3 - 0.4,
+            r.next_f32() * 0.5 - 0.35,
+        );
+        let ray = Ray {
+            origin: o,
+            dir: (target - o).normalize(),
+        };
+        let brute = scene
+            .triangles
+            .iter()
+            .enumerate()
+            .filter_map(|(k, t)| {
+                glint_core::ray::intersect_triangle(&ray, t, 0.0, f32::INFINITY).map(|h| (h.0, k))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        let fast = bvh.intersect(&scene.triangles, &ray, 0.0, f32::INFINITY);
+        match (brute, fast) {
+            (Some((t, _)), Some(h)) => {
+                assert!(
+                    (t - h.t).abs() <= 1e-6 * t.max(1.0),
+                    "ray {i}: brute t {t} vs bvh t {}",
+                    h.t
+                );
+                hits += 1;
+            }
+            (None, None) => {}
+            (b, f) => panic!("ray {i}: brute {b:?} vs bvh {:?}", f.map(|h| h.t)),
+        }
+        assert_eq!(
+            bvh.occluded(&scene.triangles, &ray, 0.0, f32::INFINITY),
+            brute.is_some()
+        );
+    }
+    assert!(hits > 10_000);
+}
