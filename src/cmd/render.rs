@@ -11,11 +11,16 @@ use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::{Film, MAX_SIDE};
 use glint_core::image_io::save_image;
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
+use glint_gpu::device::AdapterChoice;
+use glint_gpu::{GpuContext, GpuRenderer, Specialization};
 use indicatif::{ProgressBar, ProgressStyle};
 
 #[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
 pub enum Backend {
+    /// glint-core, the reference (rayon over rows).
     Cpu,
+    /// glint-gpu, the WGSL mirror (adapter chosen by GLINT_ADAPTER).
+    Gpu,
 }
 
 #[derive(Args)]
@@ -147,23 +152,53 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     } else {
         ProgressBar::hidden()
     };
-    let mut film = Film::new(width, height);
-    let t0 = Instant::now();
-    while film.passes < target_spp {
-        film.add_pass(&scene, &settings);
-        let elapsed = t0.elapsed();
-        bar.set_message(format!("{} spp", film.passes));
+    let progress = |passes: u32, elapsed: Duration| -> bool {
+        bar.set_message(format!("{passes} spp"));
         match budget {
             Some(d) => {
                 bar.set_position(elapsed.as_millis() as u64);
-                if elapsed >= d {
+                elapsed < d && passes < target_spp
+            }
+            None => {
+                bar.set_position(u64::from(passes));
+                passes < target_spp
+            }
+        }
+    };
+    let (film, seconds) = match args.backend {
+        Backend::Cpu => {
+            let mut film = Film::new(width, height);
+            let t0 = Instant::now();
+            loop {
+                film.add_pass(&scene, &settings);
+                if !progress(film.passes, t0.elapsed()) {
                     break;
                 }
             }
-            None => bar.set_position(u64::from(film.passes)),
+            (film, t0.elapsed().as_secs_f64())
         }
-    }
-    let seconds = t0.elapsed().as_secs_f64();
+        Backend::Gpu => {
+            let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
+            println!("adapter: {}", ctx.adapter_name);
+            let mut gpu = GpuRenderer::new(
+                &ctx,
+                &scene,
+                &settings,
+                width,
+                height,
+                Specialization::Scene,
+            )?;
+            let t0 = Instant::now();
+            loop {
+                gpu.add_pass()?;
+                if !progress(gpu.passes, t0.elapsed()) {
+                    break;
+                }
+            }
+            let seconds = t0.elapsed().as_secs_f64();
+            (gpu.readback()?, seconds)
+        }
+    };
     bar.finish_and_clear();
     save_image(&args.out, width, height, &film.mean(), args.exposure)?;
     if film.dropped > 0 {
@@ -172,8 +207,13 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             film.dropped
         );
     }
+    let backend = if args.backend == Backend::Gpu {
+        "gpu"
+    } else {
+        "cpu"
+    };
     println!(
-        "wrote {} ({width}×{height}, {} spp, mis {})",
+        "wrote {} ({width}×{height}, {} spp, mis {}, {backend})",
         args.out.display(),
         film.passes,
         args.mis.name()

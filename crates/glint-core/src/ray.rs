@@ -51,7 +51,8 @@ pub fn intersect_sphere(ray: &Ray, s: &Sphere, t_min: f32, t_max: f32) -> Option
     if disc < 0.0 {
         return None;
     }
-    let q = -b - b.signum() * disc.sqrt();
+    let sign = if b >= 0.0 { 1.0 } else { -1.0 };
+    let q = -b - sign * disc.sqrt();
     let cc = oc.length_squared() - s.radius * s.radius;
     let (mut t0, mut t1) = (q, if q != 0.0 { cc / q } else { q });
     if t0 > t1 {

@@ -1,0 +1,138 @@
+//! Headless device setup. The adapter is chosen by `GLINT_ADAPTER`:
+//! `software` (a CPU adapter such as Mesa's lavapipe), `hardware` (a real
+//! GPU), or any other value as a case-insensitive part of the adapter's
+//! name. Unset, glint prefers hardware and falls back to software.
+
+use wgpu::{Adapter, Device, DeviceType, Queue};
+
+#[derive(Debug, thiserror::Error)]
+pub enum GpuError {
+    #[error(
+        "no GPU adapter matches GLINT_ADAPTER={wanted}; found: {found}. For a software adapter install Mesa's lavapipe (Debian/Ubuntu: apt-get install mesa-vulkan-drivers), or unset GLINT_ADAPTER"
+    )]
+    NoAdapter { wanted: String, found: String },
+    #[error("cannot create a device on adapter '{adapter}': {message}")]
+    Device { adapter: String, message: String },
+    #[error(
+        "GPU buffer '{buffer}' needs {size} bytes, over this adapter's limit of {limit} bytes per storage binding ({adapter}); render fewer pixels or a smaller scene"
+    )]
+    BufferTooLarge {
+        buffer: &'static str,
+        size: u64,
+        limit: u64,
+        adapter: String,
+    },
+    #[error("GPU error: {0}")]
+    Wgpu(String),
+}
+
+/// A device and queue, and the adapter they came from.
+pub struct GpuContext {
+    pub adapter: Adapter,
+    pub device: Device,
+    pub queue: Queue,
+    pub adapter_name: String,
+}
+
+/// What `GLINT_ADAPTER` asks for.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum AdapterChoice {
+    Software,
+    Hardware,
+    Name(String),
+    /// Hardware if there is one, else software.
+    Any,
+}
+
+impl AdapterChoice {
+    pub fn parse(s: &str) -> Self {
+        match s.trim().to_ascii_lowercase().as_str() {
+            "" | "any" => AdapterChoice::Any,
+            "software" | "cpu" => AdapterChoice::Software,
+            "hardware" | "gpu" => AdapterChoice::Hardware,
+            _ => AdapterChoice::Name(s.trim().to_string()),
+        }
+    }
+
+    /// `GLINT_ADAPTER` if set, else `default`.
+    pub fn from_env(default: AdapterChoice) -> Self {
+        match std::env::var("GLINT_ADAPTER") {
+            Ok(v) => Self::parse(&v),
+            Err(_) => default,
+        }
+    }
+
+    fn label(&self) -> String {
+        match self {
+            AdapterChoice::Software => "software".into(),
+            AdapterChoice::Hardware => "hardware".into(),
+            AdapterChoice::Name(n) => n.clone(),
+            AdapterChoice::Any => "any".into(),
+        }
+    }
+}
+
+fn is_software(a: &Adapter) -> bool {
+    a.get_info().device_type == DeviceType::Cpu
+}
+
+impl GpuContext {
+    /// Opens the adapter `choice` selects, requesting its full limits (the
+    /// default limits are WebGL2-level and allow no compute).
+    pub fn new(choice: &AdapterChoice) -> Result<Self, GpuError> {
+        let instance =
+            wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+        let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        let compute: Vec<Adapter> = adapters
+            .into_iter()
+            .filter(|a| {
+                a.get_downlevel_capabilities()
+                    .flags
+                    .contains(wgpu::DownlevelFlags::COMPUTE_SHADERS)
+            })
+            .collect();
+        let found = if compute.is_empty() {
+            "none".to_string()
+        } else {
+            compute
+                .iter()
+                .map(|a| format!("'{}' ({:?})", a.get_info().name, a.get_info().device_type))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let pick = |f: &dyn Fn(&Adapter) -> bool| compute.iter().position(f);
+        let index = match choice {
+            AdapterChoice::Software => pick(&is_software),
+            AdapterChoice::Hardware => pick(&|a| !is_software(a)),
+            AdapterChoice::Name(n) => {
+                let n = n.to_ascii_lowercase();
+                pick(&|a| a.get_info().name.to_ascii_lowercase().contains(&n))
+            }
+            AdapterChoice::Any => pick(&|a| !is_software(a)).or_else(|| pick(&is_software)),
+        };
+        let Some(index) = index else {
+            return Err(GpuError::NoAdapter {
+                wanted: choice.label(),
+                found,
+            });
+        };
+        let adapter = compute.into_iter().nth(index).expect("index from position");
+        let adapter_name = adapter.get_info().name;
+        let desc = wgpu::DeviceDescriptor {
+            label: Some("glint"),
+            required_limits: adapter.limits(),
+            ..Default::default()
+        };
+        let (device, queue) =
+            pollster::block_on(adapter.request_device(&desc)).map_err(|e| GpuError::Device {
+                adapter: adapter_name.clone(),
+                message: e.to_string(),
+            })?;
+        Ok(Self {
+            adapter,
+            device,
+            queue,
+            adapter_name,
+        })
+    }
+}

@@ -1,0 +1,74 @@
+//! Structs shared with WGSL: `#[repr(C)]` + bytemuck on the Rust side is
+//! the one source of truth; `tests/layout.rs` reflects the WGSL with naga
+//! and asserts every size, alignment and field offset. The scene's own
+//! arrays (triangles, spheres, BVH nodes, lights) are uploaded as glint-core
+//! stores them.
+
+use bytemuck::{Pod, Zeroable};
+use glint_core::brdf::Material;
+use glint_core::camera::Camera;
+
+pub use glint_core::bvh::BvhNode;
+pub use glint_core::light::Light;
+pub use glint_core::scene::{Sphere, Triangle};
+
+/// `Material` in WGSL (`common.wgsl`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuMaterial {
+    pub kd: [f32; 3],
+    pub alpha: f32,
+    pub ks: [f32; 3],
+    pub _pad0: u32,
+    pub emission: [f32; 3],
+    pub _pad1: u32,
+}
+
+impl From<&Material> for GpuMaterial {
+    fn from(m: &Material) -> Self {
+        Self {
+            kd: m.kd.into(),
+            alpha: m.alpha,
+            ks: m.ks.into(),
+            emission: m.emission.into(),
+            ..Default::default()
+        }
+    }
+}
+
+/// `Params` in WGSL: the camera and the pass being rendered.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct GpuParams {
+    pub cam_position: [f32; 3],
+    pub width: u32,
+    pub cam_forward: [f32; 3],
+    pub height: u32,
+    pub cam_up: [f32; 3],
+    pub pass_index: u32,
+    pub cam_right: [f32; 3],
+    pub seed: u32,
+    pub tan_half_fov: f32,
+    pub aspect: f32,
+    pub row_offset: u32,
+    pub light_count: u32,
+}
+
+impl GpuParams {
+    /// The same camera numbers the CPU uses: `tan(yfov/2)` and W/H in f32.
+    pub fn new(camera: &Camera, width: u32, height: u32, seed: u32, light_count: u32) -> Self {
+        Self {
+            cam_position: camera.position.into(),
+            cam_forward: camera.forward.into(),
+            cam_up: camera.up.into(),
+            cam_right: camera.right.into(),
+            tan_half_fov: (0.5 * camera.yfov).tan(),
+            aspect: width as f32 / height as f32,
+            width,
+            height,
+            seed,
+            light_count,
+            ..Default::default()
+        }
+    }
+}

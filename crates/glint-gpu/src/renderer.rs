@@ -1,0 +1,316 @@
+//! The GPU path tracer: uploads a glint-core scene as it is, builds a
+//! pipeline specialised for it, and adds progressive passes (one sample per
+//! pixel each) to f32 accumulation buffers on the GPU.
+//!
+//! A pass is split into dispatches of whole rows, sized from the measured
+//! time per row so that no dispatch runs for more than [`DISPATCH_BUDGET`]
+//! (real GPUs reset a driver after ~2 s; lavapipe simply stalls). Timing uses
+//! the CPU clock around submit + `poll(wait)`: lavapipe's timestamp queries
+//! are meaningless.
+
+use std::time::{Duration, Instant};
+
+use bytemuck::Pod;
+use glint_core::brdf::Material;
+use glint_core::film::Film;
+use glint_core::integrator::TraceSettings;
+use glint_core::light::LIGHT_SPHERE;
+use glint_core::scene::Scene;
+use wgpu::util::DeviceExt;
+
+use crate::device::{GpuContext, GpuError};
+use crate::layout::{BvhNode, GpuMaterial, GpuParams, Light, Sphere, Triangle};
+use crate::shader::pathtrace_source;
+
+/// Longest a single dispatch should run.
+pub const DISPATCH_BUDGET: Duration = Duration::from_millis(100);
+
+/// Whether the pipeline is specialised to the scene (the default) or keeps
+/// every code path (for measuring what specialisation buys).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Specialization {
+    Scene,
+    Generic,
+}
+
+pub struct GpuRenderer<'a> {
+    ctx: &'a GpuContext,
+    pipeline: wgpu::ComputePipeline,
+    bind_group: wgpu::BindGroup,
+    params_buf: wgpu::Buffer,
+    material_buf: wgpu::Buffer,
+    accum: wgpu::Buffer,
+    accum_sq: wgpu::Buffer,
+    params: GpuParams,
+    pub width: u32,
+    pub height: u32,
+    pub passes: u32,
+    rows_per_dispatch: u32,
+    /// Longest dispatch so far.
+    pub max_dispatch: Duration,
+}
+
+fn storage<T: Pod + Default>(
+    ctx: &GpuContext,
+    name: &'static str,
+    data: &[T],
+    usage: wgpu::BufferUsages,
+) -> Result<wgpu::Buffer, GpuError> {
+    let dummy = [T::default()];
+    let data: &[T] = if data.is_empty() { &dummy } else { data };
+    let bytes: &[u8] = bytemuck::cast_slice(data);
+    check_size(ctx, name, bytes.len() as u64)?;
+    Ok(ctx
+        .device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(name),
+            contents: bytes,
+            usage: wgpu::BufferUsages::STORAGE | usage,
+        }))
+}
+
+fn check_size(ctx: &GpuContext, name: &'static str, size: u64) -> Result<(), GpuError> {
+    let limits = ctx.device.limits();
+    let limit = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+    if size > limit {
+        return Err(GpuError::BufferTooLarge {
+            buffer: name,
+            size,
+            limit,
+            adapter: ctx.adapter_name.clone(),
+        });
+    }
+    Ok(())
+}
+
+impl<'a> GpuRenderer<'a> {
+    pub fn new(
+        ctx: &'a GpuContext,
+        scene: &Scene,
+        settings: &TraceSettings,
+        width: u32,
+        height: u32,
+        spec: Specialization,
+    ) -> Result<Self, GpuError> {
+        let materials: Vec<GpuMaterial> = scene.materials.iter().map(GpuMaterial::from).collect();
+        let copy_dst = wgpu::BufferUsages::COPY_DST;
+        let material_buf = storage(ctx, "materials", &materials, copy_dst)?;
+        let tri_buf = storage::<Triangle>(ctx, "triangles", &scene.triangles, copy_dst)?;
+        let nodes: &[BvhNode] = scene.bvh.as_ref().map_or(&[], |b| &b.nodes);
+        let node_buf = storage(ctx, "bvh_nodes", nodes, copy_dst)?;
+        let sphere_buf = storage::<Sphere>(ctx, "spheres", &scene.spheres, copy_dst)?;
+        let light_buf = storage::<Light>(ctx, "lights", &scene.lights.lights, copy_dst)?;
+        let n_pix = u64::from(width) * u64::from(height);
+        check_size(ctx, "accum", n_pix * 16)?;
+        let accum_usage = wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_SRC
+            | wgpu::BufferUsages::COPY_DST;
+        let accum = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("accum"),
+            size: n_pix * 16,
+            usage: accum_usage,
+            mapped_at_creation: false,
+        });
+        let accum_sq = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("accum_sq"),
+            size: n_pix * 16,
+            usage: accum_usage,
+            mapped_at_creation: false,
+        });
+        let params = GpuParams::new(
+            &scene.camera,
+            width,
+            height,
+            settings.seed,
+            scene.lights.lights.len() as u32,
+        );
+        let params_buf = ctx
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("params"),
+                contents: bytemuck::bytes_of(&params),
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            });
+
+        let module = ctx
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("pathtrace"),
+                source: wgpu::ShaderSource::Wgsl(pathtrace_source().into()),
+            });
+        let b = |v: bool| if v { 1.0 } else { 0.0 };
+        let has_sphere_lights = scene.lights.lights.iter().any(|l| l.kind == LIGHT_SPHERE);
+        let has_tri_lights = scene.lights.lights.iter().any(|l| l.kind != LIGHT_SPHERE);
+        let generic = spec == Specialization::Generic;
+        let constants = [
+            ("HAS_TRIANGLES", b(generic || !scene.triangles.is_empty())),
+            ("HAS_SPHERES", b(generic || !scene.spheres.is_empty())),
+            ("HAS_TRIANGLE_LIGHTS", b(generic || has_tri_lights)),
+            ("HAS_SPHERE_LIGHTS", b(generic || has_sphere_lights)),
+            ("MIS_MODE", f64::from(settings.mis.index())),
+            ("MAX_DEPTH", f64::from(settings.max_depth)),
+            ("RR_DEPTH", f64::from(settings.rr_depth)),
+        ];
+        let pipeline = ctx
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("pathtrace"),
+                layout: None,
+                module: &module,
+                entry_point: Some("pathtrace_pass"),
+                compilation_options: wgpu::PipelineCompilationOptions {
+                    constants: &constants,
+                    ..Default::default()
+                },
+                cache: None,
+            });
+        let layout = pipeline.get_bind_group_layout(0);
+        let bufs = [
+            &params_buf,
+            &material_buf,
+            &tri_buf,
+            &node_buf,
+            &sphere_buf,
+            &light_buf,
+            &accum,
+            &accum_sq,
+        ];
+        let entries: Vec<wgpu::BindGroupEntry> = bufs
+            .iter()
+            .enumerate()
+            .map(|(i, buf)| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource: buf.as_entire_binding(),
+            })
+            .collect();
+        let bind_group = ctx.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("pathtrace"),
+            layout: &layout,
+            entries: &entries,
+        });
+        let mut r = Self {
+            ctx,
+            pipeline,
+            bind_group,
+            params_buf,
+            material_buf,
+            accum,
+            accum_sq,
+            params,
+            width,
+            height,
+            passes: 0,
+            rows_per_dispatch: 8,
+            max_dispatch: Duration::ZERO,
+        };
+        r.reset();
+        Ok(r)
+    }
+
+    pub fn adapter_name(&self) -> &str {
+        &self.ctx.adapter_name
+    }
+
+    /// Clears the accumulation; the next pass is pass 0 again.
+    pub fn reset(&mut self) {
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        enc.clear_buffer(&self.accum, 0, None);
+        enc.clear_buffer(&self.accum_sq, 0, None);
+        self.ctx.queue.submit([enc.finish()]);
+        self.passes = 0;
+    }
+
+    /// Updates one material (the material buffer only: no BVH or pipeline
+    /// rebuild) and resets the accumulation.
+    pub fn set_material(&mut self, index: usize, m: &Material) {
+        let g = GpuMaterial::from(m);
+        self.ctx.queue.write_buffer(
+            &self.material_buf,
+            (index * size_of::<GpuMaterial>()) as u64,
+            bytemuck::bytes_of(&g),
+        );
+        self.reset();
+    }
+
+    /// Adds one sample per pixel, in dispatches of at most ~100 ms each.
+    pub fn add_pass(&mut self) -> Result<(), GpuError> {
+        let mut row = 0;
+        while row < self.height {
+            let rows = self.rows_per_dispatch.min(self.height - row);
+            self.params.pass_index = self.passes;
+            self.params.row_offset = row;
+            self.ctx
+                .queue
+                .write_buffer(&self.params_buf, 0, bytemuck::bytes_of(&self.params));
+            let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+            {
+                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor::default());
+                pass.set_pipeline(&self.pipeline);
+                pass.set_bind_group(0, &self.bind_group, &[]);
+                pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
+            }
+            let t0 = Instant::now();
+            self.ctx.queue.submit([enc.finish()]);
+            self.wait()?;
+            let dt = t0.elapsed();
+            self.max_dispatch = self.max_dispatch.max(dt);
+            // Next dispatch: as many rows (in multiples of 8) as fit the budget.
+            let per_row = dt.as_secs_f64() / f64::from(rows.div_ceil(8) * 8);
+            let fit = (DISPATCH_BUDGET.as_secs_f64() / per_row.max(1e-9)) as u32;
+            self.rows_per_dispatch = (fit / 8 * 8).clamp(8, self.height.div_ceil(8) * 8);
+            row += rows;
+        }
+        self.passes += 1;
+        Ok(())
+    }
+
+    fn wait(&self) -> Result<(), GpuError> {
+        self.ctx
+            .device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| GpuError::Wgpu(e.to_string()))?;
+        Ok(())
+    }
+
+    /// Copies the accumulation back: a [`Film`] with the GPU's f32 sums.
+    pub fn readback(&self) -> Result<Film, GpuError> {
+        let size = u64::from(self.width) * u64::from(self.height) * 16;
+        let read = |src: &wgpu::Buffer| -> Result<Vec<[f32; 4]>, GpuError> {
+            let staging = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("readback"),
+                size,
+                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+            enc.copy_buffer_to_buffer(src, 0, &staging, 0, size);
+            self.ctx.queue.submit([enc.finish()]);
+            let slice = staging.slice(..);
+            let (tx, rx) = std::sync::mpsc::channel();
+            slice.map_async(wgpu::MapMode::Read, move |r| {
+                let _ = tx.send(r);
+            });
+            self.wait()?;
+            rx.recv()
+                .map_err(|e| GpuError::Wgpu(e.to_string()))?
+                .map_err(|e| GpuError::Wgpu(e.to_string()))?;
+            let view = slice
+                .get_mapped_range()
+                .map_err(|e| GpuError::Wgpu(e.to_string()))?;
+            let data = bytemuck::cast_slice::<u8, [f32; 4]>(&view).to_vec();
+            drop(view);
+            staging.unmap();
+            Ok(data)
+        };
+        let sum = read(&self.accum)?;
+        let sum_sq = read(&self.accum_sq)?;
+        let mut film = Film::new(self.width, self.height);
+        film.passes = self.passes;
+        for (i, (s, s2)) in sum.iter().zip(&sum_sq).enumerate() {
+            film.sum[i] = [s[0], s[1], s[2]].map(f64::from);
+            film.sum_sq[i] = [s2[0], s2[1], s2[2]].map(f64::from);
+            film.dropped += s[3] as u64;
+        }
+        Ok(film)
+    }
+}

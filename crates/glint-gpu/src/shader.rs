@@ -1,0 +1,51 @@
+//! Shader composition: the files of `shaders/` are concatenated in one fixed
+//! order (each file uses only what the files before it define), with no
+//! preprocessor. Per-scene specialisation uses WGSL `override` constants.
+
+/// The path tracer's files, in composition order.
+pub const PATHTRACE_FILES: [(&str, &str); 8] = [
+    ("common.wgsl", include_str!("../../../shaders/common.wgsl")),
+    ("math.wgsl", include_str!("../../../shaders/math.wgsl")),
+    ("rng.wgsl", include_str!("../../../shaders/rng.wgsl")),
+    (
+        "sampling.wgsl",
+        include_str!("../../../shaders/sampling.wgsl"),
+    ),
+    ("brdf.wgsl", include_str!("../../../shaders/brdf.wgsl")),
+    (
+        "pathtrace_bindings.wgsl",
+        include_str!("../../../shaders/pathtrace_bindings.wgsl"),
+    ),
+    (
+        "intersect.wgsl",
+        include_str!("../../../shaders/intersect.wgsl"),
+    ),
+    ("light.wgsl", include_str!("../../../shaders/light.wgsl")),
+];
+
+pub const PATHTRACE_MAIN: (&str, &str) = (
+    "pathtrace.wgsl",
+    include_str!("../../../shaders/pathtrace.wgsl"),
+);
+
+/// The BRDF-only prefix (no bindings), for kernels that test functions.
+pub fn brdf_source() -> String {
+    compose(&PATHTRACE_FILES[..5])
+}
+
+/// The whole path tracer, entry point `pathtrace_pass`.
+pub fn pathtrace_source() -> String {
+    let mut files = PATHTRACE_FILES.to_vec();
+    files.push(PATHTRACE_MAIN);
+    compose(&files)
+}
+
+fn compose(files: &[(&str, &str)]) -> String {
+    let mut s = String::new();
+    for (name, text) in files {
+        s.push_str(&format!("// ---- {name} ----\n"));
+        s.push_str(text);
+        s.push('\n');
+    }
+    s
+}

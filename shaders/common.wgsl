@@ -1,0 +1,112 @@
+// Structs and constants shared with Rust. Their layouts are checked against
+// the `#[repr(C)]` structs of glint-core / glint-gpu by naga reflection in
+// `crates/glint-gpu/tests/layout.rs`: change both sides together.
+
+const PI: f32 = 3.14159274;
+const TWO_PI: f32 = 6.28318548;
+const ALPHA_MAX: f32 = 1.0e8;
+const NV_EPSILON: f32 = 1.0e-4;
+const G1_FIT_LIMIT: f32 = 1.6;
+const NO_LIGHT: u32 = 0xffffffffu;
+const LIGHT_TRIANGLE: u32 = 0u;
+const DIMS_CAMERA: u32 = 2u;
+const DIMS_PER_BOUNCE: u32 = 7u;
+const BVH_STACK: u32 = 64u;
+const RAY_EPS: f32 = 1.0e-4;
+const MIS_NONE: u32 = 0u;
+const MIS_EQUAL: u32 = 1u;
+const MIS_BALANCE: u32 = 2u;
+const MIS_POWER: u32 = 3u;
+
+struct Material {
+    kd: vec3<f32>,
+    alpha: f32,
+    ks: vec3<f32>,
+    _pad0: u32,
+    emission: vec3<f32>,
+    _pad1: u32,
+}
+
+struct Triangle {
+    p0: vec3<f32>,
+    material: u32,
+    p1: vec3<f32>,
+    light: u32,
+    p2: vec3<f32>,
+    double_sided: u32,
+    n0: vec3<f32>,
+    _pad0: u32,
+    n1: vec3<f32>,
+    _pad1: u32,
+    n2: vec3<f32>,
+    _pad2: u32,
+}
+
+struct Sphere {
+    center: vec3<f32>,
+    radius: f32,
+    material: u32,
+    light: u32,
+    _pad: vec2<u32>,
+}
+
+struct BvhNode {
+    min: vec3<f32>,
+    left_first: u32,
+    max: vec3<f32>,
+    count: u32,
+}
+
+struct Light {
+    kind: u32,
+    index: u32,
+    pmf: f32,
+    cdf: f32,
+}
+
+struct Params {
+    cam_position: vec3<f32>,
+    width: u32,
+    cam_forward: vec3<f32>,
+    height: u32,
+    cam_up: vec3<f32>,
+    pass_index: u32,
+    cam_right: vec3<f32>,
+    seed: u32,
+    tan_half_fov: f32,
+    aspect: f32,
+    row_offset: u32,
+    light_count: u32,
+}
+
+// Vector operations in glam's order of operations (glam's Vec3 is scalar
+// code: `dot` is (x·x + y·y) + z·z, `normalize` is v · (1 / sqrt(v·v))), so
+// results match Rust bit for bit.
+fn dot3(a: vec3<f32>, b: vec3<f32>) -> f32 {
+    return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+
+fn cross3(a: vec3<f32>, b: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(a.y * b.z - b.y * a.z, a.z * b.x - b.z * a.x, a.x * b.y - b.x * a.y);
+}
+
+fn length_sq3(a: vec3<f32>) -> f32 {
+    return dot3(a, a);
+}
+
+fn length3(a: vec3<f32>) -> f32 {
+    return sqrt(dot3(a, a));
+}
+
+fn normalize3(a: vec3<f32>) -> vec3<f32> {
+    return a * (1.0 / sqrt(dot3(a, a)));
+}
+
+fn f32_inf() -> f32 {
+    return bitcast<f32>(0x7f800000u);
+}
+
+fn is_finite3(v: vec3<f32>) -> bool {
+    let inf = f32_inf();
+    return abs(v.x) < inf && abs(v.y) < inf && abs(v.z) < inf;
+}

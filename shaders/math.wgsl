@@ -1,0 +1,113 @@
+// Mirror of glint-core::math: exp/log/expm1/log1p from + − × ÷ and bit
+// operations only, in the same order, so results match Rust bit for bit on
+// adapters where those operations are IEEE-exact and no FMA is contracted
+// (lavapipe). NaN inputs are not handled here: the Rust side never feeds them.
+
+const LN2_HI: f32 = 6.93145752e-1;
+const LN2_LO: f32 = 1.42860677e-6;
+const LOG2_E: f32 = 1.44269502;
+const EXP_MIN_ARG: f32 = -87.0;
+const EXP_MAX_ARG: f32 = 88.0;
+const SQRT_2: f32 = 1.41421354;
+
+// 1/k! as the f32 values Rust's constant folding produces.
+const INV_FACT_2: f32 = 0.5;
+const INV_FACT_3: f32 = 1.66666672e-1;
+const INV_FACT_4: f32 = 4.16666679e-2;
+const INV_FACT_5: f32 = 8.33333377e-3;
+const INV_FACT_6: f32 = 1.38888892e-3;
+const INV_FACT_7: f32 = 1.98412701e-4;
+const INV_FACT_8: f32 = 2.48015876e-5;
+const INV_3: f32 = 3.33333343e-1;
+const INV_5: f32 = 2.00000003e-1;
+const INV_7: f32 = 1.42857149e-1;
+const INV_9: f32 = 1.11111112e-1;
+const INV_11: f32 = 9.09090936e-2;
+
+fn exp_reduced(r: f32) -> f32 {
+    var p = INV_FACT_7;
+    p = INV_FACT_6 + r * p;
+    p = INV_FACT_5 + r * p;
+    p = INV_FACT_4 + r * p;
+    p = INV_FACT_3 + r * p;
+    p = INV_FACT_2 + r * p;
+    p = 1.0 + r * p;
+    return 1.0 + r * p;
+}
+
+fn exp2_int(k: i32) -> f32 {
+    return bitcast<f32>(u32(k + 127) << 23u);
+}
+
+fn exp_glint(x: f32) -> f32 {
+    if (x < EXP_MIN_ARG) {
+        return 0.0;
+    }
+    if (x > EXP_MAX_ARG) {
+        return bitcast<f32>(0x7f800000u);
+    }
+    let k = floor(x * LOG2_E + 0.5);
+    let r = (x - k * LN2_HI) - k * LN2_LO;
+    return exp_reduced(r) * exp2_int(i32(k));
+}
+
+fn expm1_glint(x: f32) -> f32 {
+    if (abs(x) < 3.46573591e-1) {
+        var p = INV_FACT_8;
+        p = INV_FACT_7 + x * p;
+        p = INV_FACT_6 + x * p;
+        p = INV_FACT_5 + x * p;
+        p = INV_FACT_4 + x * p;
+        p = INV_FACT_3 + x * p;
+        p = INV_FACT_2 + x * p;
+        p = 1.0 + x * p;
+        return x * p;
+    }
+    return exp_glint(x) - 1.0;
+}
+
+fn log1p_reduced(f: f32) -> f32 {
+    let z = f / (2.0 + f);
+    let w = z * z;
+    var p = INV_11;
+    p = INV_9 + w * p;
+    p = INV_7 + w * p;
+    p = INV_5 + w * p;
+    p = INV_3 + w * p;
+    p = 1.0 + w * p;
+    return 2.0 * z * p;
+}
+
+fn log_glint(x: f32) -> f32 {
+    if (x < 0.0) {
+        return bitcast<f32>(0x7fc00000u);
+    }
+    if (x == 0.0) {
+        return bitcast<f32>(0xff800000u);
+    }
+    let bits = bitcast<u32>(x);
+    if (bits == 0x7f800000u) {
+        return x;
+    }
+    var e = i32((bits >> 23u) & 0xffu) - 127;
+    var m = bitcast<f32>((bits & 0x007fffffu) | 0x3f800000u);
+    if (e == -127) {
+        return bitcast<f32>(0xff800000u);
+    }
+    if (m > SQRT_2) {
+        m = m * 0.5;
+        e = e + 1;
+    }
+    let ef = f32(e);
+    return ef * LN2_HI + (ef * LN2_LO + log1p_reduced(m - 1.0));
+}
+
+fn log1p_glint(x: f32) -> f32 {
+    if (x < -1.0) {
+        return bitcast<f32>(0x7fc00000u);
+    }
+    if (x > -2.92893201e-1 && x < 4.14213568e-1) {
+        return log1p_reduced(x);
+    }
+    return log_glint(1.0 + x);
+}

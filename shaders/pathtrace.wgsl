@@ -1,0 +1,112 @@
+// Mirror of glint-core::integrator: one pass adds one sample per pixel to
+// the accumulation buffers (sums and sums of squares, f32).
+// Its bindings and override constants are in pathtrace_bindings.wgsl.
+
+fn offset_point(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
+    let a = abs(p);
+    return p + n * (RAY_EPS * max(max(a.x, max(a.y, a.z)), 1.0));
+}
+
+fn camera_ray(u: f32, v: f32, aspect: f32) -> Ray {
+    let t = params.tan_half_fov;
+    let d = params.cam_right * ((2.0 * u - 1.0) * t * aspect) + params.cam_up * ((1.0 - 2.0 * v) * t) + params.cam_forward;
+    return Ray(params.cam_position, normalize3(d));
+}
+
+fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
+    var ray = ray_in;
+    var radiance = vec3<f32>(0.0);
+    var throughput = vec3<f32>(1.0);
+    var has_prev = false;
+    var prev_p = vec3<f32>(0.0);
+    var prev_pdf = 0.0;
+    let light_sampling = MIS_MODE != MIS_NONE;
+    for (var depth = 1u; depth <= MAX_DEPTH; depth = depth + 1u) {
+        let hit = scene_intersect(ray, 0.0, f32_inf());
+        if (hit.kind == 0u) {
+            break;
+        }
+        let sp = surface(ray, hit);
+        let wo = -ray.dir;
+        let front = dot3(wo, sp.ng) > 0.0;
+        let mat = materials[sp.material];
+
+        if (sp.light != NO_LIGHT && (front || sp.double_sided)) {
+            var w = 1.0;
+            if (has_prev && light_sampling) {
+                let p_light = pdf_light(sp.light, prev_p, sp.p, sp.ng);
+                w = mis_weight(MIS_MODE, prev_pdf, p_light);
+            }
+            radiance = radiance + throughput * mat.emission * w;
+        }
+        if (depth == MAX_DEPTH) {
+            break;
+        }
+        let base = DIMS_CAMERA + (depth - 1u) * DIMS_PER_BOUNCE;
+        var ng = sp.ng;
+        var ns = sp.ns;
+        if (!front) {
+            ng = -sp.ng;
+            ns = -sp.ns;
+        }
+        let p = offset_point(sp.p, ng);
+
+        if (light_sampling) {
+            let u = vec3<f32>(stream_f32(key, base), stream_f32(key, base + 1u), stream_f32(key, base + 2u));
+            let ls = sample_light(p, u);
+            if (ls.valid && any(ls.radiance != vec3<f32>(0.0)) && dot3(ls.wi, ng) > 0.0) {
+                let f = eval_scattering(ns, ls.wi, wo, mat);
+                if (any(f != vec3<f32>(0.0))) {
+                    if (!scene_occluded(Ray(p, ls.wi), 0.0, ls.dist * (1.0 - 1.0e-4))) {
+                        let w = mis_weight(MIS_MODE, ls.pdf, pdf_brdf(ns, ls.wi, wo, mat));
+                        radiance = radiance + throughput * f * ls.radiance * (w / ls.pdf);
+                    }
+                }
+            }
+        }
+
+        let u = vec3<f32>(stream_f32(key, base + 3u), stream_f32(key, base + 4u), stream_f32(key, base + 5u));
+        let bs = sample_brdf(ns, wo, mat, u);
+        if (!bs.valid) {
+            break;
+        }
+        if (dot3(bs.l, ng) <= 0.0) {
+            break;
+        }
+        throughput = throughput * bs.weight;
+        if (depth >= RR_DEPTH) {
+            let q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95);
+            if (!(stream_f32(key, base + 6u) < q)) {
+                break;
+            }
+            throughput = throughput / q;
+        }
+        has_prev = true;
+        prev_p = p;
+        prev_pdf = bs.pdf;
+        ray = Ray(p, bs.l);
+    }
+    return radiance;
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn pathtrace_pass(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let x = gid.x;
+    let y = gid.y + params.row_offset;
+    if (x >= params.width || y >= params.height) {
+        return;
+    }
+    let pixel = y * params.width + x;
+    let key = stream_key(params.seed, pixel, params.pass_index);
+    let u = (f32(x) + stream_f32(key, 0u)) / f32(params.width);
+    let v = (f32(y) + stream_f32(key, 1u)) / f32(params.height);
+    var c = trace(camera_ray(u, v, params.aspect), key);
+    // A non-finite sample is dropped (counted as 0), as on the CPU; w counts them.
+    var dropped = 0.0;
+    if (!is_finite3(c)) {
+        c = vec3<f32>(0.0);
+        dropped = 1.0;
+    }
+    accum[pixel] = accum[pixel] + vec4<f32>(c, dropped);
+    accum_sq[pixel] = accum_sq[pixel] + vec4<f32>(c * c, 0.0);
+}

@@ -1,0 +1,22 @@
+// The path tracer's bindings and pipeline-overridable constants. The
+// constants specialise the pipeline per scene: a spheres-only scene compiles
+// no BVH traversal, a scene without sphere lights no cone sampling; the MIS
+// mode and path depth are constants too (glint-gpu's `Specialization`).
+
+override HAS_TRIANGLES: bool = true;
+override HAS_SPHERES: bool = true;
+override HAS_TRIANGLE_LIGHTS: bool = true;
+override HAS_SPHERE_LIGHTS: bool = true;
+override MIS_MODE: u32 = 3u;
+override MAX_DEPTH: u32 = 65u;
+override RR_DEPTH: u32 = 5u;
+
+@group(0) @binding(0) var<uniform> params: Params;
+@group(0) @binding(1) var<storage, read> materials: array<Material>;
+@group(0) @binding(2) var<storage, read> triangles: array<Triangle>;
+@group(0) @binding(3) var<storage, read> bvh_nodes: array<BvhNode>;
+@group(0) @binding(4) var<storage, read> spheres: array<Sphere>;
+@group(0) @binding(5) var<storage, read> lights: array<Light>;
+@group(0) @binding(6) var<storage, read_write> accum: array<vec4<f32>>;
+@group(0) @binding(7) var<storage, read_write> accum_sq: array<vec4<f32>>;
+
