@@ -62,7 +62,8 @@ fn geometry_phong_g1(n: vec3<f32>, v: vec3<f32>, m: vec3<f32>, alpha_in: f32) ->
     if (a >= G1_FIT_LIMIT) {
         return 1.0;
     }
-    return (3.535 * a + 2.181 * a * a) / (1.0 + 2.276 * a + 2.577 * a * a);
+    // Horner form, as in brdf.rs.
+    return (a * (3.535 + 2.181 * a)) / (1.0 + a * (2.276 + 2.577 * a));
 }
 
 fn geometry_smith(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, m: vec3<f32>, alpha: f32) -> f32 {

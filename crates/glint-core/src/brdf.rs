@@ -158,7 +158,8 @@ pub fn geometry_phong_g1(n: Vec3, v: Vec3, m: Vec3, alpha: f32) -> f32 {
     if a >= G1_FIT_LIMIT {
         return 1.0;
     }
-    (3.535 * a + 2.181 * a * a) / (1.0 + 2.276 * a + 2.577 * a * a)
+    // Horner form: no sum of two products, which a GPU compiler may fuse.
+    (a * (3.535 + 2.181 * a)) / (1.0 + a * (2.276 + 2.577 * a))
 }
 
 /// Smith's separable masking–shadowing, `G(L, V) = G1(L) · G1(V)`

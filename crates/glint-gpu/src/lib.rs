@@ -6,6 +6,7 @@
 //! - [`renderer`]: scene upload, specialised pipelines, progressive passes,
 //!   accumulation buffers and readback.
 
+pub mod compute;
 pub mod device;
 pub mod layout;
 pub mod renderer;

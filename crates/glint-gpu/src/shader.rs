@@ -49,3 +49,20 @@ fn compose(files: &[(&str, &str)]) -> String {
     }
     s
 }
+
+/// Test kernels: BRDF function parity and BRDF sampling (`brdf_parity`).
+pub fn parity_source() -> String {
+    let mut files = PATHTRACE_FILES[..5].to_vec();
+    files.push(("parity.wgsl", include_str!("../../../shaders/parity.wgsl")));
+    compose(&files)
+}
+
+/// Test kernel: RNG streams (`rng_parity`).
+pub fn rng_parity_source() -> String {
+    let mut files = PATHTRACE_FILES[..3].to_vec();
+    files.push((
+        "rng_parity.wgsl",
+        include_str!("../../../shaders/rng_parity.wgsl"),
+    ));
+    compose(&files)
+}

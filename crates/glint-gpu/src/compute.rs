@@ -1,0 +1,102 @@
+//! A one-shot compute kernel over an input and an output storage buffer:
+//! how the parity and sampler tests run WGSL functions on the adapter.
+
+use wgpu::util::DeviceExt;
+
+use crate::device::{GpuContext, GpuError};
+
+/// Runs `entry` of `source` (bindings: 0 = read-only input, 1 = read-write
+/// output) over `invocations` threads in workgroups of 64, and returns the
+/// output buffer's bytes.
+pub fn run_kernel(
+    ctx: &GpuContext,
+    source: &str,
+    entry: &str,
+    input: &[u8],
+    output_size: u64,
+    invocations: u32,
+) -> Result<Vec<u8>, GpuError> {
+    let device = &ctx.device;
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(entry),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    });
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some(entry),
+        layout: None,
+        module: &module,
+        entry_point: Some(entry),
+        compilation_options: Default::default(),
+        cache: None,
+    });
+    if let Some(e) = pollster::block_on(scope.pop()) {
+        return Err(GpuError::Wgpu(e.to_string()));
+    }
+    let input_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("kernel input"),
+        contents: input,
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    let output_buf = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("kernel output"),
+        size: output_size,
+        usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+        mapped_at_creation: false,
+    });
+    let staging = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("kernel readback"),
+        size: output_size,
+        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(entry),
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: input_buf.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: output_buf.as_entire_binding(),
+            },
+        ],
+    });
+    let groups = invocations.div_ceil(64);
+    let max = device.limits().max_compute_workgroups_per_dimension;
+    let mut enc = device.create_command_encoder(&Default::default());
+    {
+        let mut pass = enc.begin_compute_pass(&Default::default());
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind_group, &[]);
+        // 2D grid when one dimension is not enough; the kernel flattens it.
+        let (x, y) = if groups <= max {
+            (groups, 1)
+        } else {
+            (max, groups.div_ceil(max))
+        };
+        pass.dispatch_workgroups(x, y, 1);
+    }
+    enc.copy_buffer_to_buffer(&output_buf, 0, &staging, 0, output_size);
+    ctx.queue.submit([enc.finish()]);
+    let slice = staging.slice(..);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    device
+        .poll(wgpu::PollType::wait_indefinitely())
+        .map_err(|e| GpuError::Wgpu(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| GpuError::Wgpu(e.to_string()))?
+        .map_err(|e| GpuError::Wgpu(e.to_string()))?;
+    let view = slice
+        .get_mapped_range()
+        .map_err(|e| GpuError::Wgpu(e.to_string()))?;
+    let out = view.to_vec();
+    drop(view);
+    staging.unmap();
+    Ok(out)
+}

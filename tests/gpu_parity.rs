@@ -1,0 +1,480 @@
+//! CPU/GPU parity on the software adapter (GLINT_ADAPTER, `software` by
+//! default here): the BRDF functions and RNG bit for bit, the GPU sampler
+//! by χ², and rendered images statistically. A test that needs an adapter
+//! fails when there is none; it never passes silently.
+
+use bytemuck::{Pod, Zeroable};
+use glint_core::brdf::{
+    Material, MisMode, distribution_phong, eval_scattering, fresnel_schlick, geometry_smith,
+    half_vector, mis_weight, pdf_brdf, sample_brdf,
+};
+use glint_core::chi2::{Chi2Binning, chi2_test, sidak};
+use glint_core::file::{LoadOptions, load_scene};
+use glint_core::film::{Film, render};
+use glint_core::glam::Vec3;
+use glint_core::integrator::TraceSettings;
+use glint_core::rng::SampleStream;
+use glint_gpu::compute::run_kernel;
+use glint_gpu::device::AdapterChoice;
+use glint_gpu::shader::{parity_source, rng_parity_source};
+use glint_gpu::{GpuContext, GpuRenderer, Specialization};
+
+fn ctx() -> GpuContext {
+    let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Software))
+        .unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"));
+    eprintln!("adapter: {}", ctx.adapter_name);
+    ctx
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Default, Pod, Zeroable)]
+struct ParityIn {
+    n: [f32; 3],
+    alpha: f32,
+    l: [f32; 3],
+    mis_p: f32,
+    v: [f32; 3],
+    mis_q: f32,
+    kd: [f32; 3],
+    _pad0: f32,
+    ks: [f32; 3],
+    _pad1: f32,
+    u: [f32; 3],
+    _pad2: f32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Default, Pod, Zeroable, Debug)]
+struct ParityOut {
+    d: f32,
+    g: f32,
+    pdf: f32,
+    sample_pdf: f32,
+    f: [f32; 3],
+    sample_valid: f32,
+    eval: [f32; 3],
+    w_equal: f32,
+    sample_l: [f32; 3],
+    w_balance: f32,
+    sample_weight: [f32; 3],
+    w_power: f32,
+}
+
+fn cpu_parity(x: &ParityIn) -> ParityOut {
+    let (n, l, v) = (Vec3::from(x.n), Vec3::from(x.l), Vec3::from(x.v));
+    let mat = Material {
+        kd: x.kd.into(),
+        ks: x.ks.into(),
+        alpha: x.alpha,
+        emission: Vec3::ZERO,
+    };
+    let m = half_vector(l, v).unwrap_or(n);
+    let s = sample_brdf(n, v, &mat, x.u);
+    ParityOut {
+        d: distribution_phong(n, m, x.alpha),
+        g: geometry_smith(n, l, v, m, x.alpha),
+        f: fresnel_schlick(l, m, mat.ks).into(),
+        eval: eval_scattering(n, l, v, &mat).into(),
+        pdf: pdf_brdf(n, l, v, &mat),
+        sample_valid: if s.is_some() { 1.0 } else { 0.0 },
+        sample_l: s.map_or([0.0; 3], |s| s.l.into()),
+        sample_pdf: s.map_or(0.0, |s| s.pdf),
+        sample_weight: s.map_or([0.0; 3], |s| s.weight.into()),
+        w_equal: mis_weight(MisMode::Equal, x.mis_p, x.mis_q),
+        w_balance: mis_weight(MisMode::Balance, x.mis_p, x.mis_q),
+        w_power: mis_weight(MisMode::Power, x.mis_p, x.mis_q),
+    }
+}
+
+/// Distance in units in the last place (0 = identical bits).
+fn ulps(a: f32, b: f32) -> u64 {
+    let key = |x: f32| {
+        let i = x.to_bits() as i32;
+        if i < 0 {
+            i64::from(i32::MIN) - i64::from(i)
+        } else {
+            i64::from(i)
+        }
+    };
+    (key(a) - key(b)).unsigned_abs()
+}
+
+fn dir(sin2: f32, phi: f32) -> Vec3 {
+    Vec3::new(
+        sin2.sqrt() * phi.cos(),
+        sin2.sqrt() * phi.sin(),
+        (1.0 - sin2).max(0.0).sqrt(),
+    )
+}
+
+/// The glint-core extreme sweep (alpha 0 … 1e8, grazing N·V down to 1e-8,
+/// black, diffuse, pure-specular and Ks = 1 materials), plus random
+/// directions in random frames.
+fn inputs() -> Vec<ParityIn> {
+    let mut out = Vec::new();
+    let alphas = [0.0f32, 1e-6, 1.0, 10.0, 1e3, 1e5, 1e6, 1e7, 1e8];
+    let mats = [
+        (Vec3::ZERO, Vec3::ZERO),
+        (Vec3::new(0.8, 0.5, 0.2), Vec3::ZERO),
+        (Vec3::ZERO, Vec3::new(0.9, 0.6, 0.3)),
+        (Vec3::splat(0.2), Vec3::ONE),
+    ];
+    let mut k = 0u32;
+    let next = |r: &mut SampleStream| r.next_f32();
+    for &alpha in &alphas {
+        for &(kd, ks) in &mats {
+            for nv in [1e-8f32, 1e-4, 1e-2, 0.3, 0.8, 1.0] {
+                let v = Vec3::new((1.0 - nv * nv).max(0.0).sqrt(), 0.0, nv);
+                for s2 in [0.0f32, 1e-9, 1e-7, 1e-5, 1e-3, 0.01, 0.1, 0.5, 0.9] {
+                    for phi in [0.0f32, 1.3, 3.0] {
+                        let m = dir(s2 * 0.25, phi);
+                        let l = 2.0 * v.dot(m) * m - v;
+                        let mut r = SampleStream::new(77, k, 0);
+                        k += 1;
+                        let u = [next(&mut r), next(&mut r), next(&mut r)];
+                        let (p, q) = (
+                            next(&mut r) * 10f32.powi((next(&mut r) * 20.0) as i32 - 10),
+                            next(&mut r) * 3.0,
+                        );
+                        out.push(ParityIn {
+                            n: Vec3::Z.into(),
+                            alpha,
+                            l: l.into(),
+                            v: v.into(),
+                            kd: kd.into(),
+                            ks: ks.into(),
+                            u,
+                            mis_p: p,
+                            mis_q: if k % 7 == 0 { 0.0 } else { q },
+                            ..Default::default()
+                        });
+                    }
+                }
+            }
+        }
+    }
+    for i in 0..20_000u32 {
+        let mut r = SampleStream::new(78, i, 0);
+        let mut rd = || {
+            let z = 2.0 * r.next_f32() - 1.0;
+            let phi = std::f32::consts::TAU * r.next_f32();
+            let s = (1.0 - z * z).max(0.0).sqrt();
+            Vec3::new(s * phi.cos(), s * phi.sin(), z)
+        };
+        let (n, l, v) = (rd(), rd(), rd());
+        let mut r = SampleStream::new(79, i, 0);
+        let (kd, ks) = mats[(i % 4) as usize];
+        out.push(ParityIn {
+            n: n.into(),
+            alpha: alphas[(i % 9) as usize],
+            l: l.into(),
+            v: v.into(),
+            kd: kd.into(),
+            ks: ks.into(),
+            u: [r.next_f32(), r.next_f32(), r.next_f32()],
+            mis_p: r.next_f32(),
+            mis_q: r.next_f32(),
+            ..Default::default()
+        });
+    }
+    out
+}
+
+/// Worst ULP distance per function over the battery, and non-finite values.
+#[test]
+fn brdf_functions_match_cpu_bit_for_bit() {
+    let ctx = ctx();
+    let input = inputs();
+    let bytes = run_kernel(
+        &ctx,
+        &parity_source(),
+        "brdf_parity",
+        bytemuck::cast_slice(&input),
+        (input.len() * size_of::<ParityOut>()) as u64,
+        input.len() as u32,
+    )
+    .expect("parity kernel");
+    let gpu: &[ParityOut] = bytemuck::cast_slice(&bytes);
+    let names = [
+        "D",
+        "G",
+        "F",
+        "eval",
+        "pdf",
+        "mis_equal",
+        "mis_balance",
+        "mis_power",
+    ];
+    let mut worst = [0u64; 8];
+    let mut sample_valid_mismatch = 0;
+    let (mut sample_l_worst, mut sample_w_rel) = (0.0f32, 0.0f64);
+    for (x, g) in input.iter().zip(gpu) {
+        let c = cpu_parity(x);
+        let all_g = [
+            g.d,
+            g.g,
+            g.pdf,
+            g.sample_pdf,
+            g.w_equal,
+            g.w_balance,
+            g.w_power,
+        ];
+        assert!(
+            all_g
+                .iter()
+                .chain(&g.f)
+                .chain(&g.eval)
+                .chain(&g.sample_weight)
+                .all(|v| v.is_finite()),
+            "GPU non-finite: {g:?}"
+        );
+        let pairs = [
+            (0, c.d, g.d),
+            (1, c.g, g.g),
+            (4, c.pdf, g.pdf),
+            (5, c.w_equal, g.w_equal),
+            (6, c.w_balance, g.w_balance),
+            (7, c.w_power, g.w_power),
+        ];
+        for (k, a, b) in pairs {
+            worst[k] = worst[k].max(ulps(a, b));
+        }
+        for ch in 0..3 {
+            worst[2] = worst[2].max(ulps(c.f[ch], g.f[ch]));
+            worst[3] = worst[3].max(ulps(c.eval[ch], g.eval[ch]));
+        }
+        if c.sample_valid != g.sample_valid {
+            sample_valid_mismatch += 1;
+        } else if c.sample_valid == 1.0 {
+            for ch in 0..3 {
+                sample_l_worst = sample_l_worst.max((c.sample_l[ch] - g.sample_l[ch]).abs());
+                let (a, b) = (
+                    f64::from(c.sample_weight[ch]),
+                    f64::from(g.sample_weight[ch]),
+                );
+                sample_w_rel = sample_w_rel.max((a - b).abs() / a.abs().max(1e-6));
+            }
+        }
+    }
+    let report: Vec<String> = names
+        .iter()
+        .zip(worst)
+        .map(|(n, w)| format!("{n}: {w}"))
+        .collect();
+    eprintln!(
+        "max ULP over {} inputs: {}; sample_brdf: L within {sample_l_worst:.1e} (absolute, unit vectors), weight within {sample_w_rel:.2e} relative, {sample_valid_mismatch} validity flips",
+        input.len(),
+        report.join(", ")
+    );
+    // D, G, F, eval, pdf and the MIS weights use only + − × ÷ sqrt and the
+    // mirrored exp/log: on lavapipe they are bit-exact. Any ULP here means
+    // the mirror's order of operations drifted from the Rust reference (or
+    // the driver fused an a·b + c·d: the G1 fit is in Horner form for that).
+    assert!(
+        worst.iter().all(|&w| w == 0),
+        "not bit-exact: {}",
+        report.join(", ")
+    );
+    // sample_brdf uses the GPU's cos/sin for the azimuth (a few ULP apart
+    // from Rust's): directions within 1e-6 (16 ULP of 1), and the weight
+    // f/p (where D cancels) within 1e-4 relative; a validity flip needs a
+    // draw within rounding of the horizon: at most 0.1% of draws.
+    assert!(
+        sample_l_worst <= 1e-6,
+        "sampled directions differ by {sample_l_worst:e}"
+    );
+    assert!(
+        sample_w_rel < 1e-4,
+        "sample weights differ by {sample_w_rel:e}"
+    );
+    assert!(
+        sample_valid_mismatch * 1000 <= input.len(),
+        "{sample_valid_mismatch} validity flips"
+    );
+}
+
+#[test]
+fn rng_streams_match_cpu_for_millions_of_triples() {
+    let ctx = ctx();
+    let n = 1u32 << 22;
+    let input: Vec<[u32; 4]> = (0..n)
+        .map(|i| {
+            let h = glint_core::rng::pcg_hash(i);
+            [
+                h % 7,
+                i % 1_048_576,
+                i / 1_048_576 + (h >> 20),
+                (h >> 8) % 300,
+            ]
+        })
+        .collect();
+    let bytes = run_kernel(
+        &ctx,
+        &rng_parity_source(),
+        "rng_parity",
+        bytemuck::cast_slice(&input),
+        u64::from(n) * 4,
+        n,
+    )
+    .expect("rng kernel");
+    let gpu: &[u32] = bytemuck::cast_slice(&bytes);
+    let mismatches = input
+        .iter()
+        .zip(gpu)
+        .filter(|(t, g)| SampleStream::new(t[0], t[1], t[2]).at(t[3]) != **g)
+        .count();
+    assert_eq!(mismatches, 0, "{mismatches} of {n} RNG values differ");
+}
+
+/// The GPU's sample_brdf drawn on the adapter, binned on the CPU, tested
+/// with glint-core's χ² harness against glint-core's pdf_brdf.
+#[test]
+fn gpu_sampler_passes_chi2() {
+    let ctx = ctx();
+    let samples = 1u32 << 20;
+    let cases = [
+        (10.0f32, 30.0f32, 0.0f32),
+        (1e4, 60.0, 0.0),
+        (100.0, 85.0, 0.5),
+        (1.0, 0.0, 0.5),
+        (1e6, 30.0, 0.0),
+    ];
+    let level = sidak(0.01, cases.len());
+    for (alpha, theta, pd) in cases {
+        let t = theta.to_radians();
+        let v = Vec3::new(t.sin(), 0.0, t.cos());
+        let mat = Material {
+            kd: Vec3::splat(pd),
+            ks: Vec3::splat(1.0 - pd),
+            alpha,
+            emission: Vec3::ZERO,
+        };
+        let input: Vec<ParityIn> = (0..samples)
+            .map(|i| {
+                let mut r = SampleStream::new(4242, i, 0);
+                ParityIn {
+                    n: Vec3::Z.into(),
+                    alpha,
+                    l: Vec3::Z.into(),
+                    v: v.into(),
+                    kd: mat.kd.into(),
+                    ks: mat.ks.into(),
+                    u: [r.next_f32(), r.next_f32(), r.next_f32()],
+                    ..Default::default()
+                }
+            })
+            .collect();
+        let bytes = run_kernel(
+            &ctx,
+            &parity_source(),
+            "brdf_parity",
+            bytemuck::cast_slice(&input),
+            (input.len() * size_of::<ParityOut>()) as u64,
+            samples,
+        )
+        .expect("sampling kernel");
+        let gpu: &[ParityOut] = bytemuck::cast_slice(&bytes);
+        let binning = if pd == 1.0 {
+            Chi2Binning::for_lobe(Vec3::Z, 0.0)
+        } else {
+            Chi2Binning::for_lobe(Vec3::new(-v.x, 0.0, v.z), alpha)
+        };
+        let r = chi2_test(
+            &|i| {
+                let o = &gpu[i as usize];
+                (o.sample_valid == 1.0).then(|| Vec3::from(o.sample_l))
+            },
+            &|l| pdf_brdf(Vec3::Z, l, v, &mat),
+            &binning,
+            samples,
+        );
+        eprintln!(
+            "GPU χ² alpha={alpha} θ={theta} pd={pd}: p = {:.3e}",
+            r.p_value
+        );
+        assert!(
+            r.p_value >= level,
+            "GPU sampler rejected at alpha={alpha} θ={theta} pd={pd}: p = {:e}",
+            r.p_value
+        );
+    }
+}
+
+fn gpu_film(
+    ctx: &GpuContext,
+    scene: &glint_core::scene::Scene,
+    s: &TraceSettings,
+    w: u32,
+    h: u32,
+    spp: u32,
+) -> Film {
+    let mut r = GpuRenderer::new(ctx, scene, s, w, h, Specialization::Scene).expect("renderer");
+    for _ in 0..spp {
+        r.add_pass().expect("pass");
+    }
+    r.readback().expect("readback")
+}
+
+/// CPU and GPU converge to the same image: with the same seeds both trace
+/// the same random streams, and the GPU's paths differ only where its
+/// cos/sin for BRDF azimuths move a direction by a few ULP (after which the
+/// paths decorrelate). Thresholds: the image means within 1%, and ≥ 99% of
+/// 4×4 blocks within 4 combined standard errors (per-pixel variance from
+/// the passes); independent renders pass both with a wide margin, a wrong
+/// BRDF, pdf or MIS weight on the GPU fails them.
+#[test]
+fn images_match_cpu_within_noise() {
+    let ctx = ctx();
+    for (name, spp) in [("cornell", 64u32), ("mirrors", 64), ("two-spheres", 64)] {
+        let scene = load_scene(name, &LoadOptions::default()).unwrap();
+        let s = TraceSettings {
+            seed: 9,
+            ..Default::default()
+        };
+        let (w, h) = (64, 64);
+        let cpu = render(&scene, &s, w, h, spp);
+        let gpu = gpu_film(&ctx, &scene, &s, w, h, spp);
+        assert_eq!(gpu.dropped, 0, "{name}: GPU dropped non-finite samples");
+        let (cm, gm) = (cpu.mean(), gpu.mean());
+        let (cv, gv) = (cpu.variance_of_mean(), gpu.variance_of_mean());
+        let total = |m: &[[f32; 3]]| m.iter().flatten().map(|&x| f64::from(x)).sum::<f64>();
+        let rel = (total(&gm) - total(&cm)).abs() / total(&cm);
+        let mut within = 0;
+        let mut blocks = 0;
+        for by in 0..16 {
+            for bx in 0..16 {
+                for ch in 0..3 {
+                    let (mut a, mut b, mut var) = (0.0f64, 0.0f64, 0.0f64);
+                    for y in by * 4..by * 4 + 4 {
+                        for x in bx * 4..bx * 4 + 4 {
+                            let i = y * 64 + x;
+                            a += f64::from(cm[i][ch]);
+                            b += f64::from(gm[i][ch]);
+                            var += f64::from(cv[i][ch]) + f64::from(gv[i][ch]);
+                        }
+                    }
+                    blocks += 1;
+                    if (a - b).abs() <= 4.0 * var.sqrt() + 1e-6 {
+                        within += 1;
+                    }
+                }
+            }
+        }
+        let frac = within as f64 / blocks as f64;
+        eprintln!(
+            "{name}: image means differ by {:.3}%, {:.1}% of blocks within 4σ",
+            100.0 * rel,
+            100.0 * frac
+        );
+        assert!(
+            rel < 0.01,
+            "{name}: image means differ by {:.3}%",
+            100.0 * rel
+        );
+        assert!(
+            frac >= 0.99,
+            "{name}: only {:.1}% of blocks within 4σ",
+            100.0 * frac
+        );
+    }
+}
