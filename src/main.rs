@@ -24,6 +24,12 @@ enum Command {
 }
 
 fn main() {
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        // Mesa's Vulkan drivers print "XDG_RUNTIME_DIR is invalid" error
+        // lines on headless machines without one; they are harmless noise.
+        // SAFETY: no other thread exists yet.
+        unsafe { std::env::set_var("XDG_RUNTIME_DIR", std::env::temp_dir()) };
+    }
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Brdf(args) => cmd::brdf::run(&args),

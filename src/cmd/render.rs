@@ -61,6 +61,10 @@ pub struct RenderArgs {
     pub camera: Option<String>,
     #[arg(long, value_enum, default_value = "cpu")]
     pub backend: Backend,
+    /// GPU: keep every code path in the pipeline instead of specialising it
+    /// to the scene (for measuring what specialisation buys).
+    #[arg(long)]
+    pub no_specialize: bool,
 }
 
 fn image_size(args: &RenderArgs, aspect: f32) -> Result<(u32, u32)> {

@@ -1,0 +1,124 @@
+//! One source of truth for shared structs: the `#[repr(C)]` Rust structs
+//! uploaded as bytes must have exactly the layout naga computes for the
+//! WGSL structs of the same name: size, every field's offset, and a size
+//! that is a multiple of the WGSL alignment (so arrays have one stride).
+
+use std::mem::{offset_of, size_of};
+
+use glint_gpu::layout::{BvhNode, GpuMaterial, GpuParams, Light, Sphere, Triangle};
+use glint_gpu::shader::pathtrace_source;
+
+struct RustLayout {
+    name: &'static str,
+    size: usize,
+    fields: Vec<(&'static str, usize)>,
+}
+
+macro_rules! layout {
+    ($wgsl:literal, $t:ty, [$($f:ident),* $(,)?]) => {
+        RustLayout { name: $wgsl, size: size_of::<$t>(), fields: vec![$((stringify!($f), offset_of!($t, $f))),*] }
+    };
+}
+
+#[test]
+fn rust_structs_match_wgsl_reflection() {
+    let module =
+        naga::front::wgsl::parse_str(&pathtrace_source()).expect("the composed path tracer parses");
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .expect("the composed path tracer validates");
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).expect("layouts");
+
+    let expected = [
+        layout!(
+            "Material",
+            GpuMaterial,
+            [kd, alpha, ks, _pad0, emission, _pad1]
+        ),
+        layout!(
+            "Triangle",
+            Triangle,
+            [
+                p0,
+                material,
+                p1,
+                light,
+                p2,
+                double_sided,
+                n0,
+                _pad0,
+                n1,
+                _pad1,
+                n2,
+                _pad2
+            ]
+        ),
+        layout!("Sphere", Sphere, [center, radius, material, light, _pad]),
+        layout!("BvhNode", BvhNode, [min, left_first, max, count]),
+        layout!("Light", Light, [kind, index, pmf, cdf]),
+        layout!(
+            "Params",
+            GpuParams,
+            [
+                cam_position,
+                width,
+                cam_forward,
+                height,
+                cam_up,
+                pass_index,
+                cam_right,
+                seed,
+                tan_half_fov,
+                aspect,
+                row_offset,
+                light_count
+            ]
+        ),
+    ];
+    for rust in expected {
+        let (handle, ty) = module
+            .types
+            .iter()
+            .find(|(_, t)| t.name.as_deref() == Some(rust.name))
+            .unwrap_or_else(|| panic!("WGSL has no struct {}", rust.name));
+        let naga::TypeInner::Struct { members, span } = &ty.inner else {
+            panic!("{} is not a struct", rust.name)
+        };
+        let align = layouter[handle].alignment * 1;
+        assert_eq!(
+            *span as usize, rust.size,
+            "{}: WGSL size {span}, Rust size {}",
+            rust.name, rust.size
+        );
+        assert_eq!(
+            rust.size % align as usize,
+            0,
+            "{}: Rust size {} is not a multiple of the WGSL alignment {align}",
+            rust.name,
+            rust.size
+        );
+        assert_eq!(
+            members.len(),
+            rust.fields.len(),
+            "{}: field count",
+            rust.name
+        );
+        for (m, (field, offset)) in members.iter().zip(&rust.fields) {
+            assert_eq!(
+                m.name.as_deref(),
+                Some(*field),
+                "{}: field order",
+                rust.name
+            );
+            assert_eq!(
+                m.offset as usize, *offset,
+                "{}.{field}: WGSL offset {}, Rust offset {offset}",
+                rust.name, m.offset
+            );
+        }
+    }
+}

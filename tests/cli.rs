@@ -1,0 +1,259 @@
+//! The `glint` binary as a user runs it: output formats, the GPU backend
+//! headless on the software adapter, and one-line errors for bad input.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use glint_core::image_io::read_exr;
+
+fn glint(args: &[&str], env: &[(&str, &str)]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_glint"));
+    cmd.args(args);
+    if std::env::var_os("GLINT_ADAPTER").is_none() {
+        cmd.env("GLINT_ADAPTER", "software");
+    }
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        // Mesa's Vulkan loader prints an error line without one.
+        cmd.env("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
+    for (k, v) in env {
+        cmd.env(k, v);
+    }
+    cmd.output().expect("glint runs")
+}
+
+fn out_dir() -> PathBuf {
+    let d = std::env::temp_dir().join(format!("glint-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn brdf_prints_the_csv_table() {
+    let o = glint(
+        &[
+            "brdf",
+            "--alpha",
+            "100",
+            "--kd",
+            "0,0,0",
+            "--ks",
+            "1,1,1",
+            "--format",
+            "csv",
+            "--samples",
+            "20000",
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(
+        lines[0],
+        "theta_v_deg,channel,diffuse,specular,total,stderr"
+    );
+    assert_eq!(
+        lines.len(),
+        1 + 4 * 3,
+        "one row per angle and channel:\n{text}"
+    );
+    let row: Vec<&str> = lines[1].split(',').collect();
+    assert_eq!((row[0], row[1]), ("0", "r"));
+    let total: f32 = row[4].parse().unwrap();
+    assert!(
+        (total - 1.0).abs() < 1e-3,
+        "alpha 100, Ks = 1 at normal incidence reflects everything: {total}"
+    );
+}
+
+fn last_line_fields(text: &str) -> (u32, f64, f64) {
+    let last = text.lines().last().unwrap_or_default();
+    let mut spp = None;
+    let mut secs = None;
+    let mut sps = None;
+    for kv in last.split_whitespace() {
+        match kv.split_once('=') {
+            Some(("spp", v)) => spp = v.parse().ok(),
+            Some(("seconds", v)) => secs = v.parse().ok(),
+            Some(("samples_per_second", v)) => sps = v.parse().ok(),
+            _ => {}
+        }
+    }
+    (spp.expect(last), secs.expect(last), sps.expect(last))
+}
+
+/// `glint render mirrors --backend gpu --spp 16` on the software adapter:
+/// the image is not black, has no NaN, and matches the CPU render (same
+/// seed) to 1% in the mean; both print the same machine-readable last line.
+#[test]
+fn gpu_render_headless_matches_cpu() {
+    let dir = out_dir();
+    let mut means = Vec::new();
+    for backend in ["cpu", "gpu"] {
+        let out = dir.join(format!("mirrors-{backend}.exr"));
+        let o = glint(
+            &[
+                "render",
+                "mirrors",
+                "--backend",
+                backend,
+                "--spp",
+                "16",
+                "--width",
+                "64",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            &[],
+        );
+        assert!(o.status.success(), "{backend}: {}", stderr(&o));
+        let text = stdout(&o);
+        if backend == "gpu" {
+            assert!(
+                text.contains("adapter: "),
+                "the adapter's name is printed:\n{text}"
+            );
+        }
+        let (spp, secs, sps) = last_line_fields(&text);
+        assert_eq!(spp, 16);
+        assert!(secs > 0.0 && (sps - 64.0 * 64.0 * 16.0 / secs).abs() <= 0.01 * sps + 1.0);
+        let (w, h, px) = read_exr(&out).unwrap();
+        assert_eq!((w, h), (64, 64));
+        assert!(
+            px.iter().flatten().all(|v| v.is_finite()),
+            "{backend}: NaN/Inf pixels"
+        );
+        let mean = px.iter().flatten().map(|&v| f64::from(v)).sum::<f64>() / (px.len() * 3) as f64;
+        assert!(mean > 0.01, "{backend}: image is black ({mean})");
+        means.push(mean);
+    }
+    let rel = (means[0] - means[1]).abs() / means[0];
+    assert!(
+        rel < 0.01,
+        "CPU mean {} vs GPU mean {} ({:.2}%)",
+        means[0],
+        means[1],
+        100.0 * rel
+    );
+}
+
+#[test]
+fn missing_adapter_is_a_one_line_error_with_a_fix() {
+    let out = out_dir().join("never.png");
+    let o = glint(
+        &[
+            "render",
+            "cornell",
+            "--backend",
+            "gpu",
+            "--spp",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[("GLINT_ADAPTER", "no-such-adapter-xyz")],
+    );
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    let lines: Vec<&str> = err.lines().filter(|l| l.starts_with("error")).collect();
+    assert_eq!(lines.len(), 1, "{err}");
+    assert!(
+        lines[0].contains("no GPU adapter matches GLINT_ADAPTER=no-such-adapter-xyz"),
+        "{err}"
+    );
+    assert!(
+        lines[0].contains("found: ") && lines[0].contains("apt-get install mesa-vulkan-drivers"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!out.exists());
+}
+
+/// lavapipe caps a storage binding at 128 MiB: a 4096² accumulation buffer
+/// (256 MiB of f32 RGBA) is refused before allocation, naming the buffer.
+#[test]
+fn gpu_buffer_over_the_adapter_limit_is_a_clear_error() {
+    let out = out_dir().join("huge.png");
+    let o = glint(
+        &[
+            "render",
+            "cornell",
+            "--backend",
+            "gpu",
+            "--width",
+            "4096",
+            "--height",
+            "4096",
+            "--spp",
+            "1",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[],
+    );
+    assert!(!o.status.success());
+    let err = stderr(&o);
+    assert!(
+        err.contains("GPU buffer 'accum' needs 268435456 bytes") && err.contains("limit"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+}
+
+#[test]
+fn bad_arguments_are_refused_clearly() {
+    let dir = out_dir();
+    let png = dir.join("x.png");
+    let cases: [(&[&str], &str); 5] = [
+        (
+            &[
+                "render",
+                "mirrors",
+                "--spp",
+                "0",
+                "--out",
+                png.to_str().unwrap(),
+            ],
+            "--spp 0",
+        ),
+        (
+            &[
+                "render",
+                "mirrors",
+                "--width",
+                "0",
+                "--out",
+                png.to_str().unwrap(),
+            ],
+            "out of range",
+        ),
+        (&["render", "mirrors", "--out", "x.jpg"], "use a .png"),
+        (
+            &["render", "nowhere.toml", "--out", png.to_str().unwrap()],
+            "nowhere.toml",
+        ),
+        (
+            &["brdf", "--alpha", "nan", "--kd", "0,0,0", "--ks", "1,1,1"],
+            "finite",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = glint(args, &[]);
+        assert!(!o.status.success(), "{args:?} succeeded");
+        let err = stderr(&o);
+        assert!(
+            err.contains(needle),
+            "{args:?}: '{err}' does not say '{needle}'"
+        );
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
