@@ -478,3 +478,75 @@ fn images_match_cpu_within_noise() {
         );
     }
 }
+
+/// The inspector's texture: the GPU tonemaps the accumulation into sRGB
+/// bytes equal (within 1/255: the GPU's pow differs by a few ULP) to what
+/// glint-core writes into a PNG from the read-back mean.
+#[test]
+fn display_texture_matches_cpu_tonemapping() {
+    let ctx = ctx();
+    let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
+    let mut r = GpuRenderer::new(
+        &ctx,
+        &scene,
+        &TraceSettings::default(),
+        40,
+        30,
+        Specialization::Scene,
+    )
+    .unwrap();
+    for _ in 0..4 {
+        r.add_pass().unwrap();
+    }
+    r.update_display(1.0);
+    let rgba = r.read_display().unwrap();
+    let film = r.readback().unwrap();
+    let srgb = glint_core::image_io::to_srgb8(&film.mean(), 1.0);
+    let mut worst = 0i32;
+    for (i, px) in rgba.chunks_exact(4).enumerate() {
+        for c in 0..3 {
+            worst = worst.max((i32::from(px[c]) - i32::from(srgb[3 * i + c])).abs());
+        }
+        assert_eq!(px[3], 255);
+    }
+    assert!(
+        worst <= 1,
+        "display texture differs from the CPU tonemap by {worst}/255"
+    );
+}
+
+/// A material edit rewrites the material buffer only and resets the
+/// accumulation; the next passes render the edited material, as the CPU
+/// does with the same edit.
+#[test]
+fn material_edit_resets_and_takes_effect() {
+    let ctx = ctx();
+    let mut scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
+    let s = TraceSettings {
+        seed: 2,
+        ..Default::default()
+    };
+    let mut r = GpuRenderer::new(&ctx, &scene, &s, 32, 32, Specialization::Scene).unwrap();
+    for _ in 0..3 {
+        r.add_pass().unwrap();
+    }
+    assert_eq!(r.passes, 3);
+    let i = scene.material_index("green").unwrap();
+    let mut m = scene.materials[i];
+    m.kd = glint_core::glam::Vec3::new(0.9, 0.1, 0.1);
+    scene.set_material(i, m).unwrap();
+    r.set_material(i, &m);
+    assert_eq!(r.passes, 0, "a material edit must reset the accumulation");
+    for _ in 0..8 {
+        r.add_pass().unwrap();
+    }
+    let gpu = r.readback().unwrap();
+    let cpu = render(&scene, &s, 32, 32, 8);
+    let red = |f: &Film| f.mean().iter().map(|p| f64::from(p[0] - p[1])).sum::<f64>();
+    let (g, c) = (red(&gpu), red(&cpu));
+    assert!(
+        (g - c).abs() <= 0.02 * c.abs(),
+        "after the edit: GPU red excess {g:.3} vs CPU {c:.3}"
+    );
+    assert!(c > 0.0, "the wall turned red on the CPU too");
+}

@@ -66,3 +66,11 @@ pub fn rng_parity_source() -> String {
     ));
     compose(&files)
 }
+
+/// The display kernel (`tonemap`): accumulation → sRGB Rgba8Unorm texture.
+pub fn display_source() -> String {
+    compose(&[(
+        "display.wgsl",
+        include_str!("../../../shaders/display.wgsl"),
+    )])
+}

@@ -1,0 +1,33 @@
+// Tonemapping of the accumulation buffer into the Rgba8Unorm texture the
+// inspector shows, on the GPU (no readback): mean = sum / passes, scaled by
+// 2^exposure, clipped to 1 and encoded with the sRGB transfer function
+// (IEC 61966-2-1), as glint-core::image_io::to_srgb8 does for PNGs.
+
+struct DisplayParams {
+    width: u32,
+    height: u32,
+    passes: u32,
+    scale: f32,
+}
+
+@group(0) @binding(0) var<uniform> display: DisplayParams;
+@group(0) @binding(1) var<storage, read> display_accum: array<vec4<f32>>;
+@group(0) @binding(2) var display_out: texture_storage_2d<rgba8unorm, write>;
+
+fn linear_to_srgb(x: f32) -> f32 {
+    if (x <= 0.0031308) {
+        return 12.92 * max(x, 0.0);
+    }
+    return 1.055 * pow(min(x, 1.0), 1.0 / 2.4) - 0.055;
+}
+
+@compute @workgroup_size(8, 8, 1)
+fn tonemap(@builtin(global_invocation_id) gid: vec3<u32>) {
+    if (gid.x >= display.width || gid.y >= display.height) {
+        return;
+    }
+    let s = display_accum[gid.y * display.width + gid.x].xyz;
+    let c = s / f32(max(display.passes, 1u)) * display.scale;
+    let rgb = vec3<f32>(linear_to_srgb(c.x), linear_to_srgb(c.y), linear_to_srgb(c.z));
+    textureStore(display_out, vec2<i32>(gid.xy), vec4<f32>(rgb, 1.0));
+}
