@@ -13,6 +13,14 @@ fn camera_ray(u: f32, v: f32, aspect: f32) -> Ray {
     return Ray(params.cam_position, normalize3(d));
 }
 
+fn clamp_sample(c: vec3<f32>, clamp_max: f32) -> vec3<f32> {
+    let m = max(c.x, max(c.y, c.z));
+    if (clamp_max > 0.0 && m > clamp_max) {
+        return c * (clamp_max / m);
+    }
+    return c;
+}
+
 fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
     var ray = ray_in;
     var radiance = vec3<f32>(0.0);
@@ -21,6 +29,8 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
     var prev_p = vec3<f32>(0.0);
     var prev_pdf = 0.0;
     let light_sampling = MIS_MODE != MIS_NONE;
+    // Emission seen directly is kept out of the firefly clamp.
+    var direct = vec3<f32>(0.0);
     for (var depth = 1u; depth <= MAX_DEPTH; depth = depth + 1u) {
         let hit = scene_intersect(ray, 0.0, f32_inf());
         if (hit.kind == 0u) {
@@ -37,7 +47,11 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
                 let p_light = pdf_light(sp.light, prev_p, sp.p, sp.ng);
                 w = mis_weight(MIS_MODE, prev_pdf, p_light);
             }
-            radiance = radiance + throughput * mat.emission * w;
+            if (depth == 1u) {
+                direct = mat.emission;
+            } else {
+                radiance = radiance + throughput * mat.emission * w;
+            }
         }
         if (depth == MAX_DEPTH) {
             break;
@@ -86,7 +100,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         prev_pdf = bs.pdf;
         ray = Ray(p, bs.l);
     }
-    return radiance;
+    return direct + clamp_sample(radiance, CLAMP);
 }
 
 @compute @workgroup_size(8, 8, 1)

@@ -10,6 +10,8 @@ override HAS_SPHERE_LIGHTS: bool = true;
 override MIS_MODE: u32 = 3u;
 override MAX_DEPTH: u32 = 65u;
 override RR_DEPTH: u32 = 5u;
+// Firefly clamp on a pixel sample's largest channel; 0 = off.
+override CLAMP: f32 = 0.0;
 
 @group(0) @binding(0) var<uniform> params: Params;
 @group(0) @binding(1) var<storage, read> materials: array<Material>;

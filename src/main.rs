@@ -1,4 +1,4 @@
-//! `glint`: the command-line tool (BRDF tables, renders).
+//! `glint`: the command-line tool (BRDF tables, renders, convergence studies).
 
 mod cmd;
 
@@ -21,6 +21,8 @@ enum Command {
     Brdf(cmd::brdf::BrdfArgs),
     /// Render a scene to EXR or PNG.
     Render(cmd::render::RenderArgs),
+    /// Measure error against time and spp for a sweep of settings.
+    Converge(cmd::converge::ConvergeArgs),
 }
 
 fn main() {
@@ -34,6 +36,7 @@ fn main() {
     let result = match cli.command {
         Command::Brdf(args) => cmd::brdf::run(&args),
         Command::Render(args) => cmd::render::run(&args),
+        Command::Converge(args) => cmd::converge::run(&args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

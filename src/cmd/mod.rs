@@ -1,3 +1,6 @@
 pub mod brdf;
+pub mod converge;
 pub mod parse;
+pub mod plot;
+pub mod preset;
 pub mod render;

@@ -15,7 +15,7 @@ use glint_gpu::device::AdapterChoice;
 use glint_gpu::{GpuContext, GpuRenderer, Specialization};
 use indicatif::{ProgressBar, ProgressStyle};
 
-#[derive(Clone, Copy, ValueEnum, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum Backend {
     /// glint-core, the reference (rayon over rows).
     Cpu,
@@ -42,14 +42,18 @@ pub struct RenderArgs {
     /// How light sampling and BRDF sampling are combined.
     #[arg(long, default_value = "power")]
     pub mis: MisMode,
-    /// Path segments (Mitsuba's max_depth: 2 = direct light only).
-    #[arg(long, default_value_t = DEFAULT_MAX_DEPTH)]
-    pub max_depth: u32,
+    /// Path segments (Mitsuba's max_depth: 2 = direct light only) [default: 65].
+    #[arg(long)]
+    pub max_depth: Option<u32>,
     /// Depth from which Russian roulette may end paths (unbiased).
     #[arg(long, default_value_t = DEFAULT_RR_DEPTH)]
     pub rr_depth: u32,
     #[arg(long, default_value_t = 0)]
     pub seed: u32,
+    /// Firefly clamp on the indirect light of each pixel sample (0 = off;
+    /// biased: `glint converge` measures what it removes) [default: 0].
+    #[arg(long)]
+    pub clamp: Option<f32>,
     /// Output image: .exr (linear float) or .png (sRGB).
     #[arg(long, default_value = "render.png")]
     pub out: PathBuf,
@@ -61,6 +65,10 @@ pub struct RenderArgs {
     pub camera: Option<String>,
     #[arg(long, value_enum, default_value = "cpu")]
     pub backend: Backend,
+    /// A quality preset (draft, preview, final): sets spp, depth and clamp
+    /// unless those are given explicitly.
+    #[arg(long, value_enum)]
+    pub preset: Option<super::preset::Preset>,
     /// GPU: keep every code path in the pipeline instead of specialising it
     /// to the scene (for measuring what specialisation buys).
     #[arg(long)]
@@ -94,7 +102,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             bail!("--time {t} must be a positive number of seconds");
         }
     }
-    if args.max_depth == 0 {
+    if args.max_depth == Some(0) {
         bail!(
             "--max-depth 0 traces nothing: 1 shows emitters only, 2 direct light, the default {DEFAULT_MAX_DEPTH} is unbiased"
         );
@@ -132,14 +140,26 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         bvh_nodes,
         t_load.elapsed().as_secs_f64()
     );
+    let (preset, preset_spp) = match args.preset {
+        Some(p) => {
+            let (s, spp) = p.settings(args.seed);
+            (Some(s), Some(spp))
+        }
+        None => (None, None),
+    };
     let settings = TraceSettings {
         mis: args.mis,
-        max_depth: args.max_depth,
-        rr_depth: args.rr_depth,
+        max_depth: args
+            .max_depth
+            .or(preset.map(|p| p.max_depth))
+            .unwrap_or(DEFAULT_MAX_DEPTH),
+        rr_depth: preset.map_or(args.rr_depth, |p| p.rr_depth.min(args.rr_depth)),
         seed: args.seed,
+        clamp: args.clamp.or(preset.map(|p| p.clamp)).unwrap_or(0.0),
     };
     let target_spp = args
         .spp
+        .or(preset_spp.filter(|_| args.time.is_none()))
         .unwrap_or(if args.time.is_some() { u32::MAX } else { 64 });
     let budget = args.time.map(Duration::from_secs_f64);
 

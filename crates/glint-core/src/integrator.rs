@@ -26,6 +26,11 @@ pub struct TraceSettings {
     pub max_depth: u32,
     pub rr_depth: u32,
     pub seed: u32,
+    /// Firefly clamp: the indirect part of a pixel sample (all but the
+    /// emission seen directly) is scaled down so that its largest channel
+    /// is at most this. 0 = off (unbiased). Biased: it removes energy.
+    #[serde(default)]
+    pub clamp: f32,
 }
 
 pub const DEFAULT_MAX_DEPTH: u32 = 65;
@@ -38,6 +43,7 @@ impl Default for TraceSettings {
             max_depth: DEFAULT_MAX_DEPTH,
             rr_depth: DEFAULT_RR_DEPTH,
             seed: 0,
+            clamp: 0.0,
         }
     }
 }
@@ -68,6 +74,16 @@ pub fn trace_pixel(
     trace(scene, s, ray, &mut rng)
 }
 
+/// The firefly clamp: `c · min(1, clamp / max(c))`, off for `clamp ≤ 0`.
+pub fn clamp_sample(c: Vec3, clamp: f32) -> Vec3 {
+    let m = c.max_element();
+    if clamp > 0.0 && m > clamp {
+        c * (clamp / m)
+    } else {
+        c
+    }
+}
+
 /// Radiance arriving along −`ray.dir` at its origin.
 pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStream) -> Vec3 {
     let mut radiance = Vec3::ZERO;
@@ -76,6 +92,8 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
     // BRDF sampling; `None` for the camera ray (a delta: weight 1).
     let mut prev: Option<(Vec3, f32)> = None;
     let light_sampling = s.mis != MisMode::None;
+    // Emission seen directly is kept out of the firefly clamp.
+    let mut direct = Vec3::ZERO;
     for depth in 1..=s.max_depth {
         let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) else {
             break;
@@ -93,7 +111,11 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
                 }
                 _ => 1.0,
             };
-            radiance += throughput * mat.emission * w;
+            if depth == 1 {
+                direct = mat.emission;
+            } else {
+                radiance += throughput * mat.emission * w;
+            }
         }
         if depth == s.max_depth {
             break;
@@ -148,5 +170,5 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
             dir: bs.l,
         };
     }
-    radiance
+    direct + clamp_sample(radiance, s.clamp)
 }

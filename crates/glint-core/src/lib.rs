@@ -23,6 +23,7 @@ pub mod image_io;
 pub mod integrator;
 pub mod light;
 pub mod math;
+pub mod metrics;
 pub mod ray;
 pub mod rng;
 pub mod sampling;

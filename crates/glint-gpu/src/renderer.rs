@@ -169,6 +169,7 @@ impl<'a> GpuRenderer<'a> {
             ("MIS_MODE", f64::from(settings.mis.index())),
             ("MAX_DEPTH", f64::from(settings.max_depth)),
             ("RR_DEPTH", f64::from(settings.rr_depth)),
+            ("CLAMP", f64::from(settings.clamp)),
         ];
         let pipeline = ctx
             .device

@@ -1,0 +1,119 @@
+//! Error of an image against a reference: what `glint converge` records.
+
+/// Error metrics of an image against a reference (all pixels, all channels).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ErrorMetrics {
+    /// Root mean squared error.
+    pub rmse: f64,
+    /// Relative MSE, mean of (x − r)² / (r² + ε) with ε = [`RELMSE_EPSILON`].
+    pub relmse: f64,
+    /// Fraction of pixels whose error exceeds 10× the median pixel error.
+    pub firefly_fraction: f64,
+    /// 99.9th percentile of the per-pixel error (mean |x − r| over channels).
+    pub p999: f64,
+    /// (mean(x) − mean(r)) / mean(r): the relative bias of the image mean.
+    pub relative_bias: f64,
+}
+
+/// The usual small epsilon of relMSE (Rousselle et al. 2011 use 1e-2 on
+/// HDR images in [0, 1]-ish ranges: dark pixels do not dominate).
+pub const RELMSE_EPSILON: f64 = 1e-2;
+
+/// Value at quantile `q` in [0, 1] (nearest rank) of `v` (sorted in place).
+pub fn quantile(v: &mut [f64], q: f64) -> f64 {
+    if v.is_empty() {
+        return 0.0;
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    let k = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len()) - 1;
+    v[k]
+}
+
+pub fn compare(image: &[[f32; 3]], reference: &[[f32; 3]]) -> ErrorMetrics {
+    assert_eq!(
+        image.len(),
+        reference.len(),
+        "image and reference differ in size"
+    );
+    let n = image.len().max(1) as f64;
+    let (mut se, mut rel, mut sx, mut sr) = (0.0, 0.0, 0.0, 0.0);
+    let mut pixel_err = Vec::with_capacity(image.len());
+    for (x, r) in image.iter().zip(reference) {
+        let mut e = 0.0;
+        for c in 0..3 {
+            let (a, b) = (f64::from(x[c]), f64::from(r[c]));
+            let d = a - b;
+            se += d * d;
+            rel += d * d / (b * b + RELMSE_EPSILON);
+            sx += a;
+            sr += b;
+            e += d.abs() / 3.0;
+        }
+        pixel_err.push(e);
+    }
+    let median = quantile(&mut pixel_err, 0.5);
+    let fireflies = pixel_err
+        .iter()
+        .filter(|&&e| e > 10.0 * median && e > 0.0)
+        .count() as f64;
+    let p999 = quantile(&mut pixel_err, 0.999);
+    ErrorMetrics {
+        rmse: (se / (3.0 * n)).sqrt(),
+        relmse: rel / (3.0 * n),
+        firefly_fraction: fireflies / n,
+        p999,
+        relative_bias: if sr != 0.0 { (sx - sr) / sr } else { 0.0 },
+    }
+}
+
+/// Standard error of the relative bias estimate, from the per-pixel
+/// variance of the image's mean (the reference's own noise not included).
+pub fn relative_bias_stderr(variance_of_mean: &[[f32; 3]], reference: &[[f32; 3]]) -> f64 {
+    let var: f64 = variance_of_mean
+        .iter()
+        .flatten()
+        .map(|&v| f64::from(v))
+        .sum();
+    let sr: f64 = reference.iter().flatten().map(|&v| f64::from(v)).sum();
+    if sr != 0.0 { var.sqrt() / sr } else { 0.0 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn metrics_of_synthetic_images_with_known_answers() {
+        let reference = vec![[1.0f32, 1.0, 1.0]; 1000];
+        // Every pixel off by +0.1: RMSE 0.1, relMSE 0.01/1.01, bias +10%, no fireflies.
+        let shifted: Vec<[f32; 3]> = reference.iter().map(|p| p.map(|c| c + 0.1)).collect();
+        let m = compare(&shifted, &reference);
+        assert!((m.rmse - 0.1).abs() < 1e-6);
+        assert!((m.relmse - 0.01 / 1.01).abs() < 1e-6);
+        assert!((m.relative_bias - 0.1).abs() < 1e-6);
+        assert_eq!(m.firefly_fraction, 0.0);
+        // 2 fireflies of +100 among 998 pixels off by 0.01.
+        let mut ff: Vec<[f32; 3]> = reference.iter().map(|p| p.map(|c| c + 0.01)).collect();
+        ff[3] = [101.0; 3];
+        ff[500] = [101.0; 3];
+        let m = compare(&ff, &reference);
+        assert!(
+            (m.firefly_fraction - 0.002).abs() < 1e-9,
+            "{}",
+            m.firefly_fraction
+        );
+        assert!((m.p999 - 100.0).abs() < 1e-3, "{}", m.p999);
+        let expect_rmse = ((998.0 * 1e-4 + 2.0 * 1e4) / 1000.0f64).sqrt();
+        assert!((m.rmse - expect_rmse).abs() < 1e-4 * expect_rmse);
+        // An identical image has zero error of every kind.
+        assert_eq!(compare(&reference, &reference), ErrorMetrics::default());
+    }
+
+    #[test]
+    fn quantiles_by_nearest_rank() {
+        let mut v: Vec<f64> = (1..=1000).map(f64::from).collect();
+        assert_eq!(quantile(&mut v, 0.5), 500.0);
+        assert_eq!(quantile(&mut v, 0.999), 999.0);
+        assert_eq!(quantile(&mut v, 1.0), 1000.0);
+    }
+}

@@ -1,0 +1,390 @@
+//! `glint converge`: what each speed/accuracy choice costs in time and buys
+//! in error, measured against a reference on one scene.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use glint_core::brdf::MisMode;
+use glint_core::file::{LoadOptions, load_scene};
+use glint_core::film::Film;
+use glint_core::image_io::{read_exr, save_image};
+use glint_core::integrator::TraceSettings;
+use glint_core::metrics::{ErrorMetrics, compare, relative_bias_stderr};
+use glint_core::scene::Scene;
+use glint_gpu::device::AdapterChoice;
+use glint_gpu::{GpuContext, GpuRenderer, Specialization};
+
+use super::plot::{Series, error_plot};
+use super::preset::Preset;
+use super::render::Backend;
+
+#[derive(Args)]
+pub struct ConvergeArgs {
+    /// A built-in scene or a .toml/.gltf/.glb file.
+    #[arg(default_value = "mirrors")]
+    pub scene: String,
+    /// A reference image (linear EXR) instead of rendering and caching one.
+    #[arg(long)]
+    pub reference: Option<PathBuf>,
+    /// Samples per pixel of the reference glint renders (power heuristic,
+    /// unbiased depth), cached in the output folder.
+    #[arg(long, default_value_t = 8192)]
+    pub reference_spp: u32,
+    #[arg(long, default_value_t = 64)]
+    pub width: u32,
+    /// Default: from the width and the camera's aspect.
+    #[arg(long)]
+    pub height: Option<u32>,
+    /// MIS modes to sweep.
+    #[arg(long, value_delimiter = ',', default_value = "equal,balance,power")]
+    pub mis: Vec<MisMode>,
+    #[arg(long, value_delimiter = ',', value_enum, default_value = "cpu")]
+    pub backend: Vec<Backend>,
+    #[arg(long, value_delimiter = ',', default_value = "65")]
+    pub max_depth: Vec<u32>,
+    #[arg(long, value_delimiter = ',', default_value = "5")]
+    pub rr_depth: Vec<u32>,
+    /// Firefly clamps to sweep (0 = off).
+    #[arg(long, value_delimiter = ',', default_value = "0")]
+    pub clamp: Vec<f32>,
+    /// Presets to measure (each replaces the MIS/depth/clamp sweep for its row).
+    #[arg(long, value_delimiter = ',', value_enum)]
+    pub preset: Vec<Preset>,
+    /// The ladder of samples per pixel is 1, 2, 4, … up to this.
+    #[arg(long, default_value_t = 1024)]
+    pub spp_max: u32,
+    #[arg(long, default_value_t = 1)]
+    pub seed: u32,
+    /// Where the CSV, the table, the plot and the cached reference go.
+    #[arg(long, default_value = "converge")]
+    pub out_dir: PathBuf,
+}
+
+/// One configuration of the sweep.
+#[derive(Clone, Debug)]
+struct Config {
+    label: String,
+    backend: Backend,
+    settings: TraceSettings,
+    spp_max: u32,
+}
+
+/// One point of a configuration's convergence curve.
+#[derive(Clone, Debug)]
+struct Point {
+    spp: u32,
+    seconds: f64,
+    m: ErrorMetrics,
+    bias_stderr: f64,
+}
+
+fn backend_name(b: Backend) -> &'static str {
+    match b {
+        Backend::Cpu => "cpu",
+        Backend::Gpu => "gpu",
+    }
+}
+
+fn configs(args: &ConvergeArgs) -> Vec<Config> {
+    let mut out = Vec::new();
+    for &backend in &args.backend {
+        if !args.preset.is_empty() {
+            for &p in &args.preset {
+                let (settings, spp) = p.settings(args.seed);
+                out.push(Config {
+                    label: format!("{} preset {}", backend_name(backend), p.name()),
+                    backend,
+                    settings,
+                    spp_max: spp,
+                });
+            }
+            continue;
+        }
+        for &mis in &args.mis {
+            for &max_depth in &args.max_depth {
+                for &rr_depth in &args.rr_depth {
+                    for &clamp in &args.clamp {
+                        let mut label = format!("{} {}", backend_name(backend), mis.name());
+                        if args.max_depth.len() > 1 || max_depth != 65 {
+                            write!(label, " depth {max_depth}").ok();
+                        }
+                        if args.rr_depth.len() > 1 || rr_depth != 5 {
+                            write!(label, " rr {rr_depth}").ok();
+                        }
+                        if clamp > 0.0 {
+                            write!(label, " clamp {clamp}").ok();
+                        }
+                        let settings = TraceSettings {
+                            mis,
+                            max_depth,
+                            rr_depth,
+                            seed: args.seed,
+                            clamp,
+                        };
+                        out.push(Config {
+                            label,
+                            backend,
+                            settings,
+                            spp_max: args.spp_max,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// A reference image and the variance of its mean (zero when read from a file).
+fn reference(
+    args: &ConvergeArgs,
+    scene: &Scene,
+    name: &str,
+    w: u32,
+    h: u32,
+) -> Result<(Vec<[f32; 3]>, Vec<[f32; 3]>)> {
+    if let Some(p) = &args.reference {
+        let (rw, rh, px) = read_exr(p)?;
+        if (rw, rh) != (w, h) {
+            bail!(
+                "reference {} is {rw}×{rh}, the sweep renders {w}×{h}: pass --width {rw} --height {rh}",
+                p.display()
+            );
+        }
+        return Ok((px, vec![[0.0; 3]; (w * h) as usize]));
+    }
+    let stem = args.out_dir.join(format!(
+        "reference-{name}-{w}x{h}-{}spp",
+        args.reference_spp
+    ));
+    let (img, var) = (
+        stem.with_extension("exr"),
+        stem.with_extension("variance.exr"),
+    );
+    if img.exists() && var.exists() {
+        println!("using the cached reference {}", img.display());
+        return Ok((read_exr(&img)?.2, read_exr(&var)?.2));
+    }
+    println!(
+        "rendering a reference: {w}×{h}, {} spp, power heuristic, unbiased depth …",
+        args.reference_spp
+    );
+    let t0 = Instant::now();
+    let settings = TraceSettings {
+        seed: 0x5eed_0000 ^ args.seed,
+        ..Default::default()
+    };
+    let film = glint_core::film::render(scene, &settings, w, h, args.reference_spp);
+    println!(
+        "reference took {:.1} s; cached as {}",
+        t0.elapsed().as_secs_f64(),
+        img.display()
+    );
+    let (mean, v) = (film.mean(), film.variance_of_mean());
+    save_image(&img, w, h, &mean, 0.0)?;
+    save_image(&var, w, h, &v, 0.0)?;
+    Ok((mean, v))
+}
+
+fn is_ladder(spp: u32, max: u32) -> bool {
+    spp.is_power_of_two() || spp == max
+}
+
+fn point(film: &Film, reference: &[[f32; 3]], ref_var: &[[f32; 3]], seconds: f64) -> Point {
+    let m = compare(&film.mean(), reference);
+    let se = relative_bias_stderr(&film.variance_of_mean(), reference);
+    let se_ref = relative_bias_stderr(ref_var, reference);
+    Point {
+        spp: film.passes,
+        seconds,
+        m,
+        bias_stderr: (se * se + se_ref * se_ref).sqrt(),
+    }
+}
+
+fn run_config(
+    c: &Config,
+    scene: &Scene,
+    gpu: Option<&GpuContext>,
+    w: u32,
+    h: u32,
+    r: &[[f32; 3]],
+    rv: &[[f32; 3]],
+) -> Result<Vec<Point>> {
+    let mut points = Vec::new();
+    let mut seconds = 0.0;
+    match c.backend {
+        Backend::Cpu => {
+            let mut film = Film::new(w, h);
+            while film.passes < c.spp_max {
+                let t0 = Instant::now();
+                film.add_pass(scene, &c.settings);
+                seconds += t0.elapsed().as_secs_f64();
+                if is_ladder(film.passes, c.spp_max) {
+                    points.push(point(&film, r, rv, seconds));
+                }
+            }
+        }
+        Backend::Gpu => {
+            let ctx = gpu.context("no GPU context")?;
+            let mut g = GpuRenderer::new(ctx, scene, &c.settings, w, h, Specialization::Scene)?;
+            while g.passes < c.spp_max {
+                let t0 = Instant::now();
+                g.add_pass()?;
+                seconds += t0.elapsed().as_secs_f64();
+                if is_ladder(g.passes, c.spp_max) {
+                    points.push(point(&g.readback()?, r, rv, seconds));
+                }
+            }
+        }
+    }
+    Ok(points)
+}
+
+/// Time at which relMSE first reaches `target`, interpolated log-log
+/// between the ladder points around the crossing.
+fn time_to(points: &[Point], target: f64) -> Option<f64> {
+    let first = points.first()?;
+    if first.m.relmse <= target {
+        return Some(first.seconds);
+    }
+    for w in points.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        if b.m.relmse <= target && a.m.relmse > target && b.m.relmse > 0.0 {
+            let t = (target.ln() - a.m.relmse.ln()) / (b.m.relmse.ln() - a.m.relmse.ln());
+            return Some((a.seconds.ln() + t * (b.seconds.ln() - a.seconds.ln())).exp());
+        }
+    }
+    None
+}
+
+pub fn run(args: &ConvergeArgs) -> Result<()> {
+    if args.spp_max == 0 || args.reference_spp == 0 {
+        bail!("--spp-max and --reference-spp must be at least 1");
+    }
+    let scene = load_scene(&args.scene, &LoadOptions::default())
+        .with_context(|| format!("cannot load scene '{}'", args.scene))?;
+    let w = args.width;
+    let h = args
+        .height
+        .unwrap_or(((w as f32 / scene.camera.aspect).round() as u32).max(1));
+    if w == 0 || h == 0 || w > 4096 || h > 4096 {
+        bail!("{w}×{h} is out of range for a convergence study: use 1..=4096 (64 is typical)");
+    }
+    std::fs::create_dir_all(&args.out_dir)
+        .with_context(|| format!("cannot create {}", args.out_dir.display()))?;
+    let name: String = Path::new(&args.scene)
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| args.scene.clone());
+    let (reference, ref_var) = reference(args, &scene, &name, w, h)?;
+    let gpu = if args.backend.contains(&Backend::Gpu) {
+        let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
+        println!("adapter: {}", ctx.adapter_name);
+        Some(ctx)
+    } else {
+        None
+    };
+
+    let mut csv = String::from(
+        "scene,config,backend,mis,max_depth,rr_depth,clamp,spp,seconds,rmse,relmse,firefly_fraction,p999,relative_bias,bias_stderr\n",
+    );
+    let mut table = format!(
+        "| {name} ({w}×{h}) | time to relMSE 1e-2 | time to relMSE 1e-3 | relMSE at max spp | fireflies | bias (±1σ) | samples/s |\n| --- | --- | --- | --- | --- | --- | --- |\n"
+    );
+    let mut series = Vec::new();
+    for c in configs(args) {
+        let points = run_config(&c, &scene, gpu.as_ref(), w, h, &reference, &ref_var)?;
+        let last = points.last().context("no points")?;
+        for p in &points {
+            let s = &c.settings;
+            writeln!(
+                csv,
+                "{name},{},{},{},{},{},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+                c.label,
+                backend_name(c.backend),
+                s.mis.name(),
+                s.max_depth,
+                s.rr_depth,
+                s.clamp,
+                p.spp,
+                p.seconds,
+                p.m.rmse,
+                p.m.relmse,
+                p.m.firefly_fraction,
+                p.m.p999,
+                p.m.relative_bias,
+                p.bias_stderr
+            )
+            .ok();
+        }
+        let fmt_t = |t: Option<f64>| {
+            t.map_or(format!("not reached in {} spp", last.spp), |t| {
+                format!("{t:.2} s")
+            })
+        };
+        let biased = last.m.relative_bias.abs() > 4.0 * last.bias_stderr;
+        let sps = f64::from(w) * f64::from(h) * f64::from(last.spp) / last.seconds.max(1e-9);
+        writeln!(
+            table,
+            "| {} | {} | {} | {:.2e} | {:.2}% | {:+.2}% ± {:.2}%{} | {:.2e} |",
+            c.label,
+            fmt_t(time_to(&points, 1e-2)),
+            fmt_t(time_to(&points, 1e-3)),
+            last.m.relmse,
+            100.0 * last.m.firefly_fraction,
+            100.0 * last.m.relative_bias,
+            100.0 * last.bias_stderr,
+            if biased { " **biased**" } else { "" },
+            sps
+        )
+        .ok();
+        println!(
+            "{}: {} spp in {:.2} s, relMSE {:.3e}, bias {:+.3}% ± {:.3}%",
+            c.label,
+            last.spp,
+            last.seconds,
+            last.m.relmse,
+            100.0 * last.m.relative_bias,
+            100.0 * last.bias_stderr
+        );
+        series.push(Series {
+            label: c.label.clone(),
+            points_time: points.iter().map(|p| (p.seconds, p.m.relmse)).collect(),
+            points_spp: points
+                .iter()
+                .map(|p| (f64::from(p.spp), p.m.relmse))
+                .collect(),
+        });
+    }
+    writeln!(
+        table,
+        "\nReference: {}. relMSE uses ε = 1e-2; fireflies = pixels whose error exceeds 10× the median; bias = relative error of the image mean, **biased** where it exceeds 4σ.",
+        match &args.reference {
+            Some(p) => p.display().to_string(),
+            None => format!("glint, {} spp, power heuristic, unbiased depth", args.reference_spp),
+        }
+    )
+    .ok();
+    let csv_path = args.out_dir.join(format!("converge-{name}.csv"));
+    let md_path = args.out_dir.join(format!("converge-{name}.md"));
+    std::fs::write(&csv_path, csv)?;
+    std::fs::write(&md_path, &table)?;
+    let plot = args.out_dir.join(format!("converge-{name}"));
+    error_plot(
+        &format!("{name}: relMSE against time and samples ({w}×{h})"),
+        &series,
+        &plot,
+    )?;
+    println!("{table}");
+    println!(
+        "wrote {}, {}, {}",
+        csv_path.display(),
+        md_path.display(),
+        plot.with_extension("png").display()
+    );
+    Ok(())
+}
