@@ -110,3 +110,24 @@ fn is_finite3(v: vec3<f32>) -> bool {
     let inf = f32_inf();
     return abs(v.x) < inf && abs(v.y) < inf && abs(v.z) < inf;
 }
+
+// Kahan's compensated summation: (sum, compensation) after adding x. The
+// running compensation carries the low bits that sum + x rounds away, so a
+// per-pixel f32 sum keeps converging past 2^24 samples (a plain f32 sum of
+// samples near 1 stops changing at ~1.7e7 spp).
+//
+// lavapipe's compiler reassociates float arithmetic and folds the textbook
+// (t − sum) − y to 0 (measured: the compensation vanished). `opaque_zero`
+// must be 0 at run time but unknown to the compiler (e.g. width >> 31): the
+// xor hides that t = sum + y, so the compensation survives. Checked by
+// tests/gpu_parity.rs::f32_accumulation_stalls_and_kahan_does_not.
+struct Kahan {
+    sum: vec4<f32>,
+    c: vec4<f32>,
+}
+
+fn kahan_add(sum: vec4<f32>, c: vec4<f32>, x: vec4<f32>, opaque_zero: u32) -> Kahan {
+    let y = x - c;
+    let t = bitcast<vec4<f32>>(bitcast<vec4<u32>>(sum + y) ^ vec4<u32>(opaque_zero));
+    return Kahan(t, (t - sum) - y);
+}

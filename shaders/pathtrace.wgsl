@@ -121,6 +121,8 @@ fn pathtrace_pass(@builtin(global_invocation_id) gid: vec3<u32>) {
         c = vec3<f32>(0.0);
         dropped = 1.0;
     }
-    accum[pixel] = accum[pixel] + vec4<f32>(c, dropped);
+    let k = kahan_add(accum[pixel], accum_c[pixel], vec4<f32>(c, dropped), params.width >> 31u);
+    accum[pixel] = k.sum;
+    accum_c[pixel] = k.c;
     accum_sq[pixel] = accum_sq[pixel] + vec4<f32>(c * c, 0.0);
 }

@@ -21,4 +21,7 @@ override CLAMP: f32 = 0.0;
 @group(0) @binding(5) var<storage, read> lights: array<Light>;
 @group(0) @binding(6) var<storage, read_write> accum: array<vec4<f32>>;
 @group(0) @binding(7) var<storage, read_write> accum_sq: array<vec4<f32>>;
+// Kahan compensation of `accum` (Kahan 1965): an f32 running sum alone stops
+// growing once it is ~2^24 times the samples (~1e7 spp), see common.wgsl.
+@group(0) @binding(8) var<storage, read_write> accum_c: array<vec4<f32>>;
 

@@ -550,3 +550,51 @@ fn material_edit_resets_and_takes_effect() {
     );
     assert!(c > 0.0, "the wall turned red on the CPU too");
 }
+
+/// Where an f32 running sum fails, and that the Kahan-compensated sum the
+/// GPU accumulation uses does not: after n samples of value v (n from 1e6 to
+/// 6.7e7, the 1e6 … 1e8 spp of a long progressive render), how much of the
+/// next 2^16 samples the sum still absorbs.
+#[test]
+fn f32_accumulation_stalls_and_kahan_does_not() {
+    let ctx = ctx();
+    let ns = [1u32 << 20, 1 << 22, 1 << 23, 1 << 24, 1 << 25, 1 << 26];
+    let values = [0.1f32, 0.7, 1.3];
+    let input: Vec<[f32; 4]> = ns
+        .iter()
+        .flat_map(|&n| values.iter().map(move |&v| [v, n as f32, 0.0, 0.0]))
+        .collect();
+    let bytes = run_kernel(
+        &ctx,
+        &glint_gpu::shader::accumulate_demo_source(),
+        "accumulate_demo",
+        bytemuck::cast_slice(&input),
+        (input.len() * 16) as u64,
+        input.len() as u32,
+    )
+    .expect("accumulate kernel");
+    let out: &[[f32; 4]] = bytemuck::cast_slice(&bytes);
+    let mut plain_at_2e7 = 1.0f32;
+    for (x, o) in input.iter().zip(out) {
+        eprintln!(
+            "after {:>9} samples of {}: the next ones count {:.4} (f32), {:.6} (Kahan)",
+            x[1], x[0], o[0], o[1]
+        );
+        // Kahan keeps every sample to within f32 rounding of the total.
+        assert!(
+            (o[1] - 1.0).abs() < 1e-3,
+            "Kahan sum absorbs {} of new samples after {} samples",
+            o[1],
+            x[1]
+        );
+        if x[1] >= 1.6e7 {
+            plain_at_2e7 = plain_at_2e7.min((o[0] - 1.0).abs().max(0.0));
+        }
+    }
+    // Past ~2^24 samples a plain f32 sum is off by ≥ 10% on every new sample
+    // (or ignores it outright): the increment is about an ULP of the sum.
+    assert!(
+        plain_at_2e7 > 0.1,
+        "plain f32 sum unexpectedly accurate past 1.6e7 samples: {plain_at_2e7}"
+    );
+}

@@ -1,6 +1,7 @@
 //! The GPU path tracer: uploads a glint-core scene as it is, builds a
 //! pipeline specialised for it, and adds progressive passes (one sample per
-//! pixel each) to f32 accumulation buffers on the GPU.
+//! pixel each) to f32 accumulation buffers on the GPU, Kahan-compensated so
+//! that they keep converging past 2^24 samples per pixel.
 //!
 //! A pass is split into dispatches of whole rows, sized from the measured
 //! time per row so that no dispatch runs for more than [`DISPATCH_BUDGET`]
@@ -41,6 +42,7 @@ pub struct GpuRenderer<'a> {
     material_buf: wgpu::Buffer,
     accum: wgpu::Buffer,
     accum_sq: wgpu::Buffer,
+    accum_c: wgpu::Buffer,
     params: GpuParams,
     pub width: u32,
     pub height: u32,
@@ -136,6 +138,12 @@ impl<'a> GpuRenderer<'a> {
             usage: accum_usage,
             mapped_at_creation: false,
         });
+        let accum_c = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("accum_c"),
+            size: n_pix * 16,
+            usage: accum_usage,
+            mapped_at_creation: false,
+        });
         let params = GpuParams::new(
             &scene.camera,
             width,
@@ -194,6 +202,7 @@ impl<'a> GpuRenderer<'a> {
             &light_buf,
             &accum,
             &accum_sq,
+            &accum_c,
         ];
         let entries: Vec<wgpu::BindGroupEntry> = bufs
             .iter()
@@ -216,6 +225,7 @@ impl<'a> GpuRenderer<'a> {
             material_buf,
             accum,
             accum_sq,
+            accum_c,
             params,
             width,
             height,
@@ -237,6 +247,7 @@ impl<'a> GpuRenderer<'a> {
         let mut enc = self.ctx.device.create_command_encoder(&Default::default());
         enc.clear_buffer(&self.accum, 0, None);
         enc.clear_buffer(&self.accum_sq, 0, None);
+        enc.clear_buffer(&self.accum_c, 0, None);
         self.ctx.queue.submit([enc.finish()]);
         self.passes = 0;
     }

@@ -74,3 +74,14 @@ pub fn display_source() -> String {
         include_str!("../../../shaders/display.wgsl"),
     )])
 }
+
+/// Test kernel: plain against Kahan f32 accumulation (`accumulate_demo`).
+pub fn accumulate_demo_source() -> String {
+    compose(&[
+        PATHTRACE_FILES[0],
+        (
+            "accumulate_demo.wgsl",
+            include_str!("../../../shaders/accumulate_demo.wgsl"),
+        ),
+    ])
+}
