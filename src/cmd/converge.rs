@@ -12,7 +12,7 @@ use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::Film;
 use glint_core::image_io::{read_exr, save_image};
 use glint_core::integrator::TraceSettings;
-use glint_core::metrics::{ErrorMetrics, compare, relative_bias_stderr};
+use glint_core::metrics::{ErrorMetrics, compare, reference_noise, relative_bias_stderr};
 use glint_core::scene::Scene;
 use glint_gpu::device::AdapterChoice;
 use glint_gpu::{GpuContext, GpuRenderer, Specialization};
@@ -61,6 +61,9 @@ pub struct ConvergeArgs {
     /// Where the CSV, the table, the plot and the cached reference go.
     #[arg(long, default_value = "converge")]
     pub out_dir: PathBuf,
+    /// File stem of the CSV, table and plot (default: converge-SCENE).
+    #[arg(long)]
+    pub name: Option<String>,
 }
 
 /// One configuration of the sweep.
@@ -194,7 +197,12 @@ fn is_ladder(spp: u32, max: u32) -> bool {
 }
 
 fn point(film: &Film, reference: &[[f32; 3]], ref_var: &[[f32; 3]], seconds: f64) -> Point {
-    let m = compare(&film.mean(), reference);
+    let mut m = compare(&film.mean(), reference);
+    // Remove the reference's own noise from the squared errors (unbiased
+    // against the truth); floored at 1e-12 so that log plots stay finite.
+    let (rel_noise, mse_noise) = reference_noise(reference, ref_var);
+    m.relmse = (m.relmse - rel_noise).max(1e-12);
+    m.rmse = (m.rmse * m.rmse - mse_noise).max(1e-24).sqrt();
     let se = relative_bias_stderr(&film.variance_of_mean(), reference);
     let se_ref = relative_bias_stderr(ref_var, reference);
     Point {
@@ -321,19 +329,24 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
             )
             .ok();
         }
-        let fmt_t = |t: Option<f64>| {
-            t.map_or(format!("not reached in {} spp", last.spp), |t| {
-                format!("{t:.2} s")
-            })
-        };
         let biased = last.m.relative_bias.abs() > 4.0 * last.bias_stderr;
+        // Not reached: for an unbiased setting relMSE falls as 1/N, so the
+        // time scales as relMSE_last / target from the last point.
+        let fmt_t = |target: f64| match time_to(&points, target) {
+            Some(t) => format!("{t:.2} s"),
+            None if !biased => format!(
+                "≈ {:.1} s (extrapolated 1/N)",
+                last.seconds * last.m.relmse / target
+            ),
+            None => format!("never (biased; {:.1e} at {} spp)", last.m.relmse, last.spp),
+        };
         let sps = f64::from(w) * f64::from(h) * f64::from(last.spp) / last.seconds.max(1e-9);
         writeln!(
             table,
             "| {} | {} | {} | {:.2e} | {:.2}% | {:+.2}% ± {:.2}%{} | {:.2e} |",
             c.label,
-            fmt_t(time_to(&points, 1e-2)),
-            fmt_t(time_to(&points, 1e-3)),
+            fmt_t(1e-2),
+            fmt_t(1e-3),
             last.m.relmse,
             100.0 * last.m.firefly_fraction,
             100.0 * last.m.relative_bias,
@@ -362,18 +375,22 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
     }
     writeln!(
         table,
-        "\nReference: {}. relMSE uses ε = 1e-2; fireflies = pixels whose error exceeds 10× the median; bias = relative error of the image mean, **biased** where it exceeds 4σ.",
+        "\nReference: {}. relMSE uses ε = 1e-2, with the reference's own noise subtracted (unbiased against the truth); fireflies = pixels whose error exceeds 10× the median; bias = relative error of the image mean, **biased** where it exceeds 4σ.",
         match &args.reference {
             Some(p) => p.display().to_string(),
             None => format!("glint, {} spp, power heuristic, unbiased depth", args.reference_spp),
         }
     )
     .ok();
-    let csv_path = args.out_dir.join(format!("converge-{name}.csv"));
-    let md_path = args.out_dir.join(format!("converge-{name}.md"));
+    let stem = args
+        .name
+        .clone()
+        .unwrap_or_else(|| format!("converge-{name}"));
+    let csv_path = args.out_dir.join(format!("{stem}.csv"));
+    let md_path = args.out_dir.join(format!("{stem}.md"));
     std::fs::write(&csv_path, csv)?;
     std::fs::write(&md_path, &table)?;
-    let plot = args.out_dir.join(format!("converge-{name}"));
+    let plot = args.out_dir.join(&stem);
     error_plot(
         &format!("{name}: relMSE against time and samples ({w}×{h})"),
         &series,

@@ -54,6 +54,23 @@ fn open(
         Source::Dir(d) => Some(d.as_path()),
         Source::Builtin => None,
     };
+    for b in g.document.buffers() {
+        if let gltf::buffer::Source::Uri(uri) = b.source() {
+            if !uri.starts_with("data:") {
+                let found = base.map(|d| d.join(uri).exists()).unwrap_or(false);
+                if !found {
+                    let dir = base.map_or("(built-in)".to_string(), |d| d.display().to_string());
+                    return Err(gerr(
+                        path,
+                        format!(
+                            "buffer {} refers to '{uri}', which is not in {dir}",
+                            b.index()
+                        ),
+                    ));
+                }
+            }
+        }
+    }
     let buffers = gltf::import_buffers(&g.document, base, g.blob.clone()).map_err(|e| {
         gerr(
             path,

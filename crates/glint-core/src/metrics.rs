@@ -66,6 +66,23 @@ pub fn compare(image: &[[f32; 3]], reference: &[[f32; 3]]) -> ErrorMetrics {
     }
 }
 
+/// What a reference's own noise adds to [`ErrorMetrics::relmse`] and to
+/// the MSE: `E[(x − r)²] = E[(x − truth)²] + Var(r)` for an independent
+/// reference, so subtracting these gives unbiased estimates of the error
+/// against the truth. Returns (relMSE part, MSE part).
+pub fn reference_noise(reference: &[[f32; 3]], variance_of_mean: &[[f32; 3]]) -> (f64, f64) {
+    let n = (reference.len() * 3).max(1) as f64;
+    let (mut rel, mut mse) = (0.0, 0.0);
+    for (r, v) in reference.iter().zip(variance_of_mean) {
+        for c in 0..3 {
+            let b = f64::from(r[c]);
+            rel += f64::from(v[c]) / (b * b + RELMSE_EPSILON);
+            mse += f64::from(v[c]);
+        }
+    }
+    (rel / n, mse / n)
+}
+
 /// Standard error of the relative bias estimate, from the per-pixel
 /// variance of the image's mean (the reference's own noise not included).
 pub fn relative_bias_stderr(variance_of_mean: &[[f32; 3]], reference: &[[f32; 3]]) -> f64 {
