@@ -103,8 +103,12 @@ fn converge_writes_csv_table_and_plot() {
     );
     let png = image::open(dir.join("converge-cornell.png")).unwrap();
     assert!(png.width() > 1000 && png.height() > 400);
-    assert!(
-        dir.join("reference-cornell-16x12-64spp.exr").exists(),
-        "the reference is cached"
-    );
+    let cached = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .any(|e| {
+            let n = e.file_name().to_string_lossy().into_owned();
+            n.starts_with("reference-cornell-") && n.ends_with("-16x12-64spp.exr")
+        });
+    assert!(cached, "the reference is cached, keyed by the scene's hash");
 }

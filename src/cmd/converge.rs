@@ -159,8 +159,11 @@ fn reference(
         }
         return Ok((px, vec![[0.0; 3]; (w * h) as usize]));
     }
+    // The cache key includes a hash of the scene's source, so an edited
+    // scene never reuses a stale reference.
     let stem = args.out_dir.join(format!(
-        "reference-{name}-{w}x{h}-{}spp",
+        "reference-{name}-{:08x}-{w}x{h}-{}spp",
+        scene_hash(&args.scene),
         args.reference_spp
     ));
     let (img, var) = (
@@ -190,6 +193,17 @@ fn reference(
     save_image(&img, w, h, &mean, 0.0)?;
     save_image(&var, w, h, &v, 0.0)?;
     Ok((mean, v))
+}
+
+/// FNV-1a of the scene's source text (built-in) or file bytes.
+fn scene_hash(spec: &str) -> u32 {
+    let bytes: Vec<u8> = match glint_core::builtin::scene(spec) {
+        Some((_, text)) => text.as_bytes().to_vec(),
+        None => std::fs::read(spec).unwrap_or_default(),
+    };
+    bytes.iter().fold(0x811c_9dc5u32, |h, &b| {
+        (h ^ u32::from(b)).wrapping_mul(0x0100_0193)
+    })
 }
 
 fn is_ladder(spp: u32, max: u32) -> bool {

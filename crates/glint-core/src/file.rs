@@ -274,6 +274,13 @@ pub fn load_scene(spec: &str, opts: &LoadOptions) -> Result<Scene, SceneError> {
     }
 }
 
+/// Builds a scene from TOML text whose relative paths resolve in `source`
+/// (the import path the fuzzer drives with arbitrary bytes).
+pub fn scene_from_toml(text: &str, name: &str, source: &Source) -> Result<Scene, SceneError> {
+    let file = SceneFile::parse(text, name)?;
+    build_scene(&file, source, name)
+}
+
 /// Geometry and materials collected while building a scene.
 #[derive(Default)]
 pub(crate) struct Builder {

@@ -44,6 +44,25 @@ fn gerr(path: &str, e: impl std::fmt::Display) -> SceneError {
     }
 }
 
+/// Runs a glTF import with its panics turned into errors: gltf-json 1.4.1
+/// indexes out of bounds while validating a POSITION accessor index that
+/// does not exist (found by `fuzz/`, kept in `tests/bad-inputs/fuzz/`), and
+/// the crate's readers assume validated files. The default panic hook is
+/// silenced meanwhile so that no panic text reaches the user; loading runs
+/// before any render thread exists.
+fn guarded<T>(path: &str, f: impl FnOnce() -> Result<T, SceneError>) -> Result<T, SceneError> {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(f));
+    std::panic::set_hook(hook);
+    result.unwrap_or_else(|_| {
+        Err(gerr(
+            path,
+            "the glTF is invalid (an index refers to a missing accessor, buffer view or node); the Khronos glTF validator names it",
+        ))
+    })
+}
+
 fn open(
     bytes: &[u8],
     path: &str,
@@ -87,6 +106,15 @@ pub fn load_gltf(
     source: &Source,
     opts: &LoadOptions,
 ) -> Result<Scene, SceneError> {
+    guarded(path, || load_gltf_unguarded(bytes, path, source, opts))
+}
+
+fn load_gltf_unguarded(
+    bytes: &[u8],
+    path: &str,
+    source: &Source,
+    opts: &LoadOptions,
+) -> Result<Scene, SceneError> {
     let (doc, buffers) = open(bytes, path, source)?;
     let mut b = Builder::default();
     let camera = append_document(
@@ -112,9 +140,11 @@ pub(crate) fn append_gltf(
     override_mat: Option<u32>,
     b: &mut Builder,
 ) -> Result<(), SceneError> {
-    let (doc, buffers) = open(bytes, path, source)?;
-    append_document(&doc, &buffers, path, xf, override_mat, b, None, false)?;
-    Ok(())
+    guarded(path, || {
+        let (doc, buffers) = open(bytes, path, source)?;
+        append_document(&doc, &buffers, path, xf, override_mat, b, None, false)?;
+        Ok(())
+    })
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -154,7 +184,20 @@ fn append_document(
     let mut cameras: Vec<(String, Camera)> = Vec::new();
     let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, *xf)).collect();
     stack.reverse();
+    // The spec requires the node hierarchy to be disjoint trees: a node met
+    // twice is a cycle (or has two parents), which would never terminate.
+    let mut visited = vec![false; doc.nodes().len()];
     while let Some((node, parent)) = stack.pop() {
+        if std::mem::replace(&mut visited[node.index()], true) {
+            return Err(gerr(
+                path,
+                format!(
+                    "node {} ('{}') is reached twice: the node hierarchy has a cycle or a node with two parents",
+                    node.index(),
+                    node.name().unwrap_or("unnamed")
+                ),
+            ));
+        }
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         if !world.is_finite() {
             return Err(gerr(

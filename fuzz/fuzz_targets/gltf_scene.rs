@@ -1,0 +1,11 @@
+//! Arbitrary bytes through the glTF-to-scene conversion (JSON or GLB):
+//! errors are fine, panics are not.
+#![no_main]
+
+use glint_core::file::{LoadOptions, Source};
+use glint_core::gltf_import::load_gltf;
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let _ = load_gltf(data, "fuzz.gltf", &Source::Builtin, &LoadOptions::default());
+});
