@@ -213,7 +213,20 @@ fn gpu_buffer_over_the_adapter_limit_is_a_clear_error() {
 fn bad_arguments_are_refused_clearly() {
     let dir = out_dir();
     let png = dir.join("x.png");
-    let cases: [(&[&str], &str); 5] = [
+    let cases: [(&[&str], &str); 6] = [
+        (
+            &[
+                "render",
+                "cornell",
+                "--width",
+                "12000",
+                "--height",
+                "9000",
+                "--out",
+                png.to_str().unwrap(),
+            ],
+            "accumulation memory",
+        ),
         (
             &[
                 "render",

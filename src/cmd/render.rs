@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use glint_core::brdf::MisMode;
 use glint_core::file::{LoadOptions, load_scene};
-use glint_core::film::{Film, MAX_SIDE};
+use glint_core::film::{Film, MAX_FILM_BYTES, MAX_SIDE, film_bytes};
 use glint_core::image_io::save_image;
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
 use glint_gpu::device::AdapterChoice;
@@ -89,6 +89,14 @@ fn image_size(args: &RenderArgs, aspect: f32) -> Result<(u32, u32)> {
     };
     if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE {
         bail!("image size {w}×{h} is out of range: width and height must be in 1..={MAX_SIDE}");
+    }
+    let bytes = film_bytes(w, h);
+    if bytes > MAX_FILM_BYTES {
+        bail!(
+            "a {w}×{h} render needs {:.1} GiB of accumulation memory, over glint's limit of {} GiB: render fewer pixels",
+            bytes as f64 / f64::from(1u32 << 30),
+            MAX_FILM_BYTES >> 30
+        );
     }
     Ok((w, h))
 }

@@ -20,9 +20,18 @@ pub struct Film {
     pub dropped: u64,
 }
 
-/// Largest image side glint renders (the memory of a 16384² film is 6 GiB
-/// of f64 sums: beyond that, a typo is likelier than intent).
+/// Largest image side glint renders.
 pub const MAX_SIDE: u32 = 16384;
+
+/// Largest accumulation buffer glint allocates (sums and squared sums in
+/// f64: 48 bytes a pixel, so 4 GiB is about 9400² pixels). Checked before
+/// allocating, with a message giving the estimate.
+pub const MAX_FILM_BYTES: u64 = 4 << 30;
+
+/// Bytes of accumulation a `width × height` film needs.
+pub fn film_bytes(width: u32, height: u32) -> u64 {
+    u64::from(width) * u64::from(height) * 48
+}
 
 impl Film {
     pub fn new(width: u32, height: u32) -> Self {

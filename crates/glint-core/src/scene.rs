@@ -113,6 +113,14 @@ impl Scene {
                     field,
                 });
             }
+            if m.alpha > crate::brdf::ALPHA_MAX {
+                warnings.push(format!(
+                    "material '{name}': alpha {} is above the maximum {:e} and is treated as {:e} (a mirror at any resolution)",
+                    m.alpha,
+                    crate::brdf::ALPHA_MAX,
+                    crate::brdf::ALPHA_MAX
+                ));
+            }
         }
         let n_mat = materials.len() as u32;
         for s in &spheres {
