@@ -81,22 +81,5 @@ pub fn run_kernel(
     }
     enc.copy_buffer_to_buffer(&output_buf, 0, &staging, 0, output_size);
     ctx.queue.submit([enc.finish()]);
-    let slice = staging.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
-        let _ = tx.send(r);
-    });
-    device
-        .poll(wgpu::PollType::wait_indefinitely())
-        .map_err(|e| GpuError::Wgpu(e.to_string()))?;
-    rx.recv()
-        .map_err(|e| GpuError::Wgpu(e.to_string()))?
-        .map_err(|e| GpuError::Wgpu(e.to_string()))?;
-    let view = slice
-        .get_mapped_range()
-        .map_err(|e| GpuError::Wgpu(e.to_string()))?;
-    let out = view.to_vec();
-    drop(view);
-    staging.unmap();
-    Ok(out)
+    ctx.read_mapped(&staging)
 }

@@ -419,26 +419,13 @@ impl<'a> GpuRenderer<'a> {
             },
         );
         self.ctx.queue.submit([enc.finish()]);
-        let slice = staging.slice(..);
-        let (tx, rx) = std::sync::mpsc::channel();
-        slice.map_async(wgpu::MapMode::Read, move |r| {
-            let _ = tx.send(r);
-        });
-        self.wait()?;
-        rx.recv()
-            .map_err(|e| GpuError::Wgpu(e.to_string()))?
-            .map_err(|e| GpuError::Wgpu(e.to_string()))?;
-        let view = slice
-            .get_mapped_range()
-            .map_err(|e| GpuError::Wgpu(e.to_string()))?;
+        let view = self.ctx.read_mapped(&staging)?;
         let mut out = Vec::with_capacity((self.width * self.height * 4) as usize);
         for y in 0..self.height as usize {
             out.extend_from_slice(
                 &view[y * row as usize..y * row as usize + self.width as usize * 4],
             );
         }
-        drop(view);
-        staging.unmap();
         Ok(out)
     }
 
@@ -463,21 +450,8 @@ impl<'a> GpuRenderer<'a> {
             let mut enc = self.ctx.device.create_command_encoder(&Default::default());
             enc.copy_buffer_to_buffer(src, 0, &staging, 0, size);
             self.ctx.queue.submit([enc.finish()]);
-            let slice = staging.slice(..);
-            let (tx, rx) = std::sync::mpsc::channel();
-            slice.map_async(wgpu::MapMode::Read, move |r| {
-                let _ = tx.send(r);
-            });
-            self.wait()?;
-            rx.recv()
-                .map_err(|e| GpuError::Wgpu(e.to_string()))?
-                .map_err(|e| GpuError::Wgpu(e.to_string()))?;
-            let view = slice
-                .get_mapped_range()
-                .map_err(|e| GpuError::Wgpu(e.to_string()))?;
-            let data = bytemuck::cast_slice::<u8, [f32; 4]>(&view).to_vec();
-            drop(view);
-            staging.unmap();
+            let bytes = self.ctx.read_mapped(&staging)?;
+            let data = bytemuck::cast_slice::<u8, [f32; 4]>(&bytes).to_vec();
             Ok(data)
         };
         let sum = read(&self.accum)?;
