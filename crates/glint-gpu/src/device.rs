@@ -26,7 +26,10 @@ pub enum GpuError {
     Wgpu(String),
 }
 
-/// A device and queue, and the adapter they came from.
+/// A device and queue, and the adapter they came from. Cheap to clone (wgpu
+/// handles are reference-counted), so a renderer owns one; an application
+/// that already has a device (eframe) builds one with [`GpuContext::from_parts`].
+#[derive(Clone, Debug)]
 pub struct GpuContext {
     pub adapter: Adapter,
     pub device: Device,
@@ -138,6 +141,17 @@ impl GpuContext {
 }
 
 impl GpuContext {
+    /// Wraps a device created elsewhere; it must have compute-capable limits.
+    pub fn from_parts(adapter: Adapter, device: Device, queue: Queue) -> Self {
+        let adapter_name = adapter.get_info().name;
+        Self {
+            adapter,
+            device,
+            queue,
+            adapter_name,
+        }
+    }
+
     /// Maps a `MAP_READ` buffer after the submitted work completes and
     /// returns its bytes (the one readback path of glint-gpu).
     pub fn read_mapped(&self, staging: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {

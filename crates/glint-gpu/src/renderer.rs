@@ -34,8 +34,8 @@ pub enum Specialization {
     Generic,
 }
 
-pub struct GpuRenderer<'a> {
-    ctx: &'a GpuContext,
+pub struct GpuRenderer {
+    ctx: GpuContext,
     pipeline: wgpu::ComputePipeline,
     bind_group: wgpu::BindGroup,
     params_buf: wgpu::Buffer,
@@ -104,9 +104,9 @@ fn check_size(ctx: &GpuContext, name: &'static str, size: u64) -> Result<(), Gpu
     Ok(())
 }
 
-impl<'a> GpuRenderer<'a> {
+impl GpuRenderer {
     pub fn new(
-        ctx: &'a GpuContext,
+        ctx: &GpuContext,
         scene: &Scene,
         settings: &TraceSettings,
         width: u32,
@@ -218,7 +218,7 @@ impl<'a> GpuRenderer<'a> {
             entries: &entries,
         });
         let mut r = Self {
-            ctx,
+            ctx: ctx.clone(),
             pipeline,
             bind_group,
             params_buf,
