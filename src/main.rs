@@ -11,8 +11,9 @@ use clap::{Parser, Subcommand};
     about = "A progressive path tracer for tweaking Cook–Torrance materials"
 )]
 struct Cli {
+    /// Without a command, glint opens the viewer on the built-in `mirrors` scene.
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
 }
 
 #[derive(Subcommand)]
@@ -23,6 +24,30 @@ enum Command {
     Render(cmd::render::RenderArgs),
     /// Measure error against time and spp for a sweep of settings.
     Converge(cmd::converge::ConvergeArgs),
+    /// Open the material inspector on a scene.
+    View(ViewArgs),
+}
+
+#[derive(clap::Args)]
+struct ViewArgs {
+    /// A built-in scene or a .toml/.gltf/.glb file.
+    #[arg(default_value = "mirrors")]
+    scene: String,
+    /// Render this many frames, then exit (smoke tests).
+    #[arg(long)]
+    frames: Option<u32>,
+    /// With --frames: save a screenshot of the window (PNG) before exiting.
+    #[arg(long, requires = "frames")]
+    screenshot: Option<std::path::PathBuf>,
+}
+
+fn view(args: ViewArgs) -> anyhow::Result<()> {
+    glint_app::run(glint_app::ViewerOptions {
+        scene: args.scene,
+        frames: args.frames,
+        screenshot: args.screenshot,
+    })
+    .map_err(anyhow::Error::msg)
 }
 
 fn main() {
@@ -34,9 +59,15 @@ fn main() {
     }
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Brdf(args) => cmd::brdf::run(&args),
-        Command::Render(args) => cmd::render::run(&args),
-        Command::Converge(args) => cmd::converge::run(&args),
+        None => view(ViewArgs {
+            scene: "mirrors".into(),
+            frames: None,
+            screenshot: None,
+        }),
+        Some(Command::View(args)) => view(args),
+        Some(Command::Brdf(args)) => cmd::brdf::run(&args),
+        Some(Command::Render(args)) => cmd::render::run(&args),
+        Some(Command::Converge(args)) => cmd::converge::run(&args),
     };
     if let Err(e) = result {
         eprintln!("error: {e:#}");

@@ -106,3 +106,24 @@ pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<[f32; 3]>), ImageError> {
     let (_, px) = image.layer_data.channel_data.pixels;
     Ok((size.width() as u32, size.height() as u32, px))
 }
+
+/// Writes 8-bit RGBA pixels (row 0 at the top) as a PNG, via a temporary
+/// file and a rename (screenshots of the inspector).
+pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), ImageError> {
+    let tmp = temp_path(path);
+    let werr = |message: String| ImageError::Write {
+        path: path.to_path_buf(),
+        message,
+    };
+    image::save_buffer_with_format(
+        &tmp,
+        rgba,
+        width,
+        height,
+        image::ColorType::Rgba8,
+        image::ImageFormat::Png,
+    )
+    .map_err(|e| werr(e.to_string()))?;
+    std::fs::rename(&tmp, path)
+        .map_err(|e| werr(format!("cannot move the finished file into place: {e}")))
+}

@@ -48,6 +48,10 @@ pub struct GpuRenderer {
     pub height: u32,
     pub passes: u32,
     rows_per_dispatch: u32,
+    /// First row of the pass in progress (0 between passes).
+    row_cursor: u32,
+    /// Measured seconds per row of the last dispatch.
+    row_seconds: f64,
     /// Longest dispatch so far.
     pub max_dispatch: Duration,
     display: Option<Display>,
@@ -231,6 +235,8 @@ impl GpuRenderer {
             height,
             passes: 0,
             rows_per_dispatch: 8,
+            row_cursor: 0,
+            row_seconds: 0.0,
             max_dispatch: Duration::ZERO,
             display: None,
         };
@@ -250,6 +256,7 @@ impl GpuRenderer {
         enc.clear_buffer(&self.accum_c, 0, None);
         self.ctx.queue.submit([enc.finish()]);
         self.passes = 0;
+        self.row_cursor = 0;
     }
 
     /// Updates one material (the material buffer only: no BVH or pipeline
@@ -264,35 +271,36 @@ impl GpuRenderer {
         self.reset();
     }
 
+    /// Dispatches rows of the current pass until `budget` is spent (at least
+    /// one dispatch) — how the inspector keeps its frame rate on slow
+    /// adapters. Returns true when this call completed a pass.
+    pub fn advance(&mut self, budget: Duration) -> Result<bool, GpuError> {
+        let t0 = Instant::now();
+        loop {
+            // Rows that fit the remaining budget (multiples of 8, at least 8).
+            let left = budget.saturating_sub(t0.elapsed()).as_secs_f64();
+            let fit = ((left / self.row_seconds.max(1e-9)).min(f64::from(u32::MAX)) as u32 / 8 * 8)
+                .max(8);
+            let rows = self
+                .rows_per_dispatch
+                .min(fit)
+                .min(self.height - self.row_cursor);
+            self.dispatch_rows(self.row_cursor, rows)?;
+            self.row_cursor += rows;
+            if self.row_cursor >= self.height {
+                self.row_cursor = 0;
+                self.passes += 1;
+                return Ok(true);
+            }
+            if t0.elapsed() >= budget {
+                return Ok(false);
+            }
+        }
+    }
+
     /// Adds one sample per pixel, in dispatches of at most ~100 ms each.
     pub fn add_pass(&mut self) -> Result<(), GpuError> {
-        let mut row = 0;
-        while row < self.height {
-            let rows = self.rows_per_dispatch.min(self.height - row);
-            self.params.pass_index = self.passes;
-            self.params.row_offset = row;
-            self.ctx
-                .queue
-                .write_buffer(&self.params_buf, 0, bytemuck::bytes_of(&self.params));
-            let mut enc = self.ctx.device.create_command_encoder(&Default::default());
-            {
-                let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor::default());
-                pass.set_pipeline(&self.pipeline);
-                pass.set_bind_group(0, &self.bind_group, &[]);
-                pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
-            }
-            let t0 = Instant::now();
-            self.ctx.queue.submit([enc.finish()]);
-            self.wait()?;
-            let dt = t0.elapsed();
-            self.max_dispatch = self.max_dispatch.max(dt);
-            // Next dispatch: as many rows (in multiples of 8) as fit the budget.
-            let per_row = dt.as_secs_f64() / f64::from(rows.div_ceil(8) * 8);
-            let fit = (DISPATCH_BUDGET.as_secs_f64() / per_row.max(1e-9)) as u32;
-            self.rows_per_dispatch = (fit / 8 * 8).clamp(8, self.height.div_ceil(8) * 8);
-            row += rows;
-        }
-        self.passes += 1;
+        while !self.advance(Duration::MAX)? {}
         Ok(())
     }
 
@@ -427,6 +435,32 @@ impl GpuRenderer {
             );
         }
         Ok(out)
+    }
+
+    fn dispatch_rows(&mut self, row: u32, rows: u32) -> Result<(), GpuError> {
+        self.params.pass_index = self.passes;
+        self.params.row_offset = row;
+        self.ctx
+            .queue
+            .write_buffer(&self.params_buf, 0, bytemuck::bytes_of(&self.params));
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor::default());
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
+        }
+        let t0 = Instant::now();
+        self.ctx.queue.submit([enc.finish()]);
+        self.wait()?;
+        let dt = t0.elapsed();
+        self.max_dispatch = self.max_dispatch.max(dt);
+        // Next dispatch: as many rows (in multiples of 8) as fit the budget.
+        let per_row = dt.as_secs_f64() / f64::from(rows.div_ceil(8) * 8);
+        self.row_seconds = per_row;
+        let fit = (DISPATCH_BUDGET.as_secs_f64() / per_row.max(1e-9)) as u32;
+        self.rows_per_dispatch = (fit / 8 * 8).clamp(8, self.height.div_ceil(8) * 8);
+        Ok(())
     }
 
     fn wait(&self) -> Result<(), GpuError> {
