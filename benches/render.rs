@@ -5,15 +5,30 @@
 //! GLINT_ADAPTER selects and is skipped, with a message, when none exists
 //! (benchmarks are not tests).
 
-use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use criterion::measurement::WallTime;
+use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::Film;
 use glint_core::integrator::TraceSettings;
+use glint_core::scene::Scene;
 use glint_gpu::device::AdapterChoice;
 use glint_gpu::{GpuContext, GpuRenderer, Specialization};
 
 const W: u32 = 64;
 const H: u32 = 64;
+
+/// One CPU pass (one sample per pixel) of `scene`.
+fn bench_cpu_pass(
+    g: &mut BenchmarkGroup<'_, WallTime>,
+    name: &str,
+    scene: &Scene,
+    s: &TraceSettings,
+) {
+    g.bench_function(format!("cpu/{name}"), |b| {
+        let mut film = Film::new(W, H);
+        b.iter(|| film.add_pass(scene, s));
+    });
+}
 
 fn passes(c: &mut Criterion) {
     let mut g = c.benchmark_group("pass_64x64");
@@ -22,10 +37,7 @@ fn passes(c: &mut Criterion) {
     for name in ["cornell", "mirrors"] {
         let scene = load_scene(name, &LoadOptions::default()).unwrap();
         let s = TraceSettings::default();
-        g.bench_function(format!("cpu/{name}"), |b| {
-            let mut film = Film::new(W, H);
-            b.iter(|| film.add_pass(&scene, &s));
-        });
+        bench_cpu_pass(&mut g, name, &scene, &s);
     }
     g.finish();
 }
@@ -44,10 +56,7 @@ fn backends(c: &mut Criterion) {
     for name in ["cornell", "mirrors"] {
         let scene = load_scene(name, &LoadOptions::default()).unwrap();
         let s = TraceSettings::default();
-        g.bench_function(format!("cpu/{name}"), |b| {
-            let mut film = Film::new(W, H);
-            b.iter(|| film.add_pass(&scene, &s));
-        });
+        bench_cpu_pass(&mut g, name, &scene, &s);
         let mut r = GpuRenderer::new(&ctx, &scene, &s, W, H, Specialization::Scene).unwrap();
         g.bench_function(format!("gpu/{name} ({})", ctx.adapter_name), |b| {
             b.iter(|| r.add_pass().unwrap())

@@ -245,13 +245,7 @@ impl Inspector {
         }
         ui.separator();
         let mut mis = self.settings.mis;
-        egui::ComboBox::from_label("MIS")
-            .selected_text(mis.name())
-            .show_ui(ui, |ui| {
-                for mode in MisMode::ALL {
-                    ui.selectable_value(&mut mis, mode, mode.name());
-                }
-            });
+        mis_combo(ui, "MIS", &mut mis);
         let mut depth = self.settings.max_depth;
         ui.add(egui::Slider::new(&mut depth, 1..=65).text("max depth"));
         if mis != self.settings.mis || depth != self.settings.max_depth {
@@ -263,13 +257,7 @@ impl Inspector {
         ui.checkbox(&mut split, "A/B split view");
         if split {
             let mut mis_b = self.mis_b;
-            egui::ComboBox::from_label("right half MIS")
-                .selected_text(mis_b.name())
-                .show_ui(ui, |ui| {
-                    for mode in MisMode::ALL {
-                        ui.selectable_value(&mut mis_b, mode, mode.name());
-                    }
-                });
+            mis_combo(ui, "right half MIS", &mut mis_b);
             if mis_b != self.mis_b || self.renderer_b.is_none() {
                 self.mis_b = mis_b;
                 let s = TraceSettings {
@@ -348,6 +336,16 @@ impl Inspector {
                 ));
             });
     }
+}
+
+fn mis_combo(ui: &mut egui::Ui, label: &str, mis: &mut MisMode) {
+    egui::ComboBox::from_label(label)
+        .selected_text(mis.name())
+        .show_ui(ui, |ui| {
+            for mode in MisMode::ALL {
+                ui.selectable_value(mis, mode, mode.name());
+            }
+        });
 }
 
 fn color_strength(ui: &mut egui::Ui, label: &str, c: &mut Vec3) {

@@ -22,26 +22,33 @@ pub struct Camera {
 impl Camera {
     /// A camera at `position` looking at `target`, with `up` orthogonalised.
     pub fn look_at(position: Vec3, target: Vec3, up: Vec3, yfov: f32, aspect: f32) -> Option<Self> {
-        let forward = (target - position).try_normalize()?;
-        let right = forward.cross(up).try_normalize()?;
-        let up = right.cross(forward);
-        Some(Self {
-            position,
-            forward,
-            up,
-            right,
-            yfov,
-            aspect,
-        })
+        Self::from_axes(position, target - position, up, yfov, aspect)
     }
 
     /// The camera of a glTF node with world matrix `m`: local −Z forward,
     /// +Y up, +X right.
     pub fn from_world_matrix(m: &Mat4, yfov: f32, aspect: f32) -> Option<Self> {
         let position = m.transform_point3(Vec3::ZERO);
-        let forward = m.transform_vector3(-Vec3::Z).try_normalize()?;
-        let up0 = m.transform_vector3(Vec3::Y);
-        let right = forward.cross(up0).try_normalize()?;
+        Self::from_axes(
+            position,
+            m.transform_vector3(-Vec3::Z),
+            m.transform_vector3(Vec3::Y),
+            yfov,
+            aspect,
+        )
+    }
+
+    /// An orthonormal right-handed frame from a view direction and an up
+    /// hint (`None` when they are degenerate or parallel).
+    fn from_axes(
+        position: Vec3,
+        forward: Vec3,
+        up_hint: Vec3,
+        yfov: f32,
+        aspect: f32,
+    ) -> Option<Self> {
+        let forward = forward.try_normalize()?;
+        let right = forward.cross(up_hint).try_normalize()?;
         let up = right.cross(forward);
         Some(Self {
             position,
