@@ -470,3 +470,85 @@ impl eframe::App for Inspector {
         ctx.request_repaint();
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The real inspector in egui_kittest's headless harness, on the
+    //! software adapter: passes accumulate, an edit resets the accumulation
+    //! which then grows again, the MIS switch and the split view rebuild
+    //! renderers, and the reset button works through the UI.
+
+    use super::*;
+    use egui_kittest::Harness;
+    use egui_kittest::kittest::Queryable;
+
+    fn harness() -> Harness<'static, Inspector> {
+        let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+        if let egui_wgpu::WgpuSetup::CreateNew(s) = &mut setup {
+            s.device_descriptor = Arc::new(|adapter: &wgpu::Adapter| wgpu::DeviceDescriptor {
+                label: Some("glint kittest"),
+                required_limits: adapter.limits(),
+                ..Default::default()
+            });
+        }
+        let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
+        Harness::builder()
+            .with_size(egui::vec2(1200.0, 760.0))
+            .wgpu_setup(setup)
+            .build_eframe(move |cc| {
+                Inspector::new(cc, scene, "mirrors".into(), ViewerOptions::default())
+                    .expect("inspector")
+            })
+    }
+
+    fn run_until_passes(h: &mut Harness<'static, Inspector>, n: u32) {
+        for _ in 0..400 {
+            if h.state().renderer.passes >= n {
+                return;
+            }
+            h.step();
+        }
+        panic!("the accumulation did not reach {n} passes");
+    }
+
+    #[test]
+    fn edits_reset_the_accumulation_and_it_grows_again() {
+        let mut h = harness();
+        run_until_passes(&mut h, 2);
+        let metal = h.state().scene.material_index("metal").unwrap();
+        let before = h.state().scene.materials[metal];
+        {
+            let app = h.state_mut();
+            app.selected = metal;
+            let mut m = before;
+            m.alpha = 50.0;
+            app.set_material(m);
+            assert_eq!(
+                app.renderer.passes, 0,
+                "a material edit resets the accumulation"
+            );
+            assert_eq!(app.scene.materials[metal].alpha, 50.0);
+        }
+        run_until_passes(&mut h, 1);
+        // MIS switch: a new pipeline, accumulation from zero.
+        h.state_mut().settings.mis = MisMode::Equal;
+        h.state_mut().rebuild();
+        assert_eq!(h.state().renderer.passes, 0);
+        run_until_passes(&mut h, 1);
+        // The reset button, through the UI.
+        h.get_by_label("reset").click();
+        h.step();
+        assert!(
+            h.state().renderer.passes <= 1,
+            "reset did not restart the accumulation"
+        );
+        // Split view: the toggle creates the second renderer.
+        h.get_by_label("A/B split view").click();
+        h.step();
+        h.step();
+        assert!(
+            h.state().renderer_b.is_some(),
+            "split view did not start a second renderer"
+        );
+    }
+}
