@@ -158,23 +158,34 @@ impl Inspector {
             Err(e) => self.message = e.to_string(),
         }
         if self.renderer_b.is_some() {
-            let s = TraceSettings {
-                mis: self.mis_b,
-                ..self.settings
-            };
-            self.renderer_b = GpuRenderer::new(
-                &self.ctx,
-                &self.scene,
-                &s,
-                self.width,
-                self.height,
-                Specialization::Scene,
-            )
-            .ok();
+            self.renderer_b = self.renderer_for(self.mis_b);
         }
         // New renderers own new display textures.
         self.texture = None;
         self.texture_b = None;
+    }
+
+    /// The split view's second renderer: the current settings with another
+    /// MIS mode. A failure is shown in the panel and leaves no renderer.
+    fn renderer_for(&mut self, mis: MisMode) -> Option<GpuRenderer> {
+        let s = TraceSettings {
+            mis,
+            ..self.settings
+        };
+        match GpuRenderer::new(
+            &self.ctx,
+            &self.scene,
+            &s,
+            self.width,
+            self.height,
+            Specialization::Scene,
+        ) {
+            Ok(r) => Some(r),
+            Err(e) => {
+                self.message = e.to_string();
+                None
+            }
+        }
     }
 
     fn set_material(&mut self, m: Material) {
@@ -260,19 +271,7 @@ impl Inspector {
             mis_combo(ui, "right half MIS", &mut mis_b);
             if mis_b != self.mis_b || self.renderer_b.is_none() {
                 self.mis_b = mis_b;
-                let s = TraceSettings {
-                    mis: mis_b,
-                    ..self.settings
-                };
-                self.renderer_b = GpuRenderer::new(
-                    &self.ctx,
-                    &self.scene,
-                    &s,
-                    self.width,
-                    self.height,
-                    Specialization::Scene,
-                )
-                .ok();
+                self.renderer_b = self.renderer_for(mis_b);
                 self.renderer.reset();
                 self.texture_b = None;
             }
