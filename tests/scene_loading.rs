@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use glint_core::brdf::ALPHA_MAX;
 use glint_core::error::SceneError;
-use glint_core::file::{LoadOptions, SceneFile, load_scene};
+use glint_core::file::{LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml};
 use glint_core::glam::{Vec3, vec3};
 use glint_core::gltf_import::alpha_from_roughness;
 use glint_core::ray::Ray;
@@ -133,6 +133,66 @@ fn toml_scene_round_trips() {
         assert_eq!(file, again, "{name} does not round-trip:\n{saved}");
         assert_eq!(saved, again.to_toml());
     }
+}
+
+/// What the inspector saves — `base` plus the tweaked materials — loads
+/// back as the same geometry with the new materials, for a built-in base
+/// and for a file base given relative to the saved file; misuse is an error.
+#[test]
+fn tweaked_materials_saved_on_a_base_scene_load_back() {
+    let dir = temp_dir("tweaks");
+    let mut scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
+    let metal = scene.material_index("metal").unwrap();
+    let mut m = scene.materials[metal];
+    m.alpha = 123.0;
+    m.ks = vec3(0.2, 0.4, 0.6);
+    scene.set_material(metal, m).unwrap();
+
+    let saved = dir.join("tweak.toml");
+    save_scene_text(&saved, &tweaks_toml("mirrors", &scene)).unwrap();
+    let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(again.materials, scene.materials);
+    assert_eq!(again.material_names, scene.material_names);
+    assert_eq!(again.triangles.len(), scene.triangles.len());
+    assert_eq!(again.spheres.len(), scene.spheres.len());
+
+    // A file base, relative to the saving file: a tweak of the tweak.
+    let mut m2 = m;
+    m2.alpha = 7.0;
+    scene.set_material(metal, m2).unwrap();
+    let second = dir.join("tweak2.toml");
+    save_scene_text(&second, &tweaks_toml("tweak.toml", &scene)).unwrap();
+    let again = load_scene(second.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(again.materials[metal].alpha, 7.0);
+
+    let err = |text: &str, name: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        load_scene(p.to_str().unwrap(), &LoadOptions::default())
+            .unwrap_err()
+            .to_string()
+    };
+    let e = err(
+        "base = \"mirrors\"\n[materials.nosuch]\nalpha = 2\n",
+        "unknown.toml",
+    );
+    assert!(e.contains("'nosuch' is not in the base scene"), "{e}");
+    let e = err("base = \"cycle.toml\"\n", "cycle.toml");
+    assert!(e.contains("nest deeper"), "{e}");
+    let e = err(
+        "base = \"mirrors\"\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"metal\"\n",
+        "geometry.toml",
+    );
+    assert!(e.contains("takes its geometry from the base"), "{e}");
+    let e = err(
+        "base = \"mirrors\"\n[materials.metal]\nalpha = nan\n",
+        "nan.toml",
+    );
+    assert!(e.contains("alpha must be finite"), "{e}");
+    // A failed save leaves no temporary file and nothing at the target.
+    let bad = dir.join("no-such-dir").join("x.toml");
+    assert!(save_scene_text(&bad, "x").is_err());
+    assert!(!bad.exists());
 }
 
 #[test]

@@ -47,6 +47,12 @@ use crate::scene::{Scene, Sphere, Triangle};
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct SceneFile {
+    /// Another scene — a built-in name, or a file relative to this one —
+    /// whose geometry and camera this file reuses; `materials` then replace
+    /// that scene's materials of the same name, and `camera` its camera.
+    /// This is what the inspector saves: the tweak, not a copy of the meshes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base: Option<String>,
     pub camera: Option<CameraDesc>,
     #[serde(default)]
     pub materials: BTreeMap<String, MaterialDesc>,
@@ -229,8 +235,15 @@ pub struct LoadOptions {
     pub camera: Option<String>,
 }
 
+/// How deep `base` scenes may nest (a cycle of files ends here).
+pub const MAX_BASE_DEPTH: u32 = 8;
+
 /// Loads a built-in scene by name, or a `.toml`, `.gltf` or `.glb` file.
 pub fn load_scene(spec: &str, opts: &LoadOptions) -> Result<Scene, SceneError> {
+    load_scene_nested(spec, opts, 0)
+}
+
+fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene, SceneError> {
     if let Some((name, text)) = crate::builtin::scene(spec) {
         return if name.ends_with(".gltf") {
             crate::gltf_import::load_gltf(
@@ -241,7 +254,7 @@ pub fn load_scene(spec: &str, opts: &LoadOptions) -> Result<Scene, SceneError> {
             )
         } else {
             let file = SceneFile::parse(text, &format!("built-in {spec}"))?;
-            build_scene(&file, &Source::Builtin, &format!("built-in {spec}"))
+            build_scene(&file, &Source::Builtin, &format!("built-in {spec}"), depth)
         };
     }
     let path = Path::new(spec);
@@ -257,7 +270,7 @@ pub fn load_scene(spec: &str, opts: &LoadOptions) -> Result<Scene, SceneError> {
                 source,
             })?;
             let file = SceneFile::parse(&text, spec)?;
-            build_scene(&file, &Source::Dir(dir), spec)
+            build_scene(&file, &Source::Dir(dir), spec, depth)
         }
         Some("gltf") | Some("glb") => {
             let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
@@ -278,7 +291,91 @@ pub fn load_scene(spec: &str, opts: &LoadOptions) -> Result<Scene, SceneError> {
 /// (the import path the fuzzer drives with arbitrary bytes).
 pub fn scene_from_toml(text: &str, name: &str, source: &Source) -> Result<Scene, SceneError> {
     let file = SceneFile::parse(text, name)?;
-    build_scene(&file, source, name)
+    build_scene(&file, source, name, 0)
+}
+
+/// The TOML the inspector saves: `base` plus every material of `scene` as
+/// it is now. `base` is what [`load_scene`] accepts (a built-in name or a
+/// path; a relative path resolves against the saved file's directory).
+pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
+    let file = SceneFile {
+        base: Some(base.to_string()),
+        camera: None,
+        materials: scene
+            .material_names
+            .iter()
+            .zip(&scene.materials)
+            .map(|(n, m)| (n.clone(), MaterialDesc::from_material(m, false)))
+            .collect(),
+        spheres: Vec::new(),
+        quads: Vec::new(),
+        boxes: Vec::new(),
+        meshes: Vec::new(),
+    };
+    file.to_toml()
+}
+
+/// Writes a scene file through a temporary file and a rename, so a failed
+/// write never replaces a good file with a truncated one.
+pub fn save_scene_text(path: &Path, text: &str) -> Result<(), SceneError> {
+    crate::image_io::write_atomic(path, |tmp| {
+        std::fs::write(tmp, text).map_err(|e| e.to_string())
+    })
+    .map_err(|e| SceneError::Invalid(e.to_string()))
+}
+
+/// A scene with a `base`: the base scene loaded as it is, with this file's
+/// materials replacing the base's materials of the same name and its camera
+/// replacing the base's camera.
+fn build_on_base(
+    file: &SceneFile,
+    base: &str,
+    source: &Source,
+    path: &str,
+    depth: u32,
+) -> Result<Scene, SceneError> {
+    if !(file.spheres.is_empty()
+        && file.quads.is_empty()
+        && file.boxes.is_empty()
+        && file.meshes.is_empty())
+    {
+        return Err(SceneError::Invalid(format!(
+            "{path}: a scene with `base` takes its geometry from the base: remove its spheres, quads, boxes and meshes, or remove `base`"
+        )));
+    }
+    if depth >= MAX_BASE_DEPTH {
+        return Err(SceneError::Invalid(format!(
+            "{path}: `base` scenes nest deeper than {MAX_BASE_DEPTH} (is there a cycle?)"
+        )));
+    }
+    let spec = match source {
+        _ if crate::builtin::scene(base).is_some() => base.to_string(),
+        Source::Dir(dir) => dir.join(base).to_string_lossy().into_owned(),
+        Source::Builtin => {
+            return Err(SceneError::Invalid(format!(
+                "{path}: base '{base}' is not a built-in scene"
+            )));
+        }
+    };
+    let mut scene = load_scene_nested(&spec, &LoadOptions::default(), depth + 1)?;
+    for (name, desc) in &file.materials {
+        let index = scene.material_index(name).ok_or_else(|| {
+            SceneError::Invalid(format!(
+                "{path}: material '{name}' is not in the base scene '{base}' (it has: {})",
+                scene.material_names.join(", ")
+            ))
+        })?;
+        if desc.double_sided {
+            return Err(SceneError::Invalid(format!(
+                "{path}: material '{name}': double_sided belongs to the base scene's geometry and cannot be changed by an override"
+            )));
+        }
+        scene.set_material(index, desc.material())?;
+    }
+    if file.camera.is_some() {
+        scene.camera = camera_from(file.camera.as_ref(), path)?.unwrap_or(scene.camera);
+    }
+    Ok(scene)
 }
 
 /// Geometry and materials collected while building a scene.
@@ -321,7 +418,15 @@ impl Builder {
     }
 }
 
-fn build_scene(file: &SceneFile, source: &Source, path: &str) -> Result<Scene, SceneError> {
+fn build_scene(
+    file: &SceneFile,
+    source: &Source,
+    path: &str,
+    depth: u32,
+) -> Result<Scene, SceneError> {
+    if let Some(base) = &file.base {
+        return build_on_base(file, base, source, path, depth);
+    }
     let mut b = Builder::default();
     let mut ids = BTreeMap::new();
     for (name, m) in &file.materials {
@@ -413,19 +518,26 @@ fn build_scene(file: &SceneFile, source: &Source, path: &str) -> Result<Scene, S
             });
         }
     }
-    let camera = match &file.camera {
-        Some(c) => Some(
-            Camera::look_at(c.position.into(), c.look_at.into(), c.up.into(), c.yfov_deg.to_radians(), c.aspect)
-                .filter(|_| c.yfov_deg > 0.0 && c.yfov_deg < 180.0 && c.aspect > 0.0)
-                .ok_or_else(|| {
-                    SceneError::Invalid(format!(
-                        "{path}: camera needs position ≠ look_at, up not parallel to the view, 0 < yfov_deg < 180 and aspect > 0"
-                    ))
-                })?,
-        ),
-        None => None,
-    };
+    let camera = camera_from(file.camera.as_ref(), path)?;
     b.finish(camera)
+}
+
+fn camera_from(desc: Option<&CameraDesc>, path: &str) -> Result<Option<Camera>, SceneError> {
+    let Some(c) = desc else { return Ok(None) };
+    Camera::look_at(
+        c.position.into(),
+        c.look_at.into(),
+        c.up.into(),
+        c.yfov_deg.to_radians(),
+        c.aspect,
+    )
+    .filter(|_| c.yfov_deg > 0.0 && c.yfov_deg < 180.0 && c.aspect > 0.0)
+    .map(Some)
+    .ok_or_else(|| {
+        SceneError::Invalid(format!(
+            "{path}: camera needs position ≠ look_at, up not parallel to the view, 0 < yfov_deg < 180 and aspect > 0"
+        ))
+    })
 }
 
 /// Triangles of an OBJ file (tobj), transformed by `xf`; normals are used

@@ -42,6 +42,28 @@ fn temp_path(path: &Path) -> PathBuf {
     path.with_file_name(name)
 }
 
+/// Writes a file by letting `write` fill a temporary file next to `path`
+/// and renaming it into place: a failed or interrupted write leaves what was
+/// at `path` untouched (the temporary file is removed on failure).
+pub fn write_atomic(
+    path: &Path,
+    write: impl FnOnce(&Path) -> Result<(), String>,
+) -> Result<(), ImageError> {
+    let tmp = temp_path(path);
+    let werr = |message: String| ImageError::Write {
+        path: path.to_path_buf(),
+        message,
+    };
+    if let Err(e) = write(&tmp) {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(werr(e));
+    }
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        werr(format!("cannot move the finished file into place: {e}"))
+    })
+}
+
 /// Writes `pixels` (row 0 at the top) as EXR or PNG by extension.
 pub fn save_image(
     path: &Path,
@@ -54,40 +76,31 @@ pub fn save_image(
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
-    let tmp = temp_path(path);
-    let werr = |message: String| ImageError::Write {
-        path: path.to_path_buf(),
-        message,
-    };
     match ext.as_deref() {
-        Some("png") => {
+        Some("png") => write_atomic(path, |tmp| {
             let bytes = to_srgb8(pixels, exposure);
             image::save_buffer_with_format(
-                &tmp,
+                tmp,
                 &bytes,
                 width,
                 height,
                 image::ColorType::Rgb8,
                 image::ImageFormat::Png,
             )
-            .map_err(|e| werr(e.to_string()))?;
-        }
-        Some("exr") => {
+            .map_err(|e| e.to_string())
+        }),
+        Some("exr") => write_atomic(path, |tmp| {
             let w = width as usize;
-            exr::prelude::write_rgb_file(&tmp, w, height as usize, |x, y| {
+            exr::prelude::write_rgb_file(tmp, w, height as usize, |x, y| {
                 let p = pixels[y * w + x];
                 (p[0], p[1], p[2])
             })
-            .map_err(|e| werr(e.to_string()))?;
-        }
-        _ => {
-            return Err(ImageError::Extension {
-                path: path.to_path_buf(),
-            });
-        }
+            .map_err(|e| e.to_string())
+        }),
+        _ => Err(ImageError::Extension {
+            path: path.to_path_buf(),
+        }),
     }
-    std::fs::rename(&tmp, path)
-        .map_err(|e| werr(format!("cannot move the finished file into place: {e}")))
 }
 
 /// Reads an RGB(A) EXR as linear f32 pixels, row 0 at the top.
@@ -110,20 +123,15 @@ pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<[f32; 3]>), ImageError> {
 /// Writes 8-bit RGBA pixels (row 0 at the top) as a PNG, via a temporary
 /// file and a rename (screenshots of the inspector).
 pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), ImageError> {
-    let tmp = temp_path(path);
-    let werr = |message: String| ImageError::Write {
-        path: path.to_path_buf(),
-        message,
-    };
-    image::save_buffer_with_format(
-        &tmp,
-        rgba,
-        width,
-        height,
-        image::ColorType::Rgba8,
-        image::ImageFormat::Png,
-    )
-    .map_err(|e| werr(e.to_string()))?;
-    std::fs::rename(&tmp, path)
-        .map_err(|e| werr(format!("cannot move the finished file into place: {e}")))
+    write_atomic(path, |tmp| {
+        image::save_buffer_with_format(
+            tmp,
+            rgba,
+            width,
+            height,
+            image::ColorType::Rgba8,
+            image::ImageFormat::Png,
+        )
+        .map_err(|e| e.to_string())
+    })
 }
