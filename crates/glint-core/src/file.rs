@@ -197,7 +197,7 @@ impl SceneFile {
     }
 
     pub fn to_toml(&self) -> String {
-        toml::to_string_pretty(self).expect("a SceneFile always serialises")
+        toml::to_string(self).expect("a SceneFile always serialises")
     }
 }
 
