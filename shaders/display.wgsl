@@ -1,5 +1,5 @@
 // Tonemapping of the accumulation buffer into the Rgba8Unorm texture the
-// inspector shows, on the GPU (no readback): mean = sum / passes, scaled by
+// inspector shows, on the GPU (no readback): mean = sum / samples, scaled by
 // 2^exposure, clipped to 1 and encoded with the sRGB transfer function
 // (IEC 61966-2-1), as glint-core::image_io::to_srgb8 does for PNGs.
 
@@ -8,6 +8,10 @@ struct DisplayParams {
     height: u32,
     passes: u32,
     scale: f32,
+    row_cursor: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 @group(0) @binding(0) var<uniform> display: DisplayParams;
@@ -26,8 +30,13 @@ fn tonemap(@builtin(global_invocation_id) gid: vec3<u32>) {
     if (gid.x >= display.width || gid.y >= display.height) {
         return;
     }
+    let in_pass = gid.y < display.row_cursor;
+    if (display.passes == 0u && !in_pass) {
+        return;
+    }
+    let samples = display.passes + select(0u, 1u, in_pass);
     let s = display_accum[gid.y * display.width + gid.x].xyz;
-    let c = s / f32(max(display.passes, 1u)) * display.scale;
+    let c = s / f32(samples) * display.scale;
     let rgb = vec3<f32>(linear_to_srgb(c.x), linear_to_srgb(c.y), linear_to_srgb(c.z));
     textureStore(display_out, vec2<i32>(gid.xy), vec4<f32>(rgb, 1.0));
 }

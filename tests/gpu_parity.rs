@@ -515,6 +515,71 @@ fn display_texture_matches_cpu_tonemapping() {
     );
 }
 
+/// Mid-pass, the rows the pass in progress has reached hold one sample more
+/// and are shown divided by it (no bright band sweeping down); during the
+/// first pass after a reset, rows not reached yet keep the previous image.
+#[test]
+fn display_mid_pass_divides_by_each_rows_samples() {
+    let ctx = ctx();
+    let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
+    let (w, h) = (40usize, 32usize);
+    let mut r = GpuRenderer::new(
+        &ctx,
+        &scene,
+        &TraceSettings::default(),
+        w as u32,
+        h as u32,
+        Specialization::Scene,
+    )
+    .unwrap();
+    for _ in 0..4 {
+        r.add_pass().unwrap();
+    }
+    // A zero budget makes exactly one dispatch of at least 8 rows.
+    assert!(!r.advance(std::time::Duration::ZERO).unwrap());
+    let reached = 8;
+    let expect = |film: &glint_core::film::Film, row_samples: &dyn Fn(usize) -> f64| {
+        let px: Vec<[f32; 3]> = film
+            .sum
+            .iter()
+            .enumerate()
+            .map(|(i, s)| s.map(|c| (c / row_samples(i / w)) as f32))
+            .collect();
+        glint_core::image_io::to_srgb8(&px, 0.0)
+    };
+    let worst = |rgba: &[u8], srgb: &[u8], rows: std::ops::Range<usize>| {
+        rows.flat_map(|y| (0..w).map(move |x| y * w + x))
+            .flat_map(|i| (0..3).map(move |c| (i, c)))
+            .map(|(i, c)| (i32::from(rgba[4 * i + c]) - i32::from(srgb[3 * i + c])).abs())
+            .max()
+            .unwrap()
+    };
+    r.update_display(0.0);
+    let old = r.read_display().unwrap();
+    let film = r.readback().unwrap();
+    let srgb = expect(&film, &|y| if y < reached { 5.0 } else { 4.0 });
+    assert!(
+        worst(&old, &srgb, 0..h) <= 1,
+        "mid-pass rows are not divided by their own sample count"
+    );
+
+    r.reset();
+    assert!(!r.advance(std::time::Duration::ZERO).unwrap());
+    r.update_display(0.0);
+    let new = r.read_display().unwrap();
+    let film = r.readback().unwrap();
+    let srgb = expect(&film, &|_| 1.0);
+    assert!(
+        worst(&new, &srgb, 0..reached) <= 1,
+        "the new pass's rows are not shown"
+    );
+    assert_eq!(
+        new[4 * reached * w..],
+        old[4 * reached * w..],
+        "rows the first pass has not reached must keep the previous image"
+    );
+}
+
 /// A material edit rewrites the material buffer only and resets the
 /// accumulation; the next passes render the edited material, as the CPU
 /// does with the same edit.

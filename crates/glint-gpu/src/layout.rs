@@ -72,3 +72,20 @@ impl GpuParams {
         }
     }
 }
+
+/// `DisplayParams` in `display.wgsl`: the tonemap of the accumulation.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct DisplayParams {
+    pub width: u32,
+    pub height: u32,
+    /// Completed passes.
+    pub passes: u32,
+    /// 2^exposure.
+    pub scale: f32,
+    /// Rows `0..row_cursor` already hold one sample of the pass in progress.
+    pub row_cursor: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
+}

@@ -20,7 +20,7 @@ use glint_core::scene::Scene;
 use wgpu::util::DeviceExt;
 
 use crate::device::{GpuContext, GpuError};
-use crate::layout::{BvhNode, GpuMaterial, GpuParams, Light, Sphere, Triangle};
+use crate::layout::{BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, Sphere, Triangle};
 use crate::shader::pathtrace_source;
 
 /// Longest a single dispatch should run.
@@ -63,16 +63,6 @@ struct Display {
     params: wgpu::Buffer,
     texture: wgpu::Texture,
     bind_group: wgpu::BindGroup,
-}
-
-/// `DisplayParams` in `display.wgsl`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, bytemuck::Pod, bytemuck::Zeroable)]
-pub struct DisplayParams {
-    pub width: u32,
-    pub height: u32,
-    pub passes: u32,
-    pub scale: f32,
 }
 
 fn storage<T: Pod + Default>(
@@ -306,7 +296,10 @@ impl GpuRenderer {
 
     /// Tonemaps the accumulation (mean × 2^exposure, sRGB) into an
     /// `Rgba8Unorm` texture on the GPU, without a CPU round trip, and returns
-    /// it. Display-only: the accumulation is untouched.
+    /// it. Display-only: the accumulation is untouched. Rows the pass in
+    /// progress has reached are divided by one more sample; during the first
+    /// pass after a reset, the rows it has not reached keep the previous
+    /// image, so an edit sweeps down over the old picture instead of black.
     pub fn update_display(&mut self, exposure: f32) -> &wgpu::Texture {
         if self.display.is_none() {
             self.display = Some(self.create_display());
@@ -317,6 +310,8 @@ impl GpuRenderer {
             height: self.height,
             passes: self.passes,
             scale: exposure.exp2(),
+            row_cursor: self.row_cursor,
+            ..Default::default()
         };
         self.ctx
             .queue

@@ -5,8 +5,8 @@
 
 use std::mem::{offset_of, size_of};
 
-use glint_gpu::layout::{BvhNode, GpuMaterial, GpuParams, Light, Sphere, Triangle};
-use glint_gpu::shader::pathtrace_source;
+use glint_gpu::layout::{BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, Sphere, Triangle};
+use glint_gpu::shader::{display_source, pathtrace_source};
 
 struct RustLayout {
     name: &'static str,
@@ -21,19 +21,22 @@ macro_rules! layout {
 }
 
 #[test]
-fn rust_structs_match_wgsl_reflection() {
-    let module =
-        naga::front::wgsl::parse_str(&pathtrace_source()).expect("the composed path tracer parses");
-    naga::valid::Validator::new(
-        naga::valid::ValidationFlags::all(),
-        naga::valid::Capabilities::all(),
-    )
-    .validate(&module)
-    .expect("the composed path tracer validates");
-    let mut layouter = naga::proc::Layouter::default();
-    layouter.update(module.to_ctx()).expect("layouts");
+fn display_params_match_wgsl_reflection() {
+    check(
+        &display_source(),
+        vec![layout!(
+            "DisplayParams",
+            DisplayParams,
+            [
+                width, height, passes, scale, row_cursor, _pad0, _pad1, _pad2
+            ]
+        )],
+    );
+}
 
-    let expected = [
+#[test]
+fn rust_structs_match_wgsl_reflection() {
+    let expected = vec![
         layout!(
             "Material",
             GpuMaterial,
@@ -79,6 +82,21 @@ fn rust_structs_match_wgsl_reflection() {
             ]
         ),
     ];
+    check(&pathtrace_source(), expected);
+}
+
+/// Parses and validates `source` and compares each Rust layout with naga's.
+fn check(source: &str, expected: Vec<RustLayout>) {
+    let module = naga::front::wgsl::parse_str(source).expect("the composed shader parses");
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .expect("the composed path tracer validates");
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).expect("layouts");
+
     for rust in expected {
         let (handle, ty) = module
             .types
