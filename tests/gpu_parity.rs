@@ -663,3 +663,27 @@ fn f32_accumulation_stalls_and_kahan_does_not() {
         "plain f32 sum unexpectedly accurate past 1.6e7 samples: {plain_at_2e7}"
     );
 }
+
+/// A device lost mid-render (here destroyed on purpose, as a driver reset
+/// would) makes the next pass and readback fail with an error that says so
+/// and how to go on — no panic, no hang, and the passes done are kept.
+#[test]
+fn device_lost_mid_render_is_an_error_not_a_panic() {
+    let ctx = ctx();
+    let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
+    let mut r = GpuRenderer::new(
+        &ctx,
+        &scene,
+        &TraceSettings::default(),
+        16,
+        16,
+        Specialization::Scene,
+    )
+    .unwrap();
+    r.add_pass().unwrap();
+    ctx.device.destroy();
+    let e = r.add_pass().unwrap_err().to_string();
+    assert!(e.contains("was lost") && e.contains("--backend cpu"), "{e}");
+    assert!(r.readback().unwrap_err().to_string().contains("was lost"));
+    assert_eq!(r.passes, 1);
+}

@@ -3,6 +3,8 @@
 //! GPU), or any other value as a case-insensitive part of the adapter's
 //! name. Unset, glint prefers hardware and falls back to software.
 
+use std::sync::{Arc, Mutex};
+
 use wgpu::{Adapter, Device, DeviceType, Queue};
 
 #[derive(Debug, thiserror::Error)]
@@ -22,6 +24,10 @@ pub enum GpuError {
         limit: u64,
         adapter: String,
     },
+    #[error(
+        "the GPU device on '{adapter}' was lost ({reason}): rendering stopped; restart glint (a driver reset or a removed GPU causes this), or use `--backend cpu`"
+    )]
+    DeviceLost { adapter: String, reason: String },
     #[error("GPU error: {0}")]
     Wgpu(String),
 }
@@ -35,6 +41,8 @@ pub struct GpuContext {
     pub device: Device,
     pub queue: Queue,
     pub adapter_name: String,
+    /// Set by wgpu's device-lost callback: why the device is gone.
+    lost: Arc<Mutex<Option<String>>>,
 }
 
 /// What `GLINT_ADAPTER` asks for.
@@ -131,30 +139,48 @@ impl GpuContext {
                 adapter: adapter_name.clone(),
                 message: e.to_string(),
             })?;
-        Ok(Self {
-            adapter,
-            device,
-            queue,
-            adapter_name,
-        })
+        Ok(Self::from_parts(adapter, device, queue))
     }
 }
 
 impl GpuContext {
     /// Wraps a device created elsewhere; it must have compute-capable limits.
+    /// Registers the device-lost callback that [`GpuContext::check_lost`]
+    /// reports.
     pub fn from_parts(adapter: Adapter, device: Device, queue: Queue) -> Self {
         let adapter_name = adapter.get_info().name;
+        let lost = Arc::new(Mutex::new(None));
+        let flag = Arc::clone(&lost);
+        device.set_device_lost_callback(move |reason, message| {
+            if let Ok(mut l) = flag.lock() {
+                *l = Some(format!("{reason:?}: {message}"));
+            }
+        });
         Self {
             adapter,
             device,
             queue,
             adapter_name,
+            lost,
+        }
+    }
+
+    /// An error once the device is lost: callers stop issuing GPU work.
+    pub fn check_lost(&self) -> Result<(), GpuError> {
+        let reason = self.lost.lock().ok().and_then(|l| l.clone());
+        match reason {
+            Some(reason) => Err(GpuError::DeviceLost {
+                adapter: self.adapter_name.clone(),
+                reason,
+            }),
+            None => Ok(()),
         }
     }
 
     /// Maps a `MAP_READ` buffer after the submitted work completes and
     /// returns its bytes (the one readback path of glint-gpu).
     pub fn read_mapped(&self, staging: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
+        self.check_lost()?;
         let slice = staging.slice(..);
         let (tx, rx) = std::sync::mpsc::channel();
         slice.map_async(wgpu::MapMode::Read, move |r| {

@@ -433,6 +433,7 @@ impl GpuRenderer {
     }
 
     fn dispatch_rows(&mut self, row: u32, rows: u32) -> Result<(), GpuError> {
+        self.ctx.check_lost()?;
         self.params.pass_index = self.passes;
         self.params.row_offset = row;
         self.ctx
@@ -459,10 +460,10 @@ impl GpuRenderer {
     }
 
     fn wait(&self) -> Result<(), GpuError> {
-        self.ctx
-            .device
-            .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| GpuError::Wgpu(e.to_string()))?;
+        let polled = self.ctx.device.poll(wgpu::PollType::wait_indefinitely());
+        // A device lost during the dispatch is reported as such.
+        self.ctx.check_lost()?;
+        polled.map_err(|e| GpuError::Wgpu(e.to_string()))?;
         Ok(())
     }
 
