@@ -39,6 +39,11 @@ struct ViewArgs {
     /// With --frames: save a screenshot of the window (PNG) before exiting.
     #[arg(long, requires = "frames")]
     screenshot: Option<std::path::PathBuf>,
+    /// With --frames: edit the selected material's alpha every frame for
+    /// the first half (as a slider drag does), then print the frame rate
+    /// while editing and the edit-to-screen times.
+    #[arg(long, requires = "frames")]
+    sweep_alpha: bool,
 }
 
 fn view(args: ViewArgs) -> anyhow::Result<()> {
@@ -46,6 +51,7 @@ fn view(args: ViewArgs) -> anyhow::Result<()> {
         scene: args.scene,
         frames: args.frames,
         screenshot: args.screenshot,
+        sweep_alpha: args.sweep_alpha,
     })
     .map_err(anyhow::Error::msg)
 }
@@ -63,6 +69,7 @@ fn main() {
             scene: "mirrors".into(),
             frames: None,
             screenshot: None,
+            sweep_alpha: false,
         }),
         Some(Command::View(args)) => view(args),
         Some(Command::Brdf(args)) => cmd::brdf::run(&args),

@@ -4,15 +4,18 @@
 //! app holds no renderer logic: it edits materials and settings and calls
 //! glint-gpu and glint-core.
 
-use std::path::PathBuf;
+mod plots;
+
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use eframe::egui;
-use glint_core::brdf::{ALPHA_MAX, Material, MisMode, eval_scattering};
-use glint_core::file::{LoadOptions, load_scene};
+use glint_core::brdf::{ALPHA_MAX, Material, MisMode};
+use glint_core::file::{LoadOptions, load_scene, save_scene_text, tweaks_toml};
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
+use glint_core::metrics::estimated_relmse;
 use glint_core::scene::Scene;
 use glint_gpu::{GpuContext, GpuRenderer, Specialization};
 
@@ -24,11 +27,18 @@ pub struct ViewerOptions {
     pub frames: Option<u32>,
     /// Save egui's screenshot of the last frame here.
     pub screenshot: Option<PathBuf>,
+    /// With `frames`: edit the selected material's alpha every frame for the
+    /// first half of the frames (as dragging its slider does), then leave it,
+    /// and print the frame rate while editing and the edit-to-screen times.
+    pub sweep_alpha: bool,
 }
 
 /// Time the GPU gets per UI frame: keeps the window responsive on the
 /// software adapter while a pass is split over several frames.
 const FRAME_BUDGET: Duration = Duration::from_millis(20);
+
+/// Rows of the inspector's render; the width follows the camera's aspect.
+const RENDER_HEIGHT: u32 = 360;
 
 /// Opens the inspector window. Errors are one line and say how to go on.
 pub fn run(opts: ViewerOptions) -> Result<(), String> {
@@ -43,7 +53,8 @@ pub fn run(opts: ViewerOptions) -> Result<(), String> {
     let mut native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1200.0, 760.0])
-            .with_title("glint"),
+            .with_title("glint")
+            .with_drag_and_drop(true),
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };
@@ -68,9 +79,55 @@ pub fn run(opts: ViewerOptions) -> Result<(), String> {
     .map_err(|e| format!("the viewer could not start: {e}"))
 }
 
+/// Edit-to-screen latencies, measured for `--sweep-alpha` and the status.
+#[derive(Default)]
+struct Latency {
+    /// The last edit not yet seen on screen, and whether the frame that
+    /// shows its first rows has been drawn.
+    edit: Option<Instant>,
+    rows_drawn: bool,
+    /// The last edit whose first complete pass has not been drawn yet.
+    pass_pending: Option<Instant>,
+    /// Edit → the frame after the one that drew its first rows began (that
+    /// frame has been painted), in ms.
+    first_rows_ms: Vec<f64>,
+    /// Edit → its first complete pass registered for display, in ms.
+    first_pass_ms: Vec<f64>,
+}
+
+/// The estimated relMSE of one renderer's accumulation against time since
+/// the last reset, read back at passes 1, 2, 3, 5, 8, … (cheap: a few
+/// readbacks per doubling).
+#[derive(Default)]
+struct NoiseTrace {
+    points: Vec<[f64; 2]>,
+    next_probe: u32,
+}
+
+impl NoiseTrace {
+    fn restart(&mut self) {
+        self.points.clear();
+        self.next_probe = 1;
+    }
+
+    /// Reads the film back when `r` has reached the next probe; returns
+    /// the samples the renderer has dropped as non-finite so far.
+    fn probe(&mut self, r: &GpuRenderer, seconds: f64) -> Option<u64> {
+        if r.passes < self.next_probe.max(1) {
+            return None;
+        }
+        self.next_probe = (r.passes + 1).max(r.passes * 3 / 2);
+        let film = r.readback().ok()?;
+        let e = estimated_relmse(&film.mean(), &film.variance_of_mean());
+        self.points.push([seconds, e]);
+        Some(film.dropped)
+    }
+}
+
 /// The inspector's state: the scene, the GPU renderers and the UI settings.
 pub struct Inspector {
     scene: Scene,
+    /// What the scene was loaded from: a built-in name or a path.
     scene_name: String,
     ctx: GpuContext,
     renderer: GpuRenderer,
@@ -93,6 +150,23 @@ pub struct Inspector {
     opts: ViewerOptions,
     message: String,
     started: Instant,
+    /// When the accumulation last restarted (the noise plot's zero).
+    restarted: Instant,
+    noise_a: NoiseTrace,
+    noise_b: NoiseTrace,
+    dropped: u64,
+    albedo: plots::AlbedoCurve,
+    latency: Latency,
+    /// Frames drawn while `--sweep-alpha` was editing, and when the first
+    /// and the last of them began.
+    sweep_frames: u32,
+    sweep_span: Option<(Instant, Instant)>,
+    image_path: String,
+    scene_path: String,
+    /// The device is gone: no more GPU work; the scene is kept and saved.
+    lost: bool,
+    /// Where the noise plot was drawn (masked in the snapshot test).
+    noise_plot_rect: egui::Rect,
 }
 
 impl Inspector {
@@ -107,8 +181,7 @@ impl Inspector {
             .as_ref()
             .ok_or("eframe started without wgpu")?;
         let ctx = GpuContext::from_parts(rs.adapter.clone(), rs.device.clone(), rs.queue.clone());
-        let height = 360;
-        let width = ((height as f32 * scene.camera.aspect).round() as u32).max(1);
+        let (width, height) = render_size(&scene);
         let settings = TraceSettings::default();
         let renderer = GpuRenderer::new(
             &ctx,
@@ -119,7 +192,8 @@ impl Inspector {
             Specialization::Scene,
         )
         .map_err(|e| e.to_string())?;
-        Ok(Self {
+        let selected = scene.material_index("metal").unwrap_or(0);
+        let mut app = Self {
             scene,
             scene_name,
             ctx,
@@ -132,7 +206,7 @@ impl Inspector {
             split: 0.5,
             exposure: 0.0,
             paused: false,
-            selected: 0,
+            selected,
             theta_in_deg: 45.0,
             width,
             height,
@@ -142,27 +216,52 @@ impl Inspector {
             opts,
             message: String::new(),
             started: Instant::now(),
-        })
+            restarted: Instant::now(),
+            noise_a: NoiseTrace::default(),
+            noise_b: NoiseTrace::default(),
+            dropped: 0,
+            albedo: plots::AlbedoCurve::default(),
+            latency: Latency::default(),
+            sweep_frames: 0,
+            sweep_span: None,
+            image_path: "glint.exr".into(),
+            scene_path: "glint-tweak.toml".into(),
+            lost: false,
+            noise_plot_rect: egui::Rect::NOTHING,
+        };
+        app.restarted();
+        Ok(app)
     }
 
+    /// The accumulation starts again (edit, MIS switch, reset, new scene).
+    fn restarted(&mut self) {
+        let now = Instant::now();
+        self.restarted = now;
+        self.noise_a.restart();
+        self.noise_b.restart();
+        self.latency.edit = Some(now);
+        self.latency.rows_drawn = false;
+        self.latency.pass_pending = Some(now);
+    }
+
+    /// New renderers for the current scene and settings.
     fn rebuild(&mut self) {
-        match GpuRenderer::new(
-            &self.ctx,
-            &self.scene,
-            &self.settings,
-            self.width,
-            self.height,
-            Specialization::Scene,
-        ) {
-            Ok(r) => self.renderer = r,
-            Err(e) => self.message = e.to_string(),
+        match self.renderer_for(self.settings.mis) {
+            Some(r) => self.install(r),
+            None => self.restarted(),
         }
+    }
+
+    /// Makes `r` the main renderer (and rebuilds the split view's).
+    fn install(&mut self, r: GpuRenderer) {
+        self.renderer = r;
         if self.renderer_b.is_some() {
             self.renderer_b = self.renderer_for(self.mis_b);
         }
         // New renderers own new display textures.
         self.texture = None;
         self.texture_b = None;
+        self.restarted();
     }
 
     /// The split view's second renderer: the current settings with another
@@ -195,9 +294,109 @@ impl Inspector {
                 if let Some(b) = &mut self.renderer_b {
                     b.set_material(self.selected, &m);
                 }
+                self.restarted();
             }
             Err(e) => self.message = e.to_string(),
         }
+    }
+
+    fn reset(&mut self) {
+        self.renderer.reset();
+        if let Some(b) = &mut self.renderer_b {
+            b.reset();
+        }
+        self.restarted();
+    }
+
+    /// Opens another scene; one that fails to load leaves the current one.
+    fn open(&mut self, path: &Path) {
+        let spec = path.to_string_lossy().into_owned();
+        match load_scene(&spec, &LoadOptions::default()) {
+            Ok(scene) => {
+                let (w, h) = render_size(&scene);
+                let old = (
+                    std::mem::replace(&mut self.scene, scene),
+                    std::mem::replace(&mut self.scene_name, spec.clone()),
+                    self.width,
+                    self.height,
+                );
+                (self.width, self.height) = (w, h);
+                match self.renderer_for(self.settings.mis) {
+                    Some(r) => {
+                        self.selected = 0;
+                        self.message = format!("opened {spec}");
+                        for w in &self.scene.warnings {
+                            self.message.push_str(&format!("\nwarning: {w}"));
+                        }
+                        self.install(r);
+                    }
+                    None => {
+                        (self.scene, self.scene_name, self.width, self.height) = old;
+                        self.message = format!(
+                            "cannot open {spec}: {} (kept the current scene)",
+                            self.message
+                        );
+                    }
+                }
+            }
+            Err(e) => self.message = format!("cannot open {spec}: {e} (kept the current scene)"),
+        }
+    }
+
+    /// What a saved tweak names as its base: a built-in name as it is, a
+    /// file by its absolute path (the saved file may live elsewhere).
+    fn base_spec(&self) -> String {
+        if glint_core::builtin::scene(&self.scene_name).is_some() {
+            return self.scene_name.clone();
+        }
+        std::fs::canonicalize(&self.scene_name)
+            .map(|p| p.to_string_lossy().into_owned())
+            .unwrap_or_else(|_| self.scene_name.clone())
+    }
+
+    fn save_scene(&mut self, path: &Path) -> Result<(), String> {
+        save_scene_text(path, &tweaks_toml(&self.base_spec(), &self.scene))
+            .map_err(|e| e.to_string())
+    }
+
+    fn save_image(&mut self) {
+        let path = PathBuf::from(&self.image_path);
+        let result = self
+            .renderer
+            .readback()
+            .map_err(|e| e.to_string())
+            .and_then(|film| {
+                glint_core::image_io::save_image(
+                    &path,
+                    film.width,
+                    film.height,
+                    &film.mean(),
+                    self.exposure,
+                )
+                .map_err(|e| e.to_string())
+            });
+        self.message = match result {
+            Ok(()) => format!(
+                "saved {} ({} spp, MIS {})",
+                path.display(),
+                self.renderer.passes,
+                self.settings.mis.name()
+            ),
+            Err(e) => format!("cannot save the image: {e}"),
+        };
+    }
+
+    /// Reports a lost device once and saves the tweaks next to the scene
+    /// path, so the work survives even if the window cannot go on.
+    fn on_device_lost(&mut self, e: String) {
+        self.lost = true;
+        let recovery = Path::new(&self.scene_path).with_file_name("glint-recovered.toml");
+        let saved = match self.save_scene(&recovery) {
+            Ok(()) => format!("your materials are saved in {}", recovery.display()),
+            Err(s) => format!("saving your materials failed too: {s}"),
+        };
+        self.message = format!("{e}; {saved}");
+        eprintln!("error: {}", self.message);
     }
 
     fn register(
@@ -230,10 +429,11 @@ impl Inspector {
 
     fn controls(&mut self, ui: &mut egui::Ui) {
         ui.heading(format!("glint — {}", self.scene_name));
+        ui.label("drop a .toml, .gltf or .glb here to open it");
         ui.separator();
         ui.label("Materials (click one, or click the image)");
         egui::ScrollArea::vertical()
-            .max_height(140.0)
+            .max_height(90.0)
             .show(ui, |ui| {
                 for i in 0..self.scene.materials.len() {
                     let name = self.scene.material_names[i].clone();
@@ -274,6 +474,7 @@ impl Inspector {
                 self.renderer_b = self.renderer_for(mis_b);
                 self.renderer.reset();
                 self.texture_b = None;
+                self.restarted();
             }
             ui.add(egui::Slider::new(&mut self.split, 0.0..=1.0).text("divider"));
         } else if self.renderer_b.is_some() {
@@ -284,57 +485,241 @@ impl Inspector {
         ui.horizontal(|ui| {
             ui.checkbox(&mut self.paused, "pause");
             if ui.button("reset").clicked() {
-                self.renderer.reset();
-                if let Some(b) = &mut self.renderer_b {
-                    b.reset();
-                }
+                self.reset();
             }
         });
         ui.separator();
+        ui.horizontal(|ui| {
+            ui.text_edit_singleline(&mut self.image_path);
+            if ui.button("save image").clicked() {
+                self.save_image();
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.text_edit_singleline(&mut self.scene_path);
+            if ui.button("save scene").clicked() {
+                let path = PathBuf::from(&self.scene_path);
+                self.message = match self.save_scene(&path) {
+                    Ok(()) => format!(
+                        "saved {0}: `glint render {0}` renders this tweak",
+                        path.display()
+                    ),
+                    Err(e) => format!("cannot save the scene: {e}"),
+                };
+            }
+        });
+        ui.separator();
+        self.status(ui);
+        ui.separator();
+        ui.add(egui::Slider::new(&mut self.theta_in_deg, 0.0..=89.0).text("incidence θ (°)"));
+        let m = self.scene.materials[self.selected];
+        plots::lobe(ui, &m, self.theta_in_deg.to_radians());
+        self.albedo.show(ui, &m);
+        let mut curves = vec![(
+            format!("A: {}", self.settings.mis.name()),
+            self.noise_a.points.as_slice(),
+        )];
+        if self.renderer_b.is_some() {
+            curves.push((
+                format!("B: {}", self.mis_b.name()),
+                self.noise_b.points.as_slice(),
+            ));
+        }
+        self.noise_plot_rect = plots::noise(ui, &curves);
+    }
+
+    fn status(&self, ui: &mut egui::Ui) {
         let sps = f64::from(self.width * self.height) / (self.ms_per_pass / 1e3).max(1e-9);
-        ui.label(format!(
-            "{} passes ({} spp) · {:.0} ms/pass · {:.2} M samples/s\n{}×{} on {}",
-            self.renderer.passes,
+        let mut text = format!(
+            "{} spp · {:.0} ms/pass · {:.2} M samples/s · {} dropped (NaN/Inf)\n{}×{} on {}",
             self.renderer.passes,
             self.ms_per_pass,
             sps / 1e6,
+            self.dropped,
             self.width,
             self.height,
             self.ctx.adapter_name
-        ));
+        );
+        if let (Some(r), Some(p)) = (
+            self.latency.first_rows_ms.last(),
+            self.latency.first_pass_ms.last(),
+        ) {
+            text.push_str(&format!(
+                "\nlast edit: first rows on screen {r:.0} ms, full pass {p:.0} ms"
+            ));
+        }
+        ui.label(text);
         if !self.message.is_empty() {
             ui.colored_label(egui::Color32::LIGHT_RED, &self.message);
         }
-        ui.separator();
-        ui.add(egui::Slider::new(&mut self.theta_in_deg, 0.0..=89.0).text("incidence θ (°)"));
-        self.lobe_plot(ui);
     }
 
-    /// f·cos in the plane of incidence for the selected material, as a
-    /// polar curve (x = f·cos·sin θ, y = f·cos·cos θ) — from glint-core.
-    fn lobe_plot(&self, ui: &mut egui::Ui) {
-        let m = self.scene.materials[self.selected];
-        let t = self.theta_in_deg.to_radians();
-        let v = Vec3::new(t.sin(), 0.0, t.cos());
-        let pts: Vec<[f64; 2]> = (0..=360)
-            .map(|i| {
-                let a = -std::f32::consts::FRAC_PI_2 + std::f32::consts::PI * i as f32 / 360.0;
-                let l = Vec3::new(a.sin(), 0.0, a.cos());
-                let f = eval_scattering(Vec3::Z, l, v, &m).element_sum() / 3.0;
-                let r = f64::from(f).min(1e3);
-                [r * f64::from(a.sin()), r * f64::from(a.cos())]
-            })
-            .collect();
-        egui_plot::Plot::new("lobe")
-            .height(200.0)
-            .data_aspect(1.0)
-            .show(ui, |p| {
-                p.line(egui_plot::Line::new(
-                    "f·cos",
-                    egui_plot::PlotPoints::from(pts),
-                ));
-            });
+    /// One frame of GPU work: passes within the frame budget, the noise
+    /// probes and the display textures.
+    fn render_frame(&mut self, frame: &eframe::Frame) {
+        if let Err(e) = self.ctx.check_lost() {
+            self.on_device_lost(e.to_string());
+            return;
+        }
+        if !self.paused {
+            let t0 = Instant::now();
+            match self.renderer.advance(FRAME_BUDGET) {
+                Ok(done) => {
+                    if done {
+                        self.ms_per_pass = self.last_pass.elapsed().as_secs_f64() * 1e3;
+                        self.last_pass = Instant::now();
+                        if let Some(t) = self.latency.pass_pending.take() {
+                            self.latency
+                                .first_pass_ms
+                                .push(t.elapsed().as_secs_f64() * 1e3);
+                        }
+                    }
+                }
+                Err(e) => self.message = e.to_string(),
+            }
+            if let Some(b) = &mut self.renderer_b {
+                if let Err(e) = b.advance(FRAME_BUDGET.saturating_sub(t0.elapsed())) {
+                    self.message = e.to_string();
+                }
+            }
+            let t = self.restarted.elapsed().as_secs_f64();
+            if let Some(d) = self.noise_a.probe(&self.renderer, t) {
+                self.dropped = d;
+            }
+            if let Some(b) = &self.renderer_b {
+                self.noise_b.probe(b, t);
+            }
+            if self.latency.edit.is_some() {
+                self.latency.rows_drawn = true;
+            }
+        }
+        if let Err(e) = self.ctx.check_lost() {
+            self.on_device_lost(e.to_string());
+            return;
+        }
+        Self::register(frame, &mut self.renderer, self.exposure, &mut self.texture);
+        if let Some(b) = &mut self.renderer_b {
+            Self::register(frame, b, self.exposure, &mut self.texture_b);
+        }
     }
+
+    /// `--sweep-alpha`: the edit a slider drag makes, once a frame.
+    fn sweep(&mut self) {
+        let Some(n) = self.opts.frames.filter(|_| self.opts.sweep_alpha) else {
+            return;
+        };
+        if self.frames < n / 2 {
+            let mut m = self.scene.materials[self.selected];
+            m.alpha = 10f32.powf(1.0 + 3.0 * (self.frames % 30) as f32 / 30.0);
+            self.set_material(m);
+            self.sweep_frames += 1;
+            let now = Instant::now();
+            self.sweep_span = Some((self.sweep_span.map_or(now, |s| s.0), now));
+        }
+    }
+
+    fn image(&mut self, ui: &mut egui::Ui) {
+        let avail = ui.available_size();
+        let aspect = self.width as f32 / self.height as f32;
+        let size = if avail.x / avail.y > aspect {
+            egui::vec2(avail.y * aspect, avail.y)
+        } else {
+            egui::vec2(avail.x, avail.x / aspect)
+        };
+        let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click());
+        if let Some(tid) = self.texture.filter(|_| !self.lost) {
+            let full = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+            match self.texture_b {
+                Some(bid) => {
+                    let x = rect.left() + rect.width() * self.split;
+                    let left = egui::Rect::from_min_max(rect.min, egui::pos2(x, rect.bottom()));
+                    let right = egui::Rect::from_min_max(egui::pos2(x, rect.top()), rect.max);
+                    let uv_l = egui::Rect::from_min_max(full.min, egui::pos2(self.split, 1.0));
+                    let uv_r = egui::Rect::from_min_max(egui::pos2(self.split, 0.0), full.max);
+                    ui.painter().image(tid, left, uv_l, egui::Color32::WHITE);
+                    ui.painter().image(bid, right, uv_r, egui::Color32::WHITE);
+                    ui.painter().vline(
+                        x,
+                        rect.y_range(),
+                        egui::Stroke::new(2.0, egui::Color32::YELLOW),
+                    );
+                }
+                None => {
+                    ui.painter().image(tid, rect, full, egui::Color32::WHITE);
+                }
+            }
+        }
+        if let Some(pos) = response
+            .interact_pointer_pos()
+            .filter(|_| response.clicked())
+        {
+            let u = (pos.x - rect.left()) / rect.width();
+            let v = (pos.y - rect.top()) / rect.height();
+            let ray = self.scene.camera.ray(u, v, aspect);
+            if let Some(hit) = self.scene.intersect(&ray, 0.0, f32::INFINITY) {
+                self.selected = self.scene.surface(&ray, &hit).material as usize;
+            }
+        }
+    }
+
+    /// `--frames N`: after N frames, print the figures and close (with a
+    /// screenshot when asked).
+    fn finish(&mut self, ctx: &egui::Context) {
+        let Some(n) = self.opts.frames.filter(|&n| self.frames == n) else {
+            return;
+        };
+        let secs = self.started.elapsed().as_secs_f64();
+        println!(
+            "frames={n} seconds={secs:.2} fps={:.1} passes={}",
+            f64::from(n) / secs,
+            self.renderer.passes
+        );
+        if self.opts.sweep_alpha {
+            let mut rows = self.latency.first_rows_ms.clone();
+            rows.sort_by(f64::total_cmp);
+            println!(
+                "editing: frames={} fps={:.1} edit_to_first_rows_ms_median={:.0} edit_to_full_pass_ms={}",
+                self.sweep_frames,
+                self.sweep_span.map_or(f64::NAN, |(a, b)| {
+                    f64::from(self.sweep_frames.saturating_sub(1)) / (b - a).as_secs_f64().max(1e-9)
+                }),
+                rows.get(rows.len() / 2).copied().unwrap_or(f64::NAN),
+                self.latency
+                    .first_pass_ms
+                    .last()
+                    .map_or("not reached".into(), |p| format!("{p:.0}"))
+            );
+        }
+        match self.opts.screenshot.clone() {
+            Some(path) => {
+                let c = ctx.clone();
+                let cb = egui::ScreenshotCallback::new(move |image: Arc<egui::ColorImage>| {
+                    let [w, h] = image.size;
+                    let bytes: Vec<u8> = image.pixels.iter().flat_map(|p| p.to_array()).collect();
+                    if let Err(e) =
+                        glint_core::image_io::save_rgba8(&path, w as u32, h as u32, &bytes)
+                    {
+                        eprintln!("error: {e}");
+                    }
+                    c.send_viewport_cmd(egui::ViewportCommand::Close);
+                });
+                ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(cb));
+            }
+            None => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
+        }
+    }
+}
+
+/// The inspector's render size: [`RENDER_HEIGHT`] rows at the camera's aspect.
+fn render_size(scene: &Scene) -> (u32, u32) {
+    let aspect = scene.camera.aspect;
+    let aspect = if aspect.is_finite() && aspect > 0.0 {
+        aspect.clamp(0.1, 10.0)
+    } else {
+        1.0
+    };
+    let width = ((RENDER_HEIGHT as f32 * aspect).round() as u32).max(1);
+    (width, RENDER_HEIGHT)
 }
 
 fn mis_combo(ui: &mut egui::Ui, label: &str, mis: &mut MisMode) {
@@ -358,7 +743,7 @@ fn color_strength(ui: &mut egui::Ui, label: &str, c: &mut Vec3) {
     ui.horizontal(|ui| {
         ui.label(label);
         ui.color_edit_button_rgb(&mut rgb);
-        ui.add(egui::Slider::new(&mut s, 0.0..=1.0).text("strength"));
+        ui.add(egui::Slider::new(&mut s, 0.0..=1.0).text(format!("{label} strength")));
     });
     let new = Vec3::from_array(rgb) * s;
     if (new - *c).abs().max_element() > 1e-7 {
@@ -369,103 +754,36 @@ fn color_strength(ui: &mut egui::Ui, label: &str, c: &mut Vec3) {
 impl eframe::App for Inspector {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
-        if !self.paused {
-            let t0 = Instant::now();
-            match self.renderer.advance(FRAME_BUDGET) {
-                Ok(done) => {
-                    if done {
-                        self.ms_per_pass = self.last_pass.elapsed().as_secs_f64() * 1e3;
-                        self.last_pass = Instant::now();
-                    }
-                }
-                Err(e) => self.message = e.to_string(),
+        if self.latency.rows_drawn {
+            if let Some(t) = self.latency.edit.take() {
+                self.latency
+                    .first_rows_ms
+                    .push(t.elapsed().as_secs_f64() * 1e3);
             }
-            if let Some(b) = &mut self.renderer_b {
-                let _ = b.advance(FRAME_BUDGET.saturating_sub(t0.elapsed()));
-            }
+            self.latency.rows_drawn = false;
         }
-        Self::register(frame, &mut self.renderer, self.exposure, &mut self.texture);
-        if let Some(b) = &mut self.renderer_b {
-            Self::register(frame, b, self.exposure, &mut self.texture_b);
+        let dropped: Vec<PathBuf> = ctx.input(|i| {
+            i.raw
+                .dropped_files
+                .iter()
+                .map(|f| f.path().to_path_buf())
+                .collect()
+        });
+        if let Some(path) = dropped.first() {
+            self.open(path);
+        }
+        self.sweep();
+        if !self.lost {
+            self.render_frame(frame);
         }
         egui::Panel::right("inspector")
             .min_size(330.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
             });
-        egui::CentralPanel::default().show(ui, |ui| {
-            let avail = ui.available_size();
-            let aspect = self.width as f32 / self.height as f32;
-            let size = if avail.x / avail.y > aspect {
-                egui::vec2(avail.y * aspect, avail.y)
-            } else {
-                egui::vec2(avail.x, avail.x / aspect)
-            };
-            let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click());
-            if let Some(tid) = self.texture {
-                let full = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-                match self.texture_b {
-                    Some(bid) => {
-                        let x = rect.left() + rect.width() * self.split;
-                        let left = egui::Rect::from_min_max(rect.min, egui::pos2(x, rect.bottom()));
-                        let right = egui::Rect::from_min_max(egui::pos2(x, rect.top()), rect.max);
-                        let uv_l = egui::Rect::from_min_max(full.min, egui::pos2(self.split, 1.0));
-                        let uv_r = egui::Rect::from_min_max(egui::pos2(self.split, 0.0), full.max);
-                        ui.painter().image(tid, left, uv_l, egui::Color32::WHITE);
-                        ui.painter().image(bid, right, uv_r, egui::Color32::WHITE);
-                        ui.painter().vline(
-                            x,
-                            rect.y_range(),
-                            egui::Stroke::new(2.0, egui::Color32::YELLOW),
-                        );
-                    }
-                    None => {
-                        ui.painter().image(tid, rect, full, egui::Color32::WHITE);
-                    }
-                }
-            }
-            if let Some(pos) = response
-                .interact_pointer_pos()
-                .filter(|_| response.clicked())
-            {
-                let u = (pos.x - rect.left()) / rect.width();
-                let v = (pos.y - rect.top()) / rect.height();
-                let ray = self.scene.camera.ray(u, v, aspect);
-                if let Some(hit) = self.scene.intersect(&ray, 0.0, f32::INFINITY) {
-                    self.selected = self.scene.surface(&ray, &hit).material as usize;
-                }
-            }
-        });
+        egui::CentralPanel::default().show(ui, |ui| self.image(ui));
         self.frames += 1;
-        if let Some(n) = self.opts.frames {
-            if self.frames == n {
-                let secs = self.started.elapsed().as_secs_f64();
-                println!(
-                    "frames={n} seconds={secs:.2} fps={:.1} passes={}",
-                    f64::from(n) / secs,
-                    self.renderer.passes
-                );
-                match self.opts.screenshot.clone() {
-                    Some(path) => {
-                        let c = ctx.clone();
-                        let cb =
-                            egui::ScreenshotCallback::new(move |image: Arc<egui::ColorImage>| {
-                                let [w, h] = image.size;
-                                let bytes: Vec<u8> =
-                                    image.pixels.iter().flat_map(|p| p.to_array()).collect();
-                                if let Err(e) = glint_core::image_io::save_rgba8(
-                                    &path, w as u32, h as u32, &bytes,
-                                ) {
-                                    eprintln!("error: {e}");
-                                }
-                                c.send_viewport_cmd(egui::ViewportCommand::Close);
-                            });
-                        ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(cb));
-                    }
-                    None => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
-                }
-            }
-        }
+        self.finish(&ctx);
         ctx.request_repaint();
     }
 }
@@ -473,13 +791,13 @@ impl eframe::App for Inspector {
 #[cfg(test)]
 mod tests {
     //! The real inspector in egui_kittest's headless harness, on the
-    //! software adapter: passes accumulate, an edit resets the accumulation
-    //! which then grows again, the MIS switch and the split view rebuild
-    //! renderers, and the reset button works through the UI.
+    //! software adapter. Edits go through the widgets (accesskit actions
+    //! and clicks), and each test checks what reached the GPU renderer.
 
     use super::*;
-    use egui_kittest::Harness;
+    use egui::accesskit::Role;
     use egui_kittest::kittest::Queryable;
+    use egui_kittest::{Harness, SnapshotOptions};
 
     fn harness() -> Harness<'static, Inspector> {
         let mut setup = egui_kittest::wgpu::default_wgpu_setup();
@@ -510,44 +828,204 @@ mod tests {
         panic!("the accumulation did not reach {n} passes");
     }
 
+    /// A file dropped on the window, as winit would hand it to egui.
+    #[derive(Debug)]
+    struct Dropped(PathBuf);
+
+    impl egui::DroppedFile for Dropped {
+        fn path(&self) -> &Path {
+            &self.0
+        }
+        fn bytes(&self) -> Result<Vec<u8>, String> {
+            std::fs::read(&self.0).map_err(|e| e.to_string())
+        }
+    }
+
+    fn temp_dir(name: &str) -> PathBuf {
+        let d = std::env::temp_dir().join(format!("glint-app-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        d
+    }
+
     #[test]
-    fn edits_reset_the_accumulation_and_it_grows_again() {
+    fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
         let mut h = harness();
         run_until_passes(&mut h, 2);
+        h.get_by_label("blue").click();
+        h.step();
+        h.get_by_label("metal").click();
+        h.step();
         let metal = h.state().scene.material_index("metal").unwrap();
-        let before = h.state().scene.materials[metal];
-        {
-            let app = h.state_mut();
-            app.selected = metal;
-            let mut m = before;
-            m.alpha = 50.0;
-            app.set_material(m);
-            assert_eq!(
-                app.renderer.passes, 0,
-                "a material edit resets the accumulation"
-            );
-            assert_eq!(app.scene.materials[metal].alpha, 50.0);
-        }
+        assert_eq!(h.state().selected, metal, "clicking a material selects it");
+        h.get_by_role_and_label(Role::Slider, "alpha (Phong exponent)")
+            .set_value_accesskit(50.0);
+        h.step();
+        let app = h.state();
+        assert_eq!(app.scene.materials[metal].alpha, 50.0);
+        let gpu = app.renderer.read_materials().unwrap();
+        assert_eq!(
+            gpu[metal].alpha, 50.0,
+            "the GPU's material buffer was not updated"
+        );
+        assert!(
+            app.renderer.passes == 0,
+            "the edit did not reset the accumulation ({} passes)",
+            app.renderer.passes
+        );
+        run_until_passes(&mut h, 2);
+        // Display-only: exposure does not reset the accumulation.
+        let passes = h.state().renderer.passes;
+        h.get_by_role_and_label(Role::Slider, "exposure (stops)")
+            .set_value_accesskit(1.0);
+        h.step();
+        assert_eq!(h.state().exposure, 1.0);
+        assert!(
+            h.state().renderer.passes >= passes,
+            "exposure reset the accumulation"
+        );
+    }
+
+    #[test]
+    fn mis_switch_split_view_and_reset_through_the_ui() {
+        let mut h = harness();
         run_until_passes(&mut h, 1);
-        // MIS switch: a new pipeline, accumulation from zero.
-        h.state_mut().settings.mis = MisMode::Equal;
-        h.state_mut().rebuild();
-        assert_eq!(h.state().renderer.passes, 0);
+        h.get_by_label("MIS").click();
+        h.run_steps(3);
+        h.get_by_label("equal").click();
+        h.step();
+        assert_eq!(h.state().settings.mis, MisMode::Equal);
+        assert!(
+            h.state().renderer.passes <= 1,
+            "the MIS switch kept the old accumulation"
+        );
         run_until_passes(&mut h, 1);
-        // The reset button, through the UI.
         h.get_by_label("reset").click();
         h.step();
         assert!(
             h.state().renderer.passes <= 1,
             "reset did not restart the accumulation"
         );
-        // Split view: the toggle creates the second renderer.
         h.get_by_label("A/B split view").click();
         h.step();
         h.step();
         assert!(
             h.state().renderer_b.is_some(),
             "split view did not start a second renderer"
+        );
+        run_until_passes(&mut h, 3);
+        let a = &h.state().noise_a.points;
+        assert!(a.len() >= 2, "the noise plot has no points: {a:?}");
+        assert!(
+            a.iter()
+                .all(|p| p[0] > 0.0 && p[1].is_finite() && p[1] > 0.0),
+            "{a:?}"
+        );
+    }
+
+    /// Save image and scene through the buttons; the saved scene loads back
+    /// with the tweak; dropping a broken file keeps the scene and says why;
+    /// dropping the saved tweak opens it.
+    #[test]
+    fn save_and_drag_and_drop() {
+        let dir = temp_dir("save");
+        let mut h = harness();
+        run_until_passes(&mut h, 1);
+        let metal = h.state().scene.material_index("metal").unwrap();
+        h.get_by_role_and_label(Role::Slider, "alpha (Phong exponent)")
+            .set_value_accesskit(321.0);
+        h.step();
+        run_until_passes(&mut h, 2);
+        let scene_path = dir.join("tweak.toml");
+        let image_path = dir.join("shot.exr");
+        h.state_mut().scene_path = scene_path.to_string_lossy().into_owned();
+        h.state_mut().image_path = image_path.to_string_lossy().into_owned();
+        h.step();
+        h.get_by_label("save scene").scroll_to_me();
+        h.step();
+        h.get_by_label("save scene").click();
+        h.step();
+        h.get_by_label("save image").click();
+        h.step();
+        let saved = load_scene(scene_path.to_str().unwrap(), &LoadOptions::default()).unwrap();
+        assert_eq!(saved.materials[metal].alpha, 321.0, "{}", h.state().message);
+        let (w, hh, px) = glint_core::image_io::read_exr(&image_path).unwrap();
+        assert_eq!((w, hh), (h.state().width, h.state().height));
+        assert!(px.iter().flatten().all(|c| c.is_finite()));
+        assert!(
+            px.iter().flatten().any(|&c| c > 0.0),
+            "the saved image is black"
+        );
+
+        let broken = dir.join("broken.toml");
+        std::fs::write(&broken, "camera = [").unwrap();
+        h.input_mut().dropped_files.push(Arc::new(Dropped(broken)));
+        h.step();
+        let app = h.state();
+        assert_eq!(app.scene_name, "mirrors");
+        assert!(
+            app.message.contains("malformed TOML")
+                && app.message.contains("kept the current scene"),
+            "{}",
+            app.message
+        );
+        h.input_mut()
+            .dropped_files
+            .push(Arc::new(Dropped(scene_path.clone())));
+        h.step();
+        assert_eq!(h.state().scene_name, scene_path.to_string_lossy());
+        assert_eq!(h.state().scene.materials[metal].alpha, 321.0);
+        run_until_passes(&mut h, 1);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A device lost mid-session (destroyed here, as a driver reset would)
+    /// stops GPU work, says so in the panel, keeps the scene and saves the
+    /// materials to a recovery file; the UI keeps running.
+    #[test]
+    fn device_lost_is_reported_and_the_tweak_saved() {
+        let dir = temp_dir("lost");
+        let mut h = harness();
+        run_until_passes(&mut h, 1);
+        let metal = h.state().scene.material_index("metal").unwrap();
+        h.get_by_role_and_label(Role::Slider, "alpha (Phong exponent)")
+            .set_value_accesskit(77.0);
+        h.step();
+        h.state_mut().scene_path = dir.join("x.toml").to_string_lossy().into_owned();
+        h.state().ctx.device.destroy();
+        h.step();
+        h.step();
+        let app = h.state();
+        assert!(app.lost);
+        assert!(app.message.contains("was lost"), "{}", app.message);
+        let rec = dir.join("glint-recovered.toml");
+        let saved = load_scene(rec.to_str().unwrap(), &LoadOptions::default()).unwrap();
+        assert_eq!(saved.materials[metal].alpha, 77.0);
+        assert_eq!(app.scene.materials[metal].alpha, 77.0);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The whole window after exactly two passes, paused. Masked: the
+    /// status line and the noise plot (they show timings). The threshold is
+    /// egui's default colour tolerance (0.6) with 64 pixels allowed over it:
+    /// lavapipe renders the same image bit for bit on this machine, and the
+    /// allowance covers a few path-traced pixels whose paths could branch
+    /// differently if another CPU's llvmpipe code rounds differently; any
+    /// layout, text or plot change moves thousands of pixels.
+    #[test]
+    fn window_snapshot() {
+        let mut h = harness();
+        run_until_passes(&mut h, 2);
+        h.state_mut().paused = true;
+        h.step();
+        h.step();
+        assert_eq!(h.state().renderer.passes, 2);
+        let status = h.get_by_label_contains("ms/pass").rect();
+        h.mask(status.expand(2.0));
+        let noise = h.state().noise_plot_rect;
+        h.mask(noise.expand(2.0));
+        h.snapshot_options(
+            "inspector",
+            &SnapshotOptions::new().threshold(0.6).max_failed_pixels(64),
         );
     }
 }

@@ -109,7 +109,12 @@ impl GpuRenderer {
     ) -> Result<Self, GpuError> {
         let materials: Vec<GpuMaterial> = scene.materials.iter().map(GpuMaterial::from).collect();
         let copy_dst = wgpu::BufferUsages::COPY_DST;
-        let material_buf = storage(ctx, "materials", &materials, copy_dst)?;
+        let material_buf = storage(
+            ctx,
+            "materials",
+            &materials,
+            copy_dst | wgpu::BufferUsages::COPY_SRC,
+        )?;
         let tri_buf = storage::<Triangle>(ctx, "triangles", &scene.triangles, copy_dst)?;
         let nodes: &[BvhNode] = scene.bvh.as_ref().map_or(&[], |b| &b.nodes);
         let node_buf = storage(ctx, "bvh_nodes", nodes, copy_dst)?;
@@ -467,22 +472,32 @@ impl GpuRenderer {
         Ok(())
     }
 
+    /// Copies `size` bytes of a `COPY_SRC` buffer back to the CPU.
+    fn read_buffer(&self, src: &wgpu::Buffer, size: u64) -> Result<Vec<u8>, GpuError> {
+        self.ctx.check_lost()?;
+        let staging = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut enc = self.ctx.device.create_command_encoder(&Default::default());
+        enc.copy_buffer_to_buffer(src, 0, &staging, 0, size);
+        self.ctx.queue.submit([enc.finish()]);
+        self.ctx.read_mapped(&staging)
+    }
+
+    /// The materials as the GPU holds them (what an edit uploaded).
+    pub fn read_materials(&self) -> Result<Vec<GpuMaterial>, GpuError> {
+        let bytes = self.read_buffer(&self.material_buf, self.material_buf.size())?;
+        Ok(bytemuck::pod_collect_to_vec(&bytes))
+    }
+
     /// Copies the accumulation back: a [`Film`] with the GPU's f32 sums.
     pub fn readback(&self) -> Result<Film, GpuError> {
         let size = u64::from(self.width) * u64::from(self.height) * 16;
         let read = |src: &wgpu::Buffer| -> Result<Vec<[f32; 4]>, GpuError> {
-            let staging = self.ctx.device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("readback"),
-                size,
-                usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            let mut enc = self.ctx.device.create_command_encoder(&Default::default());
-            enc.copy_buffer_to_buffer(src, 0, &staging, 0, size);
-            self.ctx.queue.submit([enc.finish()]);
-            let bytes = self.ctx.read_mapped(&staging)?;
-            let data = bytemuck::cast_slice::<u8, [f32; 4]>(&bytes).to_vec();
-            Ok(data)
+            Ok(bytemuck::pod_collect_to_vec(&self.read_buffer(src, size)?))
         };
         let sum = read(&self.accum)?;
         let sum_sq = read(&self.accum_sq)?;
