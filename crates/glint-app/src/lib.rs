@@ -752,6 +752,10 @@ fn color_strength(ui: &mut egui::Ui, label: &str, c: &mut Vec3) {
 }
 
 impl eframe::App for Inspector {
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         if self.latency.rows_drawn {
@@ -776,12 +780,19 @@ impl eframe::App for Inspector {
         if !self.lost {
             self.render_frame(frame);
         }
+        // The panels are not filled: the clear colour is their fill. On the
+        // software adapter egui's frame time is fragment-bound, and the fills
+        // would shade every pixel of the window once more.
+        let style = ctx.global_style();
         egui::Panel::right("inspector")
             .min_size(330.0)
+            .frame(egui::Frame::side_top_panel(&style).fill(egui::Color32::TRANSPARENT))
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| self.controls(ui));
             });
-        egui::CentralPanel::default().show(ui, |ui| self.image(ui));
+        egui::CentralPanel::default()
+            .frame(egui::Frame::central_panel(&style).fill(egui::Color32::TRANSPARENT))
+            .show(ui, |ui| self.image(ui));
         self.frames += 1;
         self.finish(&ctx);
         ctx.request_repaint();
