@@ -103,7 +103,11 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
     return direct + clamp_sample(radiance, CLAMP);
 }
 
-@compute @workgroup_size(8, 8, 1)
+// 16 × 4 pixels: a dispatch is a multiple of 4 rows, short enough (about
+// 12 ms for 360 pixels on lavapipe) for the inspector to keep frames short
+// while a slider moves. glint-gpu's PATHTRACE_GROUP is the same (a test
+// reads this attribute back through naga).
+@compute @workgroup_size(16, 4, 1)
 fn pathtrace_pass(@builtin(global_invocation_id) gid: vec3<u32>) {
     let x = gid.x;
     let y = gid.y + params.row_offset;

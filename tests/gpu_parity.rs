@@ -535,9 +535,9 @@ fn display_mid_pass_divides_by_each_rows_samples() {
     for _ in 0..4 {
         r.add_pass().unwrap();
     }
-    // A zero budget makes exactly one dispatch of at least 8 rows.
+    // A zero budget makes exactly one dispatch of one workgroup row.
     assert!(!r.advance(std::time::Duration::ZERO).unwrap());
-    let reached = 8;
+    let reached = glint_gpu::renderer::PATHTRACE_GROUP[1] as usize;
     let expect = |film: &glint_core::film::Film, row_samples: &dyn Fn(usize) -> f64| {
         let px: Vec<[f32; 3]> = film
             .sum

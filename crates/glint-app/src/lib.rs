@@ -33,9 +33,17 @@ pub struct ViewerOptions {
     pub sweep_alpha: bool,
 }
 
-/// Time the GPU gets per UI frame: keeps the window responsive on the
-/// software adapter while a pass is split over several frames.
+/// Time the GPU gets per UI frame while nothing moves: a pass is split over
+/// several frames and the window stays responsive on the software adapter.
 const FRAME_BUDGET: Duration = Duration::from_millis(20);
+
+/// While the user drags or has just edited, the GPU gets what is left of
+/// this frame time after the UI's own cost (measured), down to a single
+/// workgroup row of the image: the frame rate first, convergence after.
+const INTERACTIVE_FRAME: Duration = Duration::from_micros(33_333);
+
+/// How long after an edit the inspector counts as interactive.
+const INTERACTION_HOLD: Duration = Duration::from_millis(500);
 
 /// Rows of the inspector's render; the width follows the camera's aspect.
 const RENDER_HEIGHT: u32 = 360;
@@ -167,6 +175,11 @@ pub struct Inspector {
     lost: bool,
     /// Where the noise plot was drawn (masked in the snapshot test).
     noise_plot_rect: egui::Rect,
+    /// When the last frame began, the GPU time it spent, and the smoothed
+    /// cost of a frame without that GPU time (UI, tonemap, present).
+    last_frame: Option<Instant>,
+    gpu_ms: f64,
+    ui_ms: f64,
 }
 
 impl Inspector {
@@ -228,6 +241,9 @@ impl Inspector {
             scene_path: "glint-tweak.toml".into(),
             lost: false,
             noise_plot_rect: egui::Rect::NOTHING,
+            last_frame: None,
+            gpu_ms: 0.0,
+            ui_ms: 0.0,
         };
         app.restarted();
         Ok(app)
@@ -556,14 +572,14 @@ impl Inspector {
 
     /// One frame of GPU work: passes within the frame budget, the noise
     /// probes and the display textures.
-    fn render_frame(&mut self, frame: &eframe::Frame) {
+    fn render_frame(&mut self, frame: &eframe::Frame, budget: Duration) {
         if let Err(e) = self.ctx.check_lost() {
             self.on_device_lost(e.to_string());
             return;
         }
         if !self.paused {
             let t0 = Instant::now();
-            match self.renderer.advance(FRAME_BUDGET) {
+            match self.renderer.advance(budget) {
                 Ok(done) => {
                     if done {
                         self.ms_per_pass = self.last_pass.elapsed().as_secs_f64() * 1e3;
@@ -578,7 +594,7 @@ impl Inspector {
                 Err(e) => self.message = e.to_string(),
             }
             if let Some(b) = &mut self.renderer_b {
-                if let Err(e) = b.advance(FRAME_BUDGET.saturating_sub(t0.elapsed())) {
+                if let Err(e) = b.advance(budget.saturating_sub(t0.elapsed())) {
                     self.message = e.to_string();
                 }
             }
@@ -777,9 +793,24 @@ impl eframe::App for Inspector {
             self.open(path);
         }
         self.sweep();
-        if !self.lost {
-            self.render_frame(frame);
+        let now = Instant::now();
+        if let Some(last) = self.last_frame.replace(now) {
+            let others = ((now - last).as_secs_f64() * 1e3 - self.gpu_ms).max(0.0);
+            self.ui_ms = 0.8 * self.ui_ms + 0.2 * others;
         }
+        let interacting =
+            ctx.input(|i| i.pointer.any_down()) || self.restarted.elapsed() < INTERACTION_HOLD;
+        let budget = if interacting {
+            INTERACTIVE_FRAME
+                .saturating_sub(Duration::from_secs_f64(self.ui_ms / 1e3))
+                .min(FRAME_BUDGET)
+        } else {
+            FRAME_BUDGET
+        };
+        if !self.lost {
+            self.render_frame(frame, budget);
+        }
+        self.gpu_ms = now.elapsed().as_secs_f64() * 1e3;
         // The panels are not filled: the clear colour is their fill. On the
         // software adapter egui's frame time is fragment-bound, and the fills
         // would shade every pixel of the window once more.
@@ -864,7 +895,8 @@ mod tests {
         run_until_passes(&mut h, 2);
         h.get_by_label("blue").click();
         h.step();
-        h.get_by_label("metal").click();
+        // "metal" is scrolled out of the list's view: an accesskit click.
+        h.get_by_label("metal").click_accesskit();
         h.step();
         let metal = h.state().scene.material_index("metal").unwrap();
         assert_eq!(h.state().selected, metal, "clicking a material selects it");
@@ -1030,8 +1062,12 @@ mod tests {
         h.step();
         h.step();
         assert_eq!(h.state().renderer.passes, 2);
+        // The status line's width follows its text: mask to the window edge.
         let status = h.get_by_label_contains("ms/pass").rect();
-        h.mask(status.expand(2.0));
+        h.mask(egui::Rect::from_min_max(
+            status.min - egui::vec2(2.0, 2.0),
+            egui::pos2(1200.0, status.max.y + 2.0),
+        ));
         let noise = h.state().noise_plot_rect;
         h.mask(noise.expand(2.0));
         h.snapshot_options(

@@ -49,9 +49,10 @@ const ALBEDO_ANGLES: [f32; 19] = [
     80.0, 85.0, 89.0,
 ];
 
-/// Samples per angle: 2048 keep the standard error near 1% for diffuse
-/// and glossy lobes and the whole curve at a few milliseconds.
-const ALBEDO_SAMPLES: u32 = 2048;
+/// Samples per angle: 512 keep the standard error near 2–4% for diffuse
+/// and glossy lobes and the whole curve near 2 ms, so that it can follow a
+/// slider every frame (`glint brdf` gives converged albedos).
+const ALBEDO_SAMPLES: u32 = 512;
 
 /// The directional albedo of each lobe (channel mean) against the view
 /// angle, cached for the material it was computed for.

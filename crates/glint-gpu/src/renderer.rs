@@ -23,6 +23,12 @@ use crate::device::{GpuContext, GpuError};
 use crate::layout::{BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, Sphere, Triangle};
 use crate::shader::pathtrace_source;
 
+/// `@workgroup_size` of `pathtrace_pass` (checked against the WGSL by
+/// naga in `tests/layout.rs`): dispatches cover whole multiples of
+/// `PATHTRACE_GROUP[1]` rows.
+pub const PATHTRACE_GROUP: [u32; 2] = [16, 4];
+const ROWS: u32 = PATHTRACE_GROUP[1];
+
 /// Longest a single dispatch should run.
 pub const DISPATCH_BUDGET: Duration = Duration::from_millis(100);
 
@@ -229,7 +235,7 @@ impl GpuRenderer {
             width,
             height,
             passes: 0,
-            rows_per_dispatch: 8,
+            rows_per_dispatch: ROWS,
             row_cursor: 0,
             row_seconds: 0.0,
             max_dispatch: Duration::ZERO,
@@ -272,10 +278,12 @@ impl GpuRenderer {
     pub fn advance(&mut self, budget: Duration) -> Result<bool, GpuError> {
         let t0 = Instant::now();
         loop {
-            // Rows that fit the remaining budget (multiples of 8, at least 8).
+            // Rows that fit the remaining budget (whole workgroup rows, at
+            // least one).
             let left = budget.saturating_sub(t0.elapsed()).as_secs_f64();
-            let fit = ((left / self.row_seconds.max(1e-9)).min(f64::from(u32::MAX)) as u32 / 8 * 8)
-                .max(8);
+            let fit = ((left / self.row_seconds.max(1e-9)).min(f64::from(u32::MAX)) as u32 / ROWS
+                * ROWS)
+                .max(ROWS);
             let rows = self
                 .rows_per_dispatch
                 .min(fit)
@@ -449,18 +457,22 @@ impl GpuRenderer {
             let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor::default());
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
-            pass.dispatch_workgroups(self.width.div_ceil(8), rows.div_ceil(8), 1);
+            pass.dispatch_workgroups(
+                self.width.div_ceil(PATHTRACE_GROUP[0]),
+                rows.div_ceil(ROWS),
+                1,
+            );
         }
         let t0 = Instant::now();
         self.ctx.queue.submit([enc.finish()]);
         self.wait()?;
         let dt = t0.elapsed();
         self.max_dispatch = self.max_dispatch.max(dt);
-        // Next dispatch: as many rows (in multiples of 8) as fit the budget.
-        let per_row = dt.as_secs_f64() / f64::from(rows.div_ceil(8) * 8);
+        // Next dispatch: as many whole workgroup rows as fit the budget.
+        let per_row = dt.as_secs_f64() / f64::from(rows.div_ceil(ROWS) * ROWS);
         self.row_seconds = per_row;
         let fit = (DISPATCH_BUDGET.as_secs_f64() / per_row.max(1e-9)) as u32;
-        self.rows_per_dispatch = (fit / 8 * 8).clamp(8, self.height.div_ceil(8) * 8);
+        self.rows_per_dispatch = (fit / ROWS * ROWS).clamp(ROWS, self.height.div_ceil(ROWS) * ROWS);
         Ok(())
     }
 

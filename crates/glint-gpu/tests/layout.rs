@@ -20,6 +20,19 @@ macro_rules! layout {
     };
 }
 
+/// The renderer sizes its dispatches in whole workgroups of `pathtrace_pass`.
+#[test]
+fn pathtrace_workgroup_matches_the_renderer() {
+    let module = naga::front::wgsl::parse_str(&pathtrace_source()).expect("parses");
+    let ep = module
+        .entry_points
+        .iter()
+        .find(|e| e.name == "pathtrace_pass")
+        .expect("pathtrace_pass entry point");
+    let [w, h] = glint_gpu::renderer::PATHTRACE_GROUP;
+    assert_eq!(ep.workgroup_size, [w, h, 1]);
+}
+
 #[test]
 fn display_params_match_wgsl_reflection() {
     check(
