@@ -32,6 +32,17 @@
 //! rotate_deg = [0.0, 30.0, 0.0]
 //! scale = [0.04, 0.04, 0.04]
 //! ```
+//!
+//! Or a tweak of another scene (what the inspector saves): `base` names a
+//! built-in scene or a file, and `[materials.NAME]` tables replace its
+//! materials of the same name (`[camera]` replaces its camera).
+//!
+//! ```toml
+//! base = "mirrors"
+//! [materials.metal]
+//! ks = [0.95, 0.9, 0.8]
+//! alpha = 320.0
+//! ```
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
