@@ -77,6 +77,11 @@ struct Params {
     aspect: f32,
     row_offset: u32,
     light_count: u32,
+    // 1 for a pass; the block size for the inspector's preview.
+    preview_stride: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 // Vector operations in glam's order of operations (glam's Vec3 is scalar

@@ -9,14 +9,15 @@ struct DisplayParams {
     passes: u32,
     scale: f32,
     row_cursor: u32,
+    preview_stride: u32,
+    preview_rows: u32,
     _pad0: u32,
-    _pad1: u32,
-    _pad2: u32,
 }
 
 @group(0) @binding(0) var<uniform> display: DisplayParams;
 @group(0) @binding(1) var<storage, read> display_accum: array<vec4<f32>>;
 @group(0) @binding(2) var display_out: texture_storage_2d<rgba8unorm, write>;
+@group(0) @binding(3) var<storage, read> display_preview: array<vec4<f32>>;
 
 fn linear_to_srgb(x: f32) -> f32 {
     if (x <= 0.0031308) {
@@ -31,12 +32,22 @@ fn tonemap(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     let in_pass = gid.y < display.row_cursor;
+    var c: vec3<f32>;
     if (display.passes == 0u && !in_pass) {
-        return;
+        // Not reached by the first pass: the preview's block where it has
+        // been traced, else the previous image stays.
+        let stride = max(display.preview_stride, 1u);
+        let by = gid.y / stride;
+        if (stride == 1u || by >= display.preview_rows) {
+            return;
+        }
+        let cols = (display.width + stride - 1u) / stride;
+        c = display_preview[by * cols + gid.x / stride].xyz * display.scale;
+    } else {
+        let samples = display.passes + select(0u, 1u, in_pass);
+        let s = display_accum[gid.y * display.width + gid.x].xyz;
+        c = s / f32(samples) * display.scale;
     }
-    let samples = display.passes + select(0u, 1u, in_pass);
-    let s = display_accum[gid.y * display.width + gid.x].xyz;
-    let c = s / f32(samples) * display.scale;
     let rgb = vec3<f32>(linear_to_srgb(c.x), linear_to_srgb(c.y), linear_to_srgb(c.z));
     textureStore(display_out, vec2<i32>(gid.xy), vec4<f32>(rgb, 1.0));
 }

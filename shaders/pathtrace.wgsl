@@ -109,13 +109,22 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
 // reads this attribute back through naga).
 @compute @workgroup_size(16, 4, 1)
 fn pathtrace_pass(@builtin(global_invocation_id) gid: vec3<u32>) {
-    let x = gid.x;
-    let y = gid.y + params.row_offset;
-    if (x >= params.width || y >= params.height) {
+    // A pass has one invocation per pixel (stride 1). The preview has one
+    // per stride × stride block, tracing the block's centre pixel with a
+    // pass index no pass uses, and writes `preview` instead of the sums.
+    let stride = max(params.preview_stride, 1u);
+    let cols = (params.width + stride - 1u) / stride;
+    let rows = (params.height + stride - 1u) / stride;
+    let gx = gid.x;
+    let gy = gid.y + params.row_offset;
+    if (gx >= cols || gy >= rows) {
         return;
     }
+    let x = min(gx * stride + stride / 2u, params.width - 1u);
+    let y = min(gy * stride + stride / 2u, params.height - 1u);
     let pixel = y * params.width + x;
-    let key = stream_key(params.seed, pixel, params.pass_index);
+    let pass_index = select(params.pass_index, PREVIEW_PASS, stride > 1u);
+    let key = stream_key(params.seed, pixel, pass_index);
     let u = (f32(x) + stream_f32(key, 0u)) / f32(params.width);
     let v = (f32(y) + stream_f32(key, 1u)) / f32(params.height);
     var c = trace(camera_ray(u, v, params.aspect), key);
@@ -125,8 +134,15 @@ fn pathtrace_pass(@builtin(global_invocation_id) gid: vec3<u32>) {
         c = vec3<f32>(0.0);
         dropped = 1.0;
     }
+    if (stride > 1u) {
+        preview[gy * cols + gx] = vec4<f32>(c, 1.0);
+        return;
+    }
     let k = kahan_add(accum[pixel], accum_c[pixel], vec4<f32>(c, dropped), params.width >> 31u);
     accum[pixel] = k.sum;
     accum_c[pixel] = k.c;
     accum_sq[pixel] = accum_sq[pixel] + vec4<f32>(c * c, 0.0);
 }
+
+// The preview's samples come from a stream no pass reaches.
+const PREVIEW_PASS: u32 = 0xffffffffu;

@@ -25,3 +25,5 @@ override CLAMP: f32 = 0.0;
 // growing once it is ~2^24 times the samples (~1e7 spp), see common.wgsl.
 @group(0) @binding(8) var<storage, read_write> accum_c: array<vec4<f32>>;
 
+// The preview after a reset: one sample per block, never accumulated.
+@group(0) @binding(9) var<storage, read_write> preview: array<vec4<f32>>;

@@ -687,3 +687,77 @@ fn device_lost_mid_render_is_an_error_not_a_panic() {
     assert!(r.readback().unwrap_err().to_string().contains("was lost"));
     assert_eq!(r.passes, 1);
 }
+
+/// The inspector's preview (one sample per 8 × 8 block before pass 0) never
+/// reaches the accumulation: the sums after three passes are bit for bit
+/// those of a renderer without it. While pass 0 has not reached a row, the
+/// display shows the preview's block there — the CPU tonemap of the
+/// preview's value within 1/255.
+#[test]
+fn preview_is_shown_until_the_pass_arrives_and_never_accumulated() {
+    use glint_gpu::renderer::PREVIEW_STRIDE;
+    let ctx = ctx();
+    let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
+    let (w, h) = (40usize, 32usize);
+    let new = || {
+        GpuRenderer::new(
+            &ctx,
+            &scene,
+            &TraceSettings::default(),
+            w as u32,
+            h as u32,
+            Specialization::Scene,
+        )
+        .unwrap()
+    };
+    let (mut with, mut without) = (new(), new());
+    with.set_preview(true);
+    for _ in 0..3 {
+        with.add_pass().unwrap();
+        without.add_pass().unwrap();
+    }
+    assert!(with.preview_done());
+    let (a, b) = (with.readback().unwrap(), without.readback().unwrap());
+    assert!(
+        a.sum == b.sum && a.sum_sq == b.sum_sq,
+        "the preview changed the accumulation"
+    );
+
+    with.reset();
+    assert!(!with.preview_done());
+    // The first advance traces the whole preview, then stops (zero budget).
+    assert!(!with.advance(std::time::Duration::ZERO).unwrap());
+    assert!(with.preview_done());
+    let preview = with.read_preview().unwrap();
+    let cols = w.div_ceil(PREVIEW_STRIDE as usize);
+    assert_eq!(preview.len(), cols * h.div_ceil(PREVIEW_STRIDE as usize));
+    assert!(preview.iter().all(|p| p.iter().all(|c| c.is_finite())));
+    assert!(preview.iter().any(|p| p[0] > 0.0), "the preview is black");
+    // One more dispatch: the first workgroup row of pass 0.
+    assert!(!with.advance(std::time::Duration::ZERO).unwrap());
+    let reached = glint_gpu::renderer::PATHTRACE_GROUP[1] as usize;
+    with.update_display(0.0);
+    let rgba = with.read_display().unwrap();
+    let film = with.readback().unwrap();
+    let expected: Vec<[f32; 3]> = (0..w * h)
+        .map(|i| {
+            let (x, y) = (i % w, i / w);
+            if y < reached {
+                film.sum[i].map(|c| c as f32)
+            } else {
+                let s = PREVIEW_STRIDE as usize;
+                let p = preview[(y / s) * cols + x / s];
+                [p[0], p[1], p[2]]
+            }
+        })
+        .collect();
+    let srgb = glint_core::image_io::to_srgb8(&expected, 0.0);
+    let worst = (0..w * h * 3)
+        .map(|k| (i32::from(rgba[4 * (k / 3) + k % 3]) - i32::from(srgb[k])).abs())
+        .max()
+        .unwrap();
+    assert!(
+        worst <= 1,
+        "display differs from pass rows + preview blocks by {worst}/255"
+    );
+}

@@ -189,10 +189,27 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
         "nan.toml",
     );
     assert!(e.contains("alpha must be finite"), "{e}");
-    // A failed save leaves no temporary file and nothing at the target.
+    // A save that cannot complete leaves what was there and no temporary
+    // file: here the rename fails because the target is a non-empty directory.
     let bad = dir.join("no-such-dir").join("x.toml");
     assert!(save_scene_text(&bad, "x").is_err());
     assert!(!bad.exists());
+    let occupied = dir.join("occupied");
+    std::fs::create_dir_all(&occupied).unwrap();
+    std::fs::write(occupied.join("keep"), "kept").unwrap();
+    let e = save_scene_text(&occupied, "x").unwrap_err().to_string();
+    assert!(
+        e.contains("cannot move the finished file into place"),
+        "{e}"
+    );
+    assert!(
+        !dir.join("occupied.tmp").exists(),
+        "the temporary file was left behind"
+    );
+    assert_eq!(
+        std::fs::read_to_string(occupied.join("keep")).unwrap(),
+        "kept"
+    );
 }
 
 #[test]

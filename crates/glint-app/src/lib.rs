@@ -96,6 +96,10 @@ struct Latency {
     rows_drawn: bool,
     /// The last edit whose first complete pass has not been drawn yet.
     pass_pending: Option<Instant>,
+    /// The last edit whose whole-image preview has not been drawn yet.
+    preview_pending: Option<Instant>,
+    /// Edit → its preview covering the whole image registered, in ms.
+    preview_ms: Vec<f64>,
     /// Edit → the frame after the one that drew its first rows began (that
     /// frame has been painted), in ms.
     first_rows_ms: Vec<f64>,
@@ -196,7 +200,7 @@ impl Inspector {
         let ctx = GpuContext::from_parts(rs.adapter.clone(), rs.device.clone(), rs.queue.clone());
         let (width, height) = render_size(&scene);
         let settings = TraceSettings::default();
-        let renderer = GpuRenderer::new(
+        let mut renderer = GpuRenderer::new(
             &ctx,
             &scene,
             &settings,
@@ -205,6 +209,7 @@ impl Inspector {
             Specialization::Scene,
         )
         .map_err(|e| e.to_string())?;
+        renderer.set_preview(true);
         let selected = scene.material_index("metal").unwrap_or(0);
         let mut app = Self {
             scene,
@@ -258,6 +263,9 @@ impl Inspector {
         self.latency.edit = Some(now);
         self.latency.rows_drawn = false;
         self.latency.pass_pending = Some(now);
+        self.latency.preview_pending = Some(now);
+        self.last_pass = now;
+        self.ms_per_pass = 0.0;
     }
 
     /// New renderers for the current scene and settings.
@@ -295,7 +303,10 @@ impl Inspector {
             self.height,
             Specialization::Scene,
         ) {
-            Ok(r) => Some(r),
+            Ok(mut r) => {
+                r.set_preview(true);
+                Some(r)
+            }
             Err(e) => {
                 self.message = e.to_string();
                 None
@@ -545,25 +556,32 @@ impl Inspector {
     }
 
     fn status(&self, ui: &mut egui::Ui) {
-        let sps = f64::from(self.width * self.height) / (self.ms_per_pass / 1e3).max(1e-9);
+        let speed = if self.ms_per_pass > 0.0 {
+            let sps = f64::from(self.width * self.height) / (self.ms_per_pass / 1e3);
+            format!(
+                "{:.0} ms/pass · {:.2} M samples/s",
+                self.ms_per_pass,
+                sps / 1e6
+            )
+        } else {
+            "first pass in progress".into()
+        };
         let mut text = format!(
-            "{} spp · {:.0} ms/pass · {:.2} M samples/s · {} dropped (NaN/Inf)\n{}×{} on {}",
-            self.renderer.passes,
-            self.ms_per_pass,
-            sps / 1e6,
-            self.dropped,
-            self.width,
-            self.height,
-            self.ctx.adapter_name
+            "{} spp · {speed} · {} dropped (NaN/Inf)\n{}×{} on {}",
+            self.renderer.passes, self.dropped, self.width, self.height, self.ctx.adapter_name
         );
-        if let (Some(r), Some(p)) = (
-            self.latency.first_rows_ms.last(),
-            self.latency.first_pass_ms.last(),
-        ) {
-            text.push_str(&format!(
-                "\nlast edit: first rows on screen {r:.0} ms, full pass {p:.0} ms"
-            ));
-        }
+        // Each figure is "…" until the last edit has reached it.
+        let l = &self.latency;
+        let ms = |pending: bool, v: Option<&f64>| match v.filter(|_| !pending) {
+            Some(t) => format!("{t:.0} ms"),
+            None => "…".into(),
+        };
+        text.push_str(&format!(
+            "\nlast edit: preview {}, first rows {}, full pass {}",
+            ms(l.preview_pending.is_some(), l.preview_ms.last()),
+            ms(l.edit.is_some(), l.first_rows_ms.last()),
+            ms(l.pass_pending.is_some(), l.first_pass_ms.last()),
+        ));
         ui.label(text);
         if !self.message.is_empty() {
             ui.colored_label(egui::Color32::LIGHT_RED, &self.message);
@@ -607,6 +625,13 @@ impl Inspector {
             }
             if self.latency.edit.is_some() {
                 self.latency.rows_drawn = true;
+            }
+            if self.renderer.preview_done() || self.renderer.passes > 0 {
+                if let Some(t) = self.latency.preview_pending.take() {
+                    self.latency
+                        .preview_ms
+                        .push(t.elapsed().as_secs_f64() * 1e3);
+                }
             }
         }
         if let Err(e) = self.ctx.check_lost() {
@@ -694,12 +719,16 @@ impl Inspector {
             let mut rows = self.latency.first_rows_ms.clone();
             rows.sort_by(f64::total_cmp);
             println!(
-                "editing: frames={} fps={:.1} edit_to_first_rows_ms_median={:.0} edit_to_full_pass_ms={}",
+                "editing: frames={} fps={:.1} edit_to_first_rows_ms_median={:.0} edit_to_preview_ms={} edit_to_full_pass_ms={}",
                 self.sweep_frames,
                 self.sweep_span.map_or(f64::NAN, |(a, b)| {
                     f64::from(self.sweep_frames.saturating_sub(1)) / (b - a).as_secs_f64().max(1e-9)
                 }),
                 rows.get(rows.len() / 2).copied().unwrap_or(f64::NAN),
+                self.latency
+                    .preview_ms
+                    .last()
+                    .map_or("not reached".into(), |p| format!("{p:.0}")),
                 self.latency
                     .first_pass_ms
                     .last()
@@ -791,6 +820,12 @@ impl eframe::App for Inspector {
         });
         if let Some(path) = dropped.first() {
             self.open(path);
+            if dropped.len() > 1 {
+                self.message.push_str(&format!(
+                    "\n{} files were dropped: only the first is opened",
+                    dropped.len()
+                ));
+            }
         }
         self.sweep();
         let now = Instant::now();

@@ -52,6 +52,11 @@ pub struct GpuParams {
     pub aspect: f32,
     pub row_offset: u32,
     pub light_count: u32,
+    /// 1 for a pass; `PREVIEW_STRIDE` for the preview's blocks.
+    pub preview_stride: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
+    pub _pad2: u32,
 }
 
 impl GpuParams {
@@ -68,6 +73,7 @@ impl GpuParams {
             height,
             seed,
             light_count,
+            preview_stride: 1,
             ..Default::default()
         }
     }
@@ -85,7 +91,9 @@ pub struct DisplayParams {
     pub scale: f32,
     /// Rows `0..row_cursor` already hold one sample of the pass in progress.
     pub row_cursor: u32,
+    /// Block size of the preview (1: no preview).
+    pub preview_stride: u32,
+    /// Rows of preview blocks done.
+    pub preview_rows: u32,
     pub _pad0: u32,
-    pub _pad1: u32,
-    pub _pad2: u32,
 }

@@ -29,6 +29,11 @@ use crate::shader::pathtrace_source;
 pub const PATHTRACE_GROUP: [u32; 2] = [16, 4];
 const ROWS: u32 = PATHTRACE_GROUP[1];
 
+/// Block size of the preview: after a reset, when enabled, one sample per
+/// 8 × 8 block covers the whole image in 1/64 of a pass (~17 ms for 360²
+/// on lavapipe) before pass 0, so every edit shows the whole image at once.
+pub const PREVIEW_STRIDE: u32 = 8;
+
 /// Longest a single dispatch should run.
 pub const DISPATCH_BUDGET: Duration = Duration::from_millis(100);
 
@@ -53,14 +58,60 @@ pub struct GpuRenderer {
     pub width: u32,
     pub height: u32,
     pub passes: u32,
-    rows_per_dispatch: u32,
-    /// First row of the pass in progress (0 between passes).
-    row_cursor: u32,
-    /// Measured seconds per row of the last dispatch.
-    row_seconds: f64,
+    /// The pass in progress: its next row and the measured cost of a row.
+    sweep: RowSweep,
+    /// The preview after a reset (rows of `PREVIEW_STRIDE`-pixel blocks).
+    preview_sweep: RowSweep,
+    preview_on: bool,
+    preview_buf: wgpu::Buffer,
     /// Longest dispatch so far.
     pub max_dispatch: Duration,
     display: Option<Display>,
+}
+
+/// Progress of a sweep of dispatches down the image (a pass, or the
+/// preview) and the measured cost of one of its rows, from which the next
+/// dispatch is sized.
+#[derive(Clone, Copy, Debug)]
+struct RowSweep {
+    /// Rows done (the next dispatch starts here).
+    cursor: u32,
+    rows: u32,
+    per_dispatch: u32,
+    row_seconds: f64,
+}
+
+impl RowSweep {
+    fn new(rows: u32) -> Self {
+        Self {
+            cursor: 0,
+            rows,
+            per_dispatch: ROWS,
+            row_seconds: 0.0,
+        }
+    }
+
+    fn done(&self) -> bool {
+        self.cursor >= self.rows
+    }
+
+    /// Rows of the next dispatch with `left` seconds of budget: whole
+    /// workgroup rows, at least one, at most what keeps a dispatch under
+    /// [`DISPATCH_BUDGET`].
+    fn next_rows(&self, left: f64) -> u32 {
+        let fit = ((left / self.row_seconds.max(1e-9)).min(f64::from(u32::MAX)) as u32 / ROWS
+            * ROWS)
+            .max(ROWS);
+        self.per_dispatch.min(fit).min(self.rows - self.cursor)
+    }
+
+    /// Records a dispatch of `n` rows that took `dt`.
+    fn record(&mut self, n: u32, dt: Duration) {
+        self.cursor += n;
+        self.row_seconds = dt.as_secs_f64() / f64::from(n.div_ceil(ROWS) * ROWS);
+        let fit = (DISPATCH_BUDGET.as_secs_f64() / self.row_seconds.max(1e-9)) as u32;
+        self.per_dispatch = (fit / ROWS * ROWS).clamp(ROWS, self.rows.div_ceil(ROWS) * ROWS);
+    }
 }
 
 /// The tonemapped texture the inspector registers with egui.
@@ -149,6 +200,14 @@ impl GpuRenderer {
             usage: accum_usage,
             mapped_at_creation: false,
         });
+        let preview_px =
+            u64::from(width.div_ceil(PREVIEW_STRIDE)) * u64::from(height.div_ceil(PREVIEW_STRIDE));
+        let preview_buf = ctx.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("preview"),
+            size: preview_px * 16,
+            usage: accum_usage,
+            mapped_at_creation: false,
+        });
         let params = GpuParams::new(
             &scene.camera,
             width,
@@ -208,6 +267,7 @@ impl GpuRenderer {
             &accum,
             &accum_sq,
             &accum_c,
+            &preview_buf,
         ];
         let entries: Vec<wgpu::BindGroupEntry> = bufs
             .iter()
@@ -235,9 +295,10 @@ impl GpuRenderer {
             width,
             height,
             passes: 0,
-            rows_per_dispatch: ROWS,
-            row_cursor: 0,
-            row_seconds: 0.0,
+            sweep: RowSweep::new(height),
+            preview_sweep: RowSweep::new(height.div_ceil(PREVIEW_STRIDE)),
+            preview_on: false,
+            preview_buf,
             max_dispatch: Duration::ZERO,
             display: None,
         };
@@ -257,7 +318,30 @@ impl GpuRenderer {
         enc.clear_buffer(&self.accum_c, 0, None);
         self.ctx.queue.submit([enc.finish()]);
         self.passes = 0;
-        self.row_cursor = 0;
+        self.sweep.cursor = 0;
+        self.preview_sweep.cursor = 0;
+    }
+
+    /// Whether a reset starts with the preview (the inspector's choice; a
+    /// batch render has no use for it). The accumulation never sees it.
+    pub fn set_preview(&mut self, on: bool) {
+        self.preview_on = on;
+    }
+
+    fn preview_pending(&self) -> bool {
+        self.preview_on && self.passes == 0 && !self.preview_sweep.done()
+    }
+
+    /// Whether the preview of the current accumulation covers the image.
+    pub fn preview_done(&self) -> bool {
+        self.preview_on && self.preview_sweep.done()
+    }
+
+    /// The preview's samples, `ceil(width/8) × ceil(height/8)` RGBA.
+    pub fn read_preview(&self) -> Result<Vec<[f32; 4]>, GpuError> {
+        Ok(bytemuck::pod_collect_to_vec(
+            &self.read_buffer(&self.preview_buf, self.preview_buf.size())?,
+        ))
     }
 
     /// Updates one material (the material buffer only: no BVH or pipeline
@@ -274,26 +358,29 @@ impl GpuRenderer {
 
     /// Dispatches rows of the current pass until `budget` is spent (at least
     /// one dispatch) — how the inspector keeps its frame rate on slow
-    /// adapters. Returns true when this call completed a pass.
+    /// adapters; a pending preview is traced whole first. Returns true when
+    /// this call completed a pass.
     pub fn advance(&mut self, budget: Duration) -> Result<bool, GpuError> {
         let t0 = Instant::now();
         loop {
-            // Rows that fit the remaining budget (whole workgroup rows, at
-            // least one).
             let left = budget.saturating_sub(t0.elapsed()).as_secs_f64();
-            let fit = ((left / self.row_seconds.max(1e-9)).min(f64::from(u32::MAX)) as u32 / ROWS
-                * ROWS)
-                .max(ROWS);
-            let rows = self
-                .rows_per_dispatch
-                .min(fit)
-                .min(self.height - self.row_cursor);
-            self.dispatch_rows(self.row_cursor, rows)?;
-            self.row_cursor += rows;
-            if self.row_cursor >= self.height {
-                self.row_cursor = 0;
-                self.passes += 1;
-                return Ok(true);
+            if self.preview_pending() {
+                // The whole preview at once, whatever the budget: it is what
+                // an edit shows while a slider moves.
+                while self.preview_pending() {
+                    let n = self.preview_sweep.next_rows(f64::INFINITY);
+                    let dt = self.dispatch_rows(self.preview_sweep.cursor, n, PREVIEW_STRIDE)?;
+                    self.preview_sweep.record(n, dt);
+                }
+            } else {
+                let n = self.sweep.next_rows(left);
+                let dt = self.dispatch_rows(self.sweep.cursor, n, 1)?;
+                self.sweep.record(n, dt);
+                if self.sweep.done() {
+                    self.sweep.cursor = 0;
+                    self.passes += 1;
+                    return Ok(true);
+                }
             }
             if t0.elapsed() >= budget {
                 return Ok(false);
@@ -311,8 +398,9 @@ impl GpuRenderer {
     /// `Rgba8Unorm` texture on the GPU, without a CPU round trip, and returns
     /// it. Display-only: the accumulation is untouched. Rows the pass in
     /// progress has reached are divided by one more sample; during the first
-    /// pass after a reset, the rows it has not reached keep the previous
-    /// image, so an edit sweeps down over the old picture instead of black.
+    /// pass after a reset, the rows it has not reached show the preview's
+    /// blocks where it has reached them and else keep the previous image, so
+    /// an edit sweeps over the old picture instead of black.
     pub fn update_display(&mut self, exposure: f32) -> &wgpu::Texture {
         if self.display.is_none() {
             self.display = Some(self.create_display());
@@ -323,7 +411,13 @@ impl GpuRenderer {
             height: self.height,
             passes: self.passes,
             scale: exposure.exp2(),
-            row_cursor: self.row_cursor,
+            row_cursor: self.sweep.cursor,
+            preview_stride: if self.preview_on { PREVIEW_STRIDE } else { 1 },
+            preview_rows: if self.preview_on {
+                self.preview_sweep.cursor
+            } else {
+                0
+            },
             ..Default::default()
         };
         self.ctx
@@ -393,6 +487,10 @@ impl GpuRenderer {
                     binding: 2,
                     resource: wgpu::BindingResource::TextureView(&view),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: self.preview_buf.as_entire_binding(),
+                },
             ],
         });
         Display {
@@ -445,10 +543,13 @@ impl GpuRenderer {
         Ok(out)
     }
 
-    fn dispatch_rows(&mut self, row: u32, rows: u32) -> Result<(), GpuError> {
+    /// One dispatch of `rows` rows from `row`: of the pass (`stride` 1) or
+    /// of the preview's blocks (`stride` [`PREVIEW_STRIDE`]). Returns its time.
+    fn dispatch_rows(&mut self, row: u32, rows: u32, stride: u32) -> Result<Duration, GpuError> {
         self.ctx.check_lost()?;
         self.params.pass_index = self.passes;
         self.params.row_offset = row;
+        self.params.preview_stride = stride;
         self.ctx
             .queue
             .write_buffer(&self.params_buf, 0, bytemuck::bytes_of(&self.params));
@@ -458,7 +559,7 @@ impl GpuRenderer {
             pass.set_pipeline(&self.pipeline);
             pass.set_bind_group(0, &self.bind_group, &[]);
             pass.dispatch_workgroups(
-                self.width.div_ceil(PATHTRACE_GROUP[0]),
+                self.width.div_ceil(stride).div_ceil(PATHTRACE_GROUP[0]),
                 rows.div_ceil(ROWS),
                 1,
             );
@@ -468,12 +569,7 @@ impl GpuRenderer {
         self.wait()?;
         let dt = t0.elapsed();
         self.max_dispatch = self.max_dispatch.max(dt);
-        // Next dispatch: as many whole workgroup rows as fit the budget.
-        let per_row = dt.as_secs_f64() / f64::from(rows.div_ceil(ROWS) * ROWS);
-        self.row_seconds = per_row;
-        let fit = (DISPATCH_BUDGET.as_secs_f64() / per_row.max(1e-9)) as u32;
-        self.rows_per_dispatch = (fit / ROWS * ROWS).clamp(ROWS, self.height.div_ceil(ROWS) * ROWS);
-        Ok(())
+        Ok(dt)
     }
 
     fn wait(&self) -> Result<(), GpuError> {

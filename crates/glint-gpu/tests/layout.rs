@@ -41,7 +41,14 @@ fn display_params_match_wgsl_reflection() {
             "DisplayParams",
             DisplayParams,
             [
-                width, height, passes, scale, row_cursor, _pad0, _pad1, _pad2
+                width,
+                height,
+                passes,
+                scale,
+                row_cursor,
+                preview_stride,
+                preview_rows,
+                _pad0
             ]
         )],
     );
@@ -91,7 +98,11 @@ fn rust_structs_match_wgsl_reflection() {
                 tan_half_fov,
                 aspect,
                 row_offset,
-                light_count
+                light_count,
+                preview_stride,
+                _pad0,
+                _pad1,
+                _pad2
             ]
         ),
     ];
