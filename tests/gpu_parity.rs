@@ -761,3 +761,35 @@ fn preview_is_shown_until_the_pass_arrives_and_never_accumulated() {
         "display differs from pass rows + preview blocks by {worst}/255"
     );
 }
+
+/// `complete_pass` finishes a pass interrupted mid-image, so the film read
+/// back after it is exactly that of whole passes (what the inspector saves).
+#[test]
+fn complete_pass_after_a_partial_pass_gives_whole_passes() {
+    let ctx = ctx();
+    let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
+    let new = || {
+        GpuRenderer::new(
+            &ctx,
+            &scene,
+            &TraceSettings::default(),
+            24,
+            24,
+            Specialization::Scene,
+        )
+        .unwrap()
+    };
+    let (mut a, mut b) = (new(), new());
+    a.add_pass().unwrap();
+    assert!(!a.advance(std::time::Duration::ZERO).unwrap());
+    a.complete_pass().unwrap();
+    a.complete_pass().unwrap(); // between passes: nothing to finish
+    b.add_pass().unwrap();
+    b.add_pass().unwrap();
+    assert_eq!(a.passes, 2);
+    let (fa, fb) = (a.readback().unwrap(), b.readback().unwrap());
+    assert!(
+        fa.sum == fb.sum,
+        "a completed pass differs from a whole one"
+    );
+}

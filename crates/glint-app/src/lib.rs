@@ -388,9 +388,11 @@ impl Inspector {
 
     fn save_image(&mut self) {
         let path = PathBuf::from(&self.image_path);
+        // Every pixel with the same sample count: finish the pass first.
         let result = self
             .renderer
-            .readback()
+            .complete_pass()
+            .and_then(|()| self.renderer.readback())
             .map_err(|e| e.to_string())
             .and_then(|film| {
                 glint_core::image_io::save_image(

@@ -388,6 +388,15 @@ impl GpuRenderer {
         }
     }
 
+    /// Finishes the pass in progress, if any (a [`GpuRenderer::readback`]
+    /// between passes has the same sample count in every pixel).
+    pub fn complete_pass(&mut self) -> Result<(), GpuError> {
+        if self.sweep.cursor > 0 || self.passes == 0 {
+            self.add_pass()?;
+        }
+        Ok(())
+    }
+
     /// Adds one sample per pixel, in dispatches of at most ~100 ms each.
     pub fn add_pass(&mut self) -> Result<(), GpuError> {
         while !self.advance(Duration::MAX)? {}
@@ -602,6 +611,8 @@ impl GpuRenderer {
     }
 
     /// Copies the accumulation back: a [`Film`] with the GPU's f32 sums.
+    /// Mid-pass, the rows the pass has reached hold one sample more than
+    /// `passes`: call [`GpuRenderer::complete_pass`] first for an image.
     pub fn readback(&self) -> Result<Film, GpuError> {
         let size = u64::from(self.width) * u64::from(self.height) * 16;
         let read = |src: &wgpu::Buffer| -> Result<Vec<[f32; 4]>, GpuError> {
