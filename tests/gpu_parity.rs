@@ -14,6 +14,7 @@ use glint_core::film::{Film, render};
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::rng::SampleStream;
+use glint_core::scene::Scene;
 use glint_gpu::compute::run_kernel;
 use glint_gpu::device::AdapterChoice;
 use glint_gpu::shader::{parity_source, rng_parity_source};
@@ -400,14 +401,7 @@ fn gpu_sampler_passes_chi2() {
     }
 }
 
-fn gpu_film(
-    ctx: &GpuContext,
-    scene: &glint_core::scene::Scene,
-    s: &TraceSettings,
-    w: u32,
-    h: u32,
-    spp: u32,
-) -> Film {
+fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, spp: u32) -> Film {
     let mut r = GpuRenderer::new(ctx, scene, s, w, h, Specialization::Scene).expect("renderer");
     for _ in 0..spp {
         r.add_pass().expect("pass");
@@ -479,6 +473,30 @@ fn images_match_cpu_within_noise() {
     }
 }
 
+/// A renderer of `scene` (the built-in Cornell box in the display, preview
+/// and fault tests) with default settings.
+fn default_renderer(ctx: &GpuContext, scene: &Scene, w: usize, h: usize) -> GpuRenderer {
+    GpuRenderer::new(
+        ctx,
+        scene,
+        &TraceSettings::default(),
+        w as u32,
+        h as u32,
+        Specialization::Scene,
+    )
+    .unwrap()
+}
+
+/// Largest difference, in 1/255, between the display's RGBA bytes and the
+/// expected sRGB bytes over `pixels`.
+fn srgb_worst(rgba: &[u8], srgb: &[u8], pixels: std::ops::Range<usize>) -> i32 {
+    pixels
+        .flat_map(|i| (0..3).map(move |c| (i, c)))
+        .map(|(i, c)| (i32::from(rgba[4 * i + c]) - i32::from(srgb[3 * i + c])).abs())
+        .max()
+        .unwrap()
+}
+
 /// The inspector's texture: the GPU tonemaps the accumulation into sRGB
 /// bytes equal (within 1/255: the GPU's pow differs by a few ULP) to what
 /// glint-core writes into a PNG from the read-back mean.
@@ -486,15 +504,7 @@ fn images_match_cpu_within_noise() {
 fn display_texture_matches_cpu_tonemapping() {
     let ctx = ctx();
     let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
-    let mut r = GpuRenderer::new(
-        &ctx,
-        &scene,
-        &TraceSettings::default(),
-        40,
-        30,
-        Specialization::Scene,
-    )
-    .unwrap();
+    let mut r = default_renderer(&ctx, &scene, 40, 30);
     for _ in 0..4 {
         r.add_pass().unwrap();
     }
@@ -502,13 +512,8 @@ fn display_texture_matches_cpu_tonemapping() {
     let rgba = r.read_display().unwrap();
     let film = r.readback().unwrap();
     let srgb = glint_core::image_io::to_srgb8(&film.mean(), 1.0);
-    let mut worst = 0i32;
-    for (i, px) in rgba.chunks_exact(4).enumerate() {
-        for c in 0..3 {
-            worst = worst.max((i32::from(px[c]) - i32::from(srgb[3 * i + c])).abs());
-        }
-        assert_eq!(px[3], 255);
-    }
+    assert!(rgba.chunks_exact(4).all(|px| px[3] == 255));
+    let worst = srgb_worst(&rgba, &srgb, 0..rgba.len() / 4);
     assert!(
         worst <= 1,
         "display texture differs from the CPU tonemap by {worst}/255"
@@ -523,15 +528,7 @@ fn display_mid_pass_divides_by_each_rows_samples() {
     let ctx = ctx();
     let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
     let (w, h) = (40usize, 32usize);
-    let mut r = GpuRenderer::new(
-        &ctx,
-        &scene,
-        &TraceSettings::default(),
-        w as u32,
-        h as u32,
-        Specialization::Scene,
-    )
-    .unwrap();
+    let mut r = default_renderer(&ctx, &scene, w, h);
     for _ in 0..4 {
         r.add_pass().unwrap();
     }
@@ -548,11 +545,7 @@ fn display_mid_pass_divides_by_each_rows_samples() {
         glint_core::image_io::to_srgb8(&px, 0.0)
     };
     let worst = |rgba: &[u8], srgb: &[u8], rows: std::ops::Range<usize>| {
-        rows.flat_map(|y| (0..w).map(move |x| y * w + x))
-            .flat_map(|i| (0..3).map(move |c| (i, c)))
-            .map(|(i, c)| (i32::from(rgba[4 * i + c]) - i32::from(srgb[3 * i + c])).abs())
-            .max()
-            .unwrap()
+        srgb_worst(rgba, srgb, rows.start * w..rows.end * w)
     };
     r.update_display(0.0);
     let old = r.read_display().unwrap();
@@ -671,15 +664,7 @@ fn f32_accumulation_stalls_and_kahan_does_not() {
 fn device_lost_mid_render_is_an_error_not_a_panic() {
     let ctx = ctx();
     let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
-    let mut r = GpuRenderer::new(
-        &ctx,
-        &scene,
-        &TraceSettings::default(),
-        16,
-        16,
-        Specialization::Scene,
-    )
-    .unwrap();
+    let mut r = default_renderer(&ctx, &scene, 16, 16);
     r.add_pass().unwrap();
     ctx.device.destroy();
     let e = r.add_pass().unwrap_err().to_string();
@@ -699,17 +684,7 @@ fn preview_is_shown_until_the_pass_arrives_and_never_accumulated() {
     let ctx = ctx();
     let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
     let (w, h) = (40usize, 32usize);
-    let new = || {
-        GpuRenderer::new(
-            &ctx,
-            &scene,
-            &TraceSettings::default(),
-            w as u32,
-            h as u32,
-            Specialization::Scene,
-        )
-        .unwrap()
-    };
+    let new = || default_renderer(&ctx, &scene, w, h);
     let (mut with, mut without) = (new(), new());
     with.set_preview(true);
     for _ in 0..3 {
@@ -752,10 +727,7 @@ fn preview_is_shown_until_the_pass_arrives_and_never_accumulated() {
         })
         .collect();
     let srgb = glint_core::image_io::to_srgb8(&expected, 0.0);
-    let worst = (0..w * h * 3)
-        .map(|k| (i32::from(rgba[4 * (k / 3) + k % 3]) - i32::from(srgb[k])).abs())
-        .max()
-        .unwrap();
+    let worst = srgb_worst(&rgba, &srgb, 0..w * h);
     assert!(
         worst <= 1,
         "display differs from pass rows + preview blocks by {worst}/255"
@@ -768,17 +740,7 @@ fn preview_is_shown_until_the_pass_arrives_and_never_accumulated() {
 fn complete_pass_after_a_partial_pass_gives_whole_passes() {
     let ctx = ctx();
     let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
-    let new = || {
-        GpuRenderer::new(
-            &ctx,
-            &scene,
-            &TraceSettings::default(),
-            24,
-            24,
-            Specialization::Scene,
-        )
-        .unwrap()
-    };
+    let new = || default_renderer(&ctx, &scene, 24, 24);
     let (mut a, mut b) = (new(), new());
     a.add_pass().unwrap();
     assert!(!a.advance(std::time::Duration::ZERO).unwrap());
