@@ -200,16 +200,8 @@ impl Inspector {
         let ctx = GpuContext::from_parts(rs.adapter.clone(), rs.device.clone(), rs.queue.clone());
         let (width, height) = render_size(&scene);
         let settings = TraceSettings::default();
-        let mut renderer = GpuRenderer::new(
-            &ctx,
-            &scene,
-            &settings,
-            width,
-            height,
-            Specialization::Scene,
-        )
-        .map_err(|e| e.to_string())?;
-        renderer.set_preview(true);
+        let renderer = inspector_renderer(&ctx, &scene, &settings, width, height)
+            .map_err(|e| e.to_string())?;
         let selected = scene.material_index("metal").unwrap_or(0);
         let mut app = Self {
             scene,
@@ -295,18 +287,8 @@ impl Inspector {
             mis,
             ..self.settings
         };
-        match GpuRenderer::new(
-            &self.ctx,
-            &self.scene,
-            &s,
-            self.width,
-            self.height,
-            Specialization::Scene,
-        ) {
-            Ok(mut r) => {
-                r.set_preview(true);
-                Some(r)
-            }
+        match inspector_renderer(&self.ctx, &self.scene, &s, self.width, self.height) {
+            Ok(r) => Some(r),
             Err(e) => {
                 self.message = e.to_string();
                 None
@@ -755,6 +737,20 @@ impl Inspector {
             None => ctx.send_viewport_cmd(egui::ViewportCommand::Close),
         }
     }
+}
+
+/// A renderer as the inspector uses it: specialised to the scene, with the
+/// preview after each reset.
+fn inspector_renderer(
+    ctx: &GpuContext,
+    scene: &Scene,
+    settings: &TraceSettings,
+    width: u32,
+    height: u32,
+) -> Result<GpuRenderer, glint_gpu::GpuError> {
+    let mut r = GpuRenderer::new(ctx, scene, settings, width, height, Specialization::Scene)?;
+    r.set_preview(true);
+    Ok(r)
 }
 
 /// The inspector's render size: [`RENDER_HEIGHT`] rows at the camera's aspect.
