@@ -320,33 +320,25 @@ impl Inspector {
     /// Opens another scene; one that fails to load leaves the current one.
     fn open(&mut self, path: &Path) {
         let spec = path.to_string_lossy().into_owned();
-        match load_scene(&spec, &LoadOptions::default()) {
-            Ok(scene) => {
+        let opened = load_scene(&spec, &LoadOptions::default())
+            .map_err(|e| e.to_string())
+            .and_then(|scene| {
                 let (w, h) = render_size(&scene);
-                let old = (
-                    std::mem::replace(&mut self.scene, scene),
-                    std::mem::replace(&mut self.scene_name, spec.clone()),
-                    self.width,
-                    self.height,
-                );
-                (self.width, self.height) = (w, h);
-                match self.renderer_for(self.settings.mis) {
-                    Some(r) => {
-                        self.selected = 0;
-                        self.message = format!("opened {spec}");
-                        for w in &self.scene.warnings {
-                            self.message.push_str(&format!("\nwarning: {w}"));
-                        }
-                        self.install(r);
-                    }
-                    None => {
-                        (self.scene, self.scene_name, self.width, self.height) = old;
-                        self.message = format!(
-                            "cannot open {spec}: {} (kept the current scene)",
-                            self.message
-                        );
-                    }
+                inspector_renderer(&self.ctx, &scene, &self.settings, w, h)
+                    .map(|r| (scene, r, w, h))
+                    .map_err(|e| e.to_string())
+            });
+        match opened {
+            Ok((scene, r, w, h)) => {
+                self.message = format!("opened {spec}");
+                for warning in &scene.warnings {
+                    self.message.push_str(&format!("\nwarning: {warning}"));
                 }
+                self.scene = scene;
+                self.scene_name = spec;
+                (self.width, self.height) = (w, h);
+                self.selected = 0;
+                self.install(r);
             }
             Err(e) => self.message = format!("cannot open {spec}: {e} (kept the current scene)"),
         }
