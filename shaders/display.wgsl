@@ -14,7 +14,10 @@ struct DisplayParams {
     _pad0: u32,
 }
 
-@group(0) @binding(0) var<uniform> display: DisplayParams;
+// Storage, not uniform, for the reason given in pathtrace_bindings.wgsl:
+// the tonemap is dispatched every frame. (It is small enough that lavapipe
+// 22.3 does not inline it today, measured; a larger one would leak.)
+@group(0) @binding(0) var<storage, read> display: DisplayParams;
 @group(0) @binding(1) var<storage, read> display_accum: array<vec4<f32>>;
 @group(0) @binding(2) var display_out: texture_storage_2d<rgba8unorm, write>;
 @group(0) @binding(3) var<storage, read> display_preview: array<vec4<f32>>;

@@ -13,7 +13,12 @@ override RR_DEPTH: u32 = 5u;
 // Firefly clamp on a pixel sample's largest channel; 0 = off.
 override CLAMP: f32 = 0.0;
 
-@group(0) @binding(0) var<uniform> params: Params;
+// The per-dispatch parameters are a read-only storage buffer, not a
+// uniform: Mesa's lavapipe 22.3 (Debian 12's software adapter) compiles a
+// new shader variant with the uniform values that reach control flow
+// inlined at every dispatch, and never frees it (glint-gpu's PARAMS_USAGE;
+// crates/glint-gpu/tests/memory.rs).
+@group(0) @binding(0) var<storage, read> params: Params;
 @group(0) @binding(1) var<storage, read> materials: array<Material>;
 @group(0) @binding(2) var<storage, read> triangles: array<Triangle>;
 @group(0) @binding(3) var<storage, read> bvh_nodes: array<BvhNode>;

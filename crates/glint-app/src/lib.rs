@@ -99,12 +99,38 @@ struct Latency {
     /// The last edit whose whole-image preview has not been drawn yet.
     preview_pending: Option<Instant>,
     /// Edit → its preview covering the whole image registered, in ms.
-    preview_ms: Vec<f64>,
+    preview_ms: Recent,
     /// Edit → the frame after the one that drew its first rows began (that
     /// frame has been painted), in ms.
-    first_rows_ms: Vec<f64>,
+    first_rows_ms: Recent,
     /// Edit → its first complete pass registered for display, in ms.
-    first_pass_ms: Vec<f64>,
+    first_pass_ms: Recent,
+}
+
+/// The last [`Recent::KEEP`] values of a measurement: an inspector left
+/// open for hours keeps a bounded history.
+#[derive(Default)]
+struct Recent(std::collections::VecDeque<f64>);
+
+impl Recent {
+    const KEEP: usize = 4096;
+
+    fn push(&mut self, x: f64) {
+        if self.0.len() == Self::KEEP {
+            self.0.pop_front();
+        }
+        self.0.push_back(x);
+    }
+
+    fn last(&self) -> Option<&f64> {
+        self.0.back()
+    }
+
+    fn median(&self) -> Option<f64> {
+        let mut v: Vec<f64> = self.0.iter().copied().collect();
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied()
+    }
 }
 
 /// The estimated relMSE of one renderer's accumulation against time since
@@ -147,6 +173,9 @@ pub struct Inspector {
     renderer_b: Option<GpuRenderer>,
     texture: Option<egui::TextureId>,
     texture_b: Option<egui::TextureId>,
+    /// Display textures of replaced renderers, freed from egui-wgpu at the
+    /// next frame (each holds its renderer's display texture alive).
+    stale_textures: Vec<egui::TextureId>,
     settings: TraceSettings,
     mis_b: MisMode,
     split: f32,
@@ -187,7 +216,9 @@ pub struct Inspector {
 }
 
 impl Inspector {
-    fn new(
+    /// The inspector over eframe's wgpu device: what [`run`] opens, and
+    /// what a test harness (egui_kittest) builds.
+    pub fn new(
         cc: &eframe::CreationContext<'_>,
         scene: Scene,
         scene_name: String,
@@ -211,6 +242,7 @@ impl Inspector {
             renderer_b: None,
             texture: None,
             texture_b: None,
+            stale_textures: Vec::new(),
             settings,
             mis_b: MisMode::Equal,
             split: 0.5,
@@ -246,6 +278,11 @@ impl Inspector {
         Ok(app)
     }
 
+    /// Passes accumulated since the last reset.
+    pub fn passes(&self) -> u32 {
+        self.renderer.passes
+    }
+
     /// The accumulation starts again (edit, MIS switch, reset, new scene).
     fn restarted(&mut self) {
         let now = Instant::now();
@@ -275,8 +312,8 @@ impl Inspector {
             self.renderer_b = self.renderer_for(self.mis_b);
         }
         // New renderers own new display textures.
-        self.texture = None;
-        self.texture_b = None;
+        retire(&mut self.stale_textures, &mut self.texture);
+        retire(&mut self.stale_textures, &mut self.texture_b);
         self.restarted();
     }
 
@@ -407,12 +444,16 @@ impl Inspector {
         r: &mut GpuRenderer,
         exposure: f32,
         id: &mut Option<egui::TextureId>,
+        stale: &mut Vec<egui::TextureId>,
     ) {
         let Some(rs) = frame.wgpu_render_state() else {
             return;
         };
         let view = r.update_display(exposure).create_view(&Default::default());
         let mut renderer = rs.renderer.write();
+        for stale in stale.drain(..) {
+            renderer.free_texture(&stale);
+        }
         match *id {
             Some(tid) => renderer.update_egui_texture_from_wgpu_texture(
                 &rs.device,
@@ -476,13 +517,13 @@ impl Inspector {
                 self.mis_b = mis_b;
                 self.renderer_b = self.renderer_for(mis_b);
                 self.renderer.reset();
-                self.texture_b = None;
+                retire(&mut self.stale_textures, &mut self.texture_b);
                 self.restarted();
             }
             ui.add(egui::Slider::new(&mut self.split, 0.0..=1.0).text("divider"));
         } else if self.renderer_b.is_some() {
             self.renderer_b = None;
-            self.texture_b = None;
+            retire(&mut self.stale_textures, &mut self.texture_b);
         }
         ui.add(egui::Slider::new(&mut self.exposure, -8.0..=8.0).text("exposure (stops)"));
         ui.horizontal(|ui| {
@@ -614,9 +655,21 @@ impl Inspector {
             self.on_device_lost(e.to_string());
             return;
         }
-        Self::register(frame, &mut self.renderer, self.exposure, &mut self.texture);
+        Self::register(
+            frame,
+            &mut self.renderer,
+            self.exposure,
+            &mut self.texture,
+            &mut self.stale_textures,
+        );
         if let Some(b) = &mut self.renderer_b {
-            Self::register(frame, b, self.exposure, &mut self.texture_b);
+            Self::register(
+                frame,
+                b,
+                self.exposure,
+                &mut self.texture_b,
+                &mut self.stale_textures,
+            );
         }
     }
 
@@ -687,20 +740,20 @@ impl Inspector {
         };
         let secs = self.started.elapsed().as_secs_f64();
         println!(
-            "frames={n} seconds={secs:.2} fps={:.1} passes={}",
+            "frames={n} seconds={secs:.2} fps={:.1} passes={} resident_mb={}",
             f64::from(n) / secs,
-            self.renderer.passes
+            self.renderer.passes,
+            glint_core::process::resident_bytes()
+                .map_or("unknown".into(), |b| format!("{:.0}", b as f64 / 1e6))
         );
         if self.opts.sweep_alpha {
-            let mut rows = self.latency.first_rows_ms.clone();
-            rows.sort_by(f64::total_cmp);
             println!(
                 "editing: frames={} fps={:.1} edit_to_first_rows_ms_median={:.0} edit_to_preview_ms={} edit_to_full_pass_ms={}",
                 self.sweep_frames,
                 self.sweep_span.map_or(f64::NAN, |(a, b)| {
                     f64::from(self.sweep_frames.saturating_sub(1)) / (b - a).as_secs_f64().max(1e-9)
                 }),
-                rows.get(rows.len() / 2).copied().unwrap_or(f64::NAN),
+                self.latency.first_rows_ms.median().unwrap_or(f64::NAN),
                 self.latency
                     .preview_ms
                     .last()
@@ -743,6 +796,13 @@ fn inspector_renderer(
     let mut r = GpuRenderer::new(ctx, scene, settings, width, height, Specialization::Scene)?;
     r.set_preview(true);
     Ok(r)
+}
+
+/// Moves a display texture's id to the list freed at the next frame.
+fn retire(stale: &mut Vec<egui::TextureId>, id: &mut Option<egui::TextureId>) {
+    if let Some(t) = id.take() {
+        stale.push(t);
+    }
 }
 
 /// The inspector's render size: [`RENDER_HEIGHT`] rows at the camera's aspect.
@@ -867,6 +927,12 @@ mod tests {
     use egui_kittest::{Harness, SnapshotOptions};
 
     fn harness() -> Harness<'static, Inspector> {
+        harness_and_render_state().0
+    }
+
+    /// The harness, and the egui-wgpu render state it draws with (which
+    /// holds the textures the inspector registers).
+    fn harness_and_render_state() -> (Harness<'static, Inspector>, egui_wgpu::RenderState) {
         let mut setup = egui_kittest::wgpu::default_wgpu_setup();
         if let egui_wgpu::WgpuSetup::CreateNew(s) = &mut setup {
             s.device_descriptor = Arc::new(|adapter: &wgpu::Adapter| wgpu::DeviceDescriptor {
@@ -876,13 +942,18 @@ mod tests {
             });
         }
         let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
-        Harness::builder()
+        let rs =
+            egui_kittest::wgpu::create_render_state(setup, egui_wgpu::RendererOptions::PREDICTABLE);
+        let h = Harness::builder()
             .with_size(egui::vec2(1200.0, 760.0))
-            .wgpu_setup(setup)
+            .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+                rs.clone(),
+            ))
             .build_eframe(move |cc| {
                 Inspector::new(cc, scene, "mirrors".into(), ViewerOptions::default())
                     .expect("inspector")
-            })
+            });
+        (h, rs)
     }
 
     fn run_until_passes(h: &mut Harness<'static, Inspector>, n: u32) {
@@ -987,6 +1058,40 @@ mod tests {
             a.iter()
                 .all(|p| p[0] > 0.0 && p[1].is_finite() && p[1] > 0.0),
             "{a:?}"
+        );
+    }
+
+    /// A replaced renderer's display texture is unregistered from egui-wgpu
+    /// (it holds the old renderer's texture alive): after a MIS switch, and
+    /// when the split view is switched off.
+    #[test]
+    fn replaced_display_textures_are_freed() {
+        let (mut h, rs) = harness_and_render_state();
+        h.run_steps(2);
+        let registered = |id: egui::TextureId| rs.renderer.read().texture(&id).is_some();
+        let first = h.state().texture.expect("a display texture");
+        assert!(registered(first));
+        h.get_by_label("MIS").click();
+        h.run_steps(3);
+        h.get_by_label("equal").click();
+        h.run_steps(2);
+        let second = h.state().texture.expect("a display texture");
+        assert_ne!(first, second, "the MIS switch kept the old renderer");
+        assert!(registered(second));
+        assert!(
+            !registered(first),
+            "the replaced renderer's texture is still registered"
+        );
+        h.get_by_label("A/B split view").click();
+        h.run_steps(2);
+        let b = h.state().texture_b.expect("the split view's texture");
+        assert!(registered(b));
+        h.get_by_label("A/B split view").click();
+        h.run_steps(2);
+        assert!(h.state().texture_b.is_none());
+        assert!(
+            !registered(b),
+            "the split view's texture is still registered after closing it"
         );
     }
 

@@ -8,7 +8,8 @@
 //! - [`scene`], [`camera`], [`ray`], [`bvh`], [`light`]: what is rendered;
 //! - [`file`], [`gltf_import`], [`builtin`]: loading scenes;
 //! - [`integrator`], [`film`]: the path tracer and its accumulation buffer;
-//! - [`image_io`]: EXR/PNG output.
+//! - [`image_io`]: EXR/PNG output;
+//! - [`process`]: the process's resident memory.
 
 pub mod brdf;
 pub mod builtin;
@@ -24,6 +25,7 @@ pub mod integrator;
 pub mod light;
 pub mod math;
 pub mod metrics;
+pub mod process;
 pub mod ray;
 pub mod rng;
 pub mod sampling;

@@ -34,6 +34,18 @@ const ROWS: u32 = PATHTRACE_GROUP[1];
 /// on lavapipe) before pass 0, so every edit shows the whole image at once.
 pub const PREVIEW_STRIDE: u32 = 8;
 
+/// Usage of the small parameter buffers rewritten before every dispatch
+/// (`Params`) or frame (`DisplayParams`): read-only storage, never uniform.
+/// Mesa's lavapipe 22.3 (Debian 12's software adapter) inlines the uniform
+/// values that reach an `if` or a loop bound into a newly compiled shader
+/// variant at every dispatch whose uniform descriptors were bound (wgpu
+/// binds them in every pass), and never frees the variants (later Mesa
+/// caches them). With `var<uniform>` params the process grew by megabytes a
+/// second without bound; storage buffers are never inlined.
+/// `tests/memory.rs` holds the renderer to flat memory.
+const PARAMS_USAGE: wgpu::BufferUsages =
+    wgpu::BufferUsages::STORAGE.union(wgpu::BufferUsages::COPY_DST);
+
 /// Longest a single dispatch should run.
 pub const DISPATCH_BUDGET: Duration = Duration::from_millis(100);
 
@@ -220,7 +232,7 @@ impl GpuRenderer {
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("params"),
                 contents: bytemuck::bytes_of(&params),
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                usage: PARAMS_USAGE,
             });
 
         let module = ctx
@@ -460,7 +472,8 @@ impl GpuRenderer {
         let params = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("display params"),
             size: size_of::<DisplayParams>() as u64,
-            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            // Storage, not uniform: see `PARAMS_USAGE`.
+            usage: PARAMS_USAGE,
             mapped_at_creation: false,
         });
         let texture = device.create_texture(&wgpu::TextureDescriptor {

@@ -33,6 +33,33 @@ fn pathtrace_workgroup_matches_the_renderer() {
     assert_eq!(ep.workgroup_size, [w, h, 1]);
 }
 
+/// No shader that glint dispatches repeatedly binds a uniform buffer: the
+/// software adapter CI uses (lavapipe 22.3) compiles and leaks a shader
+/// variant per dispatch for uniforms that reach control flow
+/// (`PARAMS_USAGE` in `renderer.rs`; `tests/memory.rs` measures it). This
+/// says so at once, where a driver without the leak would let a uniform
+/// back in unnoticed.
+#[test]
+fn dispatched_shaders_bind_no_uniform_buffers() {
+    for (name, source) in [
+        ("pathtrace", pathtrace_source()),
+        ("display", display_source()),
+    ] {
+        let module = naga::front::wgsl::parse_str(&source).expect("parses");
+        let uniforms: Vec<String> = module
+            .global_variables
+            .iter()
+            .filter(|(_, g)| g.space == naga::AddressSpace::Uniform)
+            .map(|(_, g)| g.name.clone().unwrap_or_default())
+            .collect();
+        assert!(
+            uniforms.is_empty(),
+            "the {name} shader binds uniform buffers {uniforms:?}: bind them as \
+             var<storage, read> (and the buffer with PARAMS_USAGE), see renderer.rs"
+        );
+    }
+}
+
 #[test]
 fn display_params_match_wgsl_reflection() {
     check(
