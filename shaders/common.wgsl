@@ -9,6 +9,7 @@ const NV_EPSILON: f32 = 1.0e-4;
 const G1_FIT_LIMIT: f32 = 1.6;
 const NO_LIGHT: u32 = 0xffffffffu;
 const LIGHT_TRIANGLE: u32 = 0u;
+const LIGHT_SPHERE: u32 = 1u;
 const DIMS_CAMERA: u32 = 2u;
 const DIMS_PER_BOUNCE: u32 = 7u;
 const BVH_STACK: u32 = 64u;

@@ -72,7 +72,10 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
                 let f = eval_scattering(ns, ls.wi, wo, mat);
                 if (any(f != vec3<f32>(0.0))) {
                     if (!scene_occluded(Ray(p, ls.wi), 0.0, ls.dist * (1.0 - 1.0e-4))) {
-                        let w = mis_weight(MIS_MODE, ls.pdf, pdf_brdf(ns, ls.wi, wo, mat));
+                        var w = 1.0;
+                        if (!ls.delta) {
+                            w = mis_weight(MIS_MODE, ls.pdf, pdf_brdf(ns, ls.wi, wo, mat));
+                        }
                         radiance = radiance + throughput * f * ls.radiance * (w / ls.pdf);
                     }
                 }

@@ -1,12 +1,13 @@
 // The path tracer's bindings and pipeline-overridable constants. The
 // constants specialise the pipeline per scene: a spheres-only scene compiles
-// no BVH traversal, a scene without sphere lights no cone sampling; the MIS
+// no BVH traversal, a light kind the scene lacks no sampling code; the MIS
 // mode and path depth are constants too (glint-gpu's `Specialization`).
 
 override HAS_TRIANGLES: bool = true;
 override HAS_SPHERES: bool = true;
-override HAS_TRIANGLE_LIGHTS: bool = true;
-override HAS_SPHERE_LIGHTS: bool = true;
+// One bit per light kind present, `1 << LIGHT_*` (glint-core's
+// LightKind::bit); each kind's file derives its HAS_* flag from it.
+override LIGHT_KINDS: u32 = 0xffffffffu;
 override MIS_MODE: u32 = 3u;
 override MAX_DEPTH: u32 = 65u;
 override RR_DEPTH: u32 = 5u;

@@ -140,7 +140,11 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
                             dir: ls.wi,
                         };
                         if !scene.occluded(&shadow, 0.0, ls.dist * (1.0 - 1e-4)) {
-                            let w = mis_weight(s.mis, ls.pdf, pdf_brdf(ns, ls.wi, wo, mat));
+                            let w = if ls.delta {
+                                1.0
+                            } else {
+                                mis_weight(s.mis, ls.pdf, pdf_brdf(ns, ls.wi, wo, mat))
+                            };
                             radiance += throughput * f * ls.radiance * (w / ls.pdf);
                         }
                     }

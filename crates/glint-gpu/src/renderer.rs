@@ -15,7 +15,6 @@ use bytemuck::Pod;
 use glint_core::brdf::Material;
 use glint_core::film::Film;
 use glint_core::integrator::TraceSettings;
-use glint_core::light::LIGHT_SPHERE;
 use glint_core::scene::Scene;
 use wgpu::util::DeviceExt;
 
@@ -242,14 +241,18 @@ impl GpuRenderer {
                 source: wgpu::ShaderSource::Wgsl(pathtrace_source().into()),
             });
         let b = |v: bool| if v { 1.0 } else { 0.0 };
-        let has_sphere_lights = scene.lights.lights.iter().any(|l| l.kind == LIGHT_SPHERE);
-        let has_tri_lights = scene.lights.lights.iter().any(|l| l.kind != LIGHT_SPHERE);
         let generic = spec == Specialization::Generic;
         let constants = [
             ("HAS_TRIANGLES", b(generic || !scene.triangles.is_empty())),
             ("HAS_SPHERES", b(generic || !scene.spheres.is_empty())),
-            ("HAS_TRIANGLE_LIGHTS", b(generic || has_tri_lights)),
-            ("HAS_SPHERE_LIGHTS", b(generic || has_sphere_lights)),
+            (
+                "LIGHT_KINDS",
+                f64::from(if generic {
+                    u32::MAX
+                } else {
+                    scene.lights.kinds_mask()
+                }),
+            ),
             ("MIS_MODE", f64::from(settings.mis.index())),
             ("MAX_DEPTH", f64::from(settings.max_depth)),
             ("RR_DEPTH", f64::from(settings.rr_depth)),

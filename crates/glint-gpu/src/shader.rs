@@ -3,7 +3,7 @@
 //! preprocessor. Per-scene specialisation uses WGSL `override` constants.
 
 /// The path tracer's files, in composition order.
-pub const PATHTRACE_FILES: [(&str, &str); 8] = [
+pub const PATHTRACE_FILES: [(&str, &str); 10] = [
     ("common.wgsl", include_str!("../../../shaders/common.wgsl")),
     ("math.wgsl", include_str!("../../../shaders/math.wgsl")),
     ("rng.wgsl", include_str!("../../../shaders/rng.wgsl")),
@@ -21,6 +21,14 @@ pub const PATHTRACE_FILES: [(&str, &str); 8] = [
         include_str!("../../../shaders/intersect.wgsl"),
     ),
     ("light.wgsl", include_str!("../../../shaders/light.wgsl")),
+    (
+        "light_triangle.wgsl",
+        include_str!("../../../shaders/light_triangle.wgsl"),
+    ),
+    (
+        "light_sphere.wgsl",
+        include_str!("../../../shaders/light_sphere.wgsl"),
+    ),
 ];
 
 pub const PATHTRACE_MAIN: (&str, &str) = (

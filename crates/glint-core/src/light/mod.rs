@@ -1,0 +1,341 @@
+//! The emitters and how the integrator samples them. Light *selection*
+//! (here: an emitter chosen with probability proportional to its power) is
+//! separate from light *sampling*, which each kind does in its own file:
+//! [`triangle`] (a point uniform by area) and [`sphere`] (a direction
+//! uniform in the cone it subtends). The kinds are a closed set,
+//! [`LightKind`], matched exhaustively here and by `switch` in
+//! `shaders/light.wgsl`, whose default contributes nothing. Every pdf is in
+//! solid angle at the shading point; an area density becomes one in
+//! [`pdf_area_to_solid_angle`] only. `docs/extending.md` says how a kind
+//! is added.
+
+pub mod sphere;
+pub mod triangle;
+
+use bytemuck::{Pod, Zeroable};
+use glam::Vec3;
+
+use crate::scene::{NO_LIGHT, Scene};
+
+/// The kinds of emitter. The discriminant is [`Light::kind`] as stored and
+/// uploaded (`LIGHT_*` in `shaders/common.wgsl`, checked by naga).
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightKind {
+    Triangle = 0,
+    Sphere = 1,
+}
+
+pub const LIGHT_TRIANGLE: u32 = LightKind::Triangle as u32;
+pub const LIGHT_SPHERE: u32 = LightKind::Sphere as u32;
+
+impl LightKind {
+    pub const ALL: [LightKind; 2] = [LightKind::Triangle, LightKind::Sphere];
+
+    /// The kind stored as `k`, if there is one.
+    pub fn from_u32(k: u32) -> Option<Self> {
+        Self::ALL.into_iter().find(|kind| *kind as u32 == k)
+    }
+
+    /// This kind's bit in the GPU pipeline's specialisation mask
+    /// (`LIGHT_KINDS` in `shaders/pathtrace_bindings.wgsl`).
+    pub const fn bit(self) -> u32 {
+        1 << self as u32
+    }
+
+    /// Whether its samples are delta distributions (a point or a direction:
+    /// never hit by a BRDF ray, so light samples take no MIS weight). No
+    /// kind is yet.
+    pub const fn is_delta(self) -> bool {
+        match self {
+            LightKind::Triangle | LightKind::Sphere => false,
+        }
+    }
+}
+
+/// One emitter: a triangle or sphere index, its selection probability and
+/// the cumulative probability up to and including it.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Light {
+    pub kind: u32,
+    pub index: u32,
+    pub pmf: f32,
+    pub cdf: f32,
+}
+
+impl Light {
+    /// Its kind; `None` for a value no kind has (nothing glint builds).
+    pub fn kind(&self) -> Option<LightKind> {
+        LightKind::from_u32(self.kind)
+    }
+}
+
+/// The scene's emitters with their power-proportional selection
+/// probabilities: the light *selection* of the integrator.
+#[derive(Clone, Debug, Default)]
+pub struct LightSet {
+    pub lights: Vec<Light>,
+}
+
+/// Luminance weights of linear sRGB (ITU-R BT.709).
+pub fn luminance(c: Vec3) -> f32 {
+    c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
+}
+
+/// `p_ω = p_A · d² / |cos θ_light|`: the one place where an area density
+/// becomes a solid-angle density. 0 when the light is seen edge-on.
+pub fn pdf_area_to_solid_angle(pdf_area: f32, dist2: f32, cos_light: f32) -> f32 {
+    let c = cos_light.abs();
+    if c <= 0.0 { 0.0 } else { pdf_area * dist2 / c }
+}
+
+/// A point drawn on an emitter, as seen from the shading point.
+#[derive(Clone, Copy, Debug)]
+pub struct LightSample {
+    /// Unit direction from the shading point to the light point.
+    pub wi: Vec3,
+    pub dist: f32,
+    /// Radiance arriving along −wi (0 from an emitter's back).
+    pub radiance: Vec3,
+    /// Solid-angle pdf, including the choice of this emitter.
+    pub pdf: f32,
+    /// A delta distribution ([`LightKind::is_delta`]): no MIS weight.
+    pub delta: bool,
+}
+
+impl LightSet {
+    /// Collects every emissive triangle and sphere, writing each one's light
+    /// index back into it.
+    pub fn build(scene: &mut Scene) -> Self {
+        let mut lights = Vec::new();
+        let mut power = Vec::new();
+        let mut add = |kind: LightKind, index: usize, p: f32| -> u32 {
+            if !(p > 0.0) {
+                return NO_LIGHT;
+            }
+            lights.push(Light {
+                kind: kind as u32,
+                index: index as u32,
+                ..Default::default()
+            });
+            power.push(p);
+            (lights.len() - 1) as u32
+        };
+        for (i, t) in scene.triangles.iter_mut().enumerate() {
+            let e = scene.materials[t.material as usize].emission;
+            t.light = add(LightKind::Triangle, i, triangle::power(t, luminance(e)));
+        }
+        for (i, s) in scene.spheres.iter_mut().enumerate() {
+            let e = scene.materials[s.material as usize].emission;
+            s.light = add(LightKind::Sphere, i, sphere::power(s, luminance(e)));
+        }
+        let total: f64 = power.iter().map(|&p| f64::from(p)).sum();
+        let mut acc = 0.0f64;
+        for (l, &p) in lights.iter_mut().zip(&power) {
+            l.pmf = (f64::from(p) / total) as f32;
+            acc += f64::from(p) / total;
+            l.cdf = acc as f32;
+        }
+        if let Some(last) = lights.last_mut() {
+            last.cdf = 1.0;
+        }
+        Self { lights }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.lights.is_empty()
+    }
+
+    /// The emitter for uniform `u` (binary search of the CDF).
+    pub fn choose(&self, u: f32) -> Option<&Light> {
+        let i = self.lights.partition_point(|l| l.cdf <= u);
+        self.lights.get(i.min(self.lights.len().saturating_sub(1)))
+    }
+
+    /// Samples a direction towards an emitter from `p`: `u[0]` selects
+    /// the emitter, `u[1..]` sample it.
+    pub fn sample(&self, scene: &Scene, p: Vec3, u: [f32; 3]) -> Option<LightSample> {
+        let light = self.choose(u[0])?;
+        let i = light.index as usize;
+        let u = [u[1], u[2]];
+        match light.kind()? {
+            LightKind::Triangle => triangle::sample(scene, &scene.triangles[i], light.pmf, p, u),
+            LightKind::Sphere => sphere::sample(scene, &scene.spheres[i], light.pmf, p, u),
+        }
+    }
+
+    /// Solid-angle pdf with which [`LightSet::sample`] would have produced
+    /// the direction from `p` that hit emitter `light` at `y` (normal `ng`).
+    pub fn pdf(&self, scene: &Scene, light: u32, p: Vec3, y: Vec3, ng: Vec3) -> f32 {
+        let Some(l) = self.lights.get(light as usize) else {
+            return 0.0;
+        };
+        let i = l.index as usize;
+        match l.kind() {
+            Some(LightKind::Triangle) => triangle::pdf(&scene.triangles[i], l.pmf, p, y, ng),
+            Some(LightKind::Sphere) => sphere::pdf(&scene.spheres[i], l.pmf, p),
+            None => 0.0,
+        }
+    }
+
+    /// The [`LightKind::bit`]s of the kinds present.
+    pub fn kinds_mask(&self) -> u32 {
+        self.lights
+            .iter()
+            .filter_map(Light::kind)
+            .fold(0, |m, k| m | k.bit())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::file::{Source, scene_from_toml};
+
+    /// A floor lit by a unit quad of radiance (4, 2, 1) and an off-axis
+    /// sphere of radius 0.1 and radiance (20, 30, 10): two kinds, unequal
+    /// power, coloured.
+    fn two_kinds() -> Scene {
+        let toml = r#"
+            [camera]
+            position = [0.0, 1.0, 4.0]
+            look_at = [0.0, 0.0, 0.0]
+            yfov_deg = 40.0
+            [materials.floor]
+            kd = [0.5, 0.4, 0.3]
+            [materials.quad]
+            emission = [4.0, 2.0, 1.0]
+            [materials.bulb]
+            emission = [20.0, 30.0, 10.0]
+            [[quads]]
+            corner = [-2.0, 0.0, -2.0]
+            u = [0.0, 0.0, 4.0]
+            v = [4.0, 0.0, 0.0]
+            material = "floor"
+            [[quads]]
+            corner = [-0.5, 2.0, -0.5]
+            u = [1.0, 0.0, 0.0]
+            v = [0.0, 0.0, 1.0]
+            material = "quad"
+            [[spheres]]
+            center = [1.2, 1.0, 0.3]
+            radius = 0.1
+            material = "bulb"
+        "#;
+        scene_from_toml(toml, "two-kinds", &Source::Builtin).expect("scene")
+    }
+
+    fn lum(c: [f32; 3]) -> f64 {
+        0.2126 * f64::from(c[0]) + 0.7152 * f64::from(c[1]) + 0.0722 * f64::from(c[2])
+    }
+
+    #[test]
+    fn kinds_are_a_closed_set() {
+        for k in LightKind::ALL {
+            assert_eq!(LightKind::from_u32(k as u32), Some(k));
+            assert_eq!(k.bit(), 1 << (k as u32));
+        }
+        assert_eq!(LightKind::from_u32(LightKind::ALL.len() as u32), None);
+        assert_eq!(two_kinds().lights.kinds_mask(), 0b11);
+    }
+
+    /// Selection probabilities follow Φ = π·L·A, written out here (the
+    /// quad's two triangles share its 1 m²; the sphere has 4π·0.1² m²), and
+    /// the CDF the sampler searches accumulates exactly those pmfs: drawn on
+    /// a fine grid of u, each emitter is chosen with its pmf.
+    #[test]
+    fn selection_is_proportional_to_power_and_cdf_matches_pmf() {
+        let scene = two_kinds();
+        let lights = &scene.lights.lights;
+        assert_eq!(lights.len(), 3, "two quad triangles and the sphere");
+        let quad = lum([4.0, 2.0, 1.0]) * 1.0;
+        let bulb = lum([20.0, 30.0, 10.0]) * 4.0 * std::f64::consts::PI * 0.01;
+        let total = quad + bulb;
+        let expected = [quad / 2.0 / total, quad / 2.0 / total, bulb / total];
+        let mut acc = 0.0;
+        for (l, e) in lights.iter().zip(expected) {
+            assert!((f64::from(l.pmf) - e).abs() < 1e-6, "pmf {} ≠ {e}", l.pmf);
+            acc += f64::from(l.pmf);
+            assert!(
+                (f64::from(l.cdf) - acc).abs() < 1e-6,
+                "cdf {} ≠ Σ pmf {acc}",
+                l.cdf
+            );
+        }
+        let n = 1_000_000;
+        let mut hits = [0u32; 3];
+        for i in 0..n {
+            let u = (i as f32 + 0.5) / n as f32;
+            let chosen = scene.lights.choose(u).unwrap();
+            let k = lights.iter().position(|l| l == chosen).unwrap();
+            hits[k] += 1;
+        }
+        for (h, e) in hits.iter().zip(expected) {
+            let f = f64::from(*h) / f64::from(n);
+            // The grid resolves a pmf to 1/n; f32 cdfs to ~1e-7.
+            assert!((f - e).abs() < 2e-6, "chosen {f} of the time, pmf {e}");
+        }
+    }
+
+    /// For every kind, the pdf the BRDF-hit MIS weight uses equals the one
+    /// the light sample reported, at the sampled point.
+    #[test]
+    fn pdf_agrees_with_sample_for_every_kind() {
+        let scene = two_kinds();
+        let p = Vec3::new(0.3, 0.0, -0.2);
+        let mut seen = [false; 2];
+        for i in 0..4096u32 {
+            let u = [
+                (i as f32 + 0.5) / 4096.0,
+                ((i * 37) % 64) as f32 / 64.0 + 0.007,
+                ((i * 11) % 64) as f32 / 64.0 + 0.003,
+            ];
+            let Some(ls) = scene.lights.sample(&scene, p, u) else {
+                continue;
+            };
+            let chosen = scene.lights.choose(u[0]).unwrap();
+            let index = scene
+                .lights
+                .lights
+                .iter()
+                .position(|l| l == chosen)
+                .unwrap();
+            let kind = chosen.kind().unwrap();
+            seen[kind as usize] = true;
+            let y = p + ls.wi * ls.dist;
+            let ng = match kind {
+                LightKind::Triangle => scene.triangles[chosen.index as usize]
+                    .area_normal()
+                    .normalize(),
+                LightKind::Sphere => {
+                    (y - Vec3::from(scene.spheres[chosen.index as usize].center)).normalize()
+                }
+            };
+            let pdf = scene.lights.pdf(&scene, index as u32, p, y, ng);
+            assert!(!ls.delta);
+            assert!(
+                (pdf - ls.pdf).abs() <= 1e-4 * ls.pdf,
+                "{kind:?}: pdf {pdf} ≠ sampled {}",
+                ls.pdf
+            );
+        }
+        assert_eq!(seen, [true, true], "both kinds sampled");
+    }
+
+    /// A stored kind no [`LightKind`] has is never sampled as another kind.
+    #[test]
+    fn an_unknown_kind_contributes_nothing() {
+        let mut scene = two_kinds();
+        let sphere = scene.lights.lights.len() - 1;
+        scene.lights.lights[sphere].kind = 7;
+        let p = Vec3::new(0.3, 0.0, -0.2);
+        let u0 = 0.5 * (scene.lights.lights[sphere - 1].cdf + 1.0);
+        assert!(scene.lights.sample(&scene, p, [u0, 0.3, 0.6]).is_none());
+        assert_eq!(
+            scene.lights.pdf(&scene, sphere as u32, p, Vec3::Y, Vec3::Y),
+            0.0
+        );
+        assert_eq!(scene.lights.kinds_mask(), LightKind::Triangle.bit());
+    }
+}
