@@ -1,5 +1,6 @@
-// Structs and constants shared with Rust. Their layouts are checked against
-// the `#[repr(C)]` structs of glint-core / glint-gpu by naga reflection in
+// Structs and constants shared with Rust. Struct layouts are checked against
+// the `#[repr(C)]` structs of glint-core / glint-gpu, and every constant here
+// against its Rust twin, by naga reflection in
 // `crates/glint-gpu/tests/layout.rs`: change both sides together.
 
 const PI: f32 = 3.14159274;

@@ -1,7 +1,7 @@
 //! A bounding volume hierarchy over triangles, built with the binned surface
 //! area heuristic (Wald 2007, "On fast construction of SAH-based bounding
 //! volume hierarchies") and flattened into one array of 32-byte nodes that
-//! the GPU traverses as it is (`shaders/intersect.wgsl`).
+//! the GPU traverses as it is (`shaders/bvh.wgsl`).
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;

@@ -12,7 +12,7 @@ use crate::scene::{NO_LIGHT, Scene};
 
 /// Random dimensions: 2 for the pixel position, then per bounce 1 to choose
 /// an emitter, 2 for the point on it, 3 for the BRDF and 1 for Russian
-/// roulette. Shared with `shaders/pathtrace.wgsl`.
+/// roulette. Shared with `shaders/integrator.wgsl`.
 pub const DIMS_CAMERA: u32 = 2;
 pub const DIMS_PER_BOUNCE: u32 = 7;
 
@@ -50,7 +50,7 @@ impl Default for TraceSettings {
 
 /// Distance by which secondary rays leave a surface, relative to the
 /// magnitude of the point's coordinates (floating-point spacing there).
-const RAY_EPS: f32 = 1e-4;
+pub const RAY_EPS: f32 = 1e-4;
 
 fn offset(p: Vec3, n: Vec3) -> Vec3 {
     p + n * (RAY_EPS * p.abs().max_element().max(1.0))

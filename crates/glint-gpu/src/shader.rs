@@ -1,95 +1,97 @@
-//! Shader composition: the files of `shaders/` are concatenated in one fixed
-//! order (each file uses only what the files before it define), with no
-//! preprocessor. Per-scene specialisation uses WGSL `override` constants.
+//! Shader composition: the files of `shaders/` are concatenated in named
+//! sets, with no preprocessor (WGSL resolves module-scope names in any
+//! order; the sets list files in the order they are read). Per-scene
+//! specialisation uses WGSL `override` constants.
+//!
+//! Naming rule: a WGSL file is named after the Rust module it mirrors
+//! function for function, with the same function names: `brdf.wgsl` ↔
+//! glint-core `brdf.rs`, `ray.wgsl` ↔ `ray.rs`, `bvh.wgsl` ↔ `bvh.rs`,
+//! `integrator.wgsl` ↔ `integrator.rs`, and a file of a directory module
+//! takes the directory as prefix: `light_sphere.wgsl` ↔ `light/sphere.rs`.
+//! Three files have no twin, and say what they hold instead:
+//! `common.wgsl` (the structs and constants shared with Rust, which live in
+//! several Rust modules; one file because every other file uses them;
+//! checked by naga in `tests/layout.rs`), `pathtrace_bindings.wgsl` (the
+//! path tracer's bindings and override constants, set up by
+//! `renderer.rs`) and `display.wgsl` (glint-gpu's tonemap; its CPU twin is
+//! `image_io::to_srgb8`). Test kernels end in `_parity` or `_demo`.
 
-/// The path tracer's files, in composition order.
-pub const PATHTRACE_FILES: [(&str, &str); 10] = [
-    ("common.wgsl", include_str!("../../../shaders/common.wgsl")),
-    ("math.wgsl", include_str!("../../../shaders/math.wgsl")),
-    ("rng.wgsl", include_str!("../../../shaders/rng.wgsl")),
-    (
-        "sampling.wgsl",
-        include_str!("../../../shaders/sampling.wgsl"),
-    ),
-    ("brdf.wgsl", include_str!("../../../shaders/brdf.wgsl")),
-    (
-        "pathtrace_bindings.wgsl",
-        include_str!("../../../shaders/pathtrace_bindings.wgsl"),
-    ),
-    (
-        "intersect.wgsl",
-        include_str!("../../../shaders/intersect.wgsl"),
-    ),
-    ("light.wgsl", include_str!("../../../shaders/light.wgsl")),
-    (
-        "light_triangle.wgsl",
-        include_str!("../../../shaders/light_triangle.wgsl"),
-    ),
-    (
-        "light_sphere.wgsl",
-        include_str!("../../../shaders/light_sphere.wgsl"),
-    ),
-];
+/// A shader file: its name and its text.
+pub type ShaderFile = (&'static str, &'static str);
 
-pub const PATHTRACE_MAIN: (&str, &str) = (
-    "pathtrace.wgsl",
-    include_str!("../../../shaders/pathtrace.wgsl"),
-);
-
-/// The BRDF-only prefix (no bindings), for kernels that test functions.
-pub fn brdf_source() -> String {
-    compose(&PATHTRACE_FILES[..5])
+macro_rules! wgsl {
+    ($name:literal) => {
+        ($name, include_str!(concat!("../../../shaders/", $name)))
+    };
 }
+
+pub const COMMON: ShaderFile = wgsl!("common.wgsl");
+pub const MATH: ShaderFile = wgsl!("math.wgsl");
+pub const RNG: ShaderFile = wgsl!("rng.wgsl");
+pub const SAMPLING: ShaderFile = wgsl!("sampling.wgsl");
+pub const BRDF: ShaderFile = wgsl!("brdf.wgsl");
+pub const PATHTRACE_BINDINGS: ShaderFile = wgsl!("pathtrace_bindings.wgsl");
+pub const RAY: ShaderFile = wgsl!("ray.wgsl");
+pub const BVH: ShaderFile = wgsl!("bvh.wgsl");
+pub const LIGHT: ShaderFile = wgsl!("light.wgsl");
+pub const LIGHT_TRIANGLE: ShaderFile = wgsl!("light_triangle.wgsl");
+pub const LIGHT_SPHERE: ShaderFile = wgsl!("light_sphere.wgsl");
+pub const INTEGRATOR: ShaderFile = wgsl!("integrator.wgsl");
+pub const DISPLAY: ShaderFile = wgsl!("display.wgsl");
+pub const PARITY: ShaderFile = wgsl!("brdf_parity.wgsl");
+pub const RNG_PARITY: ShaderFile = wgsl!("rng_parity.wgsl");
+pub const ACCUMULATE_DEMO: ShaderFile = wgsl!("accumulate_demo.wgsl");
+
+/// The random streams and what they use (no bindings).
+pub const RNG_SET: &[ShaderFile] = &[COMMON, MATH, RNG];
+
+/// The BRDF, its sampler and what they use (no bindings).
+pub const BRDF_SET: &[ShaderFile] = &[COMMON, MATH, RNG, SAMPLING, BRDF];
+
+/// The light kinds, one file each after the selection and dispatch.
+pub const LIGHT_SET: &[ShaderFile] = &[LIGHT, LIGHT_TRIANGLE, LIGHT_SPHERE];
 
 /// The whole path tracer, entry point `pathtrace_pass`.
 pub fn pathtrace_source() -> String {
-    let mut files = PATHTRACE_FILES.to_vec();
-    files.push(PATHTRACE_MAIN);
-    compose(&files)
+    compose(&[
+        BRDF_SET,
+        &[PATHTRACE_BINDINGS, RAY, BVH],
+        LIGHT_SET,
+        &[INTEGRATOR],
+    ])
 }
 
-fn compose(files: &[(&str, &str)]) -> String {
+/// The BRDF-only set, for kernels that test functions.
+pub fn brdf_source() -> String {
+    compose(&[BRDF_SET])
+}
+
+/// Test kernels: BRDF function parity and BRDF sampling (`brdf_parity`).
+pub fn parity_source() -> String {
+    compose(&[BRDF_SET, &[PARITY]])
+}
+
+/// Test kernel: RNG streams (`rng_parity`).
+pub fn rng_parity_source() -> String {
+    compose(&[RNG_SET, &[RNG_PARITY]])
+}
+
+/// The display kernel (`tonemap`): accumulation → sRGB Rgba8Unorm texture.
+pub fn display_source() -> String {
+    compose(&[&[DISPLAY]])
+}
+
+/// Test kernel: plain against Kahan f32 accumulation (`accumulate_demo`).
+pub fn accumulate_demo_source() -> String {
+    compose(&[&[COMMON, ACCUMULATE_DEMO]])
+}
+
+fn compose(sets: &[&[ShaderFile]]) -> String {
     let mut s = String::new();
-    for (name, text) in files {
+    for (name, text) in sets.iter().flat_map(|set| set.iter()) {
         s.push_str(&format!("// ---- {name} ----\n"));
         s.push_str(text);
         s.push('\n');
     }
     s
-}
-
-/// Test kernels: BRDF function parity and BRDF sampling (`brdf_parity`).
-pub fn parity_source() -> String {
-    let mut files = PATHTRACE_FILES[..5].to_vec();
-    files.push(("parity.wgsl", include_str!("../../../shaders/parity.wgsl")));
-    compose(&files)
-}
-
-/// Test kernel: RNG streams (`rng_parity`).
-pub fn rng_parity_source() -> String {
-    let mut files = PATHTRACE_FILES[..3].to_vec();
-    files.push((
-        "rng_parity.wgsl",
-        include_str!("../../../shaders/rng_parity.wgsl"),
-    ));
-    compose(&files)
-}
-
-/// The display kernel (`tonemap`): accumulation → sRGB Rgba8Unorm texture.
-pub fn display_source() -> String {
-    compose(&[(
-        "display.wgsl",
-        include_str!("../../../shaders/display.wgsl"),
-    )])
-}
-
-/// Test kernel: plain against Kahan f32 accumulation (`accumulate_demo`).
-pub fn accumulate_demo_source() -> String {
-    compose(&[
-        PATHTRACE_FILES[0],
-        (
-            "accumulate_demo.wgsl",
-            include_str!("../../../shaders/accumulate_demo.wgsl"),
-        ),
-    ])
 }

@@ -33,6 +33,65 @@ fn pathtrace_workgroup_matches_the_renderer() {
     assert_eq!(ep.workgroup_size, [w, h, 1]);
 }
 
+/// A constant's value as naga evaluates it.
+#[derive(Debug, PartialEq)]
+enum Value {
+    F32(f32),
+    U32(u32),
+}
+
+/// One source for the constants shared with WGSL: every `const` of
+/// `common.wgsl`, as naga evaluates it, equals its Rust twin, and every one
+/// of them has a twin here (a new shared constant must be added to both).
+#[test]
+fn wgsl_constants_are_the_rust_constants() {
+    use glint_core::brdf::{ALPHA_MAX, G1_FIT_LIMIT, MisMode, NV_EPSILON};
+    use glint_core::integrator::{DIMS_CAMERA, DIMS_PER_BOUNCE, RAY_EPS};
+    use glint_core::light::LightKind;
+    use std::f32::consts::{PI, TAU};
+    let rust = [
+        ("PI", Value::F32(PI)),
+        ("TWO_PI", Value::F32(TAU)),
+        ("ALPHA_MAX", Value::F32(ALPHA_MAX)),
+        ("NV_EPSILON", Value::F32(NV_EPSILON)),
+        ("G1_FIT_LIMIT", Value::F32(G1_FIT_LIMIT)),
+        ("NO_LIGHT", Value::U32(glint_core::scene::NO_LIGHT)),
+        ("LIGHT_TRIANGLE", Value::U32(LightKind::Triangle as u32)),
+        ("LIGHT_SPHERE", Value::U32(LightKind::Sphere as u32)),
+        ("DIMS_CAMERA", Value::U32(DIMS_CAMERA)),
+        ("DIMS_PER_BOUNCE", Value::U32(DIMS_PER_BOUNCE)),
+        ("BVH_STACK", Value::U32(glint_core::bvh::BVH_STACK as u32)),
+        ("RAY_EPS", Value::F32(RAY_EPS)),
+        ("MIS_NONE", Value::U32(MisMode::None.index())),
+        ("MIS_EQUAL", Value::U32(MisMode::Equal.index())),
+        ("MIS_BALANCE", Value::U32(MisMode::Balance.index())),
+        ("MIS_POWER", Value::U32(MisMode::Power.index())),
+    ];
+    let module = naga::front::wgsl::parse_str(glint_gpu::shader::COMMON.1).expect("parses");
+    let mut wgsl: Vec<(String, Value)> = Vec::new();
+    for (_, c) in module.constants.iter() {
+        let name = c.name.clone().expect("named constant");
+        let value = match module.global_expressions[c.init] {
+            naga::Expression::Literal(naga::Literal::F32(x)) => Value::F32(x),
+            naga::Expression::Literal(naga::Literal::U32(x)) => Value::U32(x),
+            ref e => panic!("common.wgsl's {name} is {e:?}: give it an f32 or u32 literal"),
+        };
+        wgsl.push((name, value));
+    }
+    for (name, value) in &wgsl {
+        let twin = rust.iter().find(|(n, _)| n == name).unwrap_or_else(|| {
+            panic!("common.wgsl's {name} has no Rust twin in this test: add it to both sides")
+        });
+        assert_eq!(&twin.1, value, "{name}: Rust {:?}, WGSL {value:?}", twin.1);
+    }
+    for (name, _) in &rust {
+        assert!(
+            wgsl.iter().any(|(n, _)| n == name),
+            "{name} is missing from common.wgsl"
+        );
+    }
+}
+
 /// No shader that glint dispatches repeatedly binds a uniform buffer: the
 /// software adapter CI uses (lavapipe 22.3) compiles and leaks a shader
 /// variant per dispatch for uniforms that reach control flow
