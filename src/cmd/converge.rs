@@ -14,8 +14,10 @@ use glint_core::image_io::{read_exr, save_image};
 use glint_core::integrator::TraceSettings;
 use glint_core::metrics::{ErrorMetrics, compare, reference_noise, relative_bias_stderr};
 use glint_core::scene::Scene;
+use glint_gpu::GpuContext;
 use glint_gpu::device::AdapterChoice;
-use glint_gpu::{GpuContext, GpuRenderer, Specialization};
+
+use super::progressive;
 
 use super::plot::{Series, error_plot};
 use super::preset::Preset;
@@ -237,32 +239,13 @@ fn run_config(
     rv: &[[f32; 3]],
 ) -> Result<Vec<Point>> {
     let mut points = Vec::new();
-    let mut seconds = 0.0;
-    match c.backend {
-        Backend::Cpu => {
-            let mut film = Film::new(w, h);
-            while film.passes < c.spp_max {
-                let t0 = Instant::now();
-                film.add_pass(scene, &c.settings);
-                seconds += t0.elapsed().as_secs_f64();
-                if is_ladder(film.passes, c.spp_max) {
-                    points.push(point(&film, r, rv, seconds));
-                }
-            }
+    let mut renderer = progressive::open(c.backend, scene, &c.settings, w, h, gpu)?;
+    progressive::run(renderer.as_mut(), |g, seconds| {
+        if is_ladder(g.passes(), c.spp_max) {
+            points.push(point(&g.film()?, r, rv, seconds));
         }
-        Backend::Gpu => {
-            let ctx = gpu.context("no GPU context")?;
-            let mut g = GpuRenderer::new(ctx, scene, &c.settings, w, h, Specialization::Scene)?;
-            while g.passes < c.spp_max {
-                let t0 = Instant::now();
-                g.add_pass()?;
-                seconds += t0.elapsed().as_secs_f64();
-                if is_ladder(g.passes, c.spp_max) {
-                    points.push(point(&g.readback()?, r, rv, seconds));
-                }
-            }
-        }
-    }
+        Ok(g.passes() < c.spp_max)
+    })?;
     Ok(points)
 }
 

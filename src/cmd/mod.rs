@@ -3,4 +3,5 @@ pub mod converge;
 pub mod parse;
 pub mod plot;
 pub mod preset;
+pub mod progressive;
 pub mod render;

@@ -8,11 +8,13 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use glint_core::brdf::MisMode;
 use glint_core::file::{LoadOptions, load_scene};
-use glint_core::film::{Film, MAX_FILM_BYTES, MAX_SIDE, film_bytes};
+use glint_core::film::{MAX_FILM_BYTES, MAX_SIDE, film_bytes};
 use glint_core::image_io::save_image;
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
+use glint_gpu::GpuContext;
 use glint_gpu::device::AdapterChoice;
-use glint_gpu::{GpuContext, GpuRenderer, Specialization};
+
+use super::progressive;
 use indicatif::{ProgressBar, ProgressStyle};
 
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
@@ -184,53 +186,31 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     } else {
         ProgressBar::hidden()
     };
-    let progress = |passes: u32, elapsed: Duration| -> bool {
+    let gpu = match args.backend {
+        Backend::Gpu => {
+            let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
+            println!("adapter: {}", ctx.adapter_name);
+            Some(ctx)
+        }
+        Backend::Cpu => None,
+    };
+    let mut renderer =
+        progressive::open(args.backend, &scene, &settings, width, height, gpu.as_ref())?;
+    let seconds = progressive::run(renderer.as_mut(), |r, seconds| {
+        let passes = r.passes();
         bar.set_message(format!("{passes} spp"));
-        match budget {
+        Ok(match budget {
             Some(d) => {
-                bar.set_position(elapsed.as_millis() as u64);
-                elapsed < d && passes < target_spp
+                bar.set_position((seconds * 1e3) as u64);
+                seconds < d.as_secs_f64() && passes < target_spp
             }
             None => {
                 bar.set_position(u64::from(passes));
                 passes < target_spp
             }
-        }
-    };
-    let (film, seconds) = match args.backend {
-        Backend::Cpu => {
-            let mut film = Film::new(width, height);
-            let t0 = Instant::now();
-            loop {
-                film.add_pass(&scene, &settings);
-                if !progress(film.passes, t0.elapsed()) {
-                    break;
-                }
-            }
-            (film, t0.elapsed().as_secs_f64())
-        }
-        Backend::Gpu => {
-            let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
-            println!("adapter: {}", ctx.adapter_name);
-            let mut gpu = GpuRenderer::new(
-                &ctx,
-                &scene,
-                &settings,
-                width,
-                height,
-                Specialization::Scene,
-            )?;
-            let t0 = Instant::now();
-            loop {
-                gpu.add_pass()?;
-                if !progress(gpu.passes, t0.elapsed()) {
-                    break;
-                }
-            }
-            let seconds = t0.elapsed().as_secs_f64();
-            (gpu.readback()?, seconds)
-        }
-    };
+        })
+    })?;
+    let film = renderer.film()?;
     bar.finish_and_clear();
     save_image(&args.out, width, height, &film.mean(), args.exposure)?;
     if film.dropped > 0 {
