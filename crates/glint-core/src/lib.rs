@@ -4,7 +4,7 @@
 //! - [`math`]: the exp/log family, written so the WGSL mirror can match it bit for bit;
 //! - [`rng`]: counter-based random streams shared with the GPU;
 //! - [`sampling`]: warps (hemisphere, cone, triangle) and frames;
-//! - [`chi2`]: the χ² harness for samplers;
+//! - `chi2` (feature `chi2`, for tests): the χ² harness for samplers;
 //! - [`scene`], [`camera`], [`ray`], [`bvh`], [`light`]: what is rendered;
 //! - [`file`], [`gltf_import`], [`builtin`]: loading scenes;
 //! - [`integrator`], [`film`]: the path tracer and its accumulation buffer;
@@ -15,6 +15,7 @@ pub mod brdf;
 pub mod builtin;
 pub mod bvh;
 pub mod camera;
+#[cfg(feature = "chi2")]
 pub mod chi2;
 pub mod error;
 pub mod file;
