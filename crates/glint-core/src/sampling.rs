@@ -60,3 +60,86 @@ pub fn sample_uniform_triangle(u1: f32, u2: f32) -> (f32, f32) {
     let su = u1.sqrt();
     (1.0 - su, u2 * su)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Midpoints of an n × n grid over the unit square: a deterministic
+    /// quadrature whose error for smooth integrands is O(1/n²).
+    fn grid(n: u32) -> impl Iterator<Item = (f32, f32)> {
+        (0..n * n).map(move |k| {
+            let (i, j) = (k % n, k / n);
+            ((i as f32 + 0.5) / n as f32, (j as f32 + 0.5) / n as f32)
+        })
+    }
+
+    /// The frame is orthonormal and right-handed for every normal,
+    /// including those next to −Z where the construction switches sign.
+    #[test]
+    fn frames_are_orthonormal() {
+        for (u1, u2) in grid(64) {
+            let n = sample_uniform_cone(u1, u2, 2.0).normalize();
+            for n in [
+                n,
+                Vec3::new(1e-7, -1e-7, -1.0).normalize(),
+                Vec3::Z,
+                -Vec3::Z,
+            ] {
+                let f = Frame::from_normal(n);
+                for (a, b) in [(f.t, f.b), (f.b, f.n), (f.t, f.n)] {
+                    assert!(a.dot(b).abs() < 1e-5, "{n}: not orthogonal");
+                }
+                for v in [f.t, f.b] {
+                    assert!((v.length() - 1.0).abs() < 1e-5, "{n}: not unit");
+                }
+                assert!(
+                    (f.t.cross(f.b) - n).length() < 1e-5,
+                    "{n}: not right-handed"
+                );
+                let v = Vec3::new(0.3, -0.5, 0.8);
+                assert!((f.to_local(f.to_world(v)) - v).length() < 1e-5);
+            }
+        }
+    }
+
+    /// Closed forms of each warp's moments: E[cos θ] = 2/3 under the
+    /// cosine-weighted hemisphere (∫ cos θ · cos θ/π dω), 1 − m/2 in a cone
+    /// with 1 − cos θmax = m, and the centroid (1/3, 1/3) for triangle
+    /// barycentrics. On a 512² grid the quadrature error is ~1e-6; 1e-4
+    /// is a hundred times that, and a uniform-hemisphere warp (E = 1/2)
+    /// fails by a thousand.
+    #[test]
+    fn warps_have_their_closed_form_moments() {
+        let n = 512;
+        let count = f64::from(n * n);
+        let mean = |f: &dyn Fn(f32, f32) -> f64| grid(n).map(|(a, b)| f(a, b)).sum::<f64>() / count;
+        let cos = mean(&|a, b| {
+            let d = sample_cosine_hemisphere(a, b);
+            assert!((d.length() - 1.0).abs() < 1e-5 && d.z > 0.0);
+            f64::from(d.z)
+        });
+        assert!(
+            (cos - 2.0 / 3.0).abs() < 1e-4,
+            "cosine hemisphere: E[cos θ] = {cos}"
+        );
+        for m in [1e-6f32, 0.01, 0.5, 2.0] {
+            let c = mean(&|a, b| {
+                let d = sample_uniform_cone(a, b, m);
+                assert!(d.z >= 1.0 - m - 1e-6, "outside the cone");
+                f64::from(d.z)
+            });
+            let want = 1.0 - f64::from(m) / 2.0;
+            assert!(
+                (c - want).abs() < 1e-4 * want.max(f64::from(m)),
+                "cone {m}: E[cos θ] = {c}"
+            );
+        }
+        let b0 = mean(&|a, b| f64::from(sample_uniform_triangle(a, b).0));
+        let b1 = mean(&|a, b| f64::from(sample_uniform_triangle(a, b).1));
+        assert!(
+            (b0 - 1.0 / 3.0).abs() < 1e-4 && (b1 - 1.0 / 3.0).abs() < 1e-4,
+            "({b0}, {b1})"
+        );
+    }
+}

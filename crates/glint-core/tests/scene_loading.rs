@@ -1,5 +1,6 @@
 //! Scene loading: glTF import mapped exactly as the spec and the issue say,
-//! the TOML format's round trip, clear errors, and the BVH against brute force.
+//! the TOML format's round trip and clear errors (the BVH against brute
+//! force is a unit test in `bvh.rs`).
 
 use std::path::PathBuf;
 
@@ -283,56 +284,4 @@ fn bad_scenes_give_clear_errors() {
         load_scene("no-such-scene", &LoadOptions::default()),
         Err(SceneError::UnknownScene(_))
     ));
-}
-
-/// The BVH finds exactly the nearest triangle brute force finds, for rays
-/// through the bunny and teapot scene from everywhere.
-#[test]
-fn bvh_matches_brute_force() {
-    let scene = load_scene("mirrors-meshes", &LoadOptions::default()).unwrap();
-    let bvh = scene.bvh.as_ref().unwrap();
-    let mut hits = 0;
-    for i in 0..20_000u32 {
-        let mut r = SampleStream::new(9, i, 0);
-        let o = vec3(
-            r.next_f32() * 1.8 - 0.9,
-            r.next_f32() * 1.8 - 0.9,
-            r.next_f32() * 1.8 - 0.9,
-        );
-        let target = vec3(
-            r.next_f32() * 0.8 - 0.4,
-            r.next_f32() * 0.3 - 0.4,
-            r.next_f32() * 0.5 - 0.35,
-        );
-        let ray = Ray {
-            origin: o,
-            dir: (target - o).normalize(),
-        };
-        let brute = scene
-            .triangles
-            .iter()
-            .enumerate()
-            .filter_map(|(k, t)| {
-                glint_core::ray::intersect_triangle(&ray, t, 0.0, f32::INFINITY).map(|h| (h.0, k))
-            })
-            .min_by(|a, b| a.0.total_cmp(&b.0));
-        let fast = bvh.intersect(&scene.triangles, &ray, 0.0, f32::INFINITY);
-        match (brute, fast) {
-            (Some((t, _)), Some(h)) => {
-                assert!(
-                    (t - h.t).abs() <= 1e-6 * t.max(1.0),
-                    "ray {i}: brute t {t} vs bvh t {}",
-                    h.t
-                );
-                hits += 1;
-            }
-            (None, None) => {}
-            (b, f) => panic!("ray {i}: brute {b:?} vs bvh {:?}", f.map(|h| h.t)),
-        }
-        assert_eq!(
-            bvh.occluded(&scene.triangles, &ray, 0.0, f32::INFINITY),
-            brute.is_some()
-        );
-    }
-    assert!(hits > 10_000);
 }
