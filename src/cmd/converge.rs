@@ -7,12 +7,12 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use glint_core::brdf::MisMode;
 use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::Film;
 use glint_core::image_io::{read_exr, save_image};
 use glint_core::integrator::TraceSettings;
 use glint_core::metrics::{ErrorMetrics, compare, reference_noise, relative_bias_stderr};
+use glint_core::mis::MisMode;
 use glint_core::scene::Scene;
 use glint_gpu::GpuContext;
 use glint_gpu::device::AdapterChoice;

@@ -2,8 +2,8 @@
 //! and error are in `docs/speed-vs-accuracy.md` (from `glint converge --preset`).
 
 use clap::ValueEnum;
-use glint_core::brdf::MisMode;
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
+use glint_core::mis::MisMode;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Preset {

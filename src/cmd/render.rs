@@ -6,11 +6,11 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use glint_core::brdf::MisMode;
 use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::{MAX_FILM_BYTES, MAX_SIDE, film_bytes};
 use glint_core::image_io::save_image;
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
+use glint_core::mis::MisMode;
 use glint_gpu::GpuContext;
 use glint_gpu::device::AdapterChoice;
 

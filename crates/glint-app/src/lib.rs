@@ -11,11 +11,12 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use eframe::egui;
-use glint_core::brdf::{ALPHA_MAX, Material, MisMode};
+use glint_core::brdf::{ALPHA_MAX, Material};
 use glint_core::file::{LoadOptions, load_scene, save_scene_text, tweaks_toml};
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::metrics::estimated_relmse;
+use glint_core::mis::MisMode;
 use glint_core::scene::Scene;
 use glint_gpu::{GpuContext, GpuRenderer, Specialization};
 

@@ -47,13 +47,14 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use glam::{EulerRot, Mat3, Mat4, Quat, Vec3};
+use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::brdf::Material;
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::scene::{Scene, Sphere, Triangle};
+use crate::transform::MeshTransform;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -329,7 +330,7 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
 /// Writes a scene file through a temporary file and a rename, so a failed
 /// write never replaces a good file with a truncated one.
 pub fn save_scene_text(path: &Path, text: &str) -> Result<(), SceneError> {
-    crate::image_io::write_atomic(path, |tmp| {
+    crate::atomic_write::write_atomic(path, |tmp| {
         std::fs::write(tmp, text).map_err(|e| e.to_string())
     })
     .map_err(|e| SceneError::Invalid(e.to_string()))
@@ -572,8 +573,7 @@ fn load_obj(
         path: name.to_string(),
         message: e.to_string(),
     })?;
-    let nxf = Mat3::from_mat4(*xf).inverse().transpose();
-    let flip = xf.determinant() < 0.0;
+    let xf = MeshTransform::new(*xf);
     for model in &models {
         let m = &model.mesh;
         let nverts = m.positions.len() / 3;
@@ -596,24 +596,22 @@ fn load_obj(
                     message: format!("vertex {} is not finite", i + 1),
                 });
             }
-            Ok(xf.transform_point3(p))
+            Ok(xf.point(p))
         };
         let has_n = m.normals.len() == m.positions.len();
         for f in m.indices.chunks_exact(3) {
-            let mut p = [pos(f[0])?, pos(f[1])?, pos(f[2])?];
-            let mut n = has_n.then(|| {
+            let p = [pos(f[0])?, pos(f[1])?, pos(f[2])?];
+            let n = has_n.then(|| {
                 [f[0], f[1], f[2]].map(|i| {
                     let i = i as usize;
-                    (nxf * Vec3::new(m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]))
-                        .normalize_or_zero()
+                    xf.normal(Vec3::new(
+                        m.normals[3 * i],
+                        m.normals[3 * i + 1],
+                        m.normals[3 * i + 2],
+                    ))
                 })
             });
-            if flip {
-                p.swap(1, 2);
-                if let Some(n) = n.as_mut() {
-                    n.swap(1, 2);
-                }
-            }
+            let (p, n) = xf.wind(p, n);
             b.push_triangle(p, n, material);
         }
     }

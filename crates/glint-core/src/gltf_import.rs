@@ -14,13 +14,14 @@
 //! Every feature it ignores (textures, transmission, unknown extensions,
 //! alpha blending) is reported once, by name, in the scene's warnings.
 
-use glam::{Mat3, Mat4, Vec3};
+use glam::{Mat4, Vec3};
 
 use crate::brdf::{ALPHA_MAX, Material};
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::file::{Builder, LoadOptions, Source};
 use crate::scene::Scene;
+use crate::transform::MeshTransform;
 
 /// Extensions whose meaning is implemented.
 const SUPPORTED_EXTENSIONS: [&str; 2] =
@@ -226,8 +227,7 @@ fn append_document(
             }
         }
         if let Some(mesh) = node.mesh() {
-            let nxf = Mat3::from_mat4(world).inverse().transpose();
-            let flip = world.determinant() < 0.0;
+            let xf = MeshTransform::new(world);
             let mesh_name = mesh.name().unwrap_or("unnamed").to_string();
             for (pi, prim) in mesh.primitives().enumerate() {
                 if prim.mode() != gltf::mesh::Mode::Triangles {
@@ -299,16 +299,11 @@ fn append_document(
                     ));
                 }
                 for f in indices.chunks_exact(3) {
-                    let mut p = [0, 1, 2].map(|k| world.transform_point3(positions[f[k] as usize]));
-                    let mut n = normals
+                    let p = [0, 1, 2].map(|k| xf.point(positions[f[k] as usize]));
+                    let n = normals
                         .as_ref()
-                        .map(|ns| [0, 1, 2].map(|k| (nxf * ns[f[k] as usize]).normalize_or_zero()));
-                    if flip {
-                        p.swap(1, 2);
-                        if let Some(n) = n.as_mut() {
-                            n.swap(1, 2);
-                        }
-                    }
+                        .map(|ns| [0, 1, 2].map(|k| xf.normal(ns[f[k] as usize])));
+                    let (p, n) = xf.wind(p, n);
                     b.push_triangle(p, n, material);
                 }
             }

@@ -1,16 +1,18 @@
 //! Image output: EXR (linear f32) and PNG (sRGB with an exposure), chosen by
-//! the file extension; EXR input for reference images. Files are written to
-//! a temporary name and renamed, so a failed write never leaves a truncated
-//! file where a good one was.
+//! the file extension; EXR input for reference images. Files are written
+//! through [`crate::atomic_write`], so a failed write never leaves a
+//! truncated file where a good one was.
 
 use std::path::{Path, PathBuf};
+
+use crate::atomic_write::{WriteError, write_atomic};
 
 #[derive(Debug, thiserror::Error)]
 pub enum ImageError {
     #[error("{path}: unsupported image extension: use .exr (linear float) or .png (sRGB)")]
     Extension { path: PathBuf },
-    #[error("{path}: {message}")]
-    Write { path: PathBuf, message: String },
+    #[error(transparent)]
+    Write(#[from] WriteError),
     #[error("{path}: cannot read EXR: {message}")]
     Read { path: PathBuf, message: String },
 }
@@ -33,37 +35,6 @@ pub fn to_srgb8(pixels: &[[f32; 3]], exposure: f32) -> Vec<u8> {
         .collect()
 }
 
-fn temp_path(path: &Path) -> PathBuf {
-    let mut name = path
-        .file_name()
-        .map(|n| n.to_os_string())
-        .unwrap_or_default();
-    name.push(".tmp");
-    path.with_file_name(name)
-}
-
-/// Writes a file by letting `write` fill a temporary file next to `path`
-/// and renaming it into place: a failed or interrupted write leaves what was
-/// at `path` untouched (the temporary file is removed on failure).
-pub fn write_atomic(
-    path: &Path,
-    write: impl FnOnce(&Path) -> Result<(), String>,
-) -> Result<(), ImageError> {
-    let tmp = temp_path(path);
-    let werr = |message: String| ImageError::Write {
-        path: path.to_path_buf(),
-        message,
-    };
-    if let Err(e) = write(&tmp) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(werr(e));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        werr(format!("cannot move the finished file into place: {e}"))
-    })
-}
-
 /// Writes `pixels` (row 0 at the top) as EXR or PNG by extension.
 pub fn save_image(
     path: &Path,
@@ -77,7 +48,7 @@ pub fn save_image(
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("png") => write_atomic(path, |tmp| {
+        Some("png") => Ok(write_atomic(path, |tmp| {
             let bytes = to_srgb8(pixels, exposure);
             image::save_buffer_with_format(
                 tmp,
@@ -88,15 +59,15 @@ pub fn save_image(
                 image::ImageFormat::Png,
             )
             .map_err(|e| e.to_string())
-        }),
-        Some("exr") => write_atomic(path, |tmp| {
+        })?),
+        Some("exr") => Ok(write_atomic(path, |tmp| {
             let w = width as usize;
             exr::prelude::write_rgb_file(tmp, w, height as usize, |x, y| {
                 let p = pixels[y * w + x];
                 (p[0], p[1], p[2])
             })
             .map_err(|e| e.to_string())
-        }),
+        })?),
         _ => Err(ImageError::Extension {
             path: path.to_path_buf(),
         }),
@@ -123,7 +94,7 @@ pub fn read_exr(path: &Path) -> Result<(u32, u32, Vec<[f32; 3]>), ImageError> {
 /// Writes 8-bit RGBA pixels (row 0 at the top) as a PNG, via a temporary
 /// file and a rename (screenshots of the inspector).
 pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(), ImageError> {
-    write_atomic(path, |tmp| {
+    Ok(write_atomic(path, |tmp| {
         image::save_buffer_with_format(
             tmp,
             rgba,
@@ -133,5 +104,5 @@ pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(
             image::ImageFormat::Png,
         )
         .map_err(|e| e.to_string())
-    })
+    })?)
 }

@@ -5,7 +5,8 @@
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::brdf::{MisMode, eval_scattering, mis_weight, pdf_brdf, sample_brdf};
+use crate::brdf::{eval_scattering, pdf_brdf, sample_brdf};
+use crate::mis::{MisMode, mis_weight};
 use crate::ray::Ray;
 use crate::rng::SampleStream;
 use crate::scene::{NO_LIGHT, Scene};

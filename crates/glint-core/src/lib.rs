@@ -1,6 +1,7 @@
 //! glint-core: the CPU reference of glint.
 //!
-//! - [`brdf`]: the chapter's Cook–Torrance BRDF, its sampler, pdf and MIS weights;
+//! - [`brdf`]: the chapter's Cook–Torrance BRDF, its sampler and pdf;
+//! - [`mis`]: the MIS heuristics that weigh light against BRDF samples;
 //! - [`math`]: the exp/log family, written so the WGSL mirror can match it bit for bit;
 //! - [`rng`]: counter-based random streams shared with the GPU;
 //! - [`sampling`]: warps (hemisphere, cone, triangle) and frames;
@@ -8,9 +9,10 @@
 //! - [`scene`], [`camera`], [`ray`], [`bvh`], [`light`]: what is rendered;
 //! - [`file`], [`gltf_import`], [`builtin`]: loading scenes;
 //! - [`integrator`], [`film`]: the path tracer and its accumulation buffer;
-//! - [`image_io`]: EXR/PNG output;
+//! - [`image_io`]: EXR/PNG output, written through [`atomic_write`];
 //! - [`process`]: the process's resident memory.
 
+pub mod atomic_write;
 pub mod brdf;
 pub mod builtin;
 pub mod bvh;
@@ -26,10 +28,12 @@ pub mod integrator;
 pub mod light;
 pub mod math;
 pub mod metrics;
+pub mod mis;
 pub mod process;
 pub mod ray;
 pub mod rng;
 pub mod sampling;
 pub mod scene;
+pub mod transform;
 
 pub use glam;

@@ -21,7 +21,7 @@ fn mat(kd: f32, ks: f32, alpha: f32, e: f32) -> Material {
 
 fn check(name: &str, scene: Scene) -> u64 {
     let mut dropped = 0;
-    for mis in glint_core::brdf::MisMode::ALL {
+    for mis in glint_core::mis::MisMode::ALL {
         let film = render(
             &scene,
             &TraceSettings {

@@ -2,12 +2,13 @@
 //! answer, direct lighting with a closed form, MIS modes that agree in the
 //! mean and differ in variance, and bit-reproducibility.
 
-use glint_core::brdf::{Material, MisMode};
+use glint_core::brdf::Material;
 use glint_core::camera::Camera;
 use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::{Film, render};
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
+use glint_core::mis::MisMode;
 use glint_core::scene::{Scene, Sphere, Triangle};
 
 fn quad(c: Vec3, u: Vec3, v: Vec3, m: u32) -> [Triangle; 2] {

@@ -30,6 +30,7 @@ pub const MATH: ShaderFile = wgsl!("math.wgsl");
 pub const RNG: ShaderFile = wgsl!("rng.wgsl");
 pub const SAMPLING: ShaderFile = wgsl!("sampling.wgsl");
 pub const BRDF: ShaderFile = wgsl!("brdf.wgsl");
+pub const MIS: ShaderFile = wgsl!("mis.wgsl");
 pub const PATHTRACE_BINDINGS: ShaderFile = wgsl!("pathtrace_bindings.wgsl");
 pub const RAY: ShaderFile = wgsl!("ray.wgsl");
 pub const BVH: ShaderFile = wgsl!("bvh.wgsl");
@@ -45,8 +46,8 @@ pub const ACCUMULATE_DEMO: ShaderFile = wgsl!("accumulate_demo.wgsl");
 /// The random streams and what they use (no bindings).
 pub const RNG_SET: &[ShaderFile] = &[COMMON, MATH, RNG];
 
-/// The BRDF, its sampler and what they use (no bindings).
-pub const BRDF_SET: &[ShaderFile] = &[COMMON, MATH, RNG, SAMPLING, BRDF];
+/// The BRDF, its sampler, the MIS weights and what they use (no bindings).
+pub const BRDF_SET: &[ShaderFile] = &[COMMON, MATH, RNG, SAMPLING, BRDF, MIS];
 
 /// The light kinds, one file each after the selection and dispatch.
 pub const LIGHT_SET: &[ShaderFile] = &[LIGHT, LIGHT_TRIANGLE, LIGHT_SPHERE];

@@ -5,14 +5,15 @@
 
 use bytemuck::{Pod, Zeroable};
 use glint_core::brdf::{
-    Material, MisMode, distribution_phong, eval_scattering, fresnel_schlick, geometry_smith,
-    half_vector, mis_weight, pdf_brdf, sample_brdf,
+    Material, distribution_phong, eval_scattering, fresnel_schlick, geometry_smith, half_vector,
+    pdf_brdf, sample_brdf,
 };
 use glint_core::chi2::{Chi2Binning, chi2_test, sidak};
 use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::{Film, render};
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
+use glint_core::mis::{MisMode, mis_weight};
 use glint_core::rng::SampleStream;
 use glint_core::scene::Scene;
 use glint_gpu::compute::run_kernel;

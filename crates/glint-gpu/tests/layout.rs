@@ -45,9 +45,10 @@ enum Value {
 /// of them has a twin here (a new shared constant must be added to both).
 #[test]
 fn wgsl_constants_are_the_rust_constants() {
-    use glint_core::brdf::{ALPHA_MAX, G1_FIT_LIMIT, MisMode, NV_EPSILON};
+    use glint_core::brdf::{ALPHA_MAX, G1_FIT_LIMIT, NV_EPSILON};
     use glint_core::integrator::{DIMS_CAMERA, DIMS_PER_BOUNCE, RAY_EPS};
     use glint_core::light::LightKind;
+    use glint_core::mis::MisMode;
     use std::f32::consts::{PI, TAU};
     let rust = [
         ("PI", Value::F32(PI)),
