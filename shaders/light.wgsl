@@ -49,12 +49,14 @@ fn sample_light(p: vec3<f32>, u: vec3<f32>) -> LightSample {
     switch light.kind {
         case LIGHT_TRIANGLE: {
             if (HAS_TRIANGLE_LIGHTS) {
-                return sample_triangle_light(triangles[light.index], light.pmf, p, u.yz);
+                let t = triangles[light.index];
+                return sample_triangle_light(t, materials[t.material].emission, light.pmf, p, u.yz);
             }
         }
         case LIGHT_SPHERE: {
             if (HAS_SPHERE_LIGHTS) {
-                return sample_sphere_light(spheres[light.index], light.pmf, p, u.yz);
+                let s = spheres[light.index];
+                return sample_sphere_light(s, materials[s.material].emission, light.pmf, p, u.yz);
             }
         }
         default: {}

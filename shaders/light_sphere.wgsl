@@ -23,7 +23,7 @@ fn sphere_cone(p: vec3<f32>, c: vec3<f32>, r: f32) -> Cone {
     return Cone(sin2 / (1.0 + cos_t), d / dist, dist, true);
 }
 
-fn sample_sphere_light(s: Sphere, pmf: f32, p: vec3<f32>, u: vec2<f32>) -> LightSample {
+fn sample_sphere_light(s: Sphere, e: vec3<f32>, pmf: f32, p: vec3<f32>, u: vec2<f32>) -> LightSample {
     let cone = sphere_cone(p, s.center, s.radius);
     if (!cone.valid) {
         return no_light_sample();
@@ -34,7 +34,6 @@ fn sample_sphere_light(s: Sphere, pmf: f32, p: vec3<f32>, u: vec2<f32>) -> Light
     if (dist < 0.0) {
         dist = cone.dist - s.radius;
     }
-    let e = materials[s.material].emission;
     let pdf = pmf / (TWO_PI * cone.one_minus_cos);
     return LightSample(wi, dist, e, pdf, true, false);
 }

@@ -4,7 +4,7 @@
 
 override HAS_TRIANGLE_LIGHTS: bool = (LIGHT_KINDS & (1u << LIGHT_TRIANGLE)) != 0u;
 
-fn sample_triangle_light(t: Triangle, pmf: f32, p: vec3<f32>, u: vec2<f32>) -> LightSample {
+fn sample_triangle_light(t: Triangle, e: vec3<f32>, pmf: f32, p: vec3<f32>, u: vec2<f32>) -> LightSample {
     let bc = sample_uniform_triangle(u.x, u.y);
     let y = t.p0 * bc.x + t.p1 * bc.y + t.p2 * (1.0 - bc.x - bc.y);
     let d = y - p;
@@ -19,7 +19,6 @@ fn sample_triangle_light(t: Triangle, pmf: f32, p: vec3<f32>, u: vec2<f32>) -> L
     let ng = an / (2.0 * area);
     let cos_l = -dot3(wi, ng);
     let front = cos_l > 0.0 || t.double_sided != 0u;
-    let e = materials[t.material].emission;
     let pdf = pmf * pdf_area_to_solid_angle(1.0 / area, dist2, cos_l);
     if (!(pdf > 0.0 && pdf < f32_inf())) {
         return no_light_sample();

@@ -6,8 +6,8 @@
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
+use crate::geometry::Triangle;
 use crate::ray::{Hit, HitKind, Ray};
-use crate::scene::Triangle;
 
 /// A flattened node. Interior (`count == 0`): children at `left_first` and
 /// `left_first + 1`. Leaf: triangles `left_first .. left_first + count`.

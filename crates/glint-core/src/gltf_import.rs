@@ -17,9 +17,9 @@
 use glam::{Mat4, Vec3};
 
 use crate::brdf::{ALPHA_MAX, Material};
+use crate::builder::{Builder, LoadOptions, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
-use crate::file::{Builder, LoadOptions, Source};
 use crate::scene::Scene;
 use crate::transform::MeshTransform;
 

@@ -107,7 +107,10 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         if sp.light != NO_LIGHT && (front || sp.double_sided) {
             let w = match prev {
                 Some((p_prev, pdf_brdf_prev)) if light_sampling => {
-                    let p_light = scene.lights.pdf(scene, sp.light, p_prev, sp.p, sp.ng);
+                    let p_light =
+                        scene
+                            .lights
+                            .pdf(&scene.surfaces(), sp.light, p_prev, sp.p, sp.ng);
                     mis_weight(s.mis, pdf_brdf_prev, p_light)
                 }
                 _ => 1.0,
@@ -132,7 +135,7 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         if light_sampling {
             let u =
                 [rng.at(base), rng.at(base + 1), rng.at(base + 2)].map(crate::rng::u32_to_unit_f32);
-            if let Some(ls) = scene.lights.sample(scene, p, u) {
+            if let Some(ls) = scene.lights.sample(&scene.surfaces(), p, u) {
                 if ls.radiance != Vec3::ZERO && ls.wi.dot(ng) > 0.0 {
                     let f = eval_scattering(ns, ls.wi, wo, mat);
                     if f != Vec3::ZERO {

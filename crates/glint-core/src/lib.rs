@@ -6,14 +6,17 @@
 //! - [`rng`]: counter-based random streams shared with the GPU;
 //! - [`sampling`]: warps (hemisphere, cone, triangle) and frames;
 //! - `chi2` (feature `chi2`, for tests): the χ² harness for samplers;
-//! - [`scene`], [`camera`], [`ray`], [`bvh`], [`light`]: what is rendered;
-//! - [`file`], [`gltf_import`], [`builtin`]: loading scenes;
+//! - [`geometry`] (the leaf: triangles, spheres), [`ray`], [`bvh`],
+//!   [`camera`], [`light`], [`scene`]: what is rendered;
+//! - [`builder`] (what the loaders share), [`file`], [`gltf_import`],
+//!   [`builtin`]: loading scenes;
 //! - [`integrator`], [`film`]: the path tracer and its accumulation buffer;
 //! - [`image_io`]: EXR/PNG output, written through [`atomic_write`];
 //! - [`process`]: the process's resident memory.
 
 pub mod atomic_write;
 pub mod brdf;
+pub mod builder;
 pub mod builtin;
 pub mod bvh;
 pub mod camera;
@@ -22,6 +25,7 @@ pub mod chi2;
 pub mod error;
 pub mod file;
 pub mod film;
+pub mod geometry;
 pub mod gltf_import;
 pub mod image_io;
 pub mod integrator;

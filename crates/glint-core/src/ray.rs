@@ -1,8 +1,9 @@
-//! Rays and their intersection with the scene's spheres and triangles.
+//! Rays and their intersection with spheres and triangles (the scene's
+//! nearest hit and shadow test are in `scene.rs`).
 
 use glam::Vec3;
 
-use crate::scene::{Scene, Sphere, Triangle};
+use crate::geometry::{Sphere, Triangle};
 
 #[derive(Clone, Copy, Debug)]
 pub struct Ray {
@@ -98,81 +99,5 @@ pub fn intersect_triangle(
         Some((t, b1, b2))
     } else {
         None
-    }
-}
-
-impl Scene {
-    /// The nearest hit along `ray` in (t_min, t_max).
-    pub fn intersect(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
-        let mut best: Option<Hit> = None;
-        let mut t_best = t_max;
-        for (i, s) in self.spheres.iter().enumerate() {
-            if let Some(t) = intersect_sphere(ray, s, t_min, t_best) {
-                t_best = t;
-                best = Some(Hit {
-                    t,
-                    kind: HitKind::Sphere(i as u32),
-                    b1: 0.0,
-                    b2: 0.0,
-                });
-            }
-        }
-        if let Some(bvh) = &self.bvh {
-            if let Some(h) = bvh.intersect(&self.triangles, ray, t_min, t_best) {
-                best = Some(h);
-            }
-        }
-        best
-    }
-
-    /// Whether anything blocks the segment from `ray.origin` to distance `t_max`.
-    pub fn occluded(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
-        if self
-            .spheres
-            .iter()
-            .any(|s| intersect_sphere(ray, s, t_min, t_max).is_some())
-        {
-            return true;
-        }
-        match &self.bvh {
-            Some(bvh) => bvh.occluded(&self.triangles, ray, t_min, t_max),
-            None => false,
-        }
-    }
-
-    pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
-        let p = ray.origin + ray.dir * hit.t;
-        match hit.kind {
-            HitKind::Sphere(i) => {
-                let s = &self.spheres[i as usize];
-                let n = (p - Vec3::from(s.center)).normalize();
-                SurfacePoint {
-                    p,
-                    ng: n,
-                    ns: n,
-                    material: s.material,
-                    light: s.light,
-                    double_sided: false,
-                }
-            }
-            HitKind::Triangle(i) => {
-                let t = &self.triangles[i as usize];
-                let ng = t.area_normal().normalize();
-                let b0 = 1.0 - hit.b1 - hit.b2;
-                let ns =
-                    (Vec3::from(t.n0) * b0 + Vec3::from(t.n1) * hit.b1 + Vec3::from(t.n2) * hit.b2)
-                        .try_normalize()
-                        .unwrap_or(ng);
-                let ns = if ns.dot(ng) < 0.0 { -ns } else { ns };
-                SurfacePoint {
-                    p,
-                    ng,
-                    ns,
-                    material: t.material,
-                    light: t.light,
-                    double_sided: t.double_sided != 0,
-                }
-            }
-        }
     }
 }

@@ -2,82 +2,15 @@
 //! a BVH only when there are triangles) and the emitters, all in flat
 //! arrays of `#[repr(C)]` structs that the GPU uploads as they are.
 
-use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
 use crate::brdf::Material;
 use crate::bvh::Bvh;
 use crate::camera::Camera;
 use crate::error::SceneError;
-use crate::light::LightSet;
-
-/// Marks "no light" in [`Triangle::light`] and [`Sphere::light`].
-pub const NO_LIGHT: u32 = u32::MAX;
-
-/// A triangle in world space with its vertex normals (the geometric normal
-/// where the input had none). Emission, if its material has any, leaves the
-/// front face only (counter-clockwise winding, the side `(p1−p0)×(p2−p0)`
-/// faces) unless `double_sided` is 1.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct Triangle {
-    pub p0: [f32; 3],
-    pub material: u32,
-    pub p1: [f32; 3],
-    pub light: u32,
-    pub p2: [f32; 3],
-    pub double_sided: u32,
-    pub n0: [f32; 3],
-    pub _pad0: u32,
-    pub n1: [f32; 3],
-    pub _pad1: u32,
-    pub n2: [f32; 3],
-    pub _pad2: u32,
-}
-
-impl Triangle {
-    pub fn new(p: [Vec3; 3], n: Option<[Vec3; 3]>, material: u32, double_sided: bool) -> Self {
-        let ng = (p[1] - p[0]).cross(p[2] - p[0]).normalize_or_zero();
-        let n = n.unwrap_or([ng; 3]);
-        Self {
-            p0: p[0].into(),
-            p1: p[1].into(),
-            p2: p[2].into(),
-            n0: n[0].into(),
-            n1: n[1].into(),
-            n2: n[2].into(),
-            material,
-            light: NO_LIGHT,
-            double_sided: u32::from(double_sided),
-            ..Default::default()
-        }
-    }
-
-    pub fn vertices(&self) -> [Vec3; 3] {
-        [self.p0.into(), self.p1.into(), self.p2.into()]
-    }
-
-    /// `(p1 − p0) × (p2 − p0)`: twice the area, pointing out of the front.
-    pub fn area_normal(&self) -> Vec3 {
-        let [a, b, c] = self.vertices();
-        (b - a).cross(c - a)
-    }
-
-    pub fn area(&self) -> f32 {
-        0.5 * self.area_normal().length()
-    }
-}
-
-/// An analytic sphere; emission leaves its outside.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
-pub struct Sphere {
-    pub center: [f32; 3],
-    pub radius: f32,
-    pub material: u32,
-    pub light: u32,
-    pub _pad: [u32; 2],
-}
+pub use crate::geometry::{NO_LIGHT, Sphere, Triangle};
+use crate::light::{LightSet, Surfaces};
+use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
 
 /// A scene ready to render. Built by [`Scene::new`], which validates it.
 #[derive(Clone, Debug)]
@@ -199,11 +132,20 @@ impl Scene {
             lights: LightSet::default(),
             warnings,
         };
-        scene.lights = LightSet::build(&mut scene);
+        scene.lights = LightSet::build(&mut scene.triangles, &mut scene.spheres, &scene.materials);
         if scene.lights.is_empty() {
             return Err(SceneError::NoLight);
         }
         Ok(scene)
+    }
+
+    /// What light sampling reads: the surfaces and their materials.
+    pub fn surfaces(&self) -> Surfaces<'_> {
+        Surfaces {
+            triangles: &self.triangles,
+            spheres: &self.spheres,
+            materials: &self.materials,
+        }
     }
 
     pub fn material_index(&self, name: &str) -> Option<usize> {
@@ -221,13 +163,91 @@ impl Scene {
             });
         }
         let old = std::mem::replace(&mut self.materials[index], m);
-        let lights = LightSet::build(self);
+        let lights = LightSet::build(&mut self.triangles, &mut self.spheres, &self.materials);
         if lights.is_empty() {
             self.materials[index] = old;
-            self.lights = LightSet::build(self);
+            self.lights = LightSet::build(&mut self.triangles, &mut self.spheres, &self.materials);
             return Err(SceneError::NoLight);
         }
         self.lights = lights;
         Ok(())
+    }
+}
+
+/// Ray queries: the nearest hit (spheres by brute force, triangles through
+/// the BVH), shadow tests and the surface point at a hit.
+impl Scene {
+    /// The nearest hit along `ray` in (t_min, t_max).
+    pub fn intersect(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
+        let mut best: Option<Hit> = None;
+        let mut t_best = t_max;
+        for (i, s) in self.spheres.iter().enumerate() {
+            if let Some(t) = intersect_sphere(ray, s, t_min, t_best) {
+                t_best = t;
+                best = Some(Hit {
+                    t,
+                    kind: HitKind::Sphere(i as u32),
+                    b1: 0.0,
+                    b2: 0.0,
+                });
+            }
+        }
+        if let Some(bvh) = &self.bvh {
+            if let Some(h) = bvh.intersect(&self.triangles, ray, t_min, t_best) {
+                best = Some(h);
+            }
+        }
+        best
+    }
+
+    /// Whether anything blocks the segment from `ray.origin` to distance `t_max`.
+    pub fn occluded(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
+        if self
+            .spheres
+            .iter()
+            .any(|s| intersect_sphere(ray, s, t_min, t_max).is_some())
+        {
+            return true;
+        }
+        match &self.bvh {
+            Some(bvh) => bvh.occluded(&self.triangles, ray, t_min, t_max),
+            None => false,
+        }
+    }
+
+    pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
+        let p = ray.origin + ray.dir * hit.t;
+        match hit.kind {
+            HitKind::Sphere(i) => {
+                let s = &self.spheres[i as usize];
+                let n = (p - Vec3::from(s.center)).normalize();
+                SurfacePoint {
+                    p,
+                    ng: n,
+                    ns: n,
+                    material: s.material,
+                    light: s.light,
+                    double_sided: false,
+                }
+            }
+            HitKind::Triangle(i) => {
+                let t = &self.triangles[i as usize];
+                let ng = t.area_normal().normalize();
+                let b0 = 1.0 - hit.b1 - hit.b2;
+                let ns =
+                    (Vec3::from(t.n0) * b0 + Vec3::from(t.n1) * hit.b1 + Vec3::from(t.n2) * hit.b2)
+                        .try_normalize()
+                        .unwrap_or(ng);
+                let ns = if ns.dot(ng) < 0.0 { -ns } else { ns };
+                SurfacePoint {
+                    p,
+                    ng,
+                    ns,
+                    material: t.material,
+                    light: t.light,
+                    double_sided: t.double_sided != 0,
+                }
+            }
+        }
     }
 }

@@ -15,7 +15,17 @@ pub mod triangle;
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
-use crate::scene::{NO_LIGHT, Scene};
+use crate::brdf::Material;
+use crate::geometry::{NO_LIGHT, Sphere, Triangle};
+
+/// What light sampling reads of a scene: its surfaces and their materials
+/// (`Scene::surfaces`).
+#[derive(Clone, Copy, Debug)]
+pub struct Surfaces<'a> {
+    pub triangles: &'a [Triangle],
+    pub spheres: &'a [Sphere],
+    pub materials: &'a [Material],
+}
 
 /// The kinds of emitter. The discriminant is [`Light::kind`] as stored and
 /// uploaded (`LIGHT_*` in `shaders/common.wgsl`, checked by naga).
@@ -107,7 +117,11 @@ pub struct LightSample {
 impl LightSet {
     /// Collects every emissive triangle and sphere, writing each one's light
     /// index back into it.
-    pub fn build(scene: &mut Scene) -> Self {
+    pub fn build(
+        triangles: &mut [Triangle],
+        spheres: &mut [Sphere],
+        materials: &[Material],
+    ) -> Self {
         let mut lights = Vec::new();
         let mut power = Vec::new();
         let mut add = |kind: LightKind, index: usize, p: f32| -> u32 {
@@ -122,12 +136,12 @@ impl LightSet {
             power.push(p);
             (lights.len() - 1) as u32
         };
-        for (i, t) in scene.triangles.iter_mut().enumerate() {
-            let e = scene.materials[t.material as usize].emission;
+        for (i, t) in triangles.iter_mut().enumerate() {
+            let e = materials[t.material as usize].emission;
             t.light = add(LightKind::Triangle, i, triangle::power(t, luminance(e)));
         }
-        for (i, s) in scene.spheres.iter_mut().enumerate() {
-            let e = scene.materials[s.material as usize].emission;
+        for (i, s) in spheres.iter_mut().enumerate() {
+            let e = materials[s.material as usize].emission;
             s.light = add(LightKind::Sphere, i, sphere::power(s, luminance(e)));
         }
         let total: f64 = power.iter().map(|&p| f64::from(p)).sum();
@@ -155,26 +169,34 @@ impl LightSet {
 
     /// Samples a direction towards an emitter from `p`: `u[0]` selects
     /// the emitter, `u[1..]` sample it.
-    pub fn sample(&self, scene: &Scene, p: Vec3, u: [f32; 3]) -> Option<LightSample> {
+    pub fn sample(&self, s: &Surfaces, p: Vec3, u: [f32; 3]) -> Option<LightSample> {
         let light = self.choose(u[0])?;
         let i = light.index as usize;
         let u = [u[1], u[2]];
         match light.kind()? {
-            LightKind::Triangle => triangle::sample(scene, &scene.triangles[i], light.pmf, p, u),
-            LightKind::Sphere => sphere::sample(scene, &scene.spheres[i], light.pmf, p, u),
+            LightKind::Triangle => {
+                let t = &s.triangles[i];
+                let e = s.materials[t.material as usize].emission;
+                triangle::sample(t, e, light.pmf, p, u)
+            }
+            LightKind::Sphere => {
+                let sph = &s.spheres[i];
+                let e = s.materials[sph.material as usize].emission;
+                sphere::sample(sph, e, light.pmf, p, u)
+            }
         }
     }
 
     /// Solid-angle pdf with which [`LightSet::sample`] would have produced
     /// the direction from `p` that hit emitter `light` at `y` (normal `ng`).
-    pub fn pdf(&self, scene: &Scene, light: u32, p: Vec3, y: Vec3, ng: Vec3) -> f32 {
+    pub fn pdf(&self, s: &Surfaces, light: u32, p: Vec3, y: Vec3, ng: Vec3) -> f32 {
         let Some(l) = self.lights.get(light as usize) else {
             return 0.0;
         };
         let i = l.index as usize;
         match l.kind() {
-            Some(LightKind::Triangle) => triangle::pdf(&scene.triangles[i], l.pmf, p, y, ng),
-            Some(LightKind::Sphere) => sphere::pdf(&scene.spheres[i], l.pmf, p),
+            Some(LightKind::Triangle) => triangle::pdf(&s.triangles[i], l.pmf, p, y, ng),
+            Some(LightKind::Sphere) => sphere::pdf(&s.spheres[i], l.pmf, p),
             None => 0.0,
         }
     }
@@ -192,6 +214,7 @@ impl LightSet {
 mod tests {
     use super::*;
     use crate::file::{Source, scene_from_toml};
+    use crate::scene::Scene;
 
     /// A floor lit by a unit quad of radiance (4, 2, 1) and an off-axis
     /// sphere of radius 0.1 and radiance (20, 30, 10): two kinds, unequal
@@ -291,7 +314,7 @@ mod tests {
                 ((i * 37) % 64) as f32 / 64.0 + 0.007,
                 ((i * 11) % 64) as f32 / 64.0 + 0.003,
             ];
-            let Some(ls) = scene.lights.sample(&scene, p, u) else {
+            let Some(ls) = scene.lights.sample(&scene.surfaces(), p, u) else {
                 continue;
             };
             let chosen = scene.lights.choose(u[0]).unwrap();
@@ -312,7 +335,7 @@ mod tests {
                     (y - Vec3::from(scene.spheres[chosen.index as usize].center)).normalize()
                 }
             };
-            let pdf = scene.lights.pdf(&scene, index as u32, p, y, ng);
+            let pdf = scene.lights.pdf(&scene.surfaces(), index as u32, p, y, ng);
             assert!(!ls.delta);
             assert!(
                 (pdf - ls.pdf).abs() <= 1e-4 * ls.pdf,
@@ -331,9 +354,9 @@ mod tests {
         scene.lights.lights[sphere].kind = 7;
         let p = Vec3::new(0.3, 0.0, -0.2);
         let u0 = 0.5 * (scene.lights.lights[sphere - 1].cdf + 1.0);
-        assert!(scene.lights.sample(&scene, p, [u0, 0.3, 0.6]).is_none());
+        assert!(scene.lights.sample(&scene.surfaces(), p, [u0, 0.3, 0.6]).is_none());
         assert_eq!(
-            scene.lights.pdf(&scene, sphere as u32, p, Vec3::Y, Vec3::Y),
+            scene.lights.pdf(&scene.surfaces(), sphere as u32, p, Vec3::Y, Vec3::Y),
             0.0
         );
         assert_eq!(scene.lights.kinds_mask(), LightKind::Triangle.bit());

@@ -5,25 +5,25 @@
 use glam::Vec3;
 
 use super::LightSample;
+use crate::geometry::Sphere;
 use crate::ray::{Ray, intersect_sphere};
 use crate::sampling::{Frame, sample_uniform_cone};
-use crate::scene::{Scene, Sphere};
 
 /// Emitted power up to the constant π: luminance × surface area 4πr².
 pub fn power(s: &Sphere, luminance: f32) -> f32 {
     luminance * 4.0 * std::f32::consts::PI * s.radius * s.radius
 }
 
-/// A direction uniform in the cone `s` subtends from `p` (none from
-/// inside); `pmf` is the probability with which it was selected.
-pub fn sample(scene: &Scene, s: &Sphere, pmf: f32, p: Vec3, u: [f32; 2]) -> Option<LightSample> {
+/// A direction uniform in the cone the sphere `s` of radiance `e` subtends
+/// from `p` (none from inside); `pmf` is the probability with which it was
+/// selected.
+pub fn sample(s: &Sphere, e: Vec3, pmf: f32, p: Vec3, u: [f32; 2]) -> Option<LightSample> {
     let c = Vec3::from(s.center);
     let (one_minus_cos, axis, d_c) = cone(p, c, s.radius)?;
     let frame = Frame::from_normal(axis);
     let wi = frame.to_world(sample_uniform_cone(u[0], u[1], one_minus_cos));
     let ray = Ray { origin: p, dir: wi };
     let dist = intersect_sphere(&ray, s, 0.0, f32::INFINITY).unwrap_or(d_c - s.radius);
-    let e = scene.materials[s.material as usize].emission;
     let pdf = pmf / (2.0 * std::f32::consts::PI * one_minus_cos);
     Some(LightSample {
         wi,

@@ -5,8 +5,8 @@
 use glam::Vec3;
 
 use super::{LightSample, pdf_area_to_solid_angle};
+use crate::geometry::Triangle;
 use crate::sampling::sample_uniform_triangle;
-use crate::scene::{Scene, Triangle};
 
 /// Emitted power up to the constant π: luminance × area, twice for a
 /// double-sided triangle. What the power-proportional selection weighs.
@@ -14,9 +14,10 @@ pub fn power(t: &Triangle, luminance: f32) -> f32 {
     luminance * t.area() * if t.double_sided != 0 { 2.0 } else { 1.0 }
 }
 
-/// A point `y = a·b0 + b·b1 + c·(1 − b0 − b1)` uniform on the triangle,
-/// seen from `p`; `pmf` is the probability with which it was selected.
-pub fn sample(scene: &Scene, t: &Triangle, pmf: f32, p: Vec3, u: [f32; 2]) -> Option<LightSample> {
+/// A point `y = a·b0 + b·b1 + c·(1 − b0 − b1)` uniform on the triangle of
+/// radiance `e`, seen from `p`; `pmf` is the probability with which it was
+/// selected.
+pub fn sample(t: &Triangle, e: Vec3, pmf: f32, p: Vec3, u: [f32; 2]) -> Option<LightSample> {
     let [a, b, c] = t.vertices();
     let (b0, b1) = sample_uniform_triangle(u[0], u[1]);
     let y = a * b0 + b * b1 + c * (1.0 - b0 - b1);
@@ -32,7 +33,6 @@ pub fn sample(scene: &Scene, t: &Triangle, pmf: f32, p: Vec3, u: [f32; 2]) -> Op
     let ng = an / (2.0 * area);
     let cos_l = -wi.dot(ng);
     let front = cos_l > 0.0 || t.double_sided != 0;
-    let e = scene.materials[t.material as usize].emission;
     let pdf = pmf * pdf_area_to_solid_angle(1.0 / area, dist2, cos_l);
     if !(pdf > 0.0 && pdf.is_finite()) {
         return None;
