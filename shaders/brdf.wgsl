@@ -1,7 +1,8 @@
 // Mirror of glint-core::brdf, function for function and in the same order
 // of operations: the chapter's Cook–Torrance BRDF (Phong D, Smith G from
-// Walter et al. 2007's rational G1 fit, Schlick F), its sampler, its pdf
-// and the MIS weights. See brdf.rs for the formulas and their sources.
+// Walter et al. 2007's rational G1 fit, Schlick F), its sampler and its
+// pdf (the MIS weights are in mis.wgsl). See brdf.rs for the formulas and
+// their sources.
 
 fn clamp_alpha(alpha: f32) -> f32 {
     if (alpha > 0.0) {

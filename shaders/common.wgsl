@@ -127,7 +127,7 @@ fn is_finite3(v: vec3<f32>) -> bool {
 // (t − sum) − y to 0 (measured: the compensation vanished). `opaque_zero`
 // must be 0 at run time but unknown to the compiler (e.g. width >> 31): the
 // xor hides that t = sum + y, so the compensation survives. Checked by
-// tests/gpu_parity.rs::f32_accumulation_stalls_and_kahan_does_not.
+// crates/glint-gpu/tests/gpu_parity.rs::f32_accumulation_stalls_and_kahan_does_not.
 struct Kahan {
     sum: vec4<f32>,
     c: vec4<f32>,

@@ -16,8 +16,10 @@ pub trait Progressive {
     fn add_pass(&mut self) -> Result<()>;
     /// Passes completed.
     fn passes(&self) -> u32;
-    /// The accumulation as a [`Film`] (a copy for the GPU).
+    /// A copy of the accumulation as a [`Film`].
     fn film(&self) -> Result<Film>;
+    /// The accumulation as a [`Film`], without a copy where there is one.
+    fn into_film(self: Box<Self>) -> Result<Film>;
 }
 
 /// The CPU reference: a film over its scene.
@@ -38,6 +40,9 @@ impl Progressive for Cpu<'_> {
     fn film(&self) -> Result<Film> {
         Ok(self.film.clone())
     }
+    fn into_film(self: Box<Self>) -> Result<Film> {
+        Ok(self.film)
+    }
 }
 
 impl Progressive for GpuRenderer {
@@ -48,6 +53,9 @@ impl Progressive for GpuRenderer {
         self.passes
     }
     fn film(&self) -> Result<Film> {
+        Ok(self.readback()?)
+    }
+    fn into_film(self: Box<Self>) -> Result<Film> {
         Ok(self.readback()?)
     }
 }
@@ -82,9 +90,9 @@ pub fn open<'a>(
     })
 }
 
-/// Adds passes until `after_pass` returns false; it sees the renderer and
-/// the seconds spent in passes so far (its own time excluded). Returns
-/// those seconds.
+/// Adds passes until `after_pass` returns false (at least one pass); it
+/// sees the renderer and the seconds spent in passes so far, its own time
+/// (progress bar, readbacks) excluded. Returns those seconds.
 pub fn run(
     r: &mut dyn Progressive,
     mut after_pass: impl FnMut(&dyn Progressive, f64) -> Result<bool>,

@@ -210,7 +210,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             }
         })
     })?;
-    let film = renderer.film()?;
+    let film = renderer.into_film()?;
     bar.finish_and_clear();
     save_image(&args.out, width, height, &film.mean(), args.exposure)?;
     if film.dropped > 0 {

@@ -67,15 +67,7 @@ pub fn run(opts: ViewerOptions) -> Result<(), String> {
         renderer: eframe::Renderer::Wgpu,
         ..Default::default()
     };
-    // eframe asks for WebGL2-level limits by default, which allow no compute:
-    // request the adapter's own limits.
-    if let egui_wgpu::WgpuSetup::CreateNew(setup) = &mut native.wgpu_options.wgpu_setup {
-        setup.device_descriptor = Arc::new(|adapter: &wgpu::Adapter| wgpu::DeviceDescriptor {
-            label: Some("glint viewer"),
-            required_limits: adapter.limits(),
-            ..Default::default()
-        });
-    }
+    request_adapter_limits(&mut native.wgpu_options.wgpu_setup, "glint viewer");
     let name = opts.scene.clone();
     eframe::run_native(
         "glint",
@@ -86,6 +78,19 @@ pub fn run(opts: ViewerOptions) -> Result<(), String> {
         }),
     )
     .map_err(|e| format!("the viewer could not start: {e}"))
+}
+
+/// Makes a wgpu setup that creates its device ask for the adapter's own
+/// limits: eframe's default limits are WebGL2-level and allow no compute.
+/// For [`run`] and for test harnesses of the [`Inspector`].
+pub fn request_adapter_limits(setup: &mut egui_wgpu::WgpuSetup, label: &'static str) {
+    if let egui_wgpu::WgpuSetup::CreateNew(s) = setup {
+        s.device_descriptor = Arc::new(move |adapter: &wgpu::Adapter| wgpu::DeviceDescriptor {
+            label: Some(label),
+            required_limits: adapter.limits(),
+            ..Default::default()
+        });
+    }
 }
 
 /// Edit-to-screen latencies, measured for `--sweep-alpha` and the status.
@@ -935,13 +940,7 @@ mod tests {
     /// holds the textures the inspector registers).
     fn harness_and_render_state() -> (Harness<'static, Inspector>, egui_wgpu::RenderState) {
         let mut setup = egui_kittest::wgpu::default_wgpu_setup();
-        if let egui_wgpu::WgpuSetup::CreateNew(s) = &mut setup {
-            s.device_descriptor = Arc::new(|adapter: &wgpu::Adapter| wgpu::DeviceDescriptor {
-                label: Some("glint kittest"),
-                required_limits: adapter.limits(),
-                ..Default::default()
-            });
-        }
+        request_adapter_limits(&mut setup, "glint kittest");
         let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
         let rs =
             egui_kittest::wgpu::create_render_state(setup, egui_wgpu::RendererOptions::PREDICTABLE);

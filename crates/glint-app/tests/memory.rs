@@ -8,8 +8,6 @@
 
 #![cfg(target_os = "linux")]
 
-use std::sync::Arc;
-
 use eframe::egui;
 use egui::accesskit::Role;
 use egui_kittest::Harness;
@@ -19,13 +17,7 @@ use glint_core::file::{LoadOptions, load_scene};
 
 fn harness() -> Harness<'static, Inspector> {
     let mut setup = egui_kittest::wgpu::default_wgpu_setup();
-    if let egui_wgpu::WgpuSetup::CreateNew(s) = &mut setup {
-        s.device_descriptor = Arc::new(|adapter: &wgpu::Adapter| wgpu::DeviceDescriptor {
-            label: Some("glint kittest"),
-            required_limits: adapter.limits(),
-            ..Default::default()
-        });
-    }
+    glint_app::request_adapter_limits(&mut setup, "glint kittest");
     let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
     Harness::builder()
         .with_size(egui::vec2(1000.0, 700.0))
@@ -40,17 +32,18 @@ fn resident_bytes() -> u64 {
     glint_core::process::resident_bytes().expect("VmRSS in /proc/self/status")
 }
 
-/// `frames` frames of a user at work, in cycles of [`CYCLE`] frames: a
-/// slider drag (an alpha edit every 4th frame for 40 frames), then a pause
-/// in which passes complete; an exposure change every 50th frame; the split
-/// view switched on at `frames / 3` and off at `2 * frames / 3`. Returns
-/// the passes completed.
+/// Frames per cycle of editing and pausing.
 const CYCLE: u32 = 160;
 
 fn is_alpha_edit(frame: u32) -> bool {
     frame % CYCLE < 40 && frame.is_multiple_of(4)
 }
 
+/// `frames` frames of a user at work, in cycles of [`CYCLE`] frames: a
+/// slider drag (an alpha edit every 4th frame for 40 frames), then a pause
+/// in which passes complete; an exposure change every 50th frame; the split
+/// view switched on at `frames / 3` and off at `2 * frames / 3`. Returns
+/// the passes completed.
 fn work(h: &mut Harness<'static, Inspector>, frames: u32, edit0: u32) -> u32 {
     let mut completed = 0;
     for i in 0..frames {

@@ -4,7 +4,7 @@
 //! by up to ~60 ULP on lavapipe; `+ − × ÷ sqrt` are exact and no FMA is
 //! contracted there). Never use `mul_add` here: the mirror cannot follow it.
 //!
-//! Accuracy (measured against f64 in `tests/extremes.rs`): a few ULP over
+//! Accuracy (measured against f64 in `crates/glint-core/tests/brdf_extremes.rs`): a few ULP over
 //! the ranges used by the BRDF.
 
 /// ln 2 split for Cody–Waite range reduction: `LN2_HI` has its low 12 bits

@@ -75,13 +75,15 @@ mod tests {
     }
 
     /// The frame is orthonormal and right-handed for every normal,
-    /// including those next to −Z where the construction switches sign.
+    /// including n.z = ±0, where the construction switches sign, and ±Z.
     #[test]
     fn frames_are_orthonormal() {
         for (u1, u2) in grid(64) {
             let n = sample_uniform_cone(u1, u2, 2.0).normalize();
             for n in [
                 n,
+                Vec3::X,
+                Vec3::new(0.6, 0.8, -0.0),
                 Vec3::new(1e-7, -1e-7, -1.0).normalize(),
                 Vec3::Z,
                 -Vec3::Z,
@@ -104,10 +106,11 @@ mod tests {
     }
 
     /// Closed forms of each warp's moments: E[cos θ] = 2/3 under the
-    /// cosine-weighted hemisphere (∫ cos θ · cos θ/π dω), 1 − m/2 in a cone
-    /// with 1 − cos θmax = m, and the centroid (1/3, 1/3) for triangle
-    /// barycentrics. On a 512² grid the quadrature error is ~1e-6; 1e-4
-    /// is a hundred times that, and a uniform-hemisphere warp (E = 1/2)
+    /// cosine-weighted hemisphere (∫ cos θ · cos θ/π dω), E[1 − cos θ] = m/2
+    /// in a cone with 1 − cos θmax = m, and the centroid (1/3, 1/3) for
+    /// triangle barycentrics. On a 512² grid the quadrature error is ~1e-6
+    /// (relative, for the cone: f32 resolves 1 − cos θ to ~1e-5 of m = 0.01);
+    /// 1e-4 is a hundred times that, and a uniform-hemisphere warp (E = 1/2)
     /// fails by a thousand.
     #[test]
     fn warps_have_their_closed_form_moments() {
@@ -123,16 +126,16 @@ mod tests {
             (cos - 2.0 / 3.0).abs() < 1e-4,
             "cosine hemisphere: E[cos θ] = {cos}"
         );
-        for m in [1e-6f32, 0.01, 0.5, 2.0] {
+        for m in [0.01f32, 0.5, 2.0] {
             let c = mean(&|a, b| {
                 let d = sample_uniform_cone(a, b, m);
-                assert!(d.z >= 1.0 - m - 1e-6, "outside the cone");
-                f64::from(d.z)
+                assert!(1.0 - d.z <= m * (1.0 + 1e-5), "outside the cone");
+                f64::from(1.0 - d.z)
             });
-            let want = 1.0 - f64::from(m) / 2.0;
+            let want = f64::from(m) / 2.0;
             assert!(
-                (c - want).abs() < 1e-4 * want.max(f64::from(m)),
-                "cone {m}: E[cos θ] = {c}"
+                (c - want).abs() < 1e-4 * want,
+                "cone {m}: E[1 − cos θ] = {c}, not {want}"
             );
         }
         let b0 = mean(&|a, b| f64::from(sample_uniform_triangle(a, b).0));

@@ -4,17 +4,20 @@
 //! specialisation uses WGSL `override` constants.
 //!
 //! Naming rule: a WGSL file is named after the Rust module it mirrors
-//! function for function, with the same function names: `brdf.wgsl` ↔
-//! glint-core `brdf.rs`, `ray.wgsl` ↔ `ray.rs`, `bvh.wgsl` ↔ `bvh.rs`,
-//! `integrator.wgsl` ↔ `integrator.rs`, and a file of a directory module
-//! takes the directory as prefix: `light_sphere.wgsl` ↔ `light/sphere.rs`.
-//! Three files have no twin, and say what they hold instead:
-//! `common.wgsl` (the structs and constants shared with Rust, which live in
-//! several Rust modules; one file because every other file uses them;
-//! checked by naga in `tests/layout.rs`), `pathtrace_bindings.wgsl` (the
-//! path tracer's bindings and override constants, set up by
-//! `renderer.rs`) and `display.wgsl` (glint-gpu's tonemap; its CPU twin is
-//! `image_io::to_srgb8`). Test kernels end in `_parity` or `_demo`.
+//! function for function, in the same order of operations: `brdf.wgsl` ↔
+//! glint-core `brdf.rs`, `ray.wgsl`, `bvh.wgsl`, `scene.wgsl` (the scene's
+//! ray queries), `integrator.wgsl`, and so on; a file of a directory module
+//! takes the directory as prefix (`light_sphere.wgsl` ↔ `light/sphere.rs`).
+//! Functions keep their Rust names, except that WGSL has one namespace, so
+//! a directory module's functions carry its kind: `sphere::sample` is
+//! `sample_sphere_light`, `sphere::cone` is `sphere_cone`. Two files have no
+//! Rust module of their own and say what they hold instead: `common.wgsl`
+//! (the structs and constants shared with Rust, which live in several Rust
+//! modules; checked by naga in `tests/layout.rs`) and
+//! `pathtrace_bindings.wgsl` (the bindings and override constants that
+//! `renderer.rs` sets up). `display.wgsl` is glint-gpu's tonemap, whose CPU
+//! counterpart is `image_io::to_srgb8`. Test kernels end in `_parity` or
+//! `_demo`.
 
 /// A shader file: its name and its text.
 pub type ShaderFile = (&'static str, &'static str);
@@ -34,6 +37,7 @@ pub const MIS: ShaderFile = wgsl!("mis.wgsl");
 pub const PATHTRACE_BINDINGS: ShaderFile = wgsl!("pathtrace_bindings.wgsl");
 pub const RAY: ShaderFile = wgsl!("ray.wgsl");
 pub const BVH: ShaderFile = wgsl!("bvh.wgsl");
+pub const SCENE: ShaderFile = wgsl!("scene.wgsl");
 pub const LIGHT: ShaderFile = wgsl!("light.wgsl");
 pub const LIGHT_TRIANGLE: ShaderFile = wgsl!("light_triangle.wgsl");
 pub const LIGHT_SPHERE: ShaderFile = wgsl!("light_sphere.wgsl");
@@ -56,7 +60,7 @@ pub const LIGHT_SET: &[ShaderFile] = &[LIGHT, LIGHT_TRIANGLE, LIGHT_SPHERE];
 pub fn pathtrace_source() -> String {
     compose(&[
         BRDF_SET,
-        &[PATHTRACE_BINDINGS, RAY, BVH],
+        &[PATHTRACE_BINDINGS, RAY, BVH, SCENE],
         LIGHT_SET,
         &[INTEGRATOR],
     ])

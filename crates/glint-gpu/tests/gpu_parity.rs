@@ -9,7 +9,7 @@ use glint_core::brdf::{
     pdf_brdf, sample_brdf,
 };
 use glint_core::chi2::{Chi2Binning, chi2_test, sidak};
-use glint_core::file::{LoadOptions, load_scene};
+use glint_core::file::{LoadOptions, Source, load_scene, scene_from_toml};
 use glint_core::film::{Film, render};
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
@@ -420,8 +420,16 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 #[test]
 fn images_match_cpu_within_noise() {
     let ctx = ctx();
-    for (name, spp) in [("cornell", 64u32), ("mirrors", 64), ("two-spheres", 64)] {
-        let scene = load_scene(name, &LoadOptions::default()).unwrap();
+    for (name, spp) in [
+        ("cornell", 64u32),
+        ("mirrors", 64),
+        ("two-spheres", 64),
+        ("mirrors-lamp", 64),
+    ] {
+        let scene = match name {
+            "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
+            _ => load_scene(name, &LoadOptions::default()).unwrap(),
+        };
         let s = TraceSettings {
             seed: 9,
             ..Default::default()
@@ -472,6 +480,20 @@ fn images_match_cpu_within_noise() {
             100.0 * frac
         );
     }
+}
+
+/// The mirrors room with an orange emitting sphere beside its ceiling
+/// light: both light kinds, of unequal power, so the GPU runs sphere-light
+/// sampling and the power-proportional choice between kinds.
+fn mirrors_with_a_sphere_lamp() -> Scene {
+    let (_, text) = glint_core::builtin::scene("mirrors").expect("built-in mirrors");
+    let text = format!(
+        "{text}\n[materials.lamp]\nemission = [30.0, 12.0, 4.0]\n\n\
+         [[spheres]]\ncenter = [0.6, 0.5, 0.2]\nradius = 0.08\nmaterial = \"lamp\"\n"
+    );
+    let scene = scene_from_toml(&text, "mirrors-lamp", &Source::Builtin).expect("scene");
+    assert_eq!(scene.lights.kinds_mask(), 0b11, "both light kinds");
+    scene
 }
 
 /// A renderer of `scene` (the built-in Cornell box in the display, preview

@@ -6,8 +6,8 @@
 //! allocations run in the same process while it measures.
 //!
 //! The leak it guards against was in the shape of glint-gpu's bindings:
-//! lavapipe 22.3 compiled a new shader variant for every change of a
-//! `var<uniform>` buffer whose values reach control flow, and kept it. The
+//! lavapipe 22.3 compiled a new shader variant, with the `var<uniform>`
+//! values that reach control flow inlined, at every dispatch, and kept it. The
 //! per-dispatch parameters are now read-only storage (`PARAMS_USAGE` in
 //! `renderer.rs`); with `var<uniform>` params this test fails.
 

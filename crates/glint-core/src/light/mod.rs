@@ -36,30 +36,22 @@ pub enum LightKind {
     Sphere = 1,
 }
 
-pub const LIGHT_TRIANGLE: u32 = LightKind::Triangle as u32;
-pub const LIGHT_SPHERE: u32 = LightKind::Sphere as u32;
-
 impl LightKind {
     pub const ALL: [LightKind; 2] = [LightKind::Triangle, LightKind::Sphere];
 
     /// The kind stored as `k`, if there is one.
     pub fn from_u32(k: u32) -> Option<Self> {
-        Self::ALL.into_iter().find(|kind| *kind as u32 == k)
+        match k {
+            0 => Some(LightKind::Triangle),
+            1 => Some(LightKind::Sphere),
+            _ => None,
+        }
     }
 
     /// This kind's bit in the GPU pipeline's specialisation mask
     /// (`LIGHT_KINDS` in `shaders/pathtrace_bindings.wgsl`).
     pub const fn bit(self) -> u32 {
         1 << self as u32
-    }
-
-    /// Whether its samples are delta distributions (a point or a direction:
-    /// never hit by a BRDF ray, so light samples take no MIS weight). No
-    /// kind is yet.
-    pub const fn is_delta(self) -> bool {
-        match self {
-            LightKind::Triangle | LightKind::Sphere => false,
-        }
     }
 }
 
@@ -110,7 +102,9 @@ pub struct LightSample {
     pub radiance: Vec3,
     /// Solid-angle pdf, including the choice of this emitter.
     pub pdf: f32,
-    /// A delta distribution ([`LightKind::is_delta`]): no MIS weight.
+    /// A delta distribution (a point or a direction, which BRDF rays never
+    /// hit): the integrator gives it no MIS weight. Each kind's `sample`
+    /// says; no kind is one yet.
     pub delta: bool,
 }
 
@@ -253,13 +247,17 @@ mod tests {
         0.2126 * f64::from(c[0]) + 0.7152 * f64::from(c[1]) + 0.0722 * f64::from(c[2])
     }
 
+    /// `ALL` and `from_u32` list the same kinds, so a variant left out of
+    /// either is caught here rather than silently giving no light.
     #[test]
     fn kinds_are_a_closed_set() {
         for k in LightKind::ALL {
             assert_eq!(LightKind::from_u32(k as u32), Some(k));
-            assert_eq!(k.bit(), 1 << (k as u32));
         }
-        assert_eq!(LightKind::from_u32(LightKind::ALL.len() as u32), None);
+        let stored: Vec<u32> = (0..64)
+            .filter(|&k| LightKind::from_u32(k).is_some())
+            .collect();
+        assert_eq!(stored.len(), LightKind::ALL.len(), "kinds {stored:?}");
         assert_eq!(two_kinds().lights.kinds_mask(), 0b11);
     }
 
@@ -354,9 +352,16 @@ mod tests {
         scene.lights.lights[sphere].kind = 7;
         let p = Vec3::new(0.3, 0.0, -0.2);
         let u0 = 0.5 * (scene.lights.lights[sphere - 1].cdf + 1.0);
-        assert!(scene.lights.sample(&scene.surfaces(), p, [u0, 0.3, 0.6]).is_none());
+        assert!(
+            scene
+                .lights
+                .sample(&scene.surfaces(), p, [u0, 0.3, 0.6])
+                .is_none()
+        );
         assert_eq!(
-            scene.lights.pdf(&scene.surfaces(), sphere as u32, p, Vec3::Y, Vec3::Y),
+            scene
+                .lights
+                .pdf(&scene.surfaces(), sphere as u32, p, Vec3::Y, Vec3::Y),
             0.0
         );
         assert_eq!(scene.lights.kinds_mask(), LightKind::Triangle.bit());

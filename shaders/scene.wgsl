@@ -1,0 +1,66 @@
+// Mirror of glint-core::scene's ray queries: the nearest hit (spheres by
+// brute force, triangles through the BVH of bvh.wgsl), the shadow test, and
+// the surface point at a hit.
+
+fn scene_intersect(ray: Ray, t_min: f32, t_max: f32) -> Hit {
+    var best = Hit(0.0, 0u, 0u, 0.0, 0.0);
+    var t_best = t_max;
+    if (HAS_SPHERES) {
+        for (var i = 0u; i < arrayLength(&spheres); i = i + 1u) {
+            let t = intersect_sphere(ray, spheres[i], t_min, t_best);
+            if (t >= 0.0) {
+                t_best = t;
+                best = Hit(t, 1u, i, 0.0, 0.0);
+            }
+        }
+    }
+    if (HAS_TRIANGLES) {
+        best = bvh_intersect(ray, t_min, t_best, best);
+    }
+    return best;
+}
+
+fn scene_occluded(ray: Ray, t_min: f32, t_max: f32) -> bool {
+    if (HAS_SPHERES) {
+        for (var i = 0u; i < arrayLength(&spheres); i = i + 1u) {
+            if (intersect_sphere(ray, spheres[i], t_min, t_max) >= 0.0) {
+                return true;
+            }
+        }
+    }
+    if (HAS_TRIANGLES) {
+        return bvh_occluded(ray, t_min, t_max);
+    }
+    return false;
+}
+
+struct SurfacePoint {
+    p: vec3<f32>,
+    ng: vec3<f32>,
+    ns: vec3<f32>,
+    material: u32,
+    light: u32,
+    double_sided: bool,
+}
+
+fn surface(ray: Ray, hit: Hit) -> SurfacePoint {
+    let p = ray.origin + ray.dir * hit.t;
+    if (hit.kind == 1u) {
+        let s = spheres[hit.index];
+        let n = normalize3(p - s.center);
+        return SurfacePoint(p, n, n, s.material, s.light, false);
+    }
+    let t = triangles[hit.index];
+    let ng = normalize3(cross3(t.p1 - t.p0, t.p2 - t.p0));
+    let b0 = 1.0 - hit.b1 - hit.b2;
+    let s = t.n0 * b0 + t.n1 * hit.b1 + t.n2 * hit.b2;
+    let rcp = 1.0 / sqrt(dot3(s, s));
+    var ns = ng;
+    if (rcp < f32_inf() && rcp > 0.0) {
+        ns = s * rcp;
+    }
+    if (dot3(ns, ng) < 0.0) {
+        ns = -ns;
+    }
+    return SurfacePoint(p, ng, ns, t.material, t.light, t.double_sided != 0u);
+}
