@@ -242,7 +242,7 @@ fn run_config(
     let mut renderer = progressive::open(c.backend, scene, &c.settings, w, h, gpu)?;
     progressive::run(renderer.as_mut(), |g, seconds| {
         if is_ladder(g.passes(), c.spp_max) {
-            points.push(point(&g.film()?, r, rv, seconds));
+            points.push(point(&*g.film()?, r, rv, seconds));
         }
         Ok(g.passes() < c.spp_max)
     })?;

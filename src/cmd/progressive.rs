@@ -1,6 +1,7 @@
 //! The one progressive-render loop of the command line: `render` and
 //! `converge` add passes to whichever backend through [`Progressive`].
 
+use std::borrow::Cow;
 use std::time::Instant;
 
 use anyhow::{Context, Result};
@@ -16,8 +17,9 @@ pub trait Progressive {
     fn add_pass(&mut self) -> Result<()>;
     /// Passes completed.
     fn passes(&self) -> u32;
-    /// A copy of the accumulation as a [`Film`].
-    fn film(&self) -> Result<Film>;
+    /// The accumulation as a [`Film`]: borrowed on the CPU, read back from
+    /// the GPU.
+    fn film(&self) -> Result<Cow<'_, Film>>;
     /// The accumulation as a [`Film`], without a copy where there is one.
     fn into_film(self: Box<Self>) -> Result<Film>;
 }
@@ -37,8 +39,8 @@ impl Progressive for Cpu<'_> {
     fn passes(&self) -> u32 {
         self.film.passes
     }
-    fn film(&self) -> Result<Film> {
-        Ok(self.film.clone())
+    fn film(&self) -> Result<Cow<'_, Film>> {
+        Ok(Cow::Borrowed(&self.film))
     }
     fn into_film(self: Box<Self>) -> Result<Film> {
         Ok(self.film)
@@ -52,8 +54,8 @@ impl Progressive for GpuRenderer {
     fn passes(&self) -> u32 {
         self.passes
     }
-    fn film(&self) -> Result<Film> {
-        Ok(self.readback()?)
+    fn film(&self) -> Result<Cow<'_, Film>> {
+        Ok(Cow::Owned(self.readback()?))
     }
     fn into_film(self: Box<Self>) -> Result<Film> {
         Ok(self.readback()?)
