@@ -1,5 +1,5 @@
 // Test kernels for CPU/GPU parity (composed after the BRDF prefix: common,
-// math, rng, sampling, brdf). Each invocation evaluates every BRDF function
+// math, rng, sampling, the models). Each invocation evaluates every BRDF function
 // on one input, or hashes one RNG triple, or draws one BRDF sample.
 
 struct ParityIn {
@@ -30,6 +30,8 @@ struct ParityOut {
     w_balance: f32,
     sample_weight: vec3<f32>,
     w_power: f32,
+    eval_pdf_f: vec3<f32>,
+    eval_pdf_pdf: f32,
 }
 
 @group(0) @binding(0) var<storage, read> parity_in: array<ParityIn>;
@@ -46,18 +48,22 @@ fn brdf_parity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
         return;
     }
     let x = parity_in[i];
-    let mat = Material(x.kd, x.alpha, x.ks, 0u, vec3<f32>(0.0), 0u);
+    let mat = Material(x.kd, x.alpha, x.ks, MODEL_COOK_TORRANCE, vec3<f32>(0.0), 0u);
+    let ndf = phong_ndf_new(x.alpha);
     var o: ParityOut;
     let hm = half_vector(x.l, x.v);
     var m = x.n;
     if (hm.w != 0.0) {
         m = hm.xyz;
     }
-    o.d = distribution_phong(x.n, m, x.alpha);
-    o.g = geometry_smith(x.n, x.l, x.v, m, x.alpha);
+    o.d = phong_ndf_distribution(ndf, x.n, m);
+    o.g = phong_ndf_smith_g(ndf, x.n, x.l, x.v, m);
     o.f = fresnel_schlick(x.l, m, x.ks);
     o.eval = eval_scattering(x.n, x.l, x.v, mat);
     o.pdf = pdf_brdf(x.n, x.l, x.v, mat);
+    let fp = eval_pdf(x.n, x.l, x.v, mat);
+    o.eval_pdf_f = fp.xyz;
+    o.eval_pdf_pdf = fp.w;
     let s = sample_brdf(x.n, x.v, mat, x.u);
     o.sample_valid = select(0.0, 1.0, s.valid);
     o.sample_l = s.l;

@@ -9,6 +9,7 @@ const ALPHA_MAX: f32 = 1.0e8;
 const NV_EPSILON: f32 = 1.0e-4;
 const G1_FIT_LIMIT: f32 = 1.6;
 const NO_LIGHT: u32 = 0xffffffffu;
+const MODEL_COOK_TORRANCE: u32 = 0u;
 const LIGHT_TRIANGLE: u32 = 0u;
 const LIGHT_SPHERE: u32 = 1u;
 const DIMS_CAMERA: u32 = 2u;
@@ -20,13 +21,16 @@ const MIS_EQUAL: u32 = 1u;
 const MIS_BALANCE: u32 = 2u;
 const MIS_POWER: u32 = 3u;
 
+// A material: its model's tag, the slots the model packs its parameters
+// into (cook_torrance.wgsl's `cook_torrance_from_material` reads them), and
+// the emitted radiance.
 struct Material {
-    kd: vec3<f32>,
-    alpha: f32,
-    ks: vec3<f32>,
-    _pad0: u32,
+    colour0: vec3<f32>,
+    scalar0: f32,
+    colour1: vec3<f32>,
+    model: u32,
     emission: vec3<f32>,
-    _pad1: u32,
+    _pad: u32,
 }
 
 struct Triangle {

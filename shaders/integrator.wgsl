@@ -69,12 +69,13 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
             let u = vec3<f32>(stream_f32(key, base), stream_f32(key, base + 1u), stream_f32(key, base + 2u));
             let ls = sample_light(p, u);
             if (ls.valid && any(ls.radiance != vec3<f32>(0.0)) && dot3(ls.wi, ng) > 0.0) {
-                let f = eval_scattering(ns, ls.wi, wo, mat);
+                let fp = eval_pdf(ns, ls.wi, wo, mat);
+                let f = fp.xyz;
                 if (any(f != vec3<f32>(0.0))) {
                     if (!scene_occluded(Ray(p, ls.wi), 0.0, ls.dist * (1.0 - 1.0e-4))) {
                         var w = 1.0;
                         if (!ls.delta) {
-                            w = mis_weight(MIS_MODE, ls.pdf, pdf_brdf(ns, ls.wi, wo, mat));
+                            w = mis_weight(MIS_MODE, ls.pdf, fp.w);
                         }
                         radiance = radiance + throughput * f * ls.radiance * (w / ls.pdf);
                     }

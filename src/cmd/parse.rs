@@ -25,14 +25,14 @@ pub fn rgb(s: &str) -> Result<Vec3, String> {
     Ok(Vec3::from_array(c))
 }
 
-/// A finite, non-negative number (NaN and Inf rejected).
-pub fn non_negative(s: &str) -> Result<f32, String> {
+/// A finite number ≥ `min` (NaN and Inf rejected).
+pub fn at_least(s: &str, min: f32) -> Result<f32, String> {
     let v: f32 = s
         .trim()
         .parse()
         .map_err(|_| format!("'{s}' is not a number"))?;
-    if !v.is_finite() || v < 0.0 {
-        return Err(format!("{s} must be a finite number ≥ 0"));
+    if !v.is_finite() || v < min {
+        return Err(format!("{s} must be a finite number ≥ {min}"));
     }
     Ok(v)
 }

@@ -11,7 +11,7 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use eframe::egui;
-use glint_core::brdf::{ALPHA_MAX, Material};
+use glint_core::brdf::{Material, Param, ParamKind, ParamMut, ParamValue, Scale};
 use glint_core::file::{LoadOptions, load_scene, save_scene_text, tweaks_toml};
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
@@ -494,13 +494,9 @@ impl Inspector {
             });
         let mut m = self.scene.materials[self.selected];
         let before = m;
-        ui.add(
-            egui::Slider::new(&mut m.alpha, 0.0..=ALPHA_MAX)
-                .logarithmic(true)
-                .text("alpha (Phong exponent)"),
-        );
-        color_strength(ui, "Kd", &mut m.kd);
-        color_strength(ui, "Ks", &mut m.ks);
+        for (p, v) in m.model.params().iter().zip(m.model.values_mut()) {
+            param_widget(ui, p, v);
+        }
         if m != before {
             self.set_material(m);
         }
@@ -686,8 +682,10 @@ impl Inspector {
         };
         if self.frames < n / 2 {
             let mut m = self.scene.materials[self.selected];
-            m.alpha = 10f32.powf(1.0 + 3.0 * (self.frames % 30) as f32 / 30.0);
-            self.set_material(m);
+            let alpha = 10f32.powf(1.0 + 3.0 * (self.frames % 30) as f32 / 30.0);
+            if m.model.set("alpha", ParamValue::Scalar(alpha)) {
+                self.set_material(m);
+            }
             self.sweep_frames += 1;
             let now = Instant::now();
             self.sweep_span = Some((self.sweep_span.map_or(now, |s| s.0), now));
@@ -833,6 +831,30 @@ fn mis_combo(ui: &mut egui::Ui, label: &str, mis: &mut MisMode) {
         });
 }
 
+/// The widget of one model parameter, from its declaration: a slider over
+/// its range (logarithmic where it spans decades) or a colour.
+fn param_widget(ui: &mut egui::Ui, p: &Param, v: ParamMut<'_>) {
+    match (p.kind, v) {
+        (
+            ParamKind::Scalar {
+                min, max, scale, ..
+            },
+            ParamMut::Scalar(x),
+        ) => {
+            ui.add(
+                egui::Slider::new(x, min..=max)
+                    .logarithmic(scale == Scale::Log)
+                    .text(p.label),
+            )
+            .on_hover_text(p.doc);
+        }
+        (_, ParamMut::Colour(c)) => color_strength(ui, p.label, c),
+        // A model's values follow its list's kinds (glint-core's
+        // `defaults_come_from_the_parameter_list`).
+        (ParamKind::Colour { .. }, ParamMut::Scalar(_)) => {}
+    }
+}
+
 fn color_strength(ui: &mut egui::Ui, label: &str, c: &mut Vec3) {
     let strength = c.max_element();
     let mut rgb = if strength > 0.0 {
@@ -932,6 +954,11 @@ mod tests {
     use egui_kittest::kittest::Queryable;
     use egui_kittest::{Harness, SnapshotOptions};
 
+    /// The Phong exponent of a (Cook–Torrance) material.
+    fn alpha(m: &Material) -> f32 {
+        m.model.as_cook_torrance().expect("Cook–Torrance").alpha
+    }
+
     fn harness() -> Harness<'static, Inspector> {
         harness_and_render_state().0
     }
@@ -1000,10 +1027,10 @@ mod tests {
             .set_value_accesskit(50.0);
         h.step();
         let app = h.state();
-        assert_eq!(app.scene.materials[metal].alpha, 50.0);
+        assert_eq!(alpha(&app.scene.materials[metal]), 50.0);
         let gpu = app.renderer.read_materials().unwrap();
         assert_eq!(
-            gpu[metal].alpha, 50.0,
+            gpu[metal].scalar0, 50.0,
             "the GPU's material buffer was not updated"
         );
         assert!(
@@ -1120,7 +1147,12 @@ mod tests {
         h.get_by_label("save image").click();
         h.step();
         let saved = load_scene(scene_path.to_str().unwrap(), &LoadOptions::default()).unwrap();
-        assert_eq!(saved.materials[metal].alpha, 321.0, "{}", h.state().message);
+        assert_eq!(
+            alpha(&saved.materials[metal]),
+            321.0,
+            "{}",
+            h.state().message
+        );
         let (w, hh, px) = glint_core::image_io::read_exr(&image_path).unwrap();
         assert_eq!((w, hh), (h.state().width, h.state().height));
         assert!(px.iter().flatten().all(|c| c.is_finite()));
@@ -1146,7 +1178,7 @@ mod tests {
             .push(Arc::new(Dropped(scene_path.clone())));
         h.step();
         assert_eq!(h.state().scene_name, scene_path.to_string_lossy());
-        assert_eq!(h.state().scene.materials[metal].alpha, 321.0);
+        assert_eq!(alpha(&h.state().scene.materials[metal]), 321.0);
         run_until_passes(&mut h, 1);
         std::fs::remove_dir_all(&dir).unwrap();
     }
@@ -1172,8 +1204,8 @@ mod tests {
         assert!(app.message.contains("was lost"), "{}", app.message);
         let rec = dir.join("glint-recovered.toml");
         let saved = load_scene(rec.to_str().unwrap(), &LoadOptions::default()).unwrap();
-        assert_eq!(saved.materials[metal].alpha, 77.0);
-        assert_eq!(app.scene.materials[metal].alpha, 77.0);
+        assert_eq!(alpha(&saved.materials[metal]), 77.0);
+        assert_eq!(alpha(&app.scene.materials[metal]), 77.0);
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -24,12 +24,7 @@ fn inputs(n: u32) -> Vec<(Vec3, Vec3, [f32; 3])> {
 }
 
 fn bench(c: &mut Criterion) {
-    let mat = Material {
-        kd: Vec3::new(0.5, 0.3, 0.2),
-        ks: Vec3::splat(0.5),
-        alpha: 200.0,
-        emission: Vec3::ZERO,
-    };
+    let mat = Material::cook_torrance(Vec3::new(0.5, 0.3, 0.2), Vec3::splat(0.5), 200.0);
     let data = inputs(1024);
     let n = Vec3::Z;
     let mut g = c.benchmark_group("brdf");

@@ -50,7 +50,7 @@ use std::path::Path;
 use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
-use crate::brdf::Material;
+use crate::brdf::{Material, ModelKind, ParamKind, ParamValue};
 use crate::builder::Builder;
 pub use crate::builder::{LoadOptions, Source};
 use crate::camera::Camera;
@@ -89,9 +89,6 @@ fn one() -> f32 {
 fn ones() -> [f32; 3] {
     [1.0; 3]
 }
-fn is_false(b: &bool) -> bool {
-    !*b
-}
 fn is_zero3(v: &[f32; 3]) -> bool {
     *v == [0.0; 3]
 }
@@ -113,39 +110,164 @@ pub struct CameraDesc {
     pub aspect: f32,
 }
 
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// A `[materials.NAME]` table: `model` (default `cook-torrance`), the
+/// model's parameters under the names its parameter list declares
+/// ([`crate::brdf::Param`]), `emission` and `double_sided`. Missing
+/// parameters take their declared defaults.
+#[derive(Clone, Debug, PartialEq)]
 pub struct MaterialDesc {
-    #[serde(default, skip_serializing_if = "is_zero3")]
-    pub kd: [f32; 3],
-    #[serde(default, skip_serializing_if = "is_zero3")]
-    pub ks: [f32; 3],
-    #[serde(default = "one")]
-    pub alpha: f32,
-    #[serde(default, skip_serializing_if = "is_zero3")]
-    pub emission: [f32; 3],
+    pub material: Material,
     /// Emit from both faces of triangles (default: front face only).
-    #[serde(default, skip_serializing_if = "is_false")]
     pub double_sided: bool,
 }
 
 impl MaterialDesc {
     pub fn material(&self) -> Material {
-        Material {
-            kd: self.kd.into(),
-            ks: self.ks.into(),
-            alpha: self.alpha,
-            emission: self.emission.into(),
-        }
+        self.material
     }
+
     pub fn from_material(m: &Material, double_sided: bool) -> Self {
         Self {
-            kd: m.kd.into(),
-            ks: m.ks.into(),
-            alpha: m.alpha,
-            emission: m.emission.into(),
+            material: *m,
             double_sided,
         }
+    }
+
+    /// Reads a material table; the error names the key and what it takes.
+    pub fn from_table(t: &toml::Table) -> Result<Self, String> {
+        let kind = match t.get("model") {
+            None => ModelKind::CookTorrance,
+            Some(toml::Value::String(name)) => ModelKind::from_name(name).ok_or_else(|| {
+                format!(
+                    "unknown model `{name}`, expected one of {}",
+                    quoted(&model_names())
+                )
+            })?,
+            Some(_) => {
+                return Err(format!(
+                    "`model` must be a string, one of {}",
+                    quoted(&model_names())
+                ));
+            }
+        };
+        let mut model = kind.default_model();
+        let mut emission = Vec3::ZERO;
+        let mut double_sided = false;
+        for (key, value) in t {
+            match key.as_str() {
+                "model" => {}
+                "emission" => emission = colour(key, value)?,
+                "double_sided" => {
+                    double_sided = value
+                        .as_bool()
+                        .ok_or_else(|| "`double_sided` must be true or false".to_string())?
+                }
+                _ => {
+                    let Some(p) = kind.params().iter().find(|p| p.name == key) else {
+                        let mut known = vec!["model"];
+                        known.extend(kind.params().iter().map(|p| p.name));
+                        known.extend(["emission", "double_sided"]);
+                        return Err(format!(
+                            "unknown field `{key}` for model `{}`, expected one of {}",
+                            kind.name(),
+                            quoted(&known)
+                        ));
+                    };
+                    let v = match p.kind {
+                        ParamKind::Colour { .. } => ParamValue::Colour(colour(key, value)?),
+                        ParamKind::Scalar { .. } => ParamValue::Scalar(
+                            number(value)
+                                .ok_or_else(|| format!("`{key}` must be a number ({})", p.doc))?,
+                        ),
+                    };
+                    model.set(key, v);
+                }
+            }
+        }
+        Ok(Self {
+            material: Material { model, emission },
+            double_sided,
+        })
+    }
+
+    /// The table [`Self::from_table`] reads back: `model` unless it is the
+    /// default, every parameter, and `emission`/`double_sided` when set.
+    pub fn to_table(&self) -> toml::Table {
+        let mut t = toml::Table::new();
+        let model = &self.material.model;
+        if model.kind() != ModelKind::CookTorrance {
+            t.insert("model".into(), model.kind().name().into());
+        }
+        for (p, v) in model.params().iter().zip(model.values()) {
+            let value = match v {
+                ParamValue::Colour(c) => colour_value(c),
+                ParamValue::Scalar(x) => toml::Value::Float(shortest_f64(x)),
+            };
+            t.insert(p.name.into(), value);
+        }
+        if self.material.emission != Vec3::ZERO {
+            t.insert("emission".into(), colour_value(self.material.emission));
+        }
+        if self.double_sided {
+            t.insert("double_sided".into(), true.into());
+        }
+        t
+    }
+}
+
+fn model_names() -> Vec<&'static str> {
+    ModelKind::ALL.iter().map(|k| k.name()).collect()
+}
+
+fn quoted(names: &[&str]) -> String {
+    names
+        .iter()
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn number(v: &toml::Value) -> Option<f32> {
+    match v {
+        toml::Value::Float(x) => Some(*x as f32),
+        toml::Value::Integer(i) => Some(*i as f32),
+        _ => None,
+    }
+}
+
+fn colour(key: &str, v: &toml::Value) -> Result<Vec3, String> {
+    let bad = || format!("`{key}` must be a colour: an array of 3 numbers [r, g, b], linear RGB");
+    let a = v.as_array().ok_or_else(bad)?;
+    match a.iter().map(number).collect::<Option<Vec<f32>>>() {
+        Some(c) if c.len() == 3 => Ok(Vec3::new(c[0], c[1], c[2])),
+        _ => Err(bad()),
+    }
+}
+
+fn colour_value(c: Vec3) -> toml::Value {
+    toml::Value::Array(
+        c.to_array()
+            .map(|x| toml::Value::Float(shortest_f64(x)))
+            .to_vec(),
+    )
+}
+
+/// The f64 of `x`'s shortest decimal form, so a saved `0.7` reads `0.7`
+/// (not `0.699999988079071`) and loads back as the same f32.
+fn shortest_f64(x: f32) -> f64 {
+    x.to_string().parse().unwrap_or(f64::from(x))
+}
+
+impl<'de> Deserialize<'de> for MaterialDesc {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let t = toml::Table::deserialize(d)?;
+        Self::from_table(&t).map_err(serde::de::Error::custom)
+    }
+}
+
+impl Serialize for MaterialDesc {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.to_table().serialize(s)
     }
 }
 

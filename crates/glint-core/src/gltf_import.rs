@@ -246,12 +246,7 @@ fn append_document(
                         None => *default_mat.get_or_insert_with(|| {
                             b.add_material(
                                 "gltf-default".into(),
-                                Material {
-                                    kd: Vec3::ONE,
-                                    ks: Vec3::splat(0.04),
-                                    alpha: 0.0,
-                                    emission: Vec3::ZERO,
-                                },
+                                Material::cook_torrance(Vec3::ONE, Vec3::splat(0.04), 0.0),
                                 false,
                             )
                         }),
@@ -366,12 +361,7 @@ fn map_material(m: &gltf::Material, name: &str, path: &str, b: &mut Builder) -> 
     let alpha = alpha_from_roughness(pbr.roughness_factor());
     let emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
     (
-        Material {
-            kd,
-            ks,
-            alpha,
-            emission,
-        },
+        Material::cook_torrance(kd, ks, alpha).with_emission(emission),
         m.double_sided(),
     )
 }

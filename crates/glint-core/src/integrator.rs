@@ -5,7 +5,7 @@
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::brdf::{eval_scattering, pdf_brdf, sample_brdf};
+use crate::brdf::{eval_pdf, sample_brdf};
 use crate::mis::{MisMode, mis_weight};
 use crate::ray::Ray;
 use crate::rng::SampleStream;
@@ -137,7 +137,7 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
                 [rng.at(base), rng.at(base + 1), rng.at(base + 2)].map(crate::rng::u32_to_unit_f32);
             if let Some(ls) = scene.lights.sample(&scene.surfaces(), p, u) {
                 if ls.radiance != Vec3::ZERO && ls.wi.dot(ng) > 0.0 {
-                    let f = eval_scattering(ns, ls.wi, wo, mat);
+                    let (f, pdf_brdf) = eval_pdf(ns, ls.wi, wo, mat);
                     if f != Vec3::ZERO {
                         let shadow = Ray {
                             origin: p,
@@ -147,7 +147,7 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
                             let w = if ls.delta {
                                 1.0
                             } else {
-                                mis_weight(s.mis, ls.pdf, pdf_brdf(ns, ls.wi, wo, mat))
+                                mis_weight(s.mis, ls.pdf, pdf_brdf)
                             };
                             radiance += throughput * f * ls.radiance * (w / ls.pdf);
                         }

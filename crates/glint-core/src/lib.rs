@@ -1,6 +1,7 @@
 //! glint-core: the CPU reference of glint.
 //!
-//! - [`brdf`]: the chapter's Cook–Torrance BRDF, its sampler and pdf;
+//! - [`brdf`]: the material seam (models by tag, their parameter lists) and
+//!   the chapter's Cook–Torrance model with the Phong NDF, its sampler and pdf;
 //! - [`mis`]: the MIS heuristics that weigh light against BRDF samples;
 //! - [`math`]: the exp/log family, written so the WGSL mirror can match it bit for bit;
 //! - [`rng`]: counter-based random streams shared with the GPU;

@@ -46,13 +46,8 @@ impl Scene {
                     field,
                 });
             }
-            if m.alpha > crate::brdf::ALPHA_MAX {
-                warnings.push(format!(
-                    "material '{name}': alpha {} is above the maximum {:e} and is treated as {:e} (a mirror at any resolution)",
-                    m.alpha,
-                    crate::brdf::ALPHA_MAX,
-                    crate::brdf::ALPHA_MAX
-                ));
+            for note in m.clamp_notes() {
+                warnings.push(format!("material '{name}': {note}"));
             }
         }
         let n_mat = materials.len() as u32;

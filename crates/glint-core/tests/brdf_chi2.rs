@@ -1,11 +1,18 @@
 //! χ² tests of `sample_brdf` against `pdf_brdf`, and negative tests that a
 //! wrong pdf or a wrong treatment of invalid samples is caught.
 
-use glint_core::brdf::{Material, distribution_phong, half_vector, pdf_brdf, sample_brdf};
+use glint_core::brdf::{CookTorrance, Material, PhongNdf, half_vector, pdf_brdf, sample_brdf};
 use glint_core::chi2::{Chi2Binning, Chi2Result, chi2_test, sidak};
 use glint_core::glam::Vec3;
 use glint_core::rng::SampleStream;
 use rayon::prelude::*;
+
+/// The Cook–Torrance parameters of a test material.
+fn ct(m: &Material) -> CookTorrance {
+    *m.model
+        .as_cook_torrance()
+        .expect("a Cook–Torrance material")
+}
 
 const SAMPLES: u32 = 1_000_000;
 const ALPHAS: [f32; 6] = [1.0, 10.0, 100.0, 1e3, 1e4, 1e6];
@@ -40,12 +47,7 @@ fn view(theta_deg: f32) -> Vec3 {
 
 fn material(pd: f32, alpha: f32) -> Material {
     // |Kd| / (|Kd| + |Ks|) = pd with |Kd| + |Ks| = √3.
-    Material {
-        kd: Vec3::splat(pd),
-        ks: Vec3::splat(1.0 - pd),
-        alpha,
-        emission: Vec3::ZERO,
-    }
+    Material::cook_torrance(Vec3::splat(pd), Vec3::splat(1.0 - pd), alpha)
 }
 
 fn uniforms(seed: u32, i: u32) -> [f32; 3] {
@@ -54,10 +56,10 @@ fn uniforms(seed: u32, i: u32) -> [f32; 3] {
 }
 
 fn binning_for(v: Vec3, mat: &Material) -> Chi2Binning {
-    if mat.ks == Vec3::ZERO {
+    if ct(mat).ks == Vec3::ZERO {
         Chi2Binning::for_lobe(Vec3::Z, 0.0)
     } else {
-        Chi2Binning::for_lobe(Vec3::new(-v.x, -v.y, v.z), mat.alpha)
+        Chi2Binning::for_lobe(Vec3::new(-v.x, -v.y, v.z), ct(mat).alpha)
     }
 }
 
@@ -102,9 +104,9 @@ fn sample_brdf_matches_pdf_brdf_chi2() {
         if r.p_value < level {
             failures.push(format!(
                 "alpha={} theta={} pd={:.1}: p={:.3e} chi2={:.1} dof={} invalid {}/{:.0}",
-                mat.alpha,
+                ct(mat).alpha,
                 theta,
-                mat.diffuse_probability().unwrap(),
+                ct(mat).diffuse_probability().unwrap(),
                 r.p_value,
                 r.statistic,
                 r.dof,
@@ -160,7 +162,7 @@ fn chi2_rejects_pdf_missing_jacobian() {
             if l.z <= 0.0 || m.z <= 0.0 {
                 return 0.0;
             }
-            distribution_phong(n, m, alpha) * m.z
+            PhongNdf::new(alpha).distribution(n, m) * m.z
         };
         let r = chi2_test(
             &|i| sample_brdf(n, v, &mat, uniforms(5, i)).map(|s| s.l),

@@ -11,12 +11,18 @@
 //! must stay under 1e-6 of the peak (values there are invisible).
 
 use glint_core::brdf::{
-    Material, distribution_phong, eval_scattering, fresnel_schlick, geometry_phong_g1, pdf_brdf,
-    sample_brdf, sample_phong_sin2,
+    CookTorrance, Material, PhongNdf, eval_scattering, fresnel_schlick, pdf_brdf, sample_brdf,
 };
 use glint_core::glam::{DVec3, Vec3};
 use glint_core::rng::SampleStream;
 use std::f64::consts::PI;
+
+/// The Cook–Torrance parameters of a test material.
+fn ct(m: &Material) -> CookTorrance {
+    *m.model
+        .as_cook_torrance()
+        .expect("a Cook–Torrance material")
+}
 
 const ALPHAS: [f32; 9] = [0.0, 1e-6, 1.0, 10.0, 1e3, 1e5, 1e6, 1e7, 1e8];
 const GRAZING_NV: [f32; 3] = [1e-8, 1e-4, 1e-2];
@@ -63,8 +69,8 @@ mod oracle {
     }
 
     pub fn pd(mat: &Material) -> Option<f64> {
-        let kd = mat.kd.as_dvec3().length();
-        let s = kd + mat.ks.as_dvec3().length();
+        let kd = ct(mat).kd.as_dvec3().length();
+        let s = kd + ct(mat).ks.as_dvec3().length();
         (s > 0.0).then(|| kd / s)
     }
 
@@ -73,14 +79,14 @@ mod oracle {
         if nl <= 0.0 || nv <= 0.0 {
             return DVec3::ZERO;
         }
-        let diffuse = nl * mat.kd.as_dvec3() / PI;
+        let diffuse = nl * ct(mat).kd.as_dvec3() / PI;
         let h = l + v;
-        if mat.ks == Vec3::ZERO || h.length_squared() <= 1e-12 {
+        if ct(mat).ks == Vec3::ZERO || h.length_squared() <= 1e-12 {
             return diffuse;
         }
         let m = h.normalize();
         let g = g1(n, l, m, alpha) * g1(n, v, m, alpha);
-        diffuse + f(l, m, mat.ks.as_dvec3()) * d(n, m, alpha) * g / (4.0 * nv.max(1e-4))
+        diffuse + f(l, m, ct(mat).ks.as_dvec3()) * d(n, m, alpha) * g / (4.0 * nv.max(1e-4))
     }
 
     pub fn pdf(n: DVec3, l: DVec3, v: DVec3, mat: &Material, alpha: f64) -> f64 {
@@ -168,7 +174,7 @@ fn distribution_phong_matches_f64_oracle() {
         for s2 in sin2_ladder(alpha) {
             for phi in [0.0, 1.0, 2.5] {
                 let m = dir(s2, phi).as_vec3();
-                let got = f64::from(distribution_phong(n, m, alpha));
+                let got = f64::from(PhongNdf::new(alpha).distribution(n, m));
                 let want = oracle::d(DVec3::Z, m.as_dvec3(), f64::from(alpha));
                 worst.add(got, want, peak, || format!("alpha={alpha} sin2={s2:e}"));
             }
@@ -205,7 +211,7 @@ fn geometry_and_fresnel_match_f64_oracle() {
                 Vec3::new(0.1, 0.0, 1.0).normalize(),
                 Vec3::new(-0.3, 0.2, 1.0).normalize(),
             ] {
-                let got = f64::from(geometry_phong_g1(n, v, m, alpha));
+                let got = f64::from(PhongNdf::new(alpha).g1(n, v, m));
                 let want = oracle::g1(DVec3::Z, v.as_dvec3(), m.as_dvec3(), f64::from(alpha));
                 wg.add(got, want, 1.0, || format!("alpha={alpha} nv={nv:e}"));
                 let ks = Vec3::new(0.04, 0.5, 1.0);
@@ -255,12 +261,7 @@ fn eval_pdf_and_sampler_match_f64_oracle() {
         let a64 = f64::from(alpha);
         let peak_d = (a64 + 2.0) / (2.0 * PI);
         for (name, kd, ks) in materials() {
-            let mat = Material {
-                kd,
-                ks,
-                alpha,
-                emission: Vec3::ZERO,
-            };
+            let mat = Material::cook_torrance(kd, ks, alpha);
             for &nv in &nvs {
                 let v = Vec3::new((1.0 - nv * nv).max(0.0).sqrt(), 0.0, nv);
                 // Peaks: eval ≈ D·F/(4 max(nv, ε)), pdf ≈ D/(4 V·m) with V·m ≥ N·V.
@@ -289,7 +290,7 @@ fn eval_pdf_and_sampler_match_f64_oracle() {
                     let mut r = SampleStream::new(99, i, 0);
                     let u = [r.next_f32(), r.next_f32(), r.next_f32()];
                     let xi = 1.0 - u[1];
-                    let s2 = f64::from(sample_phong_sin2(xi, alpha));
+                    let s2 = f64::from(PhongNdf::new(alpha).sample_sin2(xi));
                     ws.add(s2, oracle::sample_sin2(f64::from(xi), a64), 1.0, || {
                         format!("sin2 alpha={alpha} xi={xi:e}")
                     });
@@ -372,18 +373,13 @@ fn no_nan_or_inf_anywhere() {
     let mut checked = 0u64;
     for &alpha in &alphas {
         for (_, kd, ks) in materials() {
-            let mat = Material {
-                kd,
-                ks,
-                alpha,
-                emission: Vec3::ZERO,
-            };
+            let mat = Material::cook_torrance(kd, ks, alpha);
             for (i, &v) in dirs.iter().enumerate().step_by(3) {
                 for &l in dirs.iter().chain([-v, v].iter()) {
                     let e = eval_scattering(n, l, v, &mat);
                     let p = pdf_brdf(n, l, v, &mat);
-                    let d = distribution_phong(n, l, alpha);
-                    let g = geometry_phong_g1(n, v, l, alpha);
+                    let d = PhongNdf::new(alpha).distribution(n, l);
+                    let g = PhongNdf::new(alpha).g1(n, v, l);
                     assert!(
                         e.is_finite() && e.min_element() >= 0.0,
                         "eval {e} alpha={alpha} v#{i}"

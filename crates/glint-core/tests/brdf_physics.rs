@@ -3,8 +3,7 @@
 //! G1 fit against the exact Smith G1.
 
 use glint_core::brdf::{
-    G1_FIT_LIMIT, Material, directional_albedo, eval_scattering, geometry_phong_g1, pdf_brdf,
-    sample_brdf,
+    G1_FIT_LIMIT, Material, PhongNdf, directional_albedo, eval_scattering, pdf_brdf, sample_brdf,
 };
 use glint_core::glam::Vec3;
 use glint_core::rng::SampleStream;
@@ -18,12 +17,7 @@ fn random_dir(r: &mut SampleStream) -> Vec3 {
 }
 
 fn spec(alpha: f32) -> Material {
-    Material {
-        kd: Vec3::ZERO,
-        ks: Vec3::ONE,
-        alpha,
-        emission: Vec3::ZERO,
-    }
+    Material::cook_torrance(Vec3::ZERO, Vec3::ONE, alpha)
 }
 
 #[test]
@@ -31,12 +25,8 @@ fn sample_weight_is_eval_over_pdf() {
     let n = Vec3::Z;
     let mut checked = 0;
     for (k, alpha) in [0.0f32, 1.0, 30.0, 1e3, 1e6].into_iter().enumerate() {
-        let mat = Material {
-            kd: Vec3::new(0.6, 0.3, 0.1),
-            ks: Vec3::new(0.3, 0.5, 0.9),
-            alpha,
-            emission: Vec3::ZERO,
-        };
+        let mat =
+            Material::cook_torrance(Vec3::new(0.6, 0.3, 0.1), Vec3::new(0.3, 0.5, 0.9), alpha);
         for i in 0..20_000u32 {
             let mut r = SampleStream::new(17, i, k as u32);
             let v = random_dir(&mut r);
@@ -66,12 +56,8 @@ fn brdf_is_reciprocal() {
     let n = Vec3::Z;
     let mut worst = 0.0f32;
     for (k, alpha) in [0.0f32, 2.0, 50.0, 1e4].into_iter().enumerate() {
-        let mat = Material {
-            kd: Vec3::new(0.5, 0.2, 0.1),
-            ks: Vec3::new(0.04, 0.5, 1.0),
-            alpha,
-            emission: Vec3::ZERO,
-        };
+        let mat =
+            Material::cook_torrance(Vec3::new(0.5, 0.2, 0.1), Vec3::new(0.04, 0.5, 1.0), alpha);
         for i in 0..50_000u32 {
             let mut r = SampleStream::new(23, i, k as u32);
             let (l, v) = (random_dir(&mut r), random_dir(&mut r));
@@ -137,12 +123,7 @@ fn rough_lobes_gain_energy_at_grazing_as_the_model_predicts() {
     // Schlick's F → 1 at grazing the sum reaches ≈ 1.45: for a sharp lobe
     // (alpha = 1e4) V·m → 0 at grazing, so F ≈ 1, the specular part is
     // ≈ 0.93 and the diffuse part 0.5. Measured 1.427 ± 0.003.
-    let mat = Material {
-        kd: Vec3::splat(0.5),
-        ks: Vec3::splat(0.5),
-        alpha: 1e4,
-        emission: Vec3::ZERO,
-    };
+    let mat = Material::cook_torrance(Vec3::splat(0.5), Vec3::splat(0.5), 1e4);
     let (a, se) = directional_albedo(&mat, 89.9f32.to_radians(), N_ALBEDO, 41);
     eprintln!(
         "Kd=Ks=0.5 alpha=1e4 grazing albedo {} ± {}",
@@ -176,7 +157,7 @@ fn g1_fit_error_against_exact_beckmann() {
         let a = 1e-3 * (1e4f64).powf(i as f64 / 20_000.0);
         let theta = (k / a).atan();
         let v = Vec3::new(theta.sin() as f32, 0.0, theta.cos() as f32);
-        let g = f64::from(geometry_phong_g1(n, v, n, alpha));
+        let g = f64::from(PhongNdf::new(alpha).g1(n, v, n));
         let err = (g - g1_beckmann_exact(a)).abs();
         if err > worst.0 {
             worst = (err, a);

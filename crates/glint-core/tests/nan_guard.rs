@@ -11,12 +11,7 @@ use glint_core::integrator::TraceSettings;
 use glint_core::scene::{Scene, Sphere, Triangle};
 
 fn mat(kd: f32, ks: f32, alpha: f32, e: f32) -> Material {
-    Material {
-        kd: Vec3::splat(kd),
-        ks: Vec3::splat(ks),
-        alpha,
-        emission: Vec3::splat(e),
-    }
+    Material::cook_torrance(Vec3::splat(kd), Vec3::splat(ks), alpha).with_emission(Vec3::splat(e))
 }
 
 fn check(name: &str, scene: Scene) -> u64 {

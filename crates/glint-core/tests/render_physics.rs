@@ -51,12 +51,8 @@ fn furnace_converges_to_le_over_one_minus_albedo() {
     let le = 0.5f32;
     for a in [0.5f32, 0.8] {
         for mis in MisMode::ALL {
-            let mat = Material {
-                kd: Vec3::splat(a),
-                ks: Vec3::ZERO,
-                alpha: 1.0,
-                emission: Vec3::splat(le),
-            };
+            let mat = Material::cook_torrance(Vec3::splat(a), Vec3::ZERO, 1.0)
+                .with_emission(Vec3::splat(le));
             let cam = Camera::look_at(
                 Vec3::new(0.1, 0.2, 0.5),
                 Vec3::new(-0.3, -0.2, -1.0),
@@ -136,18 +132,9 @@ fn direct_lighting_matches_closed_forms() {
         )
     };
     for mis in MisMode::ALL {
-        let floor = Material {
-            kd: Vec3::splat(kd),
-            ks: Vec3::ZERO,
-            alpha: 1.0,
-            emission: Vec3::ZERO,
-        };
-        let light = Material {
-            kd: Vec3::ZERO,
-            ks: Vec3::ZERO,
-            alpha: 1.0,
-            emission: Vec3::splat(le),
-        };
+        let floor = Material::cook_torrance(Vec3::splat(kd), Vec3::ZERO, 1.0);
+        let light =
+            Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0).with_emission(Vec3::splat(le));
         let settings = TraceSettings {
             mis,
             seed: 3,

@@ -4,13 +4,20 @@
 
 use std::path::PathBuf;
 
-use glint_core::brdf::ALPHA_MAX;
+use glint_core::brdf::{ALPHA_MAX, CookTorrance, Material};
 use glint_core::error::SceneError;
 use glint_core::file::{LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml};
 use glint_core::glam::{Vec3, vec3};
 use glint_core::gltf_import::alpha_from_roughness;
 use glint_core::ray::Ray;
 use glint_core::rng::SampleStream;
+
+/// The Cook–Torrance parameters of a test material.
+fn ct(m: &Material) -> CookTorrance {
+    *m.model
+        .as_cook_torrance()
+        .expect("a Cook–Torrance material")
+}
 
 fn temp_dir(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("glint-test-{name}-{}", std::process::id()));
@@ -88,11 +95,11 @@ fn gltf_import_maps_transforms_camera_and_materials() {
     let m = scene.materials[0];
     let base = vec3(0.8, 0.4, 0.2);
     let f0 = 0.04 * 0.5 * vec3(1.0, 0.5, 0.25);
-    assert_eq!(m.kd, base * 0.75);
-    assert_eq!(m.ks, f0.lerp(base, 0.25));
+    assert_eq!(ct(&m).kd, base * 0.75);
+    assert_eq!(ct(&m).ks, f0.lerp(base, 0.25));
     assert_eq!(m.emission, vec3(4.0, 2.0, 1.0));
     // roughness 0.5: αb = 0.25, alpha = 2/0.0625 − 2 = 30.
-    assert_eq!(m.alpha, 30.0);
+    assert_eq!(ct(&m).alpha, 30.0);
     assert_eq!(scene.lights.lights.len(), 1);
     assert!(
         scene
@@ -145,8 +152,9 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
     let mut scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
     let metal = scene.material_index("metal").unwrap();
     let mut m = scene.materials[metal];
-    m.alpha = 123.0;
-    m.ks = vec3(0.2, 0.4, 0.6);
+    let c = m.model.as_cook_torrance_mut().unwrap();
+    c.alpha = 123.0;
+    c.ks = vec3(0.2, 0.4, 0.6);
     scene.set_material(metal, m).unwrap();
 
     let saved = dir.join("tweak.toml");
@@ -159,12 +167,12 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
 
     // A file base, relative to the saving file: a tweak of the tweak.
     let mut m2 = m;
-    m2.alpha = 7.0;
+    m2.model.as_cook_torrance_mut().unwrap().alpha = 7.0;
     scene.set_material(metal, m2).unwrap();
     let second = dir.join("tweak2.toml");
     save_scene_text(&second, &tweaks_toml("tweak.toml", &scene)).unwrap();
     let again = load_scene(second.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(again.materials[metal].alpha, 7.0);
+    assert_eq!(ct(&again.materials[metal]).alpha, 7.0);
 
     let err = |text: &str, name: &str| {
         let p = dir.join(name);
@@ -252,6 +260,26 @@ fn bad_scenes_give_clear_errors() {
             "nan.toml",
             "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n[materials.a]\nkd = [nan, 0.5, 0.5]\nemission = [1, 1, 1]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"a\"\n",
             "material 'a': kd must be finite",
+        ),
+        (
+            "material-typo.toml",
+            "[materials.a]\nkd = [0.5, 0.5, 0.5]\nroughness = 0.5\n",
+            "unknown field `roughness` for model `cook-torrance`, expected one of `model`, `alpha`, `kd`, `ks`, `emission`, `double_sided`",
+        ),
+        (
+            "material-model.toml",
+            "[materials.a]\nmodel = \"ggx\"\n",
+            "unknown model `ggx`, expected one of `cook-torrance`",
+        ),
+        (
+            "material-scalar-colour.toml",
+            "[materials.a]\nkd = 0.5\n",
+            "`kd` must be a colour: an array of 3 numbers [r, g, b]",
+        ),
+        (
+            "material-colour-scalar.toml",
+            "[materials.a]\nalpha = [1, 2, 3]\n",
+            "`alpha` must be a number",
         ),
         (
             "undefined.toml",

@@ -5,33 +5,39 @@
 //! stores them.
 
 use bytemuck::{Pod, Zeroable};
-use glint_core::brdf::Material;
+use glint_core::brdf::{Material, Model};
 use glint_core::camera::Camera;
 
 pub use glint_core::bvh::BvhNode;
 pub use glint_core::light::Light;
 pub use glint_core::scene::{Sphere, Triangle};
 
-/// `Material` in WGSL (`common.wgsl`).
+/// `Material` in WGSL (`common.wgsl`): the model's tag, the slots it packs
+/// its parameters into, and the emission. Each model's packing is here and
+/// its unpacking in its WGSL file (`cook_torrance_from_material`).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct GpuMaterial {
-    pub kd: [f32; 3],
-    pub alpha: f32,
-    pub ks: [f32; 3],
-    pub _pad0: u32,
+    pub colour0: [f32; 3],
+    pub scalar0: f32,
+    pub colour1: [f32; 3],
+    pub model: u32,
     pub emission: [f32; 3],
-    pub _pad1: u32,
+    pub _pad: u32,
 }
 
 impl From<&Material> for GpuMaterial {
     fn from(m: &Material) -> Self {
+        let (colour0, scalar0, colour1) = match &m.model {
+            Model::CookTorrance(ct) => (ct.kd, ct.alpha, ct.ks),
+        };
         Self {
-            kd: m.kd.into(),
-            alpha: m.alpha,
-            ks: m.ks.into(),
+            colour0: colour0.into(),
+            scalar0,
+            colour1: colour1.into(),
+            model: m.model.kind() as u32,
             emission: m.emission.into(),
-            ..Default::default()
+            _pad: 0,
         }
     }
 }

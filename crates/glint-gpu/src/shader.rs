@@ -5,12 +5,16 @@
 //!
 //! Naming rule: a WGSL file is named after the Rust module it mirrors
 //! function for function, in the same order of operations: `brdf.wgsl` ↔
-//! glint-core `brdf.rs`, `ray.wgsl`, `bvh.wgsl`, `scene.wgsl` (the scene's
+//! glint-core `brdf/mod.rs`, `ray.wgsl`, `bvh.wgsl`, `scene.wgsl` (the scene's
 //! ray queries), `integrator.wgsl`, and so on; a file of a directory module
 //! takes the directory as prefix (`light_sphere.wgsl` ↔ `light/sphere.rs`).
 //! Functions keep their Rust names, except that WGSL has one namespace, so
 //! a directory module's functions carry its kind: `sphere::sample` is
-//! `sample_sphere_light`, `sphere::cone` is `sphere_cone`. Two files have no
+//! `sample_sphere_light`, `sphere::cone` is `sphere_cone`; and WGSL has no
+//! methods, so `Type::method(&self, …)` is `type_method(self, …)`
+//! (`PhongNdf::distribution` is `phong_ndf_distribution`,
+//! `CookTorrance::sample` is `cook_torrance_sample`, in
+//! `brdf_phong.wgsl` ↔ `brdf/phong.rs` and `brdf_cook_torrance.wgsl`). Two files have no
 //! Rust module of their own and say what they hold instead: `common.wgsl`
 //! (the structs and constants shared with Rust, which live in several Rust
 //! modules; checked by naga in `tests/layout.rs`) and
@@ -33,6 +37,8 @@ pub const MATH: ShaderFile = wgsl!("math.wgsl");
 pub const RNG: ShaderFile = wgsl!("rng.wgsl");
 pub const SAMPLING: ShaderFile = wgsl!("sampling.wgsl");
 pub const BRDF: ShaderFile = wgsl!("brdf.wgsl");
+pub const PHONG: ShaderFile = wgsl!("brdf_phong.wgsl");
+pub const COOK_TORRANCE: ShaderFile = wgsl!("brdf_cook_torrance.wgsl");
 pub const MIS: ShaderFile = wgsl!("mis.wgsl");
 pub const PATHTRACE_BINDINGS: ShaderFile = wgsl!("pathtrace_bindings.wgsl");
 pub const RAY: ShaderFile = wgsl!("ray.wgsl");
@@ -50,8 +56,13 @@ pub const ACCUMULATE_DEMO: ShaderFile = wgsl!("accumulate_demo.wgsl");
 /// The random streams and what they use (no bindings).
 pub const RNG_SET: &[ShaderFile] = &[COMMON, MATH, RNG];
 
-/// The BRDF, its sampler, the MIS weights and what they use (no bindings).
-pub const BRDF_SET: &[ShaderFile] = &[COMMON, MATH, RNG, SAMPLING, BRDF, MIS];
+/// The material models, one file each after the dispatch, and the
+/// microfacet distribution they use.
+pub const MODEL_SET: &[ShaderFile] = &[BRDF, COOK_TORRANCE, PHONG];
+
+/// What the material models use: shared structs and constants, exp/log,
+/// random streams and warps (no bindings).
+pub const BASE_SET: &[ShaderFile] = &[COMMON, MATH, RNG, SAMPLING];
 
 /// The light kinds, one file each after the selection and dispatch.
 pub const LIGHT_SET: &[ShaderFile] = &[LIGHT, LIGHT_TRIANGLE, LIGHT_SPHERE];
@@ -59,7 +70,9 @@ pub const LIGHT_SET: &[ShaderFile] = &[LIGHT, LIGHT_TRIANGLE, LIGHT_SPHERE];
 /// The whole path tracer, entry point `pathtrace_pass`.
 pub fn pathtrace_source() -> String {
     compose(&[
-        BRDF_SET,
+        BASE_SET,
+        MODEL_SET,
+        &[MIS],
         &[PATHTRACE_BINDINGS, RAY, BVH, SCENE],
         LIGHT_SET,
         &[INTEGRATOR],
@@ -68,12 +81,12 @@ pub fn pathtrace_source() -> String {
 
 /// The BRDF-only set, for kernels that test functions.
 pub fn brdf_source() -> String {
-    compose(&[BRDF_SET])
+    compose(&[BASE_SET, MODEL_SET, &[MIS]])
 }
 
 /// Test kernels: BRDF function parity and BRDF sampling (`brdf_parity`).
 pub fn parity_source() -> String {
-    compose(&[BRDF_SET, &[PARITY]])
+    compose(&[BASE_SET, MODEL_SET, &[MIS, PARITY]])
 }
 
 /// Test kernel: RNG streams (`rng_parity`).

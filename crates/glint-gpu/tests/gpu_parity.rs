@@ -5,7 +5,7 @@
 
 use bytemuck::{Pod, Zeroable};
 use glint_core::brdf::{
-    Material, distribution_phong, eval_scattering, fresnel_schlick, geometry_smith, half_vector,
+    CookTorrance, Material, PhongNdf, eval_pdf, eval_scattering, fresnel_schlick, half_vector,
     pdf_brdf, sample_brdf,
 };
 use glint_core::chi2::{Chi2Binning, chi2_test, sidak};
@@ -20,6 +20,13 @@ use glint_gpu::compute::run_kernel;
 use glint_gpu::device::AdapterChoice;
 use glint_gpu::shader::{parity_source, rng_parity_source};
 use glint_gpu::{GpuContext, GpuRenderer, Specialization};
+
+/// The Cook–Torrance parameters of a test material.
+fn ct(m: &Material) -> CookTorrance {
+    *m.model
+        .as_cook_torrance()
+        .expect("a Cook–Torrance material")
+}
 
 fn ctx() -> GpuContext {
     let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Software))
@@ -60,22 +67,20 @@ struct ParityOut {
     w_balance: f32,
     sample_weight: [f32; 3],
     w_power: f32,
+    eval_pdf_f: [f32; 3],
+    eval_pdf_pdf: f32,
 }
 
 fn cpu_parity(x: &ParityIn) -> ParityOut {
     let (n, l, v) = (Vec3::from(x.n), Vec3::from(x.l), Vec3::from(x.v));
-    let mat = Material {
-        kd: x.kd.into(),
-        ks: x.ks.into(),
-        alpha: x.alpha,
-        emission: Vec3::ZERO,
-    };
+    let mat = Material::cook_torrance(x.kd.into(), x.ks.into(), x.alpha);
     let m = half_vector(l, v).unwrap_or(n);
     let s = sample_brdf(n, v, &mat, x.u);
+    let (eval_pdf_f, eval_pdf_pdf) = eval_pdf(n, l, v, &mat);
     ParityOut {
-        d: distribution_phong(n, m, x.alpha),
-        g: geometry_smith(n, l, v, m, x.alpha),
-        f: fresnel_schlick(l, m, mat.ks).into(),
+        d: PhongNdf::new(x.alpha).distribution(n, m),
+        g: PhongNdf::new(x.alpha).smith_g(n, l, v, m),
+        f: fresnel_schlick(l, m, Vec3::from(x.ks)).into(),
         eval: eval_scattering(n, l, v, &mat).into(),
         pdf: pdf_brdf(n, l, v, &mat),
         sample_valid: if s.is_some() { 1.0 } else { 0.0 },
@@ -85,6 +90,8 @@ fn cpu_parity(x: &ParityIn) -> ParityOut {
         w_equal: mis_weight(MisMode::Equal, x.mis_p, x.mis_q),
         w_balance: mis_weight(MisMode::Balance, x.mis_p, x.mis_q),
         w_power: mis_weight(MisMode::Power, x.mis_p, x.mis_q),
+        eval_pdf_f: eval_pdf_f.into(),
+        eval_pdf_pdf,
     }
 }
 
@@ -206,8 +213,10 @@ fn brdf_functions_match_cpu_bit_for_bit() {
         "mis_equal",
         "mis_balance",
         "mis_power",
+        "eval_pdf.f",
+        "eval_pdf.pdf",
     ];
-    let mut worst = [0u64; 8];
+    let mut worst = [0u64; 10];
     let mut sample_valid_mismatch = 0;
     let (mut sample_l_worst, mut sample_w_rel) = (0.0f32, 0.0f64);
     for (x, g) in input.iter().zip(gpu) {
@@ -220,12 +229,14 @@ fn brdf_functions_match_cpu_bit_for_bit() {
             g.w_equal,
             g.w_balance,
             g.w_power,
+            g.eval_pdf_pdf,
         ];
         assert!(
             all_g
                 .iter()
                 .chain(&g.f)
                 .chain(&g.eval)
+                .chain(&g.eval_pdf_f)
                 .chain(&g.sample_weight)
                 .all(|v| v.is_finite()),
             "GPU non-finite: {g:?}"
@@ -237,6 +248,7 @@ fn brdf_functions_match_cpu_bit_for_bit() {
             (5, c.w_equal, g.w_equal),
             (6, c.w_balance, g.w_balance),
             (7, c.w_power, g.w_power),
+            (9, c.eval_pdf_pdf, g.eval_pdf_pdf),
         ];
         for (k, a, b) in pairs {
             worst[k] = worst[k].max(ulps(a, b));
@@ -244,6 +256,7 @@ fn brdf_functions_match_cpu_bit_for_bit() {
         for ch in 0..3 {
             worst[2] = worst[2].max(ulps(c.f[ch], g.f[ch]));
             worst[3] = worst[3].max(ulps(c.eval[ch], g.eval[ch]));
+            worst[8] = worst[8].max(ulps(c.eval_pdf_f[ch], g.eval_pdf_f[ch]));
         }
         if c.sample_valid != g.sample_valid {
             sample_valid_mismatch += 1;
@@ -345,12 +358,7 @@ fn gpu_sampler_passes_chi2() {
     for (alpha, theta, pd) in cases {
         let t = theta.to_radians();
         let v = Vec3::new(t.sin(), 0.0, t.cos());
-        let mat = Material {
-            kd: Vec3::splat(pd),
-            ks: Vec3::splat(1.0 - pd),
-            alpha,
-            emission: Vec3::ZERO,
-        };
+        let mat = Material::cook_torrance(Vec3::splat(pd), Vec3::splat(1.0 - pd), alpha);
         let input: Vec<ParityIn> = (0..samples)
             .map(|i| {
                 let mut r = SampleStream::new(4242, i, 0);
@@ -359,8 +367,8 @@ fn gpu_sampler_passes_chi2() {
                     alpha,
                     l: Vec3::Z.into(),
                     v: v.into(),
-                    kd: mat.kd.into(),
-                    ks: mat.ks.into(),
+                    kd: ct(&mat).kd.into(),
+                    ks: ct(&mat).ks.into(),
                     u: [r.next_f32(), r.next_f32(), r.next_f32()],
                     ..Default::default()
                 }
@@ -614,7 +622,7 @@ fn material_edit_resets_and_takes_effect() {
     assert_eq!(r.passes, 3);
     let i = scene.material_index("green").unwrap();
     let mut m = scene.materials[i];
-    m.kd = glint_core::glam::Vec3::new(0.9, 0.1, 0.1);
+    m.model.as_cook_torrance_mut().unwrap().kd = Vec3::new(0.9, 0.1, 0.1);
     scene.set_material(i, m).unwrap();
     r.set_material(i, &m);
     assert_eq!(r.passes, 0, "a material edit must reset the accumulation");

@@ -57,6 +57,10 @@ fn wgsl_constants_are_the_rust_constants() {
         ("NV_EPSILON", Value::F32(NV_EPSILON)),
         ("G1_FIT_LIMIT", Value::F32(G1_FIT_LIMIT)),
         ("NO_LIGHT", Value::U32(glint_core::scene::NO_LIGHT)),
+        (
+            "MODEL_COOK_TORRANCE",
+            Value::U32(glint_core::brdf::ModelKind::CookTorrance as u32),
+        ),
         ("LIGHT_TRIANGLE", Value::U32(LightKind::Triangle as u32)),
         ("LIGHT_SPHERE", Value::U32(LightKind::Sphere as u32)),
         ("DIMS_CAMERA", Value::U32(DIMS_CAMERA)),
@@ -147,7 +151,7 @@ fn rust_structs_match_wgsl_reflection() {
         layout!(
             "Material",
             GpuMaterial,
-            [kd, alpha, ks, _pad0, emission, _pad1]
+            [colour0, scalar0, colour1, model, emission, _pad]
         ),
         layout!(
             "Triangle",

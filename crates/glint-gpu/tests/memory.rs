@@ -13,6 +13,7 @@
 
 #![cfg(target_os = "linux")]
 
+use glint_core::brdf::ParamValue;
 use glint_core::file::{LoadOptions, load_scene};
 use glint_core::integrator::TraceSettings;
 use glint_gpu::device::AdapterChoice;
@@ -33,7 +34,10 @@ fn exercise(r: &mut GpuRenderer, scene: &glint_core::scene::Scene, passes: u32, 
         r.update_display(0.0);
         if i % 25 == 24 {
             let k = edit0 + i / 25;
-            m.alpha = 10f32.powf(1.0 + (k % 7) as f32 * 0.4);
+            m.model.set(
+                "alpha",
+                ParamValue::Scalar(10f32.powf(1.0 + (k % 7) as f32 * 0.4)),
+            );
             r.set_material(0, &m);
             r.advance(std::time::Duration::ZERO).expect("preview");
             r.update_display(0.0);

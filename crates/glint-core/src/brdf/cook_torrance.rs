@@ -1,0 +1,341 @@
+//! The chapter's Cook–Torrance model (`../shared/seed/mirrors-chapter.txt`):
+//!
+//! ```text
+//! f·cos = (N·L)·Kd/π + D(m)·G(L,V)·F(L,m) / (4·max(N·V, ε)),   m = normalize(L+V)
+//! ```
+//!
+//! with the Phong NDF `D` and Smith `G` of [`PhongNdf`], and Schlick's `F`.
+//! Sampled as the chapter's `SampleBRDF`: the diffuse lobe with probability
+//! `pd = |Kd| / (|Kd| + |Ks|)`, else a microfacet normal from the NDF,
+//! reflected; the pdf is the mixture. Mirrored by `shaders/cook_torrance.wgsl`
+//! (`CookTorrance::eval_lobes` ↔ `cook_torrance_eval_lobes`, and so on); only
+//! `+ − × ÷ sqrt` and [`crate::math`] are used on the paths the mirror must
+//! reproduce bit for bit.
+//!
+//! | parameter | range | meaning |
+//! | --- | --- | --- |
+//! | `alpha` | 0 … 1e8, log | Phong exponent: 0 rough, 1e8 a mirror |
+//! | `kd` | colour ≥ 0 | diffuse albedo (Lambertian lobe) |
+//! | `ks` | colour ≥ 0 | specular colour at normal incidence (Schlick's F0) |
+
+use glam::Vec3;
+use std::f32::consts::PI;
+
+use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
+use super::phong::{ALPHA_MAX, PhongNdf, clamp_alpha};
+use super::{BrdfSample, Lobe, Lobes, half_vector};
+use crate::sampling::{Frame, sample_cosine_hemisphere};
+
+/// The denominator clamp of the chapter's `EvalScattering`: `4·max(N·V, ε)`.
+pub const NV_EPSILON: f32 = 1.0e-4;
+
+/// Diffuse colour `kd`, specular colour at normal incidence `ks` (Schlick's
+/// F0) and Phong exponent `alpha`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CookTorrance {
+    pub kd: Vec3,
+    pub ks: Vec3,
+    pub alpha: f32,
+}
+
+/// The parameters, in the order of [`CookTorrance::values`]: they name the
+/// TOML keys, `glint brdf`'s flags and the inspector's widgets.
+pub const PARAMS: &[Param] = &[
+    Param {
+        name: "alpha",
+        label: "alpha (Phong exponent)",
+        kind: ParamKind::Scalar {
+            default: 1.0,
+            min: 0.0,
+            max: ALPHA_MAX,
+            scale: Scale::Log,
+        },
+        doc: "Phong exponent (0 = rough … 1e8 = mirror; larger values clamp).",
+    },
+    Param {
+        name: "kd",
+        label: "Kd",
+        kind: ParamKind::Colour { default: [0.0; 3] },
+        doc: "Diffuse colour Kd, linear RGB.",
+    },
+    Param {
+        name: "ks",
+        label: "Ks",
+        kind: ParamKind::Colour { default: [0.0; 3] },
+        doc: "Specular colour at normal incidence Ks (Schlick's F0), linear RGB.",
+    },
+];
+
+impl Default for CookTorrance {
+    fn default() -> Self {
+        Self::from_values(&super::params::defaults(PARAMS))
+    }
+}
+
+impl CookTorrance {
+    /// Values in [`PARAMS`] order.
+    pub fn values(&self) -> Vec<ParamValue> {
+        vec![
+            ParamValue::Scalar(self.alpha),
+            ParamValue::Colour(self.kd),
+            ParamValue::Colour(self.ks),
+        ]
+    }
+
+    /// Mutable values in [`PARAMS`] order.
+    pub fn values_mut(&mut self) -> Vec<ParamMut<'_>> {
+        vec![
+            ParamMut::Scalar(&mut self.alpha),
+            ParamMut::Colour(&mut self.kd),
+            ParamMut::Colour(&mut self.ks),
+        ]
+    }
+
+    fn from_values(values: &[ParamValue]) -> Self {
+        let mut m = Self {
+            kd: Vec3::ZERO,
+            ks: Vec3::ZERO,
+            alpha: 0.0,
+        };
+        for (slot, v) in m.values_mut().into_iter().zip(values) {
+            slot.set(*v);
+        }
+        m
+    }
+
+    /// The alpha the BRDF uses (see [`clamp_alpha`]).
+    pub fn alpha_clamped(&self) -> f32 {
+        clamp_alpha(self.alpha)
+    }
+
+    /// Probability of choosing the diffuse lobe, `pd = |Kd| / (|Kd| + |Ks|)`
+    /// (the chapter's `SampleBRDF`). `None` when both are black: nothing is
+    /// scattered and the path ends (the literal form is 0/0).
+    pub fn diffuse_probability(&self) -> Option<f32> {
+        let lkd = self.kd.length();
+        let s = lkd + self.ks.length();
+        if s > 0.0 { Some(lkd / s) } else { None }
+    }
+
+    /// The chapter's `EvalScattering`, lobe by lobe: `(N·L)·Kd/π` and
+    /// `D·G·F / (4·max(N·V, ε))`. Zero when L or V is below the surface.
+    ///
+    /// `Ks = 0` switches the specular lobe off (Schlick's F would still rise
+    /// to 1 at grazing): that is what a Lambertian material means, what the
+    /// Cornell reference requires, and what keeps eval consistent with the
+    /// sampler, which never picks the specular lobe when `|Ks| = 0`.
+    pub fn eval_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> Lobes {
+        self.eval_pdf_lobes(n, l, v).0
+    }
+
+    /// The chapter's `pdfBrdf`: the mixture
+    /// `pd·(N·L)/π + (1 − pd)·D(m)(m·N)/(4 V·m)` in solid angle. It is 0
+    /// where [`Self::sample`] never goes: L below the surface, `|L + V| ≈ 0`,
+    /// m behind N, or a black material. It is *not* renormalised for the
+    /// specular samples that the sampler rejects, so its integral over the
+    /// sphere is the probability of a valid sample.
+    ///
+    /// Conditioning: near grazing the half vector of L and V amplifies an
+    /// error in |V| (or |L|) by 1/(2 N·V); with f32 unit vectors (|V| − 1
+    /// up to 3e-8) the pdf of a needle lobe (α = 1e6) at θV = 89.9° is then
+    /// uncertain by ~1%. The eval shares the same half vector, so the sample
+    /// weight `f/p` (where D cancels) is unaffected.
+    pub fn pdf(&self, n: Vec3, l: Vec3, v: Vec3) -> f32 {
+        self.eval_pdf_lobes(n, l, v).1
+    }
+
+    /// [`Self::eval_lobes`] and [`Self::pdf`] together, sharing the half
+    /// vector and `D` (Mitsuba 3's `eval_pdf`): bit for bit the values of
+    /// the two (`tests::eval_pdf_is_eval_and_pdf`). `D` is skipped where
+    /// neither needs it (`Ks = 0` makes `pd = 1` exactly, so the specular
+    /// pdf term is `0 · p`).
+    pub fn eval_pdf_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> (Lobes, f32) {
+        let n_dot_l = l.dot(n);
+        let n_dot_v = v.dot(n);
+        if n_dot_l <= 0.0 || n_dot_v <= 0.0 {
+            return (Lobes::default(), 0.0);
+        }
+        let diffuse = n_dot_l * (self.kd / PI);
+        let Some(pd) = self.diffuse_probability() else {
+            return (Lobes::default(), 0.0);
+        };
+        let p_diffuse = n_dot_l / PI;
+        let diffuse_only = (
+            Lobes {
+                diffuse,
+                specular: Vec3::ZERO,
+            },
+            pd * p_diffuse,
+        );
+        if self.ks == Vec3::ZERO {
+            return diffuse_only;
+        }
+        let Some(m) = half_vector(l, v) else {
+            return diffuse_only;
+        };
+        let ndf = PhongNdf::new(self.alpha);
+        let d = ndf.distribution(n, m);
+        let g = ndf.smith_g(n, l, v, m);
+        let f = fresnel_schlick(l, m, self.ks);
+        let denom = 4.0 * n_dot_v.max(NV_EPSILON);
+        let p_specular = ndf.pdf_reflected_given_d(d, n, m, v);
+        (
+            Lobes {
+                diffuse,
+                specular: f * (d * g) / denom,
+            },
+            pd * p_diffuse + (1.0 - pd) * p_specular,
+        )
+    }
+
+    /// The chapter's `SampleBRDF`, with `u` three uniforms in [0, 1):
+    /// chooses the diffuse lobe with probability `pd`, else draws m from the
+    /// Phong NDF and reflects V about it (`L = 2(V·m)m − V`). A specular
+    /// draw with `V·m ≤ 0` or `L·N ≤ 0` is *invalid*: it returns `None`
+    /// (zero contribution, no resampling), the one unbiased treatment, and
+    /// the reason [`Self::pdf`] integrates to less than 1. `None` also for a
+    /// black material and for V below the surface.
+    pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BrdfSample> {
+        let pd = self.diffuse_probability()?;
+        if v.dot(n) <= 0.0 {
+            return None;
+        }
+        let frame = Frame::from_normal(n);
+        let (l, lobe) = if u[0] < pd {
+            (
+                frame.to_world(sample_cosine_hemisphere(u[1], u[2])),
+                Lobe::Diffuse,
+            )
+        } else {
+            let sin2 = PhongNdf::new(self.alpha).sample_sin2(1.0 - u[1]);
+            let cos_t = (1.0 - sin2).sqrt();
+            let sin_t = sin2.sqrt();
+            let phi = 2.0 * PI * u[2];
+            let m = frame.to_world(Vec3::new(sin_t * phi.cos(), sin_t * phi.sin(), cos_t));
+            let v_dot_m = v.dot(m);
+            if v_dot_m <= 0.0 {
+                return None;
+            }
+            (2.0 * v_dot_m * m - v, Lobe::Specular)
+        };
+        if l.dot(n) <= 0.0 {
+            return None;
+        }
+        let (lobes, pdf) = self.eval_pdf_lobes(n, l, v);
+        if !(pdf > 0.0 && pdf.is_finite()) {
+            return None;
+        }
+        let weight = lobes.total() / pdf;
+        if !weight.is_finite() {
+            return None;
+        }
+        Some(BrdfSample {
+            l,
+            pdf,
+            weight,
+            lobe,
+        })
+    }
+}
+
+/// Schlick 1994: `F = Ks + (1 − Ks)·(1 − |L·m|)^5`.
+pub fn fresnel_schlick(l: Vec3, m: Vec3, ks: Vec3) -> Vec3 {
+    let t = 1.0 - l.dot(m).abs().min(1.0);
+    let t2 = t * t;
+    let t5 = t2 * t2 * t;
+    ks + (Vec3::ONE - ks) * t5
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SampleStream;
+
+    /// The lobes and pdf exactly as the chapter's separate `EvalScattering`
+    /// and `pdfBrdf` compute them (each with its own half vector and `D`).
+    fn separate(ct: &CookTorrance, n: Vec3, l: Vec3, v: Vec3) -> (Lobes, f32) {
+        let (n_dot_l, n_dot_v) = (l.dot(n), v.dot(n));
+        if n_dot_l <= 0.0 || n_dot_v <= 0.0 {
+            return (Lobes::default(), 0.0);
+        }
+        let diffuse = n_dot_l * (ct.kd / PI);
+        let ndf = PhongNdf::new(ct.alpha);
+        let specular = match half_vector(l, v) {
+            Some(m) if ct.ks != Vec3::ZERO => {
+                fresnel_schlick(l, m, ct.ks) * (ndf.distribution(n, m) * ndf.smith_g(n, l, v, m))
+                    / (4.0 * n_dot_v.max(NV_EPSILON))
+            }
+            _ => Vec3::ZERO,
+        };
+        let pdf = match ct.diffuse_probability() {
+            None => 0.0,
+            Some(pd) => {
+                let p_specular = half_vector(l, v).map_or(0.0, |m| ndf.pdf_reflected(n, m, v));
+                pd * (n_dot_l / PI) + (1.0 - pd) * p_specular
+            }
+        };
+        (Lobes { diffuse, specular }, pdf)
+    }
+
+    /// The combined eval+pdf changes no bit of either, over coloured,
+    /// diffuse, black and pure-specular materials at every alpha decade and
+    /// random directions (both hemispheres). Breaking the sharing (e.g.
+    /// reusing D for the wrong m, or dropping `(1 − pd)`) fails here.
+    #[test]
+    fn eval_pdf_is_eval_and_pdf() {
+        let mats = [
+            (Vec3::new(0.8, 0.5, 0.2), Vec3::new(0.04, 0.3, 0.9)),
+            (Vec3::new(0.8, 0.5, 0.2), Vec3::ZERO),
+            (Vec3::ZERO, Vec3::new(0.9, 0.6, 0.3)),
+            (Vec3::ZERO, Vec3::ZERO),
+        ];
+        let mut checked = 0;
+        for alpha in [0.0, 1e-6, 1.0, 30.0, 1e3, 1e5, 1e8, 1e9] {
+            for (kd, ks) in mats {
+                let ct = CookTorrance { kd, ks, alpha };
+                for i in 0..2000 {
+                    let mut r = SampleStream::new(5, i, 0);
+                    let mut dir = || {
+                        let z = 2.0 * r.next_f32() - 1.0;
+                        let phi = 2.0 * PI * r.next_f32();
+                        let s = (1.0 - z * z).max(0.0).sqrt();
+                        Vec3::new(s * phi.cos(), s * phi.sin(), z)
+                    };
+                    let (l, v) = (dir(), dir());
+                    let (got, want) = (
+                        ct.eval_pdf_lobes(Vec3::Z, l, v),
+                        separate(&ct, Vec3::Z, l, v),
+                    );
+                    assert_eq!(
+                        got.0.diffuse.to_array().map(f32::to_bits),
+                        want.0.diffuse.to_array().map(f32::to_bits),
+                        "{ct:?} {l} {v}"
+                    );
+                    assert_eq!(
+                        got.0.specular.to_array().map(f32::to_bits),
+                        want.0.specular.to_array().map(f32::to_bits),
+                        "{ct:?} {l} {v}"
+                    );
+                    assert_eq!(got.1.to_bits(), want.1.to_bits(), "{ct:?} {l} {v}");
+                    checked += usize::from(got.1 > 0.0);
+                }
+            }
+        }
+        // Both directions up in 1/4 of the 64 000 draws, a black material in
+        // 1/4 of those: ~12 000, fewer where a needle lobe has no density
+        // (measured 10 270). The bound says the sweep is not vacuous.
+        assert!(checked > 9_000, "only {checked} inputs had a non-zero pdf");
+    }
+
+    /// The declared defaults are the TOML defaults the loaders used before
+    /// the parameter list existed.
+    #[test]
+    fn defaults_come_from_the_parameter_list() {
+        let d = CookTorrance::default();
+        assert_eq!((d.kd, d.ks, d.alpha), (Vec3::ZERO, Vec3::ZERO, 1.0));
+        assert_eq!(PARAMS.len(), d.values().len());
+        for (p, v) in PARAMS.iter().zip(d.values()) {
+            assert_eq!(p.kind.default(), v, "{}", p.name);
+        }
+    }
+}

@@ -1,0 +1,295 @@
+//! The material seam. A material is its emitted radiance plus a scattering
+//! *model*, one of a closed set dispatched by tag (pbrt-v4's `BxDF`); each
+//! model lives in its own file with its parameter list. Today's one model is
+//! the chapter's Cook–Torrance with the Phong NDF ([`cook_torrance`],
+//! [`phong`]). `shaders/brdf.wgsl` mirrors this dispatch with a `switch` on
+//! `Material.model`; `shaders/cook_torrance.wgsl` and `shaders/phong.wgsl`
+//! mirror the model function for function, in the same order of operations.
+//!
+//! Conventions every model follows (the interface, as Falcor's `IBxDF`):
+//! - all vectors are unit and in world space; `n` is the shading normal,
+//!   `v` points to the viewer and `l` to the light, both away from the
+//!   surface;
+//! - `eval` returns `f·cos = f(l, v)·(N·L)`, the cosine included;
+//! - pdfs are per unit solid angle of `l`; a sample's `weight` is
+//!   `eval / pdf`, and a sampler may reject a draw (`None`: zero
+//!   contribution), so a pdf may integrate to less than 1;
+//! - reflection only: everything is 0 when `l` or `v` is below the surface.
+//!
+//! Adding a model: `docs/extending.md`.
+
+use glam::{DVec3, Vec3};
+
+pub mod cook_torrance;
+pub mod params;
+pub mod phong;
+
+pub use cook_torrance::{CookTorrance, NV_EPSILON, fresnel_schlick};
+pub use params::{Param, ParamKind, ParamMut, ParamValue, Scale};
+pub use phong::{ALPHA_MAX, G1_FIT_LIMIT, PhongNdf, clamp_alpha};
+
+/// `Material.model` of [`ModelKind::CookTorrance`], shared with WGSL.
+pub const MODEL_COOK_TORRANCE: u32 = 0;
+
+/// The scattering models, by the tag the GPU material carries.
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ModelKind {
+    /// The chapter's Cook–Torrance with the Phong NDF ([`CookTorrance`]).
+    CookTorrance = MODEL_COOK_TORRANCE,
+}
+
+impl ModelKind {
+    pub const ALL: &[ModelKind] = &[ModelKind::CookTorrance];
+
+    /// The name scene files and `glint brdf --model` use.
+    pub fn name(self) -> &'static str {
+        match self {
+            ModelKind::CookTorrance => "cook-torrance",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.iter().copied().find(|k| k.name() == name)
+    }
+
+    pub fn params(self) -> &'static [Param] {
+        match self {
+            ModelKind::CookTorrance => cook_torrance::PARAMS,
+        }
+    }
+
+    /// The model with every parameter at its declared default.
+    pub fn default_model(self) -> Model {
+        match self {
+            ModelKind::CookTorrance => Model::CookTorrance(CookTorrance::default()),
+        }
+    }
+}
+
+/// A scattering model with its parameter values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Model {
+    CookTorrance(CookTorrance),
+}
+
+impl Model {
+    pub fn kind(&self) -> ModelKind {
+        match self {
+            Model::CookTorrance(_) => ModelKind::CookTorrance,
+        }
+    }
+
+    pub fn params(&self) -> &'static [Param] {
+        self.kind().params()
+    }
+
+    /// Values in [`Self::params`] order.
+    pub fn values(&self) -> Vec<ParamValue> {
+        match self {
+            Model::CookTorrance(m) => m.values(),
+        }
+    }
+
+    /// Mutable values in [`Self::params`] order.
+    pub fn values_mut(&mut self) -> Vec<ParamMut<'_>> {
+        match self {
+            Model::CookTorrance(m) => m.values_mut(),
+        }
+    }
+
+    /// Sets the parameter called `name`; false when the model has none of
+    /// that name and kind.
+    pub fn set(&mut self, name: &str, v: ParamValue) -> bool {
+        let i = self.params().iter().position(|p| p.name == name);
+        match i.and_then(|i| self.values_mut().into_iter().nth(i)) {
+            Some(slot) => slot.set(v),
+            None => false,
+        }
+    }
+
+    /// The Cook–Torrance parameters, when that is the model.
+    pub fn as_cook_torrance(&self) -> Option<&CookTorrance> {
+        match self {
+            Model::CookTorrance(m) => Some(m),
+        }
+    }
+
+    pub fn as_cook_torrance_mut(&mut self) -> Option<&mut CookTorrance> {
+        match self {
+            Model::CookTorrance(m) => Some(m),
+        }
+    }
+
+    /// The value of the parameter called `name`.
+    pub fn get(&self, name: &str) -> Option<ParamValue> {
+        let i = self.params().iter().position(|p| p.name == name)?;
+        self.values().get(i).copied()
+    }
+}
+
+/// A material: a scattering model and the radiance it emits.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    pub model: Model,
+    pub emission: Vec3,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self::cook_torrance(Vec3::splat(0.5), Vec3::ZERO, 1.0)
+    }
+}
+
+impl Material {
+    /// The chapter's material: Cook–Torrance with diffuse colour `kd`,
+    /// specular colour `ks` and Phong exponent `alpha`, not emitting.
+    pub fn cook_torrance(kd: Vec3, ks: Vec3, alpha: f32) -> Self {
+        Self {
+            model: Model::CookTorrance(CookTorrance { kd, ks, alpha }),
+            emission: Vec3::ZERO,
+        }
+    }
+
+    pub fn with_emission(self, emission: Vec3) -> Self {
+        Self { emission, ..self }
+    }
+
+    /// Whether a value a user or file gave is unusable: NaN/Inf or negative
+    /// colours, a scalar NaN/Inf or below its minimum, or a bad emission.
+    /// Returns the offending field.
+    pub fn invalid_field(&self) -> Option<&'static str> {
+        let params = self.model.params();
+        if let Some((p, _)) = params
+            .iter()
+            .zip(self.model.values())
+            .find(|(p, v)| p.is_invalid(*v))
+        {
+            return Some(p.name);
+        }
+        if !self.emission.is_finite() || self.emission.min_element() < 0.0 {
+            return Some("emission");
+        }
+        None
+    }
+
+    /// Notes for values the model clamps (a scalar above its maximum).
+    pub fn clamp_notes(&self) -> Vec<String> {
+        self.model
+            .params()
+            .iter()
+            .zip(self.model.values())
+            .filter_map(|(p, v)| p.above_max_note(v))
+            .collect()
+    }
+}
+
+/// The half vector `m = normalize(L + V)`, or `None` where `|L + V|` is
+/// too small to give a direction (L ≈ −V).
+pub fn half_vector(l: Vec3, v: Vec3) -> Option<Vec3> {
+    let h = l + v;
+    let len2 = h.length_squared();
+    if len2 > 1.0e-12 {
+        Some(h / len2.sqrt())
+    } else {
+        None
+    }
+}
+
+/// The two lobes of `f·cos`, kept apart for albedo tables and plots.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Lobes {
+    pub diffuse: Vec3,
+    pub specular: Vec3,
+}
+
+impl Lobes {
+    pub fn total(&self) -> Vec3 {
+        self.diffuse + self.specular
+    }
+}
+
+/// Which lobe a sampler drew from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lobe {
+    Diffuse,
+    Specular,
+}
+
+/// A direction drawn by [`sample_brdf`]: `weight = eval_scattering / pdf`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BrdfSample {
+    pub l: Vec3,
+    pub pdf: f32,
+    pub weight: Vec3,
+    pub lobe: Lobe,
+}
+
+/// `f(L, V)·(N·L)` lobe by lobe, the chapter's `EvalScattering`.
+pub fn eval_scattering_lobes(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> Lobes {
+    match &mat.model {
+        Model::CookTorrance(m) => m.eval_lobes(n, l, v),
+    }
+}
+
+/// `f(L, V)·(N·L)`, the chapter's `EvalScattering`.
+pub fn eval_scattering(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> Vec3 {
+    eval_scattering_lobes(n, l, v, mat).total()
+}
+
+/// The solid-angle pdf of [`sample_brdf`] drawing `l`, the chapter's
+/// `pdfBrdf`.
+pub fn pdf_brdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> f32 {
+    match &mat.model {
+        Model::CookTorrance(m) => m.pdf(n, l, v),
+    }
+}
+
+/// [`eval_scattering`] and [`pdf_brdf`] at once, for the light-sample path
+/// (a model shares its work between them: the half vector and D).
+pub fn eval_pdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> (Vec3, f32) {
+    match &mat.model {
+        Model::CookTorrance(m) => {
+            let (lobes, pdf) = m.eval_pdf_lobes(n, l, v);
+            (lobes.total(), pdf)
+        }
+    }
+}
+
+/// A direction from the model's sampler, the chapter's `SampleBRDF`, with
+/// `u` three uniforms in [0, 1).
+pub fn sample_brdf(n: Vec3, v: Vec3, mat: &Material, u: [f32; 3]) -> Option<BrdfSample> {
+    match &mat.model {
+        Model::CookTorrance(m) => m.sample(n, v, u),
+    }
+}
+
+/// Directional albedo `∫ f·cos dL` of each lobe for view angle `theta_v`
+/// (radians from N), estimated with [`sample_brdf`] from `samples` draws of
+/// a fixed-seed stream (sums in f64). Returns the mean of each lobe and the
+/// standard error of the total.
+pub fn directional_albedo(mat: &Material, theta_v: f32, samples: u32, seed: u32) -> (Lobes, Vec3) {
+    let n = Vec3::Z;
+    let v = Vec3::new(theta_v.sin(), 0.0, theta_v.cos()).normalize();
+    let (mut sd, mut ss, mut s2) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+    for i in 0..samples {
+        let mut rng = crate::rng::SampleStream::new(seed, i, 0);
+        let u = [rng.next_f32(), rng.next_f32(), rng.next_f32()];
+        if let Some(s) = sample_brdf(n, v, mat, u) {
+            let lobes = eval_scattering_lobes(n, s.l, v, mat);
+            let d = (lobes.diffuse / s.pdf).as_dvec3();
+            let sp = (lobes.specular / s.pdf).as_dvec3();
+            sd += d;
+            ss += sp;
+            s2 += (d + sp) * (d + sp);
+        }
+    }
+    let n_s = f64::from(samples.max(2));
+    let mean = Lobes {
+        diffuse: (sd / n_s).as_vec3(),
+        specular: (ss / n_s).as_vec3(),
+    };
+    let m = (sd + ss) / n_s;
+    let var = (s2 / n_s - m * m).max(DVec3::ZERO) * (n_s / (n_s - 1.0));
+    (mean, (var / n_s).map(f64::sqrt).as_vec3())
+}

@@ -1,0 +1,113 @@
+// Mirror of glint-core::brdf::cook_torrance, function for function and in
+// the same order of operations: the chapter's Cook–Torrance model (Phong D
+// and Smith G from brdf_phong.wgsl, Schlick F), its sampler and its pdf. A Rust
+// method `CookTorrance::name` is `cook_torrance_name` here. See
+// brdf/cook_torrance.rs for the formulas and their sources.
+
+struct CookTorrance {
+    kd: vec3<f32>,
+    ks: vec3<f32>,
+    alpha: f32,
+}
+
+// The material's parameter slots as this model packs them
+// (glint-gpu's `GpuMaterial::from`).
+fn cook_torrance_from_material(mat: Material) -> CookTorrance {
+    return CookTorrance(mat.colour0, mat.colour1, mat.scalar0);
+}
+
+fn cook_torrance_diffuse_probability(ct: CookTorrance) -> f32 {
+    // Callers check `cook_torrance_lobe_sum(ct) > 0` first (0/0: the path ends).
+    let lkd = length3(ct.kd);
+    let s = lkd + length3(ct.ks);
+    return lkd / s;
+}
+
+fn cook_torrance_lobe_sum(ct: CookTorrance) -> f32 {
+    return length3(ct.kd) + length3(ct.ks);
+}
+
+fn cook_torrance_eval_lobes(ct: CookTorrance, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> Lobes {
+    return cook_torrance_eval_pdf_lobes(ct, n, l, v).lobes;
+}
+
+fn cook_torrance_pdf(ct: CookTorrance, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> f32 {
+    return cook_torrance_eval_pdf_lobes(ct, n, l, v).pdf;
+}
+
+fn cook_torrance_eval_pdf_lobes(ct: CookTorrance, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> LobesPdf {
+    let n_dot_l = dot3(l, n);
+    let n_dot_v = dot3(v, n);
+    let none = LobesPdf(Lobes(vec3<f32>(0.0), vec3<f32>(0.0)), 0.0);
+    if (n_dot_l <= 0.0 || n_dot_v <= 0.0) {
+        return none;
+    }
+    let diffuse = n_dot_l * (ct.kd / PI);
+    if (!(cook_torrance_lobe_sum(ct) > 0.0)) {
+        return none;
+    }
+    let pd = cook_torrance_diffuse_probability(ct);
+    let p_diffuse = n_dot_l / PI;
+    let diffuse_only = LobesPdf(Lobes(diffuse, vec3<f32>(0.0)), pd * p_diffuse);
+    if (all(ct.ks == vec3<f32>(0.0))) {
+        return diffuse_only;
+    }
+    let hm = half_vector(l, v);
+    if (hm.w == 0.0) {
+        return diffuse_only;
+    }
+    let m = hm.xyz;
+    let ndf = phong_ndf_new(ct.alpha);
+    let d = phong_ndf_distribution(ndf, n, m);
+    let g = phong_ndf_smith_g(ndf, n, l, v, m);
+    let f = fresnel_schlick(l, m, ct.ks);
+    let denom = 4.0 * max(n_dot_v, NV_EPSILON);
+    let p_specular = phong_ndf_pdf_reflected_given_d(ndf, d, n, m, v);
+    return LobesPdf(Lobes(diffuse, f * (d * g) / denom), pd * p_diffuse + (1.0 - pd) * p_specular);
+}
+
+fn cook_torrance_sample(ct: CookTorrance, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> BrdfSample {
+    if (!(cook_torrance_lobe_sum(ct) > 0.0)) {
+        return invalid_sample();
+    }
+    let pd = cook_torrance_diffuse_probability(ct);
+    if (dot3(v, n) <= 0.0) {
+        return invalid_sample();
+    }
+    let frame = frame_from_normal(n);
+    var l: vec3<f32>;
+    if (u.x < pd) {
+        l = frame_to_world(frame, sample_cosine_hemisphere(u.y, u.z));
+    } else {
+        let sin2 = phong_ndf_sample_sin2(phong_ndf_new(ct.alpha), 1.0 - u.y);
+        let cos_t = sqrt(1.0 - sin2);
+        let sin_t = sqrt(sin2);
+        let phi = TWO_PI * u.z;
+        let m = frame_to_world(frame, vec3<f32>(sin_t * cos(phi), sin_t * sin(phi), cos_t));
+        let v_dot_m = dot3(v, m);
+        if (v_dot_m <= 0.0) {
+            return invalid_sample();
+        }
+        l = 2.0 * v_dot_m * m - v;
+    }
+    if (dot3(l, n) <= 0.0) {
+        return invalid_sample();
+    }
+    let lp = cook_torrance_eval_pdf_lobes(ct, n, l, v);
+    let pdf = lp.pdf;
+    if (!(pdf > 0.0 && pdf < f32_inf())) {
+        return invalid_sample();
+    }
+    let weight = (lp.lobes.diffuse + lp.lobes.specular) / pdf;
+    if (!is_finite3(weight)) {
+        return invalid_sample();
+    }
+    return BrdfSample(l, pdf, weight, true);
+}
+
+fn fresnel_schlick(l: vec3<f32>, m: vec3<f32>, ks: vec3<f32>) -> vec3<f32> {
+    let t = 1.0 - min(abs(dot3(l, m)), 1.0);
+    let t2 = t * t;
+    let t5 = t2 * t2 * t;
+    return ks + (vec3<f32>(1.0) - ks) * t5;
+}
