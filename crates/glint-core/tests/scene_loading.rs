@@ -9,8 +9,6 @@ use glint_core::error::SceneError;
 use glint_core::file::{LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml};
 use glint_core::glam::{Vec3, vec3};
 use glint_core::gltf_import::alpha_from_roughness;
-use glint_core::ray::Ray;
-use glint_core::rng::SampleStream;
 
 /// The Cook–Torrance parameters of a test material.
 fn ct(m: &Material) -> CookTorrance {

@@ -1,0 +1,167 @@
+//! The panel: the material list, the selected material's widgets (built
+//! from its model's parameter list), the MIS and split-view settings,
+//! exposure, saving, the status line and the plots.
+
+use std::path::PathBuf;
+
+use eframe::egui;
+use glint_core::brdf::{Param, ParamKind, ParamMut, Scale};
+use glint_core::glam::Vec3;
+use glint_core::mis::MisMode;
+
+use crate::{Inspector, plots};
+
+impl Inspector {
+    pub(crate) fn controls(&mut self, ui: &mut egui::Ui) {
+        ui.heading(format!("glint — {}", self.doc.name));
+        ui.label("drop a .toml, .gltf or .glb here to open it");
+        ui.separator();
+        ui.label("Materials (click one, or click the image)");
+        egui::ScrollArea::vertical()
+            .max_height(90.0)
+            .show(ui, |ui| {
+                for i in 0..self.doc.scene.materials.len() {
+                    let name = self.doc.scene.material_names[i].clone();
+                    if ui.selectable_label(self.doc.selected == i, name).clicked() {
+                        self.doc.selected = i;
+                    }
+                }
+            });
+        let mut m = self.doc.material();
+        let before = m;
+        for (p, v) in m.model.params().iter().zip(m.model.values_mut()) {
+            param_widget(ui, p, v);
+        }
+        if m != before {
+            self.set_material(m);
+        }
+        ui.separator();
+        let mut mis = self.settings.mis;
+        mis_combo(ui, "MIS", &mut mis);
+        let mut depth = self.settings.max_depth;
+        ui.add(egui::Slider::new(&mut depth, 1..=65).text("max depth"));
+        if mis != self.settings.mis || depth != self.settings.max_depth {
+            self.settings.mis = mis;
+            self.settings.max_depth = depth;
+            self.rebuild();
+        }
+        let mut split = self.b.is_some();
+        ui.checkbox(&mut split, "A/B split view");
+        if split {
+            let mut mis_b = self.mis_b;
+            mis_combo(ui, "right half MIS", &mut mis_b);
+            if mis_b != self.mis_b || self.b.is_none() {
+                self.mis_b = mis_b;
+                self.set_view_b(true);
+            }
+            ui.add(egui::Slider::new(&mut self.split, 0.0..=1.0).text("divider"));
+        } else if self.b.is_some() {
+            self.set_view_b(false);
+        }
+        ui.add(egui::Slider::new(&mut self.exposure, -8.0..=8.0).text("exposure (stops)"));
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut self.paused, "pause");
+            if ui.button("reset").clicked() {
+                self.reset();
+            }
+        });
+        ui.separator();
+        ui.horizontal(|ui| {
+            ui.text_edit_singleline(&mut self.doc.image_path);
+            if ui.button("save image").clicked() {
+                self.save_image();
+            }
+        });
+        ui.horizontal(|ui| {
+            ui.text_edit_singleline(&mut self.doc.scene_path);
+            if ui.button("save scene").clicked() {
+                let path = PathBuf::from(&self.doc.scene_path);
+                self.message = match self.doc.save_tweaks(&path) {
+                    Ok(()) => format!(
+                        "saved {0}: `glint render {0}` renders this tweak",
+                        path.display()
+                    ),
+                    Err(e) => format!("cannot save the scene: {e}"),
+                };
+            }
+        });
+        ui.separator();
+        ui.label(
+            self.telemetry
+                .status(self.a.renderer.passes, self.size, &self.ctx.adapter_name),
+        );
+        if !self.message.is_empty() {
+            ui.colored_label(egui::Color32::LIGHT_RED, &self.message);
+        }
+        ui.separator();
+        ui.add(egui::Slider::new(&mut self.theta_in_deg, 0.0..=89.0).text("incidence θ (°)"));
+        let m = self.doc.material();
+        plots::lobe(ui, &m, self.theta_in_deg.to_radians());
+        self.albedo.show(ui, &m);
+        let mut curves = vec![(
+            format!("A: {}", self.settings.mis.name()),
+            self.a.noise.points.as_slice(),
+        )];
+        if let Some(b) = &self.b {
+            curves.push((
+                format!("B: {}", self.mis_b.name()),
+                b.noise.points.as_slice(),
+            ));
+        }
+        self.noise_plot_rect = plots::noise(ui, &curves);
+    }
+}
+
+fn mis_combo(ui: &mut egui::Ui, label: &str, mis: &mut MisMode) {
+    egui::ComboBox::from_label(label)
+        .selected_text(mis.name())
+        .show_ui(ui, |ui| {
+            for mode in MisMode::ALL {
+                ui.selectable_value(mis, mode, mode.name());
+            }
+        });
+}
+
+/// The widget of one model parameter, from its declaration: a slider over
+/// its range (logarithmic where it spans decades) or a colour.
+fn param_widget(ui: &mut egui::Ui, p: &Param, v: ParamMut<'_>) {
+    match (p.kind, v) {
+        (
+            ParamKind::Scalar {
+                min, max, scale, ..
+            },
+            ParamMut::Scalar(x),
+        ) => {
+            ui.add(
+                egui::Slider::new(x, min..=max)
+                    .logarithmic(scale == Scale::Log)
+                    .text(p.label),
+            )
+            .on_hover_text(p.doc);
+        }
+        (_, ParamMut::Colour(c)) => color_strength(ui, p.label, c),
+        // A model's values follow its list's kinds (glint-core's
+        // `defaults_come_from_the_parameter_list`).
+        (ParamKind::Colour { .. }, ParamMut::Scalar(_)) => {}
+    }
+}
+
+/// A colour as a hue (egui's colour button) times a strength in [0, 1].
+fn color_strength(ui: &mut egui::Ui, label: &str, c: &mut Vec3) {
+    let strength = c.max_element();
+    let mut rgb = if strength > 0.0 {
+        (*c / strength).to_array()
+    } else {
+        [0.0; 3]
+    };
+    let mut s = strength;
+    ui.horizontal(|ui| {
+        ui.label(label);
+        ui.color_edit_button_rgb(&mut rgb);
+        ui.add(egui::Slider::new(&mut s, 0.0..=1.0).text(format!("{label} strength")));
+    });
+    let new = Vec3::from_array(rgb) * s;
+    if (new - *c).abs().max_element() > 1e-7 {
+        *c = new;
+    }
+}

@@ -1,0 +1,301 @@
+//! The real inspector in egui_kittest's headless harness, on the
+//! software adapter. Edits go through the widgets (accesskit actions
+//! and clicks), and each test checks what reached the GPU renderer.
+
+use super::*;
+use egui::accesskit::Role;
+use egui_kittest::kittest::Queryable;
+use egui_kittest::{Harness, SnapshotOptions};
+use glint_core::file::{LoadOptions, load_scene};
+
+/// The Phong exponent of a (Cook–Torrance) material.
+fn alpha(m: &Material) -> f32 {
+    m.model.as_cook_torrance().expect("Cook–Torrance").alpha
+}
+
+fn harness() -> Harness<'static, Inspector> {
+    harness_and_render_state().0
+}
+
+/// The harness, and the egui-wgpu render state it draws with (which
+/// holds the textures the inspector registers).
+fn harness_and_render_state() -> (Harness<'static, Inspector>, egui_wgpu::RenderState) {
+    let mut setup = egui_kittest::wgpu::default_wgpu_setup();
+    request_adapter_limits(&mut setup, "glint kittest");
+    let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
+    let rs =
+        egui_kittest::wgpu::create_render_state(setup, egui_wgpu::RendererOptions::PREDICTABLE);
+    let h = Harness::builder()
+        .with_size(egui::vec2(1200.0, 760.0))
+        .renderer(egui_kittest::wgpu::WgpuTestRenderer::from_render_state(
+            rs.clone(),
+        ))
+        .build_eframe(move |cc| {
+            Inspector::new(cc, scene, "mirrors".into(), ViewerOptions::default())
+                .expect("inspector")
+        });
+    (h, rs)
+}
+
+fn run_until_passes(h: &mut Harness<'static, Inspector>, n: u32) {
+    for _ in 0..400 {
+        if h.state().a.renderer.passes >= n {
+            return;
+        }
+        h.step();
+    }
+    panic!("the accumulation did not reach {n} passes");
+}
+
+/// A file dropped on the window, as winit would hand it to egui.
+#[derive(Debug)]
+struct Dropped(PathBuf);
+
+impl egui::DroppedFile for Dropped {
+    fn path(&self) -> &Path {
+        &self.0
+    }
+    fn bytes(&self) -> Result<Vec<u8>, String> {
+        std::fs::read(&self.0).map_err(|e| e.to_string())
+    }
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("glint-app-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
+    let mut h = harness();
+    run_until_passes(&mut h, 2);
+    h.get_by_label("blue").click();
+    h.step();
+    // "metal" is scrolled out of the list's view: an accesskit click.
+    h.get_by_label("metal").click_accesskit();
+    h.step();
+    let metal = h.state().doc.scene.material_index("metal").unwrap();
+    assert_eq!(
+        h.state().doc.selected,
+        metal,
+        "clicking a material selects it"
+    );
+    h.get_by_role_and_label(Role::Slider, "alpha (Phong exponent)")
+        .set_value_accesskit(50.0);
+    h.step();
+    let app = h.state();
+    assert_eq!(alpha(&app.doc.scene.materials[metal]), 50.0);
+    let gpu = app.a.renderer.read_materials().unwrap();
+    assert_eq!(
+        gpu[metal].scalar0, 50.0,
+        "the GPU's material buffer was not updated"
+    );
+    assert!(
+        app.a.renderer.passes == 0,
+        "the edit did not reset the accumulation ({} passes)",
+        app.a.renderer.passes
+    );
+    run_until_passes(&mut h, 2);
+    // Display-only: exposure does not reset the accumulation.
+    let passes = h.state().a.renderer.passes;
+    h.get_by_role_and_label(Role::Slider, "exposure (stops)")
+        .set_value_accesskit(1.0);
+    h.step();
+    assert_eq!(h.state().exposure, 1.0);
+    assert!(
+        h.state().a.renderer.passes >= passes,
+        "exposure reset the accumulation"
+    );
+}
+
+#[test]
+fn mis_switch_split_view_and_reset_through_the_ui() {
+    let mut h = harness();
+    run_until_passes(&mut h, 1);
+    h.get_by_label("MIS").click();
+    h.run_steps(3);
+    h.get_by_label("equal").click();
+    h.step();
+    assert_eq!(h.state().settings.mis, MisMode::Equal);
+    assert!(
+        h.state().a.renderer.passes <= 1,
+        "the MIS switch kept the old accumulation"
+    );
+    run_until_passes(&mut h, 1);
+    h.get_by_label("reset").click();
+    h.step();
+    assert!(
+        h.state().a.renderer.passes <= 1,
+        "reset did not restart the accumulation"
+    );
+    h.get_by_label("A/B split view").click();
+    h.step();
+    h.step();
+    assert!(
+        h.state().b.is_some(),
+        "split view did not start a second renderer"
+    );
+    run_until_passes(&mut h, 3);
+    let a = &h.state().a.noise.points;
+    assert!(a.len() >= 2, "the noise plot has no points: {a:?}");
+    assert!(
+        a.iter()
+            .all(|p| p[0] > 0.0 && p[1].is_finite() && p[1] > 0.0),
+        "{a:?}"
+    );
+}
+
+/// A replaced renderer's display texture is unregistered from egui-wgpu
+/// (it holds the old renderer's texture alive): after a MIS switch, and
+/// when the split view is switched off.
+#[test]
+fn replaced_display_textures_are_freed() {
+    let (mut h, rs) = harness_and_render_state();
+    h.run_steps(2);
+    let registered = |id: egui::TextureId| rs.renderer.read().texture(&id).is_some();
+    let first = h.state().a.texture.expect("a display texture");
+    assert!(registered(first));
+    h.get_by_label("MIS").click();
+    h.run_steps(3);
+    h.get_by_label("equal").click();
+    h.run_steps(2);
+    let second = h.state().a.texture.expect("a display texture");
+    assert_ne!(first, second, "the MIS switch kept the old renderer");
+    assert!(registered(second));
+    assert!(
+        !registered(first),
+        "the replaced renderer's texture is still registered"
+    );
+    h.get_by_label("A/B split view").click();
+    h.run_steps(2);
+    let b = h
+        .state()
+        .b
+        .as_ref()
+        .and_then(|b| b.texture)
+        .expect("the split view's texture");
+    assert!(registered(b));
+    h.get_by_label("A/B split view").click();
+    h.run_steps(2);
+    assert!(h.state().b.is_none());
+    assert!(
+        !registered(b),
+        "the split view's texture is still registered after closing it"
+    );
+}
+
+/// Save image and scene through the buttons; the saved scene loads back
+/// with the tweak; dropping a broken file keeps the scene and says why;
+/// dropping the saved tweak opens it.
+#[test]
+fn save_and_drag_and_drop() {
+    let dir = temp_dir("save");
+    let mut h = harness();
+    run_until_passes(&mut h, 1);
+    let metal = h.state().doc.scene.material_index("metal").unwrap();
+    h.get_by_role_and_label(Role::Slider, "alpha (Phong exponent)")
+        .set_value_accesskit(321.0);
+    h.step();
+    run_until_passes(&mut h, 2);
+    let scene_path = dir.join("tweak.toml");
+    let image_path = dir.join("shot.exr");
+    h.state_mut().doc.scene_path = scene_path.to_string_lossy().into_owned();
+    h.state_mut().doc.image_path = image_path.to_string_lossy().into_owned();
+    h.step();
+    h.get_by_label("save scene").scroll_to_me();
+    h.step();
+    h.get_by_label("save scene").click();
+    h.step();
+    h.get_by_label("save image").click();
+    h.step();
+    let saved = load_scene(scene_path.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(
+        alpha(&saved.materials[metal]),
+        321.0,
+        "{}",
+        h.state().message
+    );
+    let (w, hh, px) = glint_core::image_io::read_exr(&image_path).unwrap();
+    assert_eq!((w, hh), h.state().size);
+    assert!(px.iter().flatten().all(|c| c.is_finite()));
+    assert!(
+        px.iter().flatten().any(|&c| c > 0.0),
+        "the saved image is black"
+    );
+
+    let broken = dir.join("broken.toml");
+    std::fs::write(&broken, "camera = [").unwrap();
+    h.input_mut().dropped_files.push(Arc::new(Dropped(broken)));
+    h.step();
+    let app = h.state();
+    assert_eq!(app.doc.name, "mirrors");
+    assert!(
+        app.message.contains("malformed TOML") && app.message.contains("kept the current scene"),
+        "{}",
+        app.message
+    );
+    h.input_mut()
+        .dropped_files
+        .push(Arc::new(Dropped(scene_path.clone())));
+    h.step();
+    assert_eq!(h.state().doc.name, scene_path.to_string_lossy());
+    assert_eq!(alpha(&h.state().doc.scene.materials[metal]), 321.0);
+    run_until_passes(&mut h, 1);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A device lost mid-session (destroyed here, as a driver reset would)
+/// stops GPU work, says so in the panel, keeps the scene and saves the
+/// materials to a recovery file; the UI keeps running.
+#[test]
+fn device_lost_is_reported_and_the_tweak_saved() {
+    let dir = temp_dir("lost");
+    let mut h = harness();
+    run_until_passes(&mut h, 1);
+    let metal = h.state().doc.scene.material_index("metal").unwrap();
+    h.get_by_role_and_label(Role::Slider, "alpha (Phong exponent)")
+        .set_value_accesskit(77.0);
+    h.step();
+    h.state_mut().doc.scene_path = dir.join("x.toml").to_string_lossy().into_owned();
+    h.state().ctx.device.destroy();
+    h.step();
+    h.step();
+    let app = h.state();
+    assert!(app.lost);
+    assert!(app.message.contains("was lost"), "{}", app.message);
+    let rec = dir.join("glint-recovered.toml");
+    let saved = load_scene(rec.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(alpha(&saved.materials[metal]), 77.0);
+    assert_eq!(alpha(&app.doc.scene.materials[metal]), 77.0);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The whole window after exactly two passes, paused. Masked: the
+/// status line and the noise plot (they show timings). The threshold is
+/// egui's default colour tolerance (0.6) with 64 pixels allowed over it:
+/// lavapipe renders the same image bit for bit on this machine, and the
+/// allowance covers a few path-traced pixels whose paths could branch
+/// differently if another CPU's llvmpipe code rounds differently; any
+/// layout, text or plot change moves thousands of pixels.
+#[test]
+fn window_snapshot() {
+    let mut h = harness();
+    run_until_passes(&mut h, 2);
+    h.state_mut().paused = true;
+    h.step();
+    h.step();
+    assert_eq!(h.state().a.renderer.passes, 2);
+    // The status line's width follows its text: mask to the window edge.
+    let status = h.get_by_label_contains("ms/pass").rect();
+    h.mask(egui::Rect::from_min_max(
+        status.min - egui::vec2(2.0, 2.0),
+        egui::pos2(1200.0, status.max.y + 2.0),
+    ));
+    let noise = h.state().noise_plot_rect;
+    h.mask(noise.expand(2.0));
+    h.snapshot_options(
+        "inspector",
+        &SnapshotOptions::new().threshold(0.6).max_failed_pixels(64),
+    );
+}
