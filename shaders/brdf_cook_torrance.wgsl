@@ -10,8 +10,7 @@ struct CookTorrance {
     alpha: f32,
 }
 
-// The material's parameter slots as this model packs them
-// (glint-gpu's `GpuMaterial::from`).
+// The material's parameter slots as `CookTorrance::gpu_slots` packs them.
 fn cook_torrance_from_material(mat: Material) -> CookTorrance {
     return CookTorrance(mat.colour0, mat.colour1, mat.scalar0);
 }

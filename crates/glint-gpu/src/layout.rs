@@ -5,7 +5,7 @@
 //! stores them.
 
 use bytemuck::{Pod, Zeroable};
-use glint_core::brdf::{Material, Model};
+use glint_core::brdf::Material;
 use glint_core::camera::Camera;
 
 pub use glint_core::bvh::BvhNode;
@@ -13,8 +13,8 @@ pub use glint_core::light::Light;
 pub use glint_core::scene::{Sphere, Triangle};
 
 /// `Material` in WGSL (`common.wgsl`): the model's tag, the slots it packs
-/// its parameters into, and the emission. Each model's packing is here and
-/// its unpacking in its WGSL file (`cook_torrance_from_material`).
+/// its parameters into (`Model::gpu_slots`, read back by the model's WGSL
+/// file), and the emission.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct GpuMaterial {
@@ -28,13 +28,11 @@ pub struct GpuMaterial {
 
 impl From<&Material> for GpuMaterial {
     fn from(m: &Material) -> Self {
-        let (colour0, scalar0, colour1) = match &m.model {
-            Model::CookTorrance(ct) => (ct.kd, ct.alpha, ct.ks),
-        };
+        let slots = m.model.gpu_slots();
         Self {
-            colour0: colour0.into(),
-            scalar0,
-            colour1: colour1.into(),
+            colour0: slots.colour0.into(),
+            scalar0: slots.scalar0,
+            colour1: slots.colour1.into(),
             model: m.model.kind() as u32,
             emission: m.emission.into(),
             _pad: 0,

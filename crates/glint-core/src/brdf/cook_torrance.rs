@@ -23,7 +23,7 @@ use std::f32::consts::PI;
 
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 use super::phong::{ALPHA_MAX, PhongNdf, clamp_alpha};
-use super::{BrdfSample, Lobe, Lobes, half_vector};
+use super::{BrdfSample, GpuSlots, Lobe, Lobes, half_vector};
 use crate::sampling::{Frame, sample_cosine_hemisphere};
 
 /// The denominator clamp of the chapter's `EvalScattering`: `4·max(N·V, ε)`.
@@ -103,6 +103,15 @@ impl CookTorrance {
         m
     }
 
+    /// `(kd, alpha, ks)`, as `cook_torrance_from_material` reads them.
+    pub fn gpu_slots(&self) -> GpuSlots {
+        GpuSlots {
+            colour0: self.kd,
+            scalar0: self.alpha,
+            colour1: self.ks,
+        }
+    }
+
     /// The alpha the BRDF uses (see [`clamp_alpha`]).
     pub fn alpha_clamped(&self) -> f32 {
         clamp_alpha(self.alpha)
@@ -111,6 +120,7 @@ impl CookTorrance {
     /// Probability of choosing the diffuse lobe, `pd = |Kd| / (|Kd| + |Ks|)`
     /// (the chapter's `SampleBRDF`). `None` when both are black: nothing is
     /// scattered and the path ends (the literal form is 0/0).
+    #[inline]
     pub fn diffuse_probability(&self) -> Option<f32> {
         let lkd = self.kd.length();
         let s = lkd + self.ks.length();
@@ -125,7 +135,7 @@ impl CookTorrance {
     /// Cornell reference requires, and what keeps eval consistent with the
     /// sampler, which never picks the specular lobe when `|Ks| = 0`.
     pub fn eval_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> Lobes {
-        self.eval_pdf_lobes(n, l, v).0
+        self.eval_pdf_parts::<true, false>(n, l, v).0
     }
 
     /// The chapter's `pdfBrdf`: the mixture
@@ -140,8 +150,9 @@ impl CookTorrance {
     /// up to 3e-8) the pdf of a needle lobe (α = 1e6) at θV = 89.9° is then
     /// uncertain by ~1%. The eval shares the same half vector, so the sample
     /// weight `f/p` (where D cancels) is unaffected.
+    #[inline]
     pub fn pdf(&self, n: Vec3, l: Vec3, v: Vec3) -> f32 {
-        self.eval_pdf_lobes(n, l, v).1
+        self.eval_pdf_parts::<false, true>(n, l, v).1
     }
 
     /// [`Self::eval_lobes`] and [`Self::pdf`] together, sharing the half
@@ -149,15 +160,36 @@ impl CookTorrance {
     /// the two (`tests::eval_pdf_is_eval_and_pdf`). `D` is skipped where
     /// neither needs it (`Ks = 0` makes `pd = 1` exactly, so the specular
     /// pdf term is `0 · p`).
+    #[inline]
     pub fn eval_pdf_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> (Lobes, f32) {
+        self.eval_pdf_parts::<true, true>(n, l, v)
+    }
+
+    /// The one body of eval, pdf and eval+pdf (`cook_torrance_eval_pdf_lobes`
+    /// in WGSL): `EVAL` and `PDF` only skip the work of the part not asked
+    /// for (returned as 0), so each part has the same value in all three.
+    #[inline(always)]
+    fn eval_pdf_parts<const EVAL: bool, const PDF: bool>(
+        &self,
+        n: Vec3,
+        l: Vec3,
+        v: Vec3,
+    ) -> (Lobes, f32) {
         let n_dot_l = l.dot(n);
         let n_dot_v = v.dot(n);
         if n_dot_l <= 0.0 || n_dot_v <= 0.0 {
             return (Lobes::default(), 0.0);
         }
         let diffuse = n_dot_l * (self.kd / PI);
-        let Some(pd) = self.diffuse_probability() else {
-            return (Lobes::default(), 0.0);
+        // A black material scatters nothing; eval alone needs no pd for
+        // that (both of its lobes are then 0 anyway).
+        let pd = if PDF {
+            match self.diffuse_probability() {
+                Some(pd) => pd,
+                None => return (Lobes::default(), 0.0),
+            }
+        } else {
+            0.0
         };
         let p_diffuse = n_dot_l / PI;
         let diffuse_only = (
@@ -175,17 +207,21 @@ impl CookTorrance {
         };
         let ndf = PhongNdf::new(self.alpha);
         let d = ndf.distribution(n, m);
-        let g = ndf.smith_g(n, l, v, m);
-        let f = fresnel_schlick(l, m, self.ks);
-        let denom = 4.0 * n_dot_v.max(NV_EPSILON);
-        let p_specular = ndf.pdf_reflected_given_d(d, n, m, v);
-        (
-            Lobes {
-                diffuse,
-                specular: f * (d * g) / denom,
-            },
-            pd * p_diffuse + (1.0 - pd) * p_specular,
-        )
+        let specular = if EVAL {
+            let g = ndf.smith_g(n, l, v, m);
+            let f = fresnel_schlick(l, m, self.ks);
+            let denom = 4.0 * n_dot_v.max(NV_EPSILON);
+            f * (d * g) / denom
+        } else {
+            Vec3::ZERO
+        };
+        let pdf = if PDF {
+            let p_specular = ndf.pdf_reflected_given_d(d, n, m, v);
+            pd * p_diffuse + (1.0 - pd) * p_specular
+        } else {
+            0.0
+        };
+        (Lobes { diffuse, specular }, pdf)
     }
 
     /// The chapter's `SampleBRDF`, with `u` three uniforms in [0, 1):

@@ -108,6 +108,15 @@ impl Model {
         }
     }
 
+    /// The parameters as the GPU material's slots hold them (two colours
+    /// and a scalar; glint-gpu's `GpuMaterial`), which the model's WGSL
+    /// file reads back in `MODEL_from_material`.
+    pub fn gpu_slots(&self) -> GpuSlots {
+        match self {
+            Model::CookTorrance(m) => m.gpu_slots(),
+        }
+    }
+
     /// The Cook–Torrance parameters, when that is the model.
     pub fn as_cook_torrance(&self) -> Option<&CookTorrance> {
         match self {
@@ -126,6 +135,15 @@ impl Model {
         let i = self.params().iter().position(|p| p.name == name)?;
         self.values().get(i).copied()
     }
+}
+
+/// A model's parameters packed for the GPU material: `colour0`, `scalar0`,
+/// `colour1` of `Material` in `shaders/common.wgsl`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GpuSlots {
+    pub colour0: Vec3,
+    pub scalar0: f32,
+    pub colour1: Vec3,
 }
 
 /// A material: a scattering model and the radiance it emits.
@@ -239,6 +257,7 @@ pub fn eval_scattering(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> Vec3 {
 
 /// The solid-angle pdf of [`sample_brdf`] drawing `l`, the chapter's
 /// `pdfBrdf`.
+#[inline]
 pub fn pdf_brdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> f32 {
     match &mat.model {
         Model::CookTorrance(m) => m.pdf(n, l, v),
@@ -247,6 +266,7 @@ pub fn pdf_brdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> f32 {
 
 /// [`eval_scattering`] and [`pdf_brdf`] at once, for the light-sample path
 /// (a model shares its work between them: the half vector and D).
+#[inline]
 pub fn eval_pdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> (Vec3, f32) {
     match &mat.model {
         Model::CookTorrance(m) => {
