@@ -62,7 +62,8 @@ pub struct RenderArgs {
     /// PNG exposure in stops (the EXR is always linear and unscaled).
     #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
     pub exposure: f32,
-    /// The glTF camera to use (node or camera name).
+    /// The glTF camera to use (node or camera name), or `auto` to frame the
+    /// scene's bounds (what a scene without a camera gets).
     #[arg(long)]
     pub camera: Option<String>,
     #[arg(long, value_enum, default_value = "cpu")]

@@ -42,7 +42,8 @@ impl Source {
 /// Options of [`crate::file::load_scene`].
 #[derive(Clone, Debug, Default)]
 pub struct LoadOptions {
-    /// The glTF camera (node or camera name) to use; the first by default.
+    /// The glTF camera (node or camera name) to use; the first by default;
+    /// [`AUTO_CAMERA`] frames the scene's bounds instead.
     pub camera: Option<String>,
 }
 
@@ -74,8 +75,31 @@ impl Builder {
         self.triangles.push(Triangle::new(p, n, material, ds));
     }
 
-    pub fn finish(self, camera: Option<Camera>) -> Result<Scene, SceneError> {
-        let camera = camera.ok_or(SceneError::NoCamera)?;
+    /// The validated scene. Without a camera the scene's bounds are framed
+    /// ([`framing_camera`]); without an emitter it is lit by the studio rig
+    /// ([`Builder::add_studio_lights`]); each says so in a warning.
+    pub fn finish(mut self, camera: Option<Camera>) -> Result<Scene, SceneError> {
+        let bounds = self.bounding_sphere();
+        let camera = match (camera, bounds) {
+            (Some(c), _) => c,
+            (None, Some((c, r))) => {
+                self.warnings.push(format!(
+                    "no camera in the scene: framing its bounds from +Z with a {AUTO_YFOV_DEG}° field of view (add a [camera] table, or pick a glTF camera with --camera NAME)"
+                ));
+                framing_camera(c, r).ok_or_else(|| {
+                    SceneError::Invalid(format!(
+                        "cannot frame the scene: its bounds (centre {c}, radius {r:e}) are too large; add a [camera] table"
+                    ))
+                })?
+            }
+            (None, None) => return Err(SceneError::NoCamera),
+        };
+        if let Some((c, r)) = bounds.filter(|_| !self.has_emitter()) {
+            self.add_studio_lights(c, r);
+            self.warnings.push(
+                "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds (give a material an `emission`, in the file or a `base` tweak, to light it yourself)".into(),
+            );
+        }
         Scene::new(
             camera,
             self.materials,
@@ -83,5 +107,179 @@ impl Builder {
             self.triangles,
             self.warnings,
         )
+    }
+
+    /// Whether some primitive's material emits.
+    fn has_emitter(&self) -> bool {
+        let emits = |m: u32| self.materials[m as usize].1.emission.max_element() > 0.0;
+        self.triangles.iter().any(|t| emits(t.material))
+            || self.spheres.iter().any(|s| emits(s.material))
+    }
+
+    /// The centre and radius of the sphere around the bounding box of every
+    /// finite triangle vertex and sphere; `None` for an empty scene.
+    fn bounding_sphere(&self) -> Option<(Vec3, f32)> {
+        let mut lo = Vec3::splat(f32::INFINITY);
+        let mut hi = Vec3::splat(f32::NEG_INFINITY);
+        let mut add = |p: Vec3, r: f32| {
+            if p.is_finite() && r.is_finite() {
+                lo = lo.min(p - r);
+                hi = hi.max(p + r);
+            }
+        };
+        for t in &self.triangles {
+            for p in [t.p0, t.p1, t.p2] {
+                add(Vec3::from(p), 0.0);
+            }
+        }
+        for s in &self.spheres {
+            add(Vec3::from(s.center), s.radius.max(0.0));
+        }
+        if !(lo.cmple(hi).all()) {
+            return None;
+        }
+        let r = 0.5 * (hi - lo).length();
+        Some((0.5 * (lo + hi), if r > 0.0 { r } else { 1.0 }))
+    }
+
+    /// glint's studio for a scene without light: a key sphere light up and
+    /// to the left of the framing camera, and a fill from the right at a
+    /// third of its radiance, both of radius `r` at `4r` from the centre
+    /// (outside the bounds and the 45° view). A sphere of radiance `L`,
+    /// radius `R` at distance `D` gives `E = π·L·(R/D)²` (Lambertian
+    /// source), so the key's L = 16 gives the centre `E = π`: a white
+    /// diffuse surface facing it shows radiance ≈ its albedo.
+    pub fn add_studio_lights(&mut self, c: Vec3, r: f32) {
+        for (name, dir, radiance) in [
+            (
+                "glint-studio-key",
+                Vec3::new(-1.0, 1.2, 1.3),
+                STUDIO_KEY_RADIANCE,
+            ),
+            (
+                "glint-studio-fill",
+                Vec3::new(1.2, 0.3, 1.0),
+                STUDIO_KEY_RADIANCE / 3.0,
+            ),
+        ] {
+            let m = Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0)
+                .with_emission(Vec3::splat(radiance));
+            let material = self.add_material(name.into(), m, false);
+            self.spheres.push(Sphere {
+                center: (c + 4.0 * r * dir.normalize()).into(),
+                radius: r,
+                material,
+                ..Default::default()
+            });
+        }
+    }
+}
+
+/// The `--camera` name that asks for the framing camera.
+pub const AUTO_CAMERA: &str = "auto";
+
+/// The vertical field of view of a framed scene (the Khronos glTF sample
+/// viewer's default).
+pub const AUTO_YFOV_DEG: f32 = 45.0;
+
+/// The radiance of the studio's key light ([`Builder::add_studio_lights`]).
+pub const STUDIO_KEY_RADIANCE: f32 = 16.0;
+
+/// A camera looking along −Z at `center`, from the distance at which the
+/// sphere of `radius` just fits the vertical field of view
+/// ([`AUTO_YFOV_DEG`]): `d = r / sin(fov/2)`; aspect 4:3. `None` when
+/// that distance overflows f32.
+pub fn framing_camera(center: Vec3, radius: f32) -> Option<Camera> {
+    let yfov = AUTO_YFOV_DEG.to_radians();
+    let position = center + Vec3::new(0.0, 0.0, radius / (0.5 * yfov).sin());
+    if !position.is_finite() {
+        return None;
+    }
+    Camera::look_at(position, center, Vec3::Y, yfov, 4.0 / 3.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A unit cube's corners, off the origin: the bounding box is the cube.
+    fn cube_corners() -> Vec<Vec3> {
+        (0..8)
+            .map(|k| {
+                Vec3::new(3.0, -1.0, 2.0)
+                    + Vec3::new((k & 1) as f32, ((k >> 1) & 1) as f32, ((k >> 2) & 1) as f32)
+            })
+            .collect()
+    }
+
+    /// Every point of the bounds is inside the framed view: its angle off
+    /// the camera's axis is within half the field of view, with margin to
+    /// spare only for the corners (they lie on the bounding sphere). With
+    /// `d = r / tan(fov/2)` instead of `r / sin(fov/2)` the nearest corners
+    /// fall outside.
+    #[test]
+    fn framing_fits_the_bounds_in_the_view() {
+        let mut b = Builder::default();
+        let m = b.add_material("m".into(), Material::default(), false);
+        let c = cube_corners();
+        for w in c.windows(3) {
+            b.push_triangle([w[0], w[1], w[2]], None, m);
+        }
+        let (centre, r) = b.bounding_sphere().expect("bounds");
+        assert!((centre - Vec3::new(3.5, -0.5, 2.5)).length() < 1e-6);
+        assert!((r - 0.5 * 3f32.sqrt()).abs() < 1e-6);
+        let cam = framing_camera(centre, r).expect("camera");
+        assert!((cam.forward - -Vec3::Z).length() < 1e-6, "looks along -Z");
+        let half = 0.5 * cam.yfov;
+        for p in c {
+            let off_axis = (p - cam.position).normalize().dot(cam.forward).acos();
+            assert!(
+                off_axis <= half + 1e-5,
+                "{p} is {off_axis} off axis, fov/2 = {half}"
+            );
+        }
+    }
+
+    /// A scene with no emitter gets the key and the fill: two sphere lights
+    /// of unequal power outside the bounds, said in a warning; a scene
+    /// with an emitter gets none.
+    #[test]
+    fn studio_lights_only_an_unlit_scene() {
+        let build = |emission: f32| {
+            let mut b = Builder::default();
+            let m = Material::cook_torrance(Vec3::splat(0.5), Vec3::ZERO, 1.0)
+                .with_emission(Vec3::splat(emission));
+            let m = b.add_material("m".into(), m, false);
+            let c = cube_corners();
+            for w in c.windows(3) {
+                b.push_triangle([w[0], w[1], w[2]], None, m);
+            }
+            b.finish(None).expect("scene")
+        };
+        let lit = build(1.0);
+        assert!(lit.material_index("glint-studio-key").is_none());
+        assert!(!lit.warnings.iter().any(|w| w.contains("studio")));
+        let unlit = build(0.0);
+        assert!(
+            unlit
+                .warnings
+                .iter()
+                .any(|w| w.contains("lit by glint's studio")),
+            "{:?}",
+            unlit.warnings
+        );
+        let lights = &unlit.lights.lights;
+        assert_eq!(lights.len(), 2);
+        assert!(
+            (lights[0].pmf - 0.75).abs() < 1e-6,
+            "key 3× the fill: {lights:?}"
+        );
+        for s in &unlit.spheres {
+            let d = (Vec3::from(s.center) - Vec3::new(3.5, -0.5, 2.5)).length();
+            assert!(
+                d - s.radius > 0.5 * 3f32.sqrt(),
+                "a studio light overlaps the bounds"
+            );
+        }
     }
 }

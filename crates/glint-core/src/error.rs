@@ -26,7 +26,9 @@ pub enum SceneError {
         "scene has no light: give some material a non-zero `emission` (or a glTF emissiveFactor)"
     )]
     NoLight,
-    #[error("scene has no camera: add a [camera] table (or a perspective camera node in the glTF)")]
+    #[error(
+        "scene has no camera, and no geometry to frame one on: add spheres, quads, boxes or meshes (and a [camera] table, or a perspective camera node in the glTF)"
+    )]
     NoCamera,
     #[error("{0}")]
     Invalid(String),

@@ -17,6 +17,7 @@
 use glam::{Mat4, Vec3};
 
 use crate::brdf::{ALPHA_MAX, Material};
+use crate::builder::AUTO_CAMERA;
 use crate::builder::{Builder, LoadOptions, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
@@ -310,13 +311,25 @@ fn append_document(
         return Ok(None);
     }
     match camera_name {
-        Some(name) => cameras
-            .into_iter()
-            .find(|(n, _)| n == name)
-            .map(|(_, c)| Some(c))
-            .ok_or_else(|| {
-                SceneError::Invalid(format!("{path}: no perspective camera named '{name}'"))
-            }),
+        // Framed from the bounds by `Builder::finish`.
+        Some(AUTO_CAMERA) => Ok(None),
+        Some(name) => {
+            let names: Vec<String> = cameras.iter().map(|(n, _)| format!("'{n}'")).collect();
+            cameras
+                .into_iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, c)| Some(c))
+                .ok_or_else(|| {
+                    let have = if names.is_empty() {
+                        "it has none".to_string()
+                    } else {
+                        format!("it has {}", names.join(", "))
+                    };
+                    SceneError::Invalid(format!(
+                        "{path}: no perspective camera named '{name}' ({have}; `--camera {AUTO_CAMERA}` frames the scene)"
+                    ))
+                })
+        }
         None => Ok(cameras.into_iter().next().map(|(_, c)| c)),
     }
 }

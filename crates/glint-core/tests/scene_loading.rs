@@ -245,8 +245,8 @@ fn bad_scenes_give_clear_errors() {
     let dir = temp_dir("bad");
     let cases = [
         (
-            "nolight.toml",
-            "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n[materials.a]\nkd = [0.5, 0.5, 0.5]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"a\"\n",
+            "empty.toml",
+            "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n[materials.a]\nkd = [0.5, 0.5, 0.5]\n",
             "scene has no light",
         ),
         (
@@ -285,8 +285,8 @@ fn bad_scenes_give_clear_errors() {
             "material 'b', which is not defined",
         ),
         (
-            "nocam.toml",
-            "[materials.l]\nemission = [1, 1, 1]\n[[spheres]]\ncenter = [0, 0, 0]\nradius = 1\nmaterial = \"l\"\n",
+            "nothing.toml",
+            "[materials.l]\nemission = [1, 1, 1]\n",
             "scene has no camera",
         ),
         (
