@@ -12,6 +12,7 @@ const NO_LIGHT: u32 = 0xffffffffu;
 const MODEL_COOK_TORRANCE: u32 = 0u;
 const LIGHT_TRIANGLE: u32 = 0u;
 const LIGHT_SPHERE: u32 = 1u;
+const LIGHT_ENVIRONMENT: u32 = 2u;
 const DIMS_CAMERA: u32 = 2u;
 const DIMS_PER_BOUNCE: u32 = 7u;
 const BVH_STACK: u32 = 64u;
@@ -85,7 +86,8 @@ struct Params {
     light_count: u32,
     // 1 for a pass; the block size for the inspector's preview.
     preview_stride: u32,
-    _pad0: u32,
+    // The environment's index in `lights`, or NO_LIGHT.
+    environment_light: u32,
     _pad1: u32,
     _pad2: u32,
 }

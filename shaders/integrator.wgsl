@@ -34,6 +34,19 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
     for (var depth = 1u; depth <= MAX_DEPTH; depth = depth + 1u) {
         let hit = scene_intersect(ray, 0.0, f32_inf());
         if (hit.kind == 0u) {
+            let env = environment_radiance(ray.dir);
+            if (env.w != 0.0) {
+                var w = 1.0;
+                if (has_prev && light_sampling) {
+                    let p_light = pdf_light(params.environment_light, prev_p, vec3<f32>(0.0), vec3<f32>(0.0));
+                    w = mis_weight(MIS_MODE, prev_pdf, p_light);
+                }
+                if (depth == 1u) {
+                    direct = env.xyz;
+                } else {
+                    radiance = radiance + throughput * env.xyz * w;
+                }
+            }
             break;
         }
         let sp = surface(ray, hit);

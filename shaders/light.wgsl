@@ -1,6 +1,6 @@
 // Mirror of glint-core::light: an emitter selected by power (binary search
 // of the CDF), then sampled by its kind's file (light_triangle.wgsl,
-// light_sphere.wgsl). The kinds are a closed set dispatched by `switch`; a
+// light_sphere.wgsl, light_environment.wgsl). The kinds are a closed set dispatched by `switch`; a
 // kind the pipeline was not specialised for, or an unknown one, contributes
 // nothing. pdfs are in solid angle, converted from area in one place.
 
@@ -59,6 +59,11 @@ fn sample_light(p: vec3<f32>, u: vec3<f32>) -> LightSample {
                 return sample_sphere_light(s, materials[s.material].emission, light.pmf, p, u.yz);
             }
         }
+        case LIGHT_ENVIRONMENT: {
+            if (HAS_ENVIRONMENT_LIGHTS) {
+                return sample_environment_light(materials[light.index].emission, light.pmf, u.yz);
+            }
+        }
         default: {}
     }
     return no_light_sample();
@@ -75,6 +80,11 @@ fn pdf_light(light_index: u32, p: vec3<f32>, y: vec3<f32>, ng: vec3<f32>) -> f32
         case LIGHT_SPHERE: {
             if (HAS_SPHERE_LIGHTS) {
                 return pdf_sphere_light(spheres[l.index], l.pmf, p);
+            }
+        }
+        case LIGHT_ENVIRONMENT: {
+            if (HAS_ENVIRONMENT_LIGHTS) {
+                return pdf_environment_light(l.pmf);
             }
         }
         default: {}

@@ -37,6 +37,13 @@ fn sample_uniform_cone(u1: f32, u2: f32, one_minus_cos_max: f32) -> vec3<f32> {
     return vec3<f32>(sin_t * cos(phi), sin_t * sin(phi), cos_t);
 }
 
+fn sample_uniform_sphere(u1: f32, u2: f32) -> vec3<f32> {
+    let z = 1.0 - 2.0 * u1;
+    let r = sqrt(max(1.0 - z * z, 0.0));
+    let phi = TWO_PI * u2;
+    return vec3<f32>(r * cos(phi), r * sin(phi), z);
+}
+
 fn sample_uniform_triangle(u1: f32, u2: f32) -> vec2<f32> {
     let su = sqrt(u1);
     return vec2<f32>(1.0 - su, u2 * su);

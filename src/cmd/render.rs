@@ -66,6 +66,10 @@ pub struct RenderArgs {
     /// scene's bounds (what a scene without a camera gets).
     #[arg(long)]
     pub camera: Option<String>,
+    /// A constant environment radiance R,G,B (linear) replacing the scene's
+    /// own; a scene without light then gets no studio lights.
+    #[arg(long, value_parser = super::parse::rgb, value_name = "R,G,B")]
+    pub env: Option<glint_core::glam::Vec3>,
     #[arg(long, value_enum, default_value = "cpu")]
     pub backend: Backend,
     /// A quality preset (draft, preview, final): sets spp, depth and clamp
@@ -134,6 +138,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         &args.scene,
         &LoadOptions {
             camera: args.camera.clone(),
+            environment: args.env,
         },
     )
     .with_context(|| format!("cannot load scene '{}'", args.scene))?;

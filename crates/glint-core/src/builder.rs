@@ -10,6 +10,7 @@ use crate::brdf::Material;
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::geometry::{Sphere, Triangle};
+use crate::light::EnvironmentSource;
 use crate::scene::Scene;
 
 /// Where a scene's files come from: a directory on disk or the binary.
@@ -45,6 +46,8 @@ pub struct LoadOptions {
     /// The glTF camera (node or camera name) to use; the first by default;
     /// [`AUTO_CAMERA`] frames the scene's bounds instead.
     pub camera: Option<String>,
+    /// A constant environment radiance replacing the scene's own (`--env`).
+    pub environment: Option<Vec3>,
 }
 
 /// Geometry and materials collected while building a scene.
@@ -54,6 +57,8 @@ pub(crate) struct Builder {
     pub double_sided: Vec<bool>,
     pub triangles: Vec<Triangle>,
     pub spheres: Vec<Sphere>,
+    /// The environment's radiance, when the scene has one.
+    pub environment: Option<Vec3>,
     pub warnings: Vec<String>,
 }
 
@@ -97,55 +102,48 @@ impl Builder {
         if let Some((c, r)) = bounds.filter(|_| !self.has_emitter()) {
             self.add_studio_lights(c, r);
             self.warnings.push(
-                "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds (give a material an `emission`, in the file or a `base` tweak, to light it yourself)".into(),
+                "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds under a dim grey environment (give a material an `emission` or the scene an [environment], in the file or a `base` tweak, to light it yourself)".into(),
             );
         }
-        Scene::new(
+        let environment = match (self.environment, bounds) {
+            (Some(radiance), Some((_, r))) => {
+                let m =
+                    Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0).with_emission(radiance);
+                let material = self.add_material(ENVIRONMENT_MATERIAL.into(), m, false);
+                Some(EnvironmentSource {
+                    material,
+                    radius: r,
+                })
+            }
+            _ => None,
+        };
+        Scene::with_environment(
             camera,
             self.materials,
             self.spheres,
             self.triangles,
+            environment,
             self.warnings,
         )
     }
 
-    /// Whether some primitive's material emits.
+    /// Whether some primitive's material, or the environment, emits.
     fn has_emitter(&self) -> bool {
         let emits = |m: u32| self.materials[m as usize].1.emission.max_element() > 0.0;
-        self.triangles.iter().any(|t| emits(t.material))
+        self.environment.is_some_and(|e| e.max_element() > 0.0)
+            || self.triangles.iter().any(|t| emits(t.material))
             || self.spheres.iter().any(|s| emits(s.material))
     }
 
-    /// The centre and radius of the sphere around the bounding box of every
-    /// finite triangle vertex and sphere; `None` for an empty scene.
     fn bounding_sphere(&self) -> Option<(Vec3, f32)> {
-        let mut lo = Vec3::splat(f32::INFINITY);
-        let mut hi = Vec3::splat(f32::NEG_INFINITY);
-        let mut add = |p: Vec3, r: f32| {
-            if p.is_finite() && r.is_finite() {
-                lo = lo.min(p - r);
-                hi = hi.max(p + r);
-            }
-        };
-        for t in &self.triangles {
-            for p in [t.p0, t.p1, t.p2] {
-                add(Vec3::from(p), 0.0);
-            }
-        }
-        for s in &self.spheres {
-            add(Vec3::from(s.center), s.radius.max(0.0));
-        }
-        if !(lo.cmple(hi).all()) {
-            return None;
-        }
-        let r = 0.5 * (hi - lo).length();
-        Some((0.5 * (lo + hi), if r > 0.0 { r } else { 1.0 }))
+        crate::geometry::bounding_sphere(&self.triangles, &self.spheres)
     }
 
     /// glint's studio for a scene without light: a key sphere light up and
     /// to the left of the framing camera, and a fill from the right at a
     /// third of its radiance, both of radius `r` at `4r` from the centre
-    /// (outside the bounds and the 45° view). A sphere of radiance `L`,
+    /// (outside the bounds and the 45° view), under a dim grey environment
+    /// ([`STUDIO_ENVIRONMENT`]) unless the scene has one. A sphere of radiance `L`,
     /// radius `R` at distance `D` gives `E = π·L·(R/D)²` (Lambertian
     /// source), so the key's L = 16 gives the centre `E = π`: a white
     /// diffuse surface facing it shows radiance ≈ its albedo.
@@ -172,6 +170,8 @@ impl Builder {
                 ..Default::default()
             });
         }
+        self.environment
+            .get_or_insert(Vec3::splat(STUDIO_ENVIRONMENT));
     }
 }
 
@@ -181,6 +181,13 @@ pub const AUTO_CAMERA: &str = "auto";
 /// The vertical field of view of a framed scene (the Khronos glTF sample
 /// viewer's default).
 pub const AUTO_YFOV_DEG: f32 = 45.0;
+
+/// The name of the material that holds the environment's radiance.
+pub const ENVIRONMENT_MATERIAL: &str = "glint-environment";
+
+/// The studio's environment radiance: a dim grey that lifts the shadows to
+/// a tenth of the key-lit albedo and gives metals something to reflect.
+pub const STUDIO_ENVIRONMENT: f32 = 0.1;
 
 /// The radiance of the studio's key light ([`Builder::add_studio_lights`]).
 pub const STUDIO_KEY_RADIANCE: f32 = 16.0;
@@ -269,11 +276,15 @@ mod tests {
             unlit.warnings
         );
         let lights = &unlit.lights.lights;
-        assert_eq!(lights.len(), 2);
-        assert!(
-            (lights[0].pmf - 0.75).abs() < 1e-6,
-            "key 3× the fill: {lights:?}"
-        );
+        assert_eq!(lights.len(), 3, "key, fill, environment");
+        // Powers up to π: the key 16·4πr², the fill a third of it, the
+        // environment 0.1·4πr² (r the bounding radius for all three).
+        let total = 16.0 + 16.0 / 3.0 + STUDIO_ENVIRONMENT;
+        let want = [16.0, 16.0 / 3.0, STUDIO_ENVIRONMENT].map(|p| p / total);
+        for (l, w) in lights.iter().zip(want) {
+            assert!((l.pmf - w).abs() < 1e-5, "{lights:?}");
+        }
+        assert_eq!(unlit.lights.environment, 2);
         for s in &unlit.spheres {
             let d = (Vec3::from(s.center) - Vec3::new(3.5, -0.5, 2.5)).length();
             assert!(

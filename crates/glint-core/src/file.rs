@@ -8,6 +8,10 @@
 //! look_at = [0.0, -0.1, 0.0]
 //! yfov_deg = 40.0
 //!
+//! [environment]      # optional: radiance from every direction rays leave by
+//! radiance = [0.2, 0.25, 0.3]
+//! strength = 1.0
+//!
 //! [materials.white]
 //! kd = [0.7, 0.7, 0.7]
 //!
@@ -51,7 +55,7 @@ use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::brdf::{Material, ModelKind, ParamKind, ParamValue};
-use crate::builder::Builder;
+use crate::builder::{Builder, ENVIRONMENT_MATERIAL};
 pub use crate::builder::{LoadOptions, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
@@ -68,6 +72,9 @@ pub struct SceneFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub base: Option<String>,
     pub camera: Option<CameraDesc>,
+    /// Radiance from every direction a ray leaves the scene by.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub environment: Option<EnvironmentDesc>,
     #[serde(default)]
     pub materials: BTreeMap<String, MaterialDesc>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -108,6 +115,41 @@ pub struct CameraDesc {
     /// Width / height of the default image.
     #[serde(default = "one")]
     pub aspect: f32,
+}
+
+/// An `[environment]` table: a constant `radiance` (linear RGB, default
+/// white) times `strength` (default 1). `file` and `rotate_deg` name an
+/// equirectangular map, which is not supported yet and is refused.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentDesc {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radiance: Option<[f32; 3]>,
+    #[serde(default = "one")]
+    pub strength: f32,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotate_deg: Option<f32>,
+}
+
+impl EnvironmentDesc {
+    /// The constant radiance this table gives.
+    pub fn radiance(&self, path: &str) -> Result<Vec3, SceneError> {
+        if self.file.is_some() || self.rotate_deg.is_some() {
+            return Err(SceneError::Unsupported {
+                path: path.to_string(),
+                message: "[environment] file/rotate_deg: environment maps are not supported yet; give a constant `radiance = [r, g, b]`".into(),
+            });
+        }
+        let e = Vec3::from(self.radiance.unwrap_or([1.0; 3])) * self.strength;
+        if !e.is_finite() || e.min_element() < 0.0 {
+            return Err(SceneError::Invalid(format!(
+                "{path}: [environment] radiance × strength = {e} must be finite and non-negative"
+            )));
+        }
+        Ok(e)
+    }
 }
 
 /// A `[materials.NAME]` table: `model` (default `cook-torrance`), the
@@ -356,7 +398,13 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
             )
         } else {
             let file = SceneFile::parse(text, &format!("built-in {spec}"))?;
-            build_scene(&file, &Source::Builtin, &format!("built-in {spec}"), depth)
+            build_scene(
+                &file,
+                &Source::Builtin,
+                &format!("built-in {spec}"),
+                depth,
+                opts.environment,
+            )
         };
     }
     let path = Path::new(spec);
@@ -372,7 +420,7 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
                 source,
             })?;
             let file = SceneFile::parse(&text, spec)?;
-            build_scene(&file, &Source::Dir(dir), spec, depth)
+            build_scene(&file, &Source::Dir(dir), spec, depth, opts.environment)
         }
         Some("gltf") | Some("glb") => {
             let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
@@ -393,20 +441,28 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
 /// (the import path the fuzzer drives with arbitrary bytes).
 pub fn scene_from_toml(text: &str, name: &str, source: &Source) -> Result<Scene, SceneError> {
     let file = SceneFile::parse(text, name)?;
-    build_scene(&file, source, name, 0)
+    build_scene(&file, source, name, 0, None)
 }
 
 /// The TOML the inspector saves: `base` plus every material of `scene` as
 /// it is now. `base` is what [`load_scene`] accepts (a built-in name or a
 /// path; a relative path resolves against the saved file's directory).
 pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
+    let environment = scene.environment.map(|env| EnvironmentDesc {
+        radiance: Some(scene.materials[env.material as usize].emission.into()),
+        strength: 1.0,
+        file: None,
+        rotate_deg: None,
+    });
     let file = SceneFile {
         base: Some(base.to_string()),
         camera: None,
+        environment,
         materials: scene
             .material_names
             .iter()
             .zip(&scene.materials)
+            .filter(|(n, _)| n.as_str() != ENVIRONMENT_MATERIAL)
             .map(|(n, m)| (n.clone(), MaterialDesc::from_material(m, false)))
             .collect(),
         spheres: Vec::new(),
@@ -435,6 +491,7 @@ fn build_on_base(
     source: &Source,
     path: &str,
     depth: u32,
+    env: Option<Vec3>,
 ) -> Result<Scene, SceneError> {
     if !(file.spheres.is_empty()
         && file.quads.is_empty()
@@ -460,6 +517,14 @@ fn build_on_base(
         }
     };
     let mut scene = load_scene_nested(&spec, &LoadOptions::default(), depth + 1)?;
+    let file_env = file
+        .environment
+        .as_ref()
+        .map(|e| e.radiance(path))
+        .transpose()?;
+    if let Some(e) = env.or(file_env) {
+        scene.set_environment(e)?;
+    }
     for (name, desc) in &file.materials {
         let index = scene.material_index(name).ok_or_else(|| {
             SceneError::Invalid(format!(
@@ -480,16 +545,24 @@ fn build_on_base(
     Ok(scene)
 }
 
+/// `env` replaces the file's environment (`--env`).
 fn build_scene(
     file: &SceneFile,
     source: &Source,
     path: &str,
     depth: u32,
+    env: Option<Vec3>,
 ) -> Result<Scene, SceneError> {
     if let Some(base) = &file.base {
-        return build_on_base(file, base, source, path, depth);
+        return build_on_base(file, base, source, path, depth, env);
     }
     let mut b = Builder::default();
+    let file_env = file
+        .environment
+        .as_ref()
+        .map(|e| e.radiance(path))
+        .transpose()?;
+    b.environment = env.or(file_env);
     let mut ids = BTreeMap::new();
     for (name, m) in &file.materials {
         ids.insert(

@@ -72,3 +72,30 @@ pub struct Sphere {
     pub light: u32,
     pub _pad: [u32; 2],
 }
+
+/// The centre and radius of the sphere around the bounding box of every
+/// finite triangle vertex and sphere; `None` for an empty scene. (A flat
+/// or point-like scene gets radius 1.)
+pub fn bounding_sphere(triangles: &[Triangle], spheres: &[Sphere]) -> Option<(Vec3, f32)> {
+    let mut lo = Vec3::splat(f32::INFINITY);
+    let mut hi = Vec3::splat(f32::NEG_INFINITY);
+    let mut add = |p: Vec3, r: f32| {
+        if p.is_finite() && r.is_finite() {
+            lo = lo.min(p - r);
+            hi = hi.max(p + r);
+        }
+    };
+    for t in triangles {
+        for p in [t.p0, t.p1, t.p2] {
+            add(Vec3::from(p), 0.0);
+        }
+    }
+    for s in spheres {
+        add(Vec3::from(s.center), s.radius.max(0.0));
+    }
+    if !(lo.cmple(hi).all()) {
+        return None;
+    }
+    let r = 0.5 * (hi - lo).length();
+    Some((0.5 * (lo + hi), if r > 0.0 { r } else { 1.0 }))
+}

@@ -129,6 +129,7 @@ fn load_gltf_unguarded(
         opts.camera.as_deref(),
         true,
     )?;
+    b.environment = opts.environment;
     b.finish(camera)
 }
 

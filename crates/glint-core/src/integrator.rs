@@ -97,6 +97,31 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
     let mut direct = Vec3::ZERO;
     for depth in 1..=s.max_depth {
         let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) else {
+            // The ray leaves the scene: the environment's radiance, weighed
+            // against the light sampler's pdf of the same direction.
+            if let Some(le) = scene
+                .lights
+                .environment_radiance(&scene.surfaces(), ray.dir)
+            {
+                let w = match prev {
+                    Some((p_prev, pdf_brdf_prev)) if light_sampling => {
+                        let p_light = scene.lights.pdf(
+                            &scene.surfaces(),
+                            scene.lights.environment,
+                            p_prev,
+                            Vec3::ZERO,
+                            Vec3::ZERO,
+                        );
+                        mis_weight(s.mis, pdf_brdf_prev, p_light)
+                    }
+                    _ => 1.0,
+                };
+                if depth == 1 {
+                    direct = le;
+                } else {
+                    radiance += throughput * le * w;
+                }
+            }
             break;
         };
         let sp = scene.surface(&ray, &hit);

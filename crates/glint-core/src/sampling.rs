@@ -53,6 +53,15 @@ pub fn sample_uniform_cone(u1: f32, u2: f32, one_minus_cos_max: f32) -> Vec3 {
     Vec3::new(sin_t * phi.cos(), sin_t * phi.sin(), cos_t)
 }
 
+/// Uniform direction on the unit sphere (pbrt-v4 §A.5.2): `z = 1 − 2u1`,
+/// pdf `1 / (4π)`.
+pub fn sample_uniform_sphere(u1: f32, u2: f32) -> Vec3 {
+    let z = 1.0 - 2.0 * u1;
+    let r = (1.0 - z * z).max(0.0).sqrt();
+    let phi = 2.0 * PI * u2;
+    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+}
+
 /// Uniform barycentrics on a triangle (Heitz 2019's low-distortion map
 /// would also do; this is the classic square-root one, pbrt-v4 §A.5.5):
 /// returns (b0, b1) with the point `b0·p0 + b1·p1 + (1 − b0 − b1)·p2`.

@@ -9,7 +9,7 @@ use crate::bvh::Bvh;
 use crate::camera::Camera;
 use crate::error::SceneError;
 pub use crate::geometry::{NO_LIGHT, Sphere, Triangle};
-use crate::light::{LightSet, Surfaces};
+use crate::light::{EnvironmentSource, LightSet, Surfaces};
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
 
 /// A scene ready to render. Built by [`Scene::new`], which validates it.
@@ -25,6 +25,9 @@ pub struct Scene {
     /// `None` for a scene without triangles: no BVH is built.
     pub bvh: Option<Bvh>,
     pub lights: LightSet,
+    /// The environment, if the scene has one: the material (used by no
+    /// surface) whose emission is its radiance, and the bounding radius.
+    pub environment: Option<EnvironmentSource>,
     /// What the loader ignored or dropped, once per feature, by name.
     pub warnings: Vec<String>,
 }
@@ -37,8 +40,31 @@ impl Scene {
         materials: Vec<(String, Material)>,
         spheres: Vec<Sphere>,
         triangles: Vec<Triangle>,
+        warnings: Vec<String>,
+    ) -> Result<Self, SceneError> {
+        Self::with_environment(camera, materials, spheres, triangles, None, warnings)
+    }
+
+    /// [`Scene::new`] with an environment: `materials[env.material]`'s
+    /// emission is its radiance.
+    pub fn with_environment(
+        camera: Camera,
+        materials: Vec<(String, Material)>,
+        spheres: Vec<Sphere>,
+        triangles: Vec<Triangle>,
+        environment: Option<EnvironmentSource>,
         mut warnings: Vec<String>,
     ) -> Result<Self, SceneError> {
+        if let Some(env) = environment {
+            if env.material as usize >= materials.len() || !(env.radius > 0.0) {
+                return Err(SceneError::Invalid(format!(
+                    "the environment refers to material #{} of {} with scene radius {}",
+                    env.material,
+                    materials.len(),
+                    env.radius
+                )));
+            }
+        }
         for (name, m) in &materials {
             if let Some(field) = m.invalid_field() {
                 return Err(SceneError::InvalidMaterial {
@@ -125,9 +151,10 @@ impl Scene {
             triangles,
             bvh,
             lights: LightSet::default(),
+            environment,
             warnings,
         };
-        scene.lights = LightSet::build(&mut scene.triangles, &mut scene.spheres, &scene.materials);
+        scene.lights = scene.build_lights();
         if scene.lights.is_empty() {
             return Err(SceneError::NoLight);
         }
@@ -158,14 +185,53 @@ impl Scene {
             });
         }
         let old = std::mem::replace(&mut self.materials[index], m);
-        let lights = LightSet::build(&mut self.triangles, &mut self.spheres, &self.materials);
+        let lights = self.build_lights();
         if lights.is_empty() {
             self.materials[index] = old;
-            self.lights = LightSet::build(&mut self.triangles, &mut self.spheres, &self.materials);
+            self.lights = self.build_lights();
             return Err(SceneError::NoLight);
         }
         self.lights = lights;
         Ok(())
+    }
+
+    /// Gives the scene a constant environment of `radiance`, or replaces
+    /// its environment's (`--env`, a `base` tweak's `[environment]`).
+    pub fn set_environment(&mut self, radiance: Vec3) -> Result<(), SceneError> {
+        if !radiance.is_finite() || radiance.min_element() < 0.0 {
+            return Err(SceneError::Invalid(format!(
+                "environment radiance {radiance} must be finite and non-negative"
+            )));
+        }
+        let m = Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0).with_emission(radiance);
+        match self.environment {
+            Some(env) => self.materials[env.material as usize] = m,
+            None => {
+                let radius = crate::geometry::bounding_sphere(&self.triangles, &self.spheres)
+                    .map_or(1.0, |(_, r)| r);
+                self.materials.push(m);
+                self.material_names
+                    .push(crate::builder::ENVIRONMENT_MATERIAL.into());
+                self.environment = Some(EnvironmentSource {
+                    material: (self.materials.len() - 1) as u32,
+                    radius,
+                });
+            }
+        }
+        self.lights = self.build_lights();
+        if self.lights.is_empty() {
+            return Err(SceneError::NoLight);
+        }
+        Ok(())
+    }
+
+    fn build_lights(&mut self) -> LightSet {
+        LightSet::build(
+            &mut self.triangles,
+            &mut self.spheres,
+            &self.materials,
+            self.environment,
+        )
     }
 }
 

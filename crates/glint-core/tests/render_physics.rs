@@ -352,3 +352,75 @@ fn same_seed_is_bit_identical_and_another_differs() {
     let c = render(&scene, &TraceSettings { seed: 6, ..s }, 24, 24, 4);
     assert_ne!(a.sum, c.sum, "different seeds gave the same image");
 }
+
+/// The environment furnace: a convex diffuse sphere (Kd = (0.8, 0.5, 0.2))
+/// under a constant coloured environment L = (1, 2, 0.5) sees only the
+/// environment, so every pixel it covers converges to Kd·L exactly and
+/// every other pixel shows L itself, in every MIS mode (the environment is
+/// then the only light: next-event samples and escaped BRDF rays weigh
+/// each other). The mean over the covered pixels, per channel, must lie
+/// within 4 standard errors of Kd·L (12 channel × mode cases; measured
+/// |t| ≤ 0.5 here). Dropping the escaped ray's MIS weight, or the light
+/// sample's, biases the mean by up to 2× and fails at once.
+#[test]
+fn environment_furnace_shows_kd_times_l() {
+    let kd = Vec3::new(0.8, 0.5, 0.2);
+    let l = Vec3::new(1.0, 2.0, 0.5);
+    let toml = format!(
+        "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 30\n\
+         [environment]\nradiance = [{}, {}, {}]\n\
+         [materials.ball]\nkd = [{}, {}, {}]\n\
+         [[spheres]]\ncenter = [0, 0, 0]\nradius = 0.5\nmaterial = \"ball\"\n",
+        l.x, l.y, l.z, kd.x, kd.y, kd.z
+    );
+    let scene =
+        glint_core::file::scene_from_toml(&toml, "furnace", &glint_core::file::Source::Builtin)
+            .expect("scene");
+    assert!(scene.environment.is_some() && scene.lights.lights.len() == 1);
+    let (w, h) = (32usize, 32usize);
+    for mis in MisMode::ALL {
+        let s = TraceSettings {
+            mis,
+            seed: 31,
+            ..Default::default()
+        };
+        let film = render(&scene, &s, w as u32, h as u32, 64);
+        let (m, v) = (film.mean(), film.variance_of_mean());
+        // Pixels whose centre ray hits the sphere well inside its rim (the
+        // rim pixels mix sphere and background within a pixel).
+        let aspect = w as f32 / h as f32;
+        let mut covered = Vec::new();
+        for y in 0..h {
+            for x in 0..w {
+                let ray = scene.camera.ray(
+                    (x as f32 + 0.5) / w as f32,
+                    (y as f32 + 0.5) / h as f32,
+                    aspect,
+                );
+                // The ray's closest approach to the centre, under 0.4.
+                let closest = ray.origin + ray.dir * (-ray.origin.dot(ray.dir));
+                if closest.length() < 0.4 {
+                    covered.push(y * w + x);
+                }
+            }
+        }
+        assert!(covered.len() > 100, "{} covered pixels", covered.len());
+        // A corner pixel sees the environment alone: exactly L.
+        assert_eq!(m[0], l.to_array(), "{mis:?}: a background pixel is L");
+        for ch in 0..3 {
+            let n = covered.len() as f64;
+            let mean = covered.iter().map(|&i| f64::from(m[i][ch])).sum::<f64>() / n;
+            // Without light sampling a Lambertian's BRDF sample weighs Kd
+            // exactly, so the variance is 0: allow float rounding there.
+            let se =
+                ((covered.iter().map(|&i| f64::from(v[i][ch])).sum::<f64>()).sqrt() / n).max(1e-6);
+            let want = f64::from(kd[ch] * l[ch]);
+            let t = (mean - want) / se;
+            eprintln!("{mis:?} ch {ch}: {mean:.5} vs {want:.5}, t = {t:.2}");
+            assert!(
+                t.abs() < 4.0,
+                "{mis:?} channel {ch}: {mean} vs Kd·L = {want} (t = {t:.1})"
+            );
+        }
+    }
+}

@@ -9,7 +9,7 @@ use glint_core::brdf::Material;
 use glint_core::camera::Camera;
 
 pub use glint_core::bvh::BvhNode;
-pub use glint_core::light::Light;
+pub use glint_core::light::{Light, LightSet};
 pub use glint_core::scene::{Sphere, Triangle};
 
 /// `Material` in WGSL (`common.wgsl`): the model's tag, the slots it packs
@@ -58,14 +58,16 @@ pub struct GpuParams {
     pub light_count: u32,
     /// 1 for a pass; `PREVIEW_STRIDE` for the preview's blocks.
     pub preview_stride: u32,
-    pub _pad0: u32,
+    /// The environment's index in the light array, or `NO_LIGHT`.
+    pub environment_light: u32,
     pub _pad1: u32,
     pub _pad2: u32,
 }
 
 impl GpuParams {
     /// The same camera numbers the CPU uses: `tan(yfov/2)` and W/H in f32.
-    pub fn new(camera: &Camera, width: u32, height: u32, seed: u32, light_count: u32) -> Self {
+    /// `lights` is the scene's light set (its length and environment).
+    pub fn new(camera: &Camera, width: u32, height: u32, seed: u32, lights: &LightSet) -> Self {
         Self {
             cam_position: camera.position.into(),
             cam_forward: camera.forward.into(),
@@ -76,8 +78,9 @@ impl GpuParams {
             width,
             height,
             seed,
-            light_count,
+            light_count: lights.lights.len() as u32,
             preview_stride: 1,
+            environment_light: lights.environment,
             ..Default::default()
         }
     }

@@ -219,13 +219,7 @@ impl GpuRenderer {
             usage: accum_usage,
             mapped_at_creation: false,
         });
-        let params = GpuParams::new(
-            &scene.camera,
-            width,
-            height,
-            settings.seed,
-            scene.lights.lights.len() as u32,
-        );
+        let params = GpuParams::new(&scene.camera, width, height, settings.seed, &scene.lights);
         let params_buf = ctx
             .device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {

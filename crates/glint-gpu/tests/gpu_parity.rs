@@ -433,9 +433,11 @@ fn images_match_cpu_within_noise() {
         ("mirrors", 64),
         ("two-spheres", 64),
         ("mirrors-lamp", 64),
+        ("environment", 64),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
+            "environment" => glossy_ball_under_an_environment(),
             _ => load_scene(name, &LoadOptions::default()).unwrap(),
         };
         let s = TraceSettings {
@@ -501,6 +503,27 @@ fn mirrors_with_a_sphere_lamp() -> Scene {
     );
     let scene = scene_from_toml(&text, "mirrors-lamp", &Source::Builtin).expect("scene");
     assert_eq!(scene.lights.kinds_mask(), 0b11, "both light kinds");
+    scene
+}
+
+/// A coloured glossy ball on a diffuse floor under a constant coloured
+/// environment, with a small sphere lamp: the environment's sampling and
+/// its escaped-ray MIS weight, next to a second light kind of other power.
+fn glossy_ball_under_an_environment() -> Scene {
+    let text = "[camera]\nposition = [0, 0.6, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n\
+         [environment]\nradiance = [1.0, 2.0, 0.5]\n\
+         [materials.ball]\nkd = [0.6, 0.3, 0.1]\nks = [0.2, 0.3, 0.5]\nalpha = 60.0\n\
+         [materials.floor]\nkd = [0.5, 0.5, 0.5]\n\
+         [materials.lamp]\nemission = [30.0, 12.0, 4.0]\n\
+         [[spheres]]\ncenter = [0, 0, 0]\nradius = 0.5\nmaterial = \"ball\"\n\
+         [[spheres]]\ncenter = [0.8, 0.7, 0.3]\nradius = 0.08\nmaterial = \"lamp\"\n\
+         [[quads]]\ncorner = [-2, -0.5, -2]\nu = [0, 0, 4]\nv = [4, 0, 0]\nmaterial = \"floor\"\n";
+    let scene = scene_from_toml(text, "environment", &Source::Builtin).expect("scene");
+    assert_eq!(
+        scene.lights.kinds_mask(),
+        0b110,
+        "sphere and environment lights"
+    );
     scene
 }
 

@@ -63,6 +63,10 @@ fn wgsl_constants_are_the_rust_constants() {
         ),
         ("LIGHT_TRIANGLE", Value::U32(LightKind::Triangle as u32)),
         ("LIGHT_SPHERE", Value::U32(LightKind::Sphere as u32)),
+        (
+            "LIGHT_ENVIRONMENT",
+            Value::U32(LightKind::Environment as u32),
+        ),
         ("DIMS_CAMERA", Value::U32(DIMS_CAMERA)),
         ("DIMS_PER_BOUNCE", Value::U32(DIMS_PER_BOUNCE)),
         ("BVH_STACK", Value::U32(glint_core::bvh::BVH_STACK as u32)),
@@ -191,7 +195,7 @@ fn rust_structs_match_wgsl_reflection() {
                 row_offset,
                 light_count,
                 preview_stride,
-                _pad0,
+                environment_light,
                 _pad1,
                 _pad2
             ]

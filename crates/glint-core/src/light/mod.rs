@@ -1,14 +1,16 @@
 //! The emitters and how the integrator samples them. Light *selection*
 //! (here: an emitter chosen with probability proportional to its power) is
 //! separate from light *sampling*, which each kind does in its own file:
-//! [`triangle`] (a point uniform by area) and [`sphere`] (a direction
-//! uniform in the cone it subtends). The kinds are a closed set,
+//! [`triangle`] (a point uniform by area), [`sphere`] (a direction
+//! uniform in the cone it subtends) and [`environment`] (a direction
+//! uniform over the sphere, for rays that leave the scene). The kinds are a closed set,
 //! [`LightKind`], matched exhaustively here and by `switch` in
 //! `shaders/light.wgsl`, whose default contributes nothing. Every pdf is in
 //! solid angle at the shading point; an area density becomes one in
 //! [`pdf_area_to_solid_angle`] only. `docs/extending.md` says how a kind
 //! is added.
 
+pub mod environment;
 pub mod sphere;
 pub mod triangle;
 
@@ -34,16 +36,23 @@ pub struct Surfaces<'a> {
 pub enum LightKind {
     Triangle = 0,
     Sphere = 1,
+    /// Index: the material whose emission is the environment's radiance.
+    Environment = 2,
 }
 
 impl LightKind {
-    pub const ALL: [LightKind; 2] = [LightKind::Triangle, LightKind::Sphere];
+    pub const ALL: [LightKind; 3] = [
+        LightKind::Triangle,
+        LightKind::Sphere,
+        LightKind::Environment,
+    ];
 
     /// The kind stored as `k`, if there is one.
     pub fn from_u32(k: u32) -> Option<Self> {
         match k {
             0 => Some(LightKind::Triangle),
             1 => Some(LightKind::Sphere),
+            2 => Some(LightKind::Environment),
             _ => None,
         }
     }
@@ -75,9 +84,28 @@ impl Light {
 
 /// The scene's emitters with their power-proportional selection
 /// probabilities: the light *selection* of the integrator.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct LightSet {
     pub lights: Vec<Light>,
+    /// The environment's index in `lights`, or [`NO_LIGHT`].
+    pub environment: u32,
+}
+
+impl Default for LightSet {
+    fn default() -> Self {
+        Self {
+            lights: Vec::new(),
+            environment: NO_LIGHT,
+        }
+    }
+}
+
+/// The scene's environment, for [`LightSet::build`]: the material whose
+/// emission is its radiance, and the scene's bounding radius (its power).
+#[derive(Clone, Copy, Debug)]
+pub struct EnvironmentSource {
+    pub material: u32,
+    pub radius: f32,
 }
 
 /// Luminance weights of linear sRGB (ITU-R BT.709).
@@ -109,12 +137,20 @@ pub struct LightSample {
 }
 
 impl LightSet {
+    /// The environment's radiance along `dir` (constant today), or `None`
+    /// for a scene without one.
+    pub fn environment_radiance(&self, s: &Surfaces, _dir: Vec3) -> Option<Vec3> {
+        let l = self.lights.get(self.environment as usize)?;
+        Some(s.materials[l.index as usize].emission)
+    }
+
     /// Collects every emissive triangle and sphere, writing each one's light
-    /// index back into it.
+    /// index back into it, and the environment.
     pub fn build(
         triangles: &mut [Triangle],
         spheres: &mut [Sphere],
         materials: &[Material],
+        environment: Option<EnvironmentSource>,
     ) -> Self {
         let mut lights = Vec::new();
         let mut power = Vec::new();
@@ -138,6 +174,14 @@ impl LightSet {
             let e = materials[s.material as usize].emission;
             s.light = add(LightKind::Sphere, i, sphere::power(s, luminance(e)));
         }
+        let environment = match environment {
+            Some(env) => {
+                let e = materials[env.material as usize].emission;
+                let p = environment::power(luminance(e), env.radius);
+                add(LightKind::Environment, env.material as usize, p)
+            }
+            None => NO_LIGHT,
+        };
         let total: f64 = power.iter().map(|&p| f64::from(p)).sum();
         let mut acc = 0.0f64;
         for (l, &p) in lights.iter_mut().zip(&power) {
@@ -148,7 +192,10 @@ impl LightSet {
         if let Some(last) = lights.last_mut() {
             last.cdf = 1.0;
         }
-        Self { lights }
+        Self {
+            lights,
+            environment,
+        }
     }
 
     pub fn is_empty(&self) -> bool {
@@ -178,11 +225,13 @@ impl LightSet {
                 let e = s.materials[sph.material as usize].emission;
                 sphere::sample(sph, e, light.pmf, p, u)
             }
+            LightKind::Environment => environment::sample(s.materials[i].emission, light.pmf, u),
         }
     }
 
     /// Solid-angle pdf with which [`LightSet::sample`] would have produced
-    /// the direction from `p` that hit emitter `light` at `y` (normal `ng`).
+    /// the direction from `p` that hit emitter `light` at `y` (normal `ng`;
+    /// for the environment, `y` and `ng` play no part).
     pub fn pdf(&self, s: &Surfaces, light: u32, p: Vec3, y: Vec3, ng: Vec3) -> f32 {
         let Some(l) = self.lights.get(light as usize) else {
             return 0.0;
@@ -191,6 +240,7 @@ impl LightSet {
         match l.kind() {
             Some(LightKind::Triangle) => triangle::pdf(&s.triangles[i], l.pmf, p, y, ng),
             Some(LightKind::Sphere) => sphere::pdf(&s.spheres[i], l.pmf, p),
+            Some(LightKind::Environment) => environment::pdf(l.pmf),
             None => 0.0,
         }
     }
@@ -210,15 +260,17 @@ mod tests {
     use crate::file::{Source, scene_from_toml};
     use crate::scene::Scene;
 
-    /// A floor lit by a unit quad of radiance (4, 2, 1) and an off-axis
-    /// sphere of radius 0.1 and radiance (20, 30, 10): two kinds, unequal
-    /// power, coloured.
-    fn two_kinds() -> Scene {
+    /// A floor lit by a unit quad of radiance (4, 2, 1), an off-axis
+    /// sphere of radius 0.1 and radiance (20, 30, 10), and an environment
+    /// of radiance (0.2, 0.3, 0.1): every kind, unequal power, coloured.
+    fn every_kind() -> Scene {
         let toml = r#"
             [camera]
             position = [0.0, 1.0, 4.0]
             look_at = [0.0, 0.0, 0.0]
             yfov_deg = 40.0
+            [environment]
+            radiance = [0.2, 0.3, 0.1]
             [materials.floor]
             kd = [0.5, 0.4, 0.3]
             [materials.quad]
@@ -258,22 +310,34 @@ mod tests {
             .filter(|&k| LightKind::from_u32(k).is_some())
             .collect();
         assert_eq!(stored.len(), LightKind::ALL.len(), "kinds {stored:?}");
-        assert_eq!(two_kinds().lights.kinds_mask(), 0b11);
+        assert_eq!(every_kind().lights.kinds_mask(), 0b111);
     }
 
     /// Selection probabilities follow Φ = π·L·A, written out here (the
-    /// quad's two triangles share its 1 m²; the sphere has 4π·0.1² m²), and
+    /// quad's two triangles share its 1 m²; the sphere has 4π·0.1² m²; the
+    /// environment Φ = π·L·4πr² with r = 3, half the diagonal of the
+    /// scene's 4 × 2 × 4 bounding box), and
     /// the CDF the sampler searches accumulates exactly those pmfs: drawn on
     /// a fine grid of u, each emitter is chosen with its pmf.
     #[test]
     fn selection_is_proportional_to_power_and_cdf_matches_pmf() {
-        let scene = two_kinds();
+        let scene = every_kind();
         let lights = &scene.lights.lights;
-        assert_eq!(lights.len(), 3, "two quad triangles and the sphere");
+        assert_eq!(
+            lights.len(),
+            4,
+            "two quad triangles, the sphere, the environment"
+        );
         let quad = lum([4.0, 2.0, 1.0]) * 1.0;
         let bulb = lum([20.0, 30.0, 10.0]) * 4.0 * std::f64::consts::PI * 0.01;
-        let total = quad + bulb;
-        let expected = [quad / 2.0 / total, quad / 2.0 / total, bulb / total];
+        let env = lum([0.2, 0.3, 0.1]) * 4.0 * std::f64::consts::PI * 9.0;
+        let total = quad + bulb + env;
+        let expected = [
+            quad / 2.0 / total,
+            quad / 2.0 / total,
+            bulb / total,
+            env / total,
+        ];
         let mut acc = 0.0;
         for (l, e) in lights.iter().zip(expected) {
             assert!((f64::from(l.pmf) - e).abs() < 1e-6, "pmf {} ≠ {e}", l.pmf);
@@ -285,7 +349,7 @@ mod tests {
             );
         }
         let n = 1_000_000;
-        let mut hits = [0u32; 3];
+        let mut hits = [0u32; 4];
         for i in 0..n {
             let u = (i as f32 + 0.5) / n as f32;
             let chosen = scene.lights.choose(u).unwrap();
@@ -303,9 +367,9 @@ mod tests {
     /// the light sample reported, at the sampled point.
     #[test]
     fn pdf_agrees_with_sample_for_every_kind() {
-        let scene = two_kinds();
+        let scene = every_kind();
         let p = Vec3::new(0.3, 0.0, -0.2);
-        let mut seen = [false; 2];
+        let mut seen = [false; 3];
         for i in 0..4096u32 {
             let u = [
                 (i as f32 + 0.5) / 4096.0,
@@ -332,6 +396,7 @@ mod tests {
                 LightKind::Sphere => {
                     (y - Vec3::from(scene.spheres[chosen.index as usize].center)).normalize()
                 }
+                LightKind::Environment => Vec3::ZERO,
             };
             let pdf = scene.lights.pdf(&scene.surfaces(), index as u32, p, y, ng);
             assert!(!ls.delta);
@@ -341,17 +406,18 @@ mod tests {
                 ls.pdf
             );
         }
-        assert_eq!(seen, [true, true], "both kinds sampled");
+        assert_eq!(seen, [true; 3], "every kind sampled");
     }
 
     /// A stored kind no [`LightKind`] has is never sampled as another kind.
     #[test]
     fn an_unknown_kind_contributes_nothing() {
-        let mut scene = two_kinds();
-        let sphere = scene.lights.lights.len() - 1;
+        let mut scene = every_kind();
+        let sphere = scene.lights.lights.len() - 2;
         scene.lights.lights[sphere].kind = 7;
         let p = Vec3::new(0.3, 0.0, -0.2);
-        let u0 = 0.5 * (scene.lights.lights[sphere - 1].cdf + 1.0);
+        let l = &scene.lights.lights;
+        let u0 = 0.5 * (l[sphere - 1].cdf + l[sphere].cdf);
         assert!(
             scene
                 .lights
@@ -364,6 +430,9 @@ mod tests {
                 .pdf(&scene.surfaces(), sphere as u32, p, Vec3::Y, Vec3::Y),
             0.0
         );
-        assert_eq!(scene.lights.kinds_mask(), LightKind::Triangle.bit());
+        assert_eq!(
+            scene.lights.kinds_mask(),
+            LightKind::Triangle.bit() | LightKind::Environment.bit()
+        );
     }
 }
