@@ -44,6 +44,13 @@ impl Document {
         self.selected = 0;
     }
 
+    /// Whether the selected material is the environment's radiance.
+    pub fn selected_is_environment(&self) -> bool {
+        self.scene
+            .environment
+            .is_some_and(|e| e.material as usize == self.selected)
+    }
+
     pub fn material(&self) -> Material {
         self.scene.materials[self.selected]
     }

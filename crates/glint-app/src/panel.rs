@@ -29,8 +29,14 @@ impl Inspector {
             });
         let mut m = self.doc.material();
         let before = m;
-        for (p, v) in m.model.params().iter().zip(m.model.values_mut()) {
-            param_widget(ui, p, v);
+        if self.doc.selected_is_environment() {
+            // The environment is its radiance (the emission of a material
+            // no surface uses): a colour and a strength up to 100.
+            color_strength(ui, "environment", &mut m.emission, 100.0);
+        } else {
+            for (p, v) in m.model.params().iter().zip(m.model.values_mut()) {
+                param_widget(ui, p, v);
+            }
         }
         if m != before {
             self.set_material(m);
@@ -139,15 +145,16 @@ fn param_widget(ui: &mut egui::Ui, p: &Param, v: ParamMut<'_>) {
             )
             .on_hover_text(p.doc);
         }
-        (_, ParamMut::Colour(c)) => color_strength(ui, p.label, c),
+        (_, ParamMut::Colour(c)) => color_strength(ui, p.label, c, 1.0),
         // A model's values follow its list's kinds (glint-core's
         // `defaults_come_from_the_parameter_list`).
         (ParamKind::Colour { .. }, ParamMut::Scalar(_)) => {}
     }
 }
 
-/// A colour as a hue (egui's colour button) times a strength in [0, 1].
-fn color_strength(ui: &mut egui::Ui, label: &str, c: &mut Vec3) {
+/// A colour as a hue (egui's colour button) times a strength in
+/// [0, `max`] (logarithmic above 1).
+fn color_strength(ui: &mut egui::Ui, label: &str, c: &mut Vec3, max: f32) {
     let strength = c.max_element();
     let mut rgb = if strength > 0.0 {
         (*c / strength).to_array()
@@ -158,7 +165,11 @@ fn color_strength(ui: &mut egui::Ui, label: &str, c: &mut Vec3) {
     ui.horizontal(|ui| {
         ui.label(label);
         ui.color_edit_button_rgb(&mut rgb);
-        ui.add(egui::Slider::new(&mut s, 0.0..=1.0).text(format!("{label} strength")));
+        ui.add(
+            egui::Slider::new(&mut s, 0.0..=max)
+                .logarithmic(max > 1.0)
+                .text(format!("{label} strength")),
+        );
     });
     let new = Vec3::from_array(rgb) * s;
     if (new - *c).abs().max_element() > 1e-7 {

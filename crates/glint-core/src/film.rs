@@ -111,3 +111,60 @@ pub fn render(scene: &Scene, settings: &TraceSettings, width: u32, height: u32, 
     }
     film
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rng::SampleStream;
+
+    /// `variance_of_mean`, on which every nσ bound of the suite rests, is
+    /// checked on synthetic passes of known variance: channel k of every
+    /// pixel gets `n` uniform samples on [0, k+1), variance (k+1)²/12.
+    /// (1) The mean of the per-pixel estimates is σ²/n: over 4096 pixels of
+    /// 16 passes its relative standard error is √(2/15)/64 = 0.6%, so 3% is
+    /// 5σ. (2) The z-scores (mean − μ)/√(variance of mean) spread with the
+    /// Student-t standard deviation √(15/13) = 1.074 (its estimate has a
+    /// standard error of 0.012 here; ±0.06 is 5σ). Scaling the variance by
+    /// 9 moves (1) by 800% and (2) to 0.36; forgetting the n/(n−1)
+    /// correction moves (1) by 6.7%.
+    #[test]
+    fn variance_of_mean_matches_synthetic_passes() {
+        let (w, h, n) = (64u32, 64u32, 16u32);
+        let mut film = Film::new(w, h);
+        for (i, (s, s2)) in film.sum.iter_mut().zip(&mut film.sum_sq).enumerate() {
+            let mut r = SampleStream::new(99, i as u32, 0);
+            for _ in 0..n {
+                for k in 0..3 {
+                    let x = f64::from(r.next_f32()) * (k + 1) as f64;
+                    s[k] += x;
+                    s2[k] += x * x;
+                }
+            }
+        }
+        film.passes = n;
+        let (mean, var) = (film.mean(), film.variance_of_mean());
+        let pixels = f64::from(w * h);
+        for k in 0..3 {
+            let scale = (k + 1) as f64;
+            let want = scale * scale / 12.0 / f64::from(n);
+            let got = var.iter().map(|v| f64::from(v[k])).sum::<f64>() / pixels;
+            assert!(
+                (got / want - 1.0).abs() < 0.03,
+                "channel {k}: mean variance of the mean {got:e}, expected {want:e}"
+            );
+            let mu = 0.5 * scale;
+            let z: Vec<f64> = mean
+                .iter()
+                .zip(&var)
+                .map(|(m, v)| (f64::from(m[k]) - mu) / f64::from(v[k]).sqrt())
+                .collect();
+            let zm = z.iter().sum::<f64>() / pixels;
+            let sd = (z.iter().map(|x| (x - zm) * (x - zm)).sum::<f64>() / (pixels - 1.0)).sqrt();
+            let t_sd = (15.0f64 / 13.0).sqrt();
+            assert!(
+                (sd - t_sd).abs() < 0.06,
+                "channel {k}: z-scores spread {sd:.3}, Student-t(15) gives {t_sd:.3}"
+            );
+        }
+    }
+}

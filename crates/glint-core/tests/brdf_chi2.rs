@@ -50,6 +50,19 @@ fn material(pd: f32, alpha: f32) -> Material {
     Material::cook_torrance(Vec3::splat(pd), Vec3::splat(1.0 - pd), alpha)
 }
 
+/// Coloured materials with 0 < pd < 1 and unequal channels, where
+/// `pd = |Kd| / (|Kd| + |Ks|)` differs from other plausible lobe choices
+/// (by max component: 0.167 against 0.137 for the mirrors table; 0.571
+/// against 0.547 for the second): a sampler whose lobe choice disagrees
+/// with the pdf's mixture fails χ² on them (grey materials cannot tell).
+fn coloured() -> [Material; 2] {
+    [
+        // The mirrors scene's table.
+        Material::cook_torrance(Vec3::new(0.12, 0.09, 0.07), Vec3::splat(0.6), 3000.0),
+        Material::cook_torrance(Vec3::new(0.8, 0.1, 0.1), Vec3::new(0.05, 0.3, 0.6), 30.0),
+    ]
+}
+
 fn uniforms(seed: u32, i: u32) -> [f32; 3] {
     let mut s = SampleStream::new(seed, i, 0);
     [s.next_f32(), s.next_f32(), s.next_f32()]
@@ -75,7 +88,8 @@ fn run_case(mat: Material, theta_deg: f32, seed: u32) -> Chi2Result {
 }
 
 /// Every case of the issue: alpha × θ_V × pd ∈ {0, 0.5}, plus pure diffuse
-/// (pd = 1, where alpha plays no part) per θ_V. The family rejects a
+/// (pd = 1, where alpha plays no part) and the coloured materials of
+/// [`coloured`] per θ_V. The family rejects a
 /// correct sampler with probability 0.01 (Šidák-corrected per case).
 #[test]
 fn sample_brdf_matches_pdf_brdf_chi2() {
@@ -89,6 +103,9 @@ fn sample_brdf_matches_pdf_brdf_chi2() {
     }
     for &theta in &THETAS_DEG {
         cases.push((material(1.0, 1.0), theta));
+        for mat in coloured() {
+            cases.push((mat, theta));
+        }
     }
     let level = sidak(0.01, cases.len());
     let results: Vec<_> = cases

@@ -116,9 +116,10 @@ fn irradiance_corner(a: f64, b: f64, c: f64, l: f64) -> f64 {
 }
 
 /// A diffuse plane (Kd = 0.5) under (i) an emitting sphere of radius r at
-/// height d, where L_out = Kd·Le·(r/d)², and (ii) a square emitter of side
-/// s at height h, where E is four corner rectangles. Rendered radiance
-/// must lie within 4 standard errors (normal approximation; 8 cases).
+/// height d, where L_out = Kd·Le·(r/d)², (ii) a square emitter of side s
+/// at height h, where E is four corner rectangles, and (iii) both kinds at
+/// once with unequal power. Rendered radiance must lie within 4 standard
+/// errors (normal approximation; 12 cases).
 #[test]
 fn direct_lighting_matches_closed_forms() {
     let kd = 0.5f32;
@@ -202,6 +203,60 @@ fn direct_lighting_matches_closed_forms() {
         assert!(
             (mean - expect).abs() < 4.0 * se,
             "quad light, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
+            mis.name()
+        );
+
+        // (iii) Both kinds at once, of unequal power: the quad (power 4)
+        // and an off-axis sphere of radius 0.2 and radiance 25 (power
+        // 25·4π·0.04 ≈ 12.6) at c = (1, 1.2, 0.5), which neither hides
+        // the other from the origin (20° apart, the sphere 7° wide):
+        // E = E_quad + π·Le·(r/D)²·cos θ with D = |c|, cos θ = c_y / D.
+        // A light choice whose pmf and cdf disagree, or that weighs the
+        // emitters equally, biases this (it is what single-emitter scenes
+        // cannot see).
+        let (rs, les, c) = (0.2f32, 25.0f32, Vec3::new(1.0, 1.2, 0.5));
+        let bulb =
+            Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0).with_emission(Vec3::splat(les));
+        let mut tris = plane(0).to_vec();
+        tris.extend(quad(
+            Vec3::new(-s / 2.0, h, -s / 2.0),
+            Vec3::X * s,
+            Vec3::Z * s,
+            1,
+        ));
+        let scene = Scene::new(
+            looking_down_at_origin(),
+            vec![
+                ("floor".into(), floor),
+                ("light".into(), light),
+                ("bulb".into(), bulb),
+            ],
+            vec![Sphere {
+                center: c.into(),
+                radius: rs,
+                material: 2,
+                ..Default::default()
+            }],
+            tris,
+            vec![],
+        )
+        .unwrap();
+        assert_eq!(scene.lights.lights.len(), 3);
+        let film = render(&scene, &settings, 4, 4, 4096);
+        let (mean, se) = image_mean(&film);
+        let d = f64::from(c.length());
+        let e_sphere = std::f64::consts::PI
+            * f64::from(les)
+            * (f64::from(rs) / d).powi(2)
+            * (f64::from(c.y) / d);
+        let expect = f64::from(kd) / std::f64::consts::PI * (e + e_sphere);
+        eprintln!(
+            "quad + sphere, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
+            mis.name()
+        );
+        assert!(
+            (mean - expect).abs() < 4.0 * se,
+            "quad + sphere, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
             mis.name()
         );
     }

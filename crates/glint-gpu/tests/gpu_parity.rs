@@ -347,18 +347,33 @@ fn rng_streams_match_cpu_for_millions_of_triples() {
 fn gpu_sampler_passes_chi2() {
     let ctx = ctx();
     let samples = 1u32 << 20;
+    let grey = |pd: f32, alpha: f32| {
+        Material::cook_torrance(Vec3::splat(pd), Vec3::splat(1.0 - pd), alpha)
+    };
+    // The last two are coloured with 0 < pd < 1 and unequal channels (the
+    // mirrors table, and a red diffuse under a blue-ish coat), where a lobe
+    // choice other than |Kd| / (|Kd| + |Ks|) disagrees with the pdf.
     let cases = [
-        (10.0f32, 30.0f32, 0.0f32),
-        (1e4, 60.0, 0.0),
-        (100.0, 85.0, 0.5),
-        (1.0, 0.0, 0.5),
-        (1e6, 30.0, 0.0),
+        (grey(0.0, 10.0), 30.0f32),
+        (grey(0.0, 1e4), 60.0),
+        (grey(0.5, 100.0), 85.0),
+        (grey(0.5, 1.0), 0.0),
+        (grey(0.0, 1e6), 30.0),
+        (
+            Material::cook_torrance(Vec3::new(0.12, 0.09, 0.07), Vec3::splat(0.6), 3000.0),
+            30.0,
+        ),
+        (
+            Material::cook_torrance(Vec3::new(0.8, 0.1, 0.1), Vec3::new(0.05, 0.3, 0.6), 30.0),
+            60.0,
+        ),
     ];
     let level = sidak(0.01, cases.len());
-    for (alpha, theta, pd) in cases {
+    for (mat, theta) in cases {
         let t = theta.to_radians();
         let v = Vec3::new(t.sin(), 0.0, t.cos());
-        let mat = Material::cook_torrance(Vec3::splat(pd), Vec3::splat(1.0 - pd), alpha);
+        let alpha = ct(&mat).alpha;
+        let pd = ct(&mat).diffuse_probability().unwrap();
         let input: Vec<ParityIn> = (0..samples)
             .map(|i| {
                 let mut r = SampleStream::new(4242, i, 0);
