@@ -59,8 +59,9 @@ fn block_means(px: &[[f32; 3]], mask: &[bool]) -> Vec<(usize, [f64; 3])> {
     out
 }
 
-/// The README's test: channel means within 0.5% of the reference's, and
-/// every unmasked 8×8 block within 0.001 + 3% per channel. A 1024-spp
+/// The README's test, with the channel means held to 4 standard errors of
+/// the noise instead of its 0.5%, and every unmasked 8×8 block within
+/// 0.001 + 3% per channel. A 1024-spp
 /// Mitsuba render uses 20% of the block tolerance; at 512 spp the block
 /// noise is ~1.4× that, still well inside; path truncation to 8 bounces,
 /// gamma, a specular lobe or a mirrored image fail it.
@@ -100,14 +101,41 @@ fn cpu_render_matches_mitsuba_reference() {
 
     let ours = channel_means(&img, &mask);
     let theirs = channel_means(&reference, &mask);
+    // The channel means agree to ~0.01%, far inside the README's 0.5%, so
+    // the bound comes from the noise instead: 4 standard errors of the
+    // difference. Ours is the per-pixel variance of the mean summed over the
+    // unmasked pixels (pixels are independent); the reference's is half the
+    // difference of its two independent 32768-spp halves (one degree of
+    // freedom, and ~10× below ours at 512 spp). Measured: 1.7e-5, 1.0e-5,
+    // 1.1e-5 (0.02% of the means) and |t| ≤ 0.63; scaling the render by
+    // 1.001 fails (green at 4.7 standard errors), where the README's 0.5%
+    // let five times that pass.
+    let var = film.variance_of_mean();
+    let unmasked = mask.iter().filter(|&&m| !m).count() as f64;
+    let (_, _, half_a) = read_exr(&Path::new(DIR).join("reference-halfA.exr")).expect("half A");
+    let (_, _, half_b) = read_exr(&Path::new(DIR).join("reference-halfB.exr")).expect("half B");
+    let (ma, mb) = (channel_means(&half_a, &mask), channel_means(&half_b, &mask));
     for k in 0..3 {
-        let rel = (ours[k] - theirs[k]).abs() / theirs[k];
+        let se_ours = var
+            .iter()
+            .zip(&mask)
+            .filter(|(_, m)| !**m)
+            .map(|(v, _)| f64::from(v[k]))
+            .sum::<f64>()
+            .sqrt()
+            / unmasked;
+        let se_ref = 0.5 * (ma[k] - mb[k]).abs();
+        let se = se_ours.hypot(se_ref);
+        let t = (ours[k] - theirs[k]) / se;
+        eprintln!(
+            "channel {k}: {:.6} vs reference {:.6}, ± {se:.2e} (ours {se_ours:.2e}, reference {se_ref:.2e}), t = {t:.2}",
+            ours[k], theirs[k]
+        );
         assert!(
-            rel < 0.005,
-            "channel {k}: mean {:.5} vs reference {:.5} ({:.2}%)",
+            t.abs() < 4.0,
+            "channel {k}: mean {:.5} vs reference {:.5} is {t:.1} standard errors ({se:.2e}) apart",
             ours[k],
-            theirs[k],
-            100.0 * rel
+            theirs[k]
         );
     }
     let ob = block_means(&img, &mask);
