@@ -433,13 +433,19 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
     r.readback().expect("readback")
 }
 
-/// CPU and GPU converge to the same image: with the same seeds both trace
-/// the same random streams, and the GPU's paths differ only where its
-/// cos/sin for BRDF azimuths move a direction by a few ULP (after which the
-/// paths decorrelate). Thresholds: the image means within 1%, and ≥ 99% of
-/// 4×4 blocks within 4 combined standard errors (per-pixel variance from
-/// the passes); independent renders pass both with a wide margin, a wrong
-/// BRDF, pdf or MIS weight on the GPU fails them.
+/// CPU and GPU render the same image: with the same seeds both trace the
+/// same random streams, and the GPU's paths differ only where its cos/sin
+/// for BRDF azimuths move a direction by a few ULP and the path later
+/// crosses an edge or a Russian-roulette threshold. Measured on the
+/// software adapter (64×64, 64 spp): image means within 5.2e-8 relative
+/// and 99.90–100% of pixel channels equal to 1e-5, per scene. Bounds: the
+/// means within 1e-5 (200× that; the old 1% was 10⁷× the agreement) and
+/// ≥ 99% of pixel channels equal, so a bias of 1e-5 anywhere, or any
+/// change to most paths (a wrong BRDF, pdf, light choice or MIS weight),
+/// fails; and ≥ 99% of 4×4 blocks within 4 summed standard errors, which
+/// independent renders also pass. The scenes cover every light kind
+/// (triangles, spheres, the environment) and every material class
+/// (diffuse, glossy, near-mirror, coloured glossy floor).
 #[test]
 fn images_match_cpu_within_noise() {
     let ctx = ctx();
@@ -489,15 +495,32 @@ fn images_match_cpu_within_noise() {
             }
         }
         let frac = within as f64 / blocks as f64;
+        // Per pixel and channel: the same paths give values equal to float
+        // rounding; a path that diverged (a few-ULP direction change that
+        // later crosses an edge or a Russian-roulette threshold) differs by
+        // sampling noise.
+        let pairs: Vec<(f32, f32)> = cm
+            .iter()
+            .flatten()
+            .copied()
+            .zip(gm.iter().flatten().copied())
+            .collect();
+        let same = pairs
+            .iter()
+            .filter(|(a, b)| (a - b).abs() <= 1e-5 * a.abs().max(b.abs()).max(1e-3))
+            .count();
+        let same_frac = same as f64 / pairs.len() as f64;
         eprintln!(
-            "{name}: image means differ by {:.3}%, {:.1}% of blocks within 4σ",
-            100.0 * rel,
-            100.0 * frac
+            "{name}: image means differ by {:.2e} (relative), {:.1}% of blocks within 4σ, {:.3}% of pixel channels equal to 1e-5",
+            rel,
+            100.0 * frac,
+            100.0 * same_frac
         );
+        assert!(rel < 1e-5, "{name}: image means differ by {rel:.2e}");
         assert!(
-            rel < 0.01,
-            "{name}: image means differ by {:.3}%",
-            100.0 * rel
+            same_frac >= 0.99,
+            "{name}: only {:.2}% of pixel channels equal to 1e-5 (the rest diverged)",
+            100.0 * same_frac
         );
         assert!(
             frac >= 0.99,
@@ -521,14 +544,14 @@ fn mirrors_with_a_sphere_lamp() -> Scene {
     scene
 }
 
-/// A coloured glossy ball on a diffuse floor under a constant coloured
+/// A coloured glossy ball on a coloured glossy floor under a constant coloured
 /// environment, with a small sphere lamp: the environment's sampling and
 /// its escaped-ray MIS weight, next to a second light kind of other power.
 fn glossy_ball_under_an_environment() -> Scene {
     let text = "[camera]\nposition = [0, 0.6, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n\
          [environment]\nradiance = [1.0, 2.0, 0.5]\n\
          [materials.ball]\nkd = [0.6, 0.3, 0.1]\nks = [0.2, 0.3, 0.5]\nalpha = 60.0\n\
-         [materials.floor]\nkd = [0.5, 0.5, 0.5]\n\
+         [materials.floor]\nkd = [0.5, 0.4, 0.3]\nks = [0.1, 0.15, 0.2]\nalpha = 200.0\n\
          [materials.lamp]\nemission = [30.0, 12.0, 4.0]\n\
          [[spheres]]\ncenter = [0, 0, 0]\nradius = 0.5\nmaterial = \"ball\"\n\
          [[spheres]]\ncenter = [0.8, 0.7, 0.3]\nradius = 0.08\nmaterial = \"lamp\"\n\
