@@ -25,7 +25,8 @@ fn every_bad_input_gets_a_clear_error_on_both_backends() {
             None => (false, want),
         };
         for backend in ["cpu", "gpu"] {
-            let out = out_dir.join(format!("{file}-{backend}.png"));
+            // Flat names: the output directory must exist before a render.
+            let out = out_dir.join(format!("{}-{backend}.png", file.replace('/', "-")));
             let t0 = Instant::now();
             let o = Command::new(env!("CARGO_BIN_EXE_glint"))
                 .args([

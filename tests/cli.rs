@@ -213,7 +213,7 @@ fn gpu_buffer_over_the_adapter_limit_is_a_clear_error() {
 fn bad_arguments_are_refused_clearly() {
     let dir = out_dir();
     let png = dir.join("x.png");
-    let cases: [(&[&str], &str); 6] = [
+    let cases: [(&[&str], &str); 9] = [
         (
             &[
                 "render",
@@ -236,7 +236,35 @@ fn bad_arguments_are_refused_clearly() {
                 "--out",
                 png.to_str().unwrap(),
             ],
-            "--spp 0",
+            "give a whole number ≥ 1",
+        ),
+        // A negative count is a value to refuse, not clap's "use `-- -1`".
+        (
+            &[
+                "render",
+                "mirrors",
+                "--spp",
+                "-1",
+                "--out",
+                png.to_str().unwrap(),
+            ],
+            "-1 is out of range: give a whole number ≥ 1",
+        ),
+        (
+            &[
+                "render",
+                "mirrors",
+                "--exposure",
+                "nan",
+                "--out",
+                png.to_str().unwrap(),
+            ],
+            "must be a finite number of stops",
+        ),
+        // Checked before rendering: the render is not lost to a bad path.
+        (
+            &["render", "mirrors", "--out", "/nonexistent-glint-dir/x.png"],
+            "the directory /nonexistent-glint-dir does not exist",
         ),
         (
             &[

@@ -48,3 +48,13 @@ pub fn view_angle(s: &str) -> Result<f32, String> {
     }
     Ok(v)
 }
+
+/// A whole number ≥ 1 (samples, pixels): "-1" gets this message rather than
+/// clap's advice to write `-- -1`.
+pub fn count(s: &str) -> Result<u32, String> {
+    match s.trim().parse::<i64>() {
+        Ok(v) if v >= 1 && v <= i64::from(u32::MAX) => Ok(v as u32),
+        Ok(v) => Err(format!("{v} is out of range: give a whole number ≥ 1")),
+        Err(_) => Err(format!("'{s}' is not a whole number ≥ 1")),
+    }
+}

@@ -31,17 +31,22 @@ pub struct RenderArgs {
     #[arg(default_value = "mirrors")]
     pub scene: String,
     /// Samples per pixel (default 64 when --time is not given).
-    #[arg(long, conflicts_with = "time")]
+    #[arg(long, conflicts_with = "time", allow_negative_numbers = true, value_parser = super::parse::count)]
     pub spp: Option<u32>,
     /// Render for this many seconds instead of a fixed spp.
     #[arg(long)]
     pub time: Option<f64>,
-    /// Image width (default: from --height and the camera's aspect, or 256 rows).
-    #[arg(long)]
+    /// Image width in pixels (default: from --height and the camera's
+    /// aspect).
+    #[arg(long, allow_negative_numbers = true, value_parser = super::parse::count)]
     pub width: Option<u32>,
-    #[arg(long)]
+    /// Image height in pixels (default: from --width and the camera's
+    /// aspect, or 256 when neither is given).
+    #[arg(long, allow_negative_numbers = true, value_parser = super::parse::count)]
     pub height: Option<u32>,
-    /// How light sampling and BRDF sampling are combined.
+    /// How light sampling and BRDF sampling are combined: none (BRDF
+    /// sampling only), equal (the chapter's 1/2 weights, fireflies),
+    /// balance, power.
     #[arg(long, default_value = "power")]
     pub mis: MisMode,
     /// Path segments (Mitsuba's max_depth: 2 = direct light only) [default: 65].
@@ -82,6 +87,27 @@ pub struct RenderArgs {
     pub no_specialize: bool,
 }
 
+/// Fails before any rendering when `out` cannot be written: its directory
+/// must exist and take a file (a probe file is created and removed).
+fn check_writable(out: &std::path::Path) -> Result<()> {
+    let dir = match out.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    if !dir.is_dir() {
+        bail!(
+            "--out {}: the directory {} does not exist: create it, or write elsewhere",
+            out.display(),
+            dir.display()
+        );
+    }
+    let probe = dir.join(format!(".glint-write-probe-{}", std::process::id()));
+    std::fs::write(&probe, b"")
+        .with_context(|| format!("--out {}: cannot write in {}", out.display(), dir.display()))?;
+    let _ = std::fs::remove_file(&probe);
+    Ok(())
+}
+
 fn image_size(args: &RenderArgs, aspect: f32) -> Result<(u32, u32)> {
     let aspect = if aspect.is_finite() && aspect > 0.0 {
         aspect
@@ -94,6 +120,11 @@ fn image_size(args: &RenderArgs, aspect: f32) -> Result<(u32, u32)> {
         (None, Some(h)) => (((h as f32 * aspect).round() as u32).max(1), h),
         (None, None) => (((256.0 * aspect).round() as u32).max(1), 256),
     };
+    for (flag, v) in [("--width", args.width), ("--height", args.height)] {
+        if let Some(v) = v.filter(|&v| v == 0 || v > MAX_SIDE) {
+            bail!("{flag} {v} is out of range: give 1..={MAX_SIDE} pixels");
+        }
+    }
     if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE {
         bail!("image size {w}×{h} is out of range: width and height must be in 1..={MAX_SIDE}");
     }
@@ -133,6 +164,13 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             args.out.display()
         );
     }
+    if !args.exposure.is_finite() {
+        bail!(
+            "--exposure {} must be a finite number of stops (e.g. -1, 0, 2.5)",
+            args.exposure
+        );
+    }
+    check_writable(&args.out)?;
     let t_load = Instant::now();
     let scene = load_scene(
         &args.scene,
@@ -218,7 +256,24 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     })?;
     let film = renderer.into_film()?;
     bar.finish_and_clear();
-    save_image(&args.out, width, height, &film.mean(), args.exposure)?;
+    if let Err(e) = save_image(&args.out, width, height, &film.mean(), args.exposure) {
+        // The render is not lost: keep it as a linear EXR where a file can
+        // be written, and say where.
+        let keep = std::env::temp_dir().join(format!("glint-render-{}.exr", std::process::id()));
+        return match save_image(&keep, width, height, &film.mean(), 0.0) {
+            Ok(()) => Err(anyhow::Error::from(e).context(format!(
+                "cannot write {}; the render ({} spp) is kept in {}",
+                args.out.display(),
+                film.passes,
+                keep.display()
+            ))),
+            Err(e2) => Err(anyhow::Error::from(e).context(format!(
+                "cannot write {}, nor keep the render in {} ({e2})",
+                args.out.display(),
+                keep.display()
+            ))),
+        };
+    }
     if film.dropped > 0 {
         eprintln!(
             "warning: {} non-finite samples were dropped (counted as black)",

@@ -25,9 +25,9 @@ impl Source {
         match self {
             Source::Dir(dir) => {
                 let p = dir.join(rel);
-                let bytes = std::fs::read(&p).map_err(|source| SceneError::Io {
+                let bytes = std::fs::read(&p).map_err(|error| SceneError::Io {
                     path: p.clone(),
-                    source,
+                    error,
                 })?;
                 Ok((bytes, Some(p)))
             }

@@ -5,12 +5,21 @@ use std::path::PathBuf;
 
 #[derive(Debug, thiserror::Error)]
 pub enum SceneError {
+    /// A file a scene refers to (a mesh, a buffer) cannot be read.
     #[error(
-        "cannot read {path}: {source} (check the path; relative paths resolve against the scene file)"
+        "cannot read {path}: {error} (check the path; relative paths resolve against the scene file)"
     )]
     Io {
         path: PathBuf,
-        source: std::io::Error,
+        error: std::io::Error,
+    },
+    /// The scene file itself cannot be read.
+    #[error(
+        "cannot read the scene file {path}: {error} (check the path, or give a built-in scene: mirrors, mirrors-meshes, two-spheres, cornell)"
+    )]
+    Open {
+        path: PathBuf,
+        error: std::io::Error,
     },
     #[error("{path}: malformed TOML: {message}")]
     Toml { path: String, message: String },

@@ -415,17 +415,17 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     match ext.as_deref() {
         Some("toml") => {
-            let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            let text = std::fs::read_to_string(path).map_err(|error| SceneError::Open {
                 path: path.into(),
-                source,
+                error,
             })?;
             let file = SceneFile::parse(&text, spec)?;
             build_scene(&file, &Source::Dir(dir), spec, depth, opts.environment)
         }
         Some("gltf") | Some("glb") => {
-            let bytes = std::fs::read(path).map_err(|source| SceneError::Io {
+            let bytes = std::fs::read(path).map_err(|error| SceneError::Open {
                 path: path.into(),
-                source,
+                error,
             })?;
             crate::gltf_import::load_gltf(&bytes, spec, &Source::Dir(dir), opts)
         }
