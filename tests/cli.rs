@@ -213,7 +213,7 @@ fn gpu_buffer_over_the_adapter_limit_is_a_clear_error() {
 fn bad_arguments_are_refused_clearly() {
     let dir = out_dir();
     let png = dir.join("x.png");
-    let cases: [(&[&str], &str); 9] = [
+    let cases: [(&[&str], &str); 11] = [
         (
             &[
                 "render",
@@ -260,6 +260,31 @@ fn bad_arguments_are_refused_clearly() {
                 png.to_str().unwrap(),
             ],
             "must be a finite number of stops",
+        ),
+        (
+            &[
+                "render",
+                "mirrors",
+                "--camera",
+                "Foo",
+                "--out",
+                png.to_str().unwrap(),
+            ],
+            "only glTF files have named cameras",
+        ),
+        (
+            &[
+                "render",
+                concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/tests/bad-inputs/gltf-no-light.gltf"
+                ),
+                "--camera",
+                "Foo",
+                "--out",
+                png.to_str().unwrap(),
+            ],
+            "no perspective camera named 'Foo' (it has '#0'; `--camera auto` frames the scene)",
         ),
         // Checked before rendering: the render is not lost to a bad path.
         (

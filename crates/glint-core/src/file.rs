@@ -387,6 +387,29 @@ pub fn load_scene(spec: &str, opts: &LoadOptions) -> Result<Scene, SceneError> {
     load_scene_nested(spec, opts, 0)
 }
 
+/// `--camera` on a scene of glint's own format: `auto` frames its bounds;
+/// a name is an error, since only glTF files have named cameras.
+fn with_camera_option(
+    mut scene: Scene,
+    opts: &LoadOptions,
+    spec: &str,
+) -> Result<Scene, SceneError> {
+    match opts.camera.as_deref() {
+        None => Ok(scene),
+        Some(crate::builder::AUTO_CAMERA) => {
+            let framed = crate::geometry::bounding_sphere(&scene.triangles, &scene.spheres)
+                .and_then(|(c, r)| crate::builder::framing_camera(c, r));
+            scene.camera = framed.ok_or_else(|| {
+                SceneError::Invalid(format!("{spec}: --camera auto: nothing to frame"))
+            })?;
+            Ok(scene)
+        }
+        Some(name) => Err(SceneError::Invalid(format!(
+            "{spec}: --camera {name}: only glTF files have named cameras; this scene's camera is its [camera] table (`--camera auto` frames the scene instead)"
+        ))),
+    }
+}
+
 fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene, SceneError> {
     if let Some((name, text)) = crate::builtin::scene(spec) {
         return if name.ends_with(".gltf") {
@@ -398,13 +421,14 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
             )
         } else {
             let file = SceneFile::parse(text, &format!("built-in {spec}"))?;
-            build_scene(
+            let scene = build_scene(
                 &file,
                 &Source::Builtin,
                 &format!("built-in {spec}"),
                 depth,
                 opts.environment,
-            )
+            )?;
+            with_camera_option(scene, opts, spec)
         };
     }
     let path = Path::new(spec);
@@ -420,7 +444,8 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
                 error,
             })?;
             let file = SceneFile::parse(&text, spec)?;
-            build_scene(&file, &Source::Dir(dir), spec, depth, opts.environment)
+            let scene = build_scene(&file, &Source::Dir(dir), spec, depth, opts.environment)?;
+            with_camera_option(scene, opts, spec)
         }
         Some("gltf") | Some("glb") => {
             let bytes = std::fs::read(path).map_err(|error| SceneError::Open {
@@ -696,6 +721,20 @@ fn load_obj(
         path: name.to_string(),
         message: e.to_string(),
     })?;
+    let faces: usize = models.iter().map(|m| m.mesh.indices.len() / 3).sum();
+    if faces == 0 {
+        // tobj keeps no model without faces: count the `v` lines.
+        let verts = String::from_utf8_lossy(bytes)
+            .lines()
+            .filter(|l| l.trim_start().starts_with("v "))
+            .count();
+        return Err(SceneError::Obj {
+            path: name.to_string(),
+            message: format!(
+                "it has {verts} vertices and no faces (a point cloud, or lines only?): glint renders triangles, give it `f` lines"
+            ),
+        });
+    }
     let xf = MeshTransform::new(*xf);
     for model in &models {
         let m = &model.mesh;

@@ -65,12 +65,91 @@ fn guarded<T>(path: &str, f: impl FnOnce() -> Result<T, SceneError>) -> Result<T
     })
 }
 
+/// glTF 2.0's `asset.version` and `minVersion` are "major.minor"; this
+/// loader reads 2.0 (and later 2.x files written for 2.0, as the spec asks).
+fn check_asset_version(g: &gltf::Gltf, path: &str) -> Result<(), SceneError> {
+    let asset = &g.document.as_json().asset;
+    let parse = |v: &str| -> Option<(u32, u32)> {
+        let (a, b) = v.split_once('.')?;
+        Some((a.parse().ok()?, b.parse().ok()?))
+    };
+    let version = parse(&asset.version).ok_or_else(|| {
+        gerr(
+            path,
+            format!("asset.version '{}' is not \"major.minor\"", asset.version),
+        )
+    })?;
+    if version.0 != 2 {
+        return Err(gerr(
+            path,
+            format!(
+                "asset.version {} is not glTF 2: this loader reads glTF 2.0",
+                asset.version
+            ),
+        ));
+    }
+    if let Some(min) = &asset.min_version {
+        match parse(min) {
+            Some(m) if m <= (2, 0) => {}
+            _ => {
+                return Err(gerr(
+                    path,
+                    format!("asset.minVersion {min} is newer than the glTF 2.0 this loader reads"),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// glTF 2.0's ranges for a perspective camera: yfov in (0, π), aspectRatio
+/// > 0, znear > 0, zfar > znear.
+fn check_perspective(
+    p: &gltf::camera::Perspective,
+    name: &str,
+    path: &str,
+) -> Result<(), SceneError> {
+    let bad = |field: &str, v: f32, rule: &str| {
+        Err(gerr(
+            path,
+            format!("camera '{name}': {field} = {v} is out of range: {rule}"),
+        ))
+    };
+    if !(p.yfov() > 0.0 && p.yfov() < std::f32::consts::PI) {
+        return bad("yfov", p.yfov(), "it must be in (0, π) radians");
+    }
+    if let Some(a) = p.aspect_ratio().filter(|a| !(*a > 0.0 && a.is_finite())) {
+        return bad("aspectRatio", a, "it must be > 0");
+    }
+    if !(p.znear() > 0.0 && p.znear().is_finite()) {
+        return bad("znear", p.znear(), "it must be > 0");
+    }
+    if let Some(f) = p.zfar().filter(|f| !(*f > p.znear())) {
+        return bad("zfar", f, "it must be greater than znear");
+    }
+    Ok(())
+}
+
 fn open(
     bytes: &[u8],
     path: &str,
     source: &Source,
 ) -> Result<(gltf::Document, Vec<gltf::buffer::Data>), SceneError> {
+    if path.to_ascii_lowercase().ends_with(".glb") && !bytes.starts_with(b"glTF") {
+        let head: String = String::from_utf8_lossy(&bytes[..bytes.len().min(40)])
+            .chars()
+            .map(|c| if c.is_control() { ' ' } else { c })
+            .collect();
+        return Err(gerr(
+            path,
+            format!(
+                "not binary glTF: a .glb starts with the magic 'glTF', this file starts with \"{}\" (a saved web page or a text .gltf? rename a JSON file to .gltf)",
+                head.trim()
+            ),
+        ));
+    }
     let g = gltf::Gltf::from_slice(bytes).map_err(|e| gerr(path, e))?;
+    check_asset_version(&g, path)?;
     let base = match source {
         Source::Dir(d) => Some(d.as_path()),
         Source::Builtin => None,
@@ -214,10 +293,14 @@ fn append_document(
         if let Some(cam) = node.camera() {
             match cam.projection() {
                 gltf::camera::Projection::Perspective(p) => {
+                    let label = cam
+                        .name()
+                        .or(node.name())
+                        .map_or_else(|| format!("#{}", cam.index()), String::from);
+                    check_perspective(&p, &label, path)?;
                     let aspect = p.aspect_ratio().unwrap_or(1.0);
                     if let Some(c) = Camera::from_world_matrix(&world, p.yfov(), aspect) {
-                        let name = cam.name().or(node.name()).unwrap_or("camera").to_string();
-                        cameras.push((name, c));
+                        cameras.push((label, c));
                     }
                 }
                 gltf::camera::Projection::Orthographic(_) => {
