@@ -17,6 +17,9 @@ use glint_gpu::device::AdapterChoice;
 use super::progressive;
 use indicatif::{ProgressBar, ProgressStyle};
 
+/// Seconds between progress lines when stderr is not a terminal.
+const LOG_EVERY_S: f64 = 5.0;
+
 #[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
 pub enum Backend {
     /// glint-core, the reference (rayon over rows).
@@ -223,8 +226,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             None => ProgressBar::new(u64::from(target_spp)),
         };
         b.set_style(
-            ProgressStyle::with_template("{bar:40} {msg} [{elapsed_precise}]")
-                .expect("valid template"),
+            ProgressStyle::with_template(
+                "{bar:40} {percent:>3}% {msg} [{elapsed_precise}, {eta} left]",
+            )
+            .expect("valid template"),
         );
         b
     } else {
@@ -240,9 +245,26 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     };
     let mut renderer =
         progressive::open(args.backend, &scene, &settings, width, height, gpu.as_ref())?;
+    // Off a terminal (a CI log, a pipe) a line every few seconds says the
+    // render is alive, with its progress and an estimate of the time left.
+    let log_lines = !std::io::stderr().is_terminal();
+    let mut next_line = LOG_EVERY_S;
     let seconds = progressive::run(renderer.as_mut(), |r, seconds| {
         let passes = r.passes();
         bar.set_message(format!("{passes} spp"));
+        if log_lines && seconds >= next_line {
+            next_line = seconds + LOG_EVERY_S;
+            let done = match budget {
+                Some(d) => seconds / d.as_secs_f64(),
+                None => f64::from(passes) / f64::from(target_spp),
+            }
+            .clamp(1e-9, 1.0);
+            eprintln!(
+                "render: {passes} spp, {:.0}% after {seconds:.0} s, about {:.0} s left",
+                100.0 * done,
+                seconds * (1.0 - done) / done
+            );
+        }
         Ok(match budget {
             Some(d) => {
                 bar.set_position((seconds * 1e3) as u64);
