@@ -92,6 +92,20 @@ fn furnace_converges_to_le_over_one_minus_albedo() {
     }
 }
 
+/// Rendered `mean ± se` against a closed form `expect`: within 4 standard
+/// errors.
+fn within_4_se(what: &str, mis: MisMode, mean: f64, se: f64, expect: f64) {
+    eprintln!(
+        "{what}, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
+        mis.name()
+    );
+    assert!(
+        (mean - expect).abs() < 4.0 * se,
+        "{what}, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
+        mis.name()
+    );
+}
+
 fn looking_down_at_origin() -> Camera {
     // A narrow view of the plane's point under the light: 0.2° across.
     Camera::look_at(
@@ -160,19 +174,11 @@ fn direct_lighting_matches_closed_forms() {
         let film = render(&scene, &settings, 4, 4, 4096);
         let (mean, se) = image_mean(&film);
         let expect = f64::from(kd * le * (r / d).powi(2));
-        eprintln!(
-            "sphere light, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
-            mis.name()
-        );
-        assert!(
-            (mean - expect).abs() < 4.0 * se,
-            "sphere light, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
-            mis.name()
-        );
+        within_4_se("sphere light", mis, mean, se, expect);
 
         let (s, h) = (1.0f32, 1.5f32);
-        let mut tris = plane(0).to_vec();
-        tris.extend(quad(
+        let mut floor_and_quad = plane(0).to_vec();
+        floor_and_quad.extend(quad(
             Vec3::new(-s / 2.0, h, -s / 2.0),
             Vec3::X * s,
             Vec3::Z * s,
@@ -182,7 +188,7 @@ fn direct_lighting_matches_closed_forms() {
             looking_down_at_origin(),
             vec![("floor".into(), floor), ("light".into(), light)],
             vec![],
-            tris,
+            floor_and_quad.clone(),
             vec![],
         )
         .unwrap();
@@ -196,15 +202,7 @@ fn direct_lighting_matches_closed_forms() {
                 f64::from(le),
             );
         let expect = f64::from(kd) / std::f64::consts::PI * e;
-        eprintln!(
-            "quad light, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
-            mis.name()
-        );
-        assert!(
-            (mean - expect).abs() < 4.0 * se,
-            "quad light, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
-            mis.name()
-        );
+        within_4_se("quad light", mis, mean, se, expect);
 
         // (iii) Both kinds at once, of unequal power: the quad (power 4)
         // and an off-axis sphere of radius 0.2 and radiance 25 (power
@@ -217,13 +215,6 @@ fn direct_lighting_matches_closed_forms() {
         let (rs, les, c) = (0.2f32, 25.0f32, Vec3::new(1.0, 1.2, 0.5));
         let bulb =
             Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0).with_emission(Vec3::splat(les));
-        let mut tris = plane(0).to_vec();
-        tris.extend(quad(
-            Vec3::new(-s / 2.0, h, -s / 2.0),
-            Vec3::X * s,
-            Vec3::Z * s,
-            1,
-        ));
         let scene = Scene::new(
             looking_down_at_origin(),
             vec![
@@ -237,7 +228,7 @@ fn direct_lighting_matches_closed_forms() {
                 material: 2,
                 ..Default::default()
             }],
-            tris,
+            floor_and_quad,
             vec![],
         )
         .unwrap();
@@ -250,15 +241,7 @@ fn direct_lighting_matches_closed_forms() {
             * (f64::from(rs) / d).powi(2)
             * (f64::from(c.y) / d);
         let expect = f64::from(kd) / std::f64::consts::PI * (e + e_sphere);
-        eprintln!(
-            "quad + sphere, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
-            mis.name()
-        );
-        assert!(
-            (mean - expect).abs() < 4.0 * se,
-            "quad + sphere, mis {}: {mean:.5} ± {se:.5} vs {expect:.5}",
-            mis.name()
-        );
+        within_4_se("quad + sphere", mis, mean, se, expect);
     }
 }
 
