@@ -213,7 +213,7 @@ fn gpu_buffer_over_the_adapter_limit_is_a_clear_error() {
 fn bad_arguments_are_refused_clearly() {
     let dir = out_dir();
     let png = dir.join("x.png");
-    let cases: [(&[&str], &str); 11] = [
+    let cases: [(&[&str], &str); 12] = [
         (
             &[
                 "render",
@@ -285,6 +285,20 @@ fn bad_arguments_are_refused_clearly() {
                 png.to_str().unwrap(),
             ],
             "no perspective camera named 'Foo' (it has '#0'; `--camera auto` frames the scene)",
+        ),
+        (
+            &[
+                "render",
+                concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/tests/bad-inputs/two-scenes-and-a-skin.gltf"
+                ),
+                "--scene",
+                "5",
+                "--out",
+                png.to_str().unwrap(),
+            ],
+            "--scene 5: the file has 2 scene(s), numbered from 0",
         ),
         // Checked before rendering: the render is not lost to a bad path.
         (

@@ -74,6 +74,10 @@ pub struct RenderArgs {
     /// scene's bounds (what a scene without a camera gets).
     #[arg(long)]
     pub camera: Option<String>,
+    /// The scene of a glTF file with several (numbered from 0; the file's
+    /// default scene otherwise).
+    #[arg(long = "scene", id = "scene_index", value_name = "N")]
+    pub scene_index: Option<usize>,
     /// A constant environment radiance R,G,B (linear) replacing the scene's
     /// own; a scene without light then gets no studio lights.
     #[arg(long, value_parser = super::parse::rgb, value_name = "R,G,B")]
@@ -180,6 +184,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         &LoadOptions {
             camera: args.camera.clone(),
             environment: args.env,
+            scene: args.scene_index,
         },
     )
     .with_context(|| format!("cannot load scene '{}'", args.scene))?;

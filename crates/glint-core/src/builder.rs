@@ -48,6 +48,8 @@ pub struct LoadOptions {
     pub camera: Option<String>,
     /// A constant environment radiance replacing the scene's own (`--env`).
     pub environment: Option<Vec3>,
+    /// The glTF scene to load (`--scene N`); the file's default by default.
+    pub scene: Option<usize>,
 }
 
 /// Geometry and materials collected while building a scene.
@@ -99,6 +101,11 @@ impl Builder {
             }
             (None, None) => return Err(SceneError::NoCamera),
         };
+        if self.triangles.is_empty() && self.spheres.is_empty() {
+            return Err(SceneError::Invalid(
+                "the scene has no geometry (no triangles or spheres): nothing to render".into(),
+            ));
+        }
         if let Some((c, r)) = bounds.filter(|_| !self.has_emitter()) {
             self.add_studio_lights(c, r);
             self.warnings.push(

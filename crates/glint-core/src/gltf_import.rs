@@ -207,6 +207,7 @@ fn load_gltf_unguarded(
         &mut b,
         opts.camera.as_deref(),
         true,
+        opts.scene,
     )?;
     b.environment = opts.environment;
     b.finish(camera)
@@ -224,9 +225,35 @@ pub(crate) fn append_gltf(
 ) -> Result<(), SceneError> {
     guarded(path, || {
         let (doc, buffers) = open(bytes, path, source)?;
-        append_document(&doc, &buffers, path, xf, override_mat, b, None, false)?;
+        append_document(&doc, &buffers, path, xf, override_mat, b, None, false, None)?;
         Ok(())
     })
+}
+
+/// Names what the importer does not render, once per kind: skins and
+/// animations (the rest pose is rendered), morph targets (the base shape),
+/// and scenes other than the one loaded.
+fn report_ignored(doc: &gltf::Document, scene: usize, path: &str, b: &mut Builder) {
+    let count = |n: usize, what: &str, instead: &str| {
+        (n > 0).then(|| format!("{path}: {n} {what} ignored: {instead}"))
+    };
+    let morphs = doc
+        .meshes()
+        .flat_map(|m| m.primitives())
+        .filter(|p| p.morph_targets().next().is_some())
+        .count();
+    let scenes = doc.scenes().len();
+    let notes = [
+        count(doc.skins().len(), "skin(s)", "the meshes are rendered in their bind pose"),
+        count(doc.animations().len(), "animation(s)", "the nodes are rendered at rest"),
+        count(morphs, "primitive(s) with morph targets", "the base shapes are rendered"),
+        (scenes > 1).then(|| {
+            format!("{path}: the file has {scenes} scenes; scene {scene} is rendered and the others are ignored (--scene N picks another)")
+        }),
+    ];
+    for n in notes.into_iter().flatten() {
+        b.warn_once(n);
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -239,6 +266,7 @@ fn append_document(
     b: &mut Builder,
     camera_name: Option<&str>,
     want_camera: bool,
+    scene_index: Option<usize>,
 ) -> Result<Option<Camera>, SceneError> {
     for ext in doc.extensions_used() {
         if !SUPPORTED_EXTENSIONS.contains(&ext) {
@@ -259,10 +287,22 @@ fn append_document(
         }
     }
     let mut default_mat = None;
-    let scene = doc
-        .default_scene()
-        .or_else(|| doc.scenes().next())
-        .ok_or_else(|| gerr(path, "the file has no scene"))?;
+    let scene = match scene_index {
+        Some(i) => doc.scenes().nth(i).ok_or_else(|| {
+            gerr(
+                path,
+                format!(
+                    "--scene {i}: the file has {} scene(s), numbered from 0",
+                    doc.scenes().len()
+                ),
+            )
+        })?,
+        None => doc
+            .default_scene()
+            .or_else(|| doc.scenes().next())
+            .ok_or_else(|| gerr(path, "the file has no scene"))?,
+    };
+    report_ignored(doc, scene.index(), path, b);
     let mut cameras: Vec<(String, Camera)> = Vec::new();
     let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, *xf)).collect();
     stack.reverse();

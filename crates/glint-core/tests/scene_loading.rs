@@ -247,7 +247,7 @@ fn bad_scenes_give_clear_errors() {
         (
             "empty.toml",
             "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n[materials.a]\nkd = [0.5, 0.5, 0.5]\n",
-            "scene has no light",
+            "the scene has no geometry",
         ),
         (
             "typo.toml",
