@@ -65,6 +65,35 @@ fn guarded<T>(path: &str, f: impl FnOnce() -> Result<T, SceneError>) -> Result<T
     })
 }
 
+/// A file that requires an extension glint cannot honour is refused with
+/// the extension named and what to do (a *used* one is only reported).
+fn check_required_extensions(g: &gltf::Gltf, path: &str) -> Result<(), SceneError> {
+    for ext in g.document.extensions_required() {
+        if SUPPORTED_EXTENSIONS.contains(&ext) {
+            continue;
+        }
+        let what = match ext {
+            "KHR_texture_transform" | "KHR_texture_basisu" | "EXT_texture_webp" => {
+                "glint does not read textures yet"
+            }
+            "KHR_materials_pbrSpecularGlossiness" => {
+                "glint does not map the specular-glossiness model yet"
+            }
+            "KHR_draco_mesh_compression" | "EXT_meshopt_compression" => {
+                "glint does not decompress meshes"
+            }
+            _ => "glint does not implement it",
+        };
+        return Err(gerr(
+            path,
+            format!(
+                "the file requires extension {ext}, and {what}: re-export the asset without it (e.g. with gltf-transform or Blender)"
+            ),
+        ));
+    }
+    Ok(())
+}
+
 /// glTF 2.0's `asset.version` and `minVersion` are "major.minor"; this
 /// loader reads 2.0 (and later 2.x files written for 2.0, as the spec asks).
 fn check_asset_version(g: &gltf::Gltf, path: &str) -> Result<(), SceneError> {
@@ -147,6 +176,9 @@ fn open(
                 head.trim()
             ),
         ));
+    }
+    if let Ok(raw) = gltf::Gltf::from_slice_without_validation(bytes) {
+        check_required_extensions(&raw, path)?;
     }
     let g = gltf::Gltf::from_slice(bytes).map_err(|e| gerr(path, e))?;
     check_asset_version(&g, path)?;
