@@ -8,6 +8,11 @@ fn sample_environment_light(e: vec3<f32>, pmf: f32, u: vec2<f32>) -> LightSample
     return LightSample(sample_uniform_sphere(u.x, u.y), f32_inf(), e, pmf / (4.0 * PI), true, false);
 }
 
+// environment::radiance: constant today.
+fn radiance_environment_light(e: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
+    return e;
+}
+
 fn pdf_environment_light(pmf: f32) -> f32 {
     return pmf / (4.0 * PI);
 }
@@ -17,7 +22,7 @@ fn pdf_environment_light(pmf: f32) -> f32 {
 fn environment_radiance(dir: vec3<f32>) -> vec4<f32> {
     if (HAS_ENVIRONMENT_LIGHTS && params.environment_light != NO_LIGHT) {
         let l = lights[params.environment_light];
-        return vec4<f32>(materials[l.index].emission, 1.0);
+        return vec4<f32>(radiance_environment_light(materials[l.index].emission, dir), 1.0);
     }
     return vec4<f32>(0.0);
 }

@@ -127,8 +127,9 @@ fn image_size(args: &RenderArgs, aspect: f32) -> Result<(u32, u32)> {
         (None, Some(h)) => (((h as f32 * aspect).round() as u32).max(1), h),
         (None, None) => (((256.0 * aspect).round() as u32).max(1), 256),
     };
+    // (0 is refused by the flags' parser.)
     for (flag, v) in [("--width", args.width), ("--height", args.height)] {
-        if let Some(v) = v.filter(|&v| v == 0 || v > MAX_SIDE) {
+        if let Some(v) = v.filter(|&v| v > MAX_SIDE) {
             bail!("{flag} {v} is out of range: give 1..={MAX_SIDE} pixels");
         }
     }

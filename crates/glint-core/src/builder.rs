@@ -114,8 +114,7 @@ impl Builder {
         }
         let environment = match (self.environment, bounds) {
             (Some(radiance), Some((_, r))) => {
-                let m =
-                    Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0).with_emission(radiance);
+                let m = Material::emitter(radiance);
                 let material = self.add_material(ENVIRONMENT_MATERIAL.into(), m, false);
                 Some(EnvironmentSource {
                     material,
@@ -167,8 +166,7 @@ impl Builder {
                 STUDIO_KEY_RADIANCE / 3.0,
             ),
         ] {
-            let m = Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0)
-                .with_emission(Vec3::splat(radiance));
+            let m = Material::emitter(Vec3::splat(radiance));
             let material = self.add_material(name.into(), m, false);
             self.spheres.push(Sphere {
                 center: (c + 4.0 * r * dir.normalize()).into(),

@@ -542,12 +542,7 @@ fn build_on_base(
         }
     };
     let mut scene = load_scene_nested(&spec, &LoadOptions::default(), depth + 1)?;
-    let file_env = file
-        .environment
-        .as_ref()
-        .map(|e| e.radiance(path))
-        .transpose()?;
-    if let Some(e) = env.or(file_env) {
+    if let Some(e) = env {
         scene.set_environment(e)?;
     }
     for (name, desc) in &file.materials {
@@ -570,7 +565,7 @@ fn build_on_base(
     Ok(scene)
 }
 
-/// `env` replaces the file's environment (`--env`).
+/// `env` replaces the file's `[environment]` (`--env`).
 fn build_scene(
     file: &SceneFile,
     source: &Source,
@@ -578,16 +573,17 @@ fn build_scene(
     depth: u32,
     env: Option<Vec3>,
 ) -> Result<Scene, SceneError> {
-    if let Some(base) = &file.base {
-        return build_on_base(file, base, source, path, depth, env);
-    }
-    let mut b = Builder::default();
     let file_env = file
         .environment
         .as_ref()
         .map(|e| e.radiance(path))
         .transpose()?;
-    b.environment = env.or(file_env);
+    let env = env.or(file_env);
+    if let Some(base) = &file.base {
+        return build_on_base(file, base, source, path, depth, env);
+    }
+    let mut b = Builder::default();
+    b.environment = env;
     let mut ids = BTreeMap::new();
     for (name, m) in &file.materials {
         ids.insert(

@@ -203,7 +203,7 @@ impl Scene {
                 "environment radiance {radiance} must be finite and non-negative"
             )));
         }
-        let m = Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0).with_emission(radiance);
+        let m = Material::emitter(radiance);
         match self.environment {
             Some(env) => self.materials[env.material as usize] = m,
             None => {

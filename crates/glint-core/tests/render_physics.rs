@@ -274,28 +274,39 @@ fn mirrors_films() -> (Scene, Vec<(MisMode, Film)>) {
     (scene, films)
 }
 
+/// The pixels of a `w × h` image whose ray through the pixel centre
+/// satisfies `keep`, by index.
+fn pixels_where(
+    scene: &Scene,
+    w: usize,
+    h: usize,
+    keep: impl Fn(&glint_core::ray::Ray) -> bool,
+) -> Vec<usize> {
+    let aspect = w as f32 / h as f32;
+    (0..w * h)
+        .filter(|&i| {
+            let (x, y) = (i % w, i / w);
+            let ray = scene.camera.ray(
+                (x as f32 + 0.5) / w as f32,
+                (y as f32 + 0.5) / h as f32,
+                aspect,
+            );
+            keep(&ray)
+        })
+        .collect()
+}
+
 /// Pixels whose primary ray (through the centre) hits one of `materials`.
 fn region(scene: &Scene, materials: &[&str]) -> Vec<usize> {
     let ids: Vec<u32> = materials
         .iter()
         .map(|m| scene.material_index(m).unwrap() as u32)
         .collect();
-    let mut out = Vec::new();
-    for y in 0..H {
-        for x in 0..W {
-            let ray = scene.camera.ray(
-                (x as f32 + 0.5) / W as f32,
-                (y as f32 + 0.5) / H as f32,
-                1.0,
-            );
-            if let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) {
-                if ids.contains(&scene.surface(&ray, &hit).material) {
-                    out.push((y * W + x) as usize);
-                }
-            }
-        }
-    }
-    out
+    pixels_where(scene, W as usize, H as usize, |ray| {
+        scene
+            .intersect(ray, 0.0, f32::INFINITY)
+            .is_some_and(|hit| ids.contains(&scene.surface(ray, &hit).material))
+    })
 }
 
 /// All four modes estimate the same image: 8×8-block means agree with the
@@ -424,24 +435,11 @@ fn environment_furnace_shows_kd_times_l() {
         };
         let film = render(&scene, &s, w as u32, h as u32, 64);
         let (m, v) = (film.mean(), film.variance_of_mean());
-        // Pixels whose centre ray hits the sphere well inside its rim (the
-        // rim pixels mix sphere and background within a pixel).
-        let aspect = w as f32 / h as f32;
-        let mut covered = Vec::new();
-        for y in 0..h {
-            for x in 0..w {
-                let ray = scene.camera.ray(
-                    (x as f32 + 0.5) / w as f32,
-                    (y as f32 + 0.5) / h as f32,
-                    aspect,
-                );
-                // The ray's closest approach to the centre, under 0.4.
-                let closest = ray.origin + ray.dir * (-ray.origin.dot(ray.dir));
-                if closest.length() < 0.4 {
-                    covered.push(y * w + x);
-                }
-            }
-        }
+        // Pixels whose centre ray passes within 0.4 of the centre: well
+        // inside the sphere's rim (rim pixels mix sphere and background).
+        let covered = pixels_where(&scene, w, h, |ray| {
+            (ray.origin + ray.dir * (-ray.origin.dot(ray.dir))).length() < 0.4
+        });
         assert!(covered.len() > 100, "{} covered pixels", covered.len());
         // A corner pixel sees the environment alone: exactly L.
         assert_eq!(m[0], l.to_array(), "{mis:?}: a background pixel is L");

@@ -169,6 +169,12 @@ impl Material {
         }
     }
 
+    /// A pure emitter of `radiance` that scatters nothing (black Kd and
+    /// Ks): the studio's lights and the environment's radiance.
+    pub fn emitter(radiance: Vec3) -> Self {
+        Self::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0).with_emission(radiance)
+    }
+
     pub fn with_emission(self, emission: Vec3) -> Self {
         Self { emission, ..self }
     }

@@ -31,6 +31,12 @@ pub fn sample(e: Vec3, pmf: f32, u: [f32; 2]) -> Option<LightSample> {
     })
 }
 
+/// The radiance arriving along `-dir` from the environment whose constant
+/// radiance is `e` (a map will look `dir` up here).
+pub fn radiance(e: Vec3, _dir: Vec3) -> Vec3 {
+    e
+}
+
 /// The solid-angle pdf of [`sample`] for any direction.
 pub fn pdf(pmf: f32) -> f32 {
     pmf / (4.0 * PI)

@@ -137,11 +137,14 @@ pub struct LightSample {
 }
 
 impl LightSet {
-    /// The environment's radiance along `dir` (constant today), or `None`
-    /// for a scene without one.
-    pub fn environment_radiance(&self, s: &Surfaces, _dir: Vec3) -> Option<Vec3> {
+    /// The environment's radiance along `dir` ([`environment::radiance`]),
+    /// or `None` for a scene without one.
+    pub fn environment_radiance(&self, s: &Surfaces, dir: Vec3) -> Option<Vec3> {
         let l = self.lights.get(self.environment as usize)?;
-        Some(s.materials[l.index as usize].emission)
+        Some(environment::radiance(
+            s.materials[l.index as usize].emission,
+            dir,
+        ))
     }
 
     /// Collects every emissive triangle and sphere, writing each one's light
