@@ -177,10 +177,18 @@ fn open(
             ),
         ));
     }
-    if let Ok(raw) = gltf::Gltf::from_slice_without_validation(bytes) {
-        check_required_extensions(&raw, path)?;
-    }
-    let g = gltf::Gltf::from_slice(bytes).map_err(|e| gerr(path, e))?;
+    let g = match gltf::Gltf::from_slice(bytes) {
+        Ok(g) => g,
+        Err(e) => {
+            // The validator refuses a required extension the crate lacks
+            // as "Unsupported extension": name it and what to do instead
+            // (parsing again without validation only on this error path).
+            if let Ok(raw) = gltf::Gltf::from_slice_without_validation(bytes) {
+                check_required_extensions(&raw, path)?;
+            }
+            return Err(gerr(path, e));
+        }
+    };
     check_asset_version(&g, path)?;
     let base = match source {
         Source::Dir(d) => Some(d.as_path()),
