@@ -189,6 +189,8 @@ fn open(
             return Err(gerr(path, e));
         }
     };
+    // Required extensions the crate reads but glint does not honour.
+    check_required_extensions(&g, path)?;
     check_asset_version(&g, path)?;
     let base = match source {
         Source::Dir(d) => Some(d.as_path()),
