@@ -13,6 +13,9 @@ const MODEL_COOK_TORRANCE: u32 = 0u;
 const LIGHT_TRIANGLE: u32 = 0u;
 const LIGHT_SPHERE: u32 = 1u;
 const LIGHT_ENVIRONMENT: u32 = 2u;
+const LIGHT_POINT: u32 = 3u;
+const LIGHT_SPOT: u32 = 4u;
+const LIGHT_DIRECTIONAL: u32 = 5u;
 const DIMS_CAMERA: u32 = 2u;
 const DIMS_PER_BOUNCE: u32 = 7u;
 const BVH_STACK: u32 = 64u;
@@ -69,6 +72,17 @@ struct Light {
     index: u32,
     pmf: f32,
     cdf: f32,
+}
+
+// glint-core's light::PunctualLight: intensity in candela (point, spot) or
+// lux (directional); `direction` is where the light travels.
+struct PunctualLight {
+    position: vec3<f32>,
+    kind: u32,
+    direction: vec3<f32>,
+    cos_outer: f32,
+    intensity: vec3<f32>,
+    cos_inner: f32,
 }
 
 struct Params {

@@ -29,6 +29,9 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
     var prev_p = vec3<f32>(0.0);
     var prev_pdf = 0.0;
     let light_sampling = MIS_MODE != MIS_NONE;
+    // A delta light is reached by light sampling only, so with MIS off
+    // (BRDF sampling) its samples are still taken, with weight 1.
+    let delta_sampling = light_sampling || HAS_DELTA_LIGHTS;
     // Emission seen directly is kept out of the firefly clamp.
     var direct = vec3<f32>(0.0);
     for (var depth = 1u; depth <= MAX_DEPTH; depth = depth + 1u) {
@@ -78,10 +81,10 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         }
         let p = offset_point(sp.p, ng);
 
-        if (light_sampling) {
+        if (delta_sampling) {
             let u = vec3<f32>(stream_f32(key, base), stream_f32(key, base + 1u), stream_f32(key, base + 2u));
             let ls = sample_light(p, u);
-            if (ls.valid && any(ls.radiance != vec3<f32>(0.0)) && dot3(ls.wi, ng) > 0.0) {
+            if (ls.valid && (light_sampling || ls.delta) && any(ls.radiance != vec3<f32>(0.0)) && dot3(ls.wi, ng) > 0.0) {
                 let fp = eval_pdf(ns, ls.wi, wo, mat);
                 let f = fp.xyz;
                 if (any(f != vec3<f32>(0.0))) {

@@ -1,6 +1,6 @@
 // Mirror of glint-core::light: an emitter selected by power (binary search
 // of the CDF), then sampled by its kind's file (light_triangle.wgsl,
-// light_sphere.wgsl, light_environment.wgsl). The kinds are a closed set dispatched by `switch`; a
+// light_sphere.wgsl, light_environment.wgsl, light_punctual.wgsl). The kinds are a closed set dispatched by `switch`; a
 // kind the pipeline was not specialised for, or an unknown one, contributes
 // nothing. pdfs are in solid angle, converted from area in one place.
 
@@ -33,7 +33,8 @@ struct LightSample {
     radiance: vec3<f32>,
     pdf: f32,
     valid: bool,
-    // A delta distribution: no MIS weight (no kind is yet).
+    // A delta distribution (a punctual light): no MIS weight, and
+    // `radiance` is its weight, the illuminance normal to `wi`.
     delta: bool,
 }
 
@@ -64,6 +65,21 @@ fn sample_light(p: vec3<f32>, u: vec3<f32>) -> LightSample {
                 return sample_environment_light(materials[light.index].emission, light.pmf, u.yz);
             }
         }
+        case LIGHT_POINT: {
+            if (HAS_POINT_LIGHTS) {
+                return sample_point_punctual_light(punctual_lights[light.index], light.pmf, p);
+            }
+        }
+        case LIGHT_SPOT: {
+            if (HAS_SPOT_LIGHTS) {
+                return sample_point_punctual_light(punctual_lights[light.index], light.pmf, p);
+            }
+        }
+        case LIGHT_DIRECTIONAL: {
+            if (HAS_DIRECTIONAL_LIGHTS) {
+                return sample_directional_punctual_light(punctual_lights[light.index], light.pmf);
+            }
+        }
         default: {}
     }
     return no_light_sample();
@@ -86,6 +102,9 @@ fn pdf_light(light_index: u32, p: vec3<f32>, y: vec3<f32>, ng: vec3<f32>) -> f32
             if (HAS_ENVIRONMENT_LIGHTS) {
                 return pdf_environment_light(l.pmf);
             }
+        }
+        case LIGHT_POINT, LIGHT_SPOT, LIGHT_DIRECTIONAL: {
+            return pdf_punctual_light();
         }
         default: {}
     }

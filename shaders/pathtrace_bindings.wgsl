@@ -33,3 +33,5 @@ override CLAMP: f32 = 0.0;
 
 // The preview after a reset: one sample per block, never accumulated.
 @group(0) @binding(9) var<storage, read_write> preview: array<vec4<f32>>;
+// Point, spot and directional lights (`lights[i].index` for their kinds).
+@group(0) @binding(10) var<storage, read> punctual_lights: array<PunctualLight>;

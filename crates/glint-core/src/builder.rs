@@ -10,7 +10,7 @@ use crate::brdf::Material;
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::geometry::{Sphere, Triangle};
-use crate::light::EnvironmentSource;
+use crate::light::{EnvironmentSource, PunctualLight};
 use crate::scene::Scene;
 
 /// Where a scene's files come from: a directory on disk or the binary.
@@ -61,6 +61,7 @@ pub(crate) struct Builder {
     pub spheres: Vec<Sphere>,
     /// The environment's radiance, when the scene has one.
     pub environment: Option<Vec3>,
+    pub punctual_lights: Vec<PunctualLight>,
     pub warnings: Vec<String>,
 }
 
@@ -123,20 +124,25 @@ impl Builder {
             }
             _ => None,
         };
-        Scene::with_environment(
+        Scene::with_lights(
             camera,
             self.materials,
             self.spheres,
             self.triangles,
             environment,
+            self.punctual_lights,
             self.warnings,
         )
     }
 
-    /// Whether some primitive's material, or the environment, emits.
+    /// Whether some primitive's material, the environment or a punctual light emits.
     fn has_emitter(&self) -> bool {
         let emits = |m: u32| self.materials[m as usize].1.emission.max_element() > 0.0;
         self.environment.is_some_and(|e| e.max_element() > 0.0)
+            || self
+                .punctual_lights
+                .iter()
+                .any(|l| Vec3::from(l.intensity).max_element() > 0.0)
             || self.triangles.iter().any(|t| emits(t.material))
             || self.spheres.iter().any(|s| emits(s.material))
     }

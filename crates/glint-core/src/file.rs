@@ -29,6 +29,15 @@
 //! radius = 0.3
 //! material = "white"
 //!
+//! [[lights]]          # point, spot or directional (glTF's KHR_lights_punctual)
+//! type = "spot"
+//! position = [0.0, 0.9, 0.0]
+//! direction = [0.0, -1.0, 0.0]  # where the light travels (spot, directional)
+//! intensity = 2.0     # candela (point, spot) or lux (directional)
+//! color = [1.0, 0.9, 0.8]
+//! inner_cone_deg = 20.0
+//! outer_cone_deg = 35.0
+//!
 //! [[meshes]]          # .obj, .gltf or .glb; relative to this file
 //! file = "../meshes/bunny.obj"
 //! material = "white"  # overrides the file's materials (required for OBJ)
@@ -59,6 +68,7 @@ use crate::builder::{Builder, ENVIRONMENT_MATERIAL};
 pub use crate::builder::{LoadOptions, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
+use crate::light::PunctualLight;
 use crate::scene::{Scene, Sphere};
 use crate::transform::MeshTransform;
 
@@ -85,6 +95,8 @@ pub struct SceneFile {
     pub boxes: Vec<BoxDesc>,
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub meshes: Vec<MeshDesc>,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub lights: Vec<LightDesc>,
 }
 
 fn default_up() -> [f32; 3] {
@@ -354,6 +366,83 @@ pub struct MeshDesc {
     pub scale: [f32; 3],
 }
 
+/// A `[[lights]]` entry: a punctual light in `KHR_lights_punctual`'s terms
+/// and units ([`crate::light::punctual`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightDesc {
+    #[serde(rename = "type")]
+    pub kind: PunctualKind,
+    #[serde(default, skip_serializing_if = "is_zero3")]
+    pub position: [f32; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub direction: Option<[f32; 3]>,
+    /// Candela (point, spot) or lux (directional).
+    pub intensity: f32,
+    #[serde(default = "ones", skip_serializing_if = "is_one3")]
+    pub color: [f32; 3],
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub inner_cone_deg: Option<f32>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub outer_cone_deg: Option<f32>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PunctualKind {
+    Point,
+    Spot,
+    Directional,
+}
+
+impl LightDesc {
+    /// The light, or what is missing or out of range (the extension's
+    /// defaults: inner cone 0°, outer cone 45°).
+    pub fn light(&self, path: &str, i: usize) -> Result<PunctualLight, SceneError> {
+        let bad = |why: String| SceneError::Invalid(format!("{path}: [[lights]] #{i}: {why}"));
+        let colour = Vec3::from(self.color) * self.intensity;
+        let direction = || {
+            self.direction.map(Vec3::from).ok_or_else(|| {
+                bad(format!(
+                    "a {:?} light needs `direction = [x, y, z]`, where it shines",
+                    self.kind
+                )
+                .to_lowercase())
+            })
+        };
+        let cones = (self.inner_cone_deg, self.outer_cone_deg);
+        if self.kind != PunctualKind::Spot && cones != (None, None) {
+            return Err(bad(
+                "inner_cone_deg and outer_cone_deg belong to a spot light".into(),
+            ));
+        }
+        let light = match self.kind {
+            PunctualKind::Point => PunctualLight::point(self.position.into(), colour),
+            PunctualKind::Spot => {
+                let inner = self.inner_cone_deg.unwrap_or(0.0);
+                let outer = self.outer_cone_deg.unwrap_or(45.0);
+                if !(0.0 <= inner && inner < outer && outer <= 90.0) {
+                    return Err(bad(format!(
+                        "cones inner {inner}°, outer {outer}°: need 0 ≤ inner_cone_deg < outer_cone_deg ≤ 90"
+                    )));
+                }
+                PunctualLight::spot(
+                    self.position.into(),
+                    direction()?,
+                    colour,
+                    inner.to_radians(),
+                    outer.to_radians(),
+                )
+            }
+            PunctualKind::Directional => PunctualLight::directional(direction()?, colour),
+        };
+        match light.invalid() {
+            Some(why) => Err(bad(why)),
+            None => Ok(light),
+        }
+    }
+}
+
 impl MeshDesc {
     /// M = T · R · S.
     pub fn matrix(&self) -> Mat4 {
@@ -494,6 +583,7 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
         quads: Vec::new(),
         boxes: Vec::new(),
         meshes: Vec::new(),
+        lights: Vec::new(),
     };
     file.to_toml()
 }
@@ -545,6 +635,10 @@ fn build_on_base(
     if let Some(e) = env {
         scene.set_environment(e)?;
     }
+    let lights = (file.lights.iter().enumerate())
+        .map(|(i, l)| l.light(path, i))
+        .collect::<Result<Vec<_>, _>>()?;
+    scene.add_punctual_lights(lights)?;
     for (name, desc) in &file.materials {
         let index = scene.material_index(name).ok_or_else(|| {
             SceneError::Invalid(format!(
@@ -584,6 +678,9 @@ fn build_scene(
     }
     let mut b = Builder::default();
     b.environment = env;
+    for (i, l) in file.lights.iter().enumerate() {
+        b.punctual_lights.push(l.light(path, i)?);
+    }
     let mut ids = BTreeMap::new();
     for (name, m) in &file.materials {
         ids.insert(

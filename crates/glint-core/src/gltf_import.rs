@@ -21,12 +21,16 @@ use crate::builder::AUTO_CAMERA;
 use crate::builder::{Builder, LoadOptions, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
+use crate::light::PunctualLight;
 use crate::scene::Scene;
 use crate::transform::MeshTransform;
 
 /// Extensions whose meaning is implemented.
-const SUPPORTED_EXTENSIONS: [&str; 2] =
-    ["KHR_materials_specular", "KHR_materials_emissive_strength"];
+const SUPPORTED_EXTENSIONS: [&str; 3] = [
+    "KHR_materials_specular",
+    "KHR_materials_emissive_strength",
+    "KHR_lights_punctual",
+];
 
 /// Phong exponent for a glTF roughness: `2/αb² − 2` with `αb = r²`.
 pub fn alpha_from_roughness(r: f32) -> f32 {
@@ -470,6 +474,15 @@ fn append_document(
                 }
             }
         }
+        if let Some(light) = node.light() {
+            let l = punctual_light(&light, &world, path)?;
+            if light.range().is_some() {
+                b.warn_once(format!(
+                    "{path}: a punctual light's `range` is ignored: glint's lights fall off as 1/d² to any distance"
+                ));
+            }
+            b.punctual_lights.push(l);
+        }
         let children: Vec<_> = node.children().map(|c| (c, world)).collect();
         stack.extend(children.into_iter().rev());
     }
@@ -500,6 +513,60 @@ fn append_document(
     }
 }
 
+/// A `KHR_lights_punctual` light at its node: the position is the node's
+/// origin, the direction its −Z axis; colour × intensity is candela (point,
+/// spot) or lux (directional), glint's units as they are
+/// ([`crate::light::punctual`]). The extension's ranges are checked here:
+/// intensity ≥ 0, `0 ≤ innerConeAngle < outerConeAngle ≤ π/2`.
+fn punctual_light(
+    light: &gltf::khr_lights_punctual::Light,
+    world: &Mat4,
+    path: &str,
+) -> Result<PunctualLight, SceneError> {
+    use gltf::khr_lights_punctual::Kind;
+    let name = light
+        .name()
+        .map_or_else(|| format!("#{}", light.index()), |n| format!("'{n}'"));
+    let bad = |why: String| gerr(path, format!("KHR_lights_punctual light {name}: {why}"));
+    let intensity = light.intensity();
+    let colour = Vec3::from(light.color());
+    if !(intensity >= 0.0 && intensity.is_finite()) {
+        return Err(bad(format!("intensity {intensity} must be ≥ 0")));
+    }
+    if !(colour.is_finite() && colour.min_element() >= 0.0) {
+        return Err(bad(format!("color {colour} must be non-negative")));
+    }
+    if let Some(r) = light.range().filter(|r| !(*r > 0.0)) {
+        return Err(bad(format!("range {r} must be > 0")));
+    }
+    let position = world.transform_point3(Vec3::ZERO);
+    let direction = world.transform_vector3(Vec3::NEG_Z).normalize_or_zero();
+    let e = colour * intensity;
+    let l = match light.kind() {
+        Kind::Point => PunctualLight::point(position, e),
+        Kind::Directional => PunctualLight::directional(direction, e),
+        Kind::Spot {
+            inner_cone_angle,
+            outer_cone_angle,
+        } => {
+            let half_pi = std::f32::consts::FRAC_PI_2;
+            if !(0.0 <= inner_cone_angle
+                && inner_cone_angle < outer_cone_angle
+                && outer_cone_angle <= half_pi)
+            {
+                return Err(bad(format!(
+                    "spot innerConeAngle {inner_cone_angle} and outerConeAngle {outer_cone_angle} need 0 ≤ inner < outer ≤ π/2"
+                )));
+            }
+            PunctualLight::spot(position, direction, e, inner_cone_angle, outer_cone_angle)
+        }
+    };
+    match l.invalid() {
+        Some(why) => Err(bad(format!("at node transform: {why}"))),
+        None => Ok(l),
+    }
+}
+
 fn map_material(m: &gltf::Material, name: &str, path: &str, b: &mut Builder) -> (Material, bool) {
     let pbr = m.pbr_metallic_roughness();
     let textures = [
@@ -510,7 +577,6 @@ fn map_material(m: &gltf::Material, name: &str, path: &str, b: &mut Builder) -> 
         ),
         ("normalTexture", m.normal_texture().is_some()),
         ("occlusionTexture", m.occlusion_texture().is_some()),
-        ("emissiveTexture", m.emissive_texture().is_some()),
     ];
     for (t, present) in textures {
         if present {
@@ -538,7 +604,13 @@ fn map_material(m: &gltf::Material, name: &str, path: &str, b: &mut Builder) -> 
     let kd = base * (1.0 - metallic);
     let ks = f0.lerp(base, metallic);
     let alpha = alpha_from_roughness(pbr.roughness_factor());
-    let emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
+    let mut emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
+    // The texture says where the surface emits; its factor alone would make
+    // the whole mesh a lamp (the factor is often 1 and the texels mostly 0).
+    if m.emissive_texture().is_some() && emission != Vec3::ZERO {
+        b.warn_once(format!("{path}: material '{name}': emissiveTexture is ignored (textures are not supported), so the material does not emit: its emissiveFactor alone would light the whole mesh"));
+        emission = Vec3::ZERO;
+    }
     (
         Material::cook_torrance(kd, ks, alpha).with_emission(emission),
         m.double_sided(),

@@ -93,6 +93,9 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
     // BRDF sampling; `None` for the camera ray (a delta: weight 1).
     let mut prev: Option<(Vec3, f32)> = None;
     let light_sampling = s.mis != MisMode::None;
+    // A delta light is reached by light sampling only, so with MIS off
+    // (BRDF sampling) its samples are still taken, with weight 1.
+    let delta_sampling = light_sampling || scene.lights.has_deltas();
     // Emission seen directly is kept out of the firefly clamp.
     let mut direct = Vec3::ZERO;
     for depth in 1..=s.max_depth {
@@ -157,11 +160,12 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         };
         let p = offset(sp.p, ng);
 
-        if light_sampling {
+        if delta_sampling {
             let u =
                 [rng.at(base), rng.at(base + 1), rng.at(base + 2)].map(crate::rng::u32_to_unit_f32);
             if let Some(ls) = scene.lights.sample(&scene.surfaces(), p, u) {
-                if ls.radiance != Vec3::ZERO && ls.wi.dot(ng) > 0.0 {
+                if (light_sampling || ls.delta) && ls.radiance != Vec3::ZERO && ls.wi.dot(ng) > 0.0
+                {
                     let (f, pdf_brdf) = eval_pdf(ns, ls.wi, wo, mat);
                     if f != Vec3::ZERO {
                         let shadow = Ray {

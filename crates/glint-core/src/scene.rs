@@ -9,7 +9,7 @@ use crate::bvh::Bvh;
 use crate::camera::Camera;
 use crate::error::SceneError;
 pub use crate::geometry::{NO_LIGHT, Sphere, Triangle};
-use crate::light::{EnvironmentSource, LightSet, Surfaces};
+use crate::light::{EnvironmentSource, LightSet, PunctualLight, Surfaces};
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
 
 /// A scene ready to render. Built by [`Scene::new`], which validates it.
@@ -28,6 +28,9 @@ pub struct Scene {
     /// The environment, if the scene has one: the material (used by no
     /// surface) whose emission is its radiance, and the bounding radius.
     pub environment: Option<EnvironmentSource>,
+    /// Point, spot and directional lights (glTF's `KHR_lights_punctual`,
+    /// a scene file's `[[lights]]`).
+    pub punctual_lights: Vec<PunctualLight>,
     /// What the loader ignored or dropped, once per feature, by name.
     pub warnings: Vec<String>,
 }
@@ -42,19 +45,33 @@ impl Scene {
         triangles: Vec<Triangle>,
         warnings: Vec<String>,
     ) -> Result<Self, SceneError> {
-        Self::with_environment(camera, materials, spheres, triangles, None, warnings)
+        Self::with_lights(
+            camera,
+            materials,
+            spheres,
+            triangles,
+            None,
+            Vec::new(),
+            warnings,
+        )
     }
 
-    /// [`Scene::new`] with an environment: `materials[env.material]`'s
-    /// emission is its radiance.
-    pub fn with_environment(
+    /// [`Scene::new`] with an environment (`materials[env.material]`'s
+    /// emission is its radiance) and punctual lights.
+    pub fn with_lights(
         camera: Camera,
         materials: Vec<(String, Material)>,
         spheres: Vec<Sphere>,
         triangles: Vec<Triangle>,
         environment: Option<EnvironmentSource>,
+        punctual_lights: Vec<PunctualLight>,
         mut warnings: Vec<String>,
     ) -> Result<Self, SceneError> {
+        for (i, l) in punctual_lights.iter().enumerate() {
+            if let Some(why) = l.invalid() {
+                return Err(SceneError::Invalid(format!("punctual light #{i}: {why}")));
+            }
+        }
         if let Some(env) = environment {
             if env.material as usize >= materials.len() || !(env.radius > 0.0) {
                 return Err(SceneError::Invalid(format!(
@@ -152,6 +169,7 @@ impl Scene {
             bvh,
             lights: LightSet::default(),
             environment,
+            punctual_lights,
             warnings,
         };
         scene.lights = scene.build_lights();
@@ -167,6 +185,7 @@ impl Scene {
             triangles: &self.triangles,
             spheres: &self.spheres,
             materials: &self.materials,
+            punctual: &self.punctual_lights,
         }
     }
 
@@ -225,12 +244,34 @@ impl Scene {
         Ok(())
     }
 
+    /// Adds punctual lights (a `base` tweak's `[[lights]]`).
+    pub fn add_punctual_lights(&mut self, lights: Vec<PunctualLight>) -> Result<(), SceneError> {
+        if lights.is_empty() {
+            return Ok(());
+        }
+        for (i, l) in lights.iter().enumerate() {
+            if let Some(why) = l.invalid() {
+                return Err(SceneError::Invalid(format!("punctual light #{i}: {why}")));
+            }
+        }
+        self.punctual_lights.extend(lights);
+        self.lights = self.build_lights();
+        Ok(())
+    }
+
     fn build_lights(&mut self) -> LightSet {
+        let radius = match self.environment {
+            Some(env) => env.radius,
+            None => crate::geometry::bounding_sphere(&self.triangles, &self.spheres)
+                .map_or(1.0, |(_, r)| r),
+        };
         LightSet::build(
             &mut self.triangles,
             &mut self.spheres,
             &self.materials,
             self.environment,
+            &self.punctual_lights,
+            radius,
         )
     }
 }

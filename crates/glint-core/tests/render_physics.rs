@@ -460,3 +460,147 @@ fn environment_furnace_shows_kd_times_l() {
         }
     }
 }
+
+/// Per-channel image mean and its standard error.
+fn channel_means(film: &Film) -> [(f64, f64); 3] {
+    let (m, v) = (film.mean(), film.variance_of_mean());
+    let n = m.len() as f64;
+    [0, 1, 2].map(|ch| {
+        let mean = m.iter().map(|x| f64::from(x[ch])).sum::<f64>() / n;
+        let var = v.iter().map(|x| f64::from(x[ch])).sum::<f64>() / (n * n);
+        (mean, var.sqrt())
+    })
+}
+
+/// Punctual lights against their closed forms at the origin of a coloured
+/// diffuse plane (Kd = (0.8, 0.5, 0.2)), `L_out = Kd/π · E`:
+/// - a point light of intensity I at c: `E = I·cos θ / |c|²`, cos θ = c_y/|c|;
+/// - a directional light of illuminance E travelling along d: `E·(−d_y)`;
+/// - a spot 1 m above the origin (inner 20°, outer 30°) tilted by θ from
+///   straight down: full intensity at θ = 10°, `I·t²` at θ = 25° with
+///   `t = (cos 25° − cos 30°)/(cos 20° − cos 30°)`, nothing at θ = 35°
+///   (the extension's falloff; the cone edges);
+/// - all of them with a quad emitter, of unequal power, at once.
+///
+/// A single delta light is deterministic: the closed form is taken at the
+/// point the shadow ray leaves from (lifted by RAY_EPS), and the pixel's
+/// only variation is its 0.2° footprint (±1.7 mm, whose first-order change
+/// cancels over the symmetric footprint); measured ≤ 1.4e-5 relative over
+/// seeds 1–6, so the bound is 5e-5, in every MIS mode. Between the spot's
+/// cones the falloff is steep (d ln t²/dθ = 21 per radian at 25°), so E
+/// varies by ±3.7% across the footprint and 256 jittered samples average
+/// it to ≤ 3.5e-4 (measured, seeds 1–6): bound 2e-3 there (with MIS off, the delta is still
+/// light-sampled: BRDF rays never hit it). The mix selects one light per
+/// sample and is held to 4 standard errors. An inverse-square law with the
+/// wrong power, a missing cos θ, a spot falloff that is linear or ignores a
+/// cone, or a delta weighted by MIS fails these.
+#[test]
+fn punctual_lights_match_closed_forms() {
+    use glint_core::light::PunctualLight;
+    let kd = Vec3::new(0.8, 0.5, 0.2);
+    let floor = Material::cook_torrance(kd, Vec3::ZERO, 1.0);
+    // A 4 × 4 plane: the scene's bounding radius (2.9) sets a directional
+    // light's power, and so its share of the light choice in the mix.
+    let plane = quad(Vec3::new(-2.0, 0.0, -2.0), Vec3::Z * 4.0, Vec3::X * 4.0, 0);
+    let scene_with = |lights: Vec<PunctualLight>, extra: Vec<Triangle>| {
+        let mut tris = plane.to_vec();
+        tris.extend(extra);
+        let lamp = Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0)
+            .with_emission(Vec3::new(4.0, 3.0, 2.0));
+        Scene::with_lights(
+            looking_down_at_origin(),
+            vec![("floor".into(), floor), ("lamp".into(), lamp)],
+            vec![],
+            tris,
+            None,
+            lights,
+            vec![],
+        )
+        .unwrap()
+    };
+    let pi = std::f64::consts::PI;
+    // Shadow rays leave from the point lifted by RAY_EPS along the normal.
+    let eps = f64::from(glint_core::integrator::RAY_EPS);
+    let c = Vec3::new(0.6, 1.5, -0.3);
+    let intensity = Vec3::new(3.0, 2.0, 1.0);
+    let point = PunctualLight::point(c, intensity);
+    let cl = c.as_dvec3() - glam::DVec3::Y * eps;
+    let e_point = intensity.as_dvec3() * (cl.y / cl.length().powi(3));
+    let d = Vec3::new(-0.3, -1.0, 0.2).normalize();
+    let illuminance = Vec3::new(2.0, 1.0, 0.5);
+    let directional = PunctualLight::directional(d, illuminance);
+    let e_directional = illuminance.as_dvec3() * f64::from(-d.y);
+    let (inner, outer) = (20f32.to_radians(), 30f32.to_radians());
+    let spot_tilted = |deg: f32| {
+        let t = deg.to_radians();
+        let axis = Vec3::new(t.sin(), -t.cos(), 0.0);
+        PunctualLight::spot(Vec3::Y, axis, intensity, inner, outer)
+    };
+    let t25 = (f64::from(25f32.to_radians().cos()) - f64::from(outer.cos()))
+        / (f64::from(inner.cos()) - f64::from(outer.cos()));
+    let singles = [
+        ("point", point, e_point, 5e-5),
+        ("directional", directional, e_directional, 5e-5),
+        (
+            "spot inside the inner cone",
+            spot_tilted(10.0),
+            intensity.as_dvec3() / (1.0 - eps).powi(2),
+            5e-5,
+        ),
+        (
+            "spot between the cones",
+            spot_tilted(25.0),
+            intensity.as_dvec3() * (t25 * t25 / (1.0 - eps).powi(2)),
+            2e-3,
+        ),
+        (
+            "spot outside the outer cone",
+            spot_tilted(35.0),
+            glam::DVec3::ZERO,
+            0.0,
+        ),
+    ];
+    for mis in MisMode::ALL {
+        let settings = TraceSettings {
+            mis,
+            seed: 5,
+            ..Default::default()
+        };
+        for (what, light, e, bound) in singles {
+            let film = render(&scene_with(vec![light], vec![]), &settings, 4, 4, 16);
+            for (ch, (mean, _)) in channel_means(&film).into_iter().enumerate() {
+                let want = f64::from(kd[ch]) / pi * e[ch];
+                let rel = (mean - want).abs() / want.max(1e-30);
+                eprintln!(
+                    "{what}, mis {}, ch {ch}: {mean:.6} vs {want:.6} ({rel:.1e})",
+                    mis.name()
+                );
+                assert!(
+                    rel < bound || (want == 0.0 && mean == 0.0),
+                    "{what}, mis {}, channel {ch}: {mean} vs Kd/π·E = {want}",
+                    mis.name()
+                );
+            }
+        }
+        // Everything at once, with a quad emitter of radiance (4, 3, 2),
+        // side 1 at height 2 centred above the origin (four corner
+        // rectangles, as in direct_lighting_matches_closed_forms).
+        let lamp = quad(Vec3::new(-0.5, 2.0, -0.5), Vec3::X, Vec3::Z, 1).to_vec();
+        let mixed = scene_with(vec![point, directional, spot_tilted(25.0)], lamp);
+        assert_eq!(mixed.lights.lights.len(), 5);
+        let film = render(&mixed, &settings, 4, 4, 4096);
+        for (ch, (mean, se)) in channel_means(&film).into_iter().enumerate() {
+            let le = [4.0, 3.0, 2.0][ch];
+            let e_quad = 4.0 * irradiance_corner(0.5, 0.5, 2.0, le);
+            let e_spot = f64::from(intensity[ch]) * t25 * t25 / (1.0 - eps).powi(2);
+            let e = e_point[ch] + e_directional[ch] + e_spot + e_quad;
+            within_4_se(
+                &format!("punctual + quad, ch {ch}"),
+                mis,
+                mean,
+                se,
+                f64::from(kd[ch]) / pi * e,
+            );
+        }
+    }
+}

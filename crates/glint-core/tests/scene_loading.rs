@@ -37,7 +37,7 @@ fn write_gltf(dir: &std::path::Path, mode: Option<u32>) -> PathBuf {
     let json = format!(
         r#"{{
   "asset": {{"version": "2.0"}},
-  "extensionsUsed": ["KHR_materials_specular", "KHR_materials_emissive_strength", "KHR_lights_punctual"],
+  "extensionsUsed": ["KHR_materials_specular", "KHR_materials_emissive_strength", "KHR_materials_clearcoat"],
   "scene": 0,
   "scenes": [{{"nodes": [0, 2]}}],
   "nodes": [
@@ -103,7 +103,7 @@ fn gltf_import_maps_transforms_camera_and_materials() {
         scene
             .warnings
             .iter()
-            .any(|w| w.contains("KHR_lights_punctual")),
+            .any(|w| w.contains("KHR_materials_clearcoat")),
         "unsupported extension not reported: {:?}",
         scene.warnings
     );

@@ -1,7 +1,7 @@
 //! Structs shared with WGSL: `#[repr(C)]` + bytemuck on the Rust side is
 //! the one source of truth; `tests/layout.rs` reflects the WGSL with naga
 //! and asserts every size, alignment and field offset. The scene's own
-//! arrays (triangles, spheres, BVH nodes, lights) are uploaded as glint-core
+//! arrays (triangles, spheres, BVH nodes, lights, punctual lights) are uploaded as glint-core
 //! stores them.
 
 use bytemuck::{Pod, Zeroable};
@@ -9,7 +9,7 @@ use glint_core::brdf::Material;
 use glint_core::camera::Camera;
 
 pub use glint_core::bvh::BvhNode;
-pub use glint_core::light::{Light, LightSet};
+pub use glint_core::light::{Light, LightSet, PunctualLight};
 pub use glint_core::scene::{Sphere, Triangle};
 
 /// `Material` in WGSL (`common.wgsl`): the model's tag, the slots it packs

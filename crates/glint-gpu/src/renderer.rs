@@ -19,7 +19,9 @@ use glint_core::scene::Scene;
 use wgpu::util::DeviceExt;
 
 use crate::device::{GpuContext, GpuError};
-use crate::layout::{BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, Sphere, Triangle};
+use crate::layout::{
+    BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, PunctualLight, Sphere, Triangle,
+};
 use crate::shader::pathtrace_source;
 
 /// `@workgroup_size` of `pathtrace_pass` (checked against the WGSL by
@@ -188,6 +190,8 @@ impl GpuRenderer {
         let node_buf = storage(ctx, "bvh_nodes", nodes, copy_dst)?;
         let sphere_buf = storage::<Sphere>(ctx, "spheres", &scene.spheres, copy_dst)?;
         let light_buf = storage::<Light>(ctx, "lights", &scene.lights.lights, copy_dst)?;
+        let punctual_buf =
+            storage::<PunctualLight>(ctx, "punctual_lights", &scene.punctual_lights, copy_dst)?;
         let n_pix = u64::from(width) * u64::from(height);
         check_size(ctx, "accum", n_pix * 16)?;
         let accum_usage = wgpu::BufferUsages::STORAGE
@@ -277,6 +281,7 @@ impl GpuRenderer {
             &accum_sq,
             &accum_c,
             &preview_buf,
+            &punctual_buf,
         ];
         let entries: Vec<wgpu::BindGroupEntry> = bufs
             .iter()

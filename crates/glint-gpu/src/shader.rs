@@ -48,6 +48,7 @@ pub const LIGHT: ShaderFile = wgsl!("light.wgsl");
 pub const LIGHT_TRIANGLE: ShaderFile = wgsl!("light_triangle.wgsl");
 pub const LIGHT_SPHERE: ShaderFile = wgsl!("light_sphere.wgsl");
 pub const LIGHT_ENVIRONMENT: ShaderFile = wgsl!("light_environment.wgsl");
+pub const LIGHT_PUNCTUAL: ShaderFile = wgsl!("light_punctual.wgsl");
 pub const INTEGRATOR: ShaderFile = wgsl!("integrator.wgsl");
 pub const DISPLAY: ShaderFile = wgsl!("display.wgsl");
 pub const PARITY: ShaderFile = wgsl!("brdf_parity.wgsl");
@@ -66,7 +67,13 @@ pub const MODEL_SET: &[ShaderFile] = &[BRDF, COOK_TORRANCE, PHONG];
 pub const BASE_SET: &[ShaderFile] = &[COMMON, MATH, RNG, SAMPLING];
 
 /// The light kinds, one file each after the selection and dispatch.
-pub const LIGHT_SET: &[ShaderFile] = &[LIGHT, LIGHT_TRIANGLE, LIGHT_SPHERE, LIGHT_ENVIRONMENT];
+pub const LIGHT_SET: &[ShaderFile] = &[
+    LIGHT,
+    LIGHT_TRIANGLE,
+    LIGHT_SPHERE,
+    LIGHT_ENVIRONMENT,
+    LIGHT_PUNCTUAL,
+];
 
 /// The whole path tracer, entry point `pathtrace_pass`.
 pub fn pathtrace_source() -> String {

@@ -444,27 +444,34 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 /// change to most paths (a wrong BRDF, pdf, light choice or MIS weight),
 /// fails; and ≥ 99% of 4×4 blocks within 4 summed standard errors, which
 /// independent renders also pass. The scenes cover every light kind
-/// (triangles, spheres, the environment) and every material class
-/// (diffuse, glossy, near-mirror, coloured glossy floor).
+/// (triangles, spheres, the environment, point, spot and directional
+/// lights, the deltas also with MIS off, where only their light samples
+/// are taken) and every material class (diffuse, glossy, near-mirror,
+/// coloured glossy floor).
 #[test]
 fn images_match_cpu_within_noise() {
     let ctx = ctx();
-    for (name, spp) in [
-        ("cornell", 64u32),
-        ("mirrors", 64),
-        ("two-spheres", 64),
-        ("mirrors-lamp", 64),
-        ("environment", 64),
+    for (name, spp, mis) in [
+        ("cornell", 64u32, MisMode::Power),
+        ("mirrors", 64, MisMode::Power),
+        ("two-spheres", 64, MisMode::Power),
+        ("mirrors-lamp", 64, MisMode::Power),
+        ("environment", 64, MisMode::Power),
+        ("punctual", 64, MisMode::Power),
+        ("punctual", 64, MisMode::None),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
             "environment" => glossy_ball_under_an_environment(),
+            "punctual" => glossy_ball_under_punctual_lights(),
             _ => load_scene(name, &LoadOptions::default()).unwrap(),
         };
         let s = TraceSettings {
             seed: 9,
+            mis,
             ..Default::default()
         };
+        let name = format!("{name} (mis {})", mis.name());
         let (w, h) = (64, 64);
         let cpu = render(&scene, &s, w, h, spp);
         let gpu = gpu_film(&ctx, &scene, &s, w, h, spp);
@@ -561,6 +568,30 @@ fn glossy_ball_under_an_environment() -> Scene {
         scene.lights.kinds_mask(),
         0b110,
         "sphere and environment lights"
+    );
+    scene
+}
+
+/// The glossy ball and floor lit by a coloured point light, a spot whose
+/// cone edge crosses the floor and a directional light, of unequal power,
+/// beside a small emitting quad: the three delta kinds and an area light.
+fn glossy_ball_under_punctual_lights() -> Scene {
+    let text = "[camera]\nposition = [0, 0.6, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n\
+         [materials.ball]\nkd = [0.6, 0.3, 0.1]\nks = [0.2, 0.3, 0.5]\nalpha = 60.0\n\
+         [materials.floor]\nkd = [0.5, 0.4, 0.3]\nks = [0.1, 0.15, 0.2]\nalpha = 200.0\n\
+         [materials.lamp]\nemission = [3.0, 6.0, 9.0]\n\
+         [[spheres]]\ncenter = [0, 0, 0]\nradius = 0.5\nmaterial = \"ball\"\n\
+         [[quads]]\ncorner = [-2, -0.5, -2]\nu = [0, 0, 4]\nv = [4, 0, 0]\nmaterial = \"floor\"\n\
+         [[quads]]\ncorner = [-1.2, 1.0, -0.2]\nu = [0.3, 0, 0]\nv = [0, 0, 0.3]\nmaterial = \"lamp\"\n\
+         [[lights]]\ntype = \"point\"\nposition = [0.9, 0.8, 0.6]\nintensity = 2.0\ncolor = [1.0, 0.6, 0.3]\n\
+         [[lights]]\ntype = \"spot\"\nposition = [-0.6, 1.2, 0.4]\ndirection = [0.3, -1, 0.2]\nintensity = 5.0\n\
+         color = [0.4, 0.8, 1.0]\ninner_cone_deg = 15\nouter_cone_deg = 30\n\
+         [[lights]]\ntype = \"directional\"\ndirection = [-0.5, -1, -0.3]\nintensity = 0.7\n";
+    let scene = scene_from_toml(text, "punctual", &Source::Builtin).expect("scene");
+    assert_eq!(
+        scene.lights.kinds_mask(),
+        0b111001,
+        "triangle, point, spot and directional lights"
     );
     scene
 }

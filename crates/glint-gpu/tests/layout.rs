@@ -5,7 +5,9 @@
 
 use std::mem::{offset_of, size_of};
 
-use glint_gpu::layout::{BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, Sphere, Triangle};
+use glint_gpu::layout::{
+    BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, PunctualLight, Sphere, Triangle,
+};
 use glint_gpu::shader::{display_source, pathtrace_source};
 
 struct RustLayout {
@@ -66,6 +68,12 @@ fn wgsl_constants_are_the_rust_constants() {
         (
             "LIGHT_ENVIRONMENT",
             Value::U32(LightKind::Environment as u32),
+        ),
+        ("LIGHT_POINT", Value::U32(LightKind::Point as u32)),
+        ("LIGHT_SPOT", Value::U32(LightKind::Spot as u32)),
+        (
+            "LIGHT_DIRECTIONAL",
+            Value::U32(LightKind::Directional as u32),
         ),
         ("DIMS_CAMERA", Value::U32(DIMS_CAMERA)),
         ("DIMS_PER_BOUNCE", Value::U32(DIMS_PER_BOUNCE)),
@@ -178,6 +186,11 @@ fn rust_structs_match_wgsl_reflection() {
         layout!("Sphere", Sphere, [center, radius, material, light, _pad]),
         layout!("BvhNode", BvhNode, [min, left_first, max, count]),
         layout!("Light", Light, [kind, index, pmf, cdf]),
+        layout!(
+            "PunctualLight",
+            PunctualLight,
+            [position, kind, direction, cos_outer, intensity, cos_inner]
+        ),
         layout!(
             "Params",
             GpuParams,

@@ -2,8 +2,10 @@
 //! (here: an emitter chosen with probability proportional to its power) is
 //! separate from light *sampling*, which each kind does in its own file:
 //! [`triangle`] (a point uniform by area), [`sphere`] (a direction
-//! uniform in the cone it subtends) and [`environment`] (a direction
-//! uniform over the sphere, for rays that leave the scene). The kinds are a closed set,
+//! uniform in the cone it subtends), [`environment`] (a direction
+//! uniform over the sphere, for rays that leave the scene) and
+//! [`punctual`] (point, spot and directional lights: deltas, reached by
+//! light sampling only). The kinds are a closed set,
 //! [`LightKind`], matched exhaustively here and by `switch` in
 //! `shaders/light.wgsl`, whose default contributes nothing. Every pdf is in
 //! solid angle at the shading point; an area density becomes one in
@@ -11,6 +13,7 @@
 //! is added.
 
 pub mod environment;
+pub mod punctual;
 pub mod sphere;
 pub mod triangle;
 
@@ -19,6 +22,7 @@ use glam::Vec3;
 
 use crate::brdf::Material;
 use crate::geometry::{NO_LIGHT, Sphere, Triangle};
+pub use punctual::PunctualLight;
 
 /// What light sampling reads of a scene: its surfaces and their materials
 /// (`Scene::surfaces`).
@@ -27,6 +31,7 @@ pub struct Surfaces<'a> {
     pub triangles: &'a [Triangle],
     pub spheres: &'a [Sphere],
     pub materials: &'a [Material],
+    pub punctual: &'a [PunctualLight],
 }
 
 /// The kinds of emitter. The discriminant is [`Light::kind`] as stored and
@@ -38,13 +43,20 @@ pub enum LightKind {
     Sphere = 1,
     /// Index: the material whose emission is the environment's radiance.
     Environment = 2,
+    /// Index (for this and the next two): a [`PunctualLight`].
+    Point = 3,
+    Spot = 4,
+    Directional = 5,
 }
 
 impl LightKind {
-    pub const ALL: [LightKind; 3] = [
+    pub const ALL: [LightKind; 6] = [
         LightKind::Triangle,
         LightKind::Sphere,
         LightKind::Environment,
+        LightKind::Point,
+        LightKind::Spot,
+        LightKind::Directional,
     ];
 
     /// The kind stored as `k`, if there is one.
@@ -53,9 +65,16 @@ impl LightKind {
             0 => Some(LightKind::Triangle),
             1 => Some(LightKind::Sphere),
             2 => Some(LightKind::Environment),
+            3 => Some(LightKind::Point),
+            4 => Some(LightKind::Spot),
+            5 => Some(LightKind::Directional),
             _ => None,
         }
     }
+
+    /// The bits of the delta kinds, which only light sampling reaches.
+    pub const DELTA_BITS: u32 =
+        LightKind::Point.bit() | LightKind::Spot.bit() | LightKind::Directional.bit();
 
     /// This kind's bit in the GPU pipeline's specialisation mask
     /// (`LIGHT_KINDS` in `shaders/pathtrace_bindings.wgsl`).
@@ -89,6 +108,8 @@ pub struct LightSet {
     pub lights: Vec<Light>,
     /// The environment's index in `lights`, or [`NO_LIGHT`].
     pub environment: u32,
+    /// Whether `lights` holds a delta kind (the integrator asks per path).
+    deltas: bool,
 }
 
 impl Default for LightSet {
@@ -96,6 +117,7 @@ impl Default for LightSet {
         Self {
             lights: Vec::new(),
             environment: NO_LIGHT,
+            deltas: false,
         }
     }
 }
@@ -131,8 +153,8 @@ pub struct LightSample {
     /// Solid-angle pdf, including the choice of this emitter.
     pub pdf: f32,
     /// A delta distribution (a point or a direction, which BRDF rays never
-    /// hit): the integrator gives it no MIS weight. Each kind's `sample`
-    /// says; no kind is one yet.
+    /// hit): the integrator gives it no MIS weight, and `radiance` is the
+    /// delta's weight (the illuminance it delivers normal to `wi`).
     pub delta: bool,
 }
 
@@ -148,12 +170,15 @@ impl LightSet {
     }
 
     /// Collects every emissive triangle and sphere, writing each one's light
-    /// index back into it, and the environment.
+    /// index back into it, the environment and the punctual lights (`radius`
+    /// bounds the scene, for a directional light's power).
     pub fn build(
         triangles: &mut [Triangle],
         spheres: &mut [Sphere],
         materials: &[Material],
         environment: Option<EnvironmentSource>,
+        punctual_lights: &[PunctualLight],
+        radius: f32,
     ) -> Self {
         let mut lights = Vec::new();
         let mut power = Vec::new();
@@ -185,6 +210,12 @@ impl LightSet {
             }
             None => NO_LIGHT,
         };
+        for (i, l) in punctual_lights.iter().enumerate() {
+            if let Some(kind) = l.kind() {
+                let p = punctual::power(l, luminance(Vec3::from(l.intensity)), radius);
+                add(kind, i, p);
+            }
+        }
         let total: f64 = power.iter().map(|&p| f64::from(p)).sum();
         let mut acc = 0.0f64;
         for (l, &p) in lights.iter_mut().zip(&power) {
@@ -195,10 +226,13 @@ impl LightSet {
         if let Some(last) = lights.last_mut() {
             last.cdf = 1.0;
         }
-        Self {
+        let mut set = Self {
             lights,
             environment,
-        }
+            deltas: false,
+        };
+        set.deltas = set.kinds_mask() & LightKind::DELTA_BITS != 0;
+        set
     }
 
     pub fn is_empty(&self) -> bool {
@@ -229,6 +263,10 @@ impl LightSet {
                 sphere::sample(sph, e, light.pmf, p, u)
             }
             LightKind::Environment => environment::sample(s.materials[i].emission, light.pmf, u),
+            LightKind::Point | LightKind::Spot => {
+                punctual::sample_point(&s.punctual[i], light.pmf, p)
+            }
+            LightKind::Directional => punctual::sample_directional(&s.punctual[i], light.pmf),
         }
     }
 
@@ -244,8 +282,14 @@ impl LightSet {
             Some(LightKind::Triangle) => triangle::pdf(&s.triangles[i], l.pmf, p, y, ng),
             Some(LightKind::Sphere) => sphere::pdf(&s.spheres[i], l.pmf, p),
             Some(LightKind::Environment) => environment::pdf(l.pmf),
+            Some(LightKind::Point | LightKind::Spot | LightKind::Directional) => punctual::pdf(),
             None => 0.0,
         }
+    }
+
+    /// Whether some emitter is a delta (a punctual light).
+    pub fn has_deltas(&self) -> bool {
+        self.deltas
     }
 
     /// The [`LightKind::bit`]s of the kinds present.
@@ -264,8 +308,10 @@ mod tests {
     use crate::scene::Scene;
 
     /// A floor lit by a unit quad of radiance (4, 2, 1), an off-axis
-    /// sphere of radius 0.1 and radiance (20, 30, 10), and an environment
-    /// of radiance (0.2, 0.3, 0.1): every kind, unequal power, coloured.
+    /// sphere of radius 0.1 and radiance (20, 30, 10), an environment
+    /// of radiance (0.2, 0.3, 0.1), a point light of (1, 2, 3) cd, a spot
+    /// of (3, 1, 1) cd with cones 20° and 40°, and a directional light of
+    /// (0.5, 0.4, 0.3) lux: every kind, unequal power, coloured.
     fn every_kind() -> Scene {
         let toml = r#"
             [camera]
@@ -294,6 +340,24 @@ mod tests {
             center = [1.2, 1.0, 0.3]
             radius = 0.1
             material = "bulb"
+            [[lights]]
+            type = "point"
+            position = [-1.0, 1.5, 0.5]
+            intensity = 1.0
+            color = [1.0, 2.0, 3.0]
+            [[lights]]
+            type = "spot"
+            position = [0.5, 1.5, -0.5]
+            direction = [0.0, -1.0, 0.0]
+            intensity = 1.0
+            color = [3.0, 1.0, 1.0]
+            inner_cone_deg = 20.0
+            outer_cone_deg = 40.0
+            [[lights]]
+            type = "directional"
+            direction = [0.3, -1.0, 0.2]
+            intensity = 1.0
+            color = [0.5, 0.4, 0.3]
         "#;
         scene_from_toml(toml, "two-kinds", &Source::Builtin).expect("scene")
     }
@@ -313,13 +377,15 @@ mod tests {
             .filter(|&k| LightKind::from_u32(k).is_some())
             .collect();
         assert_eq!(stored.len(), LightKind::ALL.len(), "kinds {stored:?}");
-        assert_eq!(every_kind().lights.kinds_mask(), 0b111);
+        assert_eq!(every_kind().lights.kinds_mask(), 0b111111);
     }
 
     /// Selection probabilities follow Φ = π·L·A, written out here (the
     /// quad's two triangles share its 1 m²; the sphere has 4π·0.1² m²; the
     /// environment Φ = π·L·4πr² with r = 3, half the diagonal of the
-    /// scene's 4 × 2 × 4 bounding box), and
+    /// scene's 4 × 2 × 4 bounding box), the point light's Φ = 4π·I, the
+    /// spot's 2π·I·((1 − cos 20°) + (cos 20° − cos 40°)/3) and the
+    /// directional light's E·πr², and
     /// the CDF the sampler searches accumulates exactly those pmfs: drawn on
     /// a fine grid of u, each emitter is chosen with its pmf.
     #[test]
@@ -328,18 +394,26 @@ mod tests {
         let lights = &scene.lights.lights;
         assert_eq!(
             lights.len(),
-            4,
-            "two quad triangles, the sphere, the environment"
+            7,
+            "two quad triangles, the sphere, the environment, three punctual lights"
         );
-        let quad = lum([4.0, 2.0, 1.0]) * 1.0;
-        let bulb = lum([20.0, 30.0, 10.0]) * 4.0 * std::f64::consts::PI * 0.01;
-        let env = lum([0.2, 0.3, 0.1]) * 4.0 * std::f64::consts::PI * 9.0;
-        let total = quad + bulb + env;
+        let pi = std::f64::consts::PI;
+        let quad = pi * lum([4.0, 2.0, 1.0]) * 1.0;
+        let bulb = pi * lum([20.0, 30.0, 10.0]) * 4.0 * pi * 0.01;
+        let env = pi * lum([0.2, 0.3, 0.1]) * 4.0 * pi * 9.0;
+        let point = 4.0 * pi * lum([1.0, 2.0, 3.0]);
+        let (ci, co) = (20f64.to_radians().cos(), 40f64.to_radians().cos());
+        let spot = 2.0 * pi * lum([3.0, 1.0, 1.0]) * ((1.0 - ci) + (ci - co) / 3.0);
+        let directional = lum([0.5, 0.4, 0.3]) * pi * 9.0;
+        let total = quad + bulb + env + point + spot + directional;
         let expected = [
             quad / 2.0 / total,
             quad / 2.0 / total,
             bulb / total,
             env / total,
+            point / total,
+            spot / total,
+            directional / total,
         ];
         let mut acc = 0.0;
         for (l, e) in lights.iter().zip(expected) {
@@ -352,7 +426,7 @@ mod tests {
             );
         }
         let n = 1_000_000;
-        let mut hits = [0u32; 4];
+        let mut hits = [0u32; 7];
         for i in 0..n {
             let u = (i as f32 + 0.5) / n as f32;
             let chosen = scene.lights.choose(u).unwrap();
@@ -367,12 +441,14 @@ mod tests {
     }
 
     /// For every kind, the pdf the BRDF-hit MIS weight uses equals the one
-    /// the light sample reported, at the sampled point.
+    /// the light sample reported, at the sampled point; a delta kind
+    /// reports itself as one, with pdf = its pmf, and a BRDF ray's pdf of
+    /// 0 (it is never hit).
     #[test]
     fn pdf_agrees_with_sample_for_every_kind() {
         let scene = every_kind();
         let p = Vec3::new(0.3, 0.0, -0.2);
-        let mut seen = [false; 3];
+        let mut seen = [false; 6];
         for i in 0..4096u32 {
             let u = [
                 (i as f32 + 0.5) / 4096.0,
@@ -400,6 +476,12 @@ mod tests {
                     (y - Vec3::from(scene.spheres[chosen.index as usize].center)).normalize()
                 }
                 LightKind::Environment => Vec3::ZERO,
+                LightKind::Point | LightKind::Spot | LightKind::Directional => {
+                    assert!(ls.delta, "{kind:?} is a delta");
+                    assert_eq!(ls.pdf, chosen.pmf);
+                    assert_eq!(scene.lights.pdf(&scene.surfaces(), index as u32, p, y, Vec3::Y), 0.0);
+                    continue;
+                }
             };
             let pdf = scene.lights.pdf(&scene.surfaces(), index as u32, p, y, ng);
             assert!(!ls.delta);
@@ -409,14 +491,14 @@ mod tests {
                 ls.pdf
             );
         }
-        assert_eq!(seen, [true; 3], "every kind sampled");
+        assert_eq!(seen, [true; 6], "every kind sampled");
     }
 
     /// A stored kind no [`LightKind`] has is never sampled as another kind.
     #[test]
     fn an_unknown_kind_contributes_nothing() {
         let mut scene = every_kind();
-        let sphere = scene.lights.lights.len() - 2;
+        let sphere = 2;
         scene.lights.lights[sphere].kind = 7;
         let p = Vec3::new(0.3, 0.0, -0.2);
         let l = &scene.lights.lights;
@@ -435,7 +517,7 @@ mod tests {
         );
         assert_eq!(
             scene.lights.kinds_mask(),
-            LightKind::Triangle.bit() | LightKind::Environment.bit()
+            0b111111 & !LightKind::Sphere.bit()
         );
     }
 }
