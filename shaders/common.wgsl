@@ -16,6 +16,7 @@ const LIGHT_ENVIRONMENT: u32 = 2u;
 const LIGHT_POINT: u32 = 3u;
 const LIGHT_SPOT: u32 = 4u;
 const LIGHT_DIRECTIONAL: u32 = 5u;
+const LIGHT_ENVIRONMENT_MAP: u32 = 6u;
 const DIMS_CAMERA: u32 = 2u;
 const DIMS_PER_BOUNCE: u32 = 7u;
 const BVH_STACK: u32 = 64u;
@@ -102,8 +103,13 @@ struct Params {
     preview_stride: u32,
     // The environment's index in `lights`, or NO_LIGHT.
     environment_light: u32,
+    // An environment map's size, ∫∫ func du dv, and (cos, sin) of its
+    // rotation about +Y (light_environment_map.wgsl).
+    env_width: u32,
+    env_height: u32,
+    env_integral: f32,
     _pad1: u32,
-    _pad2: u32,
+    env_rotation: vec2<f32>,
 }
 
 // Vector operations in glam's order of operations (glam's Vec3 is scalar

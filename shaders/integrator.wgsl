@@ -41,7 +41,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
             if (env.w != 0.0) {
                 var w = 1.0;
                 if (has_prev && light_sampling) {
-                    let p_light = pdf_light(params.environment_light, prev_p, vec3<f32>(0.0), vec3<f32>(0.0));
+                    let p_light = pdf_light(params.environment_light, prev_p, ray.dir, vec3<f32>(0.0));
                     w = mis_weight(MIS_MODE, prev_pdf, p_light);
                 }
                 if (depth == 1u) {

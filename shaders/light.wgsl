@@ -1,6 +1,7 @@
 // Mirror of glint-core::light: an emitter selected by power (binary search
 // of the CDF), then sampled by its kind's file (light_triangle.wgsl,
-// light_sphere.wgsl, light_environment.wgsl, light_punctual.wgsl). The kinds are a closed set dispatched by `switch`; a
+// light_sphere.wgsl, light_environment.wgsl, light_environment_map.wgsl,
+// light_punctual.wgsl). The kinds are a closed set dispatched by `switch`; a
 // kind the pipeline was not specialised for, or an unknown one, contributes
 // nothing. pdfs are in solid angle, converted from area in one place.
 
@@ -80,6 +81,11 @@ fn sample_light(p: vec3<f32>, u: vec3<f32>) -> LightSample {
                 return sample_directional_punctual_light(punctual_lights[light.index], light.pmf);
             }
         }
+        case LIGHT_ENVIRONMENT_MAP: {
+            if (HAS_ENVIRONMENT_MAP_LIGHTS) {
+                return sample_environment_map_light(materials[light.index].emission, light.pmf, u.yz);
+            }
+        }
         default: {}
     }
     return no_light_sample();
@@ -105,6 +111,11 @@ fn pdf_light(light_index: u32, p: vec3<f32>, y: vec3<f32>, ng: vec3<f32>) -> f32
         }
         case LIGHT_POINT, LIGHT_SPOT, LIGHT_DIRECTIONAL: {
             return pdf_punctual_light();
+        }
+        case LIGHT_ENVIRONMENT_MAP: {
+            if (HAS_ENVIRONMENT_MAP_LIGHTS) {
+                return pdf_environment_map_light(l.pmf, y);
+            }
         }
         default: {}
     }

@@ -35,3 +35,5 @@ override CLAMP: f32 = 0.0;
 @group(0) @binding(9) var<storage, read_write> preview: array<vec4<f32>>;
 // Point, spot and directional lights (`lights[i].index` for their kinds).
 @group(0) @binding(10) var<storage, read> punctual_lights: array<PunctualLight>;
+// An environment map's texels and sampling CDFs (light_environment_map.wgsl).
+@group(0) @binding(11) var<storage, read> environment_map: array<f32>;

@@ -25,6 +25,24 @@ pub fn rgb(s: &str) -> Result<Vec3, String> {
     Ok(Vec3::from_array(c))
 }
 
+/// What `--env` names: a constant radiance or an environment map file.
+#[derive(Clone, Debug, PartialEq)]
+pub enum EnvArg {
+    Constant(Vec3),
+    Map(std::path::PathBuf),
+}
+
+/// `--env`: an `.hdr`/`.exr` file, or `r,g,b`.
+pub fn env(s: &str) -> Result<EnvArg, String> {
+    let lower = s.to_ascii_lowercase();
+    if lower.ends_with(".hdr") || lower.ends_with(".exr") {
+        return Ok(EnvArg::Map(s.into()));
+    }
+    rgb(s)
+        .map(EnvArg::Constant)
+        .map_err(|e| format!("{e}, or an equirectangular .hdr or .exr environment map"))
+}
+
 /// A finite number ≥ `min` (NaN and Inf rejected).
 pub fn at_least(s: &str, min: f32) -> Result<f32, String> {
     let v: f32 = s

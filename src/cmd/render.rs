@@ -10,6 +10,7 @@ use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::{MAX_FILM_BYTES, MAX_SIDE, film_bytes};
 use glint_core::image_io::save_image;
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
+use glint_core::light::{Environment, environment_map};
 use glint_core::mis::MisMode;
 use glint_gpu::GpuContext;
 use glint_gpu::device::AdapterChoice;
@@ -78,10 +79,11 @@ pub struct RenderArgs {
     /// default scene otherwise).
     #[arg(long = "scene", id = "scene_index", value_name = "N")]
     pub scene_index: Option<usize>,
-    /// A constant environment radiance R,G,B (linear) replacing the scene's
-    /// own; a scene without light then gets no studio lights.
-    #[arg(long, value_parser = super::parse::rgb, value_name = "R,G,B")]
-    pub env: Option<glint_core::glam::Vec3>,
+    /// An environment replacing the scene's own: an equirectangular .hdr or
+    /// .exr map (its centre faces −Z, +Y up), or a constant radiance R,G,B
+    /// (linear); a scene without light then gets no studio lights.
+    #[arg(long, value_parser = super::parse::env, value_name = "FILE|R,G,B")]
+    pub env: Option<super::parse::EnvArg>,
     #[arg(long, value_enum, default_value = "cpu")]
     pub backend: Backend,
     /// A quality preset (draft, preview, final): sets spp, depth and clamp
@@ -184,7 +186,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         &args.scene,
         &LoadOptions {
             camera: args.camera.clone(),
-            environment: args.env,
+            environment: args.env.as_ref().map(environment).transpose()?,
             scene: args.scene_index,
         },
     )
@@ -325,4 +327,27 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         film.passes
     );
     Ok(())
+}
+
+/// The environment `--env` names, its map read and decoded (a warning if
+/// it had to be downsampled to fit the GPU).
+fn environment(arg: &super::parse::EnvArg) -> Result<Environment> {
+    use super::parse::EnvArg;
+    match arg {
+        EnvArg::Constant(c) => Ok(Environment::constant(*c)),
+        EnvArg::Map(path) => {
+            let bytes = std::fs::read(path)
+                .with_context(|| format!("--env {}: cannot read the map", path.display()))?;
+            let name = path.display().to_string();
+            let (map, warning) = environment_map::decode(&bytes, &name, 0.0)
+                .map_err(|e| anyhow::anyhow!("--env {e}"))?;
+            if let Some(w) = warning {
+                eprintln!("warning: {w}");
+            }
+            Ok(Environment {
+                radiance: glint_core::glam::Vec3::ONE,
+                map: Some(map),
+            })
+        }
+    }
 }

@@ -10,7 +10,7 @@ use crate::brdf::Material;
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::geometry::{Sphere, Triangle};
-use crate::light::{EnvironmentSource, PunctualLight};
+use crate::light::{Environment, EnvironmentSource, PunctualLight};
 use crate::scene::Scene;
 
 /// Where a scene's files come from: a directory on disk or the binary.
@@ -46,8 +46,8 @@ pub struct LoadOptions {
     /// The glTF camera (node or camera name) to use; the first by default;
     /// [`AUTO_CAMERA`] frames the scene's bounds instead.
     pub camera: Option<String>,
-    /// A constant environment radiance replacing the scene's own (`--env`).
-    pub environment: Option<Vec3>,
+    /// An environment replacing the scene's own (`--env`).
+    pub environment: Option<Environment>,
     /// The glTF scene to load (`--scene N`); the file's default by default.
     pub scene: Option<usize>,
 }
@@ -59,8 +59,8 @@ pub(crate) struct Builder {
     pub double_sided: Vec<bool>,
     pub triangles: Vec<Triangle>,
     pub spheres: Vec<Sphere>,
-    /// The environment's radiance, when the scene has one.
-    pub environment: Option<Vec3>,
+    /// The environment, when the scene has one.
+    pub environment: Option<Environment>,
     pub punctual_lights: Vec<PunctualLight>,
     pub warnings: Vec<String>,
 }
@@ -113,16 +113,17 @@ impl Builder {
                 "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds under a dim grey environment (give a material an `emission` or the scene an [environment], in the file or a `base` tweak, to light it yourself)".into(),
             );
         }
-        let environment = match (self.environment, bounds) {
-            (Some(radiance), Some((_, r))) => {
-                let m = Material::emitter(radiance);
+        let (environment, map) = match (self.environment.take(), bounds) {
+            (Some(env), Some((_, r))) => {
+                let m = Material::emitter(env.radiance);
                 let material = self.add_material(ENVIRONMENT_MATERIAL.into(), m, false);
-                Some(EnvironmentSource {
+                let source = EnvironmentSource {
                     material,
                     radius: r,
-                })
+                };
+                (Some(source), env.map)
             }
-            _ => None,
+            _ => (None, None),
         };
         Scene::with_lights(
             camera,
@@ -130,6 +131,7 @@ impl Builder {
             self.spheres,
             self.triangles,
             environment,
+            map,
             self.punctual_lights,
             self.warnings,
         )
@@ -138,7 +140,9 @@ impl Builder {
     /// Whether some primitive's material, the environment or a punctual light emits.
     fn has_emitter(&self) -> bool {
         let emits = |m: u32| self.materials[m as usize].1.emission.max_element() > 0.0;
-        self.environment.is_some_and(|e| e.max_element() > 0.0)
+        self.environment
+            .as_ref()
+            .is_some_and(|e| e.radiance.max_element() > 0.0)
             || self
                 .punctual_lights
                 .iter()
@@ -182,7 +186,7 @@ impl Builder {
             });
         }
         self.environment
-            .get_or_insert(Vec3::splat(STUDIO_ENVIRONMENT));
+            .get_or_insert(Environment::constant(Vec3::splat(STUDIO_ENVIRONMENT)));
     }
 }
 

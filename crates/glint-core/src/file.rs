@@ -68,7 +68,7 @@ use crate::builder::{Builder, ENVIRONMENT_MATERIAL};
 pub use crate::builder::{LoadOptions, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
-use crate::light::PunctualLight;
+use crate::light::{Environment, PunctualLight};
 use crate::scene::{Scene, Sphere};
 use crate::transform::MeshTransform;
 
@@ -130,8 +130,9 @@ pub struct CameraDesc {
 }
 
 /// An `[environment]` table: a constant `radiance` (linear RGB, default
-/// white) times `strength` (default 1). `file` and `rotate_deg` name an
-/// equirectangular map, which is not supported yet and is refused.
+/// white) or an equirectangular `file` (`.hdr` or `.exr`, relative to the
+/// scene file) turned by `rotate_deg` about +Y and tinted by `radiance`,
+/// times `strength` (default 1). The map's convention is in [`crate::light::environment_map`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnvironmentDesc {
@@ -146,21 +147,69 @@ pub struct EnvironmentDesc {
 }
 
 impl EnvironmentDesc {
-    /// The constant radiance this table gives.
-    pub fn radiance(&self, path: &str) -> Result<Vec3, SceneError> {
-        if self.file.is_some() || self.rotate_deg.is_some() {
-            return Err(SceneError::Unsupported {
-                path: path.to_string(),
-                message: "[environment] file/rotate_deg: environment maps are not supported yet; give a constant `radiance = [r, g, b]`".into(),
-            });
+    /// The environment this table gives, its map read from `source`; a
+    /// warning when the map had to be downsampled.
+    pub fn environment(
+        &self,
+        source: &Source,
+        path: &str,
+    ) -> Result<(Environment, Option<String>), SceneError> {
+        let bad = |why: String| SceneError::Invalid(format!("{path}: [environment] {why}"));
+        if self.file.is_none() && self.rotate_deg.is_some() {
+            return Err(bad(
+                "`rotate_deg` turns a map: give `file = \"…\"` too".into()
+            ));
+        }
+        let rotate_deg = self.rotate_deg.unwrap_or(0.0);
+        if !rotate_deg.is_finite() {
+            return Err(bad(format!("rotate_deg = {rotate_deg} must be finite")));
         }
         let e = Vec3::from(self.radiance.unwrap_or([1.0; 3])) * self.strength;
         if !e.is_finite() || e.min_element() < 0.0 {
-            return Err(SceneError::Invalid(format!(
-                "{path}: [environment] radiance × strength = {e} must be finite and non-negative"
+            return Err(bad(format!(
+                "radiance × strength = {e} must be finite and non-negative"
             )));
         }
-        Ok(e)
+        let Some(file) = &self.file else {
+            return Ok((Environment::constant(e), None));
+        };
+        crate::light::environment_map::format_of(file).map_err(bad)?;
+        let (bytes, full) = source.read(file)?;
+        // Absolute, so that a tweak saved elsewhere still finds it.
+        let name = full.map_or_else(
+            || file.clone(),
+            |p| {
+                let p = std::fs::canonicalize(&p).unwrap_or(p);
+                p.to_string_lossy().into_owned()
+            },
+        );
+        let (map, warning) =
+            crate::light::environment_map::decode(&bytes, &name, rotate_deg).map_err(bad)?;
+        Ok((
+            Environment {
+                radiance: e,
+                map: Some(map),
+            },
+            warning,
+        ))
+    }
+
+    /// The table that gives `env` back (what a saved tweak writes).
+    pub fn from_environment(env: &Environment) -> Self {
+        match &env.map {
+            None => Self {
+                radiance: Some(env.radiance.into()),
+                strength: 1.0,
+                file: None,
+                rotate_deg: None,
+            },
+            Some(map) => Self {
+                radiance: (env.radiance != Vec3::ONE).then(|| env.radiance.into()),
+                strength: 1.0,
+                file: Some(map.source.clone()),
+                rotate_deg: Some(map.rotate_deg),
+            },
+        }
     }
 }
 
@@ -515,7 +564,7 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
                 &Source::Builtin,
                 &format!("built-in {spec}"),
                 depth,
-                opts.environment,
+                opts.environment.clone(),
             )?;
             with_camera_option(scene, opts, spec)
         };
@@ -533,7 +582,13 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
                 error,
             })?;
             let file = SceneFile::parse(&text, spec)?;
-            let scene = build_scene(&file, &Source::Dir(dir), spec, depth, opts.environment)?;
+            let scene = build_scene(
+                &file,
+                &Source::Dir(dir),
+                spec,
+                depth,
+                opts.environment.clone(),
+            )?;
             with_camera_option(scene, opts, spec)
         }
         Some("gltf") | Some("glb") => {
@@ -562,11 +617,11 @@ pub fn scene_from_toml(text: &str, name: &str, source: &Source) -> Result<Scene,
 /// it is now. `base` is what [`load_scene`] accepts (a built-in name or a
 /// path; a relative path resolves against the saved file's directory).
 pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
-    let environment = scene.environment.map(|env| EnvironmentDesc {
-        radiance: Some(scene.materials[env.material as usize].emission.into()),
-        strength: 1.0,
-        file: None,
-        rotate_deg: None,
+    let environment = scene.environment.map(|env| {
+        EnvironmentDesc::from_environment(&Environment {
+            radiance: scene.materials[env.material as usize].emission,
+            map: scene.environment_map.clone(),
+        })
     });
     let file = SceneFile {
         base: Some(base.to_string()),
@@ -606,7 +661,7 @@ fn build_on_base(
     source: &Source,
     path: &str,
     depth: u32,
-    env: Option<Vec3>,
+    env: Option<Environment>,
 ) -> Result<Scene, SceneError> {
     if !(file.spheres.is_empty()
         && file.quads.is_empty()
@@ -665,19 +720,26 @@ fn build_scene(
     source: &Source,
     path: &str,
     depth: u32,
-    env: Option<Vec3>,
+    env: Option<Environment>,
 ) -> Result<Scene, SceneError> {
-    let file_env = file
-        .environment
-        .as_ref()
-        .map(|e| e.radiance(path))
-        .transpose()?;
-    let env = env.or(file_env);
+    let mut warning = None;
+    let env = match (env, &file.environment) {
+        (Some(e), _) => Some(e),
+        (None, Some(desc)) => {
+            let (e, w) = desc.environment(source, path)?;
+            warning = w;
+            Some(e)
+        }
+        (None, None) => None,
+    };
     if let Some(base) = &file.base {
-        return build_on_base(file, base, source, path, depth, env);
+        let mut scene = build_on_base(file, base, source, path, depth, env)?;
+        scene.warnings.extend(warning);
+        return Ok(scene);
     }
     let mut b = Builder::default();
     b.environment = env;
+    b.warnings.extend(warning);
     for (i, l) in file.lights.iter().enumerate() {
         b.punctual_lights.push(l.light(path, i)?);
     }

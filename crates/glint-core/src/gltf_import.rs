@@ -255,7 +255,7 @@ fn load_gltf_unguarded(
         true,
         opts.scene,
     )?;
-    b.environment = opts.environment;
+    b.environment = opts.environment.clone();
     b.finish(camera)
 }
 

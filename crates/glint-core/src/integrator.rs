@@ -112,7 +112,7 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
                             &scene.surfaces(),
                             scene.lights.environment,
                             p_prev,
-                            Vec3::ZERO,
+                            ray.dir,
                             Vec3::ZERO,
                         );
                         mis_weight(s.mis, pdf_brdf_prev, p_light)

@@ -9,7 +9,9 @@ use crate::bvh::Bvh;
 use crate::camera::Camera;
 use crate::error::SceneError;
 pub use crate::geometry::{NO_LIGHT, Sphere, Triangle};
-use crate::light::{EnvironmentSource, LightSet, PunctualLight, Surfaces};
+use crate::light::{
+    Environment, EnvironmentMap, EnvironmentSource, LightSet, PunctualLight, Surfaces,
+};
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
 
 /// A scene ready to render. Built by [`Scene::new`], which validates it.
@@ -28,6 +30,9 @@ pub struct Scene {
     /// The environment, if the scene has one: the material (used by no
     /// surface) whose emission is its radiance, and the bounding radius.
     pub environment: Option<EnvironmentSource>,
+    /// The environment's image, when it has one (its material then tints
+    /// it: the strength).
+    pub environment_map: Option<EnvironmentMap>,
     /// Point, spot and directional lights (glTF's `KHR_lights_punctual`,
     /// a scene file's `[[lights]]`).
     pub punctual_lights: Vec<PunctualLight>,
@@ -51,19 +56,23 @@ impl Scene {
             spheres,
             triangles,
             None,
+            None,
             Vec::new(),
             warnings,
         )
     }
 
     /// [`Scene::new`] with an environment (`materials[env.material]`'s
-    /// emission is its radiance) and punctual lights.
+    /// emission is its radiance, or the tint of `environment_map`) and
+    /// punctual lights.
+    #[allow(clippy::too_many_arguments)]
     pub fn with_lights(
         camera: Camera,
         materials: Vec<(String, Material)>,
         spheres: Vec<Sphere>,
         triangles: Vec<Triangle>,
         environment: Option<EnvironmentSource>,
+        environment_map: Option<EnvironmentMap>,
         punctual_lights: Vec<PunctualLight>,
         mut warnings: Vec<String>,
     ) -> Result<Self, SceneError> {
@@ -169,6 +178,7 @@ impl Scene {
             bvh,
             lights: LightSet::default(),
             environment,
+            environment_map: environment.and(environment_map),
             punctual_lights,
             warnings,
         };
@@ -186,6 +196,7 @@ impl Scene {
             spheres: &self.spheres,
             materials: &self.materials,
             punctual: &self.punctual_lights,
+            environment_map: self.environment_map.as_ref(),
         }
     }
 
@@ -214,14 +225,16 @@ impl Scene {
         Ok(())
     }
 
-    /// Gives the scene a constant environment of `radiance`, or replaces
-    /// its environment's (`--env`, a `base` tweak's `[environment]`).
-    pub fn set_environment(&mut self, radiance: Vec3) -> Result<(), SceneError> {
+    /// Gives the scene an environment, or replaces its own (`--env`, a
+    /// `base` tweak's `[environment]`).
+    pub fn set_environment(&mut self, env: Environment) -> Result<(), SceneError> {
+        let radiance = env.radiance;
         if !radiance.is_finite() || radiance.min_element() < 0.0 {
             return Err(SceneError::Invalid(format!(
                 "environment radiance {radiance} must be finite and non-negative"
             )));
         }
+        self.environment_map = env.map;
         let m = Material::emitter(radiance);
         match self.environment {
             Some(env) => self.materials[env.material as usize] = m,
@@ -270,6 +283,7 @@ impl Scene {
             &mut self.spheres,
             &self.materials,
             self.environment,
+            self.environment_map.as_ref(),
             &self.punctual_lights,
             radius,
         )

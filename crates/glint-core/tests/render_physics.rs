@@ -513,6 +513,7 @@ fn punctual_lights_match_closed_forms() {
             vec![],
             tris,
             None,
+            None,
             lights,
             vec![],
         )

@@ -311,3 +311,85 @@ fn bad_scenes_give_clear_errors() {
         Err(SceneError::UnknownScene(_))
     ));
 }
+
+/// An `[environment]` map loads from `.hdr` (RGBE) and `.exr` with its
+/// texels, rotation and strength (texel values exact in RGBE: powers of
+/// two); a saved tweak names the map by absolute path with its rotation
+/// and loads back to the same environment; bad tables say what is wrong.
+#[test]
+fn environment_maps_load_save_and_refuse_bad_tables() {
+    use glint_core::light::environment_map;
+    let dir = temp_dir("envmap");
+    let (w, h) = (8u32, 4u32);
+    let texels: Vec<[f32; 3]> = (0..w * h)
+        .map(|k| {
+            let e = 2f32.powi((k % 5) as i32 - 2);
+            [e, e * 0.5, 0.25]
+        })
+        .collect();
+    let file = std::fs::File::create(dir.join("sky.hdr")).unwrap();
+    let rgb: Vec<image::Rgb<f32>> = texels.iter().map(|t| image::Rgb(*t)).collect();
+    image::codecs::hdr::HdrEncoder::new(file)
+        .encode(&rgb, w as usize, h as usize)
+        .unwrap();
+    glint_core::image_io::save_image(&dir.join("sky.exr"), w, h, &texels, 0.0).unwrap();
+    let body = "[materials.white]\nkd = [0.8, 0.8, 0.8]\n\
+                [[spheres]]\ncenter = [0, 0, 0]\nradius = 0.5\nmaterial = \"white\"\n";
+    for name in ["sky.hdr", "sky.exr"] {
+        let toml = dir.join(format!("{name}.toml"));
+        std::fs::write(
+            &toml,
+            format!("[environment]\nfile = \"{name}\"\nrotate_deg = 30.0\nstrength = 2.0\n{body}"),
+        )
+        .unwrap();
+        let scene = load_scene(toml.to_str().unwrap(), &LoadOptions::default()).unwrap();
+        let map = scene.environment_map.as_ref().expect("a map");
+        assert_eq!((map.width, map.height, map.rotate_deg), (w, h, 30.0));
+        assert_eq!(&map.texels[..], &texels[..], "{name}: texels");
+        let env = scene.environment.unwrap();
+        assert_eq!(
+            scene.materials[env.material as usize].emission,
+            Vec3::splat(2.0)
+        );
+        assert_eq!(
+            scene.lights.lights[scene.lights.environment as usize].kind,
+            glint_core::light::LightKind::EnvironmentMap as u32
+        );
+        let saved = dir.join(format!("{name}-tweak.toml"));
+        save_scene_text(&saved, &tweaks_toml(toml.to_str().unwrap(), &scene)).unwrap();
+        let text = std::fs::read_to_string(&saved).unwrap();
+        assert!(text.contains("rotate_deg = 30"), "{text}");
+        let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
+        assert_eq!(again.environment_map, scene.environment_map);
+        assert_eq!(
+            again.materials[again.environment.unwrap().material as usize].emission,
+            Vec3::splat(2.0)
+        );
+    }
+    // Halving to fit a binding keeps the mean radiance and says so.
+    let bytes = std::fs::read(dir.join("sky.exr")).unwrap();
+    let (small, warning) = environment_map::decode_within(&bytes, "sky.exr", 0.0, 200).unwrap();
+    assert_eq!((small.width, small.height), (4, 2));
+    assert!(warning.unwrap().contains("downsampled to 4×2"));
+    let mean = |t: &[[f32; 3]]| t.iter().map(|x| f64::from(x[0])).sum::<f64>() / t.len() as f64;
+    assert!((mean(&small.texels) - mean(&texels)).abs() < 1e-6);
+    for (table, want) in [
+        ("rotate_deg = 10.0", "`rotate_deg` turns a map"),
+        (
+            "file = \"sky.png\"",
+            "must be an equirectangular .hdr or .exr",
+        ),
+        ("file = \"nowhere.hdr\"", "nowhere.hdr"),
+        (
+            "file = \"sky.hdr\"\nrotate_deg = nan",
+            "rotate_deg = NaN must be finite",
+        ),
+    ] {
+        let toml = dir.join("bad.toml");
+        std::fs::write(&toml, format!("[environment]\n{table}\n{body}")).unwrap();
+        let e = load_scene(toml.to_str().unwrap(), &LoadOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(want), "{table}: {e}");
+    }
+}

@@ -9,7 +9,7 @@ use glint_core::brdf::Material;
 use glint_core::camera::Camera;
 
 pub use glint_core::bvh::BvhNode;
-pub use glint_core::light::{Light, LightSet, PunctualLight};
+pub use glint_core::light::{EnvironmentMap, Light, LightSet, PunctualLight};
 pub use glint_core::scene::{Sphere, Triangle};
 
 /// `Material` in WGSL (`common.wgsl`): the model's tag, the slots it packs
@@ -60,15 +60,32 @@ pub struct GpuParams {
     pub preview_stride: u32,
     /// The environment's index in the light array, or `NO_LIGHT`.
     pub environment_light: u32,
+    /// The environment map's size and `∫∫ func du dv` (0 without one) and
+    /// its rotation's (cos, sin).
+    pub env_width: u32,
+    pub env_height: u32,
+    pub env_integral: f32,
     pub _pad1: u32,
-    pub _pad2: u32,
+    pub env_rotation: [f32; 2],
 }
 
 impl GpuParams {
     /// The same camera numbers the CPU uses: `tan(yfov/2)` and W/H in f32.
-    /// `lights` is the scene's light set (its length and environment).
-    pub fn new(camera: &Camera, width: u32, height: u32, seed: u32, lights: &LightSet) -> Self {
+    /// `lights` is the scene's light set (its length and environment),
+    /// `map` the environment's image, if it has one.
+    pub fn new(
+        camera: &Camera,
+        width: u32,
+        height: u32,
+        seed: u32,
+        lights: &LightSet,
+        map: Option<&EnvironmentMap>,
+    ) -> Self {
         Self {
+            env_width: map.map_or(0, |m| m.width),
+            env_height: map.map_or(0, |m| m.height),
+            env_integral: map.map_or(0.0, |m| m.integral),
+            env_rotation: map.map_or([1.0, 0.0], |m| m.rotation),
             cam_position: camera.position.into(),
             cam_forward: camera.forward.into(),
             cam_up: camera.up.into(),

@@ -192,6 +192,11 @@ impl GpuRenderer {
         let light_buf = storage::<Light>(ctx, "lights", &scene.lights.lights, copy_dst)?;
         let punctual_buf =
             storage::<PunctualLight>(ctx, "punctual_lights", &scene.punctual_lights, copy_dst)?;
+        let env_words = scene
+            .environment_map
+            .as_ref()
+            .map_or_else(Vec::new, |m| m.gpu_words());
+        let env_buf = storage::<f32>(ctx, "environment_map", &env_words, copy_dst)?;
         let n_pix = u64::from(width) * u64::from(height);
         check_size(ctx, "accum", n_pix * 16)?;
         let accum_usage = wgpu::BufferUsages::STORAGE
@@ -223,7 +228,14 @@ impl GpuRenderer {
             usage: accum_usage,
             mapped_at_creation: false,
         });
-        let params = GpuParams::new(&scene.camera, width, height, settings.seed, &scene.lights);
+        let params = GpuParams::new(
+            &scene.camera,
+            width,
+            height,
+            settings.seed,
+            &scene.lights,
+            scene.environment_map.as_ref(),
+        );
         let params_buf = ctx
             .device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -282,6 +294,7 @@ impl GpuRenderer {
             &accum_c,
             &preview_buf,
             &punctual_buf,
+            &env_buf,
         ];
         let entries: Vec<wgpu::BindGroupEntry> = bufs
             .iter()

@@ -49,6 +49,7 @@ pub const LIGHT_TRIANGLE: ShaderFile = wgsl!("light_triangle.wgsl");
 pub const LIGHT_SPHERE: ShaderFile = wgsl!("light_sphere.wgsl");
 pub const LIGHT_ENVIRONMENT: ShaderFile = wgsl!("light_environment.wgsl");
 pub const LIGHT_PUNCTUAL: ShaderFile = wgsl!("light_punctual.wgsl");
+pub const LIGHT_ENVIRONMENT_MAP: ShaderFile = wgsl!("light_environment_map.wgsl");
 pub const INTEGRATOR: ShaderFile = wgsl!("integrator.wgsl");
 pub const DISPLAY: ShaderFile = wgsl!("display.wgsl");
 pub const PARITY: ShaderFile = wgsl!("brdf_parity.wgsl");
@@ -72,6 +73,7 @@ pub const LIGHT_SET: &[ShaderFile] = &[
     LIGHT_TRIANGLE,
     LIGHT_SPHERE,
     LIGHT_ENVIRONMENT,
+    LIGHT_ENVIRONMENT_MAP,
     LIGHT_PUNCTUAL,
 ];
 

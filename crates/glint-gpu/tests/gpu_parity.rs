@@ -438,14 +438,15 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 /// for BRDF azimuths move a direction by a few ULP and the path later
 /// crosses an edge or a Russian-roulette threshold. Measured on the
 /// software adapter (64×64, 64 spp): image means within 5.2e-8 relative
-/// and 99.90–100% of pixel channels equal to 1e-5, per scene. Bounds: the
-/// means within 1e-5 (200× that; the old 1% was 10⁷× the agreement) and
-/// ≥ 99% of pixel channels equal, so a bias of 1e-5 anywhere, or any
+/// and 99.90–100% of pixel channels equal to 1e-5, per scene (the map:
+/// 6.4e-7 and 97.9%, see below). Bounds: the means within 1e-5 (200× that;
+/// the old 1% was 10⁷× the agreement) and ≥ 99% of pixel channels equal
+/// (96% under the map), so a bias of 1e-5 anywhere, or any
 /// change to most paths (a wrong BRDF, pdf, light choice or MIS weight),
 /// fails; and ≥ 99% of 4×4 blocks within 4 summed standard errors, which
 /// independent renders also pass. The scenes cover every light kind
-/// (triangles, spheres, the environment, point, spot and directional
-/// lights, the deltas also with MIS off, where only their light samples
+/// (triangles, spheres, the environment, its map, point, spot and
+/// directional lights, the deltas also with MIS off, where only their light samples
 /// are taken) and every material class (diffuse, glossy, near-mirror,
 /// coloured glossy floor).
 #[test]
@@ -457,12 +458,14 @@ fn images_match_cpu_within_noise() {
         ("two-spheres", 64, MisMode::Power),
         ("mirrors-lamp", 64, MisMode::Power),
         ("environment", 64, MisMode::Power),
+        ("environment-map", 64, MisMode::Power),
         ("punctual", 64, MisMode::Power),
         ("punctual", 64, MisMode::None),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
             "environment" => glossy_ball_under_an_environment(),
+            "environment-map" => glossy_ball_under_a_map(),
             "punctual" => glossy_ball_under_punctual_lights(),
             _ => load_scene(name, &LoadOptions::default()).unwrap(),
         };
@@ -524,8 +527,16 @@ fn images_match_cpu_within_noise() {
             100.0 * same_frac
         );
         assert!(rel < 1e-5, "{name}: image means differ by {rel:.2e}");
+        // The environment map's directions go through the adapter's sin,
+        // cos, atan2 and acos, which are not the CPU's to the last bit: a
+        // few more paths diverge (measured 97.9% equal), none biased.
+        let same_bound = if name.starts_with("environment-map") {
+            0.96
+        } else {
+            0.99
+        };
         assert!(
-            same_frac >= 0.99,
+            same_frac >= same_bound,
             "{name}: only {:.2}% of pixel channels equal to 1e-5 (the rest diverged)",
             100.0 * same_frac
         );
@@ -568,6 +579,44 @@ fn glossy_ball_under_an_environment() -> Scene {
         scene.lights.kinds_mask(),
         0b110,
         "sphere and environment lights"
+    );
+    scene
+}
+
+/// The glossy ball scene under a turned environment map (a coloured sky, a
+/// dim ground, a small bright sun, one black patch) tinted (0.8, 1, 1.2),
+/// next to the sphere lamp: the map's sampler, lookup and escaped-ray MIS
+/// weight. Its trigonometry (sin, cos, atan2, acos) is the adapter's, so
+/// its directions can differ from the CPU's in the last bits.
+fn glossy_ball_under_a_map() -> Scene {
+    use glint_core::light::{Environment, EnvironmentMap};
+    let mut scene = glossy_ball_under_an_environment();
+    let (w, h) = (64u32, 32u32);
+    let texels = (0..w * h)
+        .map(|k| {
+            let (u, v) = ((k % w) as f32 / w as f32, (k / w) as f32 / h as f32);
+            if (u - 0.7).powi(2) + (v - 0.25).powi(2) < 0.03f32.powi(2) {
+                [300.0, 280.0, 250.0]
+            } else if v < 0.5 {
+                [0.3 + 0.4 * u, 0.5, 1.0 - 0.3 * v]
+            } else if (u - 0.2).abs() < 0.1 {
+                [0.0, 0.0, 0.0]
+            } else {
+                [0.3, 0.2, 0.1]
+            }
+        })
+        .collect();
+    let map = EnvironmentMap::new(w, h, texels, 35.0, "test".into());
+    scene
+        .set_environment(Environment {
+            radiance: Vec3::new(0.8, 1.0, 1.2),
+            map: Some(map),
+        })
+        .expect("map");
+    assert_eq!(
+        scene.lights.kinds_mask(),
+        (1 << 1) | (1 << 6),
+        "sphere and environment-map lights"
     );
     scene
 }

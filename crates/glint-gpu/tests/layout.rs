@@ -70,6 +70,10 @@ fn wgsl_constants_are_the_rust_constants() {
             Value::U32(LightKind::Environment as u32),
         ),
         ("LIGHT_POINT", Value::U32(LightKind::Point as u32)),
+        (
+            "LIGHT_ENVIRONMENT_MAP",
+            Value::U32(LightKind::EnvironmentMap as u32),
+        ),
         ("LIGHT_SPOT", Value::U32(LightKind::Spot as u32)),
         (
             "LIGHT_DIRECTIONAL",
@@ -209,8 +213,11 @@ fn rust_structs_match_wgsl_reflection() {
                 light_count,
                 preview_stride,
                 environment_light,
+                env_width,
+                env_height,
+                env_integral,
                 _pad1,
-                _pad2
+                env_rotation
             ]
         ),
     ];

@@ -1,6 +1,7 @@
-//! The environment: radiance arriving from infinitely far away along every
-//! ray that leaves the scene. Today constant (a scene file's
-//! `[environment] radiance`, `--env R,G,B`, or the studio's dim fill);
+//! The constant environment: radiance arriving from infinitely far away
+//! along every ray that leaves the scene (a scene file's
+//! `[environment] radiance`, `--env R,G,B`, or the studio's dim fill;
+//! an image is [`super::environment_map`]);
 //! sampled uniformly over the sphere, pdf `1 / (4π)`. Its radiance is the
 //! emission of a material no surface uses (`Scene::environment`), so the
 //! GPU reads it from the materials it already has and the inspector's
@@ -32,7 +33,7 @@ pub fn sample(e: Vec3, pmf: f32, u: [f32; 2]) -> Option<LightSample> {
 }
 
 /// The radiance arriving along `-dir` from the environment whose constant
-/// radiance is `e` (a map will look `dir` up here).
+/// radiance is `e`.
 pub fn radiance(e: Vec3, _dir: Vec3) -> Vec3 {
     e
 }

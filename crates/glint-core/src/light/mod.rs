@@ -3,7 +3,8 @@
 //! separate from light *sampling*, which each kind does in its own file:
 //! [`triangle`] (a point uniform by area), [`sphere`] (a direction
 //! uniform in the cone it subtends), [`environment`] (a direction
-//! uniform over the sphere, for rays that leave the scene) and
+//! uniform over the sphere, for rays that leave the scene),
+//! [`environment_map`] (a direction ∝ an image's luminance × sin θ) and
 //! [`punctual`] (point, spot and directional lights: deltas, reached by
 //! light sampling only). The kinds are a closed set,
 //! [`LightKind`], matched exhaustively here and by `switch` in
@@ -13,6 +14,7 @@
 //! is added.
 
 pub mod environment;
+pub mod environment_map;
 pub mod punctual;
 pub mod sphere;
 pub mod triangle;
@@ -22,6 +24,7 @@ use glam::Vec3;
 
 use crate::brdf::Material;
 use crate::geometry::{NO_LIGHT, Sphere, Triangle};
+pub use environment_map::EnvironmentMap;
 pub use punctual::PunctualLight;
 
 /// What light sampling reads of a scene: its surfaces and their materials
@@ -32,6 +35,7 @@ pub struct Surfaces<'a> {
     pub spheres: &'a [Sphere],
     pub materials: &'a [Material],
     pub punctual: &'a [PunctualLight],
+    pub environment_map: Option<&'a EnvironmentMap>,
 }
 
 /// The kinds of emitter. The discriminant is [`Light::kind`] as stored and
@@ -47,16 +51,20 @@ pub enum LightKind {
     Point = 3,
     Spot = 4,
     Directional = 5,
+    /// Index: the material whose emission tints the map
+    /// (`Scene::environment_map`): its strength.
+    EnvironmentMap = 6,
 }
 
 impl LightKind {
-    pub const ALL: [LightKind; 6] = [
+    pub const ALL: [LightKind; 7] = [
         LightKind::Triangle,
         LightKind::Sphere,
         LightKind::Environment,
         LightKind::Point,
         LightKind::Spot,
         LightKind::Directional,
+        LightKind::EnvironmentMap,
     ];
 
     /// The kind stored as `k`, if there is one.
@@ -68,6 +76,7 @@ impl LightKind {
             3 => Some(LightKind::Point),
             4 => Some(LightKind::Spot),
             5 => Some(LightKind::Directional),
+            6 => Some(LightKind::EnvironmentMap),
             _ => None,
         }
     }
@@ -130,6 +139,23 @@ pub struct EnvironmentSource {
     pub radius: f32,
 }
 
+/// What lights a scene from infinitely far: a constant `radiance`, or an
+/// image `map` tinted by it (its strength).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Environment {
+    pub radiance: Vec3,
+    pub map: Option<EnvironmentMap>,
+}
+
+impl Environment {
+    pub fn constant(radiance: Vec3) -> Self {
+        Self {
+            radiance,
+            map: None,
+        }
+    }
+}
+
 /// Luminance weights of linear sRGB (ITU-R BT.709).
 pub fn luminance(c: Vec3) -> f32 {
     c.dot(Vec3::new(0.2126, 0.7152, 0.0722))
@@ -159,14 +185,17 @@ pub struct LightSample {
 }
 
 impl LightSet {
-    /// The environment's radiance along `dir` ([`environment::radiance`]),
-    /// or `None` for a scene without one.
+    /// The environment's radiance along `dir` ([`environment::radiance`],
+    /// [`EnvironmentMap::lookup`] tinted by its material), or `None` for a
+    /// scene without one.
     pub fn environment_radiance(&self, s: &Surfaces, dir: Vec3) -> Option<Vec3> {
         let l = self.lights.get(self.environment as usize)?;
-        Some(environment::radiance(
-            s.materials[l.index as usize].emission,
-            dir,
-        ))
+        let e = s.materials[l.index as usize].emission;
+        match (l.kind(), s.environment_map) {
+            (Some(LightKind::EnvironmentMap), Some(map)) => Some(e * map.lookup(dir)),
+            (Some(LightKind::Environment), _) => Some(environment::radiance(e, dir)),
+            _ => None,
+        }
     }
 
     /// Collects every emissive triangle and sphere, writing each one's light
@@ -177,6 +206,7 @@ impl LightSet {
         spheres: &mut [Sphere],
         materials: &[Material],
         environment: Option<EnvironmentSource>,
+        environment_map: Option<&EnvironmentMap>,
         punctual_lights: &[PunctualLight],
         radius: f32,
     ) -> Self {
@@ -202,13 +232,18 @@ impl LightSet {
             let e = materials[s.material as usize].emission;
             s.light = add(LightKind::Sphere, i, sphere::power(s, luminance(e)));
         }
-        let environment = match environment {
-            Some(env) => {
+        let environment = match (environment, environment_map) {
+            (Some(env), None) => {
                 let e = materials[env.material as usize].emission;
                 let p = environment::power(luminance(e), env.radius);
                 add(LightKind::Environment, env.material as usize, p)
             }
-            None => NO_LIGHT,
+            (Some(env), Some(map)) => {
+                let e = materials[env.material as usize].emission;
+                let p = map.power(luminance(e), env.radius);
+                add(LightKind::EnvironmentMap, env.material as usize, p)
+            }
+            (None, _) => NO_LIGHT,
         };
         for (i, l) in punctual_lights.iter().enumerate() {
             if let Some(kind) = l.kind() {
@@ -267,12 +302,16 @@ impl LightSet {
                 punctual::sample_point(&s.punctual[i], light.pmf, p)
             }
             LightKind::Directional => punctual::sample_directional(&s.punctual[i], light.pmf),
+            LightKind::EnvironmentMap => {
+                environment_map::sample(s.environment_map?, s.materials[i].emission, light.pmf, u)
+            }
         }
     }
 
     /// Solid-angle pdf with which [`LightSet::sample`] would have produced
     /// the direction from `p` that hit emitter `light` at `y` (normal `ng`;
-    /// for the environment, `y` and `ng` play no part).
+    /// for the environment, `y` is the direction the ray left along and
+    /// `ng` plays no part).
     pub fn pdf(&self, s: &Surfaces, light: u32, p: Vec3, y: Vec3, ng: Vec3) -> f32 {
         let Some(l) = self.lights.get(light as usize) else {
             return 0.0;
@@ -283,6 +322,10 @@ impl LightSet {
             Some(LightKind::Sphere) => sphere::pdf(&s.spheres[i], l.pmf, p),
             Some(LightKind::Environment) => environment::pdf(l.pmf),
             Some(LightKind::Point | LightKind::Spot | LightKind::Directional) => punctual::pdf(),
+            Some(LightKind::EnvironmentMap) => match s.environment_map {
+                Some(map) => environment_map::pdf(map, l.pmf, y),
+                None => 0.0,
+            },
             None => 0.0,
         }
     }
@@ -441,15 +484,27 @@ mod tests {
     }
 
     /// For every kind, the pdf the BRDF-hit MIS weight uses equals the one
-    /// the light sample reported, at the sampled point; a delta kind
+    /// the light sample reported, at the sampled point (for an environment,
+    /// along the sampled direction); a delta kind
     /// reports itself as one, with pdf = its pmf, and a BRDF ray's pdf of
     /// 0 (it is never hit).
     #[test]
     fn pdf_agrees_with_sample_for_every_kind() {
-        let scene = every_kind();
         let p = Vec3::new(0.3, 0.0, -0.2);
-        let mut seen = [false; 6];
-        for i in 0..4096u32 {
+        let mut seen = [false; 7];
+        let mut with_map = every_kind();
+        let texels = (0..32).map(|k| [1.0 + k as f32, 2.0, 0.5]).collect();
+        let map = EnvironmentMap::new(8, 4, texels, 20.0, "test".into());
+        with_map
+            .set_environment(Environment {
+                radiance: Vec3::ONE,
+                map: Some(map),
+            })
+            .unwrap();
+        for (scene, i) in [every_kind(), with_map]
+            .iter()
+            .flat_map(|s| (0..4096u32).map(move |i| (s, i)))
+        {
             let u = [
                 (i as f32 + 0.5) / 4096.0,
                 ((i * 37) % 64) as f32 / 64.0 + 0.007,
@@ -467,7 +522,11 @@ mod tests {
                 .unwrap();
             let kind = chosen.kind().unwrap();
             seen[kind as usize] = true;
-            let y = p + ls.wi * ls.dist;
+            let y = if ls.dist.is_finite() {
+                p + ls.wi * ls.dist
+            } else {
+                ls.wi
+            };
             let ng = match kind {
                 LightKind::Triangle => scene.triangles[chosen.index as usize]
                     .area_normal()
@@ -475,11 +534,16 @@ mod tests {
                 LightKind::Sphere => {
                     (y - Vec3::from(scene.spheres[chosen.index as usize].center)).normalize()
                 }
-                LightKind::Environment => Vec3::ZERO,
+                LightKind::Environment | LightKind::EnvironmentMap => Vec3::ZERO,
                 LightKind::Point | LightKind::Spot | LightKind::Directional => {
                     assert!(ls.delta, "{kind:?} is a delta");
                     assert_eq!(ls.pdf, chosen.pmf);
-                    assert_eq!(scene.lights.pdf(&scene.surfaces(), index as u32, p, y, Vec3::Y), 0.0);
+                    assert_eq!(
+                        scene
+                            .lights
+                            .pdf(&scene.surfaces(), index as u32, p, y, Vec3::Y),
+                        0.0
+                    );
                     continue;
                 }
             };
@@ -491,7 +555,7 @@ mod tests {
                 ls.pdf
             );
         }
-        assert_eq!(seen, [true; 6], "every kind sampled");
+        assert_eq!(seen, [true; 7], "every kind sampled");
     }
 
     /// A stored kind no [`LightKind`] has is never sampled as another kind.
