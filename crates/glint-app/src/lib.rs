@@ -29,6 +29,7 @@ use std::time::Instant;
 
 use eframe::egui;
 use glint_core::brdf::{Material, ParamValue};
+use glint_core::camera::Orbit;
 use glint_core::integrator::TraceSettings;
 use glint_core::mis::MisMode;
 use glint_core::scene::Scene;
@@ -131,6 +132,10 @@ pub struct Inspector {
     lost: bool,
     /// Where the noise plot was drawn (masked in the snapshot test).
     noise_plot_rect: egui::Rect,
+    /// The camera controls' state (the scene's camera is its `camera()`).
+    orbit: Orbit,
+    /// Whether the window was fitted to its monitor yet.
+    fitted: bool,
 }
 
 impl Inspector {
@@ -148,6 +153,7 @@ impl Inspector {
             .ok_or("eframe started without wgpu")?;
         let ctx = GpuContext::from_parts(rs.adapter.clone(), rs.device.clone(), rs.queue.clone());
         let size = render_size(&scene);
+        let (scene_camera, scene_centre) = (scene.camera, centre(&scene));
         let settings = TraceSettings::default();
         let a =
             View::new(&ctx, &scene, &settings, settings.mis, size).map_err(|e| e.to_string())?;
@@ -171,6 +177,8 @@ impl Inspector {
             script: Script::new(opts),
             lost: false,
             noise_plot_rect: egui::Rect::NOTHING,
+            orbit: Orbit::around(&scene_camera, scene_centre),
+            fitted: false,
         };
         app.restarted();
         Ok(app)
@@ -250,6 +258,46 @@ impl Inspector {
         }
     }
 
+    /// Moves the camera of the scene and of both views; the accumulation
+    /// restarts and the preview shows, as after a material edit.
+    fn set_camera(&mut self, orbit: Orbit) {
+        let Some(camera) = orbit.camera() else {
+            return;
+        };
+        self.orbit = orbit;
+        self.doc.scene.camera = camera;
+        self.a.renderer.set_camera(&camera);
+        if let Some(b) = &mut self.b {
+            b.renderer.set_camera(&camera);
+        }
+        self.restarted();
+    }
+
+    /// Frames the scene's bounds as a file without a camera is framed.
+    pub(crate) fn frame_scene(&mut self) {
+        let scene = &self.doc.scene;
+        let framed = glint_core::geometry::bounding_sphere(&scene.triangles, &scene.spheres)
+            .and_then(|(c, r)| glint_core::builder::framing_camera(c, r).map(|cam| (cam, c)));
+        if let Some((mut cam, c)) = framed {
+            cam.aspect = self.doc.scene.camera.aspect;
+            self.set_camera(Orbit::around(&cam, c));
+        }
+    }
+
+    /// Turns the environment map of the scene and of both views.
+    pub(crate) fn set_environment_rotation(&mut self, deg: f32) {
+        let Some(map) = self.doc.scene.environment_map.as_mut() else {
+            return;
+        };
+        map.set_rotation(deg);
+        let rotation = map.rotation;
+        self.a.renderer.set_environment_rotation(rotation);
+        if let Some(b) = &mut self.b {
+            b.renderer.set_environment_rotation(rotation);
+        }
+        self.restarted();
+    }
+
     fn reset(&mut self) {
         self.a.renderer.reset();
         if let Some(b) = &mut self.b {
@@ -273,6 +321,7 @@ impl Inspector {
                 for warning in &scene.warnings {
                     self.message.push_str(&format!("\nwarning: {warning}"));
                 }
+                self.orbit = Orbit::around(&scene.camera, centre(&scene));
                 self.doc.replace(scene, spec);
                 self.size = size;
                 self.install(v);
@@ -379,15 +428,59 @@ impl Inspector {
             true => (None, None),
             false => (self.a.texture, self.b.as_ref().and_then(|b| b.texture)),
         };
-        if let Some((u, v)) = viewport::show(ui, a, b, self.split, aspect) {
+        let input = viewport::show(ui, a, b, self.split, aspect);
+        if let Some((u, v)) = input.clicked {
             let scene = &self.doc.scene;
             let ray = scene.camera.ray(u, v, aspect);
             if let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) {
                 self.doc.selected = scene.surface(&ray, &hit).material as usize;
             }
         }
+        if input.moves_camera() && !self.lost {
+            let mut orbit = self.orbit;
+            // A drag across the image's height turns the camera by 180°.
+            let turn = std::f32::consts::PI;
+            orbit.rotate(-input.orbit.x * turn, input.orbit.y * turn);
+            orbit.pan(-input.pan.x, input.pan.y);
+            orbit.zoom(0.9f32.powf(input.zoom));
+            self.set_camera(orbit);
+        }
+        if ui.input(|i| i.key_pressed(egui::Key::F)) && !self.lost {
+            self.frame_scene();
+        }
+    }
+
+    /// Shrinks the window to fit the monitor it opened on (once its size
+    /// is known): 1200×760 does not fit a 1280×800 screen with its bars.
+    fn fit_to_monitor(&mut self, ctx: &egui::Context) {
+        if self.fitted {
+            return;
+        }
+        let (monitor, inner) = ctx.input(|i| (i.viewport().monitor_size, i.viewport().inner_rect));
+        let (Some(monitor), Some(inner)) = (monitor, inner) else {
+            return;
+        };
+        self.fitted = true;
+        let fit = window_size_for(monitor);
+        if inner.width() > fit.x || inner.height() > fit.y {
+            ctx.send_viewport_cmd(egui::ViewportCommand::InnerSize(fit.min(inner.size())));
+        }
     }
 }
+
+/// The window size for a monitor of `monitor` points: 1200×760 where it
+/// fits, else 90% of the width and 85% of the height (room for the title
+/// bar and a task bar).
+pub fn window_size_for(monitor: egui::Vec2) -> egui::Vec2 {
+    egui::vec2(1200.0, 760.0).min(egui::vec2(monitor.x * 0.9, monitor.y * 0.85))
+}
+
+/// The centre of the scene's bounds (the origin for a scene without any).
+fn centre(scene: &Scene) -> glint_core::glam::Vec3 {
+    glint_core::geometry::bounding_sphere(&scene.triangles, &scene.spheres)
+        .map_or(glint_core::glam::Vec3::ZERO, |(c, _)| c)
+}
+
 
 /// The inspector's render size: [`RENDER_HEIGHT`] rows at the camera's aspect.
 fn render_size(scene: &Scene) -> (u32, u32) {
@@ -409,6 +502,7 @@ impl eframe::App for Inspector {
     fn ui(&mut self, ui: &mut egui::Ui, frame: &mut eframe::Frame) {
         let ctx = ui.ctx().clone();
         self.telemetry.frame_begins();
+        self.fit_to_monitor(&ctx);
         let dropped: Vec<PathBuf> = ctx.input(|i| {
             i.raw
                 .dropped_files

@@ -15,6 +15,19 @@ impl Inspector {
     pub(crate) fn controls(&mut self, ui: &mut egui::Ui) {
         ui.heading(format!("glint — {}", self.doc.name));
         ui.label("drop a .toml, .gltf or .glb here to open it");
+        ui.horizontal(|ui| {
+            if ui.button("frame scene (F)").clicked() {
+                self.frame_scene();
+            }
+            ui.label("drag: orbit · right/shift-drag: pan · wheel: zoom");
+        });
+        if let Some(map) = &self.doc.scene.environment_map {
+            let mut deg = map.rotate_deg;
+            let slider = egui::Slider::new(&mut deg, -180.0..=180.0).text("environment rotation (°)");
+            if ui.add(slider).changed() {
+                self.set_environment_rotation(deg);
+            }
+        }
         ui.separator();
         ui.label("Materials (click one, or click the image)");
         egui::ScrollArea::vertical()
@@ -31,8 +44,13 @@ impl Inspector {
         let before = m;
         if self.doc.selected_is_environment() {
             // The environment is its radiance (the emission of a material
-            // no surface uses): a colour and a strength up to 100.
-            color_strength(ui, "environment", &mut m.emission, 100.0);
+            // no surface uses), or its map's tint: a colour and a strength
+            // up to 100.
+            let label = match self.doc.scene.environment_map {
+                Some(_) => "environment map tint",
+                None => "environment",
+            };
+            color_strength(ui, label, &mut m.emission, 100.0);
         } else {
             for (p, v) in m.model.params().iter().zip(m.model.values_mut()) {
                 param_widget(ui, p, v);

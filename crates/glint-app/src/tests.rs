@@ -245,6 +245,65 @@ fn save_and_drag_and_drop() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
+/// Dragging the image orbits the camera about the scene (the scene's
+/// camera and the renderer's, the accumulation restarted, the distance to
+/// the target kept), F frames the scene's bounds, and a saved tweak loads
+/// back with the moved camera. A window on a small monitor is sized to fit.
+#[test]
+fn orbit_frame_and_save_the_camera() {
+    let dir = temp_dir("orbit");
+    let mut h = harness();
+    run_until_passes(&mut h, 2);
+    let before = h.state().doc.scene.camera;
+    let target = h.state().orbit.target;
+    let p0 = egui::pos2(300.0, 380.0);
+    h.hover_at(p0);
+    h.step();
+    h.drag_at(p0);
+    h.step();
+    for k in 1..=6 {
+        h.hover_at(p0 + egui::vec2(15.0 * k as f32, -5.0 * k as f32));
+        h.step();
+    }
+    h.drop_at(p0 + egui::vec2(90.0, -30.0));
+    h.step();
+    let after = h.state().doc.scene.camera;
+    assert!(
+        (after.position - before.position).length() > 0.1,
+        "the drag did not move the camera: {:?} → {:?}",
+        before.position,
+        after.position
+    );
+    let d = |c: &glint_core::camera::Camera| (c.position - target).length();
+    assert!((d(&after) - d(&before)).abs() < 1e-3 * d(&before), "orbit changed the distance");
+    assert!(((target - after.position).normalize() - after.forward).length() < 1e-4);
+    assert!(h.state().a.renderer.passes <= 1, "the camera move kept the old accumulation");
+    run_until_passes(&mut h, 1);
+    let scene_path = dir.join("orbit.toml");
+    h.state_mut().doc.scene_path = scene_path.to_string_lossy().into_owned();
+    h.step();
+    h.get_by_label("save scene").scroll_to_me();
+    h.step();
+    h.get_by_label("save scene").click();
+    h.step();
+    let saved = load_scene(scene_path.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert!((saved.camera.position - after.position).length() < 1e-4);
+    assert!((saved.camera.forward - after.forward).length() < 1e-4);
+    h.key_press(egui::Key::F);
+    h.step();
+    let scene = &h.state().doc.scene;
+    let (c, r) = glint_core::geometry::bounding_sphere(&scene.triangles, &scene.spheres).unwrap();
+    let framed = glint_core::builder::framing_camera(c, r).unwrap();
+    assert!((scene.camera.position - framed.position).length() < 1e-3);
+    assert!((scene.camera.forward - framed.forward).length() < 1e-4);
+    assert_eq!(
+        window_size_for(egui::vec2(1280.0, 800.0)),
+        egui::vec2(1152.0, 680.0)
+    );
+    assert_eq!(window_size_for(egui::vec2(2560.0, 1440.0)), egui::vec2(1200.0, 760.0));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
 /// A device lost mid-session (destroyed here, as a driver reset would)
 /// stops GPU work, says so in the panel, keeps the scene and saves the
 /// materials to a recovery file; the UI keeps running.

@@ -74,3 +74,121 @@ impl Camera {
         }
     }
 }
+
+/// The inspector's camera controls: the camera on a sphere about a
+/// `target`, at `distance`, turned by `yaw` about +Y (0: on the target's
+/// +Z side, looking along −Z, as the framing camera) and raised by `pitch`
+/// (radians, kept within ±89° so that +Y stays up).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Orbit {
+    pub target: Vec3,
+    pub distance: f32,
+    pub yaw: f32,
+    pub pitch: f32,
+    pub yfov: f32,
+    pub aspect: f32,
+}
+
+const PITCH_LIMIT: f32 = 89.0 * std::f32::consts::PI / 180.0;
+
+impl Orbit {
+    /// The orbit through `camera`'s position about the point of its view
+    /// axis nearest `center` (the scene's centre), so that the first move
+    /// starts from the view the user sees.
+    pub fn around(camera: &Camera, center: Vec3) -> Self {
+        let f = camera.forward;
+        let along = (center - camera.position).dot(f);
+        let distance = if along > 1e-6 {
+            along
+        } else {
+            (center - camera.position).length().max(1e-3)
+        };
+        Self {
+            target: camera.position + f * distance,
+            distance,
+            yaw: (-f.x).atan2(-f.z),
+            pitch: (-f.y).clamp(-1.0, 1.0).asin().clamp(-PITCH_LIMIT, PITCH_LIMIT),
+            yfov: camera.yfov,
+            aspect: camera.aspect,
+        }
+    }
+
+    /// The camera this orbit places: at `target + distance · (cos p sin y,
+    /// sin p, cos p cos y)`, looking at the target with +Y up.
+    pub fn camera(&self) -> Option<Camera> {
+        let (sy, cy) = self.yaw.sin_cos();
+        let (sp, cp) = self.pitch.sin_cos();
+        let offset = Vec3::new(cp * sy, sp, cp * cy) * self.distance;
+        Camera::look_at(
+            self.target + offset,
+            self.target,
+            Vec3::Y,
+            self.yfov,
+            self.aspect,
+        )
+    }
+
+    /// Turns the camera about the target (radians).
+    pub fn rotate(&mut self, d_yaw: f32, d_pitch: f32) {
+        self.yaw = (self.yaw + d_yaw).rem_euclid(std::f32::consts::TAU);
+        self.pitch = (self.pitch + d_pitch).clamp(-PITCH_LIMIT, PITCH_LIMIT);
+    }
+
+    /// Moves target and camera in the view plane by `(dx, dy)` view heights
+    /// at the target's distance (right and up on screen).
+    pub fn pan(&mut self, dx: f32, dy: f32) {
+        if let Some(c) = self.camera() {
+            let height = 2.0 * self.distance * (0.5 * self.yfov).tan();
+            self.target += (c.right * dx + c.up * dy) * height;
+        }
+    }
+
+    /// Moves towards the target by `factor` (< 1 closer, > 1 away).
+    pub fn zoom(&mut self, factor: f32) {
+        if factor.is_finite() && factor > 0.0 {
+            self.distance = (self.distance * factor).clamp(1e-4, 1e7);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: Vec3, b: Vec3) -> bool {
+        (a - b).length() < 1e-4
+    }
+
+    /// An orbit made from a camera gives that camera back; turning by a
+    /// quarter about +Y moves it from +Z to +X of the target, still
+    /// looking at it; pitch stops short of the pole; pan moves the target
+    /// by view heights along the screen axes; zoom scales the distance.
+    #[test]
+    fn orbit_round_trips_turns_pans_and_zooms() {
+        let cam = Camera::look_at(
+            Vec3::new(0.0, 1.0, 4.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::Y,
+            0.8,
+            1.5,
+        )
+        .unwrap();
+        let mut o = Orbit::around(&cam, Vec3::new(0.3, 1.0, 0.0));
+        assert!(close(o.target, Vec3::new(0.0, 1.0, 0.0)), "{:?}", o.target);
+        let back = o.camera().unwrap();
+        assert!(close(back.position, cam.position) && close(back.forward, cam.forward));
+        o.rotate(std::f32::consts::FRAC_PI_2, 0.0);
+        let c = o.camera().unwrap();
+        assert!(close(c.position, Vec3::new(4.0, 1.0, 0.0)), "{:?}", c.position);
+        assert!(close(c.forward, Vec3::NEG_X));
+        o.rotate(0.0, 10.0);
+        let top = o.camera().unwrap();
+        assert!(top.forward.y < -0.99 && top.up.is_finite());
+        let mut p = Orbit::around(&cam, Vec3::new(0.0, 1.0, 0.0));
+        p.pan(0.5, 0.0);
+        let height = 2.0 * 4.0 * (0.4f32).tan();
+        assert!(close(p.target, Vec3::new(0.5 * height, 1.0, 0.0)), "{:?}", p.target);
+        p.zoom(0.5);
+        assert!((p.distance - 2.0).abs() < 1e-5);
+    }
+}

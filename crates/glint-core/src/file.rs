@@ -613,10 +613,19 @@ pub fn scene_from_toml(text: &str, name: &str, source: &Source) -> Result<Scene,
     build_scene(&file, source, name, 0, None)
 }
 
-/// The TOML the inspector saves: `base` plus every material of `scene` as
-/// it is now. `base` is what [`load_scene`] accepts (a built-in name or a
-/// path; a relative path resolves against the saved file's directory).
+/// The TOML the inspector saves: `base` plus the camera, the environment
+/// and every material of `scene` as they are now. `base` is what
+/// [`load_scene`] accepts (a built-in name or a path; a relative path
+/// resolves against the saved file's directory).
 pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
+    let c = &scene.camera;
+    let camera = CameraDesc {
+        position: c.position.into(),
+        look_at: (c.position + c.forward).into(),
+        up: c.up.into(),
+        yfov_deg: c.yfov.to_degrees(),
+        aspect: c.aspect,
+    };
     let environment = scene.environment.map(|env| {
         EnvironmentDesc::from_environment(&Environment {
             radiance: scene.materials[env.material as usize].emission,
@@ -625,7 +634,7 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
     });
     let file = SceneFile {
         base: Some(base.to_string()),
-        camera: None,
+        camera: Some(camera),
         environment,
         materials: scene
             .material_names

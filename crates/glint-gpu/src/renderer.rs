@@ -383,6 +383,25 @@ impl GpuRenderer {
         self.reset();
     }
 
+    /// Moves the camera (the inspector's orbit) and resets the
+    /// accumulation; the image keeps its size and aspect.
+    pub fn set_camera(&mut self, camera: &glint_core::camera::Camera) {
+        let p = GpuParams::new(camera, 1, 1, 0, &Default::default(), None);
+        self.params.cam_position = p.cam_position;
+        self.params.cam_forward = p.cam_forward;
+        self.params.cam_up = p.cam_up;
+        self.params.cam_right = p.cam_right;
+        self.params.tan_half_fov = p.tan_half_fov;
+        self.reset();
+    }
+
+    /// Turns the environment map (`EnvironmentMap::rotation`'s cos and
+    /// sin) and resets the accumulation.
+    pub fn set_environment_rotation(&mut self, rotation: [f32; 2]) {
+        self.params.env_rotation = rotation;
+        self.reset();
+    }
+
     /// Dispatches rows of the current pass until `budget` is spent (at least
     /// one dispatch) — how the inspector keeps its frame rate on slow
     /// adapters; a pending preview is traced whole first. Returns true when

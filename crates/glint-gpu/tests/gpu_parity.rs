@@ -781,6 +781,45 @@ fn material_edit_resets_and_takes_effect() {
     assert!(c > 0.0, "the wall turned red on the CPU too");
 }
 
+/// An orbit move (`set_camera`) and a map rotation
+/// (`set_environment_rotation`) reset the accumulation and then render
+/// exactly what a renderer built with that camera and rotation renders:
+/// the same film, bit for bit.
+#[test]
+fn camera_and_map_rotation_edits_match_a_fresh_renderer() {
+    use glint_core::camera::Orbit;
+    let ctx = ctx();
+    let mut scene = glossy_ball_under_a_map();
+    let s = TraceSettings {
+        seed: 4,
+        ..Default::default()
+    };
+    let mut r = GpuRenderer::new(&ctx, &scene, &s, 24, 24, Specialization::Scene).unwrap();
+    r.add_pass().unwrap();
+    let mut orbit = Orbit::around(&scene.camera, Vec3::ZERO);
+    orbit.rotate(0.7, 0.2);
+    orbit.zoom(0.8);
+    scene.camera = orbit.camera().unwrap();
+    r.set_camera(&scene.camera);
+    assert_eq!(r.passes, 0, "a camera move must reset the accumulation");
+    let map = scene.environment_map.as_mut().unwrap();
+    map.set_rotation(-70.0);
+    r.set_environment_rotation(map.rotation);
+    for _ in 0..2 {
+        r.add_pass().unwrap();
+    }
+    let mut fresh = GpuRenderer::new(&ctx, &scene, &s, 24, 24, Specialization::Scene).unwrap();
+    for _ in 0..2 {
+        fresh.add_pass().unwrap();
+    }
+    let (a, b) = (r.readback().unwrap(), fresh.readback().unwrap());
+    assert_eq!(a.mean(), b.mean(), "edited and fresh renderers differ");
+    let before = GpuRenderer::new(&ctx, &glossy_ball_under_a_map(), &s, 24, 24, Specialization::Scene)
+        .and_then(|mut r| r.add_pass().and_then(|()| r.readback()))
+        .unwrap();
+    assert_ne!(before.mean(), a.mean(), "the edits changed nothing");
+}
+
 /// Where an f32 running sum fails, and that the Kahan-compensated sum the
 /// GPU accumulation uses does not: after n samples of value v (n from 1e6 to
 /// 6.7e7, the 1e6 … 1e8 spp of a long progressive render), how much of the
