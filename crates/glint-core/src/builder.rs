@@ -107,7 +107,9 @@ impl Builder {
                 "the scene has no geometry (no triangles or spheres): nothing to render".into(),
             ));
         }
+        let mut studio = None;
         if let Some((c, r)) = bounds.filter(|_| !self.has_emitter()) {
+            studio = Some(self.environment.is_none());
             self.add_studio_lights(c, r);
             self.warnings.push(
                 "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds under a dim grey environment (give a material an `emission` or the scene an [environment], in the file or a `base` tweak, to light it yourself)".into(),
@@ -125,7 +127,7 @@ impl Builder {
             }
             _ => (None, None),
         };
-        Scene::with_lights(
+        let mut scene = Scene::with_lights(
             camera,
             self.materials,
             self.spheres,
@@ -134,7 +136,9 @@ impl Builder {
             map,
             self.punctual_lights,
             self.warnings,
-        )
+        )?;
+        scene.studio = studio;
+        Ok(scene)
     }
 
     /// Whether some primitive's material, the environment or a punctual light emits.
@@ -166,12 +170,12 @@ impl Builder {
     pub fn add_studio_lights(&mut self, c: Vec3, r: f32) {
         for (name, dir, radiance) in [
             (
-                "glint-studio-key",
+                STUDIO_LIGHTS[0],
                 Vec3::new(-1.0, 1.2, 1.3),
                 STUDIO_KEY_RADIANCE,
             ),
             (
-                "glint-studio-fill",
+                STUDIO_LIGHTS[1],
                 Vec3::new(1.2, 0.3, 1.0),
                 STUDIO_KEY_RADIANCE / 3.0,
             ),
@@ -189,6 +193,9 @@ impl Builder {
             .get_or_insert(Environment::constant(Vec3::splat(STUDIO_ENVIRONMENT)));
     }
 }
+
+/// The materials of the studio's key and fill lights.
+pub const STUDIO_LIGHTS: [&str; 2] = ["glint-studio-key", "glint-studio-fill"];
 
 /// The `--camera` name that asks for the framing camera.
 pub const AUTO_CAMERA: &str = "auto";

@@ -626,12 +626,20 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
         yfov_deg: c.yfov.to_degrees(),
         aspect: c.aspect,
     };
-    let environment = scene.environment.map(|env| {
-        EnvironmentDesc::from_environment(&Environment {
+    // The studio is the base's (it comes back when the base loads); an
+    // environment the user changed is the tweak's, and replaces it.
+    let environment = scene
+        .environment
+        .map(|env| Environment {
             radiance: scene.materials[env.material as usize].emission,
             map: scene.environment_map.clone(),
         })
-    });
+        .filter(|env| {
+            !(scene.studio == Some(true)
+                && env.map.is_none()
+                && env.radiance == Vec3::splat(crate::builder::STUDIO_ENVIRONMENT))
+        })
+        .map(|env| EnvironmentDesc::from_environment(&env));
     let file = SceneFile {
         base: Some(base.to_string()),
         camera: Some(camera),
@@ -640,7 +648,10 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
             .material_names
             .iter()
             .zip(&scene.materials)
-            .filter(|(n, _)| n.as_str() != ENVIRONMENT_MATERIAL)
+            .filter(|(n, _)| {
+                n.as_str() != ENVIRONMENT_MATERIAL
+                    && !crate::builder::STUDIO_LIGHTS.contains(&n.as_str())
+            })
             .map(|(n, m)| (n.clone(), MaterialDesc::from_material(m, false)))
             .collect(),
         spheres: Vec::new(),
@@ -696,6 +707,14 @@ fn build_on_base(
         }
     };
     let mut scene = load_scene_nested(&spec, &LoadOptions::default(), depth + 1)?;
+    // Light the tweak brings replaces the studio the base was lit by.
+    let brings_light = env.is_some()
+        || !file.lights.is_empty()
+        || file
+            .materials
+            .values()
+            .any(|m| m.material().emission.max_element() > 0.0);
+    let has_env = env.is_some();
     if let Some(e) = env {
         scene.set_environment(e)?;
     }
@@ -716,6 +735,9 @@ fn build_on_base(
             )));
         }
         scene.set_material(index, desc.material())?;
+    }
+    if brings_light {
+        scene.remove_studio(has_env)?;
     }
     if file.camera.is_some() {
         scene.camera = camera_from(file.camera.as_ref(), path)?.unwrap_or(scene.camera);

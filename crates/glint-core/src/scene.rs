@@ -38,6 +38,9 @@ pub struct Scene {
     pub punctual_lights: Vec<PunctualLight>,
     /// What the loader ignored or dropped, once per feature, by name.
     pub warnings: Vec<String>,
+    /// Set when glint's studio lights the scene (it had no light of its
+    /// own): `Some(true)` when the studio's environment is its environment.
+    pub studio: Option<bool>,
 }
 
 impl Scene {
@@ -181,6 +184,7 @@ impl Scene {
             environment_map: environment.and(environment_map),
             punctual_lights,
             warnings,
+            studio: None,
         };
         scene.lights = scene.build_lights();
         if scene.lights.is_empty() {
@@ -250,6 +254,31 @@ impl Scene {
                 });
             }
         }
+        self.lights = self.build_lights();
+        if self.lights.is_empty() {
+            return Err(SceneError::NoLight);
+        }
+        Ok(())
+    }
+
+    /// Takes the studio away (a `base` tweak brought light of its own): its
+    /// two spheres, its warning, and its environment unless `keep_environment`
+    /// (the tweak's replaced it). The scene must then still have light.
+    pub fn remove_studio(&mut self, keep_environment: bool) -> Result<(), SceneError> {
+        let Some(studio_environment) = self.studio.take() else {
+            return Ok(());
+        };
+        let studio: Vec<u32> = crate::builder::STUDIO_LIGHTS
+            .iter()
+            .filter_map(|n| self.material_index(n))
+            .map(|i| i as u32)
+            .collect();
+        self.spheres.retain(|s| !studio.contains(&s.material));
+        if studio_environment && !keep_environment {
+            self.environment = None;
+            self.environment_map = None;
+        }
+        self.warnings.retain(|w| !w.contains("lit by glint's studio"));
         self.lights = self.build_lights();
         if self.lights.is_empty() {
             return Err(SceneError::NoLight);

@@ -393,3 +393,52 @@ fn environment_maps_load_save_and_refuse_bad_tables() {
         assert!(e.contains(want), "{table}: {e}");
     }
 }
+
+/// `base` tweaks apply on the loaded base, before the light check: a
+/// tweak of an unlit glTF (Box, lit by the studio) with a `[camera]`, an
+/// `[environment]` and an emission override renders with its own light,
+/// the studio gone; a tweak that only changes a colour keeps the studio;
+/// and the inspector's save of the studio-lit scene loads back studio-lit.
+#[test]
+fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
+    let dir = temp_dir("tweak-box");
+    let box_gltf = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data/gltf/Box/Box.gltf")
+        .canonicalize()
+        .unwrap();
+    let base = load_scene(box_gltf.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(base.studio, Some(true));
+    assert_eq!(base.spheres.len(), 2, "the studio's key and fill");
+    let lit = dir.join("lit.toml");
+    std::fs::write(
+        &lit,
+        format!(
+            "base = {:?}\n[camera]\nposition = [1.5, 1.2, 2.0]\nlook_at = [0, 0, 0]\nyfov_deg = 40\n\
+             [environment]\nradiance = [0.2, 0.3, 0.4]\n[materials.Red]\nemission = [0.5, 0.1, 0.1]\n",
+            box_gltf.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let scene = load_scene(lit.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert!(scene.studio.is_none() && scene.spheres.is_empty(), "the studio stayed");
+    assert!(!scene.warnings.iter().any(|w| w.contains("studio")));
+    assert_eq!(scene.camera.position, Vec3::new(1.5, 1.2, 2.0));
+    let env = scene.environment.unwrap();
+    assert_eq!(scene.materials[env.material as usize].emission, Vec3::new(0.2, 0.3, 0.4));
+    assert_eq!(scene.lights.lights.len(), 12 + 1, "12 emitting triangles and the sky");
+    let recolour = dir.join("recolour.toml");
+    std::fs::write(
+        &recolour,
+        format!("base = {:?}\n[materials.Red]\nkd = [0.1, 0.2, 0.7]\n", box_gltf.to_str().unwrap()),
+    )
+    .unwrap();
+    let scene = load_scene(recolour.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!((scene.studio, scene.spheres.len()), (Some(true), 2));
+    let saved = dir.join("saved.toml");
+    save_scene_text(&saved, &tweaks_toml(box_gltf.to_str().unwrap(), &base)).unwrap();
+    let text = std::fs::read_to_string(&saved).unwrap();
+    assert!(!text.contains("glint-studio") && !text.contains("[environment]"), "{text}");
+    let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!((again.studio, again.spheres.len()), (Some(true), 2));
+    assert_eq!(again.lights.lights.len(), base.lights.lights.len());
+}
