@@ -17,6 +17,11 @@ const LIGHT_POINT: u32 = 3u;
 const LIGHT_SPOT: u32 = 4u;
 const LIGHT_DIRECTIONAL: u32 = 5u;
 const LIGHT_ENVIRONMENT_MAP: u32 = 6u;
+const NO_TEXTURE: u32 = 0xffffffffu;
+const NO_UV: u32 = 0xffffffffu;
+const WRAP_REPEAT: u32 = 0u;
+const WRAP_CLAMP: u32 = 1u;
+const WRAP_MIRROR: u32 = 2u;
 const DIMS_CAMERA: u32 = 2u;
 const DIMS_PER_BOUNCE: u32 = 7u;
 const BVH_STACK: u32 = 64u;
@@ -46,7 +51,7 @@ struct Triangle {
     p2: vec3<f32>,
     double_sided: u32,
     n0: vec3<f32>,
-    _pad0: u32,
+    uvs: u32,
     n1: vec3<f32>,
     _pad1: u32,
     n2: vec3<f32>,
@@ -73,6 +78,30 @@ struct Light {
     index: u32,
     pmf: f32,
     cdf: f32,
+}
+
+// glint-core's texture::{TextureInfo, MaterialTextures} and
+// geometry::TriangleUvs (texture.wgsl).
+struct TextureInfo {
+    offset: u32,
+    width: u32,
+    height: u32,
+    // wrap_s | wrap_t << 2 | linear << 4
+    sampler: u32,
+}
+
+struct MaterialTextures {
+    base_metallic: vec4<f32>,
+    f0_roughness: vec4<f32>,
+    base_color: u32,
+    metallic_roughness: u32,
+    _pad: vec2<u32>,
+}
+
+// Per slot, its UV set with its KHR_texture_transform applied.
+struct TriangleUvs {
+    base_color: array<vec2<f32>, 3>,
+    metallic_roughness: array<vec2<f32>, 3>,
 }
 
 // glint-core's light::PunctualLight: intensity in candela (point, spot) or

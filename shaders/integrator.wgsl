@@ -55,7 +55,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         let sp = surface(ray, hit);
         let wo = -ray.dir;
         let front = dot3(wo, sp.ng) > 0.0;
-        let mat = materials[sp.material];
+        let mat = shading_material(hit, sp.material);
 
         if (sp.light != NO_LIGHT && (front || sp.double_sided)) {
             var w = 1.0;

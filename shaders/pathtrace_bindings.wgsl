@@ -5,6 +5,8 @@
 
 override HAS_TRIANGLES: bool = true;
 override HAS_SPHERES: bool = true;
+// Textures (texture.wgsl) only in a textured scene's pipeline.
+override HAS_TEXTURES: bool = false;
 // One bit per light kind present, `1 << LIGHT_*` (glint-core's
 // LightKind::bit); each kind's file derives its HAS_* flag from it.
 override LIGHT_KINDS: u32 = 0xffffffffu;
@@ -37,3 +39,9 @@ override CLAMP: f32 = 0.0;
 @group(0) @binding(10) var<storage, read> punctual_lights: array<PunctualLight>;
 // An environment map's texels and sampling CDFs (light_environment_map.wgsl).
 @group(0) @binding(11) var<storage, read> environment_map: array<f32>;
+// Textures (texture.wgsl): texels, their table, each material's slots and
+// the triangles' texture coordinates.
+@group(0) @binding(12) var<storage, read> texels: array<vec4<f32>>;
+@group(0) @binding(13) var<storage, read> texture_infos: array<TextureInfo>;
+@group(0) @binding(14) var<storage, read> material_textures: array<MaterialTextures>;
+@group(0) @binding(15) var<storage, read> triangle_uvs: array<TriangleUvs>;

@@ -24,7 +24,11 @@ fn assets() -> Vec<PathBuf> {
 #[test]
 fn every_real_asset_renders_finite_and_lit_on_both_backends() {
     let files = assets();
-    assert_eq!(files.len(), 10, "the ten assets of tests/data/gltf: {files:?}");
+    assert_eq!(
+        files.len(),
+        10,
+        "the ten assets of tests/data/gltf: {files:?}"
+    );
     let out = std::env::temp_dir().join(format!("glint-assets-{}", std::process::id()));
     std::fs::create_dir_all(&out).unwrap();
     for file in &files {
@@ -49,10 +53,7 @@ fn every_real_asset_renders_finite_and_lit_on_both_backends() {
                 String::from_utf8_lossy(&o.stdout),
                 String::from_utf8_lossy(&o.stderr),
             );
-            assert!(
-                o.status.success(),
-                "{name} ({backend}) failed:\n{stderr}"
-            );
+            assert!(o.status.success(), "{name} ({backend}) failed:\n{stderr}");
             let (w, h, px) = read_exr(&exr).unwrap();
             assert_eq!((w, h), (48, 36));
             assert!(

@@ -481,7 +481,6 @@ fn centre(scene: &Scene) -> glint_core::glam::Vec3 {
         .map_or(glint_core::glam::Vec3::ZERO, |(c, _)| c)
 }
 
-
 /// The inspector's render size: [`RENDER_HEIGHT`] rows at the camera's aspect.
 fn render_size(scene: &Scene) -> (u32, u32) {
     let aspect = scene.camera.aspect;

@@ -23,7 +23,8 @@ impl Inspector {
         });
         if let Some(map) = &self.doc.scene.environment_map {
             let mut deg = map.rotate_deg;
-            let slider = egui::Slider::new(&mut deg, -180.0..=180.0).text("environment rotation (°)");
+            let slider =
+                egui::Slider::new(&mut deg, -180.0..=180.0).text("environment rotation (°)");
             if ui.add(slider).changed() {
                 self.set_environment_rotation(deg);
             }
@@ -52,6 +53,15 @@ impl Inspector {
             };
             color_strength(ui, label, &mut m.emission, 100.0);
         } else {
+            let textured = self
+                .doc
+                .scene
+                .material_textures
+                .get(self.doc.selected)
+                .is_some_and(|t| t.is_textured());
+            if textured {
+                ui.label("textured: its base colour and metallic-roughness come from its textures, which these sliders do not change yet");
+            }
             for (p, v) in m.model.params().iter().zip(m.model.values_mut()) {
                 param_widget(ui, p, v);
             }

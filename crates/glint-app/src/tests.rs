@@ -275,9 +275,15 @@ fn orbit_frame_and_save_the_camera() {
         after.position
     );
     let d = |c: &glint_core::camera::Camera| (c.position - target).length();
-    assert!((d(&after) - d(&before)).abs() < 1e-3 * d(&before), "orbit changed the distance");
+    assert!(
+        (d(&after) - d(&before)).abs() < 1e-3 * d(&before),
+        "orbit changed the distance"
+    );
     assert!(((target - after.position).normalize() - after.forward).length() < 1e-4);
-    assert!(h.state().a.renderer.passes <= 1, "the camera move kept the old accumulation");
+    assert!(
+        h.state().a.renderer.passes <= 1,
+        "the camera move kept the old accumulation"
+    );
     run_until_passes(&mut h, 1);
     let scene_path = dir.join("orbit.toml");
     h.state_mut().doc.scene_path = scene_path.to_string_lossy().into_owned();
@@ -300,7 +306,10 @@ fn orbit_frame_and_save_the_camera() {
         window_size_for(egui::vec2(1280.0, 800.0)),
         egui::vec2(1152.0, 680.0)
     );
-    assert_eq!(window_size_for(egui::vec2(2560.0, 1440.0)), egui::vec2(1200.0, 760.0));
+    assert_eq!(
+        window_size_for(egui::vec2(2560.0, 1440.0)),
+        egui::vec2(1200.0, 760.0)
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

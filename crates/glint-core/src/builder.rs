@@ -9,9 +9,10 @@ use glam::Vec3;
 use crate::brdf::Material;
 use crate::camera::Camera;
 use crate::error::SceneError;
-use crate::geometry::{Sphere, Triangle};
+use crate::geometry::{Sphere, Triangle, TriangleUvs};
 use crate::light::{Environment, EnvironmentSource, PunctualLight};
 use crate::scene::Scene;
+use crate::texture::{MaterialTextures, TextureImage};
 
 /// Where a scene's files come from: a directory on disk or the binary.
 #[derive(Clone, Debug)]
@@ -63,12 +64,18 @@ pub(crate) struct Builder {
     pub environment: Option<Environment>,
     pub punctual_lights: Vec<PunctualLight>,
     pub warnings: Vec<String>,
+    /// Decoded textures, packed into `Scene::textures` by `finish`.
+    pub texture_images: Vec<TextureImage>,
+    /// Per material: its glTF inputs and texture slots, if it has any.
+    pub material_textures: Vec<Option<MaterialTextures>>,
+    pub triangle_uvs: Vec<TriangleUvs>,
 }
 
 impl Builder {
     pub fn add_material(&mut self, name: String, m: Material, double_sided: bool) -> u32 {
         self.materials.push((name, m));
         self.double_sided.push(double_sided);
+        self.material_textures.push(None);
         (self.materials.len() - 1) as u32
     }
 
@@ -81,6 +88,21 @@ impl Builder {
     pub fn push_triangle(&mut self, p: [Vec3; 3], n: Option<[Vec3; 3]>, material: u32) {
         let ds = self.double_sided[material as usize];
         self.triangles.push(Triangle::new(p, n, material, ds));
+    }
+
+    /// [`Builder::push_triangle`] with texture coordinates (both sets).
+    pub fn push_triangle_with_uvs(
+        &mut self,
+        p: [Vec3; 3],
+        n: Option<[Vec3; 3]>,
+        uvs: TriangleUvs,
+        material: u32,
+    ) {
+        let ds = self.double_sided[material as usize];
+        let mut t = Triangle::new(p, n, material, ds);
+        t.uvs = self.triangle_uvs.len() as u32;
+        self.triangle_uvs.push(uvs);
+        self.triangles.push(t);
     }
 
     /// The validated scene. Without a camera the scene's bounds are framed
@@ -127,6 +149,20 @@ impl Builder {
             }
             _ => (None, None),
         };
+        let (textures, texture_warnings) = crate::texture::pack(
+            std::mem::take(&mut self.texture_images),
+            crate::texture::MAX_TEXEL_BYTES,
+        );
+        self.warnings.extend(texture_warnings);
+        let material_textures: Vec<MaterialTextures> = if textures.is_empty() {
+            Vec::new()
+        } else {
+            self.material_textures
+                .iter()
+                .map(|m| m.unwrap_or_default())
+                .collect()
+        };
+        let triangle_uvs = std::mem::take(&mut self.triangle_uvs);
         let mut scene = Scene::with_lights(
             camera,
             self.materials,
@@ -138,6 +174,11 @@ impl Builder {
             self.warnings,
         )?;
         scene.studio = studio;
+        if !textures.is_empty() {
+            scene.textures = textures;
+            scene.material_textures = material_textures;
+            scene.triangle_uvs = triangle_uvs;
+        }
         Ok(scene)
     }
 

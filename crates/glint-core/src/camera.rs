@@ -107,7 +107,10 @@ impl Orbit {
             target: camera.position + f * distance,
             distance,
             yaw: (-f.x).atan2(-f.z),
-            pitch: (-f.y).clamp(-1.0, 1.0).asin().clamp(-PITCH_LIMIT, PITCH_LIMIT),
+            pitch: (-f.y)
+                .clamp(-1.0, 1.0)
+                .asin()
+                .clamp(-PITCH_LIMIT, PITCH_LIMIT),
             yfov: camera.yfov,
             aspect: camera.aspect,
         }
@@ -179,7 +182,11 @@ mod tests {
         assert!(close(back.position, cam.position) && close(back.forward, cam.forward));
         o.rotate(std::f32::consts::FRAC_PI_2, 0.0);
         let c = o.camera().unwrap();
-        assert!(close(c.position, Vec3::new(4.0, 1.0, 0.0)), "{:?}", c.position);
+        assert!(
+            close(c.position, Vec3::new(4.0, 1.0, 0.0)),
+            "{:?}",
+            c.position
+        );
         assert!(close(c.forward, Vec3::NEG_X));
         o.rotate(0.0, 10.0);
         let top = o.camera().unwrap();
@@ -187,7 +194,11 @@ mod tests {
         let mut p = Orbit::around(&cam, Vec3::new(0.0, 1.0, 0.0));
         p.pan(0.5, 0.0);
         let height = 2.0 * 4.0 * (0.4f32).tan();
-        assert!(close(p.target, Vec3::new(0.5 * height, 1.0, 0.0)), "{:?}", p.target);
+        assert!(
+            close(p.target, Vec3::new(0.5 * height, 1.0, 0.0)),
+            "{:?}",
+            p.target
+        );
         p.zoom(0.5);
         assert!((p.distance - 2.0).abs() < 1e-5);
     }

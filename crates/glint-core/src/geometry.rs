@@ -8,6 +8,20 @@ use glam::Vec3;
 /// Marks "no light" in [`Triangle::light`] and [`Sphere::light`].
 pub const NO_LIGHT: u32 = u32::MAX;
 
+/// Marks "no texture coordinates" in [`Triangle::uvs`].
+pub const NO_UV: u32 = u32::MAX;
+
+/// A triangle's texture coordinates at its three vertices, per texture
+/// slot of its material (base colour, metallic-roughness): each slot's
+/// `texCoord` set with its `KHR_texture_transform` applied;
+/// `Scene::triangle_uvs`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct TriangleUvs {
+    pub base_color: [[f32; 2]; 3],
+    pub metallic_roughness: [[f32; 2]; 3],
+}
+
 /// A triangle in world space with its vertex normals (the geometric normal
 /// where the input had none). Emission, if its material has any, leaves the
 /// front face only (counter-clockwise winding, the side `(p1−p0)×(p2−p0)`
@@ -22,7 +36,8 @@ pub struct Triangle {
     pub p2: [f32; 3],
     pub double_sided: u32,
     pub n0: [f32; 3],
-    pub _pad0: u32,
+    /// Its index in `Scene::triangle_uvs`, or [`NO_UV`].
+    pub uvs: u32,
     pub n1: [f32; 3],
     pub _pad1: u32,
     pub n2: [f32; 3],
@@ -43,6 +58,7 @@ impl Triangle {
             material,
             light: NO_LIGHT,
             double_sided: u32::from(double_sided),
+            uvs: NO_UV,
             ..Default::default()
         }
     }

@@ -14,34 +14,30 @@
 //! Every feature it ignores (textures, transmission, unknown extensions,
 //! alpha blending) is reported once, by name, in the scene's warnings.
 
-use glam::{Mat4, Vec3};
+use glam::{Mat4, Vec2, Vec3};
 
-use crate::brdf::{ALPHA_MAX, Material};
+use crate::brdf::Material;
 use crate::builder::AUTO_CAMERA;
 use crate::builder::{Builder, LoadOptions, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
+use crate::geometry::TriangleUvs;
+use crate::gltf_textures::TextureLoader;
 use crate::light::PunctualLight;
 use crate::scene::Scene;
+use crate::texture::{MaterialTextures, TextureRef};
 use crate::transform::MeshTransform;
 
 /// Extensions whose meaning is implemented.
-const SUPPORTED_EXTENSIONS: [&str; 3] = [
+const SUPPORTED_EXTENSIONS: [&str; 5] = [
     "KHR_materials_specular",
     "KHR_materials_emissive_strength",
     "KHR_lights_punctual",
+    "KHR_texture_transform",
+    "KHR_materials_pbrSpecularGlossiness",
 ];
 
-/// Phong exponent for a glTF roughness: `2/αb² − 2` with `αb = r²`.
-pub fn alpha_from_roughness(r: f32) -> f32 {
-    let ab = r.clamp(0.0, 1.0) * r.clamp(0.0, 1.0);
-    let ab2 = ab * ab;
-    if ab2 <= 2.0 / (ALPHA_MAX + 2.0) {
-        ALPHA_MAX
-    } else {
-        (2.0 / ab2 - 2.0).clamp(0.0, ALPHA_MAX)
-    }
-}
+pub use crate::texture::alpha_from_roughness;
 
 fn gerr(path: &str, e: impl std::fmt::Display) -> SceneError {
     SceneError::Gltf {
@@ -77,12 +73,7 @@ fn check_required_extensions(g: &gltf::Gltf, path: &str) -> Result<(), SceneErro
             continue;
         }
         let what = match ext {
-            "KHR_texture_transform" | "KHR_texture_basisu" | "EXT_texture_webp" => {
-                "glint does not read textures yet"
-            }
-            "KHR_materials_pbrSpecularGlossiness" => {
-                "glint does not map the specular-glossiness model yet"
-            }
+            "KHR_texture_basisu" | "EXT_texture_webp" => "glint reads PNG and JPEG textures only",
             "KHR_draco_mesh_compression" | "EXT_meshopt_compression" => {
                 "glint does not decompress meshes"
             }
@@ -247,6 +238,7 @@ fn load_gltf_unguarded(
     let camera = append_document(
         &doc,
         &buffers,
+        source,
         path,
         &Mat4::IDENTITY,
         None,
@@ -271,7 +263,18 @@ pub(crate) fn append_gltf(
 ) -> Result<(), SceneError> {
     guarded(path, || {
         let (doc, buffers) = open(bytes, path, source)?;
-        append_document(&doc, &buffers, path, xf, override_mat, b, None, false, None)?;
+        append_document(
+            &doc,
+            &buffers,
+            source,
+            path,
+            xf,
+            override_mat,
+            b,
+            None,
+            false,
+            None,
+        )?;
         Ok(())
     })
 }
@@ -306,6 +309,7 @@ fn report_ignored(doc: &gltf::Document, scene: usize, path: &str, b: &mut Builde
 fn append_document(
     doc: &gltf::Document,
     buffers: &[gltf::buffer::Data],
+    source: &Source,
     path: &str,
     xf: &Mat4,
     override_mat: Option<u32>,
@@ -322,14 +326,24 @@ fn append_document(
         }
     }
     let mut mat_ids = Vec::new();
+    let base = match source {
+        Source::Dir(d) => Some(d.as_path()),
+        Source::Builtin => None,
+    };
+    let mut loader = TextureLoader::new(buffers, base, path);
+    // Per glTF material: its slots' UV set and transform.
+    let mut slot_refs: Vec<Option<[TextureRef; 2]>> = Vec::new();
     if override_mat.is_none() {
         for (i, m) in doc.materials().enumerate() {
             let name = m
                 .name()
                 .map(str::to_string)
                 .unwrap_or_else(|| format!("material{i}"));
-            let (mat, ds) = map_material(&m, &name, path, b);
-            mat_ids.push(b.add_material(name, mat, ds));
+            let (mat, ds, textures) = map_material(&m, &name, path, &mut loader, b);
+            let id = b.add_material(name, mat, ds);
+            b.material_textures[id as usize] = textures.map(|(t, _)| t);
+            slot_refs.push(textures.map(|(_, r)| r));
+            mat_ids.push(id);
         }
     }
     let mut default_mat = None;
@@ -442,6 +456,34 @@ fn append_document(
                 }
                 let normals: Option<Vec<Vec3>> =
                     reader.read_normals().map(|n| n.map(Vec3::from).collect());
+                // Texture coordinates, both sets, for a textured material
+                // (a missing TEXCOORD_1 repeats TEXCOORD_0).
+                let refs = match (override_mat, prim.material().index()) {
+                    (None, Some(i)) => slot_refs[i],
+                    _ => None,
+                };
+                let uvs: Option<[Vec<[f32; 2]>; 2]> = if refs.is_some() {
+                    let read = |set: u32| -> Option<Vec<[f32; 2]>> {
+                        reader
+                            .read_tex_coords(set)
+                            .map(|t| t.into_f32().collect::<Vec<_>>())
+                            .filter(|t| t.len() == positions.len())
+                    };
+                    match read(0) {
+                        Some(s0) => {
+                            let s1 = read(1).unwrap_or_else(|| s0.clone());
+                            Some([s0, s1])
+                        }
+                        None => {
+                            b.warn_once(format!(
+                                "{path}: mesh '{mesh_name}' primitive {pi} has a textured material but no TEXCOORD_0: its factors are used alone"
+                            ));
+                            None
+                        }
+                    }
+                } else {
+                    None
+                };
                 let indices: Vec<u32> = match reader.read_indices() {
                     Some(ix) => ix.into_u32().collect(),
                     None => (0..positions.len() as u32).collect(),
@@ -469,8 +511,28 @@ fn append_document(
                     let n = normals
                         .as_ref()
                         .map(|ns| [0, 1, 2].map(|k| xf.normal(ns[f[k] as usize])));
-                    let (p, n) = xf.wind(p, n);
-                    b.push_triangle(p, n, material);
+                    let wound = xf.wind(p, n);
+                    match (&uvs, refs) {
+                        (Some(sets), Some(refs)) => {
+                            // Each slot's set, transformed at the vertices.
+                            let slot = |r: &TextureRef| {
+                                let s = &sets[(r.tex_coord & 1) as usize];
+                                [0, 1, 2].map(|k| r.uv(Vec2::from(s[f[k] as usize])).to_array())
+                            };
+                            let mut tuv = TriangleUvs {
+                                base_color: slot(&refs[0]),
+                                metallic_roughness: slot(&refs[1]),
+                            };
+                            // The winding flip of a mirroring transform swaps
+                            // vertices 1 and 2; their UVs follow.
+                            if xf.flip {
+                                tuv.base_color.swap(1, 2);
+                                tuv.metallic_roughness.swap(1, 2);
+                            }
+                            b.push_triangle_with_uvs(wound.0, wound.1, tuv, material);
+                        }
+                        _ => b.push_triangle(wound.0, wound.1, material),
+                    }
                 }
             }
         }
@@ -567,21 +629,39 @@ fn punctual_light(
     }
 }
 
-fn map_material(m: &gltf::Material, name: &str, path: &str, b: &mut Builder) -> (Material, bool) {
+/// A glTF material as the chapter's parameters (the module's doc says
+/// how), its texture slots (base colour, metallic-roughness) when it has
+/// them, and whether it is double-sided. `KHR_materials_pbrSpecularGlossiness`
+/// is the chapter's own parameterisation: diffuse → Kd, specular → Ks,
+/// glossiness g → alpha as roughness 1 − g (its textures are not read).
+fn map_material(
+    m: &gltf::Material,
+    name: &str,
+    path: &str,
+    loader: &mut TextureLoader,
+    b: &mut Builder,
+) -> (Material, bool, Option<(MaterialTextures, [TextureRef; 2])>) {
     let pbr = m.pbr_metallic_roughness();
-    let textures = [
-        ("baseColorTexture", pbr.base_color_texture().is_some()),
-        (
-            "metallicRoughnessTexture",
-            pbr.metallic_roughness_texture().is_some(),
-        ),
+    let ignored = [
         ("normalTexture", m.normal_texture().is_some()),
-        ("occlusionTexture", m.occlusion_texture().is_some()),
+        (
+            "KHR_materials_specular textures",
+            m.specular().is_some_and(|s| {
+                s.specular_texture().is_some() || s.specular_color_texture().is_some()
+            }),
+        ),
     ];
-    for (t, present) in textures {
+    for (t, present) in ignored {
         if present {
-            b.warn_once(format!("{path}: material '{name}': {t} is ignored (textures are not supported; its factor is used)"));
+            b.warn_once(format!(
+                "{path}: material '{name}': {t} is ignored (not read yet; its factor is used)"
+            ));
         }
+    }
+    if m.occlusion_texture().is_some() {
+        b.warn_once(format!(
+            "{path}: material '{name}': occlusionTexture is ignored: the path tracer computes occlusion"
+        ));
     }
     if m.transmission().is_some() {
         b.warn_once(format!(
@@ -594,6 +674,28 @@ fn map_material(m: &gltf::Material, name: &str, path: &str, b: &mut Builder) -> 
             m.alpha_mode()
         ));
     }
+    let mut emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
+    // The texture says where the surface emits; its factor alone would make
+    // the whole mesh a lamp (the factor is often 1 and the texels mostly 0).
+    if m.emissive_texture().is_some() && emission != Vec3::ZERO {
+        b.warn_once(format!("{path}: material '{name}': emissiveTexture is not read yet, so the material does not emit: its emissiveFactor alone would light the whole mesh"));
+        emission = Vec3::ZERO;
+    }
+    if let Some(sg) = m.pbr_specular_glossiness() {
+        if sg.diffuse_texture().is_some() || sg.specular_glossiness_texture().is_some() {
+            b.warn_once(format!(
+                "{path}: material '{name}': the specular-glossiness textures are not read yet; its factors are used"
+            ));
+        }
+        let kd = Vec3::from_slice(&sg.diffuse_factor()[..3]);
+        let ks = Vec3::from(sg.specular_factor());
+        let alpha = alpha_from_roughness(1.0 - sg.glossiness_factor());
+        return (
+            Material::cook_torrance(kd, ks, alpha).with_emission(emission),
+            m.double_sided(),
+            None,
+        );
+    }
     let base = Vec3::from_slice(&pbr.base_color_factor()[..3]);
     let metallic = pbr.metallic_factor();
     let (spec_factor, spec_color) = match m.specular() {
@@ -604,15 +706,21 @@ fn map_material(m: &gltf::Material, name: &str, path: &str, b: &mut Builder) -> 
     let kd = base * (1.0 - metallic);
     let ks = f0.lerp(base, metallic);
     let alpha = alpha_from_roughness(pbr.roughness_factor());
-    let mut emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
-    // The texture says where the surface emits; its factor alone would make
-    // the whole mesh a lamp (the factor is often 1 and the texels mostly 0).
-    if m.emissive_texture().is_some() && emission != Vec3::ZERO {
-        b.warn_once(format!("{path}: material '{name}': emissiveTexture is ignored (textures are not supported), so the material does not emit: its emissiveFactor alone would light the whole mesh"));
-        emission = Vec3::ZERO;
+    let mut slots = MaterialTextures::factors(base, metallic, f0, pbr.roughness_factor());
+    let mut refs = [TextureRef::none(); 2];
+    if let Some(t) = pbr.base_color_texture() {
+        let what = format!("material '{name}' baseColorTexture");
+        refs[0] = loader.slot(&t, true, &what, b).unwrap_or_default();
+        slots.base_color = refs[0].index;
+    }
+    if let Some(t) = pbr.metallic_roughness_texture() {
+        let what = format!("material '{name}' metallicRoughnessTexture");
+        refs[1] = loader.slot(&t, false, &what, b).unwrap_or_default();
+        slots.metallic_roughness = refs[1].index;
     }
     (
         Material::cook_torrance(kd, ks, alpha).with_emission(emission),
         m.double_sided(),
+        slots.is_textured().then_some((slots, refs)),
     )
 }

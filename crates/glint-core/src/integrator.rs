@@ -130,7 +130,7 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         let sp = scene.surface(&ray, &hit);
         let wo = -ray.dir;
         let front = wo.dot(sp.ng) > 0.0;
-        let mat = &scene.materials[sp.material as usize];
+        let mat = &scene.shading_material(&hit, sp.material);
 
         if sp.light != NO_LIGHT && (front || sp.double_sided) {
             let w = match prev {

@@ -28,6 +28,7 @@ pub mod file;
 pub mod film;
 pub mod geometry;
 pub mod gltf_import;
+mod gltf_textures;
 pub mod image_io;
 pub mod integrator;
 pub mod light;
@@ -39,6 +40,7 @@ pub mod ray;
 pub mod rng;
 pub mod sampling;
 pub mod scene;
+pub mod texture;
 pub mod transform;
 
 pub use glam;

@@ -8,11 +8,13 @@ use crate::brdf::Material;
 use crate::bvh::Bvh;
 use crate::camera::Camera;
 use crate::error::SceneError;
-pub use crate::geometry::{NO_LIGHT, Sphere, Triangle};
+pub use crate::geometry::{NO_LIGHT, NO_UV, Sphere, Triangle, TriangleUvs};
 use crate::light::{
     Environment, EnvironmentMap, EnvironmentSource, LightSet, PunctualLight, Surfaces,
 };
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
+use crate::texture::{MaterialTextures, Textures, textured_material};
+use glam::Vec2;
 
 /// A scene ready to render. Built by [`Scene::new`], which validates it.
 #[derive(Clone, Debug)]
@@ -41,6 +43,12 @@ pub struct Scene {
     /// Set when glint's studio lights the scene (it had no light of its
     /// own): `Some(true)` when the studio's environment is its environment.
     pub studio: Option<bool>,
+    /// Textures ([`crate::texture`]); all three are empty for an untextured
+    /// scene: then `material_textures` is empty, else one per material.
+    pub textures: Textures,
+    pub material_textures: Vec<MaterialTextures>,
+    /// Indexed by [`Triangle::uvs`].
+    pub triangle_uvs: Vec<TriangleUvs>,
 }
 
 impl Scene {
@@ -185,6 +193,9 @@ impl Scene {
             punctual_lights,
             warnings,
             studio: None,
+            textures: Textures::default(),
+            material_textures: Vec::new(),
+            triangle_uvs: Vec::new(),
         };
         scene.lights = scene.build_lights();
         if scene.lights.is_empty() {
@@ -278,7 +289,8 @@ impl Scene {
             self.environment = None;
             self.environment_map = None;
         }
-        self.warnings.retain(|w| !w.contains("lit by glint's studio"));
+        self.warnings
+            .retain(|w| !w.contains("lit by glint's studio"));
         self.lights = self.build_lights();
         if self.lights.is_empty() {
             return Err(SceneError::NoLight);
@@ -358,6 +370,36 @@ impl Scene {
             Some(bvh) => bvh.occluded(&self.triangles, ray, t_min, t_max),
             None => false,
         }
+    }
+
+    /// The material at `hit` on a surface of material `material`: the
+    /// stored one, or for a textured material on a triangle with texture
+    /// coordinates, its factors times its texels at the hit's UVs
+    /// (`uv = uv_a·b0 + uv_b·b1 + uv_c·b2`).
+    pub fn shading_material(&self, hit: &Hit, material: u32) -> Material {
+        let m = self.materials[material as usize];
+        let Some(mt) = self.material_textures.get(material as usize) else {
+            return m;
+        };
+        let HitKind::Triangle(i) = hit.kind else {
+            return m;
+        };
+        let t = &self.triangles[i as usize];
+        if t.uvs == NO_UV || !mt.is_textured() {
+            return m;
+        }
+        let uv = &self.triangle_uvs[t.uvs as usize];
+        let b0 = 1.0 - hit.b1 - hit.b2;
+        let at = |s: &[[f32; 2]; 3]| {
+            Vec2::from(s[0]) * b0 + Vec2::from(s[1]) * hit.b1 + Vec2::from(s[2]) * hit.b2
+        };
+        textured_material(
+            &self.textures,
+            mt,
+            at(&uv.base_color),
+            at(&uv.metallic_roughness),
+            m.emission,
+        )
     }
 
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {

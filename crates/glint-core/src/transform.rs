@@ -10,7 +10,7 @@ use glam::{Mat3, Mat4, Vec3};
 pub struct MeshTransform {
     points: Mat4,
     normals: Mat3,
-    flip: bool,
+    pub flip: bool,
 }
 
 impl MeshTransform {

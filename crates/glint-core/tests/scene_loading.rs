@@ -420,16 +420,29 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     )
     .unwrap();
     let scene = load_scene(lit.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert!(scene.studio.is_none() && scene.spheres.is_empty(), "the studio stayed");
+    assert!(
+        scene.studio.is_none() && scene.spheres.is_empty(),
+        "the studio stayed"
+    );
     assert!(!scene.warnings.iter().any(|w| w.contains("studio")));
     assert_eq!(scene.camera.position, Vec3::new(1.5, 1.2, 2.0));
     let env = scene.environment.unwrap();
-    assert_eq!(scene.materials[env.material as usize].emission, Vec3::new(0.2, 0.3, 0.4));
-    assert_eq!(scene.lights.lights.len(), 12 + 1, "12 emitting triangles and the sky");
+    assert_eq!(
+        scene.materials[env.material as usize].emission,
+        Vec3::new(0.2, 0.3, 0.4)
+    );
+    assert_eq!(
+        scene.lights.lights.len(),
+        12 + 1,
+        "12 emitting triangles and the sky"
+    );
     let recolour = dir.join("recolour.toml");
     std::fs::write(
         &recolour,
-        format!("base = {:?}\n[materials.Red]\nkd = [0.1, 0.2, 0.7]\n", box_gltf.to_str().unwrap()),
+        format!(
+            "base = {:?}\n[materials.Red]\nkd = [0.1, 0.2, 0.7]\n",
+            box_gltf.to_str().unwrap()
+        ),
     )
     .unwrap();
     let scene = load_scene(recolour.to_str().unwrap(), &LoadOptions::default()).unwrap();
@@ -437,8 +450,95 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     let saved = dir.join("saved.toml");
     save_scene_text(&saved, &tweaks_toml(box_gltf.to_str().unwrap(), &base)).unwrap();
     let text = std::fs::read_to_string(&saved).unwrap();
-    assert!(!text.contains("glint-studio") && !text.contains("[environment]"), "{text}");
+    assert!(
+        !text.contains("glint-studio") && !text.contains("[environment]"),
+        "{text}"
+    );
     let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!((again.studio, again.spheres.len()), (Some(true), 2));
     assert_eq!(again.lights.lights.len(), base.lights.lights.len());
+}
+
+/// A glTF that requires `KHR_texture_transform` and
+/// `KHR_materials_pbrSpecularGlossiness` loads: its base-colour texture
+/// (a PNG, sRGB-decoded) with the sampler's wrap modes and nearest filter,
+/// `texCoord` 1 and the transform applied to the vertices' UVs; the
+/// specular-glossiness material maps diffuse → Kd, specular → Ks and
+/// glossiness g → alpha as roughness 1 − g.
+#[test]
+fn gltf_textures_transforms_and_specular_glossiness_load() {
+    use glint_core::texture::{TextureInfo, WRAP_CLAMP, WRAP_MIRROR, srgb_to_linear};
+    let dir = temp_dir("textured");
+    let px: [u8; 12] = [255, 0, 0, 0, 128, 0, 0, 0, 255, 64, 64, 64];
+    image::save_buffer(dir.join("checker.png"), &px, 2, 2, image::ColorType::Rgb8).unwrap();
+    let f = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+    let mut bin = f(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+    bin.extend(f(&[0.0, 0.0, 1.0, 0.0, 0.0, 1.0]));
+    bin.extend(f(&[0.1, 0.2, 0.3, 0.4, 0.5, 0.6]));
+    std::fs::write(dir.join("tri.bin"), &bin).unwrap();
+    let gltf = r#"{
+      "asset": {"version": "2.0"},
+      "extensionsUsed": ["KHR_texture_transform", "KHR_materials_pbrSpecularGlossiness"],
+      "extensionsRequired": ["KHR_texture_transform", "KHR_materials_pbrSpecularGlossiness"],
+      "scene": 0,
+      "scenes": [{"nodes": [0, 1]}],
+      "nodes": [{"mesh": 0}, {"mesh": 1, "translation": [2, 0, 0]}],
+      "images": [{"uri": "checker.png"}],
+      "samplers": [{"magFilter": 9728, "wrapS": 33648, "wrapT": 33071}],
+      "textures": [{"source": 0, "sampler": 0}],
+      "materials": [
+        {"name": "tex", "pbrMetallicRoughness": {"baseColorFactor": [0.5, 1, 1, 1], "metallicFactor": 0,
+          "baseColorTexture": {"index": 0, "texCoord": 0,
+            "extensions": {"KHR_texture_transform": {"offset": [0.5, 0], "scale": [2, 1], "texCoord": 1}}}}},
+        {"name": "sg", "extensions": {"KHR_materials_pbrSpecularGlossiness": {
+          "diffuseFactor": [0.4, 0.3, 0.2, 1], "specularFactor": [0.1, 0.2, 0.3], "glossinessFactor": 0.5}}}
+      ],
+      "meshes": [
+        {"primitives": [{"attributes": {"POSITION": 0, "TEXCOORD_0": 1, "TEXCOORD_1": 2}, "material": 0}]},
+        {"primitives": [{"attributes": {"POSITION": 0}, "material": 1}]}
+      ],
+      "buffers": [{"uri": "tri.bin", "byteLength": 84}],
+      "bufferViews": [
+        {"buffer": 0, "byteOffset": 0, "byteLength": 36},
+        {"buffer": 0, "byteOffset": 36, "byteLength": 24},
+        {"buffer": 0, "byteOffset": 60, "byteLength": 24}
+      ],
+      "accessors": [
+        {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+        {"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"},
+        {"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC2"}
+      ]
+    }"#;
+    let path = dir.join("textured.gltf");
+    std::fs::write(&path, gltf).unwrap();
+    let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(scene.textures.infos.len(), 1);
+    let info = scene.textures.infos[0];
+    assert_eq!((info.width, info.height), (2, 2));
+    assert_eq!(
+        info.sampler,
+        TextureInfo::sampler_bits(WRAP_MIRROR, WRAP_CLAMP, false)
+    );
+    assert_eq!(scene.textures.texels[1][1], srgb_to_linear(128.0 / 255.0));
+    assert_eq!(scene.textures.texels[0], [1.0, 0.0, 0.0, 1.0]);
+    let tex = scene.material_index("tex").unwrap();
+    assert_eq!(scene.material_textures[tex].base_color, 0);
+    let t = scene
+        .triangles
+        .iter()
+        .find(|t| t.material == tex as u32)
+        .unwrap();
+    let uv = scene.triangle_uvs[t.uvs as usize].base_color;
+    // TEXCOORD_1 (0.1, 0.2) scaled by (2, 1) and offset by (0.5, 0).
+    let want = [[0.7, 0.2], [1.1, 0.4], [1.5, 0.6]];
+    for (got, want) in uv.iter().zip(want) {
+        assert!(
+            (got[0] - want[0]).abs() < 1e-6 && (got[1] - want[1]).abs() < 1e-6,
+            "{uv:?}"
+        );
+    }
+    let sg = ct(&scene.materials[scene.material_index("sg").unwrap()]);
+    assert_eq!(sg.kd, vec3(0.4, 0.3, 0.2));
+    assert_eq!(sg.ks, vec3(0.1, 0.2, 0.3));
+    assert_eq!(sg.alpha, alpha_from_roughness(0.5));
 }

@@ -16,6 +16,19 @@ pub fn run_kernel(
     output_size: u64,
     invocations: u32,
 ) -> Result<Vec<u8>, GpuError> {
+    run_kernel_with(ctx, source, entry, &[input], output_size, invocations)
+}
+
+/// [`run_kernel`] with several read-only inputs, bound at 0, 1, … in
+/// order, and the output after them.
+pub fn run_kernel_with(
+    ctx: &GpuContext,
+    source: &str,
+    entry: &str,
+    inputs: &[&[u8]],
+    output_size: u64,
+    invocations: u32,
+) -> Result<Vec<u8>, GpuError> {
     let device = &ctx.device;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -33,11 +46,16 @@ pub fn run_kernel(
     if let Some(e) = pollster::block_on(scope.pop()) {
         return Err(GpuError::Wgpu(e.to_string()));
     }
-    let input_buf = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-        label: Some("kernel input"),
-        contents: input,
-        usage: wgpu::BufferUsages::STORAGE,
-    });
+    let input_bufs: Vec<wgpu::Buffer> = inputs
+        .iter()
+        .map(|input| {
+            device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("kernel input"),
+                contents: input,
+                usage: wgpu::BufferUsages::STORAGE,
+            })
+        })
+        .collect();
     let output_buf = device.create_buffer(&wgpu::BufferDescriptor {
         label: Some("kernel output"),
         size: output_size,
@@ -53,16 +71,15 @@ pub fn run_kernel(
     let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
         label: Some(entry),
         layout: &pipeline.get_bind_group_layout(0),
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: input_buf.as_entire_binding(),
-            },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: output_buf.as_entire_binding(),
-            },
-        ],
+        entries: &input_bufs
+            .iter()
+            .chain([&output_buf])
+            .enumerate()
+            .map(|(i, b)| wgpu::BindGroupEntry {
+                binding: i as u32,
+                resource: b.as_entire_binding(),
+            })
+            .collect::<Vec<_>>(),
     });
     let groups = invocations.div_ceil(64);
     let max = device.limits().max_compute_workgroups_per_dimension;

@@ -10,7 +10,8 @@ use glint_core::camera::Camera;
 
 pub use glint_core::bvh::BvhNode;
 pub use glint_core::light::{EnvironmentMap, Light, LightSet, PunctualLight};
-pub use glint_core::scene::{Sphere, Triangle};
+pub use glint_core::scene::{Sphere, Triangle, TriangleUvs};
+pub use glint_core::texture::{MaterialTextures, TextureInfo};
 
 /// `Material` in WGSL (`common.wgsl`): the model's tag, the slots it packs
 /// its parameters into (`Model::gpu_slots`, read back by the model's WGSL

@@ -20,7 +20,8 @@ use wgpu::util::DeviceExt;
 
 use crate::device::{GpuContext, GpuError};
 use crate::layout::{
-    BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, PunctualLight, Sphere, Triangle,
+    BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, MaterialTextures, PunctualLight, Sphere,
+    TextureInfo, Triangle, TriangleUvs,
 };
 use crate::shader::pathtrace_source;
 
@@ -197,6 +198,16 @@ impl GpuRenderer {
             .as_ref()
             .map_or_else(Vec::new, |m| m.gpu_words());
         let env_buf = storage::<f32>(ctx, "environment_map", &env_words, copy_dst)?;
+        let texel_buf = storage::<[f32; 4]>(ctx, "texels", &scene.textures.texels, copy_dst)?;
+        let texture_info_buf =
+            storage::<TextureInfo>(ctx, "texture_infos", &scene.textures.infos, copy_dst)?;
+        let material_texture_buf = storage::<MaterialTextures>(
+            ctx,
+            "material_textures",
+            &scene.material_textures,
+            copy_dst,
+        )?;
+        let uv_buf = storage::<TriangleUvs>(ctx, "triangle_uvs", &scene.triangle_uvs, copy_dst)?;
         let n_pix = u64::from(width) * u64::from(height);
         check_size(ctx, "accum", n_pix * 16)?;
         let accum_usage = wgpu::BufferUsages::STORAGE
@@ -255,6 +266,7 @@ impl GpuRenderer {
         let constants = [
             ("HAS_TRIANGLES", b(generic || !scene.triangles.is_empty())),
             ("HAS_SPHERES", b(generic || !scene.spheres.is_empty())),
+            ("HAS_TEXTURES", b(!scene.textures.is_empty())),
             (
                 "LIGHT_KINDS",
                 f64::from(if generic {
@@ -295,6 +307,10 @@ impl GpuRenderer {
             &preview_buf,
             &punctual_buf,
             &env_buf,
+            &texel_buf,
+            &texture_info_buf,
+            &material_texture_buf,
+            &uv_buf,
         ];
         let entries: Vec<wgpu::BindGroupEntry> = bufs
             .iter()

@@ -51,6 +51,8 @@ pub const LIGHT_ENVIRONMENT: ShaderFile = wgsl!("light_environment.wgsl");
 pub const LIGHT_PUNCTUAL: ShaderFile = wgsl!("light_punctual.wgsl");
 pub const LIGHT_ENVIRONMENT_MAP: ShaderFile = wgsl!("light_environment_map.wgsl");
 pub const INTEGRATOR: ShaderFile = wgsl!("integrator.wgsl");
+pub const TEXTURE: ShaderFile = wgsl!("texture.wgsl");
+pub const TEXTURE_PARITY: ShaderFile = wgsl!("texture_parity.wgsl");
 pub const DISPLAY: ShaderFile = wgsl!("display.wgsl");
 pub const PARITY: ShaderFile = wgsl!("brdf_parity.wgsl");
 pub const RNG_PARITY: ShaderFile = wgsl!("rng_parity.wgsl");
@@ -83,7 +85,7 @@ pub fn pathtrace_source() -> String {
         BASE_SET,
         MODEL_SET,
         &[MIS],
-        &[PATHTRACE_BINDINGS, RAY, BVH, SCENE],
+        &[PATHTRACE_BINDINGS, RAY, BVH, SCENE, TEXTURE],
         LIGHT_SET,
         &[INTEGRATOR],
     ])
@@ -97,6 +99,12 @@ pub fn brdf_source() -> String {
 /// Test kernels: BRDF function parity and BRDF sampling (`brdf_parity`).
 pub fn parity_source() -> String {
     compose(&[BASE_SET, MODEL_SET, &[MIS, PARITY]])
+}
+
+/// Test kernel: texture sampling and the textured material
+/// (`texture_parity`).
+pub fn texture_parity_source() -> String {
+    compose(&[BASE_SET, &[TEXTURE, TEXTURE_PARITY]])
 }
 
 /// Test kernel: RNG streams (`rng_parity`).

@@ -447,7 +447,7 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 /// independent renders also pass. The scenes cover every light kind
 /// (triangles, spheres, the environment, its map, point, spot and
 /// directional lights, the deltas also with MIS off, where only their light samples
-/// are taken) and every material class (diffuse, glossy, near-mirror,
+/// are taken), textures (a real textured asset) and every material class (diffuse, glossy, near-mirror,
 /// coloured glossy floor).
 #[test]
 fn images_match_cpu_within_noise() {
@@ -461,12 +461,24 @@ fn images_match_cpu_within_noise() {
         ("environment-map", 64, MisMode::Power),
         ("punctual", 64, MisMode::Power),
         ("punctual", 64, MisMode::None),
+        ("textured", 64, MisMode::Power),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
             "environment" => glossy_ball_under_an_environment(),
             "environment-map" => glossy_ball_under_a_map(),
             "punctual" => glossy_ball_under_punctual_lights(),
+            "textured" => {
+                // The real SpecularTest asset: bilinear base-colour textures
+                // (labels, grids), framed and lit by the studio.
+                let path = concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../tests/data/gltf/SpecularTest/SpecularTest.gltf"
+                );
+                let scene = load_scene(path, &LoadOptions::default()).unwrap();
+                assert!(!scene.textures.is_empty());
+                scene
+            }
             _ => load_scene(name, &LoadOptions::default()).unwrap(),
         };
         let s = TraceSettings {
@@ -814,9 +826,16 @@ fn camera_and_map_rotation_edits_match_a_fresh_renderer() {
     }
     let (a, b) = (r.readback().unwrap(), fresh.readback().unwrap());
     assert_eq!(a.mean(), b.mean(), "edited and fresh renderers differ");
-    let before = GpuRenderer::new(&ctx, &glossy_ball_under_a_map(), &s, 24, 24, Specialization::Scene)
-        .and_then(|mut r| r.add_pass().and_then(|()| r.readback()))
-        .unwrap();
+    let before = GpuRenderer::new(
+        &ctx,
+        &glossy_ball_under_a_map(),
+        &s,
+        24,
+        24,
+        Specialization::Scene,
+    )
+    .and_then(|mut r| r.add_pass().and_then(|()| r.readback()))
+    .unwrap();
     assert_ne!(before.mean(), a.mean(), "the edits changed nothing");
 }
 
@@ -965,4 +984,119 @@ fn complete_pass_after_a_partial_pass_gives_whole_passes() {
         fa.sum == fb.sum,
         "a completed pass differs from a whole one"
     );
+}
+
+/// A texture query of `shaders/texture_parity.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+struct TextureQuery {
+    uv0: [f32; 2],
+    uv1: [f32; 2],
+    texture: u32,
+    slots: u32,
+    _pad: [u32; 2],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+struct TextureResult {
+    sample: [f32; 4],
+    kd: [f32; 3],
+    alpha: f32,
+    ks: [f32; 3],
+    _pad: f32,
+}
+
+/// Texel fetch, the three wrap modes, nearest and bilinear filtering and
+/// the metallic-roughness mapping of a textured material (two slots at
+/// their own UVs) give the same bits on the GPU as on the CPU, for 8192
+/// UVs from −2.3 to 3.2 (every wrap period and edge). texCoord and
+/// KHR_texture_transform are resolved into the vertices' UVs at load, so
+/// the GPU interpolates them as it does normals. Changing one operation of
+/// either side (a bilinear weight, a wrap) breaks bit equality.
+#[test]
+fn texture_functions_match_cpu_bit_for_bit() {
+    use glint_core::glam::Vec2;
+    use glint_core::texture::{
+        MaterialTextures, TextureInfo, Textures, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT,
+        sample_texture, textured_material,
+    };
+    let ctx = ctx();
+    let mut tex = Textures::default();
+    let texel = |k: u32| {
+        let h = glint_core::rng::pcg_hash(k.wrapping_mul(2654435761));
+        let f = |s: u32| ((h >> s) & 0xff) as f32 / 255.0;
+        [f(0), f(8), f(16), f(24)]
+    };
+    for (w, h, s, t, linear) in [
+        (5u32, 3u32, WRAP_REPEAT, WRAP_CLAMP, false),
+        (4, 4, WRAP_MIRROR, WRAP_REPEAT, true),
+        (7, 2, WRAP_CLAMP, WRAP_MIRROR, true),
+    ] {
+        let base = tex.texels.len() as u32;
+        let texels: Vec<[f32; 4]> = (0..w * h).map(|k| texel(base + k)).collect();
+        tex.push(w, h, &texels, TextureInfo::sampler_bits(s, t, linear));
+    }
+    let mut slots = MaterialTextures::factors(
+        Vec3::new(0.9, 0.7, 0.5),
+        0.8,
+        Vec3::new(0.04, 0.05, 0.06),
+        0.6,
+    );
+    slots.base_color = 1;
+    slots.metallic_roughness = 2;
+    let slot_list = [slots, MaterialTextures::default()];
+    let queries: Vec<TextureQuery> = (0..8192u32)
+        .map(|i| {
+            let u = -2.3 + 5.5 * ((i * 37 % 8192) as f32 / 8192.0);
+            let v = -2.3 + 5.5 * (i as f32 / 8192.0);
+            TextureQuery {
+                uv0: [u, v],
+                uv1: [v * 0.7, u * 1.3],
+                texture: i % 3,
+                slots: (i / 3) % 2,
+                _pad: [0; 2],
+            }
+        })
+        .collect();
+    let out = glint_gpu::compute::run_kernel_with(
+        &ctx,
+        &glint_gpu::shader::texture_parity_source(),
+        "texture_parity",
+        &[
+            bytemuck::cast_slice(&queries),
+            bytemuck::cast_slice(&tex.texels),
+            bytemuck::cast_slice(&tex.infos),
+            bytemuck::cast_slice(&slot_list),
+        ],
+        (queries.len() * size_of::<TextureResult>()) as u64,
+        queries.len() as u32,
+    )
+    .unwrap();
+    let gpu: Vec<TextureResult> = bytemuck::pod_collect_to_vec(&out);
+    let mut worst = 0u64;
+    for (q, g) in queries.iter().zip(&gpu) {
+        let s = sample_texture(&tex, &tex.infos[q.texture as usize], Vec2::from(q.uv0));
+        let m = textured_material(
+            &tex,
+            &slot_list[q.slots as usize],
+            Vec2::from(q.uv0),
+            Vec2::from(q.uv1),
+            Vec3::ZERO,
+        );
+        let ct = m.model.as_cook_torrance().unwrap();
+        let cpu = TextureResult {
+            sample: s.into(),
+            kd: ct.kd.into(),
+            alpha: ct.alpha,
+            ks: ct.ks.into(),
+            _pad: 0.0,
+        };
+        let c: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&cpu));
+        let gg: &[f32] = bytemuck::cast_slice(std::slice::from_ref(g));
+        for (a, b) in c.iter().zip(gg) {
+            worst = worst.max(ulps(*a, *b));
+        }
+    }
+    assert_eq!(worst, 0, "texture functions differ by up to {worst} ULP");
 }

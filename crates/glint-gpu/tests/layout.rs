@@ -6,7 +6,8 @@
 use std::mem::{offset_of, size_of};
 
 use glint_gpu::layout::{
-    BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, PunctualLight, Sphere, Triangle,
+    BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, MaterialTextures, PunctualLight, Sphere,
+    TextureInfo, Triangle, TriangleUvs,
 };
 use glint_gpu::shader::{display_source, pathtrace_source};
 
@@ -70,6 +71,11 @@ fn wgsl_constants_are_the_rust_constants() {
             Value::U32(LightKind::Environment as u32),
         ),
         ("LIGHT_POINT", Value::U32(LightKind::Point as u32)),
+        ("NO_TEXTURE", Value::U32(glint_core::texture::NO_TEXTURE)),
+        ("NO_UV", Value::U32(glint_core::scene::NO_UV)),
+        ("WRAP_REPEAT", Value::U32(glint_core::texture::WRAP_REPEAT)),
+        ("WRAP_CLAMP", Value::U32(glint_core::texture::WRAP_CLAMP)),
+        ("WRAP_MIRROR", Value::U32(glint_core::texture::WRAP_MIRROR)),
         (
             "LIGHT_ENVIRONMENT_MAP",
             Value::U32(LightKind::EnvironmentMap as u32),
@@ -180,7 +186,7 @@ fn rust_structs_match_wgsl_reflection() {
                 p2,
                 double_sided,
                 n0,
-                _pad0,
+                uvs,
                 n1,
                 _pad1,
                 n2,
@@ -190,6 +196,19 @@ fn rust_structs_match_wgsl_reflection() {
         layout!("Sphere", Sphere, [center, radius, material, light, _pad]),
         layout!("BvhNode", BvhNode, [min, left_first, max, count]),
         layout!("Light", Light, [kind, index, pmf, cdf]),
+        layout!("TextureInfo", TextureInfo, [offset, width, height, sampler]),
+        layout!(
+            "MaterialTextures",
+            MaterialTextures,
+            [
+                base_metallic,
+                f0_roughness,
+                base_color,
+                metallic_roughness,
+                _pad
+            ]
+        ),
+        layout!("TriangleUvs", TriangleUvs, [base_color, metallic_roughness]),
         layout!(
             "PunctualLight",
             PunctualLight,

@@ -1,0 +1,188 @@
+//! glTF textures for the metallic-roughness model: each texture a material
+//! slot uses is decoded once (the gltf crate's image import: PNG, JPEG,
+//! data URIs, buffer views), made linear (colour textures from sRGB), and
+//! kept with its sampler ([`crate::texture`]).
+
+use std::collections::HashMap;
+use std::path::Path;
+
+use glam::Vec2;
+
+use crate::builder::Builder;
+use crate::texture::{
+    TextureImage, TextureInfo, TextureRef, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT, srgb_to_linear,
+};
+
+/// Decodes the textures of one glTF file, each once per colour space.
+pub(crate) struct TextureLoader<'a> {
+    pub buffers: &'a [gltf::buffer::Data],
+    pub base: Option<&'a Path>,
+    pub path: &'a str,
+    /// (glTF texture index, sRGB) → index in `Builder::textures`.
+    cache: HashMap<(usize, bool), u32>,
+}
+
+fn wrap(mode: gltf::texture::WrappingMode) -> u32 {
+    match mode {
+        gltf::texture::WrappingMode::ClampToEdge => WRAP_CLAMP,
+        gltf::texture::WrappingMode::MirroredRepeat => WRAP_MIRROR,
+        gltf::texture::WrappingMode::Repeat => WRAP_REPEAT,
+    }
+}
+
+impl<'a> TextureLoader<'a> {
+    pub fn new(buffers: &'a [gltf::buffer::Data], base: Option<&'a Path>, path: &'a str) -> Self {
+        Self {
+            buffers,
+            base,
+            path,
+            cache: HashMap::new(),
+        }
+    }
+
+    /// The slot for a material's texture reference, with its `texCoord`
+    /// and `KHR_texture_transform`; `None` (with a warning) when the image
+    /// cannot be decoded, so the material keeps its factor there.
+    pub fn slot(
+        &mut self,
+        info: &gltf::texture::Info,
+        srgb: bool,
+        what: &str,
+        b: &mut Builder,
+    ) -> Option<TextureRef> {
+        let texture = info.texture();
+        let index = match self.cache.get(&(texture.index(), srgb)) {
+            Some(&i) => i,
+            None => {
+                let image = self.decode(&texture, srgb, what, b)?;
+                b.texture_images.push(image);
+                let i = (b.texture_images.len() - 1) as u32;
+                self.cache.insert((texture.index(), srgb), i);
+                i
+            }
+        };
+        let mut tex_coord = info.tex_coord();
+        let (mut offset, mut rotation, mut scale) = (Vec2::ZERO, 0.0, Vec2::ONE);
+        if let Some(t) = info.texture_transform() {
+            offset = Vec2::from(t.offset());
+            rotation = t.rotation();
+            scale = Vec2::from(t.scale());
+            tex_coord = t.tex_coord().unwrap_or(tex_coord);
+        }
+        if tex_coord > 1 {
+            b.warn_once(format!(
+                "{}: {what} uses TEXCOORD_{tex_coord}; glint reads sets 0 and 1, so it uses TEXCOORD_0",
+                self.path
+            ));
+            tex_coord = 0;
+        }
+        Some(TextureRef::transformed(
+            index, tex_coord, offset, rotation, scale,
+        ))
+    }
+
+    fn decode(
+        &self,
+        texture: &gltf::Texture,
+        srgb: bool,
+        what: &str,
+        b: &mut Builder,
+    ) -> Option<TextureImage> {
+        let image = texture.source();
+        let name = image
+            .name()
+            .map(str::to_string)
+            .or_else(|| match image.source() {
+                gltf::image::Source::Uri { uri, .. } if !uri.starts_with("data:") => {
+                    Some(uri.to_string())
+                }
+                _ => None,
+            })
+            .unwrap_or_else(|| format!("#{}", image.index()));
+        let data = match gltf::image::Data::from_source(image.source(), self.base, self.buffers) {
+            Ok(d) => d,
+            Err(e) => {
+                b.warn_once(format!(
+                    "{}: {what}: image '{name}' cannot be decoded ({e}); its factor is used alone",
+                    self.path
+                ));
+                return None;
+            }
+        };
+        let texels = to_linear_rgba(&data, srgb);
+        let Some(texels) = texels else {
+            b.warn_once(format!(
+                "{}: {what}: image '{name}' has pixel format {:?}, which glint does not read; its factor is used alone",
+                self.path, data.format
+            ));
+            return None;
+        };
+        let sampler = texture.sampler();
+        let linear = !matches!(
+            sampler.mag_filter(),
+            Some(gltf::texture::MagFilter::Nearest)
+        );
+        Some(TextureImage {
+            name,
+            width: data.width,
+            height: data.height,
+            texels,
+            sampler: TextureInfo::sampler_bits(
+                wrap(sampler.wrap_s()),
+                wrap(sampler.wrap_t()),
+                linear,
+            ),
+        })
+    }
+}
+
+/// Linear RGBA from decoded pixels: 8- and 16-bit channels normalised,
+/// grey replicated to RGB, a missing alpha 1; the colour channels of an
+/// sRGB texture through [`srgb_to_linear`].
+fn to_linear_rgba(d: &gltf::image::Data, srgb: bool) -> Option<Vec<[f32; 4]>> {
+    use gltf::image::Format;
+    let n = (d.width * d.height) as usize;
+    let (channels, bytes) = match d.format {
+        Format::R8 => (1, 1),
+        Format::R8G8 => (2, 1),
+        Format::R8G8B8 => (3, 1),
+        Format::R8G8B8A8 => (4, 1),
+        Format::R16 => (1, 2),
+        Format::R16G16 => (2, 2),
+        Format::R16G16B16 => (3, 2),
+        Format::R16G16B16A16 => (4, 2),
+        Format::R32G32B32FLOAT => (3, 4),
+        Format::R32G32B32A32FLOAT => (4, 4),
+    };
+    if d.pixels.len() < n * channels * bytes {
+        return None;
+    }
+    let value = |k: usize| -> f32 {
+        let at = k * bytes;
+        match bytes {
+            1 => f32::from(d.pixels[at]) / 255.0,
+            2 => f32::from(u16::from_le_bytes([d.pixels[at], d.pixels[at + 1]])) / 65535.0,
+            _ => f32::from_le_bytes(d.pixels[at..at + 4].try_into().unwrap()),
+        }
+    };
+    let colour = |c: f32| if srgb { srgb_to_linear(c) } else { c };
+    Some(
+        (0..n)
+            .map(|p| {
+                let c = |i: usize| value(p * channels + i);
+                match channels {
+                    1 => {
+                        let g = colour(c(0));
+                        [g, g, g, 1.0]
+                    }
+                    2 => {
+                        let g = colour(c(0));
+                        [g, g, g, c(1)]
+                    }
+                    3 => [colour(c(0)), colour(c(1)), colour(c(2)), 1.0],
+                    _ => [colour(c(0)), colour(c(1)), colour(c(2)), c(3)],
+                }
+            })
+            .collect(),
+    )
+}

@@ -1,0 +1,432 @@
+//! Textures as glTF defines them for the metallic-roughness model: linear
+//! RGBA texels (colour textures decoded from sRGB when loaded), the
+//! sampler's wrap modes and filter, a `texCoord` set and
+//! `KHR_texture_transform`. Per texel they give the chapter's parameters
+//! exactly as the glTF factors do (`gltf_import`):
+//! `Kd = base·(1−m)`, `Ks = lerp(F0, base, m)`, `alpha = 2/r⁴ − 2`, the
+//! factors multiplying the texels. Mirrored in `shaders/texture.wgsl`.
+//!
+//! Image convention (glTF): UV (0, 0) is the image's top-left corner, `u`
+//! to the right and `v` down; texel (i, j) covers
+//! `[i/w, (i+1)/w) × [j/h, (j+1)/h)`, row 0 at the top. Nearest picks the
+//! texel holding the UV; linear interpolates the four texel centres around
+//! it (texel centres at `(i + ½)/w`). No mipmaps: a minification filter is
+//! read as its magnification's nearest or linear.
+
+use bytemuck::{Pod, Zeroable};
+use glam::{Vec2, Vec3, Vec4};
+
+use crate::brdf::Material;
+
+/// No texture in this slot.
+pub const NO_TEXTURE: u32 = u32::MAX;
+
+/// The sampler's wrap modes (glTF `wrapS`/`wrapT`).
+pub const WRAP_REPEAT: u32 = 0;
+pub const WRAP_CLAMP: u32 = 1;
+pub const WRAP_MIRROR: u32 = 2;
+
+/// One texture in the texel array (`TextureInfo` in `shaders/common.wgsl`):
+/// its first texel, size, and sampler (`wrap_s`, `wrap_t`, `linear`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct TextureInfo {
+    pub offset: u32,
+    pub width: u32,
+    pub height: u32,
+    /// `wrap_s | wrap_t << 2 | linear << 4`.
+    pub sampler: u32,
+}
+
+impl TextureInfo {
+    pub fn wrap_s(&self) -> u32 {
+        self.sampler & 3
+    }
+    pub fn wrap_t(&self) -> u32 {
+        (self.sampler >> 2) & 3
+    }
+    pub fn linear(&self) -> bool {
+        (self.sampler >> 4) & 1 != 0
+    }
+    pub fn sampler_bits(wrap_s: u32, wrap_t: u32, linear: bool) -> u32 {
+        wrap_s | wrap_t << 2 | u32::from(linear) << 4
+    }
+}
+
+/// A texture reference of a material slot: which texture, which UV set,
+/// and the `KHR_texture_transform` matrix (rows `m0`, `m1` of
+/// `uv' = M · (u, v, 1)`; the identity without the extension).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct TextureRef {
+    pub index: u32,
+    pub tex_coord: u32,
+    pub _pad: [u32; 2],
+    pub m0: [f32; 4],
+    pub m1: [f32; 4],
+}
+
+impl Default for TextureRef {
+    fn default() -> Self {
+        Self::none()
+    }
+}
+
+impl TextureRef {
+    pub fn none() -> Self {
+        Self {
+            index: NO_TEXTURE,
+            tex_coord: 0,
+            _pad: [0; 2],
+            m0: [1.0, 0.0, 0.0, 0.0],
+            m1: [0.0, 1.0, 0.0, 0.0],
+        }
+    }
+
+    /// `KHR_texture_transform`: `uv' = T(offset) · R(rotation) · S(scale) ·
+    /// uv`, with the extension's rotation matrix
+    /// `[[cos r, sin r], [−sin r, cos r]]` (counter-clockwise in UV space,
+    /// whose v points down).
+    pub fn transformed(
+        index: u32,
+        tex_coord: u32,
+        offset: Vec2,
+        rotation: f32,
+        scale: Vec2,
+    ) -> Self {
+        let (s, c) = rotation.sin_cos();
+        Self {
+            index,
+            tex_coord,
+            _pad: [0; 2],
+            m0: [c * scale.x, s * scale.y, offset.x, 0.0],
+            m1: [-s * scale.x, c * scale.y, offset.y, 0.0],
+        }
+    }
+
+    /// The transformed UV of this slot. Applied to each vertex's UV when
+    /// the mesh loads ([`TriangleUvs`] holds each slot's transformed UVs):
+    /// the transform is affine, so it commutes with the barycentric
+    /// interpolation at a hit, and the GPU then does no transform (whose
+    /// `a·u + b·v + c` the software adapter's compiler rounds its own way).
+    pub fn uv(&self, uv: Vec2) -> Vec2 {
+        Vec2::new(
+            self.m0[0] * uv.x + self.m0[1] * uv.y + self.m0[2],
+            self.m1[0] * uv.x + self.m1[1] * uv.y + self.m1[2],
+        )
+    }
+}
+
+/// A material's glTF metallic-roughness inputs, kept so that textures can
+/// scale them per texel (`MaterialTextures` in `shaders/common.wgsl`, one
+/// per material, uploaded only for a textured scene): the factors and the
+/// slots' texture indices (their UV sets and transforms are resolved into
+/// each triangle's [`TriangleUvs`] when the mesh loads).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct MaterialTextures {
+    /// baseColorFactor (rgb) and metallicFactor.
+    pub base_metallic: [f32; 4],
+    /// F0 = 0.04 · KHR_materials_specular (rgb) and roughnessFactor.
+    pub f0_roughness: [f32; 4],
+    pub base_color: u32,
+    /// Roughness in G, metalness in B (glTF).
+    pub metallic_roughness: u32,
+    pub _pad: [u32; 2],
+}
+
+impl Default for MaterialTextures {
+    fn default() -> Self {
+        Self::factors(Vec3::ONE, 0.0, Vec3::ZERO, 1.0)
+    }
+}
+
+impl MaterialTextures {
+    /// The factors alone (no textures): what the untextured import maps.
+    pub fn factors(base: Vec3, metallic: f32, f0: Vec3, roughness: f32) -> Self {
+        Self {
+            base_metallic: base.extend(metallic).into(),
+            f0_roughness: f0.extend(roughness).into(),
+            base_color: NO_TEXTURE,
+            metallic_roughness: NO_TEXTURE,
+            _pad: [0; 2],
+        }
+    }
+
+    pub fn is_textured(&self) -> bool {
+        self.base_color != NO_TEXTURE || self.metallic_roughness != NO_TEXTURE
+    }
+}
+
+/// The scene's textures: every texel in one array, and each texture's
+/// place and sampler in it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Textures {
+    pub infos: Vec<TextureInfo>,
+    pub texels: Vec<[f32; 4]>,
+}
+
+impl Textures {
+    /// Appends a `width × height` texture (row-major from the top) and
+    /// returns its index.
+    pub fn push(&mut self, width: u32, height: u32, texels: &[[f32; 4]], sampler: u32) -> u32 {
+        self.infos.push(TextureInfo {
+            offset: self.texels.len() as u32,
+            width,
+            height,
+            sampler,
+        });
+        self.texels.extend_from_slice(texels);
+        (self.infos.len() - 1) as u32
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.infos.is_empty()
+    }
+}
+
+/// glTF's wrap of texel index `i` into `0..n`: repeat, clamp to edge, or
+/// mirrored repeat.
+pub fn wrap_texel(i: i32, n: u32, mode: u32) -> u32 {
+    let n = n as i32;
+    let w = match mode {
+        WRAP_CLAMP => i.clamp(0, n - 1),
+        WRAP_MIRROR => {
+            let period = 2 * n;
+            let k = i.rem_euclid(period);
+            if k < n { k } else { period - 1 - k }
+        }
+        _ => i.rem_euclid(n),
+    };
+    w as u32
+}
+
+/// Texel `(i, j)` of texture `t`, wrapped by its sampler.
+pub fn fetch_texel(tex: &Textures, t: &TextureInfo, i: i32, j: i32) -> Vec4 {
+    let x = wrap_texel(i, t.width, t.wrap_s());
+    let y = wrap_texel(j, t.height, t.wrap_t());
+    Vec4::from(tex.texels[(t.offset + y * t.width + x) as usize])
+}
+
+/// Texture `t` at `uv`: nearest, or bilinear between the four texel
+/// centres around it, `(1−fy)·((1−fx)·a + fx·b) + fy·((1−fx)·c + fx·d)`.
+pub fn sample_texture(tex: &Textures, t: &TextureInfo, uv: Vec2) -> Vec4 {
+    let x = uv.x * t.width as f32;
+    let y = uv.y * t.height as f32;
+    if !t.linear() {
+        return fetch_texel(tex, t, x.floor() as i32, y.floor() as i32);
+    }
+    let (xs, ys) = (x - 0.5, y - 0.5);
+    let (x0, y0) = (xs.floor(), ys.floor());
+    let (fx, fy) = (xs - x0, ys - y0);
+    let (i, j) = (x0 as i32, y0 as i32);
+    let a = fetch_texel(tex, t, i, j);
+    let b = fetch_texel(tex, t, i + 1, j);
+    let c = fetch_texel(tex, t, i, j + 1);
+    let d = fetch_texel(tex, t, i + 1, j + 1);
+    let top = a * (1.0 - fx) + b * fx;
+    let bottom = c * (1.0 - fx) + d * fx;
+    top * (1.0 - fy) + bottom * fy
+}
+
+/// Texture `index` at `uv`, or 1 for an empty slot ([`NO_TEXTURE`]).
+pub fn sample_slot(tex: &Textures, index: u32, uv: Vec2) -> Vec4 {
+    if index == NO_TEXTURE {
+        return Vec4::ONE;
+    }
+    sample_texture(tex, &tex.infos[index as usize], uv)
+}
+
+/// Phong exponent for a glTF roughness: `2/αb² − 2` with `αb = r²`
+/// (Walter et al. 2007's Beckmann-to-Phong map), clamped to
+/// [0, [`crate::brdf::ALPHA_MAX`]].
+pub fn alpha_from_roughness(r: f32) -> f32 {
+    let ab = r.clamp(0.0, 1.0) * r.clamp(0.0, 1.0);
+    let ab2 = ab * ab;
+    if ab2 <= 2.0 / (crate::brdf::ALPHA_MAX + 2.0) {
+        crate::brdf::ALPHA_MAX
+    } else {
+        (2.0 / ab2 - 2.0).clamp(0.0, crate::brdf::ALPHA_MAX)
+    }
+}
+
+/// The Cook–Torrance material at a textured hit, whose base-colour slot is
+/// at `uv_base` and metallic-roughness slot at `uv_mr`: the factors times
+/// the texels, mapped as the untextured import maps the factors;
+/// `emission` is the material's own.
+pub fn textured_material(
+    tex: &Textures,
+    m: &MaterialTextures,
+    uv_base: Vec2,
+    uv_mr: Vec2,
+    emission: Vec3,
+) -> Material {
+    let base =
+        Vec4::from(m.base_metallic).truncate() * sample_slot(tex, m.base_color, uv_base).truncate();
+    let mr = sample_slot(tex, m.metallic_roughness, uv_mr);
+    let metallic = (m.base_metallic[3] * mr.z).clamp(0.0, 1.0);
+    let roughness = (m.f0_roughness[3] * mr.y).clamp(0.0, 1.0);
+    let f0 = Vec4::from(m.f0_roughness).truncate();
+    let kd = base * (1.0 - metallic);
+    let ks = f0 + (base - f0) * metallic;
+    Material::cook_torrance(kd, ks, alpha_from_roughness(roughness)).with_emission(emission)
+}
+
+/// sRGB's transfer function (IEC 61966-2-1), for colour textures at load.
+pub fn srgb_to_linear(c: f32) -> f32 {
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn checker() -> (Textures, u32) {
+        let mut t = Textures::default();
+        let texels: Vec<[f32; 4]> = (0..6)
+            .map(|k| [k as f32, 10.0 * k as f32, 0.5, 1.0])
+            .collect();
+        let i = t.push(
+            3,
+            2,
+            &texels,
+            TextureInfo::sampler_bits(WRAP_REPEAT, WRAP_CLAMP, false),
+        );
+        (t, i)
+    }
+
+    /// The three wrap modes on indices around and beyond [0, n).
+    #[test]
+    fn wrap_modes_follow_gltf() {
+        let idx: Vec<i32> = (-4..8).collect();
+        let got = |m| idx.iter().map(|&i| wrap_texel(i, 3, m)).collect::<Vec<_>>();
+        assert_eq!(got(WRAP_REPEAT), [2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1]);
+        assert_eq!(got(WRAP_CLAMP), [0, 0, 0, 0, 0, 1, 2, 2, 2, 2, 2, 2]);
+        assert_eq!(got(WRAP_MIRROR), [2, 2, 1, 0, 0, 1, 2, 2, 1, 0, 0, 1]);
+    }
+
+    /// Nearest picks the texel holding the UV (row 0 at the top); bilinear
+    /// gives a texel's value at its centre and the mean of four halfway
+    /// between centres; wrap applies per axis.
+    #[test]
+    fn nearest_and_bilinear_sampling() {
+        let (mut t, i) = checker();
+        let info = t.infos[i as usize];
+        let at = |t: &Textures, info: &TextureInfo, u: f32, v: f32| {
+            sample_texture(t, info, Vec2::new(u, v))
+        };
+        assert_eq!(at(&t, &info, 0.1, 0.1).x, 0.0);
+        assert_eq!(at(&t, &info, 0.9, 0.9).x, 5.0);
+        assert_eq!(at(&t, &info, 1.1, 0.9).x, 3.0, "repeat in u");
+        assert_eq!(at(&t, &info, 0.1, 1.7).x, 3.0, "clamp in v");
+        t.infos[i as usize].sampler = TextureInfo::sampler_bits(WRAP_REPEAT, WRAP_CLAMP, true);
+        let lin = t.infos[i as usize];
+        assert_eq!(at(&t, &lin, 0.5, 0.25).x, 1.0, "a texel centre");
+        // Halfway between texels 0, 1 (row 0) and 3, 4 (row 1).
+        assert!((at(&t, &lin, 1.0 / 3.0, 0.5).x - 2.0).abs() < 1e-6);
+        // Across the repeat seam: texel 2 and texel 0 of row 0.
+        assert!((at(&t, &lin, 0.0, 0.25).x - 1.0).abs() < 1e-6);
+    }
+
+    /// The extension's example: offset (0.5, 0), rotation π/2, scale
+    /// (2, 2) maps (1, 0) to its rotated, scaled, offset image, and the
+    /// identity leaves UVs alone.
+    #[test]
+    fn texture_transform_as_the_extension_defines() {
+        let r = TextureRef::transformed(
+            0,
+            0,
+            Vec2::new(0.5, 0.0),
+            std::f32::consts::FRAC_PI_2,
+            Vec2::splat(2.0),
+        );
+        // S: (2, 0); R (cos 90° = 0, sin 90° = 1): (0·2 + 1·0, −1·2 + 0) = (0, −2); T: (0.5, −2).
+        let p = r.uv(Vec2::new(1.0, 0.0));
+        assert!((p - Vec2::new(0.5, -2.0)).length() < 1e-6, "{p}");
+        let q = r.uv(Vec2::new(0.0, 1.0));
+        assert!((q - Vec2::new(2.5, 0.0)).length() < 1e-6, "{q}");
+        assert_eq!(
+            TextureRef::none().uv(Vec2::new(0.3, 0.7)),
+            Vec2::new(0.3, 0.7)
+        );
+    }
+}
+
+/// A decoded texture before packing: its name (for warnings), size,
+/// linear texels (row-major from the top) and sampler bits.
+#[derive(Clone, Debug)]
+pub struct TextureImage {
+    pub name: String,
+    pub width: u32,
+    pub height: u32,
+    pub texels: Vec<[f32; 4]>,
+    pub sampler: u32,
+}
+
+impl TextureImage {
+    /// Half the size, each texel the mean of a 2 × 2 block (a box filter,
+    /// which keeps the mean; an odd last row or column is dropped).
+    fn halved(&self) -> Self {
+        let (w, h) = ((self.width / 2).max(1), (self.height / 2).max(1));
+        let at = |x: u32, y: u32| {
+            let (x, y) = (x.min(self.width - 1), y.min(self.height - 1));
+            Vec4::from(self.texels[(y * self.width + x) as usize])
+        };
+        let mut texels = Vec::with_capacity((w * h) as usize);
+        for j in 0..h {
+            for i in 0..w {
+                let s = at(2 * i, 2 * j)
+                    + at(2 * i + 1, 2 * j)
+                    + at(2 * i, 2 * j + 1)
+                    + at(2 * i + 1, 2 * j + 1);
+                texels.push((s * 0.25).into());
+            }
+        }
+        Self {
+            name: self.name.clone(),
+            width: w,
+            height: h,
+            texels,
+            sampler: self.sampler,
+        }
+    }
+}
+
+/// The most bytes the texel array may take: wgpu's default (and
+/// lavapipe's) storage-binding limit of 128 MiB.
+pub const MAX_TEXEL_BYTES: usize = 128 << 20;
+
+/// Packs `images` into one texel array of at most `max_bytes`, halving the
+/// largest texture until they fit; a warning names each one downsampled.
+pub fn pack(mut images: Vec<TextureImage>, max_bytes: usize) -> (Textures, Vec<String>) {
+    let original: Vec<(u32, u32)> = images.iter().map(|t| (t.width, t.height)).collect();
+    let bytes = |images: &[TextureImage]| images.iter().map(|t| t.texels.len() * 16).sum::<usize>();
+    while bytes(&images) > max_bytes {
+        let Some(largest) = (0..images.len())
+            .filter(|&i| images[i].texels.len() > 1)
+            .max_by_key(|&i| images[i].texels.len())
+        else {
+            break;
+        };
+        images[largest] = images[largest].halved();
+    }
+    let mut warnings = Vec::new();
+    let mut textures = Textures::default();
+    for (t, (w0, h0)) in images.iter().zip(original) {
+        if (t.width, t.height) != (w0, h0) {
+            warnings.push(format!(
+                "texture {}: the scene's textures exceed the GPU's {} MiB binding limit; downsampled from {w0}×{h0} to {}×{}",
+                t.name,
+                max_bytes >> 20,
+                t.width,
+                t.height
+            ));
+        }
+        textures.push(t.width, t.height, &t.texels, t.sampler);
+    }
+    (textures, warnings)
+}

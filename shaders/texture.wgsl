@@ -1,0 +1,87 @@
+// Mirror of glint-core::texture: glTF textures (wrap, nearest or bilinear,
+// texCoord, KHR_texture_transform) and the metallic-roughness mapping of
+// a textured material. It reads the globals `texels` and `texture_infos`
+// (bindings 12–13 of the path tracer; scene.wgsl's shading_material calls
+// it only when the pipeline has HAS_TEXTURES).
+
+// wrap_texel: repeat, clamp to edge, or mirrored repeat into 0..n.
+fn wrap_texel(i: i32, n: u32, mode: u32) -> u32 {
+    let ni = i32(n);
+    var w: i32;
+    if (mode == WRAP_CLAMP) {
+        w = clamp(i, 0, ni - 1);
+    } else if (mode == WRAP_MIRROR) {
+        let period = 2 * ni;
+        let k = rem_euclid_i32(i, period);
+        if (k < ni) {
+            w = k;
+        } else {
+            w = period - 1 - k;
+        }
+    } else {
+        w = rem_euclid_i32(i, ni);
+    }
+    return u32(w);
+}
+
+fn rem_euclid_i32(a: i32, n: i32) -> i32 {
+    let r = a % n;
+    return select(r, r + n, r < 0);
+}
+
+fn fetch_texel(t: TextureInfo, i: i32, j: i32) -> vec4<f32> {
+    let x = wrap_texel(i, t.width, t.sampler & 3u);
+    let y = wrap_texel(j, t.height, (t.sampler >> 2u) & 3u);
+    return texels[t.offset + y * t.width + x];
+}
+
+fn sample_texture(t: TextureInfo, uv: vec2<f32>) -> vec4<f32> {
+    let x = uv.x * f32(t.width);
+    let y = uv.y * f32(t.height);
+    if (((t.sampler >> 4u) & 1u) == 0u) {
+        return fetch_texel(t, i32(floor(x)), i32(floor(y)));
+    }
+    let xs = x - 0.5;
+    let ys = y - 0.5;
+    let x0 = floor(xs);
+    let y0 = floor(ys);
+    let fx = xs - x0;
+    let fy = ys - y0;
+    let i = i32(x0);
+    let j = i32(y0);
+    let a = fetch_texel(t, i, j);
+    let b = fetch_texel(t, i + 1, j);
+    let c = fetch_texel(t, i, j + 1);
+    let d = fetch_texel(t, i + 1, j + 1);
+    let top = a * (1.0 - fx) + b * fx;
+    let bottom = c * (1.0 - fx) + d * fx;
+    return top * (1.0 - fy) + bottom * fy;
+}
+
+fn sample_slot(index: u32, uv: vec2<f32>) -> vec4<f32> {
+    if (index == NO_TEXTURE) {
+        return vec4<f32>(1.0);
+    }
+    return sample_texture(texture_infos[index], uv);
+}
+
+fn alpha_from_roughness(r: f32) -> f32 {
+    let ab = clamp(r, 0.0, 1.0) * clamp(r, 0.0, 1.0);
+    let ab2 = ab * ab;
+    if (ab2 <= 2.0 / (ALPHA_MAX + 2.0)) {
+        return ALPHA_MAX;
+    }
+    return clamp(2.0 / ab2 - 2.0, 0.0, ALPHA_MAX);
+}
+
+// textured_material: the factors times the texels, as Kd, Ks, alpha.
+fn textured_material(m: MaterialTextures, uv_base: vec2<f32>, uv_mr: vec2<f32>, emission: vec3<f32>) -> Material {
+    let base = m.base_metallic.xyz * sample_slot(m.base_color, uv_base).xyz;
+    let mr = sample_slot(m.metallic_roughness, uv_mr);
+    let metallic = clamp(m.base_metallic.w * mr.z, 0.0, 1.0);
+    let roughness = clamp(m.f0_roughness.w * mr.y, 0.0, 1.0);
+    let f0 = m.f0_roughness.xyz;
+    let kd = base * (1.0 - metallic);
+    let ks = f0 + (base - f0) * metallic;
+    return Material(kd, alpha_from_roughness(roughness), ks, MODEL_COOK_TORRANCE, emission, 0u);
+}

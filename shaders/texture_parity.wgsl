@@ -1,0 +1,36 @@
+// Test kernel: texture.wgsl's functions on the adapter, for bit-for-bit
+// comparison with glint-core::texture (crates/glint-gpu/tests/gpu_parity.rs).
+
+@group(0) @binding(0) var<storage, read> texture_queries: array<TextureQuery>;
+@group(0) @binding(1) var<storage, read> texels: array<vec4<f32>>;
+@group(0) @binding(2) var<storage, read> texture_infos: array<TextureInfo>;
+@group(0) @binding(3) var<storage, read> texture_slots: array<MaterialTextures>;
+@group(0) @binding(4) var<storage, read_write> texture_results: array<TextureResult>;
+
+struct TextureQuery {
+    uv0: vec2<f32>,
+    uv1: vec2<f32>,
+    texture: u32,
+    slots: u32,
+    _pad: vec2<u32>,
+}
+
+struct TextureResult {
+    sample: vec4<f32>,
+    kd: vec3<f32>,
+    alpha: f32,
+    ks: vec3<f32>,
+    _pad: f32,
+}
+
+@compute @workgroup_size(64)
+fn texture_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
+    let i = gid.x;
+    if (i >= arrayLength(&texture_queries)) {
+        return;
+    }
+    let q = texture_queries[i];
+    let s = sample_texture(texture_infos[q.texture], q.uv0);
+    let m = textured_material(texture_slots[q.slots], q.uv0, q.uv1, vec3<f32>(0.0));
+    texture_results[i] = TextureResult(s, m.colour0, m.scalar0, m.colour1, 0.0);
+}
