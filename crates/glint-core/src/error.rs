@@ -21,7 +21,7 @@ pub enum SceneError {
         path: PathBuf,
         error: std::io::Error,
     },
-    #[error("{path}: malformed TOML: {message}")]
+    #[error("{path}: {message}")]
     Toml { path: String, message: String },
     #[error("{path}: cannot load glTF: {message}")]
     Gltf { path: String, message: String },

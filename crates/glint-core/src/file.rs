@@ -504,11 +504,45 @@ impl MeshDesc {
     }
 }
 
+/// One line for a TOML error: where, and either the syntax error
+/// ("malformed TOML") or what the scene format does not have (an unknown
+/// table or key, a missing or mistyped field), with what it does have.
+fn toml_message(text: &str, e: &toml::de::Error) -> String {
+    let at = e.span().map(|s| {
+        let before = &text[..s.start.min(text.len())];
+        let line = before.matches('\n').count() + 1;
+        let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+        format!("line {line}, column {column}: ")
+    });
+    let at = at.unwrap_or_default();
+    let msg = e.message().trim().replace('\n', " ");
+    if let Some(rest) = msg.strip_prefix("unknown field ") {
+        let (name, expected) = rest.split_once(", expected").unwrap_or((rest, ""));
+        let expected = expected.trim_start_matches(" one of").trim();
+        return format!(
+            "{at}unknown table or key {name} in a glint scene file (valid here: {})",
+            expected.replace('`', "")
+        );
+    }
+    let schema = [
+        "missing field",
+        "invalid type",
+        "unknown variant",
+        "invalid value",
+        "invalid length",
+    ];
+    if schema.iter().any(|p| msg.starts_with(p)) {
+        format!("{at}{msg}")
+    } else {
+        format!("{at}malformed TOML: {msg}")
+    }
+}
+
 impl SceneFile {
     pub fn parse(text: &str, path: &str) -> Result<Self, SceneError> {
         toml::from_str(text).map_err(|e| SceneError::Toml {
             path: path.to_string(),
-            message: e.to_string(),
+            message: toml_message(text, &e),
         })
     }
 
@@ -598,10 +632,11 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
             })?;
             crate::gltf_import::load_gltf(&bytes, spec, &Source::Dir(dir), opts)
         }
+        Some("obj") => load_obj_scene(path, opts),
         _ if !path.exists() => Err(SceneError::UnknownScene(spec.to_string())),
         _ => Err(SceneError::Unsupported {
             path: spec.to_string(),
-            message: "unknown scene format: use .toml, .gltf or .glb".into(),
+            message: "unknown scene format: use .toml, .gltf, .glb or .obj".into(),
         }),
     }
 }
@@ -888,25 +923,57 @@ fn camera_from(desc: Option<&CameraDesc>, path: &str) -> Result<Option<Camera>, 
 
 /// Triangles of an OBJ file (tobj), transformed by `xf`; normals are used
 /// when the file has them.
-fn load_obj(
+/// An OBJ's models (tobj, triangulated), its materials when `mtl_dir` is
+/// given (its `mtllib`s read from there; an unreadable one is a warning),
+/// and the names of the `mtllib`s it refers to.
+fn parse_obj(
     bytes: &[u8],
     name: &str,
-    xf: &Mat4,
-    material: u32,
+    mtl_dir: Option<&Path>,
     b: &mut Builder,
-) -> Result<(), SceneError> {
+) -> Result<(Vec<tobj::Model>, Vec<tobj::Material>, Vec<String>), SceneError> {
     let opts = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
         ..Default::default()
     };
-    let (models, _) = tobj::load_obj_buf(&mut std::io::Cursor::new(bytes), &opts, |_| {
-        Ok((Vec::new(), Default::default()))
+    // tobj takes a `Fn` loader: its notes go through cells.
+    let libs = std::cell::RefCell::new(Vec::new());
+    let warnings = std::cell::RefCell::new(Vec::new());
+    let (models, materials) = tobj::load_obj_buf(&mut std::io::Cursor::new(bytes), &opts, |p| {
+        libs.borrow_mut().push(p.to_string_lossy().into_owned());
+        match mtl_dir {
+            Some(dir) => tobj::load_mtl(dir.join(p)).or_else(|e| {
+                warnings.borrow_mut().push(format!(
+                    "{name}: its material library {} cannot be read ({e}): its faces get a grey default material",
+                    p.display()
+                ));
+                Ok((Vec::new(), Default::default()))
+            }),
+            None => Ok((Vec::new(), Default::default())),
+        }
     })
     .map_err(|e| SceneError::Obj {
         path: name.to_string(),
         message: e.to_string(),
     })?;
+    for w in warnings.into_inner() {
+        b.warn_once(w);
+    }
+    Ok((models, materials.unwrap_or_default(), libs.into_inner()))
+}
+
+/// Triangles of an OBJ's `models`, transformed by `xf`, each model with
+/// the material `material_of` gives its `material_id`; normals are used
+/// when the file has them.
+fn push_obj_models(
+    models: &[tobj::Model],
+    bytes: &[u8],
+    name: &str,
+    xf: &Mat4,
+    b: &mut Builder,
+    mut material_of: impl FnMut(Option<usize>, &mut Builder) -> u32,
+) -> Result<(), SceneError> {
     let faces: usize = models.iter().map(|m| m.mesh.indices.len() / 3).sum();
     if faces == 0 {
         // tobj keeps no model without faces: count the `v` lines.
@@ -922,8 +989,9 @@ fn load_obj(
         });
     }
     let xf = MeshTransform::new(*xf);
-    for model in &models {
+    for model in models {
         let m = &model.mesh;
+        let material = material_of(m.material_id, b);
         let nverts = m.positions.len() / 3;
         let pos = |i: u32| -> Result<Vec3, SceneError> {
             let i = i as usize;
@@ -964,4 +1032,78 @@ fn load_obj(
         }
     }
     Ok(())
+}
+
+/// An OBJ in a `[[meshes]]` entry: every face gets `material`; the OBJ's
+/// own material library is named as ignored.
+fn load_obj(
+    bytes: &[u8],
+    name: &str,
+    xf: &Mat4,
+    material: u32,
+    b: &mut Builder,
+) -> Result<(), SceneError> {
+    let (models, _, libs) = parse_obj(bytes, name, None, b)?;
+    for lib in libs {
+        b.warn_once(format!(
+            "{name}: its material library {lib} is ignored: the [[meshes]] entry's `material` replaces it"
+        ));
+    }
+    push_obj_models(&models, bytes, name, xf, b, |_, _| material)
+}
+
+/// The chapter's parameters of an MTL material: diffuse `Kd` → Kd,
+/// specular `Ks` → Ks, shininess `Ns` → the Phong exponent alpha
+/// (defaults: Kd 0.8, Ks 0, Ns 1).
+fn mtl_material(m: &tobj::Material) -> Material {
+    let kd = Vec3::from(m.diffuse.unwrap_or([0.8; 3]));
+    let ks = Vec3::from(m.specular.unwrap_or([0.0; 3]));
+    Material::cook_torrance(kd, ks, m.shininess.unwrap_or(1.0))
+}
+
+/// An `.obj` given on its own: its `.mtl` materials mapped as
+/// [`mtl_material`] says, framed and lit like any scene without a camera
+/// or light.
+fn load_obj_scene(path: &Path, opts: &LoadOptions) -> Result<Scene, SceneError> {
+    let bytes = std::fs::read(path).map_err(|error| SceneError::Open {
+        path: path.into(),
+        error,
+    })?;
+    let name = path.to_string_lossy().into_owned();
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let mut b = Builder::default();
+    b.environment = opts.environment.clone();
+    let (models, materials, _) = parse_obj(&bytes, &name, Some(&dir), &mut b)?;
+    let ids: Vec<u32> = materials
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let label = if m.name.is_empty() {
+                format!("mtl{i}")
+            } else {
+                m.name.clone()
+            };
+            b.add_material(label, mtl_material(m), false)
+        })
+        .collect();
+    let mut default = None;
+    push_obj_models(
+        &models,
+        &bytes,
+        &name,
+        &Mat4::IDENTITY,
+        &mut b,
+        |id, b| match id.and_then(|i| ids.get(i)) {
+            Some(&m) => m,
+            None => *default.get_or_insert_with(|| {
+                b.add_material(
+                    "obj-default".into(),
+                    Material::cook_torrance(Vec3::splat(0.8), Vec3::ZERO, 1.0),
+                    false,
+                )
+            }),
+        },
+    )?;
+    let scene = b.finish(None)?;
+    with_camera_option(scene, opts, &name)
 }

@@ -128,6 +128,94 @@ fn check_asset_version(g: &gltf::Gltf, path: &str) -> Result<(), SceneError> {
 
 /// glTF 2.0's ranges for a perspective camera: yfov in (0, π), aspectRatio
 /// > 0, znear > 0, zfar > znear.
+/// The glTF 2.0 schema's ranges for a material's factors (and its
+/// extensions'): each is refused with the field and the rule, as a
+/// validator would, rather than rendered as a guess.
+fn check_material_ranges(m: &gltf::Material, name: &str, path: &str) -> Result<(), SceneError> {
+    let unit = |v: f32| (0.0..=1.0).contains(&v);
+    let pbr = m.pbr_metallic_roughness();
+    let mut checks: Vec<(&str, Vec<f32>, fn(f32) -> bool, &str)> = vec![
+        (
+            "pbrMetallicRoughness.baseColorFactor",
+            pbr.base_color_factor().to_vec(),
+            unit,
+            "each component in [0, 1]",
+        ),
+        (
+            "pbrMetallicRoughness.metallicFactor",
+            vec![pbr.metallic_factor()],
+            unit,
+            "in [0, 1]",
+        ),
+        (
+            "pbrMetallicRoughness.roughnessFactor",
+            vec![pbr.roughness_factor()],
+            unit,
+            "in [0, 1]",
+        ),
+        (
+            "emissiveFactor",
+            m.emissive_factor().to_vec(),
+            unit,
+            "each component in [0, 1]",
+        ),
+    ];
+    if let Some(c) = m.alpha_cutoff() {
+        checks.push(("alphaCutoff", vec![c], |v| v >= 0.0, "≥ 0"));
+    }
+    if let Some(s) = m.emissive_strength() {
+        checks.push((
+            "KHR_materials_emissive_strength.emissiveStrength",
+            vec![s],
+            |v| v >= 0.0,
+            "≥ 0",
+        ));
+    }
+    if let Some(s) = m.specular() {
+        checks.push((
+            "KHR_materials_specular.specularFactor",
+            vec![s.specular_factor()],
+            unit,
+            "in [0, 1]",
+        ));
+        checks.push((
+            "KHR_materials_specular.specularColorFactor",
+            s.specular_color_factor().to_vec(),
+            |v| v >= 0.0,
+            "each component ≥ 0",
+        ));
+    }
+    if let Some(sg) = m.pbr_specular_glossiness() {
+        checks.push((
+            "KHR_materials_pbrSpecularGlossiness.diffuseFactor",
+            sg.diffuse_factor().to_vec(),
+            unit,
+            "each component in [0, 1]",
+        ));
+        checks.push((
+            "KHR_materials_pbrSpecularGlossiness.specularFactor",
+            sg.specular_factor().to_vec(),
+            unit,
+            "each component in [0, 1]",
+        ));
+        checks.push((
+            "KHR_materials_pbrSpecularGlossiness.glossinessFactor",
+            vec![sg.glossiness_factor()],
+            unit,
+            "in [0, 1]",
+        ));
+    }
+    for (field, values, ok, rule) in checks {
+        if let Some(v) = values.iter().find(|v| !(v.is_finite() && ok(**v))) {
+            return Err(gerr(
+                path,
+                format!("material '{name}': {field} has {v}, out of the schema's range: {rule}"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 fn check_perspective(
     p: &gltf::camera::Perspective,
     name: &str,
@@ -339,6 +427,7 @@ fn append_document(
                 .name()
                 .map(str::to_string)
                 .unwrap_or_else(|| format!("material{i}"));
+            check_material_ranges(&m, &name, path)?;
             let (mat, ds, textures) = map_material(&m, &name, path, &mut loader, b);
             let id = b.add_material(name, mat, ds);
             b.material_textures[id as usize] = textures.map(|(t, _)| t);

@@ -252,7 +252,7 @@ fn bad_scenes_give_clear_errors() {
         (
             "typo.toml",
             "[camera]\nposition = [0, 0, 3]\nlookat = [0, 0, 0]\n",
-            "unknown field `lookat`",
+            "unknown table or key `lookat` in a glint scene file (valid here: position, look_at",
         ),
         (
             "nan.toml",
@@ -262,7 +262,7 @@ fn bad_scenes_give_clear_errors() {
         (
             "material-typo.toml",
             "[materials.a]\nkd = [0.5, 0.5, 0.5]\nroughness = 0.5\n",
-            "unknown field `roughness` for model `cook-torrance`, expected one of `model`, `alpha`, `kd`, `ks`, `emission`, `double_sided`",
+            "unknown table or key `roughness` for model `cook-torrance` in a glint scene file (valid here: model, alpha, kd, ks, emission, double_sided)",
         ),
         (
             "material-model.toml",
@@ -541,4 +541,59 @@ fn gltf_textures_transforms_and_specular_glossiness_load() {
     assert_eq!(sg.kd, vec3(0.4, 0.3, 0.2));
     assert_eq!(sg.ks, vec3(0.1, 0.2, 0.3));
     assert_eq!(sg.alpha, alpha_from_roughness(0.5));
+}
+
+/// An `.obj` given directly loads with its `.mtl` (diffuse `Kd` → Kd,
+/// specular `Ks` → Ks, `Ns` → alpha), framed and lit like any scene
+/// without a camera or light; a missing `.mtl` is a warning and a grey
+/// default; in a `[[meshes]]` entry the OBJ's `.mtl` is named as ignored.
+#[test]
+fn obj_loads_directly_with_its_mtl() {
+    let dir = temp_dir("obj-mtl");
+    let obj = "mtllib box.mtl\nv 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n\
+               usemtl red\nf 1 2 3\nusemtl shiny\nf 1 3 4\n";
+    std::fs::write(dir.join("box.obj"), obj).unwrap();
+    std::fs::write(
+        dir.join("box.mtl"),
+        "newmtl red\nKd 0.8 0.1 0.1\nKs 0 0 0\nNs 10\nnewmtl shiny\nKd 0.1 0.1 0.1\nKs 0.7 0.6 0.5\nNs 500\n",
+    )
+    .unwrap();
+    let path = dir.join("box.obj");
+    let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let red = ct(&scene.materials[scene.material_index("red").unwrap()]);
+    assert_eq!(
+        (red.kd, red.ks, red.alpha),
+        (vec3(0.8, 0.1, 0.1), Vec3::ZERO, 10.0)
+    );
+    let shiny = ct(&scene.materials[scene.material_index("shiny").unwrap()]);
+    assert_eq!((shiny.ks, shiny.alpha), (vec3(0.7, 0.6, 0.5), 500.0));
+    assert_eq!(scene.triangles.len(), 2);
+    assert!(scene.warnings.iter().any(|w| w.contains("no camera")));
+    assert_eq!(scene.studio, Some(true));
+    std::fs::remove_file(dir.join("box.mtl")).unwrap();
+    let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("box.mtl cannot be read")),
+        "{:?}",
+        scene.warnings
+    );
+    assert!(scene.material_index("obj-default").is_some());
+    let toml = dir.join("mesh.toml");
+    std::fs::write(
+        &toml,
+        "[materials.white]\nkd = [0.8, 0.8, 0.8]\n[[meshes]]\nfile = \"box.obj\"\nmaterial = \"white\"\n",
+    )
+    .unwrap();
+    let scene = load_scene(toml.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("material library box.mtl is ignored")),
+        "{:?}",
+        scene.warnings
+    );
 }

@@ -53,6 +53,7 @@ pub const LIGHT_ENVIRONMENT_MAP: ShaderFile = wgsl!("light_environment_map.wgsl"
 pub const INTEGRATOR: ShaderFile = wgsl!("integrator.wgsl");
 pub const TEXTURE: ShaderFile = wgsl!("texture.wgsl");
 pub const TEXTURE_PARITY: ShaderFile = wgsl!("texture_parity.wgsl");
+pub const ENVIRONMENT_MAP_PARITY: ShaderFile = wgsl!("environment_map_parity.wgsl");
 pub const DISPLAY: ShaderFile = wgsl!("display.wgsl");
 pub const PARITY: ShaderFile = wgsl!("brdf_parity.wgsl");
 pub const RNG_PARITY: ShaderFile = wgsl!("rng_parity.wgsl");
@@ -105,6 +106,12 @@ pub fn parity_source() -> String {
 /// (`texture_parity`).
 pub fn texture_parity_source() -> String {
     compose(&[BASE_SET, &[TEXTURE, TEXTURE_PARITY]])
+}
+
+/// Test kernel: the environment map's sampler, pdf and lookup
+/// (`environment_map_parity`).
+pub fn environment_map_parity_source() -> String {
+    compose(&[BASE_SET, &[RAY], LIGHT_SET, &[ENVIRONMENT_MAP_PARITY]])
 }
 
 /// Test kernel: RNG streams (`rng_parity`).

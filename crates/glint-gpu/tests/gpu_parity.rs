@@ -1100,3 +1100,107 @@ fn texture_functions_match_cpu_bit_for_bit() {
     }
     assert_eq!(worst, 0, "texture functions differ by up to {worst} ULP");
 }
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+struct MapQuery {
+    u: [f32; 2],
+    _pad: [f32; 2],
+    dir: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+struct MapResult {
+    wi: [f32; 3],
+    pdf: f32,
+    radiance: [f32; 3],
+    valid: f32,
+    lookup: [f32; 3],
+    pdf_dir: f32,
+    row: u32,
+    texel: u32,
+    _pad: [u32; 2],
+}
+
+/// The environment map's functions on the GPU against the CPU for 16384
+/// sample pairs and directions on the turned map of the image parity:
+/// the discrete steps (the row the marginal CDF picks, the texel a
+/// direction falls in), the sampled radiance and the looked-up radiance
+/// are bit-exact. Directions and pdfs go through the adapter's sin, cos,
+/// atan2 and acos, which are not the CPU's: measured, directions within
+/// 1.7e-7 (1.4 ULP of 1; bound 1e-6), pdfs within 2.4e-4 relative (sin θ
+/// near the poles; bound 1e-3), and 17 directions within a ULP of a texel
+/// edge land in the neighbour (bound 40). A texel off by one, a wrong row
+/// or a pdf without the sin θ Jacobian differs by far more.
+#[test]
+fn environment_map_functions_match_cpu() {
+    use glint_core::light::environment_map;
+    use glint_gpu::layout::{GpuParams, PunctualLight};
+    let ctx = ctx();
+    let scene = glossy_ball_under_a_map();
+    let map = scene.environment_map.clone().unwrap();
+    let params = GpuParams::new(&scene.camera, 8, 8, 0, &scene.lights, Some(&map));
+    let queries: Vec<MapQuery> = (0..16384u32)
+        .map(|i| {
+            let mut s = SampleStream::new(3, i, 0);
+            let u = [s.next_f32(), s.next_f32()];
+            let d = glint_core::sampling::sample_uniform_sphere(s.next_f32(), s.next_f32());
+            MapQuery {
+                u,
+                _pad: [0.0; 2],
+                dir: [d.x, d.y, d.z, 0.0],
+            }
+        })
+        .collect();
+    let mats: Vec<glint_gpu::layout::GpuMaterial> =
+        scene.materials.iter().map(Into::into).collect();
+    let words = map.gpu_words();
+    let out = glint_gpu::compute::run_kernel_with(
+        &ctx,
+        &glint_gpu::shader::environment_map_parity_source(),
+        "environment_map_parity",
+        &[
+            bytemuck::bytes_of(&params),
+            bytemuck::cast_slice(&mats),
+            bytemuck::bytes_of(&glint_core::scene::Triangle::default()),
+            bytemuck::cast_slice(&scene.spheres),
+            bytemuck::cast_slice(&scene.lights.lights),
+            bytemuck::bytes_of(&PunctualLight::default()),
+            bytemuck::cast_slice(&words),
+            bytemuck::cast_slice(&queries),
+        ],
+        (queries.len() * size_of::<MapResult>()) as u64,
+        queries.len() as u32,
+    )
+    .unwrap();
+    let gpu: Vec<MapResult> = bytemuck::pod_collect_to_vec(&out);
+    let (mut worst_dir, mut worst_pdf, mut texel_mismatch) = (0f32, 0f32, 0);
+    let rel = |a: f32, b: f32| (a - b).abs() / a.abs().max(b.abs()).max(1e-30);
+    for (q, g) in queries.iter().zip(&gpu) {
+        let s = environment_map::sample(&map, Vec3::ONE, 1.0, q.u).unwrap();
+        let dir = Vec3::new(q.dir[0], q.dir[1], q.dir[2]);
+        let row = environment_map::find_interval(&map.marginal_cdf, q.u[1]) as u32;
+        let (u, v) = map.coordinates(dir);
+        assert_eq!(g.valid, 1.0);
+        assert_eq!(g.row, row, "the marginal CDF picks another row");
+        assert_eq!(g.radiance, s.radiance.to_array(), "sampled radiance");
+        worst_dir = worst_dir.max((Vec3::from(g.wi) - s.wi).length());
+        worst_pdf = worst_pdf.max(rel(g.pdf, s.pdf));
+        if g.texel != map.texel_index(u, v) as u32 {
+            texel_mismatch += 1;
+            continue;
+        }
+        assert_eq!(g.lookup, map.lookup(dir).to_array());
+        worst_pdf = worst_pdf.max(rel(g.pdf_dir, environment_map::pdf(&map, 1.0, dir)));
+    }
+    eprintln!(
+        "directions within {worst_dir:.2e}, pdfs within {worst_pdf:.2e} relative, {texel_mismatch} of 16384 directions on a texel edge"
+    );
+    assert!(worst_dir <= 1e-6, "directions differ by {worst_dir:.1e}");
+    assert!(worst_pdf <= 1e-3, "pdfs differ by {worst_pdf:.1e} relative");
+    assert!(
+        texel_mismatch <= 40,
+        "{texel_mismatch} directions fall in another texel"
+    );
+}
