@@ -53,9 +53,11 @@ impl TextureInfo {
     }
 }
 
-/// A texture reference of a material slot: which texture, which UV set,
-/// and the `KHR_texture_transform` matrix (rows `m0`, `m1` of
-/// `uv' = M · (u, v, 1)`; the identity without the extension).
+/// A texture reference of a material slot as the loader reads it: which
+/// texture, which UV set, and the `KHR_texture_transform` matrix (rows
+/// `m0`, `m1` of `uv' = M · (u, v, 1)`; the identity without the
+/// extension). The loader applies it to the vertices' UVs
+/// ([`TriangleUvs`](crate::geometry::TriangleUvs)); the renderers see only the texture index.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct TextureRef {
@@ -105,7 +107,7 @@ impl TextureRef {
     }
 
     /// The transformed UV of this slot. Applied to each vertex's UV when
-    /// the mesh loads ([`TriangleUvs`] holds each slot's transformed UVs):
+    /// the mesh loads ([`TriangleUvs`](crate::geometry::TriangleUvs) holds each slot's transformed UVs):
     /// the transform is affine, so it commutes with the barycentric
     /// interpolation at a hit, and the GPU then does no transform (whose
     /// `a·u + b·v + c` the software adapter's compiler rounds its own way).
@@ -121,7 +123,7 @@ impl TextureRef {
 /// scale them per texel (`MaterialTextures` in `shaders/common.wgsl`, one
 /// per material, uploaded only for a textured scene): the factors and the
 /// slots' texture indices (their UV sets and transforms are resolved into
-/// each triangle's [`TriangleUvs`] when the mesh loads).
+/// each triangle's [`TriangleUvs`](crate::geometry::TriangleUvs) when the mesh loads).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct MaterialTextures {
