@@ -469,6 +469,21 @@ fn append_document(
                 ),
             ));
         }
+        // The schema's `rotation` is a unit quaternion: a longer one would
+        // scale the node as it turns it (1e-3 allows exporters' rounding).
+        if let gltf::scene::Transform::Decomposed { rotation, .. } = node.transform() {
+            let len = rotation.iter().map(|c| c * c).sum::<f32>().sqrt();
+            if !((len - 1.0).abs() <= 1e-3) {
+                return Err(gerr(
+                    path,
+                    format!(
+                        "node {} ('{}'): rotation {rotation:?} has length {len}: the schema requires a unit quaternion",
+                        node.index(),
+                        node.name().unwrap_or("unnamed")
+                    ),
+                ));
+            }
+        }
         let world = parent * Mat4::from_cols_array_2d(&node.transform().matrix());
         if !world.is_finite() {
             return Err(gerr(
