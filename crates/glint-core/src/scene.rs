@@ -87,11 +87,7 @@ impl Scene {
         punctual_lights: Vec<PunctualLight>,
         mut warnings: Vec<String>,
     ) -> Result<Self, SceneError> {
-        for (i, l) in punctual_lights.iter().enumerate() {
-            if let Some(why) = l.invalid() {
-                return Err(SceneError::Invalid(format!("punctual light #{i}: {why}")));
-            }
-        }
+        check_punctual_lights(&punctual_lights)?;
         if let Some(env) = environment {
             if env.material as usize >= materials.len() || !(env.radius > 0.0) {
                 return Err(SceneError::Invalid(format!(
@@ -254,8 +250,7 @@ impl Scene {
         match self.environment {
             Some(env) => self.materials[env.material as usize] = m,
             None => {
-                let radius = crate::geometry::bounding_sphere(&self.triangles, &self.spheres)
-                    .map_or(1.0, |(_, r)| r);
+                let radius = self.bounding_radius();
                 self.materials.push(m);
                 self.material_names
                     .push(crate::builder::ENVIRONMENT_MATERIAL.into());
@@ -303,21 +298,22 @@ impl Scene {
         if lights.is_empty() {
             return Ok(());
         }
-        for (i, l) in lights.iter().enumerate() {
-            if let Some(why) = l.invalid() {
-                return Err(SceneError::Invalid(format!("punctual light #{i}: {why}")));
-            }
-        }
+        check_punctual_lights(&lights)?;
         self.punctual_lights.extend(lights);
         self.lights = self.build_lights();
         Ok(())
     }
 
+    /// The radius of the sphere around the scene's bounds (1 without any):
+    /// what an environment's and a directional light's power assume.
+    fn bounding_radius(&self) -> f32 {
+        crate::geometry::bounding_sphere(&self.triangles, &self.spheres).map_or(1.0, |(_, r)| r)
+    }
+
     fn build_lights(&mut self) -> LightSet {
         let radius = match self.environment {
             Some(env) => env.radius,
-            None => crate::geometry::bounding_sphere(&self.triangles, &self.spheres)
-                .map_or(1.0, |(_, r)| r),
+            None => self.bounding_radius(),
         };
         LightSet::build(
             &mut self.triangles,
@@ -329,6 +325,16 @@ impl Scene {
             radius,
         )
     }
+}
+
+/// Refuses the first punctual light that is not valid, by its index.
+fn check_punctual_lights(lights: &[PunctualLight]) -> Result<(), SceneError> {
+    for (i, l) in lights.iter().enumerate() {
+        if let Some(why) = l.invalid() {
+            return Err(SceneError::Invalid(format!("punctual light #{i}: {why}")));
+        }
+    }
+    Ok(())
 }
 
 /// Ray queries: the nearest hit (spheres by brute force, triangles through

@@ -373,29 +373,38 @@ impl TextureImage {
     /// Half the size, each texel the mean of a 2 × 2 block (a box filter,
     /// which keeps the mean; an odd last row or column is dropped).
     fn halved(&self) -> Self {
-        let (w, h) = ((self.width / 2).max(1), (self.height / 2).max(1));
-        let at = |x: u32, y: u32| {
-            let (x, y) = (x.min(self.width - 1), y.min(self.height - 1));
-            Vec4::from(self.texels[(y * self.width + x) as usize])
-        };
-        let mut texels = Vec::with_capacity((w * h) as usize);
-        for j in 0..h {
-            for i in 0..w {
-                let s = at(2 * i, 2 * j)
-                    + at(2 * i + 1, 2 * j)
-                    + at(2 * i, 2 * j + 1)
-                    + at(2 * i + 1, 2 * j + 1);
-                texels.push((s * 0.25).into());
-            }
-        }
+        let (width, height, texels) = halve_box(self.width, self.height, &self.texels);
         Self {
             name: self.name.clone(),
-            width: w,
-            height: h,
+            width,
+            height,
             texels,
             sampler: self.sampler,
         }
     }
+}
+
+/// A `width × height` image (row-major) at half the size (each side at
+/// least 1), each texel `(a + b + c + d) · ¼` of a 2 × 2 block per channel:
+/// a box filter, which keeps the mean. An odd last row or column is
+/// dropped; a side of 1 repeats its edge. Shared by textures and
+/// environment maps that must fit a GPU binding.
+pub fn halve_box<const N: usize>(
+    width: u32,
+    height: u32,
+    texels: &[[f32; N]],
+) -> (u32, u32, Vec<[f32; N]>) {
+    let (w, h) = ((width / 2).max(1), (height / 2).max(1));
+    let at = |x: u32, y: u32| texels[(y.min(height - 1) * width + x.min(width - 1)) as usize];
+    let mut out = Vec::with_capacity((w * h) as usize);
+    for j in 0..h {
+        for i in 0..w {
+            let (a, b) = (at(2 * i, 2 * j), at(2 * i + 1, 2 * j));
+            let (c, d) = (at(2 * i, 2 * j + 1), at(2 * i + 1, 2 * j + 1));
+            out.push(std::array::from_fn(|k| (a[k] + b[k] + c[k] + d[k]) * 0.25));
+        }
+    }
+    (w, h, out)
 }
 
 /// The most bytes the texel array may take: wgpu's default (and

@@ -304,19 +304,7 @@ pub fn decode_within(
     let (w0, h0) = (w, h);
     let bytes_of = |w: u32, h: u32| 4 * (5 * w as usize * h as usize + 2 * h as usize + 1);
     while bytes_of(w, h) > max_bytes && w >= 2 && h >= 2 {
-        let (nw, nh) = (w / 2, h / 2);
-        let mut half = Vec::with_capacity((nw * nh) as usize);
-        for j in 0..nh as usize {
-            for i in 0..nw as usize {
-                let at = |x: usize, y: usize| Vec3::from(texels[y * w as usize + x]);
-                let sum = at(2 * i, 2 * j)
-                    + at(2 * i + 1, 2 * j)
-                    + at(2 * i, 2 * j + 1)
-                    + at(2 * i + 1, 2 * j + 1);
-                half.push((sum * 0.25).into());
-            }
-        }
-        (w, h, texels) = (nw, nh, half);
+        (w, h, texels) = crate::texture::halve_box(w, h, &texels);
     }
     let warning = ((w, h) != (w0, h0)).then(|| {
         format!(
