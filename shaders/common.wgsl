@@ -95,13 +95,15 @@ struct MaterialTextures {
     f0_roughness: vec4<f32>,
     base_color: u32,
     metallic_roughness: u32,
-    _pad: vec2<u32>,
+    emissive: u32,
+    _pad: u32,
 }
 
 // Per slot, its UV set with its KHR_texture_transform applied.
 struct TriangleUvs {
     base_color: array<vec2<f32>, 3>,
     metallic_roughness: array<vec2<f32>, 3>,
+    emissive: array<vec2<f32>, 3>,
 }
 
 // glint-core's light::PunctualLight: intensity in candela (point, spot) or

@@ -4,6 +4,7 @@
 // path tracer's arrays: the test binds one-element ones it does not read.
 
 override LIGHT_KINDS: u32 = 0xffffffffu;
+override HAS_TEXTURES: bool = false;
 
 @group(0) @binding(0) var<storage, read> params: Params;
 @group(0) @binding(1) var<storage, read> materials: array<Material>;
@@ -13,7 +14,11 @@ override LIGHT_KINDS: u32 = 0xffffffffu;
 @group(0) @binding(5) var<storage, read> punctual_lights: array<PunctualLight>;
 @group(0) @binding(6) var<storage, read> environment_map: array<f32>;
 @group(0) @binding(7) var<storage, read> map_queries: array<MapQuery>;
-@group(0) @binding(8) var<storage, read_write> map_results: array<MapResult>;
+@group(0) @binding(8) var<storage, read> texels: array<vec4<f32>>;
+@group(0) @binding(9) var<storage, read> texture_infos: array<TextureInfo>;
+@group(0) @binding(10) var<storage, read> material_textures: array<MaterialTextures>;
+@group(0) @binding(11) var<storage, read> triangle_uvs: array<TriangleUvs>;
+@group(0) @binding(12) var<storage, read_write> map_results: array<MapResult>;
 
 struct MapQuery {
     u: vec2<f32>,
@@ -41,7 +46,9 @@ fn environment_map_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     // Every binding is used, so that the pipeline's layout has them all.
     let bound = arrayLength(&materials) + arrayLength(&triangles) + arrayLength(&spheres)
-        + arrayLength(&lights) + arrayLength(&punctual_lights) + params.width;
+        + arrayLength(&lights) + arrayLength(&punctual_lights) + params.width
+        + arrayLength(&texels) + arrayLength(&texture_infos) + arrayLength(&material_textures)
+        + arrayLength(&triangle_uvs);
     if (bound == 0u) {
         return;
     }

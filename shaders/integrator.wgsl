@@ -57,9 +57,9 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         let front = dot3(wo, sp.ng) > 0.0;
         let mat = shading_material(hit, sp.material);
 
-        if (sp.light != NO_LIGHT && (front || sp.double_sided)) {
+        if (any(mat.emission != vec3<f32>(0.0)) && (front || sp.double_sided)) {
             var w = 1.0;
-            if (has_prev && light_sampling) {
+            if (has_prev && light_sampling && sp.light != NO_LIGHT) {
                 let p_light = pdf_light(sp.light, prev_p, sp.p, sp.ng);
                 w = mis_weight(MIS_MODE, prev_pdf, p_light);
             }

@@ -51,8 +51,7 @@ fn sample_light(p: vec3<f32>, u: vec3<f32>) -> LightSample {
     switch light.kind {
         case LIGHT_TRIANGLE: {
             if (HAS_TRIANGLE_LIGHTS) {
-                let t = triangles[light.index];
-                return sample_triangle_light(t, materials[t.material].emission, light.pmf, p, u.yz);
+                return sample_triangle_light(triangles[light.index], light.pmf, p, u.yz);
             }
         }
         case LIGHT_SPHERE: {

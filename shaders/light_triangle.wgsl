@@ -4,9 +4,25 @@
 
 override HAS_TRIANGLE_LIGHTS: bool = (LIGHT_KINDS & (1u << LIGHT_TRIANGLE)) != 0u;
 
-fn sample_triangle_light(t: Triangle, e: vec3<f32>, pmf: f32, p: vec3<f32>, u: vec2<f32>) -> LightSample {
+// light::triangle::triangle_emission: the material's emission, times its emissive
+// texture at barycentrics (b0, b1, b2) when it has one.
+fn triangle_emission(t: Triangle, b0: f32, b1: f32, b2: f32) -> vec3<f32> {
+    let e = materials[t.material].emission;
+    if (!HAS_TEXTURES || t.uvs == NO_UV) {
+        return e;
+    }
+    let mt = material_textures[t.material];
+    if (mt.emissive == NO_TEXTURE) {
+        return e;
+    }
+    let uv = interpolate_uv(triangle_uvs[t.uvs].emissive, b0, b1, b2);
+    return textured_emission(mt, uv, e);
+}
+
+fn sample_triangle_light(t: Triangle, pmf: f32, p: vec3<f32>, u: vec2<f32>) -> LightSample {
     let bc = sample_uniform_triangle(u.x, u.y);
-    let y = t.p0 * bc.x + t.p1 * bc.y + t.p2 * (1.0 - bc.x - bc.y);
+    let b2 = 1.0 - bc.x - bc.y;
+    let y = t.p0 * bc.x + t.p1 * bc.y + t.p2 * b2;
     let d = y - p;
     let dist2 = length_sq3(d);
     let dist = sqrt(dist2);
@@ -25,7 +41,7 @@ fn sample_triangle_light(t: Triangle, e: vec3<f32>, pmf: f32, p: vec3<f32>, u: v
     }
     var radiance = vec3<f32>(0.0);
     if (front) {
-        radiance = e;
+        radiance = triangle_emission(t, bc.x, bc.y, b2);
     }
     return LightSample(wi, dist, radiance, pdf, true, false);
 }

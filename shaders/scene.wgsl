@@ -66,7 +66,7 @@ fn surface(ray: Ray, hit: Hit) -> SurfacePoint {
 }
 
 // Scene::shading_material: the stored material, or a textured material's
-// value at the hit's UVs (uv = uv_a·b0 + uv_b·b1 + uv_c·b2).
+// value at the hit's UVs (interpolate_uv).
 fn shading_material(hit: Hit, material: u32) -> Material {
     let m = materials[material];
     if (!HAS_TEXTURES || hit.kind != 2u) {
@@ -74,12 +74,14 @@ fn shading_material(hit: Hit, material: u32) -> Material {
     }
     let mt = material_textures[material];
     let t = triangles[hit.index];
-    if (t.uvs == NO_UV || (mt.base_color == NO_TEXTURE && mt.metallic_roughness == NO_TEXTURE)) {
+    if (t.uvs == NO_UV || !is_textured(mt)) {
         return m;
     }
     let uv = triangle_uvs[t.uvs];
     let b0 = 1.0 - hit.b1 - hit.b2;
-    let uv_base = uv.base_color[0] * b0 + uv.base_color[1] * hit.b1 + uv.base_color[2] * hit.b2;
-    let uv_mr = uv.metallic_roughness[0] * b0 + uv.metallic_roughness[1] * hit.b1 + uv.metallic_roughness[2] * hit.b2;
-    return textured_material(mt, uv_base, uv_mr, m.emission);
+    let uv_base = interpolate_uv(uv.base_color, b0, hit.b1, hit.b2);
+    let uv_mr = interpolate_uv(uv.metallic_roughness, b0, hit.b1, hit.b2);
+    let uv_e = interpolate_uv(uv.emissive, b0, hit.b1, hit.b2);
+    return textured_material(mt, uv_base, uv_mr, uv_e, m.emission);
 }
+

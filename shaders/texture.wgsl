@@ -74,8 +74,21 @@ fn alpha_from_roughness(r: f32) -> f32 {
     return clamp(2.0 / ab2 - 2.0, 0.0, ALPHA_MAX);
 }
 
+fn is_textured(m: MaterialTextures) -> bool {
+    return m.base_color != NO_TEXTURE || m.metallic_roughness != NO_TEXTURE || m.emissive != NO_TEXTURE;
+}
+
+fn interpolate_uv(s: array<vec2<f32>, 3>, b0: f32, b1: f32, b2: f32) -> vec2<f32> {
+    return s[0] * b0 + s[1] * b1 + s[2] * b2;
+}
+
+// textured_emission: emissiveFactor × strength times the emissive texels.
+fn textured_emission(m: MaterialTextures, uv_e: vec2<f32>, emission: vec3<f32>) -> vec3<f32> {
+    return emission * sample_slot(m.emissive, uv_e).xyz;
+}
+
 // textured_material: the factors times the texels, as Kd, Ks, alpha.
-fn textured_material(m: MaterialTextures, uv_base: vec2<f32>, uv_mr: vec2<f32>, emission: vec3<f32>) -> Material {
+fn textured_material(m: MaterialTextures, uv_base: vec2<f32>, uv_mr: vec2<f32>, uv_e: vec2<f32>, emission: vec3<f32>) -> Material {
     let base = m.base_metallic.xyz * sample_slot(m.base_color, uv_base).xyz;
     let mr = sample_slot(m.metallic_roughness, uv_mr);
     let metallic = clamp(m.base_metallic.w * mr.z, 0.0, 1.0);
@@ -83,5 +96,5 @@ fn textured_material(m: MaterialTextures, uv_base: vec2<f32>, uv_mr: vec2<f32>, 
     let f0 = m.f0_roughness.xyz;
     let kd = base * (1.0 - metallic);
     let ks = f0 + (base - f0) * metallic;
-    return Material(kd, alpha_from_roughness(roughness), ks, MODEL_COOK_TORRANCE, emission, 0u);
+    return Material(kd, alpha_from_roughness(roughness), ks, MODEL_COOK_TORRANCE, textured_emission(m, uv_e, emission), 0u);
 }

@@ -10,9 +10,9 @@
 struct TextureQuery {
     uv0: vec2<f32>,
     uv1: vec2<f32>,
+    uv2: vec2<f32>,
     texture: u32,
     slots: u32,
-    _pad: vec2<u32>,
 }
 
 struct TextureResult {
@@ -21,6 +21,8 @@ struct TextureResult {
     alpha: f32,
     ks: vec3<f32>,
     _pad: f32,
+    emission: vec3<f32>,
+    _pad1: f32,
 }
 
 @compute @workgroup_size(64)
@@ -31,6 +33,6 @@ fn texture_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let q = texture_queries[i];
     let s = sample_texture(texture_infos[q.texture], q.uv0);
-    let m = textured_material(texture_slots[q.slots], q.uv0, q.uv1, vec3<f32>(0.0));
-    texture_results[i] = TextureResult(s, m.colour0, m.scalar0, m.colour1, 0.0);
+    let m = textured_material(texture_slots[q.slots], q.uv0, q.uv1, q.uv2, vec3<f32>(3.0, 0.5, 1.25));
+    texture_results[i] = TextureResult(s, m.colour0, m.scalar0, m.colour1, 0.0, m.emission, 0.0);
 }

@@ -64,9 +64,13 @@ fn every_real_asset_renders_finite_and_lit_on_both_backends() {
             // A dim asset under its own lights is still far above 1e-3.
             assert!(mean > 1e-3, "{name} ({backend}) is black: mean {mean}");
             if name == "LightsPunctualLamp" {
+                // Five point lights and the 536 triangles (of 6000) under
+                // which the emissive texture has a texel above black: the
+                // bulb, and specks of JPEG ringing elsewhere, each weighed
+                // by its texels' power.
                 assert!(
-                    stdout.contains(" 5 emitters") && !stderr.contains("studio"),
-                    "the lamp is lit by its five point lights:\n{stdout}\n{stderr}"
+                    stdout.contains(" 541 emitters") && !stderr.contains("studio"),
+                    "the lamp is lit by its five point lights and its emissive texture:\n{stdout}\n{stderr}"
                 );
             }
             if name == "Box" {

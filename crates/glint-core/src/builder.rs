@@ -175,9 +175,7 @@ impl Builder {
         )?;
         scene.studio = studio;
         if !textures.is_empty() {
-            scene.textures = textures;
-            scene.material_textures = material_textures;
-            scene.triangle_uvs = triangle_uvs;
+            scene.set_textures(textures, material_textures, triangle_uvs);
         }
         Ok(scene)
     }

@@ -12,14 +12,15 @@ pub const NO_LIGHT: u32 = u32::MAX;
 pub const NO_UV: u32 = u32::MAX;
 
 /// A triangle's texture coordinates at its three vertices, per texture
-/// slot of its material (base colour, metallic-roughness): each slot's
-/// `texCoord` set with its `KHR_texture_transform` applied;
+/// slot of its material (base colour, metallic-roughness, emissive): each
+/// slot's `texCoord` set with its `KHR_texture_transform` applied;
 /// `Scene::triangle_uvs`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct TriangleUvs {
     pub base_color: [[f32; 2]; 3],
     pub metallic_roughness: [[f32; 2]; 3],
+    pub emissive: [[f32; 2]; 3],
 }
 
 /// A triangle in world space with its vertex normals (the geometric normal

@@ -10,11 +10,13 @@
 //! - Beckmann `αb = roughness²`, Phong `alpha = 2/αb² − 2` (Walter et al.
 //!   2007, §5.2), clamped to [0, `ALPHA_MAX`]
 //! - emission = `emissiveFactor × KHR_materials_emissive_strength.emissiveStrength`
+//!   (× `emissiveTexture`, which also weighs each triangle as a light)
 //!
-//! Every feature it ignores (textures, transmission, unknown extensions,
+//! The textures multiply their factors per texel ([`crate::texture`]).
+//! Every feature it ignores (normal and occlusion textures, transmission, unknown extensions,
 //! alpha blending) is reported once, by name, in the scene's warnings.
 
-use glam::{Mat4, Vec2, Vec3};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use crate::brdf::Material;
 use crate::builder::AUTO_CAMERA;
@@ -420,7 +422,7 @@ fn append_document(
     };
     let mut loader = TextureLoader::new(buffers, base, path);
     // Per glTF material: its slots' UV set and transform.
-    let mut slot_refs: Vec<Option<[TextureRef; 2]>> = Vec::new();
+    let mut slot_refs: Vec<Option<[TextureRef; SLOTS]>> = Vec::new();
     if override_mat.is_none() {
         for (i, m) in doc.materials().enumerate() {
             let name = m
@@ -626,12 +628,14 @@ fn append_document(
                             let mut tuv = TriangleUvs {
                                 base_color: slot(&refs[0]),
                                 metallic_roughness: slot(&refs[1]),
+                                emissive: slot(&refs[2]),
                             };
                             // The winding flip of a mirroring transform swaps
                             // vertices 1 and 2; their UVs follow.
                             if xf.flip {
                                 tuv.base_color.swap(1, 2);
                                 tuv.metallic_roughness.swap(1, 2);
+                                tuv.emissive.swap(1, 2);
                             }
                             b.push_triangle_with_uvs(wound.0, wound.1, tuv, material);
                         }
@@ -733,18 +737,29 @@ fn punctual_light(
     }
 }
 
+/// The texture slots a glTF material can fill, in [`TriangleUvs`] order:
+/// base colour, metallic-roughness, emissive.
+const SLOTS: usize = 3;
+
 /// A glTF material as the chapter's parameters (the module's doc says
-/// how), its texture slots (base colour, metallic-roughness) when it has
-/// them, and whether it is double-sided. `KHR_materials_pbrSpecularGlossiness`
-/// is the chapter's own parameterisation: diffuse → Kd, specular → Ks,
-/// glossiness g → alpha as roughness 1 − g (its textures are not read).
+/// how), its texture slots (base colour, metallic-roughness, emissive)
+/// when it has them, and whether it is double-sided.
+/// `KHR_materials_pbrSpecularGlossiness` is the chapter's own
+/// parameterisation: diffuse → Kd, specular → Ks, glossiness g → alpha as
+/// roughness 1 − g; which is the metallic-roughness mapping at metallic 0
+/// with base = diffuse and F0 = specular, so its diffuse texture fills the
+/// base-colour slot (its specular-glossiness texture is not read).
 fn map_material(
     m: &gltf::Material,
     name: &str,
     path: &str,
     loader: &mut TextureLoader,
     b: &mut Builder,
-) -> (Material, bool, Option<(MaterialTextures, [TextureRef; 2])>) {
+) -> (
+    Material,
+    bool,
+    Option<(MaterialTextures, [TextureRef; SLOTS])>,
+) {
     let pbr = m.pbr_metallic_roughness();
     let ignored = [
         ("normalTexture", m.normal_texture().is_some()),
@@ -779,49 +794,69 @@ fn map_material(
         ));
     }
     let mut emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
-    // The texture says where the surface emits; its factor alone would make
-    // the whole mesh a lamp (the factor is often 1 and the texels mostly 0).
-    if m.emissive_texture().is_some() && emission != Vec3::ZERO {
-        b.warn_once(format!("{path}: material '{name}': emissiveTexture is not read yet, so the material does not emit: its emissiveFactor alone would light the whole mesh"));
-        emission = Vec3::ZERO;
-    }
-    if let Some(sg) = m.pbr_specular_glossiness() {
-        if sg.diffuse_texture().is_some() || sg.specular_glossiness_texture().is_some() {
-            b.warn_once(format!(
-                "{path}: material '{name}': the specular-glossiness textures are not read yet; its factors are used"
-            ));
+    let (mut slots, mut refs) = match m.pbr_specular_glossiness() {
+        Some(sg) => {
+            if sg.specular_glossiness_texture().is_some() {
+                b.warn_once(format!(
+                    "{path}: material '{name}': the specularGlossinessTexture is not read yet; its factors are used"
+                ));
+            }
+            let diffuse = Vec3::from_slice(&sg.diffuse_factor()[..3]);
+            let specular = Vec3::from(sg.specular_factor());
+            let slots =
+                MaterialTextures::factors(diffuse, 0.0, specular, 1.0 - sg.glossiness_factor());
+            let mut refs = [TextureRef::none(); SLOTS];
+            if let Some(t) = sg.diffuse_texture() {
+                let what = format!("material '{name}' diffuseTexture");
+                refs[0] = loader.slot(&t, true, &what, b).unwrap_or_default();
+            }
+            (slots, refs)
         }
-        let kd = Vec3::from_slice(&sg.diffuse_factor()[..3]);
-        let ks = Vec3::from(sg.specular_factor());
-        let alpha = alpha_from_roughness(1.0 - sg.glossiness_factor());
-        return (
-            Material::cook_torrance(kd, ks, alpha).with_emission(emission),
-            m.double_sided(),
-            None,
-        );
-    }
-    let base = Vec3::from_slice(&pbr.base_color_factor()[..3]);
-    let metallic = pbr.metallic_factor();
-    let (spec_factor, spec_color) = match m.specular() {
-        Some(s) => (s.specular_factor(), Vec3::from(s.specular_color_factor())),
-        None => (1.0, Vec3::ONE),
+        None => {
+            let base = Vec3::from_slice(&pbr.base_color_factor()[..3]);
+            let (spec_factor, spec_color) = match m.specular() {
+                Some(s) => (s.specular_factor(), Vec3::from(s.specular_color_factor())),
+                None => (1.0, Vec3::ONE),
+            };
+            let f0 = 0.04 * spec_factor * spec_color;
+            let slots =
+                MaterialTextures::factors(base, pbr.metallic_factor(), f0, pbr.roughness_factor());
+            let mut refs = [TextureRef::none(); SLOTS];
+            if let Some(t) = pbr.base_color_texture() {
+                let what = format!("material '{name}' baseColorTexture");
+                refs[0] = loader.slot(&t, true, &what, b).unwrap_or_default();
+            }
+            if let Some(t) = pbr.metallic_roughness_texture() {
+                let what = format!("material '{name}' metallicRoughnessTexture");
+                refs[1] = loader.slot(&t, false, &what, b).unwrap_or_default();
+            }
+            (slots, refs)
+        }
     };
-    let f0 = 0.04 * spec_factor * spec_color;
+    if let Some(t) = m.emissive_texture()
+        && emission != Vec3::ZERO
+    {
+        let what = format!("material '{name}' emissiveTexture");
+        match loader.slot(&t, true, &what, b) {
+            Some(r) => refs[2] = r,
+            // The texture says where the surface emits; its factor alone
+            // would make the whole mesh a lamp (the factor is often 1 and
+            // the texels mostly 0).
+            None => {
+                b.warn_once(format!("{path}: material '{name}': without its emissiveTexture the material does not emit: its emissiveFactor alone would light the whole mesh"));
+                emission = Vec3::ZERO;
+            }
+        }
+    }
+    slots.base_color = refs[0].index;
+    slots.metallic_roughness = refs[1].index;
+    slots.emissive = refs[2].index;
+    let base = Vec4::from(slots.base_metallic).truncate();
+    let metallic = slots.base_metallic[3];
+    let f0 = Vec4::from(slots.f0_roughness).truncate();
     let kd = base * (1.0 - metallic);
     let ks = f0.lerp(base, metallic);
-    let alpha = alpha_from_roughness(pbr.roughness_factor());
-    let mut slots = MaterialTextures::factors(base, metallic, f0, pbr.roughness_factor());
-    let mut refs = [TextureRef::none(); 2];
-    if let Some(t) = pbr.base_color_texture() {
-        let what = format!("material '{name}' baseColorTexture");
-        refs[0] = loader.slot(&t, true, &what, b).unwrap_or_default();
-        slots.base_color = refs[0].index;
-    }
-    if let Some(t) = pbr.metallic_roughness_texture() {
-        let what = format!("material '{name}' metallicRoughnessTexture");
-        refs[1] = loader.slot(&t, false, &what, b).unwrap_or_default();
-        slots.metallic_roughness = refs[1].index;
-    }
+    let alpha = alpha_from_roughness(slots.f0_roughness[3]);
     (
         Material::cook_torrance(kd, ks, alpha).with_emission(emission),
         m.double_sided(),

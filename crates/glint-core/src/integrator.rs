@@ -132,9 +132,12 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         let front = wo.dot(sp.ng) > 0.0;
         let mat = &scene.shading_material(&hit, sp.material);
 
-        if sp.light != NO_LIGHT && (front || sp.double_sided) {
+        // An emitter's radiance, MIS-weighted against light sampling; a
+        // textured emitter whose mean emission is 0 (no light) can still
+        // emit at a texel, reached by BRDF sampling alone (weight 1).
+        if mat.emission != Vec3::ZERO && (front || sp.double_sided) {
             let w = match prev {
-                Some((p_prev, pdf_brdf_prev)) if light_sampling => {
+                Some((p_prev, pdf_brdf_prev)) if light_sampling && sp.light != NO_LIGHT => {
                     let p_light =
                         scene
                             .lights

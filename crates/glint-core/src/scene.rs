@@ -13,8 +13,9 @@ use crate::light::{
     Environment, EnvironmentMap, EnvironmentSource, LightSet, PunctualLight, Surfaces,
 };
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
-use crate::texture::{MaterialTextures, Textures, textured_material};
-use glam::Vec2;
+use crate::texture::{
+    MaterialTextures, Textures, interpolate_uv, mean_emission, textured_material,
+};
 
 /// A scene ready to render. Built by [`Scene::new`], which validates it.
 #[derive(Clone, Debug)]
@@ -208,6 +209,9 @@ impl Scene {
             materials: &self.materials,
             punctual: &self.punctual_lights,
             environment_map: self.environment_map.as_ref(),
+            textures: &self.textures,
+            material_textures: &self.material_textures,
+            triangle_uvs: &self.triangle_uvs,
         }
     }
 
@@ -234,6 +238,29 @@ impl Scene {
         }
         self.lights = lights;
         Ok(())
+    }
+
+    /// Gives the scene its textures ([`crate::texture`]: the texels, one
+    /// [`MaterialTextures`] per material, and the UVs its triangles'
+    /// [`Triangle::uvs`] index) and rebuilds the light set, since an
+    /// emissive texture weighs its triangles as lights (and one whose
+    /// texels are all black makes them none, which a warning names when
+    /// no light is left).
+    pub fn set_textures(
+        &mut self,
+        textures: Textures,
+        material_textures: Vec<MaterialTextures>,
+        triangle_uvs: Vec<TriangleUvs>,
+    ) {
+        self.textures = textures;
+        self.material_textures = material_textures;
+        self.triangle_uvs = triangle_uvs;
+        self.lights = self.build_lights();
+        if self.lights.is_empty() {
+            self.warnings.push(
+                "the emissive textures are black wherever their materials emit, so nothing lights the scene: add an environment (--env) or lights".into(),
+            );
+        }
     }
 
     /// Gives the scene an environment, or replaces its own (`--env`, a
@@ -310,13 +337,34 @@ impl Scene {
         crate::geometry::bounding_sphere(&self.triangles, &self.spheres).map_or(1.0, |(_, r)| r)
     }
 
+    /// The mean radiance a triangle emits ([`mean_emission`] of its
+    /// emissive texture, else its material's emission).
+    fn mean_triangle_emission(&self, t: &Triangle) -> Vec3 {
+        let e = self.materials[t.material as usize].emission;
+        match self.material_textures.get(t.material as usize) {
+            Some(mt) if t.uvs != NO_UV => mean_emission(
+                &self.textures,
+                mt,
+                &self.triangle_uvs[t.uvs as usize].emissive,
+                e,
+            ),
+            _ => e,
+        }
+    }
+
     fn build_lights(&mut self) -> LightSet {
         let radius = match self.environment {
             Some(env) => env.radius,
             None => self.bounding_radius(),
         };
+        let emission: Vec<Vec3> = self
+            .triangles
+            .iter()
+            .map(|t| self.mean_triangle_emission(t))
+            .collect();
         LightSet::build(
             &mut self.triangles,
+            &emission,
             &mut self.spheres,
             &self.materials,
             self.environment,
@@ -381,7 +429,7 @@ impl Scene {
     /// The material at `hit` on a surface of material `material`: the
     /// stored one, or for a textured material on a triangle with texture
     /// coordinates, its factors times its texels at the hit's UVs
-    /// (`uv = uv_a·b0 + uv_b·b1 + uv_c·b2`).
+    /// ([`interpolate_uv`]).
     pub fn shading_material(&self, hit: &Hit, material: u32) -> Material {
         let m = self.materials[material as usize];
         let Some(mt) = self.material_textures.get(material as usize) else {
@@ -396,14 +444,13 @@ impl Scene {
         }
         let uv = &self.triangle_uvs[t.uvs as usize];
         let b0 = 1.0 - hit.b1 - hit.b2;
-        let at = |s: &[[f32; 2]; 3]| {
-            Vec2::from(s[0]) * b0 + Vec2::from(s[1]) * hit.b1 + Vec2::from(s[2]) * hit.b2
-        };
+        let at = |s: &[[f32; 2]; 3]| interpolate_uv(s, b0, hit.b1, hit.b2);
         textured_material(
             &self.textures,
             mt,
             at(&uv.base_color),
             at(&uv.metallic_roughness),
+            at(&uv.emissive),
             m.emission,
         )
     }

@@ -134,7 +134,9 @@ pub struct MaterialTextures {
     pub base_color: u32,
     /// Roughness in G, metalness in B (glTF).
     pub metallic_roughness: u32,
-    pub _pad: [u32; 2],
+    /// sRGB; scales the material's emission (emissiveFactor × strength).
+    pub emissive: u32,
+    pub _pad: u32,
 }
 
 impl Default for MaterialTextures {
@@ -151,12 +153,15 @@ impl MaterialTextures {
             f0_roughness: f0.extend(roughness).into(),
             base_color: NO_TEXTURE,
             metallic_roughness: NO_TEXTURE,
-            _pad: [0; 2],
+            emissive: NO_TEXTURE,
+            _pad: 0,
         }
     }
 
     pub fn is_textured(&self) -> bool {
-        self.base_color != NO_TEXTURE || self.metallic_roughness != NO_TEXTURE
+        self.base_color != NO_TEXTURE
+            || self.metallic_roughness != NO_TEXTURE
+            || self.emissive != NO_TEXTURE
     }
 }
 
@@ -252,15 +257,73 @@ pub fn alpha_from_roughness(r: f32) -> f32 {
     }
 }
 
+/// A slot's UV at barycentrics `(b0, b1, b2)` of its triangle's vertex UVs
+/// `s`: `s₀·b0 + s₁·b1 + s₂·b2`.
+pub fn interpolate_uv(s: &[[f32; 2]; 3], b0: f32, b1: f32, b2: f32) -> Vec2 {
+    Vec2::from(s[0]) * b0 + Vec2::from(s[1]) * b1 + Vec2::from(s[2]) * b2
+}
+
+/// glTF's emission at `uv_e`: the material's `emission` (emissiveFactor ×
+/// emissiveStrength) times the emissive texels' RGB.
+pub fn textured_emission(tex: &Textures, m: &MaterialTextures, uv_e: Vec2, emission: Vec3) -> Vec3 {
+    emission * sample_slot(tex, m.emissive, uv_e).truncate()
+}
+
+/// The mean of [`textured_emission`] over a triangle whose emissive slot
+/// has vertex UVs `uv_e`, by the midpoint rule on `n²` equal sub-triangles
+/// (the centroids of a barycentric grid), `n` the longest UV edge in
+/// texels (so each sub-triangle spans about one texel) up to
+/// [`EMISSION_QUADRATURE_MAX`]. Exact for an untextured slot. Light
+/// selection weighs the triangle by it (its power is mean × area); a
+/// triangle whose texels are all black gets 0 and is no light.
+pub fn mean_emission(
+    tex: &Textures,
+    m: &MaterialTextures,
+    uv_e: &[[f32; 2]; 3],
+    emission: Vec3,
+) -> Vec3 {
+    if m.emissive == NO_TEXTURE || emission == Vec3::ZERO {
+        return emission;
+    }
+    let t = &tex.infos[m.emissive as usize];
+    let size = Vec2::new(t.width as f32, t.height as f32);
+    let edge = |a: usize, b: usize| ((Vec2::from(uv_e[a]) - Vec2::from(uv_e[b])) * size).length();
+    let longest = edge(0, 1).max(edge(1, 2)).max(edge(2, 0));
+    let n = (longest.ceil() as u32).clamp(1, EMISSION_QUADRATURE_MAX);
+    let nf = n as f32;
+    let mut sum = Vec3::ZERO;
+    for i in 0..n {
+        for j in 0..n - i {
+            // The upward sub-triangle at (i, j), and the downward one beside it.
+            let mut at = |bi: f32, bj: f32| {
+                let (b1, b2) = (bi / nf, bj / nf);
+                let uv = interpolate_uv(uv_e, 1.0 - b1 - b2, b1, b2);
+                sum += textured_emission(tex, m, uv, emission);
+            };
+            at(i as f32 + 1.0 / 3.0, j as f32 + 1.0 / 3.0);
+            if i + j + 1 < n {
+                at(i as f32 + 2.0 / 3.0, j as f32 + 2.0 / 3.0);
+            }
+        }
+    }
+    sum / (nf * nf)
+}
+
+/// The most sub-triangles per edge [`mean_emission`] uses (4096 points):
+/// the selection weight of a triangle spanning more texels is estimated,
+/// which leaves the render unbiased (sampling within a triangle is by area).
+pub const EMISSION_QUADRATURE_MAX: u32 = 64;
+
 /// The Cook–Torrance material at a textured hit, whose base-colour slot is
-/// at `uv_base` and metallic-roughness slot at `uv_mr`: the factors times
-/// the texels, mapped as the untextured import maps the factors;
-/// `emission` is the material's own.
+/// at `uv_base`, metallic-roughness slot at `uv_mr` and emissive slot at
+/// `uv_e`: the factors times the texels, mapped as the untextured import
+/// maps the factors; `emission` is the material's own.
 pub fn textured_material(
     tex: &Textures,
     m: &MaterialTextures,
     uv_base: Vec2,
     uv_mr: Vec2,
+    uv_e: Vec2,
     emission: Vec3,
 ) -> Material {
     let base =
@@ -271,7 +334,8 @@ pub fn textured_material(
     let f0 = Vec4::from(m.f0_roughness).truncate();
     let kd = base * (1.0 - metallic);
     let ks = f0 + (base - f0) * metallic;
-    Material::cook_torrance(kd, ks, alpha_from_roughness(roughness)).with_emission(emission)
+    Material::cook_torrance(kd, ks, alpha_from_roughness(roughness))
+        .with_emission(textured_emission(tex, m, uv_e, emission))
 }
 
 /// sRGB's transfer function (IEC 61966-2-1), for colour textures at load.

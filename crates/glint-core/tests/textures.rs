@@ -39,6 +39,7 @@ fn checker_quad(linear: bool) -> Scene {
         uvs.push(TriangleUvs {
             base_color: set,
             metallic_roughness: set,
+            emissive: set,
         });
     }
     let cam = Camera::look_at(
@@ -87,9 +88,7 @@ fn checker_quad(linear: bool) -> Scene {
     );
     let mut mt = MaterialTextures::factors(Vec3::ONE, 0.0, Vec3::ZERO, 1.0);
     mt.base_color = 0;
-    scene.textures = tex;
-    scene.material_textures = vec![mt, MaterialTextures::default()];
-    scene.triangle_uvs = uvs;
+    scene.set_textures(tex, vec![mt, MaterialTextures::default()], uvs);
     scene
 }
 
@@ -176,6 +175,159 @@ fn a_checker_quad_shows_its_texels_times_the_environment() {
                     mis.name()
                 );
             }
+        }
+    }
+}
+
+/// The emissive texture of `tests/data/emissive-texture/emissive-quad.gltf`
+/// (made by its `make.py`): 4 × 4 nearest texels, row j (from the top,
+/// UV v = z) and column i (u = x); columns 0–1 black.
+fn emissive_texel(i: usize, j: usize) -> Vec3 {
+    let c2 = [Vec3::X, Vec3::Y, Vec3::Z, Vec3::ONE];
+    let c3 = [
+        Vec3::ONE,
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(0.0, 1.0, 1.0),
+        Vec3::new(1.0, 0.0, 1.0),
+    ];
+    match i {
+        2 => c2[j],
+        3 => c3[j],
+        _ => Vec3::ZERO,
+    }
+}
+
+/// Irradiance at the origin from a rectangle `[x0, x1] × [z0, z1]` at
+/// height `c` parallel to the plane, of unit radiance: the signed sum of
+/// four corner rectangles (Howell's C-12 form factor times π).
+fn irradiance_rect(x0: f64, x1: f64, z0: f64, z1: f64, c: f64) -> f64 {
+    let corner = |a: f64, b: f64| {
+        let (aa, bb) = (a.abs() / c, b.abs() / c);
+        let (sa, sb) = ((1.0 + aa * aa).sqrt(), (1.0 + bb * bb).sqrt());
+        a.signum() * b.signum() * 0.5 * (aa / sa * (bb / sa).atan() + bb / sb * (aa / sb).atan())
+    };
+    corner(x1, z1) - corner(x0, z1) - corner(x1, z0) + corner(x0, z0)
+}
+
+/// An emissive-textured quad emits exactly its texture: the real glTF path
+/// (an sRGB PNG in a data URI, emissiveFactor (1, 0.8, 0.6) ×
+/// emissiveStrength 5, nearest, clamped) over a Lambertian floor (Kd =
+/// (0.8, 0.5, 0.2)). The quad spans x ∈ [−0.2, 0.8], z ∈ [−0.3, 0.7] at
+/// height 1.5, facing down, so the origin sees each texel as a 0.25 m
+/// rectangle off-centre: `E = Σ L_ij · E_rect(texel ij)` and
+/// `L_out = Kd/π · E` with direct light only. Held to 4 standard errors in
+/// every MIS mode: light sampling (the texel at the sampled point, the
+/// triangle chosen by its texels' power) and BRDF hits (the texel at the
+/// hit, weighed with the same pdf) must both see the texture. A mirrored
+/// or transposed texture, a factor that does not multiply, a pdf that
+/// disagrees between the strategies, or emission taken from the factor
+/// alone (5× too much) fails. The second quad sees only black texels: it
+/// is no light.
+#[test]
+fn an_emissive_texture_emits_exactly_its_texels() {
+    use glint_core::file::{LoadOptions, load_scene};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/emissive-texture/emissive-quad.gltf"
+    );
+    let mut scene = load_scene(path, &LoadOptions::default()).expect("loads");
+    let factor = Vec3::new(1.0, 0.8, 0.6) * 5.0;
+    // Which triangles are lights, and by how much.
+    let texel_power = |upper: bool| -> f64 {
+        // Triangle (0,0),(1,0),(0,1) in UV covers texels with i + j ≤ 2
+        // and half of those with i + j = 3; the other, the rest.
+        let mut sum = 0.0;
+        for j in 0..4 {
+            for i in 0..4 {
+                let share = match (i + j).cmp(&3) {
+                    std::cmp::Ordering::Less => 1.0,
+                    std::cmp::Ordering::Equal => 0.5,
+                    std::cmp::Ordering::Greater => 0.0,
+                };
+                let share = if upper { 1.0 - share } else { share };
+                let l = emissive_texel(i, j) * factor;
+                sum += share * f64::from(l.dot(Vec3::new(0.2126, 0.7152, 0.0722))) / 16.0;
+            }
+        }
+        sum
+    };
+    let lights: Vec<_> = scene
+        .triangles
+        .iter()
+        .filter(|t| t.light != glint_core::scene::NO_LIGHT)
+        .collect();
+    assert_eq!(
+        lights.len(),
+        2,
+        "the textured quad's two triangles are lights, the black one's not"
+    );
+    // Each is weighed by its texels: the lower-left triangle holds the
+    // black columns and the diagonal halves, 3.5× less power than the
+    // other. The midpoint rule on 6² sub-triangles puts each within 4%
+    // (measured 1.9% and 0.5%) of the exact texel integral; a weight
+    // from the factor alone would be 1:1.
+    let pmf = |t: &glint_core::scene::Triangle| scene.lights.lights[t.light as usize].pmf;
+    let (lower, upper) = (texel_power(false), texel_power(true));
+    for t in &lights {
+        let uv = scene.triangle_uvs[t.uvs as usize].emissive;
+        let is_upper = uv.iter().any(|v| v[0] + v[1] > 1.5);
+        let want = if is_upper { upper } else { lower } / (lower + upper);
+        let got = f64::from(pmf(t));
+        eprintln!(
+            "triangle {} pmf {got:.4} vs texels {want:.4}",
+            if is_upper { "upper" } else { "lower" }
+        );
+        assert!(
+            (got - want).abs() < 0.04 * want,
+            "pmf {got} vs its texels' share {want}"
+        );
+    }
+    let floor = scene.material_index("floor").expect("floor");
+    let kd = Vec3::new(0.8, 0.5, 0.2);
+    scene
+        .set_material(floor, Material::cook_torrance(kd, Vec3::ZERO, 1.0))
+        .unwrap();
+    scene.camera = Camera::look_at(
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::ZERO,
+        Vec3::Z,
+        0.2f32.to_radians(),
+        1.0,
+    )
+    .unwrap();
+    let mut e = Vec3::ZERO.as_dvec3();
+    for j in 0..4 {
+        for i in 0..4 {
+            let (x0, z0) = (-0.2 + 0.25 * i as f64, -0.3 + 0.25 * j as f64);
+            let r = irradiance_rect(x0, x0 + 0.25, z0, z0 + 0.25, 1.5);
+            e += (emissive_texel(i, j) * factor).as_dvec3() * r;
+        }
+    }
+    let want = kd.as_dvec3() / std::f64::consts::PI * e;
+    for mis in MisMode::ALL {
+        let s = TraceSettings {
+            mis,
+            seed: 5,
+            max_depth: 2,
+            ..Default::default()
+        };
+        let film = render(&scene, &s, 4, 4, 4096);
+        let (m, var) = (film.mean(), film.variance_of_mean());
+        for c in 0..3 {
+            let n = m.len() as f64;
+            let mean = m.iter().map(|p| f64::from(p[c])).sum::<f64>() / n;
+            let se = var.iter().map(|v| f64::from(v[c])).sum::<f64>().sqrt() / n;
+            eprintln!(
+                "mis {}: channel {c}: {mean:.5} ± {se:.5} vs {:.5}",
+                mis.name(),
+                want[c]
+            );
+            assert!(
+                (mean - want[c]).abs() < 4.0 * se,
+                "mis {}: channel {c}: {mean} ± {se} vs the texels' {}",
+                mis.name(),
+                want[c]
+            );
         }
     }
 }

@@ -111,7 +111,12 @@ pub fn texture_parity_source() -> String {
 /// Test kernel: the environment map's sampler, pdf and lookup
 /// (`environment_map_parity`).
 pub fn environment_map_parity_source() -> String {
-    compose(&[BASE_SET, &[RAY], LIGHT_SET, &[ENVIRONMENT_MAP_PARITY]])
+    compose(&[
+        BASE_SET,
+        &[RAY, TEXTURE],
+        LIGHT_SET,
+        &[ENVIRONMENT_MAP_PARITY],
+    ])
 }
 
 /// Test kernel: RNG streams (`rng_parity`).

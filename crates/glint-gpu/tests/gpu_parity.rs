@@ -447,7 +447,7 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 /// independent renders also pass. The scenes cover every light kind
 /// (triangles, spheres, the environment, its map, point, spot and
 /// directional lights, the deltas also with MIS off, where only their light samples
-/// are taken), textures (a real textured asset) and every material class (diffuse, glossy, near-mirror,
+/// are taken), textures (a real textured asset, an emissive texture) and every material class (diffuse, glossy, near-mirror,
 /// coloured glossy floor).
 #[test]
 fn images_match_cpu_within_noise() {
@@ -462,6 +462,7 @@ fn images_match_cpu_within_noise() {
         ("punctual", 64, MisMode::Power),
         ("punctual", 64, MisMode::None),
         ("textured", 64, MisMode::Power),
+        ("emissive-textured", 64, MisMode::Power),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
@@ -477,6 +478,18 @@ fn images_match_cpu_within_noise() {
                 );
                 let scene = load_scene(path, &LoadOptions::default()).unwrap();
                 assert!(!scene.textures.is_empty());
+                scene
+            }
+            "emissive-textured" => {
+                // An emissive texture lighting a coloured glossy floor:
+                // its texels at light samples and at BRDF hits, its
+                // triangles weighed by their texels.
+                let path = concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../tests/data/emissive-texture/emissive-quad.gltf"
+                );
+                let scene = load_scene(path, &LoadOptions::default()).unwrap();
+                assert_eq!(scene.lights.lights.len(), 2);
                 scene
             }
             _ => load_scene(name, &LoadOptions::default()).unwrap(),
@@ -992,9 +1005,9 @@ fn complete_pass_after_a_partial_pass_gives_whole_passes() {
 struct TextureQuery {
     uv0: [f32; 2],
     uv1: [f32; 2],
+    uv2: [f32; 2],
     texture: u32,
     slots: u32,
-    _pad: [u32; 2],
 }
 
 #[repr(C)]
@@ -1005,11 +1018,13 @@ struct TextureResult {
     alpha: f32,
     ks: [f32; 3],
     _pad: f32,
+    emission: [f32; 3],
+    _pad1: f32,
 }
 
 /// Texel fetch, the three wrap modes, nearest and bilinear filtering and
-/// the metallic-roughness mapping of a textured material (two slots at
-/// their own UVs) give the same bits on the GPU as on the CPU, for 8192
+/// the metallic-roughness mapping and the emission of a textured material
+/// (three slots at their own UVs) give the same bits on the GPU as on the CPU, for 8192
 /// UVs from −2.3 to 3.2 (every wrap period and edge). texCoord and
 /// KHR_texture_transform are resolved into the vertices' UVs at load, so
 /// the GPU interpolates them as it does normals. Changing one operation of
@@ -1045,6 +1060,7 @@ fn texture_functions_match_cpu_bit_for_bit() {
     );
     slots.base_color = 1;
     slots.metallic_roughness = 2;
+    slots.emissive = 0;
     let slot_list = [slots, MaterialTextures::default()];
     let queries: Vec<TextureQuery> = (0..8192u32)
         .map(|i| {
@@ -1053,9 +1069,9 @@ fn texture_functions_match_cpu_bit_for_bit() {
             TextureQuery {
                 uv0: [u, v],
                 uv1: [v * 0.7, u * 1.3],
+                uv2: [u * 0.9 + 0.1, v * 1.1],
                 texture: i % 3,
                 slots: (i / 3) % 2,
-                _pad: [0; 2],
             }
         })
         .collect();
@@ -1082,7 +1098,8 @@ fn texture_functions_match_cpu_bit_for_bit() {
             &slot_list[q.slots as usize],
             Vec2::from(q.uv0),
             Vec2::from(q.uv1),
-            Vec3::ZERO,
+            Vec2::from(q.uv2),
+            Vec3::new(3.0, 0.5, 1.25),
         );
         let ct = m.model.as_cook_torrance().unwrap();
         let cpu = TextureResult {
@@ -1091,6 +1108,8 @@ fn texture_functions_match_cpu_bit_for_bit() {
             alpha: ct.alpha,
             ks: ct.ks.into(),
             _pad: 0.0,
+            emission: m.emission.into(),
+            _pad1: 0.0,
         };
         let c: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&cpu));
         let gg: &[f32] = bytemuck::cast_slice(std::slice::from_ref(g));
@@ -1169,6 +1188,11 @@ fn environment_map_functions_match_cpu() {
             bytemuck::bytes_of(&PunctualLight::default()),
             bytemuck::cast_slice(&words),
             bytemuck::cast_slice(&queries),
+            // The texture arrays a triangle light would read (none here).
+            bytemuck::bytes_of(&[0f32; 4]),
+            bytemuck::bytes_of(&glint_core::texture::TextureInfo::default()),
+            bytemuck::bytes_of(&glint_core::texture::MaterialTextures::default()),
+            bytemuck::bytes_of(&glint_core::scene::TriangleUvs::default()),
         ],
         (queries.len() * size_of::<MapResult>()) as u64,
         queries.len() as u32,

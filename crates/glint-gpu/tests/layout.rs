@@ -205,10 +205,15 @@ fn rust_structs_match_wgsl_reflection() {
                 f0_roughness,
                 base_color,
                 metallic_roughness,
+                emissive,
                 _pad
             ]
         ),
-        layout!("TriangleUvs", TriangleUvs, [base_color, metallic_roughness]),
+        layout!(
+            "TriangleUvs",
+            TriangleUvs,
+            [base_color, metallic_roughness, emissive]
+        ),
         layout!(
             "PunctualLight",
             PunctualLight,

@@ -23,7 +23,8 @@ use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
 use crate::brdf::Material;
-use crate::geometry::{NO_LIGHT, Sphere, Triangle};
+use crate::geometry::{NO_LIGHT, Sphere, Triangle, TriangleUvs};
+use crate::texture::{MaterialTextures, Textures};
 pub use environment_map::EnvironmentMap;
 pub use punctual::PunctualLight;
 
@@ -36,6 +37,9 @@ pub struct Surfaces<'a> {
     pub materials: &'a [Material],
     pub punctual: &'a [PunctualLight],
     pub environment_map: Option<&'a EnvironmentMap>,
+    pub textures: &'a Textures,
+    pub material_textures: &'a [MaterialTextures],
+    pub triangle_uvs: &'a [TriangleUvs],
 }
 
 /// The kinds of emitter. The discriminant is [`Light::kind`] as stored and
@@ -198,11 +202,14 @@ impl LightSet {
         }
     }
 
-    /// Collects every emissive triangle and sphere, writing each one's light
-    /// index back into it, the environment and the punctual lights (`radius`
+    /// Collects every emissive triangle (weighed by `triangle_emission`,
+    /// each one's mean radiance) and sphere, writing each one's light index
+    /// back into it, the environment and the punctual lights (`radius`
     /// bounds the scene, for a directional light's power).
+    #[allow(clippy::too_many_arguments)]
     pub fn build(
         triangles: &mut [Triangle],
+        triangle_emission: &[Vec3],
         spheres: &mut [Sphere],
         materials: &[Material],
         environment: Option<EnvironmentSource>,
@@ -225,7 +232,7 @@ impl LightSet {
             (lights.len() - 1) as u32
         };
         for (i, t) in triangles.iter_mut().enumerate() {
-            let e = materials[t.material as usize].emission;
+            let e = triangle_emission[i];
             t.light = add(LightKind::Triangle, i, triangle::power(t, luminance(e)));
         }
         for (i, s) in spheres.iter_mut().enumerate() {
@@ -287,11 +294,7 @@ impl LightSet {
         let i = light.index as usize;
         let u = [u[1], u[2]];
         match light.kind()? {
-            LightKind::Triangle => {
-                let t = &s.triangles[i];
-                let e = s.materials[t.material as usize].emission;
-                triangle::sample(t, e, light.pmf, p, u)
-            }
+            LightKind::Triangle => triangle::sample(s, &s.triangles[i], light.pmf, p, u),
             LightKind::Sphere => {
                 let sph = &s.spheres[i];
                 let e = s.materials[sph.material as usize].emission;

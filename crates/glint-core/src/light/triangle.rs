@@ -4,9 +4,10 @@
 
 use glam::Vec3;
 
-use super::{LightSample, pdf_area_to_solid_angle};
-use crate::geometry::Triangle;
+use super::{LightSample, Surfaces, pdf_area_to_solid_angle};
+use crate::geometry::{NO_UV, Triangle};
 use crate::sampling::sample_uniform_triangle;
+use crate::texture::{NO_TEXTURE, interpolate_uv, textured_emission};
 
 /// Emitted power up to the constant π: luminance × area, twice for a
 /// double-sided triangle. What the power-proportional selection weighs.
@@ -14,13 +15,30 @@ pub fn power(t: &Triangle, luminance: f32) -> f32 {
     luminance * t.area() * if t.double_sided != 0 { 2.0 } else { 1.0 }
 }
 
-/// A point `y = a·b0 + b·b1 + c·(1 − b0 − b1)` uniform on the triangle of
-/// radiance `e`, seen from `p`; `pmf` is the probability with which it was
+/// The radiance triangle `t` emits at barycentrics `(b0, b1, b2)`: its
+/// material's emission, times its emissive texture there when it has one
+/// ([`textured_emission`]).
+pub fn triangle_emission(s: &Surfaces, t: &Triangle, b0: f32, b1: f32, b2: f32) -> Vec3 {
+    let e = s.materials[t.material as usize].emission;
+    match s.material_textures.get(t.material as usize) {
+        Some(mt) if t.uvs != NO_UV && mt.emissive != NO_TEXTURE => {
+            let uv = interpolate_uv(&s.triangle_uvs[t.uvs as usize].emissive, b0, b1, b2);
+            textured_emission(s.textures, mt, uv, e)
+        }
+        _ => e,
+    }
+}
+
+/// A point `y = a·b0 + b·b1 + c·b2` (`b2 = 1 − b0 − b1`) uniform on the
+/// triangle, seen from `p`, with the radiance it emits there
+/// ([`triangle_emission`]: a texture varies it, the density
+/// stays uniform by area); `pmf` is the probability with which it was
 /// selected.
-pub fn sample(t: &Triangle, e: Vec3, pmf: f32, p: Vec3, u: [f32; 2]) -> Option<LightSample> {
+pub fn sample(s: &Surfaces, t: &Triangle, pmf: f32, p: Vec3, u: [f32; 2]) -> Option<LightSample> {
     let [a, b, c] = t.vertices();
     let (b0, b1) = sample_uniform_triangle(u[0], u[1]);
-    let y = a * b0 + b * b1 + c * (1.0 - b0 - b1);
+    let b2 = 1.0 - b0 - b1;
+    let y = a * b0 + b * b1 + c * b2;
     let d = y - p;
     let dist2 = d.length_squared();
     let dist = dist2.sqrt();
@@ -40,7 +58,11 @@ pub fn sample(t: &Triangle, e: Vec3, pmf: f32, p: Vec3, u: [f32; 2]) -> Option<L
     Some(LightSample {
         wi,
         dist,
-        radiance: if front { e } else { Vec3::ZERO },
+        radiance: if front {
+            triangle_emission(s, t, b0, b1, b2)
+        } else {
+            Vec3::ZERO
+        },
         pdf,
         delta: false,
     })
