@@ -96,7 +96,9 @@ struct MaterialTextures {
     base_color: u32,
     metallic_roughness: u32,
     emissive: u32,
-    _pad: u32,
+    normal: u32,
+    normal_scale: f32,
+    _pad: array<f32, 3>,
 }
 
 // Per slot, its UV set with its KHR_texture_transform applied.
@@ -104,6 +106,9 @@ struct TriangleUvs {
     base_color: array<vec2<f32>, 3>,
     metallic_roughness: array<vec2<f32>, 3>,
     emissive: array<vec2<f32>, 3>,
+    normal: array<vec2<f32>, 3>,
+    // xyz and the bitangent's handedness w (TANGENT or MikkTSpace).
+    tangent: array<vec4<f32>, 3>,
 }
 
 // glint-core's light::PunctualLight: intensity in candela (point, spot) or

@@ -55,14 +55,33 @@ fn surface(ray: Ray, hit: Hit) -> SurfacePoint {
     let b0 = 1.0 - hit.b1 - hit.b2;
     let s = t.n0 * b0 + t.n1 * hit.b1 + t.n2 * hit.b2;
     let rcp = 1.0 / sqrt(dot3(s, s));
-    var ns = ng;
+    var sn = ng;
     if (rcp < f32_inf() && rcp > 0.0) {
-        ns = s * rcp;
+        sn = s * rcp;
     }
+    if (HAS_TEXTURES) {
+        sn = mapped_normal(t, hit, sn, ng);
+    }
+    var ns = sn;
     if (dot3(ns, ng) < 0.0) {
         ns = -ns;
     }
     return SurfacePoint(p, ng, ns, t.material, t.light, t.double_sided != 0u);
+}
+
+// Scene::mapped_normal: the vertex normal s bent by the material's normal
+// texture, if it has one (the tangent interpolated like the normal, its
+// handedness vertex 0's).
+fn mapped_normal(t: Triangle, hit: Hit, s: vec3<f32>, ng: vec3<f32>) -> vec3<f32> {
+    let mt = material_textures[t.material];
+    if (t.uvs == NO_UV || mt.normal == NO_TEXTURE) {
+        return s;
+    }
+    let uv = triangle_uvs[t.uvs];
+    let b0 = 1.0 - hit.b1 - hit.b2;
+    let tangent = vec4<f32>(uv.tangent[0].xyz * b0 + uv.tangent[1].xyz * hit.b1 + uv.tangent[2].xyz * hit.b2, uv.tangent[0].w);
+    let uv_n = interpolate_uv(uv.normal, b0, hit.b1, hit.b2);
+    return normal_mapped(mt, uv_n, s, tangent, ng);
 }
 
 // Scene::shading_material: the stored material, or a textured material's

@@ -75,7 +75,8 @@ fn alpha_from_roughness(r: f32) -> f32 {
 }
 
 fn is_textured(m: MaterialTextures) -> bool {
-    return m.base_color != NO_TEXTURE || m.metallic_roughness != NO_TEXTURE || m.emissive != NO_TEXTURE;
+    return m.base_color != NO_TEXTURE || m.metallic_roughness != NO_TEXTURE || m.emissive != NO_TEXTURE
+        || m.normal != NO_TEXTURE;
 }
 
 fn interpolate_uv(s: array<vec2<f32>, 3>, b0: f32, b1: f32, b2: f32) -> vec2<f32> {
@@ -97,4 +98,32 @@ fn textured_material(m: MaterialTextures, uv_base: vec2<f32>, uv_mr: vec2<f32>, 
     let kd = base * (1.0 - metallic);
     let ks = f0 + (base - f0) * metallic;
     return Material(kd, alpha_from_roughness(roughness), ks, MODEL_COOK_TORRANCE, textured_emission(m, uv_e, emission), 0u);
+}
+
+// normal_mapped: the texel as a tangent-space normal in the frame of the
+// vertex normal s, its Gram-Schmidt tangent and bitangent cross(s, t)·w;
+// s itself where that would leave s's side of ng or the frame degenerates.
+fn normal_mapped(m: MaterialTextures, uv_n: vec2<f32>, s: vec3<f32>, tangent: vec4<f32>, ng: vec3<f32>) -> vec3<f32> {
+    let c = sample_slot(m.normal, uv_n);
+    let x = (c.x * 2.0 - 1.0) * m.normal_scale;
+    let y = (c.y * 2.0 - 1.0) * m.normal_scale;
+    let z = c.z * 2.0 - 1.0;
+    let t0 = tangent.xyz;
+    let t1 = t0 - s * dot3(s, t0);
+    let tl = sqrt(dot3(t1, t1));
+    if (!(tl > 0.0)) {
+        return s;
+    }
+    let t = t1 / tl;
+    let b = cross3(s, t) * tangent.w;
+    let n0 = t * x + b * y + s * z;
+    let nl = sqrt(dot3(n0, n0));
+    if (!(nl > 0.0)) {
+        return s;
+    }
+    let n = n0 / nl;
+    if (dot3(n, ng) * dot3(s, ng) > 0.0) {
+        return n;
+    }
+    return s;
 }

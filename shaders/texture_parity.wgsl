@@ -13,6 +13,9 @@ struct TextureQuery {
     uv2: vec2<f32>,
     texture: u32,
     slots: u32,
+    s: vec4<f32>,
+    tangent: vec4<f32>,
+    ng: vec4<f32>,
 }
 
 struct TextureResult {
@@ -23,6 +26,8 @@ struct TextureResult {
     _pad: f32,
     emission: vec3<f32>,
     _pad1: f32,
+    normal: vec3<f32>,
+    _pad2: f32,
 }
 
 @compute @workgroup_size(64)
@@ -34,5 +39,6 @@ fn texture_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
     let q = texture_queries[i];
     let s = sample_texture(texture_infos[q.texture], q.uv0);
     let m = textured_material(texture_slots[q.slots], q.uv0, q.uv1, q.uv2, vec3<f32>(3.0, 0.5, 1.25));
-    texture_results[i] = TextureResult(s, m.colour0, m.scalar0, m.colour1, 0.0, m.emission, 0.0);
+    let n = normal_mapped(texture_slots[q.slots], q.uv0, q.s.xyz, q.tangent, q.ng.xyz);
+    texture_results[i] = TextureResult(s, m.colour0, m.scalar0, m.colour1, 0.0, m.emission, 0.0, n, 0.0);
 }

@@ -27,7 +27,7 @@ use crate::geometry::TriangleUvs;
 use crate::gltf_textures::TextureLoader;
 use crate::light::PunctualLight;
 use crate::scene::Scene;
-use crate::texture::{MaterialTextures, TextureRef};
+use crate::texture::{MaterialTextures, NO_TEXTURE, TextureRef};
 use crate::transform::MeshTransform;
 
 /// Extensions whose meaning is implemented.
@@ -612,7 +612,33 @@ fn append_document(
                         ),
                     ));
                 }
-                for f in indices.chunks_exact(3) {
+                // A normal texture's tangents, per face corner: the
+                // primitive's TANGENT, else MikkTSpace's (glTF 2.0 §3.7.2.1).
+                let tangents: Option<Vec<Vec4>> = match (&uvs, refs) {
+                    (Some(sets), Some(refs)) if refs[3].index != NO_TEXTURE => {
+                        match (reader.read_tangents(), &normals) {
+                            (Some(t), _) => {
+                                let t: Vec<Vec4> = t.map(Vec4::from).collect();
+                                (t.len() == positions.len())
+                                    .then(|| indices.iter().map(|&i| t[i as usize]).collect())
+                            }
+                            (None, Some(n)) => Some(mikktspace_tangents(
+                                &positions,
+                                n,
+                                &sets[(refs[3].tex_coord & 1) as usize],
+                                &indices,
+                            )),
+                            (None, None) => {
+                                b.warn_once(format!(
+                                    "{path}: mesh '{mesh_name}' primitive {pi} has a normalTexture but no NORMAL: the texture is ignored there (give the mesh normals)"
+                                ));
+                                None
+                            }
+                        }
+                    }
+                    _ => None,
+                };
+                for (fi, f) in indices.chunks_exact(3).enumerate() {
                     let p = [0, 1, 2].map(|k| xf.point(positions[f[k] as usize]));
                     let n = normals
                         .as_ref()
@@ -625,10 +651,25 @@ fn append_document(
                                 let s = &sets[(r.tex_coord & 1) as usize];
                                 [0, 1, 2].map(|k| r.uv(Vec2::from(s[f[k] as usize])).to_array())
                             };
+                            // A tangent turns with the mesh; a mirror flips
+                            // the bitangent's handedness.
+                            let handedness = if xf.flip { -1.0 } else { 1.0 };
+                            let tangent = [0, 1, 2].map(|k| match &tangents {
+                                Some(t) => {
+                                    let t = t[fi * 3 + k];
+                                    xf.vector(t.truncate())
+                                        .normalize_or_zero()
+                                        .extend(t.w * handedness)
+                                        .to_array()
+                                }
+                                None => [0.0; 4],
+                            });
                             let mut tuv = TriangleUvs {
                                 base_color: slot(&refs[0]),
                                 metallic_roughness: slot(&refs[1]),
                                 emissive: slot(&refs[2]),
+                                normal: slot(&refs[3]),
+                                tangent,
                             };
                             // The winding flip of a mirroring transform swaps
                             // vertices 1 and 2; their UVs follow.
@@ -636,6 +677,8 @@ fn append_document(
                                 tuv.base_color.swap(1, 2);
                                 tuv.metallic_roughness.swap(1, 2);
                                 tuv.emissive.swap(1, 2);
+                                tuv.normal.swap(1, 2);
+                                tuv.tangent.swap(1, 2);
                             }
                             b.push_triangle_with_uvs(wound.0, wound.1, tuv, material);
                         }
@@ -738,12 +781,12 @@ fn punctual_light(
 }
 
 /// The texture slots a glTF material can fill, in [`TriangleUvs`] order:
-/// base colour, metallic-roughness, emissive.
-const SLOTS: usize = 3;
+/// base colour, metallic-roughness, emissive, normal.
+const SLOTS: usize = 4;
 
 /// A glTF material as the chapter's parameters (the module's doc says
-/// how), its texture slots (base colour, metallic-roughness, emissive)
-/// when it has them, and whether it is double-sided.
+/// how), its texture slots (base colour, metallic-roughness, emissive,
+/// normal) when it has them, and whether it is double-sided.
 /// `KHR_materials_pbrSpecularGlossiness` is the chapter's own
 /// parameterisation: diffuse → Kd, specular → Ks, glossiness g → alpha as
 /// roughness 1 − g; which is the metallic-roughness mapping at metallic 0
@@ -761,15 +804,12 @@ fn map_material(
     Option<(MaterialTextures, [TextureRef; SLOTS])>,
 ) {
     let pbr = m.pbr_metallic_roughness();
-    let ignored = [
-        ("normalTexture", m.normal_texture().is_some()),
-        (
-            "KHR_materials_specular textures",
-            m.specular().is_some_and(|s| {
-                s.specular_texture().is_some() || s.specular_color_texture().is_some()
-            }),
-        ),
-    ];
+    let ignored = [(
+        "KHR_materials_specular textures",
+        m.specular().is_some_and(|s| {
+            s.specular_texture().is_some() || s.specular_color_texture().is_some()
+        }),
+    )];
     for (t, present) in ignored {
         if present {
             b.warn_once(format!(
@@ -848,9 +888,15 @@ fn map_material(
             }
         }
     }
+    if let Some(n) = m.normal_texture() {
+        let what = format!("material '{name}' normalTexture");
+        refs[3] = loader.normal_slot(&n, &what, b).unwrap_or_default();
+        slots.normal_scale = n.scale();
+    }
     slots.base_color = refs[0].index;
     slots.metallic_roughness = refs[1].index;
     slots.emissive = refs[2].index;
+    slots.normal = refs[3].index;
     let base = Vec4::from(slots.base_metallic).truncate();
     let metallic = slots.base_metallic[3];
     let f0 = Vec4::from(slots.f0_roughness).truncate();
@@ -862,4 +908,66 @@ fn map_material(
         m.double_sided(),
         slots.is_textured().then_some((slots, refs)),
     )
+}
+
+/// MikkTSpace tangents (`bevy_mikktspace`, byte-identical to Mikkelsen's
+/// reference) of a primitive's triangles from its positions, normals and
+/// the normal texture's UV set, per face corner; a corner the algorithm
+/// leaves without one gets none (zero), where the normal texture is
+/// then not applied.
+fn mikktspace_tangents(
+    positions: &[Vec3],
+    normals: &[Vec3],
+    uvs: &[[f32; 2]],
+    indices: &[u32],
+) -> Vec<Vec4> {
+    struct Mesh<'a> {
+        positions: &'a [Vec3],
+        normals: &'a [Vec3],
+        uvs: &'a [[f32; 2]],
+        indices: &'a [u32],
+        tangents: Vec<Vec4>,
+    }
+    impl bevy_mikktspace::Geometry for Mesh<'_> {
+        fn num_faces(&self) -> usize {
+            self.indices.len() / 3
+        }
+        fn num_vertices_of_face(&self, _face: usize) -> usize {
+            3
+        }
+        fn position(&self, face: usize, vert: usize) -> [f32; 3] {
+            self.positions[self.indices[face * 3 + vert] as usize].to_array()
+        }
+        fn normal(&self, face: usize, vert: usize) -> [f32; 3] {
+            self.normals[self.indices[face * 3 + vert] as usize].to_array()
+        }
+        fn tex_coord(&self, face: usize, vert: usize) -> [f32; 2] {
+            // MikkTSpace's bitangent follows +v; glTF's v points down the
+            // image while a normal texture's green points up it (glTF 2.0
+            // §3.9.3), so v is flipped: a right-handed mapping gets w = +1
+            // and B = cross(N, T) points up the image, as the Khronos sample
+            // viewer's derivative tangents do.
+            let [u, v] = self.uvs[self.indices[face * 3 + vert] as usize];
+            [u, 1.0 - v]
+        }
+        fn set_tangent(
+            &mut self,
+            t: Option<bevy_mikktspace::TangentSpace>,
+            face: usize,
+            vert: usize,
+        ) {
+            self.tangents[face * 3 + vert] =
+                t.map_or(Vec4::ZERO, |t| Vec4::from(t.tangent_encoded()));
+        }
+    }
+    let mut mesh = Mesh {
+        positions,
+        normals,
+        uvs,
+        indices,
+        tangents: vec![Vec4::ZERO; indices.len()],
+    };
+    // The crate's error type has no variants: generation cannot fail.
+    let _ = bevy_mikktspace::generate_tangents(&mut mesh);
+    mesh.tangents
 }

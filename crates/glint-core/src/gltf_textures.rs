@@ -22,6 +22,14 @@ pub(crate) struct TextureLoader<'a> {
     cache: HashMap<(usize, bool), u32>,
 }
 
+/// `KHR_texture_transform`'s fields.
+struct Transform {
+    offset: Vec2,
+    rotation: f32,
+    scale: Vec2,
+    tex_coord: Option<u32>,
+}
+
 fn wrap(mode: gltf::texture::WrappingMode) -> u32 {
     match mode {
         gltf::texture::WrappingMode::ClampToEdge => WRAP_CLAMP,
@@ -50,7 +58,52 @@ impl<'a> TextureLoader<'a> {
         what: &str,
         b: &mut Builder,
     ) -> Option<TextureRef> {
-        let texture = info.texture();
+        let transform = info.texture_transform().map(|t| Transform {
+            offset: Vec2::from(t.offset()),
+            rotation: t.rotation(),
+            scale: Vec2::from(t.scale()),
+            tex_coord: t.tex_coord(),
+        });
+        self.slot_of(info.texture(), info.tex_coord(), transform, srgb, what, b)
+    }
+
+    /// [`Self::slot`] for a `normalTexture` (linear), whose
+    /// `KHR_texture_transform` the gltf crate leaves in its extensions.
+    pub fn normal_slot(
+        &mut self,
+        n: &gltf::material::NormalTexture,
+        what: &str,
+        b: &mut Builder,
+    ) -> Option<TextureRef> {
+        let transform = n.extension_value("KHR_texture_transform").map(|t| {
+            let pair = |k: &str, d: f32| -> Vec2 {
+                let v = t.get(k).and_then(|v| v.as_array());
+                let at = |i: usize| {
+                    v.and_then(|v| v.get(i))
+                        .and_then(|x| x.as_f64())
+                        .map_or(d, |x| x as f32)
+                };
+                Vec2::new(at(0), at(1))
+            };
+            Transform {
+                offset: pair("offset", 0.0),
+                rotation: t.get("rotation").and_then(|r| r.as_f64()).unwrap_or(0.0) as f32,
+                scale: pair("scale", 1.0),
+                tex_coord: t.get("texCoord").and_then(|c| c.as_u64()).map(|c| c as u32),
+            }
+        });
+        self.slot_of(n.texture(), n.tex_coord(), transform, false, what, b)
+    }
+
+    fn slot_of(
+        &mut self,
+        texture: gltf::Texture,
+        tex_coord: u32,
+        transform: Option<Transform>,
+        srgb: bool,
+        what: &str,
+        b: &mut Builder,
+    ) -> Option<TextureRef> {
         let index = match self.cache.get(&(texture.index(), srgb)) {
             Some(&i) => i,
             None => {
@@ -61,13 +114,13 @@ impl<'a> TextureLoader<'a> {
                 i
             }
         };
-        let mut tex_coord = info.tex_coord();
+        let mut tex_coord = tex_coord;
         let (mut offset, mut rotation, mut scale) = (Vec2::ZERO, 0.0, Vec2::ONE);
-        if let Some(t) = info.texture_transform() {
-            offset = Vec2::from(t.offset());
-            rotation = t.rotation();
-            scale = Vec2::from(t.scale());
-            tex_coord = t.tex_coord().unwrap_or(tex_coord);
+        if let Some(t) = transform {
+            offset = t.offset;
+            rotation = t.rotation;
+            scale = t.scale;
+            tex_coord = t.tex_coord.unwrap_or(tex_coord);
         }
         if tex_coord > 1 {
             b.warn_once(format!(

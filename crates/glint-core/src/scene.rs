@@ -14,8 +14,10 @@ use crate::light::{
 };
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
 use crate::texture::{
-    MaterialTextures, Textures, interpolate_uv, mean_emission, textured_material,
+    MaterialTextures, NO_TEXTURE, Textures, interpolate_uv, mean_emission, normal_mapped,
+    textured_material,
 };
+use glam::Vec4;
 
 /// A scene ready to render. Built by [`Scene::new`], which validates it.
 #[derive(Clone, Debug)]
@@ -455,6 +457,26 @@ impl Scene {
         )
     }
 
+    /// The interpolated vertex normal `s` at `hit` on triangle `t`, bent by
+    /// its material's normal texture when it has one ([`normal_mapped`]:
+    /// the tangent interpolated like the normal, its handedness vertex
+    /// 0's).
+    fn mapped_normal(&self, t: &Triangle, hit: &Hit, s: Vec3, ng: Vec3) -> Vec3 {
+        let Some(mt) = self.material_textures.get(t.material as usize) else {
+            return s;
+        };
+        if t.uvs == NO_UV || mt.normal == NO_TEXTURE {
+            return s;
+        }
+        let uv = &self.triangle_uvs[t.uvs as usize];
+        let b0 = 1.0 - hit.b1 - hit.b2;
+        let [t0, t1, t2] = uv.tangent.map(Vec4::from);
+        let tangent =
+            (t0.truncate() * b0 + t1.truncate() * hit.b1 + t2.truncate() * hit.b2).extend(t0.w);
+        let uv_n = interpolate_uv(&uv.normal, b0, hit.b1, hit.b2);
+        normal_mapped(&self.textures, mt, uv_n, s, tangent, ng)
+    }
+
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
         let p = ray.origin + ray.dir * hit.t;
         match hit.kind {
@@ -474,11 +496,12 @@ impl Scene {
                 let t = &self.triangles[i as usize];
                 let ng = t.area_normal().normalize();
                 let b0 = 1.0 - hit.b1 - hit.b2;
-                let ns =
+                let s =
                     (Vec3::from(t.n0) * b0 + Vec3::from(t.n1) * hit.b1 + Vec3::from(t.n2) * hit.b2)
                         .try_normalize()
                         .unwrap_or(ng);
-                let ns = if ns.dot(ng) < 0.0 { -ns } else { ns };
+                let s = self.mapped_normal(t, hit, s, ng);
+                let ns = if s.dot(ng) < 0.0 { -s } else { s };
                 SurfacePoint {
                     p,
                     ng,

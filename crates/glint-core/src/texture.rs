@@ -136,7 +136,10 @@ pub struct MaterialTextures {
     pub metallic_roughness: u32,
     /// sRGB; scales the material's emission (emissiveFactor × strength).
     pub emissive: u32,
-    pub _pad: u32,
+    /// Tangent-space normals (linear), with `normal_scale` on X and Y.
+    pub normal: u32,
+    pub normal_scale: f32,
+    pub _pad: [f32; 3],
 }
 
 impl Default for MaterialTextures {
@@ -154,7 +157,9 @@ impl MaterialTextures {
             base_color: NO_TEXTURE,
             metallic_roughness: NO_TEXTURE,
             emissive: NO_TEXTURE,
-            _pad: 0,
+            normal: NO_TEXTURE,
+            normal_scale: 1.0,
+            _pad: [0.0; 3],
         }
     }
 
@@ -162,6 +167,7 @@ impl MaterialTextures {
         self.base_color != NO_TEXTURE
             || self.metallic_roughness != NO_TEXTURE
             || self.emissive != NO_TEXTURE
+            || self.normal != NO_TEXTURE
     }
 }
 
@@ -338,6 +344,43 @@ pub fn textured_material(
         .with_emission(textured_emission(tex, m, uv_e, emission))
 }
 
+/// The shading normal a normal texture gives at `uv_n` (glTF 2.0 §3.9.3):
+/// the texel `c` read as `n_t = ((2c.x − 1)·scale, (2c.y − 1)·scale,
+/// 2c.z − 1)` in the frame of the interpolated vertex normal `s`, the
+/// vertex tangent `tangent.xyz` made orthogonal to it (Gram–Schmidt) and
+/// the bitangent `cross(s, t)·tangent.w`; `normalize(t·x + b·y + s·z)`.
+/// Where the result would leave the side of the geometric normal `ng` that
+/// `s` is on (a map bent past the surface), or the frame degenerates, `s`
+/// is kept: the shading normal never points into the surface.
+pub fn normal_mapped(
+    tex: &Textures,
+    m: &MaterialTextures,
+    uv_n: Vec2,
+    s: Vec3,
+    tangent: Vec4,
+    ng: Vec3,
+) -> Vec3 {
+    let c = sample_slot(tex, m.normal, uv_n);
+    let x = (c.x * 2.0 - 1.0) * m.normal_scale;
+    let y = (c.y * 2.0 - 1.0) * m.normal_scale;
+    let z = c.z * 2.0 - 1.0;
+    let t = tangent.truncate();
+    let t = t - s * s.dot(t);
+    let tl = t.dot(t).sqrt();
+    if !(tl > 0.0) {
+        return s;
+    }
+    let t = t / tl;
+    let b = s.cross(t) * tangent.w;
+    let n = t * x + b * y + s * z;
+    let nl = n.dot(n).sqrt();
+    if !(nl > 0.0) {
+        return s;
+    }
+    let n = n / nl;
+    if n.dot(ng) * s.dot(ng) > 0.0 { n } else { s }
+}
+
 /// sRGB's transfer function (IEC 61966-2-1), for colour textures at load.
 pub fn srgb_to_linear(c: f32) -> f32 {
     if c <= 0.04045 {
@@ -504,4 +547,49 @@ pub fn pack(mut images: Vec<TextureImage>, max_bytes: usize) -> (Textures, Vec<S
         textures.push(t.width, t.height, &t.texels, t.sampler);
     }
     (textures, warnings)
+}
+
+#[cfg(test)]
+mod normal_map_tests {
+    use super::*;
+
+    /// A texel that would bend the normal below the surface (n_t = (1, 0,
+    /// −1)) or has no direction (mid-grey) keeps the vertex normal; a
+    /// texel of (½, ½, 1) (straight out) keeps it too, and one of (1, ½,
+    /// ½) lays it along the tangent, just above the surface when
+    /// the geometric normal is tilted towards the tangent.
+    #[test]
+    fn a_normal_map_never_bends_the_normal_into_the_surface() {
+        let mut tex = Textures::default();
+        for c in [
+            [1.0, 0.5, 0.0, 1.0],
+            [0.5, 0.5, 0.5, 1.0],
+            [0.5, 0.5, 1.0, 1.0],
+            [1.0, 0.5, 0.5, 1.0],
+        ] {
+            tex.push(
+                1,
+                1,
+                &[c],
+                TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, false),
+            );
+        }
+        let s = Vec3::Y;
+        let tangent = Vec4::new(1.0, 0.2, 0.0, 1.0);
+        let at = |k: u32, ng: Vec3| {
+            let mut m = MaterialTextures::default();
+            m.normal = k;
+            normal_mapped(&tex, &m, Vec2::splat(0.5), s, tangent, ng)
+        };
+        assert_eq!(at(0, Vec3::Y), s, "bent below the surface");
+        assert_eq!(at(1, Vec3::Y), s, "no direction");
+        assert!((at(2, Vec3::Y) - s).length() < 1e-6, "straight out");
+        let ng = Vec3::new(0.1, 1.0, 0.0).normalize();
+        assert!(
+            (at(3, ng) - Vec3::X).length() < 1e-6,
+            "along the tangent: {}",
+            at(3, ng)
+        );
+        assert_eq!(at(3, Vec3::Y), s, "exactly in the plane is not above it");
+    }
 }

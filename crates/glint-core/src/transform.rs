@@ -26,6 +26,11 @@ impl MeshTransform {
         self.points.transform_point3(p)
     }
 
+    /// A direction in the surface (a tangent): the linear part alone.
+    pub fn vector(&self, v: Vec3) -> Vec3 {
+        self.points.transform_vector3(v)
+    }
+
     pub fn normal(&self, n: Vec3) -> Vec3 {
         (self.normals * n).normalize_or_zero()
     }

@@ -40,6 +40,8 @@ fn checker_quad(linear: bool) -> Scene {
             base_color: set,
             metallic_roughness: set,
             emissive: set,
+            normal: set,
+            tangent: [[1.0, 0.0, 0.0, 1.0]; 3],
         });
     }
     let cam = Camera::look_at(
@@ -329,5 +331,117 @@ fn an_emissive_texture_emits_exactly_its_texels() {
                 want[c]
             );
         }
+    }
+}
+
+/// A normal texture bends the shading normal as glTF 2.0 §3.9.3 defines,
+/// on `tests/data/normal-map/normal-quad.gltf` (made by its `make.py`): an
+/// upward quad with no TANGENT, so MikkTSpace gives T = +x (along u) and
+/// the bitangent cross(N, T)·w = −z, up the image (v runs along +z). The
+/// left texel (128, 218, 218) must give `normalize(T·x + B·y + N·z)` with
+/// `x = 2·128/255 − 1`, `y = z = 2·218/255 − 1`, tilted towards −z; the
+/// right texel (218, 128, 218) tilts it towards +x. Checked to 1e-6 (f32
+/// rounding of the Gram–Schmidt frame; measured ≤ 1.2e-7). A bitangent of
+/// the wrong handedness (w flipped, or MikkTSpace run on glTF's v-down
+/// coordinates) tilts the left point towards +z, red and green swapped
+/// rotate the tilts, and a map read as sRGB shortens them: each fails.
+#[test]
+fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
+    use glint_core::file::{LoadOptions, load_scene};
+    use glint_core::ray::Ray;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/normal-map/normal-quad.gltf"
+    );
+    let scene = load_scene(path, &LoadOptions::default()).expect("loads");
+    let c = |b: f32| 2.0 * b / 255.0 - 1.0;
+    let (t, b, n) = (Vec3::X, Vec3::NEG_Z, Vec3::Y);
+    for (at, texel) in [
+        (Vec3::new(-0.5, 1.0, 0.3), [128.0, 218.0, 218.0]),
+        (Vec3::new(0.5, 1.0, -0.5), [218.0, 128.0, 218.0]),
+    ] {
+        let ray = Ray {
+            origin: at,
+            dir: Vec3::NEG_Y,
+        };
+        let hit = scene
+            .intersect(&ray, 0.0, f32::INFINITY)
+            .expect("hits the quad");
+        let sp = scene.surface(&ray, &hit);
+        let want = (t * c(texel[0]) + b * c(texel[1]) + n * c(texel[2])).normalize();
+        let err = (sp.ns - want).length();
+        assert!(
+            err < 1e-6,
+            "at {at}: shading normal {} ≠ glTF's {want} (off by {err:e})",
+            sp.ns
+        );
+        assert_eq!(sp.ng, Vec3::Y, "the geometric normal stays the face's");
+    }
+}
+
+/// The real normal-mapped assets (Avocado, LightsPunctualLamp): at every
+/// camera ray's hit on a 96 × 96 grid the shading normal is finite, unit
+/// and on the geometric normal's side (the README's rule: a texel that
+/// would bend it past the surface keeps the vertex normal), and the map
+/// does bend it (measured: 100% of the Avocado's 2588 hits and of the lamp's 956
+/// move by more than 1e-3 from the vertex normal; bound 50%, which a
+/// dropped map fails).
+#[test]
+fn real_normal_maps_stay_in_the_geometric_hemisphere() {
+    use glint_core::file::{LoadOptions, load_scene};
+    for name in ["Avocado", "LightsPunctualLamp"] {
+        let path = format!(
+            "{}/../../tests/data/gltf/{name}/{name}.gltf",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let scene = load_scene(&path, &LoadOptions::default()).expect("loads");
+        let mut flat = scene.clone();
+        for mt in &mut flat.material_textures {
+            mt.normal = glint_core::texture::NO_TEXTURE;
+        }
+        let (mut hits, mut bent) = (0, 0);
+        for y in 0..96 {
+            for x in 0..96 {
+                let ray = scene
+                    .camera
+                    .ray((x as f32 + 0.5) / 96.0, (y as f32 + 0.5) / 96.0, 1.0);
+                let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) else {
+                    continue;
+                };
+                let sp = scene.surface(&ray, &hit);
+                let t = match hit.kind {
+                    glint_core::ray::HitKind::Triangle(i) => &scene.triangles[i as usize],
+                    _ => continue,
+                };
+                if scene.material_textures[t.material as usize].normal
+                    == glint_core::texture::NO_TEXTURE
+                {
+                    continue;
+                }
+                hits += 1;
+                assert!(
+                    sp.ns.is_finite() && (sp.ns.length() - 1.0).abs() < 1e-4,
+                    "{name}: shading normal {} at pixel ({x}, {y})",
+                    sp.ns
+                );
+                assert!(
+                    sp.ns.dot(sp.ng) > 0.0,
+                    "{name}: shading normal {} below the surface {} at pixel ({x}, {y})",
+                    sp.ns,
+                    sp.ng
+                );
+                if (sp.ns - flat.surface(&ray, &hit).ns).length() > 1e-3 {
+                    bent += 1;
+                }
+            }
+        }
+        let frac = f64::from(bent) / f64::from(hits);
+        eprintln!("{name}: {hits} hits, {:.1}% bent by the map", 100.0 * frac);
+        assert!(hits > 500, "{name}: {hits} normal-mapped hits");
+        assert!(
+            frac > 0.5,
+            "{name}: the map bent only {:.1}% of normals",
+            100.0 * frac
+        );
     }
 }

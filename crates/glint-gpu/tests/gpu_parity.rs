@@ -463,6 +463,8 @@ fn images_match_cpu_within_noise() {
         ("punctual", 64, MisMode::None),
         ("textured", 64, MisMode::Power),
         ("emissive-textured", 64, MisMode::Power),
+        ("normal-mapped", 64, MisMode::Power),
+        ("Avocado", 64, MisMode::Power),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
@@ -478,6 +480,24 @@ fn images_match_cpu_within_noise() {
                 );
                 let scene = load_scene(path, &LoadOptions::default()).unwrap();
                 assert!(!scene.textures.is_empty());
+                scene
+            }
+            "normal-mapped" | "Avocado" => {
+                // Normal textures: a flat quad's two tilts under a
+                // directional and a point light, and a real asset's
+                // bilinear map on its MikkTSpace tangents.
+                let path = match name {
+                    "Avocado" => concat!(
+                        env!("CARGO_MANIFEST_DIR"),
+                        "/../../tests/data/gltf/Avocado/Avocado.gltf"
+                    ),
+                    _ => concat!(
+                        env!("CARGO_MANIFEST_DIR"),
+                        "/../../tests/data/normal-map/normal-quad.gltf"
+                    ),
+                };
+                let scene = load_scene(path, &LoadOptions::default()).unwrap();
+                assert!(scene.material_textures.iter().any(|m| m.normal != u32::MAX));
                 scene
             }
             "emissive-textured" => {
@@ -1008,6 +1028,9 @@ struct TextureQuery {
     uv2: [f32; 2],
     texture: u32,
     slots: u32,
+    s: [f32; 4],
+    tangent: [f32; 4],
+    ng: [f32; 4],
 }
 
 #[repr(C)]
@@ -1020,18 +1043,21 @@ struct TextureResult {
     _pad: f32,
     emission: [f32; 3],
     _pad1: f32,
+    normal: [f32; 3],
+    _pad2: f32,
 }
 
 /// Texel fetch, the three wrap modes, nearest and bilinear filtering and
-/// the metallic-roughness mapping and the emission of a textured material
-/// (three slots at their own UVs) give the same bits on the GPU as on the CPU, for 8192
+/// the metallic-roughness mapping, the emission and the normal-mapped
+/// shading normal of a textured material (four slots at their own UVs)
+/// give the same bits on the GPU as on the CPU, for 8192
 /// UVs from −2.3 to 3.2 (every wrap period and edge). texCoord and
 /// KHR_texture_transform are resolved into the vertices' UVs at load, so
 /// the GPU interpolates them as it does normals. Changing one operation of
 /// either side (a bilinear weight, a wrap) breaks bit equality.
 #[test]
 fn texture_functions_match_cpu_bit_for_bit() {
-    use glint_core::glam::Vec2;
+    use glint_core::glam::{Vec2, Vec4};
     use glint_core::texture::{
         MaterialTextures, TextureInfo, Textures, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT,
         sample_texture, textured_material,
@@ -1061,6 +1087,8 @@ fn texture_functions_match_cpu_bit_for_bit() {
     slots.base_color = 1;
     slots.metallic_roughness = 2;
     slots.emissive = 0;
+    slots.normal = 1;
+    slots.normal_scale = 0.8;
     let slot_list = [slots, MaterialTextures::default()];
     let queries: Vec<TextureQuery> = (0..8192u32)
         .map(|i| {
@@ -1072,6 +1100,14 @@ fn texture_functions_match_cpu_bit_for_bit() {
                 uv2: [u * 0.9 + 0.1, v * 1.1],
                 texture: i % 3,
                 slots: (i / 3) % 2,
+                // A vertex normal, a tangent not orthogonal to it (of
+                // either handedness) and a geometric normal near it.
+                s: Vec3::new(u, 1.0, v).normalize().extend(0.0).into(),
+                tangent: [1.0, 0.3 * u, -0.2 * v, if i % 2 == 0 { 1.0 } else { -1.0 }],
+                ng: Vec3::new(0.8 * u, 1.0, 0.7 * v)
+                    .normalize()
+                    .extend(0.0)
+                    .into(),
             }
         })
         .collect();
@@ -1110,6 +1146,16 @@ fn texture_functions_match_cpu_bit_for_bit() {
             _pad: 0.0,
             emission: m.emission.into(),
             _pad1: 0.0,
+            normal: glint_core::texture::normal_mapped(
+                &tex,
+                &slot_list[q.slots as usize],
+                Vec2::from(q.uv0),
+                Vec4::from(q.s).truncate(),
+                Vec4::from(q.tangent),
+                Vec4::from(q.ng).truncate(),
+            )
+            .into(),
+            _pad2: 0.0,
         };
         let c: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&cpu));
         let gg: &[f32] = bytemuck::cast_slice(std::slice::from_ref(g));

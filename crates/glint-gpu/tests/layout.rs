@@ -206,13 +206,15 @@ fn rust_structs_match_wgsl_reflection() {
                 base_color,
                 metallic_roughness,
                 emissive,
+                normal,
+                normal_scale,
                 _pad
             ]
         ),
         layout!(
             "TriangleUvs",
             TriangleUvs,
-            [base_color, metallic_roughness, emissive]
+            [base_color, metallic_roughness, emissive, normal, tangent]
         ),
         layout!(
             "PunctualLight",
