@@ -98,7 +98,9 @@ struct MaterialTextures {
     emissive: u32,
     normal: u32,
     normal_scale: f32,
-    _pad: array<f32, 3>,
+    specular: u32,
+    specular_color: u32,
+    _pad: f32,
 }
 
 // Per slot, its UV set with its KHR_texture_transform applied.
@@ -107,6 +109,8 @@ struct TriangleUvs {
     metallic_roughness: array<vec2<f32>, 3>,
     emissive: array<vec2<f32>, 3>,
     normal: array<vec2<f32>, 3>,
+    specular: array<vec2<f32>, 3>,
+    specular_color: array<vec2<f32>, 3>,
     // xyz and the bitangent's handedness w (TANGENT or MikkTSpace).
     tangent: array<vec4<f32>, 3>,
 }

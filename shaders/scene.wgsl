@@ -98,9 +98,12 @@ fn shading_material(hit: Hit, material: u32) -> Material {
     }
     let uv = triangle_uvs[t.uvs];
     let b0 = 1.0 - hit.b1 - hit.b2;
-    let uv_base = interpolate_uv(uv.base_color, b0, hit.b1, hit.b2);
-    let uv_mr = interpolate_uv(uv.metallic_roughness, b0, hit.b1, hit.b2);
-    let uv_e = interpolate_uv(uv.emissive, b0, hit.b1, hit.b2);
-    return textured_material(mt, uv_base, uv_mr, uv_e, m.emission);
+    let slots = SlotUvs(
+        interpolate_uv(uv.base_color, b0, hit.b1, hit.b2),
+        interpolate_uv(uv.metallic_roughness, b0, hit.b1, hit.b2),
+        interpolate_uv(uv.emissive, b0, hit.b1, hit.b2),
+        interpolate_uv(uv.specular, b0, hit.b1, hit.b2),
+        interpolate_uv(uv.specular_color, b0, hit.b1, hit.b2));
+    return textured_material(mt, slots, m.emission);
 }
 

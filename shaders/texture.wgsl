@@ -76,7 +76,16 @@ fn alpha_from_roughness(r: f32) -> f32 {
 
 fn is_textured(m: MaterialTextures) -> bool {
     return m.base_color != NO_TEXTURE || m.metallic_roughness != NO_TEXTURE || m.emissive != NO_TEXTURE
-        || m.normal != NO_TEXTURE;
+        || m.normal != NO_TEXTURE || m.specular != NO_TEXTURE || m.specular_color != NO_TEXTURE;
+}
+
+// texture::SlotUvs: a textured material's slots' coordinates at a hit.
+struct SlotUvs {
+    base_color: vec2<f32>,
+    metallic_roughness: vec2<f32>,
+    emissive: vec2<f32>,
+    specular: vec2<f32>,
+    specular_color: vec2<f32>,
 }
 
 fn interpolate_uv(s: array<vec2<f32>, 3>, b0: f32, b1: f32, b2: f32) -> vec2<f32> {
@@ -89,15 +98,16 @@ fn textured_emission(m: MaterialTextures, uv_e: vec2<f32>, emission: vec3<f32>) 
 }
 
 // textured_material: the factors times the texels, as Kd, Ks, alpha.
-fn textured_material(m: MaterialTextures, uv_base: vec2<f32>, uv_mr: vec2<f32>, uv_e: vec2<f32>, emission: vec3<f32>) -> Material {
-    let base = m.base_metallic.xyz * sample_slot(m.base_color, uv_base).xyz;
-    let mr = sample_slot(m.metallic_roughness, uv_mr);
+fn textured_material(m: MaterialTextures, uv: SlotUvs, emission: vec3<f32>) -> Material {
+    let base = m.base_metallic.xyz * sample_slot(m.base_color, uv.base_color).xyz;
+    let mr = sample_slot(m.metallic_roughness, uv.metallic_roughness);
     let metallic = clamp(m.base_metallic.w * mr.z, 0.0, 1.0);
     let roughness = clamp(m.f0_roughness.w * mr.y, 0.0, 1.0);
-    let f0 = m.f0_roughness.xyz;
+    let f0 = m.f0_roughness.xyz * sample_slot(m.specular_color, uv.specular_color).xyz
+        * sample_slot(m.specular, uv.specular).w;
     let kd = base * (1.0 - metallic);
     let ks = f0 + (base - f0) * metallic;
-    return Material(kd, alpha_from_roughness(roughness), ks, MODEL_COOK_TORRANCE, textured_emission(m, uv_e, emission), 0u);
+    return Material(kd, alpha_from_roughness(roughness), ks, MODEL_COOK_TORRANCE, textured_emission(m, uv.emissive, emission), 0u);
 }
 
 // normal_mapped: the texel as a tangent-space normal in the frame of the

@@ -38,7 +38,7 @@ fn texture_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let q = texture_queries[i];
     let s = sample_texture(texture_infos[q.texture], q.uv0);
-    let m = textured_material(texture_slots[q.slots], q.uv0, q.uv1, q.uv2, vec3<f32>(3.0, 0.5, 1.25));
+    let m = textured_material(texture_slots[q.slots], SlotUvs(q.uv0, q.uv1, q.uv2, q.uv1 * 0.5, q.uv2 * 1.5), vec3<f32>(3.0, 0.5, 1.25));
     let n = normal_mapped(texture_slots[q.slots], q.uv0, q.s.xyz, q.tangent, q.ng.xyz);
     texture_results[i] = TextureResult(s, m.colour0, m.scalar0, m.colour1, 0.0, m.emission, 0.0, n, 0.0);
 }

@@ -13,7 +13,7 @@ pub const NO_UV: u32 = u32::MAX;
 
 /// A triangle's texture coordinates at its three vertices, per texture
 /// slot of its material (base colour, metallic-roughness, emissive,
-/// normal): each slot's `texCoord` set with its `KHR_texture_transform`
+/// normal, specular, specular colour): each slot's `texCoord` set with its `KHR_texture_transform`
 /// applied; and the vertex tangents a normal texture is read in (xyz, and
 /// w = ±1, the bitangent's handedness: glTF's `TANGENT`, or MikkTSpace's);
 /// `Scene::triangle_uvs`.
@@ -24,6 +24,8 @@ pub struct TriangleUvs {
     pub metallic_roughness: [[f32; 2]; 3],
     pub emissive: [[f32; 2]; 3],
     pub normal: [[f32; 2]; 3],
+    pub specular: [[f32; 2]; 3],
+    pub specular_color: [[f32; 2]; 3],
     pub tangent: [[f32; 4]; 3],
 }
 

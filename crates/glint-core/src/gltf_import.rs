@@ -669,6 +669,8 @@ fn append_document(
                                 metallic_roughness: slot(&refs[1]),
                                 emissive: slot(&refs[2]),
                                 normal: slot(&refs[3]),
+                                specular: slot(&refs[4]),
+                                specular_color: slot(&refs[5]),
                                 tangent,
                             };
                             // The winding flip of a mirroring transform swaps
@@ -678,6 +680,8 @@ fn append_document(
                                 tuv.metallic_roughness.swap(1, 2);
                                 tuv.emissive.swap(1, 2);
                                 tuv.normal.swap(1, 2);
+                                tuv.specular.swap(1, 2);
+                                tuv.specular_color.swap(1, 2);
                                 tuv.tangent.swap(1, 2);
                             }
                             b.push_triangle_with_uvs(wound.0, wound.1, tuv, material);
@@ -781,8 +785,9 @@ fn punctual_light(
 }
 
 /// The texture slots a glTF material can fill, in [`TriangleUvs`] order:
-/// base colour, metallic-roughness, emissive, normal.
-const SLOTS: usize = 4;
+/// base colour, metallic-roughness, emissive, normal, specular, specular
+/// colour.
+const SLOTS: usize = 6;
 
 /// A glTF material as the chapter's parameters (the module's doc says
 /// how), its texture slots (base colour, metallic-roughness, emissive,
@@ -804,19 +809,6 @@ fn map_material(
     Option<(MaterialTextures, [TextureRef; SLOTS])>,
 ) {
     let pbr = m.pbr_metallic_roughness();
-    let ignored = [(
-        "KHR_materials_specular textures",
-        m.specular().is_some_and(|s| {
-            s.specular_texture().is_some() || s.specular_color_texture().is_some()
-        }),
-    )];
-    for (t, present) in ignored {
-        if present {
-            b.warn_once(format!(
-                "{path}: material '{name}': {t} is ignored (not read yet; its factor is used)"
-            ));
-        }
-    }
     if m.occlusion_texture().is_some() {
         b.warn_once(format!(
             "{path}: material '{name}': occlusionTexture is ignored: the path tracer computes occlusion"
@@ -870,6 +862,16 @@ fn map_material(
                 let what = format!("material '{name}' metallicRoughnessTexture");
                 refs[1] = loader.slot(&t, false, &what, b).unwrap_or_default();
             }
+            if let Some(s) = m.specular() {
+                if let Some(t) = s.specular_texture() {
+                    let what = format!("material '{name}' specularTexture");
+                    refs[4] = loader.slot(&t, false, &what, b).unwrap_or_default();
+                }
+                if let Some(t) = s.specular_color_texture() {
+                    let what = format!("material '{name}' specularColorTexture");
+                    refs[5] = loader.slot(&t, true, &what, b).unwrap_or_default();
+                }
+            }
             (slots, refs)
         }
     };
@@ -897,6 +899,8 @@ fn map_material(
     slots.metallic_roughness = refs[1].index;
     slots.emissive = refs[2].index;
     slots.normal = refs[3].index;
+    slots.specular = refs[4].index;
+    slots.specular_color = refs[5].index;
     let base = Vec4::from(slots.base_metallic).truncate();
     let metallic = slots.base_metallic[3];
     let f0 = Vec4::from(slots.f0_roughness).truncate();

@@ -14,7 +14,7 @@ use crate::light::{
 };
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
 use crate::texture::{
-    MaterialTextures, NO_TEXTURE, Textures, interpolate_uv, mean_emission, normal_mapped,
+    MaterialTextures, NO_TEXTURE, SlotUvs, Textures, interpolate_uv, mean_emission, normal_mapped,
     textured_material,
 };
 use glam::Vec4;
@@ -447,14 +447,14 @@ impl Scene {
         let uv = &self.triangle_uvs[t.uvs as usize];
         let b0 = 1.0 - hit.b1 - hit.b2;
         let at = |s: &[[f32; 2]; 3]| interpolate_uv(s, b0, hit.b1, hit.b2);
-        textured_material(
-            &self.textures,
-            mt,
-            at(&uv.base_color),
-            at(&uv.metallic_roughness),
-            at(&uv.emissive),
-            m.emission,
-        )
+        let slots = SlotUvs {
+            base_color: at(&uv.base_color),
+            metallic_roughness: at(&uv.metallic_roughness),
+            emissive: at(&uv.emissive),
+            specular: at(&uv.specular),
+            specular_color: at(&uv.specular_color),
+        };
+        textured_material(&self.textures, mt, &slots, m.emission)
     }
 
     /// The interpolated vertex normal `s` at `hit` on triangle `t`, bent by

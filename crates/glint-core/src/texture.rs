@@ -139,7 +139,11 @@ pub struct MaterialTextures {
     /// Tangent-space normals (linear), with `normal_scale` on X and Y.
     pub normal: u32,
     pub normal_scale: f32,
-    pub _pad: [f32; 3],
+    /// `KHR_materials_specular`: specularTexture (its alpha scales the
+    /// specular factor) and specularColorTexture (sRGB RGB), both on F0.
+    pub specular: u32,
+    pub specular_color: u32,
+    pub _pad: f32,
 }
 
 impl Default for MaterialTextures {
@@ -159,7 +163,9 @@ impl MaterialTextures {
             emissive: NO_TEXTURE,
             normal: NO_TEXTURE,
             normal_scale: 1.0,
-            _pad: [0.0; 3],
+            specular: NO_TEXTURE,
+            specular_color: NO_TEXTURE,
+            _pad: 0.0,
         }
     }
 
@@ -168,6 +174,8 @@ impl MaterialTextures {
             || self.metallic_roughness != NO_TEXTURE
             || self.emissive != NO_TEXTURE
             || self.normal != NO_TEXTURE
+            || self.specular != NO_TEXTURE
+            || self.specular_color != NO_TEXTURE
     }
 }
 
@@ -320,28 +328,39 @@ pub fn mean_emission(
 /// which leaves the render unbiased (sampling within a triangle is by area).
 pub const EMISSION_QUADRATURE_MAX: u32 = 64;
 
-/// The Cook–Torrance material at a textured hit, whose base-colour slot is
-/// at `uv_base`, metallic-roughness slot at `uv_mr` and emissive slot at
-/// `uv_e`: the factors times the texels, mapped as the untextured import
-/// maps the factors; `emission` is the material's own.
+/// The texture coordinates of a textured material's slots at a hit.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct SlotUvs {
+    pub base_color: Vec2,
+    pub metallic_roughness: Vec2,
+    pub emissive: Vec2,
+    pub specular: Vec2,
+    pub specular_color: Vec2,
+}
+
+/// The Cook–Torrance material at a textured hit whose slots are at `uv`:
+/// the factors times the texels, mapped as the untextured import maps the
+/// factors (`F0 = 0.04·specular·specularColor`, each factor times its
+/// texture: the specular texture's alpha, the colour texture's RGB);
+/// `emission` is the material's own.
 pub fn textured_material(
     tex: &Textures,
     m: &MaterialTextures,
-    uv_base: Vec2,
-    uv_mr: Vec2,
-    uv_e: Vec2,
+    uv: &SlotUvs,
     emission: Vec3,
 ) -> Material {
-    let base =
-        Vec4::from(m.base_metallic).truncate() * sample_slot(tex, m.base_color, uv_base).truncate();
-    let mr = sample_slot(tex, m.metallic_roughness, uv_mr);
+    let base = Vec4::from(m.base_metallic).truncate()
+        * sample_slot(tex, m.base_color, uv.base_color).truncate();
+    let mr = sample_slot(tex, m.metallic_roughness, uv.metallic_roughness);
     let metallic = (m.base_metallic[3] * mr.z).clamp(0.0, 1.0);
     let roughness = (m.f0_roughness[3] * mr.y).clamp(0.0, 1.0);
-    let f0 = Vec4::from(m.f0_roughness).truncate();
+    let f0 = Vec4::from(m.f0_roughness).truncate()
+        * sample_slot(tex, m.specular_color, uv.specular_color).truncate()
+        * sample_slot(tex, m.specular, uv.specular).w;
     let kd = base * (1.0 - metallic);
     let ks = f0 + (base - f0) * metallic;
     Material::cook_torrance(kd, ks, alpha_from_roughness(roughness))
-        .with_emission(textured_emission(tex, m, uv_e, emission))
+        .with_emission(textured_emission(tex, m, uv.emissive, emission))
 }
 
 /// The shading normal a normal texture gives at `uv_n` (glTF 2.0 §3.9.3):
@@ -591,5 +610,29 @@ mod normal_map_tests {
             at(3, ng)
         );
         assert_eq!(at(3, Vec3::Y), s, "exactly in the plane is not above it");
+    }
+
+    /// `KHR_materials_specular`'s textures scale F0 per texel: the specular
+    /// texture by its alpha, the colour texture by its RGB, both on top of
+    /// the factors (`F0 = 0.04·s·c` at metallic 0, Ks = F0, Kd = base).
+    #[test]
+    fn specular_textures_scale_f0_per_texel() {
+        let mut tex = Textures::default();
+        let sampler = TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, false);
+        let spec = tex.push(1, 1, &[[0.9, 0.9, 0.9, 0.5]], sampler);
+        let colour = tex.push(1, 1, &[[1.0, 0.5, 0.25, 1.0]], sampler);
+        let f0 = Vec3::new(0.04, 0.03, 0.02);
+        let mut m = MaterialTextures::factors(Vec3::new(0.7, 0.6, 0.5), 0.0, f0, 0.5);
+        m.specular = spec;
+        m.specular_color = colour;
+        let mat = textured_material(&tex, &m, &SlotUvs::default(), Vec3::ZERO);
+        let ct = mat.model.as_cook_torrance().unwrap();
+        let want = f0 * Vec3::new(1.0, 0.5, 0.25) * 0.5;
+        assert!(
+            (ct.ks - want).abs().max_element() < 1e-8,
+            "Ks {} ≠ {want}",
+            ct.ks
+        );
+        assert_eq!(ct.kd, Vec3::new(0.7, 0.6, 0.5));
     }
 }

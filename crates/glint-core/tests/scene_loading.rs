@@ -597,3 +597,34 @@ fn obj_loads_directly_with_its_mtl() {
         scene.warnings
     );
 }
+
+/// The real SpecularTest asset reads its `KHR_materials_specular` textures
+/// (its "specular texture" and "color texture" rows), with no warning
+/// left about them: the texture rows then render like the factor rows, as
+/// the asset is built to show (docs/images/specular-textures-before-after.png).
+#[test]
+fn specular_textures_of_the_real_asset_are_read() {
+    use glint_core::texture::NO_TEXTURE;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/gltf/SpecularTest/SpecularTest.gltf"
+    );
+    let scene = load_scene(path, &LoadOptions::default()).unwrap();
+    let slots = |name: &str| {
+        let i = scene
+            .material_index(name)
+            .unwrap_or_else(|| panic!("material {name}"));
+        scene.material_textures[i]
+    };
+    assert_ne!(slots("M2_SpecTex").specular, NO_TEXTURE);
+    assert_ne!(slots("M4_whiteTex").specular_color, NO_TEXTURE);
+    assert_ne!(slots("M6_yellowTex").specular_color, NO_TEXTURE);
+    assert!(
+        !scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("KHR_materials_specular")),
+        "{:?}",
+        scene.warnings
+    );
+}

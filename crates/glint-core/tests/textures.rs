@@ -41,6 +41,8 @@ fn checker_quad(linear: bool) -> Scene {
             metallic_roughness: set,
             emissive: set,
             normal: set,
+            specular: set,
+            specular_color: set,
             tangent: [[1.0, 0.0, 0.0, 1.0]; 3],
         });
     }

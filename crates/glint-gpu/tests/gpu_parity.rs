@@ -1048,9 +1048,9 @@ struct TextureResult {
 }
 
 /// Texel fetch, the three wrap modes, nearest and bilinear filtering and
-/// the metallic-roughness mapping, the emission and the normal-mapped
-/// shading normal of a textured material (four slots at their own UVs)
-/// give the same bits on the GPU as on the CPU, for 8192
+/// the metallic-roughness mapping (with both specular slots), the
+/// emission and the normal-mapped shading normal of a textured material
+/// (six slots at their own UVs) give the same bits on the GPU as on the CPU, for 8192
 /// UVs from −2.3 to 3.2 (every wrap period and edge). texCoord and
 /// KHR_texture_transform are resolved into the vertices' UVs at load, so
 /// the GPU interpolates them as it does normals. Changing one operation of
@@ -1059,7 +1059,7 @@ struct TextureResult {
 fn texture_functions_match_cpu_bit_for_bit() {
     use glint_core::glam::{Vec2, Vec4};
     use glint_core::texture::{
-        MaterialTextures, TextureInfo, Textures, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT,
+        MaterialTextures, SlotUvs, TextureInfo, Textures, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT,
         sample_texture, textured_material,
     };
     let ctx = ctx();
@@ -1089,6 +1089,8 @@ fn texture_functions_match_cpu_bit_for_bit() {
     slots.emissive = 0;
     slots.normal = 1;
     slots.normal_scale = 0.8;
+    slots.specular = 2;
+    slots.specular_color = 1;
     let slot_list = [slots, MaterialTextures::default()];
     let queries: Vec<TextureQuery> = (0..8192u32)
         .map(|i| {
@@ -1129,12 +1131,17 @@ fn texture_functions_match_cpu_bit_for_bit() {
     let mut worst = 0u64;
     for (q, g) in queries.iter().zip(&gpu) {
         let s = sample_texture(&tex, &tex.infos[q.texture as usize], Vec2::from(q.uv0));
+        let uvs = SlotUvs {
+            base_color: Vec2::from(q.uv0),
+            metallic_roughness: Vec2::from(q.uv1),
+            emissive: Vec2::from(q.uv2),
+            specular: Vec2::from(q.uv1) * 0.5,
+            specular_color: Vec2::from(q.uv2) * 1.5,
+        };
         let m = textured_material(
             &tex,
             &slot_list[q.slots as usize],
-            Vec2::from(q.uv0),
-            Vec2::from(q.uv1),
-            Vec2::from(q.uv2),
+            &uvs,
             Vec3::new(3.0, 0.5, 1.25),
         );
         let ct = m.model.as_cook_torrance().unwrap();

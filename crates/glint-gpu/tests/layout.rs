@@ -208,13 +208,23 @@ fn rust_structs_match_wgsl_reflection() {
                 emissive,
                 normal,
                 normal_scale,
+                specular,
+                specular_color,
                 _pad
             ]
         ),
         layout!(
             "TriangleUvs",
             TriangleUvs,
-            [base_color, metallic_roughness, emissive, normal, tangent]
+            [
+                base_color,
+                metallic_roughness,
+                emissive,
+                normal,
+                specular,
+                specular_color,
+                tangent
+            ]
         ),
         layout!(
             "PunctualLight",
