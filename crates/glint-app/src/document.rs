@@ -2,11 +2,15 @@
 //! selected, and where it and the image are saved (and recovered after a
 //! lost device). No egui and no GPU here.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use glint_core::brdf::Material;
 use glint_core::file::{LoadOptions, load_scene, save_scene_text, tweaks_toml};
-use glint_core::scene::Scene;
+use glint_core::glam::Vec3;
+use glint_core::ray::{Hit, HitKind, Ray};
+use glint_core::scene::{NO_UV, Scene};
+use glint_core::texture::{MaterialTextures, NO_TEXTURE, interpolate_uv, sample_slot};
 
 pub struct Document {
     pub scene: Scene,
@@ -16,6 +20,9 @@ pub struct Document {
     pub selected: usize,
     pub image_path: String,
     pub scene_path: String,
+    /// Textured materials shown by their factors alone, with the slots
+    /// that come back when the textures are turned on again.
+    pub factors_only: HashMap<usize, MaterialTextures>,
 }
 
 impl Document {
@@ -29,6 +36,7 @@ impl Document {
             selected,
             image_path: "glint.exr".into(),
             scene_path: "glint-tweak.toml".into(),
+            factors_only: HashMap::new(),
         }
     }
 
@@ -42,6 +50,97 @@ impl Document {
         self.scene = scene;
         self.name = name;
         self.selected = 0;
+        self.factors_only.clear();
+    }
+
+    /// The selected material's glTF factors and texture slots, when it is
+    /// textured (or shown by its factors alone).
+    pub fn textures(&self) -> Option<MaterialTextures> {
+        let mt = *self.scene.material_textures.get(self.selected)?;
+        (mt.is_textured() || self.factors_only.contains_key(&self.selected)).then_some(mt)
+    }
+
+    /// Sets the selected textured material's factors (they multiply its
+    /// texels) and its emission (emissiveFactor × strength).
+    pub fn set_factors(&mut self, mt: MaterialTextures, emission: Vec3) -> Result<(), String> {
+        self.scene
+            .set_material_textures(self.selected, mt, mt.factor_material(emission))
+            .map_err(|e| e.to_string())
+    }
+
+    /// Shows the selected textured material by its factors alone, or
+    /// gives it its textures back (with the factors as they are now).
+    pub fn set_factors_only(&mut self, on: bool) -> Result<(), String> {
+        let Some(mt) = self.textures() else {
+            return Ok(());
+        };
+        let emission = self.material().emission;
+        if on {
+            self.factors_only.insert(self.selected, mt);
+            self.set_factors(mt.factors_alone(), emission)
+        } else if let Some(slots) = self.factors_only.remove(&self.selected) {
+            let back = MaterialTextures {
+                base_metallic: mt.base_metallic,
+                f0_roughness: mt.f0_roughness,
+                normal_scale: mt.normal_scale,
+                ..slots
+            };
+            self.set_factors(back, emission)
+        } else {
+            Ok(())
+        }
+    }
+
+    /// What a click on the image hit: the material, and on a textured
+    /// triangle the UV, the parameters its texels give there and each
+    /// texture's texel.
+    pub fn pick(&self, ray: &Ray, hit: &Hit) -> String {
+        let scene = &self.scene;
+        let sp = scene.surface(ray, hit);
+        let name = &scene.material_names[sp.material as usize];
+        let m = scene.shading_material(hit, sp.material);
+        let mut s = format!("picked '{name}'");
+        if let Some(ct) = m.model.as_cook_torrance() {
+            s.push_str(&format!(
+                ": Kd {:.3} Ks {:.3} alpha {:.4}",
+                ct.kd, ct.ks, ct.alpha
+            ));
+        }
+        if m.emission != Vec3::ZERO {
+            s.push_str(&format!(" emission {:.3}", m.emission));
+        }
+        let HitKind::Triangle(i) = hit.kind else {
+            return s;
+        };
+        let t = &scene.triangles[i as usize];
+        let Some(mt) = scene.material_textures.get(t.material as usize) else {
+            return s;
+        };
+        if t.uvs == NO_UV {
+            return s;
+        }
+        let uv = &scene.triangle_uvs[t.uvs as usize];
+        let b0 = 1.0 - hit.b1 - hit.b2;
+        for (slot, index, uvs) in [
+            ("base colour", mt.base_color, &uv.base_color),
+            (
+                "metallic-roughness",
+                mt.metallic_roughness,
+                &uv.metallic_roughness,
+            ),
+            ("emissive", mt.emissive, &uv.emissive),
+            ("normal", mt.normal, &uv.normal),
+            ("specular", mt.specular, &uv.specular),
+            ("specular colour", mt.specular_color, &uv.specular_color),
+        ] {
+            if index == NO_TEXTURE {
+                continue;
+            }
+            let at = interpolate_uv(uvs, b0, hit.b1, hit.b2);
+            let texel = sample_slot(&scene.textures, index, at);
+            s.push_str(&format!("\n  {slot} texel {texel:.3} at uv {at:.3}"));
+        }
+        s
     }
 
     /// Whether the selected material is the environment's radiance.

@@ -30,9 +30,11 @@ use std::time::Instant;
 use eframe::egui;
 use glint_core::brdf::{Material, ParamValue};
 use glint_core::camera::Orbit;
+use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::mis::MisMode;
 use glint_core::scene::Scene;
+use glint_core::texture::MaterialTextures;
 use glint_gpu::GpuContext;
 
 use document::Document;
@@ -124,6 +126,8 @@ pub struct Inspector {
     /// frame (each holds its renderer's display texture alive).
     stale_textures: Vec<egui::TextureId>,
     message: String,
+    /// What the last click on the image hit (`Document::pick`).
+    picked: String,
     /// When the accumulation last restarted (the noise plot's zero).
     restarted: Instant,
     telemetry: Telemetry,
@@ -172,6 +176,7 @@ impl Inspector {
             albedo: plots::AlbedoCurve::default(),
             stale_textures: Vec::new(),
             message: String::new(),
+            picked: String::new(),
             restarted: Instant::now(),
             telemetry: Telemetry::default(),
             script: Script::new(opts),
@@ -245,17 +250,52 @@ impl Inspector {
     }
 
     fn set_material(&mut self, m: Material) {
+        let lights = self.doc.scene.lights.lights.clone();
         match self.doc.set_material(m) {
-            Ok(()) => {
-                let i = self.doc.selected;
-                self.a.renderer.set_material(i, &m);
-                if let Some(b) = &mut self.b {
-                    b.renderer.set_material(i, &m);
-                }
-                self.restarted();
-            }
+            Ok(()) => self.material_changed(&lights),
             Err(e) => self.message = e,
         }
+    }
+
+    /// The selected textured material's factors (and emission) from the
+    /// panel; `factors_only` turns its textures off or on again.
+    pub(crate) fn set_factors(&mut self, mt: MaterialTextures, emission: Vec3) {
+        let lights = self.doc.scene.lights.lights.clone();
+        match self.doc.set_factors(mt, emission) {
+            Ok(()) => self.material_changed(&lights),
+            Err(e) => self.message = e,
+        }
+    }
+
+    pub(crate) fn set_factors_only(&mut self, on: bool) {
+        let lights = self.doc.scene.lights.lights.clone();
+        match self.doc.set_factors_only(on) {
+            Ok(()) => self.material_changed(&lights),
+            Err(e) => self.message = e,
+        }
+    }
+
+    /// Hands the selected material to both views' buffers; when the edit
+    /// changed the light set (an emission that makes or removes a light,
+    /// or moves the power-proportional choice), the views are rebuilt,
+    /// since their light buffers hold the old choice.
+    fn material_changed(&mut self, lights_before: &[glint_core::light::Light]) {
+        if self.doc.scene.lights.lights != lights_before {
+            self.rebuild();
+            return;
+        }
+        let i = self.doc.selected;
+        let m = self.doc.scene.materials[i];
+        let mt = self.doc.scene.material_textures.get(i).copied();
+        for r in
+            std::iter::once(&mut self.a.renderer).chain(self.b.as_mut().map(|b| &mut b.renderer))
+        {
+            r.set_material(i, &m);
+            if let Some(mt) = &mt {
+                r.set_material_textures(i, mt);
+            }
+        }
+        self.restarted();
     }
 
     /// Moves the camera of the scene and of both views; the accumulation
@@ -434,6 +474,7 @@ impl Inspector {
             let ray = scene.camera.ray(u, v, aspect);
             if let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) {
                 self.doc.selected = scene.surface(&ray, &hit).material as usize;
+                self.picked = self.doc.pick(&ray, &hit);
             }
         }
         if input.moves_camera() && !self.lost {

@@ -8,6 +8,7 @@ use eframe::egui;
 use glint_core::brdf::{Param, ParamKind, ParamMut, Scale};
 use glint_core::glam::Vec3;
 use glint_core::mis::MisMode;
+use glint_core::texture::{MaterialTextures, NO_TEXTURE};
 
 use crate::{Inspector, plots};
 
@@ -41,8 +42,15 @@ impl Inspector {
                     }
                 }
             });
+        if !self.picked.is_empty() {
+            ui.label(&self.picked);
+        }
         let mut m = self.doc.material();
         let before = m;
+        if let Some(mt) = self.doc.textures() {
+            self.factor_widgets(ui, mt, m.emission);
+            return self.settings_and_plots(ui);
+        }
         if self.doc.selected_is_environment() {
             // The environment is its radiance (the emission of a material
             // no surface uses), or its map's tint: a colour and a strength
@@ -53,15 +61,6 @@ impl Inspector {
             };
             color_strength(ui, label, &mut m.emission, 100.0);
         } else {
-            let textured = self
-                .doc
-                .scene
-                .material_textures
-                .get(self.doc.selected)
-                .is_some_and(|t| t.is_textured());
-            if textured {
-                ui.label("textured: its base colour and metallic-roughness come from its textures, which these sliders do not change yet");
-            }
             for (p, v) in m.model.params().iter().zip(m.model.values_mut()) {
                 param_widget(ui, p, v);
             }
@@ -69,6 +68,49 @@ impl Inspector {
         if m != before {
             self.set_material(m);
         }
+        self.settings_and_plots(ui);
+    }
+
+    /// A textured material's glTF factors, which multiply its texels: base
+    /// colour, metallic, roughness, F0 (0.04 × the specular factors), the
+    /// normal scale and the emission; and a toggle that shows the factors
+    /// alone.
+    fn factor_widgets(&mut self, ui: &mut egui::Ui, mt: MaterialTextures, emission: Vec3) {
+        ui.label("textured (glTF): these factors multiply its textures");
+        let mut f = mt;
+        let mut e = emission;
+        let mut base = [f.base_metallic[0], f.base_metallic[1], f.base_metallic[2]];
+        ui.horizontal(|ui| {
+            ui.label("base colour factor");
+            ui.color_edit_button_rgb(&mut base);
+        });
+        f.base_metallic[..3].copy_from_slice(&base);
+        ui.add(egui::Slider::new(&mut f.base_metallic[3], 0.0..=1.0).text("metallic factor"));
+        ui.add(egui::Slider::new(&mut f.f0_roughness[3], 0.0..=1.0).text("roughness factor"));
+        let mut f0 = [f.f0_roughness[0], f.f0_roughness[1], f.f0_roughness[2]];
+        ui.horizontal(|ui| {
+            ui.label("F0 (0.04 × specular)");
+            for c in &mut f0 {
+                ui.add(egui::DragValue::new(c).range(0.0..=1.0).speed(0.002));
+            }
+        });
+        f.f0_roughness[..3].copy_from_slice(&f0);
+        let factors_only = self.doc.factors_only.contains_key(&self.doc.selected);
+        if mt.normal != NO_TEXTURE || factors_only {
+            ui.add(egui::Slider::new(&mut f.normal_scale, 0.0..=2.0).text("normal scale"));
+        }
+        color_strength(ui, "emission", &mut e, 100.0);
+        if f != mt || e != emission {
+            self.set_factors(f, e);
+        }
+        let mut alone = factors_only;
+        ui.checkbox(&mut alone, "factors alone (textures off)");
+        if alone != factors_only {
+            self.set_factors_only(alone);
+        }
+    }
+
+    fn settings_and_plots(&mut self, ui: &mut egui::Ui) {
         ui.separator();
         let mut mis = self.settings.mis;
         mis_combo(ui, "MIS", &mut mis);

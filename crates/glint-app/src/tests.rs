@@ -20,9 +20,15 @@ fn harness() -> Harness<'static, Inspector> {
 /// The harness, and the egui-wgpu render state it draws with (which
 /// holds the textures the inspector registers).
 fn harness_and_render_state() -> (Harness<'static, Inspector>, egui_wgpu::RenderState) {
+    harness_for("mirrors")
+}
+
+/// The harness over the scene `spec` (a built-in name or a path).
+fn harness_for(spec: &str) -> (Harness<'static, Inspector>, egui_wgpu::RenderState) {
     let mut setup = egui_kittest::wgpu::default_wgpu_setup();
     request_adapter_limits(&mut setup, "glint kittest");
-    let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
+    let scene = load_scene(spec, &LoadOptions::default()).unwrap();
+    let name = spec.to_string();
     let rs =
         egui_kittest::wgpu::create_render_state(setup, egui_wgpu::RendererOptions::PREDICTABLE);
     let h = Harness::builder()
@@ -31,8 +37,7 @@ fn harness_and_render_state() -> (Harness<'static, Inspector>, egui_wgpu::Render
             rs.clone(),
         ))
         .build_eframe(move |cc| {
-            Inspector::new(cc, scene, "mirrors".into(), ViewerOptions::default())
-                .expect("inspector")
+            Inspector::new(cc, scene, name, ViewerOptions::default()).expect("inspector")
         });
     (h, rs)
 }
@@ -366,4 +371,105 @@ fn window_snapshot() {
         "inspector",
         &SnapshotOptions::new().threshold(0.6).max_failed_pixels(64),
     );
+}
+
+/// A textured material's panel edits its glTF factors, which reach the
+/// GPU's factor buffer and multiply the texels; "factors alone" empties
+/// its slots and gives them back; a click on the image reports the texels
+/// it hit. On the emissive quad: its emission factor is an edit that
+/// changes the light set's weights, so the views are rebuilt with it.
+#[test]
+fn textured_factors_toggle_and_pick_through_the_ui() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/emissive-texture/emissive-quad.gltf"
+    );
+    let (mut h, _rs) = harness_for(path);
+    let floor = h.state().doc.scene.material_index("floor").unwrap();
+    let emitter = h.state().doc.scene.material_index("emitter").unwrap();
+    h.state_mut().doc.selected = floor;
+    assert!(
+        h.state().doc.textures().is_none(),
+        "the floor is untextured"
+    );
+    h.state_mut().doc.selected = emitter;
+    h.step();
+    h.get_by_role_and_label(Role::Slider, "roughness factor")
+        .set_value_accesskit(0.25);
+    h.step();
+    let app = h.state();
+    assert_eq!(
+        app.doc.scene.material_textures[emitter].f0_roughness[3],
+        0.25
+    );
+    let gpu = app.a.renderer.read_material_textures().unwrap();
+    assert_eq!(
+        gpu[emitter].f0_roughness[3], 0.25,
+        "the GPU's factors were not updated"
+    );
+    assert_eq!(
+        app.a.renderer.passes, 0,
+        "the edit did not reset the accumulation"
+    );
+    let emissive = app.doc.scene.material_textures[emitter].emissive;
+    assert_ne!(emissive, glint_core::texture::NO_TEXTURE);
+    // The textures off: every slot empty on both sides, and the factor's
+    // emission now lights the whole quad, so the light set changed.
+    let pmfs = |h: &Harness<'static, Inspector>| -> Vec<f32> {
+        h.state()
+            .doc
+            .scene
+            .lights
+            .lights
+            .iter()
+            .map(|l| l.pmf)
+            .collect()
+    };
+    let before = pmfs(&h);
+    h.get_by_label("factors alone (textures off)")
+        .click_accesskit();
+    h.step();
+    let app = h.state();
+    assert!(!app.doc.scene.material_textures[emitter].is_textured());
+    assert!(
+        app.doc.textures().is_some(),
+        "still shown with its factor widgets"
+    );
+    assert_eq!(
+        app.a.renderer.read_material_textures().unwrap()[emitter].emissive,
+        glint_core::texture::NO_TEXTURE
+    );
+    assert_ne!(
+        pmfs(&h),
+        before,
+        "the factor alone weighs the lights otherwise"
+    );
+    h.step();
+    h.get_by_label("factors alone (textures off)")
+        .click_accesskit();
+    h.step();
+    let back = h.state().doc.scene.material_textures[emitter];
+    assert_eq!(back.emissive, emissive, "the textures came back");
+    assert_eq!(back.f0_roughness[3], 0.25, "with the factor as edited");
+    assert_eq!(pmfs(&h), before);
+    run_until_passes(&mut h, 1);
+    // A click on the emitter's underside, seen from the camera: its
+    // texels are reported, and the floor's click names the floor.
+    let scene = &h.state().doc.scene;
+    let aspect = scene.camera.aspect;
+    let ray = scene.camera.ray(0.6, 0.25, aspect);
+    let hit = scene
+        .intersect(&ray, 0.0, f32::INFINITY)
+        .expect("hits the emitter");
+    assert_eq!(scene.surface(&ray, &hit).material as usize, emitter);
+    let report = h.state().doc.pick(&ray, &hit);
+    assert!(
+        report.contains("picked 'emitter'") && report.contains("emissive texel"),
+        "{report}"
+    );
+    let ray = scene.camera.ray(0.5, 0.9, aspect);
+    let hit = scene
+        .intersect(&ray, 0.0, f32::INFINITY)
+        .expect("hits the floor");
+    assert!(h.state().doc.pick(&ray, &hit).contains("picked 'floor'"));
 }

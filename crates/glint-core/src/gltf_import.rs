@@ -901,14 +901,8 @@ fn map_material(
     slots.normal = refs[3].index;
     slots.specular = refs[4].index;
     slots.specular_color = refs[5].index;
-    let base = Vec4::from(slots.base_metallic).truncate();
-    let metallic = slots.base_metallic[3];
-    let f0 = Vec4::from(slots.f0_roughness).truncate();
-    let kd = base * (1.0 - metallic);
-    let ks = f0.lerp(base, metallic);
-    let alpha = alpha_from_roughness(slots.f0_roughness[3]);
     (
-        Material::cook_torrance(kd, ks, alpha).with_emission(emission),
+        slots.factor_material(emission),
         m.double_sided(),
         slots.is_textured().then_some((slots, refs)),
     )

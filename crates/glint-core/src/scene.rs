@@ -242,6 +242,27 @@ impl Scene {
         Ok(())
     }
 
+    /// Replaces a textured material's factors and slots (the inspector's
+    /// factor sliders and its textures-off toggle) with `m`, the material
+    /// its factors give where a triangle has no UVs, and rebuilds the
+    /// light set (an emissive factor or texture weighs its triangles). An
+    /// invalid material, or a change that leaves no light, is refused and
+    /// the old one kept.
+    pub fn set_material_textures(
+        &mut self,
+        index: usize,
+        mt: MaterialTextures,
+        m: Material,
+    ) -> Result<(), SceneError> {
+        let old = std::mem::replace(&mut self.material_textures[index], mt);
+        if let Err(e) = self.set_material(index, m) {
+            self.material_textures[index] = old;
+            self.lights = self.build_lights();
+            return Err(e);
+        }
+        Ok(())
+    }
+
     /// Gives the scene its textures ([`crate::texture`]: the texels, one
     /// [`MaterialTextures`] per material, and the UVs its triangles'
     /// [`Triangle::uvs`] index) and rebuilds the light set, since an

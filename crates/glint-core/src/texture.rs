@@ -169,6 +169,32 @@ impl MaterialTextures {
         }
     }
 
+    /// The material the factors alone give (where a triangle has no UVs,
+    /// and what the inspector shows with the textures off): `Kd =
+    /// base·(1−m)`, `Ks = lerp(F0, base, m)`, `alpha` from the roughness.
+    pub fn factor_material(&self, emission: Vec3) -> Material {
+        let base = Vec4::from(self.base_metallic).truncate();
+        let metallic = self.base_metallic[3];
+        let f0 = Vec4::from(self.f0_roughness).truncate();
+        let kd = base * (1.0 - metallic);
+        let ks = f0.lerp(base, metallic);
+        let alpha = alpha_from_roughness(self.f0_roughness[3]);
+        Material::cook_torrance(kd, ks, alpha).with_emission(emission)
+    }
+
+    /// The same factors with every slot emptied.
+    pub fn factors_alone(&self) -> Self {
+        Self {
+            base_color: NO_TEXTURE,
+            metallic_roughness: NO_TEXTURE,
+            emissive: NO_TEXTURE,
+            normal: NO_TEXTURE,
+            specular: NO_TEXTURE,
+            specular_color: NO_TEXTURE,
+            ..*self
+        }
+    }
+
     pub fn is_textured(&self) -> bool {
         self.base_color != NO_TEXTURE
             || self.metallic_roughness != NO_TEXTURE

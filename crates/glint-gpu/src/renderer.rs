@@ -65,6 +65,7 @@ pub struct GpuRenderer {
     bind_group: wgpu::BindGroup,
     params_buf: wgpu::Buffer,
     material_buf: wgpu::Buffer,
+    material_textures_buf: wgpu::Buffer,
     accum: wgpu::Buffer,
     accum_sq: wgpu::Buffer,
     accum_c: wgpu::Buffer,
@@ -205,7 +206,7 @@ impl GpuRenderer {
             ctx,
             "material_textures",
             &scene.material_textures,
-            copy_dst,
+            copy_dst | wgpu::BufferUsages::COPY_SRC,
         )?;
         let uv_buf = storage::<TriangleUvs>(ctx, "triangle_uvs", &scene.triangle_uvs, copy_dst)?;
         let n_pix = u64::from(width) * u64::from(height);
@@ -331,6 +332,7 @@ impl GpuRenderer {
             bind_group,
             params_buf,
             material_buf,
+            material_textures_buf: material_texture_buf.clone(),
             accum,
             accum_sq,
             accum_c,
@@ -396,6 +398,20 @@ impl GpuRenderer {
             (index * size_of::<GpuMaterial>()) as u64,
             bytemuck::bytes_of(&g),
         );
+        self.reset();
+    }
+
+    /// Updates one material's texture factors and slots (a textured scene
+    /// only) and resets the accumulation.
+    pub fn set_material_textures(&mut self, index: usize, mt: &MaterialTextures) {
+        if self.material_textures_buf.size() >= ((index + 1) * size_of::<MaterialTextures>()) as u64
+        {
+            self.ctx.queue.write_buffer(
+                &self.material_textures_buf,
+                (index * size_of::<MaterialTextures>()) as u64,
+                bytemuck::bytes_of(mt),
+            );
+        }
         self.reset();
     }
 
@@ -670,6 +686,13 @@ impl GpuRenderer {
     /// The materials as the GPU holds them (what an edit uploaded).
     pub fn read_materials(&self) -> Result<Vec<GpuMaterial>, GpuError> {
         let bytes = self.read_buffer(&self.material_buf, self.material_buf.size())?;
+        Ok(bytemuck::pod_collect_to_vec(&bytes))
+    }
+
+    /// The texture factors and slots as the GPU holds them.
+    pub fn read_material_textures(&self) -> Result<Vec<MaterialTextures>, GpuError> {
+        let buf = &self.material_textures_buf;
+        let bytes = self.read_buffer(buf, buf.size())?;
         Ok(bytemuck::pod_collect_to_vec(&bytes))
     }
 
