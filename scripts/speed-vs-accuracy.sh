@@ -16,3 +16,6 @@ $g converge mirrors --preset draft,preview,final --out-dir "$out" --name presets
 $g converge mirrors --mis power --max-depth 3,5,9,65 --spp-max 256 --out-dir "$out" --name depth-mirrors
 $g converge mirrors --mis power --clamp 0,1,10 --spp-max 256 --out-dir "$out" --name clamp-mirrors
 $g converge mirrors --mis none,power --spp-max 256 --out-dir "$out" --name none-vs-power-mirrors
+$g converge mirrors --mis power --g1 fit,exact --spp-max 512 --out-dir "$out" --name g1-mirrors
+$g converge mirrors --mis power --near-mirror-alpha 0,1000 --spp-max 512 --out-dir "$out" --name near-mirror-mirrors
+$g converge mirrors --mis power --near-mirror-alpha 0,1000 --region metal --spp-max 512 --out-dir "$out" --name near-mirror-metal

@@ -8,11 +8,13 @@ struct CookTorrance {
     kd: vec3<f32>,
     ks: vec3<f32>,
     alpha: f32,
+    // The trace's G1 form (G1_FORM), as CookTorrance::g1.
+    g1: u32,
 }
 
 // The material's parameter slots as `CookTorrance::gpu_slots` packs them.
 fn cook_torrance_from_material(mat: Material) -> CookTorrance {
-    return CookTorrance(mat.colour0, mat.colour1, mat.scalar0);
+    return CookTorrance(mat.colour0, mat.colour1, mat.scalar0, G1_FORM);
 }
 
 fn cook_torrance_diffuse_probability(ct: CookTorrance) -> f32 {
@@ -56,7 +58,7 @@ fn cook_torrance_eval_pdf_lobes(ct: CookTorrance, n: vec3<f32>, l: vec3<f32>, v:
         return diffuse_only;
     }
     let m = hm.xyz;
-    let ndf = phong_ndf_new(ct.alpha);
+    let ndf = phong_ndf_new(ct.alpha, ct.g1);
     let d = phong_ndf_distribution(ndf, n, m);
     let g = phong_ndf_smith_g(ndf, n, l, v, m);
     let f = fresnel_schlick(l, m, ct.ks);
@@ -78,7 +80,7 @@ fn cook_torrance_sample(ct: CookTorrance, n: vec3<f32>, v: vec3<f32>, u: vec3<f3
     if (u.x < pd) {
         l = frame_to_world(frame, sample_cosine_hemisphere(u.y, u.z));
     } else {
-        let sin2 = phong_ndf_sample_sin2(phong_ndf_new(ct.alpha), 1.0 - u.y);
+        let sin2 = phong_ndf_sample_sin2(phong_ndf_new(ct.alpha, ct.g1), 1.0 - u.y);
         let cos_t = sqrt(1.0 - sin2);
         let sin_t = sqrt(sin2);
         let phi = TWO_PI * u.z;

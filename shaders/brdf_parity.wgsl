@@ -49,7 +49,7 @@ fn brdf_parity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
     }
     let x = parity_in[i];
     let mat = Material(x.kd, x.alpha, x.ks, MODEL_COOK_TORRANCE, vec3<f32>(0.0), 0u);
-    let ndf = phong_ndf_new(x.alpha);
+    let ndf = phong_ndf_new(x.alpha, G1_FORM);
     var o: ParityOut;
     let hm = half_vector(x.l, x.v);
     var m = x.n;

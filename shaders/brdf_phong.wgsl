@@ -28,12 +28,28 @@ fn pow_cos(cos_t: f32, sin2: f32, alpha: f32) -> f32 {
     return exp_glint(alpha * log_glint(cos_t));
 }
 
+// The trace's G1 form (phong::G1Form: 0 the chapter's fit, 1 the closed
+// form it fits), stamped on each CookTorrance.
+override G1_FORM: u32 = 0u;
+
 struct PhongNdf {
     alpha: f32,
+    g1: u32,
 }
 
-fn phong_ndf_new(alpha: f32) -> PhongNdf {
-    return PhongNdf(clamp_alpha(alpha));
+fn phong_ndf_new(alpha: f32, g1: u32) -> PhongNdf {
+    return PhongNdf(clamp_alpha(alpha), g1);
+}
+
+// phong::g1_exact: Walter et al. 2007, eq. 25.
+fn g1_exact(a: f32) -> f32 {
+    if (a >= 4.0) {
+        return 1.0;
+    }
+    if (!(a > 0.0)) {
+        return 0.0;
+    }
+    return 2.0 / (1.0 + erf_glint(a) + exp_glint(-(a * a)) / (a * SQRT_PI));
 }
 
 fn phong_ndf_distribution(ndf: PhongNdf, n: vec3<f32>, m: vec3<f32>) -> f32 {
@@ -55,6 +71,9 @@ fn phong_ndf_g1(ndf: PhongNdf, n: vec3<f32>, v: vec3<f32>, m: vec3<f32>) -> f32 
         return 1.0;
     }
     let a = sqrt(0.5 * ndf.alpha + 1.0) * min(v_dot_n, 1.0) / sin_v;
+    if (ndf.g1 == G1_EXACT) {
+        return g1_exact(a);
+    }
     if (a >= G1_FIT_LIMIT) {
         return 1.0;
     }

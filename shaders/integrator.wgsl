@@ -21,13 +21,21 @@ fn clamp_sample(c: vec3<f32>, clamp_max: f32) -> vec3<f32> {
     return c;
 }
 
+// integrator::skips_light_sampling: the near-mirror rule.
+fn skips_light_sampling(mat: Material) -> bool {
+    return NEAR_MIRROR_ALPHA > 0.0 && mat.model == MODEL_COOK_TORRANCE
+        && all(mat.colour0 == vec3<f32>(0.0)) && mat.scalar0 >= NEAR_MIRROR_ALPHA;
+}
+
 fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
     var ray = ray_in;
     var radiance = vec3<f32>(0.0);
     var throughput = vec3<f32>(1.0);
+    // The previous vertex, its BRDF pdf and whether it sampled lights.
     var has_prev = false;
     var prev_p = vec3<f32>(0.0);
     var prev_pdf = 0.0;
+    var prev_sampled_lights = false;
     let light_sampling = MIS_MODE != MIS_NONE;
     // A delta light is reached by light sampling only, so with MIS off
     // (BRDF sampling) its samples are still taken, with weight 1.
@@ -40,7 +48,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
             let env = environment_radiance(ray.dir);
             if (env.w != 0.0) {
                 var w = 1.0;
-                if (has_prev && light_sampling) {
+                if (has_prev && prev_sampled_lights) {
                     let p_light = pdf_light(params.environment_light, prev_p, ray.dir, vec3<f32>(0.0));
                     w = mis_weight(MIS_MODE, prev_pdf, p_light);
                 }
@@ -59,7 +67,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
 
         if (any(mat.emission != vec3<f32>(0.0)) && (front || sp.double_sided)) {
             var w = 1.0;
-            if (has_prev && light_sampling && sp.light != NO_LIGHT) {
+            if (has_prev && prev_sampled_lights && sp.light != NO_LIGHT) {
                 let p_light = pdf_light(sp.light, prev_p, sp.p, sp.ng);
                 w = mis_weight(MIS_MODE, prev_pdf, p_light);
             }
@@ -80,11 +88,12 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
             ns = -sp.ns;
         }
         let p = offset_point(sp.p, ng);
+        let sample_lights_here = light_sampling && !skips_light_sampling(mat);
 
         if (delta_sampling) {
             let u = vec3<f32>(stream_f32(key, base), stream_f32(key, base + 1u), stream_f32(key, base + 2u));
             let ls = sample_light(p, u);
-            if (ls.valid && (light_sampling || ls.delta) && any(ls.radiance != vec3<f32>(0.0)) && dot3(ls.wi, ng) > 0.0) {
+            if (ls.valid && (sample_lights_here || ls.delta) && any(ls.radiance != vec3<f32>(0.0)) && dot3(ls.wi, ng) > 0.0) {
                 let fp = eval_pdf(ns, ls.wi, wo, mat);
                 let f = fp.xyz;
                 if (any(f != vec3<f32>(0.0))) {
@@ -118,6 +127,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         has_prev = true;
         prev_p = p;
         prev_pdf = bs.pdf;
+        prev_sampled_lights = sample_lights_here;
         ray = Ray(p, bs.l);
     }
     return direct + clamp_sample(radiance, CLAMP);

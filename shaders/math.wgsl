@@ -111,3 +111,17 @@ fn log1p_glint(x: f32) -> f32 {
     }
     return log_glint(1.0 + x);
 }
+
+// math::erf: Abramowitz & Stegun 7.1.26 for x >= 0, through exp_glint.
+fn erf_glint(x: f32) -> f32 {
+    if (x >= 4.0) {
+        return 1.0;
+    }
+    let t = 1.0 / (1.0 + 0.3275911 * x);
+    var p = 1.0614054;
+    p = -1.4531521 + t * p;
+    p = 1.4214138 + t * p;
+    p = -0.28449672 + t * p;
+    p = 0.2548296 + t * p;
+    return 1.0 - t * p * exp_glint(-(x * x));
+}

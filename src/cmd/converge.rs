@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use glint_core::brdf::G1Form;
 use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::Film;
 use glint_core::image_io::{read_exr, save_image};
@@ -52,6 +53,18 @@ pub struct ConvergeArgs {
     /// Firefly clamps to sweep (0 = off).
     #[arg(long, value_delimiter = ',', default_value = "0")]
     pub clamp: Vec<f32>,
+    /// Smith G1 forms to sweep: fit (the chapter's rational fit), exact
+    /// (the closed form it fits).
+    #[arg(long, value_delimiter = ',', default_value = "fit")]
+    pub g1: Vec<G1Form>,
+    /// Near-mirror thresholds to sweep: no light sampling at a surface with
+    /// Kd = 0 and alpha at or above it (0 = off).
+    #[arg(long, value_delimiter = ',', default_value = "0")]
+    pub near_mirror_alpha: Vec<f32>,
+    /// Measure only the pixels whose centre ray first hits this material
+    /// (e.g. `metal`, the seed's α = 5000 sphere), not the whole image.
+    #[arg(long)]
+    pub region: Option<String>,
     /// Presets to measure (each replaces the MIS/depth/clamp sweep for its row).
     #[arg(long, value_delimiter = ',', value_enum)]
     pub preset: Vec<Preset>,
@@ -112,29 +125,41 @@ fn configs(args: &ConvergeArgs) -> Vec<Config> {
             for &max_depth in &args.max_depth {
                 for &rr_depth in &args.rr_depth {
                     for &clamp in &args.clamp {
-                        let mut label = format!("{} {}", backend_name(backend), mis.name());
-                        if args.max_depth.len() > 1 || max_depth != 65 {
-                            write!(label, " depth {max_depth}").ok();
+                        for &g1 in &args.g1 {
+                            for &near_mirror_alpha in &args.near_mirror_alpha {
+                                let mut label = format!("{} {}", backend_name(backend), mis.name());
+                                if args.max_depth.len() > 1 || max_depth != 65 {
+                                    write!(label, " depth {max_depth}").ok();
+                                }
+                                if args.rr_depth.len() > 1 || rr_depth != 5 {
+                                    write!(label, " rr {rr_depth}").ok();
+                                }
+                                if clamp > 0.0 {
+                                    write!(label, " clamp {clamp}").ok();
+                                }
+                                if args.g1.len() > 1 || g1 != G1Form::Fit {
+                                    write!(label, " g1 {}", g1.name()).ok();
+                                }
+                                if args.near_mirror_alpha.len() > 1 || near_mirror_alpha > 0.0 {
+                                    write!(label, " near-mirror {near_mirror_alpha}").ok();
+                                }
+                                let settings = TraceSettings {
+                                    mis,
+                                    max_depth,
+                                    rr_depth,
+                                    seed: args.seed,
+                                    clamp,
+                                    g1,
+                                    near_mirror_alpha,
+                                };
+                                out.push(Config {
+                                    label,
+                                    backend,
+                                    settings,
+                                    spp_max: args.spp_max,
+                                });
+                            }
                         }
-                        if args.rr_depth.len() > 1 || rr_depth != 5 {
-                            write!(label, " rr {rr_depth}").ok();
-                        }
-                        if clamp > 0.0 {
-                            write!(label, " clamp {clamp}").ok();
-                        }
-                        let settings = TraceSettings {
-                            mis,
-                            max_depth,
-                            rr_depth,
-                            seed: args.seed,
-                            clamp,
-                        };
-                        out.push(Config {
-                            label,
-                            backend,
-                            settings,
-                            spp_max: args.spp_max,
-                        });
                     }
                 }
             }
@@ -208,18 +233,60 @@ fn scene_hash(spec: &str) -> u32 {
     })
 }
 
+/// The pixels whose ray through the pixel centre first hits `material`.
+fn region_pixels(scene: &Scene, material: &str, w: u32, h: u32) -> Result<Vec<usize>> {
+    let Some(m) = scene.material_index(material) else {
+        bail!(
+            "--region {material}: the scene has no such material (it has: {})",
+            scene.material_names.join(", ")
+        );
+    };
+    let mut out = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let (u, v) = ((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
+            let ray = scene.camera.ray(u, v, w as f32 / h as f32);
+            if let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY)
+                && scene.surface(&ray, &hit).material as usize == m
+            {
+                out.push((y * w + x) as usize);
+            }
+        }
+    }
+    if out.is_empty() {
+        bail!("--region {material}: no pixel's centre ray hits it at {w}×{h}");
+    }
+    println!("region '{material}': {} of {} pixels", out.len(), w * h);
+    Ok(out)
+}
+
 fn is_ladder(spp: u32, max: u32) -> bool {
     spp.is_power_of_two() || spp == max
 }
 
-fn point(film: &Film, reference: &[[f32; 3]], ref_var: &[[f32; 3]], seconds: f64) -> Point {
-    let mut m = compare(&film.mean(), reference);
+/// The pixels of `v` that `region` keeps (all without one).
+fn pick(v: &[[f32; 3]], region: Option<&[usize]>) -> Vec<[f32; 3]> {
+    match region {
+        Some(r) => r.iter().map(|&i| v[i]).collect(),
+        None => v.to_vec(),
+    }
+}
+
+fn point(
+    film: &Film,
+    reference: &[[f32; 3]],
+    ref_var: &[[f32; 3]],
+    region: Option<&[usize]>,
+    seconds: f64,
+) -> Point {
+    let (reference, ref_var) = (&pick(reference, region)[..], &pick(ref_var, region)[..]);
+    let mut m = compare(&pick(&film.mean(), region), reference);
     // Remove the reference's own noise from the squared errors (unbiased
     // against the truth); floored at 1e-12 so that log plots stay finite.
     let (rel_noise, mse_noise) = reference_noise(reference, ref_var);
     m.relmse = (m.relmse - rel_noise).max(1e-12);
     m.rmse = (m.rmse * m.rmse - mse_noise).max(1e-24).sqrt();
-    let se = relative_bias_stderr(&film.variance_of_mean(), reference);
+    let se = relative_bias_stderr(&pick(&film.variance_of_mean(), region), reference);
     let se_ref = relative_bias_stderr(ref_var, reference);
     Point {
         spp: film.passes,
@@ -237,12 +304,13 @@ fn run_config(
     h: u32,
     r: &[[f32; 3]],
     rv: &[[f32; 3]],
+    region: Option<&[usize]>,
 ) -> Result<Vec<Point>> {
     let mut points = Vec::new();
     let mut renderer = progressive::open(c.backend, scene, &c.settings, w, h, gpu)?;
     progressive::run(renderer.as_mut(), |g, seconds| {
         if is_ladder(g.passes(), c.spp_max) {
-            points.push(point(&*g.film()?, r, rv, seconds));
+            points.push(point(&*g.film()?, r, rv, region, seconds));
         }
         Ok(g.passes() < c.spp_max)
     })?;
@@ -286,6 +354,10 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
         .map(|s| s.to_string_lossy().into_owned())
         .unwrap_or_else(|| args.scene.clone());
     let (reference, ref_var) = reference(args, &scene, &name, w, h)?;
+    let region = match &args.region {
+        Some(material) => Some(region_pixels(&scene, material, w, h)?),
+        None => None,
+    };
     let gpu = if args.backend.contains(&Backend::Gpu) {
         let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
         println!("adapter: {}", ctx.adapter_name);
@@ -302,7 +374,16 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
     );
     let mut series = Vec::new();
     for c in configs(args) {
-        let points = run_config(&c, &scene, gpu.as_ref(), w, h, &reference, &ref_var)?;
+        let points = run_config(
+            &c,
+            &scene,
+            gpu.as_ref(),
+            w,
+            h,
+            &reference,
+            &ref_var,
+            region.as_deref(),
+        )?;
         let last = points.last().context("no points")?;
         for p in &points {
             let s = &c.settings;

@@ -6,6 +6,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
+use glint_core::brdf::G1Form;
 use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::{MAX_FILM_BYTES, MAX_SIDE, film_bytes};
 use glint_core::image_io::save_image;
@@ -65,6 +66,14 @@ pub struct RenderArgs {
     /// biased: `glint converge` measures what it removes) [default: 0].
     #[arg(long)]
     pub clamp: Option<f32>,
+    /// Smith G1 of the Phong lobes: fit (the chapter's rational fit) or
+    /// exact (the closed form it fits).
+    #[arg(long, default_value = "fit")]
+    pub g1: G1Form,
+    /// The near-mirror rule: skip light sampling at surfaces with Kd = 0 and
+    /// alpha at or above this (0 = off; docs/speed-vs-accuracy.md measures it).
+    #[arg(long, default_value_t = 0.0)]
+    pub near_mirror_alpha: f32,
     /// Output image: .exr (linear float) or .png (sRGB).
     #[arg(long, default_value = "render.png")]
     pub out: PathBuf,
@@ -221,6 +230,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         rr_depth: preset.map_or(args.rr_depth, |p| p.rr_depth.min(args.rr_depth)),
         seed: args.seed,
         clamp: args.clamp.or(preset.map(|p| p.clamp)).unwrap_or(0.0),
+        g1: args.g1,
+        near_mirror_alpha: args.near_mirror_alpha,
     };
     let target_spp = args
         .spp

@@ -5,7 +5,7 @@
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::brdf::{eval_pdf, sample_brdf};
+use crate::brdf::{G1Form, Material, eval_pdf, sample_brdf};
 use crate::mis::{MisMode, mis_weight};
 use crate::ray::Ray;
 use crate::rng::SampleStream;
@@ -32,6 +32,17 @@ pub struct TraceSettings {
     /// is at most this. 0 = off (unbiased). Biased: it removes energy.
     #[serde(default)]
     pub clamp: f32,
+    /// The Smith G1 form of every Phong lobe: the chapter's rational fit
+    /// (default) or the closed form it fits.
+    #[serde(default)]
+    pub g1: G1Form,
+    /// The near-mirror rule: at a surface with no diffuse lobe (Kd = 0)
+    /// and `alpha ≥` this, no light is sampled (the lobe almost never
+    /// points at a sampled light point) and an emitter its BRDF ray hits
+    /// gets weight 1. Delta lights are still sampled. 0 = off (always
+    /// sample). Unbiased either way: it trades shadow rays for variance.
+    #[serde(default)]
+    pub near_mirror_alpha: f32,
 }
 
 pub const DEFAULT_MAX_DEPTH: u32 = 65;
@@ -45,6 +56,8 @@ impl Default for TraceSettings {
             rr_depth: DEFAULT_RR_DEPTH,
             seed: 0,
             clamp: 0.0,
+            g1: G1Form::Fit,
+            near_mirror_alpha: 0.0,
         }
     }
 }
@@ -85,13 +98,24 @@ pub fn clamp_sample(c: Vec3, clamp: f32) -> Vec3 {
     }
 }
 
+/// The near-mirror rule ([`TraceSettings::near_mirror_alpha`]): whether
+/// light sampling is skipped at a surface of material `mat`.
+pub fn skips_light_sampling(s: &TraceSettings, mat: &Material) -> bool {
+    s.near_mirror_alpha > 0.0
+        && mat
+            .model
+            .as_cook_torrance()
+            .is_some_and(|ct| ct.kd == Vec3::ZERO && ct.alpha >= s.near_mirror_alpha)
+}
+
 /// Radiance arriving along −`ray.dir` at its origin.
 pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStream) -> Vec3 {
     let mut radiance = Vec3::ZERO;
     let mut throughput = Vec3::ONE;
-    // The previous vertex and its BRDF pdf, for weighting emitters hit by
-    // BRDF sampling; `None` for the camera ray (a delta: weight 1).
-    let mut prev: Option<(Vec3, f32)> = None;
+    // The previous vertex, its BRDF pdf and whether it sampled lights, for
+    // weighting emitters hit by BRDF sampling; `None` for the camera ray
+    // (a delta: weight 1).
+    let mut prev: Option<(Vec3, f32, bool)> = None;
     let light_sampling = s.mis != MisMode::None;
     // A delta light is reached by light sampling only, so with MIS off
     // (BRDF sampling) its samples are still taken, with weight 1.
@@ -107,7 +131,7 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
                 .environment_radiance(&scene.surfaces(), ray.dir)
             {
                 let w = match prev {
-                    Some((p_prev, pdf_brdf_prev)) if light_sampling => {
+                    Some((p_prev, pdf_brdf_prev, true)) => {
                         let p_light = scene.lights.pdf(
                             &scene.surfaces(),
                             scene.lights.environment,
@@ -130,14 +154,14 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         let sp = scene.surface(&ray, &hit);
         let wo = -ray.dir;
         let front = wo.dot(sp.ng) > 0.0;
-        let mat = &scene.shading_material(&hit, sp.material);
+        let mat = &scene.shading_material(&hit, sp.material).with_g1(s.g1);
 
         // An emitter's radiance, MIS-weighted against light sampling; a
         // textured emitter whose mean emission is 0 (no light) can still
         // emit at a texel, reached by BRDF sampling alone (weight 1).
         if mat.emission != Vec3::ZERO && (front || sp.double_sided) {
             let w = match prev {
-                Some((p_prev, pdf_brdf_prev)) if light_sampling && sp.light != NO_LIGHT => {
+                Some((p_prev, pdf_brdf_prev, true)) if sp.light != NO_LIGHT => {
                     let p_light =
                         scene
                             .lights
@@ -162,12 +186,15 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
             (-sp.ng, -sp.ns)
         };
         let p = offset(sp.p, ng);
+        let sample_lights_here = light_sampling && !skips_light_sampling(s, mat);
 
         if delta_sampling {
             let u =
                 [rng.at(base), rng.at(base + 1), rng.at(base + 2)].map(crate::rng::u32_to_unit_f32);
             if let Some(ls) = scene.lights.sample(&scene.surfaces(), p, u) {
-                if (light_sampling || ls.delta) && ls.radiance != Vec3::ZERO && ls.wi.dot(ng) > 0.0
+                if (sample_lights_here || ls.delta)
+                    && ls.radiance != Vec3::ZERO
+                    && ls.wi.dot(ng) > 0.0
                 {
                     let (f, pdf_brdf) = eval_pdf(ns, ls.wi, wo, mat);
                     if f != Vec3::ZERO {
@@ -204,7 +231,7 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
             }
             throughput /= q;
         }
-        prev = Some((p, bs.pdf));
+        prev = Some((p, bs.pdf, sample_lights_here));
         ray = Ray {
             origin: p,
             dir: bs.l,

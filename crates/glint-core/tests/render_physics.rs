@@ -605,3 +605,55 @@ fn punctual_lights_match_closed_forms() {
         }
     }
 }
+
+/// The near-mirror rule (`TraceSettings::near_mirror_alpha`) is unbiased:
+/// on the mirrors room, skipping light sampling at the α = 5000 metal
+/// sphere (Kd = 0) leaves the sphere's mean radiance, and the whole
+/// image's, within 4 combined standard errors of always sampling (two
+/// independent seeds). It does change the estimator there (the sphere's
+/// pixels differ), and nowhere else it applies: the rule is off for
+/// materials with a diffuse lobe, so the walls agree to within noise too.
+/// Dropping the emission a skipped vertex's BRDF ray hits (weight 0
+/// instead of 1) fails at 28σ. Weighting it by MIS instead of 1 is a bias
+/// this test cannot see (measured z = −1.4): at α = 5000 the BRDF's pdf
+/// towards the lamp dwarfs the light sampler's, so that weight is ≈ 1,
+/// which is why the rule costs no variance there.
+#[test]
+fn the_near_mirror_rule_is_unbiased() {
+    let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
+    let metal = scene.material_index("metal").unwrap();
+    assert_eq!(
+        scene.materials[metal].model.as_cook_torrance().unwrap().kd,
+        Vec3::ZERO
+    );
+    let film = |rule: f32, seed: u32| {
+        let s = TraceSettings {
+            seed,
+            near_mirror_alpha: rule,
+            ..Default::default()
+        };
+        render(&scene, &s, W, H, SPP)
+    };
+    let (on, off) = (film(1000.0, 31), film(0.0, 32));
+    let sphere = region(&scene, &["metal"]);
+    assert!(sphere.len() > 50, "{} sphere pixels", sphere.len());
+    let all: Vec<usize> = (0..(W * H) as usize).collect();
+    for (what, pixels) in [("sphere", &sphere), ("image", &all)] {
+        let stats = |f: &Film| {
+            let (m, v) = (f.mean(), f.variance_of_mean());
+            let n = pixels.len() as f64;
+            let mean = pixels.iter().map(|&i| f64::from(m[i][1])).sum::<f64>() / n;
+            let var = pixels.iter().map(|&i| f64::from(v[i][1])).sum::<f64>() / (n * n);
+            (mean, var)
+        };
+        let ((a, va), (b, vb)) = (stats(&on), stats(&off));
+        let z = (a - b) / (va + vb).sqrt();
+        eprintln!("{what}: rule {a:.5} vs always {b:.5} (z = {z:.2})");
+        assert!(z.abs() < 4.0, "{what}: the rule moves the mean by {z:.1}σ");
+    }
+    let (mo, mf) = (on.mean(), off.mean());
+    assert!(
+        sphere.iter().any(|&i| mo[i] != mf[i]),
+        "the rule changed nothing on the sphere"
+    );
+}

@@ -280,6 +280,8 @@ impl GpuRenderer {
             ("MAX_DEPTH", f64::from(settings.max_depth)),
             ("RR_DEPTH", f64::from(settings.rr_depth)),
             ("CLAMP", f64::from(settings.clamp)),
+            ("NEAR_MIRROR_ALPHA", f64::from(settings.near_mirror_alpha)),
+            ("G1_FORM", f64::from(settings.g1.index())),
         ];
         let pipeline = ctx
             .device

@@ -446,7 +446,8 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 /// fails; and ≥ 99% of 4×4 blocks within 4 summed standard errors, which
 /// independent renders also pass. The scenes cover every light kind
 /// (triangles, spheres, the environment, its map, point, spot and
-/// directional lights, the deltas also with MIS off, where only their light samples
+/// directional lights, the deltas also with MIS off, the exact G1 and the
+/// near-mirror rule, where only their light samples
 /// are taken), textures (a real textured asset, an emissive texture) and every material class (diffuse, glossy, near-mirror,
 /// coloured glossy floor).
 #[test]
@@ -464,10 +465,15 @@ fn images_match_cpu_within_noise() {
         ("textured", 64, MisMode::Power),
         ("emissive-textured", 64, MisMode::Power),
         ("normal-mapped", 64, MisMode::Power),
+        ("mirrors-exact-g1", 64, MisMode::Power),
+        ("mirrors-near-mirror", 64, MisMode::Power),
         ("Avocado", 64, MisMode::Power),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
+            "mirrors-exact-g1" | "mirrors-near-mirror" => {
+                load_scene("mirrors", &LoadOptions::default()).unwrap()
+            }
             "environment" => glossy_ball_under_an_environment(),
             "environment-map" => glossy_ball_under_a_map(),
             "punctual" => glossy_ball_under_punctual_lights(),
@@ -517,6 +523,18 @@ fn images_match_cpu_within_noise() {
         let s = TraceSettings {
             seed: 9,
             mis,
+            // The exact G1 (erf on both sides) and the near-mirror rule
+            // (no light sampling at the α = 5000 sphere).
+            g1: if name == "mirrors-exact-g1" {
+                glint_core::brdf::G1Form::Exact
+            } else {
+                Default::default()
+            },
+            near_mirror_alpha: if name == "mirrors-near-mirror" {
+                1000.0
+            } else {
+                0.0
+            },
             ..Default::default()
         };
         let name = format!("{name} (mis {})", mis.name());

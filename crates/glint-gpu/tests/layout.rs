@@ -48,7 +48,7 @@ enum Value {
 /// of them has a twin here (a new shared constant must be added to both).
 #[test]
 fn wgsl_constants_are_the_rust_constants() {
-    use glint_core::brdf::{ALPHA_MAX, G1_FIT_LIMIT, NV_EPSILON};
+    use glint_core::brdf::{ALPHA_MAX, G1_FIT_LIMIT, G1Form, NV_EPSILON, SQRT_PI};
     use glint_core::integrator::{DIMS_CAMERA, DIMS_PER_BOUNCE, RAY_EPS};
     use glint_core::light::LightKind;
     use glint_core::mis::MisMode;
@@ -59,6 +59,8 @@ fn wgsl_constants_are_the_rust_constants() {
         ("ALPHA_MAX", Value::F32(ALPHA_MAX)),
         ("NV_EPSILON", Value::F32(NV_EPSILON)),
         ("G1_FIT_LIMIT", Value::F32(G1_FIT_LIMIT)),
+        ("G1_EXACT", Value::U32(G1Form::Exact as u32)),
+        ("SQRT_PI", Value::F32(SQRT_PI)),
         ("NO_LIGHT", Value::U32(glint_core::scene::NO_LIGHT)),
         (
             "MODEL_COOK_TORRANCE",

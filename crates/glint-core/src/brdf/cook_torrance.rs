@@ -22,7 +22,7 @@ use glam::Vec3;
 use std::f32::consts::PI;
 
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
-use super::phong::{ALPHA_MAX, PhongNdf, clamp_alpha};
+use super::phong::{ALPHA_MAX, G1Form, PhongNdf, clamp_alpha};
 use super::{BrdfSample, GpuSlots, Lobe, Lobes, half_vector};
 use crate::sampling::{Frame, sample_cosine_hemisphere};
 
@@ -30,12 +30,15 @@ use crate::sampling::{Frame, sample_cosine_hemisphere};
 pub const NV_EPSILON: f32 = 1.0e-4;
 
 /// Diffuse colour `kd`, specular colour at normal incidence `ks` (Schlick's
-/// F0) and Phong exponent `alpha`.
+/// F0) and Phong exponent `alpha`; `g1` is the trace's G1 form (not a
+/// material parameter: the integrator stamps `TraceSettings::g1` on each
+/// hit's material, as the GPU's `G1_FORM` override does).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CookTorrance {
     pub kd: Vec3,
     pub ks: Vec3,
     pub alpha: f32,
+    pub g1: G1Form,
 }
 
 /// The parameters, in the order of [`CookTorrance::values`]: they name the
@@ -96,6 +99,7 @@ impl CookTorrance {
             kd: Vec3::ZERO,
             ks: Vec3::ZERO,
             alpha: 0.0,
+            g1: G1Form::Fit,
         };
         for (slot, v) in m.values_mut().into_iter().zip(values) {
             slot.set(*v);
@@ -205,7 +209,7 @@ impl CookTorrance {
         let Some(m) = half_vector(l, v) else {
             return diffuse_only;
         };
-        let ndf = PhongNdf::new(self.alpha);
+        let ndf = PhongNdf::with_g1(self.alpha, self.g1);
         let d = ndf.distribution(n, m);
         let specular = if EVAL {
             let g = ndf.smith_g(n, l, v, m);
@@ -295,7 +299,7 @@ mod tests {
             return (Lobes::default(), 0.0);
         }
         let diffuse = n_dot_l * (ct.kd / PI);
-        let ndf = PhongNdf::new(ct.alpha);
+        let ndf = PhongNdf::with_g1(ct.alpha, ct.g1);
         let specular = match half_vector(l, v) {
             Some(m) if ct.ks != Vec3::ZERO => {
                 fresnel_schlick(l, m, ct.ks) * (ndf.distribution(n, m) * ndf.smith_g(n, l, v, m))
@@ -328,7 +332,12 @@ mod tests {
         let mut checked = 0;
         for alpha in [0.0, 1e-6, 1.0, 30.0, 1e3, 1e5, 1e8, 1e9] {
             for (kd, ks) in mats {
-                let ct = CookTorrance { kd, ks, alpha };
+                let ct = CookTorrance {
+                    kd,
+                    ks,
+                    alpha,
+                    g1: G1Form::Fit,
+                };
                 for i in 0..2000 {
                     let mut r = SampleStream::new(5, i, 0);
                     let mut dir = || {

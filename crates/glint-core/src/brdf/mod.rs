@@ -26,7 +26,7 @@ pub mod phong;
 
 pub use cook_torrance::{CookTorrance, NV_EPSILON, fresnel_schlick};
 pub use params::{Param, ParamKind, ParamMut, ParamValue, Scale};
-pub use phong::{ALPHA_MAX, G1_FIT_LIMIT, PhongNdf, clamp_alpha};
+pub use phong::{ALPHA_MAX, G1_FIT_LIMIT, G1Form, PhongNdf, SQRT_PI, clamp_alpha};
 
 /// `Material.model` of [`ModelKind::CookTorrance`], shared with WGSL.
 pub const MODEL_COOK_TORRANCE: u32 = 0;
@@ -164,7 +164,12 @@ impl Material {
     /// specular colour `ks` and Phong exponent `alpha`, not emitting.
     pub fn cook_torrance(kd: Vec3, ks: Vec3, alpha: f32) -> Self {
         Self {
-            model: Model::CookTorrance(CookTorrance { kd, ks, alpha }),
+            model: Model::CookTorrance(CookTorrance {
+                kd,
+                ks,
+                alpha,
+                g1: G1Form::Fit,
+            }),
             emission: Vec3::ZERO,
         }
     }
@@ -177,6 +182,15 @@ impl Material {
 
     pub fn with_emission(self, emission: Vec3) -> Self {
         Self { emission, ..self }
+    }
+
+    /// The same material with its Phong lobe's G1 in `form` (the trace's
+    /// [`G1Form`], stamped on each hit's material by the integrator).
+    pub fn with_g1(mut self, form: G1Form) -> Self {
+        match &mut self.model {
+            Model::CookTorrance(ct) => ct.g1 = form,
+        }
+        self
     }
 
     /// Whether a value a user or file gave is unusable: NaN/Inf or negative

@@ -59,16 +59,85 @@ pub fn pow_cos(cos: f32, sin2: f32, alpha: f32) -> f32 {
     }
 }
 
-/// The Phong NDF of exponent `alpha` (already clamped by [`PhongNdf::new`]).
+/// Which Smith G1 the Phong NDF uses: both evaluate Walter et al. 2007's
+/// Beckmann-equivalent masking at `a = sqrt(α/2 + 1) / tan θv` (§5.2; the
+/// Phong NDF's own Smith integral has no closed form).
+#[repr(u32)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum G1Form {
+    /// The chapter's rational fit (eq. 27), 1 from `a = 1.6` on.
+    #[default]
+    Fit = 0,
+    /// The closed form it fits (eq. 25):
+    /// `G1 = 2 / (1 + erf(a) + e^(−a²)/(a·√π))`, with erf to 1.5e-7.
+    Exact = 1,
+}
+
+impl G1Form {
+    pub const ALL: [G1Form; 2] = [G1Form::Fit, G1Form::Exact];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            G1Form::Fit => "fit",
+            G1Form::Exact => "exact",
+        }
+    }
+
+    /// Index shared with the GPU (`G1_FORM` override constant).
+    pub fn index(self) -> u32 {
+        self as u32
+    }
+}
+
+impl std::str::FromStr for G1Form {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s.to_ascii_lowercase().as_str() {
+            "fit" => Ok(G1Form::Fit),
+            "exact" => Ok(G1Form::Exact),
+            _ => Err(format!(
+                "unknown G1 form '{s}': expected fit (the chapter's rational fit) or exact (the closed form it fits)"
+            )),
+        }
+    }
+}
+
+/// Walter et al. 2007, eq. 25: `G1 = 2 / (1 + erf(a) + e^(−a²)/(a·√π))`
+/// ([`math::erf`]); 1 from `a = 4` on, where it rounds to 1 in f32, and 0
+/// at `a = 0` (grazing).
+pub fn g1_exact(a: f32) -> f32 {
+    if a >= 4.0 {
+        return 1.0;
+    }
+    if !(a > 0.0) {
+        return 0.0;
+    }
+    2.0 / (1.0 + math::erf(a) + math::exp(-(a * a)) / (a * SQRT_PI))
+}
+
+/// √π, for [`g1_exact`].
+pub const SQRT_PI: f32 = 1.772_453_9;
+
+/// The Phong NDF of exponent `alpha` (already clamped by [`PhongNdf::new`])
+/// and the form of its Smith G1.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PhongNdf {
     pub alpha: f32,
+    pub g1: G1Form,
 }
 
 impl PhongNdf {
     pub fn new(alpha: f32) -> Self {
+        Self::with_g1(alpha, G1Form::Fit)
+    }
+
+    pub fn with_g1(alpha: f32, g1: G1Form) -> Self {
         Self {
             alpha: clamp_alpha(alpha),
+            g1,
         }
     }
 
@@ -86,7 +155,8 @@ impl PhongNdf {
     /// Smith G1 through Walter et al. 2007's rational fit to the Beckmann
     /// G1 (eq. 27, with `a = sqrt(α/2 + 1) / tan θv`, §5.2):
     /// `G1 = χ⁺(v·m / v·N) · (3.535a + 2.181a²) / (1 + 2.276a + 2.577a²)`
-    /// for `a < 1.6`, else 1. `tan θv = sin/cos` with sin from the cross
+    /// for `a < 1.6`, else 1; or, for [`G1Form::Exact`], the closed form
+    /// [`g1_exact`]. `tan θv = sin/cos` with sin from the cross
     /// product; G1 = 1 at normal incidence and 0 for v below the surface or
     /// behind m.
     pub fn g1(&self, n: Vec3, v: Vec3, m: Vec3) -> f32 {
@@ -99,6 +169,9 @@ impl PhongNdf {
             return 1.0;
         }
         let a = (0.5 * self.alpha + 1.0).sqrt() * v_dot_n.min(1.0) / sin_v;
+        if self.g1 == G1Form::Exact {
+            return g1_exact(a);
+        }
         if a >= G1_FIT_LIMIT {
             return 1.0;
         }
