@@ -1,5 +1,5 @@
 //! Full passes and end-to-end throughput (`cargo bench --bench render`):
-//! one CPU pass on `cornell` and `mirrors` at 64×64, and samples/s of the
+//! one CPU pass on `cornell`, `mirrors` and `mirrors-meshes` at 64×64, and samples/s of the
 //! CPU and GPU backends on the same scene in one run, so that their ratio
 //! is measured on one machine state. The GPU group runs on the adapter
 //! GLINT_ADAPTER selects and is skipped, with a message, when none exists
@@ -34,7 +34,7 @@ fn passes(c: &mut Criterion) {
     let mut g = c.benchmark_group("pass_64x64");
     g.throughput(Throughput::Elements(u64::from(W * H)));
     g.sample_size(20);
-    for name in ["cornell", "mirrors"] {
+    for name in ["cornell", "mirrors", "mirrors-meshes"] {
         let scene = load_scene(name, &LoadOptions::default()).unwrap();
         let s = TraceSettings::default();
         bench_cpu_pass(&mut g, name, &scene, &s);
@@ -53,7 +53,7 @@ fn backends(c: &mut Criterion) {
     let mut g = c.benchmark_group("end_to_end_64x64");
     g.throughput(Throughput::Elements(u64::from(W * H)));
     g.sample_size(10);
-    for name in ["cornell", "mirrors"] {
+    for name in ["cornell", "mirrors", "mirrors-meshes"] {
         let scene = load_scene(name, &LoadOptions::default()).unwrap();
         let s = TraceSettings::default();
         bench_cpu_pass(&mut g, name, &scene, &s);

@@ -25,8 +25,11 @@ pub struct Bvh {
     pub nodes: Vec<BvhNode>,
 }
 
-/// Traversal stack depth; the builder keeps trees shallower than this.
-pub const BVH_STACK: usize = 64;
+/// Traversal stack depth; the builder keeps trees shallower than this
+/// (the scenes and real assets here reach depth 17 with 45k triangles).
+/// 32 rather than 64: the GPU zero-fills its private stack per traversal,
+/// and the deeper one cost 10–38% of lavapipe's throughput.
+pub const BVH_STACK: usize = 32;
 const MAX_LEAF: usize = 4;
 const BINS: usize = 16;
 
@@ -125,14 +128,23 @@ impl Bvh {
         let inv = ray.dir.recip();
         let mut best = None;
         let mut t_best = t_max;
+        // Each pushed node with the distance at which the ray enters its
+        // box: a node whose entry lies beyond the nearest hit found since
+        // is skipped without testing its box again (the same decision the
+        // box test would make, since the entry was before the box's exit).
         let mut stack = [0u32; BVH_STACK];
+        let mut stack_t = [0f32; BVH_STACK];
+        let Some(t_root) = slab(&self.nodes[0], ray.origin, inv, t_min, t_best) else {
+            return None;
+        };
+        stack_t[0] = t_root;
         let mut sp = 1;
         while sp > 0 {
             sp -= 1;
-            let node = &self.nodes[stack[sp] as usize];
-            if slab(node, ray.origin, inv, t_min, t_best).is_none() {
+            if stack_t[sp] > t_best {
                 continue;
             }
+            let node = &self.nodes[stack[sp] as usize];
             if node.count > 0 {
                 for i in node.left_first..node.left_first + node.count {
                     if let Some((t, b1, b2)) =
@@ -154,17 +166,25 @@ impl Bvh {
                 // Push the farther child first so the nearer is visited first.
                 match (ta, tb) {
                     (Some(x), Some(y)) => {
-                        let (near, far) = if x <= y { (a, b) } else { (b, a) };
+                        let ((near, tn), (far, tf)) = if x <= y {
+                            ((a, x), (b, y))
+                        } else {
+                            ((b, y), (a, x))
+                        };
                         stack[sp] = far;
+                        stack_t[sp] = tf;
                         stack[sp + 1] = near;
+                        stack_t[sp + 1] = tn;
                         sp += 2;
                     }
-                    (Some(_), None) => {
+                    (Some(x), None) => {
                         stack[sp] = a;
+                        stack_t[sp] = x;
                         sp += 1;
                     }
-                    (None, Some(_)) => {
+                    (None, Some(y)) => {
                         stack[sp] = b;
+                        stack_t[sp] = y;
                         sp += 1;
                     }
                     (None, None) => {}
