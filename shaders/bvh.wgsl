@@ -5,8 +5,9 @@
 // testing its box again; here the box is tested again at the pop (the same
 // decision), because a second private array costs more than the test on
 // lavapipe (measured 11% slower on cornell, 31% on mirrors-meshes). The
-// private stack is BVH_STACK = 32 deep: lavapipe zero-fills it per call,
-// and 64 entries cost 10–38% of the throughput (scripts/throughput.sh).
+// private stack is BVH_STACK = 32 deep: WGSL zero-initialises a
+// function-scope array on every call, and 64 entries measured 10–38% lower
+// throughput on lavapipe (scripts/throughput.sh).
 
 // Entry distance into the node's box, or -1 when it is missed before t_max.
 fn slab(node: BvhNode, o: vec3<f32>, inv: vec3<f32>, t_min: f32, t_max: f32) -> f32 {

@@ -27,8 +27,9 @@ pub struct Bvh {
 
 /// Traversal stack depth; the builder keeps trees shallower than this
 /// (the scenes and real assets here reach depth 17 with 45k triangles).
-/// 32 rather than 64: the GPU zero-fills its private stack per traversal,
-/// and the deeper one cost 10–38% of lavapipe's throughput.
+/// 32 rather than 64: WGSL zero-initialises the private stack on every
+/// traversal, and the deeper one measured 10–38% lower throughput on
+/// lavapipe.
 pub const BVH_STACK: usize = 32;
 const MAX_LEAF: usize = 4;
 const BINS: usize = 16;
