@@ -13,8 +13,9 @@
 //!   (× `emissiveTexture`, which also weighs each triangle as a light)
 //!
 //! The textures multiply their factors per texel ([`crate::texture`]).
-//! Every feature it ignores (normal and occlusion textures, transmission, unknown extensions,
-//! alpha blending) is reported once, by name, in the scene's warnings.
+//! Every feature it ignores (occlusion textures, the specular-glossiness
+//! texture, transmission, unknown extensions, alpha blending) is reported
+//! once, by name, in the scene's warnings.
 
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
@@ -790,8 +791,8 @@ fn punctual_light(
 const SLOTS: usize = 6;
 
 /// A glTF material as the chapter's parameters (the module's doc says
-/// how), its texture slots (base colour, metallic-roughness, emissive,
-/// normal) when it has them, and whether it is double-sided.
+/// how), its texture slots ([`SLOTS`]) when it has them, and whether it is
+/// double-sided.
 /// `KHR_materials_pbrSpecularGlossiness` is the chapter's own
 /// parameterisation: diffuse → Kd, specular → Ks, glossiness g → alpha as
 /// roughness 1 − g; which is the metallic-roughness mapping at metallic 0

@@ -52,6 +52,11 @@ pub struct Scene {
     pub material_textures: Vec<MaterialTextures>,
     /// Indexed by [`Triangle::uvs`].
     pub triangle_uvs: Vec<TriangleUvs>,
+    /// Per triangle, the mean of its emissive texture's RGB over it
+    /// ([`mean_emission`] of a unit factor; 1 without one), which times its
+    /// material's emission weighs it as a light. Kept so that an emission
+    /// edit does not sample the textures again; empty when untextured.
+    pub emissive_texel_means: Vec<Vec3>,
 }
 
 impl Scene {
@@ -195,6 +200,7 @@ impl Scene {
             textures: Textures::default(),
             material_textures: Vec::new(),
             triangle_uvs: Vec::new(),
+            emissive_texel_means: Vec::new(),
         };
         scene.lights = scene.build_lights();
         if scene.lights.is_empty() {
@@ -255,8 +261,14 @@ impl Scene {
         m: Material,
     ) -> Result<(), SceneError> {
         let old = std::mem::replace(&mut self.material_textures[index], mt);
+        if old.emissive != mt.emissive {
+            self.update_emissive_texel_means();
+        }
         if let Err(e) = self.set_material(index, m) {
             self.material_textures[index] = old;
+            if old.emissive != mt.emissive {
+                self.update_emissive_texel_means();
+            }
             self.lights = self.build_lights();
             return Err(e);
         }
@@ -278,6 +290,7 @@ impl Scene {
         self.textures = textures;
         self.material_textures = material_textures;
         self.triangle_uvs = triangle_uvs;
+        self.update_emissive_texel_means();
         self.lights = self.build_lights();
         if self.lights.is_empty() {
             self.warnings.push(
@@ -360,19 +373,32 @@ impl Scene {
         crate::geometry::bounding_sphere(&self.triangles, &self.spheres).map_or(1.0, |(_, r)| r)
     }
 
-    /// The mean radiance a triangle emits ([`mean_emission`] of its
-    /// emissive texture, else its material's emission).
-    fn mean_triangle_emission(&self, t: &Triangle) -> Vec3 {
-        let e = self.materials[t.material as usize].emission;
-        match self.material_textures.get(t.material as usize) {
-            Some(mt) if t.uvs != NO_UV => mean_emission(
-                &self.textures,
-                mt,
-                &self.triangle_uvs[t.uvs as usize].emissive,
-                e,
-            ),
-            _ => e,
-        }
+    /// Fills [`Scene::emissive_texel_means`] from the textures.
+    fn update_emissive_texel_means(&mut self) {
+        self.emissive_texel_means = self
+            .triangles
+            .iter()
+            .map(|t| match self.material_textures.get(t.material as usize) {
+                Some(mt) if t.uvs != NO_UV => mean_emission(
+                    &self.textures,
+                    mt,
+                    &self.triangle_uvs[t.uvs as usize].emissive,
+                    Vec3::ONE,
+                ),
+                _ => Vec3::ONE,
+            })
+            .collect();
+    }
+
+    /// The mean radiance triangle `i` emits: its material's emission times
+    /// its emissive texels' mean.
+    fn mean_triangle_emission(&self, i: usize) -> Vec3 {
+        let e = self.materials[self.triangles[i].material as usize].emission;
+        e * self
+            .emissive_texel_means
+            .get(i)
+            .copied()
+            .unwrap_or(Vec3::ONE)
     }
 
     fn build_lights(&mut self) -> LightSet {
@@ -380,10 +406,8 @@ impl Scene {
             Some(env) => env.radius,
             None => self.bounding_radius(),
         };
-        let emission: Vec<Vec3> = self
-            .triangles
-            .iter()
-            .map(|t| self.mean_triangle_emission(t))
+        let emission: Vec<Vec3> = (0..self.triangles.len())
+            .map(|i| self.mean_triangle_emission(i))
             .collect();
         LightSet::build(
             &mut self.triangles,

@@ -342,8 +342,9 @@ fn an_emissive_texture_emits_exactly_its_texels() {
 /// the bitangent cross(N, T)·w = −z, up the image (v runs along +z). The
 /// left texel (128, 218, 218) must give `normalize(T·x + B·y + N·z)` with
 /// `x = 2·128/255 − 1`, `y = z = 2·218/255 − 1`, tilted towards −z; the
-/// right texel (218, 128, 218) tilts it towards +x. Checked to 1e-6 (f32
-/// rounding of the Gram–Schmidt frame; measured ≤ 1.2e-7). A bitangent of
+/// right texel (218, 128, 218) tilts it towards +x. Checked to 1e-6, room
+/// for f32 rounding of the Gram–Schmidt frame (measured: 0, the frame is
+/// axis-aligned here). A bitangent of
 /// the wrong handedness (w flipped, or MikkTSpace run on glTF's v-down
 /// coordinates) tilts the left point towards +z, red and green swapped
 /// rotate the tilts, and a map read as sRGB shortens them: each fails.
