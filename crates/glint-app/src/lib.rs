@@ -275,14 +275,31 @@ impl Inspector {
         }
     }
 
-    /// Hands the selected material to both views' buffers; when the edit
-    /// changed the light set (an emission that makes or removes a light,
-    /// or moves the power-proportional choice), the views are rebuilt,
-    /// since their light buffers hold the old choice.
+    /// Hands the selected material to both views' buffers. When the edit
+    /// changed the light set, the views get its new selection
+    /// probabilities (an emission that moves the power-proportional
+    /// choice), or are rebuilt when emitters appeared or went (the
+    /// triangles hold their light indices, and the pipelines are
+    /// specialised on the kinds present).
     fn material_changed(&mut self, lights_before: &[glint_core::light::Light]) {
-        if self.doc.scene.lights.lights != lights_before {
-            self.rebuild();
-            return;
+        let lights = &self.doc.scene.lights;
+        if lights.lights != lights_before {
+            // The same emitters (kinds and indices, so the triangles' and
+            // spheres' light indices stand), with other probabilities.
+            let same_emitters = lights.lights.len() == lights_before.len()
+                && lights
+                    .lights
+                    .iter()
+                    .zip(lights_before)
+                    .all(|(a, b)| (a.kind, a.index) == (b.kind, b.index));
+            let updated = same_emitters
+                && std::iter::once(&mut self.a.renderer)
+                    .chain(self.b.as_mut().map(|b| &mut b.renderer))
+                    .all(|r| r.set_lights(&lights.lights));
+            if !updated {
+                self.rebuild();
+                return;
+            }
         }
         let i = self.doc.selected;
         let m = self.doc.scene.materials[i];

@@ -473,3 +473,42 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         .expect("hits the floor");
     assert!(h.state().doc.pick(&ray, &hit).contains("picked 'floor'"));
 }
+
+/// An emission edit that moves the light choice reaches the GPU's light
+/// buffer (the mirrors room with a second, orange sphere lamp, whose
+/// ceiling lamp is made brighter: the same emitters, other power); the
+/// pmfs the GPU holds are the scene's.
+#[test]
+fn an_emission_edit_updates_the_gpu_light_choice() {
+    let dir = temp_dir("two-lamps");
+    let (_, text) = glint_core::builtin::scene("mirrors").expect("built-in mirrors");
+    let path = dir.join("two-lamps.toml");
+    std::fs::write(
+        &path,
+        format!(
+            "{text}\n[materials.lamp]\nemission = [30.0, 12.0, 4.0]\n\n\
+             [[spheres]]\ncenter = [0.6, 0.5, 0.2]\nradius = 0.08\nmaterial = \"lamp\"\n"
+        ),
+    )
+    .unwrap();
+    let (mut h, _rs) = harness_for(path.to_str().unwrap());
+    run_until_passes(&mut h, 1);
+    let light = h
+        .state()
+        .doc
+        .scene
+        .material_index("light")
+        .expect("the lamp");
+    h.state_mut().doc.selected = light;
+    let mut m = h.state().doc.scene.materials[light];
+    m.emission *= 3.0;
+    let before = h.state().doc.scene.lights.lights.clone();
+    h.state_mut().set_material(m);
+    let app = h.state();
+    assert_ne!(app.doc.scene.lights.lights, before, "the choice moved");
+    let gpu = app.a.renderer.read_lights().unwrap();
+    assert_eq!(
+        gpu, app.doc.scene.lights.lights,
+        "the GPU holds the old light choice"
+    );
+}

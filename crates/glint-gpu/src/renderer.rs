@@ -66,6 +66,7 @@ pub struct GpuRenderer {
     params_buf: wgpu::Buffer,
     material_buf: wgpu::Buffer,
     material_textures_buf: wgpu::Buffer,
+    light_buf: wgpu::Buffer,
     accum: wgpu::Buffer,
     accum_sq: wgpu::Buffer,
     accum_c: wgpu::Buffer,
@@ -191,7 +192,12 @@ impl GpuRenderer {
         let nodes: &[BvhNode] = scene.bvh.as_ref().map_or(&[], |b| &b.nodes);
         let node_buf = storage(ctx, "bvh_nodes", nodes, copy_dst)?;
         let sphere_buf = storage::<Sphere>(ctx, "spheres", &scene.spheres, copy_dst)?;
-        let light_buf = storage::<Light>(ctx, "lights", &scene.lights.lights, copy_dst)?;
+        let light_buf = storage::<Light>(
+            ctx,
+            "lights",
+            &scene.lights.lights,
+            copy_dst | wgpu::BufferUsages::COPY_SRC,
+        )?;
         let punctual_buf =
             storage::<PunctualLight>(ctx, "punctual_lights", &scene.punctual_lights, copy_dst)?;
         let env_words = scene
@@ -335,6 +341,7 @@ impl GpuRenderer {
             params_buf,
             material_buf,
             material_textures_buf: material_texture_buf.clone(),
+            light_buf: light_buf.clone(),
             accum,
             accum_sq,
             accum_c,
@@ -401,6 +408,21 @@ impl GpuRenderer {
             bytemuck::bytes_of(&g),
         );
         self.reset();
+    }
+
+    /// Replaces the light set's selection probabilities (an emission edit
+    /// moved them) and resets the accumulation; `false`, changing nothing,
+    /// when `lights` has another length than the buffer, which then needs
+    /// a new renderer (its pipeline is specialised on the kinds present).
+    pub fn set_lights(&mut self, lights: &[Light]) -> bool {
+        if (std::mem::size_of_val(lights)) as u64 != self.light_buf.size() {
+            return false;
+        }
+        self.ctx
+            .queue
+            .write_buffer(&self.light_buf, 0, bytemuck::cast_slice(lights));
+        self.reset();
+        true
     }
 
     /// Updates one material's texture factors and slots (a textured scene
@@ -688,6 +710,12 @@ impl GpuRenderer {
     /// The materials as the GPU holds them (what an edit uploaded).
     pub fn read_materials(&self) -> Result<Vec<GpuMaterial>, GpuError> {
         let bytes = self.read_buffer(&self.material_buf, self.material_buf.size())?;
+        Ok(bytemuck::pod_collect_to_vec(&bytes))
+    }
+
+    /// The light set as the GPU holds it.
+    pub fn read_lights(&self) -> Result<Vec<Light>, GpuError> {
+        let bytes = self.read_buffer(&self.light_buf, self.light_buf.size())?;
         Ok(bytemuck::pod_collect_to_vec(&bytes))
     }
 
