@@ -250,26 +250,24 @@ impl Inspector {
     }
 
     fn set_material(&mut self, m: Material) {
-        let lights = self.doc.scene.lights.lights.clone();
-        match self.doc.set_material(m) {
-            Ok(()) => self.material_changed(&lights),
-            Err(e) => self.message = e,
-        }
+        self.edit_material(|doc| doc.set_material(m));
     }
 
     /// The selected textured material's factors (and emission) from the
     /// panel; `factors_only` turns its textures off or on again.
     pub(crate) fn set_factors(&mut self, mt: MaterialTextures, emission: Vec3) {
-        let lights = self.doc.scene.lights.lights.clone();
-        match self.doc.set_factors(mt, emission) {
-            Ok(()) => self.material_changed(&lights),
-            Err(e) => self.message = e,
-        }
+        self.edit_material(|doc| doc.set_factors(mt, emission));
     }
 
     pub(crate) fn set_factors_only(&mut self, on: bool) {
+        self.edit_material(|doc| doc.set_factors_only(on));
+    }
+
+    /// Applies an edit of the selected material to the document and, when
+    /// it is taken, to the views; a refused one says why.
+    fn edit_material(&mut self, edit: impl FnOnce(&mut Document) -> Result<(), String>) {
         let lights = self.doc.scene.lights.lights.clone();
-        match self.doc.set_factors_only(on) {
+        match edit(&mut self.doc) {
             Ok(()) => self.material_changed(&lights),
             Err(e) => self.message = e,
         }

@@ -14,8 +14,8 @@ use crate::light::{
 };
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
 use crate::texture::{
-    MaterialTextures, NO_TEXTURE, SlotUvs, Textures, interpolate_uv, mean_emission, normal_mapped,
-    textured_material,
+    MaterialTextures, NO_TEXTURE, SlotUvs, Textures, interpolate_uv, mean_emissive_texels,
+    normal_mapped, textured_material,
 };
 use glam::Vec4;
 
@@ -53,7 +53,7 @@ pub struct Scene {
     /// Indexed by [`Triangle::uvs`].
     pub triangle_uvs: Vec<TriangleUvs>,
     /// Per triangle, the mean of its emissive texture's RGB over it
-    /// ([`mean_emission`] of a unit factor; 1 without one), which times its
+    /// ([`mean_emissive_texels`]; 1 without one), which times its
     /// material's emission weighs it as a light. Kept so that an emission
     /// edit does not sample the textures again; empty when untextured.
     pub emissive_texel_means: Vec<Vec3>,
@@ -379,11 +379,10 @@ impl Scene {
             .triangles
             .iter()
             .map(|t| match self.material_textures.get(t.material as usize) {
-                Some(mt) if t.uvs != NO_UV => mean_emission(
+                Some(mt) if t.uvs != NO_UV => mean_emissive_texels(
                     &self.textures,
                     mt,
                     &self.triangle_uvs[t.uvs as usize].emissive,
-                    Vec3::ONE,
                 ),
                 _ => Vec3::ONE,
             })

@@ -309,21 +309,17 @@ pub fn textured_emission(tex: &Textures, m: &MaterialTextures, uv_e: Vec2, emiss
     emission * sample_slot(tex, m.emissive, uv_e).truncate()
 }
 
-/// The mean of [`textured_emission`] over a triangle whose emissive slot
-/// has vertex UVs `uv_e`, by the midpoint rule on `n²` equal sub-triangles
-/// (the centroids of a barycentric grid), `n` the longest UV edge in
-/// texels (so each sub-triangle spans about one texel) up to
-/// [`EMISSION_QUADRATURE_MAX`]. Exact for an untextured slot. Light
-/// selection weighs the triangle by it (its power is mean × area); a
-/// triangle whose texels are all black gets 0 and is no light.
-pub fn mean_emission(
-    tex: &Textures,
-    m: &MaterialTextures,
-    uv_e: &[[f32; 2]; 3],
-    emission: Vec3,
-) -> Vec3 {
-    if m.emissive == NO_TEXTURE || emission == Vec3::ZERO {
-        return emission;
+/// The mean RGB of the emissive slot over a triangle whose slot has vertex
+/// UVs `uv_e` (1 without an emissive texture), by the midpoint rule on
+/// `n²` equal sub-triangles (the centroids of a barycentric grid), `n` the
+/// longest UV edge in texels (so each sub-triangle spans about one texel)
+/// up to [`EMISSION_QUADRATURE_MAX`]. Times the material's emission it is
+/// the mean of [`textured_emission`], by which light selection weighs the
+/// triangle (its power is mean × area); a triangle whose texels are all
+/// black gets 0 and is no light.
+pub fn mean_emissive_texels(tex: &Textures, m: &MaterialTextures, uv_e: &[[f32; 2]; 3]) -> Vec3 {
+    if m.emissive == NO_TEXTURE {
+        return Vec3::ONE;
     }
     let t = &tex.infos[m.emissive as usize];
     let size = Vec2::new(t.width as f32, t.height as f32);
@@ -338,7 +334,7 @@ pub fn mean_emission(
             let mut at = |bi: f32, bj: f32| {
                 let (b1, b2) = (bi / nf, bj / nf);
                 let uv = interpolate_uv(uv_e, 1.0 - b1 - b2, b1, b2);
-                sum += textured_emission(tex, m, uv, emission);
+                sum += sample_slot(tex, m.emissive, uv).truncate();
             };
             at(i as f32 + 1.0 / 3.0, j as f32 + 1.0 / 3.0);
             if i + j + 1 < n {
@@ -349,7 +345,7 @@ pub fn mean_emission(
     sum / (nf * nf)
 }
 
-/// The most sub-triangles per edge [`mean_emission`] uses (4096 points):
+/// The most sub-triangles per edge [`mean_emissive_texels`] uses (4096 points):
 /// the selection weight of a triangle spanning more texels is estimated,
 /// which leaves the render unbiased (sampling within a triangle is by area).
 pub const EMISSION_QUADRATURE_MAX: u32 = 64;
