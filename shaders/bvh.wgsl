@@ -33,13 +33,13 @@ fn bvh_intersect(ray: Ray, t_min: f32, t_max_in: f32, best_in: Hit) -> Hit {
     stack[0] = 0u;
     while (sp > 0u) {
         sp = sp - 1u;
-        let node = bvh_nodes[stack[sp]];
+        let node = bvh_node(stack[sp]);
         if (slab(node, ray.origin, inv, t_min, t_best) < 0.0) {
             continue;
         }
         if (node.count > 0u) {
             for (var i = node.left_first; i < node.left_first + node.count; i = i + 1u) {
-                let h = intersect_triangle(ray, triangles[i], t_min, t_best);
+                let h = intersect_triangle(ray, triangle(i), t_min, t_best);
                 if (h.x >= 0.0) {
                     t_best = h.x;
                     best = Hit(h.x, 2u, i, h.y, h.z);
@@ -48,8 +48,8 @@ fn bvh_intersect(ray: Ray, t_min: f32, t_max_in: f32, best_in: Hit) -> Hit {
         } else {
             let a = node.left_first;
             let b = node.left_first + 1u;
-            let ta = slab(bvh_nodes[a], ray.origin, inv, t_min, t_best);
-            let tb = slab(bvh_nodes[b], ray.origin, inv, t_min, t_best);
+            let ta = slab(bvh_node(a), ray.origin, inv, t_min, t_best);
+            let tb = slab(bvh_node(b), ray.origin, inv, t_min, t_best);
             if (ta >= 0.0 && tb >= 0.0) {
                 var near = a;
                 var far = b;
@@ -79,13 +79,13 @@ fn bvh_occluded(ray: Ray, t_min: f32, t_max: f32) -> bool {
     stack[0] = 0u;
     while (sp > 0u) {
         sp = sp - 1u;
-        let node = bvh_nodes[stack[sp]];
+        let node = bvh_node(stack[sp]);
         if (slab(node, ray.origin, inv, t_min, t_max) < 0.0) {
             continue;
         }
         if (node.count > 0u) {
             for (var i = node.left_first; i < node.left_first + node.count; i = i + 1u) {
-                if (intersect_triangle(ray, triangles[i], t_min, t_max).x >= 0.0) {
+                if (intersect_triangle(ray, triangle(i), t_min, t_max).x >= 0.0) {
                     return true;
                 }
             }

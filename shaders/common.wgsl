@@ -4,6 +4,10 @@
 // `crates/glint-gpu/tests/layout.rs`: change both sides together.
 
 const PI: f32 = 3.14159274;
+// 16-byte words in a Triangle and a BvhNode (pathtrace_bindings.wgsl reads
+// them word by word).
+const TRIANGLE_WORDS: u32 = 6u;
+const BVH_NODE_WORDS: u32 = 2u;
 const TWO_PI: f32 = 6.28318548;
 const ALPHA_MAX: f32 = 1.0e8;
 const NV_EPSILON: f32 = 1.0e-4;

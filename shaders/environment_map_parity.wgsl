@@ -9,6 +9,11 @@ override HAS_TEXTURES: bool = false;
 @group(0) @binding(0) var<storage, read> params: Params;
 @group(0) @binding(1) var<storage, read> materials: array<Material>;
 @group(0) @binding(2) var<storage, read> triangles: array<Triangle>;
+// The path tracer's triangles are words, rebuilt by its own `triangle`
+// (pathtrace_bindings.wgsl); these are whole structs.
+fn triangle(i: u32) -> Triangle {
+    return triangles[i];
+}
 @group(0) @binding(3) var<storage, read> spheres: array<Sphere>;
 @group(0) @binding(4) var<storage, read> lights: array<Light>;
 @group(0) @binding(5) var<storage, read> punctual_lights: array<PunctualLight>;

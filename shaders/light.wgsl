@@ -51,7 +51,7 @@ fn sample_light(p: vec3<f32>, u: vec3<f32>) -> LightSample {
     switch light.kind {
         case LIGHT_TRIANGLE: {
             if (HAS_TRIANGLE_LIGHTS) {
-                return sample_triangle_light(triangles[light.index], light.pmf, p, u.yz);
+                return sample_triangle_light(triangle(light.index), light.pmf, p, u.yz);
             }
         }
         case LIGHT_SPHERE: {
@@ -95,7 +95,7 @@ fn pdf_light(light_index: u32, p: vec3<f32>, y: vec3<f32>, ng: vec3<f32>) -> f32
     switch l.kind {
         case LIGHT_TRIANGLE: {
             if (HAS_TRIANGLE_LIGHTS) {
-                return pdf_triangle_light(triangles[l.index], l.pmf, p, y, ng);
+                return pdf_triangle_light(triangle(l.index), l.pmf, p, y, ng);
             }
         }
         case LIGHT_SPHERE: {

@@ -50,7 +50,7 @@ fn surface(ray: Ray, hit: Hit) -> SurfacePoint {
         let n = normalize3(p - s.center);
         return SurfacePoint(p, n, n, s.material, s.light, false);
     }
-    let t = triangles[hit.index];
+    let t = triangle(hit.index);
     let ng = normalize3(cross3(t.p1 - t.p0, t.p2 - t.p0));
     let b0 = 1.0 - hit.b1 - hit.b2;
     let s = t.n0 * b0 + t.n1 * hit.b1 + t.n2 * hit.b2;
@@ -92,7 +92,7 @@ fn shading_material(hit: Hit, material: u32) -> Material {
         return m;
     }
     let mt = material_textures[material];
-    let t = triangles[hit.index];
+    let t = triangle(hit.index);
     if (t.uvs == NO_UV || !is_textured(mt)) {
         return m;
     }

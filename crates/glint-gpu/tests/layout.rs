@@ -55,6 +55,14 @@ fn wgsl_constants_are_the_rust_constants() {
     use std::f32::consts::{PI, TAU};
     let rust = [
         ("PI", Value::F32(PI)),
+        (
+            "TRIANGLE_WORDS",
+            Value::U32((size_of::<Triangle>() / 16) as u32),
+        ),
+        (
+            "BVH_NODE_WORDS",
+            Value::U32((size_of::<BvhNode>() / 16) as u32),
+        ),
         ("TWO_PI", Value::F32(TAU)),
         ("ALPHA_MAX", Value::F32(ALPHA_MAX)),
         ("NV_EPSILON", Value::F32(NV_EPSILON)),
