@@ -366,7 +366,7 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
     };
     let gpu = if args.backend.contains(&Backend::Gpu) {
         let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
-        println!("adapter: {}", ctx.adapter_name);
+        println!("adapter: {}", ctx.adapter_description());
         Some(ctx)
     } else {
         None

@@ -258,7 +258,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let gpu = match args.backend {
         Backend::Gpu => {
             let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
-            println!("adapter: {}", ctx.adapter_name);
+            println!("adapter: {}", ctx.adapter_description());
             Some(ctx)
         }
         Backend::Cpu => None,
