@@ -4,10 +4,9 @@
 // `crates/glint-gpu/tests/layout.rs`: change both sides together.
 
 const PI: f32 = 3.14159274;
-// 16-byte words in a Triangle and a BvhNode (pathtrace_bindings.wgsl reads
-// them word by word).
+// 16-byte words in a Triangle (pathtrace_bindings.wgsl reads it word by
+// word).
 const TRIANGLE_WORDS: u32 = 6u;
-const BVH_NODE_WORDS: u32 = 2u;
 const TWO_PI: f32 = 6.28318548;
 const ALPHA_MAX: f32 = 1.0e8;
 const NV_EPSILON: f32 = 1.0e-4;
@@ -30,7 +29,10 @@ const WRAP_CLAMP: u32 = 1u;
 const WRAP_MIRROR: u32 = 2u;
 const DIMS_CAMERA: u32 = 2u;
 const DIMS_PER_BOUNCE: u32 = 7u;
-const BVH_STACK: u32 = 32u;
+// wide_bvh::{LEAF, EMPTY_CHILD}: a WideNode child that is a leaf (the rest
+// is its index in wide_leaves), and a lane without a child.
+const LEAF: u32 = 0x80000000u;
+const EMPTY_CHILD: u32 = 0xffffffffu;
 const RAY_EPS: f32 = 1.0e-4;
 const MIS_NONE: u32 = 0u;
 const MIS_EQUAL: u32 = 1u;
@@ -72,11 +74,12 @@ struct Sphere {
     _pad: vec2<u32>,
 }
 
-struct BvhNode {
-    min: vec3<f32>,
-    left_first: u32,
-    max: vec3<f32>,
-    count: u32,
+// glint-core's wide_bvh::GpuWideNode: four children's boxes, one lane per
+// child, per axis.
+struct WideNode {
+    min: array<vec4<f32>, 3>,
+    max: array<vec4<f32>, 3>,
+    child: vec4<u32>,
 }
 
 struct Light {

@@ -26,18 +26,20 @@ override NEAR_MIRROR_ALPHA: f32 = 0.0;
 // crates/glint-gpu/tests/memory.rs).
 @group(0) @binding(0) var<storage, read> params: Params;
 @group(0) @binding(1) var<storage, read> materials: array<Material>;
-// The triangles and BVH nodes are read as 16-byte words and rebuilt by
-// `triangle` and `bvh_node` below. lavapipe 22.3 (Debian 12's software
+// The triangles are read as 16-byte words and rebuilt by `triangle`
+// below. lavapipe 22.3 (Debian 12's software
 // adapter) turns every storage-buffer load into a loop over the lanes that
 // tests each lane's execution mask (scripts/profile-lavapipe.sh shows
 // these loops taking most of the kernel's time), and it loads a struct
 // member by member, so a vec3 and the u32 beside it are two loops where a
-// vec4<u32> word is one. On the Cornell variant this measured +1 to +15%
-// samples/s (+12% median, 4 alternating runs at 256 spp). Reading the same
-// words from a texture (textureLoad) measured no faster: lavapipe gathers
-// a texel lane by lane too.
+// vec4<u32> word is one. On the Cornell variant, with the binary BVH's
+// nodes read the same way, this measured +1 to +15% samples/s (+12%
+// median, 4 alternating runs at 256 spp). Reading the same words from a
+// texture (textureLoad) measured no faster: lavapipe gathers a texel lane
+// by lane too. The wide BVH's nodes are all vec4 fields.
 @group(0) @binding(2) var<storage, read> triangle_words: array<vec4<u32>>;
-@group(0) @binding(3) var<storage, read> bvh_node_words: array<vec4<u32>>;
+// The wide BVH (glint-core::wide_bvh, bvh.wgsl): nodes, root first.
+@group(0) @binding(3) var<storage, read> wide_nodes: array<WideNode>;
 @group(0) @binding(4) var<storage, read> spheres: array<Sphere>;
 @group(0) @binding(5) var<storage, read> lights: array<Light>;
 @group(0) @binding(6) var<storage, read_write> accum: array<vec4<f32>>;
@@ -58,8 +60,10 @@ override NEAR_MIRROR_ALPHA: f32 = 0.0;
 @group(0) @binding(13) var<storage, read> texture_infos: array<TextureInfo>;
 @group(0) @binding(14) var<storage, read> material_textures: array<MaterialTextures>;
 @group(0) @binding(15) var<storage, read> triangle_uvs: array<TriangleUvs>;
+// The wide BVH's leaves: (first triangle, triangles).
+@group(0) @binding(16) var<storage, read> wide_leaves: array<vec2<u32>>;
 
-// Triangle `i` (the compiler drops the loads of words a caller never reads).
+// Triangle `i`.
 fn triangle(i: u32) -> Triangle {
     let w = TRIANGLE_WORDS * i;
     let w0 = triangle_words[w];
@@ -75,12 +79,4 @@ fn triangle(i: u32) -> Triangle {
         bitcast<vec3<f32>>(w3.xyz), w3.w,
         bitcast<vec3<f32>>(w4.xyz), w4.w,
         bitcast<vec3<f32>>(w5.xyz), w5.w);
-}
-
-// BVH node `i`.
-fn bvh_node(i: u32) -> BvhNode {
-    let w = BVH_NODE_WORDS * i;
-    let w0 = bvh_node_words[w];
-    let w1 = bvh_node_words[w + 1u];
-    return BvhNode(bitcast<vec3<f32>>(w0.xyz), w0.w, bitcast<vec3<f32>>(w1.xyz), w1.w);
 }

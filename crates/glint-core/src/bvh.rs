@@ -1,9 +1,8 @@
 //! A bounding volume hierarchy over triangles, built with the binned surface
 //! area heuristic (Wald 2007, "On fast construction of SAH-based bounding
-//! volume hierarchies") and flattened into one array of 32-byte nodes that
-//! the GPU traverses as it is (`shaders/bvh.wgsl`). The CPU traverses
-//! the same tree collapsed to four children per node
-//! ([`crate::wide_bvh`]).
+//! volume hierarchies") and flattened into one array of 32-byte nodes.
+//! Both backends traverse it collapsed to four children per node
+//! ([`crate::wide_bvh`], `shaders/bvh.wgsl`).
 
 use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
@@ -37,17 +36,16 @@ impl BvhNode {
 
 #[derive(Clone, Debug)]
 pub struct Bvh {
-    /// The binary tree, as the GPU traverses it.
+    /// The binary tree as built, before [`Bvh::wide`] collapses it.
     pub nodes: Vec<BvhNode>,
-    /// The same tree as the CPU traverses it.
-    wide: WideBvh,
+    /// The same tree collapsed to four children per node, as both
+    /// backends traverse it.
+    pub wide: WideBvh,
 }
 
-/// Traversal stack depth; the builder keeps trees shallower than this
-/// (the scenes and real assets here reach depth 17 with 45k triangles).
-/// 32 rather than 64: WGSL zero-initialises the private stack on every
-/// traversal, and the deeper one measured 10–38% lower throughput on
-/// lavapipe.
+/// Depth the builder keeps trees below (the scenes and real assets here
+/// reach depth 17 with 45k triangles); a traversal's stack is sized from
+/// the tree's depth ([`crate::wide_bvh::stack_for`]).
 pub const BVH_STACK: usize = 32;
 const MAX_LEAF: usize = 4;
 const BINS: usize = 16;

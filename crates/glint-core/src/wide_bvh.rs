@@ -5,13 +5,16 @@
 //! (the layout of Embree's BVH4 and triangle4, Wald et al. 2014, "Embree:
 //! a kernel framework for efficient CPU ray tracing").
 //!
-//! It finds the hits the GPU's traversal of the binary tree finds
-//! (`shaders/bvh.wgsl`): the boxes are the binary tree's, and a packet runs
-//! [`crate::ray::intersect_triangle`]'s Möller–Trumbore operations in the
-//! same order on each lane, so `t` and the barycentrics are bit for bit the
-//! scalar test's (`tests` below checks them against brute force). glam
+//! The GPU traverses the same tree (`shaders/bvh.wgsl`): it uploads
+//! [`WideBvh::gpu_nodes`] and, for the leaves, the triangle ranges of
+//! [`WideBvh::leaf_triangles`], which it tests one by one. The boxes are the
+//! binary tree's, and a packet runs [`crate::ray::intersect_triangle`]'s
+//! Möller–Trumbore operations in the same order on each lane, so `t` and
+//! the barycentrics are bit for bit the scalar test's (`tests` below checks
+//! them against brute force), and both backends find the same hits. glam
 //! maps `Vec4` to SSE on x86-64 and to plain floats elsewhere.
 
+use bytemuck::{Pod, Zeroable};
 use glam::{BVec4A, Vec3, Vec4};
 
 use crate::bvh::{BVH_STACK, BvhNode};
@@ -20,13 +23,16 @@ use crate::ray::{Hit, HitKind, Ray};
 
 /// Marks a [`WideNode::child`] that is a leaf: the rest is its index in
 /// [`WideBvh::leaves`].
-const LEAF: u32 = 1 << 31;
+pub const LEAF: u32 = 1 << 31;
+
+/// A [`GpuWideNode::child`] lane that holds no child.
+pub const EMPTY_CHILD: u32 = u32::MAX;
 
 /// Most stack entries a traversal of a tree `depth` nodes deep holds: each
 /// node on the way down pushes at most three of its four children (the
 /// nearest is visited next; [`WideBvh::occluded`] pushes four but pops
 /// one).
-const fn stack_for(depth: usize) -> usize {
+pub const fn stack_for(depth: usize) -> usize {
     3 * depth + 1
 }
 
@@ -49,6 +55,27 @@ struct WideNode {
     used: BVec4A,
 }
 
+/// A [`WideNode`] as the GPU reads it (`WideNode` in `common.wgsl`): the
+/// unused lanes' children are [`EMPTY_CHILD`] instead of a mask. The
+/// default is a node with no children, which a traversal leaves at once.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct GpuWideNode {
+    pub min: [[f32; 4]; 3],
+    pub max: [[f32; 4]; 3],
+    pub child: [u32; 4],
+}
+
+impl Default for GpuWideNode {
+    fn default() -> Self {
+        GpuWideNode {
+            min: [[0.0; 4]; 3],
+            max: [[0.0; 4]; 3],
+            child: [EMPTY_CHILD; 4],
+        }
+    }
+}
+
 /// Four triangles' Möller–Trumbore inputs, one lane each, as the scalar
 /// test computes them: `p0`, `e1 = p1 − p0`, `e2 = p2 − p0`, per axis.
 /// Unused lanes have zero edges, which the determinant test rejects.
@@ -57,7 +84,7 @@ struct TrianglePacket {
     p0: [Vec4; 3],
     e1: [Vec4; 3],
     e2: [Vec4; 3],
-    /// Each lane's triangle index (in BVH order).
+    /// Each lane's triangle index (in BVH order), `u32::MAX` if unused.
     index: [u32; 4],
 }
 
@@ -67,7 +94,7 @@ pub struct WideBvh {
     /// Nodes on the longest path from the root (≤ the binary tree's).
     depth: usize,
     /// Per leaf: its first packet and how many.
-    leaves: Vec<(u32, u32)>,
+    leaves: Vec<[u32; 2]>,
     packets: Vec<TrianglePacket>,
 }
 
@@ -247,8 +274,53 @@ impl WideBvh {
             self.packets.push(p);
         }
         self.leaves
-            .push((first_packet, self.packets.len() as u32 - first_packet));
+            .push([first_packet, self.packets.len() as u32 - first_packet]);
         self.leaves.len() as u32 - 1
+    }
+
+    /// Nodes on the longest path from the root: a traversal's stack needs
+    /// [`stack_for`] of it.
+    pub fn depth(&self) -> usize {
+        self.depth
+    }
+
+    /// The nodes as the GPU reads them, root first.
+    pub fn gpu_nodes(&self) -> Vec<GpuWideNode> {
+        self.nodes
+            .iter()
+            .map(|n| {
+                let used = n.used.bitmask();
+                GpuWideNode {
+                    min: n.min.map(|v| v.to_array()),
+                    max: n.max.map(|v| v.to_array()),
+                    child: [0, 1, 2, 3].map(|lane| {
+                        if used & (1 << lane) != 0 {
+                            n.child[lane]
+                        } else {
+                            EMPTY_CHILD
+                        }
+                    }),
+                }
+            })
+            .collect()
+    }
+
+    /// Per leaf (the [`LEAF`] children's index), as the GPU reads it: its
+    /// first triangle (in BVH order) and how many, the triangles its
+    /// packets hold.
+    pub fn leaf_triangles(&self) -> Vec<[u32; 2]> {
+        self.leaves
+            .iter()
+            .map(|&[first, count]| {
+                let packets = &self.packets[first as usize..(first + count) as usize];
+                let used = packets
+                    .iter()
+                    .flat_map(|p| p.index)
+                    .filter(|&i| i != u32::MAX)
+                    .count();
+                [packets[0].index[0], used as u32]
+            })
+            .collect()
     }
 
     /// The nearest triangle hit in (t_min, t_max): nodes are visited
@@ -280,7 +352,7 @@ impl WideBvh {
             }
             loop {
                 if item & LEAF != 0 {
-                    let (first, count) = self.leaves[(item & !LEAF) as usize];
+                    let [first, count] = self.leaves[(item & !LEAF) as usize];
                     for p in &self.packets[first as usize..(first + count) as usize] {
                         let (mut mask, t, b1, b2) = p.intersect(&r, t_min, t_best);
                         while mask != 0 {
@@ -350,7 +422,7 @@ impl WideBvh {
             sp -= 1;
             let item = stack[sp];
             if item & LEAF != 0 {
-                let (first, count) = self.leaves[(item & !LEAF) as usize];
+                let [first, count] = self.leaves[(item & !LEAF) as usize];
                 for p in &self.packets[first as usize..(first + count) as usize] {
                     if p.intersect(&r, t_min, t_max).0 != 0 {
                         return true;
@@ -375,7 +447,7 @@ impl WideBvh {
 mod tests {
     use glam::{Vec3, vec3};
 
-    use super::{SHALLOW, WideBvh};
+    use super::{EMPTY_CHILD, LEAF, SHALLOW, WideBvh};
     use crate::bvh::Bvh;
     use crate::geometry::Triangle;
     use crate::ray::{HitKind, Ray, intersect_triangle};
@@ -424,7 +496,46 @@ mod tests {
             }
             assert_eq!(bvh.occluded(&ray, 0.0, t_max), brute.is_some(), "ray {i}");
         }
+        gpu_form_is_the_tree(&bvh, tris.len());
         (hits, bvh.depth)
+    }
+
+    /// What the GPU reads names the same tree: each used lane's child,
+    /// [`EMPTY_CHILD`] in the others, and leaf ranges that hold their
+    /// packets' triangles and cover every triangle once.
+    fn gpu_form_is_the_tree(bvh: &WideBvh, triangles: usize) {
+        let ranges = bvh.leaf_triangles();
+        assert_eq!(ranges.len(), bvh.leaves.len());
+        for (node, gpu) in bvh.nodes.iter().zip(bvh.gpu_nodes()) {
+            assert_eq!(gpu.min, node.min.map(|v| v.to_array()));
+            assert_eq!(gpu.max, node.max.map(|v| v.to_array()));
+            for lane in 0..4 {
+                if !node.used.test(lane) {
+                    assert_eq!(gpu.child[lane], EMPTY_CHILD);
+                    continue;
+                }
+                let child = gpu.child[lane];
+                assert_eq!(child, node.child[lane]);
+                if child & LEAF != 0 {
+                    assert!(((child & !LEAF) as usize) < ranges.len());
+                } else {
+                    assert!((child as usize) < bvh.nodes.len());
+                }
+            }
+        }
+        let mut covered = vec![0; triangles];
+        for (&[first, count], &[p, packets]) in ranges.iter().zip(&bvh.leaves) {
+            let held: Vec<u32> = bvh.packets[p as usize..(p + packets) as usize]
+                .iter()
+                .flat_map(|p| p.index)
+                .filter(|&i| i != u32::MAX)
+                .collect();
+            assert_eq!(held, (first..first + count).collect::<Vec<_>>());
+            for i in held {
+                covered[i as usize] += 1;
+            }
+        }
+        assert!(covered.iter().all(|&c| c == 1), "{covered:?}");
     }
 
     fn soup(n: u32, seed: u32, scale: f32, spread: f32) -> Vec<Triangle> {

@@ -20,10 +20,10 @@ use wgpu::util::DeviceExt;
 
 use crate::device::{GpuContext, GpuError};
 use crate::layout::{
-    BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, MaterialTextures, PunctualLight, Sphere,
+    DisplayParams, GpuMaterial, GpuParams, Light, MaterialTextures, PunctualLight, Sphere,
     TextureInfo, Triangle, TriangleUvs,
 };
-use crate::shader::pathtrace_source;
+use crate::shader::pathtrace_source_for;
 
 /// `@workgroup_size` of `pathtrace_pass` (checked against the WGSL by
 /// naga in `tests/layout.rs`): dispatches cover whole multiples of
@@ -189,8 +189,11 @@ impl GpuRenderer {
             copy_dst | wgpu::BufferUsages::COPY_SRC,
         )?;
         let tri_buf = storage::<Triangle>(ctx, "triangles", &scene.triangles, copy_dst)?;
-        let nodes: &[BvhNode] = scene.bvh.as_ref().map_or(&[], |b| &b.nodes);
-        let node_buf = storage(ctx, "bvh_nodes", nodes, copy_dst)?;
+        let wide = scene.bvh.as_ref().map(|b| &b.wide);
+        let nodes = wide.map_or_else(Vec::new, |w| w.gpu_nodes());
+        let node_buf = storage(ctx, "wide_nodes", &nodes, copy_dst)?;
+        let leaves = wide.map_or_else(Vec::new, |w| w.leaf_triangles());
+        let leaf_buf = storage::<[u32; 2]>(ctx, "wide_leaves", &leaves, copy_dst)?;
         let sphere_buf = storage::<Sphere>(ctx, "spheres", &scene.spheres, copy_dst)?;
         let light_buf = storage::<Light>(
             ctx,
@@ -266,7 +269,9 @@ impl GpuRenderer {
             .device
             .create_shader_module(wgpu::ShaderModuleDescriptor {
                 label: Some("pathtrace"),
-                source: wgpu::ShaderSource::Wgsl(pathtrace_source().into()),
+                source: wgpu::ShaderSource::Wgsl(
+                    pathtrace_source_for(wide.map_or(0, |w| w.depth())).into(),
+                ),
             });
         let b = |v: bool| if v { 1.0 } else { 0.0 };
         let generic = spec == Specialization::Generic;
@@ -320,6 +325,7 @@ impl GpuRenderer {
             &texture_info_buf,
             &material_texture_buf,
             &uv_buf,
+            &leaf_buf,
         ];
         let entries: Vec<wgpu::BindGroupEntry> = bufs
             .iter()

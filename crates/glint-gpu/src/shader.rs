@@ -80,9 +80,21 @@ pub const LIGHT_SET: &[ShaderFile] = &[
     LIGHT_PUNCTUAL,
 ];
 
-/// The whole path tracer, entry point `pathtrace_pass`.
+/// The whole path tracer, entry point `pathtrace_pass`, for the deepest
+/// tree the BVH builder makes.
 pub fn pathtrace_source() -> String {
-    compose(&[
+    pathtrace_source_for(glint_core::bvh::BVH_STACK)
+}
+
+/// The path tracer for a scene whose wide BVH is `depth` nodes deep: its
+/// traversal stack (`WIDE_STACK` in `bvh.wgsl`) has
+/// `wide_bvh::stack_for(depth)` entries.
+pub fn pathtrace_source_for(depth: usize) -> String {
+    let stack = glint_core::wide_bvh::stack_for(depth);
+    format!(
+        "const WIDE_STACK: u32 = {stack}u;
+"
+    ) + &compose(&[
         BASE_SET,
         MODEL_SET,
         &[MIS],

@@ -6,8 +6,8 @@
 use std::mem::{offset_of, size_of};
 
 use glint_gpu::layout::{
-    BvhNode, DisplayParams, GpuMaterial, GpuParams, Light, MaterialTextures, PunctualLight, Sphere,
-    TextureInfo, Triangle, TriangleUvs,
+    DisplayParams, GpuMaterial, GpuParams, GpuWideNode, Light, MaterialTextures, PunctualLight,
+    Sphere, TextureInfo, Triangle, TriangleUvs,
 };
 use glint_gpu::shader::{display_source, pathtrace_source};
 
@@ -59,10 +59,6 @@ fn wgsl_constants_are_the_rust_constants() {
             "TRIANGLE_WORDS",
             Value::U32((size_of::<Triangle>() / 16) as u32),
         ),
-        (
-            "BVH_NODE_WORDS",
-            Value::U32((size_of::<BvhNode>() / 16) as u32),
-        ),
         ("TWO_PI", Value::F32(TAU)),
         ("ALPHA_MAX", Value::F32(ALPHA_MAX)),
         ("NV_EPSILON", Value::F32(NV_EPSILON)),
@@ -97,7 +93,8 @@ fn wgsl_constants_are_the_rust_constants() {
         ),
         ("DIMS_CAMERA", Value::U32(DIMS_CAMERA)),
         ("DIMS_PER_BOUNCE", Value::U32(DIMS_PER_BOUNCE)),
-        ("BVH_STACK", Value::U32(glint_core::bvh::BVH_STACK as u32)),
+        ("LEAF", Value::U32(glint_core::wide_bvh::LEAF)),
+        ("EMPTY_CHILD", Value::U32(glint_core::wide_bvh::EMPTY_CHILD)),
         ("RAY_EPS", Value::F32(RAY_EPS)),
         ("MIS_NONE", Value::U32(MisMode::None.index())),
         ("MIS_EQUAL", Value::U32(MisMode::Equal.index())),
@@ -204,7 +201,7 @@ fn rust_structs_match_wgsl_reflection() {
             ]
         ),
         layout!("Sphere", Sphere, [center, radius, material, light, _pad]),
-        layout!("BvhNode", BvhNode, [min, left_first, max, count]),
+        layout!("WideNode", GpuWideNode, [min, max, child]),
         layout!("Light", Light, [kind, index, pmf, cdf]),
         layout!("TextureInfo", TextureInfo, [offset, width, height, sampler]),
         layout!(
