@@ -27,7 +27,7 @@ override NEAR_MIRROR_ALPHA: f32 = 0.0;
 @group(0) @binding(0) var<storage, read> params: Params;
 @group(0) @binding(1) var<storage, read> materials: array<Material>;
 // The triangles are read as 16-byte words and rebuilt by `triangle`
-// below. lavapipe 22.3 (Debian 12's software
+// (triangle_words.wgsl). lavapipe 22.3 (Debian 12's software
 // adapter) turns every storage-buffer load into a loop over the lanes that
 // tests each lane's execution mask (scripts/profile-lavapipe.sh shows
 // these loops taking most of the kernel's time), and it loads a struct
@@ -62,21 +62,3 @@ override NEAR_MIRROR_ALPHA: f32 = 0.0;
 @group(0) @binding(15) var<storage, read> triangle_uvs: array<TriangleUvs>;
 // The wide BVH's leaves: (first triangle, triangles).
 @group(0) @binding(16) var<storage, read> wide_leaves: array<vec2<u32>>;
-
-// Triangle `i`.
-fn triangle(i: u32) -> Triangle {
-    let w = TRIANGLE_WORDS * i;
-    let w0 = triangle_words[w];
-    let w1 = triangle_words[w + 1u];
-    let w2 = triangle_words[w + 2u];
-    let w3 = triangle_words[w + 3u];
-    let w4 = triangle_words[w + 4u];
-    let w5 = triangle_words[w + 5u];
-    return Triangle(
-        bitcast<vec3<f32>>(w0.xyz), w0.w,
-        bitcast<vec3<f32>>(w1.xyz), w1.w,
-        bitcast<vec3<f32>>(w2.xyz), w2.w,
-        bitcast<vec3<f32>>(w3.xyz), w3.w,
-        bitcast<vec3<f32>>(w4.xyz), w4.w,
-        bitcast<vec3<f32>>(w5.xyz), w5.w);
-}

@@ -43,6 +43,8 @@ pub const MIS: ShaderFile = wgsl!("mis.wgsl");
 pub const PATHTRACE_BINDINGS: ShaderFile = wgsl!("pathtrace_bindings.wgsl");
 pub const RAY: ShaderFile = wgsl!("ray.wgsl");
 pub const BVH: ShaderFile = wgsl!("bvh.wgsl");
+pub const TRIANGLE_WORDS: ShaderFile = wgsl!("triangle_words.wgsl");
+pub const BVH_PARITY: ShaderFile = wgsl!("bvh_parity.wgsl");
 pub const SCENE: ShaderFile = wgsl!("scene.wgsl");
 pub const LIGHT: ShaderFile = wgsl!("light.wgsl");
 pub const LIGHT_TRIANGLE: ShaderFile = wgsl!("light_triangle.wgsl");
@@ -86,22 +88,30 @@ pub fn pathtrace_source() -> String {
     pathtrace_source_for(glint_core::bvh::BVH_STACK)
 }
 
-/// The path tracer for a scene whose wide BVH is `depth` nodes deep: its
-/// traversal stack (`WIDE_STACK` in `bvh.wgsl`) has
-/// `wide_bvh::stack_for(depth)` entries.
+/// The path tracer for a scene whose wide BVH is `depth` nodes deep.
 pub fn pathtrace_source_for(depth: usize) -> String {
-    let stack = glint_core::wide_bvh::stack_for(depth);
-    format!(
-        "const WIDE_STACK: u32 = {stack}u;
-"
-    ) + &compose(&[
-        BASE_SET,
-        MODEL_SET,
-        &[MIS],
-        &[PATHTRACE_BINDINGS, RAY, BVH, SCENE, TEXTURE],
-        LIGHT_SET,
-        &[INTEGRATOR],
-    ])
+    wide_stack(depth)
+        + &compose(&[
+            BASE_SET,
+            MODEL_SET,
+            &[MIS],
+            &[PATHTRACE_BINDINGS, TRIANGLE_WORDS, RAY, BVH, SCENE, TEXTURE],
+            LIGHT_SET,
+            &[INTEGRATOR],
+        ])
+}
+
+/// Test kernel: the BVH traversal of a tree `depth` nodes deep
+/// (`bvh_parity`).
+pub fn bvh_parity_source(depth: usize) -> String {
+    wide_stack(depth) + &compose(&[&[COMMON, MATH, TRIANGLE_WORDS, RAY, BVH, BVH_PARITY]])
+}
+
+/// `WIDE_STACK` of `bvh.wgsl` for a tree `depth` nodes deep: the
+/// traversal stack's `wide_bvh::stack_for(depth)` entries.
+fn wide_stack(depth: usize) -> String {
+    let entries = glint_core::wide_bvh::stack_for(depth);
+    format!("// ---- generated ----\nconst WIDE_STACK: u32 = {entries}u;\n")
 }
 
 /// The BRDF-only set, for kernels that test functions.

@@ -1299,3 +1299,128 @@ fn environment_map_functions_match_cpu() {
         "{texel_mismatch} directions fall in another texel"
     );
 }
+
+/// `BvhQuery` and `BvhResult` in `bvh_parity.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Default, Pod, Zeroable)]
+struct BvhQuery {
+    origin: [f32; 3],
+    t_max: f32,
+    dir: [f32; 3],
+    _pad: f32,
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Default, Pod, Zeroable, Debug)]
+struct BvhResult {
+    t: f32,
+    index: u32,
+    b1: f32,
+    b2: f32,
+    kind: u32,
+    occluded: u32,
+    _pad: [u32; 2],
+}
+
+/// The GPU's traversal of the wide BVH (`bvh.wgsl`) finds the CPU's
+/// (`WideBvh::intersect` and `occluded`) on the room with the bunny and
+/// the teapot: rays from random points in the scene's box, half aimed at
+/// a random triangle's centroid (so most reach the meshes), half with a
+/// finite t_max. The nearest triangle, t and barycentrics must be the
+/// CPU's bit for bit, and the shadow test the same. A traversal that
+/// skips a node it should visit, mis-sorts a node's children against the
+/// nearest hit so far or drops a leaf's last triangle fails here, where
+/// the images' statistical test could miss a rare wrong hit.
+#[test]
+fn bvh_traversal_matches_cpu_bit_for_bit() {
+    use glint_core::ray::{HitKind, Ray};
+    let ctx = ctx();
+    let scene = load_scene("mirrors-meshes", &LoadOptions::default()).unwrap();
+    let bvh = scene.bvh.as_ref().expect("a scene with triangles");
+    let (lo, hi) = scene.triangles.iter().flat_map(|t| t.vertices()).fold(
+        (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+        |(lo, hi), p| (lo.min(p), hi.max(p)),
+    );
+    let n = 1u32 << 16;
+    let rays: Vec<(Ray, f32)> = (0..n)
+        .map(|i| {
+            let mut s = SampleStream::new(11, i, 0);
+            let mut point = || lo + (hi - lo) * Vec3::new(s.next_f32(), s.next_f32(), s.next_f32());
+            let origin = point();
+            let target = if i % 2 == 0 {
+                let k = (i as usize / 2 * 7919) % scene.triangles.len();
+                let [a, b, c] = scene.triangles[k].vertices();
+                (a + b + c) / 3.0
+            } else {
+                point()
+            };
+            let dir = (target - origin).normalize();
+            let t_max = if i % 4 < 2 {
+                f32::INFINITY
+            } else {
+                (target - origin).length()
+            };
+            (Ray { origin, dir }, t_max)
+        })
+        .collect();
+    let queries: Vec<BvhQuery> = rays
+        .iter()
+        .map(|(r, t_max)| BvhQuery {
+            origin: r.origin.into(),
+            t_max: *t_max,
+            dir: r.dir.into(),
+            _pad: 0.0,
+        })
+        .collect();
+    let out = glint_gpu::compute::run_kernel_with(
+        &ctx,
+        &glint_gpu::shader::bvh_parity_source(bvh.wide.depth()),
+        "bvh_parity",
+        &[
+            bytemuck::cast_slice(&scene.triangles),
+            bytemuck::cast_slice(&bvh.wide.gpu_nodes()),
+            bytemuck::cast_slice(&bvh.wide.leaf_triangles()),
+            bytemuck::cast_slice(&queries),
+        ],
+        (queries.len() * size_of::<BvhResult>()) as u64,
+        n,
+    )
+    .unwrap();
+    let gpu: Vec<BvhResult> = bytemuck::pod_collect_to_vec(&out);
+    let (mut hits, mut wrong_hit, mut wrong_value, mut wrong_shadow, mut worst) = (0, 0, 0, 0, 0);
+    for (i, ((ray, t_max), g)) in rays.iter().zip(&gpu).enumerate() {
+        let cpu = bvh.intersect(ray, 0.0, *t_max);
+        match cpu {
+            Some(h) => {
+                hits += 1;
+                let HitKind::Triangle(k) = h.kind else {
+                    unreachable!()
+                };
+                if g.kind != 2 || g.index != k {
+                    wrong_hit += 1;
+                    eprintln!("ray {i}: CPU triangle {k} at t {}, GPU {g:?}", h.t);
+                } else if (g.t, g.b1, g.b2) != (h.t, h.b1, h.b2) {
+                    wrong_value += 1;
+                    worst = worst
+                        .max(ulps(g.t, h.t))
+                        .max(ulps(g.b1, h.b1))
+                        .max(ulps(g.b2, h.b2));
+                }
+            }
+            None if g.kind != 0 => {
+                wrong_hit += 1;
+                eprintln!("ray {i}: CPU no hit, GPU {g:?}");
+            }
+            None => {}
+        }
+        if bvh.occluded(ray, 0.0, *t_max) != (g.occluded != 0) {
+            wrong_shadow += 1;
+        }
+    }
+    eprintln!(
+        "{hits} of {n} rays hit; wrong hits {wrong_hit}, other t or barycentrics {wrong_value} \
+         (worst {worst} ULP), other shadow tests {wrong_shadow}"
+    );
+    assert!(hits > n / 2, "the rays must mostly hit: {hits} of {n}");
+    assert_eq!((wrong_hit, wrong_value, wrong_shadow), (0, 0, 0));
+}
