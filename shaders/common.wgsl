@@ -4,8 +4,7 @@
 // `crates/glint-gpu/tests/layout.rs`: change both sides together.
 
 const PI: f32 = 3.14159274;
-// 16-byte words in a Triangle (pathtrace_bindings.wgsl reads it word by
-// word).
+// 16-byte words in a Triangle (triangle_words.wgsl reads it word by word).
 const TRIANGLE_WORDS: u32 = 6u;
 const TWO_PI: f32 = 6.28318548;
 const ALPHA_MAX: f32 = 1.0e8;
