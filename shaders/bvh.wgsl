@@ -40,7 +40,7 @@ fn lane_bits(b: vec4<bool>) -> u32 {
 
 struct Entry {
     near: vec4<f32>,
-    mask: u32,
+    entered: vec4<bool>,
 }
 
 // WideNode::enter: the slab test on the four children, each lane's entry
@@ -54,7 +54,7 @@ fn wide_node_enter(node: WideNode, r: Ray4, t_min: f32, t_max: f32) -> Entry {
         near = max(near, min(t0, t1));
         far = min(far, max(t0, t1));
     }
-    return Entry(near, lane_bits((near <= far) & (node.child != vec4<u32>(EMPTY_CHILD))));
+    return Entry(near, (near <= far) & (node.child != vec4<u32>(EMPTY_CHILD)));
 }
 
 // A compare-exchange of a sorting network: `a` ends up the farther of two
@@ -79,10 +79,11 @@ fn bvh_intersect(ray: Ray, t_min: f32, t_max_in: f32, best_in: Hit) -> Hit {
     var sp = 1u;
     while (sp > 0u) {
         sp = sp - 1u;
-        var item = stack[sp].x;
-        if (bitcast<f32>(stack[sp].y) > t_best) {
+        let top = stack[sp];
+        if (bitcast<f32>(top.y) > t_best) {
             continue;
         }
+        var item = top.x;
         loop {
             if ((item & LEAF) != 0u) {
                 let leaf = wide_leaves[item & ~LEAF];
@@ -97,15 +98,15 @@ fn bvh_intersect(ray: Ray, t_min: f32, t_max_in: f32, best_in: Hit) -> Hit {
             }
             let node = wide_nodes[item];
             let e = wide_node_enter(node, r, t_min, t_best);
-            var mask = e.mask;
-            if (mask == 0u) {
+            let n = countOneBits(lane_bits(e.entered));
+            if (n == 0u) {
                 break;
             }
             // The nearest child is visited next; the others are pushed
-            // farthest first, so that they are popped nearest first.
-            let n = countOneBits(mask);
-            let skip = vec4<f32>(-3.0e38);
-            let key = select(skip, e.near, (vec4<u32>(mask) & vec4<u32>(1u, 2u, 4u, 8u)) != vec4<u32>(0u));
+            // farthest first, so that they are popped nearest first. The
+            // lanes not entered sort last, below any entry distance
+            // (≥ t_min ≥ 0).
+            let key = select(vec4<f32>(-3.0e38), e.near, e.entered);
             var c0 = vec2<u32>(node.child.x, bitcast<u32>(key.x));
             var c1 = vec2<u32>(node.child.y, bitcast<u32>(key.y));
             var c2 = vec2<u32>(node.child.z, bitcast<u32>(key.z));
@@ -152,7 +153,7 @@ fn bvh_occluded(ray: Ray, t_min: f32, t_max: f32) -> bool {
             continue;
         }
         let node = wide_nodes[item];
-        var mask = wide_node_enter(node, r, t_min, t_max).mask;
+        var mask = lane_bits(wide_node_enter(node, r, t_min, t_max).entered);
         while (mask != 0u) {
             let lane = firstTrailingBit(mask);
             mask = mask & (mask - 1u);

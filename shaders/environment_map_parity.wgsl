@@ -8,12 +8,8 @@ override HAS_TEXTURES: bool = false;
 
 @group(0) @binding(0) var<storage, read> params: Params;
 @group(0) @binding(1) var<storage, read> materials: array<Material>;
-@group(0) @binding(2) var<storage, read> triangles: array<Triangle>;
-// The path tracer's triangles are words, rebuilt by its own `triangle`
-// (pathtrace_bindings.wgsl); these are whole structs.
-fn triangle(i: u32) -> Triangle {
-    return triangles[i];
-}
+// Read by triangle_words.wgsl's `triangle`, as in the path tracer.
+@group(0) @binding(2) var<storage, read> triangle_words: array<vec4<u32>>;
 @group(0) @binding(3) var<storage, read> spheres: array<Sphere>;
 @group(0) @binding(4) var<storage, read> lights: array<Light>;
 @group(0) @binding(5) var<storage, read> punctual_lights: array<PunctualLight>;
@@ -50,7 +46,7 @@ fn environment_map_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
         return;
     }
     // Every binding is used, so that the pipeline's layout has them all.
-    let bound = arrayLength(&materials) + arrayLength(&triangles) + arrayLength(&spheres)
+    let bound = arrayLength(&materials) + arrayLength(&triangle_words) + arrayLength(&spheres)
         + arrayLength(&lights) + arrayLength(&punctual_lights) + params.width
         + arrayLength(&texels) + arrayLength(&texture_infos) + arrayLength(&material_textures)
         + arrayLength(&triangle_uvs);

@@ -95,6 +95,8 @@ pub struct WideBvh {
     depth: usize,
     /// Per leaf: its first packet and how many.
     leaves: Vec<[u32; 2]>,
+    /// Per leaf: its first triangle (in BVH order) and how many.
+    leaf_triangles: Vec<[u32; 2]>,
     packets: Vec<TrianglePacket>,
 }
 
@@ -275,6 +277,7 @@ impl WideBvh {
         }
         self.leaves
             .push([first_packet, self.packets.len() as u32 - first_packet]);
+        self.leaf_triangles.push([first, count]);
         self.leaves.len() as u32 - 1
     }
 
@@ -288,19 +291,16 @@ impl WideBvh {
     pub fn gpu_nodes(&self) -> Vec<GpuWideNode> {
         self.nodes
             .iter()
-            .map(|n| {
-                let used = n.used.bitmask();
-                GpuWideNode {
-                    min: n.min.map(|v| v.to_array()),
-                    max: n.max.map(|v| v.to_array()),
-                    child: [0, 1, 2, 3].map(|lane| {
-                        if used & (1 << lane) != 0 {
-                            n.child[lane]
-                        } else {
-                            EMPTY_CHILD
-                        }
-                    }),
-                }
+            .map(|n| GpuWideNode {
+                min: n.min.map(|v| v.to_array()),
+                max: n.max.map(|v| v.to_array()),
+                child: [0, 1, 2, 3].map(|lane| {
+                    if n.used.test(lane) {
+                        n.child[lane]
+                    } else {
+                        EMPTY_CHILD
+                    }
+                }),
             })
             .collect()
     }
@@ -308,19 +308,8 @@ impl WideBvh {
     /// Per leaf (the [`LEAF`] children's index), as the GPU reads it: its
     /// first triangle (in BVH order) and how many, the triangles its
     /// packets hold.
-    pub fn leaf_triangles(&self) -> Vec<[u32; 2]> {
-        self.leaves
-            .iter()
-            .map(|&[first, count]| {
-                let packets = &self.packets[first as usize..(first + count) as usize];
-                let used = packets
-                    .iter()
-                    .flat_map(|p| p.index)
-                    .filter(|&i| i != u32::MAX)
-                    .count();
-                [packets[0].index[0], used as u32]
-            })
-            .collect()
+    pub fn leaf_triangles(&self) -> &[[u32; 2]] {
+        &self.leaf_triangles
     }
 
     /// The nearest triangle hit in (t_min, t_max): nodes are visited

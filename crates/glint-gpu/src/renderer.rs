@@ -192,8 +192,8 @@ impl GpuRenderer {
         let wide = scene.bvh.as_ref().map(|b| &b.wide);
         let nodes = wide.map_or_else(Vec::new, |w| w.gpu_nodes());
         let node_buf = storage(ctx, "wide_nodes", &nodes, copy_dst)?;
-        let leaves = wide.map_or_else(Vec::new, |w| w.leaf_triangles());
-        let leaf_buf = storage::<[u32; 2]>(ctx, "wide_leaves", &leaves, copy_dst)?;
+        let leaves = wide.map_or(&[][..], |w| w.leaf_triangles());
+        let leaf_buf = storage::<[u32; 2]>(ctx, "wide_leaves", leaves, copy_dst)?;
         let sphere_buf = storage::<Sphere>(ctx, "spheres", &scene.spheres, copy_dst)?;
         let light_buf = storage::<Light>(
             ctx,

@@ -135,7 +135,7 @@ pub fn texture_parity_source() -> String {
 pub fn environment_map_parity_source() -> String {
     compose(&[
         BASE_SET,
-        &[RAY, TEXTURE],
+        &[TRIANGLE_WORDS, RAY, TEXTURE],
         LIGHT_SET,
         &[ENVIRONMENT_MAP_PARITY],
     ])

@@ -1379,7 +1379,7 @@ fn bvh_traversal_matches_cpu_bit_for_bit() {
         &[
             bytemuck::cast_slice(&scene.triangles),
             bytemuck::cast_slice(&bvh.wide.gpu_nodes()),
-            bytemuck::cast_slice(&bvh.wide.leaf_triangles()),
+            bytemuck::cast_slice(bvh.wide.leaf_triangles()),
             bytemuck::cast_slice(&queries),
         ],
         (queries.len() * size_of::<BvhResult>()) as u64,
