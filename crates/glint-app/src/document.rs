@@ -173,10 +173,12 @@ impl Document {
             .unwrap_or_else(|_| self.name.clone())
     }
 
-    /// Saves the tweak (`base` + every material) to `path`, atomically.
+    /// Saves the tweak (`base` + every material, a textured one by its
+    /// factors and whether its textures are off) to `path`, atomically.
     pub fn save_tweaks(&self, path: &Path) -> Result<(), String> {
-        save_scene_text(path, &tweaks_toml(&self.base_spec(), &self.scene))
-            .map_err(|e| e.to_string())
+        let textures_off: Vec<usize> = self.factors_only.keys().copied().collect();
+        let text = tweaks_toml(&self.base_spec(), &self.scene, &textures_off);
+        save_scene_text(path, &text).map_err(|e| e.to_string())
     }
 
     /// Where the tweak is saved when the device is lost: next to the scene

@@ -444,6 +444,15 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         before,
         "the factor alone weighs the lights otherwise"
     );
+    // The saved tweak keeps the edited factor and the textures off.
+    let saved = std::env::temp_dir().join(format!("glint-factors-{}.toml", std::process::id()));
+    h.state().doc.save_tweaks(&saved).unwrap();
+    let reloaded = glint_core::file::load_scene(saved.to_str().unwrap(), &Default::default())
+        .unwrap()
+        .material_textures[emitter];
+    std::fs::remove_file(&saved).unwrap();
+    assert_eq!(reloaded, h.state().doc.scene.material_textures[emitter]);
+    assert_eq!(reloaded.f0_roughness[3], 0.25);
     h.step();
     h.get_by_label("factors alone (textures off)")
         .click_accesskit();

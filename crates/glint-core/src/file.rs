@@ -56,6 +56,22 @@
 //! ks = [0.95, 0.9, 0.8]
 //! alpha = 320.0
 //! ```
+//!
+//! A textured glTF material is tweaked by its glTF factors instead, which
+//! multiply its texels ([`FactorsDesc`]; any left out keep the base's):
+//!
+//! ```toml
+//! base = "helmet.gltf"
+//! [materials.Helmet]
+//! emission = [0.0, 0.0, 0.0]
+//! [materials.Helmet.factors]
+//! base_color = [0.9, 0.6, 0.5]
+//! metallic = 1.0
+//! roughness = 0.4
+//! f0 = [0.04, 0.04, 0.04]   # 0.04 × KHR_materials_specular
+//! normal_scale = 1.0
+//! textures = true           # false: the factors alone, textures off
+//! ```
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -70,6 +86,7 @@ use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::light::{Environment, PunctualLight};
 use crate::scene::{Scene, Sphere};
+use crate::texture::MaterialTextures;
 use crate::transform::MeshTransform;
 
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -216,12 +233,157 @@ impl EnvironmentDesc {
 /// A `[materials.NAME]` table: `model` (default `cook-torrance`), the
 /// model's parameters under the names its parameter list declares
 /// ([`crate::brdf::Param`]), `emission` and `double_sided`. Missing
-/// parameters take their declared defaults.
+/// parameters take their declared defaults. In a `base` tweak, a
+/// `factors` table sets a glTF material's factors instead of the model's
+/// parameters.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MaterialDesc {
     pub material: Material,
     /// Emit from both faces of triangles (default: front face only).
     pub double_sided: bool,
+    pub factors: Option<FactorsDesc>,
+}
+
+/// `[materials.NAME.factors]`: a glTF material's factors as the
+/// inspector edits them, which multiply its texels and give its Kd, Ks
+/// and alpha where a triangle has no UVs ([`MaterialTextures`]; README,
+/// "Textures"). A factor left out keeps the base's. `textures = false`
+/// shows the factors alone, the textures off.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FactorsDesc {
+    /// baseColorFactor (rgb), each in [0, 1].
+    pub base_color: Option<Vec3>,
+    /// metallicFactor, in [0, 1].
+    pub metallic: Option<f32>,
+    /// roughnessFactor, in [0, 1].
+    pub roughness: Option<f32>,
+    /// F0 = 0.04 · KHR_materials_specular's factors, each in [0, 1].
+    pub f0: Option<Vec3>,
+    /// normalTexture's scale.
+    pub normal_scale: Option<f32>,
+    pub textures: Option<bool>,
+}
+
+impl FactorsDesc {
+    const KEYS: [&str; 6] = [
+        "base_color",
+        "metallic",
+        "roughness",
+        "f0",
+        "normal_scale",
+        "textures",
+    ];
+
+    /// Every factor of `mt`, and whether its textures are on.
+    pub fn from_textures(mt: &MaterialTextures, textures: bool) -> Self {
+        let [r, g, b, metallic] = mt.base_metallic;
+        let [f0r, f0g, f0b, roughness] = mt.f0_roughness;
+        Self {
+            base_color: Some(Vec3::new(r, g, b)),
+            metallic: Some(metallic),
+            roughness: Some(roughness),
+            f0: Some(Vec3::new(f0r, f0g, f0b)),
+            normal_scale: Some(mt.normal_scale),
+            textures: Some(textures),
+        }
+    }
+
+    /// `base` (the base scene's factors and slots) with these factors, and
+    /// its slots emptied if `textures = false`.
+    pub fn apply(&self, base: &MaterialTextures) -> MaterialTextures {
+        let mut mt = *base;
+        if let Some(c) = self.base_color {
+            mt.base_metallic[..3].copy_from_slice(&c.to_array());
+        }
+        if let Some(m) = self.metallic {
+            mt.base_metallic[3] = m;
+        }
+        if let Some(f0) = self.f0 {
+            mt.f0_roughness[..3].copy_from_slice(&f0.to_array());
+        }
+        if let Some(r) = self.roughness {
+            mt.f0_roughness[3] = r;
+        }
+        if let Some(n) = self.normal_scale {
+            mt.normal_scale = n;
+        }
+        if self.textures == Some(false) {
+            mt = mt.factors_alone();
+        }
+        mt
+    }
+
+    /// Reads a `factors` table; the error names the key and what it takes.
+    fn from_value(v: &toml::Value) -> Result<Self, String> {
+        let t = v
+            .as_table()
+            .ok_or_else(|| "`factors` must be a table of glTF factors".to_string())?;
+        let unit = |key: &str, v: &toml::Value| match number(v) {
+            Some(x) if (0.0..=1.0).contains(&x) => Ok(x),
+            _ => Err(format!("`factors.{key}` must be a number in [0, 1]")),
+        };
+        let unit_colour = |key: &str, v: &toml::Value| {
+            let c = colour(&format!("factors.{key}"), v)?;
+            if c.cmpge(Vec3::ZERO).all() && c.cmple(Vec3::ONE).all() {
+                Ok(c)
+            } else {
+                Err(format!("`factors.{key}` must have each channel in [0, 1]"))
+            }
+        };
+        let mut f = FactorsDesc::default();
+        for (key, value) in t {
+            match key.as_str() {
+                "base_color" => f.base_color = Some(unit_colour(key, value)?),
+                "metallic" => f.metallic = Some(unit(key, value)?),
+                "roughness" => f.roughness = Some(unit(key, value)?),
+                "f0" => f.f0 = Some(unit_colour(key, value)?),
+                "normal_scale" => {
+                    f.normal_scale = Some(
+                        number(value)
+                            .filter(|x| x.is_finite())
+                            .ok_or_else(|| "`factors.normal_scale` must be a number".to_string())?,
+                    )
+                }
+                "textures" => {
+                    f.textures =
+                        Some(value.as_bool().ok_or_else(|| {
+                            "`factors.textures` must be true or false".to_string()
+                        })?)
+                }
+                _ => {
+                    return Err(format!(
+                        "unknown field `factors.{key}`, expected one of {}",
+                        quoted(&Self::KEYS)
+                    ));
+                }
+            }
+        }
+        Ok(f)
+    }
+
+    fn to_table(self) -> toml::Table {
+        let mut t = toml::Table::new();
+        let scalar = |x: f32| toml::Value::Float(shortest_f64(x));
+        if let Some(c) = self.base_color {
+            t.insert("base_color".into(), colour_value(c));
+        }
+        if let Some(m) = self.metallic {
+            t.insert("metallic".into(), scalar(m));
+        }
+        if let Some(r) = self.roughness {
+            t.insert("roughness".into(), scalar(r));
+        }
+        if let Some(f0) = self.f0 {
+            t.insert("f0".into(), colour_value(f0));
+        }
+        if let Some(n) = self.normal_scale {
+            t.insert("normal_scale".into(), scalar(n));
+        }
+        if let Some(on) = self.textures {
+            t.insert("textures".into(), on.into());
+        }
+        t
+    }
 }
 
 impl MaterialDesc {
@@ -233,6 +395,7 @@ impl MaterialDesc {
         Self {
             material: *m,
             double_sided,
+            factors: None,
         }
     }
 
@@ -256,10 +419,13 @@ impl MaterialDesc {
         let mut model = kind.default_model();
         let mut emission = Vec3::ZERO;
         let mut double_sided = false;
+        let mut factors = None;
+        let mut model_keys = Vec::new();
         for (key, value) in t {
             match key.as_str() {
-                "model" => {}
+                "model" => model_keys.push(key),
                 "emission" => emission = colour(key, value)?,
+                "factors" => factors = Some(FactorsDesc::from_value(value)?),
                 "double_sided" => {
                     double_sided = value
                         .as_bool()
@@ -269,7 +435,7 @@ impl MaterialDesc {
                     let Some(p) = kind.params().iter().find(|p| p.name == key) else {
                         let mut known = vec!["model"];
                         known.extend(kind.params().iter().map(|p| p.name));
-                        known.extend(["emission", "double_sided"]);
+                        known.extend(["emission", "double_sided", "factors"]);
                         return Err(format!(
                             "unknown field `{key}` for model `{}`, expected one of {}",
                             kind.name(),
@@ -284,29 +450,41 @@ impl MaterialDesc {
                         ),
                     };
                     model.set(key, v);
+                    model_keys.push(key);
                 }
             }
+        }
+        if let (Some(key), Some(_)) = (model_keys.first(), factors) {
+            return Err(format!(
+                "`{key}` next to `factors`: a glTF material's Kd, Ks and alpha come from its factors; give one or the other"
+            ));
         }
         Ok(Self {
             material: Material { model, emission },
             double_sided,
+            factors,
         })
     }
 
     /// The table [`Self::from_table`] reads back: `model` unless it is the
-    /// default, every parameter, and `emission`/`double_sided` when set.
+    /// default and every parameter (or the `factors`), and
+    /// `emission`/`double_sided` when set.
     pub fn to_table(&self) -> toml::Table {
         let mut t = toml::Table::new();
         let model = &self.material.model;
-        if model.kind() != ModelKind::CookTorrance {
-            t.insert("model".into(), model.kind().name().into());
-        }
-        for (p, v) in model.params().iter().zip(model.values()) {
-            let value = match v {
-                ParamValue::Colour(c) => colour_value(c),
-                ParamValue::Scalar(x) => toml::Value::Float(shortest_f64(x)),
-            };
-            t.insert(p.name.into(), value);
+        if let Some(f) = self.factors {
+            t.insert("factors".into(), f.to_table().into());
+        } else {
+            if model.kind() != ModelKind::CookTorrance {
+                t.insert("model".into(), model.kind().name().into());
+            }
+            for (p, v) in model.params().iter().zip(model.values()) {
+                let value = match v {
+                    ParamValue::Colour(c) => colour_value(c),
+                    ParamValue::Scalar(x) => toml::Value::Float(shortest_f64(x)),
+                };
+                t.insert(p.name.into(), value);
+            }
         }
         if self.material.emission != Vec3::ZERO {
             t.insert("emission".into(), colour_value(self.material.emission));
@@ -649,10 +827,13 @@ pub fn scene_from_toml(text: &str, name: &str, source: &Source) -> Result<Scene,
 }
 
 /// The TOML the inspector saves: `base` plus the camera, the environment
-/// and every material of `scene` as they are now. `base` is what
-/// [`load_scene`] accepts (a built-in name or a path; a relative path
-/// resolves against the saved file's directory).
-pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
+/// and every material of `scene` as they are now: a textured material by
+/// its glTF factors (with `textures = false` for those in
+/// `textures_off`, shown by their factors alone), the others by their
+/// model's parameters. `base` is what [`load_scene`] accepts (a built-in
+/// name or a path; a relative path resolves against the saved file's
+/// directory).
+pub fn tweaks_toml(base: &str, scene: &Scene, textures_off: &[usize]) -> String {
     let c = &scene.camera;
     let camera = CameraDesc {
         position: c.position.into(),
@@ -683,11 +864,21 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
             .material_names
             .iter()
             .zip(&scene.materials)
-            .filter(|(n, _)| {
+            .enumerate()
+            .filter(|(_, (n, _))| {
                 n.as_str() != ENVIRONMENT_MATERIAL
                     && !crate::builder::STUDIO_LIGHTS.contains(&n.as_str())
             })
-            .map(|(n, m)| (n.clone(), MaterialDesc::from_material(m, false)))
+            .map(|(i, (n, m))| {
+                let mut desc = MaterialDesc::from_material(m, false);
+                let off = textures_off.contains(&i);
+                desc.factors = scene
+                    .material_textures
+                    .get(i)
+                    .filter(|mt| mt.is_textured() || off)
+                    .map(|mt| FactorsDesc::from_textures(mt, !off));
+                (n.clone(), desc)
+            })
             .collect(),
         spheres: Vec::new(),
         quads: Vec::new(),
@@ -769,7 +960,19 @@ fn build_on_base(
                 "{path}: material '{name}': double_sided belongs to the base scene's geometry and cannot be changed by an override"
             )));
         }
-        scene.set_material(index, desc.material())?;
+        match (&desc.factors, scene.material_textures.get(index)) {
+            (None, _) => scene.set_material(index, desc.material())?,
+            (Some(f), Some(mt)) => {
+                let mt = f.apply(mt);
+                let m = mt.factor_material(desc.material().emission);
+                scene.set_material_textures(index, mt, m)?;
+            }
+            (Some(_), None) => {
+                return Err(SceneError::Invalid(format!(
+                    "{path}: material '{name}': `factors` sets a textured glTF material's factors, and base '{base}' has no textures: set its kd, ks and alpha instead"
+                )));
+            }
+        }
     }
     if brings_light {
         scene.remove_studio(has_env)?;
@@ -811,6 +1014,11 @@ fn build_scene(
     }
     let mut ids = BTreeMap::new();
     for (name, m) in &file.materials {
+        if m.factors.is_some() {
+            return Err(SceneError::Invalid(format!(
+                "{path}: material '{name}': `factors` tweaks a glTF material of a `base` scene; a material of this file takes kd, ks and alpha"
+            )));
+        }
         ids.insert(
             name.clone(),
             b.add_material(name.clone(), m.material(), m.double_sided),

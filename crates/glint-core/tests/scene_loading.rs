@@ -156,7 +156,7 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
     scene.set_material(metal, m).unwrap();
 
     let saved = dir.join("tweak.toml");
-    save_scene_text(&saved, &tweaks_toml("mirrors", &scene)).unwrap();
+    save_scene_text(&saved, &tweaks_toml("mirrors", &scene, &[])).unwrap();
     let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!(again.materials, scene.materials);
     assert_eq!(again.material_names, scene.material_names);
@@ -168,7 +168,7 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
     m2.model.as_cook_torrance_mut().unwrap().alpha = 7.0;
     scene.set_material(metal, m2).unwrap();
     let second = dir.join("tweak2.toml");
-    save_scene_text(&second, &tweaks_toml("tweak.toml", &scene)).unwrap();
+    save_scene_text(&second, &tweaks_toml("tweak.toml", &scene, &[])).unwrap();
     let again = load_scene(second.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!(ct(&again.materials[metal]).alpha, 7.0);
 
@@ -262,7 +262,7 @@ fn bad_scenes_give_clear_errors() {
         (
             "material-typo.toml",
             "[materials.a]\nkd = [0.5, 0.5, 0.5]\nroughness = 0.5\n",
-            "unknown table or key `roughness` for model `cook-torrance` in a glint scene file (valid here: model, alpha, kd, ks, emission, double_sided)",
+            "unknown table or key `roughness` for model `cook-torrance` in a glint scene file (valid here: model, alpha, kd, ks, emission, double_sided, factors)",
         ),
         (
             "material-model.toml",
@@ -356,7 +356,7 @@ fn environment_maps_load_save_and_refuse_bad_tables() {
             glint_core::light::LightKind::EnvironmentMap as u32
         );
         let saved = dir.join(format!("{name}-tweak.toml"));
-        save_scene_text(&saved, &tweaks_toml(toml.to_str().unwrap(), &scene)).unwrap();
+        save_scene_text(&saved, &tweaks_toml(toml.to_str().unwrap(), &scene, &[])).unwrap();
         let text = std::fs::read_to_string(&saved).unwrap();
         assert!(text.contains("rotate_deg = 30"), "{text}");
         let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
@@ -448,7 +448,7 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     let scene = load_scene(recolour.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!((scene.studio, scene.spheres.len()), (Some(true), 2));
     let saved = dir.join("saved.toml");
-    save_scene_text(&saved, &tweaks_toml(box_gltf.to_str().unwrap(), &base)).unwrap();
+    save_scene_text(&saved, &tweaks_toml(box_gltf.to_str().unwrap(), &base, &[])).unwrap();
     let text = std::fs::read_to_string(&saved).unwrap();
     assert!(
         !text.contains("glint-studio") && !text.contains("[environment]"),
@@ -459,16 +459,11 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     assert_eq!(again.lights.lights.len(), base.lights.lights.len());
 }
 
-/// A glTF that requires `KHR_texture_transform` and
-/// `KHR_materials_pbrSpecularGlossiness` loads: its base-colour texture
-/// (a PNG, sRGB-decoded) with the sampler's wrap modes and nearest filter,
-/// `texCoord` 1 and the transform applied to the vertices' UVs; the
-/// specular-glossiness material maps diffuse → Kd, specular → Ks and
-/// glossiness g → alpha as roughness 1 − g.
-#[test]
-fn gltf_textures_transforms_and_specular_glossiness_load() {
-    use glint_core::texture::{TextureInfo, WRAP_CLAMP, WRAP_MIRROR, srgb_to_linear};
-    let dir = temp_dir("textured");
+/// Two triangles in `dir`: material `tex` with a 2×2 PNG base-colour
+/// texture (mirrored-repeat S, clamped T, nearest), `texCoord` 1 through
+/// `KHR_texture_transform`; material `sg` untextured,
+/// `KHR_materials_pbrSpecularGlossiness`.
+fn textured_gltf(dir: &std::path::Path) -> PathBuf {
     let px: [u8; 12] = [255, 0, 0, 0, 128, 0, 0, 0, 255, 64, 64, 64];
     image::save_buffer(dir.join("checker.png"), &px, 2, 2, image::ColorType::Rgb8).unwrap();
     let f = |v: &[f32]| v.iter().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
@@ -511,6 +506,19 @@ fn gltf_textures_transforms_and_specular_glossiness_load() {
     }"#;
     let path = dir.join("textured.gltf");
     std::fs::write(&path, gltf).unwrap();
+    path
+}
+
+/// A glTF that requires `KHR_texture_transform` and
+/// `KHR_materials_pbrSpecularGlossiness` loads: its base-colour texture
+/// (a PNG, sRGB-decoded) with the sampler's wrap modes and nearest filter,
+/// `texCoord` 1 and the transform applied to the vertices' UVs; the
+/// specular-glossiness material maps diffuse → Kd, specular → Ks and
+/// glossiness g → alpha as roughness 1 − g.
+#[test]
+fn gltf_textures_transforms_and_specular_glossiness_load() {
+    use glint_core::texture::{TextureInfo, WRAP_CLAMP, WRAP_MIRROR, srgb_to_linear};
+    let path = textured_gltf(&temp_dir("textured"));
     let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!(scene.textures.infos.len(), 1);
     let info = scene.textures.infos[0];
@@ -541,6 +549,110 @@ fn gltf_textures_transforms_and_specular_glossiness_load() {
     assert_eq!(sg.kd, vec3(0.4, 0.3, 0.2));
     assert_eq!(sg.ks, vec3(0.1, 0.2, 0.3));
     assert_eq!(sg.alpha, alpha_from_roughness(0.5));
+}
+
+/// A saved tweak keeps what the inspector edits on a textured material:
+/// its glTF factors (which multiply its texels) with its texture slots,
+/// and the "factors alone" toggle; the untextured material keeps its
+/// Kd, Ks and alpha. A hand-written `factors` table may set some factors
+/// only, and a wrong one is an error naming the key.
+#[test]
+fn a_saved_tweak_keeps_a_textured_materials_factors() {
+    let dir = temp_dir("textured-tweak");
+    let base = textured_gltf(&dir);
+    let spec = base.to_str().unwrap();
+    let mut scene = load_scene(spec, &LoadOptions::default()).unwrap();
+    let (tex, sg) = (
+        scene.material_index("tex").unwrap(),
+        scene.material_index("sg").unwrap(),
+    );
+    let imported = scene.material_textures[tex];
+    assert!(imported.is_textured());
+    // As the inspector's factor sliders set them.
+    let mut mt = imported;
+    mt.base_metallic = [0.25, 0.5, 0.75, 0.3];
+    mt.f0_roughness = [0.02, 0.03, 0.05, 0.6];
+    mt.normal_scale = 0.5;
+    let emission = vec3(0.5, 0.25, 0.0);
+    scene
+        .set_material_textures(tex, mt, mt.factor_material(emission))
+        .unwrap();
+    let mut sg_material = scene.materials[sg];
+    sg_material.emission = Vec3::ZERO;
+    let saved = dir.join("tweak.toml");
+    save_scene_text(&saved, &tweaks_toml(spec, &scene, &[])).unwrap();
+    let text = std::fs::read_to_string(&saved).unwrap();
+    assert!(text.contains("[materials.tex.factors]"), "{text}");
+    let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(again.material_textures[tex], mt, "{text}");
+    assert_eq!(again.materials[tex], scene.materials[tex]);
+    assert_eq!(again.materials[sg], sg_material);
+
+    // The factors alone: the slots come back empty, the factors kept.
+    let alone = mt.factors_alone();
+    scene
+        .set_material_textures(tex, alone, alone.factor_material(emission))
+        .unwrap();
+    save_scene_text(&saved, &tweaks_toml(spec, &scene, &[tex])).unwrap();
+    let text = std::fs::read_to_string(&saved).unwrap();
+    assert!(text.contains("textures = false"), "{text}");
+    let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(again.material_textures[tex], alone, "{text}");
+
+    // Some factors by hand: the others stay the base's.
+    let load = |body: &str| {
+        let path = dir.join("hand.toml");
+        std::fs::write(&path, format!("base = {spec:?}\n{body}")).unwrap();
+        load_scene(path.to_str().unwrap(), &LoadOptions::default())
+    };
+    let rough = load("[materials.tex.factors]\nroughness = 0.9\n").unwrap();
+    let got = rough.material_textures[tex];
+    assert_eq!(got.f0_roughness[3], 0.9);
+    assert_eq!(got.base_metallic, imported.base_metallic);
+    assert_eq!(got.base_color, imported.base_color);
+    for (body, says) in [
+        (
+            "[materials.tex]\nkd = [0.5, 0.5, 0.5]\n[materials.tex.factors]\nroughness = 0.9\n",
+            "`kd` next to `factors`",
+        ),
+        (
+            "[materials.tex.factors]\nmetallic = 1.5\n",
+            "`factors.metallic` must be a number in [0, 1]",
+        ),
+        (
+            "[materials.tex.factors]\nbase_color = [0.5, 2.0, 0.5]\n",
+            "`factors.base_color` must have each channel in [0, 1]",
+        ),
+        (
+            "[materials.tex.factors]\nshininess = 3.0\n",
+            "unknown table or key `factors.shininess`",
+        ),
+    ] {
+        let e = load(body).unwrap_err().to_string();
+        assert!(e.contains(says), "{body}: {e}");
+    }
+    let plain = dir.join("plain.toml");
+    std::fs::write(
+        &plain,
+        "base = \"mirrors\"\n[materials.metal.factors]\nroughness = 0.5\n",
+    )
+    .unwrap();
+    let e = load_scene(plain.to_str().unwrap(), &LoadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("base 'mirrors' has no textures"), "{e}");
+    std::fs::write(
+        &plain,
+        "[materials.white.factors]\nroughness = 0.5\n[[spheres]]\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = \"white\"\n",
+    )
+    .unwrap();
+    let e = load_scene(plain.to_str().unwrap(), &LoadOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("`factors` tweaks a glTF material of a `base` scene"),
+        "{e}"
+    );
 }
 
 /// An `.obj` given directly loads with its `.mtl` (diffuse `Kd` → Kd,
