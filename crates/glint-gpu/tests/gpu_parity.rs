@@ -3,7 +3,8 @@
 //! by χ², and rendered images statistically. A test that needs an adapter
 //! fails when there is none; it never passes silently.
 
-use bytemuck::{Pod, Zeroable};
+mod parity;
+
 use glint_core::brdf::{
     CookTorrance, Material, PhongNdf, eval_pdf, eval_scattering, fresnel_schlick, half_vector,
     pdf_brdf, sample_brdf,
@@ -20,6 +21,9 @@ use glint_gpu::compute::run_kernel;
 use glint_gpu::device::AdapterChoice;
 use glint_gpu::shader::{parity_source, rng_parity_source};
 use glint_gpu::{GpuContext, GpuRenderer, Specialization};
+use parity::{
+    BvhQuery, BvhResult, MapQuery, MapResult, ParityIn, ParityOut, TextureQuery, TextureResult,
+};
 
 /// The Cook–Torrance parameters of a test material.
 fn ct(m: &Material) -> CookTorrance {
@@ -33,42 +37,6 @@ fn ctx() -> GpuContext {
         .unwrap_or_else(|e| panic!("this test needs a GPU adapter: {e}"));
     eprintln!("adapter: {}", ctx.adapter_name);
     ctx
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, Default, Pod, Zeroable)]
-struct ParityIn {
-    n: [f32; 3],
-    alpha: f32,
-    l: [f32; 3],
-    mis_p: f32,
-    v: [f32; 3],
-    mis_q: f32,
-    kd: [f32; 3],
-    _pad0: f32,
-    ks: [f32; 3],
-    _pad1: f32,
-    u: [f32; 3],
-    _pad2: f32,
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, Default, Pod, Zeroable, Debug)]
-struct ParityOut {
-    d: f32,
-    g: f32,
-    pdf: f32,
-    sample_pdf: f32,
-    f: [f32; 3],
-    sample_valid: f32,
-    eval: [f32; 3],
-    w_equal: f32,
-    sample_l: [f32; 3],
-    w_balance: f32,
-    sample_weight: [f32; 3],
-    w_power: f32,
-    eval_pdf_f: [f32; 3],
-    eval_pdf_pdf: f32,
 }
 
 fn cpu_parity(x: &ParityIn) -> ParityOut {
@@ -1037,34 +1005,6 @@ fn complete_pass_after_a_partial_pass_gives_whole_passes() {
     );
 }
 
-/// A texture query of `shaders/texture_parity.wgsl`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
-struct TextureQuery {
-    uv0: [f32; 2],
-    uv1: [f32; 2],
-    uv2: [f32; 2],
-    texture: u32,
-    slots: u32,
-    s: [f32; 4],
-    tangent: [f32; 4],
-    ng: [f32; 4],
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
-struct TextureResult {
-    sample: [f32; 4],
-    kd: [f32; 3],
-    alpha: f32,
-    ks: [f32; 3],
-    _pad: f32,
-    emission: [f32; 3],
-    _pad1: f32,
-    normal: [f32; 3],
-    _pad2: f32,
-}
-
 /// Texel fetch, the three wrap modes, nearest and bilinear filtering and
 /// the metallic-roughness mapping (with both specular slots), the
 /// emission and the normal-mapped shading normal of a textured material
@@ -1191,28 +1131,6 @@ fn texture_functions_match_cpu_bit_for_bit() {
     assert_eq!(worst, 0, "texture functions differ by up to {worst} ULP");
 }
 
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
-struct MapQuery {
-    u: [f32; 2],
-    _pad: [f32; 2],
-    dir: [f32; 4],
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
-struct MapResult {
-    wi: [f32; 3],
-    pdf: f32,
-    radiance: [f32; 3],
-    valid: f32,
-    lookup: [f32; 3],
-    pdf_dir: f32,
-    row: u32,
-    texel: u32,
-    _pad: [u32; 2],
-}
-
 /// The environment map's functions on the GPU against the CPU for 16384
 /// sample pairs and directions on the turned map of the image parity:
 /// the discrete steps (the row the marginal CDF picks, the texel a
@@ -1298,28 +1216,6 @@ fn environment_map_functions_match_cpu() {
         texel_mismatch <= 40,
         "{texel_mismatch} directions fall in another texel"
     );
-}
-
-/// `BvhQuery` and `BvhResult` in `bvh_parity.wgsl`.
-#[repr(C)]
-#[derive(Clone, Copy, Default, Pod, Zeroable)]
-struct BvhQuery {
-    origin: [f32; 3],
-    t_max: f32,
-    dir: [f32; 3],
-    _pad: f32,
-}
-
-#[repr(C)]
-#[derive(Clone, Copy, Default, Pod, Zeroable, Debug)]
-struct BvhResult {
-    t: f32,
-    index: u32,
-    b1: f32,
-    b2: f32,
-    kind: u32,
-    occluded: u32,
-    _pad: [u32; 2],
 }
 
 /// The GPU's traversal of the wide BVH (`bvh.wgsl`) finds the CPU's

@@ -3,6 +3,8 @@
 //! WGSL structs of the same name: size, every field's offset, and a size
 //! that is a multiple of the WGSL alignment (so arrays have one stride).
 
+mod parity;
+
 use std::mem::{offset_of, size_of};
 
 use glint_gpu::layout::{
@@ -265,6 +267,83 @@ fn rust_structs_match_wgsl_reflection() {
         ),
     ];
     check(&pathtrace_source(), expected);
+}
+
+/// The parity kernels' queries and results (`tests/parity`), which
+/// `gpu_parity.rs` uploads and reads back as bytes, against their kernels.
+#[test]
+fn parity_kernel_structs_match_wgsl_reflection() {
+    use glint_gpu::shader::{
+        bvh_parity_source, environment_map_parity_source, parity_source, texture_parity_source,
+    };
+    use parity::*;
+    check(
+        &parity_source(),
+        vec![
+            layout!(
+                "ParityIn",
+                ParityIn,
+                [n, alpha, l, mis_p, v, mis_q, kd, _pad0, ks, _pad1, u, _pad2]
+            ),
+            layout!(
+                "ParityOut",
+                ParityOut,
+                [
+                    d,
+                    g,
+                    pdf,
+                    sample_pdf,
+                    f,
+                    sample_valid,
+                    eval,
+                    w_equal,
+                    sample_l,
+                    w_balance,
+                    sample_weight,
+                    w_power,
+                    eval_pdf_f,
+                    eval_pdf_pdf
+                ]
+            ),
+        ],
+    );
+    check(
+        &texture_parity_source(),
+        vec![
+            layout!(
+                "TextureQuery",
+                TextureQuery,
+                [uv0, uv1, uv2, texture, slots, s, tangent, ng]
+            ),
+            layout!(
+                "TextureResult",
+                TextureResult,
+                [sample, kd, alpha, ks, _pad, emission, _pad1, normal, _pad2]
+            ),
+        ],
+    );
+    check(
+        &environment_map_parity_source(),
+        vec![
+            layout!("MapQuery", MapQuery, [u, _pad, dir]),
+            layout!(
+                "MapResult",
+                MapResult,
+                [wi, pdf, radiance, valid, lookup, pdf_dir, row, texel, _pad]
+            ),
+        ],
+    );
+    check(
+        &bvh_parity_source(1),
+        vec![
+            layout!("BvhQuery", BvhQuery, [origin, t_max, dir, _pad]),
+            layout!(
+                "BvhResult",
+                BvhResult,
+                [t, index, b1, b2, kind, occluded, _pad]
+            ),
+        ],
+    );
 }
 
 /// Parses and validates `source` and compares each Rust layout with naga's.
