@@ -366,7 +366,7 @@ fn no_nan_or_inf_anywhere() {
     for i in 0..400u32 {
         let mut r = SampleStream::new(3, i, 0);
         let z = 2.0 * r.next_f32() - 1.0;
-        let phi = 6.283_185 * r.next_f32();
+        let phi = std::f32::consts::TAU * r.next_f32();
         let s = (1.0 - z * z).max(0.0).sqrt();
         dirs.push(Vec3::new(s * phi.cos(), s * phi.sin(), z));
     }
