@@ -109,13 +109,13 @@ impl clap::FromArgMatches for ModelArgs {
                     m.get_one::<f32>(p.name).map(|x| ParamValue::Scalar(*x))
                 }
             };
-            if let Some(v) = v {
-                if !model.set(p.name, v) {
-                    return Err(clap::Error::raw(
-                        ErrorKind::ArgumentConflict,
-                        format!("--{} is not a parameter of model {name}\n", p.name),
-                    ));
-                }
+            if let Some(v) = v
+                && !model.set(p.name, v)
+            {
+                return Err(clap::Error::raw(
+                    ErrorKind::ArgumentConflict,
+                    format!("--{} is not a parameter of model {name}\n", p.name),
+                ));
             }
         }
         Ok(Self { model })

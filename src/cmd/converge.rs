@@ -174,6 +174,9 @@ fn configs(args: &ConvergeArgs) -> Vec<Config> {
     out
 }
 
+/// Linear RGB pixels, row-major.
+type Image = Vec<[f32; 3]>;
+
 /// A reference image and the variance of its mean (zero when read from a file).
 fn reference(
     args: &ConvergeArgs,
@@ -181,7 +184,7 @@ fn reference(
     name: &str,
     w: u32,
     h: u32,
-) -> Result<(Vec<[f32; 3]>, Vec<[f32; 3]>)> {
+) -> Result<(Image, Image)> {
     if let Some(p) = &args.reference {
         let (rw, rh, px) = read_exr(p)?;
         if (rw, rh) != (w, h) {
@@ -278,14 +281,17 @@ fn pick(v: &[[f32; 3]], region: Option<&[usize]>) -> Vec<[f32; 3]> {
     }
 }
 
-fn point(
-    film: &Film,
-    reference: &[[f32; 3]],
-    ref_var: &[[f32; 3]],
-    region: Option<&[usize]>,
-    seconds: f64,
-) -> Point {
-    let (reference, ref_var) = (&pick(reference, region)[..], &pick(ref_var, region)[..]);
+/// What a sweep's points are measured against: the reference image, the
+/// variance of its mean, and the pixels compared (all without a region).
+struct Reference<'a> {
+    mean: &'a [[f32; 3]],
+    variance: &'a [[f32; 3]],
+    region: Option<&'a [usize]>,
+}
+
+fn point(film: &Film, r: &Reference, seconds: f64) -> Point {
+    let region = r.region;
+    let (reference, ref_var) = (&pick(r.mean, region)[..], &pick(r.variance, region)[..]);
     let mut m = compare(&pick(&film.mean(), region), reference);
     // Remove the reference's own noise from the squared errors (unbiased
     // against the truth); floored at 1e-12 so that log plots stay finite.
@@ -308,15 +314,13 @@ fn run_config(
     gpu: Option<&GpuContext>,
     w: u32,
     h: u32,
-    r: &[[f32; 3]],
-    rv: &[[f32; 3]],
-    region: Option<&[usize]>,
+    r: &Reference,
 ) -> Result<Vec<Point>> {
     let mut points = Vec::new();
     let mut renderer = progressive::open(c.backend, scene, &c.settings, w, h, gpu)?;
     progressive::run(renderer.as_mut(), |g, seconds| {
         if is_ladder(g.passes(), c.spp_max) {
-            points.push(point(&*g.film()?, r, rv, region, seconds));
+            points.push(point(&*g.film()?, r, seconds));
         }
         Ok(g.passes() < c.spp_max)
     })?;
@@ -380,16 +384,12 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
     );
     let mut series = Vec::new();
     for c in configs(args) {
-        let points = run_config(
-            &c,
-            &scene,
-            gpu.as_ref(),
-            w,
-            h,
-            &reference,
-            &ref_var,
-            region.as_deref(),
-        )?;
+        let against = Reference {
+            mean: &reference,
+            variance: &ref_var,
+            region: region.as_deref(),
+        };
+        let points = run_config(&c, &scene, gpu.as_ref(), w, h, &against)?;
         let last = points.last().context("no points")?;
         for p in &points {
             let s = &c.settings;

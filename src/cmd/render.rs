@@ -163,10 +163,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     if args.spp == Some(0) {
         bail!("--spp 0 renders nothing: give at least 1");
     }
-    if let Some(t) = args.time {
-        if !(t.is_finite() && t > 0.0) {
-            bail!("--time {t} must be a positive number of seconds");
-        }
+    if let Some(t) = args.time
+        && !(t.is_finite() && t > 0.0)
+    {
+        bail!("--time {t} must be a positive number of seconds");
     }
     if args.max_depth == Some(0) {
         bail!(

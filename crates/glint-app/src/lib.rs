@@ -441,10 +441,10 @@ impl Inspector {
                 Ok(false) => {}
                 Err(e) => self.message = e.to_string(),
             }
-            if let Some(b) = &mut self.b {
-                if let Err(e) = b.renderer.advance(budget.saturating_sub(t0.elapsed())) {
-                    self.message = e.to_string();
-                }
+            if let Some(b) = &mut self.b
+                && let Err(e) = b.renderer.advance(budget.saturating_sub(t0.elapsed()))
+            {
+                self.message = e.to_string();
             }
             let t = self.restarted.elapsed().as_secs_f64();
             if let Some(d) = self.a.noise.probe(&self.a.renderer, t) {

@@ -125,8 +125,8 @@ pub fn noise(ui: &mut egui::Ui, curves: &[(String, &[[f64; 2]])]) -> egui::Rect 
 /// `x` with three significant digits (0.0123, 1.23, 123, 1.23e4).
 fn three_digits(x: f64) -> String {
     match x.abs() {
-        a if a == 0.0 => "0".into(),
-        a if a >= 1e4 || a < 1e-3 => format!("{x:.2e}"),
+        0.0 => "0".into(),
+        a if !(1e-3..1e4).contains(&a) => format!("{x:.2e}"),
         a => {
             let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
             format!("{x:.decimals$}")

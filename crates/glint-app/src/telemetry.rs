@@ -154,10 +154,8 @@ impl Telemetry {
         if self.latency.edit.is_some() {
             self.latency.rows_drawn = true;
         }
-        if preview_done {
-            if let Some(t) = self.latency.preview_pending.take() {
-                self.latency.preview_ms.push(ms_since(t));
-            }
+        if preview_done && let Some(t) = self.latency.preview_pending.take() {
+            self.latency.preview_ms.push(ms_since(t));
         }
     }
 

@@ -163,6 +163,8 @@ fn best_split(
     count: usize,
 ) -> Option<(usize, f32)> {
     let mut best = (f32::INFINITY, 0usize, 0.0f32);
+    // `axis` indexes the bounds and every centroid's coordinates.
+    #[allow(clippy::needless_range_loop)]
     for axis in 0..3 {
         let (lo, hi) = (cbounds.min[axis], cbounds.max[axis]);
         if hi - lo <= 0.0 {

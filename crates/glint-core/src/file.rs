@@ -1006,8 +1006,10 @@ fn build_scene(
         scene.warnings.extend(warning);
         return Ok(scene);
     }
-    let mut b = Builder::default();
-    b.environment = env;
+    let mut b = Builder {
+        environment: env,
+        ..Builder::default()
+    };
     b.warnings.extend(warning);
     for (i, l) in file.lights.iter().enumerate() {
         b.punctual_lights.push(l.light(path, i)?);
@@ -1129,17 +1131,18 @@ fn camera_from(desc: Option<&CameraDesc>, path: &str) -> Result<Option<Camera>, 
     })
 }
 
-/// Triangles of an OBJ file (tobj), transformed by `xf`; normals are used
-/// when the file has them.
 /// An OBJ's models (tobj, triangulated), its materials when `mtl_dir` is
 /// given (its `mtllib`s read from there; an unreadable one is a warning),
 /// and the names of the `mtllib`s it refers to.
+type ObjContents = (Vec<tobj::Model>, Vec<tobj::Material>, Vec<String>);
+
+/// An OBJ file's [`ObjContents`].
 fn parse_obj(
     bytes: &[u8],
     name: &str,
     mtl_dir: Option<&Path>,
     b: &mut Builder,
-) -> Result<(Vec<tobj::Model>, Vec<tobj::Material>, Vec<String>), SceneError> {
+) -> Result<ObjContents, SceneError> {
     let opts = tobj::LoadOptions {
         triangulate: true,
         single_index: true,
@@ -1279,8 +1282,10 @@ fn load_obj_scene(path: &Path, opts: &LoadOptions) -> Result<Scene, SceneError> 
     })?;
     let name = path.to_string_lossy().into_owned();
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    let mut b = Builder::default();
-    b.environment = opts.environment.clone();
+    let mut b = Builder {
+        environment: opts.environment.clone(),
+        ..Builder::default()
+    };
     let (models, materials, _) = parse_obj(&bytes, &name, Some(&dir), &mut b)?;
     let ids: Vec<u32> = materials
         .iter()

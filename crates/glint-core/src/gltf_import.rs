@@ -129,13 +129,17 @@ fn check_asset_version(g: &gltf::Gltf, path: &str) -> Result<(), SceneError> {
     Ok(())
 }
 
+/// A factor's field, its values, the schema's rule for each and the rule
+/// in words.
+type RangeCheck<'a> = (&'a str, Vec<f32>, fn(f32) -> bool, &'a str);
+
 /// The glTF 2.0 schema's ranges for a material's factors (and its
 /// extensions'): each is refused with the field and the rule, as a
 /// validator would, rather than rendered as a guess.
 fn check_material_ranges(m: &gltf::Material, name: &str, path: &str) -> Result<(), SceneError> {
     let unit = |v: f32| (0.0..=1.0).contains(&v);
     let pbr = m.pbr_metallic_roughness();
-    let mut checks: Vec<(&str, Vec<f32>, fn(f32) -> bool, &str)> = vec![
+    let mut checks: Vec<RangeCheck> = vec![
         (
             "pbrMetallicRoughness.baseColorFactor",
             pbr.base_color_factor().to_vec(),
@@ -480,19 +484,19 @@ fn open(
         Source::Builtin => None,
     };
     for b in g.document.buffers() {
-        if let gltf::buffer::Source::Uri(uri) = b.source() {
-            if !uri.starts_with("data:") {
-                let found = base.map(|d| d.join(uri).exists()).unwrap_or(false);
-                if !found {
-                    let dir = base.map_or("(built-in)".to_string(), |d| d.display().to_string());
-                    return Err(gerr(
-                        path,
-                        format!(
-                            "buffer {} refers to '{uri}', which is not in {dir}",
-                            b.index()
-                        ),
-                    ));
-                }
+        if let gltf::buffer::Source::Uri(uri) = b.source()
+            && !uri.starts_with("data:")
+        {
+            let found = base.map(|d| d.join(uri).exists()).unwrap_or(false);
+            if !found {
+                let dir = base.map_or("(built-in)".to_string(), |d| d.display().to_string());
+                return Err(gerr(
+                    path,
+                    format!(
+                        "buffer {} refers to '{uri}', which is not in {dir}",
+                        b.index()
+                    ),
+                ));
             }
         }
     }
@@ -802,7 +806,7 @@ fn append_document(
                         ),
                     ));
                 }
-                if indices.len() % 3 != 0 {
+                if !indices.len().is_multiple_of(3) {
                     return Err(gerr(
                         path,
                         format!(

@@ -191,25 +191,24 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         if delta_sampling {
             let u =
                 [rng.at(base), rng.at(base + 1), rng.at(base + 2)].map(crate::rng::u32_to_unit_f32);
-            if let Some(ls) = scene.lights.sample(&scene.surfaces(), p, u) {
-                if (sample_lights_here || ls.delta)
-                    && ls.radiance != Vec3::ZERO
-                    && ls.wi.dot(ng) > 0.0
-                {
-                    let (f, pdf_brdf) = eval_pdf(ns, ls.wi, wo, mat);
-                    if f != Vec3::ZERO {
-                        let shadow = Ray {
-                            origin: p,
-                            dir: ls.wi,
+            if let Some(ls) = scene.lights.sample(&scene.surfaces(), p, u)
+                && (sample_lights_here || ls.delta)
+                && ls.radiance != Vec3::ZERO
+                && ls.wi.dot(ng) > 0.0
+            {
+                let (f, pdf_brdf) = eval_pdf(ns, ls.wi, wo, mat);
+                if f != Vec3::ZERO {
+                    let shadow = Ray {
+                        origin: p,
+                        dir: ls.wi,
+                    };
+                    if !scene.occluded(&shadow, 0.0, ls.dist * (1.0 - 1e-4)) {
+                        let w = if ls.delta {
+                            1.0
+                        } else {
+                            mis_weight(s.mis, ls.pdf, pdf_brdf)
                         };
-                        if !scene.occluded(&shadow, 0.0, ls.dist * (1.0 - 1e-4)) {
-                            let w = if ls.delta {
-                                1.0
-                            } else {
-                                mis_weight(s.mis, ls.pdf, pdf_brdf)
-                            };
-                            radiance += throughput * f * ls.radiance * (w / ls.pdf);
-                        }
+                        radiance += throughput * f * ls.radiance * (w / ls.pdf);
                     }
                 }
             }

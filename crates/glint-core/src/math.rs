@@ -128,6 +128,23 @@ pub fn log1p(x: f32) -> f32 {
     log(1.0 + x)
 }
 
+/// erf(x) for x ≥ 0 by Abramowitz & Stegun 7.1.26 (|error| ≤ 1.5e-7):
+/// `1 − t·(a₁ + t·(a₂ + t·(a₃ + t·(a₄ + t·a₅))))·e^(−x²)`, `t = 1/(1 + p·x)`,
+/// with [`exp`]; 1 from x = 4 on (erf(4) rounds to 1 in f32). Mirrored
+/// in `shaders/math.wgsl` (`erf_glint`).
+pub fn erf(x: f32) -> f32 {
+    if x >= 4.0 {
+        return 1.0;
+    }
+    let t = 1.0 / (1.0 + 0.327_591_1 * x);
+    let p = 1.061_405_4;
+    let p = -1.453_152_1 + t * p;
+    let p = 1.421_413_8 + t * p;
+    let p = -0.284_496_72 + t * p;
+    let p = 0.254_829_6 + t * p;
+    1.0 - t * p * exp(-(x * x))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -172,21 +189,4 @@ mod tests {
         assert_eq!(expm1(0.0), 0.0);
         assert_eq!(exp(0.0), 1.0);
     }
-}
-
-/// erf(x) for x ≥ 0 by Abramowitz & Stegun 7.1.26 (|error| ≤ 1.5e-7):
-/// `1 − t·(a₁ + t·(a₂ + t·(a₃ + t·(a₄ + t·a₅))))·e^(−x²)`, `t = 1/(1 + p·x)`,
-/// with [`exp`]; 1 from x = 4 on (erf(4) rounds to 1 in f32). Mirrored
-/// in `shaders/math.wgsl` (`erf_glint`).
-pub fn erf(x: f32) -> f32 {
-    if x >= 4.0 {
-        return 1.0;
-    }
-    let t = 1.0 / (1.0 + 0.327_591_1 * x);
-    let p = 1.061_405_4;
-    let p = -1.453_152_1 + t * p;
-    let p = 1.421_413_8 + t * p;
-    let p = -0.284_496_72 + t * p;
-    let p = 0.254_829_6 + t * p;
-    1.0 - t * p * exp(-(x * x))
 }

@@ -95,6 +95,22 @@ pub fn relative_bias_stderr(variance_of_mean: &[[f32; 3]], reference: &[[f32; 3]
     if sr != 0.0 { var.sqrt() / sr } else { 0.0 }
 }
 
+/// An image's estimate of its own relMSE where no reference exists: the
+/// mean over pixels and channels of `Var(x̄) / (x̄² + ε)` ([`RELMSE_EPSILON`]),
+/// from the per-pixel variance of the mean. It falls as 1/N for an unbiased
+/// renderer; heavy-tailed pixels (fireflies not drawn yet) make it an
+/// underestimate, which is why `glint converge` measures against a reference.
+pub fn estimated_relmse(mean: &[[f32; 3]], variance_of_mean: &[[f32; 3]]) -> f64 {
+    let n = (3 * mean.len()).max(1) as f64;
+    let total: f64 = mean
+        .iter()
+        .zip(variance_of_mean)
+        .flat_map(|(m, v)| (0..3).map(move |c| (f64::from(m[c]), f64::from(v[c]))))
+        .map(|(m, v)| v / (m * m + RELMSE_EPSILON))
+        .sum();
+    total / n
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -133,20 +149,4 @@ mod tests {
         assert_eq!(quantile(&mut v, 0.999), 999.0);
         assert_eq!(quantile(&mut v, 1.0), 1000.0);
     }
-}
-
-/// An image's estimate of its own relMSE where no reference exists: the
-/// mean over pixels and channels of `Var(x̄) / (x̄² + ε)` ([`RELMSE_EPSILON`]),
-/// from the per-pixel variance of the mean. It falls as 1/N for an unbiased
-/// renderer; heavy-tailed pixels (fireflies not drawn yet) make it an
-/// underestimate, which is why `glint converge` measures against a reference.
-pub fn estimated_relmse(mean: &[[f32; 3]], variance_of_mean: &[[f32; 3]]) -> f64 {
-    let n = (3 * mean.len()).max(1) as f64;
-    let total: f64 = mean
-        .iter()
-        .zip(variance_of_mean)
-        .flat_map(|(m, v)| (0..3).map(move |c| (f64::from(m[c]), f64::from(v[c]))))
-        .map(|(m, v)| v / (m * m + RELMSE_EPSILON))
-        .sum();
-    total / n
 }

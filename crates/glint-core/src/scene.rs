@@ -96,15 +96,15 @@ impl Scene {
         mut warnings: Vec<String>,
     ) -> Result<Self, SceneError> {
         check_punctual_lights(&punctual_lights)?;
-        if let Some(env) = environment {
-            if env.material as usize >= materials.len() || !(env.radius > 0.0) {
-                return Err(SceneError::Invalid(format!(
-                    "the environment refers to material #{} of {} with scene radius {}",
-                    env.material,
-                    materials.len(),
-                    env.radius
-                )));
-            }
+        if let Some(env) = environment
+            && (env.material as usize >= materials.len() || !(env.radius > 0.0))
+        {
+            return Err(SceneError::Invalid(format!(
+                "the environment refers to material #{} of {} with scene radius {}",
+                env.material,
+                materials.len(),
+                env.radius
+            )));
         }
         for (name, m) in &materials {
             if let Some(field) = m.invalid_field() {
@@ -449,10 +449,10 @@ impl Scene {
                 });
             }
         }
-        if let Some(bvh) = &self.bvh {
-            if let Some(h) = bvh.intersect(ray, t_min, t_best) {
-                best = Some(h);
-            }
+        if let Some(bvh) = &self.bvh
+            && let Some(h) = bvh.intersect(ray, t_min, t_best)
+        {
+            best = Some(h);
         }
         best
     }

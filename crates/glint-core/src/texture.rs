@@ -618,8 +618,10 @@ mod normal_map_tests {
         let s = Vec3::Y;
         let tangent = Vec4::new(1.0, 0.2, 0.0, 1.0);
         let at = |k: u32, ng: Vec3| {
-            let mut m = MaterialTextures::default();
-            m.normal = k;
+            let m = MaterialTextures {
+                normal: k,
+                ..MaterialTextures::default()
+            };
             normal_mapped(&tex, &m, Vec2::splat(0.5), s, tangent, ng)
         };
         assert_eq!(at(0, Vec3::Y), s, "bent below the surface");

@@ -193,7 +193,6 @@ fn provoking_scenes_render_finite_images() {
         material: 1,
         ..Default::default()
     }];
-    let mut tris = tris;
     for t in &mut tris {
         t.material = 2;
     }

@@ -159,7 +159,9 @@ fn storage<T: Pod + Default>(
 
 fn check_size(ctx: &GpuContext, name: &'static str, size: u64) -> Result<(), GpuError> {
     let limits = ctx.device.limits();
-    let limit = u64::from(limits.max_storage_buffer_binding_size).min(limits.max_buffer_size);
+    let limit = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
     if size > limit {
         return Err(GpuError::BufferTooLarge {
             buffer: name,

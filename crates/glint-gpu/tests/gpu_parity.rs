@@ -122,7 +122,7 @@ fn inputs() -> Vec<ParityIn> {
                             ks: ks.into(),
                             u,
                             mis_p: p,
-                            mis_q: if k % 7 == 0 { 0.0 } else { q },
+                            mis_q: if k.is_multiple_of(7) { 0.0 } else { q },
                             ..Default::default()
                         });
                     }
