@@ -2,7 +2,6 @@
 //! selected, and where it and the image are saved (and recovered after a
 //! lost device). No egui and no GPU here.
 
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 use glint_core::brdf::Material;
@@ -20,9 +19,6 @@ pub struct Document {
     pub selected: usize,
     pub image_path: String,
     pub scene_path: String,
-    /// Textured materials shown by their factors alone, with the slots
-    /// that come back when the textures are turned on again.
-    pub factors_only: HashMap<usize, MaterialTextures>,
 }
 
 impl Document {
@@ -36,7 +32,6 @@ impl Document {
             selected,
             image_path: "glint.exr".into(),
             scene_path: "glint-tweak.toml".into(),
-            factors_only: HashMap::new(),
         }
     }
 
@@ -50,14 +45,18 @@ impl Document {
         self.scene = scene;
         self.name = name;
         self.selected = 0;
-        self.factors_only.clear();
     }
 
     /// The selected material's glTF factors and texture slots, when it is
     /// textured (or shown by its factors alone).
     pub fn textures(&self) -> Option<MaterialTextures> {
         let mt = *self.scene.material_textures.get(self.selected)?;
-        (mt.is_textured() || self.factors_only.contains_key(&self.selected)).then_some(mt)
+        (mt.is_textured() || self.factors_alone()).then_some(mt)
+    }
+
+    /// Whether the selected material is shown by its factors alone.
+    pub fn factors_alone(&self) -> bool {
+        self.scene.textures_off.contains_key(&self.selected)
     }
 
     /// Sets the selected textured material's factors (they multiply its
@@ -71,24 +70,9 @@ impl Document {
     /// Shows the selected textured material by its factors alone, or
     /// gives it its textures back (with the factors as they are now).
     pub fn set_factors_only(&mut self, on: bool) -> Result<(), String> {
-        let Some(mt) = self.textures() else {
-            return Ok(());
-        };
-        let emission = self.material().emission;
-        if on {
-            self.factors_only.insert(self.selected, mt);
-            self.set_factors(mt.factors_alone(), emission)
-        } else if let Some(slots) = self.factors_only.remove(&self.selected) {
-            let back = MaterialTextures {
-                base_metallic: mt.base_metallic,
-                f0_roughness: mt.f0_roughness,
-                normal_scale: mt.normal_scale,
-                ..slots
-            };
-            self.set_factors(back, emission)
-        } else {
-            Ok(())
-        }
+        self.scene
+            .set_factors_alone(self.selected, on)
+            .map_err(|e| e.to_string())
     }
 
     /// What a click on the image hit: the material, and on a textured
@@ -176,9 +160,8 @@ impl Document {
     /// Saves the tweak (`base` + every material, a textured one by its
     /// factors and whether its textures are off) to `path`, atomically.
     pub fn save_tweaks(&self, path: &Path) -> Result<(), String> {
-        let textures_off: Vec<usize> = self.factors_only.keys().copied().collect();
-        let text = tweaks_toml(&self.base_spec(), &self.scene, &textures_off);
-        save_scene_text(path, &text).map_err(|e| e.to_string())
+        save_scene_text(path, &tweaks_toml(&self.base_spec(), &self.scene))
+            .map_err(|e| e.to_string())
     }
 
     /// Where the tweak is saved when the device is lost: next to the scene

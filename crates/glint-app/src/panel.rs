@@ -95,7 +95,7 @@ impl Inspector {
             }
         });
         f.f0_roughness[..3].copy_from_slice(&f0);
-        let factors_only = self.doc.factors_only.contains_key(&self.doc.selected);
+        let factors_only = self.doc.factors_alone();
         if mt.normal != NO_TEXTURE || factors_only {
             ui.add(egui::Slider::new(&mut f.normal_scale, 0.0..=2.0).text("normal scale"));
         }

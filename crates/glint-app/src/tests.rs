@@ -444,15 +444,20 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         before,
         "the factor alone weighs the lights otherwise"
     );
-    // The saved tweak keeps the edited factor and the textures off.
+    // The saved tweak keeps the edited factor and the textures off, with
+    // the slots set aside to give back.
     let saved = std::env::temp_dir().join(format!("glint-factors-{}.toml", std::process::id()));
     h.state().doc.save_tweaks(&saved).unwrap();
-    let reloaded = glint_core::file::load_scene(saved.to_str().unwrap(), &Default::default())
-        .unwrap()
-        .material_textures[emitter];
+    let reloaded =
+        glint_core::file::load_scene(saved.to_str().unwrap(), &Default::default()).unwrap();
     std::fs::remove_file(&saved).unwrap();
-    assert_eq!(reloaded, h.state().doc.scene.material_textures[emitter]);
-    assert_eq!(reloaded.f0_roughness[3], 0.25);
+    let scene = &h.state().doc.scene;
+    assert_eq!(
+        reloaded.material_textures[emitter],
+        scene.material_textures[emitter]
+    );
+    assert_eq!(reloaded.material_textures[emitter].f0_roughness[3], 0.25);
+    assert_eq!(reloaded.textures_off, scene.textures_off);
     h.step();
     h.get_by_label("factors alone (textures off)")
         .click_accesskit();

@@ -288,8 +288,8 @@ impl FactorsDesc {
         }
     }
 
-    /// `base` (the base scene's factors and slots) with these factors, and
-    /// its slots emptied if `textures = false`.
+    /// `base` (the base scene's factors and slots) with these factors;
+    /// `textures` is the scene's to apply ([`Scene::set_factors_alone`]).
     pub fn apply(&self, base: &MaterialTextures) -> MaterialTextures {
         let mut mt = *base;
         if let Some(c) = self.base_color {
@@ -306,9 +306,6 @@ impl FactorsDesc {
         }
         if let Some(n) = self.normal_scale {
             mt.normal_scale = n;
-        }
-        if self.textures == Some(false) {
-            mt = mt.factors_alone();
         }
         mt
     }
@@ -828,12 +825,11 @@ pub fn scene_from_toml(text: &str, name: &str, source: &Source) -> Result<Scene,
 
 /// The TOML the inspector saves: `base` plus the camera, the environment
 /// and every material of `scene` as they are now: a textured material by
-/// its glTF factors (with `textures = false` for those in
-/// `textures_off`, shown by their factors alone), the others by their
-/// model's parameters. `base` is what [`load_scene`] accepts (a built-in
-/// name or a path; a relative path resolves against the saved file's
-/// directory).
-pub fn tweaks_toml(base: &str, scene: &Scene, textures_off: &[usize]) -> String {
+/// its glTF factors (with `textures = false` when it is shown by its
+/// factors alone, [`Scene::textures_off`]), the others by their model's
+/// parameters. `base` is what [`load_scene`] accepts (a built-in name or
+/// a path; a relative path resolves against the saved file's directory).
+pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
     let c = &scene.camera;
     let camera = CameraDesc {
         position: c.position.into(),
@@ -871,7 +867,7 @@ pub fn tweaks_toml(base: &str, scene: &Scene, textures_off: &[usize]) -> String 
             })
             .map(|(i, (n, m))| {
                 let mut desc = MaterialDesc::from_material(m, false);
-                let off = textures_off.contains(&i);
+                let off = scene.textures_off.contains_key(&i);
                 desc.factors = scene
                     .material_textures
                     .get(i)
@@ -966,6 +962,9 @@ fn build_on_base(
                 let mt = f.apply(mt);
                 let m = mt.factor_material(desc.material().emission);
                 scene.set_material_textures(index, mt, m)?;
+                if let Some(on) = f.textures {
+                    scene.set_factors_alone(index, !on)?;
+                }
             }
             (Some(_), None) => {
                 return Err(SceneError::Invalid(format!(

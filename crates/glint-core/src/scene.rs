@@ -2,6 +2,8 @@
 //! a BVH only when there are triangles) and the emitters, all in flat
 //! arrays of `#[repr(C)]` structs that the GPU uploads as they are.
 
+use std::collections::BTreeMap;
+
 use glam::Vec3;
 
 use crate::brdf::Material;
@@ -57,6 +59,10 @@ pub struct Scene {
     /// material's emission weighs it as a light. Kept so that an emission
     /// edit does not sample the textures again; empty when untextured.
     pub emissive_texel_means: Vec<Vec3>,
+    /// Textured materials shown by their factors alone (the inspector's
+    /// toggle, a tweak's `textures = false`): each one's slots, set aside
+    /// for [`Scene::set_factors_alone`] to give back.
+    pub textures_off: BTreeMap<usize, MaterialTextures>,
 }
 
 impl Scene {
@@ -201,6 +207,7 @@ impl Scene {
             material_textures: Vec::new(),
             triangle_uvs: Vec::new(),
             emissive_texel_means: Vec::new(),
+            textures_off: BTreeMap::new(),
         };
         scene.lights = scene.build_lights();
         if scene.lights.is_empty() {
@@ -271,6 +278,33 @@ impl Scene {
             }
             self.lights = self.build_lights();
             return Err(e);
+        }
+        Ok(())
+    }
+
+    /// Shows textured material `index` by its factors alone (`alone`),
+    /// setting its slots aside in [`Scene::textures_off`], or gives them
+    /// back with its factors as they are now; the light set follows, as
+    /// in [`Scene::set_material_textures`]. A material without slots to
+    /// set aside or give back is left as it is.
+    pub fn set_factors_alone(&mut self, index: usize, alone: bool) -> Result<(), SceneError> {
+        let Some(&mt) = self.material_textures.get(index) else {
+            return Ok(());
+        };
+        let emission = self.materials[index].emission;
+        if alone && mt.is_textured() {
+            let off = mt.factors_alone();
+            self.set_material_textures(index, off, off.factor_material(emission))?;
+            self.textures_off.insert(index, mt);
+        } else if let Some(slots) = self.textures_off.get(&index).filter(|_| !alone) {
+            let back = MaterialTextures {
+                base_metallic: mt.base_metallic,
+                f0_roughness: mt.f0_roughness,
+                normal_scale: mt.normal_scale,
+                ..*slots
+            };
+            self.set_material_textures(index, back, back.factor_material(emission))?;
+            self.textures_off.remove(&index);
         }
         Ok(())
     }

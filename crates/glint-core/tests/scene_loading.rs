@@ -156,7 +156,7 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
     scene.set_material(metal, m).unwrap();
 
     let saved = dir.join("tweak.toml");
-    save_scene_text(&saved, &tweaks_toml("mirrors", &scene, &[])).unwrap();
+    save_scene_text(&saved, &tweaks_toml("mirrors", &scene)).unwrap();
     let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!(again.materials, scene.materials);
     assert_eq!(again.material_names, scene.material_names);
@@ -168,7 +168,7 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
     m2.model.as_cook_torrance_mut().unwrap().alpha = 7.0;
     scene.set_material(metal, m2).unwrap();
     let second = dir.join("tweak2.toml");
-    save_scene_text(&second, &tweaks_toml("tweak.toml", &scene, &[])).unwrap();
+    save_scene_text(&second, &tweaks_toml("tweak.toml", &scene)).unwrap();
     let again = load_scene(second.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!(ct(&again.materials[metal]).alpha, 7.0);
 
@@ -356,7 +356,7 @@ fn environment_maps_load_save_and_refuse_bad_tables() {
             glint_core::light::LightKind::EnvironmentMap as u32
         );
         let saved = dir.join(format!("{name}-tweak.toml"));
-        save_scene_text(&saved, &tweaks_toml(toml.to_str().unwrap(), &scene, &[])).unwrap();
+        save_scene_text(&saved, &tweaks_toml(toml.to_str().unwrap(), &scene)).unwrap();
         let text = std::fs::read_to_string(&saved).unwrap();
         assert!(text.contains("rotate_deg = 30"), "{text}");
         let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
@@ -448,7 +448,7 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     let scene = load_scene(recolour.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!((scene.studio, scene.spheres.len()), (Some(true), 2));
     let saved = dir.join("saved.toml");
-    save_scene_text(&saved, &tweaks_toml(box_gltf.to_str().unwrap(), &base, &[])).unwrap();
+    save_scene_text(&saved, &tweaks_toml(box_gltf.to_str().unwrap(), &base)).unwrap();
     let text = std::fs::read_to_string(&saved).unwrap();
     assert!(
         !text.contains("glint-studio") && !text.contains("[environment]"),
@@ -580,7 +580,7 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     let mut sg_material = scene.materials[sg];
     sg_material.emission = Vec3::ZERO;
     let saved = dir.join("tweak.toml");
-    save_scene_text(&saved, &tweaks_toml(spec, &scene, &[])).unwrap();
+    save_scene_text(&saved, &tweaks_toml(spec, &scene)).unwrap();
     let text = std::fs::read_to_string(&saved).unwrap();
     assert!(text.contains("[materials.tex.factors]"), "{text}");
     let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
@@ -588,16 +588,20 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     assert_eq!(again.materials[tex], scene.materials[tex]);
     assert_eq!(again.materials[sg], sg_material);
 
-    // The factors alone: the slots come back empty, the factors kept.
+    // The factors alone: the slots come back empty and set aside, the
+    // factors kept, and turning the textures on gives them back.
+    scene.set_factors_alone(tex, true).unwrap();
     let alone = mt.factors_alone();
-    scene
-        .set_material_textures(tex, alone, alone.factor_material(emission))
-        .unwrap();
-    save_scene_text(&saved, &tweaks_toml(spec, &scene, &[tex])).unwrap();
+    assert_eq!(scene.material_textures[tex], alone);
+    save_scene_text(&saved, &tweaks_toml(spec, &scene)).unwrap();
     let text = std::fs::read_to_string(&saved).unwrap();
     assert!(text.contains("textures = false"), "{text}");
-    let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let mut again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!(again.material_textures[tex], alone, "{text}");
+    assert_eq!(again.materials[tex], alone.factor_material(emission));
+    again.set_factors_alone(tex, false).unwrap();
+    assert_eq!(again.material_textures[tex], mt, "the slots came back");
+    assert!(again.textures_off.is_empty());
 
     // Some factors by hand: the others stay the base's.
     let load = |body: &str| {
