@@ -635,28 +635,24 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
         let e = load(body).unwrap_err().to_string();
         assert!(e.contains(says), "{body}: {e}");
     }
+    // Not a textured base, and not a tweak at all.
     let plain = dir.join("plain.toml");
-    std::fs::write(
-        &plain,
-        "base = \"mirrors\"\n[materials.metal.factors]\nroughness = 0.5\n",
-    )
-    .unwrap();
-    let e = load_scene(plain.to_str().unwrap(), &LoadOptions::default())
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("base 'mirrors' has no textures"), "{e}");
-    std::fs::write(
-        &plain,
-        "[materials.white.factors]\nroughness = 0.5\n[[spheres]]\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = \"white\"\n",
-    )
-    .unwrap();
-    let e = load_scene(plain.to_str().unwrap(), &LoadOptions::default())
-        .unwrap_err()
-        .to_string();
-    assert!(
-        e.contains("`factors` tweaks a glTF material of a `base` scene"),
-        "{e}"
-    );
+    for (text, says) in [
+        (
+            "base = \"mirrors\"\n[materials.metal.factors]\nroughness = 0.5\n",
+            "base 'mirrors' has no textures",
+        ),
+        (
+            "[materials.white.factors]\nroughness = 0.5\n[[spheres]]\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = \"white\"\n",
+            "`factors` tweaks a glTF material of a `base` scene",
+        ),
+    ] {
+        std::fs::write(&plain, text).unwrap();
+        let e = load_scene(plain.to_str().unwrap(), &LoadOptions::default())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains(says), "{text}: {e}");
+    }
 }
 
 /// An `.obj` given directly loads with its `.mtl` (diffuse `Kd` → Kd,
