@@ -247,8 +247,8 @@ pub struct MaterialDesc {
 /// `[materials.NAME.factors]`: a glTF material's factors as the
 /// inspector edits them, which multiply its texels and give its Kd, Ks
 /// and alpha where a triangle has no UVs ([`MaterialTextures`]; README,
-/// "Textures"). A factor left out keeps the base's. `textures = false`
-/// shows the factors alone, the textures off.
+/// "Textures"). A factor left out keeps the base's, and so does the
+/// emission when `[materials.NAME]` has no `emission`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FactorsDesc {
     /// baseColorFactor (rgb), each in [0, 1].
@@ -261,7 +261,11 @@ pub struct FactorsDesc {
     pub f0: Option<Vec3>,
     /// normalTexture's scale.
     pub normal_scale: Option<f32>,
+    /// `false`: the factors alone, the textures off.
     pub textures: Option<bool>,
+    /// The material's `emission` (emissiveFactor × strength), when its
+    /// table gives one.
+    pub emission: Option<Vec3>,
 }
 
 impl FactorsDesc {
@@ -274,8 +278,8 @@ impl FactorsDesc {
         "textures",
     ];
 
-    /// Every factor of `mt`, and whether its textures are on.
-    pub fn from_textures(mt: &MaterialTextures, textures: bool) -> Self {
+    /// Every factor of `mt`, whether its textures are on, and `emission`.
+    pub fn from_textures(mt: &MaterialTextures, textures: bool, emission: Vec3) -> Self {
         let [r, g, b, metallic] = mt.base_metallic;
         let [f0r, f0g, f0b, roughness] = mt.f0_roughness;
         Self {
@@ -285,6 +289,7 @@ impl FactorsDesc {
             f0: Some(Vec3::new(f0r, f0g, f0b)),
             normal_scale: Some(mt.normal_scale),
             textures: Some(textures),
+            emission: Some(emission),
         }
     }
 
@@ -416,7 +421,7 @@ impl MaterialDesc {
         let mut model = kind.default_model();
         let mut emission = Vec3::ZERO;
         let mut double_sided = false;
-        let mut factors = None;
+        let mut factors: Option<FactorsDesc> = None;
         let mut model_keys = Vec::new();
         for (key, value) in t {
             match key.as_str() {
@@ -456,6 +461,9 @@ impl MaterialDesc {
                 "`{key}` next to `factors`: a glTF material's Kd, Ks and alpha come from its factors; give one or the other"
             ));
         }
+        if let Some(f) = &mut factors {
+            f.emission = t.contains_key("emission").then_some(emission);
+        }
         Ok(Self {
             material: Material { model, emission },
             double_sided,
@@ -483,8 +491,12 @@ impl MaterialDesc {
                 t.insert(p.name.into(), value);
             }
         }
-        if self.material.emission != Vec3::ZERO {
-            t.insert("emission".into(), colour_value(self.material.emission));
+        let emission = match self.factors {
+            Some(f) => f.emission,
+            None => Some(self.material.emission).filter(|&e| e != Vec3::ZERO),
+        };
+        if let Some(e) = emission {
+            t.insert("emission".into(), colour_value(e));
         }
         if self.double_sided {
             t.insert("double_sided".into(), true.into());
@@ -872,7 +884,7 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
                     .material_textures
                     .get(i)
                     .filter(|mt| mt.is_textured() || off)
-                    .map(|mt| FactorsDesc::from_textures(mt, !off));
+                    .map(|mt| FactorsDesc::from_textures(mt, !off, m.emission));
                 (n.clone(), desc)
             })
             .collect(),
@@ -960,7 +972,7 @@ fn build_on_base(
             (None, _) => scene.set_material(index, desc.material())?,
             (Some(f), Some(mt)) => {
                 let mt = f.apply(mt);
-                let m = mt.factor_material(desc.material().emission);
+                let m = mt.factor_material(f.emission.unwrap_or(scene.materials[index].emission));
                 scene.set_material_textures(index, mt, m)?;
                 if let Some(on) = f.textures {
                     scene.set_factors_alone(index, !on)?;

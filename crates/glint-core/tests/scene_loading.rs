@@ -603,6 +603,28 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     assert_eq!(again.material_textures[tex], mt, "the slots came back");
     assert!(again.textures_off.is_empty());
 
+    // A tweak of that tweak: what it leaves out (the emission, whether the
+    // textures are off) stays the base tweak's, and `textures = true`
+    // gives the slots back.
+    let nested = |body: &str| {
+        let path = dir.join("nested.toml");
+        let base = saved.to_str().unwrap();
+        std::fs::write(
+            &path,
+            format!("base = {base:?}\n[materials.tex.factors]\n{body}"),
+        )
+        .unwrap();
+        load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap()
+    };
+    let rough = nested("roughness = 0.9\n");
+    let mut want = alone;
+    want.f0_roughness[3] = 0.9;
+    assert_eq!(rough.material_textures[tex], want);
+    assert_eq!(rough.materials[tex].emission, emission);
+    let on = nested("textures = true\n");
+    assert_eq!(on.material_textures[tex], mt);
+    assert_eq!(on.materials[tex], scene.materials[tex]);
+
     // Some factors by hand: the others stay the base's.
     let load = |body: &str| {
         let path = dir.join("hand.toml");
