@@ -450,3 +450,57 @@ fn a_piped_render_reports_its_progress() {
         "{line}"
     );
 }
+
+/// `--exposure auto` picks the PNG's exposure from the image and says
+/// which: the PNG is the one `--exposure` with those stops gives (to the
+/// printed rounding, under one 8-bit step on average), and on the Cornell
+/// box, whose lit half sits below middle grey, it brightens the image.
+#[test]
+fn an_auto_exposure_is_chosen_from_the_image_and_said() {
+    let dir = out_dir();
+    let render = |exposure: &str, name: &str| {
+        let png = dir.join(name);
+        let o = glint(
+            &[
+                "render",
+                "cornell",
+                "--spp",
+                "8",
+                "--width",
+                "32",
+                "--height",
+                "24",
+                "--exposure",
+                exposure,
+                "--out",
+                png.to_str().unwrap(),
+            ],
+            &[],
+        );
+        assert!(o.status.success(), "{}", stderr(&o));
+        (image::open(&png).unwrap().to_rgb8().into_raw(), stderr(&o))
+    };
+    let (auto, err) = render("auto", "auto.png");
+    let stops: f32 = err
+        .lines()
+        .find_map(|l| l.strip_prefix("exposure auto: "))
+        .and_then(|rest| rest.split_once(" stops"))
+        .and_then(|(s, _)| s.parse().ok())
+        .unwrap_or_else(|| panic!("no 'exposure auto: N stops' line in '{err}'"));
+    assert!(stops > 0.5, "{err}");
+    let (fixed, _) = render(&format!("{stops}"), "fixed.png");
+    let (zero, _) = render("0", "zero.png");
+    let mean_diff = |a: &[u8], b: &[u8]| {
+        a.iter()
+            .zip(b)
+            .map(|(&x, &y)| (f64::from(x) - f64::from(y)).abs())
+            .sum::<f64>()
+            / a.len() as f64
+    };
+    assert!(mean_diff(&auto, &fixed) < 1.0, "{err}");
+    assert!(
+        auto.iter().map(|&x| u64::from(x)).sum::<u64>()
+            > zero.iter().map(|&x| u64::from(x)).sum::<u64>() + 8 * auto.len() as u64,
+        "auto exposure did not brighten the image: {err}"
+    );
+}

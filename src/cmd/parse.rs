@@ -43,6 +43,27 @@ pub fn env(s: &str) -> Result<EnvArg, String> {
         .map_err(|e| format!("{e}, or an equirectangular .hdr or .exr environment map"))
 }
 
+/// `--exposure`: stops, or chosen from the image.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Exposure {
+    Stops(f32),
+    /// [`glint_core::image_io::auto_exposure`].
+    Auto,
+}
+
+/// `--exposure`: a finite number of stops, or `auto`.
+pub fn exposure(s: &str) -> Result<Exposure, String> {
+    if s.trim().eq_ignore_ascii_case("auto") {
+        return Ok(Exposure::Auto);
+    }
+    match s.trim().parse::<f32>() {
+        Ok(v) if v.is_finite() => Ok(Exposure::Stops(v)),
+        _ => Err(format!(
+            "'{s}' must be a finite number of stops (e.g. -1, 0, 2.5) or auto"
+        )),
+    }
+}
+
 /// A finite number ≥ `min` (NaN and Inf rejected).
 pub fn at_least(s: &str, min: f32) -> Result<f32, String> {
     let v: f32 = s

@@ -9,13 +9,14 @@ use clap::{Args, ValueEnum};
 use glint_core::brdf::G1Form;
 use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::{MAX_FILM_BYTES, MAX_SIDE, film_bytes};
-use glint_core::image_io::save_image;
+use glint_core::image_io::{auto_exposure, save_image};
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
 use glint_core::light::{Environment, environment_map};
 use glint_core::mis::MisMode;
 use glint_gpu::GpuContext;
 use glint_gpu::device::AdapterChoice;
 
+use super::parse::Exposure;
 use super::progressive;
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -78,9 +79,10 @@ pub struct RenderArgs {
     /// Output image: .exr (linear float) or .png (sRGB).
     #[arg(long, default_value = "render.png")]
     pub out: PathBuf,
-    /// PNG exposure in stops (the EXR is always linear and unscaled).
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
-    pub exposure: f32,
+    /// PNG exposure in stops, or `auto`: the image's log-average luminance
+    /// at middle grey 0.18 (the EXR is always linear and unscaled).
+    #[arg(long, default_value = "0", allow_hyphen_values = true, value_parser = super::parse::exposure)]
+    pub exposure: Exposure,
     /// The glTF camera to use (node or camera name), or `auto` to frame the
     /// scene's bounds (what a scene without a camera gets).
     #[arg(long)]
@@ -182,12 +184,6 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         bail!(
             "--out {}: use a .png (sRGB) or .exr (linear float) file name",
             args.out.display()
-        );
-    }
-    if !args.exposure.is_finite() {
-        bail!(
-            "--exposure {} must be a finite number of stops (e.g. -1, 0, 2.5)",
-            args.exposure
         );
     }
     check_writable(&args.out)?;
@@ -298,7 +294,8 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     })?;
     let film = renderer.into_film()?;
     bar.finish_and_clear();
-    if let Err(e) = save_image(&args.out, width, height, &film.mean(), args.exposure) {
+    let exposure = png_exposure(args, &film.mean());
+    if let Err(e) = save_image(&args.out, width, height, &film.mean(), exposure) {
         // The render is not lost: keep it as a linear EXR where a file can
         // be written, and say where.
         let keep = std::env::temp_dir().join(format!("glint-render-{}.exr", std::process::id()));
@@ -343,6 +340,33 @@ pub fn run(args: &RenderArgs) -> Result<()> {
 
 /// The environment `--env` names, its map read and decoded (a warning if
 /// it had to be downsampled to fit the GPU).
+/// The PNG's exposure in stops: `--exposure`'s, or for `auto` the one
+/// [`auto_exposure`] picks from `pixels`, said on stderr (0, with a
+/// warning, for an image with no light). An EXR needs none.
+fn png_exposure(args: &RenderArgs, pixels: &[[f32; 3]]) -> f32 {
+    let png = args
+        .out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    match args.exposure {
+        Exposure::Stops(stops) => stops,
+        Exposure::Auto if !png => 0.0,
+        Exposure::Auto => match auto_exposure(pixels) {
+            Some(a) => {
+                eprintln!(
+                    "exposure auto: {:+.2} stops (log-average luminance {:.4} of {} lit pixels at 0.18)",
+                    a.stops, a.log_average, a.lit
+                );
+                a.stops
+            }
+            None => {
+                eprintln!("warning: --exposure auto: no pixel received light; exposure 0");
+                0.0
+            }
+        },
+    }
+}
+
 fn environment(arg: &super::parse::EnvArg) -> Result<Environment> {
     use super::parse::EnvArg;
     match arg {

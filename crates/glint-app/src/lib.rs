@@ -59,6 +59,9 @@ pub struct ViewerOptions {
 /// Rows of the inspector's render; the width follows the camera's aspect.
 const RENDER_HEIGHT: u32 = 360;
 
+/// The exposure slider's range, in stops.
+const EXPOSURE_STOPS: std::ops::RangeInclusive<f32> = -8.0..=8.0;
+
 /// Opens the inspector window. Errors are one line and say how to go on.
 pub fn run(opts: ViewerOptions) -> Result<(), String> {
     if cfg!(target_os = "linux")
@@ -383,6 +386,31 @@ impl Inspector {
             }
             Err(e) => self.message = format!("cannot open {spec}: {e} (kept the current scene)"),
         }
+    }
+
+    /// Sets the exposure from the accumulation so far, as `glint render
+    /// --exposure auto` does (`glint_core::image_io::auto_exposure`), within
+    /// the slider's range.
+    pub(crate) fn auto_exposure(&mut self) {
+        let film = match self.a.renderer.readback() {
+            Ok(film) => film,
+            Err(e) => {
+                self.message = format!("cannot read the image back: {e}");
+                return;
+            }
+        };
+        self.message = match glint_core::image_io::auto_exposure(&film.mean()) {
+            Some(a) => {
+                self.exposure = a
+                    .stops
+                    .clamp(*EXPOSURE_STOPS.start(), *EXPOSURE_STOPS.end());
+                format!(
+                    "exposure auto: {:+.2} stops (log-average luminance {:.4} of {} lit pixels at 0.18)",
+                    a.stops, a.log_average, a.lit
+                )
+            }
+            None => "exposure auto: no pixel has light yet".into(),
+        };
     }
 
     fn save_image(&mut self) {

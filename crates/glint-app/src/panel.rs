@@ -10,7 +10,7 @@ use glint_core::glam::Vec3;
 use glint_core::mis::MisMode;
 use glint_core::texture::{MaterialTextures, NO_TEXTURE};
 
-use crate::{Inspector, plots};
+use crate::{EXPOSURE_STOPS, Inspector, plots};
 
 impl Inspector {
     pub(crate) fn controls(&mut self, ui: &mut egui::Ui) {
@@ -134,7 +134,16 @@ impl Inspector {
         } else if self.b.is_some() {
             self.set_view_b(false);
         }
-        ui.add(egui::Slider::new(&mut self.exposure, -8.0..=8.0).text("exposure (stops)"));
+        ui.horizontal(|ui| {
+            ui.add(egui::Slider::new(&mut self.exposure, EXPOSURE_STOPS).text("exposure (stops)"));
+            if ui
+                .button("auto")
+                .on_hover_text("the image's log-average luminance at middle grey 0.18")
+                .clicked()
+            {
+                self.auto_exposure();
+            }
+        });
         ui.horizontal(|ui| {
             ui.checkbox(&mut self.paused, "pause");
             if ui.button("reset").clicked() {

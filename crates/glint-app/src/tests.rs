@@ -112,6 +112,23 @@ fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
         h.state().a.renderer.passes >= passes,
         "exposure reset the accumulation"
     );
+    // "auto" sets it from the accumulation as `render --exposure auto` does.
+    h.get_by_label("auto").click_accesskit();
+    h.step();
+    let app = h.state();
+    let film = app.a.renderer.readback().unwrap();
+    let want = glint_core::image_io::auto_exposure(&film.mean()).unwrap();
+    assert!(
+        (app.exposure - want.stops).abs() < 0.05 && app.exposure != 1.0,
+        "exposure {} against {want:?}: {}",
+        app.exposure,
+        app.message
+    );
+    assert!(
+        app.message.starts_with("exposure auto: "),
+        "{}",
+        app.message
+    );
 }
 
 #[test]

@@ -26,6 +26,58 @@ pub fn linear_to_srgb(x: f32) -> f32 {
     }
 }
 
+/// Middle grey: the key an exposure maps an image's log-average luminance
+/// to (Reinhard et al. 2002, "Photographic tone reproduction for digital
+/// images", §3: "a = 0.18" for a normal-key image).
+pub const MIDDLE_GREY: f32 = 0.18;
+
+/// What [`auto_exposure`] chose and from what.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AutoExposure {
+    /// `log2(MIDDLE_GREY / log_average)`.
+    pub stops: f32,
+    /// `L̄ = exp(mean ln L)` (Reinhard et al.'s eq. 1) over the lit pixels
+    /// from the median to the 98th percentile of their luminance `L`
+    /// (Rec. 709).
+    pub log_average: f32,
+    /// Pixels with a finite luminance > 0.
+    pub lit: usize,
+}
+
+/// The share of the lit pixels, by luminance, that [`auto_exposure`]
+/// averages: the dim half is left out, where Monte Carlo noise and faintly
+/// lit surfaces would drag the average down, and so are the brightest 2%,
+/// which are mostly emitters seen directly. (A histogram window like a
+/// game engine's eye adaptation, e.g. Unreal's 80–98%.)
+pub const AUTO_EXPOSURE_BAND: (f64, f64) = (0.5, 0.98);
+
+/// The exposure in stops that maps the log-average luminance of `pixels`
+/// (linear RGB) to [`MIDDLE_GREY`], over the lit pixels in
+/// [`AUTO_EXPOSURE_BAND`]. Black pixels (where rays saw nothing) and
+/// non-finite ones do not count, so a lit object on black is exposed for
+/// itself. `None` when no pixel is lit.
+pub fn auto_exposure(pixels: &[[f32; 3]]) -> Option<AutoExposure> {
+    let mut lit: Vec<f32> = pixels
+        .iter()
+        .map(|p| crate::light::luminance(glam::Vec3::from_array(*p)))
+        .filter(|l| *l > 0.0 && l.is_finite())
+        .collect();
+    if lit.is_empty() {
+        return None;
+    }
+    lit.sort_by(f32::total_cmp);
+    let last = (lit.len() - 1) as f64;
+    let (lo, hi) = AUTO_EXPOSURE_BAND;
+    let band = &lit[(last * lo).round() as usize..=(last * hi).round() as usize];
+    let mean_ln = band.iter().map(|&l| f64::from(l).ln()).sum::<f64>() / band.len() as f64;
+    let log_average = mean_ln.exp() as f32;
+    Some(AutoExposure {
+        stops: (MIDDLE_GREY / log_average).log2(),
+        log_average,
+        lit: lit.len(),
+    })
+}
+
 /// 8-bit sRGB bytes of a linear image scaled by 2^exposure, clipped to 1.
 pub fn to_srgb8(pixels: &[[f32; 3]], exposure: f32) -> Vec<u8> {
     let scale = exposure.exp2();
@@ -105,4 +157,39 @@ pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(
         )
         .map_err(|e| e.to_string())
     })?)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{MIDDLE_GREY, auto_exposure};
+
+    /// The exposure keys the geometric mean of the lit pixels' luminance
+    /// from the median to the 98th percentile to middle grey: of 100 lit
+    /// pixels, 50 faint ones (0.001) and 2 emitters (1000) are left out,
+    /// and the 48 at 0.1 give log2(0.18 / 0.1). Black, NaN and infinite
+    /// pixels are not lit; an image with none lit has no exposure.
+    #[test]
+    fn auto_exposure_keys_the_band_of_lit_pixels_to_middle_grey() {
+        let grey = |x: f32| [x; 3];
+        let mut image = vec![grey(0.0), [f32::NAN, 0.0, 0.0], [f32::INFINITY; 3]];
+        image.extend([grey(0.001); 50]);
+        image.extend([grey(0.1); 48]);
+        image.extend([grey(1000.0); 2]);
+        let a = auto_exposure(&image).unwrap();
+        assert_eq!(a.lit, 100);
+        assert!((a.log_average - 0.1).abs() < 1e-6, "{a:?}");
+        assert!((a.stops - (MIDDLE_GREY / 0.1).log2()).abs() < 1e-5, "{a:?}");
+        // The geometric mean, not the arithmetic: half the band at 0.02
+        // and half at 0.5 give 0.1.
+        let mut mixed = vec![grey(0.001); 50];
+        mixed.extend([grey(0.02); 24]);
+        mixed.extend([grey(0.5); 24]);
+        mixed.extend([grey(1000.0); 2]);
+        let m = auto_exposure(&mixed).unwrap();
+        assert!((m.log_average - 0.1).abs() < 1e-6, "{m:?}");
+        // Luminance, not a channel mean: pure green weighs 0.7152.
+        let green = auto_exposure(&[[0.0, 1.0, 0.0]]).unwrap();
+        assert!((green.log_average - 0.7152).abs() < 1e-6, "{green:?}");
+        assert_eq!(auto_exposure(&[grey(0.0), [f32::NAN; 3]]), None);
+    }
 }
