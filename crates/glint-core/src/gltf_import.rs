@@ -133,6 +133,15 @@ fn check_asset_version(g: &gltf::Gltf, path: &str) -> Result<(), SceneError> {
 /// in words.
 type RangeCheck<'a> = (&'a str, Vec<f32>, fn(f32) -> bool, &'a str);
 
+/// How an error names a node or mesh: "mesh 2 ('Body')", or "mesh 2"
+/// when it has no name.
+fn label(kind: &str, index: usize, name: Option<&str>) -> String {
+    match name {
+        Some(name) => format!("{kind} {index} ('{name}')"),
+        None => format!("{kind} {index}"),
+    }
+}
+
 /// The glTF 2.0 schema's ranges for a material's factors (and its
 /// extensions'): each is refused with the field and the rule, as a
 /// validator would, rather than rendered as a guess.
@@ -668,9 +677,8 @@ fn append_document(
             return Err(gerr(
                 path,
                 format!(
-                    "node {} ('{}') is reached twice: the node hierarchy has a cycle or a node with two parents",
-                    node.index(),
-                    node.name().unwrap_or("unnamed")
+                    "{} is reached twice: the node hierarchy has a cycle or a node with two parents",
+                    label("node", node.index(), node.name())
                 ),
             ));
         }
@@ -682,9 +690,8 @@ fn append_document(
                 return Err(gerr(
                     path,
                     format!(
-                        "node {} ('{}'): rotation {rotation:?} has length {len}: the schema requires a unit quaternion",
-                        node.index(),
-                        node.name().unwrap_or("unnamed")
+                        "{}: rotation {rotation:?} has length {len}: the schema requires a unit quaternion",
+                        label("node", node.index(), node.name())
                     ),
                 ));
             }
@@ -722,13 +729,13 @@ fn append_document(
         }
         if let Some(mesh) = node.mesh() {
             let xf = MeshTransform::new(world);
-            let mesh_name = mesh.name().unwrap_or("unnamed").to_string();
+            let mesh_label = label("mesh", mesh.index(), mesh.name());
             for (pi, prim) in mesh.primitives().enumerate() {
                 if prim.mode() != gltf::mesh::Mode::Triangles {
                     return Err(SceneError::Unsupported {
                         path: path.to_string(),
                         message: format!(
-                            "mesh '{mesh_name}' primitive {pi} has mode {:?}: only triangles are supported",
+                            "{mesh_label} primitive {pi} has mode {:?}: only triangles are supported",
                             prim.mode()
                         ),
                     });
@@ -750,17 +757,14 @@ fn append_document(
                 let positions: Vec<Vec3> = reader
                     .read_positions()
                     .ok_or_else(|| {
-                        gerr(
-                            path,
-                            format!("mesh '{mesh_name}' primitive {pi} has no POSITION"),
-                        )
+                        gerr(path, format!("{mesh_label} primitive {pi} has no POSITION"))
                     })?
                     .map(Vec3::from)
                     .collect();
                 if let Some(bad) = positions.iter().position(|p| !p.is_finite()) {
                     return Err(gerr(
                         path,
-                        format!("mesh '{mesh_name}' primitive {pi}: position {bad} is not finite"),
+                        format!("{mesh_label} primitive {pi}: position {bad} is not finite"),
                     ));
                 }
                 let normals: Option<Vec<Vec3>> =
@@ -785,7 +789,7 @@ fn append_document(
                         }
                         None => {
                             b.warn_once(format!(
-                                "{path}: mesh '{mesh_name}' primitive {pi} has a textured material but no TEXCOORD_0: its factors are used alone"
+                                "{path}: {mesh_label} primitive {pi} has a textured material but no TEXCOORD_0: its factors are used alone"
                             ));
                             None
                         }
@@ -801,7 +805,7 @@ fn append_document(
                     return Err(gerr(
                         path,
                         format!(
-                            "mesh '{mesh_name}' primitive {pi}: index {bad} is beyond its {} vertices",
+                            "{mesh_label} primitive {pi}: index {bad} is beyond its {} vertices",
                             positions.len()
                         ),
                     ));
@@ -810,7 +814,7 @@ fn append_document(
                     return Err(gerr(
                         path,
                         format!(
-                            "mesh '{mesh_name}' primitive {pi}: index count {} is not a multiple of 3",
+                            "{mesh_label} primitive {pi}: index count {} is not a multiple of 3",
                             indices.len()
                         ),
                     ));
@@ -833,7 +837,7 @@ fn append_document(
                             )),
                             (None, None) => {
                                 b.warn_once(format!(
-                                    "{path}: mesh '{mesh_name}' primitive {pi} has a normalTexture but no NORMAL: the texture is ignored there (give the mesh normals)"
+                                    "{path}: {mesh_label} primitive {pi} has a normalTexture but no NORMAL: the texture is ignored there (give the mesh normals)"
                                 ));
                                 None
                             }

@@ -117,7 +117,7 @@ fn gltf_points_primitive_is_an_error_naming_it() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.contains("mesh 'm' primitive 0") && err.contains("Points"),
+        err.contains("mesh 0 ('m') primitive 0") && err.contains("Points"),
         "{err}"
     );
 }
