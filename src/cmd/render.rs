@@ -353,10 +353,7 @@ fn png_exposure(args: &RenderArgs, pixels: &[[f32; 3]]) -> f32 {
         Exposure::Auto if !png => 0.0,
         Exposure::Auto => match auto_exposure(pixels) {
             Some(a) => {
-                eprintln!(
-                    "exposure auto: {:+.2} stops (log-average luminance {:.4} of {} lit pixels at 0.18)",
-                    a.stops, a.log_average, a.lit
-                );
+                eprintln!("exposure auto: {a}");
                 a.stops
             }
             None => {

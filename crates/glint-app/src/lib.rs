@@ -404,10 +404,7 @@ impl Inspector {
                 self.exposure = a
                     .stops
                     .clamp(*EXPOSURE_STOPS.start(), *EXPOSURE_STOPS.end());
-                format!(
-                    "exposure auto: {:+.2} stops (log-average luminance {:.4} of {} lit pixels at 0.18)",
-                    a.stops, a.log_average, a.lit
-                )
+                format!("exposure auto: {a}")
             }
             None => "exposure auto: no pixel has light yet".into(),
         };

@@ -44,6 +44,17 @@ pub struct AutoExposure {
     pub lit: usize,
 }
 
+/// "+1.09 stops (log-average luminance 0.0845 of 26633 lit pixels at 0.18)".
+impl std::fmt::Display for AutoExposure {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(
+            f,
+            "{:+.2} stops (log-average luminance {:.4} of {} lit pixels at {MIDDLE_GREY})",
+            self.stops, self.log_average, self.lit
+        )
+    }
+}
+
 /// The share of the lit pixels, by luminance, that [`auto_exposure`]
 /// averages: the dim half is left out, where Monte Carlo noise and faintly
 /// lit surfaces would drag the average down, and so are the brightest 2%,
