@@ -338,8 +338,6 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     Ok(())
 }
 
-/// The environment `--env` names, its map read and decoded (a warning if
-/// it had to be downsampled to fit the GPU).
 /// The PNG's exposure in stops: `--exposure`'s, or for `auto` the one
 /// [`auto_exposure`] picks from `pixels`, said on stderr (0, with a
 /// warning, for an image with no light). An EXR needs none.
@@ -364,6 +362,8 @@ fn png_exposure(args: &RenderArgs, pixels: &[[f32; 3]]) -> f32 {
     }
 }
 
+/// The environment `--env` names, its map read and decoded (a warning if
+/// it had to be downsampled to fit the GPU).
 fn environment(arg: &super::parse::EnvArg) -> Result<Environment> {
     use super::parse::EnvArg;
     match arg {

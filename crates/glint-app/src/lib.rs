@@ -388,11 +388,13 @@ impl Inspector {
         }
     }
 
-    /// Sets the exposure from the accumulation so far, as `glint render
-    /// --exposure auto` does (`glint_core::image_io::auto_exposure`), within
-    /// the slider's range.
+    /// Sets the exposure from the accumulation, as `glint render --exposure
+    /// auto` does (`glint_core::image_io::auto_exposure`), within the
+    /// slider's range. The pass in progress is finished first, so every
+    /// pixel has the same sample count.
     pub(crate) fn auto_exposure(&mut self) {
-        let film = match self.a.renderer.readback() {
+        let r = &mut self.a.renderer;
+        let film = match r.complete_pass().and_then(|()| r.readback()) {
             Ok(film) => film,
             Err(e) => {
                 self.message = format!("cannot read the image back: {e}");
@@ -401,10 +403,16 @@ impl Inspector {
         };
         self.message = match glint_core::image_io::auto_exposure(&film.mean()) {
             Some(a) => {
-                self.exposure = a
-                    .stops
-                    .clamp(*EXPOSURE_STOPS.start(), *EXPOSURE_STOPS.end());
-                format!("exposure auto: {a}")
+                let (lo, hi) = (*EXPOSURE_STOPS.start(), *EXPOSURE_STOPS.end());
+                self.exposure = a.stops.clamp(lo, hi);
+                if self.exposure == a.stops {
+                    format!("exposure auto: {a}")
+                } else {
+                    format!(
+                        "exposure auto: {a}; the slider stops at {:+}",
+                        self.exposure
+                    )
+                }
             }
             None => "exposure auto: no pixel has light yet".into(),
         };

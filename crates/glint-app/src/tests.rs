@@ -112,14 +112,17 @@ fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
         h.state().a.renderer.passes >= passes,
         "exposure reset the accumulation"
     );
-    // "auto" sets it from the accumulation as `render --exposure auto` does.
+    // "auto" sets it from the accumulation as `render --exposure auto`
+    // does, from whole passes (paused, so none starts after it).
+    h.state_mut().paused = true;
     h.get_by_label("auto").click_accesskit();
     h.step();
-    let app = h.state();
+    let app = h.state_mut();
+    app.a.renderer.complete_pass().unwrap();
     let film = app.a.renderer.readback().unwrap();
     let want = glint_core::image_io::auto_exposure(&film.mean()).unwrap();
     assert!(
-        (app.exposure - want.stops).abs() < 0.05 && app.exposure != 1.0,
+        app.exposure == want.stops && app.exposure != 1.0,
         "exposure {} against {want:?}: {}",
         app.exposure,
         app.message

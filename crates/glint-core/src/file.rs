@@ -257,7 +257,7 @@ pub struct FactorsDesc {
     pub metallic: Option<f32>,
     /// roughnessFactor, in [0, 1].
     pub roughness: Option<f32>,
-    /// F0 = 0.04 · KHR_materials_specular's factors, each in [0, 1].
+    /// F0 = 0.04 · KHR_materials_specular's factors, each ≥ 0.
     pub f0: Option<Vec3>,
     /// normalTexture's scale.
     pub normal_scale: Option<f32>,
@@ -332,13 +332,23 @@ impl FactorsDesc {
                 Err(format!("`factors.{key}` must have each channel in [0, 1]"))
             }
         };
+        // KHR_materials_specular's colour factor has no upper bound, so
+        // neither has F0.
+        let f0 = |v: &toml::Value| {
+            let c = colour("factors.f0", v)?;
+            if c.cmpge(Vec3::ZERO).all() && c.is_finite() {
+                Ok(c)
+            } else {
+                Err("`factors.f0` must have each channel finite and ≥ 0".to_string())
+            }
+        };
         let mut f = FactorsDesc::default();
         for (key, value) in t {
             match key.as_str() {
                 "base_color" => f.base_color = Some(unit_colour(key, value)?),
                 "metallic" => f.metallic = Some(unit(key, value)?),
                 "roughness" => f.roughness = Some(unit(key, value)?),
-                "f0" => f.f0 = Some(unit_colour(key, value)?),
+                "f0" => f.f0 = Some(f0(value)?),
                 "normal_scale" => {
                     f.normal_scale = Some(
                         number(value)
@@ -968,7 +978,14 @@ fn build_on_base(
                 "{path}: material '{name}': double_sided belongs to the base scene's geometry and cannot be changed by an override"
             )));
         }
-        match (&desc.factors, scene.material_textures.get(index)) {
+        // An untextured material's MaterialTextures holds defaults, not its
+        // factors: only a textured one (or one shown by its factors alone)
+        // takes `factors`.
+        let textured = scene
+            .material_textures
+            .get(index)
+            .filter(|mt| mt.is_textured() || scene.textures_off.contains_key(&index));
+        match (&desc.factors, textured) {
             (None, _) => scene.set_material(index, desc.material())?,
             (Some(f), Some(mt)) => {
                 let mt = f.apply(mt);
@@ -980,7 +997,7 @@ fn build_on_base(
             }
             (Some(_), None) => {
                 return Err(SceneError::Invalid(format!(
-                    "{path}: material '{name}': `factors` sets a textured glTF material's factors, and base '{base}' has no textures: set its kd, ks and alpha instead"
+                    "{path}: material '{name}': `factors` sets a textured glTF material's factors, and in base '{base}' it has no textures: set its kd, ks and alpha instead"
                 )));
             }
         }

@@ -57,9 +57,10 @@ impl std::fmt::Display for AutoExposure {
 
 /// The share of the lit pixels, by luminance, that [`auto_exposure`]
 /// averages: the dim half is left out, where Monte Carlo noise and faintly
-/// lit surfaces would drag the average down, and so are the brightest 2%,
-/// which are mostly emitters seen directly. (A histogram window like a
-/// game engine's eye adaptation, e.g. Unreal's 80–98%.)
+/// lit surfaces would drag the average down, and so are the brightest 2%
+/// (and at least the brightest pixel), which are mostly emitters seen
+/// directly. (A histogram window like a game engine's eye adaptation,
+/// e.g. Unreal's 80–98%.)
 pub const AUTO_EXPOSURE_BAND: (f64, f64) = (0.5, 0.98);
 
 /// The exposure in stops that maps the log-average luminance of `pixels`
@@ -79,7 +80,8 @@ pub fn auto_exposure(pixels: &[[f32; 3]]) -> Option<AutoExposure> {
     lit.sort_by(f32::total_cmp);
     let last = (lit.len() - 1) as f64;
     let (lo, hi) = AUTO_EXPOSURE_BAND;
-    let band = &lit[(last * lo).round() as usize..=(last * hi).round() as usize];
+    let hi = (last * hi).floor() as usize;
+    let band = &lit[((last * lo).ceil() as usize).min(hi)..=hi];
     let mean_ln = band.iter().map(|&l| f64::from(l).ln()).sum::<f64>() / band.len() as f64;
     let log_average = mean_ln.exp() as f32;
     Some(AutoExposure {
@@ -198,6 +200,13 @@ mod tests {
         mixed.extend([grey(1000.0); 2]);
         let m = auto_exposure(&mixed).unwrap();
         assert!((m.log_average - 0.1).abs() < 1e-6, "{m:?}");
+        // A small image: its brightest pixel is still left out.
+        let mut small = vec![grey(0.1); 9];
+        small.push(grey(1000.0));
+        let s = auto_exposure(&small).unwrap();
+        assert!((s.log_average - 0.1).abs() < 1e-6, "{s:?}");
+        let pair = auto_exposure(&[grey(0.1), grey(1000.0)]).unwrap();
+        assert!((pair.log_average - 0.1).abs() < 1e-6, "{pair:?}");
         // Luminance, not a channel mean: pure green weighs 0.7152.
         let green = auto_exposure(&[[0.0, 1.0, 0.0]]).unwrap();
         assert!((green.log_average - 0.7152).abs() < 1e-6, "{green:?}");

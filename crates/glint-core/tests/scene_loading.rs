@@ -577,8 +577,10 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     scene
         .set_material_textures(tex, mt, mt.factor_material(emission))
         .unwrap();
+    // The untextured material, edited by its Kd, Ks and alpha.
     let mut sg_material = scene.materials[sg];
-    sg_material.emission = Vec3::ZERO;
+    sg_material.emission = vec3(0.0, 0.1, 0.0);
+    scene.set_material(sg, sg_material).unwrap();
     let saved = dir.join("tweak.toml");
     save_scene_text(&saved, &tweaks_toml(spec, &scene)).unwrap();
     let text = std::fs::read_to_string(&saved).unwrap();
@@ -631,6 +633,9 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
         std::fs::write(&path, format!("base = {spec:?}\n{body}")).unwrap();
         load_scene(path.to_str().unwrap(), &LoadOptions::default())
     };
+    // F0 has no upper bound (KHR_materials_specular's colour has none).
+    let bright = load("[materials.tex.factors]\nf0 = [2.0, 0.5, 0.5]\n").unwrap();
+    assert_eq!(bright.material_textures[tex].f0_roughness[0], 2.0);
     let rough = load("[materials.tex.factors]\nroughness = 0.9\n").unwrap();
     let got = rough.material_textures[tex];
     assert_eq!(got.f0_roughness[3], 0.9);
@@ -653,6 +658,16 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
             "[materials.tex.factors]\nshininess = 3.0\n",
             "unknown table or key `factors.shininess`",
         ),
+        (
+            "[materials.tex.factors]\nf0 = [0.5, -0.1, 0.5]\n",
+            "`factors.f0` must have each channel finite and ≥ 0",
+        ),
+        // The untextured material's MaterialTextures holds defaults, not
+        // its factors.
+        (
+            "[materials.sg.factors]\nroughness = 0.5\n",
+            "material 'sg': `factors` sets a textured glTF material's factors",
+        ),
     ] {
         let e = load(body).unwrap_err().to_string();
         assert!(e.contains(says), "{body}: {e}");
@@ -662,7 +677,7 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     for (text, says) in [
         (
             "base = \"mirrors\"\n[materials.metal.factors]\nroughness = 0.5\n",
-            "base 'mirrors' has no textures",
+            "in base 'mirrors' it has no textures",
         ),
         (
             "[materials.white.factors]\nroughness = 0.5\n[[spheres]]\ncenter = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = \"white\"\n",
