@@ -159,9 +159,17 @@ impl Document {
 
     /// Saves the tweak (`base` + every material, a textured one by its
     /// factors and whether its textures are off) to `path`, atomically.
+    /// Never over the scene it names as its base: that would replace the
+    /// asset with the tweak, or make a tweak its own base.
     pub fn save_tweaks(&self, path: &Path) -> Result<(), String> {
-        save_scene_text(path, &tweaks_toml(&self.base_spec(), &self.scene))
-            .map_err(|e| e.to_string())
+        let base = self.base_spec();
+        if std::fs::canonicalize(path).is_ok_and(|p| p == Path::new(&base)) {
+            return Err(format!(
+                "{} is the scene this tweak is based on: saving over it would replace it; save the tweak under another name",
+                path.display()
+            ));
+        }
+        save_scene_text(path, &tweaks_toml(&base, &self.scene)).map_err(|e| e.to_string())
     }
 
     /// Where the tweak is saved when the device is lost: next to the scene

@@ -546,3 +546,23 @@ fn an_emission_edit_updates_the_gpu_light_choice() {
         "the GPU holds the old light choice"
     );
 }
+
+/// A tweak is never saved over the scene it is based on, which it would
+/// replace (an asset) or make its own base (a tweak); another name saves.
+#[test]
+fn a_tweak_is_not_saved_over_its_base() {
+    let dir = std::env::temp_dir().join(format!("glint-self-base-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = dir.join("base.toml");
+    let text = "base = \"mirrors\"\n";
+    std::fs::write(&base, text).unwrap();
+    let spec = base.to_string_lossy().into_owned();
+    let doc = document::Document::new(document::Document::load(&spec).unwrap(), spec.clone());
+    let e = doc.save_tweaks(&base).unwrap_err();
+    assert!(e.contains("is the scene this tweak is based on"), "{e}");
+    assert_eq!(std::fs::read_to_string(&base).unwrap(), text);
+    let other = dir.join("other.toml");
+    doc.save_tweaks(&other).unwrap();
+    load_scene(other.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+}
