@@ -294,12 +294,13 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     })?;
     let film = renderer.into_film()?;
     bar.finish_and_clear();
-    let exposure = png_exposure(args, &film.mean());
-    if let Err(e) = save_image(&args.out, width, height, &film.mean(), exposure) {
+    let mean = film.mean();
+    let exposure = png_exposure(args, &mean);
+    if let Err(e) = save_image(&args.out, width, height, &mean, exposure) {
         // The render is not lost: keep it as a linear EXR where a file can
         // be written, and say where.
         let keep = std::env::temp_dir().join(format!("glint-render-{}.exr", std::process::id()));
-        return match save_image(&keep, width, height, &film.mean(), 0.0) {
+        return match save_image(&keep, width, height, &mean, 0.0) {
             Ok(()) => Err(anyhow::Error::from(e).context(format!(
                 "cannot write {}; the render ({} spp) is kept in {}",
                 args.out.display(),

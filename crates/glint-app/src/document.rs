@@ -50,8 +50,7 @@ impl Document {
     /// The selected material's glTF factors and texture slots, when it is
     /// textured (or shown by its factors alone).
     pub fn textures(&self) -> Option<MaterialTextures> {
-        let mt = *self.scene.material_textures.get(self.selected)?;
-        (mt.is_textured() || self.factors_alone()).then_some(mt)
+        self.scene.factor_textures(self.selected).copied()
     }
 
     /// Whether the selected material is shown by its factors alone.

@@ -393,8 +393,7 @@ impl Inspector {
     /// slider's range. The pass in progress is finished first, so every
     /// pixel has the same sample count.
     pub(crate) fn auto_exposure(&mut self) {
-        let r = &mut self.a.renderer;
-        let film = match r.complete_pass().and_then(|()| r.readback()) {
+        let film = match self.whole_passes() {
             Ok(film) => film,
             Err(e) => {
                 self.message = format!("cannot read the image back: {e}");
@@ -418,24 +417,27 @@ impl Inspector {
         };
     }
 
-    fn save_image(&mut self) {
-        let path = PathBuf::from(&self.doc.image_path);
-        // Every pixel with the same sample count: finish the pass first.
+    /// The accumulation with the pass in progress finished first, so that
+    /// every pixel has the same sample count.
+    fn whole_passes(&mut self) -> Result<glint_core::film::Film, String> {
         let r = &mut self.a.renderer;
-        let result = r
-            .complete_pass()
+        r.complete_pass()
             .and_then(|()| r.readback())
             .map_err(|e| e.to_string())
-            .and_then(|film| {
-                glint_core::image_io::save_image(
-                    &path,
-                    film.width,
-                    film.height,
-                    &film.mean(),
-                    self.exposure,
-                )
-                .map_err(|e| e.to_string())
-            });
+    }
+
+    fn save_image(&mut self) {
+        let path = PathBuf::from(&self.doc.image_path);
+        let result = self.whole_passes().and_then(|film| {
+            glint_core::image_io::save_image(
+                &path,
+                film.width,
+                film.height,
+                &film.mean(),
+                self.exposure,
+            )
+            .map_err(|e| e.to_string())
+        });
         self.message = match result {
             Ok(()) => format!(
                 "saved {} ({} spp, MIS {})",

@@ -891,9 +891,7 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
                 let mut desc = MaterialDesc::from_material(m, false);
                 let off = scene.textures_off.contains_key(&i);
                 desc.factors = scene
-                    .material_textures
-                    .get(i)
-                    .filter(|mt| mt.is_textured() || off)
+                    .factor_textures(i)
                     .map(|mt| FactorsDesc::from_textures(mt, !off, m.emission));
                 (n.clone(), desc)
             })
@@ -978,14 +976,7 @@ fn build_on_base(
                 "{path}: material '{name}': double_sided belongs to the base scene's geometry and cannot be changed by an override"
             )));
         }
-        // An untextured material's MaterialTextures holds defaults, not its
-        // factors: only a textured one (or one shown by its factors alone)
-        // takes `factors`.
-        let textured = scene
-            .material_textures
-            .get(index)
-            .filter(|mt| mt.is_textured() || scene.textures_off.contains_key(&index));
-        match (&desc.factors, textured) {
+        match (&desc.factors, scene.factor_textures(index)) {
             (None, _) => scene.set_material(index, desc.material())?,
             (Some(f), Some(mt)) => {
                 let mt = f.apply(mt);

@@ -282,6 +282,15 @@ impl Scene {
         Ok(())
     }
 
+    /// Material `index`'s glTF factors and slots, when it is edited by them:
+    /// textured, or shown by its factors alone. An untextured material's
+    /// [`MaterialTextures`] holds defaults, not its factors, so it has none.
+    pub fn factor_textures(&self, index: usize) -> Option<&MaterialTextures> {
+        self.material_textures
+            .get(index)
+            .filter(|mt| mt.is_textured() || self.textures_off.contains_key(&index))
+    }
+
     /// Shows textured material `index` by its factors alone (`alone`),
     /// setting its slots aside in [`Scene::textures_off`], or gives them
     /// back with its factors as they are now; the light set follows, as
