@@ -28,8 +28,10 @@ fn environment_map_texel(k: u32) -> vec3<f32> {
 fn environment_map_direction(u: f32, v: f32) -> vec3<f32> {
     let phi = 2.0 * PI * (u - 0.5);
     let theta = PI * v;
-    let sin_theta = sin(theta);
-    let local = vec3<f32>(sin_theta * sin(phi), cos(theta), -(sin_theta * cos(phi)));
+    let sc_phi = sin_cos_glint(phi);
+    let sc_theta = sin_cos_glint(theta);
+    let sin_theta = sc_theta.x;
+    let local = vec3<f32>(sin_theta * sc_phi.x, sc_theta.y, -(sin_theta * sc_phi.y));
     let c = params.env_rotation.x;
     let s = params.env_rotation.y;
     return vec3<f32>(c * local.x + s * local.z, local.y, c * local.z - s * local.x);
@@ -41,8 +43,8 @@ fn environment_map_coordinates(dir: vec3<f32>) -> vec2<f32> {
     let s = params.env_rotation.y;
     let x = c * dir.x - s * dir.z;
     let z = s * dir.x + c * dir.z;
-    let u = 0.5 + atan2(x, -z) / (2.0 * PI);
-    let v = acos(clamp(dir.y, -1.0, 1.0)) / PI;
+    let u = 0.5 + atan2_glint(x, -z) / (2.0 * PI);
+    let v = acos_glint(clamp(dir.y, -1.0, 1.0)) / PI;
     return vec2<f32>(u, v);
 }
 
@@ -86,7 +88,7 @@ fn offset_in_environment_map(offset: u32, i: u32, u: f32) -> f32 {
 
 // EnvironmentMap::pdf_uv_to_solid_angle.
 fn environment_map_pdf_uv_to_solid_angle(func: f32, v: f32) -> f32 {
-    let sin_theta = sin(PI * v);
+    let sin_theta = sin_glint(PI * v);
     if (!(sin_theta > 0.0) || !(params.env_integral > 0.0)) {
         return 0.0;
     }

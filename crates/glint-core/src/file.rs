@@ -246,7 +246,7 @@ pub struct MaterialDesc {
 
 /// `[materials.NAME.factors]`: a glTF material's factors as the
 /// inspector edits them, which multiply its texels and give its Kd, Ks
-/// and alpha where a triangle has no UVs ([`MaterialTextures`]; README,
+/// and alpha where a triangle has no UVs ([`MaterialTextures`]; docs/gltf.md,
 /// "Textures"). A factor left out keeps the base's, and so does the
 /// emission when `[materials.NAME]` has no `emission`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -1,11 +1,14 @@
-//! The exp/log family the BRDF needs, written once with `+ − × ÷` and bit
-//! operations only, so that `shaders/math.wgsl` can repeat it operation for
-//! operation and match bit for bit (GPU `exp`/`log`/`pow` differ from Rust's
-//! by up to ~60 ULP on lavapipe; `+ − × ÷ sqrt` are exact and no FMA is
-//! contracted there). Never use `mul_add` here: the mirror cannot follow it.
+//! The exp/log family the BRDF needs and the sin/cos/atan2/acos the
+//! environment map's lat–long mapping needs, written once with `+ − × ÷`,
+//! `sqrt` and bit operations only, so that `shaders/math.wgsl` can repeat
+//! them operation for operation and match bit for bit (GPU
+//! `exp`/`log`/`pow`/`sin`/`atan2`/`acos` differ from Rust's by up to ~60
+//! ULP on lavapipe; `+ − × ÷ sqrt` are exact and no FMA is contracted
+//! there). Never use `mul_add` here: the mirror cannot follow it.
 //!
-//! Accuracy (measured against f64 in `crates/glint-core/tests/brdf_extremes.rs`): a few ULP over
-//! the ranges used by the BRDF.
+//! Accuracy (measured against f64 in this file's tests and in
+//! `crates/glint-core/tests/brdf_extremes.rs`): a few ULP over the ranges
+//! used.
 
 /// ln 2 split for Cody–Waite range reduction: `LN2_HI` has its low 12 bits
 /// zero, so `k · LN2_HI` is exact for |k| < 2^12.
@@ -145,6 +148,121 @@ pub fn erf(x: f32) -> f32 {
     1.0 - t * p * exp(-(x * x))
 }
 
+/// π/2 in three parts for Cody–Waite reduction (Cephes' `DP1..DP3` of
+/// π/4, doubled): `P1` has 8 significant bits and `P2` 11, so `k·P1` and
+/// `k·P2` are exact for |k| < 2^13.
+const FRAC_PI_2_P1: f32 = 1.570_312_5;
+const FRAC_PI_2_P2: f32 = 4.837_513e-4;
+const FRAC_PI_2_P3: f32 = 7.549_79e-8;
+const FRAC_PI_2: f32 = std::f32::consts::FRAC_PI_2;
+const FRAC_PI_4: f32 = std::f32::consts::FRAC_PI_4;
+const PI: f32 = std::f32::consts::PI;
+/// tan(π/8): above it `atan` is reduced by `atan a = π/4 + atan((a−1)/(a+1))`.
+const TAN_PI_8: f32 = 0.414_213_57;
+
+/// sin r for |r| ≤ π/4: Cephes `sinf`'s minimax polynomial (Moshier 1989),
+/// `r + r³·(s₁ + r²·(s₂ + r²·s₃))`.
+fn sin_reduced(r: f32) -> f32 {
+    let z = r * r;
+    let p = -1.951_529_6e-4;
+    let p = 8.332_161e-3 + z * p;
+    let p = -1.666_665_5e-1 + z * p;
+    r + r * z * p
+}
+
+/// cos r for |r| ≤ π/4: Cephes `cosf`'s minimax polynomial,
+/// `1 − r²/2 + r⁴·(c₁ + r²·(c₂ + r²·c₃))`.
+fn cos_reduced(r: f32) -> f32 {
+    let z = r * r;
+    let p = 2.443_315_7e-5;
+    let p = -1.388_731_6e-3 + z * p;
+    let p = 4.166_664_6e-2 + z * p;
+    (1.0 - 0.5 * z) + z * z * p
+}
+
+/// (sin x, cos x) for |x| ≤ 2^13·π/2: x = k·π/2 + r with |r| ≤ π/4
+/// (Cody & Waite 1980, π/2 in three parts), then the quadrant `k mod 4`
+/// picks ±sin r or ±cos r (Cephes `sinf`/`cosf`).
+pub fn sin_cos(x: f32) -> (f32, f32) {
+    let k = (x * std::f32::consts::FRAC_2_PI + 0.5).floor();
+    let r = ((x - k * FRAC_PI_2_P1) - k * FRAC_PI_2_P2) - k * FRAC_PI_2_P3;
+    let (s, c) = (sin_reduced(r), cos_reduced(r));
+    match (k as i32) & 3 {
+        0 => (s, c),
+        1 => (c, -s),
+        2 => (-s, -c),
+        _ => (-c, s),
+    }
+}
+
+/// sin x, as [`sin_cos`].
+pub fn sin(x: f32) -> f32 {
+    sin_cos(x).0
+}
+
+/// atan a for 0 ≤ a ≤ 1: `π/4 + atan((a−1)/(a+1))` above tan(π/8), then
+/// Cephes `atanf`'s polynomial `t + t³·(a₁ + t²·(a₂ + t²·(a₃ + t²·a₄)))`
+/// on |t| ≤ tan(π/8).
+fn atan_unit(a: f32) -> f32 {
+    let (base, t) = if a > TAN_PI_8 {
+        (FRAC_PI_4, (a - 1.0) / (a + 1.0))
+    } else {
+        (0.0, a)
+    };
+    let z = t * t;
+    let p = 8.053_744_6e-2;
+    let p = -1.387_768_5e-1 + z * p;
+    let p = 1.997_771_1e-1 + z * p;
+    let p = -3.333_295e-1 + z * p;
+    base + (t + t * z * p)
+}
+
+/// The angle of (x, y) from +x in (−π, π] (0 for the origin): atan of
+/// min/max over [0, 1] ([`atan_unit`]), reflected into its octant.
+pub fn atan2(y: f32, x: f32) -> f32 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (lo, hi) = if ay > ax { (ax, ay) } else { (ay, ax) };
+    if !(hi > 0.0) {
+        return 0.0;
+    }
+    let mut t = atan_unit(lo / hi);
+    if ay > ax {
+        t = FRAC_PI_2 - t;
+    }
+    if x < 0.0 {
+        t = PI - t;
+    }
+    if y < 0.0 { -t } else { t }
+}
+
+/// asin a for |a| ≤ ½ given `z = a²`: Cephes `asinf`'s polynomial
+/// `a + a·z·(q₁ + z·(q₂ + z·(q₃ + z·(q₄ + z·q₅))))`. The caller passes
+/// z: where a = √z it is z itself, exact, and the GPU's compiler would
+/// otherwise fold `√z·√z` to z and differ from a rounded square.
+fn asin_reduced(a: f32, z: f32) -> f32 {
+    let p = 4.216_32e-2;
+    let p = 2.418_131_2e-2 + z * p;
+    let p = 4.547_002_5e-2 + z * p;
+    let p = 7.495_300_5e-2 + z * p;
+    let p = 1.666_675_2e-1 + z * p;
+    a + a * z * p
+}
+
+/// acos x for x in [−1, 1] (Cephes `acosf`): `2·asin √((1−x)/2)` above ½,
+/// `π − 2·asin √((1+x)/2)` below −½, `π/2 − asin x` between; √ is exact
+/// on both sides.
+pub fn acos(x: f32) -> f32 {
+    if x > 0.5 {
+        let z = 0.5 * (1.0 - x);
+        return 2.0 * asin_reduced(z.sqrt(), z);
+    }
+    if x < -0.5 {
+        let z = 0.5 * (1.0 + x);
+        return PI - 2.0 * asin_reduced(z.sqrt(), z);
+    }
+    FRAC_PI_2 - asin_reduced(x, x * x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -177,6 +295,60 @@ mod tests {
             worst.iter().all(|&u| u <= 4.0),
             "worst ULP exp, expm1, log, log1p: {worst:?}"
         );
+    }
+
+    /// ULPs of `a` from `b`, with the ULP of `max(|b|, floor)`: near a
+    /// zero of sin or cos the reduction's absolute error (~1e-8 · 2^-23 of
+    /// π/2's three parts) is what is measured, not a relative one.
+    fn ulps_floor(a: f32, b: f64, floor: f64) -> f64 {
+        let scale = (b.abs().max(floor) as f32) * f32::EPSILON;
+        (a as f64 - b).abs() / scale as f64
+    }
+
+    /// sin and cos over [−2π, 2π] (the lat–long map uses [−π, π]) and
+    /// atan2 over the whole circle, acos over [−1, 1], against f64 of the
+    /// same f32 inputs. Measured worst: sin 0.98, cos 1.04, atan2 1.82,
+    /// acos 1.18 ULP; bound 4 ULP (with a floor of 2^-10 near zeros of sin and
+    /// cos, where f32 inputs themselves sit ~1e-8 from the zero). A
+    /// coefficient off in its fourth digit, a wrong quadrant or octant, or
+    /// a reduction missing its third part costs far more.
+    #[test]
+    fn trigonometry_within_4_ulp_of_f64() {
+        let mut worst = [0.0f64; 4];
+        for i in 0..400_001 {
+            let t = i as f64 / 400_000.0;
+            let x = (-4.0 * std::f64::consts::PI + 8.0 * std::f64::consts::PI * t) as f32;
+            let (s, c) = sin_cos(x);
+            let xd = x as f64;
+            worst[0] = worst[0].max(ulps_floor(s, xd.sin(), 1.0 / 1024.0));
+            worst[1] = worst[1].max(ulps_floor(c, xd.cos(), 1.0 / 1024.0));
+            let phi = 2.0 * std::f64::consts::PI * t;
+            let (y, xx) = ((phi.sin() * (1.0 + t)) as f32, (phi.cos() * (1.0 + t)) as f32);
+            worst[2] = worst[2].max(ulps_floor(atan2(y, xx), (y as f64).atan2(xx as f64), 0.0));
+            let w = (-1.0 + 2.0 * t) as f32;
+            worst[3] = worst[3].max(ulps_floor(acos(w), (w as f64).acos(), 0.0));
+        }
+        eprintln!("worst ULP sin, cos, atan2, acos: {worst:?}");
+        assert!(
+            worst.iter().all(|&u| u <= 4.0),
+            "worst ULP sin, cos, atan2, acos: {worst:?}"
+        );
+    }
+
+    /// The special angles exactly where f32 can hold them, and the axes.
+    #[test]
+    fn trigonometry_at_the_axes() {
+        assert_eq!(sin_cos(0.0), (0.0, 1.0));
+        assert_eq!(atan2(0.0, 1.0), 0.0);
+        assert_eq!(atan2(1.0, 0.0), FRAC_PI_2);
+        assert_eq!(atan2(0.0, -1.0), PI);
+        assert_eq!(atan2(-1.0, 0.0), -FRAC_PI_2);
+        assert_eq!(atan2(1.0, 1.0), FRAC_PI_4);
+        assert_eq!(atan2(0.0, 0.0), 0.0);
+        assert_eq!(acos(1.0), 0.0);
+        assert_eq!(acos(-1.0), PI);
+        assert_eq!(acos(0.0), FRAC_PI_2);
+        assert_eq!(sin(FRAC_PI_2), 1.0);
     }
 
     #[test]

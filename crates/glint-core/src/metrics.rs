@@ -142,6 +142,59 @@ mod tests {
         assert_eq!(compare(&reference, &reference), ErrorMetrics::default());
     }
 
+    /// relMSE at references other than 1, where r and r² differ: a
+    /// three-pixel reference (0.5, 2, 0.1) grey, the image off by (+0.1,
+    /// −0.4, +0.05) on every channel. By hand, relMSE = mean of d²/(r²+ε)
+    /// = (0.01/0.26 + 0.16/4.01 + 0.0025/0.02) / 3 = 0.067 787 3; dividing
+    /// by r + ε instead gives 0.040 646, with no ε 0.11; RMSE =
+    /// sqrt((0.01 + 0.16 + 0.0025)/3) = 0.239 792; the bias
+    /// (0.6 + 1.6 + 0.15 − 2.6)/2.6 = −0.096 154. Bound 1e-6
+    /// relative: f32 inputs (0.1 and 0.05 are not exact) through f64 sums.
+    #[test]
+    fn relmse_rmse_and_bias_by_hand_at_several_values() {
+        let reference = [[0.5f32; 3], [2.0; 3], [0.1; 3]];
+        let image = [[0.6f32; 3], [1.6; 3], [0.15; 3]];
+        let m = compare(&image, &reference);
+        let close = |got: f64, want: f64| {
+            assert!((got - want).abs() <= 1e-6 * want.abs(), "{got} ≠ {want}");
+        };
+        close(m.relmse, (0.01 / 0.26 + 0.16 / 4.01 + 0.0025 / 0.02) / 3.0);
+        close(m.relmse, 0.067_787_26);
+        close(m.rmse, ((0.01 + 0.16 + 0.0025) / 3.0f64).sqrt());
+        close(m.relative_bias, (2.35 - 2.6) / 2.6);
+        // Per-pixel errors 0.1, 0.4, 0.05: median 0.1, none above 10×.
+        assert_eq!(m.firefly_fraction, 0.0);
+        close(m.p999, 0.4);
+    }
+
+    /// The noise terms by hand on the same reference, with per-pixel
+    /// variances of the mean (1e-3, 4e-2, 1e-4) on every channel:
+    /// reference_noise's relMSE part = (1e-3/0.26 + 4e-2/4.01 + 1e-4/0.02)
+    /// / 3 = 0.006 273 7 and its MSE part the mean variance 0.013 700;
+    /// estimated_relmse of the reference as its own mean gives the same
+    /// relMSE part (it is Var/(x̄²+ε) at x̄ = r); the bias's standard error
+    /// is sqrt(3·(1e-3 + 4e-2 + 1e-4))/(3·2.6) = 0.045 018. Bound 1e-6
+    /// relative, as above.
+    #[test]
+    fn noise_estimates_by_hand_at_several_values() {
+        let reference = [[0.5f32; 3], [2.0; 3], [0.1; 3]];
+        let var = [[1e-3f32; 3], [4e-2; 3], [1e-4; 3]];
+        let close = |got: f64, want: f64| {
+            assert!((got - want).abs() <= 1e-6 * want.abs(), "{got} ≠ {want}");
+        };
+        let rel = (1e-3 / 0.26 + 4e-2 / 4.01 + 1e-4 / 0.02) / 3.0;
+        let (r, mse) = reference_noise(&reference, &var);
+        close(r, rel);
+        close(r, 0.006_273_74);
+        close(mse, (1e-3 + 4e-2 + 1e-4) / 3.0);
+        close(estimated_relmse(&reference, &var), rel);
+        close(
+            relative_bias_stderr(&var, &reference),
+            (3.0f64 * (1e-3 + 4e-2 + 1e-4)).sqrt() / (3.0 * 2.6),
+        );
+        close(relative_bias_stderr(&var, &reference), 0.045_018_08);
+    }
+
     #[test]
     fn quantiles_by_nearest_rank() {
         let mut v: Vec<f64> = (1..=1000).map(f64::from).collect();

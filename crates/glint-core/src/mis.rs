@@ -117,3 +117,51 @@ pub fn mis_weight(mode: MisMode, p: f32, q: f32) -> f32 {
         MisMode::Power => mis_power(p, q),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Hand-computed weights (Veach 1997, eqs. 9.10 and 9.13), not the
+    /// WGSL twin's: balance p/(p+q) of (1, 3) is 1/4 and of (3, 1) 3/4;
+    /// power p²/(p²+q²) of (1, 3) is 1/10, of (2, 1) 4/5, of (1, 2) 1/5.
+    /// A power heuristic with β = 3 gives 1/28 at (1, 3), balance mistaken
+    /// for power 1/4; swapped arguments give 3/4 and 9/10. Pdfs near
+    /// f32::MAX (their squares overflow) and near the smallest normal
+    /// (their squares underflow) give the same weights. Bound 1 ULP of
+    /// the weight: the ratio form rounds twice.
+    #[test]
+    fn heuristics_have_their_closed_form_values() {
+        let close = |got: f32, want: f64| {
+            let ulp = (want as f32).abs() * f32::EPSILON;
+            assert!(
+                (f64::from(got) - want).abs() <= f64::from(ulp),
+                "{got} ≠ {want}"
+            );
+        };
+        for scale in [1.0f32, 1e-37, 1e37] {
+            close(mis_balance(scale, 3.0 * scale), 0.25);
+            close(mis_balance(3.0 * scale, scale), 0.75);
+            close(mis_balance(2.0 * scale, 2.0 * scale), 0.5);
+            close(mis_power(scale, 3.0 * scale), 0.1);
+            close(mis_power(2.0 * scale, scale), 0.8);
+            close(mis_power(scale, 2.0 * scale), 0.2);
+            close(mis_power(5.0 * scale, 5.0 * scale), 0.5);
+            // The two strategies' weights sum to one.
+            close(mis_power(scale, 3.0 * scale) + mis_power(3.0 * scale, scale), 1.0);
+        }
+        // One strategy alone: the other cannot produce the direction.
+        assert_eq!(mis_balance(2.0, 0.0), 1.0);
+        assert_eq!(mis_power(2.0, 0.0), 1.0);
+        assert_eq!(mis_balance(0.0, 2.0), 0.0);
+        assert_eq!(mis_power(0.0, 2.0), 0.0);
+        assert_eq!(mis_equal(0.3), 0.5);
+        assert_eq!(mis_equal(0.0), 1.0);
+        // mis_weight picks its heuristic and argument order.
+        close(mis_weight(MisMode::Balance, 1.0, 3.0), 0.25);
+        close(mis_weight(MisMode::Power, 1.0, 3.0), 0.1);
+        assert_eq!(mis_weight(MisMode::Equal, 1.0, 3.0), 0.5);
+        assert_eq!(mis_weight(MisMode::Equal, 0.0, 3.0), 0.0);
+        assert_eq!(mis_weight(MisMode::None, 1.0, 3.0), 1.0);
+    }
+}

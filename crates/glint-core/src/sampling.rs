@@ -147,6 +147,28 @@ mod tests {
                 "cone {m}: E[1 − cos θ] = {c}, not {want}"
             );
         }
+        // Azimuth: the hemisphere's and the cone's x and y average to 0,
+        // and the cosine lobe's E[x²] = E[y²] = E[sin²θ]/2 = 1/4; the
+        // sphere's coordinates average to 0 with second moments 1/3. An
+        // azimuth over half the circle, or z drawn uniformly in [0, 1],
+        // fails by far more than 1e-4.
+        for k in 0..2 {
+            let m1 = mean(&|a, b| f64::from(sample_cosine_hemisphere(a, b)[k]));
+            let m2 = mean(&|a, b| f64::from(sample_cosine_hemisphere(a, b)[k]).powi(2));
+            let c1 = mean(&|a, b| f64::from(sample_uniform_cone(a, b, 0.5)[k]));
+            assert!(
+                m1.abs() < 1e-4 && (m2 - 0.25).abs() < 1e-4 && c1.abs() < 1e-4,
+                "azimuth {k}: cosine E = {m1}, E² = {m2}; cone E = {c1}"
+            );
+        }
+        for k in 0..3 {
+            let m1 = mean(&|a, b| f64::from(sample_uniform_sphere(a, b)[k]));
+            let m2 = mean(&|a, b| f64::from(sample_uniform_sphere(a, b)[k]).powi(2));
+            assert!(
+                m1.abs() < 1e-4 && (m2 - 1.0 / 3.0).abs() < 1e-4,
+                "sphere axis {k}: E = {m1}, E² = {m2}"
+            );
+        }
         let b0 = mean(&|a, b| f64::from(sample_uniform_triangle(a, b).0));
         let b1 = mean(&|a, b| f64::from(sample_uniform_triangle(a, b).1));
         assert!(

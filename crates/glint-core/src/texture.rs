@@ -659,4 +659,35 @@ mod normal_map_tests {
         );
         assert_eq!(ct.kd, Vec3::new(0.7, 0.6, 0.5));
     }
+
+    /// The metallic-roughness mapping by hand (glTF 2.0 §3.9.2, B.3.5):
+    /// base colour = factor × texel (0.8, 0.6, 0.4)·(0.5, 1, 0.25) = (0.4,
+    /// 0.6, 0.1); metalness = 0.8 × the texel's B 0.5 = 0.4 and roughness
+    /// = 0.5 × its G 0.6 = 0.3 (R, 0.9, is unused); Kd = base·(1 − 0.4) =
+    /// (0.24, 0.36, 0.06), Ks = F0 + (base − F0)·0.4 with F0 = 0.04 = (0.184,
+    /// 0.264, 0.064), alpha = 2/0.3⁴ − 2 = 244.913 6. Channels swapped
+    /// (metalness from G), a texel not multiplied by its factor, or Kd
+    /// without the (1 − metallic) all fail; both backends share this
+    /// mapping, which the parity test cannot see. Bound 1e-6: f32 rounding.
+    #[test]
+    fn metallic_roughness_texels_map_as_gltf_defines() {
+        let mut tex = Textures::default();
+        let sampler = TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, false);
+        let base = tex.push(1, 1, &[[0.5, 1.0, 0.25, 1.0]], sampler);
+        let mr = tex.push(1, 1, &[[0.9, 0.6, 0.5, 1.0]], sampler);
+        let mut m = MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, Vec3::splat(0.04), 0.5);
+        m.base_color = base;
+        m.metallic_roughness = mr;
+        let mat = textured_material(&tex, &m, &SlotUvs::default(), Vec3::ZERO);
+        let ct = mat.model.as_cook_torrance().unwrap();
+        let close = |a: Vec3, b: Vec3| (a - b).abs().max_element() < 1e-6;
+        assert!(close(ct.kd, Vec3::new(0.24, 0.36, 0.06)), "Kd {}", ct.kd);
+        assert!(close(ct.ks, Vec3::new(0.184, 0.264, 0.064)), "Ks {}", ct.ks);
+        let want = 2.0 / 0.3f64.powi(4) - 2.0;
+        assert!(
+            (f64::from(ct.alpha) - want).abs() < 1e-5 * want,
+            "alpha {} ≠ {want}",
+            ct.alpha
+        );
+    }
 }

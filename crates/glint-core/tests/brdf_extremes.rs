@@ -321,7 +321,7 @@ fn eval_pdf_and_sampler_match_f64_oracle() {
     // sin²θm (the expm1/log routines only; the literal cos = ξ^{1/(α+2)} is
     // wrong by ~100% at α = 1e8) and 5e-5 for the weight eval/pdf, a quotient
     // of two such values. Measured figures are printed above and quoted in
-    // the README.
+    // docs/validation.md.
     assert!(
         we.rel < 2e-5,
         "eval_scattering worst rel error {:.3e} at {}",

@@ -41,7 +41,7 @@ fn sky(rotate_deg: f32) -> EnvironmentMap {
     })
 }
 
-/// The convention the README states: the image's centre faces −Z, three
+/// The convention docs/scene-format.md states: the image's centre faces −Z, three
 /// quarters across +X, a quarter −X, the edges +Z, the top +Y; a positive
 /// rotation turns what faced −Z towards −X; `coordinates` inverts
 /// `direction`.

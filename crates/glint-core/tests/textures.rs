@@ -382,9 +382,57 @@ fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
     }
 }
 
+/// Mirrored UVs and the normal scale, on `normal-quad-mirrored.gltf` (the
+/// same `make.py`): u runs along −x, as on the mirrored half of a real
+/// asset's UV layout, so the tangent is −x and its handedness w = −1, and
+/// the bitangent cross(N, T)·w is still −z, up the image. One quad has no
+/// TANGENT (MikkTSpace must find w = −1) and `normalTexture.scale` 0.5,
+/// the other an explicit TANGENT (−1, 0, 0, −1) and scale 1.5. At each
+/// texel the shading normal must be glTF 2.0 §3.9.3's
+/// `normalize(T·x·scale + B·y·scale + N·z)`, to 1e-6 as above (measured:
+/// 0). Every other fixture has w = +1 and scale 1, so a normal map that
+/// ignored w tilted the green texel towards +z, and a loader that dropped
+/// the scale bent each normal by ~0.2 too much or too little, unseen.
+#[test]
+fn a_mirrored_tangent_frame_and_a_normal_scale_bend_as_gltf_defines() {
+    use glint_core::file::{LoadOptions, load_scene};
+    use glint_core::ray::Ray;
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/normal-map/normal-quad-mirrored.gltf"
+    );
+    let scene = load_scene(path, &LoadOptions::default()).expect("loads");
+    let c = |b: f32| 2.0 * b / 255.0 - 1.0;
+    let (t, b, n) = (Vec3::NEG_X, Vec3::NEG_Z, Vec3::Y);
+    for (offset, scale) in [(0.0, 0.5), (2.5, 1.5)] {
+        // u < ½ (the first texel) lies at x > 0 on a mirrored quad.
+        for (at, texel) in [
+            (Vec3::new(0.5 + offset, 1.0, -0.5), [128.0, 218.0, 218.0]),
+            (Vec3::new(-0.5 + offset, 1.0, 0.3), [218.0, 128.0, 218.0]),
+        ] {
+            let ray = Ray {
+                origin: at,
+                dir: Vec3::NEG_Y,
+            };
+            let hit = scene
+                .intersect(&ray, 0.0, f32::INFINITY)
+                .expect("hits the quad");
+            let sp = scene.surface(&ray, &hit);
+            let want = (t * (c(texel[0]) * scale) + b * (c(texel[1]) * scale) + n * c(texel[2]))
+                .normalize();
+            let err = (sp.ns - want).length();
+            assert!(
+                err < 1e-6,
+                "scale {scale}, at {at}: shading normal {} ≠ glTF's {want} (off by {err:e})",
+                sp.ns
+            );
+        }
+    }
+}
+
 /// The real normal-mapped assets (Avocado, LightsPunctualLamp): at every
 /// camera ray's hit on a 96 × 96 grid the shading normal is finite, unit
-/// and on the geometric normal's side (the README's rule: a texel that
+/// and on the geometric normal's side (docs/gltf.md's rule: a texel that
 /// would bend it past the surface keeps the vertex normal), and the map
 /// does bend it (measured: 100% of the Avocado's 2588 hits and of the lamp's 956
 /// move by more than 1e-3 from the vertex normal; bound 50%, which a

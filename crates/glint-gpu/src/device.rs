@@ -168,7 +168,7 @@ impl GpuContext {
     /// The adapter's name and, where the driver gives one, its version
     /// ("llvmpipe (LLVM 15.0.6, 256 bits); Mesa 22.3.6 (LLVM 15.0.6)"): on
     /// lavapipe the version matters, Mesa 25.0 ran the path tracer 1.7×
-    /// as fast as 22.3 (README, throughput).
+    /// as fast as 22.3 (docs/performance.md).
     pub fn adapter_description(&self) -> String {
         let info = self.adapter.get_info();
         if info.driver_info.is_empty() {

@@ -59,6 +59,7 @@ pub const ENVIRONMENT_MAP_PARITY: ShaderFile = wgsl!("environment_map_parity.wgs
 pub const DISPLAY: ShaderFile = wgsl!("display.wgsl");
 pub const PARITY: ShaderFile = wgsl!("brdf_parity.wgsl");
 pub const RNG_PARITY: ShaderFile = wgsl!("rng_parity.wgsl");
+pub const MATH_PARITY: ShaderFile = wgsl!("math_parity.wgsl");
 pub const ACCUMULATE_DEMO: ShaderFile = wgsl!("accumulate_demo.wgsl");
 
 /// The random streams and what they use (no bindings).
@@ -139,6 +140,12 @@ pub fn environment_map_parity_source() -> String {
         LIGHT_SET,
         &[ENVIRONMENT_MAP_PARITY],
     ])
+}
+
+/// Test kernel: exp/log and the trigonometry of `math.wgsl`
+/// (`math_parity`).
+pub fn math_parity_source() -> String {
+    compose(&[&[COMMON, MATH, MATH_PARITY]])
 }
 
 /// Test kernel: RNG streams (`rng_parity`).

@@ -309,6 +309,89 @@ fn rng_streams_match_cpu_for_millions_of_triples() {
     assert_eq!(mismatches, 0, "{mismatches} of {n} RNG values differ");
 }
 
+/// `math.wgsl` against glint-core's `math` bit for bit, directly rather
+/// than through the BRDF: sin and cos over [−2π, 2π] (the lat–long map's
+/// angles and then some), atan2 around the whole circle at radii from 1e-3
+/// to 1e3 and on the axes, acos over [−1, 1] with the ±½ branch points,
+/// exp and log, expm1 and log1p. The adapter's own `sin`, `atan2` and
+/// `acos` differ from Rust's by up to a few ULP (the reason these exist),
+/// so a mirror that called them, or changed one operation's order, fails.
+#[test]
+fn math_functions_match_cpu_bit_for_bit() {
+    use glint_core::math;
+    let ctx = ctx();
+    let n = 1u32 << 16;
+    let tau = std::f32::consts::TAU;
+    let mut queries: Vec<[f32; 4]> = (0..n)
+        .map(|i| {
+            let t = i as f32 / n as f32;
+            let h = glint_core::rng::pcg_hash(i);
+            let phi = tau * (h as f32 / u32::MAX as f32);
+            let r = 10f32.powf(-3.0 + 6.0 * ((h >> 7) % 1000) as f32 / 1000.0);
+            [
+                -2.0 * tau * (1.0 - 2.0 * t),
+                r * phi.sin(),
+                r * phi.cos(),
+                -1.0 + 2.0 * t,
+            ]
+        })
+        .collect();
+    let half = 0.5f32;
+    for (y, x, w) in [
+        (0.0, 1.0, 1.0),
+        (1.0, 0.0, -1.0),
+        (0.0, -1.0, half),
+        (-1.0, 0.0, -half),
+        (0.0, 0.0, f32::from_bits(half.to_bits() + 1)),
+        (1.0, 1.0, -f32::from_bits(half.to_bits() + 1)),
+        (-1.0, -1.0, 0.0),
+    ] {
+        queries.push([std::f32::consts::PI * x, y, x, w]);
+    }
+    let bytes = run_kernel(
+        &ctx,
+        &glint_gpu::shader::math_parity_source(),
+        "math_parity",
+        bytemuck::cast_slice(&queries),
+        (queries.len() * 32) as u64,
+        queries.len() as u32,
+    )
+    .expect("math kernel");
+    let gpu: &[[f32; 8]] = bytemuck::cast_slice(&bytes);
+    let names = ["sin", "cos", "atan2", "acos", "exp", "log", "expm1", "log1p"];
+    let mut worst = [0u64; 8];
+    let mut first: [Option<([f32; 4], f32, f32)>; 8] = [None; 8];
+    for (q, g) in queries.iter().zip(gpu) {
+        let (s, c) = math::sin_cos(q[0]);
+        let cpu = [
+            s,
+            c,
+            math::atan2(q[1], q[2]),
+            math::acos(q[3]),
+            math::exp(q[0]),
+            math::log(q[1].abs()),
+            math::expm1(q[3]),
+            math::log1p(q[3]),
+        ];
+        for k in 0..8 {
+            worst[k] = worst[k].max(ulps(cpu[k], g[k]));
+            if cpu[k].to_bits() != g[k].to_bits() && first[k].is_none() {
+                first[k] = Some((*q, cpu[k], g[k]));
+            }
+        }
+    }
+    let report: Vec<String> = names
+        .iter()
+        .zip(worst)
+        .zip(first)
+        .map(|((n, w), f)| match f {
+            Some((q, c, g)) => format!("{n} {w} (first at {q:?}: CPU {c:e}, GPU {g:e})"),
+            None => format!("{n} {w}"),
+        })
+        .collect();
+    assert_eq!(worst, [0; 8], "ULP differences: {}", report.join(", "));
+}
+
 /// The GPU's sample_brdf drawn on the adapter, binned on the CPU, tested
 /// with glint-core's χ² harness against glint-core's pdf_brdf.
 #[test]
@@ -558,11 +641,13 @@ fn images_match_cpu_within_noise() {
             100.0 * same_frac
         );
         assert!(rel < 1e-5, "{name}: image means differ by {rel:.2e}");
-        // The environment map's directions go through the adapter's sin,
-        // cos, atan2 and acos, which are not the CPU's to the last bit: a
-        // few more paths diverge (measured 97.9% equal), none biased.
+        // Measured 99.90–99.99% on the scenes whose BRDF sampler draws its
+        // azimuth with the adapter's cos/sin (a few-ULP direction change
+        // that later crosses an edge), 100% on the rest. The environment
+        // maps' angles go through math.wgsl, the CPU's own: 100% (96.5%
+        // with the adapter's atan2 and acos), held to 99.9%.
         let same_bound = if name.starts_with("environment-map") {
-            0.96
+            0.999
         } else {
             0.99
         };
@@ -1132,15 +1217,12 @@ fn texture_functions_match_cpu_bit_for_bit() {
 }
 
 /// The environment map's functions on the GPU against the CPU for 16384
-/// sample pairs and directions on the turned map of the image parity:
-/// the discrete steps (the row the marginal CDF picks, the texel a
-/// direction falls in), the sampled radiance and the looked-up radiance
-/// are bit-exact. Directions and pdfs go through the adapter's sin, cos,
-/// atan2 and acos, which are not the CPU's: measured, directions within
-/// 1.7e-7 (1.4 ULP of 1; bound 1e-6), pdfs within 2.4e-4 relative (sin θ
-/// near the poles; bound 1e-3), and 17 directions within a ULP of a texel
-/// edge land in the neighbour (bound 40). A texel off by one, a wrong row
-/// or a pdf without the sin θ Jacobian differs by far more.
+/// sample pairs and directions on the turned map of the image parity, bit
+/// for bit: the row the marginal CDF picks, the sampled direction, pdf and
+/// radiance, and a direction's texel, radiance and pdf. The angles go
+/// through `math.wgsl`'s sin/cos/atan2/acos, the CPU's own; with the
+/// adapter's built-ins instead, directions differed by up to 1.7e-7, pdfs
+/// by 2.4e-4 relative and 17 directions fell in the neighbouring texel.
 #[test]
 fn environment_map_functions_match_cpu() {
     use glint_core::light::environment_map;
@@ -1188,34 +1270,24 @@ fn environment_map_functions_match_cpu() {
     )
     .unwrap();
     let gpu: Vec<MapResult> = bytemuck::pod_collect_to_vec(&out);
-    let (mut worst_dir, mut worst_pdf, mut texel_mismatch) = (0f32, 0f32, 0);
-    let rel = |a: f32, b: f32| (a - b).abs() / a.abs().max(b.abs()).max(1e-30);
-    for (q, g) in queries.iter().zip(&gpu) {
+    for (i, (q, g)) in queries.iter().zip(&gpu).enumerate() {
         let s = environment_map::sample(&map, Vec3::ONE, 1.0, q.u).unwrap();
         let dir = Vec3::new(q.dir[0], q.dir[1], q.dir[2]);
         let row = environment_map::find_interval(&map.marginal_cdf, q.u[1]) as u32;
         let (u, v) = map.coordinates(dir);
         assert_eq!(g.valid, 1.0);
-        assert_eq!(g.row, row, "the marginal CDF picks another row");
-        assert_eq!(g.radiance, s.radiance.to_array(), "sampled radiance");
-        worst_dir = worst_dir.max((Vec3::from(g.wi) - s.wi).length());
-        worst_pdf = worst_pdf.max(rel(g.pdf, s.pdf));
-        if g.texel != map.texel_index(u, v) as u32 {
-            texel_mismatch += 1;
-            continue;
-        }
-        assert_eq!(g.lookup, map.lookup(dir).to_array());
-        worst_pdf = worst_pdf.max(rel(g.pdf_dir, environment_map::pdf(&map, 1.0, dir)));
+        assert_eq!(g.row, row, "query {i}: the marginal CDF picks another row");
+        assert_eq!(g.radiance, s.radiance.to_array(), "query {i}: sampled radiance");
+        assert_eq!(g.wi, s.wi.to_array(), "query {i}: sampled direction");
+        assert_eq!(g.pdf, s.pdf, "query {i}: sampled pdf");
+        assert_eq!(g.texel, map.texel_index(u, v) as u32, "query {i}: texel of {dir}");
+        assert_eq!(g.lookup, map.lookup(dir).to_array(), "query {i}: lookup");
+        assert_eq!(
+            g.pdf_dir,
+            environment_map::pdf(&map, 1.0, dir),
+            "query {i}: pdf of {dir}"
+        );
     }
-    eprintln!(
-        "directions within {worst_dir:.2e}, pdfs within {worst_pdf:.2e} relative, {texel_mismatch} of 16384 directions on a texel edge"
-    );
-    assert!(worst_dir <= 1e-6, "directions differ by {worst_dir:.1e}");
-    assert!(worst_pdf <= 1e-3, "pdfs differ by {worst_pdf:.1e} relative");
-    assert!(
-        texel_mismatch <= 40,
-        "{texel_mismatch} directions fall in another texel"
-    );
 }
 
 /// The GPU's traversal of the wide BVH (`bvh.wgsl`) finds the CPU's

@@ -7,7 +7,7 @@
 //! with the Phong NDF `D` and Smith `G` of [`PhongNdf`], and Schlick's `F`.
 //! Sampled as the chapter's `SampleBRDF`: the diffuse lobe with probability
 //! `pd = |Kd| / (|Kd| + |Ks|)`, else a microfacet normal from the NDF,
-//! reflected; the pdf is the mixture. Mirrored by `shaders/cook_torrance.wgsl`
+//! reflected; the pdf is the mixture. Mirrored by `shaders/brdf_cook_torrance.wgsl`
 //! (`CookTorrance::eval_lobes` ↔ `cook_torrance_eval_lobes`, and so on); only
 //! `+ − × ÷ sqrt` and [`crate::math`] are used on the paths the mirror must
 //! reproduce bit for bit.

@@ -3,7 +3,7 @@
 //! model lives in its own file with its parameter list. Today's one model is
 //! the chapter's Cook–Torrance with the Phong NDF ([`cook_torrance`],
 //! [`phong`]). `shaders/brdf.wgsl` mirrors this dispatch with a `switch` on
-//! `Material.model`; `shaders/cook_torrance.wgsl` and `shaders/phong.wgsl`
+//! `Material.model`; `shaders/brdf_cook_torrance.wgsl` and `shaders/brdf_phong.wgsl`
 //! mirror the model function for function, in the same order of operations.
 //!
 //! Conventions every model follows (the interface, as Falcor's `IBxDF`):

@@ -1,6 +1,6 @@
 //! The Phong microfacet distribution (Walter et al. 2007, §5.2; the
 //! chapter's `DistributionPhong`), with its Smith masking from the rational
-//! G1 fit and its importance sampler. Mirrored by `shaders/phong.wgsl`
+//! G1 fit and its importance sampler. Mirrored by `shaders/brdf_phong.wgsl`
 //! (`PhongNdf::distribution` ↔ `phong_distribution`, and so on).
 //!
 //! Numerical forms (the literal chapter code loses all accuracy for large

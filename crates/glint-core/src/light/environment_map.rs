@@ -15,13 +15,16 @@
 //! angle moves what faced −Z towards −X).
 //!
 //! Texels are looked up by nearest neighbour, so the radiance is exactly
-//! the piecewise-constant function the sampler draws from.
+//! the piecewise-constant function the sampler draws from. The angles go
+//! through `math::{sin_cos, atan2, acos}`, which the WGSL repeats bit for
+//! bit (the adapter's own trigonometry is not Rust's to the last bit).
 
 use glam::Vec3;
 use std::f32::consts::PI;
 use std::sync::Arc;
 
 use super::{LightSample, luminance};
+use crate::math;
 
 /// An equirectangular environment map and its sampling distribution. The
 /// arrays are shared, so a copy (a scene's, with another rotation) is cheap.
@@ -135,8 +138,9 @@ impl EnvironmentMap {
     pub fn direction(&self, u: f32, v: f32) -> Vec3 {
         let phi = 2.0 * PI * (u - 0.5);
         let theta = PI * v;
-        let sin_theta = theta.sin();
-        let local = Vec3::new(sin_theta * phi.sin(), theta.cos(), -(sin_theta * phi.cos()));
+        let (sin_phi, cos_phi) = math::sin_cos(phi);
+        let (sin_theta, cos_theta) = math::sin_cos(theta);
+        let local = Vec3::new(sin_theta * sin_phi, cos_theta, -(sin_theta * cos_phi));
         let [c, s] = self.rotation;
         Vec3::new(
             c * local.x + s * local.z,
@@ -150,8 +154,8 @@ impl EnvironmentMap {
         let [c, s] = self.rotation;
         let x = c * dir.x - s * dir.z;
         let z = s * dir.x + c * dir.z;
-        let u = 0.5 + x.atan2(-z) / (2.0 * PI);
-        let v = dir.y.clamp(-1.0, 1.0).acos() / PI;
+        let u = 0.5 + math::atan2(x, -z) / (2.0 * PI);
+        let v = math::acos(dir.y.clamp(-1.0, 1.0)) / PI;
         (u, v)
     }
 
@@ -179,7 +183,7 @@ impl EnvironmentMap {
     /// `p_ω = (func / integral) / (2π² sin θ)` at row coordinate `v`: the
     /// (u, v) density over the Jacobian of the lat–long map.
     pub fn pdf_uv_to_solid_angle(&self, func: f32, v: f32) -> f32 {
-        let sin_theta = (PI * v).sin();
+        let sin_theta = math::sin(PI * v);
         if !(sin_theta > 0.0) || !(self.integral > 0.0) {
             return 0.0;
         }
