@@ -82,6 +82,8 @@ def write(name, mirrored):
         gltf["scenes"][0]["nodes"].append(5)
         gltf["nodes"].append({"mesh": 2, "name": "quad with TANGENT", "translation": [2.5, 0.0, 0.0]})
         gltf["nodes"][2]["translation"] = [1.25, 2.2, 3.4]
+        down = math.atan2(2.2, 3.4) / 2  # look at the quads' centre line
+        gltf["nodes"][2]["rotation"] = [-math.sin(down), 0.0, 0.0, math.cos(down)]
         gltf["meshes"].append({"primitives": [{"attributes": {"POSITION": a_p, "NORMAL": a_n, "TEXCOORD_0": a_t, "TANGENT": a_tan}, "indices": a_i, "material": 2}]})
         gltf["materials"][0]["normalTexture"]["scale"] = 0.5
         gltf["materials"].append({"name": "bumpy with TANGENT", "pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.5, 0.8, 1], "metallicFactor": 0.0, "roughnessFactor": 0.5},
