@@ -1,4 +1,4 @@
-// Mirror of glint-core::wide_bvh: the scene's BVH collapsed to four
+// Mirror of glint-core::bvh::wide: the scene's BVH collapsed to four
 // children per node, as the CPU builds it (WideBvh::gpu_nodes). Each lane
 // runs one ray and tests a node's four boxes as vec4 operations in the
 // CPU's order. A leaf is a range of triangles (WideBvh::leaf_triangles),
@@ -14,7 +14,7 @@
 // measured +21 to +24% samples/s on the Cornell variant (4 alternating
 // runs, 256 spp) and +17 to +25% on mirrors-meshes (3 runs, 64 spp).
 //
-// WIDE_STACK is the scene's `wide_bvh::stack_for(depth)`, written into the
+// WIDE_STACK is the scene's `bvh::wide::stack_for(depth)`, written into the
 // source by glint-gpu (shader::pathtrace_source_for): WGSL zero-fills a
 // function's private array on every call, so the stack is no deeper than
 // the tree needs.

@@ -28,7 +28,7 @@ const WRAP_CLAMP: u32 = 1u;
 const WRAP_MIRROR: u32 = 2u;
 const DIMS_CAMERA: u32 = 2u;
 const DIMS_PER_BOUNCE: u32 = 7u;
-// wide_bvh::{LEAF, EMPTY_CHILD}: a WideNode child that is a leaf (the rest
+// bvh::wide::{LEAF, EMPTY_CHILD}: a WideNode child that is a leaf (the rest
 // is its index in wide_leaves), and a lane without a child.
 const LEAF: u32 = 0x80000000u;
 const EMPTY_CHILD: u32 = 0xffffffffu;
@@ -73,7 +73,7 @@ struct Sphere {
     _pad: vec2<u32>,
 }
 
-// glint-core's wide_bvh::GpuWideNode: four children's boxes, one lane per
+// glint-core's bvh::wide::GpuWideNode: four children's boxes, one lane per
 // child, per axis.
 struct WideNode {
     min: array<vec4<f32>, 3>,

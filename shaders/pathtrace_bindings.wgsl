@@ -38,7 +38,7 @@ override NEAR_MIRROR_ALPHA: f32 = 0.0;
 // texture (textureLoad) measured no faster: lavapipe gathers a texel lane
 // by lane too. The wide BVH's nodes are all vec4 fields.
 @group(0) @binding(2) var<storage, read> triangle_words: array<vec4<u32>>;
-// The wide BVH (glint-core::wide_bvh, bvh.wgsl): nodes, root first.
+// The wide BVH (glint-core::bvh::wide, bvh.wgsl): nodes, root first.
 @group(0) @binding(3) var<storage, read> wide_nodes: array<WideNode>;
 @group(0) @binding(4) var<storage, read> spheres: array<Sphere>;
 @group(0) @binding(5) var<storage, read> lights: array<Light>;

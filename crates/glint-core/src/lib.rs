@@ -3,7 +3,7 @@
 //! - [`brdf`]: the material seam (models by tag, their parameter lists) and
 //!   the chapter's Cook–Torrance model with the Phong NDF, its sampler and pdf;
 //! - [`mis`]: the MIS heuristics that weigh light against BRDF samples;
-//! - [`math`]: the exp/log family, written so the WGSL mirror can match it bit for bit;
+//! - [`math`]: the exp/log family and the trigonometry, written so the WGSL mirror can match them bit for bit;
 //! - [`rng`]: counter-based random streams shared with the GPU;
 //! - [`sampling`]: warps (hemisphere, cone, triangle) and frames;
 //! - `chi2` (feature `chi2`, for tests): the χ² harness for samplers;
@@ -42,6 +42,5 @@ pub mod sampling;
 pub mod scene;
 pub mod texture;
 pub mod transform;
-pub mod wide_bvh;
 
 pub use glam;

@@ -323,7 +323,10 @@ mod tests {
             worst[0] = worst[0].max(ulps_floor(s, xd.sin(), 1.0 / 1024.0));
             worst[1] = worst[1].max(ulps_floor(c, xd.cos(), 1.0 / 1024.0));
             let phi = 2.0 * std::f64::consts::PI * t;
-            let (y, xx) = ((phi.sin() * (1.0 + t)) as f32, (phi.cos() * (1.0 + t)) as f32);
+            let (y, xx) = (
+                (phi.sin() * (1.0 + t)) as f32,
+                (phi.cos() * (1.0 + t)) as f32,
+            );
             worst[2] = worst[2].max(ulps_floor(atan2(y, xx), (y as f64).atan2(xx as f64), 0.0));
             let w = (-1.0 + 2.0 * t) as f32;
             worst[3] = worst[3].max(ulps_floor(acos(w), (w as f64).acos(), 0.0));

@@ -148,7 +148,10 @@ mod tests {
             close(mis_power(scale, 2.0 * scale), 0.2);
             close(mis_power(5.0 * scale, 5.0 * scale), 0.5);
             // The two strategies' weights sum to one.
-            close(mis_power(scale, 3.0 * scale) + mis_power(3.0 * scale, scale), 1.0);
+            close(
+                mis_power(scale, 3.0 * scale) + mis_power(3.0 * scale, scale),
+                1.0,
+            );
         }
         // One strategy alone: the other cannot produce the direction.
         assert_eq!(mis_balance(2.0, 0.0), 1.0);

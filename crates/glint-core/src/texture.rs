@@ -675,7 +675,8 @@ mod normal_map_tests {
         let sampler = TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, false);
         let base = tex.push(1, 1, &[[0.5, 1.0, 0.25, 1.0]], sampler);
         let mr = tex.push(1, 1, &[[0.9, 0.6, 0.5, 1.0]], sampler);
-        let mut m = MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, Vec3::splat(0.04), 0.5);
+        let mut m =
+            MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, Vec3::splat(0.04), 0.5);
         m.base_color = base;
         m.metallic_roughness = mr;
         let mat = textured_material(&tex, &m, &SlotUvs::default(), Vec3::ZERO);

@@ -8,10 +8,10 @@ use bytemuck::{Pod, Zeroable};
 use glint_core::brdf::Material;
 use glint_core::camera::Camera;
 
+pub use glint_core::bvh::wide::GpuWideNode;
 pub use glint_core::light::{EnvironmentMap, Light, LightSet, PunctualLight};
 pub use glint_core::scene::{Sphere, Triangle, TriangleUvs};
 pub use glint_core::texture::{MaterialTextures, TextureInfo};
-pub use glint_core::wide_bvh::GpuWideNode;
 
 /// `Material` in WGSL (`common.wgsl`): the model's tag, the slots it packs
 /// its parameters into (`Model::gpu_slots`, read back by the model's WGSL

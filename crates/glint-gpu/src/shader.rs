@@ -109,9 +109,9 @@ pub fn bvh_parity_source(depth: usize) -> String {
 }
 
 /// `WIDE_STACK` of `bvh.wgsl` for a tree `depth` nodes deep: the
-/// traversal stack's `wide_bvh::stack_for(depth)` entries.
+/// traversal stack's `bvh::wide::stack_for(depth)` entries.
 fn wide_stack(depth: usize) -> String {
-    let entries = glint_core::wide_bvh::stack_for(depth);
+    let entries = glint_core::bvh::wide::stack_for(depth);
     format!("// ---- generated ----\nconst WIDE_STACK: u32 = {entries}u;\n")
 }
 

@@ -95,8 +95,11 @@ fn wgsl_constants_are_the_rust_constants() {
         ),
         ("DIMS_CAMERA", Value::U32(DIMS_CAMERA)),
         ("DIMS_PER_BOUNCE", Value::U32(DIMS_PER_BOUNCE)),
-        ("LEAF", Value::U32(glint_core::wide_bvh::LEAF)),
-        ("EMPTY_CHILD", Value::U32(glint_core::wide_bvh::EMPTY_CHILD)),
+        ("LEAF", Value::U32(glint_core::bvh::wide::LEAF)),
+        (
+            "EMPTY_CHILD",
+            Value::U32(glint_core::bvh::wide::EMPTY_CHILD),
+        ),
         ("RAY_EPS", Value::F32(RAY_EPS)),
         ("MIS_NONE", Value::U32(MisMode::None.index())),
         ("MIS_EQUAL", Value::U32(MisMode::Equal.index())),

@@ -1,5 +1,5 @@
-//! The CPU's form of the scene's BVH: the same binary tree ([`crate::bvh`],
-//! which the GPU traverses as it is) collapsed to four children per node,
+//! The CPU's form of the scene's BVH: the same binary tree ([`super::binary`])
+//! collapsed to four children per node,
 //! and each leaf's triangles packed four to a [`TrianglePacket`], so that
 //! one SSE instruction tests a ray against four boxes or four triangles
 //! (the layout of Embree's BVH4 and triangle4, Wald et al. 2014, "Embree:
@@ -17,7 +17,7 @@
 use bytemuck::{Pod, Zeroable};
 use glam::{BVec4A, Vec3, Vec4};
 
-use crate::bvh::{BVH_STACK, BvhNode};
+use super::binary::{BVH_STACK, BvhNode};
 use crate::geometry::Triangle;
 use crate::ray::{Hit, HitKind, Ray};
 
