@@ -8,8 +8,8 @@
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
 use glint_core::file::{LoadOptions, load_scene};
-use glint_core::film::Film;
 use glint_core::integrator::TraceSettings;
+use glint_core::progressive::CpuRenderer;
 use glint_core::scene::Scene;
 use glint_gpu::device::AdapterChoice;
 use glint_gpu::{GpuContext, GpuRenderer, Specialization};
@@ -25,8 +25,8 @@ fn bench_cpu_pass(
     s: &TraceSettings,
 ) {
     g.bench_function(format!("cpu/{name}"), |b| {
-        let mut film = Film::new(W, H);
-        b.iter(|| film.add_pass(scene, s));
+        let mut r = CpuRenderer::new(scene, s, W, H);
+        b.iter(|| r.add_pass());
     });
 }
 

@@ -5,9 +5,9 @@
 use std::process::Command;
 
 use glint_core::file::{LoadOptions, load_scene};
-use glint_core::film::render;
 use glint_core::integrator::TraceSettings;
 use glint_core::metrics::{compare, relative_bias_stderr};
+use glint_core::progressive::render;
 
 /// Cornell box at 32×24: reference at 2048 spp; 256-spp renders with the
 /// default (unbiased) settings, with direct light only (max depth 2: −28%

@@ -18,11 +18,11 @@ use glint_core::scene::Scene;
 use glint_gpu::GpuContext;
 use glint_gpu::device::AdapterChoice;
 
-use super::progressive;
+use super::backend::{self, Backend};
+use glint_core::progressive;
 
 use super::plot::{Series, error_plot};
 use super::preset::Preset;
-use super::render::Backend;
 
 #[derive(Args)]
 pub struct ConvergeArgs {
@@ -219,7 +219,7 @@ fn reference(
         seed: 0x5eed_0000 ^ args.seed,
         ..Default::default()
     };
-    let film = glint_core::film::render(scene, &settings, w, h, args.reference_spp);
+    let film = glint_core::progressive::render(scene, &settings, w, h, args.reference_spp);
     println!(
         "reference took {:.1} s; cached as {}",
         t0.elapsed().as_secs_f64(),
@@ -317,7 +317,7 @@ fn run_config(
     r: &Reference,
 ) -> Result<Vec<Point>> {
     let mut points = Vec::new();
-    let mut renderer = progressive::open(c.backend, scene, &c.settings, w, h, gpu)?;
+    let mut renderer = backend::open(c.backend, scene, &c.settings, w, h, gpu)?;
     progressive::run(renderer.as_mut(), |g, seconds| {
         if is_ladder(g.passes(), c.spp_max) {
             points.push(point(&*g.film()?, r, seconds));

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use glint_core::brdf::G1Form;
 use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::{MAX_FILM_BYTES, MAX_SIDE, film_bytes};
@@ -16,20 +16,13 @@ use glint_core::mis::MisMode;
 use glint_gpu::GpuContext;
 use glint_gpu::device::AdapterChoice;
 
+use super::backend::{self, Backend};
 use super::parse::Exposure;
-use super::progressive;
+use glint_core::progressive;
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// Seconds between progress lines when stderr is not a terminal.
 const LOG_EVERY_S: f64 = 5.0;
-
-#[derive(Clone, Copy, Debug, ValueEnum, PartialEq, Eq)]
-pub enum Backend {
-    /// glint-core, the reference (rayon over rows).
-    Cpu,
-    /// glint-gpu, the WGSL mirror (adapter chosen by GLINT_ADAPTER).
-    Gpu,
-}
 
 #[derive(Args)]
 pub struct RenderArgs {
@@ -259,8 +252,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         }
         Backend::Cpu => None,
     };
-    let mut renderer =
-        progressive::open(args.backend, &scene, &settings, width, height, gpu.as_ref())?;
+    let mut renderer = backend::open(args.backend, &scene, &settings, width, height, gpu.as_ref())?;
     // Off a terminal (a CI log, a pipe) a line every few seconds says the
     // render is alive, with its progress and an estimate of the time left.
     let log_lines = !std::io::stderr().is_terminal();

@@ -1,12 +1,11 @@
 //! The accumulation buffer of a progressive render: per-pixel f64 sums of
 //! the samples and of their squares (for standard errors), one sample per
-//! pixel per pass, with non-finite samples dropped and counted.
+//! pixel per pass, with non-finite samples dropped and counted. The film
+//! accumulates; what traces the samples is the renderer's
+//! ([`crate::progressive::CpuRenderer`] on the CPU).
 
 use glam::Vec3;
 use rayon::prelude::*;
-
-use crate::integrator::{TraceSettings, trace_pixel};
-use crate::scene::Scene;
 
 #[derive(Clone, Debug)]
 pub struct Film {
@@ -46,10 +45,10 @@ impl Film {
         }
     }
 
-    /// Adds pass number `self.passes` of one sample per pixel, in parallel
-    /// over rows.
-    pub fn add_pass(&mut self, scene: &Scene, settings: &TraceSettings) {
-        let (w, h, pass) = (self.width, self.height, self.passes);
+    /// Adds one pass: `radiance(x, y)` for every pixel (rows in parallel),
+    /// a non-finite sample dropped and counted.
+    pub fn accumulate_pass(&mut self, radiance: impl Fn(u32, u32) -> Vec3 + Sync) {
+        let w = self.width;
         let dropped: u64 = self
             .sum
             .par_chunks_mut(w as usize)
@@ -58,7 +57,7 @@ impl Film {
             .map(|(y, (row, row_sq))| {
                 let mut dropped = 0;
                 for x in 0..w {
-                    let c = trace_pixel(scene, settings, x, y as u32, w, h, pass);
+                    let c = radiance(x, y as u32);
                     let c = if c.is_finite() {
                         c
                     } else {
@@ -101,15 +100,6 @@ impl Film {
             })
             .collect()
     }
-}
-
-/// Renders `spp` passes into a new film.
-pub fn render(scene: &Scene, settings: &TraceSettings, width: u32, height: u32, spp: u32) -> Film {
-    let mut film = Film::new(width, height);
-    for _ in 0..spp {
-        film.add_pass(scene, settings);
-    }
-    film
 }
 
 #[cfg(test)]

@@ -11,7 +11,8 @@
 //!   [`camera`], [`light`], [`scene`]: what is rendered;
 //! - [`builder`] (what the loaders share), [`file`], [`gltf_import`],
 //!   [`builtin`]: loading scenes;
-//! - [`integrator`], [`film`]: the path tracer and its accumulation buffer;
+//! - [`integrator`], [`film`], [`progressive`]: the path tracer, its
+//!   accumulation buffer and the progressive loop over passes;
 //! - [`image_io`]: EXR/PNG output, written through [`atomic_write`];
 //! - [`process`]: the process's resident memory.
 
@@ -36,6 +37,7 @@ pub mod math;
 pub mod metrics;
 pub mod mis;
 pub mod process;
+pub mod progressive;
 pub mod ray;
 pub mod rng;
 pub mod sampling;

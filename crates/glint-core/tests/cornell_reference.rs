@@ -5,9 +5,9 @@
 use std::path::Path;
 
 use glint_core::file::{LoadOptions, load_scene};
-use glint_core::film::render;
 use glint_core::image_io::read_exr;
 use glint_core::integrator::TraceSettings;
+use glint_core::progressive::render;
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/cornell-variant");
 const W: u32 = 160;

@@ -5,12 +5,13 @@
 use glint_core::brdf::Material;
 use glint_core::camera::Camera;
 use glint_core::chi2::{chi2_sf, pearson_pooled};
-use glint_core::film::{Film, render};
+use glint_core::film::Film;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::light::environment_map::{self, EnvironmentMap};
 use glint_core::light::{EnvironmentSource, LightKind};
 use glint_core::mis::MisMode;
+use glint_core::progressive::render;
 use glint_core::scene::{Scene, Sphere, Triangle};
 use std::f64::consts::PI;
 

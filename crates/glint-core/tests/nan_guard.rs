@@ -5,9 +5,9 @@
 
 use glint_core::brdf::{ALPHA_MAX, Material};
 use glint_core::camera::Camera;
-use glint_core::film::render;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
+use glint_core::progressive::render;
 use glint_core::scene::{Scene, Sphere, Triangle};
 
 fn mat(kd: f32, ks: f32, alpha: f32, e: f32) -> Material {

@@ -5,10 +5,11 @@
 use glint_core::brdf::Material;
 use glint_core::camera::Camera;
 use glint_core::file::{LoadOptions, load_scene};
-use glint_core::film::{Film, render};
+use glint_core::film::Film;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::mis::MisMode;
+use glint_core::progressive::render;
 use glint_core::scene::{Scene, Sphere, Triangle};
 
 fn quad(c: Vec3, u: Vec3, v: Vec3, m: u32) -> [Triangle; 2] {

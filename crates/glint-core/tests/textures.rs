@@ -4,11 +4,11 @@
 
 use glint_core::brdf::Material;
 use glint_core::camera::Camera;
-use glint_core::film::render;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::light::EnvironmentSource;
 use glint_core::mis::MisMode;
+use glint_core::progressive::render;
 use glint_core::scene::{Scene, Triangle, TriangleUvs};
 use glint_core::texture::{MaterialTextures, TextureInfo, Textures, WRAP_CLAMP};
 
@@ -336,6 +336,18 @@ fn an_emissive_texture_emits_exactly_its_texels() {
     }
 }
 
+/// The surface a ray straight down from `at` hits first.
+fn surface_below(scene: &Scene, at: Vec3) -> glint_core::ray::SurfacePoint {
+    let ray = glint_core::ray::Ray {
+        origin: at,
+        dir: Vec3::NEG_Y,
+    };
+    let hit = scene
+        .intersect(&ray, 0.0, f32::INFINITY)
+        .expect("hits the quad");
+    scene.surface(&ray, &hit)
+}
+
 /// A normal texture bends the shading normal as glTF 2.0 §3.9.3 defines,
 /// on `tests/data/normal-map/normal-quad.gltf` (made by its `make.py`): an
 /// upward quad with no TANGENT, so MikkTSpace gives T = +x (along u) and
@@ -351,7 +363,6 @@ fn an_emissive_texture_emits_exactly_its_texels() {
 #[test]
 fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
     use glint_core::file::{LoadOptions, load_scene};
-    use glint_core::ray::Ray;
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../tests/data/normal-map/normal-quad.gltf"
@@ -363,14 +374,7 @@ fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
         (Vec3::new(-0.5, 1.0, 0.3), [128.0, 218.0, 218.0]),
         (Vec3::new(0.5, 1.0, -0.5), [218.0, 128.0, 218.0]),
     ] {
-        let ray = Ray {
-            origin: at,
-            dir: Vec3::NEG_Y,
-        };
-        let hit = scene
-            .intersect(&ray, 0.0, f32::INFINITY)
-            .expect("hits the quad");
-        let sp = scene.surface(&ray, &hit);
+        let sp = surface_below(&scene, at);
         let want = (t * c(texel[0]) + b * c(texel[1]) + n * c(texel[2])).normalize();
         let err = (sp.ns - want).length();
         assert!(
@@ -396,7 +400,6 @@ fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
 #[test]
 fn a_mirrored_tangent_frame_and_a_normal_scale_bend_as_gltf_defines() {
     use glint_core::file::{LoadOptions, load_scene};
-    use glint_core::ray::Ray;
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../tests/data/normal-map/normal-quad-mirrored.gltf"
@@ -410,14 +413,7 @@ fn a_mirrored_tangent_frame_and_a_normal_scale_bend_as_gltf_defines() {
             (Vec3::new(0.5 + offset, 1.0, -0.5), [128.0, 218.0, 218.0]),
             (Vec3::new(-0.5 + offset, 1.0, 0.3), [218.0, 128.0, 218.0]),
         ] {
-            let ray = Ray {
-                origin: at,
-                dir: Vec3::NEG_Y,
-            };
-            let hit = scene
-                .intersect(&ray, 0.0, f32::INFINITY)
-                .expect("hits the quad");
-            let sp = scene.surface(&ray, &hit);
+            let sp = surface_below(&scene, at);
             let want = (t * (c(texel[0]) * scale) + b * (c(texel[1]) * scale) + n * c(texel[2]))
                 .normalize();
             let err = (sp.ns - want).length();

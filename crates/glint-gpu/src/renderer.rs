@@ -754,3 +754,19 @@ impl GpuRenderer {
         Ok(film)
     }
 }
+
+/// The WGSL mirror in glint-core's progressive loop.
+impl glint_core::progressive::Progressive for GpuRenderer {
+    fn add_pass(&mut self) -> anyhow::Result<()> {
+        Ok(GpuRenderer::add_pass(self)?)
+    }
+    fn passes(&self) -> u32 {
+        self.passes
+    }
+    fn film(&self) -> anyhow::Result<std::borrow::Cow<'_, Film>> {
+        Ok(std::borrow::Cow::Owned(self.readback()?))
+    }
+    fn into_film(self: Box<Self>) -> anyhow::Result<Film> {
+        Ok(self.readback()?)
+    }
+}

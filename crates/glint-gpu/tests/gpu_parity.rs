@@ -11,10 +11,11 @@ use glint_core::brdf::{
 };
 use glint_core::chi2::{Chi2Binning, chi2_test, sidak};
 use glint_core::file::{LoadOptions, Source, load_scene, scene_from_toml};
-use glint_core::film::{Film, render};
+use glint_core::film::Film;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::mis::{MisMode, mis_weight};
+use glint_core::progressive::render;
 use glint_core::rng::SampleStream;
 use glint_core::scene::Scene;
 use glint_gpu::compute::run_kernel;
@@ -358,7 +359,9 @@ fn math_functions_match_cpu_bit_for_bit() {
     )
     .expect("math kernel");
     let gpu: &[[f32; 8]] = bytemuck::cast_slice(&bytes);
-    let names = ["sin", "cos", "atan2", "acos", "exp", "log", "expm1", "log1p"];
+    let names = [
+        "sin", "cos", "atan2", "acos", "exp", "log", "expm1", "log1p",
+    ];
     let mut worst = [0u64; 8];
     let mut first: [Option<([f32; 4], f32, f32)>; 8] = [None; 8];
     for (q, g) in queries.iter().zip(gpu) {
@@ -1277,10 +1280,18 @@ fn environment_map_functions_match_cpu() {
         let (u, v) = map.coordinates(dir);
         assert_eq!(g.valid, 1.0);
         assert_eq!(g.row, row, "query {i}: the marginal CDF picks another row");
-        assert_eq!(g.radiance, s.radiance.to_array(), "query {i}: sampled radiance");
+        assert_eq!(
+            g.radiance,
+            s.radiance.to_array(),
+            "query {i}: sampled radiance"
+        );
         assert_eq!(g.wi, s.wi.to_array(), "query {i}: sampled direction");
         assert_eq!(g.pdf, s.pdf, "query {i}: sampled pdf");
-        assert_eq!(g.texel, map.texel_index(u, v) as u32, "query {i}: texel of {dir}");
+        assert_eq!(
+            g.texel,
+            map.texel_index(u, v) as u32,
+            "query {i}: texel of {dir}"
+        );
         assert_eq!(g.lookup, map.lookup(dir).to_array(), "query {i}: lookup");
         assert_eq!(
             g.pdf_dir,

@@ -1,0 +1,105 @@
+//! The progressive loop: a renderer adds one sample per pixel per pass
+//! ([`Progressive`]); [`CpuRenderer`] is the CPU reference's, glint-gpu's
+//! `GpuRenderer` the WGSL mirror's, and [`run`] drives either. The command
+//! line's `render` and `converge` run it; the inspector spreads the GPU's
+//! passes over frames with its own scheduler.
+
+use std::borrow::Cow;
+use std::time::Instant;
+
+use anyhow::Result;
+
+use crate::film::Film;
+use crate::integrator::{TraceSettings, trace_pixel};
+use crate::scene::Scene;
+
+/// A renderer that adds one sample per pixel per pass.
+pub trait Progressive {
+    fn add_pass(&mut self) -> Result<()>;
+    /// Passes completed.
+    fn passes(&self) -> u32;
+    /// The accumulation as a [`Film`]: borrowed on the CPU, read back from
+    /// the GPU.
+    fn film(&self) -> Result<Cow<'_, Film>>;
+    /// The accumulation as a [`Film`], without a copy where there is one.
+    fn into_film(self: Box<Self>) -> Result<Film>;
+}
+
+/// The CPU reference: the integrator's samples accumulated in a film.
+pub struct CpuRenderer<'a> {
+    film: Film,
+    scene: &'a Scene,
+    settings: TraceSettings,
+}
+
+impl<'a> CpuRenderer<'a> {
+    /// A renderer of `scene` at `width × height`, no pass yet.
+    pub fn new(scene: &'a Scene, settings: &TraceSettings, width: u32, height: u32) -> Self {
+        Self {
+            film: Film::new(width, height),
+            scene,
+            settings: *settings,
+        }
+    }
+
+    /// Adds pass number `passes` of one sample per pixel (`trace_pixel`'s
+    /// seeds depend on it), in parallel over rows.
+    pub fn add_pass(&mut self) {
+        let (w, h, pass) = (self.film.width, self.film.height, self.film.passes);
+        let (scene, settings) = (self.scene, &self.settings);
+        self.film
+            .accumulate_pass(|x, y| trace_pixel(scene, settings, x, y, w, h, pass));
+    }
+
+    /// The accumulation so far.
+    pub fn film(&self) -> &Film {
+        &self.film
+    }
+
+    pub fn into_film(self) -> Film {
+        self.film
+    }
+}
+
+impl Progressive for CpuRenderer<'_> {
+    fn add_pass(&mut self) -> Result<()> {
+        CpuRenderer::add_pass(self);
+        Ok(())
+    }
+    fn passes(&self) -> u32 {
+        self.film.passes
+    }
+    fn film(&self) -> Result<Cow<'_, Film>> {
+        Ok(Cow::Borrowed(&self.film))
+    }
+    fn into_film(self: Box<Self>) -> Result<Film> {
+        Ok(self.film)
+    }
+}
+
+/// Renders `spp` passes of `scene` on the CPU into a new film.
+pub fn render(scene: &Scene, settings: &TraceSettings, width: u32, height: u32, spp: u32) -> Film {
+    let mut r = CpuRenderer::new(scene, settings, width, height);
+    for _ in 0..spp {
+        r.add_pass();
+    }
+    r.into_film()
+}
+
+/// Adds passes until `after_pass` returns false (at least one pass); it
+/// sees the renderer and the seconds spent in passes so far, its own time
+/// (progress bar, readbacks) excluded. Returns those seconds.
+pub fn run(
+    r: &mut dyn Progressive,
+    mut after_pass: impl FnMut(&dyn Progressive, f64) -> Result<bool>,
+) -> Result<f64> {
+    let mut seconds = 0.0;
+    loop {
+        let t0 = Instant::now();
+        r.add_pass()?;
+        seconds += t0.elapsed().as_secs_f64();
+        if !after_pass(r, seconds)? {
+            return Ok(seconds);
+        }
+    }
+}
