@@ -11,7 +11,7 @@ use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::geometry::{Sphere, Triangle, TriangleUvs};
 use crate::light::{Environment, EnvironmentSource, PunctualLight};
-use crate::scene::Scene;
+use crate::scene::{ENVIRONMENT_MATERIAL, Scene, Studio};
 use crate::texture::{MaterialTextures, TextureImage};
 
 /// Where a scene's files come from: a directory on disk or the binary.
@@ -131,11 +131,15 @@ impl Builder {
         }
         let mut studio = None;
         if let Some((c, r)) = bounds.filter(|_| !self.has_emitter()) {
-            studio = Some(self.environment.is_none());
-            self.add_studio_lights(c, r);
-            self.warnings.push(
-                "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds under a dim grey environment (give a material an `emission` or the scene an [environment], in the file or a `base` tweak, to light it yourself)".into(),
-            );
+            let environment = self.environment.is_none();
+            let materials = self.add_studio_lights(c, r);
+            let warning: String = "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds under a dim grey environment (give a material an `emission` or the scene an [environment], in the file or a `base` tweak, to light it yourself)".into();
+            self.warnings.push(warning.clone());
+            studio = Some(Studio {
+                materials,
+                environment,
+                warning,
+            });
         }
         let (environment, map) = match (self.environment.take(), bounds) {
             (Some(env), Some((_, r))) => {
@@ -206,8 +210,10 @@ impl Builder {
     /// radius `R` at distance `D` gives `E = π·L·(R/D)²` (Lambertian
     /// source), so the key's L = 16 gives the centre `E = π`: a white
     /// diffuse surface facing it shows radiance ≈ its albedo.
-    pub fn add_studio_lights(&mut self, c: Vec3, r: f32) {
-        for (name, dir, radiance) in [
+    /// Returns the two lights' materials.
+    pub fn add_studio_lights(&mut self, c: Vec3, r: f32) -> [u32; 2] {
+        let mut materials = [0; 2];
+        for (k, (name, dir, radiance)) in [
             (
                 STUDIO_LIGHTS[0],
                 Vec3::new(-1.0, 1.2, 1.3),
@@ -218,9 +224,13 @@ impl Builder {
                 Vec3::new(1.2, 0.3, 1.0),
                 STUDIO_KEY_RADIANCE / 3.0,
             ),
-        ] {
+        ]
+        .into_iter()
+        .enumerate()
+        {
             let m = Material::emitter(Vec3::splat(radiance));
             let material = self.add_material(name.into(), m, false);
+            materials[k] = material;
             self.spheres.push(Sphere {
                 center: (c + 4.0 * r * dir.normalize()).into(),
                 radius: r,
@@ -230,6 +240,7 @@ impl Builder {
         }
         self.environment
             .get_or_insert(Environment::constant(Vec3::splat(STUDIO_ENVIRONMENT)));
+        materials
     }
 }
 
@@ -242,9 +253,6 @@ pub const AUTO_CAMERA: &str = "auto";
 /// The vertical field of view of a framed scene (the Khronos glTF sample
 /// viewer's default).
 pub const AUTO_YFOV_DEG: f32 = 45.0;
-
-/// The name of the material that holds the environment's radiance.
-pub const ENVIRONMENT_MATERIAL: &str = "glint-environment";
 
 /// The studio's environment radiance: a dim grey that lifts the shadows to
 /// a tenth of the key-lit albedo and gives metals something to reflect.

@@ -80,11 +80,12 @@ use glam::{EulerRot, Mat4, Quat, Vec3};
 use serde::{Deserialize, Serialize};
 
 use crate::brdf::{Material, ModelKind, ParamKind, ParamValue};
-use crate::builder::{Builder, ENVIRONMENT_MATERIAL};
+use crate::builder::Builder;
 pub use crate::builder::{LoadOptions, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::light::{Environment, PunctualLight};
+use crate::scene::ENVIRONMENT_MATERIAL;
 use crate::scene::{Scene, Sphere};
 use crate::texture::MaterialTextures;
 use crate::transform::MeshTransform;
@@ -869,7 +870,7 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
             map: scene.environment_map.clone(),
         })
         .filter(|env| {
-            !(scene.studio == Some(true)
+            !(scene.studio.as_ref().is_some_and(|s| s.environment)
                 && env.map.is_none()
                 && env.radiance == Vec3::splat(crate::builder::STUDIO_ENVIRONMENT))
         })

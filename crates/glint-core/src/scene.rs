@@ -22,6 +22,22 @@ use crate::texture::{
 use glam::Vec4;
 
 /// A scene ready to render. Built by [`Scene::new`], which validates it.
+/// The name of the material that holds the environment's radiance.
+pub const ENVIRONMENT_MATERIAL: &str = "glint-environment";
+
+/// glint's studio, which lights a scene that has no light of its own
+/// (`Builder::add_studio_lights` places it): what [`Scene::remove_studio`]
+/// takes away again when a `base` tweak brings light of its own.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Studio {
+    /// The materials of its key and fill sphere lights.
+    pub materials: [u32; 2],
+    /// Whether its environment is the scene's (the scene had none).
+    pub environment: bool,
+    /// The warning that says so.
+    pub warning: String,
+}
+
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub camera: Camera,
@@ -46,8 +62,8 @@ pub struct Scene {
     /// What the loader ignored or dropped, once per feature, by name.
     pub warnings: Vec<String>,
     /// Set when glint's studio lights the scene (it had no light of its
-    /// own): `Some(true)` when the studio's environment is its environment.
-    pub studio: Option<bool>,
+    /// own).
+    pub studio: Option<Studio>,
     /// Textures ([`crate::texture`]); all three are empty for an untextured
     /// scene: then `material_textures` is empty, else one per material.
     pub textures: Textures,
@@ -358,8 +374,7 @@ impl Scene {
             None => {
                 let radius = self.bounding_radius();
                 self.materials.push(m);
-                self.material_names
-                    .push(crate::builder::ENVIRONMENT_MATERIAL.into());
+                self.material_names.push(ENVIRONMENT_MATERIAL.into());
                 self.environment = Some(EnvironmentSource {
                     material: (self.materials.len() - 1) as u32,
                     radius,
@@ -377,21 +392,16 @@ impl Scene {
     /// two spheres, its warning, and its environment unless `keep_environment`
     /// (the tweak's replaced it). The scene must then still have light.
     pub fn remove_studio(&mut self, keep_environment: bool) -> Result<(), SceneError> {
-        let Some(studio_environment) = self.studio.take() else {
+        let Some(studio) = self.studio.take() else {
             return Ok(());
         };
-        let studio: Vec<u32> = crate::builder::STUDIO_LIGHTS
-            .iter()
-            .filter_map(|n| self.material_index(n))
-            .map(|i| i as u32)
-            .collect();
-        self.spheres.retain(|s| !studio.contains(&s.material));
-        if studio_environment && !keep_environment {
+        self.spheres
+            .retain(|s| !studio.materials.contains(&s.material));
+        if studio.environment && !keep_environment {
             self.environment = None;
             self.environment_map = None;
         }
-        self.warnings
-            .retain(|w| !w.contains("lit by glint's studio"));
+        self.warnings.retain(|w| *w != studio.warning);
         self.lights = self.build_lights();
         if self.lights.is_empty() {
             return Err(SceneError::NoLight);

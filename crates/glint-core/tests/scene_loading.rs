@@ -407,7 +407,7 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
         .canonicalize()
         .unwrap();
     let base = load_scene(box_gltf.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(base.studio, Some(true));
+    assert_eq!(base.studio.as_ref().map(|s| s.environment), Some(true));
     assert_eq!(base.spheres.len(), 2, "the studio's key and fill");
     let lit = dir.join("lit.toml");
     std::fs::write(
@@ -446,7 +446,13 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     )
     .unwrap();
     let scene = load_scene(recolour.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!((scene.studio, scene.spheres.len()), (Some(true), 2));
+    assert_eq!(
+        (
+            scene.studio.as_ref().map(|s| s.environment),
+            scene.spheres.len()
+        ),
+        (Some(true), 2)
+    );
     let saved = dir.join("saved.toml");
     save_scene_text(&saved, &tweaks_toml(box_gltf.to_str().unwrap(), &base)).unwrap();
     let text = std::fs::read_to_string(&saved).unwrap();
@@ -455,7 +461,13 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
         "{text}"
     );
     let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!((again.studio, again.spheres.len()), (Some(true), 2));
+    assert_eq!(
+        (
+            again.studio.as_ref().map(|s| s.environment),
+            again.spheres.len()
+        ),
+        (Some(true), 2)
+    );
     assert_eq!(again.lights.lights.len(), base.lights.lights.len());
 }
 
@@ -718,7 +730,7 @@ fn obj_loads_directly_with_its_mtl() {
     assert_eq!((shiny.ks, shiny.alpha), (vec3(0.7, 0.6, 0.5), 500.0));
     assert_eq!(scene.triangles.len(), 2);
     assert!(scene.warnings.iter().any(|w| w.contains("no camera")));
-    assert_eq!(scene.studio, Some(true));
+    assert_eq!(scene.studio.as_ref().map(|s| s.environment), Some(true));
     std::fs::remove_file(dir.join("box.mtl")).unwrap();
     let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert!(
