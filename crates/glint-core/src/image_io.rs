@@ -126,12 +126,24 @@ pub fn save_image(
             .map_err(|e| e.to_string())
         })?),
         Some("exr") => Ok(write_atomic(path, |tmp| {
+            use exr::prelude::*;
             let w = width as usize;
-            exr::prelude::write_rgb_file(tmp, w, height as usize, |x, y| {
-                let p = pixels[y * w + x];
+            let channels = SpecificChannels::rgb(|Vec2(x, y)| {
+                let p: [f32; 3] = pixels[y * w + x];
                 (p[0], p[1], p[2])
-            })
-            .map_err(|e| e.to_string())
+            });
+            // The crate's default (RLE, 64² tiles) with the tiles in
+            // increasing order: compressed in parallel they would otherwise
+            // land in the file in whatever order they finish, so the same
+            // image made different files and `cmp` could not compare renders.
+            let encoding = Encoding {
+                line_order: LineOrder::Increasing,
+                ..Encoding::FAST_LOSSLESS
+            };
+            Image::from_encoded_channels((w, height as usize), encoding, channels)
+                .write()
+                .to_file(tmp)
+                .map_err(|e| e.to_string())
         })?),
         _ => Err(ImageError::Extension {
             path: path.to_path_buf(),
@@ -174,7 +186,46 @@ pub fn save_rgba8(path: &Path, width: u32, height: u32, rgba: &[u8]) -> Result<(
 
 #[cfg(test)]
 mod tests {
-    use super::{MIDDLE_GREY, auto_exposure};
+    use super::{MIDDLE_GREY, auto_exposure, read_exr, save_image};
+
+    /// The same image makes the same EXR file, byte for byte, and reads
+    /// back bit for bit: 320 × 200 is 20 tiles, compressed in parallel,
+    /// which with the crate's unordered default landed in the file in the
+    /// order they finished (two saves of one render differed). Pixels of
+    /// every magnitude, so RLE finds runs and non-runs.
+    #[test]
+    fn an_image_makes_the_same_exr_every_time() {
+        let (w, h) = (320u32, 200u32);
+        let pixels: Vec<[f32; 3]> = (0..w * h)
+            .map(|i| {
+                let h = crate::rng::pcg_hash(i);
+                let x = if i % 7 == 0 {
+                    0.0
+                } else {
+                    (h % 10_000) as f32 * 1e-3
+                };
+                [x, x * 0.5, (i / w) as f32]
+            })
+            .collect();
+        let dir = std::env::temp_dir().join(format!("glint-exr-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let mut files = Vec::new();
+        for k in 0..4 {
+            let path = dir.join(format!("same-{k}.exr"));
+            save_image(&path, w, h, &pixels, 0.0).unwrap();
+            files.push(std::fs::read(&path).unwrap());
+        }
+        let (rw, rh, back) = read_exr(&dir.join("same-0.exr")).unwrap();
+        std::fs::remove_dir_all(&dir).ok();
+        assert!(files.iter().all(|f| *f == files[0]), "the four EXRs differ");
+        assert_eq!((rw, rh), (w, h));
+        assert!(
+            back.iter()
+                .zip(&pixels)
+                .all(|(a, b)| a.map(f32::to_bits) == b.map(f32::to_bits)),
+            "the EXR does not read back bit for bit"
+        );
+    }
 
     /// The exposure keys the geometric mean of the lit pixels' luminance
     /// from the median to the 98th percentile to middle grey: of 100 lit
