@@ -305,7 +305,7 @@ mod tests {
         (a as f64 - b).abs() / scale as f64
     }
 
-    /// sin and cos over [−2π, 2π] (the lat–long map uses [−π, π]) and
+    /// sin and cos over [−4π, 4π] (the lat–long map uses [−π, π]) and
     /// atan2 over the whole circle, acos over [−1, 1], against f64 of the
     /// same f32 inputs. Measured worst: sin 0.98, cos 1.04, atan2 1.82,
     /// acos 1.18 ULP; bound 4 ULP (with a floor of 2^-10 near zeros of sin and

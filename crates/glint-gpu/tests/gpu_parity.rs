@@ -311,7 +311,7 @@ fn rng_streams_match_cpu_for_millions_of_triples() {
 }
 
 /// `math.wgsl` against glint-core's `math` bit for bit, directly rather
-/// than through the BRDF: sin and cos over [−2π, 2π] (the lat–long map's
+/// than through the BRDF: sin and cos over [−4π, 4π] (the lat–long map's
 /// angles and then some), atan2 around the whole circle at radii from 1e-3
 /// to 1e3 and on the axes, acos over [−1, 1] with the ±½ branch points,
 /// exp and log, expm1 and log1p. The adapter's own `sin`, `atan2` and
