@@ -84,7 +84,8 @@ fn cook_torrance_sample(ct: CookTorrance, n: vec3<f32>, v: vec3<f32>, u: vec3<f3
         let cos_t = sqrt(1.0 - sin2);
         let sin_t = sqrt(sin2);
         let phi = TWO_PI * u.z;
-        let m = frame_to_world(frame, vec3<f32>(sin_t * cos(phi), sin_t * sin(phi), cos_t));
+        let sc = sin_cos_glint(phi);
+        let m = frame_to_world(frame, vec3<f32>(sin_t * sc.y, sin_t * sc.x, cos_t));
         let v_dot_m = dot3(v, m);
         if (v_dot_m <= 0.0) {
             return invalid_sample();

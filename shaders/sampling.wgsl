@@ -26,7 +26,8 @@ fn sample_cosine_hemisphere(u1: f32, u2: f32) -> vec3<f32> {
     let cos_t = sqrt(1.0 - u1);
     let sin_t = sqrt(u1);
     let phi = TWO_PI * u2;
-    return vec3<f32>(sin_t * cos(phi), sin_t * sin(phi), cos_t);
+    let sc = sin_cos_glint(phi);
+    return vec3<f32>(sin_t * sc.y, sin_t * sc.x, cos_t);
 }
 
 fn sample_uniform_cone(u1: f32, u2: f32, one_minus_cos_max: f32) -> vec3<f32> {
@@ -34,14 +35,16 @@ fn sample_uniform_cone(u1: f32, u2: f32, one_minus_cos_max: f32) -> vec3<f32> {
     let cos_t = 1.0 - one_minus_cos;
     let sin_t = sqrt(max(one_minus_cos * (2.0 - one_minus_cos), 0.0));
     let phi = TWO_PI * u2;
-    return vec3<f32>(sin_t * cos(phi), sin_t * sin(phi), cos_t);
+    let sc = sin_cos_glint(phi);
+    return vec3<f32>(sin_t * sc.y, sin_t * sc.x, cos_t);
 }
 
 fn sample_uniform_sphere(u1: f32, u2: f32) -> vec3<f32> {
     let z = 1.0 - 2.0 * u1;
     let r = sqrt(max(1.0 - z * z, 0.0));
     let phi = TWO_PI * u2;
-    return vec3<f32>(r * cos(phi), r * sin(phi), z);
+    let sc = sin_cos_glint(phi);
+    return vec3<f32>(r * sc.y, r * sc.x, z);
 }
 
 fn sample_uniform_triangle(u1: f32, u2: f32) -> vec2<f32> {

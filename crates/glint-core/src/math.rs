@@ -1,5 +1,6 @@
-//! The exp/log family the BRDF needs and the sin/cos/atan2/acos the
-//! environment map's lat–long mapping needs, written once with `+ − × ÷`,
+//! The exp/log family the BRDF needs and the sin/cos/atan2/acos that the
+//! samplers' azimuths and the environment map's lat–long mapping need,
+//! written once with `+ − × ÷`,
 //! `sqrt` and bit operations only, so that `shaders/math.wgsl` can repeat
 //! them operation for operation and match bit for bit (GPU
 //! `exp`/`log`/`pow`/`sin`/`atan2`/`acos` differ from Rust's by up to ~60

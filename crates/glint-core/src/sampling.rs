@@ -3,6 +3,8 @@
 use glam::Vec3;
 use std::f32::consts::PI;
 
+use crate::math;
+
 /// An orthonormal frame around a unit normal, built without branches on
 /// near-parallel axes (Duff et al. 2017, "Building an Orthonormal Basis,
 /// Revisited", JCGT 6(1), listing 3).
@@ -39,7 +41,8 @@ pub fn sample_cosine_hemisphere(u1: f32, u2: f32) -> Vec3 {
     let cos_t = (1.0 - u1).sqrt();
     let sin_t = u1.sqrt();
     let phi = 2.0 * PI * u2;
-    Vec3::new(sin_t * phi.cos(), sin_t * phi.sin(), cos_t)
+    let (sin_phi, cos_phi) = math::sin_cos(phi);
+    Vec3::new(sin_t * cos_phi, sin_t * sin_phi, cos_t)
 }
 
 /// Uniform direction in the cone `cos θ ≥ cos_max` about +Z, pdf
@@ -50,7 +53,8 @@ pub fn sample_uniform_cone(u1: f32, u2: f32, one_minus_cos_max: f32) -> Vec3 {
     let cos_t = 1.0 - one_minus_cos;
     let sin_t = (one_minus_cos * (2.0 - one_minus_cos)).max(0.0).sqrt();
     let phi = 2.0 * PI * u2;
-    Vec3::new(sin_t * phi.cos(), sin_t * phi.sin(), cos_t)
+    let (sin_phi, cos_phi) = math::sin_cos(phi);
+    Vec3::new(sin_t * cos_phi, sin_t * sin_phi, cos_t)
 }
 
 /// Uniform direction on the unit sphere (pbrt-v4 §A.5.2): `z = 1 − 2u1`,
@@ -59,7 +63,8 @@ pub fn sample_uniform_sphere(u1: f32, u2: f32) -> Vec3 {
     let z = 1.0 - 2.0 * u1;
     let r = (1.0 - z * z).max(0.0).sqrt();
     let phi = 2.0 * PI * u2;
-    Vec3::new(r * phi.cos(), r * phi.sin(), z)
+    let (sin_phi, cos_phi) = math::sin_cos(phi);
+    Vec3::new(r * cos_phi, r * sin_phi, z)
 }
 
 /// Uniform barycentrics on a triangle (Heitz 2019's low-distortion map

@@ -259,20 +259,20 @@ fn brdf_functions_match_cpu_bit_for_bit() {
         "not bit-exact: {}",
         report.join(", ")
     );
-    // sample_brdf uses the GPU's cos/sin for the azimuth (a few ULP apart
-    // from Rust's): directions within 1e-6 (16 ULP of 1), and the weight
-    // f/p (where D cancels) within 1e-4 relative; a validity flip needs a
-    // draw within rounding of the horizon: at most 0.1% of draws.
+    // sample_brdf draws its azimuth through math.wgsl's sin_cos, the CPU's
+    // own, so it is bit-exact too: the same direction, weight and validity
+    // for every draw (with the adapter's cos/sin, directions differed by up
+    // to 4.8e-7, weights by 6.7e-6 relative).
     assert!(
-        sample_l_worst <= 1e-6,
+        sample_l_worst == 0.0,
         "sampled directions differ by {sample_l_worst:e}"
     );
     assert!(
-        sample_w_rel < 1e-4,
+        sample_w_rel == 0.0,
         "sample weights differ by {sample_w_rel:e}"
     );
     assert!(
-        sample_valid_mismatch * 1000 <= input.len(),
+        sample_valid_mismatch == 0,
         "{sample_valid_mismatch} validity flips"
     );
 }
@@ -644,11 +644,12 @@ fn images_match_cpu_within_noise() {
             100.0 * same_frac
         );
         assert!(rel < 1e-5, "{name}: image means differ by {rel:.2e}");
-        // Measured 99.90–99.99% on the scenes whose BRDF sampler draws its
-        // azimuth with the adapter's cos/sin (a few-ULP direction change
-        // that later crosses an edge), 100% on the rest. The environment
-        // maps' angles go through math.wgsl, the CPU's own: 100% (96.5%
-        // with the adapter's atan2 and acos), held to 99.9%.
+        // Measured 99.935–99.951% on the rooms (a few paths still diverge
+        // by rounding somewhere not yet located, then cross an edge),
+        // 100% on the rest. The
+        // environment maps' angles and the samplers' azimuths go through
+        // math.wgsl, the CPU's own: 100% under the map (96.5% with the
+        // adapter's atan2 and acos), held to 99.9%.
         let same_bound = if name.starts_with("environment-map") {
             0.999
         } else {

@@ -251,7 +251,8 @@ impl CookTorrance {
             let cos_t = (1.0 - sin2).sqrt();
             let sin_t = sin2.sqrt();
             let phi = 2.0 * PI * u[2];
-            let m = frame.to_world(Vec3::new(sin_t * phi.cos(), sin_t * phi.sin(), cos_t));
+            let (sin_phi, cos_phi) = crate::math::sin_cos(phi);
+            let m = frame.to_world(Vec3::new(sin_t * cos_phi, sin_t * sin_phi, cos_t));
             let v_dot_m = v.dot(m);
             if v_dot_m <= 0.0 {
                 return None;
