@@ -488,14 +488,13 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 }
 
 /// CPU and GPU render the same image: with the same seeds both trace the
-/// same random streams, and the GPU's paths differ only where its cos/sin
-/// for BRDF azimuths move a direction by a few ULP and the path later
-/// crosses an edge or a Russian-roulette threshold. Measured on the
-/// software adapter (64×64, 64 spp): image means within 5.2e-8 relative
-/// and 99.90–100% of pixel channels equal to 1e-5, per scene (the map:
-/// 6.4e-7 and 97.9%, see below). Bounds: the means within 1e-5 (200× that;
-/// the old 1% was 10⁷× the agreement) and ≥ 99% of pixel channels equal
-/// (96% under the map), so a bias of 1e-5 anywhere, or any
+/// same random streams, and the GPU's paths differ only where a few still
+/// diverge by rounding and later cross an edge or a Russian-roulette
+/// threshold. Measured on the software adapter (64×64, 64 spp): image
+/// means within 3.7e-8 relative and 99.935–100% of pixel channels equal to
+/// 1e-5, per scene (the map: 100%, see below). Bounds: the means within
+/// 1e-5 (about 270× that; the old 1% was 10⁷× the agreement) and ≥ 99% of
+/// pixel channels equal (99.9% under the map), so a bias of 1e-5 anywhere, or any
 /// change to most paths (a wrong BRDF, pdf, light choice or MIS weight),
 /// fails; and ≥ 99% of 4×4 blocks within 4 summed standard errors, which
 /// independent renders also pass. The scenes cover every light kind
