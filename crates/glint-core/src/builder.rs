@@ -133,12 +133,10 @@ impl Builder {
         if let Some((c, r)) = bounds.filter(|_| !self.has_emitter()) {
             let environment = self.environment.is_none();
             let materials = self.add_studio_lights(c, r);
-            let warning: String = "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds under a dim grey environment (give a material an `emission` or the scene an [environment], in the file or a `base` tweak, to light it yourself)".into();
-            self.warnings.push(warning.clone());
+            self.warnings.push(Studio::WARNING.into());
             studio = Some(Studio {
                 materials,
                 environment,
-                warning,
             });
         }
         let (environment, map) = match (self.environment.take(), bounds) {

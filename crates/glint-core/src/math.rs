@@ -269,9 +269,7 @@ mod tests {
     use super::*;
 
     fn ulps(a: f32, b: f64) -> f64 {
-        let b32 = b as f32;
-        let ulp = (b32.abs().max(f32::MIN_POSITIVE) * f32::EPSILON) as f64;
-        (a as f64 - b).abs() / ulp
+        ulps_floor(a, b, f32::MIN_POSITIVE)
     }
 
     /// 4 ULP: Horner without FMA rounds at each of ~8 steps, of which the
@@ -301,9 +299,9 @@ mod tests {
     /// ULPs of `a` from `b`, with the ULP of `max(|b|, floor)`: near a
     /// zero of sin or cos the reduction's absolute error (~1e-8 · 2^-23 of
     /// π/2's three parts) is what is measured, not a relative one.
-    fn ulps_floor(a: f32, b: f64, floor: f64) -> f64 {
-        let scale = (b.abs().max(floor) as f32) * f32::EPSILON;
-        (a as f64 - b).abs() / scale as f64
+    fn ulps_floor(a: f32, b: f64, floor: f32) -> f64 {
+        let ulp = ((b as f32).abs().max(floor) * f32::EPSILON) as f64;
+        (a as f64 - b).abs() / ulp
     }
 
     /// sin and cos over [−4π, 4π] (the lat–long map uses [−π, π]) and
@@ -328,9 +326,9 @@ mod tests {
                 (phi.sin() * (1.0 + t)) as f32,
                 (phi.cos() * (1.0 + t)) as f32,
             );
-            worst[2] = worst[2].max(ulps_floor(atan2(y, xx), (y as f64).atan2(xx as f64), 0.0));
+            worst[2] = worst[2].max(ulps(atan2(y, xx), (y as f64).atan2(xx as f64)));
             let w = (-1.0 + 2.0 * t) as f32;
-            worst[3] = worst[3].max(ulps_floor(acos(w), (w as f64).acos(), 0.0));
+            worst[3] = worst[3].max(ulps(acos(w), (w as f64).acos()));
         }
         eprintln!("worst ULP sin, cos, atan2, acos: {worst:?}");
         assert!(

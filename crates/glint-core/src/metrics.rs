@@ -142,6 +142,12 @@ mod tests {
         assert_eq!(compare(&reference, &reference), ErrorMetrics::default());
     }
 
+    /// `got` within 1e-6 of `want`, relative: f32 inputs (0.1 and 0.05 are
+    /// not exact) summed in f64.
+    fn close(got: f64, want: f64) {
+        assert!((got - want).abs() <= 1e-6 * want.abs(), "{got} ≠ {want}");
+    }
+
     /// relMSE at references other than 1, where r and r² differ: a
     /// three-pixel reference (0.5, 2, 0.1) grey, the image off by (+0.1,
     /// −0.4, +0.05) on every channel. By hand, relMSE = mean of d²/(r²+ε)
@@ -155,9 +161,6 @@ mod tests {
         let reference = [[0.5f32; 3], [2.0; 3], [0.1; 3]];
         let image = [[0.6f32; 3], [1.6; 3], [0.15; 3]];
         let m = compare(&image, &reference);
-        let close = |got: f64, want: f64| {
-            assert!((got - want).abs() <= 1e-6 * want.abs(), "{got} ≠ {want}");
-        };
         close(m.relmse, (0.01 / 0.26 + 0.16 / 4.01 + 0.0025 / 0.02) / 3.0);
         close(m.relmse, 0.067_787_26);
         close(m.rmse, ((0.01 + 0.16 + 0.0025) / 3.0f64).sqrt());
@@ -179,9 +182,6 @@ mod tests {
     fn noise_estimates_by_hand_at_several_values() {
         let reference = [[0.5f32; 3], [2.0; 3], [0.1; 3]];
         let var = [[1e-3f32; 3], [4e-2; 3], [1e-4; 3]];
-        let close = |got: f64, want: f64| {
-            assert!((got - want).abs() <= 1e-6 * want.abs(), "{got} ≠ {want}");
-        };
         let rel = (1e-3 / 0.26 + 4e-2 / 4.01 + 1e-4 / 0.02) / 3.0;
         let (r, mse) = reference_noise(&reference, &var);
         close(r, rel);

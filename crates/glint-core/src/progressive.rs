@@ -51,11 +51,7 @@ impl<'a> CpuRenderer<'a> {
             .accumulate_pass(|x, y| trace_pixel(scene, settings, x, y, w, h, pass));
     }
 
-    /// The accumulation so far.
-    pub fn film(&self) -> &Film {
-        &self.film
-    }
-
+    /// The accumulation.
     pub fn into_film(self) -> Film {
         self.film
     }

@@ -34,8 +34,11 @@ pub struct Studio {
     pub materials: [u32; 2],
     /// Whether its environment is the scene's (the scene had none).
     pub environment: bool,
-    /// The warning that says so.
-    pub warning: String,
+}
+
+impl Studio {
+    /// The warning a studio-lit scene carries.
+    pub const WARNING: &'static str = "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds under a dim grey environment (give a material an `emission` or the scene an [environment], in the file or a `base` tweak, to light it yourself)";
 }
 
 #[derive(Clone, Debug)]
@@ -401,7 +404,7 @@ impl Scene {
             self.environment = None;
             self.environment_map = None;
         }
-        self.warnings.retain(|w| *w != studio.warning);
+        self.warnings.retain(|w| w != Studio::WARNING);
         self.lights = self.build_lights();
         if self.lights.is_empty() {
             return Err(SceneError::NoLight);
