@@ -1,7 +1,14 @@
 // Mirror of glint-core::brdf (mod.rs): the material seam. Each function
 // dispatches on `Material.model` to the model's file (brdf_cook_torrance.wgsl);
-// an unknown tag scatters nothing. The conventions every model follows are
-// in mod.rs's doc comment; the MIS weights are in mis.wgsl.
+// an unknown tag scatters nothing. The contract every model follows is in
+// mod.rs's doc comment; the lobe flags are brdf_flags.wgsl; the MIS
+// weights are in mis.wgsl.
+
+// The BSDF context (brdf::BsdfContext, from TraceSettings): the G1 form of
+// every Phong lobe (phong::G1Form: 0 the chapter's fit, 1 the closed form
+// it fits) and the near-mirror alpha (0: off).
+override G1_FORM: u32 = 0u;
+override NEAR_MIRROR_ALPHA: f32 = 0.0;
 
 // (m, 1) or (0, 0) where |L + V| is too small to give a direction.
 fn half_vector(l: vec3<f32>, v: vec3<f32>) -> vec4<f32> {
@@ -24,15 +31,53 @@ struct LobesPdf {
     pdf: f32,
 }
 
-struct BrdfSample {
+// brdf::BsdfSample; `valid` is Rust's `Some`.
+struct BsdfSample {
     l: vec3<f32>,
     pdf: f32,
     weight: vec3<f32>,
+    flags: u32,
+    eta: f32,
     valid: bool,
 }
 
-fn invalid_sample() -> BrdfSample {
-    return BrdfSample(vec3<f32>(0.0), 0.0, vec3<f32>(0.0), false);
+fn invalid_sample() -> BsdfSample {
+    return BsdfSample(vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0u, 1.0, false);
+}
+
+// brdf::Bsdf: the material's model under the context (the G1_FORM and
+// NEAR_MIRROR_ALPHA overrides) and its lobes.
+struct Bsdf {
+    mat: Material,
+    flags: u32,
+}
+
+fn bsdf_new(mat: Material) -> Bsdf {
+    return Bsdf(mat, model_lobes(mat));
+}
+
+fn bsdf_eval_pdf(b: Bsdf, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> vec4<f32> {
+    return eval_pdf(n, l, v, b.mat);
+}
+
+fn bsdf_sample(b: Bsdf, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> BsdfSample {
+    var s = sample_brdf(n, v, b.mat, u);
+    if (s.valid && !bsdf_flags_is_non_specular(b.flags)) {
+        s.flags = bsdf_flags_as_specular(s.flags);
+    }
+    return s;
+}
+
+// Model::lobes under the context.
+fn model_lobes(mat: Material) -> u32 {
+    switch mat.model {
+        case MODEL_COOK_TORRANCE: {
+            return cook_torrance_lobes(cook_torrance_from_material(mat));
+        }
+        default: {
+            return 0u;
+        }
+    }
 }
 
 fn eval_scattering_lobes(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, mat: Material) -> Lobes {
@@ -75,7 +120,7 @@ fn eval_pdf(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, mat: Material) -> vec4<f32
     }
 }
 
-fn sample_brdf(n: vec3<f32>, v: vec3<f32>, mat: Material, u: vec3<f32>) -> BrdfSample {
+fn sample_brdf(n: vec3<f32>, v: vec3<f32>, mat: Material, u: vec3<f32>) -> BsdfSample {
     switch mat.model {
         case MODEL_COOK_TORRANCE: {
             return cook_torrance_sample(cook_torrance_from_material(mat), n, v, u);

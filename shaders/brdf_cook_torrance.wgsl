@@ -12,9 +12,40 @@ struct CookTorrance {
     g1: u32,
 }
 
-// The material's parameter slots as `CookTorrance::gpu_slots` packs them.
+// The material's payload as `Model::gpu_payload` packs it (PARAMS order:
+// alpha, kd, ks), under the context's G1 form (`CookTorrance::in_context`).
 fn cook_torrance_from_material(mat: Material) -> CookTorrance {
-    return CookTorrance(mat.colour0, mat.colour1, mat.scalar0, G1_FORM);
+    let p = mat.payload;
+    return CookTorrance(vec3<f32>(p[1], p[2], p[3]), vec3<f32>(p[4], p[5], p[6]), p[0], G1_FORM);
+}
+
+// Material::cook_torrance(kd, ks, alpha).with_emission(emission).
+fn cook_torrance_material(kd: vec3<f32>, ks: vec3<f32>, alpha: f32, emission: vec3<f32>) -> Material {
+    var p: array<f32, MATERIAL_PAYLOAD_WORDS>;
+    p[0] = alpha;
+    p[1] = kd.x;
+    p[2] = kd.y;
+    p[3] = kd.z;
+    p[4] = ks.x;
+    p[5] = ks.y;
+    p[6] = ks.z;
+    return Material(emission, MODEL_COOK_TORRANCE, p);
+}
+
+fn cook_torrance_lobes(ct: CookTorrance) -> u32 {
+    let diffuse = any(ct.kd != vec3<f32>(0.0));
+    let specular = any(ct.ks != vec3<f32>(0.0));
+    if (!diffuse && (NEAR_MIRROR_ALPHA > 0.0 && ct.alpha >= NEAR_MIRROR_ALPHA)) {
+        return select(0u, BSDF_SPECULAR | BSDF_REFLECTION, specular);
+    }
+    var flags = 0u;
+    if (diffuse) {
+        flags = flags | (BSDF_DIFFUSE | BSDF_REFLECTION);
+    }
+    if (specular) {
+        flags = flags | (BSDF_GLOSSY | BSDF_REFLECTION);
+    }
+    return flags;
 }
 
 fn cook_torrance_diffuse_probability(ct: CookTorrance) -> f32 {
@@ -67,7 +98,7 @@ fn cook_torrance_eval_pdf_lobes(ct: CookTorrance, n: vec3<f32>, l: vec3<f32>, v:
     return LobesPdf(Lobes(diffuse, f * (d * g) / denom), pd * p_diffuse + (1.0 - pd) * p_specular);
 }
 
-fn cook_torrance_sample(ct: CookTorrance, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> BrdfSample {
+fn cook_torrance_sample(ct: CookTorrance, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> BsdfSample {
     if (!(cook_torrance_lobe_sum(ct) > 0.0)) {
         return invalid_sample();
     }
@@ -77,8 +108,10 @@ fn cook_torrance_sample(ct: CookTorrance, n: vec3<f32>, v: vec3<f32>, u: vec3<f3
     }
     let frame = frame_from_normal(n);
     var l: vec3<f32>;
+    var flags: u32;
     if (u.x < pd) {
         l = frame_to_world(frame, sample_cosine_hemisphere(u.y, u.z));
+        flags = BSDF_DIFFUSE | BSDF_REFLECTION;
     } else {
         let sin2 = phong_ndf_sample_sin2(phong_ndf_new(ct.alpha, ct.g1), 1.0 - u.y);
         let cos_t = sqrt(1.0 - sin2);
@@ -91,6 +124,7 @@ fn cook_torrance_sample(ct: CookTorrance, n: vec3<f32>, v: vec3<f32>, u: vec3<f3
             return invalid_sample();
         }
         l = 2.0 * v_dot_m * m - v;
+        flags = BSDF_GLOSSY | BSDF_REFLECTION;
     }
     if (dot3(l, n) <= 0.0) {
         return invalid_sample();
@@ -104,7 +138,7 @@ fn cook_torrance_sample(ct: CookTorrance, n: vec3<f32>, v: vec3<f32>, u: vec3<f3
     if (!is_finite3(weight)) {
         return invalid_sample();
     }
-    return BrdfSample(l, pdf, weight, true);
+    return BsdfSample(l, pdf, weight, flags, 1.0, true);
 }
 
 fn fresnel_schlick(l: vec3<f32>, m: vec3<f32>, ks: vec3<f32>) -> vec3<f32> {

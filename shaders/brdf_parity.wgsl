@@ -32,6 +32,10 @@ struct ParityOut {
     w_power: f32,
     eval_pdf_f: vec3<f32>,
     eval_pdf_pdf: f32,
+    sample_flags: u32,
+    sample_eta: f32,
+    lobes: u32,
+    _pad3: u32,
 }
 
 @group(0) @binding(0) var<storage, read> parity_in: array<ParityIn>;
@@ -48,7 +52,7 @@ fn brdf_parity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
         return;
     }
     let x = parity_in[i];
-    let mat = Material(x.kd, x.alpha, x.ks, MODEL_COOK_TORRANCE, vec3<f32>(0.0), 0u);
+    let mat = cook_torrance_material(x.kd, x.ks, x.alpha, vec3<f32>(0.0));
     let ndf = phong_ndf_new(x.alpha, G1_FORM);
     var o: ParityOut;
     let hm = half_vector(x.l, x.v);
@@ -69,6 +73,9 @@ fn brdf_parity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
     o.sample_l = s.l;
     o.sample_pdf = s.pdf;
     o.sample_weight = s.weight;
+    o.sample_flags = s.flags;
+    o.sample_eta = s.eta;
+    o.lobes = bsdf_new(mat).flags;
     o.w_equal = mis_weight(MIS_EQUAL, x.mis_p, x.mis_q);
     o.w_balance = mis_weight(MIS_BALANCE, x.mis_p, x.mis_q);
     o.w_power = mis_weight(MIS_POWER, x.mis_p, x.mis_q);

@@ -28,10 +28,6 @@ fn pow_cos(cos_t: f32, sin2: f32, alpha: f32) -> f32 {
     return exp_glint(alpha * log_glint(cos_t));
 }
 
-// The trace's G1 form (phong::G1Form: 0 the chapter's fit, 1 the closed
-// form it fits), stamped on each CookTorrance.
-override G1_FORM: u32 = 0u;
-
 struct PhongNdf {
     alpha: f32,
     g1: u32,

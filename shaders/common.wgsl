@@ -37,17 +37,23 @@ const MIS_NONE: u32 = 0u;
 const MIS_EQUAL: u32 = 1u;
 const MIS_BALANCE: u32 = 2u;
 const MIS_POWER: u32 = 3u;
+// brdf::flags: the lobe flags (pbrt-v4's bits).
+const BSDF_REFLECTION: u32 = 1u;
+const BSDF_TRANSMISSION: u32 = 2u;
+const BSDF_DIFFUSE: u32 = 4u;
+const BSDF_GLOSSY: u32 = 8u;
+const BSDF_SPECULAR: u32 = 16u;
+// brdf::MATERIAL_PAYLOAD_WORDS: room for any model's parameters.
+const MATERIAL_PAYLOAD_WORDS: u32 = 12u;
 
-// A material: its model's tag, the slots the model packs its parameters
-// into (cook_torrance.wgsl's `cook_torrance_from_material` reads them), and
-// the emitted radiance.
+// A material (glint-gpu's GpuMaterial): a header of the emitted radiance
+// and the model's tag, then the model's parameters in its parameter-list
+// order (brdf::Model::gpu_payload), which the model's file reads back in
+// `MODEL_from_material`.
 struct Material {
-    colour0: vec3<f32>,
-    scalar0: f32,
-    colour1: vec3<f32>,
-    model: u32,
     emission: vec3<f32>,
-    _pad: u32,
+    model: u32,
+    payload: array<f32, MATERIAL_PAYLOAD_WORDS>,
 }
 
 struct Triangle {

@@ -1,10 +1,30 @@
 // Mirror of glint-core::integrator: one pass adds one sample per pixel to
-// the accumulation buffers (sums and sums of squares, f32).
+// the accumulation buffers (sums and sums of squares, f32). Everything that
+// depends on the material comes from the hit's Bsdf lobe flags.
 // Its bindings and override constants are in pathtrace_bindings.wgsl.
 
 fn offset_point(p: vec3<f32>, n: vec3<f32>) -> vec3<f32> {
     let a = abs(p);
     return p + n * (RAY_EPS * max(max(a.x, max(a.y, a.z)), 1.0));
+}
+
+// integrator::leave: offset to the side the direction goes to.
+fn leave(p: vec3<f32>, ng: vec3<f32>, dir: vec3<f32>) -> vec3<f32> {
+    return offset_point(p, select(-ng, ng, dot3(dir, ng) > 0.0));
+}
+
+// integrator::light_reference: offset to the one side the lobes scatter
+// to, or the point itself when they scatter to both.
+fn light_reference(p: vec3<f32>, ng: vec3<f32>, flags: u32) -> vec3<f32> {
+    let r = bsdf_flags_is_reflective(flags);
+    let t = bsdf_flags_is_transmissive(flags);
+    if (r && t) {
+        return p;
+    }
+    if (t) {
+        return offset_point(p, -ng);
+    }
+    return offset_point(p, ng);
 }
 
 fn camera_ray(u: f32, v: f32, aspect: f32) -> Ray {
@@ -21,17 +41,14 @@ fn clamp_sample(c: vec3<f32>, clamp_max: f32) -> vec3<f32> {
     return c;
 }
 
-// integrator::skips_light_sampling: the near-mirror rule.
-fn skips_light_sampling(mat: Material) -> bool {
-    return NEAR_MIRROR_ALPHA > 0.0 && mat.model == MODEL_COOK_TORRANCE
-        && all(mat.colour0 == vec3<f32>(0.0)) && mat.scalar0 >= NEAR_MIRROR_ALPHA;
-}
-
 fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
     var ray = ray_in;
     var radiance = vec3<f32>(0.0);
     var throughput = vec3<f32>(1.0);
-    // The previous vertex, its BRDF pdf and whether it sampled lights.
+    // The product of η² over the interfaces crossed (pbrt-v4's etaScale).
+    var eta_scale = 1.0;
+    // The previous vertex's light-sampling point, its BRDF pdf and whether
+    // MIS applies to the direction it sampled.
     var has_prev = false;
     var prev_p = vec3<f32>(0.0);
     var prev_pdf = 0.0;
@@ -64,6 +81,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         let wo = -ray.dir;
         let front = dot3(wo, sp.ng) > 0.0;
         let mat = shading_material(hit, sp.material);
+        let bsdf = bsdf_new(mat);
 
         if (any(mat.emission != vec3<f32>(0.0)) && (front || sp.double_sided)) {
             var w = 1.0;
@@ -87,17 +105,18 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
             ng = -sp.ng;
             ns = -sp.ns;
         }
-        let p = offset_point(sp.p, ng);
-        let sample_lights_here = light_sampling && !skips_light_sampling(mat);
+        let lobes = bsdf.flags;
+        let p = light_reference(sp.p, ng, lobes);
+        let sample_lights_here = light_sampling && bsdf_flags_is_non_specular(lobes);
 
         if (delta_sampling) {
             let u = vec3<f32>(stream_f32(key, base), stream_f32(key, base + 1u), stream_f32(key, base + 2u));
             let ls = sample_light(p, u);
-            if (ls.valid && (sample_lights_here || ls.delta) && any(ls.radiance != vec3<f32>(0.0)) && dot3(ls.wi, ng) > 0.0) {
-                let fp = eval_pdf(ns, ls.wi, wo, mat);
+            if (ls.valid && (sample_lights_here || ls.delta) && any(ls.radiance != vec3<f32>(0.0)) && bsdf_flags_scatters_to(lobes, dot3(ls.wi, ng))) {
+                let fp = bsdf_eval_pdf(bsdf, ns, ls.wi, wo);
                 let f = fp.xyz;
                 if (any(f != vec3<f32>(0.0))) {
-                    if (!scene_occluded(Ray(p, ls.wi), 0.0, ls.dist * (1.0 - 1.0e-4))) {
+                    if (!scene_occluded(Ray(leave(sp.p, ng, ls.wi), ls.wi), 0.0, ls.dist * (1.0 - 1.0e-4))) {
                         var w = 1.0;
                         if (!ls.delta) {
                             w = mis_weight(MIS_MODE, ls.pdf, fp.w);
@@ -109,16 +128,20 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         }
 
         let u = vec3<f32>(stream_f32(key, base + 3u), stream_f32(key, base + 4u), stream_f32(key, base + 5u));
-        let bs = sample_brdf(ns, wo, mat, u);
+        let bs = bsdf_sample(bsdf, ns, wo, u);
         if (!bs.valid) {
             break;
         }
-        if (dot3(bs.l, ng) <= 0.0) {
+        if (!bsdf_flags_scatters_to(bs.flags, dot3(bs.l, ng))) {
             break;
         }
         throughput = throughput * bs.weight;
+        if (bsdf_flags_is_transmissive(bs.flags)) {
+            eta_scale = eta_scale * (bs.eta * bs.eta);
+        }
         if (depth >= RR_DEPTH) {
-            let q = min(max(throughput.x, max(throughput.y, throughput.z)), 0.95);
+            let rr = throughput * eta_scale;
+            let q = min(max(rr.x, max(rr.y, rr.z)), 0.95);
             if (!(stream_f32(key, base + 6u) < q)) {
                 break;
             }
@@ -127,8 +150,8 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         has_prev = true;
         prev_p = p;
         prev_pdf = bs.pdf;
-        prev_sampled_lights = sample_lights_here;
-        ray = Ray(p, bs.l);
+        prev_sampled_lights = sample_lights_here && !bsdf_flags_is_specular(bs.flags);
+        ray = Ray(leave(sp.p, ng, bs.l), bs.l);
     }
     return direct + clamp_sample(radiance, CLAMP);
 }

@@ -15,9 +15,8 @@ override MAX_DEPTH: u32 = 65u;
 override RR_DEPTH: u32 = 5u;
 // Firefly clamp on a pixel sample's largest channel; 0 = off.
 override CLAMP: f32 = 0.0;
-// TraceSettings::near_mirror_alpha (0: off); the G1 form is G1_FORM in
-// brdf_phong.wgsl.
-override NEAR_MIRROR_ALPHA: f32 = 0.0;
+// The BSDF context (TraceSettings::bsdf_context) is G1_FORM and
+// NEAR_MIRROR_ALPHA in brdf.wgsl.
 
 // The per-dispatch parameters are a read-only storage buffer, not a
 // uniform: Mesa's lavapipe 22.3 (Debian 12's software adapter) compiles a

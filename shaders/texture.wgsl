@@ -1,6 +1,6 @@
 // Mirror of glint-core::texture: glTF textures (wrap, nearest or bilinear,
-// texCoord, KHR_texture_transform) and the metallic-roughness mapping of
-// a textured material. It reads the globals `texels` and `texture_infos`
+// texCoord, KHR_texture_transform); what their texels mean for a material
+// is metallic_roughness.wgsl. It reads the globals `texels` and `texture_infos`
 // (bindings 12–13 of the path tracer; scene.wgsl's shading_material calls
 // it only when the pipeline has HAS_TEXTURES).
 
@@ -65,15 +65,6 @@ fn sample_slot(index: u32, uv: vec2<f32>) -> vec4<f32> {
     return sample_texture(texture_infos[index], uv);
 }
 
-fn alpha_from_roughness(r: f32) -> f32 {
-    let ab = clamp(r, 0.0, 1.0) * clamp(r, 0.0, 1.0);
-    let ab2 = ab * ab;
-    if (ab2 <= 2.0 / (ALPHA_MAX + 2.0)) {
-        return ALPHA_MAX;
-    }
-    return clamp(2.0 / ab2 - 2.0, 0.0, ALPHA_MAX);
-}
-
 fn is_textured(m: MaterialTextures) -> bool {
     return m.base_color != NO_TEXTURE || m.metallic_roughness != NO_TEXTURE || m.emissive != NO_TEXTURE
         || m.normal != NO_TEXTURE || m.specular != NO_TEXTURE || m.specular_color != NO_TEXTURE;
@@ -95,19 +86,6 @@ fn interpolate_uv(s: array<vec2<f32>, 3>, b0: f32, b1: f32, b2: f32) -> vec2<f32
 // textured_emission: emissiveFactor × strength times the emissive texels.
 fn textured_emission(m: MaterialTextures, uv_e: vec2<f32>, emission: vec3<f32>) -> vec3<f32> {
     return emission * sample_slot(m.emissive, uv_e).xyz;
-}
-
-// textured_material: the factors times the texels, as Kd, Ks, alpha.
-fn textured_material(m: MaterialTextures, uv: SlotUvs, emission: vec3<f32>) -> Material {
-    let base = m.base_metallic.xyz * sample_slot(m.base_color, uv.base_color).xyz;
-    let mr = sample_slot(m.metallic_roughness, uv.metallic_roughness);
-    let metallic = clamp(m.base_metallic.w * mr.z, 0.0, 1.0);
-    let roughness = clamp(m.f0_roughness.w * mr.y, 0.0, 1.0);
-    let f0 = m.f0_roughness.xyz * sample_slot(m.specular_color, uv.specular_color).xyz
-        * sample_slot(m.specular, uv.specular).w;
-    let kd = base * (1.0 - metallic);
-    let ks = f0 + (base - f0) * metallic;
-    return Material(kd, alpha_from_roughness(roughness), ks, MODEL_COOK_TORRANCE, textured_emission(m, uv.emissive, emission), 0u);
 }
 
 // normal_mapped: the texel as a tangent-space normal in the frame of the

@@ -1,5 +1,6 @@
-// Test kernel: texture.wgsl's functions on the adapter, for bit-for-bit
-// comparison with glint-core::texture (crates/glint-gpu/tests/gpu_parity.rs).
+// Test kernel: texture.wgsl's and metallic_roughness.wgsl's functions on
+// the adapter, for bit-for-bit comparison with glint-core::texture and
+// glint-core::metallic_roughness (crates/glint-gpu/tests/gpu_parity.rs).
 
 @group(0) @binding(0) var<storage, read> texture_queries: array<TextureQuery>;
 @group(0) @binding(1) var<storage, read> texels: array<vec4<f32>>;
@@ -40,5 +41,6 @@ fn texture_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
     let s = sample_texture(texture_infos[q.texture], q.uv0);
     let m = textured_material(texture_slots[q.slots], SlotUvs(q.uv0, q.uv1, q.uv2, q.uv1 * 0.5, q.uv2 * 1.5), vec3<f32>(3.0, 0.5, 1.25));
     let n = normal_mapped(texture_slots[q.slots], q.uv0, q.s.xyz, q.tangent, q.ng.xyz);
-    texture_results[i] = TextureResult(s, m.colour0, m.scalar0, m.colour1, 0.0, m.emission, 0.0, n, 0.0);
+    let ct = cook_torrance_from_material(m);
+    texture_results[i] = TextureResult(s, ct.kd, ct.alpha, ct.ks, 0.0, m.emission, 0.0, n, 0.0);
 }

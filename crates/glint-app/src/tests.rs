@@ -93,7 +93,7 @@ fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
     assert_eq!(alpha(&app.doc.scene.materials[metal]), 50.0);
     let gpu = app.a.renderer.read_materials().unwrap();
     assert_eq!(
-        gpu[metal].scalar0, 50.0,
+        gpu[metal].payload[0], 50.0,
         "the GPU's material buffer was not updated"
     );
     assert!(

@@ -40,7 +40,7 @@ const SUPPORTED_EXTENSIONS: [&str; 5] = [
     "KHR_materials_pbrSpecularGlossiness",
 ];
 
-pub use crate::texture::alpha_from_roughness;
+pub use crate::metallic_roughness::alpha_from_roughness;
 
 fn gerr(path: &str, e: impl std::fmt::Display) -> SceneError {
     SceneError::Gltf {

@@ -1,11 +1,20 @@
 //! The path tracer: iterative, with an explicit shadow ray to one emitter
 //! per bounce and multiple importance sampling between that light sample
 //! and the BRDF sample (Veach 1997, ch. 9), with the weights the user picks.
+//!
+//! Everything that depends on the material comes from the lobe flags of
+//! the hit's [`Bsdf`](crate::brdf::Bsdf), as in pbrt-v4's
+//! `PathIntegrator::Li`: whether light sampling can pay there (some lobe is
+//! not specular), the side a ray leaves from (reflection above the
+//! geometric surface, transmission below), whether the emitter a BRDF ray
+//! hits gets an MIS weight (not after a specular lobe), and the radiance
+//! scale η² a crossing leaves in the throughput, which Russian roulette
+//! divides out.
 
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::brdf::{G1Form, Material, eval_pdf, sample_brdf};
+use crate::brdf::{BsdfContext, BsdfFlags, G1Form};
 use crate::mis::{MisMode, mis_weight};
 use crate::ray::Ray;
 use crate::rng::SampleStream;
@@ -45,6 +54,16 @@ pub struct TraceSettings {
     pub near_mirror_alpha: f32,
 }
 
+impl TraceSettings {
+    /// What every BSDF of this trace is told beside its parameters.
+    pub fn bsdf_context(&self) -> BsdfContext {
+        BsdfContext {
+            g1: self.g1,
+            near_mirror_alpha: self.near_mirror_alpha,
+        }
+    }
+}
+
 pub const DEFAULT_MAX_DEPTH: u32 = 65;
 pub const DEFAULT_RR_DEPTH: u32 = 5;
 
@@ -68,6 +87,26 @@ pub const RAY_EPS: f32 = 1e-4;
 
 fn offset(p: Vec3, n: Vec3) -> Vec3 {
     p + n * (RAY_EPS * p.abs().max_element().max(1.0))
+}
+
+/// Where a ray in direction `dir` leaves the surface point `p` whose
+/// geometric normal on the viewer's side is `ng`: offset to the side `dir`
+/// goes to (pbrt-v4's `SpawnRay`), so reflected and transmitted rays both
+/// start clear of the surface.
+fn leave(p: Vec3, ng: Vec3, dir: Vec3) -> Vec3 {
+    offset(p, if dir.dot(ng) > 0.0 { ng } else { -ng })
+}
+
+/// The point light sampling measures from, at a surface with lobes
+/// `flags`: offset to the one side they scatter to, or the point itself
+/// when they scatter to both. The BRDF sample's MIS pdf at the next
+/// vertex is measured from the same point.
+fn light_reference(p: Vec3, ng: Vec3, flags: BsdfFlags) -> Vec3 {
+    match (flags.is_reflective(), flags.is_transmissive()) {
+        (true, true) => p,
+        (false, true) => offset(p, -ng),
+        _ => offset(p, ng),
+    }
 }
 
 /// Radiance along the primary ray of `pixel` (index `y·width + x`) in pass
@@ -98,23 +137,19 @@ pub fn clamp_sample(c: Vec3, clamp: f32) -> Vec3 {
     }
 }
 
-/// The near-mirror rule ([`TraceSettings::near_mirror_alpha`]): whether
-/// light sampling is skipped at a surface of material `mat`.
-pub fn skips_light_sampling(s: &TraceSettings, mat: &Material) -> bool {
-    s.near_mirror_alpha > 0.0
-        && mat
-            .model
-            .as_cook_torrance()
-            .is_some_and(|ct| ct.kd == Vec3::ZERO && ct.alpha >= s.near_mirror_alpha)
-}
-
 /// Radiance arriving along −`ray.dir` at its origin.
 pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStream) -> Vec3 {
+    let ctx = s.bsdf_context();
     let mut radiance = Vec3::ZERO;
     let mut throughput = Vec3::ONE;
-    // The previous vertex, its BRDF pdf and whether it sampled lights, for
-    // weighting emitters hit by BRDF sampling; `None` for the camera ray
-    // (a delta: weight 1).
+    // The product of η² over the interfaces crossed (pbrt-v4's `etaScale`):
+    // the radiance scale 1/η² it undoes is in the throughput, not in what
+    // roulette should weigh.
+    let mut eta_scale = 1.0f32;
+    // The previous vertex's light-sampling point, its BRDF pdf and whether
+    // light sampling there could have drawn this direction (MIS applies),
+    // for weighting emitters hit by BRDF sampling; `None` for the camera
+    // ray (a delta: weight 1).
     let mut prev: Option<(Vec3, f32, bool)> = None;
     let light_sampling = s.mis != MisMode::None;
     // A delta light is reached by light sampling only, so with MIS off
@@ -154,7 +189,8 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         let sp = scene.surface(&ray, &hit);
         let wo = -ray.dir;
         let front = wo.dot(sp.ng) > 0.0;
-        let mat = &scene.shading_material(&hit, sp.material).with_g1(s.g1);
+        let mat = scene.shading_material(&hit, sp.material);
+        let bsdf = mat.bsdf(&ctx);
 
         // An emitter's radiance, MIS-weighted against light sampling; a
         // textured emitter whose mean emission is 0 (no light) can still
@@ -185,8 +221,9 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         } else {
             (-sp.ng, -sp.ns)
         };
-        let p = offset(sp.p, ng);
-        let sample_lights_here = light_sampling && !skips_light_sampling(s, mat);
+        let lobes = bsdf.flags();
+        let p = light_reference(sp.p, ng, lobes);
+        let sample_lights_here = light_sampling && lobes.is_non_specular();
 
         if delta_sampling {
             let u =
@@ -194,12 +231,12 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
             if let Some(ls) = scene.lights.sample(&scene.surfaces(), p, u)
                 && (sample_lights_here || ls.delta)
                 && ls.radiance != Vec3::ZERO
-                && ls.wi.dot(ng) > 0.0
+                && lobes.scatters_to(ls.wi.dot(ng))
             {
-                let (f, pdf_brdf) = eval_pdf(ns, ls.wi, wo, mat);
+                let (f, pdf_brdf) = bsdf.eval_pdf(ns, ls.wi, wo);
                 if f != Vec3::ZERO {
                     let shadow = Ray {
-                        origin: p,
+                        origin: leave(sp.p, ng, ls.wi),
                         dir: ls.wi,
                     };
                     if !scene.occluded(&shadow, 0.0, ls.dist * (1.0 - 1e-4)) {
@@ -216,23 +253,28 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
 
         let u =
             [rng.at(base + 3), rng.at(base + 4), rng.at(base + 5)].map(crate::rng::u32_to_unit_f32);
-        let Some(bs) = sample_brdf(ns, wo, mat, u) else {
+        let Some(bs) = bsdf.sample(ns, wo, u) else {
             break;
         };
-        if bs.l.dot(ng) <= 0.0 {
+        // A shading normal can turn a lobe's direction to the wrong side of
+        // the geometric surface: such a path ends.
+        if !bs.flags.scatters_to(bs.l.dot(ng)) {
             break;
         }
         throughput *= bs.weight;
+        if bs.flags.is_transmissive() {
+            eta_scale *= bs.eta * bs.eta;
+        }
         if depth >= s.rr_depth {
-            let q = throughput.max_element().min(0.95);
+            let q = (throughput * eta_scale).max_element().min(0.95);
             if !(crate::rng::u32_to_unit_f32(rng.at(base + 6)) < q) {
                 break;
             }
             throughput /= q;
         }
-        prev = Some((p, bs.pdf, sample_lights_here));
+        prev = Some((p, bs.pdf, sample_lights_here && !bs.flags.is_specular()));
         ray = Ray {
-            origin: p,
+            origin: leave(sp.p, ng, bs.l),
             dir: bs.l,
         };
     }

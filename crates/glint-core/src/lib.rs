@@ -34,6 +34,7 @@ pub mod image_io;
 pub mod integrator;
 pub mod light;
 pub mod math;
+pub mod metallic_roughness;
 pub mod metrics;
 pub mod mis;
 pub mod process;

@@ -14,10 +14,11 @@ pub use crate::geometry::{NO_LIGHT, NO_UV, Sphere, Triangle, TriangleUvs};
 use crate::light::{
     Environment, EnvironmentMap, EnvironmentSource, LightSet, PunctualLight, Surfaces,
 };
+use crate::metallic_roughness::textured_material;
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
 use crate::texture::{
     MaterialTextures, NO_TEXTURE, SlotUvs, Textures, interpolate_uv, mean_emissive_texels,
-    normal_mapped, textured_material,
+    normal_mapped,
 };
 use glam::Vec4;
 

@@ -5,7 +5,7 @@
 //! stores them.
 
 use bytemuck::{Pod, Zeroable};
-use glint_core::brdf::Material;
+use glint_core::brdf::{MATERIAL_PAYLOAD_WORDS, Material};
 use glint_core::camera::Camera;
 
 pub use glint_core::bvh::wide::GpuWideNode;
@@ -13,30 +13,24 @@ pub use glint_core::light::{EnvironmentMap, Light, LightSet, PunctualLight};
 pub use glint_core::scene::{Sphere, Triangle, TriangleUvs};
 pub use glint_core::texture::{MaterialTextures, TextureInfo};
 
-/// `Material` in WGSL (`common.wgsl`): the model's tag, the slots it packs
-/// its parameters into (`Model::gpu_slots`, read back by the model's WGSL
-/// file), and the emission.
+/// `Material` in WGSL (`common.wgsl`): a header of the emission and the
+/// model's tag, then the model's parameters as `Model::gpu_payload` packs
+/// them (read back by the model's WGSL file). A model with more parameters
+/// needs no new fields here, only room in the payload.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct GpuMaterial {
-    pub colour0: [f32; 3],
-    pub scalar0: f32,
-    pub colour1: [f32; 3],
-    pub model: u32,
     pub emission: [f32; 3],
-    pub _pad: u32,
+    pub model: u32,
+    pub payload: [f32; MATERIAL_PAYLOAD_WORDS],
 }
 
 impl From<&Material> for GpuMaterial {
     fn from(m: &Material) -> Self {
-        let slots = m.model.gpu_slots();
         Self {
-            colour0: slots.colour0.into(),
-            scalar0: slots.scalar0,
-            colour1: slots.colour1.into(),
-            model: m.model.kind() as u32,
             emission: m.emission.into(),
-            _pad: 0,
+            model: m.model.kind() as u32,
+            payload: m.model.gpu_payload(),
         }
     }
 }

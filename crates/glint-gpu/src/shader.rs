@@ -37,6 +37,7 @@ pub const MATH: ShaderFile = wgsl!("math.wgsl");
 pub const RNG: ShaderFile = wgsl!("rng.wgsl");
 pub const SAMPLING: ShaderFile = wgsl!("sampling.wgsl");
 pub const BRDF: ShaderFile = wgsl!("brdf.wgsl");
+pub const BRDF_FLAGS: ShaderFile = wgsl!("brdf_flags.wgsl");
 pub const PHONG: ShaderFile = wgsl!("brdf_phong.wgsl");
 pub const COOK_TORRANCE: ShaderFile = wgsl!("brdf_cook_torrance.wgsl");
 pub const MIS: ShaderFile = wgsl!("mis.wgsl");
@@ -54,6 +55,7 @@ pub const LIGHT_PUNCTUAL: ShaderFile = wgsl!("light_punctual.wgsl");
 pub const LIGHT_ENVIRONMENT_MAP: ShaderFile = wgsl!("light_environment_map.wgsl");
 pub const INTEGRATOR: ShaderFile = wgsl!("integrator.wgsl");
 pub const TEXTURE: ShaderFile = wgsl!("texture.wgsl");
+pub const METALLIC_ROUGHNESS: ShaderFile = wgsl!("metallic_roughness.wgsl");
 pub const TEXTURE_PARITY: ShaderFile = wgsl!("texture_parity.wgsl");
 pub const ENVIRONMENT_MAP_PARITY: ShaderFile = wgsl!("environment_map_parity.wgsl");
 pub const DISPLAY: ShaderFile = wgsl!("display.wgsl");
@@ -65,9 +67,9 @@ pub const ACCUMULATE_DEMO: ShaderFile = wgsl!("accumulate_demo.wgsl");
 /// The random streams and what they use (no bindings).
 pub const RNG_SET: &[ShaderFile] = &[COMMON, MATH, RNG];
 
-/// The material models, one file each after the dispatch, and the
-/// microfacet distribution they use.
-pub const MODEL_SET: &[ShaderFile] = &[BRDF, COOK_TORRANCE, PHONG];
+/// The material models, one file each after the dispatch and the lobe
+/// flags, and the microfacet distribution they use.
+pub const MODEL_SET: &[ShaderFile] = &[BRDF, BRDF_FLAGS, COOK_TORRANCE, PHONG];
 
 /// What the material models use: shared structs and constants, exp/log,
 /// random streams and warps (no bindings).
@@ -96,7 +98,15 @@ pub fn pathtrace_source_for(depth: usize) -> String {
             BASE_SET,
             MODEL_SET,
             &[MIS],
-            &[PATHTRACE_BINDINGS, TRIANGLE_WORDS, RAY, BVH, SCENE, TEXTURE],
+            &[
+                PATHTRACE_BINDINGS,
+                TRIANGLE_WORDS,
+                RAY,
+                BVH,
+                SCENE,
+                TEXTURE,
+                METALLIC_ROUGHNESS,
+            ],
             LIGHT_SET,
             &[INTEGRATOR],
         ])
@@ -128,7 +138,11 @@ pub fn parity_source() -> String {
 /// Test kernel: texture sampling and the textured material
 /// (`texture_parity`).
 pub fn texture_parity_source() -> String {
-    compose(&[BASE_SET, &[TEXTURE, TEXTURE_PARITY]])
+    compose(&[
+        BASE_SET,
+        MODEL_SET,
+        &[TEXTURE, METALLIC_ROUGHNESS, TEXTURE_PARITY],
+    ])
 }
 
 /// Test kernel: the environment map's sampler, pdf and lookup

@@ -6,8 +6,8 @@
 mod parity;
 
 use glint_core::brdf::{
-    CookTorrance, Material, PhongNdf, eval_pdf, eval_scattering, fresnel_schlick, half_vector,
-    pdf_brdf, sample_brdf,
+    BsdfContext, CookTorrance, Material, PhongNdf, eval_pdf, eval_scattering, fresnel_schlick,
+    half_vector, pdf_brdf, sample_brdf,
 };
 use glint_core::chi2::{Chi2Binning, chi2_test, sidak};
 use glint_core::file::{LoadOptions, Source, load_scene, scene_from_toml};
@@ -61,6 +61,10 @@ fn cpu_parity(x: &ParityIn) -> ParityOut {
         w_power: mis_weight(MisMode::Power, x.mis_p, x.mis_q),
         eval_pdf_f: eval_pdf_f.into(),
         eval_pdf_pdf,
+        sample_flags: s.map_or(0, |s| s.flags.0),
+        sample_eta: s.map_or(1.0, |s| s.eta),
+        lobes: mat.bsdf(&BsdfContext::default()).flags().0,
+        _pad3: 0,
     }
 }
 
@@ -227,9 +231,15 @@ fn brdf_functions_match_cpu_bit_for_bit() {
             worst[3] = worst[3].max(ulps(c.eval[ch], g.eval[ch]));
             worst[8] = worst[8].max(ulps(c.eval_pdf_f[ch], g.eval_pdf_f[ch]));
         }
+        assert_eq!(c.lobes, g.lobes, "lobe flags of {x:?}");
         if c.sample_valid != g.sample_valid {
             sample_valid_mismatch += 1;
         } else if c.sample_valid == 1.0 {
+            assert_eq!(
+                (c.sample_flags, c.sample_eta.to_bits()),
+                (g.sample_flags, g.sample_eta.to_bits()),
+                "sampled lobe flags and eta of {x:?}"
+            );
             for ch in 0..3 {
                 sample_l_worst = sample_l_worst.max((c.sample_l[ch] - g.sample_l[ch]).abs());
                 let (a, b) = (
@@ -1104,9 +1114,10 @@ fn complete_pass_after_a_partial_pass_gives_whole_passes() {
 #[test]
 fn texture_functions_match_cpu_bit_for_bit() {
     use glint_core::glam::{Vec2, Vec4};
+    use glint_core::metallic_roughness::textured_material;
     use glint_core::texture::{
         MaterialTextures, SlotUvs, TextureInfo, Textures, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT,
-        sample_texture, textured_material,
+        sample_texture,
     };
     let ctx = ctx();
     let mut tex = Textures::default();

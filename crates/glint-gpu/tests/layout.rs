@@ -50,7 +50,9 @@ enum Value {
 /// of them has a twin here (a new shared constant must be added to both).
 #[test]
 fn wgsl_constants_are_the_rust_constants() {
-    use glint_core::brdf::{ALPHA_MAX, G1_FIT_LIMIT, G1Form, NV_EPSILON, SQRT_PI};
+    use glint_core::brdf::{
+        ALPHA_MAX, G1_FIT_LIMIT, G1Form, MATERIAL_PAYLOAD_WORDS, NV_EPSILON, SQRT_PI, flags,
+    };
     use glint_core::integrator::{DIMS_CAMERA, DIMS_PER_BOUNCE, RAY_EPS};
     use glint_core::light::LightKind;
     use glint_core::mis::MisMode;
@@ -105,6 +107,15 @@ fn wgsl_constants_are_the_rust_constants() {
         ("MIS_EQUAL", Value::U32(MisMode::Equal.index())),
         ("MIS_BALANCE", Value::U32(MisMode::Balance.index())),
         ("MIS_POWER", Value::U32(MisMode::Power.index())),
+        ("BSDF_REFLECTION", Value::U32(flags::FLAG_REFLECTION)),
+        ("BSDF_TRANSMISSION", Value::U32(flags::FLAG_TRANSMISSION)),
+        ("BSDF_DIFFUSE", Value::U32(flags::FLAG_DIFFUSE)),
+        ("BSDF_GLOSSY", Value::U32(flags::FLAG_GLOSSY)),
+        ("BSDF_SPECULAR", Value::U32(flags::FLAG_SPECULAR)),
+        (
+            "MATERIAL_PAYLOAD_WORDS",
+            Value::U32(MATERIAL_PAYLOAD_WORDS as u32),
+        ),
     ];
     let module = naga::front::wgsl::parse_str(glint_gpu::shader::COMMON.1).expect("parses");
     let mut wgsl: Vec<(String, Value)> = Vec::new();
@@ -128,6 +139,50 @@ fn wgsl_constants_are_the_rust_constants() {
             wgsl.iter().any(|(n, _)| n == name),
             "{name} is missing from common.wgsl"
         );
+    }
+}
+
+/// The material payload has room for every model's parameter list, and
+/// holds the values in that list's order, a colour as three words: what
+/// each model's `MODEL_from_material` reads. Checked with values that
+/// differ in every word (a default model could hide a swap of two zeros).
+#[test]
+fn every_model_packs_its_parameters_into_the_payload_in_order() {
+    use glint_core::brdf::{MATERIAL_PAYLOAD_WORDS, ModelKind, ParamValue};
+    use glint_core::glam::Vec3;
+    for kind in ModelKind::ALL {
+        let words: usize = kind.params().iter().map(|p| p.kind.words()).sum();
+        assert!(
+            words <= MATERIAL_PAYLOAD_WORDS,
+            "{} needs {words} payload words, the material has {MATERIAL_PAYLOAD_WORDS}",
+            kind.name()
+        );
+        let mut model = kind.default_model();
+        let mut next = 1.0f32;
+        let mut want = Vec::new();
+        for p in kind.params() {
+            let v = match p.kind.default() {
+                ParamValue::Scalar(_) => ParamValue::Scalar(next),
+                ParamValue::Colour(_) => {
+                    ParamValue::Colour(Vec3::new(next, next + 1.0, next + 2.0))
+                }
+            };
+            next += p.kind.words() as f32;
+            assert!(model.set(p.name, v), "{}.{}", kind.name(), p.name);
+        }
+        for p in kind.params() {
+            match model.get(p.name).unwrap() {
+                ParamValue::Scalar(x) => want.push(x),
+                ParamValue::Colour(c) => want.extend(c.to_array()),
+            }
+        }
+        want.resize(MATERIAL_PAYLOAD_WORDS, 0.0);
+        assert_eq!(model.gpu_payload().to_vec(), want, "{}", kind.name());
+        let gpu = GpuMaterial::from(&glint_core::brdf::Material {
+            model,
+            emission: Vec3::new(7.0, 8.0, 9.0),
+        });
+        assert_eq!((gpu.emission, gpu.model), ([7.0, 8.0, 9.0], *kind as u32));
     }
 }
 
@@ -182,11 +237,7 @@ fn display_params_match_wgsl_reflection() {
 #[test]
 fn rust_structs_match_wgsl_reflection() {
     let expected = vec![
-        layout!(
-            "Material",
-            GpuMaterial,
-            [colour0, scalar0, colour1, model, emission, _pad]
-        ),
+        layout!("Material", GpuMaterial, [emission, model, payload]),
         layout!(
             "Triangle",
             Triangle,
@@ -305,7 +356,11 @@ fn parity_kernel_structs_match_wgsl_reflection() {
                     sample_weight,
                     w_power,
                     eval_pdf_f,
-                    eval_pdf_pdf
+                    eval_pdf_pdf,
+                    sample_flags,
+                    sample_eta,
+                    lobes,
+                    _pad3
                 ]
             ),
         ],

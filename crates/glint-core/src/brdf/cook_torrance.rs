@@ -23,7 +23,7 @@ use std::f32::consts::PI;
 
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 use super::phong::{ALPHA_MAX, G1Form, PhongNdf, clamp_alpha};
-use super::{BrdfSample, GpuSlots, Lobe, Lobes, half_vector};
+use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector};
 use crate::sampling::{Frame, sample_cosine_hemisphere};
 
 /// The denominator clamp of the chapter's `EvalScattering`: `4·max(N·V, ε)`.
@@ -31,8 +31,8 @@ pub const NV_EPSILON: f32 = 1.0e-4;
 
 /// Diffuse colour `kd`, specular colour at normal incidence `ks` (Schlick's
 /// F0) and Phong exponent `alpha`; `g1` is the trace's G1 form (not a
-/// material parameter: the integrator stamps `TraceSettings::g1` on each
-/// hit's material, as the GPU's `G1_FORM` override does).
+/// material parameter: [`Self::in_context`] stamps the trace's on each
+/// hit's BSDF, as the GPU's `G1_FORM` override does).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CookTorrance {
     pub kd: Vec3,
@@ -107,13 +107,32 @@ impl CookTorrance {
         m
     }
 
-    /// `(kd, alpha, ks)`, as `cook_torrance_from_material` reads them.
-    pub fn gpu_slots(&self) -> GpuSlots {
-        GpuSlots {
-            colour0: self.kd,
-            scalar0: self.alpha,
-            colour1: self.ks,
+    /// The model under the trace's context: its G1 form.
+    pub fn in_context(self, ctx: &BsdfContext) -> Self {
+        Self { g1: ctx.g1, ..self }
+    }
+
+    /// Its lobes: diffuse reflection where `Kd ≠ 0`, glossy reflection
+    /// where `Ks ≠ 0`; a lone Phong lobe at or above the context's
+    /// near-mirror alpha counts as specular. A black material has none.
+    pub fn lobes(&self, ctx: &BsdfContext) -> BsdfFlags {
+        let diffuse = self.kd != Vec3::ZERO;
+        let specular = self.ks != Vec3::ZERO;
+        if !diffuse && (ctx.near_mirror_alpha > 0.0 && self.alpha >= ctx.near_mirror_alpha) {
+            return if specular {
+                BsdfFlags::SPECULAR_REFLECTION
+            } else {
+                BsdfFlags::EMPTY
+            };
         }
+        let mut flags = BsdfFlags::EMPTY;
+        if diffuse {
+            flags = flags | BsdfFlags::DIFFUSE_REFLECTION;
+        }
+        if specular {
+            flags = flags | BsdfFlags::GLOSSY_REFLECTION;
+        }
+        flags
     }
 
     /// The alpha the BRDF uses (see [`clamp_alpha`]).
@@ -235,16 +254,16 @@ impl CookTorrance {
     /// (zero contribution, no resampling), the one unbiased treatment, and
     /// the reason [`Self::pdf`] integrates to less than 1. `None` also for a
     /// black material and for V below the surface.
-    pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BrdfSample> {
+    pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
         let pd = self.diffuse_probability()?;
         if v.dot(n) <= 0.0 {
             return None;
         }
         let frame = Frame::from_normal(n);
-        let (l, lobe) = if u[0] < pd {
+        let (l, flags) = if u[0] < pd {
             (
                 frame.to_world(sample_cosine_hemisphere(u[1], u[2])),
-                Lobe::Diffuse,
+                BsdfFlags::DIFFUSE_REFLECTION,
             )
         } else {
             let sin2 = PhongNdf::new(self.alpha).sample_sin2(1.0 - u[1]);
@@ -257,7 +276,7 @@ impl CookTorrance {
             if v_dot_m <= 0.0 {
                 return None;
             }
-            (2.0 * v_dot_m * m - v, Lobe::Specular)
+            (2.0 * v_dot_m * m - v, BsdfFlags::GLOSSY_REFLECTION)
         };
         if l.dot(n) <= 0.0 {
             return None;
@@ -270,11 +289,12 @@ impl CookTorrance {
         if !weight.is_finite() {
             return None;
         }
-        Some(BrdfSample {
+        Some(BsdfSample {
             l,
             pdf,
             weight,
-            lobe,
+            flags,
+            eta: 1.0,
         })
     }
 }
@@ -371,6 +391,82 @@ mod tests {
         // 1/4 of those: ~12 000, fewer where a needle lobe has no density
         // (measured 10 270). The bound says the sweep is not vacuous.
         assert!(checked > 9_000, "only {checked} inputs had a non-zero pdf");
+    }
+
+    /// The lobes by hand: Kd gives diffuse reflection, Ks glossy
+    /// reflection; under the near-mirror rule (alpha ≥ 1000 here) a lone
+    /// Phong lobe is specular, and its samples are flagged specular by the
+    /// BSDF, while one beside a diffuse lobe stays glossy (light sampling
+    /// still pays there). Drawn lobes carry η = 1. Swapping a flag, or
+    /// applying the rule with Kd ≠ 0, fails here.
+    #[test]
+    fn lobes_follow_the_parameters_and_the_near_mirror_rule() {
+        use crate::brdf::{Bsdf, BsdfContext, Model};
+        let rule = BsdfContext {
+            near_mirror_alpha: 1000.0,
+            ..BsdfContext::default()
+        };
+        let (c, z) = (Vec3::new(0.6, 0.3, 0.1), Vec3::ZERO);
+        let lobes = |kd, ks, alpha, ctx: &BsdfContext| {
+            let ct = CookTorrance {
+                kd,
+                ks,
+                alpha,
+                g1: G1Form::Fit,
+            };
+            ct.lobes(ctx)
+        };
+        let off = BsdfContext::default();
+        let plastic = BsdfFlags::DIFFUSE_REFLECTION | BsdfFlags::GLOSSY_REFLECTION;
+        assert_eq!(lobes(c, c, 1e4, &off), plastic);
+        assert_eq!(lobes(c, z, 1e4, &rule), BsdfFlags::DIFFUSE_REFLECTION);
+        assert_eq!(lobes(z, c, 999.0, &rule), BsdfFlags::GLOSSY_REFLECTION);
+        assert_eq!(lobes(z, c, 1000.0, &rule), BsdfFlags::SPECULAR_REFLECTION);
+        assert_eq!(lobes(z, c, 1e4, &off), BsdfFlags::GLOSSY_REFLECTION);
+        assert_eq!(lobes(c, c, 1e4, &rule), plastic);
+        assert_eq!(lobes(z, z, 1.0, &off), BsdfFlags::EMPTY);
+        assert_eq!(lobes(z, z, 1e4, &rule), BsdfFlags::EMPTY);
+
+        let v = Vec3::new(0.3, 0.0, 1.0).normalize();
+        let drawn = |kd, ks, ctx: &BsdfContext| {
+            let bsdf = Bsdf::new(
+                Model::CookTorrance(CookTorrance {
+                    kd,
+                    ks,
+                    alpha: 1e4,
+                    g1: G1Form::Exact,
+                }),
+                ctx,
+            );
+            let mut seen = Vec::new();
+            for i in 0..64 {
+                let mut r = SampleStream::new(9, i, 0);
+                let u = [r.next_f32(), r.next_f32(), r.next_f32()];
+                if let Some(s) = bsdf.sample(Vec3::Z, v, u) {
+                    assert_eq!(s.eta, 1.0);
+                    if !seen.contains(&s.flags) {
+                        seen.push(s.flags);
+                    }
+                }
+            }
+            seen.sort_by_key(|f| f.0);
+            seen
+        };
+        assert_eq!(drawn(z, c, &rule), [BsdfFlags::SPECULAR_REFLECTION]);
+        assert_eq!(drawn(z, c, &off), [BsdfFlags::GLOSSY_REFLECTION]);
+        assert_eq!(
+            drawn(c, c, &rule),
+            [BsdfFlags::DIFFUSE_REFLECTION, BsdfFlags::GLOSSY_REFLECTION]
+        );
+        // The context's G1 form reaches the model.
+        let bsdf = Bsdf::new(
+            Model::CookTorrance(CookTorrance::default()),
+            &BsdfContext {
+                g1: G1Form::Exact,
+                ..off
+            },
+        );
+        assert_eq!(bsdf.model().as_cook_torrance().unwrap().g1, G1Form::Exact);
     }
 
     /// The declared defaults are the TOML defaults the loaders used before

@@ -6,25 +6,39 @@
 //! `Material.model`; `shaders/brdf_cook_torrance.wgsl` and `shaders/brdf_phong.wgsl`
 //! mirror the model function for function, in the same order of operations.
 //!
-//! Conventions every model follows (the interface, as Falcor's `IBxDF`):
-//! - all vectors are unit and in world space; `n` is the shading normal,
-//!   `v` points to the viewer and `l` to the light, both away from the
-//!   surface;
-//! - `eval` returns `f·cos = f(l, v)·(N·L)`, the cosine included;
+//! At a hit the integrator turns the material into a [`Bsdf`] (the model
+//! with the trace's [`BsdfContext`] applied) and asks it for its lobe
+//! [`BsdfFlags`]; it never asks which model it is.
+//!
+//! The contract every model follows (Falcor's `IBxDF`, pbrt-v4's `BxDF`,
+//! Mitsuba 3's `BSDF`), over the whole sphere of directions:
+//! - all vectors are unit and in world space; `v` points to the viewer and
+//!   `l` to the light, both away from the surface; `n` is the shading
+//!   normal on the viewer's side of the geometric surface (the integrator
+//!   flips it there, so a model is two-sided unless it looks at η);
+//! - `l` may be anywhere: above `n` is reflection, below it transmission,
+//!   and a model gives 0 (value and pdf) for the lobes it does not have, as
+//!   its [`BsdfFlags`] say;
+//! - `eval` returns `f·cos = f(l, v)·|N·L|`, the cosine included, and for
+//!   transmission the radiance scale `1/η²` across the interface (pbrt-v4's
+//!   `TransportMode::Radiance`);
 //! - pdfs are per unit solid angle of `l`; a sample's `weight` is
 //!   `eval / pdf`, and a sampler may reject a draw (`None`: zero
 //!   contribution), so a pdf may integrate to less than 1;
-//! - reflection only: everything is 0 when `l` or `v` is below the surface.
+//! - a sample carries the flags of the lobe it was drawn from and the
+//!   relative index of refraction η it crossed (1 for reflection).
 //!
 //! Adding a model: `docs/extending.md`.
 
 use glam::{DVec3, Vec3};
 
 pub mod cook_torrance;
+pub mod flags;
 pub mod params;
 pub mod phong;
 
 pub use cook_torrance::{CookTorrance, NV_EPSILON, fresnel_schlick};
+pub use flags::BsdfFlags;
 pub use params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 pub use phong::{ALPHA_MAX, G1_FIT_LIMIT, G1Form, PhongNdf, SQRT_PI, clamp_alpha};
 
@@ -108,12 +122,36 @@ impl Model {
         }
     }
 
-    /// The parameters as the GPU material's slots hold them (two colours
-    /// and a scalar; glint-gpu's `GpuMaterial`), which the model's WGSL
-    /// file reads back in `MODEL_from_material`.
-    pub fn gpu_slots(&self) -> GpuSlots {
+    /// The parameters as the GPU material's payload holds them: the
+    /// values in [`Self::params`] order, a colour as three words (its
+    /// red, green, blue), the rest 0. The model's WGSL file reads them
+    /// back in `MODEL_from_material`.
+    pub fn gpu_payload(&self) -> [f32; MATERIAL_PAYLOAD_WORDS] {
+        let mut words = [0.0; MATERIAL_PAYLOAD_WORDS];
+        let mut i = 0;
+        for v in self.values() {
+            let w: &[f32] = match &v {
+                ParamValue::Scalar(x) => std::slice::from_ref(x),
+                ParamValue::Colour(c) => c.as_ref(),
+            };
+            words[i..i + w.len()].copy_from_slice(w);
+            i += w.len();
+        }
+        words
+    }
+
+    /// The model with the trace's context applied (the Phong lobes' G1
+    /// form).
+    pub fn in_context(self, ctx: &BsdfContext) -> Self {
         match self {
-            Model::CookTorrance(m) => m.gpu_slots(),
+            Model::CookTorrance(m) => Model::CookTorrance(m.in_context(ctx)),
+        }
+    }
+
+    /// The lobes these parameters give under `ctx`.
+    pub fn lobes(&self, ctx: &BsdfContext) -> BsdfFlags {
+        match self {
+            Model::CookTorrance(m) => m.lobes(ctx),
         }
     }
 
@@ -137,13 +175,66 @@ impl Model {
     }
 }
 
-/// A model's parameters packed for the GPU material: `colour0`, `scalar0`,
-/// `colour1` of `Material` in `shaders/common.wgsl`.
+/// The words of the GPU material's payload (`MATERIAL_PAYLOAD_WORDS` in
+/// `shaders/common.wgsl`): room for any model's parameter list, a colour
+/// taking three (glint-gpu's layout test checks every model fits).
+pub const MATERIAL_PAYLOAD_WORDS: usize = 12;
+
+/// What the trace tells every BSDF it builds, beside the material's own
+/// parameters (Mitsuba 3's `BSDFContext`).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct GpuSlots {
-    pub colour0: Vec3,
-    pub scalar0: f32,
-    pub colour1: Vec3,
+pub struct BsdfContext {
+    /// The Smith G1 form of every Phong lobe.
+    pub g1: G1Form,
+    /// The near-mirror rule: a Phong lobe with `alpha ≥` this that is its
+    /// surface's only lobe (no diffuse) counts as specular, so no light is
+    /// sampled there and an emitter its ray hits gets MIS weight 1. 0 = off.
+    /// Unbiased either way: it trades shadow rays for variance.
+    pub near_mirror_alpha: f32,
+}
+
+/// The scattering at one surface point: the model with the trace's
+/// context applied, and its lobes (pbrt-v4's `BSDF`). Made by
+/// [`Material::bsdf`] at each hit; `eval`, `pdf` and `sample` follow the
+/// module's contract.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bsdf {
+    model: Model,
+    flags: BsdfFlags,
+}
+
+impl Bsdf {
+    pub fn new(model: Model, ctx: &BsdfContext) -> Self {
+        let flags = model.lobes(ctx);
+        Self {
+            model: model.in_context(ctx),
+            flags,
+        }
+    }
+
+    /// The lobes this point has.
+    pub fn flags(&self) -> BsdfFlags {
+        self.flags
+    }
+
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// [`eval_scattering`] and [`pdf_brdf`] at once.
+    pub fn eval_pdf(&self, n: Vec3, l: Vec3, v: Vec3) -> (Vec3, f32) {
+        model_eval_pdf(&self.model, n, l, v)
+    }
+
+    /// A direction from the model's sampler. A BSDF whose lobes all count
+    /// as specular (the near-mirror rule) flags its samples specular too.
+    pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
+        let mut s = model_sample(&self.model, n, v, u)?;
+        if !self.flags.is_non_specular() {
+            s.flags = s.flags.as_specular();
+        }
+        Some(s)
+    }
 }
 
 /// A material: a scattering model and the radiance it emits.
@@ -184,13 +275,9 @@ impl Material {
         Self { emission, ..self }
     }
 
-    /// The same material with its Phong lobe's G1 in `form` (the trace's
-    /// [`G1Form`], stamped on each hit's material by the integrator).
-    pub fn with_g1(mut self, form: G1Form) -> Self {
-        match &mut self.model {
-            Model::CookTorrance(ct) => ct.g1 = form,
-        }
-        self
+    /// The BSDF this material gives under the trace's context.
+    pub fn bsdf(&self, ctx: &BsdfContext) -> Bsdf {
+        Bsdf::new(self.model, ctx)
     }
 
     /// Whether a value a user or file gave is unusable: NaN/Inf or negative
@@ -247,20 +334,16 @@ impl Lobes {
     }
 }
 
-/// Which lobe a sampler drew from.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Lobe {
-    Diffuse,
-    Specular,
-}
-
-/// A direction drawn by [`sample_brdf`]: `weight = eval_scattering / pdf`.
+/// A direction drawn by [`sample_brdf`] (pbrt-v4's `BSDFSample`):
+/// `weight = eval_scattering / pdf`, the flags of the lobe drawn, and the
+/// relative index of refraction `eta` crossed (1 for reflection).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct BrdfSample {
+pub struct BsdfSample {
     pub l: Vec3,
     pub pdf: f32,
     pub weight: Vec3,
-    pub lobe: Lobe,
+    pub flags: BsdfFlags,
+    pub eta: f32,
 }
 
 /// `f(L, V)·(N·L)` lobe by lobe, the chapter's `EvalScattering`.
@@ -288,7 +371,12 @@ pub fn pdf_brdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> f32 {
 /// (a model shares its work between them: the half vector and D).
 #[inline]
 pub fn eval_pdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> (Vec3, f32) {
-    match &mat.model {
+    model_eval_pdf(&mat.model, n, l, v)
+}
+
+#[inline]
+fn model_eval_pdf(model: &Model, n: Vec3, l: Vec3, v: Vec3) -> (Vec3, f32) {
+    match model {
         Model::CookTorrance(m) => {
             let (lobes, pdf) = m.eval_pdf_lobes(n, l, v);
             (lobes.total(), pdf)
@@ -298,8 +386,12 @@ pub fn eval_pdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> (Vec3, f32) {
 
 /// A direction from the model's sampler, the chapter's `SampleBRDF`, with
 /// `u` three uniforms in [0, 1).
-pub fn sample_brdf(n: Vec3, v: Vec3, mat: &Material, u: [f32; 3]) -> Option<BrdfSample> {
-    match &mat.model {
+pub fn sample_brdf(n: Vec3, v: Vec3, mat: &Material, u: [f32; 3]) -> Option<BsdfSample> {
+    model_sample(&mat.model, n, v, u)
+}
+
+fn model_sample(model: &Model, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
+    match model {
         Model::CookTorrance(m) => m.sample(n, v, u),
     }
 }

@@ -27,6 +27,14 @@ pub enum ParamKind {
 }
 
 impl ParamKind {
+    /// The f32 words it takes in the GPU material's payload.
+    pub fn words(&self) -> usize {
+        match self {
+            ParamKind::Colour { .. } => 3,
+            ParamKind::Scalar { .. } => 1,
+        }
+    }
+
     pub fn default(&self) -> ParamValue {
         match *self {
             ParamKind::Colour { default } => ParamValue::Colour(default.into()),

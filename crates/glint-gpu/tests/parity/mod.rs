@@ -5,7 +5,7 @@
 use bytemuck::{Pod, Zeroable};
 
 #[repr(C)]
-#[derive(Clone, Copy, Default, Pod, Zeroable)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct ParityIn {
     pub n: [f32; 3],
     pub alpha: f32,
@@ -38,6 +38,10 @@ pub struct ParityOut {
     pub w_power: f32,
     pub eval_pdf_f: [f32; 3],
     pub eval_pdf_pdf: f32,
+    pub sample_flags: u32,
+    pub sample_eta: f32,
+    pub lobes: u32,
+    pub _pad3: u32,
 }
 
 /// A texture query of `shaders/texture_parity.wgsl`.
