@@ -2,9 +2,10 @@
 //! Mitsuba 3 (`chi2.py`) and pbrt-v4 (`bsdfs_test.cpp`) test their BSDFs.
 //! Shared by glint-core's tests and the GPU sampler test.
 //!
-//! The hemisphere is binned in (θ, φ) with bins concentrated about the
-//! lobe's centre (the mirror direction for glossy lobes), so that a needle
-//! lobe at grazing spans many bins. Expected counts come from adaptive
+//! The whole sphere is binned in (θ, φ) (Mitsuba 3's `SphericalDomain`),
+//! with bins concentrated about the lobe's centre (the mirror direction for
+//! glossy lobes, the refracted one for transmission), so that a needle lobe
+//! at grazing spans many bins. Expected counts come from adaptive
 //! Gauss–Legendre cubature of `pdf · sin θ` per bin; cells whose expected count is below 5 are pooled;
 //! and one extra cell holds the *invalid* samples (the sampler returned
 //! nothing), with expected count `N · (1 − ∫ pdf)`: this also checks the
@@ -14,21 +15,55 @@ use glam::{DVec3, Vec3};
 use rayon::prelude::*;
 use std::f64::consts::PI;
 
-/// Binning of the upper hemisphere (about N = +Z; every valid sample of a
-/// reflection BRDF lies there, so the horizon is the domain's edge and the
-/// pdf is smooth inside it) in spherical coordinates (θ, φ). The edges are
-/// uniform in `asinh((θ − θc)/w)` and `asinh((φ − φc)/wφ)`: about one bin
+/// Binning of the whole sphere about N = +Z in spherical coordinates
+/// (θ, φ). Each hemisphere has `n_theta` rows, so the horizon is a bin edge
+/// (the pdf of a reflection or transmission lobe is discontinuous there and
+/// smooth on either side). The edges are uniform in
+/// `asinh((θ − θc)/w)` within each hemisphere (θc taken to the horizon in
+/// the hemisphere it is not in) and in `asinh((φ − φc)/wφ)`: about one bin
 /// per lobe width near the lobe's centre (θc, φc), geometrically wider away
 /// from it, so that a needle lobe spans many bins even at grazing, where it
-/// is a thin sliver along the horizon.
+/// is a thin sliver along the horizon. A lobe's empty hemisphere has
+/// expected count 0 in every cell, so its cells pool into the smallest
+/// cell: a reflection sampler gets the statistic it got over the
+/// hemisphere alone, and one sample below the horizon fails the test.
 #[derive(Clone, Copy, Debug)]
 pub struct Chi2Binning {
     pub theta_c: f64,
     pub phi_c: f64,
     /// Angular scale of the lobe (radians).
     pub width: f64,
+    /// θ rows per hemisphere.
     pub n_theta: usize,
     pub n_phi: usize,
+}
+
+/// The θ axis of the sphere: `upper` over [0, π/2], `lower` over [π/2, π],
+/// `n` rows each.
+#[derive(Clone, Copy, Debug)]
+struct ThetaAxis {
+    upper: AsinhAxis,
+    lower: AsinhAxis,
+}
+
+impl ThetaAxis {
+    fn rows(&self) -> usize {
+        2 * self.upper.n
+    }
+    fn edge(&self, i: usize) -> f64 {
+        if i <= self.upper.n {
+            self.upper.edge(i)
+        } else {
+            self.lower.edge(i - self.upper.n)
+        }
+    }
+    fn index(&self, theta: f64) -> usize {
+        if theta <= PI / 2.0 {
+            self.upper.index(theta)
+        } else {
+            self.upper.n + self.lower.index(theta)
+        }
+    }
 }
 
 /// A warp that is uniform in `asinh((x − c)/w)` over [lo, hi].
@@ -77,21 +112,27 @@ impl Chi2Binning {
         }
     }
 
-    fn axes(&self) -> (AsinhAxis, AsinhAxis) {
+    fn axes(&self) -> (ThetaAxis, AsinhAxis) {
         // Out of the plane of incidence a reflected lobe is narrower by
-        // V·m ≈ cos θc (the Jacobian dω_L = 4 (V·m) dω_m), and an azimuth
+        // V·m ≈ |cos θc| (the Jacobian dω_L = 4 (V·m) dω_m), and an azimuth
         // step covers sin θc of arc.
         let (s, c) = self.theta_c.sin_cos();
-        let wphi = (self.width * c / s.max(1e-12)).clamp(1e-9, 1.0);
-        (
-            AsinhAxis::new(self.theta_c, self.width, 0.0, PI / 2.0, self.n_theta),
-            AsinhAxis::new(0.0, wphi, -PI, PI, self.n_phi),
-        )
+        let wphi = (self.width * c.abs() / s.max(1e-12)).clamp(1e-9, 1.0);
+        let h = PI / 2.0;
+        let theta = ThetaAxis {
+            upper: AsinhAxis::new(self.theta_c.min(h), self.width, 0.0, h, self.n_theta),
+            lower: AsinhAxis::new(self.theta_c.max(h), self.width, h, PI, self.n_theta),
+        };
+        (theta, AsinhAxis::new(0.0, wphi, -PI, PI, self.n_phi))
+    }
+
+    fn cells(&self) -> usize {
+        2 * self.n_theta * self.n_phi
     }
 
     fn cell_of(&self, l: Vec3) -> Option<usize> {
         let d = l.as_dvec3();
-        if !d.is_finite() || d.z <= 0.0 {
+        if !d.is_finite() || d == DVec3::ZERO {
             return None;
         }
         let (at, ap) = self.axes();
@@ -182,7 +223,7 @@ fn adaptive(f: &dyn Fn(f64, f64) -> f64, r: [f64; 4], coarse: f64, tol: f64, dep
 pub fn bin_probabilities(pdf: &(dyn Fn(Vec3) -> f32 + Sync), binning: &Chi2Binning) -> Vec<f64> {
     let (at, ap) = binning.axes();
     let phi_c = binning.phi_c;
-    let cells: Vec<(usize, usize)> = (0..binning.n_theta)
+    let cells: Vec<(usize, usize)> = (0..at.rows())
         .flat_map(|i| (0..binning.n_phi).map(move |j| (i, j)))
         .collect();
     cells
@@ -208,7 +249,7 @@ pub fn chi2_test(
     binning: &Chi2Binning,
     samples: u32,
 ) -> Chi2Result {
-    let n_cells = binning.n_theta * binning.n_phi;
+    let n_cells = binning.cells();
     let chunk = 1u32 << 14;
     let (observed, invalid) = (0..samples.div_ceil(chunk))
         .into_par_iter()

@@ -222,3 +222,71 @@ fn chi2_rejects_sampler_that_resamples_invalid_draws() {
         r.p_value
     );
 }
+
+/// The harness bins the whole sphere, so a lobe below the surface (a
+/// transmitted one) is tested as a reflected one is: a cosine lobe about
+/// −N and the uniform sphere pass against their pdfs, with the lower
+/// hemisphere's cells binned (over 1 000 degrees of freedom, where a
+/// harness that counted every sample below the horizon as invalid has
+/// one); a uniform lower hemisphere claimed to be that cosine lobe, the
+/// error a hemisphere-only harness could not see, is rejected.
+#[test]
+fn chi2_over_the_sphere_tests_lobes_below_the_surface() {
+    use glint_core::sampling::{sample_cosine_hemisphere, sample_uniform_sphere};
+    use std::f32::consts::PI;
+    let below = Chi2Binning::for_lobe(-Vec3::Z, 0.0);
+    let down = |l: Vec3| Vec3::new(l.x, l.y, -l.z);
+    let cosine_below = |l: Vec3| (-l.z).max(0.0) / PI;
+    type Sampler<'a> = &'a (dyn Fn(u32) -> Option<Vec3> + Sync);
+    type Pdf<'a> = &'a (dyn Fn(Vec3) -> f32 + Sync);
+    let cases: [(&str, Sampler, Pdf); 2] = [
+        (
+            "cosine lobe about -N",
+            &|i| {
+                let u = uniforms(21, i);
+                Some(down(sample_cosine_hemisphere(u[0], u[1])))
+            },
+            &cosine_below,
+        ),
+        (
+            "uniform sphere",
+            &|i| {
+                let u = uniforms(22, i);
+                Some(sample_uniform_sphere(u[0], u[1]))
+            },
+            &|_| 0.25 / PI,
+        ),
+    ];
+    for (name, sample, pdf) in cases {
+        let r = chi2_test(sample, pdf, &below, SAMPLES);
+        // Two fixed-seed tests of a correct sampler, level 0.01 together.
+        assert!(
+            r.p_value > sidak(0.01, 2),
+            "{name}: p = {:.2e} (χ² {:.0}, dof {})",
+            r.p_value,
+            r.statistic,
+            r.dof
+        );
+        assert!(r.dof > 1000, "{name}: only {} degrees of freedom", r.dof);
+        assert!(
+            (r.pdf_integral - 1.0).abs() < 1e-4,
+            "{name}: ∫pdf = {}",
+            r.pdf_integral
+        );
+    }
+    let r = chi2_test(
+        &|i| {
+            let u = uniforms(23, i);
+            let l = sample_uniform_sphere(u[0], u[1]);
+            Some(Vec3::new(l.x, l.y, -l.z.abs()))
+        },
+        &cosine_below,
+        &below,
+        SAMPLES,
+    );
+    assert!(
+        r.p_value < 1e-6,
+        "a uniform lower hemisphere passed as a cosine lobe: p = {}",
+        r.p_value
+    );
+}
