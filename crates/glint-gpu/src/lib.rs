@@ -3,9 +3,11 @@
 //! - [`device`]: headless adapter selection (`GLINT_ADAPTER`) and device setup;
 //! - [`shader`]: how `shaders/*.wgsl` are composed (concatenation in a fixed order);
 //! - [`layout`]: the `#[repr(C)]` structs shared with WGSL (one source of truth);
+//! - [`bindings`]: the path tracer's bindings by name, checked against the WGSL;
 //! - [`renderer`]: scene upload, specialised pipelines, progressive passes,
 //!   accumulation buffers and readback.
 
+pub mod bindings;
 pub mod compute;
 pub mod device;
 pub mod layout;

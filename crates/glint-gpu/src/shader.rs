@@ -18,9 +18,10 @@
 //! Rust module of their own and say what they hold instead: `common.wgsl`
 //! (the structs and constants shared with Rust, which live in several Rust
 //! modules; checked by naga in `tests/layout.rs`) and
-//! `pathtrace_bindings.wgsl` (the bindings and override constants that
-//! `renderer.rs` sets up). `display.wgsl` is glint-gpu's tonemap, whose CPU
-//! counterpart is `image_io::to_srgb8`. Test kernels end in `_parity` or
+//! `pathtrace_bindings.wgsl` (the bindings, named in the table of
+//! `bindings.rs`, and the override constants that `renderer/` sets up).
+//! `display.wgsl` is glint-gpu's tonemap, whose CPU counterpart is
+//! `image_io::to_srgb8`. Test kernels end in `_parity` or
 //! `_demo`.
 
 /// A shader file: its name and its text.

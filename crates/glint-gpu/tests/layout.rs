@@ -186,10 +186,50 @@ fn every_model_packs_its_parameters_into_the_payload_in_order() {
     }
 }
 
+/// The renderer's binding table is the WGSL's: every `@binding` of the
+/// composed path tracer is in `glint_gpu::bindings::Binding` with its name,
+/// index and access (read or read-write storage), and every table entry is
+/// in the WGSL. A binding renumbered, renamed or made writable on one side
+/// fails here.
+#[test]
+fn the_binding_table_is_the_wgsl_bindings() {
+    use glint_gpu::bindings::{Access, Binding};
+    let module = naga::front::wgsl::parse_str(&pathtrace_source()).expect("parses");
+    let mut wgsl: Vec<(String, u32, Access)> = Vec::new();
+    for (_, g) in module.global_variables.iter() {
+        let Some(rb) = &g.binding else { continue };
+        let name = g.name.clone().unwrap_or_default();
+        assert_eq!(rb.group, 0, "{name} is not in group 0");
+        let naga::AddressSpace::Storage { access } = g.space else {
+            panic!("{name} is bound but is not a storage buffer: {:?}", g.space)
+        };
+        let access = if access.contains(naga::StorageAccess::STORE) {
+            Access::ReadWrite
+        } else {
+            Access::Read
+        };
+        wgsl.push((name, rb.binding, access));
+    }
+    for b in Binding::ALL {
+        let want = (b.wgsl_name().to_string(), b.index(), b.access());
+        assert!(
+            wgsl.contains(&want),
+            "{b:?}: the table says {want:?}, the WGSL has {:?}",
+            wgsl.iter().find(|w| w.0 == want.0)
+        );
+    }
+    assert_eq!(
+        wgsl.len(),
+        Binding::ALL.len(),
+        "the WGSL binds {wgsl:?}, the table has {} entries",
+        Binding::ALL.len()
+    );
+}
+
 /// No shader that glint dispatches repeatedly binds a uniform buffer: the
 /// software adapter CI uses (lavapipe 22.3) compiles and leaks a shader
 /// variant per dispatch for uniforms that reach control flow
-/// (`PARAMS_USAGE` in `renderer.rs`; `tests/memory.rs` measures it). This
+/// (`PARAMS_USAGE` in `renderer/mod.rs`; `tests/memory.rs` measures it). This
 /// says so at once, where a driver without the leak would let a uniform
 /// back in unnoticed.
 #[test]
@@ -208,7 +248,7 @@ fn dispatched_shaders_bind_no_uniform_buffers() {
         assert!(
             uniforms.is_empty(),
             "the {name} shader binds uniform buffers {uniforms:?}: bind them as \
-             var<storage, read> (and the buffer with PARAMS_USAGE), see renderer.rs"
+             var<storage, read> (and the buffer with PARAMS_USAGE), see renderer/mod.rs"
         );
     }
 }

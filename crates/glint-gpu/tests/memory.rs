@@ -9,7 +9,7 @@
 //! lavapipe 22.3 compiled a new shader variant, with the `var<uniform>`
 //! values that reach control flow inlined, at every dispatch, and kept it. The
 //! per-dispatch parameters are now read-only storage (`PARAMS_USAGE` in
-//! `renderer.rs`); with `var<uniform>` params this test fails.
+//! `renderer/mod.rs`); with `var<uniform>` params this test fails.
 
 #![cfg(target_os = "linux")]
 

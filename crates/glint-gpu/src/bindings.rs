@@ -1,0 +1,132 @@
+//! The path tracer's bind group (group 0): one table of named bindings, the
+//! `@binding`s of `shaders/pathtrace_bindings.wgsl`. The renderer binds
+//! each buffer by its [`Binding`], never by its place in a list, and
+//! `tests/layout.rs` reflects the composed WGSL with naga and checks every
+//! binding's name, index and access against this table, both ways.
+
+/// How the shader may use a binding.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Access {
+    Read,
+    ReadWrite,
+}
+
+/// A binding of the path tracer; its discriminant is its `@binding`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Binding {
+    Params = 0,
+    Materials = 1,
+    TriangleWords = 2,
+    WideNodes = 3,
+    Spheres = 4,
+    Lights = 5,
+    Accum = 6,
+    AccumSq = 7,
+    AccumC = 8,
+    Preview = 9,
+    PunctualLights = 10,
+    EnvironmentMap = 11,
+    Texels = 12,
+    TextureInfos = 13,
+    MaterialTextures = 14,
+    TriangleUvs = 15,
+    WideLeaves = 16,
+}
+
+impl Binding {
+    pub const ALL: [Binding; 17] = [
+        Binding::Params,
+        Binding::Materials,
+        Binding::TriangleWords,
+        Binding::WideNodes,
+        Binding::Spheres,
+        Binding::Lights,
+        Binding::Accum,
+        Binding::AccumSq,
+        Binding::AccumC,
+        Binding::Preview,
+        Binding::PunctualLights,
+        Binding::EnvironmentMap,
+        Binding::Texels,
+        Binding::TextureInfos,
+        Binding::MaterialTextures,
+        Binding::TriangleUvs,
+        Binding::WideLeaves,
+    ];
+
+    pub const fn index(self) -> u32 {
+        self as u32
+    }
+
+    /// The WGSL variable it is bound to.
+    pub const fn wgsl_name(self) -> &'static str {
+        match self {
+            Binding::Params => "params",
+            Binding::Materials => "materials",
+            Binding::TriangleWords => "triangle_words",
+            Binding::WideNodes => "wide_nodes",
+            Binding::Spheres => "spheres",
+            Binding::Lights => "lights",
+            Binding::Accum => "accum",
+            Binding::AccumSq => "accum_sq",
+            Binding::AccumC => "accum_c",
+            Binding::Preview => "preview",
+            Binding::PunctualLights => "punctual_lights",
+            Binding::EnvironmentMap => "environment_map",
+            Binding::Texels => "texels",
+            Binding::TextureInfos => "texture_infos",
+            Binding::MaterialTextures => "material_textures",
+            Binding::TriangleUvs => "triangle_uvs",
+            Binding::WideLeaves => "wide_leaves",
+        }
+    }
+
+    /// The accumulation and the preview are written; the scene is read.
+    pub const fn access(self) -> Access {
+        match self {
+            Binding::Accum | Binding::AccumSq | Binding::AccumC | Binding::Preview => {
+                Access::ReadWrite
+            }
+            _ => Access::Read,
+        }
+    }
+}
+
+/// The bind group of `buffers`, each at its binding's index. Panics on a
+/// binding given twice or left out: that is a bug in the renderer, which
+/// lists every binding by name.
+pub fn bind_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    buffers: &[(Binding, &wgpu::Buffer)],
+) -> wgpu::BindGroup {
+    for b in Binding::ALL {
+        let n = buffers.iter().filter(|(x, _)| *x == b).count();
+        assert!(n == 1, "binding {b:?} given {n} times");
+    }
+    let entries: Vec<wgpu::BindGroupEntry> = buffers
+        .iter()
+        .map(|(b, buf)| wgpu::BindGroupEntry {
+            binding: b.index(),
+            resource: buf.as_entire_binding(),
+        })
+        .collect();
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some("pathtrace"),
+        layout,
+        entries: &entries,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `ALL` lists every binding once, in index order.
+    #[test]
+    fn all_lists_every_binding_in_order() {
+        for (i, b) in Binding::ALL.iter().enumerate() {
+            assert_eq!(b.index() as usize, i, "{b:?}");
+        }
+    }
+}

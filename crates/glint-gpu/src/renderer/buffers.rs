@@ -1,0 +1,190 @@
+//! The GPU's copies of a scene and the accumulation: every storage buffer
+//! the path tracer binds, uploaded as glint-core stores the scene.
+
+use bytemuck::Pod;
+use glint_core::scene::Scene;
+use wgpu::util::DeviceExt;
+
+use super::{PARAMS_USAGE, PREVIEW_STRIDE};
+use crate::bindings::Binding;
+use crate::device::{GpuContext, GpuError};
+use crate::layout::{
+    GpuMaterial, GpuParams, Light, MaterialTextures, PunctualLight, Sphere, TextureInfo, Triangle,
+    TriangleUvs,
+};
+
+/// The scene's arrays on the GPU, one buffer per binding.
+pub(super) struct SceneBuffers {
+    pub materials: wgpu::Buffer,
+    pub triangles: wgpu::Buffer,
+    pub wide_nodes: wgpu::Buffer,
+    pub wide_leaves: wgpu::Buffer,
+    pub spheres: wgpu::Buffer,
+    pub lights: wgpu::Buffer,
+    pub punctual_lights: wgpu::Buffer,
+    pub environment_map: wgpu::Buffer,
+    pub texels: wgpu::Buffer,
+    pub texture_infos: wgpu::Buffer,
+    pub material_textures: wgpu::Buffer,
+    pub triangle_uvs: wgpu::Buffer,
+}
+
+impl SceneBuffers {
+    /// Uploads `scene`; an array over the adapter's binding limit is a
+    /// [`GpuError::BufferTooLarge`] naming it.
+    pub fn upload(ctx: &GpuContext, scene: &Scene) -> Result<Self, GpuError> {
+        let copy_dst = wgpu::BufferUsages::COPY_DST;
+        // The arrays an edit rewrites are also read back by tests.
+        let edited = copy_dst | wgpu::BufferUsages::COPY_SRC;
+        let materials: Vec<GpuMaterial> = scene.materials.iter().map(GpuMaterial::from).collect();
+        let wide = scene.bvh.as_ref().map(|b| &b.wide);
+        let nodes = wide.map_or_else(Vec::new, |w| w.gpu_nodes());
+        let leaves = wide.map_or(&[][..], |w| w.leaf_triangles());
+        let env_words = scene
+            .environment_map
+            .as_ref()
+            .map_or_else(Vec::new, |m| m.gpu_words());
+        Ok(Self {
+            materials: storage(ctx, "materials", &materials, edited)?,
+            triangles: storage::<Triangle>(ctx, "triangles", &scene.triangles, copy_dst)?,
+            wide_nodes: storage(ctx, "wide_nodes", &nodes, copy_dst)?,
+            wide_leaves: storage::<[u32; 2]>(ctx, "wide_leaves", leaves, copy_dst)?,
+            spheres: storage::<Sphere>(ctx, "spheres", &scene.spheres, copy_dst)?,
+            lights: storage::<Light>(ctx, "lights", &scene.lights.lights, edited)?,
+            punctual_lights: storage::<PunctualLight>(
+                ctx,
+                "punctual_lights",
+                &scene.punctual_lights,
+                copy_dst,
+            )?,
+            environment_map: storage::<f32>(ctx, "environment_map", &env_words, copy_dst)?,
+            texels: storage::<[f32; 4]>(ctx, "texels", &scene.textures.texels, copy_dst)?,
+            texture_infos: storage::<TextureInfo>(
+                ctx,
+                "texture_infos",
+                &scene.textures.infos,
+                copy_dst,
+            )?,
+            material_textures: storage::<MaterialTextures>(
+                ctx,
+                "material_textures",
+                &scene.material_textures,
+                edited,
+            )?,
+            triangle_uvs: storage::<TriangleUvs>(
+                ctx,
+                "triangle_uvs",
+                &scene.triangle_uvs,
+                copy_dst,
+            )?,
+        })
+    }
+}
+
+/// The per-pixel sums (`accum`, `accum_sq`, their Kahan compensation
+/// `accum_c`), the preview's blocks, and the per-dispatch parameters.
+pub(super) struct PassBuffers {
+    pub params: wgpu::Buffer,
+    pub accum: wgpu::Buffer,
+    pub accum_sq: wgpu::Buffer,
+    pub accum_c: wgpu::Buffer,
+    pub preview: wgpu::Buffer,
+}
+
+impl PassBuffers {
+    pub fn new(ctx: &GpuContext, params: &GpuParams) -> Result<Self, GpuError> {
+        let (width, height) = (params.width, params.height);
+        let n_pix = u64::from(width) * u64::from(height);
+        check_size(ctx, "accum", n_pix * 16)?;
+        let usage = wgpu::BufferUsages::STORAGE
+            | wgpu::BufferUsages::COPY_SRC
+            | wgpu::BufferUsages::COPY_DST;
+        let buffer = |label: &'static str, size: u64| {
+            ctx.device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        let preview_px =
+            u64::from(width.div_ceil(PREVIEW_STRIDE)) * u64::from(height.div_ceil(PREVIEW_STRIDE));
+        Ok(Self {
+            params: ctx
+                .device
+                .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                    label: Some("params"),
+                    contents: bytemuck::bytes_of(params),
+                    usage: PARAMS_USAGE,
+                }),
+            accum: buffer("accum", n_pix * 16),
+            accum_sq: buffer("accum_sq", n_pix * 16),
+            accum_c: buffer("accum_c", n_pix * 16),
+            preview: buffer("preview", preview_px * 16),
+        })
+    }
+}
+
+/// Every binding of the path tracer with its buffer, by name.
+pub(super) fn bindings<'a>(
+    scene: &'a SceneBuffers,
+    pass: &'a PassBuffers,
+) -> [(Binding, &'a wgpu::Buffer); 17] {
+    [
+        (Binding::Params, &pass.params),
+        (Binding::Materials, &scene.materials),
+        (Binding::TriangleWords, &scene.triangles),
+        (Binding::WideNodes, &scene.wide_nodes),
+        (Binding::Spheres, &scene.spheres),
+        (Binding::Lights, &scene.lights),
+        (Binding::Accum, &pass.accum),
+        (Binding::AccumSq, &pass.accum_sq),
+        (Binding::AccumC, &pass.accum_c),
+        (Binding::Preview, &pass.preview),
+        (Binding::PunctualLights, &scene.punctual_lights),
+        (Binding::EnvironmentMap, &scene.environment_map),
+        (Binding::Texels, &scene.texels),
+        (Binding::TextureInfos, &scene.texture_infos),
+        (Binding::MaterialTextures, &scene.material_textures),
+        (Binding::TriangleUvs, &scene.triangle_uvs),
+        (Binding::WideLeaves, &scene.wide_leaves),
+    ]
+}
+
+/// A storage buffer holding `data` (one default element when it is
+/// empty: WGSL has no zero-length binding), within the adapter's limits.
+fn storage<T: Pod + Default>(
+    ctx: &GpuContext,
+    name: &'static str,
+    data: &[T],
+    usage: wgpu::BufferUsages,
+) -> Result<wgpu::Buffer, GpuError> {
+    let dummy = [T::default()];
+    let data: &[T] = if data.is_empty() { &dummy } else { data };
+    let bytes: &[u8] = bytemuck::cast_slice(data);
+    check_size(ctx, name, bytes.len() as u64)?;
+    Ok(ctx
+        .device
+        .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some(name),
+            contents: bytes,
+            usage: wgpu::BufferUsages::STORAGE | usage,
+        }))
+}
+
+/// The adapter's binding limit, as an error that names the buffer.
+fn check_size(ctx: &GpuContext, name: &'static str, size: u64) -> Result<(), GpuError> {
+    let limits = ctx.device.limits();
+    let limit = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
+    if size > limit {
+        return Err(GpuError::BufferTooLarge {
+            buffer: name,
+            size,
+            limit,
+            adapter: ctx.adapter_name.clone(),
+        });
+    }
+    Ok(())
+}

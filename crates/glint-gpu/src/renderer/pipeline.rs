@@ -1,0 +1,73 @@
+//! The path tracer's pipeline, specialised to a scene and the trace
+//! settings by WGSL override constants (`shaders/pathtrace_bindings.wgsl`
+//! and `shaders/brdf.wgsl` declare them).
+
+use glint_core::integrator::TraceSettings;
+use glint_core::scene::Scene;
+
+use super::Specialization;
+use crate::device::GpuContext;
+use crate::shader::pathtrace_source_for;
+
+/// The override constants for `scene` traced with `settings`: the scene's
+/// geometry, textures and light kinds (all of them for
+/// [`Specialization::Generic`]), the MIS mode, depths and clamp, and the
+/// BSDF context.
+pub(super) fn constants(
+    scene: &Scene,
+    settings: &TraceSettings,
+    spec: Specialization,
+) -> Vec<(&'static str, f64)> {
+    let b = |v: bool| if v { 1.0 } else { 0.0 };
+    let generic = spec == Specialization::Generic;
+    let ctx = settings.bsdf_context();
+    vec![
+        ("HAS_TRIANGLES", b(generic || !scene.triangles.is_empty())),
+        ("HAS_SPHERES", b(generic || !scene.spheres.is_empty())),
+        ("HAS_TEXTURES", b(!scene.textures.is_empty())),
+        (
+            "LIGHT_KINDS",
+            f64::from(if generic {
+                u32::MAX
+            } else {
+                scene.lights.kinds_mask()
+            }),
+        ),
+        ("MIS_MODE", f64::from(settings.mis.index())),
+        ("MAX_DEPTH", f64::from(settings.max_depth)),
+        ("RR_DEPTH", f64::from(settings.rr_depth)),
+        ("CLAMP", f64::from(settings.clamp)),
+        ("NEAR_MIRROR_ALPHA", f64::from(ctx.near_mirror_alpha)),
+        ("G1_FORM", f64::from(ctx.g1.index())),
+    ]
+}
+
+/// `pathtrace_pass` compiled for `scene` (its wide BVH's depth sizes the
+/// traversal stack).
+pub(super) fn pathtrace_pipeline(
+    ctx: &GpuContext,
+    scene: &Scene,
+    settings: &TraceSettings,
+    spec: Specialization,
+) -> wgpu::ComputePipeline {
+    let depth = scene.bvh.as_ref().map_or(0, |b| b.wide.depth());
+    let module = ctx
+        .device
+        .create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("pathtrace"),
+            source: wgpu::ShaderSource::Wgsl(pathtrace_source_for(depth).into()),
+        });
+    let constants = constants(scene, settings, spec);
+    ctx.device
+        .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("pathtrace"),
+            layout: None,
+            module: &module,
+            entry_point: Some("pathtrace_pass"),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &constants,
+                ..Default::default()
+            },
+            cache: None,
+        })
+}
