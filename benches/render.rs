@@ -7,8 +7,8 @@
 
 use criterion::measurement::WallTime;
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main};
-use glint_core::file::{LoadOptions, load_scene};
 use glint_core::integrator::TraceSettings;
+use glint_core::io::{LoadOptions, load_scene};
 use glint_core::progressive::CpuRenderer;
 use glint_core::scene::Scene;
 use glint_gpu::device::AdapterChoice;

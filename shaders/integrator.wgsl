@@ -41,18 +41,63 @@ fn clamp_sample(c: vec3<f32>, clamp_max: f32) -> vec3<f32> {
     return c;
 }
 
+// integrator::Vertex: the hit point, its normals on the viewer's side, the
+// direction to the viewer and the point light sampling measures from.
+struct Vertex {
+    p: vec3<f32>,
+    ng: vec3<f32>,
+    ns: vec3<f32>,
+    wo: vec3<f32>,
+    reference: vec3<f32>,
+}
+
+// integrator::PrevVertex; the camera ray's has mis = false (Rust's None).
+struct PrevVertex {
+    reference: vec3<f32>,
+    pdf: f32,
+    mis: bool,
+}
+
+fn hit_emitter_weight(prev: PrevVertex, light: u32, p: vec3<f32>, n: vec3<f32>) -> f32 {
+    if (prev.mis && light != NO_LIGHT) {
+        let p_light = pdf_light(light, prev.reference, p, n);
+        return mis_weight(MIS_MODE, prev.pdf, p_light);
+    }
+    return 1.0;
+}
+
+// integrator::direct_light: (contribution, 1), or 0 where it adds nothing.
+fn direct_light(bsdf: Bsdf, v: Vertex, throughput: vec3<f32>, u: vec3<f32>, sample_lights_here: bool) -> vec4<f32> {
+    let lobes = bsdf.flags;
+    let ls = sample_light(v.reference, u);
+    if (!ls.valid) {
+        return vec4<f32>(0.0);
+    }
+    if (!((sample_lights_here || ls.delta) && any(ls.radiance != vec3<f32>(0.0)) && bsdf_flags_scatters_to(lobes, dot3(ls.wi, v.ng)))) {
+        return vec4<f32>(0.0);
+    }
+    let fp = bsdf_eval_pdf(bsdf, v.ns, ls.wi, v.wo);
+    let f = fp.xyz;
+    if (all(f == vec3<f32>(0.0))) {
+        return vec4<f32>(0.0);
+    }
+    if (scene_occluded(Ray(leave(v.p, v.ng, ls.wi), ls.wi), 0.0, ls.dist * (1.0 - 1.0e-4))) {
+        return vec4<f32>(0.0);
+    }
+    var w = 1.0;
+    if (!ls.delta) {
+        w = mis_weight(MIS_MODE, ls.pdf, fp.w);
+    }
+    return vec4<f32>(throughput * f * ls.radiance * (w / ls.pdf), 1.0);
+}
+
 fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
     var ray = ray_in;
     var radiance = vec3<f32>(0.0);
     var throughput = vec3<f32>(1.0);
     // The product of η² over the interfaces crossed (pbrt-v4's etaScale).
     var eta_scale = 1.0;
-    // The previous vertex's light-sampling point, its BRDF pdf and whether
-    // MIS applies to the direction it sampled.
-    var has_prev = false;
-    var prev_p = vec3<f32>(0.0);
-    var prev_pdf = 0.0;
-    var prev_sampled_lights = false;
+    var prev = PrevVertex(vec3<f32>(0.0), 0.0, false);
     let light_sampling = MIS_MODE != MIS_NONE;
     // A delta light is reached by light sampling only, so with MIS off
     // (BRDF sampling) its samples are still taken, with weight 1.
@@ -64,11 +109,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         if (hit.kind == 0u) {
             let env = environment_radiance(ray.dir);
             if (env.w != 0.0) {
-                var w = 1.0;
-                if (has_prev && prev_sampled_lights) {
-                    let p_light = pdf_light(params.environment_light, prev_p, ray.dir, vec3<f32>(0.0));
-                    w = mis_weight(MIS_MODE, prev_pdf, p_light);
-                }
+                let w = hit_emitter_weight(prev, params.environment_light, ray.dir, vec3<f32>(0.0));
                 if (depth == 1u) {
                     direct = env.xyz;
                 } else {
@@ -84,11 +125,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         let bsdf = bsdf_new(mat);
 
         if (any(mat.emission != vec3<f32>(0.0)) && (front || sp.double_sided)) {
-            var w = 1.0;
-            if (has_prev && prev_sampled_lights && sp.light != NO_LIGHT) {
-                let p_light = pdf_light(sp.light, prev_p, sp.p, sp.ng);
-                w = mis_weight(MIS_MODE, prev_pdf, p_light);
-            }
+            let w = hit_emitter_weight(prev, sp.light, sp.p, sp.ng);
             if (depth == 1u) {
                 direct = mat.emission;
             } else {
@@ -106,24 +143,13 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
             ns = -sp.ns;
         }
         let lobes = bsdf.flags;
-        let p = light_reference(sp.p, ng, lobes);
+        let v = Vertex(sp.p, ng, ns, wo, light_reference(sp.p, ng, lobes));
         let sample_lights_here = light_sampling && bsdf_flags_is_non_specular(lobes);
-
         if (delta_sampling) {
             let u = vec3<f32>(stream_f32(key, base), stream_f32(key, base + 1u), stream_f32(key, base + 2u));
-            let ls = sample_light(p, u);
-            if (ls.valid && (sample_lights_here || ls.delta) && any(ls.radiance != vec3<f32>(0.0)) && bsdf_flags_scatters_to(lobes, dot3(ls.wi, ng))) {
-                let fp = bsdf_eval_pdf(bsdf, ns, ls.wi, wo);
-                let f = fp.xyz;
-                if (any(f != vec3<f32>(0.0))) {
-                    if (!scene_occluded(Ray(leave(sp.p, ng, ls.wi), ls.wi), 0.0, ls.dist * (1.0 - 1.0e-4))) {
-                        var w = 1.0;
-                        if (!ls.delta) {
-                            w = mis_weight(MIS_MODE, ls.pdf, fp.w);
-                        }
-                        radiance = radiance + throughput * f * ls.radiance * (w / ls.pdf);
-                    }
-                }
+            let c = direct_light(bsdf, v, throughput, u, sample_lights_here);
+            if (c.w != 0.0) {
+                radiance = radiance + c.xyz;
             }
         }
 
@@ -147,10 +173,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
             }
             throughput = throughput / q;
         }
-        has_prev = true;
-        prev_p = p;
-        prev_pdf = bs.pdf;
-        prev_sampled_lights = sample_lights_here && !bsdf_flags_is_specular(bs.flags);
+        prev = PrevVertex(v.reference, bs.pdf, sample_lights_here && !bsdf_flags_is_specular(bs.flags));
         ray = Ray(leave(sp.p, ng, bs.l), bs.l);
     }
     return direct + clamp_sample(radiance, CLAMP);

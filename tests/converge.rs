@@ -4,8 +4,8 @@
 
 use std::process::Command;
 
-use glint_core::file::{LoadOptions, load_scene};
 use glint_core::integrator::TraceSettings;
+use glint_core::io::{LoadOptions, load_scene};
 use glint_core::metrics::{compare, relative_bias_stderr};
 use glint_core::progressive::render;
 

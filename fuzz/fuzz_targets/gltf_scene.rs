@@ -2,8 +2,8 @@
 //! errors are fine, panics are not.
 #![no_main]
 
-use glint_core::file::{LoadOptions, Source};
-use glint_core::gltf_import::load_gltf;
+use glint_core::io::{LoadOptions, Source};
+use glint_core::io::load_gltf;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

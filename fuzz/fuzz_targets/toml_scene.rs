@@ -2,7 +2,7 @@
 //! errors are fine, panics are not.
 #![no_main]
 
-use glint_core::file::{Source, scene_from_toml};
+use glint_core::io::{Source, scene_from_toml};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

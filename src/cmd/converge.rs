@@ -8,10 +8,10 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use glint_core::brdf::G1Form;
-use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::Film;
 use glint_core::image_io::{read_exr, save_image};
 use glint_core::integrator::TraceSettings;
+use glint_core::io::{LoadOptions, load_scene};
 use glint_core::metrics::{ErrorMetrics, compare, reference_noise, relative_bias_stderr};
 use glint_core::mis::MisMode;
 use glint_core::scene::Scene;
@@ -344,6 +344,67 @@ fn time_to(points: &[Point], target: f64) -> Option<f64> {
     None
 }
 
+/// One CSV row per point of configuration `c`.
+fn csv_rows(csv: &mut String, name: &str, c: &Config, points: &[Point]) {
+    for p in points {
+        let s = &c.settings;
+        writeln!(
+            csv,
+            "{name},{},{},{},{},{},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+            c.label,
+            backend_name(c.backend),
+            s.mis.name(),
+            s.max_depth,
+            s.rr_depth,
+            s.clamp,
+            p.spp,
+            p.seconds,
+            p.m.rmse,
+            p.m.relmse,
+            p.m.firefly_fraction,
+            p.m.p999,
+            p.m.relative_bias,
+            p.bias_stderr
+        )
+        .ok();
+    }
+}
+
+/// The Markdown table's row of configuration `c`: the time to each relMSE
+/// target (measured, or extrapolated as 1/N when unbiased), the last
+/// point's relMSE, fireflies and bias, and the samples per second.
+fn table_row(c: &Config, points: &[Point], w: u32, h: u32) -> String {
+    let last = points.last().expect("run_config returns points");
+    let biased = last.m.relative_bias.abs() > 4.0 * last.bias_stderr;
+    // Not reached: for an unbiased setting relMSE falls as 1/N, so the
+    // time scales as relMSE_last / target from the last point.
+    let fmt_t = |target: f64| match time_to(points, target) {
+        Some(t) => format!("{t:.2} s"),
+        None if !biased => format!(
+            "≈ {:.1} s (extrapolated 1/N)",
+            last.seconds * last.m.relmse / target
+        ),
+        None => format!("never (biased; {:.1e} at {} spp)", last.m.relmse, last.spp),
+    };
+    let sps = f64::from(w) * f64::from(h) * f64::from(last.spp) / last.seconds.max(1e-9);
+    let mut row = String::new();
+    writeln!(
+        row,
+        "| {} | {} | {} | {:.2e} | {:.2}% | {:+.2}% ± {:.2}%{} | {:.2e} |",
+        c.label,
+        fmt_t(1e-2),
+        fmt_t(1e-3),
+        last.m.relmse,
+        100.0 * last.m.firefly_fraction,
+        100.0 * last.m.relative_bias,
+        100.0 * last.bias_stderr,
+        if biased { " **biased**" } else { "" },
+        sps
+    )
+    .ok();
+    row
+}
+
 pub fn run(args: &ConvergeArgs) -> Result<()> {
     if args.spp_max == 0 || args.reference_spp == 0 {
         bail!("--spp-max and --reference-spp must be at least 1");
@@ -391,54 +452,8 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
         };
         let points = run_config(&c, &scene, gpu.as_ref(), w, h, &against)?;
         let last = points.last().context("no points")?;
-        for p in &points {
-            let s = &c.settings;
-            writeln!(
-                csv,
-                "{name},{},{},{},{},{},{},{},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
-                c.label,
-                backend_name(c.backend),
-                s.mis.name(),
-                s.max_depth,
-                s.rr_depth,
-                s.clamp,
-                p.spp,
-                p.seconds,
-                p.m.rmse,
-                p.m.relmse,
-                p.m.firefly_fraction,
-                p.m.p999,
-                p.m.relative_bias,
-                p.bias_stderr
-            )
-            .ok();
-        }
-        let biased = last.m.relative_bias.abs() > 4.0 * last.bias_stderr;
-        // Not reached: for an unbiased setting relMSE falls as 1/N, so the
-        // time scales as relMSE_last / target from the last point.
-        let fmt_t = |target: f64| match time_to(&points, target) {
-            Some(t) => format!("{t:.2} s"),
-            None if !biased => format!(
-                "≈ {:.1} s (extrapolated 1/N)",
-                last.seconds * last.m.relmse / target
-            ),
-            None => format!("never (biased; {:.1e} at {} spp)", last.m.relmse, last.spp),
-        };
-        let sps = f64::from(w) * f64::from(h) * f64::from(last.spp) / last.seconds.max(1e-9);
-        writeln!(
-            table,
-            "| {} | {} | {} | {:.2e} | {:.2}% | {:+.2}% ± {:.2}%{} | {:.2e} |",
-            c.label,
-            fmt_t(1e-2),
-            fmt_t(1e-3),
-            last.m.relmse,
-            100.0 * last.m.firefly_fraction,
-            100.0 * last.m.relative_bias,
-            100.0 * last.bias_stderr,
-            if biased { " **biased**" } else { "" },
-            sps
-        )
-        .ok();
+        csv_rows(&mut csv, &name, &c, &points);
+        table.push_str(&table_row(&c, &points, w, h));
         println!(
             "{}: {} spp in {:.2} s, relMSE {:.3e}, bias {:+.3}% ± {:.3}%",
             c.label,

@@ -7,10 +7,10 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use glint_core::brdf::G1Form;
-use glint_core::file::{LoadOptions, load_scene};
-use glint_core::film::{MAX_FILM_BYTES, MAX_SIDE, film_bytes};
+use glint_core::film::{Film, MAX_FILM_BYTES, MAX_SIDE, film_bytes};
 use glint_core::image_io::{auto_exposure, save_image};
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
+use glint_core::io::{LoadOptions, load_scene};
 use glint_core::light::{Environment, environment_map};
 use glint_core::mis::MisMode;
 use glint_gpu::GpuContext;
@@ -155,31 +155,7 @@ fn image_size(args: &RenderArgs, aspect: f32) -> Result<(u32, u32)> {
 }
 
 pub fn run(args: &RenderArgs) -> Result<()> {
-    if args.spp == Some(0) {
-        bail!("--spp 0 renders nothing: give at least 1");
-    }
-    if let Some(t) = args.time
-        && !(t.is_finite() && t > 0.0)
-    {
-        bail!("--time {t} must be a positive number of seconds");
-    }
-    if args.max_depth == Some(0) {
-        bail!(
-            "--max-depth 0 traces nothing: 1 shows emitters only, 2 direct light, the default {DEFAULT_MAX_DEPTH} is unbiased"
-        );
-    }
-    let ext = args
-        .out
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    if !matches!(ext.as_deref(), Some("png") | Some("exr")) {
-        bail!(
-            "--out {}: use a .png (sRGB) or .exr (linear float) file name",
-            args.out.display()
-        );
-    }
-    check_writable(&args.out)?;
+    check_args(args)?;
     let t_load = Instant::now();
     let scene = load_scene(
         &args.scene,
@@ -204,46 +180,10 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         bvh_nodes,
         t_load.elapsed().as_secs_f64()
     );
-    let (preset, preset_spp) = match args.preset {
-        Some(p) => {
-            let (s, spp) = p.settings(args.seed);
-            (Some(s), Some(spp))
-        }
-        None => (None, None),
-    };
-    let settings = TraceSettings {
-        mis: args.mis,
-        max_depth: args
-            .max_depth
-            .or(preset.map(|p| p.max_depth))
-            .unwrap_or(DEFAULT_MAX_DEPTH),
-        rr_depth: preset.map_or(args.rr_depth, |p| p.rr_depth.min(args.rr_depth)),
-        seed: args.seed,
-        clamp: args.clamp.or(preset.map(|p| p.clamp)).unwrap_or(0.0),
-        g1: args.g1,
-        near_mirror_alpha: args.near_mirror_alpha,
-    };
-    let target_spp = args
-        .spp
-        .or(preset_spp.filter(|_| args.time.is_none()))
-        .unwrap_or(if args.time.is_some() { u32::MAX } else { 64 });
+    let (settings, target_spp) = trace_settings(args);
     let budget = args.time.map(Duration::from_secs_f64);
 
-    let bar = if std::io::stderr().is_terminal() {
-        let b = match budget {
-            Some(d) => ProgressBar::new(d.as_millis() as u64),
-            None => ProgressBar::new(u64::from(target_spp)),
-        };
-        b.set_style(
-            ProgressStyle::with_template(
-                "{bar:40} {percent:>3}% {msg} [{elapsed_precise}, {eta} left]",
-            )
-            .expect("valid template"),
-        );
-        b
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = progress_bar(budget, target_spp);
     let gpu = match args.backend {
         Backend::Gpu => {
             let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
@@ -286,26 +226,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     })?;
     let film = renderer.into_film()?;
     bar.finish_and_clear();
-    let mean = film.mean();
-    let exposure = png_exposure(args, &mean);
-    if let Err(e) = save_image(&args.out, width, height, &mean, exposure) {
-        // The render is not lost: keep it as a linear EXR where a file can
-        // be written, and say where.
-        let keep = std::env::temp_dir().join(format!("glint-render-{}.exr", std::process::id()));
-        return match save_image(&keep, width, height, &mean, 0.0) {
-            Ok(()) => Err(anyhow::Error::from(e).context(format!(
-                "cannot write {}; the render ({} spp) is kept in {}",
-                args.out.display(),
-                film.passes,
-                keep.display()
-            ))),
-            Err(e2) => Err(anyhow::Error::from(e).context(format!(
-                "cannot write {}, nor keep the render in {} ({e2})",
-                args.out.display(),
-                keep.display()
-            ))),
-        };
-    }
+    write_image(args, &film, width, height)?;
     if film.dropped > 0 {
         eprintln!(
             "warning: {} non-finite samples were dropped (counted as black)",
@@ -328,6 +249,111 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         "spp={} seconds={seconds:.3} samples_per_second={sps:.0}",
         film.passes
     );
+    Ok(())
+}
+
+/// Refuses arguments that would render nothing or write nowhere.
+fn check_args(args: &RenderArgs) -> Result<()> {
+    if args.spp == Some(0) {
+        bail!("--spp 0 renders nothing: give at least 1");
+    }
+    if let Some(t) = args.time
+        && !(t.is_finite() && t > 0.0)
+    {
+        bail!("--time {t} must be a positive number of seconds");
+    }
+    if args.max_depth == Some(0) {
+        bail!(
+            "--max-depth 0 traces nothing: 1 shows emitters only, 2 direct light, the default {DEFAULT_MAX_DEPTH} is unbiased"
+        );
+    }
+    let ext = args
+        .out
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    if !matches!(ext.as_deref(), Some("png") | Some("exr")) {
+        bail!(
+            "--out {}: use a .png (sRGB) or .exr (linear float) file name",
+            args.out.display()
+        );
+    }
+    check_writable(&args.out)?;
+    Ok(())
+}
+
+/// The trace settings and the samples per pixel the arguments ask for:
+/// each flag given explicitly, else the preset's value, else the default.
+fn trace_settings(args: &RenderArgs) -> (TraceSettings, u32) {
+    let (preset, preset_spp) = match args.preset {
+        Some(p) => {
+            let (s, spp) = p.settings(args.seed);
+            (Some(s), Some(spp))
+        }
+        None => (None, None),
+    };
+    let settings = TraceSettings {
+        mis: args.mis,
+        max_depth: args
+            .max_depth
+            .or(preset.map(|p| p.max_depth))
+            .unwrap_or(DEFAULT_MAX_DEPTH),
+        rr_depth: preset.map_or(args.rr_depth, |p| p.rr_depth.min(args.rr_depth)),
+        seed: args.seed,
+        clamp: args.clamp.or(preset.map(|p| p.clamp)).unwrap_or(0.0),
+        g1: args.g1,
+        near_mirror_alpha: args.near_mirror_alpha,
+    };
+    let target_spp = args
+        .spp
+        .or(preset_spp.filter(|_| args.time.is_none()))
+        .unwrap_or(if args.time.is_some() { u32::MAX } else { 64 });
+    (settings, target_spp)
+}
+
+/// A progress bar on a terminal (of the time budget or the spp), hidden
+/// elsewhere.
+fn progress_bar(budget: Option<Duration>, target_spp: u32) -> ProgressBar {
+    if std::io::stderr().is_terminal() {
+        let b = match budget {
+            Some(d) => ProgressBar::new(d.as_millis() as u64),
+            None => ProgressBar::new(u64::from(target_spp)),
+        };
+        b.set_style(
+            ProgressStyle::with_template(
+                "{bar:40} {percent:>3}% {msg} [{elapsed_precise}, {eta} left]",
+            )
+            .expect("valid template"),
+        );
+        b
+    } else {
+        ProgressBar::hidden()
+    }
+}
+
+/// Saves the film's mean to `--out`; where that fails the render is kept
+/// as a linear EXR in the temporary directory, and the error says where.
+fn write_image(args: &RenderArgs, film: &Film, width: u32, height: u32) -> Result<()> {
+    let mean = film.mean();
+    let exposure = png_exposure(args, &mean);
+    if let Err(e) = save_image(&args.out, width, height, &mean, exposure) {
+        // The render is not lost: keep it as a linear EXR where a file can
+        // be written, and say where.
+        let keep = std::env::temp_dir().join(format!("glint-render-{}.exr", std::process::id()));
+        return match save_image(&keep, width, height, &mean, 0.0) {
+            Ok(()) => Err(anyhow::Error::from(e).context(format!(
+                "cannot write {}; the render ({} spp) is kept in {}",
+                args.out.display(),
+                film.passes,
+                keep.display()
+            ))),
+            Err(e2) => Err(anyhow::Error::from(e).context(format!(
+                "cannot write {}, nor keep the render in {} ({e2})",
+                args.out.display(),
+                keep.display()
+            ))),
+        };
+    }
     Ok(())
 }
 

@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use glint_core::brdf::Material;
-use glint_core::file::{LoadOptions, load_scene, save_scene_text, tweaks_toml};
 use glint_core::glam::Vec3;
+use glint_core::io::{LoadOptions, load_scene, save_scene_text, tweaks_toml};
 use glint_core::ray::{Hit, HitKind, Ray};
 use glint_core::scene::{NO_UV, Scene};
 use glint_core::texture::{MaterialTextures, NO_TEXTURE, interpolate_uv, sample_slot};

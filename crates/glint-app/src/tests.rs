@@ -6,7 +6,7 @@ use super::*;
 use egui::accesskit::Role;
 use egui_kittest::kittest::Queryable;
 use egui_kittest::{Harness, SnapshotOptions};
-use glint_core::file::{LoadOptions, load_scene};
+use glint_core::io::{LoadOptions, load_scene};
 
 /// The Phong exponent of a (Cook–Torrance) material.
 fn alpha(m: &Material) -> f32 {
@@ -469,7 +469,7 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
     let saved = std::env::temp_dir().join(format!("glint-factors-{}.toml", std::process::id()));
     h.state().doc.save_tweaks(&saved).unwrap();
     let reloaded =
-        glint_core::file::load_scene(saved.to_str().unwrap(), &Default::default()).unwrap();
+        glint_core::io::load_scene(saved.to_str().unwrap(), &Default::default()).unwrap();
     std::fs::remove_file(&saved).unwrap();
     let scene = &h.state().doc.scene;
     assert_eq!(

@@ -13,7 +13,7 @@ use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use glint_app::{Inspector, ViewerOptions};
-use glint_core::file::{LoadOptions, load_scene};
+use glint_core::io::{LoadOptions, load_scene};
 
 fn harness() -> Harness<'static, Inspector> {
     let mut setup = egui_kittest::wgpu::default_wgpu_setup();

@@ -11,7 +11,7 @@ use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::geometry::{Sphere, Triangle, TriangleUvs};
 use crate::light::{Environment, EnvironmentSource, PunctualLight};
-use crate::scene::{ENVIRONMENT_MATERIAL, Scene, Studio};
+use crate::scene::{ENVIRONMENT_MATERIAL, Scene, SceneParts, Studio};
 use crate::texture::{MaterialTextures, TextureImage};
 
 /// Where a scene's files come from: a directory on disk or the binary.
@@ -41,7 +41,7 @@ impl Source {
     }
 }
 
-/// Options of [`crate::file::load_scene`].
+/// Options of [`crate::io::load_scene`].
 #[derive(Clone, Debug, Default)]
 pub struct LoadOptions {
     /// The glTF camera (node or camera name) to use; the first by default;
@@ -165,16 +165,16 @@ impl Builder {
                 .collect()
         };
         let triangle_uvs = std::mem::take(&mut self.triangle_uvs);
-        let mut scene = Scene::with_lights(
-            camera,
-            self.materials,
-            self.spheres,
-            self.triangles,
+        let mut scene = Scene::build(SceneParts {
+            materials: self.materials,
+            spheres: self.spheres,
+            triangles: self.triangles,
             environment,
-            map,
-            self.punctual_lights,
-            self.warnings,
-        )?;
+            environment_map: map,
+            punctual_lights: self.punctual_lights,
+            warnings: self.warnings,
+            ..SceneParts::new(camera)
+        })?;
         scene.studio = studio;
         if !textures.is_empty() {
             scene.set_textures(textures, material_textures, triangle_uvs);

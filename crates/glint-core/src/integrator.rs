@@ -14,7 +14,7 @@
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::brdf::{BsdfContext, BsdfFlags, G1Form};
+use crate::brdf::{Bsdf, BsdfContext, BsdfFlags, G1Form};
 use crate::mis::{MisMode, mis_weight};
 use crate::ray::Ray;
 use crate::rng::SampleStream;
@@ -137,6 +137,90 @@ pub fn clamp_sample(c: Vec3, clamp: f32) -> Vec3 {
     }
 }
 
+/// A surface vertex of a path: the hit point, its geometric and shading
+/// normals on the viewer's side, the direction to the viewer, and the
+/// point light sampling measures from ([`light_reference`]).
+struct Vertex {
+    p: Vec3,
+    ng: Vec3,
+    ns: Vec3,
+    wo: Vec3,
+    reference: Vec3,
+}
+
+/// What an emitter hit by a BSDF ray needs of the vertex the ray left:
+/// its light-sampling point, the BSDF pdf of the ray, and whether light
+/// sampling there could have drawn it (MIS applies).
+#[derive(Clone, Copy)]
+struct PrevVertex {
+    reference: Vec3,
+    pdf: f32,
+    mis: bool,
+}
+
+/// The MIS weight of emitter `light` reached at `p` (normal `n`) by a BSDF
+/// ray from `prev`: against the light sampler's pdf of the same point, or 1
+/// where light sampling could not have drawn it (the camera ray, a
+/// specular lobe, MIS off, an emitter that is no light).
+fn hit_emitter_weight(
+    scene: &Scene,
+    mis: MisMode,
+    prev: Option<PrevVertex>,
+    light: u32,
+    p: Vec3,
+    n: Vec3,
+) -> f32 {
+    match prev {
+        Some(v) if v.mis && light != NO_LIGHT => {
+            let p_light = scene
+                .lights
+                .pdf(&scene.surfaces(), light, v.reference, p, n);
+            mis_weight(mis, v.pdf, p_light)
+        }
+        _ => 1.0,
+    }
+}
+
+/// One light sample at `v` with its shadow ray (next-event estimation):
+/// `throughput · f · Le · w / p_light`, weighted against the BSDF's pdf
+/// unless the light is a delta; `None` where it adds nothing. Non-delta
+/// lights are sampled only where `sample_lights_here`.
+fn direct_light(
+    scene: &Scene,
+    mis: MisMode,
+    bsdf: &Bsdf,
+    v: &Vertex,
+    throughput: Vec3,
+    u: [f32; 3],
+    sample_lights_here: bool,
+) -> Option<Vec3> {
+    let lobes = bsdf.flags();
+    let ls = scene.lights.sample(&scene.surfaces(), v.reference, u)?;
+    if !((sample_lights_here || ls.delta)
+        && ls.radiance != Vec3::ZERO
+        && lobes.scatters_to(ls.wi.dot(v.ng)))
+    {
+        return None;
+    }
+    let (f, pdf_brdf) = bsdf.eval_pdf(v.ns, ls.wi, v.wo);
+    if f == Vec3::ZERO {
+        return None;
+    }
+    let shadow = Ray {
+        origin: leave(v.p, v.ng, ls.wi),
+        dir: ls.wi,
+    };
+    if scene.occluded(&shadow, 0.0, ls.dist * (1.0 - 1e-4)) {
+        return None;
+    }
+    let w = if ls.delta {
+        1.0
+    } else {
+        mis_weight(mis, ls.pdf, pdf_brdf)
+    };
+    Some(throughput * f * ls.radiance * (w / ls.pdf))
+}
+
 /// Radiance arriving along −`ray.dir` at its origin.
 pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStream) -> Vec3 {
     let ctx = s.bsdf_context();
@@ -146,11 +230,8 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
     // the radiance scale 1/η² it undoes is in the throughput, not in what
     // roulette should weigh.
     let mut eta_scale = 1.0f32;
-    // The previous vertex's light-sampling point, its BRDF pdf and whether
-    // light sampling there could have drawn this direction (MIS applies),
-    // for weighting emitters hit by BRDF sampling; `None` for the camera
-    // ray (a delta: weight 1).
-    let mut prev: Option<(Vec3, f32, bool)> = None;
+    // `None` for the camera ray (a delta: weight 1).
+    let mut prev: Option<PrevVertex> = None;
     let light_sampling = s.mis != MisMode::None;
     // A delta light is reached by light sampling only, so with MIS off
     // (BRDF sampling) its samples are still taken, with weight 1.
@@ -165,19 +246,8 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
                 .lights
                 .environment_radiance(&scene.surfaces(), ray.dir)
             {
-                let w = match prev {
-                    Some((p_prev, pdf_brdf_prev, true)) => {
-                        let p_light = scene.lights.pdf(
-                            &scene.surfaces(),
-                            scene.lights.environment,
-                            p_prev,
-                            ray.dir,
-                            Vec3::ZERO,
-                        );
-                        mis_weight(s.mis, pdf_brdf_prev, p_light)
-                    }
-                    _ => 1.0,
-                };
+                let env = scene.lights.environment;
+                let w = hit_emitter_weight(scene, s.mis, prev, env, ray.dir, Vec3::ZERO);
                 if depth == 1 {
                     direct = le;
                 } else {
@@ -196,16 +266,7 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         // textured emitter whose mean emission is 0 (no light) can still
         // emit at a texel, reached by BRDF sampling alone (weight 1).
         if mat.emission != Vec3::ZERO && (front || sp.double_sided) {
-            let w = match prev {
-                Some((p_prev, pdf_brdf_prev, true)) if sp.light != NO_LIGHT => {
-                    let p_light =
-                        scene
-                            .lights
-                            .pdf(&scene.surfaces(), sp.light, p_prev, sp.p, sp.ng);
-                    mis_weight(s.mis, pdf_brdf_prev, p_light)
-                }
-                _ => 1.0,
-            };
+            let w = hit_emitter_weight(scene, s.mis, prev, sp.light, sp.p, sp.ng);
             if depth == 1 {
                 direct = mat.emission;
             } else {
@@ -222,32 +283,21 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
             (-sp.ng, -sp.ns)
         };
         let lobes = bsdf.flags();
-        let p = light_reference(sp.p, ng, lobes);
+        let v = Vertex {
+            p: sp.p,
+            ng,
+            ns,
+            wo,
+            reference: light_reference(sp.p, ng, lobes),
+        };
         let sample_lights_here = light_sampling && lobes.is_non_specular();
-
         if delta_sampling {
             let u =
                 [rng.at(base), rng.at(base + 1), rng.at(base + 2)].map(crate::rng::u32_to_unit_f32);
-            if let Some(ls) = scene.lights.sample(&scene.surfaces(), p, u)
-                && (sample_lights_here || ls.delta)
-                && ls.radiance != Vec3::ZERO
-                && lobes.scatters_to(ls.wi.dot(ng))
+            if let Some(c) =
+                direct_light(scene, s.mis, &bsdf, &v, throughput, u, sample_lights_here)
             {
-                let (f, pdf_brdf) = bsdf.eval_pdf(ns, ls.wi, wo);
-                if f != Vec3::ZERO {
-                    let shadow = Ray {
-                        origin: leave(sp.p, ng, ls.wi),
-                        dir: ls.wi,
-                    };
-                    if !scene.occluded(&shadow, 0.0, ls.dist * (1.0 - 1e-4)) {
-                        let w = if ls.delta {
-                            1.0
-                        } else {
-                            mis_weight(s.mis, ls.pdf, pdf_brdf)
-                        };
-                        radiance += throughput * f * ls.radiance * (w / ls.pdf);
-                    }
-                }
+                radiance += c;
             }
         }
 
@@ -272,7 +322,11 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
             }
             throughput /= q;
         }
-        prev = Some((p, bs.pdf, sample_lights_here && !bs.flags.is_specular()));
+        prev = Some(PrevVertex {
+            reference: v.reference,
+            pdf: bs.pdf,
+            mis: sample_lights_here && !bs.flags.is_specular(),
+        });
         ray = Ray {
             origin: leave(sp.p, ng, bs.l),
             dir: bs.l,

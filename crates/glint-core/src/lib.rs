@@ -1,7 +1,9 @@
 //! glint-core: the CPU reference of glint.
 //!
-//! - [`brdf`]: the material seam (models by tag, their parameter lists) and
-//!   the chapter's Cook–Torrance model with the Phong NDF, its sampler and pdf;
+//! - [`brdf`]: the material seam (the BSDF contract and its lobe flags,
+//!   models by tag, their parameter lists) and the chapter's Cook–Torrance
+//!   model with the Phong NDF, its sampler and pdf; [`metallic_roughness`]:
+//!   glTF's material as that model;
 //! - [`mis`]: the MIS heuristics that weigh light against BRDF samples;
 //! - [`math`]: the exp/log family and the trigonometry, written so the WGSL mirror can match them bit for bit;
 //! - [`rng`]: counter-based random streams shared with the GPU;
@@ -9,8 +11,8 @@
 //! - `chi2` (feature `chi2`, for tests): the χ² harness for samplers;
 //! - [`geometry`] (the leaf: triangles, spheres), [`ray`], [`bvh`],
 //!   [`camera`], [`light`], [`scene`]: what is rendered;
-//! - [`builder`] (what the loaders share), [`file`], [`gltf_import`],
-//!   [`builtin`]: loading scenes;
+//! - [`builder`] (what the loaders share), [`io`] (glint's TOML, glTF,
+//!   OBJ), [`builtin`]: loading scenes;
 //! - [`integrator`], [`film`], [`progressive`]: the path tracer, its
 //!   accumulation buffer and the progressive loop over passes;
 //! - [`image_io`]: EXR/PNG output, written through [`atomic_write`];
@@ -25,13 +27,11 @@ pub mod camera;
 #[cfg(feature = "chi2")]
 pub mod chi2;
 pub mod error;
-pub mod file;
 pub mod film;
 pub mod geometry;
-pub mod gltf_import;
-mod gltf_textures;
 pub mod image_io;
 pub mod integrator;
+pub mod io;
 pub mod light;
 pub mod math;
 pub mod metallic_roughness;

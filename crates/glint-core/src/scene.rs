@@ -12,7 +12,7 @@ use crate::camera::Camera;
 use crate::error::SceneError;
 pub use crate::geometry::{NO_LIGHT, NO_UV, Sphere, Triangle, TriangleUvs};
 use crate::light::{
-    Environment, EnvironmentMap, EnvironmentSource, LightSet, PunctualLight, Surfaces,
+    Emitters, Environment, EnvironmentMap, EnvironmentSource, LightSet, PunctualLight, Surfaces,
 };
 use crate::metallic_roughness::textured_material;
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
@@ -95,32 +95,29 @@ impl Scene {
         triangles: Vec<Triangle>,
         warnings: Vec<String>,
     ) -> Result<Self, SceneError> {
-        Self::with_lights(
+        Self::build(SceneParts {
+            materials,
+            spheres,
+            triangles,
+            warnings,
+            ..SceneParts::new(camera)
+        })
+    }
+
+    /// [`Scene::new`] of all the parts: with an environment
+    /// (`materials[env.material]`'s emission is its radiance, or the tint of
+    /// `environment_map`) and punctual lights.
+    pub fn build(parts: SceneParts) -> Result<Self, SceneError> {
+        let SceneParts {
             camera,
             materials,
             spheres,
             triangles,
-            None,
-            None,
-            Vec::new(),
-            warnings,
-        )
-    }
-
-    /// [`Scene::new`] with an environment (`materials[env.material]`'s
-    /// emission is its radiance, or the tint of `environment_map`) and
-    /// punctual lights.
-    #[allow(clippy::too_many_arguments)]
-    pub fn with_lights(
-        camera: Camera,
-        materials: Vec<(String, Material)>,
-        spheres: Vec<Sphere>,
-        triangles: Vec<Triangle>,
-        environment: Option<EnvironmentSource>,
-        environment_map: Option<EnvironmentMap>,
-        punctual_lights: Vec<PunctualLight>,
-        mut warnings: Vec<String>,
-    ) -> Result<Self, SceneError> {
+            environment,
+            environment_map,
+            punctual_lights,
+            mut warnings,
+        } = parts;
         check_punctual_lights(&punctual_lights)?;
         if let Some(env) = environment
             && (env.material as usize >= materials.len() || !(env.radius > 0.0))
@@ -132,76 +129,9 @@ impl Scene {
                 env.radius
             )));
         }
-        for (name, m) in &materials {
-            if let Some(field) = m.invalid_field() {
-                return Err(SceneError::InvalidMaterial {
-                    name: name.clone(),
-                    field,
-                });
-            }
-            for note in m.clamp_notes() {
-                warnings.push(format!("material '{name}': {note}"));
-            }
-        }
-        let n_mat = materials.len() as u32;
-        for s in &spheres {
-            let c = Vec3::from(s.center);
-            if !c.is_finite() || !s.radius.is_finite() || s.radius <= 0.0 {
-                return Err(SceneError::Invalid(format!(
-                    "sphere at {:?} with radius {}: the centre must be finite and the radius > 0",
-                    s.center, s.radius
-                )));
-            }
-            if s.material >= n_mat {
-                return Err(SceneError::Invalid(format!(
-                    "sphere refers to material #{} of {n_mat}",
-                    s.material
-                )));
-            }
-        }
-        let mut kept = Vec::with_capacity(triangles.len());
-        let mut degenerate = 0usize;
-        for t in triangles {
-            let finite = t.vertices().iter().all(|p| p.is_finite());
-            if !finite {
-                return Err(SceneError::Invalid(format!(
-                    "a triangle has a non-finite vertex ({:?}, {:?}, {:?})",
-                    t.p0, t.p1, t.p2
-                )));
-            }
-            if t.material >= n_mat {
-                return Err(SceneError::Invalid(format!(
-                    "triangle refers to material #{} of {n_mat}",
-                    t.material
-                )));
-            }
-            let an = t.area_normal();
-            let scale = t
-                .vertices()
-                .iter()
-                .map(|p| p.abs().max_element())
-                .fold(1e-30f32, f32::max);
-            if !(an.length() > 1e-12 * scale * scale) {
-                degenerate += 1;
-                continue;
-            }
-            let mut t = t;
-            for n in [&mut t.n0, &mut t.n1, &mut t.n2] {
-                let v = Vec3::from(*n);
-                *n = if v.is_finite() && v.length_squared() > 0.0 {
-                    v.normalize()
-                } else {
-                    an.normalize()
-                }
-                .into();
-            }
-            kept.push(t);
-        }
-        if degenerate > 0 {
-            warnings.push(format!(
-                "dropped {degenerate} zero-area or degenerate triangle(s)"
-            ));
-        }
+        check_materials(&materials, &mut warnings)?;
+        check_spheres(&spheres, materials.len() as u32)?;
+        let kept = kept_triangles(triangles, materials.len() as u32, &mut warnings)?;
         let (names, materials): (Vec<String>, Vec<Material>) = materials.into_iter().unzip();
         let (bvh, triangles) = if kept.is_empty() {
             (None, kept)
@@ -465,17 +395,140 @@ impl Scene {
         let emission: Vec<Vec3> = (0..self.triangles.len())
             .map(|i| self.mean_triangle_emission(i))
             .collect();
-        LightSet::build(
-            &mut self.triangles,
-            &emission,
-            &mut self.spheres,
-            &self.materials,
-            self.environment,
-            self.environment_map.as_ref(),
-            &self.punctual_lights,
+        let emitters = Emitters {
+            triangle_emission: &emission,
+            materials: &self.materials,
+            environment: self.environment,
+            environment_map: self.environment_map.as_ref(),
+            punctual_lights: &self.punctual_lights,
             radius,
-        )
+        };
+        LightSet::build(&mut self.triangles, &mut self.spheres, &emitters)
     }
+}
+
+/// What a scene is made of, before [`Scene::build`] validates it.
+pub struct SceneParts {
+    pub camera: Camera,
+    pub materials: Vec<(String, Material)>,
+    pub spheres: Vec<Sphere>,
+    pub triangles: Vec<Triangle>,
+    pub environment: Option<EnvironmentSource>,
+    pub environment_map: Option<EnvironmentMap>,
+    pub punctual_lights: Vec<PunctualLight>,
+    pub warnings: Vec<String>,
+}
+
+impl SceneParts {
+    /// A camera and nothing else.
+    pub fn new(camera: Camera) -> Self {
+        Self {
+            camera,
+            materials: Vec::new(),
+            spheres: Vec::new(),
+            triangles: Vec::new(),
+            environment: None,
+            environment_map: None,
+            punctual_lights: Vec::new(),
+            warnings: Vec::new(),
+        }
+    }
+}
+
+/// Refuses the first material with an unusable value, by name; notes the
+/// values a model clamps.
+fn check_materials(
+    materials: &[(String, Material)],
+    warnings: &mut Vec<String>,
+) -> Result<(), SceneError> {
+    for (name, m) in materials {
+        if let Some(field) = m.invalid_field() {
+            return Err(SceneError::InvalidMaterial {
+                name: name.clone(),
+                field,
+            });
+        }
+        for note in m.clamp_notes() {
+            warnings.push(format!("material '{name}': {note}"));
+        }
+    }
+    Ok(())
+}
+
+/// Refuses a sphere with a non-finite centre, a radius not > 0, or a
+/// material beyond the `n_mat` there are.
+fn check_spheres(spheres: &[Sphere], n_mat: u32) -> Result<(), SceneError> {
+    for s in spheres {
+        let c = Vec3::from(s.center);
+        if !c.is_finite() || !s.radius.is_finite() || s.radius <= 0.0 {
+            return Err(SceneError::Invalid(format!(
+                "sphere at {:?} with radius {}: the centre must be finite and the radius > 0",
+                s.center, s.radius
+            )));
+        }
+        if s.material >= n_mat {
+            return Err(SceneError::Invalid(format!(
+                "sphere refers to material #{} of {n_mat}",
+                s.material
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The triangles with their vertex normals made unit (the face normal
+/// where one is unusable), dropping the degenerate ones with a warning;
+/// a non-finite vertex or a material beyond the `n_mat` there are is
+/// refused.
+fn kept_triangles(
+    triangles: Vec<Triangle>,
+    n_mat: u32,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<Triangle>, SceneError> {
+    let mut kept = Vec::with_capacity(triangles.len());
+    let mut degenerate = 0usize;
+    for t in triangles {
+        let finite = t.vertices().iter().all(|p| p.is_finite());
+        if !finite {
+            return Err(SceneError::Invalid(format!(
+                "a triangle has a non-finite vertex ({:?}, {:?}, {:?})",
+                t.p0, t.p1, t.p2
+            )));
+        }
+        if t.material >= n_mat {
+            return Err(SceneError::Invalid(format!(
+                "triangle refers to material #{} of {n_mat}",
+                t.material
+            )));
+        }
+        let an = t.area_normal();
+        let scale = t
+            .vertices()
+            .iter()
+            .map(|p| p.abs().max_element())
+            .fold(1e-30f32, f32::max);
+        if !(an.length() > 1e-12 * scale * scale) {
+            degenerate += 1;
+            continue;
+        }
+        let mut t = t;
+        for n in [&mut t.n0, &mut t.n1, &mut t.n2] {
+            let v = Vec3::from(*n);
+            *n = if v.is_finite() && v.length_squared() > 0.0 {
+                v.normalize()
+            } else {
+                an.normalize()
+            }
+            .into();
+        }
+        kept.push(t);
+    }
+    if degenerate > 0 {
+        warnings.push(format!(
+            "dropped {degenerate} zero-area or degenerate triangle(s)"
+        ));
+    }
+    Ok(kept)
 }
 
 /// Refuses the first punctual light that is not valid, by its index.

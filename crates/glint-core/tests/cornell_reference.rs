@@ -4,9 +4,9 @@
 
 use std::path::Path;
 
-use glint_core::file::{LoadOptions, load_scene};
 use glint_core::image_io::read_exr;
 use glint_core::integrator::TraceSettings;
+use glint_core::io::{LoadOptions, load_scene};
 use glint_core::progressive::render;
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/cornell-variant");

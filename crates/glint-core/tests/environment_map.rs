@@ -12,7 +12,7 @@ use glint_core::light::environment_map::{self, EnvironmentMap};
 use glint_core::light::{EnvironmentSource, LightKind};
 use glint_core::mis::MisMode;
 use glint_core::progressive::render;
-use glint_core::scene::{Scene, Sphere, Triangle};
+use glint_core::scene::{Scene, SceneParts, Sphere, Triangle};
 use std::f64::consts::PI;
 
 /// A `w × h` map from `f(u, v)` at texel centres.
@@ -188,9 +188,8 @@ fn under_map(
         material: 1,
         radius: 2.0,
     };
-    Scene::with_lights(
-        camera,
-        vec![
+    Scene::build(SceneParts {
+        materials: vec![
             (
                 "diffuse".into(),
                 Material::cook_torrance(kd, Vec3::ZERO, 1.0),
@@ -199,11 +198,10 @@ fn under_map(
         ],
         spheres,
         triangles,
-        Some(env),
-        Some(map),
-        Vec::new(),
-        Vec::new(),
-    )
+        environment: Some(env),
+        environment_map: Some(map),
+        ..SceneParts::new(camera)
+    })
     .expect("scene")
 }
 
@@ -408,9 +406,8 @@ fn mis_modes_agree_under_a_small_sun() {
         material: 1,
         radius: 3.0,
     };
-    let scene = Scene::with_lights(
-        cam,
-        vec![
+    let scene = Scene::build(SceneParts {
+        materials: vec![
             (
                 "floor".into(),
                 Material::cook_torrance(Vec3::new(0.6, 0.5, 0.4), Vec3::ZERO, 1.0),
@@ -421,13 +418,12 @@ fn mis_modes_agree_under_a_small_sun() {
                 Material::cook_torrance(Vec3::new(0.3, 0.2, 0.1), Vec3::splat(0.4), 80.0),
             ),
         ],
-        vec![ball],
-        floor,
-        Some(env),
-        Some(map),
-        Vec::new(),
-        Vec::new(),
-    )
+        spheres: vec![ball],
+        triangles: floor,
+        environment: Some(env),
+        environment_map: Some(map),
+        ..SceneParts::new(cam)
+    })
     .unwrap();
     let films: Vec<(MisMode, Film)> = MisMode::ALL
         .iter()

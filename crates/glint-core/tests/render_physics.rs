@@ -4,13 +4,13 @@
 
 use glint_core::brdf::Material;
 use glint_core::camera::Camera;
-use glint_core::file::{LoadOptions, load_scene};
 use glint_core::film::Film;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
+use glint_core::io::{LoadOptions, load_scene};
 use glint_core::mis::MisMode;
 use glint_core::progressive::render;
-use glint_core::scene::{Scene, Sphere, Triangle};
+use glint_core::scene::{Scene, SceneParts, Sphere, Triangle};
 
 fn quad(c: Vec3, u: Vec3, v: Vec3, m: u32) -> [Triangle; 2] {
     [
@@ -423,9 +423,8 @@ fn environment_furnace_shows_kd_times_l() {
          [[spheres]]\ncenter = [0, 0, 0]\nradius = 0.5\nmaterial = \"ball\"\n",
         l.x, l.y, l.z, kd.x, kd.y, kd.z
     );
-    let scene =
-        glint_core::file::scene_from_toml(&toml, "furnace", &glint_core::file::Source::Builtin)
-            .expect("scene");
+    let scene = glint_core::io::scene_from_toml(&toml, "furnace", &glint_core::io::Source::Builtin)
+        .expect("scene");
     assert!(scene.environment.is_some() && scene.lights.lights.len() == 1);
     let (w, h) = (32usize, 32usize);
     for mis in MisMode::ALL {
@@ -508,16 +507,12 @@ fn punctual_lights_match_closed_forms() {
         tris.extend(extra);
         let lamp = Material::cook_torrance(Vec3::ZERO, Vec3::ZERO, 1.0)
             .with_emission(Vec3::new(4.0, 3.0, 2.0));
-        Scene::with_lights(
-            looking_down_at_origin(),
-            vec![("floor".into(), floor), ("lamp".into(), lamp)],
-            vec![],
-            tris,
-            None,
-            None,
-            lights,
-            vec![],
-        )
+        Scene::build(SceneParts {
+            materials: vec![("floor".into(), floor), ("lamp".into(), lamp)],
+            triangles: tris,
+            punctual_lights: lights,
+            ..SceneParts::new(looking_down_at_origin())
+        })
         .unwrap()
     };
     let pi = std::f64::consts::PI;

@@ -6,9 +6,9 @@ use std::path::PathBuf;
 
 use glint_core::brdf::{ALPHA_MAX, CookTorrance, Material};
 use glint_core::error::SceneError;
-use glint_core::file::{LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml};
 use glint_core::glam::{Vec3, vec3};
-use glint_core::gltf_import::alpha_from_roughness;
+use glint_core::io::{LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml};
+use glint_core::metallic_roughness::alpha_from_roughness;
 
 /// The Cook–Torrance parameters of a test material.
 fn ct(m: &Material) -> CookTorrance {

@@ -9,7 +9,7 @@ use glint_core::integrator::TraceSettings;
 use glint_core::light::EnvironmentSource;
 use glint_core::mis::MisMode;
 use glint_core::progressive::render;
-use glint_core::scene::{Scene, Triangle, TriangleUvs};
+use glint_core::scene::{Scene, SceneParts, Triangle, TriangleUvs};
 use glint_core::texture::{MaterialTextures, TextureInfo, Textures, WRAP_CLAMP};
 
 /// An upward-facing 2 × 2 quad at y = 0 whose UV (0, 0) is at (−1, 0, −1)
@@ -54,9 +54,8 @@ fn checker_quad(linear: bool) -> Scene {
         1.0,
     )
     .unwrap();
-    let mut scene = Scene::with_lights(
-        cam,
-        vec![
+    let mut scene = Scene::build(SceneParts {
+        materials: vec![
             (
                 "checker".into(),
                 Material::cook_torrance(Vec3::ONE, Vec3::ZERO, 0.0),
@@ -66,16 +65,13 @@ fn checker_quad(linear: bool) -> Scene {
                 Material::emitter(Vec3::new(1.0, 2.0, 0.5)),
             ),
         ],
-        vec![],
-        tris,
-        Some(EnvironmentSource {
+        triangles: tris,
+        environment: Some(EnvironmentSource {
             material: 1,
             radius: 1.5,
         }),
-        None,
-        vec![],
-        vec![],
-    )
+        ..SceneParts::new(cam)
+    })
     .unwrap();
     let mut tex = Textures::default();
     let texels = [
@@ -229,7 +225,7 @@ fn irradiance_rect(x0: f64, x1: f64, z0: f64, z1: f64, c: f64) -> f64 {
 /// is no light.
 #[test]
 fn an_emissive_texture_emits_exactly_its_texels() {
-    use glint_core::file::{LoadOptions, load_scene};
+    use glint_core::io::{LoadOptions, load_scene};
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../tests/data/emissive-texture/emissive-quad.gltf"
@@ -362,7 +358,7 @@ fn surface_below(scene: &Scene, at: Vec3) -> glint_core::ray::SurfacePoint {
 /// rotate the tilts, and a map read as sRGB shortens them: each fails.
 #[test]
 fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
-    use glint_core::file::{LoadOptions, load_scene};
+    use glint_core::io::{LoadOptions, load_scene};
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../tests/data/normal-map/normal-quad.gltf"
@@ -399,7 +395,7 @@ fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
 /// the scale bent each normal by ~0.2 too much or too little, unseen.
 #[test]
 fn a_mirrored_tangent_frame_and_a_normal_scale_bend_as_gltf_defines() {
-    use glint_core::file::{LoadOptions, load_scene};
+    use glint_core::io::{LoadOptions, load_scene};
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../tests/data/normal-map/normal-quad-mirrored.gltf"
@@ -435,7 +431,7 @@ fn a_mirrored_tangent_frame_and_a_normal_scale_bend_as_gltf_defines() {
 /// dropped map fails).
 #[test]
 fn real_normal_maps_stay_in_the_geometric_hemisphere() {
-    use glint_core::file::{LoadOptions, load_scene};
+    use glint_core::io::{LoadOptions, load_scene};
     for name in ["Avocado", "LightsPunctualLamp"] {
         let path = format!(
             "{}/../../tests/data/gltf/{name}/{name}.gltf",

@@ -10,10 +10,10 @@ use glint_core::brdf::{
     half_vector, pdf_brdf, sample_brdf,
 };
 use glint_core::chi2::{Chi2Binning, chi2_test, sidak};
-use glint_core::file::{LoadOptions, Source, load_scene, scene_from_toml};
 use glint_core::film::Film;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
+use glint_core::io::{LoadOptions, Source, load_scene, scene_from_toml};
 use glint_core::mis::{MisMode, mis_weight};
 use glint_core::progressive::render;
 use glint_core::rng::SampleStream;

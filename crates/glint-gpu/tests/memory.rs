@@ -14,8 +14,8 @@
 #![cfg(target_os = "linux")]
 
 use glint_core::brdf::ParamValue;
-use glint_core::file::{LoadOptions, load_scene};
 use glint_core::integrator::TraceSettings;
+use glint_core::io::{LoadOptions, load_scene};
 use glint_gpu::device::AdapterChoice;
 use glint_gpu::{GpuContext, GpuRenderer, Specialization};
 

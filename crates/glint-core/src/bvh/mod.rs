@@ -43,7 +43,7 @@ impl Bvh {
 
 #[cfg(test)]
 mod tests {
-    use crate::file::{LoadOptions, load_scene};
+    use crate::io::{LoadOptions, load_scene};
     use crate::ray::Ray;
     use crate::rng::SampleStream;
     use glam::vec3;

@@ -28,6 +28,20 @@ use crate::texture::{MaterialTextures, Textures};
 pub use environment_map::EnvironmentMap;
 pub use punctual::PunctualLight;
 
+/// What [`LightSet::build`] weighs the emitters by, beside the geometry.
+#[derive(Clone, Copy)]
+pub struct Emitters<'a> {
+    /// Per triangle, its mean emitted radiance.
+    pub triangle_emission: &'a [Vec3],
+    pub materials: &'a [Material],
+    pub environment: Option<EnvironmentSource>,
+    pub environment_map: Option<&'a EnvironmentMap>,
+    pub punctual_lights: &'a [PunctualLight],
+    /// The scene's bounding radius, for the environment's and a
+    /// directional light's power.
+    pub radius: f32,
+}
+
 /// What light sampling reads of a scene: its surfaces and their materials
 /// (`Scene::surfaces`).
 #[derive(Clone, Copy, Debug)]
@@ -202,21 +216,19 @@ impl LightSet {
         }
     }
 
-    /// Collects every emissive triangle (weighed by `triangle_emission`,
-    /// each one's mean radiance) and sphere, writing each one's light index
-    /// back into it, the environment and the punctual lights (`radius`
-    /// bounds the scene, for a directional light's power).
-    #[allow(clippy::too_many_arguments)]
-    pub fn build(
-        triangles: &mut [Triangle],
-        triangle_emission: &[Vec3],
-        spheres: &mut [Sphere],
-        materials: &[Material],
-        environment: Option<EnvironmentSource>,
-        environment_map: Option<&EnvironmentMap>,
-        punctual_lights: &[PunctualLight],
-        radius: f32,
-    ) -> Self {
+    /// Collects every emissive triangle (weighed by
+    /// `emitters.triangle_emission`, each one's mean radiance) and sphere,
+    /// writing each one's light index back into it, the environment and the
+    /// punctual lights.
+    pub fn build(triangles: &mut [Triangle], spheres: &mut [Sphere], emitters: &Emitters) -> Self {
+        let Emitters {
+            triangle_emission,
+            materials,
+            environment,
+            environment_map,
+            punctual_lights,
+            radius,
+        } = *emitters;
         let mut lights = Vec::new();
         let mut power = Vec::new();
         let mut add = |kind: LightKind, index: usize, p: f32| -> u32 {
@@ -350,7 +362,7 @@ impl LightSet {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::file::{Source, scene_from_toml};
+    use crate::io::{Source, scene_from_toml};
     use crate::scene::Scene;
 
     /// A floor lit by a unit quad of radiance (4, 2, 1), an off-axis

@@ -1,0 +1,133 @@
+//! glTF materials as glint materials and their texture slots (the
+//! factors' mapping is [`crate::metallic_roughness`]).
+
+use glam::Vec3;
+
+use super::textures::TextureLoader;
+use crate::brdf::Material;
+use crate::builder::Builder;
+use crate::texture::{MaterialTextures, TextureRef};
+
+/// The texture slots a glTF material can fill, in [`TriangleUvs`] order:
+/// base colour, metallic-roughness, emissive, normal, specular, specular
+/// colour.
+pub(super) const SLOTS: usize = 6;
+
+/// A glTF material as the chapter's parameters (the module's doc says
+/// how), its texture slots ([`SLOTS`]) when it has them, and whether it is
+/// double-sided.
+/// `KHR_materials_pbrSpecularGlossiness` is the chapter's own
+/// parameterisation: diffuse → Kd, specular → Ks, glossiness g → alpha as
+/// roughness 1 − g; which is the metallic-roughness mapping at metallic 0
+/// with base = diffuse and F0 = specular, so its diffuse texture fills the
+/// base-colour slot (its specular-glossiness texture is not read).
+pub(super) fn map_material(
+    m: &gltf::Material,
+    name: &str,
+    path: &str,
+    loader: &mut TextureLoader,
+    b: &mut Builder,
+) -> (
+    Material,
+    bool,
+    Option<(MaterialTextures, [TextureRef; SLOTS])>,
+) {
+    let pbr = m.pbr_metallic_roughness();
+    if m.occlusion_texture().is_some() {
+        b.warn_once(format!(
+            "{path}: material '{name}': occlusionTexture is ignored: the path tracer computes occlusion"
+        ));
+    }
+    if m.transmission().is_some() {
+        b.warn_once(format!(
+            "{path}: material '{name}': KHR_materials_transmission is ignored (glint has no BTDF)"
+        ));
+    }
+    if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
+        b.warn_once(format!(
+            "{path}: material '{name}': alphaMode {:?} is ignored (treated as opaque)",
+            m.alpha_mode()
+        ));
+    }
+    let mut emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
+    let (mut slots, mut refs) = match m.pbr_specular_glossiness() {
+        Some(sg) => {
+            if sg.specular_glossiness_texture().is_some() {
+                b.warn_once(format!(
+                    "{path}: material '{name}': the specularGlossinessTexture is not read yet; its factors are used"
+                ));
+            }
+            let diffuse = Vec3::from_slice(&sg.diffuse_factor()[..3]);
+            let specular = Vec3::from(sg.specular_factor());
+            let slots =
+                MaterialTextures::factors(diffuse, 0.0, specular, 1.0 - sg.glossiness_factor());
+            let mut refs = [TextureRef::none(); SLOTS];
+            if let Some(t) = sg.diffuse_texture() {
+                let what = format!("material '{name}' diffuseTexture");
+                refs[0] = loader.slot(&t, true, &what, b).unwrap_or_default();
+            }
+            (slots, refs)
+        }
+        None => {
+            let base = Vec3::from_slice(&pbr.base_color_factor()[..3]);
+            let (spec_factor, spec_color) = match m.specular() {
+                Some(s) => (s.specular_factor(), Vec3::from(s.specular_color_factor())),
+                None => (1.0, Vec3::ONE),
+            };
+            let f0 = 0.04 * spec_factor * spec_color;
+            let slots =
+                MaterialTextures::factors(base, pbr.metallic_factor(), f0, pbr.roughness_factor());
+            let mut refs = [TextureRef::none(); SLOTS];
+            if let Some(t) = pbr.base_color_texture() {
+                let what = format!("material '{name}' baseColorTexture");
+                refs[0] = loader.slot(&t, true, &what, b).unwrap_or_default();
+            }
+            if let Some(t) = pbr.metallic_roughness_texture() {
+                let what = format!("material '{name}' metallicRoughnessTexture");
+                refs[1] = loader.slot(&t, false, &what, b).unwrap_or_default();
+            }
+            if let Some(s) = m.specular() {
+                if let Some(t) = s.specular_texture() {
+                    let what = format!("material '{name}' specularTexture");
+                    refs[4] = loader.slot(&t, false, &what, b).unwrap_or_default();
+                }
+                if let Some(t) = s.specular_color_texture() {
+                    let what = format!("material '{name}' specularColorTexture");
+                    refs[5] = loader.slot(&t, true, &what, b).unwrap_or_default();
+                }
+            }
+            (slots, refs)
+        }
+    };
+    if let Some(t) = m.emissive_texture()
+        && emission != Vec3::ZERO
+    {
+        let what = format!("material '{name}' emissiveTexture");
+        match loader.slot(&t, true, &what, b) {
+            Some(r) => refs[2] = r,
+            // The texture says where the surface emits; its factor alone
+            // would make the whole mesh a lamp (the factor is often 1 and
+            // the texels mostly 0).
+            None => {
+                b.warn_once(format!("{path}: material '{name}': without its emissiveTexture the material does not emit: its emissiveFactor alone would light the whole mesh"));
+                emission = Vec3::ZERO;
+            }
+        }
+    }
+    if let Some(n) = m.normal_texture() {
+        let what = format!("material '{name}' normalTexture");
+        refs[3] = loader.normal_slot(&n, &what, b).unwrap_or_default();
+        slots.normal_scale = n.scale();
+    }
+    slots.base_color = refs[0].index;
+    slots.metallic_roughness = refs[1].index;
+    slots.emissive = refs[2].index;
+    slots.normal = refs[3].index;
+    slots.specular = refs[4].index;
+    slots.specular_color = refs[5].index;
+    (
+        slots.factor_material(emission),
+        m.double_sided(),
+        slots.is_textured().then_some((slots, refs)),
+    )
+}

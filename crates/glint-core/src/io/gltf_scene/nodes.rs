@@ -1,0 +1,276 @@
+//! The node hierarchy of the chosen scene: world transforms (world =
+//! parent · T·R·S), perspective cameras, meshes and punctual lights.
+
+use glam::{Mat4, Vec3};
+
+use super::lights::punctual_light;
+use super::material::{SLOTS, map_material};
+use super::mesh::Primitive;
+use super::textures::TextureLoader;
+use super::validate::{check_material_ranges, check_node_rotation, check_perspective, label};
+use super::{SUPPORTED_EXTENSIONS, gerr, report_ignored};
+use crate::brdf::Material;
+use crate::builder::{AUTO_CAMERA, Builder, Source};
+use crate::camera::Camera;
+use crate::error::SceneError;
+use crate::texture::TextureRef;
+use crate::transform::MeshTransform;
+
+/// How a document is appended: under a transform (a scene file's mesh
+/// transform), with one material for every primitive instead of the
+/// file's (a scene file's `material`), and which of its scenes (the
+/// file's default otherwise).
+pub(super) struct Append {
+    pub xf: Mat4,
+    pub override_mat: Option<u32>,
+    pub scene: Option<usize>,
+}
+
+/// A document being appended to a builder.
+struct DocumentImport<'a> {
+    buffers: &'a [gltf::buffer::Data],
+    path: &'a str,
+    override_mat: Option<u32>,
+    /// Per glTF material: its builder id and its slots' UV sets and
+    /// transforms (empty under an override).
+    materials: Vec<(u32, Option<[TextureRef; SLOTS]>)>,
+    /// The spec's default material, added when a primitive has none.
+    default_mat: Option<u32>,
+    /// The perspective cameras met, by name.
+    cameras: Vec<(String, Camera)>,
+}
+
+/// Appends the chosen scene of `doc` to `b`; returns its perspective
+/// cameras by name, in the order the traversal meets them.
+pub(super) fn append_document(
+    doc: &gltf::Document,
+    buffers: &[gltf::buffer::Data],
+    source: &Source,
+    path: &str,
+    append: &Append,
+    b: &mut Builder,
+) -> Result<Vec<(String, Camera)>, SceneError> {
+    for ext in doc.extensions_used() {
+        if !SUPPORTED_EXTENSIONS.contains(&ext) {
+            b.warn_once(format!(
+                "{path}: extension {ext} is not supported and is ignored"
+            ));
+        }
+    }
+    let base = match source {
+        Source::Dir(d) => Some(d.as_path()),
+        Source::Builtin => None,
+    };
+    let mut loader = TextureLoader::new(buffers, base, path);
+    let mut import = DocumentImport {
+        buffers,
+        path,
+        override_mat: append.override_mat,
+        materials: Vec::new(),
+        default_mat: None,
+        cameras: Vec::new(),
+    };
+    if append.override_mat.is_none() {
+        for (i, m) in doc.materials().enumerate() {
+            let name = m
+                .name()
+                .map(str::to_string)
+                .unwrap_or_else(|| format!("material{i}"));
+            check_material_ranges(&m, &name, path)?;
+            let (mat, ds, textures) = map_material(&m, &name, path, &mut loader, b);
+            let id = b.add_material(name, mat, ds);
+            b.material_textures[id as usize] = textures.map(|(t, _)| t);
+            import.materials.push((id, textures.map(|(_, r)| r)));
+        }
+    }
+    let scene = chosen_scene(doc, append.scene, path)?;
+    report_ignored(doc, scene.index(), path, b);
+    let mut stack: Vec<(gltf::Node, Mat4)> = scene.nodes().map(|n| (n, append.xf)).collect();
+    stack.reverse();
+    // The spec requires the node hierarchy to be disjoint trees: a node met
+    // twice is a cycle (or has two parents), which would never terminate.
+    let mut visited = vec![false; doc.nodes().len()];
+    while let Some((node, parent)) = stack.pop() {
+        if std::mem::replace(&mut visited[node.index()], true) {
+            return Err(gerr(
+                path,
+                format!(
+                    "{} is reached twice: the node hierarchy has a cycle or a node with two parents",
+                    label("node", node.index(), node.name())
+                ),
+            ));
+        }
+        let world = import.node(&node, &parent, b)?;
+        let children: Vec<_> = node.children().map(|c| (c, world)).collect();
+        stack.extend(children.into_iter().rev());
+    }
+    Ok(import.cameras)
+}
+
+/// The scene `index` of the file, or its default scene (the first without
+/// one).
+fn chosen_scene<'a>(
+    doc: &'a gltf::Document,
+    index: Option<usize>,
+    path: &str,
+) -> Result<gltf::Scene<'a>, SceneError> {
+    match index {
+        Some(i) => doc.scenes().nth(i).ok_or_else(|| {
+            gerr(
+                path,
+                format!(
+                    "--scene {i}: the file has {} scene(s), numbered from 0",
+                    doc.scenes().len()
+                ),
+            )
+        }),
+        None => doc
+            .default_scene()
+            .or_else(|| doc.scenes().next())
+            .ok_or_else(|| gerr(path, "the file has no scene")),
+    }
+}
+
+impl DocumentImport<'_> {
+    /// Appends what `node` holds under its `parent`'s world transform and
+    /// returns its own.
+    fn node(
+        &mut self,
+        node: &gltf::Node,
+        parent: &Mat4,
+        b: &mut Builder,
+    ) -> Result<Mat4, SceneError> {
+        let path = self.path;
+        check_node_rotation(node, path)?;
+        let world = *parent * Mat4::from_cols_array_2d(&node.transform().matrix());
+        if !world.is_finite() {
+            return Err(gerr(
+                path,
+                format!(
+                    "node '{}' has a non-finite transform",
+                    node.name().unwrap_or("?")
+                ),
+            ));
+        }
+        if let Some(cam) = node.camera() {
+            self.camera(&cam, node, &world, b)?;
+        }
+        if let Some(mesh) = node.mesh() {
+            let xf = MeshTransform::new(world);
+            let mesh_label = label("mesh", mesh.index(), mesh.name());
+            for (pi, prim) in mesh.primitives().enumerate() {
+                let at = format!("{mesh_label} primitive {pi}");
+                if prim.mode() != gltf::mesh::Mode::Triangles {
+                    return Err(SceneError::Unsupported {
+                        path: path.to_string(),
+                        message: format!(
+                            "{at} has mode {:?}: only triangles are supported",
+                            prim.mode()
+                        ),
+                    });
+                }
+                let (material, refs) = self.primitive_material(&prim, b);
+                let p = Primitive::read(&prim, self.buffers, refs.as_ref(), &at, path, b)?;
+                p.push_triangles(&xf, refs.as_ref(), material, b);
+            }
+        }
+        if let Some(light) = node.light() {
+            let l = punctual_light(&light, &world, path)?;
+            if light.range().is_some() {
+                b.warn_once(format!(
+                    "{path}: a punctual light's `range` is ignored: glint's lights fall off as 1/d² to any distance"
+                ));
+            }
+            b.punctual_lights.push(l);
+        }
+        Ok(world)
+    }
+
+    /// A node's camera: a perspective one is kept by name (the camera's,
+    /// else the node's, else its index); an orthographic one is reported.
+    fn camera(
+        &mut self,
+        cam: &gltf::Camera,
+        node: &gltf::Node,
+        world: &Mat4,
+        b: &mut Builder,
+    ) -> Result<(), SceneError> {
+        match cam.projection() {
+            gltf::camera::Projection::Perspective(p) => {
+                let label = cam
+                    .name()
+                    .or(node.name())
+                    .map_or_else(|| format!("#{}", cam.index()), String::from);
+                check_perspective(&p, &label, self.path)?;
+                let aspect = p.aspect_ratio().unwrap_or(1.0);
+                if let Some(c) = Camera::from_world_matrix(world, p.yfov(), aspect) {
+                    self.cameras.push((label, c));
+                }
+            }
+            gltf::camera::Projection::Orthographic(_) => {
+                b.warn_once(format!(
+                    "{}: orthographic camera '{}' is not supported and is ignored",
+                    self.path,
+                    cam.name().unwrap_or("?")
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// A primitive's material (the override, its own, or the spec's
+    /// default: white, metallic 0, roughness 1, F0 0.04) and, for a
+    /// textured one of the file, its slots.
+    fn primitive_material(
+        &mut self,
+        prim: &gltf::Primitive,
+        b: &mut Builder,
+    ) -> (u32, Option<[TextureRef; SLOTS]>) {
+        if let Some(m) = self.override_mat {
+            return (m, None);
+        }
+        match prim.material().index() {
+            Some(i) => self.materials[i],
+            None => {
+                let id = *self.default_mat.get_or_insert_with(|| {
+                    b.add_material(
+                        "gltf-default".into(),
+                        Material::cook_torrance(Vec3::ONE, Vec3::splat(0.04), 0.0),
+                        false,
+                    )
+                });
+                (id, None)
+            }
+        }
+    }
+}
+
+/// The camera `name` asks for among the file's `cameras`: `auto` (framed
+/// from the bounds by `Builder::finish`), a camera by name, or the first.
+pub(super) fn choose_camera(
+    cameras: Vec<(String, Camera)>,
+    name: Option<&str>,
+    path: &str,
+) -> Result<Option<Camera>, SceneError> {
+    match name {
+        Some(AUTO_CAMERA) => Ok(None),
+        Some(name) => {
+            let names: Vec<String> = cameras.iter().map(|(n, _)| format!("'{n}'")).collect();
+            cameras
+                .into_iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, c)| Some(c))
+                .ok_or_else(|| {
+                    let have = if names.is_empty() {
+                        "it has none".to_string()
+                    } else {
+                        format!("it has {}", names.join(", "))
+                    };
+                    SceneError::Invalid(format!(
+                        "{path}: no perspective camera named '{name}' ({have}; `--camera {AUTO_CAMERA}` frames the scene)"
+                    ))
+                })
+        }
+        None => Ok(cameras.into_iter().next().map(|(_, c)| c)),
+    }
+}
