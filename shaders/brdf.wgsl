@@ -1,8 +1,11 @@
-// Mirror of glint-core::brdf (mod.rs): the material seam. Each function
-// dispatches on `Material.model` to the model's file (brdf_cook_torrance.wgsl);
-// an unknown tag scatters nothing. The contract every model follows is in
-// mod.rs's doc comment; the lobe flags are brdf_flags.wgsl; the MIS
-// weights are in mis.wgsl.
+// Mirror of glint-core::brdf (mod.rs): the material seam. The model
+// functions dispatch on `Material.model` to the model's file
+// (brdf_cook_torrance.wgsl); an unknown tag scatters nothing. A WGSL
+// Material is its model's tag and payload, so Rust's model_eval_pdf and
+// model_sample are eval_pdf and sample_brdf here; the bsdf_* functions are
+// brdf::Bsdf's. The contract every model follows is in mod.rs's doc
+// comment; the lobe flags are brdf_flags.wgsl; the MIS weights are in
+// mis.wgsl.
 
 // The BSDF context (brdf::BsdfContext, from TraceSettings): the G1 form of
 // every Phong lobe (phong::G1Form: 0 the chapter's fit, 1 the closed form

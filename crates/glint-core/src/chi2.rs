@@ -19,17 +19,22 @@ use std::f64::consts::PI;
 /// (θ, φ). Each hemisphere has `n_theta` rows, so the horizon is a bin edge
 /// (the pdf of a reflection or transmission lobe is discontinuous there and
 /// smooth on either side). The edges are uniform in
-/// `asinh((θ − θc)/w)` within each hemisphere (θc taken to the horizon in
-/// the hemisphere it is not in) and in `asinh((φ − φc)/wφ)`: about one bin
-/// per lobe width near the lobe's centre (θc, φc), geometrically wider away
-/// from it, so that a needle lobe spans many bins even at grazing, where it
-/// is a thin sliver along the horizon. A lobe's empty hemisphere has
-/// expected count 0 in every cell, so its cells pool into the smallest
-/// cell: a reflection sampler gets the statistic it got over the
-/// hemisphere alone, and one sample below the horizon fails the test.
+/// `asinh((θ − θc)/w)` within the upper hemisphere and
+/// `asinh((θ − θt)/w)` within the lower one, and in `asinh((φ − φc)/wφ)`:
+/// about one bin per lobe width near the lobe's centre (θc, φc), or the
+/// transmitted lobe's (θt, φc), geometrically wider away from it, so that a
+/// needle lobe spans many bins even at grazing, where it is a thin sliver
+/// along the horizon. A lobe's empty hemisphere has expected count 0 in
+/// every cell, so its cells pool with the smallest cells: a reflection
+/// sampler gets the statistic it got over the hemisphere alone, and
+/// samples it sends below the horizon count against that pool (they are
+/// found when they outnumber its expected count of about 5 by far).
 #[derive(Clone, Copy, Debug)]
 pub struct Chi2Binning {
     pub theta_c: f64,
+    /// The lower hemisphere's centre θt (the horizon, π/2, for a lobe
+    /// with nothing below: [`Chi2Binning::with_transmitted`] sets it).
+    pub theta_t: f64,
     pub phi_c: f64,
     /// Angular scale of the lobe (radians).
     pub width: f64,
@@ -103,12 +108,25 @@ impl Chi2Binning {
     pub fn for_lobe(centre: Vec3, alpha: f32) -> Self {
         let c = centre.normalize().as_dvec3();
         let width = (2.0 * (2.0 / (f64::from(alpha) + 2.0)).sqrt()).min(1.0);
+        let theta_c = c.x.hypot(c.y).atan2(c.z);
         Self {
-            theta_c: c.x.hypot(c.y).atan2(c.z),
+            theta_c,
+            theta_t: theta_c.max(PI / 2.0),
             phi_c: c.y.atan2(c.x),
             width,
             n_theta: 40,
             n_phi: 80,
+        }
+    }
+
+    /// The same bins with the lower hemisphere's centred on `t`, the
+    /// direction of a transmitted lobe (below the surface, in the plane of
+    /// incidence, as refraction keeps it).
+    pub fn with_transmitted(self, t: Vec3) -> Self {
+        let d = t.normalize().as_dvec3();
+        Self {
+            theta_t: d.x.hypot(d.y).atan2(d.z).max(PI / 2.0),
+            ..self
         }
     }
 
@@ -121,7 +139,7 @@ impl Chi2Binning {
         let h = PI / 2.0;
         let theta = ThetaAxis {
             upper: AsinhAxis::new(self.theta_c.min(h), self.width, 0.0, h, self.n_theta),
-            lower: AsinhAxis::new(self.theta_c.max(h), self.width, h, PI, self.n_theta),
+            lower: AsinhAxis::new(self.theta_t, self.width, h, PI, self.n_theta),
         };
         (theta, AsinhAxis::new(0.0, wphi, -PI, PI, self.n_phi))
     }

@@ -3,13 +3,13 @@
 //! and the BRDF sample (Veach 1997, ch. 9), with the weights the user picks.
 //!
 //! Everything that depends on the material comes from the lobe flags of
-//! the hit's [`Bsdf`](crate::brdf::Bsdf), as in pbrt-v4's
+//! the hit's [`Bsdf`], as in pbrt-v4's
 //! `PathIntegrator::Li`: whether light sampling can pay there (some lobe is
 //! not specular), the side a ray leaves from (reflection above the
 //! geometric surface, transmission below), whether the emitter a BRDF ray
-//! hits gets an MIS weight (not after a specular lobe), and the radiance
-//! scale η² a crossing leaves in the throughput, which Russian roulette
-//! divides out.
+//! hits gets an MIS weight (not after a specular lobe), and the product of
+//! η² over the interfaces crossed, by which Russian roulette undoes the
+//! `1/η²` radiance scale a crossing leaves in the throughput.
 
 use glam::Vec3;
 use serde::{Deserialize, Serialize};

@@ -234,7 +234,8 @@ fn chi2_rejects_sampler_that_resamples_invalid_draws() {
 fn chi2_over_the_sphere_tests_lobes_below_the_surface() {
     use glint_core::sampling::{sample_cosine_hemisphere, sample_uniform_sphere};
     use std::f32::consts::PI;
-    let below = Chi2Binning::for_lobe(-Vec3::Z, 0.0);
+    // Bins about N above and about -N below.
+    let below = Chi2Binning::for_lobe(Vec3::Z, 0.0).with_transmitted(-Vec3::Z);
     let down = |l: Vec3| Vec3::new(l.x, l.y, -l.z);
     let cosine_below = |l: Vec3| (-l.z).max(0.0) / PI;
     type Sampler<'a> = &'a (dyn Fn(u32) -> Option<Vec3> + Sync);

@@ -43,12 +43,8 @@ impl BsdfFlags {
     }
 
     /// Whether any bit of `other` is set here.
-    pub const fn intersects(self, other: Self) -> bool {
+    const fn intersects(self, other: Self) -> bool {
         self.0 & other.0 != 0
-    }
-
-    pub const fn is_empty(self) -> bool {
-        self.0 == 0
     }
 
     pub const fn is_reflective(self) -> bool {
@@ -57,14 +53,6 @@ impl BsdfFlags {
 
     pub const fn is_transmissive(self) -> bool {
         self.intersects(Self::TRANSMISSION)
-    }
-
-    pub const fn is_diffuse(self) -> bool {
-        self.intersects(Self::DIFFUSE)
-    }
-
-    pub const fn is_glossy(self) -> bool {
-        self.intersects(Self::GLOSSY)
     }
 
     pub const fn is_specular(self) -> bool {
@@ -128,6 +116,6 @@ mod tests {
             BsdfFlags::GLOSSY_TRANSMISSION.as_specular(),
             BsdfFlags::SPECULAR_TRANSMISSION
         );
-        assert!(BsdfFlags::EMPTY.is_empty() && !BsdfFlags::EMPTY.scatters_to(1.0));
+        assert!(!BsdfFlags::EMPTY.scatters_to(1.0) && !BsdfFlags::EMPTY.is_non_specular());
     }
 }

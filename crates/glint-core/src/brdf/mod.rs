@@ -26,7 +26,13 @@
 //!   `eval / pdf`, and a sampler may reject a draw (`None`: zero
 //!   contribution), so a pdf may integrate to less than 1;
 //! - a sample carries the flags of the lobe it was drawn from and the
-//!   relative index of refraction η it crossed (1 for reflection).
+//!   relative index of refraction η it crossed (1 for reflection);
+//! - a delta lobe (`SPECULAR`) gives 0 from `eval` and `pdf`, and its
+//!   samples carry the probability of choosing it as their `pdf`. The one
+//!   exception is the near-mirror rule ([`BsdfContext`]): the Phong lobe
+//!   it flags specular keeps its finite `eval` and `pdf`, which is
+//!   unbiased because the rule applies only where that lobe is the
+//!   surface's only one (no light sample then weighs against it).
 //!
 //! Adding a model: `docs/extending.md`.
 
@@ -129,13 +135,14 @@ impl Model {
     pub fn gpu_payload(&self) -> [f32; MATERIAL_PAYLOAD_WORDS] {
         let mut words = [0.0; MATERIAL_PAYLOAD_WORDS];
         let mut i = 0;
-        for v in self.values() {
+        for (p, v) in self.params().iter().zip(self.values()) {
             let w: &[f32] = match &v {
                 ParamValue::Scalar(x) => std::slice::from_ref(x),
                 ParamValue::Colour(c) => c.as_ref(),
             };
-            words[i..i + w.len()].copy_from_slice(w);
-            i += w.len();
+            let n = p.kind.words();
+            words[i..i + n].copy_from_slice(&w[..n]);
+            i += n;
         }
         words
     }
@@ -195,7 +202,7 @@ pub struct BsdfContext {
 
 /// The scattering at one surface point: the model with the trace's
 /// context applied, and its lobes (pbrt-v4's `BSDF`). Made by
-/// [`Material::bsdf`] at each hit; `eval`, `pdf` and `sample` follow the
+/// [`Material::bsdf`] at each hit; `eval_pdf` and `sample` follow the
 /// module's contract.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bsdf {

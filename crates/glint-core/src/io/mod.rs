@@ -1,9 +1,9 @@
 //! Loading and saving scenes: glint's own TOML format ([`toml_scene`]),
-//! glTF 2.0 ([`gltf_scene`]) and OBJ ([`obj`]), and [`load_scene`], which
+//! glTF 2.0 ([`gltf_scene`]) and OBJ (`obj`), and [`load_scene`], which
 //! turns a built-in name or a file into a [`Scene`] by its extension.
 
 pub mod gltf_scene;
-pub mod obj;
+mod obj;
 pub mod toml_scene;
 
 use std::path::Path;
@@ -29,7 +29,7 @@ pub fn load_scene(spec: &str, opts: &LoadOptions) -> Result<Scene, SceneError> {
 
 /// `--camera` on a scene of glint's own format: `auto` frames its bounds;
 /// a name is an error, since only glTF files have named cameras.
-pub(super) fn with_camera_option(
+fn with_camera_option(
     mut scene: Scene,
     opts: &LoadOptions,
     spec: &str,
@@ -50,11 +50,7 @@ pub(super) fn with_camera_option(
     }
 }
 
-pub(crate) fn load_scene_nested(
-    spec: &str,
-    opts: &LoadOptions,
-    depth: u32,
-) -> Result<Scene, SceneError> {
+fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene, SceneError> {
     if let Some((name, text)) = crate::builtin::scene(spec) {
         return if name.ends_with(".gltf") {
             crate::io::gltf_scene::load_gltf(

@@ -129,7 +129,7 @@ fn push_obj_models(
 
 /// An OBJ in a `[[meshes]]` entry: every face gets `material`; the OBJ's
 /// own material library is named as ignored.
-pub(crate) fn load_obj(
+pub(in crate::io) fn load_obj(
     bytes: &[u8],
     name: &str,
     xf: &Mat4,
@@ -157,7 +157,7 @@ fn mtl_material(m: &tobj::Material) -> Material {
 /// An `.obj` given on its own: its `.mtl` materials mapped as
 /// [`mtl_material`] says, framed and lit like any scene without a camera
 /// or light.
-pub(crate) fn load_obj_scene(path: &Path, opts: &LoadOptions) -> Result<Scene, SceneError> {
+pub(in crate::io) fn load_obj_scene(path: &Path, opts: &LoadOptions) -> Result<Scene, SceneError> {
     let bytes = std::fs::read(path).map_err(|error| SceneError::Open {
         path: path.into(),
         error,

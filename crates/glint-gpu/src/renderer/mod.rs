@@ -8,10 +8,9 @@
 //! (real GPUs reset a driver after ~2 s; lavapipe simply stalls). Timing uses
 //! the CPU clock around submit + `poll(wait)`: lavapipe's timestamp queries
 //! are meaningless.
-
 //!
-//! The parts: [`buffers`] (the scene's and the passes' storage buffers),
-//! [`pipeline`] (the specialised pipeline), `display` (the tonemapped
+//! The parts: `buffers` (the scene's and the passes' storage buffers),
+//! `pipeline` (the specialised pipeline), `display` (the tonemapped
 //! texture) and `readback` (buffers copied back), bound through the named
 //! table of [`crate::bindings`].
 
@@ -53,7 +52,7 @@ pub const PREVIEW_STRIDE: u32 = 8;
 /// caches them). With `var<uniform>` params the process grew by megabytes a
 /// second without bound; storage buffers are never inlined.
 /// `tests/memory.rs` holds the renderer to flat memory.
-pub(crate) const PARAMS_USAGE: wgpu::BufferUsages =
+const PARAMS_USAGE: wgpu::BufferUsages =
     wgpu::BufferUsages::STORAGE.union(wgpu::BufferUsages::COPY_DST);
 
 /// Longest a single dispatch should run.

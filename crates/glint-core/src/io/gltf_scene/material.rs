@@ -8,13 +8,13 @@ use crate::brdf::Material;
 use crate::builder::Builder;
 use crate::texture::{MaterialTextures, TextureRef};
 
-/// The texture slots a glTF material can fill, in [`TriangleUvs`] order:
+/// The texture slots a glTF material can fill, in [`crate::geometry::TriangleUvs`] order:
 /// base colour, metallic-roughness, emissive, normal, specular, specular
 /// colour.
 pub(super) const SLOTS: usize = 6;
 
-/// A glTF material as the chapter's parameters (the module's doc says
-/// how), its texture slots ([`SLOTS`]) when it has them, and whether it is
+/// A glTF material as the chapter's parameters (as [`crate::metallic_roughness`]
+/// maps them), its texture slots ([`SLOTS`]) when it has them, and whether it is
 /// double-sided.
 /// `KHR_materials_pbrSpecularGlossiness` is the chapter's own
 /// parameterisation: diffuse → Kd, specular → Ks, glossiness g → alpha as

@@ -162,7 +162,7 @@ fn load_gltf_unguarded(
 
 /// Appends a glTF file's triangles (transformed by `xf`) to a TOML scene,
 /// with its own materials or `override_mat`; its cameras are ignored.
-pub(crate) fn append_gltf(
+pub(in crate::io) fn append_gltf(
     bytes: &[u8],
     path: &str,
     source: &Source,

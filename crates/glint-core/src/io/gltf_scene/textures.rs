@@ -14,7 +14,7 @@ use crate::texture::{
 };
 
 /// Decodes the textures of one glTF file, each once per colour space.
-pub(crate) struct TextureLoader<'a> {
+pub(super) struct TextureLoader<'a> {
     pub buffers: &'a [gltf::buffer::Data],
     pub base: Option<&'a Path>,
     pub path: &'a str,

@@ -219,7 +219,7 @@ impl FactorsDesc {
     }
 
     /// `base` (the base scene's factors and slots) with these factors;
-    /// `textures` is the scene's to apply ([`Scene::set_factors_alone`]).
+    /// `textures` is the scene's to apply ([`crate::scene::Scene::set_factors_alone`]).
     pub fn apply(&self, base: &MaterialTextures) -> MaterialTextures {
         let mut mt = *base;
         if let Some(c) = self.base_color {

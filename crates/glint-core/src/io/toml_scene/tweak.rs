@@ -15,7 +15,7 @@ use crate::scene::Scene;
 /// and every material of `scene` as they are now: a textured material by
 /// its glTF factors (with `textures = false` when it is shown by its
 /// factors alone, [`Scene::textures_off`]), the others by their model's
-/// parameters. `base` is what [`load_scene`] accepts (a built-in name or
+/// parameters. `base` is what [`crate::io::load_scene`] accepts (a built-in name or
 /// a path; a relative path resolves against the saved file's directory).
 pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
     let c = &scene.camera;
