@@ -1,6 +1,7 @@
 // Test kernels for CPU/GPU parity (composed after the BRDF prefix: common,
 // math, rng, sampling, the models). Each invocation evaluates every BRDF function
-// on one input, or hashes one RNG triple, or draws one BRDF sample.
+// on one input and draws one sample from its Bsdf (under the BSDF context's
+// overrides, G1_FORM and NEAR_MIRROR_ALPHA).
 
 struct ParityIn {
     n: vec3<f32>,
@@ -68,14 +69,15 @@ fn brdf_parity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workg
     let fp = eval_pdf(x.n, x.l, x.v, mat);
     o.eval_pdf_f = fp.xyz;
     o.eval_pdf_pdf = fp.w;
-    let s = sample_brdf(x.n, x.v, mat, x.u);
+    let b = bsdf_new(mat);
+    let s = bsdf_sample(b, x.n, x.v, x.u);
     o.sample_valid = select(0.0, 1.0, s.valid);
     o.sample_l = s.l;
     o.sample_pdf = s.pdf;
     o.sample_weight = s.weight;
     o.sample_flags = s.flags;
     o.sample_eta = s.eta;
-    o.lobes = bsdf_new(mat).flags;
+    o.lobes = b.flags;
     o.w_equal = mis_weight(MIS_EQUAL, x.mis_p, x.mis_q);
     o.w_balance = mis_weight(MIS_BALANCE, x.mis_p, x.mis_q);
     o.w_power = mis_weight(MIS_POWER, x.mis_p, x.mis_q);

@@ -29,6 +29,20 @@ pub fn run_kernel_with(
     output_size: u64,
     invocations: u32,
 ) -> Result<Vec<u8>, GpuError> {
+    run_kernel_specialised(ctx, source, entry, inputs, &[], output_size, invocations)
+}
+
+/// [`run_kernel_with`] with the pipeline's override `constants` set (the
+/// renderer's specialisation, for kernels that test it).
+pub fn run_kernel_specialised(
+    ctx: &GpuContext,
+    source: &str,
+    entry: &str,
+    inputs: &[&[u8]],
+    constants: &[(&str, f64)],
+    output_size: u64,
+    invocations: u32,
+) -> Result<Vec<u8>, GpuError> {
     let device = &ctx.device;
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -40,7 +54,10 @@ pub fn run_kernel_with(
         layout: None,
         module: &module,
         entry_point: Some(entry),
-        compilation_options: Default::default(),
+        compilation_options: wgpu::PipelineCompilationOptions {
+            constants,
+            ..Default::default()
+        },
         cache: None,
     });
     if let Some(e) = pollster::block_on(scope.pop()) {

@@ -7,7 +7,7 @@ mod parity;
 
 use glint_core::brdf::{
     BsdfContext, CookTorrance, Material, PhongNdf, eval_pdf, eval_scattering, fresnel_schlick,
-    half_vector, pdf_brdf, sample_brdf,
+    half_vector, pdf_brdf,
 };
 use glint_core::chi2::{Chi2Binning, chi2_test, sidak};
 use glint_core::film::Film;
@@ -40,11 +40,13 @@ fn ctx() -> GpuContext {
     ctx
 }
 
-fn cpu_parity(x: &ParityIn) -> ParityOut {
+/// The CPU's values of the parity kernel's input `x` (its sample drawn
+/// from the material's `Bsdf` under `bsdf`, the kernel's overrides).
+fn cpu_parity(x: &ParityIn, bsdf: &BsdfContext) -> ParityOut {
     let (n, l, v) = (Vec3::from(x.n), Vec3::from(x.l), Vec3::from(x.v));
     let mat = Material::cook_torrance(x.kd.into(), x.ks.into(), x.alpha);
     let m = half_vector(l, v).unwrap_or(n);
-    let s = sample_brdf(n, v, &mat, x.u);
+    let s = mat.bsdf(bsdf).sample(n, v, x.u);
     let (eval_pdf_f, eval_pdf_pdf) = eval_pdf(n, l, v, &mat);
     ParityOut {
         d: PhongNdf::new(x.alpha).distribution(n, m),
@@ -63,7 +65,7 @@ fn cpu_parity(x: &ParityIn) -> ParityOut {
         eval_pdf_pdf,
         sample_flags: s.map_or(0, |s| s.flags.0),
         sample_eta: s.map_or(1.0, |s| s.eta),
-        lobes: mat.bsdf(&BsdfContext::default()).flags().0,
+        lobes: mat.bsdf(bsdf).flags().0,
         _pad3: 0,
     }
 }
@@ -163,6 +165,62 @@ fn inputs() -> Vec<ParityIn> {
 }
 
 /// Worst ULP distance per function over the battery, and non-finite values.
+/// Under the near-mirror rule (NEAR_MIRROR_ALPHA = 1000, as
+/// `--near-mirror-alpha 1000`), the GPU's Bsdf has the CPU's lobe flags
+/// for every input of the battery, and its samples the same flags (a lone
+/// Phong lobe's promoted to specular), directions and weights, bit for
+/// bit. The battery has such lobes (Kd = 0, alpha ≥ 1000): the test
+/// counts them, so that it is not vacuous. Without the promotion in
+/// `bsdf_sample`, or with the rule applied where Kd ≠ 0, it fails.
+#[test]
+fn bsdf_flags_match_cpu_under_the_near_mirror_rule() {
+    use glint_core::brdf::BsdfFlags;
+    use glint_gpu::compute::run_kernel_specialised;
+    let ctx = ctx();
+    let input = inputs();
+    let rule = BsdfContext {
+        near_mirror_alpha: 1000.0,
+        ..BsdfContext::default()
+    };
+    let bytes = run_kernel_specialised(
+        &ctx,
+        &parity_source(),
+        "brdf_parity",
+        &[bytemuck::cast_slice(&input)],
+        &[("NEAR_MIRROR_ALPHA", f64::from(rule.near_mirror_alpha))],
+        (input.len() * size_of::<ParityOut>()) as u64,
+        input.len() as u32,
+    )
+    .expect("parity kernel");
+    let gpu: &[ParityOut] = bytemuck::cast_slice(&bytes);
+    let (mut specular_lobes, mut specular_samples) = (0, 0);
+    for (x, g) in input.iter().zip(gpu) {
+        let c = cpu_parity(x, &rule);
+        assert_eq!(c.lobes, g.lobes, "lobe flags of {x:?}");
+        assert_eq!(c.sample_valid, g.sample_valid, "validity of {x:?}");
+        let bits = |o: &ParityOut| {
+            (
+                o.sample_flags,
+                o.sample_l.map(f32::to_bits),
+                o.sample_weight.map(f32::to_bits),
+            )
+        };
+        assert_eq!(bits(&c), bits(g), "sample of {x:?}");
+        specular_lobes += usize::from(c.lobes == BsdfFlags::SPECULAR_REFLECTION.0);
+        specular_samples += usize::from(
+            c.sample_valid == 1.0 && c.sample_flags == BsdfFlags::SPECULAR_REFLECTION.0,
+        );
+    }
+    eprintln!(
+        "{} inputs: {specular_lobes} near-mirror lobes, {specular_samples} specular samples",
+        input.len()
+    );
+    assert!(
+        specular_lobes > 1000 && specular_samples > 100,
+        "the battery has {specular_lobes} near-mirror lobes and {specular_samples} specular samples"
+    );
+}
+
 #[test]
 fn brdf_functions_match_cpu_bit_for_bit() {
     let ctx = ctx();
@@ -193,7 +251,7 @@ fn brdf_functions_match_cpu_bit_for_bit() {
     let mut sample_valid_mismatch = 0;
     let (mut sample_l_worst, mut sample_w_rel) = (0.0f32, 0.0f64);
     for (x, g) in input.iter().zip(gpu) {
-        let c = cpu_parity(x);
+        let c = cpu_parity(x, &BsdfContext::default());
         let all_g = [
             g.d,
             g.g,
