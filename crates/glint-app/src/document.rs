@@ -8,7 +8,7 @@ use glint_core::brdf::Material;
 use glint_core::glam::Vec3;
 use glint_core::io::{LoadOptions, load_scene, save_scene_text, tweaks_toml};
 use glint_core::ray::{Hit, HitKind, Ray};
-use glint_core::scene::{NO_UV, Scene};
+use glint_core::scene::{NO_UV, Scene, SceneChange};
 use glint_core::texture::{MaterialTextures, NO_TEXTURE, interpolate_uv, sample_slot};
 
 pub struct Document {
@@ -60,7 +60,11 @@ impl Document {
 
     /// Sets the selected textured material's factors (they multiply its
     /// texels) and its emission (emissiveFactor × strength).
-    pub fn set_factors(&mut self, mt: MaterialTextures, emission: Vec3) -> Result<(), String> {
+    pub fn set_factors(
+        &mut self,
+        mt: MaterialTextures,
+        emission: Vec3,
+    ) -> Result<SceneChange, String> {
         self.scene
             .set_material_textures(self.selected, mt, mt.factor_material(emission))
             .map_err(|e| e.to_string())
@@ -68,7 +72,7 @@ impl Document {
 
     /// Shows the selected textured material by its factors alone, or
     /// gives it its textures back (with the factors as they are now).
-    pub fn set_factors_only(&mut self, on: bool) -> Result<(), String> {
+    pub fn set_factors_only(&mut self, on: bool) -> Result<SceneChange, String> {
         self.scene
             .set_factors_alone(self.selected, on)
             .map_err(|e| e.to_string())
@@ -139,7 +143,7 @@ impl Document {
 
     /// Sets the selected material; a refused edit (invalid, or one that
     /// leaves the scene without light) keeps the old one and says why.
-    pub fn set_material(&mut self, m: Material) -> Result<(), String> {
+    pub fn set_material(&mut self, m: Material) -> Result<SceneChange, String> {
         self.scene
             .set_material(self.selected, m)
             .map_err(|e| e.to_string())

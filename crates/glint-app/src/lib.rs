@@ -33,7 +33,7 @@ use glint_core::camera::Orbit;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::mis::MisMode;
-use glint_core::scene::Scene;
+use glint_core::scene::{Scene, SceneChange};
 use glint_core::texture::MaterialTextures;
 use glint_gpu::GpuContext;
 
@@ -268,50 +268,26 @@ impl Inspector {
 
     /// Applies an edit of the selected material to the document and, when
     /// it is taken, to the views; a refused one says why.
-    fn edit_material(&mut self, edit: impl FnOnce(&mut Document) -> Result<(), String>) {
-        let lights = self.doc.scene.lights.lights.clone();
+    fn edit_material(&mut self, edit: impl FnOnce(&mut Document) -> Result<SceneChange, String>) {
         match edit(&mut self.doc) {
-            Ok(()) => self.material_changed(&lights),
+            Ok(change) => self.scene_changed(&change),
             Err(e) => self.message = e,
         }
     }
 
-    /// Hands the selected material to both views' buffers. When the edit
-    /// changed the light set, the views get its new selection
-    /// probabilities (an emission that moves the power-proportional
-    /// choice), or are rebuilt when emitters appeared or went (the
-    /// triangles hold their light indices, and the pipelines are
-    /// specialised on the kinds present).
-    fn material_changed(&mut self, lights_before: &[glint_core::light::Light]) {
-        let lights = &self.doc.scene.lights;
-        if lights.lights != lights_before {
-            // The same emitters (kinds and indices, so the triangles' and
-            // spheres' light indices stand), with other probabilities.
-            let same_emitters = lights.lights.len() == lights_before.len()
-                && lights
-                    .lights
-                    .iter()
-                    .zip(lights_before)
-                    .all(|(a, b)| (a.kind, a.index) == (b.kind, b.index));
-            let updated = same_emitters
-                && std::iter::once(&mut self.a.renderer)
-                    .chain(self.b.as_mut().map(|b| &mut b.renderer))
-                    .all(|r| r.set_lights(&lights.lights));
-            if !updated {
-                self.rebuild();
-                return;
-            }
+    /// Hands what an edit changed to both views (`GpuRenderer::apply`);
+    /// they are rebuilt when emitters appeared or went.
+    fn scene_changed(&mut self, change: &SceneChange) {
+        if *change == SceneChange::NONE {
+            return;
         }
-        let i = self.doc.selected;
-        let m = self.doc.scene.materials[i];
-        let mt = self.doc.scene.material_textures.get(i).copied();
-        for r in
-            std::iter::once(&mut self.a.renderer).chain(self.b.as_mut().map(|b| &mut b.renderer))
-        {
-            r.set_material(i, &m);
-            if let Some(mt) = &mt {
-                r.set_material_textures(i, mt);
-            }
+        let scene = &self.doc.scene;
+        let applied = std::iter::once(&mut self.a.renderer)
+            .chain(self.b.as_mut().map(|b| &mut b.renderer))
+            .all(|r| r.apply(scene, change));
+        if !applied {
+            self.rebuild();
+            return;
         }
         self.restarted();
     }

@@ -187,7 +187,7 @@ impl Scene {
     /// Replaces a material (as the inspector does) and rebuilds the light
     /// set, since the emission may have changed. A change that leaves the
     /// scene without light is refused and the old material kept.
-    pub fn set_material(&mut self, index: usize, m: Material) -> Result<(), SceneError> {
+    pub fn set_material(&mut self, index: usize, m: Material) -> Result<SceneChange, SceneError> {
         if let Some(field) = m.invalid_field() {
             return Err(SceneError::InvalidMaterial {
                 name: self.material_names[index].clone(),
@@ -201,8 +201,12 @@ impl Scene {
             self.lights = self.build_lights();
             return Err(SceneError::NoLight);
         }
+        let change = SceneChange {
+            material: Some(index),
+            lights: LightsChange::between(&self.lights, &lights),
+        };
         self.lights = lights;
-        Ok(())
+        Ok(change)
     }
 
     /// Replaces a textured material's factors and slots (the inspector's
@@ -216,20 +220,26 @@ impl Scene {
         index: usize,
         mt: MaterialTextures,
         m: Material,
-    ) -> Result<(), SceneError> {
+    ) -> Result<SceneChange, SceneError> {
         let old = std::mem::replace(&mut self.material_textures[index], mt);
         if old.emissive != mt.emissive {
             self.update_emissive_texel_means();
         }
-        if let Err(e) = self.set_material(index, m) {
-            self.material_textures[index] = old;
-            if old.emissive != mt.emissive {
-                self.update_emissive_texel_means();
+        let before = self.lights.clone();
+        match self.set_material(index, m) {
+            Ok(change) => Ok(SceneChange {
+                lights: LightsChange::between(&before, &self.lights),
+                ..change
+            }),
+            Err(e) => {
+                self.material_textures[index] = old;
+                if old.emissive != mt.emissive {
+                    self.update_emissive_texel_means();
+                }
+                self.lights = self.build_lights();
+                Err(e)
             }
-            self.lights = self.build_lights();
-            return Err(e);
         }
-        Ok(())
     }
 
     /// Material `index`'s glTF factors and slots, when it is edited by them:
@@ -246,15 +256,20 @@ impl Scene {
     /// back with its factors as they are now; the light set follows, as
     /// in [`Scene::set_material_textures`]. A material without slots to
     /// set aside or give back is left as it is.
-    pub fn set_factors_alone(&mut self, index: usize, alone: bool) -> Result<(), SceneError> {
+    pub fn set_factors_alone(
+        &mut self,
+        index: usize,
+        alone: bool,
+    ) -> Result<SceneChange, SceneError> {
         let Some(&mt) = self.material_textures.get(index) else {
-            return Ok(());
+            return Ok(SceneChange::NONE);
         };
         let emission = self.materials[index].emission;
         if alone && mt.is_textured() {
             let off = mt.factors_alone();
-            self.set_material_textures(index, off, off.factor_material(emission))?;
+            let change = self.set_material_textures(index, off, off.factor_material(emission))?;
             self.textures_off.insert(index, mt);
+            Ok(change)
         } else if let Some(slots) = self.textures_off.get(&index).filter(|_| !alone) {
             let back = MaterialTextures {
                 base_metallic: mt.base_metallic,
@@ -262,10 +277,12 @@ impl Scene {
                 normal_scale: mt.normal_scale,
                 ..*slots
             };
-            self.set_material_textures(index, back, back.factor_material(emission))?;
+            let change = self.set_material_textures(index, back, back.factor_material(emission))?;
             self.textures_off.remove(&index);
+            Ok(change)
+        } else {
+            Ok(SceneChange::NONE)
         }
-        Ok(())
     }
 
     /// Gives the scene its textures ([`crate::texture`]: the texels, one
@@ -404,6 +421,57 @@ impl Scene {
             radius,
         };
         LightSet::build(&mut self.triangles, &mut self.spheres, &emitters)
+    }
+}
+
+/// What an edit of a scene changed (its edit methods return it), for the
+/// views that mirror the scene to apply: glint-gpu's
+/// `GpuRenderer::apply`, which the inspector calls.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SceneChange {
+    /// The material (and its texture factors and slots) rewritten.
+    pub material: Option<usize>,
+    pub lights: LightsChange,
+}
+
+impl SceneChange {
+    /// Nothing changed.
+    pub const NONE: Self = Self {
+        material: None,
+        lights: LightsChange::Unchanged,
+    };
+}
+
+/// How an edit changed the light set.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LightsChange {
+    Unchanged,
+    /// The same emitters (kinds and indices, so the triangles' and
+    /// spheres' light indices stand) with other selection probabilities
+    /// (an emission that moves the power-proportional choice).
+    Weights,
+    /// Emitters appeared or went: the triangles' light indices, and a
+    /// pipeline specialised on the kinds present, are stale.
+    Emitters,
+}
+
+impl LightsChange {
+    /// The change from light set `before` to `after`.
+    pub fn between(before: &LightSet, after: &LightSet) -> Self {
+        if before.lights == after.lights {
+            return Self::Unchanged;
+        }
+        let same_emitters = before.lights.len() == after.lights.len()
+            && before
+                .lights
+                .iter()
+                .zip(&after.lights)
+                .all(|(a, b)| (a.kind, a.index) == (b.kind, b.index));
+        if same_emitters {
+            Self::Weights
+        } else {
+            Self::Emitters
+        }
     }
 }
 

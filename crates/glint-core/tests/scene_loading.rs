@@ -789,3 +789,40 @@ fn specular_textures_of_the_real_asset_are_read() {
         scene.warnings
     );
 }
+
+/// An edit says what it changed (`SceneChange`), which glint-gpu's
+/// `GpuRenderer::apply` and the inspector act on: a colour edit rewrites
+/// the material alone; emission on a surface that had none adds an
+/// emitter (the views are rebuilt); a brighter one of two emitters moves
+/// only the choice between them (new probabilities are uploaded); an
+/// untextured material's factors-alone toggle changes nothing. A wrong
+/// answer here leaves a GPU light table stale.
+#[test]
+fn an_edit_says_what_it_changed() {
+    use glint_core::scene::{LightsChange, SceneChange};
+    let mut scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
+    let metal = scene.material_index("metal").unwrap();
+    let mut tinted = scene.materials[metal];
+    tinted.model.as_cook_torrance_mut().unwrap().ks = Vec3::new(0.9, 0.5, 0.2);
+    assert_eq!(
+        scene.set_material(metal, tinted).unwrap(),
+        SceneChange {
+            material: Some(metal),
+            lights: LightsChange::Unchanged
+        }
+    );
+    let glowing = tinted.with_emission(Vec3::splat(0.5));
+    assert_eq!(
+        scene.set_material(metal, glowing).unwrap().lights,
+        LightsChange::Emitters
+    );
+    let brighter = tinted.with_emission(Vec3::splat(2.0));
+    assert_eq!(
+        scene.set_material(metal, brighter).unwrap().lights,
+        LightsChange::Weights
+    );
+    assert_eq!(
+        scene.set_factors_alone(metal, true).unwrap(),
+        SceneChange::NONE
+    );
+}

@@ -24,7 +24,7 @@ use std::time::{Duration, Instant};
 use glint_core::brdf::Material;
 use glint_core::film::Film;
 use glint_core::integrator::TraceSettings;
-use glint_core::scene::Scene;
+use glint_core::scene::{LightsChange, Scene, SceneChange};
 
 use crate::bindings::bind_group;
 use crate::device::{GpuContext, GpuError};
@@ -229,6 +229,31 @@ impl GpuRenderer {
             bytemuck::bytes_of(&g),
         );
         self.reset();
+    }
+
+    /// Applies an edit of `scene` (what its edit method returned): the
+    /// light set's new selection probabilities, then the edited material
+    /// and its texture factors, and resets the accumulation. Returns false,
+    /// having applied nothing, when emitters appeared or went: that needs a
+    /// new renderer (the triangles hold their light indices, and the
+    /// pipeline is specialised on the kinds present).
+    pub fn apply(&mut self, scene: &Scene, change: &SceneChange) -> bool {
+        match change.lights {
+            LightsChange::Emitters => return false,
+            LightsChange::Weights => {
+                if !self.set_lights(&scene.lights.lights) {
+                    return false;
+                }
+            }
+            LightsChange::Unchanged => {}
+        }
+        if let Some(i) = change.material {
+            self.set_material(i, &scene.materials[i]);
+            if let Some(mt) = scene.material_textures.get(i) {
+                self.set_material_textures(i, mt);
+            }
+        }
+        true
     }
 
     /// Replaces the light set's selection probabilities (an emission edit

@@ -87,7 +87,9 @@ fn build_on_base(
             )));
         }
         match (&desc.factors, scene.factor_textures(index)) {
-            (None, _) => scene.set_material(index, desc.material())?,
+            (None, _) => {
+                scene.set_material(index, desc.material())?;
+            }
             (Some(f), Some(mt)) => {
                 let mt = f.apply(mt);
                 let m = mt.factor_material(f.emission.unwrap_or(scene.materials[index].emission));
