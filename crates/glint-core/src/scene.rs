@@ -225,21 +225,17 @@ impl Scene {
         if old.emissive != mt.emissive {
             self.update_emissive_texel_means();
         }
-        let before = self.lights.clone();
-        match self.set_material(index, m) {
-            Ok(change) => Ok(SceneChange {
-                lights: LightsChange::between(&before, &self.lights),
-                ..change
-            }),
-            Err(e) => {
-                self.material_textures[index] = old;
-                if old.emissive != mt.emissive {
-                    self.update_emissive_texel_means();
-                }
-                self.lights = self.build_lights();
-                Err(e)
+        // The texel means do not touch the light set, so the change
+        // set_material reports is against the light set before this edit.
+        let result = self.set_material(index, m);
+        if result.is_err() {
+            self.material_textures[index] = old;
+            if old.emissive != mt.emissive {
+                self.update_emissive_texel_means();
             }
+            self.lights = self.build_lights();
         }
+        result
     }
 
     /// Material `index`'s glTF factors and slots, when it is edited by them:

@@ -222,36 +222,34 @@ impl GpuRenderer {
     /// Updates one material (the material buffer only: no BVH or pipeline
     /// rebuild) and resets the accumulation.
     pub fn set_material(&mut self, index: usize, m: &Material) {
-        let g = GpuMaterial::from(m);
-        self.ctx.queue.write_buffer(
-            &self.material_buf,
-            (index * size_of::<GpuMaterial>()) as u64,
-            bytemuck::bytes_of(&g),
-        );
+        self.write_material(index, m);
         self.reset();
     }
 
     /// Applies an edit of `scene` (what its edit method returned): the
     /// light set's new selection probabilities, then the edited material
-    /// and its texture factors, and resets the accumulation. Returns false,
-    /// having applied nothing, when emitters appeared or went: that needs a
-    /// new renderer (the triangles hold their light indices, and the
-    /// pipeline is specialised on the kinds present).
+    /// and its texture factors, and resets the accumulation once. Returns
+    /// false, having applied nothing, when emitters appeared or went: that
+    /// needs a new renderer (the triangles hold their light indices, and
+    /// the pipeline is specialised on the kinds present).
     pub fn apply(&mut self, scene: &Scene, change: &SceneChange) -> bool {
         match change.lights {
             LightsChange::Emitters => return false,
             LightsChange::Weights => {
-                if !self.set_lights(&scene.lights.lights) {
+                if !self.write_lights(&scene.lights.lights) {
                     return false;
                 }
             }
             LightsChange::Unchanged => {}
         }
         if let Some(i) = change.material {
-            self.set_material(i, &scene.materials[i]);
+            self.write_material(i, &scene.materials[i]);
             if let Some(mt) = scene.material_textures.get(i) {
-                self.set_material_textures(i, mt);
+                self.write_material_textures(i, mt);
             }
+        }
+        if *change != SceneChange::NONE {
+            self.reset();
         }
         true
     }
@@ -261,19 +259,43 @@ impl GpuRenderer {
     /// when `lights` has another length than the buffer, which then needs
     /// a new renderer (its pipeline is specialised on the kinds present).
     pub fn set_lights(&mut self, lights: &[Light]) -> bool {
+        let written = self.write_lights(lights);
+        if written {
+            self.reset();
+        }
+        written
+    }
+
+    /// Updates one material's texture factors and slots (a textured scene
+    /// only) and resets the accumulation.
+    pub fn set_material_textures(&mut self, index: usize, mt: &MaterialTextures) {
+        self.write_material_textures(index, mt);
+        self.reset();
+    }
+
+    fn write_material(&mut self, index: usize, m: &Material) {
+        let g = GpuMaterial::from(m);
+        self.ctx.queue.write_buffer(
+            &self.material_buf,
+            (index * size_of::<GpuMaterial>()) as u64,
+            bytemuck::bytes_of(&g),
+        );
+    }
+
+    /// [`Self::set_lights`] without the reset.
+    fn write_lights(&mut self, lights: &[Light]) -> bool {
         if (std::mem::size_of_val(lights)) as u64 != self.light_buf.size() {
             return false;
         }
         self.ctx
             .queue
             .write_buffer(&self.light_buf, 0, bytemuck::cast_slice(lights));
-        self.reset();
         true
     }
 
-    /// Updates one material's texture factors and slots (a textured scene
-    /// only) and resets the accumulation.
-    pub fn set_material_textures(&mut self, index: usize, mt: &MaterialTextures) {
+    /// Writes one material's texture factors and slots where the scene is
+    /// textured (an untextured scene's buffer holds one placeholder).
+    fn write_material_textures(&mut self, index: usize, mt: &MaterialTextures) {
         if self.material_textures_buf.size() >= ((index + 1) * size_of::<MaterialTextures>()) as u64
         {
             self.ctx.queue.write_buffer(
@@ -282,7 +304,6 @@ impl GpuRenderer {
                 bytemuck::bytes_of(mt),
             );
         }
-        self.reset();
     }
 
     /// Moves the camera (the inspector's orbit) and resets the
