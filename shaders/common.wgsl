@@ -23,6 +23,13 @@ const LIGHT_DIRECTIONAL: u32 = 5u;
 const LIGHT_ENVIRONMENT_MAP: u32 = 6u;
 const NO_TEXTURE: u32 = 0xffffffffu;
 const NO_UV: u32 = 0xffffffffu;
+// How many surfaces a ray passes through at most (glint-core's
+// scene::MAX_PASSED_HITS): culled back faces and transparent hits.
+const MAX_PASSED_HITS: u32 = 128u;
+// coverage::ALPHA_*: glTF's alphaMode.
+const ALPHA_OPAQUE: u32 = 0u;
+const ALPHA_MASK: u32 = 1u;
+const ALPHA_BLEND: u32 = 2u;
 const WRAP_REPEAT: u32 = 0u;
 const WRAP_CLAMP: u32 = 1u;
 const WRAP_MIRROR: u32 = 2u;
@@ -66,9 +73,18 @@ struct Triangle {
     n0: vec3<f32>,
     uvs: u32,
     n1: vec3<f32>,
-    _pad1: u32,
+    // 1: a camera ray passes through its back face (glTF single-sided).
+    camera_culls_back: u32,
     n2: vec3<f32>,
     _pad2: u32,
+}
+
+// glint-core's coverage::Coverage: a material's alphaMode (coverage.wgsl).
+struct Coverage {
+    mode: u32,
+    cutoff: f32,
+    alpha: f32,
+    texture: u32,
 }
 
 struct Sphere {
@@ -162,8 +178,13 @@ struct Params {
     env_width: u32,
     env_height: u32,
     env_integral: f32,
-    _pad1: u32,
+    // An orthographic camera's half view height; 0 for a perspective one.
+    ortho_half_height: f32,
     env_rotation: vec2<f32>,
+    // The environment's radiance (a map's tint; 0 without one): glint-core's
+    // light::EnvironmentLight.
+    environment_radiance: vec3<f32>,
+    _pad2: u32,
 }
 
 // Vector operations in glam's order of operations (glam's Vec3 is scalar

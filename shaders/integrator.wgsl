@@ -27,7 +27,13 @@ fn light_reference(p: vec3<f32>, ng: vec3<f32>, flags: u32) -> vec3<f32> {
     return offset_point(p, ng);
 }
 
+// Camera::ray.
 fn camera_ray(u: f32, v: f32, aspect: f32) -> Ray {
+    let h = params.ortho_half_height;
+    if (h > 0.0) {
+        let origin = params.cam_position + params.cam_right * ((2.0 * u - 1.0) * h * aspect) + params.cam_up * ((1.0 - 2.0 * v) * h);
+        return Ray(origin, params.cam_forward);
+    }
     let t = params.tan_half_fov;
     let d = params.cam_right * ((2.0 * u - 1.0) * t * aspect) + params.cam_up * ((1.0 - 2.0 * v) * t) + params.cam_forward;
     return Ray(params.cam_position, normalize3(d));
@@ -105,7 +111,12 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
     // Emission seen directly is kept out of the firefly clamp.
     var direct = vec3<f32>(0.0);
     for (var depth = 1u; depth <= MAX_DEPTH; depth = depth + 1u) {
-        let hit = scene_intersect(ray, 0.0, f32_inf());
+        var hit: Hit;
+        if (depth == 1u) {
+            hit = scene_intersect_camera_ray(ray);
+        } else {
+            hit = scene_intersect(ray, 0.0, f32_inf());
+        }
         if (hit.kind == 0u) {
             let env = environment_radiance(ray.dir);
             if (env.w != 0.0) {

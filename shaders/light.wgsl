@@ -62,7 +62,7 @@ fn sample_light(p: vec3<f32>, u: vec3<f32>) -> LightSample {
         }
         case LIGHT_ENVIRONMENT: {
             if (HAS_ENVIRONMENT_LIGHTS) {
-                return sample_environment_light(materials[light.index].emission, light.pmf, u.yz);
+                return sample_environment_light(params.environment_radiance, light.pmf, u.yz);
             }
         }
         case LIGHT_POINT: {
@@ -82,7 +82,7 @@ fn sample_light(p: vec3<f32>, u: vec3<f32>) -> LightSample {
         }
         case LIGHT_ENVIRONMENT_MAP: {
             if (HAS_ENVIRONMENT_MAP_LIGHTS) {
-                return sample_environment_map_light(materials[light.index].emission, light.pmf, u.yz);
+                return sample_environment_map_light(params.environment_radiance, light.pmf, u.yz);
             }
         }
         default: {}

@@ -1,6 +1,6 @@
 // Mirror of glint-core::light::environment: a constant environment, a
-// direction uniform over the sphere, pdf 1 / (4π). Its radiance is the
-// emission of the material `light.index` names.
+// direction uniform over the sphere, pdf 1 / (4π). Its radiance is
+// params.environment_radiance (glint-core's light::EnvironmentLight).
 
 override HAS_ENVIRONMENT_LIGHTS: bool = (LIGHT_KINDS & (1u << LIGHT_ENVIRONMENT)) != 0u;
 
@@ -22,7 +22,7 @@ fn pdf_environment_light(pmf: f32) -> f32 {
 fn environment_radiance(dir: vec3<f32>) -> vec4<f32> {
     if (params.environment_light != NO_LIGHT) {
         let l = lights[params.environment_light];
-        let e = materials[l.index].emission;
+        let e = params.environment_radiance;
         if (HAS_ENVIRONMENT_MAP_LIGHTS && l.kind == LIGHT_ENVIRONMENT_MAP) {
             return vec4<f32>(e * environment_map_lookup(dir), 1.0);
         }

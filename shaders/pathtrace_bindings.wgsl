@@ -7,6 +7,7 @@ override HAS_TRIANGLES: bool = true;
 override HAS_SPHERES: bool = true;
 // Textures (texture.wgsl) only in a textured scene's pipeline.
 override HAS_TEXTURES: bool = false;
+// HAS_COVERAGE (coverage.wgsl): only where a material is not opaque.
 // One bit per light kind present, `1 << LIGHT_*` (glint-core's
 // LightKind::bit); each kind's file derives its HAS_* flag from it.
 override LIGHT_KINDS: u32 = 0xffffffffu;
@@ -61,3 +62,6 @@ override CLAMP: f32 = 0.0;
 @group(0) @binding(15) var<storage, read> triangle_uvs: array<TriangleUvs>;
 // The wide BVH's leaves: (first triangle, triangles).
 @group(0) @binding(16) var<storage, read> wide_leaves: array<vec2<u32>>;
+// Per material, its coverage (coverage.wgsl; one opaque entry when every
+// material is opaque).
+@group(0) @binding(17) var<storage, read> coverage: array<Coverage>;

@@ -2,7 +2,25 @@
 // brute force, triangles through the BVH of bvh.wgsl), the shadow test, and
 // the surface point at a hit.
 
+// Scene::intersect: the nearest surface the ray meets, passing through
+// those its coverage lets it (coverage.wgsl).
 fn scene_intersect(ray: Ray, t_min: f32, t_max: f32) -> Hit {
+    if (!HAS_COVERAGE) {
+        return scene_nearest_hit(ray, t_min, t_max);
+    }
+    var t_lo = t_min;
+    for (var k = 0u; k < MAX_PASSED_HITS; k = k + 1u) {
+        let hit = scene_nearest_hit(ray, t_lo, t_max);
+        if (hit.kind == 0u || !passes_through(ray, hit)) {
+            return hit;
+        }
+        t_lo = hit.t;
+    }
+    return Hit(0.0, 0u, 0u, 0.0, 0.0);
+}
+
+// Scene::nearest_hit.
+fn scene_nearest_hit(ray: Ray, t_min: f32, t_max: f32) -> Hit {
     var best = Hit(0.0, 0u, 0u, 0.0, 0.0);
     var t_best = t_max;
     if (HAS_SPHERES) {
@@ -20,7 +38,30 @@ fn scene_intersect(ray: Ray, t_min: f32, t_max: f32) -> Hit {
     return best;
 }
 
+// Triangle::culls_camera_ray.
+fn triangle_culls_camera_ray(t: Triangle, dir: vec3<f32>) -> bool {
+    return t.camera_culls_back != 0u && dot3(dir, cross3(t.p1 - t.p0, t.p2 - t.p0)) > 0.0;
+}
+
+// Scene::intersect_camera_ray: the nearest hit, passing through the back
+// faces of triangles that cull them.
+fn scene_intersect_camera_ray(ray: Ray) -> Hit {
+    var t_min = 0.0;
+    for (var k = 0u; k < MAX_PASSED_HITS; k = k + 1u) {
+        let hit = scene_intersect(ray, t_min, f32_inf());
+        if (HAS_TRIANGLES && hit.kind == 2u && triangle_culls_camera_ray(triangle(hit.index), ray.dir)) {
+            t_min = hit.t;
+            continue;
+        }
+        return hit;
+    }
+    return Hit(0.0, 0u, 0u, 0.0, 0.0);
+}
+
 fn scene_occluded(ray: Ray, t_min: f32, t_max: f32) -> bool {
+    if (HAS_COVERAGE) {
+        return scene_intersect(ray, t_min, t_max).kind != 0u;
+    }
     if (HAS_SPHERES) {
         for (var i = 0u; i < arrayLength(&spheres); i = i + 1u) {
             if (intersect_sphere(ray, spheres[i], t_min, t_max) >= 0.0) {

@@ -284,7 +284,7 @@ fn bad_arguments_are_refused_clearly() {
                 "--out",
                 png.to_str().unwrap(),
             ],
-            "no perspective camera named 'Foo' (it has '#0'; `--camera auto` frames the scene)",
+            "no camera named 'Foo' (it has '#0'; `--camera auto` frames the scene)",
         ),
         (
             &[

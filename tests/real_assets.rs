@@ -1,8 +1,8 @@
 //! Every real glTF asset of `tests/data/gltf` (unmodified Khronos samples,
 //! licences in its README) opens with no argument but its path and renders
 //! finite and not black on both backends: framed when it has no camera,
-//! lit by the studio when it has no light, by its own punctual lights when
-//! it has them.
+//! lit by glint's studio environment, and by its own punctual lights and
+//! emitters besides when it has them.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -26,8 +26,8 @@ fn every_real_asset_renders_finite_and_lit_on_both_backends() {
     let files = assets();
     assert_eq!(
         files.len(),
-        10,
-        "the ten assets of tests/data/gltf: {files:?}"
+        13,
+        "the thirteen assets of tests/data/gltf: {files:?}"
     );
     let out = std::env::temp_dir().join(format!("glint-assets-{}", std::process::id()));
     std::fs::create_dir_all(&out).unwrap();
@@ -67,15 +67,123 @@ fn every_real_asset_renders_finite_and_lit_on_both_backends() {
                 // Five point lights and the 536 triangles (of 6000) under
                 // which the emissive texture has a texel above black: the
                 // bulb, and specks of JPEG ringing elsewhere, each weighed
-                // by its texels' power.
+                // by its texels' power; and the studio environment.
                 assert!(
-                    stdout.contains(" 541 emitters") && !stderr.contains("studio"),
-                    "the lamp is lit by its five point lights and its emissive texture:\n{stdout}\n{stderr}"
+                    stdout.contains(" 542 emitters")
+                        && stderr.contains("its own lights and emitters add to it"),
+                    "the lamp is lit by its five point lights, its emissive texture and the studio environment:\n{stdout}\n{stderr}"
                 );
             }
             if name == "Box" {
-                assert!(stderr.contains("no camera in the scene") && stderr.contains("studio"));
+                assert!(
+                    stderr.contains("no camera in the scene")
+                        && stderr.contains("studio environment")
+                        && stderr.contains("no light of its own"),
+                    "{stderr}"
+                );
             }
+        }
+    }
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+/// `glint render FILE` with no other argument than the size, the sample
+/// count, the backend and the output, read back.
+fn render(file: &Path, backend: &str, out: &Path) -> (usize, usize, Vec<[f32; 3]>) {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_glint"));
+    cmd.arg("render")
+        .arg(file)
+        .args(["--width", "320", "--height", "240", "--spp", "8"])
+        .args(["--backend", backend])
+        .arg("--out")
+        .arg(out);
+    if std::env::var_os("GLINT_ADAPTER").is_none() {
+        cmd.env("GLINT_ADAPTER", "software");
+    }
+    if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+        cmd.env("XDG_RUNTIME_DIR", std::env::temp_dir());
+    }
+    let o = cmd.output().expect("glint runs");
+    assert!(
+        o.status.success(),
+        "{} ({backend}) failed:\n{}",
+        file.display(),
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let (w, h, px) = read_exr(out).unwrap();
+    (w as usize, h as usize, px)
+}
+
+/// Each pixel's mean over the 3 × 3 block about it (clamped at the edges).
+fn box_filtered(w: usize, h: usize, px: &[[f32; 3]]) -> Vec<[f32; 3]> {
+    let at = |x: isize, y: isize| {
+        let (x, y) = (x.clamp(0, w as isize - 1), y.clamp(0, h as isize - 1));
+        px[y as usize * w + x as usize]
+    };
+    (0..w * h)
+        .map(|i| {
+            let (x, y) = ((i % w) as isize, (i / w) as isize);
+            let mut sum = [0.0f32; 3];
+            for dy in -1..=1 {
+                for dx in -1..=1 {
+                    let c = at(x + dx, y + dy);
+                    for k in 0..3 {
+                        sum[k] += c[k] / 9.0;
+                    }
+                }
+            }
+            sum
+        })
+        .collect()
+}
+
+/// The Khronos visual tests pass as their READMEs define it, on both
+/// backends with no argument but the path (and the image size):
+/// - TextureSettingsTest and NegativeScaleTest show no red X and their
+///   green checks. A red X pixel is one whose 3 × 3 box mean has red
+///   over 0.2 and over three times its green and blue (the box keeps the
+///   X's strokes and drops single pixels that a bounce off the culled X
+///   tints); a check pixel the same for green. Before back-face culling
+///   for camera rays, TextureSettingsTest's "single sided" row showed its
+///   X (9 red pixels at this size) and NegativeScaleTest's "back" column
+///   its two (36); the checks measure 701 and 32 pixels, so the bounds
+///   are half that.
+/// - UnlitTest's two boxes show exactly their base colours (orange
+///   (1, 0.218, 0) and blue (0, 0.218, 1)), unshaded: a lit surface never
+///   returns the colour to the last bit.
+#[test]
+fn the_visual_tests_pass_on_both_backends() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf");
+    let out = std::env::temp_dir().join(format!("glint-visual-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    let red = |c: &[f32; 3]| c[0] > 0.2 && c[1] * 3.0 < c[0] && c[2] * 3.0 < c[0];
+    let green = |c: &[f32; 3]| c[1] > 0.2 && c[0] * 3.0 < c[1] && c[2] * 3.0 < c[1];
+    for backend in ["cpu", "gpu"] {
+        for (name, min_green) in [("TextureSettingsTest", 350), ("NegativeScaleTest", 16)] {
+            let file = root.join(name).join(format!("{name}.gltf"));
+            let (w, h, px) = render(&file, backend, &out.join(format!("{name}-{backend}.exr")));
+            let px = box_filtered(w, h, &px);
+            let (reds, greens) = (
+                px.iter().filter(|c| red(c)).count(),
+                px.iter().filter(|c| green(c)).count(),
+            );
+            eprintln!("{name} ({backend}): {reds} red X pixels, {greens} green check pixels");
+            assert_eq!(reds, 0, "{name} ({backend}) shows a red X");
+            assert!(
+                greens > min_green,
+                "{name} ({backend}): {greens} check pixels"
+            );
+        }
+        let file = root.join("UnlitTest/UnlitTest.gltf");
+        let (w, h, px) = render(&file, backend, &out.join(format!("unlit-{backend}.exr")));
+        let g = 0.217_637_64f32;
+        for colour in [[1.0, g, 0.0], [0.0, g, 1.0]] {
+            let n = px.iter().filter(|c| **c == colour).count();
+            eprintln!("UnlitTest ({backend}): {n} pixels of exactly {colour:?}");
+            assert!(
+                n > w * h / 50,
+                "UnlitTest ({backend}): {n} pixels of {colour:?}"
+            );
         }
     }
     std::fs::remove_dir_all(&out).unwrap();

@@ -255,7 +255,7 @@ fn region_pixels(scene: &Scene, material: &str, w: u32, h: u32) -> Result<Vec<us
         for x in 0..w {
             let (u, v) = ((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
             let ray = scene.camera.ray(u, v, w as f32 / h as f32);
-            if let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY)
+            if let Some(hit) = scene.intersect_camera_ray(&ray)
                 && scene.surface(&ray, &hit).material as usize == m
             {
                 out.push((y * w + x) as usize);

@@ -25,22 +25,31 @@ pub fn rgb(s: &str) -> Result<Vec3, String> {
     Ok(Vec3::from_array(c))
 }
 
-/// What `--env` names: a constant radiance or an environment map file.
+/// What `--env` names: a constant radiance, an environment map file,
+/// glint's studio environment, or none at all.
 #[derive(Clone, Debug, PartialEq)]
 pub enum EnvArg {
     Constant(Vec3),
     Map(std::path::PathBuf),
+    Studio,
+    None,
 }
 
-/// `--env`: an `.hdr`/`.exr` file, or `r,g,b`.
+/// `--env`: an `.hdr`/`.exr` file, `r,g,b`, `studio` or `none`.
 pub fn env(s: &str) -> Result<EnvArg, String> {
     let lower = s.to_ascii_lowercase();
+    if lower == "none" {
+        return Ok(EnvArg::None);
+    }
+    if lower == glint_core::light::studio::STUDIO_ENVIRONMENT_NAME {
+        return Ok(EnvArg::Studio);
+    }
     if lower.ends_with(".hdr") || lower.ends_with(".exr") {
         return Ok(EnvArg::Map(s.into()));
     }
-    rgb(s)
-        .map(EnvArg::Constant)
-        .map_err(|e| format!("{e}, or an equirectangular .hdr or .exr environment map"))
+    rgb(s).map(EnvArg::Constant).map_err(|e| {
+        format!("{e}, an equirectangular .hdr or .exr environment map, `studio` or `none`")
+    })
 }
 
 /// `--exposure`: stops, or chosen from the image.

@@ -10,7 +10,7 @@ use glint_core::brdf::G1Form;
 use glint_core::film::{Film, MAX_FILM_BYTES, MAX_SIDE, film_bytes};
 use glint_core::image_io::{auto_exposure, save_image};
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
-use glint_core::io::{LoadOptions, load_scene};
+use glint_core::io::{EnvironmentChoice, LoadOptions, load_scene};
 use glint_core::light::{Environment, environment_map};
 use glint_core::mis::MisMode;
 use glint_gpu::GpuContext;
@@ -85,9 +85,11 @@ pub struct RenderArgs {
     #[arg(long = "scene", id = "scene_index", value_name = "N")]
     pub scene_index: Option<usize>,
     /// An environment replacing the scene's own: an equirectangular .hdr or
-    /// .exr map (its centre faces −Z, +Y up), or a constant radiance R,G,B
-    /// (linear); a scene without light then gets no studio lights.
-    #[arg(long, value_parser = super::parse::env, value_name = "FILE|R,G,B")]
+    /// .exr map (its centre faces −Z, +Y up), a constant radiance R,G,B
+    /// (linear), `studio` (glint's studio environment, a glTF file's
+    /// default) or `none` (the scene's own lights alone); a scene without
+    /// light then gets no studio lights, unless `none`.
+    #[arg(long, value_parser = super::parse::env, value_name = "FILE|R,G,B|studio|none")]
     pub env: Option<super::parse::EnvArg>,
     #[arg(long, value_enum, default_value = "cpu")]
     pub backend: Backend,
@@ -161,7 +163,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         &args.scene,
         &LoadOptions {
             camera: args.camera.clone(),
-            environment: args.env.as_ref().map(environment).transpose()?,
+            environment: environment_choice(args.env.as_ref())?,
             scene: args.scene_index,
         },
     )
@@ -381,25 +383,35 @@ fn png_exposure(args: &RenderArgs, pixels: &[[f32; 3]]) -> f32 {
     }
 }
 
-/// The environment `--env` names, its map read and decoded (a warning if
-/// it had to be downsampled to fit the GPU).
-fn environment(arg: &super::parse::EnvArg) -> Result<Environment> {
+/// The environment `--env` chooses, a map read and decoded (a warning if
+/// it had to be downsampled to fit the GPU); the scene's own without it.
+pub fn environment_choice(arg: Option<&super::parse::EnvArg>) -> Result<EnvironmentChoice> {
     use super::parse::EnvArg;
-    match arg {
-        EnvArg::Constant(c) => Ok(Environment::constant(*c)),
-        EnvArg::Map(path) => {
-            let bytes = std::fs::read(path)
-                .with_context(|| format!("--env {}: cannot read the map", path.display()))?;
-            let name = path.display().to_string();
-            let (map, warning) = environment_map::decode(&bytes, &name, 0.0)
-                .map_err(|e| anyhow::anyhow!("--env {e}"))?;
-            if let Some(w) = warning {
-                eprintln!("warning: {w}");
-            }
-            Ok(Environment {
-                radiance: glint_core::glam::Vec3::ONE,
-                map: Some(map),
-            })
-        }
+    let env = match arg {
+        None => return Ok(EnvironmentChoice::Own),
+        Some(EnvArg::None) => return Ok(EnvironmentChoice::None),
+        Some(EnvArg::Studio) => Environment {
+            radiance: glint_core::glam::Vec3::ONE,
+            map: Some(glint_core::light::studio::studio_map(0.0)),
+        },
+        Some(EnvArg::Constant(c)) => Environment::constant(*c),
+        Some(EnvArg::Map(path)) => map_environment(path)?,
+    };
+    Ok(EnvironmentChoice::Replace(env))
+}
+
+/// The environment of map file `path`.
+fn map_environment(path: &std::path::Path) -> Result<Environment> {
+    let bytes = std::fs::read(path)
+        .with_context(|| format!("--env {}: cannot read the map", path.display()))?;
+    let name = path.display().to_string();
+    let (map, warning) =
+        environment_map::decode(&bytes, &name, 0.0).map_err(|e| anyhow::anyhow!("--env {e}"))?;
+    if let Some(w) = warning {
+        eprintln!("warning: {w}");
     }
+    Ok(Environment {
+        radiance: glint_core::glam::Vec3::ONE,
+        map: Some(map),
+    })
 }

@@ -130,13 +130,6 @@ impl Document {
         s
     }
 
-    /// Whether the selected material is the environment's radiance.
-    pub fn selected_is_environment(&self) -> bool {
-        self.scene
-            .environment
-            .is_some_and(|e| e.material as usize == self.selected)
-    }
-
     pub fn material(&self) -> Material {
         self.scene.materials[self.selected]
     }

@@ -318,6 +318,15 @@ impl Inspector {
         }
     }
 
+    /// Sets the environment's radiance (a map's tint) in the scene and both
+    /// views; a refused edit says why.
+    pub(crate) fn set_environment_radiance(&mut self, radiance: Vec3) {
+        match self.doc.scene.set_environment_radiance(radiance) {
+            Ok(change) => self.scene_changed(&change),
+            Err(e) => self.message = e.to_string(),
+        }
+    }
+
     /// Turns the environment map of the scene and of both views.
     pub(crate) fn set_environment_rotation(&mut self, deg: f32) {
         let Some(map) = self.doc.scene.environment_map.as_mut() else {
@@ -498,7 +507,7 @@ impl Inspector {
         if let Some((u, v)) = input.clicked {
             let scene = &self.doc.scene;
             let ray = scene.camera.ray(u, v, aspect);
-            if let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) {
+            if let Some(hit) = scene.intersect_camera_ray(&ray) {
                 self.doc.selected = scene.surface(&ray, &hit).material as usize;
                 self.picked = self.doc.pick(&ray, &hit);
             }

@@ -22,14 +22,7 @@ impl Inspector {
             }
             ui.label("drag: orbit · right/shift-drag: pan · wheel: zoom");
         });
-        if let Some(map) = &self.doc.scene.environment_map {
-            let mut deg = map.rotate_deg;
-            let slider =
-                egui::Slider::new(&mut deg, -180.0..=180.0).text("environment rotation (°)");
-            if ui.add(slider).changed() {
-                self.set_environment_rotation(deg);
-            }
-        }
+        self.environment_widgets(ui);
         ui.separator();
         ui.label("Materials (click one, or click the image)");
         egui::ScrollArea::vertical()
@@ -51,24 +44,38 @@ impl Inspector {
             self.factor_widgets(ui, mt, m.emission);
             return self.settings_and_plots(ui);
         }
-        if self.doc.selected_is_environment() {
-            // The environment is its radiance (the emission of a material
-            // no surface uses), or its map's tint: a colour and a strength
-            // up to 100.
-            let label = match self.doc.scene.environment_map {
-                Some(_) => "environment map tint",
-                None => "environment",
-            };
-            color_strength(ui, label, &mut m.emission, 100.0);
-        } else {
-            for (p, v) in m.model.params().iter().zip(m.model.values_mut()) {
-                param_widget(ui, p, v);
-            }
+        for (p, v) in m.model.params().iter().zip(m.model.values_mut()) {
+            param_widget(ui, p, v);
         }
         if m != before {
             self.set_material(m);
         }
         self.settings_and_plots(ui);
+    }
+
+    /// The environment's radiance (a colour and a strength up to 100), or
+    /// its map's tint and rotation, when the scene has one.
+    fn environment_widgets(&mut self, ui: &mut egui::Ui) {
+        let Some(env) = self.doc.scene.environment else {
+            return;
+        };
+        let label = match self.doc.scene.environment_map {
+            Some(_) => "environment map tint",
+            None => "environment",
+        };
+        let mut radiance = env.radiance;
+        color_strength(ui, label, &mut radiance, 100.0);
+        if radiance != env.radiance {
+            self.set_environment_radiance(radiance);
+        }
+        if let Some(map) = &self.doc.scene.environment_map {
+            let mut deg = map.rotate_deg;
+            let slider =
+                egui::Slider::new(&mut deg, -180.0..=180.0).text("environment rotation (°)");
+            if ui.add(slider).changed() {
+                self.set_environment_rotation(deg);
+            }
+        }
     }
 
     /// A textured material's glTF factors, which multiply its texels: base

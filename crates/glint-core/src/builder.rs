@@ -8,10 +8,11 @@ use glam::Vec3;
 
 use crate::brdf::Material;
 use crate::camera::Camera;
+use crate::coverage::Coverage;
 use crate::error::SceneError;
 use crate::geometry::{Sphere, Triangle, TriangleUvs};
-use crate::light::{Environment, EnvironmentSource, PunctualLight};
-use crate::scene::{ENVIRONMENT_MATERIAL, Scene, SceneParts, Studio};
+use crate::light::{Environment, EnvironmentLight, PunctualLight};
+use crate::scene::{Scene, SceneParts, Studio};
 use crate::texture::{MaterialTextures, TextureImage};
 
 /// Where a scene's files come from: a directory on disk or the binary.
@@ -47,10 +48,27 @@ pub struct LoadOptions {
     /// The glTF camera (node or camera name) to use; the first by default;
     /// [`AUTO_CAMERA`] frames the scene's bounds instead.
     pub camera: Option<String>,
-    /// An environment replacing the scene's own (`--env`).
-    pub environment: Option<Environment>,
+    /// The environment: the scene's own by default (`--env`).
+    pub environment: EnvironmentChoice,
     /// The glTF scene to load (`--scene N`); the file's default by default.
     pub scene: Option<usize>,
+}
+
+/// Which environment lights a loaded scene (`--env`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum EnvironmentChoice {
+    /// The scene's own: a scene file's `[environment]`; for a glTF file,
+    /// glint's studio environment ([`crate::light::studio`]), since glTF
+    /// assets are made for viewers that always light them with one, and
+    /// the asset's own lights and emitters add to it. Built-in scenes and
+    /// OBJ files have none unless they name one.
+    #[default]
+    Own,
+    /// None at all: the scene's own lights and emitters alone (`--env
+    /// none`), or glint's studio rig when it has no light.
+    None,
+    /// This one instead of the scene's own (`--env FILE|R,G,B|studio`).
+    Replace(Environment),
 }
 
 /// Geometry and materials collected while building a scene.
@@ -58,6 +76,11 @@ pub struct LoadOptions {
 pub(crate) struct Builder {
     pub materials: Vec<(String, Material)>,
     pub double_sided: Vec<bool>,
+    /// Per material: whether camera rays pass through its back faces
+    /// ([`Triangle::culls_camera_ray`]; glTF's single-sided materials).
+    pub camera_culls_back: Vec<bool>,
+    /// Per material: its coverage (glTF's `alphaMode`).
+    pub coverage: Vec<Coverage>,
     pub triangles: Vec<Triangle>,
     pub spheres: Vec<Sphere>,
     /// The environment, when the scene has one.
@@ -75,6 +98,8 @@ impl Builder {
     pub fn add_material(&mut self, name: String, m: Material, double_sided: bool) -> u32 {
         self.materials.push((name, m));
         self.double_sided.push(double_sided);
+        self.camera_culls_back.push(false);
+        self.coverage.push(Coverage::OPAQUE);
         self.material_textures.push(None);
         (self.materials.len() - 1) as u32
     }
@@ -86,8 +111,7 @@ impl Builder {
     }
 
     pub fn push_triangle(&mut self, p: [Vec3; 3], n: Option<[Vec3; 3]>, material: u32) {
-        let ds = self.double_sided[material as usize];
-        self.triangles.push(Triangle::new(p, n, material, ds));
+        self.triangles.push(self.triangle(p, n, material));
     }
 
     /// [`Builder::push_triangle`] with texture coordinates (both sets).
@@ -98,11 +122,18 @@ impl Builder {
         uvs: TriangleUvs,
         material: u32,
     ) {
-        let ds = self.double_sided[material as usize];
-        let mut t = Triangle::new(p, n, material, ds);
+        let mut t = self.triangle(p, n, material);
         t.uvs = self.triangle_uvs.len() as u32;
         self.triangle_uvs.push(uvs);
         self.triangles.push(t);
+    }
+
+    /// A triangle of `material`, with its faces' rules.
+    fn triangle(&self, p: [Vec3; 3], n: Option<[Vec3; 3]>, material: u32) -> Triangle {
+        let m = material as usize;
+        let mut t = Triangle::new(p, n, material, self.double_sided[m]);
+        t.camera_culls_back = u32::from(self.camera_culls_back[m]);
+        t
     }
 
     /// The validated scene. Without a camera the scene's bounds are framed
@@ -141,13 +172,11 @@ impl Builder {
         }
         let (environment, map) = match (self.environment.take(), bounds) {
             (Some(env), Some((_, r))) => {
-                let m = Material::emitter(env.radiance);
-                let material = self.add_material(ENVIRONMENT_MATERIAL.into(), m, false);
-                let source = EnvironmentSource {
-                    material,
+                let light = EnvironmentLight {
+                    radiance: env.radiance,
                     radius: r,
                 };
-                (Some(source), env.map)
+                (Some(light), env.map)
             }
             _ => (None, None),
         };
@@ -172,6 +201,7 @@ impl Builder {
             environment,
             environment_map: map,
             punctual_lights: self.punctual_lights,
+            coverage: self.coverage,
             warnings: self.warnings,
             ..SceneParts::new(camera)
         })?;
@@ -183,7 +213,7 @@ impl Builder {
     }
 
     /// Whether some primitive's material, the environment or a punctual light emits.
-    fn has_emitter(&self) -> bool {
+    pub(crate) fn has_emitter(&self) -> bool {
         let emits = |m: u32| self.materials[m as usize].1.emission.max_element() > 0.0;
         self.environment
             .as_ref()

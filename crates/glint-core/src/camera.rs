@@ -17,6 +17,9 @@ pub struct Camera {
     pub yfov: f32,
     /// Width / height the camera was made for (the default image shape).
     pub aspect: f32,
+    /// Half the height of an orthographic camera's view (glTF's `ymag`),
+    /// in scene units; 0 for a perspective camera.
+    pub ortho_half_height: f32,
 }
 
 impl Camera {
@@ -57,13 +60,37 @@ impl Camera {
             right,
             yfov,
             aspect,
+            ortho_half_height: 0.0,
         })
+    }
+
+    /// This camera as an orthographic one whose view is `2·half_height`
+    /// high (and `aspect` times that wide); its `yfov` stays for framing
+    /// and orbiting.
+    pub fn orthographic(self, half_height: f32) -> Self {
+        Self {
+            ortho_half_height: half_height,
+            ..self
+        }
     }
 
     /// The primary ray through image position (u, v) in [0, 1]², u to the
     /// right and v down (row 0 is the top), for an image of `aspect` = W/H:
-    /// direction `normalize((2u−1)·tan(yfov/2)·aspect·right + (1−2v)·tan(yfov/2)·up + forward)`.
+    /// direction `normalize((2u−1)·tan(yfov/2)·aspect·right + (1−2v)·tan(yfov/2)·up + forward)`;
+    /// for an orthographic camera of half height h, from
+    /// `position + (2u−1)·h·aspect·right + (1−2v)·h·up` along `forward`
+    /// (glTF 2.0 §3.10.3's orthographic projection).
     pub fn ray(&self, u: f32, v: f32, aspect: f32) -> Ray {
+        let h = self.ortho_half_height;
+        if h > 0.0 {
+            let origin = self.position
+                + self.right * ((2.0 * u - 1.0) * h * aspect)
+                + self.up * ((1.0 - 2.0 * v) * h);
+            return Ray {
+                origin,
+                dir: self.forward,
+            };
+        }
         let t = (0.5 * self.yfov).tan();
         let d = self.right * ((2.0 * u - 1.0) * t * aspect)
             + self.up * ((1.0 - 2.0 * v) * t)
@@ -87,6 +114,9 @@ pub struct Orbit {
     pub pitch: f32,
     pub yfov: f32,
     pub aspect: f32,
+    /// An orthographic camera's half height per unit of `distance` (0 for
+    /// a perspective one), so that zooming scales its view.
+    pub ortho_per_distance: f32,
 }
 
 const PITCH_LIMIT: f32 = 89.0 * std::f32::consts::PI / 180.0;
@@ -113,6 +143,7 @@ impl Orbit {
                 .clamp(-PITCH_LIMIT, PITCH_LIMIT),
             yfov: camera.yfov,
             aspect: camera.aspect,
+            ortho_per_distance: camera.ortho_half_height / distance,
         }
     }
 
@@ -129,6 +160,7 @@ impl Orbit {
             self.yfov,
             self.aspect,
         )
+        .map(|c| c.orthographic(self.ortho_per_distance * self.distance))
     }
 
     /// Turns the camera about the target (radians).
@@ -160,6 +192,36 @@ mod tests {
 
     fn close(a: Vec3, b: Vec3) -> bool {
         (a - b).length() < 1e-4
+    }
+
+    /// An orthographic camera's rays all travel along its view and start
+    /// on the view rectangle: ±h·aspect across, ±h up (glTF's xmag and
+    /// ymag), the corners of the image at its corners; its orbit keeps it
+    /// orthographic and zooming scales the rectangle with the distance.
+    #[test]
+    fn orthographic_rays_are_parallel_from_the_view_rectangle() {
+        let cam = Camera::look_at(
+            Vec3::new(1.0, 2.0, 5.0),
+            Vec3::new(1.0, 2.0, 0.0),
+            Vec3::Y,
+            0.8,
+            2.0,
+        )
+        .unwrap()
+        .orthographic(0.5);
+        for (u, v, want) in [
+            (0.0, 0.0, Vec3::new(-1.0, 0.5, 0.0)),
+            (1.0, 1.0, Vec3::new(1.0, -0.5, 0.0)),
+            (0.5, 0.5, Vec3::ZERO),
+        ] {
+            let r = cam.ray(u, v, 2.0);
+            assert_eq!(r.dir, cam.forward);
+            assert!(close(r.origin - cam.position, want), "{:?}", r.origin);
+        }
+        let mut o = Orbit::around(&cam, Vec3::new(1.0, 2.0, 0.0));
+        assert_eq!(o.camera().unwrap().ortho_half_height, 0.5);
+        o.zoom(2.0);
+        assert!((o.camera().unwrap().ortho_half_height - 1.0).abs() < 1e-6);
     }
 
     /// An orbit made from a camera gives that camera back; turning by a

@@ -32,7 +32,9 @@ pub struct TriangleUvs {
 /// A triangle in world space with its vertex normals (the geometric normal
 /// where the input had none). Emission, if its material has any, leaves the
 /// front face only (counter-clockwise winding, the side `(p1−p0)×(p2−p0)`
-/// faces) unless `double_sided` is 1.
+/// faces) unless `double_sided` is 1. A camera ray passes through its back
+/// face when `camera_culls_back` is 1 (a glTF material with `doubleSided:
+/// false`, whose back faces the spec culls; [`Triangle::culls_camera_ray`]).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct Triangle {
@@ -46,7 +48,7 @@ pub struct Triangle {
     /// Its index in `Scene::triangle_uvs`, or [`NO_UV`].
     pub uvs: u32,
     pub n1: [f32; 3],
-    pub _pad1: u32,
+    pub camera_culls_back: u32,
     pub n2: [f32; 3],
     pub _pad2: u32,
 }
@@ -68,6 +70,12 @@ impl Triangle {
             uvs: NO_UV,
             ..Default::default()
         }
+    }
+
+    /// Whether a camera ray along `dir` passes through it: it culls back
+    /// faces, and `dir` leaves through the back (along the front's normal).
+    pub fn culls_camera_ray(&self, dir: Vec3) -> bool {
+        self.camera_culls_back != 0 && dir.dot(self.area_normal()) > 0.0
     }
 
     pub fn vertices(&self) -> [Vec3; 3] {

@@ -239,7 +239,12 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
     // Emission seen directly is kept out of the firefly clamp.
     let mut direct = Vec3::ZERO;
     for depth in 1..=s.max_depth {
-        let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) else {
+        let hit = if depth == 1 {
+            scene.intersect_camera_ray(&ray)
+        } else {
+            scene.intersect(&ray, 0.0, f32::INFINITY)
+        };
+        let Some(hit) = hit else {
             // The ray leaves the scene: the environment's radiance, weighed
             // against the light sampler's pdf of the same direction.
             if let Some(le) = scene

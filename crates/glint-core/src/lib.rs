@@ -26,6 +26,7 @@ pub mod bvh;
 pub mod camera;
 #[cfg(feature = "chi2")]
 pub mod chi2;
+pub mod coverage;
 pub mod error;
 pub mod film;
 pub mod geometry;

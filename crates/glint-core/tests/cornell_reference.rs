@@ -6,7 +6,7 @@ use std::path::Path;
 
 use glint_core::image_io::read_exr;
 use glint_core::integrator::TraceSettings;
-use glint_core::io::{LoadOptions, load_scene};
+use glint_core::io::{EnvironmentChoice, LoadOptions, load_scene};
 use glint_core::progressive::render;
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/cornell-variant");
@@ -68,8 +68,7 @@ fn block_means(px: &[[f32; 3]], mask: &[bool]) -> Vec<(usize, [f64; 3])> {
 #[test]
 fn cpu_render_matches_mitsuba_reference() {
     let scene_path = Path::new(DIR).join("cornell-variant.gltf");
-    let scene =
-        load_scene(scene_path.to_str().unwrap(), &LoadOptions::default()).expect("scene loads");
+    let scene = load_scene(scene_path.to_str().unwrap(), &no_environment()).expect("scene loads");
     assert!(
         scene.warnings.is_empty(),
         "unexpected warnings: {:?}",
@@ -159,4 +158,14 @@ fn cpu_render_matches_mitsuba_reference() {
         "cornell-variant: channel means {ours:.5?} vs {theirs:.5?}; worst block uses {:.0}% of its tolerance",
         100.0 * worst
     );
+}
+
+/// The reference's background is black (its README's convention 6): the
+/// asset's own light alone, not the studio environment glint gives a glTF
+/// file by default.
+fn no_environment() -> LoadOptions {
+    LoadOptions {
+        environment: EnvironmentChoice::None,
+        ..LoadOptions::default()
+    }
 }

@@ -9,7 +9,7 @@ use glint_core::film::Film;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::light::environment_map::{self, EnvironmentMap};
-use glint_core::light::{EnvironmentSource, LightKind};
+use glint_core::light::{EnvironmentLight, LightKind};
 use glint_core::mis::MisMode;
 use glint_core::progressive::render;
 use glint_core::scene::{Scene, SceneParts, Sphere, Triangle};
@@ -184,18 +184,15 @@ fn under_map(
     triangles: Vec<Triangle>,
     map: EnvironmentMap,
 ) -> Scene {
-    let env = EnvironmentSource {
-        material: 1,
+    let env = EnvironmentLight {
+        radiance: Vec3::ONE,
         radius: 2.0,
     };
     Scene::build(SceneParts {
-        materials: vec![
-            (
-                "diffuse".into(),
-                Material::cook_torrance(kd, Vec3::ZERO, 1.0),
-            ),
-            ("glint-environment".into(), Material::emitter(Vec3::ONE)),
-        ],
+        materials: vec![(
+            "diffuse".into(),
+            Material::cook_torrance(kd, Vec3::ZERO, 1.0),
+        )],
         spheres,
         triangles,
         environment: Some(env),
@@ -293,19 +290,21 @@ fn hemispheres_light_the_faces_that_see_them() {
             let scene = under_map(cam, kd, vec![], tris, map.clone());
             assert_eq!(scene.lights.kinds_mask(), LightKind::EnvironmentMap.bit());
             let film = render(&scene, &s, 4, 4, 1024);
-            for (c, (mean, se)) in means(&film).into_iter().enumerate() {
-                let want = f64::from(kd[c] * l[c]);
-                eprintln!(
-                    "{what}, {}, ch {c}: {mean:.5} ± {se:.5} vs {want:.5}",
-                    mis.name()
-                );
-                assert!(
-                    (mean - want).abs() < 4.0 * se.max(1e-6),
-                    "{what}, mis {}, channel {c}: {mean} ± {se} vs Kd·L = {want}",
-                    mis.name()
-                );
-            }
+            assert_shows_kd_times_l(&film, kd, *l, &format!("{what}, mis {}", mis.name()));
         }
+    }
+}
+
+/// Asserts that every channel of the film's mean is Kd·L within 4 of its
+/// standard errors (the furnace's closed form).
+fn assert_shows_kd_times_l(film: &Film, kd: Vec3, l: Vec3, what: &str) {
+    for (c, (mean, se)) in means(film).into_iter().enumerate() {
+        let want = f64::from(kd[c] * l[c]);
+        eprintln!("{what}, ch {c}: {mean:.5} ± {se:.5} vs {want:.5}");
+        assert!(
+            (mean - want).abs() < 4.0 * se.max(1e-6),
+            "{what}, channel {c}: {mean} ± {se} vs Kd·L = {want}"
+        );
     }
 }
 
@@ -345,18 +344,7 @@ fn furnace_under_a_constant_map_shows_kd_times_l() {
             ..Default::default()
         };
         let film = render(&scene, &s, 8, 8, 256);
-        for (c, (mean, se)) in means(&film).into_iter().enumerate() {
-            let want = f64::from(kd[c] * l[c]);
-            eprintln!(
-                "furnace {}, ch {c}: {mean:.5} ± {se:.5} vs {want:.5}",
-                mis.name()
-            );
-            assert!(
-                (mean - want).abs() < 4.0 * se.max(1e-6),
-                "mis {}, channel {c}: {mean} ± {se} vs {want}",
-                mis.name()
-            );
-        }
+        assert_shows_kd_times_l(&film, kd, l, &format!("furnace, mis {}", mis.name()));
     }
 }
 
@@ -399,11 +387,11 @@ fn mis_modes_agree_under_a_small_sun() {
     let ball = Sphere {
         center: [0.0; 3],
         radius: 0.5,
-        material: 2,
+        material: 1,
         ..Default::default()
     };
-    let env = EnvironmentSource {
-        material: 1,
+    let env = EnvironmentLight {
+        radiance: Vec3::ONE,
         radius: 3.0,
     };
     let scene = Scene::build(SceneParts {
@@ -412,7 +400,6 @@ fn mis_modes_agree_under_a_small_sun() {
                 "floor".into(),
                 Material::cook_torrance(Vec3::new(0.6, 0.5, 0.4), Vec3::ZERO, 1.0),
             ),
-            ("glint-environment".into(), Material::emitter(Vec3::ONE)),
             (
                 "ball".into(),
                 Material::cook_torrance(Vec3::new(0.3, 0.2, 0.1), Vec3::splat(0.4), 80.0),

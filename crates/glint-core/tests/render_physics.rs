@@ -653,3 +653,192 @@ fn the_near_mirror_rule_is_unbiased() {
         "the rule changed nothing on the sphere"
     );
 }
+
+/// `tests/data/single-sided/single-sided.gltf` (its `make.py` says what it
+/// holds) under a constant environment L, scene `index`.
+fn single_sided(index: usize, l: Vec3) -> Scene {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/single-sided/single-sided.gltf"
+    );
+    load_scene(
+        path,
+        &LoadOptions {
+            environment: glint_core::io::EnvironmentChoice::Replace(
+                glint_core::light::Environment::constant(l),
+            ),
+            scene: Some(index),
+            ..LoadOptions::default()
+        },
+    )
+    .unwrap()
+}
+
+/// The pixels of a `w × h` image whose ray through the centre first meets
+/// material `name`, back faces included.
+fn first_hits(scene: &Scene, w: usize, h: usize, name: &str) -> Vec<usize> {
+    let id = scene.material_index(name).unwrap() as u32;
+    pixels_where(scene, w, h, |ray| {
+        scene
+            .intersect(ray, 0.0, f32::INFINITY)
+            .is_some_and(|hit| scene.surface(ray, &hit).material == id)
+    })
+}
+
+/// glTF's back-face culling (`doubleSided: false`) for what the viewer
+/// sees, and only that. Against closed forms under a constant environment
+/// L and Lambertian quads of Kd = (0.8, 0.5, 0.2):
+/// - a camera ray through the back of a single-sided quad passes it and
+///   sees the environment: exactly L, every sample; through the back of
+///   a double-sided one it sees the quad, lit by the whole hemisphere
+///   behind it: Kd·L (within 4 standard errors);
+/// - rays from surfaces see back faces: a floor under a single-sided roof
+///   whose back faces it is lit only through the 1-in-20 gap at the
+///   horizon, under 10% of the Kd·L it would show if the roof let light
+///   through (measured 2.0%).
+///
+/// Culling every ray, or none, fails one half; the loader's flag
+/// (`camera_culls_back` on the single-sided materials' triangles only) is
+/// checked first.
+#[test]
+fn camera_rays_pass_the_back_of_single_sided_faces_and_light_does_not() {
+    let kd = Vec3::new(0.8, 0.5, 0.2);
+    let l = Vec3::new(0.2, 0.3, 0.4);
+    let window = single_sided(0, l);
+    for t in &window.triangles {
+        let name = &window.material_names[t.material as usize];
+        assert_eq!(t.camera_culls_back, u32::from(name == "window"), "{name}");
+    }
+    let (w, h) = (24usize, 24usize);
+    for mis in [MisMode::Power, MisMode::None] {
+        let s = TraceSettings {
+            mis,
+            seed: 5,
+            ..Default::default()
+        };
+        let film = render(&window, &s, w as u32, h as u32, 64);
+        let (m, v) = (film.mean(), film.variance_of_mean());
+        for (name, culled) in [("window", true), ("wall", false)] {
+            let px = first_hits(&window, w, h, name);
+            assert!(px.len() > 20, "{name}: {} pixels", px.len());
+            for ch in 0..3 {
+                let n = px.len() as f64;
+                let mean = px.iter().map(|&i| f64::from(m[i][ch])).sum::<f64>() / n;
+                if culled {
+                    assert!(
+                        px.iter().all(|&i| m[i][ch] == l[ch]),
+                        "{mis:?}: through the window's back: {mean} vs L = {}",
+                        l[ch]
+                    );
+                } else {
+                    let se =
+                        (px.iter().map(|&i| f64::from(v[i][ch])).sum::<f64>().sqrt() / n).max(1e-6);
+                    let want = f64::from(kd[ch] * l[ch]);
+                    assert!(
+                        ((mean - want) / se).abs() < 4.0,
+                        "{mis:?}: the wall's back, channel {ch}: {mean} ± {se} vs Kd·L = {want}"
+                    );
+                }
+            }
+        }
+    }
+    let roof = single_sided(1, l);
+    let s = TraceSettings {
+        seed: 6,
+        ..Default::default()
+    };
+    let film = render(&roof, &s, 16, 16, 64);
+    let floor = first_hits(&roof, 16, 16, "floor");
+    assert_eq!(floor.len(), 16 * 16, "the camera sees only the floor");
+    let m = film.mean();
+    let mean = floor.iter().map(|&i| f64::from(m[i][1])).sum::<f64>() / floor.len() as f64;
+    let open = f64::from(kd.y * l.y);
+    eprintln!(
+        "floor under the roof: {mean:.5} ({:.1}% of Kd·L)",
+        100.0 * mean / open
+    );
+    assert!(
+        mean < 0.1 * open,
+        "the roof let light through: {mean} vs {open}"
+    );
+}
+
+/// The pixels of a `w × h` image all of whose footprint (the centre and
+/// the four corners) first meets material `name`, whatever its coverage.
+fn covered_by(scene: &Scene, w: usize, h: usize, name: &str) -> Vec<usize> {
+    let id = scene.material_index(name).unwrap() as u32;
+    let aspect = w as f32 / h as f32;
+    (0..w * h)
+        .filter(|&i| {
+            let (x, y) = ((i % w) as f32, (i / w) as f32);
+            [(0.5, 0.5), (0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+                .iter()
+                .all(|&(dx, dy)| {
+                    let ray = scene
+                        .camera
+                        .ray((x + dx) / w as f32, (y + dy) / h as f32, aspect);
+                    scene
+                        .nearest_hit(&ray, 0.0, f32::INFINITY)
+                        .is_some_and(|hit| scene.surface(&ray, &hit).material == id)
+                })
+        })
+        .collect()
+}
+
+/// glTF's `alphaMode` against closed forms (`tests/data/alpha`, its
+/// `make.py` says what it holds): an emitter of radiance Le seen through
+/// black quads that reflect nothing shows
+/// - through BLEND alpha 0.3: (1 − 0.3)·Le in expectation (each sample is
+///   Le or 0; within 4 standard errors of the region's mean);
+/// - through MASK alpha 0.4 (under the cutoff 0.5): Le, every sample;
+/// - through MASK alpha 0.6: 0, every sample;
+///
+/// and the MASK alpha 0.2 emitter, which no ray meets, is no light. An
+/// alpha ignored, a blend met with probability 1 − α, a cutoff compared
+/// the wrong way or an invisible emitter left in the light set fails.
+#[test]
+fn alpha_modes_show_what_the_spec_says() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/alpha/alpha.gltf"
+    );
+    let opts = LoadOptions {
+        environment: glint_core::io::EnvironmentChoice::None,
+        ..LoadOptions::default()
+    };
+    let scene = load_scene(path, &opts).unwrap();
+    let le = Vec3::new(1.0, 0.8, 0.6) * 2.0;
+    assert_eq!(scene.lights.lights.len(), 2, "the emitter's two triangles");
+    let (w, h) = (32usize, 32usize);
+    for mis in [MisMode::Power, MisMode::None] {
+        let s = TraceSettings {
+            mis,
+            seed: 8,
+            ..Default::default()
+        };
+        let film = render(&scene, &s, w as u32, h as u32, 64);
+        let (m, v) = (film.mean(), film.variance_of_mean());
+        for (name, transmitted) in [("blend", 0.7f32), ("mask-off", 1.0), ("mask-on", 0.0)] {
+            let px = covered_by(&scene, w, h, name);
+            assert!(px.len() > 20, "{name}: {} pixels", px.len());
+            for ch in 0..3 {
+                let want = transmitted * le[ch];
+                if name == "blend" {
+                    let n = px.len() as f64;
+                    let mean = px.iter().map(|&i| f64::from(m[i][ch])).sum::<f64>() / n;
+                    let se = px.iter().map(|&i| f64::from(v[i][ch])).sum::<f64>().sqrt() / n;
+                    eprintln!("{mis:?} blend ch {ch}: {mean:.4} ± {se:.4} vs {want}");
+                    assert!(
+                        ((mean - f64::from(want)) / se).abs() < 4.0,
+                        "{mis:?} blend, channel {ch}: {mean} ± {se} vs {want}"
+                    );
+                } else {
+                    assert!(
+                        px.iter().all(|&i| m[i][ch] == want),
+                        "{mis:?} {name}, channel {ch}: not {want} everywhere"
+                    );
+                }
+            }
+        }
+    }
+}

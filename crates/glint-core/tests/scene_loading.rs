@@ -7,7 +7,9 @@ use std::path::PathBuf;
 use glint_core::brdf::{ALPHA_MAX, CookTorrance, Material};
 use glint_core::error::SceneError;
 use glint_core::glam::{Vec3, vec3};
-use glint_core::io::{LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml};
+use glint_core::io::{
+    EnvironmentChoice, LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml,
+};
 use glint_core::metallic_roughness::alpha_from_roughness;
 
 /// The Cook–Torrance parameters of a test material.
@@ -75,6 +77,11 @@ fn gltf_import_maps_transforms_camera_and_materials() {
     let dir = temp_dir("gltf");
     let path = write_gltf(&dir, None);
     let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).expect("loads");
+    let alone = LoadOptions {
+        environment: EnvironmentChoice::None,
+        ..LoadOptions::default()
+    };
+    let own_light = load_scene(path.to_str().unwrap(), &alone).expect("loads");
 
     // World = parent · child: p ↦ T(0,0,−5) · R_y(90°) · (T(1,0,0) · S(2) · p).
     // R_y(90°) maps +X to −Z and +Y to +Y: (0,0,0) ↦ (1,0,0) ↦ (0,0,−1) ↦
@@ -98,7 +105,8 @@ fn gltf_import_maps_transforms_camera_and_materials() {
     assert_eq!(m.emission, vec3(4.0, 2.0, 1.0));
     // roughness 0.5: αb = 0.25, alpha = 2/0.0625 − 2 = 30.
     assert_eq!(ct(&m).alpha, 30.0);
-    assert_eq!(scene.lights.lights.len(), 1);
+    assert_eq!(own_light.lights.lights.len(), 1);
+    assert_eq!(scene.lights.lights.len(), 2, "and the studio environment");
     assert!(
         scene
             .warnings
@@ -139,6 +147,41 @@ fn toml_scene_round_trips() {
         assert_eq!(file, again, "{name} does not round-trip:\n{saved}");
         assert_eq!(saved, again.to_toml());
     }
+}
+
+/// An orthographic camera survives every way in and out: a glTF file's
+/// (the real Cameras asset, `--camera` by name: `ymag` 1, `xmag/ymag` 1)
+/// is saved in a tweak as `ortho_half_height` and loads back the same; a
+/// scene file's is read; a non-positive one is refused.
+#[test]
+fn an_orthographic_camera_loads_saves_and_loads_back() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data/gltf/Cameras/Cameras.gltf")
+        .canonicalize()
+        .unwrap();
+    let opts = LoadOptions {
+        camera: Some("#1".into()),
+        ..LoadOptions::default()
+    };
+    let scene = load_scene(path.to_str().unwrap(), &opts).unwrap();
+    assert_eq!((scene.camera.ortho_half_height, scene.camera.aspect), (1.0, 1.0));
+    let perspective = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(perspective.camera.ortho_half_height, 0.0, "the first is perspective");
+    let dir = temp_dir("ortho");
+    let saved = dir.join("ortho.toml");
+    save_scene_text(&saved, &tweaks_toml(path.to_str().unwrap(), &scene)).unwrap();
+    let text = std::fs::read_to_string(&saved).unwrap();
+    assert!(text.contains("ortho_half_height = 1"), "{text}");
+    let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(again.camera.ortho_half_height, 1.0);
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        text.replace("ortho_half_height = 1.0", "ortho_half_height = -2.0"),
+    )
+    .unwrap();
+    let e = load_scene(bad.to_str().unwrap(), &LoadOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("ortho_half_height"), "{e}");
 }
 
 /// What the inspector saves — `base` plus the tweaked materials — loads
@@ -347,10 +390,7 @@ fn environment_maps_load_save_and_refuse_bad_tables() {
         assert_eq!((map.width, map.height, map.rotate_deg), (w, h, 30.0));
         assert_eq!(&map.texels[..], &texels[..], "{name}: texels");
         let env = scene.environment.unwrap();
-        assert_eq!(
-            scene.materials[env.material as usize].emission,
-            Vec3::splat(2.0)
-        );
+        assert_eq!(env.radiance, Vec3::splat(2.0));
         assert_eq!(
             scene.lights.lights[scene.lights.environment as usize].kind,
             glint_core::light::LightKind::EnvironmentMap as u32
@@ -361,10 +401,7 @@ fn environment_maps_load_save_and_refuse_bad_tables() {
         assert!(text.contains("rotate_deg = 30"), "{text}");
         let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
         assert_eq!(again.environment_map, scene.environment_map);
-        assert_eq!(
-            again.materials[again.environment.unwrap().material as usize].emission,
-            Vec3::splat(2.0)
-        );
+        assert_eq!(again.environment.unwrap().radiance, Vec3::splat(2.0));
     }
     // Halving to fit a binding keeps the mean radiance and says so.
     let bytes = std::fs::read(dir.join("sky.exr")).unwrap();
@@ -395,18 +432,19 @@ fn environment_maps_load_save_and_refuse_bad_tables() {
 }
 
 /// `base` tweaks apply on the loaded base, before the light check: a
-/// tweak of an unlit glTF (Box, lit by the studio) with a `[camera]`, an
-/// `[environment]` and an emission override renders with its own light,
+/// tweak of an unlit glTF (Box, lit by the studio rig under `--env none`)
+/// with a `[camera]` and an emission override renders with its own light,
 /// the studio gone; a tweak that only changes a colour keeps the studio;
 /// and the inspector's save of the studio-lit scene loads back studio-lit.
 #[test]
 fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     let dir = temp_dir("tweak-box");
-    let box_gltf = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../tests/data/gltf/Box/Box.gltf")
-        .canonicalize()
-        .unwrap();
-    let base = load_scene(box_gltf.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let box_gltf = box_gltf();
+    let none = LoadOptions {
+        environment: EnvironmentChoice::None,
+        ..LoadOptions::default()
+    };
+    let base = load_scene(box_gltf.to_str().unwrap(), &none).unwrap();
     assert_eq!(base.studio.as_ref().map(|s| s.environment), Some(true));
     assert_eq!(base.spheres.len(), 2, "the studio's key and fill");
     let lit = dir.join("lit.toml");
@@ -419,18 +457,23 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
         ),
     )
     .unwrap();
-    let scene = load_scene(lit.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let scene = load_scene(lit.to_str().unwrap(), &none).unwrap();
     assert!(
         scene.studio.is_none() && scene.spheres.is_empty(),
         "the studio stayed"
     );
     assert!(!scene.warnings.iter().any(|w| w.contains("studio")));
     assert_eq!(scene.camera.position, Vec3::new(1.5, 1.2, 2.0));
-    let env = scene.environment.unwrap();
-    assert_eq!(
-        scene.materials[env.material as usize].emission,
-        Vec3::new(0.2, 0.3, 0.4)
+    assert!(
+        scene.environment.is_none(),
+        "--env none keeps the tweak's out"
     );
+    assert_eq!(scene.lights.lights.len(), 12, "12 emitting triangles");
+    // Without --env the tweak's sky replaces the base's.
+    let scene = load_scene(lit.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let env = scene.environment.unwrap();
+    assert_eq!(env.radiance, Vec3::new(0.2, 0.3, 0.4));
+    assert!(scene.environment_map.is_none());
     assert_eq!(
         scene.lights.lights.len(),
         12 + 1,
@@ -445,7 +488,7 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
         ),
     )
     .unwrap();
-    let scene = load_scene(recolour.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let scene = load_scene(recolour.to_str().unwrap(), &none).unwrap();
     assert_eq!(
         (
             scene.studio.as_ref().map(|s| s.environment),
@@ -460,7 +503,7 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
         !text.contains("glint-studio") && !text.contains("[environment]"),
         "{text}"
     );
-    let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let again = load_scene(saved.to_str().unwrap(), &none).unwrap();
     assert_eq!(
         (
             again.studio.as_ref().map(|s| s.environment),
@@ -469,6 +512,84 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
         (Some(true), 2)
     );
     assert_eq!(again.lights.lights.len(), base.lights.lights.len());
+}
+
+fn box_gltf() -> PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data/gltf/Box/Box.gltf")
+        .canonicalize()
+        .unwrap()
+}
+
+/// A glTF file with no `--env` is lit by glint's studio environment, as
+/// the glTF viewers light every asset, and says so: the unlit Box gets the
+/// studio map and no rig; an asset with its own emitters keeps them and
+/// gets the map beside them; `--env none` takes it away and `--env` of
+/// another replaces it; a saved tweak names it (`file = "studio"`) and
+/// loads back under the same map. Built-in scenes, glTF or not, keep
+/// their own light.
+#[test]
+fn a_gltf_asset_is_lit_by_the_studio_environment() {
+    use glint_core::light::LightKind;
+    use glint_core::light::studio::STUDIO_ENVIRONMENT_NAME;
+    let box_gltf = box_gltf();
+    let scene = load_scene(box_gltf.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let map = scene.environment_map.as_ref().expect("the studio map");
+    assert_eq!(map.source, STUDIO_ENVIRONMENT_NAME);
+    assert!(scene.studio.is_none() && scene.spheres.is_empty(), "no rig");
+    assert_eq!(scene.lights.kinds_mask(), LightKind::EnvironmentMap.bit());
+    assert!(
+        scene
+            .warnings
+            .iter()
+            .any(|w| w.contains("studio environment") && w.contains("no light of its own")),
+        "{:?}",
+        scene.warnings
+    );
+    let emissive = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../tests/data/gltf/EmissiveStrengthTest/EmissiveStrengthTest.gltf");
+    let lit = load_scene(emissive.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let alone = load_scene(
+        emissive.to_str().unwrap(),
+        &LoadOptions {
+            environment: EnvironmentChoice::None,
+            ..LoadOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(alone.environment.is_none() && alone.studio.is_none());
+    assert_eq!(lit.lights.lights.len(), alone.lights.lights.len() + 1);
+    assert!(
+        lit.warnings
+            .iter()
+            .any(|w| w.contains("its own lights and emitters add to it")),
+        "{:?}",
+        lit.warnings
+    );
+    let grey = load_scene(
+        box_gltf.to_str().unwrap(),
+        &LoadOptions {
+            environment: EnvironmentChoice::Replace(glint_core::light::Environment::constant(
+                Vec3::splat(0.5),
+            )),
+            ..LoadOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(grey.environment_map.is_none());
+    assert!(!grey.warnings.iter().any(|w| w.contains("studio")));
+    let dir = temp_dir("studio-env");
+    let saved = dir.join("saved.toml");
+    save_scene_text(&saved, &tweaks_toml(box_gltf.to_str().unwrap(), &scene)).unwrap();
+    let text = std::fs::read_to_string(&saved).unwrap();
+    assert!(text.contains("file = \"studio\""), "{text}");
+    let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    assert_eq!(again.environment_map, scene.environment_map);
+    let cornell = load_scene("cornell", &LoadOptions::default()).unwrap();
+    assert!(
+        cornell.environment.is_none(),
+        "a built-in keeps its own light"
+    );
 }
 
 /// Two triangles in `dir`: material `tex` with a 2×2 PNG base-colour
@@ -808,6 +929,7 @@ fn an_edit_says_what_it_changed() {
         scene.set_material(metal, tinted).unwrap(),
         SceneChange {
             material: Some(metal),
+            environment: false,
             lights: LightsChange::Unchanged
         }
     );
@@ -824,5 +946,39 @@ fn an_edit_says_what_it_changed() {
     assert_eq!(
         scene.set_factors_alone(metal, true).unwrap(),
         SceneChange::NONE
+    );
+    // The environment is its own light record: without one there is no
+    // radiance to set; with one, a brighter sky moves the choice between
+    // it and the ceiling light, and a black one leaves the light set (the
+    // views are rebuilt).
+    assert!(scene.set_environment_radiance(Vec3::ONE).is_err());
+    scene
+        .set_environment(glint_core::light::Environment::constant(Vec3::splat(0.1)))
+        .unwrap();
+    let materials = scene.materials.len();
+    assert_eq!(
+        scene
+            .set_environment_radiance(Vec3::new(0.4, 0.3, 0.2))
+            .unwrap(),
+        SceneChange {
+            material: None,
+            environment: true,
+            lights: LightsChange::Weights
+        }
+    );
+    assert_eq!(scene.materials.len(), materials, "no material holds it");
+    assert_eq!(
+        scene.surfaces().environment,
+        Vec3::new(0.4, 0.3, 0.2),
+        "light sampling reads the record"
+    );
+    assert!(scene.set_environment_radiance(Vec3::splat(-1.0)).is_err());
+    assert_eq!(
+        scene.environment.unwrap().radiance,
+        Vec3::new(0.4, 0.3, 0.2)
+    );
+    assert_eq!(
+        scene.set_environment_radiance(Vec3::ZERO).unwrap().lights,
+        LightsChange::Emitters
     );
 }

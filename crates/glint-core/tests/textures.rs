@@ -6,7 +6,7 @@ use glint_core::brdf::Material;
 use glint_core::camera::Camera;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
-use glint_core::light::EnvironmentSource;
+use glint_core::light::EnvironmentLight;
 use glint_core::mis::MisMode;
 use glint_core::progressive::render;
 use glint_core::scene::{Scene, SceneParts, Triangle, TriangleUvs};
@@ -55,19 +55,13 @@ fn checker_quad(linear: bool) -> Scene {
     )
     .unwrap();
     let mut scene = Scene::build(SceneParts {
-        materials: vec![
-            (
-                "checker".into(),
-                Material::cook_torrance(Vec3::ONE, Vec3::ZERO, 0.0),
-            ),
-            (
-                "glint-environment".into(),
-                Material::emitter(Vec3::new(1.0, 2.0, 0.5)),
-            ),
-        ],
+        materials: vec![(
+            "checker".into(),
+            Material::cook_torrance(Vec3::ONE, Vec3::ZERO, 0.0),
+        )],
         triangles: tris,
-        environment: Some(EnvironmentSource {
-            material: 1,
+        environment: Some(EnvironmentLight {
+            radiance: Vec3::new(1.0, 2.0, 0.5),
             radius: 1.5,
         }),
         ..SceneParts::new(cam)
@@ -230,7 +224,12 @@ fn an_emissive_texture_emits_exactly_its_texels() {
         env!("CARGO_MANIFEST_DIR"),
         "/../../tests/data/emissive-texture/emissive-quad.gltf"
     );
-    let mut scene = load_scene(path, &LoadOptions::default()).expect("loads");
+    // Its own light alone: the studio environment would take a share.
+    let own_light = LoadOptions {
+        environment: glint_core::io::EnvironmentChoice::None,
+        ..LoadOptions::default()
+    };
+    let mut scene = load_scene(path, &own_light).expect("loads");
     let factor = Vec3::new(1.0, 0.8, 0.6) * 5.0;
     // Which triangles are lights, and by how much.
     let texel_power = |upper: bool| -> f64 {

@@ -31,10 +31,11 @@ pub enum Binding {
     MaterialTextures = 14,
     TriangleUvs = 15,
     WideLeaves = 16,
+    Coverage = 17,
 }
 
 impl Binding {
-    pub const ALL: [Binding; 17] = [
+    pub const ALL: [Binding; 18] = [
         Binding::Params,
         Binding::Materials,
         Binding::TriangleWords,
@@ -52,6 +53,7 @@ impl Binding {
         Binding::MaterialTextures,
         Binding::TriangleUvs,
         Binding::WideLeaves,
+        Binding::Coverage,
     ];
 
     pub const fn index(self) -> u32 {
@@ -78,6 +80,7 @@ impl Binding {
             Binding::MaterialTextures => "material_textures",
             Binding::TriangleUvs => "triangle_uvs",
             Binding::WideLeaves => "wide_leaves",
+            Binding::Coverage => "coverage",
         }
     }
 

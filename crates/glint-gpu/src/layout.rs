@@ -9,7 +9,8 @@ use glint_core::brdf::{MATERIAL_PAYLOAD_WORDS, Material};
 use glint_core::camera::Camera;
 
 pub use glint_core::bvh::wide::GpuWideNode;
-pub use glint_core::light::{EnvironmentMap, Light, LightSet, PunctualLight};
+pub use glint_core::coverage::Coverage;
+pub use glint_core::light::{EnvironmentLight, EnvironmentMap, Light, LightSet, PunctualLight};
 pub use glint_core::scene::{Sphere, Triangle, TriangleUvs};
 pub use glint_core::texture::{MaterialTextures, TextureInfo};
 
@@ -60,23 +61,30 @@ pub struct GpuParams {
     pub env_width: u32,
     pub env_height: u32,
     pub env_integral: f32,
-    pub _pad1: u32,
+    /// An orthographic camera's half view height; 0 for a perspective one.
+    pub ortho_half_height: f32,
     pub env_rotation: [f32; 2],
+    /// The environment's radiance (a map's tint; 0 without one): the
+    /// scene's `EnvironmentLight`.
+    pub environment_radiance: [f32; 3],
+    pub _pad2: u32,
 }
 
 impl GpuParams {
     /// The same camera numbers the CPU uses: `tan(yfov/2)` and W/H in f32.
     /// `lights` is the scene's light set (its length and environment),
-    /// `map` the environment's image, if it has one.
+    /// `environment` the environment's radiance and image, if it has them.
     pub fn new(
         camera: &Camera,
         width: u32,
         height: u32,
         seed: u32,
         lights: &LightSet,
-        map: Option<&EnvironmentMap>,
+        environment: (Option<&EnvironmentLight>, Option<&EnvironmentMap>),
     ) -> Self {
+        let (light, map) = environment;
         Self {
+            environment_radiance: light.map_or([0.0; 3], |e| e.radiance.into()),
             env_width: map.map_or(0, |m| m.width),
             env_height: map.map_or(0, |m| m.height),
             env_integral: map.map_or(0.0, |m| m.integral),
@@ -86,6 +94,7 @@ impl GpuParams {
             cam_up: camera.up.into(),
             cam_right: camera.right.into(),
             tan_half_fov: (0.5 * camera.yfov).tan(),
+            ortho_half_height: camera.ortho_half_height,
             aspect: width as f32 / height as f32,
             width,
             height,

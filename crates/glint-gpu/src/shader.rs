@@ -56,6 +56,7 @@ pub const LIGHT_PUNCTUAL: ShaderFile = wgsl!("light_punctual.wgsl");
 pub const LIGHT_ENVIRONMENT_MAP: ShaderFile = wgsl!("light_environment_map.wgsl");
 pub const INTEGRATOR: ShaderFile = wgsl!("integrator.wgsl");
 pub const TEXTURE: ShaderFile = wgsl!("texture.wgsl");
+pub const COVERAGE: ShaderFile = wgsl!("coverage.wgsl");
 pub const METALLIC_ROUGHNESS: ShaderFile = wgsl!("metallic_roughness.wgsl");
 pub const TEXTURE_PARITY: ShaderFile = wgsl!("texture_parity.wgsl");
 pub const ENVIRONMENT_MAP_PARITY: ShaderFile = wgsl!("environment_map_parity.wgsl");
@@ -106,6 +107,7 @@ pub fn pathtrace_source_for(depth: usize) -> String {
                 BVH,
                 SCENE,
                 TEXTURE,
+                COVERAGE,
                 METALLIC_ROUGHNESS,
             ],
             LIGHT_SET,

@@ -13,7 +13,7 @@ use glint_core::chi2::{Chi2Binning, chi2_test, sidak};
 use glint_core::film::Film;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
-use glint_core::io::{LoadOptions, Source, load_scene, scene_from_toml};
+use glint_core::io::{EnvironmentChoice, LoadOptions, Source, load_scene, scene_from_toml};
 use glint_core::mis::{MisMode, mis_weight};
 use glint_core::progressive::render;
 use glint_core::rng::SampleStream;
@@ -569,8 +569,9 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 /// (triangles, spheres, the environment, its map, point, spot and
 /// directional lights, the deltas also with MIS off, the exact G1 and the
 /// near-mirror rule, where only their light samples
-/// are taken), textures (a real textured asset, an emissive texture) and every material class (diffuse, glossy, near-mirror,
-/// coloured glossy floor).
+/// are taken), textures (a real textured asset, an emissive texture), glTF's
+/// back-face culling and alpha modes, and every material class (diffuse,
+/// glossy, near-mirror, coloured glossy floor).
 #[test]
 fn images_match_cpu_within_noise() {
     let ctx = ctx();
@@ -589,6 +590,9 @@ fn images_match_cpu_within_noise() {
         ("mirrors-exact-g1", 64, MisMode::Power),
         ("mirrors-near-mirror", 64, MisMode::Power),
         ("Avocado", 64, MisMode::Power),
+        ("single-sided", 64, MisMode::Power),
+        ("alpha", 64, MisMode::Power),
+        ("Cameras-orthographic", 64, MisMode::Power),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
@@ -623,7 +627,7 @@ fn images_match_cpu_within_noise() {
                         "/../../tests/data/normal-map/normal-quad.gltf"
                     ),
                 };
-                let scene = load_scene(path, &LoadOptions::default()).unwrap();
+                let scene = load_scene(path, &own_light(name)).unwrap();
                 assert!(scene.material_textures.iter().any(|m| m.normal != u32::MAX));
                 scene
             }
@@ -635,8 +639,50 @@ fn images_match_cpu_within_noise() {
                     env!("CARGO_MANIFEST_DIR"),
                     "/../../tests/data/emissive-texture/emissive-quad.gltf"
                 );
-                let scene = load_scene(path, &LoadOptions::default()).unwrap();
+                let scene = load_scene(path, &own_light(name)).unwrap();
                 assert_eq!(scene.lights.lights.len(), 2);
+                scene
+            }
+            "Cameras-orthographic" => {
+                // The real Cameras asset seen through its orthographic
+                // camera (parallel rays from the view rectangle).
+                let path = concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../tests/data/gltf/Cameras/Cameras.gltf"
+                );
+                let opts = LoadOptions {
+                    camera: Some("#1".into()),
+                    ..LoadOptions::default()
+                };
+                let scene = load_scene(path, &opts).unwrap();
+                assert!(scene.camera.ortho_half_height > 0.0);
+                scene
+            }
+            "alpha" => {
+                // glTF's alphaMode: an emitter through BLEND and MASK quads.
+                let path = concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../tests/data/alpha/alpha.gltf"
+                );
+                let scene = load_scene(path, &own_light(name)).unwrap();
+                assert!(!scene.coverage.is_empty());
+                scene
+            }
+            "single-sided" => {
+                // Camera rays through the back of a single-sided quad (glTF
+                // back-face culling) and onto a double-sided one's back,
+                // under a constant environment.
+                let path = concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../tests/data/single-sided/single-sided.gltf"
+                );
+                let env = glint_core::light::Environment::constant(Vec3::new(0.2, 0.3, 0.4));
+                let opts = LoadOptions {
+                    environment: EnvironmentChoice::Replace(env),
+                    ..LoadOptions::default()
+                };
+                let scene = load_scene(path, &opts).unwrap();
+                assert!(scene.triangles.iter().any(|t| t.camera_culls_back != 0));
                 scene
             }
             _ => load_scene(name, &LoadOptions::default()).unwrap(),
@@ -834,6 +880,18 @@ fn glossy_ball_under_punctual_lights() -> Scene {
 
 /// A renderer of `scene` (the built-in Cornell box in the display, preview
 /// and fault tests) with default settings.
+/// Load options for the test data built with lights of its own: those
+/// alone (the real assets get the studio environment, `name` aside).
+fn own_light(name: &str) -> LoadOptions {
+    LoadOptions {
+        environment: match name {
+            "Avocado" => EnvironmentChoice::Own,
+            _ => EnvironmentChoice::None,
+        },
+        ..LoadOptions::default()
+    }
+}
+
 fn default_renderer(ctx: &GpuContext, scene: &Scene, w: usize, h: usize) -> GpuRenderer {
     GpuRenderer::new(
         ctx,
@@ -1302,7 +1360,14 @@ fn environment_map_functions_match_cpu() {
     let ctx = ctx();
     let scene = glossy_ball_under_a_map();
     let map = scene.environment_map.clone().unwrap();
-    let params = GpuParams::new(&scene.camera, 8, 8, 0, &scene.lights, Some(&map));
+    let params = GpuParams::new(
+        &scene.camera,
+        8,
+        8,
+        0,
+        &scene.lights,
+        (scene.environment.as_ref(), Some(&map)),
+    );
     let queries: Vec<MapQuery> = (0..16384u32)
         .map(|i| {
             let mut s = SampleStream::new(3, i, 0);

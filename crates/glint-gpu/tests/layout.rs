@@ -8,8 +8,8 @@ mod parity;
 use std::mem::{offset_of, size_of};
 
 use glint_gpu::layout::{
-    DisplayParams, GpuMaterial, GpuParams, GpuWideNode, Light, MaterialTextures, PunctualLight,
-    Sphere, TextureInfo, Triangle, TriangleUvs,
+    Coverage, DisplayParams, GpuMaterial, GpuParams, GpuWideNode, Light, MaterialTextures,
+    PunctualLight, Sphere, TextureInfo, Triangle, TriangleUvs,
 };
 use glint_gpu::shader::{display_source, pathtrace_source};
 
@@ -70,6 +70,16 @@ fn wgsl_constants_are_the_rust_constants() {
         ("G1_EXACT", Value::U32(G1Form::Exact as u32)),
         ("SQRT_PI", Value::F32(SQRT_PI)),
         ("NO_LIGHT", Value::U32(glint_core::scene::NO_LIGHT)),
+        (
+            "MAX_PASSED_HITS",
+            Value::U32(glint_core::scene::MAX_PASSED_HITS),
+        ),
+        (
+            "ALPHA_OPAQUE",
+            Value::U32(glint_core::coverage::ALPHA_OPAQUE),
+        ),
+        ("ALPHA_MASK", Value::U32(glint_core::coverage::ALPHA_MASK)),
+        ("ALPHA_BLEND", Value::U32(glint_core::coverage::ALPHA_BLEND)),
         (
             "MODEL_COOK_TORRANCE",
             Value::U32(glint_core::brdf::ModelKind::CookTorrance as u32),
@@ -291,12 +301,13 @@ fn rust_structs_match_wgsl_reflection() {
                 n0,
                 uvs,
                 n1,
-                _pad1,
+                camera_culls_back,
                 n2,
                 _pad2
             ]
         ),
         layout!("Sphere", Sphere, [center, radius, material, light, _pad]),
+        layout!("Coverage", Coverage, [mode, cutoff, alpha, texture]),
         layout!("WideNode", GpuWideNode, [min, max, child]),
         layout!("Light", Light, [kind, index, pmf, cdf]),
         layout!("TextureInfo", TextureInfo, [offset, width, height, sampler]),
@@ -355,8 +366,10 @@ fn rust_structs_match_wgsl_reflection() {
                 env_width,
                 env_height,
                 env_integral,
-                _pad1,
-                env_rotation
+                ortho_half_height,
+                env_rotation,
+                environment_radiance,
+                _pad2
             ]
         ),
     ];

@@ -8,7 +8,7 @@ pub mod toml_scene;
 
 use std::path::Path;
 
-pub use crate::builder::{LoadOptions, Source};
+pub use crate::builder::{EnvironmentChoice, LoadOptions, Source};
 use crate::error::SceneError;
 use crate::scene::Scene;
 pub use gltf_scene::load_gltf;
@@ -66,7 +66,7 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
                 &Source::Builtin,
                 &format!("built-in {spec}"),
                 depth,
-                opts.environment.clone(),
+                &opts.environment,
             )?;
             with_camera_option(scene, opts, spec)
         };
@@ -84,13 +84,7 @@ fn load_scene_nested(spec: &str, opts: &LoadOptions, depth: u32) -> Result<Scene
                 error,
             })?;
             let file = SceneFile::parse(&text, spec)?;
-            let scene = build_scene(
-                &file,
-                &Source::Dir(dir),
-                spec,
-                depth,
-                opts.environment.clone(),
-            )?;
+            let scene = build_scene(&file, &Source::Dir(dir), spec, depth, &opts.environment)?;
             with_camera_option(scene, opts, spec)
         }
         Some("gltf") | Some("glb") => {

@@ -8,7 +8,7 @@ use glam::{Mat4, Vec3};
 use super::with_camera_option;
 use crate::brdf::Material;
 use crate::builder::Builder;
-use crate::builder::LoadOptions;
+use crate::builder::{EnvironmentChoice, LoadOptions};
 use crate::error::SceneError;
 use crate::scene::Scene;
 use crate::transform::MeshTransform;
@@ -165,7 +165,10 @@ pub(in crate::io) fn load_obj_scene(path: &Path, opts: &LoadOptions) -> Result<S
     let name = path.to_string_lossy().into_owned();
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let mut b = Builder {
-        environment: opts.environment.clone(),
+        environment: match &opts.environment {
+            EnvironmentChoice::Replace(e) => Some(e.clone()),
+            EnvironmentChoice::Own | EnvironmentChoice::None => None,
+        },
         ..Builder::default()
     };
     let (models, materials, _) = parse_obj(&bytes, &name, Some(&dir), &mut b)?;

@@ -17,6 +17,7 @@ pub mod environment;
 pub mod environment_map;
 pub mod punctual;
 pub mod sphere;
+pub mod studio;
 pub mod triangle;
 
 use bytemuck::{Pod, Zeroable};
@@ -34,7 +35,7 @@ pub struct Emitters<'a> {
     /// Per triangle, its mean emitted radiance.
     pub triangle_emission: &'a [Vec3],
     pub materials: &'a [Material],
-    pub environment: Option<EnvironmentSource>,
+    pub environment: Option<EnvironmentLight>,
     pub environment_map: Option<&'a EnvironmentMap>,
     pub punctual_lights: &'a [PunctualLight],
     /// The scene's bounding radius, for the environment's and a
@@ -50,6 +51,9 @@ pub struct Surfaces<'a> {
     pub spheres: &'a [Sphere],
     pub materials: &'a [Material],
     pub punctual: &'a [PunctualLight],
+    /// The environment's radiance (a map's tint; 0 without an
+    /// environment): [`EnvironmentLight::radiance`].
+    pub environment: Vec3,
     pub environment_map: Option<&'a EnvironmentMap>,
     pub textures: &'a Textures,
     pub material_textures: &'a [MaterialTextures],
@@ -63,18 +67,20 @@ pub struct Surfaces<'a> {
 pub enum LightKind {
     Triangle = 0,
     Sphere = 1,
-    /// Index: the material whose emission is the environment's radiance.
+    /// Index: none (0). Its radiance is the scene's [`EnvironmentLight`]
+    /// (`Params::environment_radiance` on the GPU).
     Environment = 2,
     /// Index (for this and the next two): a [`PunctualLight`].
     Point = 3,
     Spot = 4,
     Directional = 5,
-    /// Index: the material whose emission tints the map
+    /// Index: none (0). The [`EnvironmentLight`]'s radiance tints the map
     /// (`Scene::environment_map`): its strength.
     EnvironmentMap = 6,
 }
 
 impl LightKind {
+    /// Every kind, in the order of the discriminants.
     pub const ALL: [LightKind; 7] = [
         LightKind::Triangle,
         LightKind::Sphere,
@@ -85,18 +91,10 @@ impl LightKind {
         LightKind::EnvironmentMap,
     ];
 
-    /// The kind stored as `k`, if there is one.
+    /// The kind stored as `k`, if there is one ([`LightKind::ALL`] is in
+    /// the order of the discriminants).
     pub fn from_u32(k: u32) -> Option<Self> {
-        match k {
-            0 => Some(LightKind::Triangle),
-            1 => Some(LightKind::Sphere),
-            2 => Some(LightKind::Environment),
-            3 => Some(LightKind::Point),
-            4 => Some(LightKind::Spot),
-            5 => Some(LightKind::Directional),
-            6 => Some(LightKind::EnvironmentMap),
-            _ => None,
-        }
+        Self::ALL.get(k as usize).copied()
     }
 
     /// The bits of the delta kinds, which only light sampling reaches.
@@ -149,11 +147,13 @@ impl Default for LightSet {
     }
 }
 
-/// The scene's environment, for [`LightSet::build`]: the material whose
-/// emission is its radiance, and the scene's bounding radius (its power).
-#[derive(Clone, Copy, Debug)]
-pub struct EnvironmentSource {
-    pub material: u32,
+/// The scene's environment as a light record: its radiance (a constant
+/// environment's, or the tint of `Scene::environment_map`: its strength)
+/// and the radius of the scene's bounds when it was placed, which its
+/// power `π·L·4πr²` assumes ([`environment::power`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EnvironmentLight {
+    pub radiance: Vec3,
     pub radius: f32,
 }
 
@@ -204,11 +204,11 @@ pub struct LightSample {
 
 impl LightSet {
     /// The environment's radiance along `dir` ([`environment::radiance`],
-    /// [`EnvironmentMap::lookup`] tinted by its material), or `None` for a
-    /// scene without one.
+    /// [`EnvironmentMap::lookup`] tinted by [`Surfaces::environment`]), or
+    /// `None` for a scene without one.
     pub fn environment_radiance(&self, s: &Surfaces, dir: Vec3) -> Option<Vec3> {
         let l = self.lights.get(self.environment as usize)?;
-        let e = s.materials[l.index as usize].emission;
+        let e = s.environment;
         match (l.kind(), s.environment_map) {
             (Some(LightKind::EnvironmentMap), Some(map)) => Some(e * map.lookup(dir)),
             (Some(LightKind::Environment), _) => Some(environment::radiance(e, dir)),
@@ -253,14 +253,12 @@ impl LightSet {
         }
         let environment = match (environment, environment_map) {
             (Some(env), None) => {
-                let e = materials[env.material as usize].emission;
-                let p = environment::power(luminance(e), env.radius);
-                add(LightKind::Environment, env.material as usize, p)
+                let p = environment::power(luminance(env.radiance), env.radius);
+                add(LightKind::Environment, 0, p)
             }
             (Some(env), Some(map)) => {
-                let e = materials[env.material as usize].emission;
-                let p = map.power(luminance(e), env.radius);
-                add(LightKind::EnvironmentMap, env.material as usize, p)
+                let p = map.power(luminance(env.radiance), env.radius);
+                add(LightKind::EnvironmentMap, 0, p)
             }
             (None, _) => NO_LIGHT,
         };
@@ -312,13 +310,13 @@ impl LightSet {
                 let e = s.materials[sph.material as usize].emission;
                 sphere::sample(sph, e, light.pmf, p, u)
             }
-            LightKind::Environment => environment::sample(s.materials[i].emission, light.pmf, u),
+            LightKind::Environment => environment::sample(s.environment, light.pmf, u),
             LightKind::Point | LightKind::Spot => {
                 punctual::sample_point(&s.punctual[i], light.pmf, p)
             }
             LightKind::Directional => punctual::sample_directional(&s.punctual[i], light.pmf),
             LightKind::EnvironmentMap => {
-                environment_map::sample(s.environment_map?, s.materials[i].emission, light.pmf, u)
+                environment_map::sample(s.environment_map?, s.environment, light.pmf, u)
             }
         }
     }
@@ -364,6 +362,17 @@ mod tests {
     use super::*;
     use crate::io::{Source, scene_from_toml};
     use crate::scene::Scene;
+
+    /// `from_u32` reads a stored kind back, which holds only while `ALL`
+    /// is in discriminant order; no other value is a kind.
+    #[test]
+    fn a_stored_kind_reads_back() {
+        for kind in LightKind::ALL {
+            assert_eq!(LightKind::from_u32(kind as u32), Some(kind));
+        }
+        assert_eq!(LightKind::from_u32(LightKind::ALL.len() as u32), None);
+        assert_eq!(LightKind::from_u32(NO_LIGHT), None);
+    }
 
     /// A floor lit by a unit quad of radiance (4, 2, 1), an off-axis
     /// sphere of radius 0.1 and radiance (20, 30, 10), an environment

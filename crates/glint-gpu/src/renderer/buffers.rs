@@ -9,8 +9,8 @@ use super::{PARAMS_USAGE, PREVIEW_STRIDE};
 use crate::bindings::Binding;
 use crate::device::{GpuContext, GpuError};
 use crate::layout::{
-    GpuMaterial, GpuParams, Light, MaterialTextures, PunctualLight, Sphere, TextureInfo, Triangle,
-    TriangleUvs,
+    Coverage, GpuMaterial, GpuParams, Light, MaterialTextures, PunctualLight, Sphere, TextureInfo,
+    Triangle, TriangleUvs,
 };
 
 /// The scene's arrays on the GPU, one buffer per binding.
@@ -27,6 +27,7 @@ pub(super) struct SceneBuffers {
     pub texture_infos: wgpu::Buffer,
     pub material_textures: wgpu::Buffer,
     pub triangle_uvs: wgpu::Buffer,
+    pub coverage: wgpu::Buffer,
 }
 
 impl SceneBuffers {
@@ -77,6 +78,7 @@ impl SceneBuffers {
                 &scene.triangle_uvs,
                 copy_dst,
             )?,
+            coverage: storage::<Coverage>(ctx, "coverage", &scene.coverage, copy_dst)?,
         })
     }
 }
@@ -129,7 +131,7 @@ impl PassBuffers {
 pub(super) fn bindings<'a>(
     scene: &'a SceneBuffers,
     pass: &'a PassBuffers,
-) -> [(Binding, &'a wgpu::Buffer); 17] {
+) -> [(Binding, &'a wgpu::Buffer); 18] {
     [
         (Binding::Params, &pass.params),
         (Binding::Materials, &scene.materials),
@@ -148,6 +150,7 @@ pub(super) fn bindings<'a>(
         (Binding::MaterialTextures, &scene.material_textures),
         (Binding::TriangleUvs, &scene.triangle_uvs),
         (Binding::WideLeaves, &scene.wide_leaves),
+        (Binding::Coverage, &scene.coverage),
     ]
 }
 

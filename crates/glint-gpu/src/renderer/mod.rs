@@ -153,7 +153,7 @@ impl GpuRenderer {
             height,
             settings.seed,
             &scene.lights,
-            scene.environment_map.as_ref(),
+            (scene.environment.as_ref(), scene.environment_map.as_ref()),
         );
         let pass_bufs = PassBuffers::new(ctx, &params)?;
         let pipeline = pipeline::pathtrace_pipeline(ctx, scene, settings, spec);
@@ -228,7 +228,8 @@ impl GpuRenderer {
 
     /// Applies an edit of `scene` (what its edit method returned): the
     /// light set's new selection probabilities, then the edited material
-    /// and its texture factors, and resets the accumulation once. Returns
+    /// and its texture factors or the environment's radiance, and resets
+    /// the accumulation once. Returns
     /// false, having applied nothing, when emitters appeared or went: that
     /// needs a new renderer (the triangles hold their light indices, and
     /// the pipeline is specialised on the kinds present).
@@ -247,6 +248,10 @@ impl GpuRenderer {
             if let Some(mt) = scene.material_textures.get(i) {
                 self.write_material_textures(i, mt);
             }
+        }
+        if change.environment {
+            self.params.environment_radiance =
+                scene.environment.map_or([0.0; 3], |e| e.radiance.into());
         }
         if *change != SceneChange::NONE {
             self.reset();
@@ -309,12 +314,13 @@ impl GpuRenderer {
     /// Moves the camera (the inspector's orbit) and resets the
     /// accumulation; the image keeps its size and aspect.
     pub fn set_camera(&mut self, camera: &glint_core::camera::Camera) {
-        let p = GpuParams::new(camera, 1, 1, 0, &Default::default(), None);
+        let p = GpuParams::new(camera, 1, 1, 0, &Default::default(), (None, None));
         self.params.cam_position = p.cam_position;
         self.params.cam_forward = p.cam_forward;
         self.params.cam_up = p.cam_up;
         self.params.cam_right = p.cam_right;
         self.params.tan_half_fov = p.tan_half_fov;
+        self.params.ortho_half_height = p.ortho_half_height;
         self.reset();
     }
 

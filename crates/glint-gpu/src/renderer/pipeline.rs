@@ -25,6 +25,7 @@ pub(super) fn constants(
         ("HAS_TRIANGLES", b(generic || !scene.triangles.is_empty())),
         ("HAS_SPHERES", b(generic || !scene.spheres.is_empty())),
         ("HAS_TEXTURES", b(!scene.textures.is_empty())),
+        ("HAS_COVERAGE", b(!scene.coverage.is_empty())),
         (
             "LIGHT_KINDS",
             f64::from(if generic {

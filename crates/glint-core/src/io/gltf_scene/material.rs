@@ -6,6 +6,7 @@ use glam::Vec3;
 use super::textures::TextureLoader;
 use crate::brdf::Material;
 use crate::builder::Builder;
+use crate::coverage::{ALPHA_BLEND, ALPHA_MASK, Coverage};
 use crate::texture::{MaterialTextures, TextureRef};
 
 /// The texture slots a glTF material can fill, in [`crate::geometry::TriangleUvs`] order:
@@ -13,9 +14,20 @@ use crate::texture::{MaterialTextures, TextureRef};
 /// colour.
 pub(super) const SLOTS: usize = 6;
 
+/// A glTF material as glint holds it.
+pub(super) struct Mapped {
+    /// The chapter's parameters (as [`crate::metallic_roughness`] maps them).
+    pub material: Material,
+    pub double_sided: bool,
+    /// Its texture slots ([`SLOTS`]) when it has them.
+    pub textures: Option<(MaterialTextures, [TextureRef; SLOTS])>,
+    /// Its `alphaMode`, `alphaCutoff` and base-colour alpha.
+    pub coverage: Coverage,
+}
+
 /// A glTF material as the chapter's parameters (as [`crate::metallic_roughness`]
-/// maps them), its texture slots ([`SLOTS`]) when it has them, and whether it is
-/// double-sided.
+/// maps them), its texture slots ([`SLOTS`]) when it has them, whether it is
+/// double-sided and its coverage.
 /// `KHR_materials_pbrSpecularGlossiness` is the chapter's own
 /// parameterisation: diffuse → Kd, specular → Ks, glossiness g → alpha as
 /// roughness 1 − g; which is the metallic-roughness mapping at metallic 0
@@ -27,12 +39,11 @@ pub(super) fn map_material(
     path: &str,
     loader: &mut TextureLoader,
     b: &mut Builder,
-) -> (
-    Material,
-    bool,
-    Option<(MaterialTextures, [TextureRef; SLOTS])>,
-) {
+) -> Mapped {
     let pbr = m.pbr_metallic_roughness();
+    if m.unlit() {
+        return unlit_material(m, name, loader, b);
+    }
     if m.occlusion_texture().is_some() {
         b.warn_once(format!(
             "{path}: material '{name}': occlusionTexture is ignored: the path tracer computes occlusion"
@@ -43,14 +54,8 @@ pub(super) fn map_material(
             "{path}: material '{name}': KHR_materials_transmission is ignored (glint has no BTDF)"
         ));
     }
-    if m.alpha_mode() != gltf::material::AlphaMode::Opaque {
-        b.warn_once(format!(
-            "{path}: material '{name}': alphaMode {:?} is ignored (treated as opaque)",
-            m.alpha_mode()
-        ));
-    }
     let mut emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
-    let (mut slots, mut refs) = match m.pbr_specular_glossiness() {
+    let (mut slots, mut refs, alpha) = match m.pbr_specular_glossiness() {
         Some(sg) => {
             if sg.specular_glossiness_texture().is_some() {
                 b.warn_once(format!(
@@ -66,7 +71,7 @@ pub(super) fn map_material(
                 let what = format!("material '{name}' diffuseTexture");
                 refs[0] = loader.slot(&t, true, &what, b).unwrap_or_default();
             }
-            (slots, refs)
+            (slots, refs, sg.diffuse_factor()[3])
         }
         None => {
             let base = Vec3::from_slice(&pbr.base_color_factor()[..3]);
@@ -96,7 +101,7 @@ pub(super) fn map_material(
                     refs[5] = loader.slot(&t, true, &what, b).unwrap_or_default();
                 }
             }
-            (slots, refs)
+            (slots, refs, pbr.base_color_factor()[3])
         }
     };
     if let Some(t) = m.emissive_texture()
@@ -125,9 +130,58 @@ pub(super) fn map_material(
     slots.normal = refs[3].index;
     slots.specular = refs[4].index;
     slots.specular_color = refs[5].index;
-    (
-        slots.factor_material(emission),
-        m.double_sided(),
-        slots.is_textured().then_some((slots, refs)),
-    )
+    Mapped {
+        material: slots.factor_material(emission),
+        double_sided: m.double_sided(),
+        textures: slots.is_textured().then_some((slots, refs)),
+        coverage: coverage(m, alpha, refs[0].index),
+    }
+}
+
+/// glTF's `alphaMode` of `m`, whose base colour has alpha `alpha` and
+/// texture `texture` (or [`crate::texture::NO_TEXTURE`]).
+fn coverage(m: &gltf::Material, alpha: f32, texture: u32) -> Coverage {
+    use gltf::material::AlphaMode;
+    let mode = match m.alpha_mode() {
+        AlphaMode::Opaque => return Coverage::OPAQUE,
+        AlphaMode::Mask => ALPHA_MASK,
+        AlphaMode::Blend => ALPHA_BLEND,
+    };
+    Coverage {
+        mode,
+        cutoff: m.alpha_cutoff().unwrap_or(0.5),
+        alpha,
+        texture,
+    }
+}
+
+/// `KHR_materials_unlit`: the surface shows its base colour (factor ×
+/// texture) as seen directly, and does not scatter. glint makes it an
+/// emitter of that radiance with a black BSDF: the camera and mirrors see
+/// exactly the base colour, and it lights its neighbours as a surface of
+/// that radiance would (as Blender's importer makes it an emission
+/// shader). Its base-colour texture becomes its emissive texture, so its
+/// triangles are weighed as lights by their texels. The extension's
+/// fallback fields (metallic, roughness) play no part.
+fn unlit_material(
+    m: &gltf::Material,
+    name: &str,
+    loader: &mut TextureLoader,
+    b: &mut Builder,
+) -> Mapped {
+    let pbr = m.pbr_metallic_roughness();
+    let base = Vec3::from_slice(&pbr.base_color_factor()[..3]);
+    let mut slots = MaterialTextures::factors(Vec3::ZERO, 0.0, Vec3::ZERO, 1.0);
+    let mut refs = [TextureRef::none(); SLOTS];
+    if let Some(t) = pbr.base_color_texture() {
+        let what = format!("material '{name}' baseColorTexture (unlit)");
+        refs[2] = loader.slot(&t, true, &what, b).unwrap_or_default();
+    }
+    slots.emissive = refs[2].index;
+    Mapped {
+        material: slots.factor_material(base),
+        double_sided: m.double_sided(),
+        textures: slots.is_textured().then_some((slots, refs)),
+        coverage: coverage(m, pbr.base_color_factor()[3], refs[2].index),
+    }
 }

@@ -24,17 +24,20 @@ mod nodes;
 mod textures;
 mod validate;
 
-use glam::Mat4;
+use glam::{Mat4, Vec3};
 
-use crate::builder::{Builder, LoadOptions, Source};
+use crate::builder::{Builder, EnvironmentChoice, LoadOptions, Source};
 use crate::error::SceneError;
+use crate::light::Environment;
+use crate::light::studio::studio_map;
 use crate::scene::Scene;
 use nodes::{Append, append_document, choose_camera};
 use validate::{check_accessors, check_asset_version, check_required_extensions};
 
 /// Extensions whose meaning is implemented.
-const SUPPORTED_EXTENSIONS: [&str; 5] = [
+const SUPPORTED_EXTENSIONS: [&str; 6] = [
     "KHR_materials_specular",
+    "KHR_materials_unlit",
     "KHR_materials_emissive_strength",
     "KHR_lights_punctual",
     "KHR_texture_transform",
@@ -156,7 +159,24 @@ fn load_gltf_unguarded(
     };
     let cameras = append_document(&doc, &buffers, source, path, &append, &mut b)?;
     let camera = choose_camera(cameras, opts.camera.as_deref(), path)?;
-    b.environment = opts.environment.clone();
+    b.environment = match (&opts.environment, source) {
+        (EnvironmentChoice::Replace(e), _) => Some(e.clone()),
+        (EnvironmentChoice::Own, Source::Dir(_)) => {
+            let own = if b.has_emitter() {
+                "its own lights and emitters add to it"
+            } else {
+                "it has no light of its own"
+            };
+            b.warnings.push(format!(
+                "glTF asset without an environment: lit by glint's studio environment (a neutral grey gradient and four soft boxes), as glTF viewers light assets; {own} (--env none for the asset's own light alone, --env FILE|R,G,B for another)"
+            ));
+            Some(Environment {
+                radiance: Vec3::ONE,
+                map: Some(studio_map(0.0)),
+            })
+        }
+        (EnvironmentChoice::Own | EnvironmentChoice::None, _) => None,
+    };
     b.finish(camera)
 }
 
@@ -195,7 +215,17 @@ fn report_ignored(doc: &gltf::Document, scene: usize, path: &str, b: &mut Builde
         .filter(|p| p.morph_targets().next().is_some())
         .count();
     let scenes = doc.scenes().len();
+    let coloured = doc
+        .meshes()
+        .flat_map(|m| m.primitives())
+        .filter(|p| p.get(&gltf::Semantic::Colors(0)).is_some())
+        .count();
     let notes = [
+        count(
+            coloured,
+            "primitive(s) with vertex colours (COLOR_0)",
+            "glint does not multiply the base colour by them yet; the material's base colour is used",
+        ),
         count(doc.skins().len(), "skin(s)", "the meshes are rendered in their bind pose"),
         count(doc.animations().len(), "animation(s)", "the nodes are rendered at rest"),
         count(morphs, "primitive(s) with morph targets", "the base shapes are rendered"),

@@ -77,8 +77,14 @@ pub(super) fn append_document(
                 .map(str::to_string)
                 .unwrap_or_else(|| format!("material{i}"));
             check_material_ranges(&m, &name, path)?;
-            let (mat, ds, textures) = map_material(&m, &name, path, &mut loader, b);
-            let id = b.add_material(name, mat, ds);
+            let mapped = map_material(&m, &name, path, &mut loader, b);
+            let (ds, textures) = (mapped.double_sided, mapped.textures);
+            let id = b.add_material(name, mapped.material, ds);
+            b.coverage[id as usize] = mapped.coverage;
+            // glTF 2.0 §3.9.6: "back-face culling is enabled" where
+            // doubleSided is false; glint culls for camera rays only
+            // (docs/gltf.md, "Single-sided materials").
+            b.camera_culls_back[id as usize] = !ds;
             b.material_textures[id as usize] = textures.map(|(t, _)| t);
             import.materials.push((id, textures.map(|(_, r)| r)));
         }
@@ -153,7 +159,7 @@ impl DocumentImport<'_> {
             ));
         }
         if let Some(cam) = node.camera() {
-            self.camera(&cam, node, &world, b)?;
+            self.camera(&cam, node, &world)?;
         }
         if let Some(mesh) = node.mesh() {
             let xf = MeshTransform::new(world);
@@ -186,33 +192,39 @@ impl DocumentImport<'_> {
         Ok(world)
     }
 
-    /// A node's camera: a perspective one is kept by name (the camera's,
-    /// else the node's, else its index); an orthographic one is reported.
+    /// A node's camera, kept by name (the camera's, else the node's, else
+    /// its index): perspective or orthographic.
     fn camera(
         &mut self,
         cam: &gltf::Camera,
         node: &gltf::Node,
         world: &Mat4,
-        b: &mut Builder,
     ) -> Result<(), SceneError> {
+        let label = cam
+            .name()
+            .or(node.name())
+            .map_or_else(|| format!("#{}", cam.index()), String::from);
         match cam.projection() {
             gltf::camera::Projection::Perspective(p) => {
-                let label = cam
-                    .name()
-                    .or(node.name())
-                    .map_or_else(|| format!("#{}", cam.index()), String::from);
                 check_perspective(&p, &label, self.path)?;
                 let aspect = p.aspect_ratio().unwrap_or(1.0);
                 if let Some(c) = Camera::from_world_matrix(world, p.yfov(), aspect) {
                     self.cameras.push((label, c));
                 }
             }
-            gltf::camera::Projection::Orthographic(_) => {
-                b.warn_once(format!(
-                    "{}: orthographic camera '{}' is not supported and is ignored",
-                    self.path,
-                    cam.name().unwrap_or("?")
-                ));
+            gltf::camera::Projection::Orthographic(o) => {
+                let (xmag, ymag) = (o.xmag(), o.ymag());
+                if !(xmag.is_finite() && ymag.is_finite() && xmag != 0.0 && ymag != 0.0) {
+                    return Err(SceneError::Invalid(format!(
+                        "{}: orthographic camera '{label}': xmag {xmag} and ymag {ymag} must be finite and non-zero",
+                        self.path
+                    )));
+                }
+                let yfov = crate::builder::AUTO_YFOV_DEG.to_radians();
+                let aspect = (xmag / ymag).abs();
+                if let Some(c) = Camera::from_world_matrix(world, yfov, aspect) {
+                    self.cameras.push((label, c.orthographic(ymag.abs())));
+                }
             }
         }
         Ok(())
@@ -267,7 +279,7 @@ pub(super) fn choose_camera(
                         format!("it has {}", names.join(", "))
                     };
                     SceneError::Invalid(format!(
-                        "{path}: no perspective camera named '{name}' ({have}; `--camera {AUTO_CAMERA}` frames the scene)"
+                        "{path}: no camera named '{name}' ({have}; `--camera {AUTO_CAMERA}` frames the scene)"
                     ))
                 })
         }

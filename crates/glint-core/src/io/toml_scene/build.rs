@@ -8,7 +8,7 @@ use glam::Vec3;
 
 use super::schema::{BoxDesc, CameraDesc, MeshDesc, SceneFile};
 use crate::builder::Builder;
-use crate::builder::{LoadOptions, Source};
+use crate::builder::{EnvironmentChoice, LoadOptions, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::io::gltf_scene::append_gltf;
@@ -21,7 +21,7 @@ use crate::scene::{Scene, Sphere};
 /// (the import path the fuzzer drives with arbitrary bytes).
 pub fn scene_from_toml(text: &str, name: &str, source: &Source) -> Result<Scene, SceneError> {
     let file = SceneFile::parse(text, name)?;
-    build_scene(&file, source, name, 0, None)
+    build_scene(&file, source, name, 0, &EnvironmentChoice::Own)
 }
 
 /// A scene with a `base`: the base scene loaded as it is, with this file's
@@ -34,6 +34,7 @@ fn build_on_base(
     path: &str,
     depth: u32,
     env: Option<Environment>,
+    choice: &EnvironmentChoice,
 ) -> Result<Scene, SceneError> {
     if !(file.spheres.is_empty()
         && file.quads.is_empty()
@@ -58,7 +59,15 @@ fn build_on_base(
             )));
         }
     };
-    let mut scene = load_scene_nested(&spec, &LoadOptions::default(), depth + 1)?;
+    // `--env none` takes the base's environment away too.
+    let base_opts = LoadOptions {
+        environment: match choice {
+            EnvironmentChoice::None => EnvironmentChoice::None,
+            _ => EnvironmentChoice::Own,
+        },
+        ..LoadOptions::default()
+    };
+    let mut scene = load_scene_nested(&spec, &base_opts, depth + 1)?;
     // Light the tweak brings replaces the studio the base was lit by.
     let brings_light = env.is_some()
         || !file.lights.is_empty()
@@ -114,26 +123,27 @@ fn build_on_base(
     Ok(scene)
 }
 
-/// `env` replaces the file's `[environment]` (`--env`).
+/// `choice` keeps the file's `[environment]`, drops it or replaces it
+/// (`--env`).
 pub(crate) fn build_scene(
     file: &SceneFile,
     source: &Source,
     path: &str,
     depth: u32,
-    env: Option<Environment>,
+    choice: &EnvironmentChoice,
 ) -> Result<Scene, SceneError> {
     let mut warning = None;
-    let env = match (env, &file.environment) {
-        (Some(e), _) => Some(e),
-        (None, Some(desc)) => {
+    let env = match (choice, &file.environment) {
+        (EnvironmentChoice::Replace(e), _) => Some(e.clone()),
+        (EnvironmentChoice::Own, Some(desc)) => {
             let (e, w) = desc.environment(source, path)?;
             warning = w;
             Some(e)
         }
-        (None, None) => None,
+        (EnvironmentChoice::Own | EnvironmentChoice::None, _) => None,
     };
     if let Some(base) = &file.base {
-        let mut scene = build_on_base(file, base, source, path, depth, env)?;
+        let mut scene = build_on_base(file, base, source, path, depth, env, choice)?;
         scene.warnings.extend(warning);
         return Ok(scene);
     }
@@ -272,10 +282,11 @@ fn camera_from(desc: Option<&CameraDesc>, path: &str) -> Result<Option<Camera>, 
         c.aspect,
     )
     .filter(|_| c.yfov_deg > 0.0 && c.yfov_deg < 180.0 && c.aspect > 0.0)
-    .map(Some)
+    .filter(|_| c.ortho_half_height.is_none_or(|h| h > 0.0 && h.is_finite()))
+    .map(|cam| Some(cam.orthographic(c.ortho_half_height.unwrap_or(0.0))))
     .ok_or_else(|| {
         SceneError::Invalid(format!(
-            "{path}: camera needs position ≠ look_at, up not parallel to the view, 0 < yfov_deg < 180 and aspect > 0"
+            "{path}: camera needs position ≠ look_at, up not parallel to the view, 0 < yfov_deg < 180, aspect > 0 and a positive, finite ortho_half_height if it has one"
         ))
     })
 }

@@ -7,6 +7,7 @@
 //! position = [0.0, 0.2, 3.4]
 //! look_at = [0.0, -0.1, 0.0]
 //! yfov_deg = 40.0
+//! # ortho_half_height = 1.5   # an orthographic camera: parallel rays
 //!
 //! [environment]      # optional: radiance from every direction rays leave by
 //! radiance = [0.2, 0.25, 0.3]

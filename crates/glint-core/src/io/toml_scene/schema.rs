@@ -11,6 +11,7 @@ use super::errors::{model_names, quoted, toml_message};
 use crate::brdf::{Material, ModelKind, ParamKind, ParamValue};
 use crate::builder::Source;
 use crate::error::SceneError;
+use crate::light::studio::STUDIO_ENVIRONMENT_NAME;
 use crate::light::{Environment, PunctualLight};
 use crate::texture::MaterialTextures;
 
@@ -69,12 +70,17 @@ pub struct CameraDesc {
     /// Width / height of the default image.
     #[serde(default = "one")]
     pub aspect: f32,
+    /// An orthographic camera's half view height (glTF's `ymag`); a
+    /// perspective camera without it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ortho_half_height: Option<f32>,
 }
 
 /// An `[environment]` table: a constant `radiance` (linear RGB, default
 /// white) or an equirectangular `file` (`.hdr` or `.exr`, relative to the
-/// scene file) turned by `rotate_deg` about +Y and tinted by `radiance`,
-/// times `strength` (default 1). The map's convention is in [`crate::light::environment_map`].
+/// scene file; `"studio"` for glint's studio environment,
+/// [`crate::light::studio`]) turned by `rotate_deg` about +Y and tinted by
+/// `radiance`, times `strength` (default 1). The map's convention is in [`crate::light::environment_map`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct EnvironmentDesc {
@@ -115,6 +121,16 @@ impl EnvironmentDesc {
         let Some(file) = &self.file else {
             return Ok((Environment::constant(e), None));
         };
+        if file == STUDIO_ENVIRONMENT_NAME {
+            let map = crate::light::studio::studio_map(rotate_deg);
+            return Ok((
+                Environment {
+                    radiance: e,
+                    map: Some(map),
+                },
+                None,
+            ));
+        }
         crate::light::environment_map::format_of(file).map_err(bad)?;
         let (bytes, full) = source.read(file)?;
         // Absolute, so that a tweak saved elsewhere still finds it.

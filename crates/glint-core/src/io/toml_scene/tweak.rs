@@ -8,7 +8,6 @@ use glam::Vec3;
 use super::schema::{CameraDesc, EnvironmentDesc, FactorsDesc, MaterialDesc, SceneFile};
 use crate::error::SceneError;
 use crate::light::Environment;
-use crate::scene::ENVIRONMENT_MATERIAL;
 use crate::scene::Scene;
 
 /// The TOML the inspector saves: `base` plus the camera, the environment
@@ -25,13 +24,14 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
         up: c.up.into(),
         yfov_deg: c.yfov.to_degrees(),
         aspect: c.aspect,
+        ortho_half_height: (c.ortho_half_height > 0.0).then_some(c.ortho_half_height),
     };
     // The studio is the base's (it comes back when the base loads); an
     // environment the user changed is the tweak's, and replaces it.
     let environment = scene
         .environment
         .map(|env| Environment {
-            radiance: scene.materials[env.material as usize].emission,
+            radiance: env.radiance,
             map: scene.environment_map.clone(),
         })
         .filter(|env| {
@@ -49,10 +49,7 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
             .iter()
             .zip(&scene.materials)
             .enumerate()
-            .filter(|(_, (n, _))| {
-                n.as_str() != ENVIRONMENT_MATERIAL
-                    && !crate::builder::STUDIO_LIGHTS.contains(&n.as_str())
-            })
+            .filter(|(_, (n, _))| !crate::builder::STUDIO_LIGHTS.contains(&n.as_str()))
             .map(|(i, (n, m))| {
                 let mut desc = MaterialDesc::from_material(m, false);
                 let off = scene.textures_off.contains_key(&i);

@@ -9,22 +9,24 @@ use glam::Vec3;
 use crate::brdf::Material;
 use crate::bvh::Bvh;
 use crate::camera::Camera;
+use crate::coverage::Coverage;
 use crate::error::SceneError;
 pub use crate::geometry::{NO_LIGHT, NO_UV, Sphere, Triangle, TriangleUvs};
 use crate::light::{
-    Emitters, Environment, EnvironmentMap, EnvironmentSource, LightSet, PunctualLight, Surfaces,
+    Emitters, Environment, EnvironmentLight, EnvironmentMap, LightSet, PunctualLight, Surfaces,
 };
-use crate::metallic_roughness::textured_material;
-use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
-use crate::texture::{
-    MaterialTextures, NO_TEXTURE, SlotUvs, Textures, interpolate_uv, mean_emissive_texels,
-    normal_mapped,
-};
-use glam::Vec4;
+use crate::texture::{MaterialTextures, Textures, mean_emissive_texels};
 
-/// A scene ready to render. Built by [`Scene::new`], which validates it.
-/// The name of the material that holds the environment's radiance.
-pub const ENVIRONMENT_MATERIAL: &str = "glint-environment";
+mod change;
+mod query;
+mod validate;
+
+pub use change::{LightsChange, SceneChange};
+pub use query::MAX_PASSED_HITS;
+use validate::{
+    check_environment_radiance, check_materials, check_punctual_lights, check_spheres,
+    kept_triangles,
+};
 
 /// glint's studio, which lights a scene that has no light of its own
 /// (`Builder::add_studio_lights` places it): what [`Scene::remove_studio`]
@@ -42,6 +44,7 @@ impl Studio {
     pub const WARNING: &'static str = "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds under a dim grey environment (give a material an `emission` or the scene an [environment], in the file or a `base` tweak, to light it yourself)";
 }
 
+/// A scene ready to render. Built by [`Scene::new`], which validates it.
 #[derive(Clone, Debug)]
 pub struct Scene {
     pub camera: Camera,
@@ -54,11 +57,10 @@ pub struct Scene {
     /// `None` for a scene without triangles: no BVH is built.
     pub bvh: Option<Bvh>,
     pub lights: LightSet,
-    /// The environment, if the scene has one: the material (used by no
-    /// surface) whose emission is its radiance, and the bounding radius.
-    pub environment: Option<EnvironmentSource>,
-    /// The environment's image, when it has one (its material then tints
-    /// it: the strength).
+    /// The environment, if the scene has one: its light record.
+    pub environment: Option<EnvironmentLight>,
+    /// The environment's image, when it has one (the environment's
+    /// radiance then tints it: the strength).
     pub environment_map: Option<EnvironmentMap>,
     /// Point, spot and directional lights (glTF's `KHR_lights_punctual`,
     /// a scene file's `[[lights]]`).
@@ -79,6 +81,10 @@ pub struct Scene {
     /// material's emission weighs it as a light. Kept so that an emission
     /// edit does not sample the textures again; empty when untextured.
     pub emissive_texel_means: Vec<Vec3>,
+    /// Per material, how much of its surface is there (glTF's
+    /// `alphaMode`, [`crate::coverage`]); empty when every material is
+    /// opaque.
+    pub coverage: Vec<Coverage>,
     /// Textured materials shown by their factors alone (the inspector's
     /// toggle, a tweak's `textures = false`): each one's slots, set aside
     /// for [`Scene::set_factors_alone`] to give back.
@@ -104,9 +110,8 @@ impl Scene {
         })
     }
 
-    /// [`Scene::new`] of all the parts: with an environment
-    /// (`materials[env.material]`'s emission is its radiance, or the tint of
-    /// `environment_map`) and punctual lights.
+    /// [`Scene::new`] of all the parts: with an environment (its radiance,
+    /// or the tint of `environment_map`) and punctual lights.
     pub fn build(parts: SceneParts) -> Result<Self, SceneError> {
         let SceneParts {
             camera,
@@ -116,18 +121,18 @@ impl Scene {
             environment,
             environment_map,
             punctual_lights,
+            coverage,
             mut warnings,
         } = parts;
         check_punctual_lights(&punctual_lights)?;
-        if let Some(env) = environment
-            && (env.material as usize >= materials.len() || !(env.radius > 0.0))
-        {
-            return Err(SceneError::Invalid(format!(
-                "the environment refers to material #{} of {} with scene radius {}",
-                env.material,
-                materials.len(),
-                env.radius
-            )));
+        if let Some(env) = environment {
+            check_environment_radiance(env.radiance)?;
+            if !(env.radius > 0.0 && env.radius.is_finite()) {
+                return Err(SceneError::Invalid(format!(
+                    "the environment assumes a scene radius of {}: it must be positive and finite",
+                    env.radius
+                )));
+            }
         }
         check_materials(&materials, &mut warnings)?;
         check_spheres(&spheres, materials.len() as u32)?;
@@ -157,6 +162,11 @@ impl Scene {
             material_textures: Vec::new(),
             triangle_uvs: Vec::new(),
             emissive_texel_means: Vec::new(),
+            coverage: if coverage.iter().all(Coverage::is_opaque) {
+                Vec::new()
+            } else {
+                coverage
+            },
             textures_off: BTreeMap::new(),
         };
         scene.lights = scene.build_lights();
@@ -173,6 +183,7 @@ impl Scene {
             spheres: &self.spheres,
             materials: &self.materials,
             punctual: &self.punctual_lights,
+            environment: self.environment.map_or(Vec3::ZERO, |e| e.radiance),
             environment_map: self.environment_map.as_ref(),
             textures: &self.textures,
             material_textures: &self.material_textures,
@@ -204,6 +215,7 @@ impl Scene {
         let change = SceneChange {
             material: Some(index),
             lights: LightsChange::between(&self.lights, &lights),
+            ..SceneChange::NONE
         };
         self.lights = lights;
         Ok(change)
@@ -308,31 +320,50 @@ impl Scene {
     /// Gives the scene an environment, or replaces its own (`--env`, a
     /// `base` tweak's `[environment]`).
     pub fn set_environment(&mut self, env: Environment) -> Result<(), SceneError> {
-        let radiance = env.radiance;
-        if !radiance.is_finite() || radiance.min_element() < 0.0 {
-            return Err(SceneError::Invalid(format!(
-                "environment radiance {radiance} must be finite and non-negative"
-            )));
-        }
+        check_environment_radiance(env.radiance)?;
         self.environment_map = env.map;
-        let m = Material::emitter(radiance);
-        match self.environment {
-            Some(env) => self.materials[env.material as usize] = m,
-            None => {
-                let radius = self.bounding_radius();
-                self.materials.push(m);
-                self.material_names.push(ENVIRONMENT_MATERIAL.into());
-                self.environment = Some(EnvironmentSource {
-                    material: (self.materials.len() - 1) as u32,
-                    radius,
-                });
-            }
-        }
+        let radius = match self.environment {
+            Some(e) => e.radius,
+            None => self.bounding_radius(),
+        };
+        self.environment = Some(EnvironmentLight {
+            radiance: env.radiance,
+            radius,
+        });
         self.lights = self.build_lights();
         if self.lights.is_empty() {
             return Err(SceneError::NoLight);
         }
         Ok(())
+    }
+
+    /// Sets the radiance of the scene's environment (a map's tint), as the
+    /// inspector does, and rebuilds the light set, since the environment's
+    /// power moves the light choice. A scene without an environment, an
+    /// invalid radiance or one that leaves the scene without light is
+    /// refused and the old radiance kept.
+    pub fn set_environment_radiance(&mut self, radiance: Vec3) -> Result<SceneChange, SceneError> {
+        check_environment_radiance(radiance)?;
+        let Some(env) = self.environment.as_mut() else {
+            return Err(SceneError::Invalid(
+                "the scene has no environment to set the radiance of: give it one with --env or an [environment] table".into(),
+            ));
+        };
+        let old = std::mem::replace(&mut env.radiance, radiance);
+        let lights = self.build_lights();
+        if lights.is_empty() {
+            if let Some(env) = self.environment.as_mut() {
+                env.radiance = old;
+            }
+            return Err(SceneError::NoLight);
+        }
+        let change = SceneChange {
+            environment: true,
+            lights: LightsChange::between(&self.lights, &lights),
+            ..SceneChange::NONE
+        };
+        self.lights = lights;
+        Ok(change)
     }
 
     /// Takes the studio away (a `base` tweak brought light of its own): its
@@ -390,9 +421,14 @@ impl Scene {
     }
 
     /// The mean radiance triangle `i` emits: its material's emission times
-    /// its emissive texels' mean.
+    /// its emissive texels' mean; none where no ray ever meets it
+    /// ([`Coverage::is_invisible`]), so the light choice skips it.
     fn mean_triangle_emission(&self, i: usize) -> Vec3 {
-        let e = self.materials[self.triangles[i].material as usize].emission;
+        let m = self.triangles[i].material as usize;
+        if self.coverage.get(m).is_some_and(Coverage::is_invisible) {
+            return Vec3::ZERO;
+        }
+        let e = self.materials[m].emission;
         e * self
             .emissive_texel_means
             .get(i)
@@ -420,66 +456,17 @@ impl Scene {
     }
 }
 
-/// What an edit of a scene changed (its edit methods return it), for the
-/// views that mirror the scene to apply: glint-gpu's
-/// `GpuRenderer::apply`, which the inspector calls.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct SceneChange {
-    /// The material (and its texture factors and slots) rewritten.
-    pub material: Option<usize>,
-    pub lights: LightsChange,
-}
-
-impl SceneChange {
-    /// Nothing changed.
-    pub const NONE: Self = Self {
-        material: None,
-        lights: LightsChange::Unchanged,
-    };
-}
-
-/// How an edit changed the light set.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum LightsChange {
-    Unchanged,
-    /// The same emitters (kinds and indices, so the triangles' and
-    /// spheres' light indices stand) with other selection probabilities
-    /// (an emission that moves the power-proportional choice).
-    Weights,
-    /// Emitters appeared or went: the triangles' light indices, and a
-    /// pipeline specialised on the kinds present, are stale.
-    Emitters,
-}
-
-impl LightsChange {
-    /// The change from light set `before` to `after`.
-    pub fn between(before: &LightSet, after: &LightSet) -> Self {
-        if before.lights == after.lights {
-            return Self::Unchanged;
-        }
-        let same_emitters = before.lights.len() == after.lights.len()
-            && before
-                .lights
-                .iter()
-                .zip(&after.lights)
-                .all(|(a, b)| (a.kind, a.index) == (b.kind, b.index));
-        if same_emitters {
-            Self::Weights
-        } else {
-            Self::Emitters
-        }
-    }
-}
-
 /// What a scene is made of, before [`Scene::build`] validates it.
 pub struct SceneParts {
     pub camera: Camera,
     pub materials: Vec<(String, Material)>,
     pub spheres: Vec<Sphere>,
     pub triangles: Vec<Triangle>,
-    pub environment: Option<EnvironmentSource>,
+    pub environment: Option<EnvironmentLight>,
     pub environment_map: Option<EnvironmentMap>,
     pub punctual_lights: Vec<PunctualLight>,
+    /// Per material (or empty: all opaque).
+    pub coverage: Vec<Coverage>,
     pub warnings: Vec<String>,
 }
 
@@ -494,241 +481,8 @@ impl SceneParts {
             environment: None,
             environment_map: None,
             punctual_lights: Vec::new(),
+            coverage: Vec::new(),
             warnings: Vec::new(),
-        }
-    }
-}
-
-/// Refuses the first material with an unusable value, by name; notes the
-/// values a model clamps.
-fn check_materials(
-    materials: &[(String, Material)],
-    warnings: &mut Vec<String>,
-) -> Result<(), SceneError> {
-    for (name, m) in materials {
-        if let Some(field) = m.invalid_field() {
-            return Err(SceneError::InvalidMaterial {
-                name: name.clone(),
-                field,
-            });
-        }
-        for note in m.clamp_notes() {
-            warnings.push(format!("material '{name}': {note}"));
-        }
-    }
-    Ok(())
-}
-
-/// Refuses a sphere with a non-finite centre, a radius not > 0, or a
-/// material beyond the `n_mat` there are.
-fn check_spheres(spheres: &[Sphere], n_mat: u32) -> Result<(), SceneError> {
-    for s in spheres {
-        let c = Vec3::from(s.center);
-        if !c.is_finite() || !s.radius.is_finite() || s.radius <= 0.0 {
-            return Err(SceneError::Invalid(format!(
-                "sphere at {:?} with radius {}: the centre must be finite and the radius > 0",
-                s.center, s.radius
-            )));
-        }
-        if s.material >= n_mat {
-            return Err(SceneError::Invalid(format!(
-                "sphere refers to material #{} of {n_mat}",
-                s.material
-            )));
-        }
-    }
-    Ok(())
-}
-
-/// The triangles with their vertex normals made unit (the face normal
-/// where one is unusable), dropping the degenerate ones with a warning;
-/// a non-finite vertex or a material beyond the `n_mat` there are is
-/// refused.
-fn kept_triangles(
-    triangles: Vec<Triangle>,
-    n_mat: u32,
-    warnings: &mut Vec<String>,
-) -> Result<Vec<Triangle>, SceneError> {
-    let mut kept = Vec::with_capacity(triangles.len());
-    let mut degenerate = 0usize;
-    for t in triangles {
-        let finite = t.vertices().iter().all(|p| p.is_finite());
-        if !finite {
-            return Err(SceneError::Invalid(format!(
-                "a triangle has a non-finite vertex ({:?}, {:?}, {:?})",
-                t.p0, t.p1, t.p2
-            )));
-        }
-        if t.material >= n_mat {
-            return Err(SceneError::Invalid(format!(
-                "triangle refers to material #{} of {n_mat}",
-                t.material
-            )));
-        }
-        let an = t.area_normal();
-        let scale = t
-            .vertices()
-            .iter()
-            .map(|p| p.abs().max_element())
-            .fold(1e-30f32, f32::max);
-        if !(an.length() > 1e-12 * scale * scale) {
-            degenerate += 1;
-            continue;
-        }
-        let mut t = t;
-        for n in [&mut t.n0, &mut t.n1, &mut t.n2] {
-            let v = Vec3::from(*n);
-            *n = if v.is_finite() && v.length_squared() > 0.0 {
-                v.normalize()
-            } else {
-                an.normalize()
-            }
-            .into();
-        }
-        kept.push(t);
-    }
-    if degenerate > 0 {
-        warnings.push(format!(
-            "dropped {degenerate} zero-area or degenerate triangle(s)"
-        ));
-    }
-    Ok(kept)
-}
-
-/// Refuses the first punctual light that is not valid, by its index.
-fn check_punctual_lights(lights: &[PunctualLight]) -> Result<(), SceneError> {
-    for (i, l) in lights.iter().enumerate() {
-        if let Some(why) = l.invalid() {
-            return Err(SceneError::Invalid(format!("punctual light #{i}: {why}")));
-        }
-    }
-    Ok(())
-}
-
-/// Ray queries: the nearest hit (spheres by brute force, triangles through
-/// the BVH), shadow tests and the surface point at a hit.
-impl Scene {
-    /// The nearest hit along `ray` in (t_min, t_max).
-    pub fn intersect(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
-        let mut best: Option<Hit> = None;
-        let mut t_best = t_max;
-        for (i, s) in self.spheres.iter().enumerate() {
-            if let Some(t) = intersect_sphere(ray, s, t_min, t_best) {
-                t_best = t;
-                best = Some(Hit {
-                    t,
-                    kind: HitKind::Sphere(i as u32),
-                    b1: 0.0,
-                    b2: 0.0,
-                });
-            }
-        }
-        if let Some(bvh) = &self.bvh
-            && let Some(h) = bvh.intersect(ray, t_min, t_best)
-        {
-            best = Some(h);
-        }
-        best
-    }
-
-    /// Whether anything blocks the segment from `ray.origin` to distance `t_max`.
-    pub fn occluded(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
-        if self
-            .spheres
-            .iter()
-            .any(|s| intersect_sphere(ray, s, t_min, t_max).is_some())
-        {
-            return true;
-        }
-        match &self.bvh {
-            Some(bvh) => bvh.occluded(ray, t_min, t_max),
-            None => false,
-        }
-    }
-
-    /// The material at `hit` on a surface of material `material`: the
-    /// stored one, or for a textured material on a triangle with texture
-    /// coordinates, its factors times its texels at the hit's UVs
-    /// ([`interpolate_uv`]).
-    pub fn shading_material(&self, hit: &Hit, material: u32) -> Material {
-        let m = self.materials[material as usize];
-        let Some(mt) = self.material_textures.get(material as usize) else {
-            return m;
-        };
-        let HitKind::Triangle(i) = hit.kind else {
-            return m;
-        };
-        let t = &self.triangles[i as usize];
-        if t.uvs == NO_UV || !mt.is_textured() {
-            return m;
-        }
-        let uv = &self.triangle_uvs[t.uvs as usize];
-        let b0 = 1.0 - hit.b1 - hit.b2;
-        let at = |s: &[[f32; 2]; 3]| interpolate_uv(s, b0, hit.b1, hit.b2);
-        let slots = SlotUvs {
-            base_color: at(&uv.base_color),
-            metallic_roughness: at(&uv.metallic_roughness),
-            emissive: at(&uv.emissive),
-            specular: at(&uv.specular),
-            specular_color: at(&uv.specular_color),
-        };
-        textured_material(&self.textures, mt, &slots, m.emission)
-    }
-
-    /// The interpolated vertex normal `s` at `hit` on triangle `t`, bent by
-    /// its material's normal texture when it has one ([`normal_mapped`]:
-    /// the tangent interpolated like the normal, its handedness vertex
-    /// 0's).
-    fn mapped_normal(&self, t: &Triangle, hit: &Hit, s: Vec3, ng: Vec3) -> Vec3 {
-        let Some(mt) = self.material_textures.get(t.material as usize) else {
-            return s;
-        };
-        if t.uvs == NO_UV || mt.normal == NO_TEXTURE {
-            return s;
-        }
-        let uv = &self.triangle_uvs[t.uvs as usize];
-        let b0 = 1.0 - hit.b1 - hit.b2;
-        let [t0, t1, t2] = uv.tangent.map(Vec4::from);
-        let tangent =
-            (t0.truncate() * b0 + t1.truncate() * hit.b1 + t2.truncate() * hit.b2).extend(t0.w);
-        let uv_n = interpolate_uv(&uv.normal, b0, hit.b1, hit.b2);
-        normal_mapped(&self.textures, mt, uv_n, s, tangent, ng)
-    }
-
-    pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
-        let p = ray.origin + ray.dir * hit.t;
-        match hit.kind {
-            HitKind::Sphere(i) => {
-                let s = &self.spheres[i as usize];
-                let n = (p - Vec3::from(s.center)).normalize();
-                SurfacePoint {
-                    p,
-                    ng: n,
-                    ns: n,
-                    material: s.material,
-                    light: s.light,
-                    double_sided: false,
-                }
-            }
-            HitKind::Triangle(i) => {
-                let t = &self.triangles[i as usize];
-                let ng = t.area_normal().normalize();
-                let b0 = 1.0 - hit.b1 - hit.b2;
-                let s =
-                    (Vec3::from(t.n0) * b0 + Vec3::from(t.n1) * hit.b1 + Vec3::from(t.n2) * hit.b2)
-                        .try_normalize()
-                        .unwrap_or(ng);
-                let s = self.mapped_normal(t, hit, s, ng);
-                let ns = if s.dot(ng) < 0.0 { -s } else { s };
-                SurfacePoint {
-                    p,
-                    ng,
-                    ns,
-                    material: t.material,
-                    light: t.light,
-                    double_sided: t.double_sided != 0,
-                }
-            }
         }
     }
 }
