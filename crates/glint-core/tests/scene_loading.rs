@@ -164,9 +164,15 @@ fn an_orthographic_camera_loads_saves_and_loads_back() {
         ..LoadOptions::default()
     };
     let scene = load_scene(path.to_str().unwrap(), &opts).unwrap();
-    assert_eq!((scene.camera.ortho_half_height, scene.camera.aspect), (1.0, 1.0));
+    assert_eq!(
+        (scene.camera.ortho_half_height, scene.camera.aspect),
+        (1.0, 1.0)
+    );
     let perspective = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(perspective.camera.ortho_half_height, 0.0, "the first is perspective");
+    assert_eq!(
+        perspective.camera.ortho_half_height, 0.0,
+        "the first is perspective"
+    );
     let dir = temp_dir("ortho");
     let saved = dir.join("ortho.toml");
     save_scene_text(&saved, &tweaks_toml(path.to_str().unwrap(), &scene)).unwrap();

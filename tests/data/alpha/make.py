@@ -11,7 +11,10 @@ emission (1, 0.8, 0.6) x 2) through three black quads at z = 0 (base colour
 
 and "ghost", a second emitter MASK alpha 0.2 (never met), which the light
 choice must leave out. Run `python3 make.py` here after changing it."""
-import base64, json, struct
+import json, sys
+
+sys.path.insert(0, "..")
+from gltf_buffer import Buffer  # noqa: E402
 
 def quad(x0, x1, y0, y1, z):
     # Facing +Z (the camera).
@@ -25,22 +28,10 @@ meshes = [
     ("mask-on", quad(0.55, 1.5, -0.5, 0.5, 0.0), 3),
     ("ghost", quad(-1.0, 1.0, 0.8, 1.2, 0.5), 4),
 ]
-blob = b""; views = []; accessors = []
-def add(data, fmt, count, type_, comp, target, minmax=None):
-    global blob
-    while len(blob) % 4: blob += b"\0"
-    off = len(blob); raw = b"".join(struct.pack(fmt, *d) if isinstance(d, tuple) else struct.pack(fmt, d) for d in data)
-    blob += raw
-    views.append({"buffer": 0, "byteOffset": off, "byteLength": len(raw), "target": target})
-    a = {"bufferView": len(views) - 1, "componentType": comp, "count": count, "type": type_}
-    if minmax: a["min"], a["max"] = minmax
-    accessors.append(a); return len(accessors) - 1
+buf = Buffer()
 gmeshes = []
 for name, (pos, nrm, idx), mat in meshes:
-    mn = [min(p[c] for p in pos) for c in range(3)]; mx = [max(p[c] for p in pos) for c in range(3)]
-    a_p = add(pos, "<3f", 4, "VEC3", 5126, 34962, (mn, mx))
-    a_n = add(nrm, "<3f", 4, "VEC3", 5126, 34962)
-    a_i = add(idx, "<H", 6, "SCALAR", 5123, 34963)
+    a_p, a_n, a_i = buf.add_quad(pos, nrm, idx)
     gmeshes.append({"name": name, "primitives": [{"attributes": {"POSITION": a_p, "NORMAL": a_n}, "indices": a_i, "material": mat}]})
 
 def black(name, mode, alpha):
@@ -65,9 +56,7 @@ gltf = {
          "emissiveFactor": [1.0, 0.8, 0.6],
          "extensions": {"KHR_materials_specular": {"specularFactor": 0}, "KHR_materials_emissive_strength": {"emissiveStrength": 2.0}}},
         black("blend", "BLEND", 0.3), black("mask-off", "MASK", 0.4), black("mask-on", "MASK", 0.6), ghost],
-    "buffers": [{"byteLength": len(blob), "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
-    "bufferViews": views,
-    "accessors": accessors,
+    **buf.gltf_fields(),
 }
 with open("alpha.gltf", "w") as f:
     json.dump(gltf, f, indent=1)

@@ -3,7 +3,10 @@
 quad textured only from the black columns (so not a light). The texel
 table is repeated in crates/glint-core/tests/textures.rs; run
 `python3 make.py` here after changing either."""
-import base64, io, json, struct
+import base64, io, json, sys
+
+sys.path.insert(0, "..")
+from gltf_buffer import Buffer  # noqa: E402
 from PIL import Image
 
 COLS = {2: [(255, 0, 0), (0, 255, 0), (0, 0, 255), (255, 255, 255)],
@@ -26,23 +29,14 @@ def quad(x0, x1, z0, z1, y, down, u0, u1):
 meshes = [quad(-0.2, 0.8, -0.3, 0.7, 1.5, True, 0.0, 1.0),     # emitter
           quad(2.0, 3.0, -0.3, 0.7, 1.5, True, 0.0, 0.45),     # black texels only
           quad(-4.0, 4.0, -4.0, 4.0, 0.0, False, 0.0, 1.0)]    # floor
-blob = b""; views = []; accessors = []
-def add(data, fmt, count, type_, comp, target, minmax=None):
-    global blob
-    while len(blob) % 4: blob += b"\0"
-    off = len(blob); raw = b"".join(struct.pack(fmt, *d) if isinstance(d, tuple) else struct.pack(fmt, d) for d in data)
-    blob += raw
-    views.append({"buffer": 0, "byteOffset": off, "byteLength": len(raw), "target": target})
-    a = {"bufferView": len(views) - 1, "componentType": comp, "count": count, "type": type_}
-    if minmax: a["min"], a["max"] = minmax
-    accessors.append(a); return len(accessors) - 1
+buf = Buffer()
 prims = []
 for k, (pos, nrm, uv, idx) in enumerate(meshes):
     mn = [min(p[c] for p in pos) for c in range(3)]; mx = [max(p[c] for p in pos) for c in range(3)]
-    a_p = add(pos, "<3f", 4, "VEC3", 5126, 34962, (mn, mx))
-    a_n = add(nrm, "<3f", 4, "VEC3", 5126, 34962)
-    a_t = add(uv, "<2f", 4, "VEC2", 5126, 34962)
-    a_i = add(idx, "<H", 6, "SCALAR", 5123, 34963)
+    a_p = buf.add(pos, "<3f", 4, "VEC3", 5126, 34962, (mn, mx))
+    a_n = buf.add(nrm, "<3f", 4, "VEC3", 5126, 34962)
+    a_t = buf.add(uv, "<2f", 4, "VEC2", 5126, 34962)
+    a_i = buf.add(idx, "<H", 6, "SCALAR", 5123, 34963)
     prims.append({"attributes": {"POSITION": a_p, "NORMAL": a_n, "TEXCOORD_0": a_t}, "indices": a_i, "material": [0, 0, 1][k]})
 gltf = {
     "asset": {"version": "2.0", "generator": "glint tests/data/emissive-texture/make.py"},
@@ -62,8 +56,6 @@ gltf = {
     "textures": [{"sampler": 0, "source": 0}],
     "samplers": [{"magFilter": 9728, "minFilter": 9728, "wrapS": 33071, "wrapT": 33071}],
     "images": [{"uri": "data:image/png;base64," + base64.b64encode(png.getvalue()).decode(), "name": "emissive-4x4"}],
-    "buffers": [{"byteLength": len(blob), "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
-    "bufferViews": views,
-    "accessors": accessors,
+    **buf.gltf_fields(),
 }
 json.dump(gltf, open("emissive-quad.gltf", "w"), indent=1)

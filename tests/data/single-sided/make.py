@@ -11,7 +11,10 @@ Lambertian (KHR_materials_specular specularFactor 0), no light of its own
   between them at y = 0.5 looking down at the floor.
 
 Run `python3 make.py` here after changing it."""
-import base64, json, struct
+import json, sys
+
+sys.path.insert(0, "..")
+from gltf_buffer import Buffer  # noqa: E402
 
 def quad(x0, x1, y0, y1, z0, z1, normal):
     # An axis-aligned quad in the plane where one extent is zero, wound so
@@ -32,22 +35,10 @@ meshes = [
     ("floor", quad(-10, 10, 0, 0, -10, 10, (0, 1, 0)), 2),
     ("roof", quad(-10, 10, 1, 1, -10, 10, (0, 1, 0)), 3),
 ]
-blob = b""; views = []; accessors = []
-def add(data, fmt, count, type_, comp, target, minmax=None):
-    global blob
-    while len(blob) % 4: blob += b"\0"
-    off = len(blob); raw = b"".join(struct.pack(fmt, *d) if isinstance(d, tuple) else struct.pack(fmt, d) for d in data)
-    blob += raw
-    views.append({"buffer": 0, "byteOffset": off, "byteLength": len(raw), "target": target})
-    a = {"bufferView": len(views) - 1, "componentType": comp, "count": count, "type": type_}
-    if minmax: a["min"], a["max"] = minmax
-    accessors.append(a); return len(accessors) - 1
+buf = Buffer()
 gmeshes = []
 for name, (pos, nrm, idx), mat in meshes:
-    mn = [min(p[c] for p in pos) for c in range(3)]; mx = [max(p[c] for p in pos) for c in range(3)]
-    a_p = add(pos, "<3f", 4, "VEC3", 5126, 34962, (mn, mx))
-    a_n = add(nrm, "<3f", 4, "VEC3", 5126, 34962)
-    a_i = add(idx, "<H", 6, "SCALAR", 5123, 34963)
+    a_p, a_n, a_i = buf.add_quad(pos, nrm, idx)
     gmeshes.append({"name": name, "primitives": [{"attributes": {"POSITION": a_p, "NORMAL": a_n}, "indices": a_i, "material": mat}]})
 
 def lambert(name, rgb, double_sided):
@@ -69,9 +60,7 @@ gltf = {
     "meshes": gmeshes,
     "materials": [lambert("window", [0.8, 0.5, 0.2], False), lambert("wall", [0.8, 0.5, 0.2], True),
                   lambert("floor", [0.8, 0.5, 0.2], False), lambert("roof", [0.5, 0.5, 0.5], False)],
-    "buffers": [{"byteLength": len(blob), "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
-    "bufferViews": views,
-    "accessors": accessors,
+    **buf.gltf_fields(),
 }
 with open("single-sided.gltf", "w") as f:
     json.dump(gltf, f, indent=1)

@@ -116,22 +116,26 @@ pub fn studio_radiance(d: Vec3) -> f32 {
         .sum::<f32>()
 }
 
+/// The direction of texel `(i, j)`'s centre in a `w × h` map
+/// ([`super::environment_map`]'s convention, unturned).
+fn texel_direction(i: u32, j: u32, w: u32, h: u32) -> Vec3 {
+    let theta = PI * (j as f32 + 0.5) / h as f32;
+    let phi = 2.0 * PI * ((i as f32 + 0.5) / w as f32 - 0.5);
+    Vec3::new(
+        theta.sin() * phi.sin(),
+        theta.cos(),
+        -theta.sin() * phi.cos(),
+    )
+}
+
 /// The studio environment as a map, turned by `rotate_deg` about +Y
 /// (texel centres in the map's convention, [`super::environment_map`]).
 pub fn studio_map(rotate_deg: f32) -> EnvironmentMap {
-    let mut texels = Vec::with_capacity((WIDTH * HEIGHT) as usize);
-    for j in 0..HEIGHT {
-        let theta = PI * (j as f32 + 0.5) / HEIGHT as f32;
-        for i in 0..WIDTH {
-            let phi = 2.0 * PI * ((i as f32 + 0.5) / WIDTH as f32 - 0.5);
-            let d = Vec3::new(
-                theta.sin() * phi.sin(),
-                theta.cos(),
-                -theta.sin() * phi.cos(),
-            );
-            texels.push([studio_radiance(d); 3]);
-        }
-    }
+    let texels = (0..HEIGHT)
+        .flat_map(|j| {
+            (0..WIDTH).map(move |i| [studio_radiance(texel_direction(i, j, WIDTH, HEIGHT)); 3])
+        })
+        .collect();
     EnvironmentMap::new(
         WIDTH,
         HEIGHT,
@@ -148,20 +152,14 @@ mod tests {
     /// Irradiance on a surface of normal `n` from the map (midpoint
     /// quadrature over its texels, each of solid angle `sin θ Δθ Δφ`).
     fn irradiance(map: &EnvironmentMap, n: Vec3) -> f64 {
-        let (w, h) = (map.width as usize, map.height as usize);
+        let (w, h) = (map.width, map.height);
         let mut e = 0.0f64;
         for j in 0..h {
             let theta = PI * (j as f32 + 0.5) / h as f32;
             for i in 0..w {
-                let phi = 2.0 * PI * ((i as f32 + 0.5) / w as f32 - 0.5);
-                let d = Vec3::new(
-                    theta.sin() * phi.sin(),
-                    theta.cos(),
-                    -theta.sin() * phi.cos(),
-                );
-                let cos = d.dot(n).max(0.0);
+                let cos = texel_direction(i, j, w, h).dot(n).max(0.0);
                 let omega = theta.sin() * (PI / h as f32) * (2.0 * PI / w as f32);
-                e += f64::from(map.texels[j * w + i][0] * cos * omega);
+                e += f64::from(map.texels[(j * w + i) as usize][0] * cos * omega);
             }
         }
         e
