@@ -23,6 +23,7 @@ const LIGHT_DIRECTIONAL: u32 = 5u;
 const LIGHT_ENVIRONMENT_MAP: u32 = 6u;
 const NO_TEXTURE: u32 = 0xffffffffu;
 const NO_UV: u32 = 0xffffffffu;
+const NO_COLOR: u32 = 0xffffffffu;
 // How many surfaces a ray passes through at most (glint-core's
 // scene::MAX_PASSED_HITS): culled back faces and transparent hits.
 const MAX_PASSED_HITS: u32 = 128u;
@@ -76,7 +77,13 @@ struct Triangle {
     // 1: a camera ray passes through its back face (glTF single-sided).
     camera_culls_back: u32,
     n2: vec3<f32>,
-    _pad2: u32,
+    // Its vertex colours' index in `triangle_colors`, or NO_COLOR.
+    colors: u32,
+}
+
+// glint-core's geometry::TriangleColors: COLOR_0 at the three vertices.
+struct TriangleColors {
+    rgba: array<vec4<f32>, 3>,
 }
 
 // glint-core's coverage::Coverage: a material's alphaMode (coverage.wgsl).

@@ -45,9 +45,12 @@ fn passes_through(ray: Ray, hit: Hit) -> bool {
         return false;
     }
     var alpha = c.alpha;
-    if (tri.uvs != NO_UV) {
-        let b0 = 1.0 - hit.b1 - hit.b2;
+    let b0 = 1.0 - hit.b1 - hit.b2;
+    if (tri.uvs != NO_UV && c.texture != NO_TEXTURE) {
         alpha = coverage_alpha_at(c, triangle_uvs[tri.uvs].base_color, b0, hit.b1, hit.b2);
+    }
+    if (HAS_VERTEX_COLORS && tri.colors != NO_COLOR) {
+        alpha = alpha * triangle_color_at(tri.colors, b0, hit.b1, hit.b2).w;
     }
     var u = 0.0;
     if (c.mode == ALPHA_BLEND) {

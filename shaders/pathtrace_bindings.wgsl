@@ -8,6 +8,8 @@ override HAS_SPHERES: bool = true;
 // Textures (texture.wgsl) only in a textured scene's pipeline.
 override HAS_TEXTURES: bool = false;
 // HAS_COVERAGE (coverage.wgsl): only where a material is not opaque.
+// Vertex colours (glTF's COLOR_0) only where a triangle has them.
+override HAS_VERTEX_COLORS: bool = false;
 // One bit per light kind present, `1 << LIGHT_*` (glint-core's
 // LightKind::bit); each kind's file derives its HAS_* flag from it.
 override LIGHT_KINDS: u32 = 0xffffffffu;
@@ -65,3 +67,5 @@ override CLAMP: f32 = 0.0;
 // Per material, its coverage (coverage.wgsl; one opaque entry when every
 // material is opaque).
 @group(0) @binding(17) var<storage, read> coverage: array<Coverage>;
+// Per triangle with vertex colours (`Triangle::colors`), its colours.
+@group(0) @binding(18) var<storage, read> triangle_colors: array<TriangleColors>;

@@ -125,6 +125,12 @@ fn mapped_normal(t: Triangle, hit: Hit, s: vec3<f32>, ng: vec3<f32>) -> vec3<f32
     return normal_mapped(mt, uv_n, s, tangent, ng);
 }
 
+// TriangleColors::at.
+fn triangle_color_at(i: u32, b0: f32, b1: f32, b2: f32) -> vec4<f32> {
+    let c = triangle_colors[i].rgba;
+    return c[0] * b0 + c[1] * b1 + c[2] * b2;
+}
+
 // Scene::shading_material: the stored material, or a textured material's
 // value at the hit's UVs (interpolate_uv).
 fn shading_material(hit: Hit, material: u32) -> Material {
@@ -139,12 +145,18 @@ fn shading_material(hit: Hit, material: u32) -> Material {
     }
     let uv = triangle_uvs[t.uvs];
     let b0 = 1.0 - hit.b1 - hit.b2;
+    // Vertex colours multiply the base colour factor.
+    var mtc = mt;
+    if (HAS_VERTEX_COLORS && t.colors != NO_COLOR) {
+        let c = triangle_color_at(t.colors, b0, hit.b1, hit.b2);
+        mtc.base_metallic = vec4<f32>(mt.base_metallic.xyz * c.xyz, mt.base_metallic.w);
+    }
     let slots = SlotUvs(
         interpolate_uv(uv.base_color, b0, hit.b1, hit.b2),
         interpolate_uv(uv.metallic_roughness, b0, hit.b1, hit.b2),
         interpolate_uv(uv.emissive, b0, hit.b1, hit.b2),
         interpolate_uv(uv.specular, b0, hit.b1, hit.b2),
         interpolate_uv(uv.specular_color, b0, hit.b1, hit.b2));
-    return textured_material(mt, slots, m.emission);
+    return textured_material(mtc, slots, m.emission);
 }
 

@@ -26,8 +26,8 @@ fn every_real_asset_renders_finite_and_lit_on_both_backends() {
     let files = assets();
     assert_eq!(
         files.len(),
-        13,
-        "the thirteen assets of tests/data/gltf: {files:?}"
+        14,
+        "the fourteen assets of tests/data/gltf: {files:?}"
     );
     let out = std::env::temp_dir().join(format!("glint-assets-{}", std::process::id()));
     std::fs::create_dir_all(&out).unwrap();
@@ -148,6 +148,12 @@ fn box_filtered(w: usize, h: usize, px: &[[f32; 3]]) -> Vec<[f32; 3]> {
 ///   X (9 red pixels at this size) and NegativeScaleTest's "back" column
 ///   its two (36); the checks measure 701 and 32 pixels, so the bounds
 ///   are half that.
+/// - VertexColorTest's "Test" row shows its red, green and blue checks
+///   and none of the cyan, magenta and yellow X marks it draws where
+///   COLOR_0 is ignored: a pixel of those is one whose box mean has two
+///   channels over 0.2 and the third under a third of both (measured
+///   247, 216 and 219 pixels with COLOR_0 ignored, 0 now; red and green
+///   checks 750 and 745 pixels, so the bounds are half that).
 /// - UnlitTest's two boxes show exactly their base colours (orange
 ///   (1, 0.218, 0) and blue (0, 0.218, 1)), unshaded: a lit surface never
 ///   returns the colour to the last bit.
@@ -174,6 +180,27 @@ fn the_visual_tests_pass_on_both_backends() {
                 "{name} ({backend}): {greens} check pixels"
             );
         }
+        let file = root.join("VertexColorTest/VertexColorTest.gltf");
+        let (w, h, px) = render(&file, backend, &out.join(format!("vc-{backend}.exr")));
+        let px = box_filtered(w, h, &px);
+        let pair = |c: &[f32; 3], a: usize, b: usize, o: usize| {
+            c[a] > 0.2 && c[b] > 0.2 && c[o] * 3.0 < c[a].min(c[b])
+        };
+        let xs = px
+            .iter()
+            .filter(|c| pair(c, 1, 2, 0) || pair(c, 0, 2, 1) || pair(c, 0, 1, 2))
+            .count();
+        let checks = px
+            .iter()
+            .filter(|c| red(c))
+            .count()
+            .min(px.iter().filter(|c| green(c)).count());
+        eprintln!("VertexColorTest ({backend}): {xs} X pixels, {checks} check pixels");
+        assert_eq!(xs, 0, "VertexColorTest ({backend}) shows its X marks");
+        assert!(
+            checks > 370,
+            "VertexColorTest ({backend}): {checks} check pixels"
+        );
         let file = root.join("UnlitTest/UnlitTest.gltf");
         let (w, h, px) = render(&file, backend, &out.join(format!("unlit-{backend}.exr")));
         let g = 0.217_637_64f32;

@@ -10,7 +10,7 @@ use crate::brdf::Material;
 use crate::camera::Camera;
 use crate::coverage::Coverage;
 use crate::error::SceneError;
-use crate::geometry::{Sphere, Triangle, TriangleUvs};
+use crate::geometry::{Sphere, Triangle, TriangleColors, TriangleUvs};
 use crate::light::{Environment, EnvironmentLight, PunctualLight};
 use crate::scene::{Scene, SceneParts, Studio};
 use crate::texture::{MaterialTextures, TextureImage};
@@ -92,6 +92,7 @@ pub(crate) struct Builder {
     /// Per material: its glTF inputs and texture slots, if it has any.
     pub material_textures: Vec<Option<MaterialTextures>>,
     pub triangle_uvs: Vec<TriangleUvs>,
+    pub triangle_colors: Vec<TriangleColors>,
 }
 
 impl Builder {
@@ -126,6 +127,14 @@ impl Builder {
         t.uvs = self.triangle_uvs.len() as u32;
         self.triangle_uvs.push(uvs);
         self.triangles.push(t);
+    }
+
+    /// Gives the last triangle pushed its vertex colours.
+    pub fn color_last_triangle(&mut self, colors: TriangleColors) {
+        if let Some(t) = self.triangles.last_mut() {
+            t.colors = self.triangle_colors.len() as u32;
+            self.triangle_colors.push(colors);
+        }
     }
 
     /// A triangle of `material`, with its faces' rules.
@@ -202,6 +211,7 @@ impl Builder {
             environment_map: map,
             punctual_lights: self.punctual_lights,
             coverage: self.coverage,
+            triangle_colors: std::mem::take(&mut self.triangle_colors),
             warnings: self.warnings,
             ..SceneParts::new(camera)
         })?;

@@ -50,7 +50,37 @@ pub struct Triangle {
     pub n1: [f32; 3],
     pub camera_culls_back: u32,
     pub n2: [f32; 3],
-    pub _pad2: u32,
+    /// Its vertex colours' index in `Scene::triangle_colors`, or
+    /// [`NO_COLOR`].
+    pub colors: u32,
+}
+
+/// [`Triangle::colors`] of a triangle without vertex colours.
+pub const NO_COLOR: u32 = u32::MAX;
+
+/// A triangle's vertex colours (glTF's `COLOR_0`, linear RGBA), which
+/// multiply its material's base colour and alpha where they are
+/// interpolated ([`TriangleColors::at`]).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
+pub struct TriangleColors {
+    pub rgba: [[f32; 4]; 3],
+}
+
+impl Default for TriangleColors {
+    fn default() -> Self {
+        Self {
+            rgba: [[1.0; 4]; 3],
+        }
+    }
+}
+
+impl TriangleColors {
+    /// The colour at barycentrics `(b0, b1, b2)`: `c₀·b0 + c₁·b1 + c₂·b2`.
+    pub fn at(&self, b0: f32, b1: f32, b2: f32) -> glam::Vec4 {
+        let [c0, c1, c2] = self.rgba.map(glam::Vec4::from);
+        c0 * b0 + c1 * b1 + c2 * b2
+    }
 }
 
 impl Triangle {
@@ -68,6 +98,7 @@ impl Triangle {
             light: NO_LIGHT,
             double_sided: u32::from(double_sided),
             uvs: NO_UV,
+            colors: NO_COLOR,
             ..Default::default()
         }
     }

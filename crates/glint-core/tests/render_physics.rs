@@ -842,3 +842,65 @@ fn alpha_modes_show_what_the_spec_says() {
         }
     }
 }
+
+/// glTF's `COLOR_0` against closed forms (`tests/data/vertex-colors`, its
+/// `make.py` says what it holds), under a constant environment L:
+/// - a white-textured Lambertian quad whose vertex colour is c shows
+///   Kd·L with Kd = c (base colour factor × texel × COLOR_0), within 4
+///   standard errors per channel (with MIS off, a Lambertian's BRDF
+///   sample weighs Kd exactly: the floor of 1e-6 allows its rounding);
+/// - a MASK quad whose vertex alpha 0.3 is under the cutoff is never met:
+///   exactly L, every sample.
+///
+/// Ignoring the colours shows the quad white (Kd·L with Kd = 1) and the
+/// masked quad opaque; both fail.
+#[test]
+fn vertex_colours_multiply_the_base_colour_and_alpha() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/vertex-colors/vertex-colors.gltf"
+    );
+    let l = Vec3::new(0.5, 0.4, 0.3);
+    let opts = LoadOptions {
+        environment: glint_core::io::EnvironmentChoice::Replace(
+            glint_core::light::Environment::constant(l),
+        ),
+        ..LoadOptions::default()
+    };
+    let scene = load_scene(path, &opts).unwrap();
+    assert!(!scene.triangle_colors.is_empty(), "COLOR_0 is read");
+    let c = Vec3::new(0.2, 0.6, 0.9);
+    let (w, h) = (32usize, 32usize);
+    for mis in [MisMode::Power, MisMode::None] {
+        let s = TraceSettings {
+            mis,
+            seed: 12,
+            ..Default::default()
+        };
+        let film = render(&scene, &s, w as u32, h as u32, 64);
+        let (m, v) = (film.mean(), film.variance_of_mean());
+        let tinted = covered_by(&scene, w, h, "tinted");
+        let cut = covered_by(&scene, w, h, "cut");
+        assert!(tinted.len() > 20 && cut.len() > 20);
+        for ch in 0..3 {
+            let n = tinted.len() as f64;
+            let mean = tinted.iter().map(|&i| f64::from(m[i][ch])).sum::<f64>() / n;
+            let se = (tinted
+                .iter()
+                .map(|&i| f64::from(v[i][ch]))
+                .sum::<f64>()
+                .sqrt()
+                / n)
+                .max(1e-6);
+            let want = f64::from(c[ch] * l[ch]);
+            assert!(
+                ((mean - want) / se).abs() < 4.0,
+                "{mis:?} tinted, channel {ch}: {mean} ± {se} vs c·L = {want}"
+            );
+            assert!(
+                cut.iter().all(|&i| m[i][ch] == l[ch]),
+                "{mis:?}: the masked quad, channel {ch}, is not L everywhere"
+            );
+        }
+    }
+}

@@ -32,10 +32,11 @@ pub enum Binding {
     TriangleUvs = 15,
     WideLeaves = 16,
     Coverage = 17,
+    TriangleColors = 18,
 }
 
 impl Binding {
-    pub const ALL: [Binding; 18] = [
+    pub const ALL: [Binding; 19] = [
         Binding::Params,
         Binding::Materials,
         Binding::TriangleWords,
@@ -54,6 +55,7 @@ impl Binding {
         Binding::TriangleUvs,
         Binding::WideLeaves,
         Binding::Coverage,
+        Binding::TriangleColors,
     ];
 
     pub const fn index(self) -> u32 {
@@ -81,6 +83,7 @@ impl Binding {
             Binding::TriangleUvs => "triangle_uvs",
             Binding::WideLeaves => "wide_leaves",
             Binding::Coverage => "coverage",
+            Binding::TriangleColors => "triangle_colors",
         }
     }
 

@@ -10,6 +10,7 @@ use glint_core::camera::Camera;
 
 pub use glint_core::bvh::wide::GpuWideNode;
 pub use glint_core::coverage::Coverage;
+pub use glint_core::geometry::TriangleColors;
 pub use glint_core::light::{EnvironmentLight, EnvironmentMap, Light, LightSet, PunctualLight};
 pub use glint_core::scene::{Sphere, Triangle, TriangleUvs};
 pub use glint_core::texture::{MaterialTextures, TextureInfo};

@@ -570,7 +570,8 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 /// directional lights, the deltas also with MIS off, the exact G1 and the
 /// near-mirror rule, where only their light samples
 /// are taken), textures (a real textured asset, an emissive texture), glTF's
-/// back-face culling and alpha modes, and every material class (diffuse,
+/// back-face culling, alpha modes and vertex colours, an orthographic
+/// camera, and every material class (diffuse,
 /// glossy, near-mirror, coloured glossy floor).
 #[test]
 fn images_match_cpu_within_noise() {
@@ -593,6 +594,7 @@ fn images_match_cpu_within_noise() {
         ("single-sided", 64, MisMode::Power),
         ("alpha", 64, MisMode::Power),
         ("Cameras-orthographic", 64, MisMode::Power),
+        ("vertex-colors", 64, MisMode::Power),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
@@ -656,6 +658,17 @@ fn images_match_cpu_within_noise() {
                 };
                 let scene = load_scene(path, &opts).unwrap();
                 assert!(scene.camera.ortho_half_height > 0.0);
+                scene
+            }
+            "vertex-colors" => {
+                // COLOR_0 on a textured quad and a masked one, under the
+                // studio environment.
+                let path = concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../tests/data/vertex-colors/vertex-colors.gltf"
+                );
+                let scene = load_scene(path, &LoadOptions::default()).unwrap();
+                assert!(!scene.triangle_colors.is_empty());
                 scene
             }
             "alpha" => {

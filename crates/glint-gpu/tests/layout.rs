@@ -9,7 +9,7 @@ use std::mem::{offset_of, size_of};
 
 use glint_gpu::layout::{
     Coverage, DisplayParams, GpuMaterial, GpuParams, GpuWideNode, Light, MaterialTextures,
-    PunctualLight, Sphere, TextureInfo, Triangle, TriangleUvs,
+    PunctualLight, Sphere, TextureInfo, Triangle, TriangleColors, TriangleUvs,
 };
 use glint_gpu::shader::{display_source, pathtrace_source};
 
@@ -70,6 +70,7 @@ fn wgsl_constants_are_the_rust_constants() {
         ("G1_EXACT", Value::U32(G1Form::Exact as u32)),
         ("SQRT_PI", Value::F32(SQRT_PI)),
         ("NO_LIGHT", Value::U32(glint_core::scene::NO_LIGHT)),
+        ("NO_COLOR", Value::U32(glint_core::geometry::NO_COLOR)),
         (
             "MAX_PASSED_HITS",
             Value::U32(glint_core::scene::MAX_PASSED_HITS),
@@ -303,11 +304,12 @@ fn rust_structs_match_wgsl_reflection() {
                 n1,
                 camera_culls_back,
                 n2,
-                _pad2
+                colors
             ]
         ),
         layout!("Sphere", Sphere, [center, radius, material, light, _pad]),
         layout!("Coverage", Coverage, [mode, cutoff, alpha, texture]),
+        layout!("TriangleColors", TriangleColors, [rgba]),
         layout!("WideNode", GpuWideNode, [min, max, child]),
         layout!("Light", Light, [kind, index, pmf, cdf]),
         layout!("TextureInfo", TextureInfo, [offset, width, height, sampler]),

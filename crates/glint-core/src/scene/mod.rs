@@ -11,7 +11,7 @@ use crate::bvh::Bvh;
 use crate::camera::Camera;
 use crate::coverage::Coverage;
 use crate::error::SceneError;
-pub use crate::geometry::{NO_LIGHT, NO_UV, Sphere, Triangle, TriangleUvs};
+pub use crate::geometry::{NO_LIGHT, NO_UV, Sphere, Triangle, TriangleColors, TriangleUvs};
 use crate::light::{
     Emitters, Environment, EnvironmentLight, EnvironmentMap, LightSet, PunctualLight, Surfaces,
 };
@@ -85,6 +85,8 @@ pub struct Scene {
     /// `alphaMode`, [`crate::coverage`]); empty when every material is
     /// opaque.
     pub coverage: Vec<Coverage>,
+    /// Indexed by [`Triangle::colors`]: vertex colours (glTF's `COLOR_0`).
+    pub triangle_colors: Vec<TriangleColors>,
     /// Textured materials shown by their factors alone (the inspector's
     /// toggle, a tweak's `textures = false`): each one's slots, set aside
     /// for [`Scene::set_factors_alone`] to give back.
@@ -122,6 +124,7 @@ impl Scene {
             environment_map,
             punctual_lights,
             coverage,
+            triangle_colors,
             mut warnings,
         } = parts;
         check_punctual_lights(&punctual_lights)?;
@@ -167,6 +170,7 @@ impl Scene {
             } else {
                 coverage
             },
+            triangle_colors,
             textures_off: BTreeMap::new(),
         };
         scene.lights = scene.build_lights();
@@ -467,6 +471,7 @@ pub struct SceneParts {
     pub punctual_lights: Vec<PunctualLight>,
     /// Per material (or empty: all opaque).
     pub coverage: Vec<Coverage>,
+    pub triangle_colors: Vec<TriangleColors>,
     pub warnings: Vec<String>,
 }
 
@@ -482,6 +487,7 @@ impl SceneParts {
             environment_map: None,
             punctual_lights: Vec::new(),
             coverage: Vec::new(),
+            triangle_colors: Vec::new(),
             warnings: Vec::new(),
         }
     }

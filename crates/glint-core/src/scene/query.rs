@@ -11,13 +11,13 @@ use crate::metallic_roughness::textured_material;
 use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
 use crate::texture::{NO_TEXTURE, SlotUvs, interpolate_uv, normal_mapped};
 
-/// Ray queries: the nearest hit (spheres by brute force, triangles through
-/// the BVH), shadow tests and the surface point at a hit.
 /// How many surfaces a ray passes through (culled back faces, or
 /// transparent hits) before it is taken to meet nothing (the WGSL's
 /// `MAX_PASSED_HITS`, the same bound).
 pub const MAX_PASSED_HITS: u32 = 128;
 
+/// Ray queries: the nearest hit (spheres by brute force, triangles through
+/// the BVH), shadow tests and the surface point at a hit.
 impl Scene {
     /// The nearest hit a camera ray sees: [`Scene::intersect`], passing
     /// through the back faces of triangles that cull them
@@ -70,11 +70,16 @@ impl Scene {
         if c.is_opaque() {
             return false;
         }
+        // A texture's alpha needs the triangle's UVs (which a scene has
+        // only where some texture loaded).
         let mut alpha = c.alpha;
-        if tri.uvs != NO_UV {
-            let b0 = 1.0 - hit.b1 - hit.b2;
+        let b0 = 1.0 - hit.b1 - hit.b2;
+        if tri.uvs != NO_UV && c.texture != NO_TEXTURE {
             let uvs = &self.triangle_uvs[tri.uvs as usize].base_color;
             alpha = c.alpha_at(&self.textures, uvs, Vec3::new(b0, hit.b1, hit.b2));
+        }
+        if let Some(vc) = self.triangle_colors.get(tri.colors as usize) {
+            alpha *= vc.at(b0, hit.b1, hit.b2).w;
         }
         let u = if c.mode == ALPHA_BLEND {
             hit_uniform(i, hit.t, ray.dir)
@@ -144,6 +149,15 @@ impl Scene {
         }
         let uv = &self.triangle_uvs[t.uvs as usize];
         let b0 = 1.0 - hit.b1 - hit.b2;
+        // Vertex colours multiply the base colour factor (glTF 2.0
+        // §3.9.2: factor × texel × COLOR_0).
+        let mut mt = *mt;
+        if let Some(vc) = self.triangle_colors.get(t.colors as usize) {
+            let c = vc.at(b0, hit.b1, hit.b2);
+            for k in 0..3 {
+                mt.base_metallic[k] *= c[k];
+            }
+        }
         let at = |s: &[[f32; 2]; 3]| interpolate_uv(s, b0, hit.b1, hit.b2);
         let slots = SlotUvs {
             base_color: at(&uv.base_color),
@@ -152,7 +166,7 @@ impl Scene {
             specular: at(&uv.specular),
             specular_color: at(&uv.specular_color),
         };
-        textured_material(&self.textures, mt, &slots, m.emission)
+        textured_material(&self.textures, &mt, &slots, m.emission)
     }
 
     /// The interpolated vertex normal `s` at `hit` on triangle `t`, bent by

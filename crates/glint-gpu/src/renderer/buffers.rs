@@ -10,7 +10,7 @@ use crate::bindings::Binding;
 use crate::device::{GpuContext, GpuError};
 use crate::layout::{
     Coverage, GpuMaterial, GpuParams, Light, MaterialTextures, PunctualLight, Sphere, TextureInfo,
-    Triangle, TriangleUvs,
+    Triangle, TriangleColors, TriangleUvs,
 };
 
 /// The scene's arrays on the GPU, one buffer per binding.
@@ -28,6 +28,7 @@ pub(super) struct SceneBuffers {
     pub material_textures: wgpu::Buffer,
     pub triangle_uvs: wgpu::Buffer,
     pub coverage: wgpu::Buffer,
+    pub triangle_colors: wgpu::Buffer,
 }
 
 impl SceneBuffers {
@@ -79,6 +80,12 @@ impl SceneBuffers {
                 copy_dst,
             )?,
             coverage: storage::<Coverage>(ctx, "coverage", &scene.coverage, copy_dst)?,
+            triangle_colors: storage::<TriangleColors>(
+                ctx,
+                "triangle_colors",
+                &scene.triangle_colors,
+                copy_dst,
+            )?,
         })
     }
 }
@@ -131,7 +138,7 @@ impl PassBuffers {
 pub(super) fn bindings<'a>(
     scene: &'a SceneBuffers,
     pass: &'a PassBuffers,
-) -> [(Binding, &'a wgpu::Buffer); 18] {
+) -> [(Binding, &'a wgpu::Buffer); 19] {
     [
         (Binding::Params, &pass.params),
         (Binding::Materials, &scene.materials),
@@ -151,6 +158,7 @@ pub(super) fn bindings<'a>(
         (Binding::TriangleUvs, &scene.triangle_uvs),
         (Binding::WideLeaves, &scene.wide_leaves),
         (Binding::Coverage, &scene.coverage),
+        (Binding::TriangleColors, &scene.triangle_colors),
     ]
 }
 

@@ -26,6 +26,7 @@ pub(super) fn constants(
         ("HAS_SPHERES", b(generic || !scene.spheres.is_empty())),
         ("HAS_TEXTURES", b(!scene.textures.is_empty())),
         ("HAS_COVERAGE", b(!scene.coverage.is_empty())),
+        ("HAS_VERTEX_COLORS", b(!scene.triangle_colors.is_empty())),
         (
             "LIGHT_KINDS",
             f64::from(if generic {

@@ -8,7 +8,7 @@ use super::gerr;
 use super::material::SLOTS;
 use crate::builder::Builder;
 use crate::error::SceneError;
-use crate::geometry::TriangleUvs;
+use crate::geometry::{TriangleColors, TriangleUvs};
 use crate::texture::{NO_TEXTURE, TextureRef};
 use crate::transform::MeshTransform;
 
@@ -22,6 +22,9 @@ pub(super) struct Primitive {
     indices: Vec<u32>,
     /// A normal texture's tangents, per face corner.
     tangents: Option<Vec<Vec4>>,
+    /// COLOR_0 as linear RGBA (RGB gets alpha 1; normalized integers
+    /// are read as the spec maps them).
+    colors: Option<Vec<[f32; 4]>>,
 }
 
 impl Primitive {
@@ -86,12 +89,22 @@ impl Primitive {
                 format!("{at}: index count {} is not a multiple of 3", indices.len()),
             ));
         }
+        let colors = reader
+            .read_colors(0)
+            .map(|c| c.into_rgba_f32().collect::<Vec<_>>())
+            .filter(|c| c.len() == positions.len());
+        if colors.is_some() && uvs.is_none() {
+            b.warn_once(format!(
+                "{path}: {at} has vertex colours (COLOR_0) on an untextured material: glint applies them to textured materials only, so its base colour is used"
+            ));
+        }
         let mut p = Self {
             positions,
             normals,
             uvs,
             indices,
             tangents: None,
+            colors,
         };
         p.tangents = p.tangents(reader.read_tangents(), refs, at, path, b);
         Ok(p)
@@ -155,6 +168,14 @@ impl Primitive {
                 (Some(sets), Some(refs)) => {
                     let tuv = self.triangle_uvs(sets, refs, xf, fi, f);
                     b.push_triangle_with_uvs(wound.0, wound.1, tuv, material);
+                    if let Some(c) = &self.colors {
+                        let mut rgba = [0, 1, 2].map(|k| c[f[k] as usize]);
+                        // The winding flip swaps vertices 1 and 2.
+                        if xf.flip {
+                            rgba.swap(1, 2);
+                        }
+                        b.color_last_triangle(TriangleColors { rgba });
+                    }
                 }
                 _ => b.push_triangle(wound.0, wound.1, material),
             }

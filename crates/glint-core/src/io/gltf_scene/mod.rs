@@ -215,17 +215,7 @@ fn report_ignored(doc: &gltf::Document, scene: usize, path: &str, b: &mut Builde
         .filter(|p| p.morph_targets().next().is_some())
         .count();
     let scenes = doc.scenes().len();
-    let coloured = doc
-        .meshes()
-        .flat_map(|m| m.primitives())
-        .filter(|p| p.get(&gltf::Semantic::Colors(0)).is_some())
-        .count();
     let notes = [
-        count(
-            coloured,
-            "primitive(s) with vertex colours (COLOR_0)",
-            "glint does not multiply the base colour by them yet; the material's base colour is used",
-        ),
         count(doc.skins().len(), "skin(s)", "the meshes are rendered in their bind pose"),
         count(doc.animations().len(), "animation(s)", "the nodes are rendered at rest"),
         count(morphs, "primitive(s) with morph targets", "the base shapes are rendered"),
