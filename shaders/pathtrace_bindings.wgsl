@@ -8,6 +8,9 @@ override HAS_SPHERES: bool = true;
 // Textures (texture.wgsl) only in a textured scene's pipeline.
 override HAS_TEXTURES: bool = false;
 // HAS_COVERAGE (coverage.wgsl): only where a material is not opaque.
+// Camera rays test back faces (scene.wgsl) only where a triangle culls
+// them (glTF's single-sided materials).
+override HAS_CAMERA_CULLING: bool = false;
 // Vertex colours (glTF's COLOR_0) only where a triangle has them.
 override HAS_VERTEX_COLORS: bool = false;
 // One bit per light kind present, `1 << LIGHT_*` (glint-core's

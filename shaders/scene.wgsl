@@ -49,7 +49,7 @@ fn scene_intersect_camera_ray(ray: Ray) -> Hit {
     var t_min = 0.0;
     for (var k = 0u; k < MAX_PASSED_HITS; k = k + 1u) {
         let hit = scene_intersect(ray, t_min, f32_inf());
-        if (HAS_TRIANGLES && hit.kind == 2u && triangle_culls_camera_ray(triangle(hit.index), ray.dir)) {
+        if (HAS_CAMERA_CULLING && hit.kind == 2u && triangle_culls_camera_ray(triangle(hit.index), ray.dir)) {
             t_min = hit.t;
             continue;
         }

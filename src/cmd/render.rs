@@ -390,10 +390,7 @@ pub fn environment_choice(arg: Option<&super::parse::EnvArg>) -> Result<Environm
     let env = match arg {
         None => return Ok(EnvironmentChoice::Own),
         Some(EnvArg::None) => return Ok(EnvironmentChoice::None),
-        Some(EnvArg::Studio) => Environment {
-            radiance: glint_core::glam::Vec3::ONE,
-            map: Some(glint_core::light::studio::studio_map(0.0)),
-        },
+        Some(EnvArg::Studio) => glint_core::light::studio::studio_environment(),
         Some(EnvArg::Constant(c)) => Environment::constant(*c),
         Some(EnvArg::Map(path)) => map_environment(path)?,
     };

@@ -253,22 +253,23 @@ impl Inspector {
     }
 
     fn set_material(&mut self, m: Material) {
-        self.edit_material(|doc| doc.set_material(m));
+        self.edit(|doc| doc.set_material(m));
     }
 
     /// The selected textured material's factors (and emission) from the
     /// panel; `factors_only` turns its textures off or on again.
     pub(crate) fn set_factors(&mut self, mt: MaterialTextures, emission: Vec3) {
-        self.edit_material(|doc| doc.set_factors(mt, emission));
+        self.edit(|doc| doc.set_factors(mt, emission));
     }
 
     pub(crate) fn set_factors_only(&mut self, on: bool) {
-        self.edit_material(|doc| doc.set_factors_only(on));
+        self.edit(|doc| doc.set_factors_only(on));
     }
 
-    /// Applies an edit of the selected material to the document and, when
-    /// it is taken, to the views; a refused one says why.
-    fn edit_material(&mut self, edit: impl FnOnce(&mut Document) -> Result<SceneChange, String>) {
+    /// Applies an edit of the document (the selected material, the
+    /// environment) and, when it is taken, hands what changed to the
+    /// views; a refused one says why.
+    fn edit(&mut self, edit: impl FnOnce(&mut Document) -> Result<SceneChange, String>) {
         match edit(&mut self.doc) {
             Ok(change) => self.scene_changed(&change),
             Err(e) => self.message = e,
@@ -321,10 +322,11 @@ impl Inspector {
     /// Sets the environment's radiance (a map's tint) in the scene and both
     /// views; a refused edit says why.
     pub(crate) fn set_environment_radiance(&mut self, radiance: Vec3) {
-        match self.doc.scene.set_environment_radiance(radiance) {
-            Ok(change) => self.scene_changed(&change),
-            Err(e) => self.message = e.to_string(),
-        }
+        self.edit(|doc| {
+            doc.scene
+                .set_environment_radiance(radiance)
+                .map_err(|e| e.to_string())
+        });
     }
 
     /// Turns the environment map of the scene and of both views.

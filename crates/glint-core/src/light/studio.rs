@@ -24,7 +24,7 @@
 use glam::Vec3;
 use std::f32::consts::PI;
 
-use super::EnvironmentMap;
+use super::{Environment, EnvironmentMap};
 
 /// The name that picks the studio environment where a map file is named
 /// (`[environment] file`, `--env`), and the map's [`EnvironmentMap::source`].
@@ -126,6 +126,15 @@ fn texel_direction(i: u32, j: u32, w: u32, h: u32) -> Vec3 {
         theta.cos(),
         -theta.sin() * phi.cos(),
     )
+}
+
+/// The studio environment, untinted and unturned: what a glTF file gets
+/// by default and `--env studio` asks for.
+pub fn studio_environment() -> Environment {
+    Environment {
+        radiance: Vec3::ONE,
+        map: Some(studio_map(0.0)),
+    }
 }
 
 /// The studio environment as a map, turned by `rotate_deg` about +Y

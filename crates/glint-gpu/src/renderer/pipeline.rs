@@ -10,9 +10,9 @@ use crate::device::GpuContext;
 use crate::shader::pathtrace_source_for;
 
 /// The override constants for `scene` traced with `settings`: the scene's
-/// geometry, textures and light kinds (all of them for
-/// [`Specialization::Generic`]), the MIS mode, depths and clamp, and the
-/// BSDF context.
+/// geometry and light kinds (all of them for [`Specialization::Generic`]),
+/// whether it has textures, non-opaque materials, camera-culled faces and
+/// vertex colours, the MIS mode, depths and clamp, and the BSDF context.
 pub(super) fn constants(
     scene: &Scene,
     settings: &TraceSettings,
@@ -26,6 +26,10 @@ pub(super) fn constants(
         ("HAS_SPHERES", b(generic || !scene.spheres.is_empty())),
         ("HAS_TEXTURES", b(!scene.textures.is_empty())),
         ("HAS_COVERAGE", b(!scene.coverage.is_empty())),
+        (
+            "HAS_CAMERA_CULLING",
+            b(scene.triangles.iter().any(|t| t.camera_culls_back != 0)),
+        ),
         ("HAS_VERTEX_COLORS", b(!scene.triangle_colors.is_empty())),
         (
             "LIGHT_KINDS",

@@ -24,12 +24,11 @@ mod nodes;
 mod textures;
 mod validate;
 
-use glam::{Mat4, Vec3};
+use glam::Mat4;
 
 use crate::builder::{Builder, EnvironmentChoice, LoadOptions, Source};
 use crate::error::SceneError;
-use crate::light::Environment;
-use crate::light::studio::studio_map;
+use crate::light::studio::studio_environment;
 use crate::scene::Scene;
 use nodes::{Append, append_document, choose_camera};
 use validate::{check_accessors, check_asset_version, check_required_extensions};
@@ -170,10 +169,7 @@ fn load_gltf_unguarded(
             b.warnings.push(format!(
                 "glTF asset without an environment: lit by glint's studio environment (a neutral grey gradient and four soft boxes), as glTF viewers light assets; {own} (--env none for the asset's own light alone, --env FILE|R,G,B for another)"
             ));
-            Some(Environment {
-                radiance: Vec3::ONE,
-                map: Some(studio_map(0.0)),
-            })
+            Some(studio_environment())
         }
         (EnvironmentChoice::Own | EnvironmentChoice::None, _) => None,
     };
