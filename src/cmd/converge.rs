@@ -247,14 +247,14 @@ fn region_pixels(scene: &Scene, material: &str, w: u32, h: u32) -> Result<Vec<us
     let Some(m) = scene.material_index(material) else {
         bail!(
             "--region {material}: the scene has no such material (it has: {})",
-            scene.material_names.join(", ")
+            scene.material_names().join(", ")
         );
     };
     let mut out = Vec::new();
     for y in 0..h {
         for x in 0..w {
             let (u, v) = ((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
-            let ray = scene.camera.ray(u, v, w as f32 / h as f32);
+            let ray = scene.camera().ray(u, v, w as f32 / h as f32);
             if let Some(hit) = scene.intersect_camera_ray(&ray)
                 && scene.surface(&ray, &hit).material as usize == m
             {
@@ -414,7 +414,7 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
     let w = args.width;
     let h = args
         .height
-        .unwrap_or(((w as f32 / scene.camera.aspect).round() as u32).max(1));
+        .unwrap_or(((w as f32 / scene.camera().aspect).round() as u32).max(1));
     if w == 0 || h == 0 || w > 4096 || h > 4096 {
         bail!("{w}×{h} is out of range for a convergence study: use 1..=4096 (64 is typical)");
     }

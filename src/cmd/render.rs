@@ -168,17 +168,17 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         },
     )
     .with_context(|| format!("cannot load scene '{}'", args.scene))?;
-    for w in &scene.warnings {
+    for w in scene.warnings() {
         eprintln!("warning: {w}");
     }
-    let (width, height) = image_size(args, scene.camera.aspect)?;
-    let bvh_nodes = scene.bvh.as_ref().map_or(0, |b| b.nodes.len());
+    let (width, height) = image_size(args, scene.camera().aspect)?;
+    let bvh_nodes = scene.bvh().map_or(0, |b| b.nodes.len());
     println!(
         "scene {}: {} triangles, {} spheres, {} emitters, {} BVH nodes; loaded in {:.3} s",
         args.scene,
-        scene.triangles.len(),
-        scene.spheres.len(),
-        scene.lights.lights.len(),
+        scene.triangles().len(),
+        scene.spheres().len(),
+        scene.lights().lights.len(),
         bvh_nodes,
         t_load.elapsed().as_secs_f64()
     );

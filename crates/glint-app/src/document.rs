@@ -55,7 +55,7 @@ impl Document {
 
     /// Whether the selected material is shown by its factors alone.
     pub fn factors_alone(&self) -> bool {
-        self.scene.textures_off.contains_key(&self.selected)
+        self.scene.shows_factors_alone(self.selected)
     }
 
     /// Sets the selected textured material's factors (they multiply its
@@ -84,7 +84,7 @@ impl Document {
     pub fn pick(&self, ray: &Ray, hit: &Hit) -> String {
         let scene = &self.scene;
         let sp = scene.surface(ray, hit);
-        let name = &scene.material_names[sp.material as usize];
+        let name = &scene.material_names()[sp.material as usize];
         let m = scene.shading_material(hit, sp.material);
         let mut s = format!("picked '{name}'");
         if let Some(ct) = m.model.as_cook_torrance() {
@@ -99,14 +99,14 @@ impl Document {
         let HitKind::Triangle(i) = hit.kind else {
             return s;
         };
-        let t = &scene.triangles[i as usize];
-        let Some(mt) = scene.material_textures.get(t.material as usize) else {
+        let t = &scene.triangles()[i as usize];
+        let Some(mt) = scene.material_textures().get(t.material as usize) else {
             return s;
         };
         if t.uvs == NO_UV {
             return s;
         }
-        let uv = &scene.triangle_uvs[t.uvs as usize];
+        let uv = &scene.triangle_uvs()[t.uvs as usize];
         let b0 = 1.0 - hit.b1 - hit.b2;
         for (slot, index, uvs) in [
             ("base colour", mt.base_color, &uv.base_color),
@@ -124,14 +124,14 @@ impl Document {
                 continue;
             }
             let at = interpolate_uv(uvs, b0, hit.b1, hit.b2);
-            let texel = sample_slot(&scene.textures, index, at);
+            let texel = sample_slot(scene.textures(), index, at);
             s.push_str(&format!("\n  {slot} texel {texel:.3} at uv {at:.3}"));
         }
         s
     }
 
     pub fn material(&self) -> Material {
-        self.scene.materials[self.selected]
+        self.scene.materials()[self.selected]
     }
 
     /// Sets the selected material; a refused edit (invalid, or one that

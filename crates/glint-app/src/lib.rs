@@ -160,7 +160,7 @@ impl Inspector {
             .ok_or("eframe started without wgpu")?;
         let ctx = GpuContext::from_parts(rs.adapter.clone(), rs.device.clone(), rs.queue.clone());
         let size = render_size(&scene);
-        let (scene_camera, scene_centre) = (scene.camera, centre(&scene));
+        let (scene_camera, scene_centre) = (scene.camera(), centre(&scene));
         let settings = TraceSettings::default();
         let a =
             View::new(&ctx, &scene, &settings, settings.mis, size).map_err(|e| e.to_string())?;
@@ -300,7 +300,7 @@ impl Inspector {
             return;
         };
         self.orbit = orbit;
-        self.doc.scene.camera = camera;
+        self.doc.scene.set_camera(camera);
         self.a.renderer.set_camera(&camera);
         if let Some(b) = &mut self.b {
             b.renderer.set_camera(&camera);
@@ -311,10 +311,10 @@ impl Inspector {
     /// Frames the scene's bounds as a file without a camera is framed.
     pub(crate) fn frame_scene(&mut self) {
         let scene = &self.doc.scene;
-        let framed = glint_core::geometry::bounding_sphere(&scene.triangles, &scene.spheres)
+        let framed = glint_core::geometry::bounding_sphere(scene.triangles(), scene.spheres())
             .and_then(|(c, r)| glint_core::builder::framing_camera(c, r).map(|cam| (cam, c)));
         if let Some((mut cam, c)) = framed {
-            cam.aspect = self.doc.scene.camera.aspect;
+            cam.aspect = self.doc.scene.camera().aspect;
             self.set_camera(Orbit::around(&cam, c));
         }
     }
@@ -331,11 +331,9 @@ impl Inspector {
 
     /// Turns the environment map of the scene and of both views.
     pub(crate) fn set_environment_rotation(&mut self, deg: f32) {
-        let Some(map) = self.doc.scene.environment_map.as_mut() else {
+        let Some(rotation) = self.doc.scene.set_environment_rotation(deg) else {
             return;
         };
-        map.set_rotation(deg);
-        let rotation = map.rotation;
         self.a.renderer.set_environment_rotation(rotation);
         if let Some(b) = &mut self.b {
             b.renderer.set_environment_rotation(rotation);
@@ -363,10 +361,10 @@ impl Inspector {
         match opened {
             Ok((scene, v, size)) => {
                 self.message = format!("opened {spec}");
-                for warning in &scene.warnings {
+                for warning in scene.warnings() {
                     self.message.push_str(&format!("\nwarning: {warning}"));
                 }
-                self.orbit = Orbit::around(&scene.camera, centre(&scene));
+                self.orbit = Orbit::around(&scene.camera(), centre(&scene));
                 self.doc.replace(scene, spec);
                 self.size = size;
                 self.install(v);
@@ -508,7 +506,7 @@ impl Inspector {
         let input = viewport::show(ui, a, b, self.split, aspect);
         if let Some((u, v)) = input.clicked {
             let scene = &self.doc.scene;
-            let ray = scene.camera.ray(u, v, aspect);
+            let ray = scene.camera().ray(u, v, aspect);
             if let Some(hit) = scene.intersect_camera_ray(&ray) {
                 self.doc.selected = scene.surface(&ray, &hit).material as usize;
                 self.picked = self.doc.pick(&ray, &hit);
@@ -555,13 +553,13 @@ pub fn window_size_for(monitor: egui::Vec2) -> egui::Vec2 {
 
 /// The centre of the scene's bounds (the origin for a scene without any).
 fn centre(scene: &Scene) -> glint_core::glam::Vec3 {
-    glint_core::geometry::bounding_sphere(&scene.triangles, &scene.spheres)
+    glint_core::geometry::bounding_sphere(scene.triangles(), scene.spheres())
         .map_or(glint_core::glam::Vec3::ZERO, |(c, _)| c)
 }
 
 /// The inspector's render size: [`RENDER_HEIGHT`] rows at the camera's aspect.
 fn render_size(scene: &Scene) -> (u32, u32) {
-    let aspect = scene.camera.aspect;
+    let aspect = scene.camera().aspect;
     let aspect = if aspect.is_finite() && aspect > 0.0 {
         aspect.clamp(0.1, 10.0)
     } else {

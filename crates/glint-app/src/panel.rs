@@ -28,8 +28,8 @@ impl Inspector {
         egui::ScrollArea::vertical()
             .max_height(90.0)
             .show(ui, |ui| {
-                for i in 0..self.doc.scene.materials.len() {
-                    let name = self.doc.scene.material_names[i].clone();
+                for i in 0..self.doc.scene.materials().len() {
+                    let name = self.doc.scene.material_names()[i].clone();
                     if ui.selectable_label(self.doc.selected == i, name).clicked() {
                         self.doc.selected = i;
                     }
@@ -56,10 +56,10 @@ impl Inspector {
     /// The environment's radiance (a colour and a strength up to 100), or
     /// its map's tint and rotation, when the scene has one.
     fn environment_widgets(&mut self, ui: &mut egui::Ui) {
-        let Some(env) = self.doc.scene.environment else {
+        let Some(env) = self.doc.scene.environment() else {
             return;
         };
-        let label = match self.doc.scene.environment_map {
+        let label = match self.doc.scene.environment_map() {
             Some(_) => "environment map tint",
             None => "environment",
         };
@@ -68,7 +68,7 @@ impl Inspector {
         if radiance != env.radiance {
             self.set_environment_radiance(radiance);
         }
-        if let Some(map) = &self.doc.scene.environment_map {
+        if let Some(map) = &self.doc.scene.environment_map() {
             let mut deg = map.rotate_deg;
             let slider =
                 egui::Slider::new(&mut deg, -180.0..=180.0).text("environment rotation (°)");

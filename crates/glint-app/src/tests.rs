@@ -90,7 +90,7 @@ fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
         .set_value_accesskit(50.0);
     h.step();
     let app = h.state();
-    assert_eq!(alpha(&app.doc.scene.materials[metal]), 50.0);
+    assert_eq!(alpha(&app.doc.scene.materials()[metal]), 50.0);
     let gpu = app.a.renderer.read_materials().unwrap();
     assert_eq!(
         gpu[metal].payload[0], 50.0,
@@ -236,7 +236,7 @@ fn save_and_drag_and_drop() {
     h.step();
     let saved = load_scene(scene_path.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!(
-        alpha(&saved.materials[metal]),
+        alpha(&saved.materials()[metal]),
         321.0,
         "{}",
         h.state().message
@@ -265,7 +265,7 @@ fn save_and_drag_and_drop() {
         .push(Arc::new(Dropped(scene_path.clone())));
     h.step();
     assert_eq!(h.state().doc.name, scene_path.to_string_lossy());
-    assert_eq!(alpha(&h.state().doc.scene.materials[metal]), 321.0);
+    assert_eq!(alpha(&h.state().doc.scene.materials()[metal]), 321.0);
     run_until_passes(&mut h, 1);
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -279,7 +279,7 @@ fn orbit_frame_and_save_the_camera() {
     let dir = temp_dir("orbit");
     let mut h = harness();
     run_until_passes(&mut h, 2);
-    let before = h.state().doc.scene.camera;
+    let before = h.state().doc.scene.camera();
     let target = h.state().orbit.target;
     let p0 = egui::pos2(300.0, 380.0);
     h.hover_at(p0);
@@ -292,7 +292,7 @@ fn orbit_frame_and_save_the_camera() {
     }
     h.drop_at(p0 + egui::vec2(90.0, -30.0));
     h.step();
-    let after = h.state().doc.scene.camera;
+    let after = h.state().doc.scene.camera();
     assert!(
         (after.position - before.position).length() > 0.1,
         "the drag did not move the camera: {:?} → {:?}",
@@ -318,15 +318,15 @@ fn orbit_frame_and_save_the_camera() {
     h.get_by_label("save scene").click();
     h.step();
     let saved = load_scene(scene_path.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert!((saved.camera.position - after.position).length() < 1e-4);
-    assert!((saved.camera.forward - after.forward).length() < 1e-4);
+    assert!((saved.camera().position - after.position).length() < 1e-4);
+    assert!((saved.camera().forward - after.forward).length() < 1e-4);
     h.key_press(egui::Key::F);
     h.step();
     let scene = &h.state().doc.scene;
-    let (c, r) = glint_core::geometry::bounding_sphere(&scene.triangles, &scene.spheres).unwrap();
+    let (c, r) = glint_core::geometry::bounding_sphere(scene.triangles(), scene.spheres()).unwrap();
     let framed = glint_core::builder::framing_camera(c, r).unwrap();
-    assert!((scene.camera.position - framed.position).length() < 1e-3);
-    assert!((scene.camera.forward - framed.forward).length() < 1e-4);
+    assert!((scene.camera().position - framed.position).length() < 1e-3);
+    assert!((scene.camera().forward - framed.forward).length() < 1e-4);
     assert_eq!(
         window_size_for(egui::vec2(1280.0, 800.0)),
         egui::vec2(1152.0, 680.0)
@@ -359,8 +359,8 @@ fn device_lost_is_reported_and_the_tweak_saved() {
     assert!(app.message.contains("was lost"), "{}", app.message);
     let rec = dir.join("glint-recovered.toml");
     let saved = load_scene(rec.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(alpha(&saved.materials[metal]), 77.0);
-    assert_eq!(alpha(&app.doc.scene.materials[metal]), 77.0);
+    assert_eq!(alpha(&saved.materials()[metal]), 77.0);
+    assert_eq!(alpha(&app.doc.scene.materials()[metal]), 77.0);
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -419,7 +419,7 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
     h.step();
     let app = h.state();
     assert_eq!(
-        app.doc.scene.material_textures[emitter].f0_roughness[3],
+        app.doc.scene.material_textures()[emitter].f0_roughness[3],
         0.25
     );
     let gpu = app.a.renderer.read_material_textures().unwrap();
@@ -431,7 +431,7 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         app.a.renderer.passes, 0,
         "the edit did not reset the accumulation"
     );
-    let emissive = app.doc.scene.material_textures[emitter].emissive;
+    let emissive = app.doc.scene.material_textures()[emitter].emissive;
     assert_ne!(emissive, glint_core::texture::NO_TEXTURE);
     // The textures off: every slot empty on both sides, and the factor's
     // emission now lights the whole quad, so the light set changed.
@@ -439,7 +439,7 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         h.state()
             .doc
             .scene
-            .lights
+            .lights()
             .lights
             .iter()
             .map(|l| l.pmf)
@@ -450,7 +450,7 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         .click_accesskit();
     h.step();
     let app = h.state();
-    assert!(!app.doc.scene.material_textures[emitter].is_textured());
+    assert!(!app.doc.scene.material_textures()[emitter].is_textured());
     assert!(
         app.doc.textures().is_some(),
         "still shown with its factor widgets"
@@ -473,16 +473,16 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
     std::fs::remove_file(&saved).unwrap();
     let scene = &h.state().doc.scene;
     assert_eq!(
-        reloaded.material_textures[emitter],
-        scene.material_textures[emitter]
+        reloaded.material_textures()[emitter],
+        scene.material_textures()[emitter]
     );
-    assert_eq!(reloaded.material_textures[emitter].f0_roughness[3], 0.25);
-    assert_eq!(reloaded.textures_off, scene.textures_off);
+    assert_eq!(reloaded.material_textures()[emitter].f0_roughness[3], 0.25);
+    assert!(reloaded.factors_alone().eq(scene.factors_alone()));
     h.step();
     h.get_by_label("factors alone (textures off)")
         .click_accesskit();
     h.step();
-    let back = h.state().doc.scene.material_textures[emitter];
+    let back = h.state().doc.scene.material_textures()[emitter];
     assert_eq!(back.emissive, emissive, "the textures came back");
     assert_eq!(back.f0_roughness[3], 0.25, "with the factor as edited");
     assert_eq!(pmfs(&h), before);
@@ -490,8 +490,8 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
     // A click on the emitter's underside, seen from the camera: its
     // texels are reported, and the floor's click names the floor.
     let scene = &h.state().doc.scene;
-    let aspect = scene.camera.aspect;
-    let ray = scene.camera.ray(0.6, 0.25, aspect);
+    let aspect = scene.camera().aspect;
+    let ray = scene.camera().ray(0.6, 0.25, aspect);
     let hit = scene
         .intersect(&ray, 0.0, f32::INFINITY)
         .expect("hits the emitter");
@@ -501,7 +501,7 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         report.contains("picked 'emitter'") && report.contains("emissive texel"),
         "{report}"
     );
-    let ray = scene.camera.ray(0.5, 0.9, aspect);
+    let ray = scene.camera().ray(0.5, 0.9, aspect);
     let hit = scene
         .intersect(&ray, 0.0, f32::INFINITY)
         .expect("hits the floor");
@@ -534,15 +534,16 @@ fn an_emission_edit_updates_the_gpu_light_choice() {
         .material_index("light")
         .expect("the lamp");
     h.state_mut().doc.selected = light;
-    let mut m = h.state().doc.scene.materials[light];
+    let mut m = h.state().doc.scene.materials()[light];
     m.emission *= 3.0;
-    let before = h.state().doc.scene.lights.lights.clone();
+    let before = h.state().doc.scene.lights().lights.clone();
     h.state_mut().set_material(m);
     let app = h.state();
-    assert_ne!(app.doc.scene.lights.lights, before, "the choice moved");
+    assert_ne!(app.doc.scene.lights().lights, before, "the choice moved");
     let gpu = app.a.renderer.read_lights().unwrap();
     assert_eq!(
-        gpu, app.doc.scene.lights.lights,
+        gpu,
+        app.doc.scene.lights().lights,
         "the GPU holds the old light choice"
     );
 }

@@ -54,6 +54,17 @@ pub struct LoadOptions {
     pub scene: Option<usize>,
 }
 
+impl LoadOptions {
+    /// The scene's own lights and emitters alone, no environment (`--env
+    /// none`).
+    pub fn own_light() -> Self {
+        Self {
+            environment: EnvironmentChoice::None,
+            ..Self::default()
+        }
+    }
+}
+
 /// Which environment lights a loaded scene (`--env`).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub enum EnvironmentChoice {
@@ -215,7 +226,7 @@ impl Builder {
             warnings: self.warnings,
             ..SceneParts::new(camera)
         })?;
-        scene.studio = studio;
+        scene.set_studio(studio);
         if !textures.is_empty() {
             scene.set_textures(textures, material_textures, triangle_uvs);
         }
@@ -372,17 +383,17 @@ mod tests {
         };
         let lit = build(1.0);
         assert!(lit.material_index("glint-studio-key").is_none());
-        assert!(!lit.warnings.iter().any(|w| w.contains("studio")));
+        assert!(!lit.warnings().iter().any(|w| w.contains("studio")));
         let unlit = build(0.0);
         assert!(
             unlit
-                .warnings
+                .warnings()
                 .iter()
                 .any(|w| w.contains("lit by glint's studio")),
             "{:?}",
-            unlit.warnings
+            unlit.warnings()
         );
-        let lights = &unlit.lights.lights;
+        let lights = &unlit.lights().lights;
         assert_eq!(lights.len(), 3, "key, fill, environment");
         // Powers up to π: the key 16·4πr², the fill a third of it, the
         // environment 0.1·4πr² (r the bounding radius for all three).
@@ -391,8 +402,8 @@ mod tests {
         for (l, w) in lights.iter().zip(want) {
             assert!((l.pmf - w).abs() < 1e-5, "{lights:?}");
         }
-        assert_eq!(unlit.lights.environment, 2);
-        for s in &unlit.spheres {
+        assert_eq!(unlit.lights().environment, 2);
+        for s in unlit.spheres() {
             let d = (Vec3::from(s.center) - Vec3::new(3.5, -0.5, 2.5)).length();
             assert!(
                 d - s.radius > 0.5 * 3f32.sqrt(),

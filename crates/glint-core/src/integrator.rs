@@ -123,7 +123,7 @@ pub fn trace_pixel(
     let mut rng = SampleStream::new(s.seed, y * width + x, pass);
     let u = (x as f32 + rng.next_f32()) / width as f32;
     let v = (y as f32 + rng.next_f32()) / height as f32;
-    let ray = scene.camera.ray(u, v, width as f32 / height as f32);
+    let ray = scene.camera().ray(u, v, width as f32 / height as f32);
     trace(scene, s, ray, &mut rng)
 }
 
@@ -173,7 +173,7 @@ fn hit_emitter_weight(
     match prev {
         Some(v) if v.mis && light != NO_LIGHT => {
             let p_light = scene
-                .lights
+                .lights()
                 .pdf(&scene.surfaces(), light, v.reference, p, n);
             mis_weight(mis, v.pdf, p_light)
         }
@@ -195,7 +195,7 @@ fn direct_light(
     sample_lights_here: bool,
 ) -> Option<Vec3> {
     let lobes = bsdf.flags();
-    let ls = scene.lights.sample(&scene.surfaces(), v.reference, u)?;
+    let ls = scene.lights().sample(&scene.surfaces(), v.reference, u)?;
     if !((sample_lights_here || ls.delta)
         && ls.radiance != Vec3::ZERO
         && lobes.scatters_to(ls.wi.dot(v.ng)))
@@ -235,7 +235,7 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
     let light_sampling = s.mis != MisMode::None;
     // A delta light is reached by light sampling only, so with MIS off
     // (BRDF sampling) its samples are still taken, with weight 1.
-    let delta_sampling = light_sampling || scene.lights.has_deltas();
+    let delta_sampling = light_sampling || scene.lights().has_deltas();
     // Emission seen directly is kept out of the firefly clamp.
     let mut direct = Vec3::ZERO;
     for depth in 1..=s.max_depth {
@@ -248,10 +248,10 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
             // The ray leaves the scene: the environment's radiance, weighed
             // against the light sampler's pdf of the same direction.
             if let Some(le) = scene
-                .lights
+                .lights()
                 .environment_radiance(&scene.surfaces(), ray.dir)
             {
-                let env = scene.lights.environment;
+                let env = scene.lights().environment;
                 let w = hit_emitter_weight(scene, s.mis, prev, env, ray.dir, Vec3::ZERO);
                 if depth == 1 {
                     direct = le;

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use glint_core::image_io::read_exr;
 use glint_core::integrator::TraceSettings;
-use glint_core::io::{EnvironmentChoice, LoadOptions, load_scene};
+use glint_core::io::{LoadOptions, load_scene};
 use glint_core::progressive::render;
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/cornell-variant");
@@ -70,12 +70,12 @@ fn cpu_render_matches_mitsuba_reference() {
     let scene_path = Path::new(DIR).join("cornell-variant.gltf");
     let scene = load_scene(scene_path.to_str().unwrap(), &no_environment()).expect("scene loads");
     assert!(
-        scene.warnings.is_empty(),
+        scene.warnings().is_empty(),
         "unexpected warnings: {:?}",
-        scene.warnings
+        scene.warnings()
     );
     assert_eq!(
-        scene.triangles.len(),
+        scene.triangles().len(),
         40,
         "the README counts 40 world-space triangles"
     );
@@ -164,8 +164,5 @@ fn cpu_render_matches_mitsuba_reference() {
 /// asset's own light alone, not the studio environment glint gives a glTF
 /// file by default.
 fn no_environment() -> LoadOptions {
-    LoadOptions {
-        environment: EnvironmentChoice::None,
-        ..LoadOptions::default()
-    }
+    LoadOptions::own_light()
 }

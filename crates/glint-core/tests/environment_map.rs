@@ -15,6 +15,9 @@ use glint_core::progressive::render;
 use glint_core::scene::{Scene, SceneParts, Sphere, Triangle};
 use std::f64::consts::PI;
 
+mod sky;
+use sky::{Sun, sky_texel};
+
 /// A `w × h` map from `f(u, v)` at texel centres.
 fn map_of(w: u32, h: u32, rotate_deg: f32, f: impl Fn(f32, f32) -> [f32; 3]) -> EnvironmentMap {
     let texels = (0..w * h)
@@ -29,17 +32,12 @@ fn map_of(w: u32, h: u32, rotate_deg: f32, f: impl Fn(f32, f32) -> [f32; 3]) -> 
 /// A coloured sky over a darker ground, a bright sun at (u, v) = (0.7,
 /// 0.3) and a dim patch, so rows, columns and colours all differ.
 fn sky(rotate_deg: f32) -> EnvironmentMap {
-    map_of(48, 24, rotate_deg, |u, v| {
-        if (u - 0.7).powi(2) + (v - 0.3).powi(2) < 0.03f32.powi(2) {
-            [400.0, 350.0, 300.0]
-        } else if v < 0.5 {
-            [0.3 + 0.4 * u, 0.5, 1.0 - 0.3 * v]
-        } else if (u - 0.2).abs() < 0.1 {
-            [0.0, 0.0, 0.0]
-        } else {
-            [0.3, 0.2, 0.1]
-        }
-    })
+    let sun = Sun {
+        uv: (0.7, 0.3),
+        radius: 0.03,
+        radiance: [400.0, 350.0, 300.0],
+    };
+    map_of(48, 24, rotate_deg, |u, v| sky_texel(u, v, &sun))
 }
 
 /// The convention docs/scene-format.md states: the image's centre faces −Z, three
@@ -82,17 +80,12 @@ fn the_map_faces_where_the_readme_says() {
 fn sampler_matches_its_pdf_chi2() {
     // The sky with a sun 40× (not 400×) the sky, so that midpoint
     // quadrature of the piecewise-constant pdf resolves its edges to 1e-3.
-    let map = map_of(48, 24, 30.0, |u, v| {
-        if (u - 0.7).powi(2) + (v - 0.3).powi(2) < 0.05f32.powi(2) {
-            [40.0, 35.0, 30.0]
-        } else if v < 0.5 {
-            [0.3 + 0.4 * u, 0.5, 1.0 - 0.3 * v]
-        } else if (u - 0.2).abs() < 0.1 {
-            [0.0, 0.0, 0.0]
-        } else {
-            [0.3, 0.2, 0.1]
-        }
-    });
+    let sun = Sun {
+        uv: (0.7, 0.3),
+        radius: 0.05,
+        radiance: [40.0, 35.0, 30.0],
+    };
+    let map = map_of(48, 24, 30.0, |u, v| sky_texel(u, v, &sun));
     let (nz, nphi, sub) = (32usize, 64usize, 128usize);
     let cell_of = |d: Vec3| {
         let z = ((d.y + 1.0) * 0.5 * nz as f32).clamp(0.0, nz as f32 - 1.0) as usize;
@@ -288,7 +281,7 @@ fn hemispheres_light_the_faces_that_see_them() {
         for (what, n, map, l) in &cases {
             let (cam, tris) = facing(*n);
             let scene = under_map(cam, kd, vec![], tris, map.clone());
-            assert_eq!(scene.lights.kinds_mask(), LightKind::EnvironmentMap.bit());
+            assert_eq!(scene.lights().kinds_mask(), LightKind::EnvironmentMap.bit());
             let film = render(&scene, &s, 4, 4, 1024);
             assert_shows_kd_times_l(&film, kd, *l, &format!("{what}, mis {}", mis.name()));
         }

@@ -233,7 +233,7 @@ fn direct_lighting_matches_closed_forms() {
             vec![],
         )
         .unwrap();
-        assert_eq!(scene.lights.lights.len(), 3);
+        assert_eq!(scene.lights().lights.len(), 3);
         let film = render(&scene, &settings, 4, 4, 4096);
         let (mean, se) = image_mean(&film);
         let d = f64::from(c.length());
@@ -287,7 +287,7 @@ fn pixels_where(
     (0..w * h)
         .filter(|&i| {
             let (x, y) = (i % w, i / w);
-            let ray = scene.camera.ray(
+            let ray = scene.camera().ray(
                 (x as f32 + 0.5) / w as f32,
                 (y as f32 + 0.5) / h as f32,
                 aspect,
@@ -425,7 +425,7 @@ fn environment_furnace_shows_kd_times_l() {
     );
     let scene = glint_core::io::scene_from_toml(&toml, "furnace", &glint_core::io::Source::Builtin)
         .expect("scene");
-    assert!(scene.environment.is_some() && scene.lights.lights.len() == 1);
+    assert!(scene.environment().is_some() && scene.lights().lights.len() == 1);
     let (w, h) = (32usize, 32usize);
     for mis in MisMode::ALL {
         let s = TraceSettings {
@@ -584,7 +584,7 @@ fn punctual_lights_match_closed_forms() {
         // rectangles, as in direct_lighting_matches_closed_forms).
         let lamp = quad(Vec3::new(-0.5, 2.0, -0.5), Vec3::X, Vec3::Z, 1).to_vec();
         let mixed = scene_with(vec![point, directional, spot_tilted(25.0)], lamp);
-        assert_eq!(mixed.lights.lights.len(), 5);
+        assert_eq!(mixed.lights().lights.len(), 5);
         let film = render(&mixed, &settings, 4, 4, 4096);
         for (ch, (mean, se)) in channel_means(&film).into_iter().enumerate() {
             let le = [4.0, 3.0, 2.0][ch];
@@ -619,7 +619,11 @@ fn the_near_mirror_rule_is_unbiased() {
     let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
     let metal = scene.material_index("metal").unwrap();
     assert_eq!(
-        scene.materials[metal].model.as_cook_torrance().unwrap().kd,
+        scene.materials()[metal]
+            .model
+            .as_cook_torrance()
+            .unwrap()
+            .kd,
         Vec3::ZERO
     );
     let film = |rule: f32, seed: u32| {
@@ -705,8 +709,8 @@ fn camera_rays_pass_the_back_of_single_sided_faces_and_light_does_not() {
     let kd = Vec3::new(0.8, 0.5, 0.2);
     let l = Vec3::new(0.2, 0.3, 0.4);
     let window = single_sided(0, l);
-    for t in &window.triangles {
-        let name = &window.material_names[t.material as usize];
+    for t in window.triangles() {
+        let name = &window.material_names()[t.material as usize];
         assert_eq!(t.camera_culls_back, u32::from(name == "window"), "{name}");
     }
     let (w, h) = (24usize, 24usize);
@@ -775,7 +779,7 @@ fn covered_by(scene: &Scene, w: usize, h: usize, name: &str) -> Vec<usize> {
                 .iter()
                 .all(|&(dx, dy)| {
                     let ray = scene
-                        .camera
+                        .camera()
                         .ray((x + dx) / w as f32, (y + dy) / h as f32, aspect);
                     scene
                         .nearest_hit(&ray, 0.0, f32::INFINITY)
@@ -802,13 +806,14 @@ fn alpha_modes_show_what_the_spec_says() {
         env!("CARGO_MANIFEST_DIR"),
         "/../../tests/data/alpha/alpha.gltf"
     );
-    let opts = LoadOptions {
-        environment: glint_core::io::EnvironmentChoice::None,
-        ..LoadOptions::default()
-    };
+    let opts = LoadOptions::own_light();
     let scene = load_scene(path, &opts).unwrap();
     let le = Vec3::new(1.0, 0.8, 0.6) * 2.0;
-    assert_eq!(scene.lights.lights.len(), 2, "the emitter's two triangles");
+    assert_eq!(
+        scene.lights().lights.len(),
+        2,
+        "the emitter's two triangles"
+    );
     let (w, h) = (32usize, 32usize);
     for mis in [MisMode::Power, MisMode::None] {
         let s = TraceSettings {
@@ -868,7 +873,7 @@ fn vertex_colours_multiply_the_base_colour_and_alpha() {
         ..LoadOptions::default()
     };
     let scene = load_scene(path, &opts).unwrap();
-    assert!(!scene.triangle_colors.is_empty(), "COLOR_0 is read");
+    assert!(!scene.triangle_colors().is_empty(), "COLOR_0 is read");
     let c = Vec3::new(0.2, 0.6, 0.9);
     let (w, h) = (32usize, 32usize);
     for mis in [MisMode::Power, MisMode::None] {

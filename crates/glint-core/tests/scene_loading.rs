@@ -77,27 +77,24 @@ fn gltf_import_maps_transforms_camera_and_materials() {
     let dir = temp_dir("gltf");
     let path = write_gltf(&dir, None);
     let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).expect("loads");
-    let alone = LoadOptions {
-        environment: EnvironmentChoice::None,
-        ..LoadOptions::default()
-    };
+    let alone = LoadOptions::own_light();
     let own_light = load_scene(path.to_str().unwrap(), &alone).expect("loads");
 
     // World = parent · child: p ↦ T(0,0,−5) · R_y(90°) · (T(1,0,0) · S(2) · p).
     // R_y(90°) maps +X to −Z and +Y to +Y: (0,0,0) ↦ (1,0,0) ↦ (0,0,−1) ↦
     // (0,0,−6); (1,0,0) ↦ (3,0,0) ↦ (0,0,−8); (0,1,0) ↦ (1,2,0) ↦ (0,2,−6).
-    let t = &scene.triangles[0];
+    let t = &scene.triangles()[0];
     let [a, b, c] = t.vertices();
     assert!(close(a, vec3(0.0, 0.0, -6.0)), "{a}");
     assert!(close(b, vec3(0.0, 0.0, -8.0)), "{b}");
     assert!(close(c, vec3(0.0, 2.0, -6.0)), "{c}");
 
-    let cam = &scene.camera;
+    let cam = &scene.camera();
     assert!(close(cam.position, vec3(0.0, 0.0, 3.0)));
     assert!(close(cam.forward, -Vec3::Z) && close(cam.up, Vec3::Y) && close(cam.right, Vec3::X));
     assert_eq!((cam.yfov, cam.aspect), (0.7, 1.5));
 
-    let m = scene.materials[0];
+    let m = scene.materials()[0];
     let base = vec3(0.8, 0.4, 0.2);
     let f0 = 0.04 * 0.5 * vec3(1.0, 0.5, 0.25);
     assert_eq!(ct(&m).kd, base * 0.75);
@@ -105,15 +102,15 @@ fn gltf_import_maps_transforms_camera_and_materials() {
     assert_eq!(m.emission, vec3(4.0, 2.0, 1.0));
     // roughness 0.5: αb = 0.25, alpha = 2/0.0625 − 2 = 30.
     assert_eq!(ct(&m).alpha, 30.0);
-    assert_eq!(own_light.lights.lights.len(), 1);
-    assert_eq!(scene.lights.lights.len(), 2, "and the studio environment");
+    assert_eq!(own_light.lights().lights.len(), 1);
+    assert_eq!(scene.lights().lights.len(), 2, "and the studio environment");
     assert!(
         scene
-            .warnings
+            .warnings()
             .iter()
             .any(|w| w.contains("KHR_materials_clearcoat")),
         "unsupported extension not reported: {:?}",
-        scene.warnings
+        scene.warnings()
     );
 }
 
@@ -165,12 +162,13 @@ fn an_orthographic_camera_loads_saves_and_loads_back() {
     };
     let scene = load_scene(path.to_str().unwrap(), &opts).unwrap();
     assert_eq!(
-        (scene.camera.ortho_half_height, scene.camera.aspect),
+        (scene.camera().ortho_half_height, scene.camera().aspect),
         (1.0, 1.0)
     );
     let perspective = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert_eq!(
-        perspective.camera.ortho_half_height, 0.0,
+        perspective.camera().ortho_half_height,
+        0.0,
         "the first is perspective"
     );
     let dir = temp_dir("ortho");
@@ -179,7 +177,7 @@ fn an_orthographic_camera_loads_saves_and_loads_back() {
     let text = std::fs::read_to_string(&saved).unwrap();
     assert!(text.contains("ortho_half_height = 1"), "{text}");
     let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(again.camera.ortho_half_height, 1.0);
+    assert_eq!(again.camera().ortho_half_height, 1.0);
     let bad = dir.join("bad.toml");
     std::fs::write(
         &bad,
@@ -198,7 +196,7 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
     let dir = temp_dir("tweaks");
     let mut scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
     let metal = scene.material_index("metal").unwrap();
-    let mut m = scene.materials[metal];
+    let mut m = scene.materials()[metal];
     let c = m.model.as_cook_torrance_mut().unwrap();
     c.alpha = 123.0;
     c.ks = vec3(0.2, 0.4, 0.6);
@@ -207,10 +205,10 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
     let saved = dir.join("tweak.toml");
     save_scene_text(&saved, &tweaks_toml("mirrors", &scene)).unwrap();
     let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(again.materials, scene.materials);
-    assert_eq!(again.material_names, scene.material_names);
-    assert_eq!(again.triangles.len(), scene.triangles.len());
-    assert_eq!(again.spheres.len(), scene.spheres.len());
+    assert_eq!(again.materials(), scene.materials());
+    assert_eq!(again.material_names(), scene.material_names());
+    assert_eq!(again.triangles().len(), scene.triangles().len());
+    assert_eq!(again.spheres().len(), scene.spheres().len());
 
     // A file base, relative to the saving file: a tweak of the tweak.
     let mut m2 = m;
@@ -219,7 +217,7 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
     let second = dir.join("tweak2.toml");
     save_scene_text(&second, &tweaks_toml("tweak.toml", &scene)).unwrap();
     let again = load_scene(second.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(ct(&again.materials[metal]).alpha, 7.0);
+    assert_eq!(ct(&again.materials()[metal]).alpha, 7.0);
 
     let err = |text: &str, name: &str| {
         let p = dir.join(name);
@@ -272,8 +270,8 @@ fn tweaked_materials_saved_on_a_base_scene_load_back() {
 fn builtin_scenes_load_and_only_mesh_scenes_have_a_bvh() {
     for name in glint_core::builtin::names() {
         let s = load_scene(name, &LoadOptions::default()).unwrap_or_else(|e| panic!("{name}: {e}"));
-        assert!(!s.lights.is_empty());
-        assert!(s.warnings.is_empty(), "{name}: {:?}", s.warnings);
+        assert!(!s.lights().is_empty());
+        assert!(s.warnings().is_empty(), "{name}: {:?}", s.warnings());
     }
     let dir = temp_dir("spheres");
     let p = dir.join("spheres.toml");
@@ -284,7 +282,7 @@ fn builtin_scenes_load_and_only_mesh_scenes_have_a_bvh() {
     .unwrap();
     let s = load_scene(p.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert!(
-        s.bvh.is_none() && s.triangles.is_empty(),
+        s.bvh().is_none() && s.triangles().is_empty(),
         "a spheres-only scene must build no BVH"
     );
 }
@@ -392,13 +390,13 @@ fn environment_maps_load_save_and_refuse_bad_tables() {
         )
         .unwrap();
         let scene = load_scene(toml.to_str().unwrap(), &LoadOptions::default()).unwrap();
-        let map = scene.environment_map.as_ref().expect("a map");
+        let map = scene.environment_map().expect("a map");
         assert_eq!((map.width, map.height, map.rotate_deg), (w, h, 30.0));
         assert_eq!(&map.texels[..], &texels[..], "{name}: texels");
-        let env = scene.environment.unwrap();
+        let env = scene.environment().unwrap();
         assert_eq!(env.radiance, Vec3::splat(2.0));
         assert_eq!(
-            scene.lights.lights[scene.lights.environment as usize].kind,
+            scene.lights().lights[scene.lights().environment as usize].kind,
             glint_core::light::LightKind::EnvironmentMap as u32
         );
         let saved = dir.join(format!("{name}-tweak.toml"));
@@ -406,8 +404,8 @@ fn environment_maps_load_save_and_refuse_bad_tables() {
         let text = std::fs::read_to_string(&saved).unwrap();
         assert!(text.contains("rotate_deg = 30"), "{text}");
         let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
-        assert_eq!(again.environment_map, scene.environment_map);
-        assert_eq!(again.environment.unwrap().radiance, Vec3::splat(2.0));
+        assert_eq!(again.environment_map(), scene.environment_map());
+        assert_eq!(again.environment().unwrap().radiance, Vec3::splat(2.0));
     }
     // Halving to fit a binding keeps the mean radiance and says so.
     let bytes = std::fs::read(dir.join("sky.exr")).unwrap();
@@ -446,13 +444,10 @@ fn environment_maps_load_save_and_refuse_bad_tables() {
 fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     let dir = temp_dir("tweak-box");
     let box_gltf = box_gltf();
-    let none = LoadOptions {
-        environment: EnvironmentChoice::None,
-        ..LoadOptions::default()
-    };
+    let none = LoadOptions::own_light();
     let base = load_scene(box_gltf.to_str().unwrap(), &none).unwrap();
-    assert_eq!(base.studio.as_ref().map(|s| s.environment), Some(true));
-    assert_eq!(base.spheres.len(), 2, "the studio's key and fill");
+    assert_eq!(base.studio().map(|s| s.environment), Some(true));
+    assert_eq!(base.spheres().len(), 2, "the studio's key and fill");
     let lit = dir.join("lit.toml");
     std::fs::write(
         &lit,
@@ -465,23 +460,23 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     .unwrap();
     let scene = load_scene(lit.to_str().unwrap(), &none).unwrap();
     assert!(
-        scene.studio.is_none() && scene.spheres.is_empty(),
+        scene.studio().is_none() && scene.spheres().is_empty(),
         "the studio stayed"
     );
-    assert!(!scene.warnings.iter().any(|w| w.contains("studio")));
-    assert_eq!(scene.camera.position, Vec3::new(1.5, 1.2, 2.0));
+    assert!(!scene.warnings().iter().any(|w| w.contains("studio")));
+    assert_eq!(scene.camera().position, Vec3::new(1.5, 1.2, 2.0));
     assert!(
-        scene.environment.is_none(),
+        scene.environment().is_none(),
         "--env none keeps the tweak's out"
     );
-    assert_eq!(scene.lights.lights.len(), 12, "12 emitting triangles");
+    assert_eq!(scene.lights().lights.len(), 12, "12 emitting triangles");
     // Without --env the tweak's sky replaces the base's.
     let scene = load_scene(lit.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    let env = scene.environment.unwrap();
+    let env = scene.environment().unwrap();
     assert_eq!(env.radiance, Vec3::new(0.2, 0.3, 0.4));
-    assert!(scene.environment_map.is_none());
+    assert!(scene.environment_map().is_none());
     assert_eq!(
-        scene.lights.lights.len(),
+        scene.lights().lights.len(),
         12 + 1,
         "12 emitting triangles and the sky"
     );
@@ -496,10 +491,7 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     .unwrap();
     let scene = load_scene(recolour.to_str().unwrap(), &none).unwrap();
     assert_eq!(
-        (
-            scene.studio.as_ref().map(|s| s.environment),
-            scene.spheres.len()
-        ),
+        (scene.studio().map(|s| s.environment), scene.spheres().len()),
         (Some(true), 2)
     );
     let saved = dir.join("saved.toml");
@@ -511,13 +503,10 @@ fn base_tweaks_bring_their_own_light_or_keep_the_studio() {
     );
     let again = load_scene(saved.to_str().unwrap(), &none).unwrap();
     assert_eq!(
-        (
-            again.studio.as_ref().map(|s| s.environment),
-            again.spheres.len()
-        ),
+        (again.studio().map(|s| s.environment), again.spheres().len()),
         (Some(true), 2)
     );
-    assert_eq!(again.lights.lights.len(), base.lights.lights.len());
+    assert_eq!(again.lights().lights.len(), base.lights().lights.len());
 }
 
 fn box_gltf() -> PathBuf {
@@ -540,37 +529,33 @@ fn a_gltf_asset_is_lit_by_the_studio_environment() {
     use glint_core::light::studio::STUDIO_ENVIRONMENT_NAME;
     let box_gltf = box_gltf();
     let scene = load_scene(box_gltf.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    let map = scene.environment_map.as_ref().expect("the studio map");
+    let map = scene.environment_map().expect("the studio map");
     assert_eq!(map.source, STUDIO_ENVIRONMENT_NAME);
-    assert!(scene.studio.is_none() && scene.spheres.is_empty(), "no rig");
-    assert_eq!(scene.lights.kinds_mask(), LightKind::EnvironmentMap.bit());
+    assert!(
+        scene.studio().is_none() && scene.spheres().is_empty(),
+        "no rig"
+    );
+    assert_eq!(scene.lights().kinds_mask(), LightKind::EnvironmentMap.bit());
     assert!(
         scene
-            .warnings
+            .warnings()
             .iter()
             .any(|w| w.contains("studio environment") && w.contains("no light of its own")),
         "{:?}",
-        scene.warnings
+        scene.warnings()
     );
     let emissive = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../tests/data/gltf/EmissiveStrengthTest/EmissiveStrengthTest.gltf");
     let lit = load_scene(emissive.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    let alone = load_scene(
-        emissive.to_str().unwrap(),
-        &LoadOptions {
-            environment: EnvironmentChoice::None,
-            ..LoadOptions::default()
-        },
-    )
-    .unwrap();
-    assert!(alone.environment.is_none() && alone.studio.is_none());
-    assert_eq!(lit.lights.lights.len(), alone.lights.lights.len() + 1);
+    let alone = load_scene(emissive.to_str().unwrap(), &LoadOptions::own_light()).unwrap();
+    assert!(alone.environment().is_none() && alone.studio().is_none());
+    assert_eq!(lit.lights().lights.len(), alone.lights().lights.len() + 1);
     assert!(
-        lit.warnings
+        lit.warnings()
             .iter()
             .any(|w| w.contains("its own lights and emitters add to it")),
         "{:?}",
-        lit.warnings
+        lit.warnings()
     );
     let grey = load_scene(
         box_gltf.to_str().unwrap(),
@@ -582,18 +567,18 @@ fn a_gltf_asset_is_lit_by_the_studio_environment() {
         },
     )
     .unwrap();
-    assert!(grey.environment_map.is_none());
-    assert!(!grey.warnings.iter().any(|w| w.contains("studio")));
+    assert!(grey.environment_map().is_none());
+    assert!(!grey.warnings().iter().any(|w| w.contains("studio")));
     let dir = temp_dir("studio-env");
     let saved = dir.join("saved.toml");
     save_scene_text(&saved, &tweaks_toml(box_gltf.to_str().unwrap(), &scene)).unwrap();
     let text = std::fs::read_to_string(&saved).unwrap();
     assert!(text.contains("file = \"studio\""), "{text}");
     let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(again.environment_map, scene.environment_map);
+    assert_eq!(again.environment_map(), scene.environment_map());
     let cornell = load_scene("cornell", &LoadOptions::default()).unwrap();
     assert!(
-        cornell.environment.is_none(),
+        cornell.environment().is_none(),
         "a built-in keeps its own light"
     );
 }
@@ -659,23 +644,23 @@ fn gltf_textures_transforms_and_specular_glossiness_load() {
     use glint_core::texture::{TextureInfo, WRAP_CLAMP, WRAP_MIRROR, srgb_to_linear};
     let path = textured_gltf(&temp_dir("textured"));
     let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(scene.textures.infos.len(), 1);
-    let info = scene.textures.infos[0];
+    assert_eq!(scene.textures().infos.len(), 1);
+    let info = scene.textures().infos[0];
     assert_eq!((info.width, info.height), (2, 2));
     assert_eq!(
         info.sampler,
         TextureInfo::sampler_bits(WRAP_MIRROR, WRAP_CLAMP, false)
     );
-    assert_eq!(scene.textures.texels[1][1], srgb_to_linear(128.0 / 255.0));
-    assert_eq!(scene.textures.texels[0], [1.0, 0.0, 0.0, 1.0]);
+    assert_eq!(scene.textures().texels[1][1], srgb_to_linear(128.0 / 255.0));
+    assert_eq!(scene.textures().texels[0], [1.0, 0.0, 0.0, 1.0]);
     let tex = scene.material_index("tex").unwrap();
-    assert_eq!(scene.material_textures[tex].base_color, 0);
+    assert_eq!(scene.material_textures()[tex].base_color, 0);
     let t = scene
-        .triangles
+        .triangles()
         .iter()
         .find(|t| t.material == tex as u32)
         .unwrap();
-    let uv = scene.triangle_uvs[t.uvs as usize].base_color;
+    let uv = scene.triangle_uvs()[t.uvs as usize].base_color;
     // TEXCOORD_1 (0.1, 0.2) scaled by (2, 1) and offset by (0.5, 0).
     let want = [[0.7, 0.2], [1.1, 0.4], [1.5, 0.6]];
     for (got, want) in uv.iter().zip(want) {
@@ -684,7 +669,7 @@ fn gltf_textures_transforms_and_specular_glossiness_load() {
             "{uv:?}"
         );
     }
-    let sg = ct(&scene.materials[scene.material_index("sg").unwrap()]);
+    let sg = ct(&scene.materials()[scene.material_index("sg").unwrap()]);
     assert_eq!(sg.kd, vec3(0.4, 0.3, 0.2));
     assert_eq!(sg.ks, vec3(0.1, 0.2, 0.3));
     assert_eq!(sg.alpha, alpha_from_roughness(0.5));
@@ -705,7 +690,7 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
         scene.material_index("tex").unwrap(),
         scene.material_index("sg").unwrap(),
     );
-    let imported = scene.material_textures[tex];
+    let imported = scene.material_textures()[tex];
     assert!(imported.is_textured());
     // As the inspector's factor sliders set them.
     let mut mt = imported;
@@ -717,7 +702,7 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
         .set_material_textures(tex, mt, mt.factor_material(emission))
         .unwrap();
     // The untextured material, edited by its Kd, Ks and alpha.
-    let mut sg_material = scene.materials[sg];
+    let mut sg_material = scene.materials()[sg];
     sg_material.emission = vec3(0.0, 0.1, 0.0);
     scene.set_material(sg, sg_material).unwrap();
     let saved = dir.join("tweak.toml");
@@ -725,24 +710,24 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     let text = std::fs::read_to_string(&saved).unwrap();
     assert!(text.contains("[materials.tex.factors]"), "{text}");
     let again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(again.material_textures[tex], mt, "{text}");
-    assert_eq!(again.materials[tex], scene.materials[tex]);
-    assert_eq!(again.materials[sg], sg_material);
+    assert_eq!(again.material_textures()[tex], mt, "{text}");
+    assert_eq!(again.materials()[tex], scene.materials()[tex]);
+    assert_eq!(again.materials()[sg], sg_material);
 
     // The factors alone: the slots come back empty and set aside, the
     // factors kept, and turning the textures on gives them back.
     scene.set_factors_alone(tex, true).unwrap();
     let alone = mt.factors_alone();
-    assert_eq!(scene.material_textures[tex], alone);
+    assert_eq!(scene.material_textures()[tex], alone);
     save_scene_text(&saved, &tweaks_toml(spec, &scene)).unwrap();
     let text = std::fs::read_to_string(&saved).unwrap();
     assert!(text.contains("textures = false"), "{text}");
     let mut again = load_scene(saved.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    assert_eq!(again.material_textures[tex], alone, "{text}");
-    assert_eq!(again.materials[tex], alone.factor_material(emission));
+    assert_eq!(again.material_textures()[tex], alone, "{text}");
+    assert_eq!(again.materials()[tex], alone.factor_material(emission));
     again.set_factors_alone(tex, false).unwrap();
-    assert_eq!(again.material_textures[tex], mt, "the slots came back");
-    assert!(again.textures_off.is_empty());
+    assert_eq!(again.material_textures()[tex], mt, "the slots came back");
+    assert_eq!(again.factors_alone().count(), 0);
 
     // A tweak of that tweak: what it leaves out (the emission, whether the
     // textures are off) stays the base tweak's, and `textures = true`
@@ -760,11 +745,11 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     let rough = nested("roughness = 0.9\n");
     let mut want = alone;
     want.f0_roughness[3] = 0.9;
-    assert_eq!(rough.material_textures[tex], want);
-    assert_eq!(rough.materials[tex].emission, emission);
+    assert_eq!(rough.material_textures()[tex], want);
+    assert_eq!(rough.materials()[tex].emission, emission);
     let on = nested("textures = true\n");
-    assert_eq!(on.material_textures[tex], mt);
-    assert_eq!(on.materials[tex], scene.materials[tex]);
+    assert_eq!(on.material_textures()[tex], mt);
+    assert_eq!(on.materials()[tex], scene.materials()[tex]);
 
     // Some factors by hand: the others stay the base's.
     let load = |body: &str| {
@@ -774,9 +759,9 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     };
     // F0 has no upper bound (KHR_materials_specular's colour has none).
     let bright = load("[materials.tex.factors]\nf0 = [2.0, 0.5, 0.5]\n").unwrap();
-    assert_eq!(bright.material_textures[tex].f0_roughness[0], 2.0);
+    assert_eq!(bright.material_textures()[tex].f0_roughness[0], 2.0);
     let rough = load("[materials.tex.factors]\nroughness = 0.9\n").unwrap();
-    let got = rough.material_textures[tex];
+    let got = rough.material_textures()[tex];
     assert_eq!(got.f0_roughness[3], 0.9);
     assert_eq!(got.base_metallic, imported.base_metallic);
     assert_eq!(got.base_color, imported.base_color);
@@ -848,25 +833,25 @@ fn obj_loads_directly_with_its_mtl() {
     .unwrap();
     let path = dir.join("box.obj");
     let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
-    let red = ct(&scene.materials[scene.material_index("red").unwrap()]);
+    let red = ct(&scene.materials()[scene.material_index("red").unwrap()]);
     assert_eq!(
         (red.kd, red.ks, red.alpha),
         (vec3(0.8, 0.1, 0.1), Vec3::ZERO, 10.0)
     );
-    let shiny = ct(&scene.materials[scene.material_index("shiny").unwrap()]);
+    let shiny = ct(&scene.materials()[scene.material_index("shiny").unwrap()]);
     assert_eq!((shiny.ks, shiny.alpha), (vec3(0.7, 0.6, 0.5), 500.0));
-    assert_eq!(scene.triangles.len(), 2);
-    assert!(scene.warnings.iter().any(|w| w.contains("no camera")));
-    assert_eq!(scene.studio.as_ref().map(|s| s.environment), Some(true));
+    assert_eq!(scene.triangles().len(), 2);
+    assert!(scene.warnings().iter().any(|w| w.contains("no camera")));
+    assert_eq!(scene.studio().map(|s| s.environment), Some(true));
     std::fs::remove_file(dir.join("box.mtl")).unwrap();
     let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert!(
         scene
-            .warnings
+            .warnings()
             .iter()
             .any(|w| w.contains("box.mtl cannot be read")),
         "{:?}",
-        scene.warnings
+        scene.warnings()
     );
     assert!(scene.material_index("obj-default").is_some());
     let toml = dir.join("mesh.toml");
@@ -878,11 +863,11 @@ fn obj_loads_directly_with_its_mtl() {
     let scene = load_scene(toml.to_str().unwrap(), &LoadOptions::default()).unwrap();
     assert!(
         scene
-            .warnings
+            .warnings()
             .iter()
             .any(|w| w.contains("material library box.mtl is ignored")),
         "{:?}",
-        scene.warnings
+        scene.warnings()
     );
 }
 
@@ -902,18 +887,18 @@ fn specular_textures_of_the_real_asset_are_read() {
         let i = scene
             .material_index(name)
             .unwrap_or_else(|| panic!("material {name}"));
-        scene.material_textures[i]
+        scene.material_textures()[i]
     };
     assert_ne!(slots("M2_SpecTex").specular, NO_TEXTURE);
     assert_ne!(slots("M4_whiteTex").specular_color, NO_TEXTURE);
     assert_ne!(slots("M6_yellowTex").specular_color, NO_TEXTURE);
     assert!(
         !scene
-            .warnings
+            .warnings()
             .iter()
             .any(|w| w.contains("KHR_materials_specular")),
         "{:?}",
-        scene.warnings
+        scene.warnings()
     );
 }
 
@@ -929,7 +914,7 @@ fn an_edit_says_what_it_changed() {
     use glint_core::scene::{LightsChange, SceneChange};
     let mut scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
     let metal = scene.material_index("metal").unwrap();
-    let mut tinted = scene.materials[metal];
+    let mut tinted = scene.materials()[metal];
     tinted.model.as_cook_torrance_mut().unwrap().ks = Vec3::new(0.9, 0.5, 0.2);
     assert_eq!(
         scene.set_material(metal, tinted).unwrap(),
@@ -961,7 +946,7 @@ fn an_edit_says_what_it_changed() {
     scene
         .set_environment(glint_core::light::Environment::constant(Vec3::splat(0.1)))
         .unwrap();
-    let materials = scene.materials.len();
+    let materials = scene.materials().len();
     assert_eq!(
         scene
             .set_environment_radiance(Vec3::new(0.4, 0.3, 0.2))
@@ -972,7 +957,7 @@ fn an_edit_says_what_it_changed() {
             lights: LightsChange::Weights
         }
     );
-    assert_eq!(scene.materials.len(), materials, "no material holds it");
+    assert_eq!(scene.materials().len(), materials, "no material holds it");
     assert_eq!(
         scene.surfaces().environment,
         Vec3::new(0.4, 0.3, 0.2),
@@ -980,7 +965,7 @@ fn an_edit_says_what_it_changed() {
     );
     assert!(scene.set_environment_radiance(Vec3::splat(-1.0)).is_err());
     assert_eq!(
-        scene.environment.unwrap().radiance,
+        scene.environment().unwrap().radiance,
         Vec3::new(0.4, 0.3, 0.2)
     );
     assert_eq!(

@@ -99,7 +99,7 @@ fn a_checker_quad_shows_its_texels_times_the_environment() {
         // Where the pixel's centre ray meets the plane: pixels 0.1 inside
         // a quadrant only (a pixel is 0.05 wide there).
         let (u, v) = ((x as f32 + 0.5) / w as f32, (y as f32 + 0.5) / h as f32);
-        let ray = scene.camera.ray(u, v, 1.0);
+        let ray = scene.camera().ray(u, v, 1.0);
         let t = -ray.origin.y / ray.dir.y;
         let p = ray.origin + ray.dir * t;
         let margin = 0.1;
@@ -225,10 +225,7 @@ fn an_emissive_texture_emits_exactly_its_texels() {
         "/../../tests/data/emissive-texture/emissive-quad.gltf"
     );
     // Its own light alone: the studio environment would take a share.
-    let own_light = LoadOptions {
-        environment: glint_core::io::EnvironmentChoice::None,
-        ..LoadOptions::default()
-    };
+    let own_light = LoadOptions::own_light();
     let mut scene = load_scene(path, &own_light).expect("loads");
     let factor = Vec3::new(1.0, 0.8, 0.6) * 5.0;
     // Which triangles are lights, and by how much.
@@ -251,7 +248,7 @@ fn an_emissive_texture_emits_exactly_its_texels() {
         sum
     };
     let lights: Vec<_> = scene
-        .triangles
+        .triangles()
         .iter()
         .filter(|t| t.light != glint_core::scene::NO_LIGHT)
         .collect();
@@ -265,10 +262,10 @@ fn an_emissive_texture_emits_exactly_its_texels() {
     // other. The midpoint rule on 6² sub-triangles puts each within 4%
     // (measured 1.9% and 0.5%) of the exact texel integral; a weight
     // from the factor alone would be 1:1.
-    let pmf = |t: &glint_core::scene::Triangle| scene.lights.lights[t.light as usize].pmf;
+    let pmf = |t: &glint_core::scene::Triangle| scene.lights().lights[t.light as usize].pmf;
     let (lower, upper) = (texel_power(false), texel_power(true));
     for t in &lights {
-        let uv = scene.triangle_uvs[t.uvs as usize].emissive;
+        let uv = scene.triangle_uvs()[t.uvs as usize].emissive;
         let is_upper = uv.iter().any(|v| v[0] + v[1] > 1.5);
         let want = if is_upper { upper } else { lower } / (lower + upper);
         let got = f64::from(pmf(t));
@@ -286,14 +283,16 @@ fn an_emissive_texture_emits_exactly_its_texels() {
     scene
         .set_material(floor, Material::cook_torrance(kd, Vec3::ZERO, 1.0))
         .unwrap();
-    scene.camera = Camera::look_at(
-        Vec3::new(0.0, 1.0, 0.0),
-        Vec3::ZERO,
-        Vec3::Z,
-        0.2f32.to_radians(),
-        1.0,
-    )
-    .unwrap();
+    scene.set_camera(
+        Camera::look_at(
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::ZERO,
+            Vec3::Z,
+            0.2f32.to_radians(),
+            1.0,
+        )
+        .unwrap(),
+    );
     let mut e = Vec3::ZERO.as_dvec3();
     for j in 0..4 {
         for i in 0..4 {
@@ -438,24 +437,29 @@ fn real_normal_maps_stay_in_the_geometric_hemisphere() {
         );
         let scene = load_scene(&path, &LoadOptions::default()).expect("loads");
         let mut flat = scene.clone();
-        for mt in &mut flat.material_textures {
-            mt.normal = glint_core::texture::NO_TEXTURE;
+        for i in 0..flat.materials().len() {
+            let mt = glint_core::texture::MaterialTextures {
+                normal: glint_core::texture::NO_TEXTURE,
+                ..flat.material_textures()[i]
+            };
+            let m = flat.materials()[i];
+            flat.set_material_textures(i, mt, m).unwrap();
         }
         let (mut hits, mut bent) = (0, 0);
         for y in 0..96 {
             for x in 0..96 {
                 let ray = scene
-                    .camera
+                    .camera()
                     .ray((x as f32 + 0.5) / 96.0, (y as f32 + 0.5) / 96.0, 1.0);
                 let Some(hit) = scene.intersect(&ray, 0.0, f32::INFINITY) else {
                     continue;
                 };
                 let sp = scene.surface(&ray, &hit);
                 let t = match hit.kind {
-                    glint_core::ray::HitKind::Triangle(i) => &scene.triangles[i as usize],
+                    glint_core::ray::HitKind::Triangle(i) => &scene.triangles()[i as usize],
                     _ => continue,
                 };
-                if scene.material_textures[t.material as usize].normal
+                if scene.material_textures()[t.material as usize].normal
                     == glint_core::texture::NO_TEXTURE
                 {
                     continue;

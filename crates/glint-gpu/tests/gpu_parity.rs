@@ -4,6 +4,8 @@
 //! fails when there is none; it never passes silently.
 
 mod parity;
+#[path = "../../glint-core/tests/sky/mod.rs"]
+mod sky;
 
 use glint_core::brdf::{
     BsdfContext, CookTorrance, Material, PhongNdf, eval_pdf, eval_scattering, fresnel_schlick,
@@ -612,7 +614,7 @@ fn images_match_cpu_within_noise() {
                     "/../../tests/data/gltf/SpecularTest/SpecularTest.gltf"
                 );
                 let scene = load_scene(path, &LoadOptions::default()).unwrap();
-                assert!(!scene.textures.is_empty());
+                assert!(!scene.textures().is_empty());
                 scene
             }
             "normal-mapped" | "Avocado" => {
@@ -630,7 +632,12 @@ fn images_match_cpu_within_noise() {
                     ),
                 };
                 let scene = load_scene(path, &own_light(name)).unwrap();
-                assert!(scene.material_textures.iter().any(|m| m.normal != u32::MAX));
+                assert!(
+                    scene
+                        .material_textures()
+                        .iter()
+                        .any(|m| m.normal != u32::MAX)
+                );
                 scene
             }
             "emissive-textured" => {
@@ -642,7 +649,7 @@ fn images_match_cpu_within_noise() {
                     "/../../tests/data/emissive-texture/emissive-quad.gltf"
                 );
                 let scene = load_scene(path, &own_light(name)).unwrap();
-                assert_eq!(scene.lights.lights.len(), 2);
+                assert_eq!(scene.lights().lights.len(), 2);
                 scene
             }
             "Cameras-orthographic" => {
@@ -657,7 +664,7 @@ fn images_match_cpu_within_noise() {
                     ..LoadOptions::default()
                 };
                 let scene = load_scene(path, &opts).unwrap();
-                assert!(scene.camera.ortho_half_height > 0.0);
+                assert!(scene.camera().ortho_half_height > 0.0);
                 scene
             }
             "vertex-colors" => {
@@ -668,7 +675,7 @@ fn images_match_cpu_within_noise() {
                     "/../../tests/data/vertex-colors/vertex-colors.gltf"
                 );
                 let scene = load_scene(path, &LoadOptions::default()).unwrap();
-                assert!(!scene.triangle_colors.is_empty());
+                assert!(!scene.triangle_colors().is_empty());
                 scene
             }
             "alpha" => {
@@ -678,7 +685,7 @@ fn images_match_cpu_within_noise() {
                     "/../../tests/data/alpha/alpha.gltf"
                 );
                 let scene = load_scene(path, &own_light(name)).unwrap();
-                assert!(!scene.coverage.is_empty());
+                assert!(!scene.coverage().is_empty());
                 scene
             }
             "single-sided" => {
@@ -695,7 +702,7 @@ fn images_match_cpu_within_noise() {
                     ..LoadOptions::default()
                 };
                 let scene = load_scene(path, &opts).unwrap();
-                assert!(scene.triangles.iter().any(|t| t.camera_culls_back != 0));
+                assert!(scene.triangles().iter().any(|t| t.camera_culls_back != 0));
                 scene
             }
             _ => load_scene(name, &LoadOptions::default()).unwrap(),
@@ -804,7 +811,7 @@ fn mirrors_with_a_sphere_lamp() -> Scene {
          [[spheres]]\ncenter = [0.6, 0.5, 0.2]\nradius = 0.08\nmaterial = \"lamp\"\n"
     );
     let scene = scene_from_toml(&text, "mirrors-lamp", &Source::Builtin).expect("scene");
-    assert_eq!(scene.lights.kinds_mask(), 0b11, "both light kinds");
+    assert_eq!(scene.lights().kinds_mask(), 0b11, "both light kinds");
     scene
 }
 
@@ -822,7 +829,7 @@ fn glossy_ball_under_an_environment() -> Scene {
          [[quads]]\ncorner = [-2, -0.5, -2]\nu = [0, 0, 4]\nv = [4, 0, 0]\nmaterial = \"floor\"\n";
     let scene = scene_from_toml(text, "environment", &Source::Builtin).expect("scene");
     assert_eq!(
-        scene.lights.kinds_mask(),
+        scene.lights().kinds_mask(),
         0b110,
         "sphere and environment lights"
     );
@@ -841,15 +848,12 @@ fn glossy_ball_under_a_map() -> Scene {
     let texels = (0..w * h)
         .map(|k| {
             let (u, v) = ((k % w) as f32 / w as f32, (k / w) as f32 / h as f32);
-            if (u - 0.7).powi(2) + (v - 0.25).powi(2) < 0.03f32.powi(2) {
-                [300.0, 280.0, 250.0]
-            } else if v < 0.5 {
-                [0.3 + 0.4 * u, 0.5, 1.0 - 0.3 * v]
-            } else if (u - 0.2).abs() < 0.1 {
-                [0.0, 0.0, 0.0]
-            } else {
-                [0.3, 0.2, 0.1]
-            }
+            let sun = sky::Sun {
+                uv: (0.7, 0.25),
+                radius: 0.03,
+                radiance: [300.0, 280.0, 250.0],
+            };
+            sky::sky_texel(u, v, &sun)
         })
         .collect();
     let map = EnvironmentMap::new(w, h, texels, 35.0, "test".into());
@@ -860,7 +864,7 @@ fn glossy_ball_under_a_map() -> Scene {
         })
         .expect("map");
     assert_eq!(
-        scene.lights.kinds_mask(),
+        scene.lights().kinds_mask(),
         (1 << 1) | (1 << 6),
         "sphere and environment-map lights"
     );
@@ -884,7 +888,7 @@ fn glossy_ball_under_punctual_lights() -> Scene {
          [[lights]]\ntype = \"directional\"\ndirection = [-0.5, -1, -0.3]\nintensity = 0.7\n";
     let scene = scene_from_toml(text, "punctual", &Source::Builtin).expect("scene");
     assert_eq!(
-        scene.lights.kinds_mask(),
+        scene.lights().kinds_mask(),
         0b111001,
         "triangle, point, spot and directional lights"
     );
@@ -1020,7 +1024,7 @@ fn material_edit_resets_and_takes_effect() {
     }
     assert_eq!(r.passes, 3);
     let i = scene.material_index("green").unwrap();
-    let mut m = scene.materials[i];
+    let mut m = scene.materials()[i];
     m.model.as_cook_torrance_mut().unwrap().kd = Vec3::new(0.9, 0.1, 0.1);
     scene.set_material(i, m).unwrap();
     r.set_material(i, &m);
@@ -1054,15 +1058,14 @@ fn camera_and_map_rotation_edits_match_a_fresh_renderer() {
     };
     let mut r = GpuRenderer::new(&ctx, &scene, &s, 24, 24, Specialization::Scene).unwrap();
     r.add_pass().unwrap();
-    let mut orbit = Orbit::around(&scene.camera, Vec3::ZERO);
+    let mut orbit = Orbit::around(&scene.camera(), Vec3::ZERO);
     orbit.rotate(0.7, 0.2);
     orbit.zoom(0.8);
-    scene.camera = orbit.camera().unwrap();
-    r.set_camera(&scene.camera);
+    scene.set_camera(orbit.camera().unwrap());
+    r.set_camera(&scene.camera());
     assert_eq!(r.passes, 0, "a camera move must reset the accumulation");
-    let map = scene.environment_map.as_mut().unwrap();
-    map.set_rotation(-70.0);
-    r.set_environment_rotation(map.rotation);
+    let rotation = scene.set_environment_rotation(-70.0).unwrap();
+    r.set_environment_rotation(rotation);
     for _ in 0..2 {
         r.add_pass().unwrap();
     }
@@ -1372,14 +1375,14 @@ fn environment_map_functions_match_cpu() {
     use glint_gpu::layout::{GpuParams, PunctualLight};
     let ctx = ctx();
     let scene = glossy_ball_under_a_map();
-    let map = scene.environment_map.clone().unwrap();
+    let map = scene.environment_map().cloned().unwrap();
     let params = GpuParams::new(
-        &scene.camera,
+        &scene.camera(),
         8,
         8,
         0,
-        &scene.lights,
-        (scene.environment.as_ref(), Some(&map)),
+        scene.lights(),
+        (scene.environment(), Some(&map)),
     );
     let queries: Vec<MapQuery> = (0..16384u32)
         .map(|i| {
@@ -1394,7 +1397,7 @@ fn environment_map_functions_match_cpu() {
         })
         .collect();
     let mats: Vec<glint_gpu::layout::GpuMaterial> =
-        scene.materials.iter().map(Into::into).collect();
+        scene.materials().iter().map(Into::into).collect();
     let words = map.gpu_words();
     let out = glint_gpu::compute::run_kernel_with(
         &ctx,
@@ -1404,8 +1407,8 @@ fn environment_map_functions_match_cpu() {
             bytemuck::bytes_of(&params),
             bytemuck::cast_slice(&mats),
             bytemuck::bytes_of(&glint_core::scene::Triangle::default()),
-            bytemuck::cast_slice(&scene.spheres),
-            bytemuck::cast_slice(&scene.lights.lights),
+            bytemuck::cast_slice(scene.spheres()),
+            bytemuck::cast_slice(&scene.lights().lights),
             bytemuck::bytes_of(&PunctualLight::default()),
             bytemuck::cast_slice(&words),
             bytemuck::cast_slice(&queries),
@@ -1462,8 +1465,8 @@ fn bvh_traversal_matches_cpu_bit_for_bit() {
     use glint_core::ray::{HitKind, Ray};
     let ctx = ctx();
     let scene = load_scene("mirrors-meshes", &LoadOptions::default()).unwrap();
-    let bvh = scene.bvh.as_ref().expect("a scene with triangles");
-    let (lo, hi) = scene.triangles.iter().flat_map(|t| t.vertices()).fold(
+    let bvh = scene.bvh().expect("a scene with triangles");
+    let (lo, hi) = scene.triangles().iter().flat_map(|t| t.vertices()).fold(
         (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
         |(lo, hi), p| (lo.min(p), hi.max(p)),
     );
@@ -1474,8 +1477,8 @@ fn bvh_traversal_matches_cpu_bit_for_bit() {
             let mut point = || lo + (hi - lo) * Vec3::new(s.next_f32(), s.next_f32(), s.next_f32());
             let origin = point();
             let target = if i % 2 == 0 {
-                let k = (i as usize / 2 * 7919) % scene.triangles.len();
-                let [a, b, c] = scene.triangles[k].vertices();
+                let k = (i as usize / 2 * 7919) % scene.triangles().len();
+                let [a, b, c] = scene.triangles()[k].vertices();
                 (a + b + c) / 3.0
             } else {
                 point()
@@ -1503,7 +1506,7 @@ fn bvh_traversal_matches_cpu_bit_for_bit() {
         &glint_gpu::shader::bvh_parity_source(bvh.wide.depth()),
         "bvh_parity",
         &[
-            bytemuck::cast_slice(&scene.triangles),
+            bytemuck::cast_slice(scene.triangles()),
             bytemuck::cast_slice(&bvh.wide.gpu_nodes()),
             bytemuck::cast_slice(bvh.wide.leaf_triangles()),
             bytemuck::cast_slice(&queries),

@@ -28,7 +28,7 @@ fn resident_bytes() -> u64 {
 /// display's tonemap, and every 25th pass a material edit (a reset and a
 /// preview sweep) with the display read back.
 fn exercise(r: &mut GpuRenderer, scene: &glint_core::scene::Scene, passes: u32, edit0: u32) {
-    let mut m = scene.materials[0];
+    let mut m = scene.materials()[0];
     for i in 0..passes {
         r.add_pass().expect("pass");
         r.update_display(0.0);

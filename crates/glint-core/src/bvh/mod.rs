@@ -53,7 +53,7 @@ mod tests {
     #[test]
     fn bvh_matches_brute_force() {
         let scene = load_scene("mirrors-meshes", &LoadOptions::default()).unwrap();
-        let bvh = scene.bvh.as_ref().unwrap();
+        let bvh = scene.bvh().unwrap();
         let mut hits = 0;
         for i in 0..20_000u32 {
             let mut r = SampleStream::new(9, i, 0);
@@ -72,7 +72,7 @@ mod tests {
                 dir: (target - o).normalize(),
             };
             let brute = scene
-                .triangles
+                .triangles()
                 .iter()
                 .enumerate()
                 .filter_map(|(k, t)| {

@@ -37,11 +37,11 @@ fn with_camera_option(
     match opts.camera.as_deref() {
         None => Ok(scene),
         Some(crate::builder::AUTO_CAMERA) => {
-            let framed = crate::geometry::bounding_sphere(&scene.triangles, &scene.spheres)
+            let framed = crate::geometry::bounding_sphere(scene.triangles(), scene.spheres())
                 .and_then(|(c, r)| crate::builder::framing_camera(c, r));
-            scene.camera = framed.ok_or_else(|| {
+            scene.set_camera(framed.ok_or_else(|| {
                 SceneError::Invalid(format!("{spec}: --camera auto: nothing to frame"))
-            })?;
+            })?);
             Ok(scene)
         }
         Some(name) => Err(SceneError::Invalid(format!(

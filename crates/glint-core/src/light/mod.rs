@@ -444,7 +444,7 @@ mod tests {
             .filter(|&k| LightKind::from_u32(k).is_some())
             .collect();
         assert_eq!(stored.len(), LightKind::ALL.len(), "kinds {stored:?}");
-        assert_eq!(every_kind().lights.kinds_mask(), 0b111111);
+        assert_eq!(every_kind().lights().kinds_mask(), 0b111111);
     }
 
     /// Selection probabilities follow Φ = π·L·A, written out here (the
@@ -458,7 +458,7 @@ mod tests {
     #[test]
     fn selection_is_proportional_to_power_and_cdf_matches_pmf() {
         let scene = every_kind();
-        let lights = &scene.lights.lights;
+        let lights = &scene.lights().lights;
         assert_eq!(
             lights.len(),
             7,
@@ -496,7 +496,7 @@ mod tests {
         let mut hits = [0u32; 7];
         for i in 0..n {
             let u = (i as f32 + 0.5) / n as f32;
-            let chosen = scene.lights.choose(u).unwrap();
+            let chosen = scene.lights().choose(u).unwrap();
             let k = lights.iter().position(|l| l == chosen).unwrap();
             hits[k] += 1;
         }
@@ -534,12 +534,12 @@ mod tests {
                 ((i * 37) % 64) as f32 / 64.0 + 0.007,
                 ((i * 11) % 64) as f32 / 64.0 + 0.003,
             ];
-            let Some(ls) = scene.lights.sample(&scene.surfaces(), p, u) else {
+            let Some(ls) = scene.lights().sample(&scene.surfaces(), p, u) else {
                 continue;
             };
-            let chosen = scene.lights.choose(u[0]).unwrap();
+            let chosen = scene.lights().choose(u[0]).unwrap();
             let index = scene
-                .lights
+                .lights()
                 .lights
                 .iter()
                 .position(|l| l == chosen)
@@ -552,11 +552,11 @@ mod tests {
                 ls.wi
             };
             let ng = match kind {
-                LightKind::Triangle => scene.triangles[chosen.index as usize]
+                LightKind::Triangle => scene.triangles()[chosen.index as usize]
                     .area_normal()
                     .normalize(),
                 LightKind::Sphere => {
-                    (y - Vec3::from(scene.spheres[chosen.index as usize].center)).normalize()
+                    (y - Vec3::from(scene.spheres()[chosen.index as usize].center)).normalize()
                 }
                 LightKind::Environment | LightKind::EnvironmentMap => Vec3::ZERO,
                 LightKind::Point | LightKind::Spot | LightKind::Directional => {
@@ -564,14 +564,16 @@ mod tests {
                     assert_eq!(ls.pdf, chosen.pmf);
                     assert_eq!(
                         scene
-                            .lights
+                            .lights()
                             .pdf(&scene.surfaces(), index as u32, p, y, Vec3::Y),
                         0.0
                     );
                     continue;
                 }
             };
-            let pdf = scene.lights.pdf(&scene.surfaces(), index as u32, p, y, ng);
+            let pdf = scene
+                .lights()
+                .pdf(&scene.surfaces(), index as u32, p, y, ng);
             assert!(!ls.delta);
             assert!(
                 (pdf - ls.pdf).abs() <= 1e-4 * ls.pdf,
@@ -587,24 +589,24 @@ mod tests {
     fn an_unknown_kind_contributes_nothing() {
         let mut scene = every_kind();
         let sphere = 2;
-        scene.lights.lights[sphere].kind = 7;
+        scene.lights_mut().lights[sphere].kind = 7;
         let p = Vec3::new(0.3, 0.0, -0.2);
-        let l = &scene.lights.lights;
+        let l = &scene.lights().lights;
         let u0 = 0.5 * (l[sphere - 1].cdf + l[sphere].cdf);
         assert!(
             scene
-                .lights
+                .lights()
                 .sample(&scene.surfaces(), p, [u0, 0.3, 0.6])
                 .is_none()
         );
         assert_eq!(
             scene
-                .lights
+                .lights()
                 .pdf(&scene.surfaces(), sphere as u32, p, Vec3::Y, Vec3::Y),
             0.0
         );
         assert_eq!(
-            scene.lights.kinds_mask(),
+            scene.lights().kinds_mask(),
             0b111111 & !LightKind::Sphere.bit()
         );
     }

@@ -17,6 +17,7 @@ use crate::light::{
 };
 use crate::texture::{MaterialTextures, Textures, mean_emissive_texels};
 
+mod access;
 mod change;
 mod query;
 mod validate;
@@ -44,53 +45,56 @@ impl Studio {
     pub const WARNING: &'static str = "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds under a dim grey environment (give a material an `emission` or the scene an [environment], in the file or a `base` tweak, to light it yourself)";
 }
 
-/// A scene ready to render. Built by [`Scene::new`], which validates it.
+/// A scene ready to render. Built by [`Scene::new`], which validates it;
+/// read through its accessors (`access.rs`) and changed through the
+/// methods that keep its derived state (the light set, the texel means) in
+/// step and return a [`SceneChange`].
 #[derive(Clone, Debug)]
 pub struct Scene {
-    pub camera: Camera,
+    camera: Camera,
     /// Materials with their names (for the inspector and for saving).
-    pub materials: Vec<Material>,
-    pub material_names: Vec<String>,
-    pub spheres: Vec<Sphere>,
+    materials: Vec<Material>,
+    material_names: Vec<String>,
+    spheres: Vec<Sphere>,
     /// Triangles in BVH order.
-    pub triangles: Vec<Triangle>,
+    triangles: Vec<Triangle>,
     /// `None` for a scene without triangles: no BVH is built.
-    pub bvh: Option<Bvh>,
-    pub lights: LightSet,
+    bvh: Option<Bvh>,
+    lights: LightSet,
     /// The environment, if the scene has one: its light record.
-    pub environment: Option<EnvironmentLight>,
+    environment: Option<EnvironmentLight>,
     /// The environment's image, when it has one (the environment's
     /// radiance then tints it: the strength).
-    pub environment_map: Option<EnvironmentMap>,
+    environment_map: Option<EnvironmentMap>,
     /// Point, spot and directional lights (glTF's `KHR_lights_punctual`,
     /// a scene file's `[[lights]]`).
-    pub punctual_lights: Vec<PunctualLight>,
+    punctual_lights: Vec<PunctualLight>,
     /// What the loader ignored or dropped, once per feature, by name.
-    pub warnings: Vec<String>,
+    warnings: Vec<String>,
     /// Set when glint's studio lights the scene (it had no light of its
     /// own).
-    pub studio: Option<Studio>,
+    studio: Option<Studio>,
     /// Textures ([`crate::texture`]); all three are empty for an untextured
     /// scene: then `material_textures` is empty, else one per material.
-    pub textures: Textures,
-    pub material_textures: Vec<MaterialTextures>,
+    textures: Textures,
+    material_textures: Vec<MaterialTextures>,
     /// Indexed by [`Triangle::uvs`].
-    pub triangle_uvs: Vec<TriangleUvs>,
+    triangle_uvs: Vec<TriangleUvs>,
     /// Per triangle, the mean of its emissive texture's RGB over it
     /// ([`mean_emissive_texels`]; 1 without one), which times its
     /// material's emission weighs it as a light. Kept so that an emission
     /// edit does not sample the textures again; empty when untextured.
-    pub emissive_texel_means: Vec<Vec3>,
+    emissive_texel_means: Vec<Vec3>,
     /// Per material, how much of its surface is there (glTF's
     /// `alphaMode`, [`crate::coverage`]); empty when every material is
     /// opaque.
-    pub coverage: Vec<Coverage>,
+    coverage: Vec<Coverage>,
     /// Indexed by [`Triangle::colors`]: vertex colours (glTF's `COLOR_0`).
-    pub triangle_colors: Vec<TriangleColors>,
+    triangle_colors: Vec<TriangleColors>,
     /// Textured materials shown by their factors alone (the inspector's
     /// toggle, a tweak's `textures = false`): each one's slots, set aside
     /// for [`Scene::set_factors_alone`] to give back.
-    pub textures_off: BTreeMap<usize, MaterialTextures>,
+    textures_off: BTreeMap<usize, MaterialTextures>,
 }
 
 impl Scene {
@@ -264,7 +268,7 @@ impl Scene {
     }
 
     /// Shows textured material `index` by its factors alone (`alone`),
-    /// setting its slots aside in [`Scene::textures_off`], or gives them
+    /// setting its slots aside ([`Scene::factors_alone`] lists them), or gives them
     /// back with its factors as they are now; the light set follows, as
     /// in [`Scene::set_material_textures`]. A material without slots to
     /// set aside or give back is left as it is.
@@ -319,6 +323,15 @@ impl Scene {
                 "the emissive textures are black wherever their materials emit, so nothing lights the scene: add an environment (--env) or lights".into(),
             );
         }
+    }
+
+    /// Turns the environment map about +Y by `rotate_deg` degrees; the
+    /// map's new (cos, sin), or `None` when there is no map to turn. The
+    /// map's sampler works in its own frame, so the light set stays.
+    pub fn set_environment_rotation(&mut self, rotate_deg: f32) -> Option<[f32; 2]> {
+        let map = self.environment_map.as_mut()?;
+        map.set_rotation(rotate_deg);
+        Some(map.rotation)
     }
 
     /// Gives the scene an environment, or replaces its own (`--env`, a

@@ -38,52 +38,52 @@ impl SceneBuffers {
         let copy_dst = wgpu::BufferUsages::COPY_DST;
         // The arrays an edit rewrites are also read back by tests.
         let edited = copy_dst | wgpu::BufferUsages::COPY_SRC;
-        let materials: Vec<GpuMaterial> = scene.materials.iter().map(GpuMaterial::from).collect();
-        let wide = scene.bvh.as_ref().map(|b| &b.wide);
+        let materials: Vec<GpuMaterial> = scene.materials().iter().map(GpuMaterial::from).collect();
+        let wide = scene.bvh().map(|b| &b.wide);
         let nodes = wide.map_or_else(Vec::new, |w| w.gpu_nodes());
         let leaves = wide.map_or(&[][..], |w| w.leaf_triangles());
         let env_words = scene
-            .environment_map
+            .environment_map()
             .as_ref()
             .map_or_else(Vec::new, |m| m.gpu_words());
         Ok(Self {
             materials: storage(ctx, "materials", &materials, edited)?,
-            triangles: storage::<Triangle>(ctx, "triangles", &scene.triangles, copy_dst)?,
+            triangles: storage::<Triangle>(ctx, "triangles", scene.triangles(), copy_dst)?,
             wide_nodes: storage(ctx, "wide_nodes", &nodes, copy_dst)?,
             wide_leaves: storage::<[u32; 2]>(ctx, "wide_leaves", leaves, copy_dst)?,
-            spheres: storage::<Sphere>(ctx, "spheres", &scene.spheres, copy_dst)?,
-            lights: storage::<Light>(ctx, "lights", &scene.lights.lights, edited)?,
+            spheres: storage::<Sphere>(ctx, "spheres", scene.spheres(), copy_dst)?,
+            lights: storage::<Light>(ctx, "lights", &scene.lights().lights, edited)?,
             punctual_lights: storage::<PunctualLight>(
                 ctx,
                 "punctual_lights",
-                &scene.punctual_lights,
+                scene.punctual_lights(),
                 copy_dst,
             )?,
             environment_map: storage::<f32>(ctx, "environment_map", &env_words, copy_dst)?,
-            texels: storage::<[f32; 4]>(ctx, "texels", &scene.textures.texels, copy_dst)?,
+            texels: storage::<[f32; 4]>(ctx, "texels", &scene.textures().texels, copy_dst)?,
             texture_infos: storage::<TextureInfo>(
                 ctx,
                 "texture_infos",
-                &scene.textures.infos,
+                &scene.textures().infos,
                 copy_dst,
             )?,
             material_textures: storage::<MaterialTextures>(
                 ctx,
                 "material_textures",
-                &scene.material_textures,
+                scene.material_textures(),
                 edited,
             )?,
             triangle_uvs: storage::<TriangleUvs>(
                 ctx,
                 "triangle_uvs",
-                &scene.triangle_uvs,
+                scene.triangle_uvs(),
                 copy_dst,
             )?,
-            coverage: storage::<Coverage>(ctx, "coverage", &scene.coverage, copy_dst)?,
+            coverage: storage::<Coverage>(ctx, "coverage", scene.coverage(), copy_dst)?,
             triangle_colors: storage::<TriangleColors>(
                 ctx,
                 "triangle_colors",
-                &scene.triangle_colors,
+                scene.triangle_colors(),
                 copy_dst,
             )?,
         })

@@ -148,12 +148,12 @@ impl GpuRenderer {
     ) -> Result<Self, GpuError> {
         let scene_bufs = SceneBuffers::upload(ctx, scene)?;
         let params = GpuParams::new(
-            &scene.camera,
+            &scene.camera(),
             width,
             height,
             settings.seed,
-            &scene.lights,
-            (scene.environment.as_ref(), scene.environment_map.as_ref()),
+            scene.lights(),
+            (scene.environment(), scene.environment_map()),
         );
         let pass_bufs = PassBuffers::new(ctx, &params)?;
         let pipeline = pipeline::pathtrace_pipeline(ctx, scene, settings, spec);
@@ -237,21 +237,21 @@ impl GpuRenderer {
         match change.lights {
             LightsChange::Emitters => return false,
             LightsChange::Weights => {
-                if !self.write_lights(&scene.lights.lights) {
+                if !self.write_lights(&scene.lights().lights) {
                     return false;
                 }
             }
             LightsChange::Unchanged => {}
         }
         if let Some(i) = change.material {
-            self.write_material(i, &scene.materials[i]);
-            if let Some(mt) = scene.material_textures.get(i) {
+            self.write_material(i, &scene.materials()[i]);
+            if let Some(mt) = scene.material_textures().get(i) {
                 self.write_material_textures(i, mt);
             }
         }
         if change.environment {
             self.params.environment_radiance =
-                scene.environment.map_or([0.0; 3], |e| e.radiance.into());
+                scene.environment().map_or([0.0; 3], |e| e.radiance.into());
         }
         if *change != SceneChange::NONE {
             self.reset();

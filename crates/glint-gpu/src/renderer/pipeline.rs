@@ -22,21 +22,21 @@ pub(super) fn constants(
     let generic = spec == Specialization::Generic;
     let ctx = settings.bsdf_context();
     vec![
-        ("HAS_TRIANGLES", b(generic || !scene.triangles.is_empty())),
-        ("HAS_SPHERES", b(generic || !scene.spheres.is_empty())),
-        ("HAS_TEXTURES", b(!scene.textures.is_empty())),
-        ("HAS_COVERAGE", b(!scene.coverage.is_empty())),
+        ("HAS_TRIANGLES", b(generic || !scene.triangles().is_empty())),
+        ("HAS_SPHERES", b(generic || !scene.spheres().is_empty())),
+        ("HAS_TEXTURES", b(!scene.textures().is_empty())),
+        ("HAS_COVERAGE", b(!scene.coverage().is_empty())),
         (
             "HAS_CAMERA_CULLING",
-            b(scene.triangles.iter().any(|t| t.camera_culls_back != 0)),
+            b(scene.triangles().iter().any(|t| t.camera_culls_back != 0)),
         ),
-        ("HAS_VERTEX_COLORS", b(!scene.triangle_colors.is_empty())),
+        ("HAS_VERTEX_COLORS", b(!scene.triangle_colors().is_empty())),
         (
             "LIGHT_KINDS",
             f64::from(if generic {
                 u32::MAX
             } else {
-                scene.lights.kinds_mask()
+                scene.lights().kinds_mask()
             }),
         ),
         ("MIS_MODE", f64::from(settings.mis.index())),
@@ -56,7 +56,7 @@ pub(super) fn pathtrace_pipeline(
     settings: &TraceSettings,
     spec: Specialization,
 ) -> wgpu::ComputePipeline {
-    let depth = scene.bvh.as_ref().map_or(0, |b| b.wide.depth());
+    let depth = scene.bvh().map_or(0, |b| b.wide.depth());
     let module = ctx
         .device
         .create_shader_module(wgpu::ShaderModuleDescriptor {

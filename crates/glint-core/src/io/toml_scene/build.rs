@@ -87,7 +87,7 @@ fn build_on_base(
         let index = scene.material_index(name).ok_or_else(|| {
             SceneError::Invalid(format!(
                 "{path}: material '{name}' is not in the base scene '{base}' (it has: {})",
-                scene.material_names.join(", ")
+                scene.material_names().join(", ")
             ))
         })?;
         if desc.double_sided {
@@ -101,7 +101,7 @@ fn build_on_base(
             }
             (Some(f), Some(mt)) => {
                 let mt = f.apply(mt);
-                let m = mt.factor_material(f.emission.unwrap_or(scene.materials[index].emission));
+                let m = mt.factor_material(f.emission.unwrap_or(scene.materials()[index].emission));
                 scene.set_material_textures(index, mt, m)?;
                 if let Some(on) = f.textures {
                     scene.set_factors_alone(index, !on)?;
@@ -118,7 +118,8 @@ fn build_on_base(
         scene.remove_studio(has_env)?;
     }
     if file.camera.is_some() {
-        scene.camera = camera_from(file.camera.as_ref(), path)?.unwrap_or(scene.camera);
+        let camera = camera_from(file.camera.as_ref(), path)?.unwrap_or(scene.camera());
+        scene.set_camera(camera);
     }
     Ok(scene)
 }
@@ -144,7 +145,9 @@ pub(crate) fn build_scene(
     };
     if let Some(base) = &file.base {
         let mut scene = build_on_base(file, base, source, path, depth, env, choice)?;
-        scene.warnings.extend(warning);
+        if let Some(w) = warning {
+            scene.warn(w);
+        }
         return Ok(scene);
     }
     let mut b = Builder {

@@ -13,11 +13,11 @@ use crate::scene::Scene;
 /// The TOML the inspector saves: `base` plus the camera, the environment
 /// and every material of `scene` as they are now: a textured material by
 /// its glTF factors (with `textures = false` when it is shown by its
-/// factors alone, [`Scene::textures_off`]), the others by their model's
+/// factors alone, [`Scene::factors_alone`]), the others by their model's
 /// parameters. `base` is what [`crate::io::load_scene`] accepts (a built-in name or
 /// a path; a relative path resolves against the saved file's directory).
 pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
-    let c = &scene.camera;
+    let c = &scene.camera();
     let camera = CameraDesc {
         position: c.position.into(),
         look_at: (c.position + c.forward).into(),
@@ -29,13 +29,13 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
     // The studio is the base's (it comes back when the base loads); an
     // environment the user changed is the tweak's, and replaces it.
     let environment = scene
-        .environment
+        .environment()
         .map(|env| Environment {
             radiance: env.radiance,
-            map: scene.environment_map.clone(),
+            map: scene.environment_map().cloned(),
         })
         .filter(|env| {
-            !(scene.studio.as_ref().is_some_and(|s| s.environment)
+            !(scene.studio().is_some_and(|s| s.environment)
                 && env.map.is_none()
                 && env.radiance == Vec3::splat(crate::builder::STUDIO_ENVIRONMENT))
         })
@@ -45,14 +45,14 @@ pub fn tweaks_toml(base: &str, scene: &Scene) -> String {
         camera: Some(camera),
         environment,
         materials: scene
-            .material_names
+            .material_names()
             .iter()
-            .zip(&scene.materials)
+            .zip(scene.materials())
             .enumerate()
             .filter(|(_, (n, _))| !crate::builder::STUDIO_LIGHTS.contains(&n.as_str()))
             .map(|(i, (n, m))| {
                 let mut desc = MaterialDesc::from_material(m, false);
-                let off = scene.textures_off.contains_key(&i);
+                let off = scene.shows_factors_alone(i);
                 desc.factors = scene
                     .factor_textures(i)
                     .map(|mt| FactorsDesc::from_textures(mt, !off, m.emission));

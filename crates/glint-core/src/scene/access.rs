@@ -1,0 +1,128 @@
+//! Read access to a [`Scene`]'s state. The state itself is private: the
+//! light set, the BVH order and the texel means depend on the materials,
+//! triangles and textures, so every change goes through a method that keeps
+//! them in step and says what changed (a [`super::SceneChange`]).
+
+use crate::brdf::Material;
+use crate::bvh::Bvh;
+use crate::camera::Camera;
+use crate::coverage::Coverage;
+use crate::light::{EnvironmentLight, EnvironmentMap, LightSet, PunctualLight};
+use crate::texture::{MaterialTextures, Textures};
+
+use super::{Scene, Sphere, Studio, Triangle, TriangleColors, TriangleUvs};
+
+impl Scene {
+    pub fn camera(&self) -> Camera {
+        self.camera
+    }
+
+    /// The camera is the one part nothing else depends on.
+    pub fn set_camera(&mut self, camera: Camera) {
+        self.camera = camera;
+    }
+
+    /// By index; [`Scene::material_names`] names them.
+    pub fn materials(&self) -> &[Material] {
+        &self.materials
+    }
+
+    pub fn material_names(&self) -> &[String] {
+        &self.material_names
+    }
+
+    pub fn spheres(&self) -> &[Sphere] {
+        &self.spheres
+    }
+
+    /// In BVH order.
+    pub fn triangles(&self) -> &[Triangle] {
+        &self.triangles
+    }
+
+    /// `None` for a scene without triangles.
+    pub fn bvh(&self) -> Option<&Bvh> {
+        self.bvh.as_ref()
+    }
+
+    /// The emitters light sampling chooses from.
+    pub fn lights(&self) -> &LightSet {
+        &self.lights
+    }
+
+    /// The environment's light record, if the scene has one.
+    pub fn environment(&self) -> Option<&EnvironmentLight> {
+        self.environment.as_ref()
+    }
+
+    /// The environment's image, when it has one.
+    pub fn environment_map(&self) -> Option<&EnvironmentMap> {
+        self.environment_map.as_ref()
+    }
+
+    /// Point, spot and directional lights.
+    pub fn punctual_lights(&self) -> &[PunctualLight] {
+        &self.punctual_lights
+    }
+
+    /// What the loader ignored or dropped, once per feature, by name.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// Adds a warning a caller's own choice brings (a loader option).
+    pub fn warn(&mut self, warning: String) {
+        self.warnings.push(warning);
+    }
+
+    /// Set when glint's studio lights the scene.
+    pub fn studio(&self) -> Option<&Studio> {
+        self.studio.as_ref()
+    }
+
+    pub(crate) fn set_studio(&mut self, studio: Option<Studio>) {
+        self.studio = studio;
+    }
+
+    /// The texels of every texture ([`crate::texture`]).
+    pub fn textures(&self) -> &Textures {
+        &self.textures
+    }
+
+    /// One per material when the scene is textured, else empty.
+    pub fn material_textures(&self) -> &[MaterialTextures] {
+        &self.material_textures
+    }
+
+    /// Indexed by [`Triangle::uvs`].
+    pub fn triangle_uvs(&self) -> &[TriangleUvs] {
+        &self.triangle_uvs
+    }
+
+    /// Per material (glTF's `alphaMode`); empty when every one is opaque.
+    pub fn coverage(&self) -> &[Coverage] {
+        &self.coverage
+    }
+
+    /// Indexed by [`Triangle::colors`].
+    pub fn triangle_colors(&self) -> &[TriangleColors] {
+        &self.triangle_colors
+    }
+
+    /// Whether textured material `index` is shown by its factors alone
+    /// ([`Scene::set_factors_alone`]).
+    pub fn shows_factors_alone(&self, index: usize) -> bool {
+        self.textures_off.contains_key(&index)
+    }
+
+    /// The materials shown by their factors alone, each with the texture
+    /// slots set aside for [`Scene::set_factors_alone`] to give back.
+    pub fn factors_alone(&self) -> impl Iterator<Item = (usize, &MaterialTextures)> + '_ {
+        self.textures_off.iter().map(|(&i, mt)| (i, mt))
+    }
+
+    #[cfg(test)]
+    pub(crate) fn lights_mut(&mut self) -> &mut LightSet {
+        &mut self.lights
+    }
+}
