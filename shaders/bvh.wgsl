@@ -72,10 +72,17 @@ fn farther_first(a: ptr<function, vec2<u32>>, b: ptr<function, vec2<u32>>) {
 // lies beyond the nearest hit found since it was pushed is skipped. A
 // stack entry is (node or LEAF | leaf, entry distance's bits).
 fn bvh_intersect(ray: Ray, t_min: f32, t_max_in: f32, best_in: Hit) -> Hit {
+    return bvh_intersect_from(0u, ray, t_min, t_max_in, best_in);
+}
+
+// bvh_intersect of the tree whose root is node `root` (an instanced
+// mesh's, bvh_instances.wgsl; the scene's own tree is at 0).
+fn bvh_intersect_from(root: u32, ray: Ray, t_min: f32, t_max_in: f32, best_in: Hit) -> Hit {
     var best = best_in;
     var t_best = t_max_in;
     let r = ray4(ray);
     var stack: array<vec2<u32>, WIDE_STACK>;
+    stack[0] = vec2<u32>(root, 0u);
     var sp = 1u;
     while (sp > 0u) {
         sp = sp - 1u;
@@ -91,7 +98,7 @@ fn bvh_intersect(ray: Ray, t_min: f32, t_max_in: f32, best_in: Hit) -> Hit {
                     let h = intersect_triangle(ray, triangle(i), t_min, t_best);
                     if (h.x >= 0.0) {
                         t_best = h.x;
-                        best = Hit(h.x, 2u, i, h.y, h.z);
+                        best = Hit(h.x, 2u, i, h.y, h.z, NO_INSTANCE);
                     }
                 }
                 break;
@@ -137,8 +144,14 @@ fn bvh_intersect(ray: Ray, t_min: f32, t_max_in: f32, best_in: Hit) -> Hit {
 // WideBvh::occluded: whether any triangle lies along the ray in
 // (t_min, t_max).
 fn bvh_occluded(ray: Ray, t_min: f32, t_max: f32) -> bool {
+    return bvh_occluded_from(0u, ray, t_min, t_max);
+}
+
+// bvh_occluded of the tree whose root is node `root`.
+fn bvh_occluded_from(root: u32, ray: Ray, t_min: f32, t_max: f32) -> bool {
     let r = ray4(ray);
     var stack: array<u32, WIDE_STACK>;
+    stack[0] = root;
     var sp = 1u;
     while (sp > 0u) {
         sp = sp - 1u;

@@ -72,3 +72,6 @@ override CLAMP: f32 = 0.0;
 @group(0) @binding(17) var<storage, read> coverage: array<Coverage>;
 // Per triangle with vertex colours (`Triangle::colors`), its colours.
 @group(0) @binding(18) var<storage, read> triangle_colors: array<TriangleColors>;
+// Instances of the meshes stored once (instance.wgsl, bvh_instances.wgsl),
+// in the top tree's order; one unused entry without instances.
+@group(0) @binding(19) var<storage, read> instances: array<Instance>;

@@ -13,6 +13,14 @@ struct Hit {
     index: u32,
     b1: f32,
     b2: f32,
+    // Its instance (glint-core's Instance), or NO_INSTANCE.
+    instance: u32,
+}
+
+const NO_INSTANCE: u32 = 0xffffffffu;
+
+fn no_hit() -> Hit {
+    return Hit(0.0, 0u, 0u, 0.0, 0.0, NO_INSTANCE);
 }
 
 // t of the nearest intersection in (t_min, t_max), or -1.

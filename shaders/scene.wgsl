@@ -16,24 +16,30 @@ fn scene_intersect(ray: Ray, t_min: f32, t_max: f32) -> Hit {
         }
         t_lo = hit.t;
     }
-    return Hit(0.0, 0u, 0u, 0.0, 0.0);
+    return no_hit();
 }
 
 // Scene::nearest_hit.
 fn scene_nearest_hit(ray: Ray, t_min: f32, t_max: f32) -> Hit {
-    var best = Hit(0.0, 0u, 0u, 0.0, 0.0);
+    var best = no_hit();
     var t_best = t_max;
     if (HAS_SPHERES) {
         for (var i = 0u; i < arrayLength(&spheres); i = i + 1u) {
             let t = intersect_sphere(ray, spheres[i], t_min, t_best);
             if (t >= 0.0) {
                 t_best = t;
-                best = Hit(t, 1u, i, 0.0, 0.0);
+                best = Hit(t, 1u, i, 0.0, 0.0, NO_INSTANCE);
             }
         }
     }
     if (HAS_TRIANGLES) {
         best = bvh_intersect(ray, t_min, t_best, best);
+        if (best.kind != 0u) {
+            t_best = best.t;
+        }
+    }
+    if (HAS_INSTANCES) {
+        best = instances_intersect(ray, t_min, t_best, best);
     }
     return best;
 }
@@ -49,13 +55,13 @@ fn scene_intersect_camera_ray(ray: Ray) -> Hit {
     var t_min = 0.0;
     for (var k = 0u; k < MAX_PASSED_HITS; k = k + 1u) {
         let hit = scene_intersect(ray, t_min, f32_inf());
-        if (HAS_CAMERA_CULLING && hit.kind == 2u && triangle_culls_camera_ray(triangle(hit.index), ray.dir)) {
+        if (HAS_CAMERA_CULLING && hit.kind == 2u && triangle_culls_camera_ray(hit_triangle(hit), ray.dir)) {
             t_min = hit.t;
             continue;
         }
         return hit;
     }
-    return Hit(0.0, 0u, 0u, 0.0, 0.0);
+    return no_hit();
 }
 
 fn scene_occluded(ray: Ray, t_min: f32, t_max: f32) -> bool {
@@ -69,8 +75,11 @@ fn scene_occluded(ray: Ray, t_min: f32, t_max: f32) -> bool {
             }
         }
     }
-    if (HAS_TRIANGLES) {
-        return bvh_occluded(ray, t_min, t_max);
+    if (HAS_TRIANGLES && bvh_occluded(ray, t_min, t_max)) {
+        return true;
+    }
+    if (HAS_INSTANCES) {
+        return instances_occluded(ray, t_min, t_max);
     }
     return false;
 }
@@ -91,7 +100,7 @@ fn surface(ray: Ray, hit: Hit) -> SurfacePoint {
         let n = normalize3(p - s.center);
         return SurfacePoint(p, n, n, s.material, s.light, false);
     }
-    let t = triangle(hit.index);
+    let t = hit_triangle(hit);
     let ng = normalize3(cross3(t.p1 - t.p0, t.p2 - t.p0));
     let b0 = 1.0 - hit.b1 - hit.b2;
     let s = t.n0 * b0 + t.n1 * hit.b1 + t.n2 * hit.b2;
@@ -120,7 +129,11 @@ fn mapped_normal(t: Triangle, hit: Hit, s: vec3<f32>, ng: vec3<f32>) -> vec3<f32
     }
     let uv = triangle_uvs[t.uvs];
     let b0 = 1.0 - hit.b1 - hit.b2;
-    let tangent = vec4<f32>(uv.tangent[0].xyz * b0 + uv.tangent[1].xyz * hit.b1 + uv.tangent[2].xyz * hit.b2, uv.tangent[0].w);
+    var tangent3 = uv.tangent[0].xyz * b0 + uv.tangent[1].xyz * hit.b1 + uv.tangent[2].xyz * hit.b2;
+    if (HAS_INSTANCES && hit.instance != NO_INSTANCE) {
+        tangent3 = instance_world_vector(instances[hit.instance], tangent3);
+    }
+    let tangent = vec4<f32>(tangent3, uv.tangent[0].w);
     let uv_n = interpolate_uv(uv.normal, b0, hit.b1, hit.b2);
     return normal_mapped(mt, uv_n, s, tangent, ng);
 }

@@ -84,6 +84,11 @@ pub struct RenderArgs {
     /// default scene otherwise).
     #[arg(long = "scene", id = "scene_index", value_name = "N")]
     pub scene_index: Option<usize>,
+    /// Which glTF meshes drawn more than once are stored once, with
+    /// instances: `auto` (where flattening would copy at least 65,536
+    /// triangles), `always`, or `never` (every draw flattened).
+    #[arg(long, value_enum, default_value = "auto")]
+    pub instancing: InstancingArg,
     /// An environment replacing the scene's own: an equirectangular .hdr or
     /// .exr map (its centre faces −Z, +Y up), a constant radiance R,G,B
     /// (linear), `studio` (glint's studio environment, a glTF file's
@@ -165,6 +170,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             camera: args.camera.clone(),
             environment: environment_choice(args.env.as_ref())?,
             scene: args.scene_index,
+            instancing: args.instancing.into(),
         },
     )
     .with_context(|| format!("cannot load scene '{}'", args.scene))?;
@@ -173,10 +179,19 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     }
     let (width, height) = image_size(args, scene.camera().aspect)?;
     let bvh_nodes = scene.bvh().map_or(0, |b| b.nodes.len());
+    let instanced = match scene.instances() {
+        Some(i) => format!(
+            " ({} stored, {} instances of {} meshes)",
+            scene.triangles().len(),
+            i.instances.len(),
+            i.meshes.len()
+        ),
+        None => String::new(),
+    };
     println!(
-        "scene {}: {} triangles, {} spheres, {} emitters, {} BVH nodes; loaded in {:.3} s",
+        "scene {}: {} triangles{instanced}, {} spheres, {} emitters, {} BVH nodes; loaded in {:.3} s",
         args.scene,
-        scene.triangles().len(),
+        scene.drawn_triangles(),
         scene.spheres().len(),
         scene.lights().lights.len(),
         bvh_nodes,
@@ -411,4 +426,22 @@ fn map_environment(path: &std::path::Path) -> Result<Environment> {
         radiance: glint_core::glam::Vec3::ONE,
         map: Some(map),
     })
+}
+
+/// `--instancing`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum InstancingArg {
+    Auto,
+    Always,
+    Never,
+}
+
+impl From<InstancingArg> for glint_core::io::Instancing {
+    fn from(a: InstancingArg) -> Self {
+        match a {
+            InstancingArg::Auto => Self::Auto,
+            InstancingArg::Always => Self::Always,
+            InstancingArg::Never => Self::Never,
+        }
+    }
 }

@@ -311,7 +311,8 @@ impl Inspector {
     /// Frames the scene's bounds as a file without a camera is framed.
     pub(crate) fn frame_scene(&mut self) {
         let scene = &self.doc.scene;
-        let framed = glint_core::geometry::bounding_sphere(scene.triangles(), scene.spheres())
+        let framed = scene
+            .bounding_sphere()
             .and_then(|(c, r)| glint_core::builder::framing_camera(c, r).map(|cam| (cam, c)));
         if let Some((mut cam, c)) = framed {
             cam.aspect = self.doc.scene.camera().aspect;
@@ -553,7 +554,8 @@ pub fn window_size_for(monitor: egui::Vec2) -> egui::Vec2 {
 
 /// The centre of the scene's bounds (the origin for a scene without any).
 fn centre(scene: &Scene) -> glint_core::glam::Vec3 {
-    glint_core::geometry::bounding_sphere(scene.triangles(), scene.spheres())
+    scene
+        .bounding_sphere()
         .map_or(glint_core::glam::Vec3::ZERO, |(c, _)| c)
 }
 

@@ -323,7 +323,7 @@ fn orbit_frame_and_save_the_camera() {
     h.key_press(egui::Key::F);
     h.step();
     let scene = &h.state().doc.scene;
-    let (c, r) = glint_core::geometry::bounding_sphere(scene.triangles(), scene.spheres()).unwrap();
+    let (c, r) = scene.bounding_sphere().unwrap();
     let framed = glint_core::builder::framing_camera(c, r).unwrap();
     assert!((scene.camera().position - framed.position).length() < 1e-3);
     assert!((scene.camera().forward - framed.forward).length() < 1e-4);

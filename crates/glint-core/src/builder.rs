@@ -52,6 +52,43 @@ pub struct LoadOptions {
     pub environment: EnvironmentChoice,
     /// The glTF scene to load (`--scene N`); the file's default by default.
     pub scene: Option<usize>,
+    /// Which glTF meshes drawn more than once are stored once and
+    /// instanced (`--instancing`).
+    pub instancing: Instancing,
+}
+
+/// Which meshes drawn more than once are stored once, under a two-level
+/// BVH ([`crate::bvh::instances`]), rather than flattened into a copy per
+/// draw.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Instancing {
+    /// Where flattening would copy at least [`INSTANCING_MIN_COPIES`]
+    /// triangles: a mesh whose copies cost memory is stored once, and a
+    /// small one drawn a few times is flattened, since a ray pays for each
+    /// instance it enters (docs/performance.md, "Instancing").
+    #[default]
+    Auto,
+    /// Every mesh drawn more than once.
+    Always,
+    /// None: every draw is flattened into world-space triangles.
+    Never,
+}
+
+/// The triangle copies (`triangles × (draws − 1)`) from which
+/// [`Instancing::Auto`] stores a mesh once: 65,536 copies are about 25 MB
+/// on the CPU (~380 bytes a triangle with its BVH share).
+pub const INSTANCING_MIN_COPIES: u64 = 1 << 16;
+
+impl Instancing {
+    /// Whether a mesh of `triangles` drawn `draws` times is instanced.
+    pub fn instances(self, triangles: u64, draws: u64) -> bool {
+        draws > 1
+            && match self {
+                Instancing::Auto => triangles * (draws - 1) >= INSTANCING_MIN_COPIES,
+                Instancing::Always => true,
+                Instancing::Never => false,
+            }
+    }
 }
 
 impl LoadOptions {
@@ -104,6 +141,10 @@ pub(crate) struct Builder {
     pub material_textures: Vec<Option<MaterialTextures>>,
     pub triangle_uvs: Vec<TriangleUvs>,
     pub triangle_colors: Vec<TriangleColors>,
+    /// Instanced meshes, in their own frames ([`SceneParts::meshes`]).
+    pub meshes: Vec<Vec<Triangle>>,
+    /// Their instances: a mesh and its world transform.
+    pub instances: Vec<(u32, glam::Mat4)>,
 }
 
 impl Builder {
@@ -175,7 +216,7 @@ impl Builder {
             }
             (None, None) => return Err(SceneError::NoCamera),
         };
-        if self.triangles.is_empty() && self.spheres.is_empty() {
+        if self.triangles.is_empty() && self.instances.is_empty() && self.spheres.is_empty() {
             return Err(SceneError::Invalid(
                 "the scene has no geometry (no triangles or spheres): nothing to render".into(),
             ));
@@ -223,6 +264,8 @@ impl Builder {
             punctual_lights: self.punctual_lights,
             coverage: self.coverage,
             triangle_colors: std::mem::take(&mut self.triangle_colors),
+            meshes: self.meshes,
+            instances: self.instances,
             warnings: self.warnings,
             ..SceneParts::new(camera)
         })?;
@@ -244,11 +287,24 @@ impl Builder {
                 .iter()
                 .any(|l| Vec3::from(l.intensity).max_element() > 0.0)
             || self.triangles.iter().any(|t| emits(t.material))
+            || self.meshes.iter().flatten().any(|t| emits(t.material))
             || self.spheres.iter().any(|s| emits(s.material))
     }
 
+    /// The bounds of everything drawn: instanced meshes' vertices where
+    /// their instances place them.
     fn bounding_sphere(&self) -> Option<(Vec3, f32)> {
-        crate::geometry::bounding_sphere(&self.triangles, &self.spheres)
+        let placed: Vec<Vec3> = self
+            .instances
+            .iter()
+            .flat_map(|(m, xf)| {
+                self.meshes[*m as usize]
+                    .iter()
+                    .flat_map(|t| t.vertices())
+                    .map(|p| xf.transform_point3(p))
+            })
+            .collect();
+        crate::geometry::bounding_sphere_of(&self.triangles, &self.spheres, &placed)
     }
 
     /// glint's studio for a scene without light: a key sphere light up and
@@ -325,6 +381,23 @@ pub fn framing_camera(center: Vec3, radius: f32) -> Option<Camera> {
 
 #[cfg(test)]
 mod tests {
+    use super::{INSTANCING_MIN_COPIES, Instancing};
+
+    /// `Auto` instances a mesh where flattening would copy at least
+    /// 65,536 triangles (SimpleInstancing's 12-triangle cube drawn 125 times
+    /// is flattened, docs/performance.md's grid of 500 spheres of 19,320
+    /// is not); no mode instances a mesh drawn once.
+    #[test]
+    fn auto_instancing_stores_once_what_copies_would_cost() {
+        assert_eq!(INSTANCING_MIN_COPIES, 65_536);
+        let auto = Instancing::Auto;
+        assert!(!auto.instances(12, 125));
+        assert!(auto.instances(19_320, 500));
+        assert!(auto.instances(65_536, 2) && !auto.instances(65_535, 2));
+        assert!(Instancing::Always.instances(1, 2) && !Instancing::Always.instances(1 << 20, 1));
+        assert!(!Instancing::Never.instances(1 << 20, 100));
+    }
+
     use super::*;
 
     /// A unit cube's corners, off the origin: the bounding box is the cube.

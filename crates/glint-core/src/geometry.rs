@@ -139,6 +139,16 @@ pub struct Sphere {
 /// finite triangle vertex and sphere; `None` for an empty scene. (A flat
 /// or point-like scene gets radius 1.)
 pub fn bounding_sphere(triangles: &[Triangle], spheres: &[Sphere]) -> Option<(Vec3, f32)> {
+    bounding_sphere_of(triangles, spheres, &[])
+}
+
+/// [`bounding_sphere`] with more points (the corners of instances' world
+/// boxes).
+pub fn bounding_sphere_of(
+    triangles: &[Triangle],
+    spheres: &[Sphere],
+    points: &[Vec3],
+) -> Option<(Vec3, f32)> {
     let mut lo = Vec3::splat(f32::INFINITY);
     let mut hi = Vec3::splat(f32::NEG_INFINITY);
     let mut add = |p: Vec3, r: f32| {
@@ -154,6 +164,9 @@ pub fn bounding_sphere(triangles: &[Triangle], spheres: &[Sphere]) -> Option<(Ve
     }
     for s in spheres {
         add(Vec3::from(s.center), s.radius.max(0.0));
+    }
+    for &p in points {
+        add(p, 0.0);
     }
     if !(lo.cmple(hi).all()) {
         return None;

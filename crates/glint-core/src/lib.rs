@@ -31,6 +31,7 @@ pub mod error;
 pub mod film;
 pub mod geometry;
 pub mod image_io;
+pub mod instance;
 pub mod integrator;
 pub mod io;
 pub mod light;

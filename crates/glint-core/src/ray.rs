@@ -18,6 +18,10 @@ pub enum HitKind {
     Triangle(u32),
 }
 
+/// Marks a hit on a triangle of the scene's own (world-space) geometry in
+/// [`Hit::instance`].
+pub const NO_INSTANCE: u32 = u32::MAX;
+
 #[derive(Clone, Copy, Debug)]
 pub struct Hit {
     pub t: f32,
@@ -25,6 +29,9 @@ pub struct Hit {
     /// Barycentrics (b1, b2) of a triangle hit.
     pub b1: f32,
     pub b2: f32,
+    /// The instance whose mesh the triangle belongs to
+    /// ([`crate::instance::Instance`]), or [`NO_INSTANCE`].
+    pub instance: u32,
 }
 
 /// The shading frame at a hit.

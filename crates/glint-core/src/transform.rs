@@ -22,6 +22,17 @@ impl MeshTransform {
         }
     }
 
+    /// No transform, but the winding of a mirroring one (`flip`): how an
+    /// instanced mesh is stored, in its own frame, wound for the sign of
+    /// its instances' determinant ([`crate::instance::Instance`]).
+    pub fn object_space(flip: bool) -> Self {
+        Self {
+            points: Mat4::IDENTITY,
+            normals: Mat3::IDENTITY,
+            flip,
+        }
+    }
+
     pub fn point(&self, p: Vec3) -> Vec3 {
         self.points.transform_point3(p)
     }

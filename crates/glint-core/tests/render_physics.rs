@@ -7,7 +7,7 @@ use glint_core::camera::Camera;
 use glint_core::film::Film;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
-use glint_core::io::{LoadOptions, load_scene};
+use glint_core::io::{Instancing, LoadOptions, load_scene};
 use glint_core::mis::MisMode;
 use glint_core::progressive::render;
 use glint_core::scene::{Scene, SceneParts, Sphere, Triangle};
@@ -907,5 +907,80 @@ fn vertex_colours_multiply_the_base_colour_and_alpha() {
                 "{mis:?}: the masked quad, channel {ch}, is not L everywhere"
             );
         }
+    }
+}
+
+/// Instancing stores a mesh drawn many times once, and draws what
+/// flattening every draw into world-space triangles draws: SimpleInstancing
+/// (125 rotated and scaled instances of one 12-triangle cube,
+/// `EXT_mesh_gpu_instancing`) and NegativeScaleTest (meshes drawn both as
+/// they are and mirrored, whose winding, culling and normals flip). The
+/// same seeds trace the same paths except where a ray's rounding differs
+/// between the instance's frame and the world, so the images are the same
+/// pixel for pixel but for a few percent of pixels whose paths part
+/// (measured at 4 spp: 91% and 98% of channels identical, the rest by
+/// rounding; the image means agree to 2e-9 and 8e-10 relative, held to
+/// 1e-4, which a few paths that part still meet).
+/// A normal taken through the wrong matrix, a mirrored mesh wound the
+/// flattened way, or an instance transform applied in the wrong order
+/// changes most pixels and fails.
+#[test]
+fn instanced_meshes_render_as_their_flattened_copies() {
+    for (name, instances, stored) in [
+        ("SimpleInstancing", 125, 12),
+        ("NegativeScaleTest", 6, 7724),
+    ] {
+        let path = format!(
+            "{}/../../tests/data/gltf/{name}/{name}.gltf",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let always = LoadOptions {
+            instancing: Instancing::Always,
+            ..LoadOptions::default()
+        };
+        let inst = load_scene(&path, &always).unwrap();
+        let flat_opts = LoadOptions {
+            instancing: Instancing::Never,
+            ..LoadOptions::default()
+        };
+        let flat = load_scene(&path, &flat_opts).unwrap();
+        assert_eq!(
+            inst.instances().map(|i| i.instances.len()),
+            Some(instances),
+            "{name}"
+        );
+        assert_eq!(inst.triangles().len(), stored, "{name}: triangles stored");
+        assert!(flat.instances().is_none());
+        assert_eq!(
+            inst.drawn_triangles(),
+            flat.triangles().len() as u64,
+            "{name}"
+        );
+        assert_eq!(
+            inst.camera(),
+            flat.camera(),
+            "{name}: the same bounds frame both"
+        );
+        let s = TraceSettings::default();
+        let (w, h) = (64, 48);
+        let a = render(&inst, &s, w, h, 4).mean();
+        let b = render(&flat, &s, w, h, 4).mean();
+        let channels = a.len() * 3;
+        let same = a
+            .iter()
+            .flatten()
+            .zip(b.iter().flatten())
+            .filter(|(x, y)| x == y)
+            .count();
+        let total = |m: &[[f32; 3]]| m.iter().flatten().map(|&x| f64::from(x)).sum::<f64>();
+        let rel = (total(&a) - total(&b)).abs() / total(&b);
+        eprintln!(
+            "{name}: {same} of {channels} channels identical, means differ by {rel:.2e} relative"
+        );
+        assert!(
+            same as f64 >= 0.8 * channels as f64,
+            "{name}: {same} of {channels}"
+        );
+        assert!(rel < 1e-4, "{name}: means differ by {rel}");
     }
 }

@@ -33,10 +33,11 @@ pub enum Binding {
     WideLeaves = 16,
     Coverage = 17,
     TriangleColors = 18,
+    Instances = 19,
 }
 
 impl Binding {
-    pub const ALL: [Binding; 19] = [
+    pub const ALL: [Binding; 20] = [
         Binding::Params,
         Binding::Materials,
         Binding::TriangleWords,
@@ -56,6 +57,7 @@ impl Binding {
         Binding::WideLeaves,
         Binding::Coverage,
         Binding::TriangleColors,
+        Binding::Instances,
     ];
 
     pub const fn index(self) -> u32 {
@@ -84,6 +86,7 @@ impl Binding {
             Binding::WideLeaves => "wide_leaves",
             Binding::Coverage => "coverage",
             Binding::TriangleColors => "triangle_colors",
+            Binding::Instances => "instances",
         }
     }
 

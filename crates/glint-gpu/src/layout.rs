@@ -11,6 +11,7 @@ use glint_core::camera::Camera;
 pub use glint_core::bvh::wide::GpuWideNode;
 pub use glint_core::coverage::Coverage;
 pub use glint_core::geometry::TriangleColors;
+pub use glint_core::instance::Instance;
 pub use glint_core::light::{EnvironmentLight, EnvironmentMap, Light, LightSet, PunctualLight};
 pub use glint_core::scene::{Sphere, Triangle, TriangleUvs};
 pub use glint_core::texture::{MaterialTextures, TextureInfo};

@@ -45,6 +45,8 @@ pub const MIS: ShaderFile = wgsl!("mis.wgsl");
 pub const PATHTRACE_BINDINGS: ShaderFile = wgsl!("pathtrace_bindings.wgsl");
 pub const RAY: ShaderFile = wgsl!("ray.wgsl");
 pub const BVH: ShaderFile = wgsl!("bvh.wgsl");
+pub const INSTANCE: ShaderFile = wgsl!("instance.wgsl");
+pub const BVH_INSTANCES: ShaderFile = wgsl!("bvh_instances.wgsl");
 pub const TRIANGLE_WORDS: ShaderFile = wgsl!("triangle_words.wgsl");
 pub const BVH_PARITY: ShaderFile = wgsl!("bvh_parity.wgsl");
 pub const SCENE: ShaderFile = wgsl!("scene.wgsl");
@@ -105,6 +107,8 @@ pub fn pathtrace_source_for(depth: usize) -> String {
                 TRIANGLE_WORDS,
                 RAY,
                 BVH,
+                INSTANCE,
+                BVH_INSTANCES,
                 SCENE,
                 TEXTURE,
                 COVERAGE,
@@ -118,7 +122,17 @@ pub fn pathtrace_source_for(depth: usize) -> String {
 /// Test kernel: the BVH traversal of a tree `depth` nodes deep
 /// (`bvh_parity`).
 pub fn bvh_parity_source(depth: usize) -> String {
-    wide_stack(depth) + &compose(&[&[COMMON, MATH, TRIANGLE_WORDS, RAY, BVH, BVH_PARITY]])
+    wide_stack(depth)
+        + &compose(&[&[
+            COMMON,
+            MATH,
+            TRIANGLE_WORDS,
+            RAY,
+            BVH,
+            INSTANCE,
+            BVH_INSTANCES,
+            BVH_PARITY,
+        ]])
 }
 
 /// `WIDE_STACK` of `bvh.wgsl` for a tree `depth` nodes deep: the

@@ -573,7 +573,7 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 /// near-mirror rule, where only their light samples
 /// are taken), textures (a real textured asset, an emissive texture), glTF's
 /// back-face culling, alpha modes and vertex colours, an orthographic
-/// camera, and every material class (diffuse,
+/// camera, instanced meshes, and every material class (diffuse,
 /// glossy, near-mirror, coloured glossy floor).
 #[test]
 fn images_match_cpu_within_noise() {
@@ -597,6 +597,7 @@ fn images_match_cpu_within_noise() {
         ("alpha", 64, MisMode::Power),
         ("Cameras-orthographic", 64, MisMode::Power),
         ("vertex-colors", 64, MisMode::Power),
+        ("SimpleInstancing", 64, MisMode::Power),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
@@ -665,6 +666,18 @@ fn images_match_cpu_within_noise() {
                 };
                 let scene = load_scene(path, &opts).unwrap();
                 assert!(scene.camera().ortho_half_height > 0.0);
+                scene
+            }
+            "SimpleInstancing" => {
+                // 125 instances of one cube, rotated and scaled
+                // (EXT_mesh_gpu_instancing): the surface brought back to the
+                // world from each instance's frame.
+                let path = concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../tests/data/gltf/SimpleInstancing/SimpleInstancing.gltf"
+                );
+                let scene = load_scene(path, &always_instancing()).unwrap();
+                assert_eq!(scene.instances().map(|i| i.instances.len()), Some(125));
                 scene
             }
             "vertex-colors" => {
@@ -1462,23 +1475,75 @@ fn environment_map_functions_match_cpu() {
 /// the images' statistical test could miss a rare wrong hit.
 #[test]
 fn bvh_traversal_matches_cpu_bit_for_bit() {
-    use glint_core::ray::{HitKind, Ray};
-    let ctx = ctx();
     let scene = load_scene("mirrors-meshes", &LoadOptions::default()).unwrap();
-    let bvh = scene.bvh().expect("a scene with triangles");
-    let (lo, hi) = scene.triangles().iter().flat_map(|t| t.vertices()).fold(
+    assert!(scene.instances().is_none());
+    traversal_matches_cpu_bit_for_bit(&scene, 11);
+}
+
+/// The same for the two-level BVH of instanced meshes
+/// (`Instances::intersect` and `occluded`): SimpleInstancing's 125
+/// rotated and scaled instances of one cube (EXT_mesh_gpu_instancing), and
+/// NegativeScaleTest's meshes drawn both as they are and mirrored (each
+/// mirrored draw is a mesh wound the other way). The instance and the
+/// mesh's triangle must be the CPU's, and t and the barycentrics bit for
+/// bit: the GPU takes each ray into the instance's frame with the CPU's
+/// operations. A ray transformed in another order, a mesh root or leaf
+/// offset wrong in the packed node array, or an instance index taken
+/// from the tree's leaf rather than its place fails.
+#[test]
+fn instanced_traversal_matches_cpu_bit_for_bit() {
+    for name in ["SimpleInstancing", "NegativeScaleTest"] {
+        let path = format!(
+            "{}/../../tests/data/gltf/{name}/{name}.gltf",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let scene = load_scene(&path, &always_instancing()).unwrap();
+        let inst = scene.instances().expect("instanced meshes");
+        assert!(inst.instances.len() >= 6, "{name}");
+        traversal_matches_cpu_bit_for_bit(&scene, 12);
+    }
+}
+
+/// Every mesh drawn more than once instanced, however small (the default
+/// flattens SimpleInstancing's 12-triangle cube).
+fn always_instancing() -> LoadOptions {
+    LoadOptions {
+        instancing: glint_core::io::Instancing::Always,
+        ..LoadOptions::default()
+    }
+}
+
+/// Rays through `scene`'s bounds (half aimed at a drawn triangle's
+/// centroid, half with a finite t_max) traced by `bvh_parity.wgsl` and by
+/// the CPU's trees; every hit, its t and barycentrics, and every shadow
+/// test must agree exactly.
+fn traversal_matches_cpu_bit_for_bit(scene: &Scene, seed: u32) {
+    use glint_core::ray::{HitKind, NO_INSTANCE, Ray};
+    let ctx = ctx();
+    // The drawn triangles in world space, for the rays' targets.
+    let mut drawn: Vec<glint_core::scene::Triangle> =
+        scene.triangles()[..scene.own_triangles()].to_vec();
+    if let Some(inst) = scene.instances() {
+        for (k, i) in inst.instances.iter().enumerate() {
+            let m = &inst.meshes[i.mesh as usize];
+            for t in m.first..m.first + m.count {
+                drawn.push(scene.hit_triangle(t, k as u32));
+            }
+        }
+    }
+    let (lo, hi) = drawn.iter().flat_map(|t| t.vertices()).fold(
         (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
         |(lo, hi), p| (lo.min(p), hi.max(p)),
     );
     let n = 1u32 << 16;
     let rays: Vec<(Ray, f32)> = (0..n)
         .map(|i| {
-            let mut s = SampleStream::new(11, i, 0);
+            let mut s = SampleStream::new(seed, i, 0);
             let mut point = || lo + (hi - lo) * Vec3::new(s.next_f32(), s.next_f32(), s.next_f32());
             let origin = point();
             let target = if i % 2 == 0 {
-                let k = (i as usize / 2 * 7919) % scene.triangles().len();
-                let [a, b, c] = scene.triangles()[k].vertices();
+                let k = (i as usize / 2 * 7919) % drawn.len();
+                let [a, b, c] = drawn[k].vertices();
                 (a + b + c) / 3.0
             } else {
                 point()
@@ -1501,33 +1566,71 @@ fn bvh_traversal_matches_cpu_bit_for_bit() {
             _pad: 0.0,
         })
         .collect();
-    let out = glint_gpu::compute::run_kernel_with(
+    let packed = glint_core::bvh::instances::pack(scene.bvh(), scene.instances());
+    let dummy = [glint_core::instance::Instance::default()];
+    let instances = if packed.instances.is_empty() {
+        &dummy[..]
+    } else {
+        &packed.instances[..]
+    };
+    let b = |v: bool| if v { 1.0 } else { 0.0 };
+    let out = glint_gpu::compute::run_kernel_specialised(
         &ctx,
-        &glint_gpu::shader::bvh_parity_source(bvh.wide.depth()),
+        &glint_gpu::shader::bvh_parity_source(glint_core::bvh::instances::deepest_tree(
+            scene.bvh(),
+            scene.instances(),
+        )),
         "bvh_parity",
         &[
             bytemuck::cast_slice(scene.triangles()),
-            bytemuck::cast_slice(&bvh.wide.gpu_nodes()),
-            bytemuck::cast_slice(bvh.wide.leaf_triangles()),
+            bytemuck::cast_slice(&packed.nodes),
+            bytemuck::cast_slice(&packed.leaves),
             bytemuck::cast_slice(&queries),
+            bytemuck::cast_slice(instances),
+        ],
+        &[
+            ("HAS_TRIANGLES", b(scene.bvh().is_some())),
+            ("HAS_INSTANCES", b(scene.instances().is_some())),
+            ("TOP_ROOT", f64::from(packed.top_root)),
         ],
         (queries.len() * size_of::<BvhResult>()) as u64,
         n,
     )
     .unwrap();
     let gpu: Vec<BvhResult> = bytemuck::pod_collect_to_vec(&out);
-    let (mut hits, mut wrong_hit, mut wrong_value, mut wrong_shadow, mut worst) = (0, 0, 0, 0, 0);
+    let cpu_nearest = |ray: &Ray, t_max: f32| {
+        let mut best = scene.bvh().and_then(|b| b.intersect(ray, 0.0, t_max));
+        let t_best = best.map_or(t_max, |h| h.t);
+        if let Some(h) = scene
+            .instances()
+            .and_then(|i| i.intersect(ray, 0.0, t_best))
+        {
+            best = Some(h);
+        }
+        best
+    };
+    let cpu_occluded = |ray: &Ray, t_max: f32| {
+        scene.bvh().is_some_and(|b| b.occluded(ray, 0.0, t_max))
+            || scene
+                .instances()
+                .is_some_and(|i| i.occluded(ray, 0.0, t_max))
+    };
+    let (mut hits, mut instanced, mut wrong_hit, mut wrong_value, mut wrong_shadow, mut worst) =
+        (0, 0, 0, 0, 0, 0);
     for (i, ((ray, t_max), g)) in rays.iter().zip(&gpu).enumerate() {
-        let cpu = bvh.intersect(ray, 0.0, *t_max);
-        match cpu {
+        match cpu_nearest(ray, *t_max) {
             Some(h) => {
                 hits += 1;
+                instanced += usize::from(h.instance != NO_INSTANCE);
                 let HitKind::Triangle(k) = h.kind else {
                     unreachable!()
                 };
-                if g.kind != 2 || g.index != k {
+                if g.kind != 2 || g.index != k || g.instance != h.instance {
                     wrong_hit += 1;
-                    eprintln!("ray {i}: CPU triangle {k} at t {}, GPU {g:?}", h.t);
+                    eprintln!(
+                        "ray {i}: CPU triangle {k} of instance {} at t {}, GPU {g:?}",
+                        h.instance, h.t
+                    );
                 } else if (g.t, g.b1, g.b2) != (h.t, h.b1, h.b2) {
                     wrong_value += 1;
                     worst = worst
@@ -1542,14 +1645,20 @@ fn bvh_traversal_matches_cpu_bit_for_bit() {
             }
             None => {}
         }
-        if bvh.occluded(ray, 0.0, *t_max) != (g.occluded != 0) {
+        if cpu_occluded(ray, *t_max) != (g.occluded != 0) {
             wrong_shadow += 1;
         }
     }
     eprintln!(
-        "{hits} of {n} rays hit; wrong hits {wrong_hit}, other t or barycentrics {wrong_value} \
-         (worst {worst} ULP), other shadow tests {wrong_shadow}"
+        "{hits} of {n} rays hit ({instanced} on instances); wrong hits {wrong_hit}, other t or \
+         barycentrics {wrong_value} (worst {worst} ULP), other shadow tests {wrong_shadow}"
     );
     assert!(hits > n / 2, "the rays must mostly hit: {hits} of {n}");
+    if scene.instances().is_some() {
+        assert!(
+            instanced > n as usize / 4,
+            "most hits on instances: {instanced}"
+        );
+    }
     assert_eq!((wrong_hit, wrong_value, wrong_shadow), (0, 0, 0));
 }

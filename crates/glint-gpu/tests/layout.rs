@@ -8,8 +8,8 @@ mod parity;
 use std::mem::{offset_of, size_of};
 
 use glint_gpu::layout::{
-    Coverage, DisplayParams, GpuMaterial, GpuParams, GpuWideNode, Light, MaterialTextures,
-    PunctualLight, Sphere, TextureInfo, Triangle, TriangleColors, TriangleUvs,
+    Coverage, DisplayParams, GpuMaterial, GpuParams, GpuWideNode, Instance, Light,
+    MaterialTextures, PunctualLight, Sphere, TextureInfo, Triangle, TriangleColors, TriangleUvs,
 };
 use glint_gpu::shader::{display_source, pathtrace_source};
 
@@ -311,6 +311,11 @@ fn rust_structs_match_wgsl_reflection() {
         layout!("Coverage", Coverage, [mode, cutoff, alpha, texture]),
         layout!("TriangleColors", TriangleColors, [rgba]),
         layout!("WideNode", GpuWideNode, [min, max, child]),
+        layout!(
+            "Instance",
+            Instance,
+            [world_from_object, object_from_world, mesh, root, _pad]
+        ),
         layout!("Light", Light, [kind, index, pmf, cdf]),
         layout!("TextureInfo", TextureInfo, [offset, width, height, sampler]),
         layout!(
@@ -453,7 +458,7 @@ fn parity_kernel_structs_match_wgsl_reflection() {
             layout!(
                 "BvhResult",
                 BvhResult,
-                [t, index, b1, b2, kind, occluded, _pad]
+                [t, index, b1, b2, kind, occluded, instance, _pad]
             ),
         ],
     );

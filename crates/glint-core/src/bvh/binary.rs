@@ -39,18 +39,19 @@ pub const BVH_STACK: usize = 32;
 const MAX_LEAF: usize = 4;
 const BINS: usize = 16;
 
-#[derive(Clone, Copy)]
-struct Aabb {
-    min: Vec3,
-    max: Vec3,
+/// An axis-aligned box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    pub min: Vec3,
+    pub max: Vec3,
 }
 
 impl Aabb {
-    const EMPTY: Aabb = Aabb {
+    pub const EMPTY: Aabb = Aabb {
         min: Vec3::splat(f32::INFINITY),
         max: Vec3::splat(f32::NEG_INFINITY),
     };
-    fn grow(&mut self, p: Vec3) {
+    pub fn grow(&mut self, p: Vec3) {
         self.min = self.min.min(p);
         self.max = self.max.max(p);
     }
@@ -75,10 +76,16 @@ pub fn build(tris: &[Triangle]) -> (Vec<BvhNode>, Vec<u32>) {
             b
         })
         .collect();
+    build_over_boxes(&boxes)
+}
+
+/// [`build`] over any boxes (the instances' world boxes): its nodes and
+/// the order of the boxes they expect.
+pub fn build_over_boxes(boxes: &[Aabb]) -> (Vec<BvhNode>, Vec<u32>) {
     let centroids: Vec<Vec3> = boxes.iter().map(|b| 0.5 * (b.min + b.max)).collect();
-    let mut order: Vec<u32> = (0..tris.len() as u32).collect();
+    let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
     let mut nodes = vec![BvhNode::default()];
-    let mut stack = vec![(0usize, 0usize, tris.len(), 0usize)];
+    let mut stack = vec![(0usize, 0usize, boxes.len(), 0usize)];
     while let Some((node, first, count, depth)) = stack.pop() {
         let mut bounds = Aabb::EMPTY;
         let mut cbounds = Aabb::EMPTY;
@@ -93,7 +100,7 @@ pub fn build(tris: &[Triangle]) -> (Vec<BvhNode>, Vec<u32>) {
         } else {
             best_split(
                 &order[first..first + count],
-                &boxes,
+                boxes,
                 &centroids,
                 &cbounds,
                 &bounds,

@@ -4,6 +4,7 @@
 //! (`shaders/bvh.wgsl` on the GPU).
 
 pub mod binary;
+pub mod instances;
 pub mod wide;
 
 pub use binary::{BVH_STACK, BvhNode};

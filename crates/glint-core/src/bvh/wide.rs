@@ -19,7 +19,7 @@ use glam::{BVec4A, Vec3, Vec4};
 
 use super::binary::{BVH_STACK, BvhNode};
 use crate::geometry::Triangle;
-use crate::ray::{Hit, HitKind, Ray};
+use crate::ray::{Hit, HitKind, NO_INSTANCE, Ray};
 
 /// Marks a [`WideNode::child`] that is a leaf: the rest is its index in
 /// [`WideBvh::leaves`].
@@ -102,7 +102,7 @@ pub struct WideBvh {
 
 /// The ray in the form every box and triangle test reads: each component
 /// of its origin, direction and inverse direction splatted to four lanes.
-struct Ray4 {
+pub(crate) struct Ray4 {
     o: [Vec4; 3],
     d: [Vec4; 3],
     inv: [Vec4; 3],
@@ -185,9 +185,21 @@ impl WideBvh {
     /// has four (the collapse of Wald et al. 2008, "Getting rid of
     /// packets"). Hits name triangles by their place in `order`.
     pub fn collapse(nodes: &[BvhNode], tris: &[Triangle], order: &[u32]) -> WideBvh {
+        Self::collapse_over(nodes, Some((tris, order)))
+    }
+
+    /// [`Self::collapse`] of a tree over boxes that are not triangles (the
+    /// instances of [`crate::bvh::instances`]): a leaf is its range of the
+    /// leaf order alone, in both [`Self::leaf_triangles`] and the leaves a
+    /// traversal's `leaf` callback is given.
+    pub fn collapse_boxes(nodes: &[BvhNode]) -> WideBvh {
+        Self::collapse_over(nodes, None)
+    }
+
+    fn collapse_over(nodes: &[BvhNode], tris: Option<(&[Triangle], &[u32])>) -> WideBvh {
         let mut w = WideBvh::default();
         if !nodes.is_empty() {
-            w.emit(nodes, tris, order, 0, 1);
+            w.emit(nodes, tris, 0, 1);
         }
         assert!(
             w.depth < BVH_STACK,
@@ -202,8 +214,7 @@ impl WideBvh {
     fn emit(
         &mut self,
         nodes: &[BvhNode],
-        tris: &[Triangle],
-        order: &[u32],
+        tris: Option<(&[Triangle], &[u32])>,
         n: usize,
         depth: usize,
     ) -> u32 {
@@ -243,9 +254,9 @@ impl WideBvh {
                 node.max[a][lane] = nodes[k].max[a];
             }
             node.child[lane] = if interior(k) {
-                self.emit(nodes, tris, order, k, depth + 1)
+                self.emit(nodes, tris, k, depth + 1)
             } else {
-                LEAF | self.leaf(tris, order, nodes[k].left_first, nodes[k].count)
+                LEAF | self.leaf(tris, nodes[k].left_first, nodes[k].count)
             };
         }
         self.nodes[index] = node;
@@ -254,7 +265,12 @@ impl WideBvh {
 
     /// Packs triangles `first .. first + count` (places in the leaf
     /// order) four to a packet.
-    fn leaf(&mut self, tris: &[Triangle], order: &[u32], first: u32, count: u32) -> u32 {
+    fn leaf(&mut self, tris: Option<(&[Triangle], &[u32])>, first: u32, count: u32) -> u32 {
+        let Some((tris, order)) = tris else {
+            self.leaves.push([first, count]);
+            self.leaf_triangles.push([first, count]);
+            return self.leaves.len() as u32 - 1;
+        };
         let first_packet = self.packets.len() as u32;
         for start in (first..first + count).step_by(4) {
             let mut p = TrianglePacket {
@@ -285,6 +301,10 @@ impl WideBvh {
     /// [`stack_for`] of it.
     pub fn depth(&self) -> usize {
         self.depth
+    }
+
+    pub fn node_count(&self) -> usize {
+        self.nodes.len()
     }
 
     /// The nodes as the GPU reads them, root first.
@@ -325,6 +345,42 @@ impl WideBvh {
 
     /// [`Self::intersect`] with an `N`-entry stack (≥ `stack_for(depth)`).
     fn intersect_with<const N: usize>(&self, ray: &Ray, t_min: f32, t_max: f32) -> Option<Hit> {
+        self.nearest_with::<N>(ray, t_min, t_max, |leaf, r, t_max| {
+            let [first, count] = self.leaves[leaf];
+            let (mut best, mut t_best) = (None, t_max);
+            for p in &self.packets[first as usize..(first + count) as usize] {
+                let (mut mask, t, b1, b2) = p.intersect(r, t_min, t_best);
+                while mask != 0 {
+                    let lane = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    if t[lane] < t_best {
+                        t_best = t[lane];
+                        best = Some(Hit {
+                            t: t[lane],
+                            kind: HitKind::Triangle(p.index[lane]),
+                            b1: b1[lane],
+                            b2: b2[lane],
+                            instance: NO_INSTANCE,
+                        });
+                    }
+                }
+            }
+            best
+        })
+    }
+
+    /// The traversal of [`Self::intersect`], whatever the leaves hold:
+    /// `leaf(leaf index, the ray's lanes, t_best)` gives the nearest hit in
+    /// the leaf nearer than `t_best`. Nodes are visited nearest child
+    /// first, and a node whose entry lies beyond the nearest hit found
+    /// since it was pushed is skipped.
+    pub(crate) fn nearest_with<const N: usize>(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        mut leaf: impl FnMut(usize, &Ray4, f32) -> Option<Hit>,
+    ) -> Option<Hit> {
         if self.nodes.is_empty() {
             return None;
         }
@@ -341,22 +397,9 @@ impl WideBvh {
             }
             loop {
                 if item & LEAF != 0 {
-                    let [first, count] = self.leaves[(item & !LEAF) as usize];
-                    for p in &self.packets[first as usize..(first + count) as usize] {
-                        let (mut mask, t, b1, b2) = p.intersect(&r, t_min, t_best);
-                        while mask != 0 {
-                            let lane = mask.trailing_zeros() as usize;
-                            mask &= mask - 1;
-                            if t[lane] < t_best {
-                                t_best = t[lane];
-                                best = Some(Hit {
-                                    t: t[lane],
-                                    kind: HitKind::Triangle(p.index[lane]),
-                                    b1: b1[lane],
-                                    b2: b2[lane],
-                                });
-                            }
-                        }
+                    if let Some(h) = leaf((item & !LEAF) as usize, &r, t_best) {
+                        t_best = h.t;
+                        best = Some(h);
                     }
                     break;
                 }
@@ -401,6 +444,24 @@ impl WideBvh {
 
     /// [`Self::occluded`] with an `N`-entry stack (≥ `stack_for(depth)`).
     fn occluded_with<const N: usize>(&self, ray: &Ray, t_min: f32, t_max: f32) -> bool {
+        self.any_with::<N>(ray, t_min, t_max, |leaf, r| {
+            let [first, count] = self.leaves[leaf];
+            self.packets[first as usize..(first + count) as usize]
+                .iter()
+                .any(|p| p.intersect(r, t_min, t_max).0 != 0)
+        })
+    }
+
+    /// The traversal of [`Self::occluded`], whatever the leaves hold:
+    /// `leaf(leaf index, the ray's lanes)` says whether something in the
+    /// leaf blocks the ray.
+    pub(crate) fn any_with<const N: usize>(
+        &self,
+        ray: &Ray,
+        t_min: f32,
+        t_max: f32,
+        mut leaf: impl FnMut(usize, &Ray4) -> bool,
+    ) -> bool {
         if self.nodes.is_empty() {
             return false;
         }
@@ -411,11 +472,8 @@ impl WideBvh {
             sp -= 1;
             let item = stack[sp];
             if item & LEAF != 0 {
-                let [first, count] = self.leaves[(item & !LEAF) as usize];
-                for p in &self.packets[first as usize..(first + count) as usize] {
-                    if p.intersect(&r, t_min, t_max).0 != 0 {
-                        return true;
-                    }
+                if leaf((item & !LEAF) as usize, &r) {
+                    return true;
                 }
                 continue;
             }

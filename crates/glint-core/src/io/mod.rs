@@ -8,7 +8,7 @@ pub mod toml_scene;
 
 use std::path::Path;
 
-pub use crate::builder::{EnvironmentChoice, LoadOptions, Source};
+pub use crate::builder::{EnvironmentChoice, Instancing, LoadOptions, Source};
 use crate::error::SceneError;
 use crate::scene::Scene;
 pub use gltf_scene::load_gltf;
@@ -37,7 +37,8 @@ fn with_camera_option(
     match opts.camera.as_deref() {
         None => Ok(scene),
         Some(crate::builder::AUTO_CAMERA) => {
-            let framed = crate::geometry::bounding_sphere(scene.triangles(), scene.spheres())
+            let framed = scene
+                .bounding_sphere()
                 .and_then(|(c, r)| crate::builder::framing_camera(c, r));
             scene.set_camera(framed.ok_or_else(|| {
                 SceneError::Invalid(format!("{spec}: --camera auto: nothing to frame"))

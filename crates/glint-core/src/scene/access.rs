@@ -5,6 +5,7 @@
 
 use crate::brdf::Material;
 use crate::bvh::Bvh;
+use crate::bvh::instances::Instances;
 use crate::camera::Camera;
 use crate::coverage::Coverage;
 use crate::light::{EnvironmentLight, EnvironmentMap, LightSet, PunctualLight};
@@ -40,9 +41,43 @@ impl Scene {
         &self.triangles
     }
 
-    /// `None` for a scene without triangles.
+    /// The tree over the scene's own triangles; `None` without any.
     pub fn bvh(&self) -> Option<&Bvh> {
         self.bvh.as_ref()
+    }
+
+    /// How many of [`Scene::triangles`] are the scene's own, in world
+    /// space; the rest are instanced meshes' ([`Scene::instances`]).
+    pub fn own_triangles(&self) -> usize {
+        self.own_triangles
+    }
+
+    /// The instanced meshes and their instances, if the scene has any.
+    pub fn instances(&self) -> Option<&Instances> {
+        self.instances.as_ref()
+    }
+
+    /// The triangles drawn: the scene's own, and each instance's mesh once
+    /// per instance.
+    pub fn drawn_triangles(&self) -> u64 {
+        self.own_triangles as u64
+            + self
+                .instances
+                .as_ref()
+                .map_or(0, Instances::drawn_triangles)
+    }
+
+    /// The centre and radius of the sphere around the bounds of everything
+    /// drawn (instances where they stand); `None` for an empty scene.
+    pub fn bounding_sphere(&self) -> Option<(glam::Vec3, f32)> {
+        let own = &self.triangles[..self.own_triangles];
+        let corners: Vec<glam::Vec3> = self
+            .instances
+            .iter()
+            .flat_map(|i| i.world_boxes(&self.triangles))
+            .flat_map(|b| [b.min, b.max])
+            .collect();
+        crate::geometry::bounding_sphere_of(own, &self.spheres, &corners)
     }
 
     /// The emitters light sampling chooses from.

@@ -4,10 +4,11 @@
 
 use std::collections::BTreeMap;
 
-use glam::Vec3;
+use glam::{Mat4, Vec3};
 
 use crate::brdf::Material;
 use crate::bvh::Bvh;
+use crate::bvh::instances::{InstancedMesh, Instances};
 use crate::camera::Camera;
 use crate::coverage::Coverage;
 use crate::error::SceneError;
@@ -56,10 +57,15 @@ pub struct Scene {
     materials: Vec<Material>,
     material_names: Vec<String>,
     spheres: Vec<Sphere>,
-    /// Triangles in BVH order.
+    /// The scene's own triangles in world space, in BVH order (the first
+    /// `own_triangles`), then each instanced mesh's in its own frame
+    /// ([`Instances`]).
     triangles: Vec<Triangle>,
-    /// `None` for a scene without triangles: no BVH is built.
+    own_triangles: usize,
+    /// `None` for a scene without triangles of its own: no BVH is built.
     bvh: Option<Bvh>,
+    /// The instanced meshes and the tree over their instances.
+    instances: Option<Instances>,
     lights: LightSet,
     /// The environment, if the scene has one: its light record.
     environment: Option<EnvironmentLight>,
@@ -129,6 +135,8 @@ impl Scene {
             punctual_lights,
             coverage,
             triangle_colors,
+            meshes,
+            instances,
             mut warnings,
         } = parts;
         check_punctual_lights(&punctual_lights)?;
@@ -145,20 +153,30 @@ impl Scene {
         check_spheres(&spheres, materials.len() as u32)?;
         let kept = kept_triangles(triangles, materials.len() as u32, &mut warnings)?;
         let (names, materials): (Vec<String>, Vec<Material>) = materials.into_iter().unzip();
-        let (bvh, triangles) = if kept.is_empty() {
+        let (bvh, mut triangles) = if kept.is_empty() {
             (None, kept)
         } else {
             let (bvh, order) = Bvh::build(&kept);
             let ordered = order.iter().map(|&i| kept[i as usize]).collect();
             (Some(bvh), ordered)
         };
+        let own_triangles = triangles.len();
+        let instances = instanced(
+            meshes,
+            &instances,
+            materials.len() as u32,
+            &mut triangles,
+            &mut warnings,
+        )?;
         let mut scene = Scene {
             camera,
             materials,
             material_names: names,
             spheres,
             triangles,
+            own_triangles,
             bvh,
+            instances,
             lights: LightSet::default(),
             environment,
             environment_map: environment.and(environment_map),
@@ -418,7 +436,7 @@ impl Scene {
     /// The radius of the sphere around the scene's bounds (1 without any):
     /// what an environment's and a directional light's power assume.
     fn bounding_radius(&self) -> f32 {
-        crate::geometry::bounding_sphere(&self.triangles, &self.spheres).map_or(1.0, |(_, r)| r)
+        self.bounding_sphere().map_or(1.0, |(_, r)| r)
     }
 
     /// Fills [`Scene::emissive_texel_means`] from the textures.
@@ -458,7 +476,9 @@ impl Scene {
             Some(env) => env.radius,
             None => self.bounding_radius(),
         };
-        let emission: Vec<Vec3> = (0..self.triangles.len())
+        // Instanced meshes are never lights (the loaders instance no
+        // emissive mesh; docs/gltf.md, "Instancing").
+        let emission: Vec<Vec3> = (0..self.own_triangles)
             .map(|i| self.mean_triangle_emission(i))
             .collect();
         let emitters = Emitters {
@@ -469,7 +489,11 @@ impl Scene {
             punctual_lights: &self.punctual_lights,
             radius,
         };
-        LightSet::build(&mut self.triangles, &mut self.spheres, &emitters)
+        LightSet::build(
+            &mut self.triangles[..self.own_triangles],
+            &mut self.spheres,
+            &emitters,
+        )
     }
 }
 
@@ -485,6 +509,11 @@ pub struct SceneParts {
     /// Per material (or empty: all opaque).
     pub coverage: Vec<Coverage>,
     pub triangle_colors: Vec<TriangleColors>,
+    /// Instanced meshes, each's triangles in its own frame (wound for the
+    /// sign of its instances' determinant).
+    pub meshes: Vec<Vec<Triangle>>,
+    /// Instances: a mesh of `meshes` and its world transform.
+    pub instances: Vec<(u32, Mat4)>,
     pub warnings: Vec<String>,
 }
 
@@ -496,6 +525,8 @@ impl SceneParts {
             materials: Vec::new(),
             spheres: Vec::new(),
             triangles: Vec::new(),
+            meshes: Vec::new(),
+            instances: Vec::new(),
             environment: None,
             environment_map: None,
             punctual_lights: Vec::new(),
@@ -504,4 +535,47 @@ impl SceneParts {
             warnings: Vec::new(),
         }
     }
+}
+
+/// The instanced meshes appended to `triangles` (each validated as the
+/// scene's own are, and in its own tree's order) and the top tree over
+/// their instances; an instance of a mesh with no triangle left, or with
+/// a singular transform (a zero scale), draws nothing and is dropped.
+fn instanced(
+    meshes: Vec<Vec<Triangle>>,
+    instances: &[(u32, Mat4)],
+    materials: u32,
+    triangles: &mut Vec<Triangle>,
+    warnings: &mut Vec<String>,
+) -> Result<Option<Instances>, SceneError> {
+    let mut index_of = vec![None; meshes.len()];
+    let mut kept_meshes = Vec::new();
+    for (m, tris) in meshes.into_iter().enumerate() {
+        let kept = kept_triangles(tris, materials, warnings)?;
+        if kept.is_empty() {
+            continue;
+        }
+        let (bvh, order) = Bvh::build(&kept);
+        let first = triangles.len() as u32;
+        triangles.extend(order.iter().map(|&i| kept[i as usize]));
+        index_of[m] = Some(kept_meshes.len() as u32);
+        kept_meshes.push(InstancedMesh {
+            first,
+            count: kept.len() as u32,
+            bvh,
+        });
+    }
+    let mut placed = Vec::with_capacity(instances.len());
+    for &(m, xf) in instances {
+        let mesh = index_of.get(m as usize).copied().ok_or_else(|| {
+            SceneError::Invalid(format!(
+                "an instance draws mesh {m}, and there are {} instanced meshes",
+                index_of.len()
+            ))
+        })?;
+        if let Some(i) = mesh.and_then(|mesh| crate::instance::Instance::new(xf, mesh)) {
+            placed.push(i);
+        }
+    }
+    Ok(Instances::build(kept_meshes, placed, triangles))
 }

@@ -8,7 +8,7 @@ use crate::brdf::Material;
 use crate::coverage::{ALPHA_BLEND, hit_uniform};
 use crate::geometry::{NO_UV, Triangle};
 use crate::metallic_roughness::textured_material;
-use crate::ray::{Hit, HitKind, Ray, SurfacePoint, intersect_sphere};
+use crate::ray::{Hit, HitKind, NO_INSTANCE, Ray, SurfacePoint, intersect_sphere};
 use crate::texture::{NO_TEXTURE, SlotUvs, interpolate_uv, normal_mapped};
 
 /// How many surfaces a ray passes through (culled back faces, or
@@ -30,7 +30,9 @@ impl Scene {
         for _ in 0..MAX_PASSED_HITS {
             let hit = self.intersect(ray, t_min, f32::INFINITY)?;
             match hit.kind {
-                HitKind::Triangle(i) if self.triangles[i as usize].culls_camera_ray(ray.dir) => {
+                HitKind::Triangle(i)
+                    if self.hit_triangle(i, hit.instance).culls_camera_ray(ray.dir) =>
+                {
                     t_min = hit.t;
                 }
                 _ => return Some(hit),
@@ -101,15 +103,34 @@ impl Scene {
                     kind: HitKind::Sphere(i as u32),
                     b1: 0.0,
                     b2: 0.0,
+                    instance: NO_INSTANCE,
                 });
             }
         }
         if let Some(bvh) = &self.bvh
             && let Some(h) = bvh.intersect(ray, t_min, t_best)
         {
+            t_best = h.t;
+            best = Some(h);
+        }
+        if let Some(inst) = &self.instances
+            && let Some(h) = inst.intersect(ray, t_min, t_best)
+        {
             best = Some(h);
         }
         best
+    }
+
+    /// Triangle `i` in world space: as stored for the scene's own, through
+    /// its instance's transform for an instanced mesh's.
+    pub fn hit_triangle(&self, i: u32, instance: u32) -> Triangle {
+        let t = &self.triangles[i as usize];
+        match &self.instances {
+            Some(inst) if instance != NO_INSTANCE => {
+                inst.instances[instance as usize].world_triangle(t)
+            }
+            _ => *t,
+        }
     }
 
     /// Whether anything blocks the segment from `ray.origin` to distance
@@ -125,10 +146,13 @@ impl Scene {
         {
             return true;
         }
-        match &self.bvh {
-            Some(bvh) => bvh.occluded(ray, t_min, t_max),
-            None => false,
-        }
+        self.bvh
+            .as_ref()
+            .is_some_and(|bvh| bvh.occluded(ray, t_min, t_max))
+            || self
+                .instances
+                .as_ref()
+                .is_some_and(|inst| inst.occluded(ray, t_min, t_max))
     }
 
     /// The material at `hit` on a surface of material `material`: the
@@ -183,8 +207,13 @@ impl Scene {
         let uv = &self.triangle_uvs[t.uvs as usize];
         let b0 = 1.0 - hit.b1 - hit.b2;
         let [t0, t1, t2] = uv.tangent.map(Vec4::from);
-        let tangent =
-            (t0.truncate() * b0 + t1.truncate() * hit.b1 + t2.truncate() * hit.b2).extend(t0.w);
+        let mut tangent = t0.truncate() * b0 + t1.truncate() * hit.b1 + t2.truncate() * hit.b2;
+        if let Some(inst) = &self.instances
+            && hit.instance != NO_INSTANCE
+        {
+            tangent = inst.instances[hit.instance as usize].world_vector(tangent);
+        }
+        let tangent = tangent.extend(t0.w);
         let uv_n = interpolate_uv(&uv.normal, b0, hit.b1, hit.b2);
         normal_mapped(&self.textures, mt, uv_n, s, tangent, ng)
     }
@@ -205,7 +234,7 @@ impl Scene {
                 }
             }
             HitKind::Triangle(i) => {
-                let t = &self.triangles[i as usize];
+                let t = &self.hit_triangle(i, hit.instance);
                 let ng = t.area_normal().normalize();
                 let b0 = 1.0 - hit.b1 - hit.b2;
                 let s =

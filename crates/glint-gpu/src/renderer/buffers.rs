@@ -2,6 +2,7 @@
 //! the path tracer binds, uploaded as glint-core stores the scene.
 
 use bytemuck::Pod;
+use glint_core::bvh::instances::pack;
 use glint_core::scene::Scene;
 use wgpu::util::DeviceExt;
 
@@ -9,8 +10,8 @@ use super::{PARAMS_USAGE, PREVIEW_STRIDE};
 use crate::bindings::Binding;
 use crate::device::{GpuContext, GpuError};
 use crate::layout::{
-    Coverage, GpuMaterial, GpuParams, Light, MaterialTextures, PunctualLight, Sphere, TextureInfo,
-    Triangle, TriangleColors, TriangleUvs,
+    Coverage, GpuMaterial, GpuParams, Instance, Light, MaterialTextures, PunctualLight, Sphere,
+    TextureInfo, Triangle, TriangleColors, TriangleUvs,
 };
 
 /// The scene's arrays on the GPU, one buffer per binding.
@@ -29,6 +30,7 @@ pub(super) struct SceneBuffers {
     pub triangle_uvs: wgpu::Buffer,
     pub coverage: wgpu::Buffer,
     pub triangle_colors: wgpu::Buffer,
+    pub instances: wgpu::Buffer,
 }
 
 impl SceneBuffers {
@@ -39,9 +41,7 @@ impl SceneBuffers {
         // The arrays an edit rewrites are also read back by tests.
         let edited = copy_dst | wgpu::BufferUsages::COPY_SRC;
         let materials: Vec<GpuMaterial> = scene.materials().iter().map(GpuMaterial::from).collect();
-        let wide = scene.bvh().map(|b| &b.wide);
-        let nodes = wide.map_or_else(Vec::new, |w| w.gpu_nodes());
-        let leaves = wide.map_or(&[][..], |w| w.leaf_triangles());
+        let packed = pack(scene.bvh(), scene.instances());
         let env_words = scene
             .environment_map()
             .as_ref()
@@ -49,8 +49,9 @@ impl SceneBuffers {
         Ok(Self {
             materials: storage(ctx, "materials", &materials, edited)?,
             triangles: storage::<Triangle>(ctx, "triangles", scene.triangles(), copy_dst)?,
-            wide_nodes: storage(ctx, "wide_nodes", &nodes, copy_dst)?,
-            wide_leaves: storage::<[u32; 2]>(ctx, "wide_leaves", leaves, copy_dst)?,
+            wide_nodes: storage(ctx, "wide_nodes", &packed.nodes, copy_dst)?,
+            wide_leaves: storage::<[u32; 2]>(ctx, "wide_leaves", &packed.leaves, copy_dst)?,
+            instances: storage::<Instance>(ctx, "instances", &packed.instances, copy_dst)?,
             spheres: storage::<Sphere>(ctx, "spheres", scene.spheres(), copy_dst)?,
             lights: storage::<Light>(ctx, "lights", &scene.lights().lights, edited)?,
             punctual_lights: storage::<PunctualLight>(
@@ -138,7 +139,7 @@ impl PassBuffers {
 pub(super) fn bindings<'a>(
     scene: &'a SceneBuffers,
     pass: &'a PassBuffers,
-) -> [(Binding, &'a wgpu::Buffer); 19] {
+) -> [(Binding, &'a wgpu::Buffer); 20] {
     [
         (Binding::Params, &pass.params),
         (Binding::Materials, &scene.materials),
@@ -159,6 +160,7 @@ pub(super) fn bindings<'a>(
         (Binding::WideLeaves, &scene.wide_leaves),
         (Binding::Coverage, &scene.coverage),
         (Binding::TriangleColors, &scene.triangle_colors),
+        (Binding::Instances, &scene.instances),
     ]
 }
 

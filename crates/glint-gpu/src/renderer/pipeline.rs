@@ -22,7 +22,14 @@ pub(super) fn constants(
     let generic = spec == Specialization::Generic;
     let ctx = settings.bsdf_context();
     vec![
-        ("HAS_TRIANGLES", b(generic || !scene.triangles().is_empty())),
+        // The scene's own tree is node 0 only where it has one: a scene of
+        // instances alone starts the node array with a mesh's tree.
+        (
+            "HAS_TRIANGLES",
+            b(scene.bvh().is_some() || (generic && scene.instances().is_none())),
+        ),
+        ("HAS_INSTANCES", b(scene.instances().is_some())),
+        ("TOP_ROOT", f64::from(top_root(scene))),
         ("HAS_SPHERES", b(generic || !scene.spheres().is_empty())),
         ("HAS_TEXTURES", b(!scene.textures().is_empty())),
         ("HAS_COVERAGE", b(!scene.coverage().is_empty())),
@@ -56,7 +63,7 @@ pub(super) fn pathtrace_pipeline(
     settings: &TraceSettings,
     spec: Specialization,
 ) -> wgpu::ComputePipeline {
-    let depth = scene.bvh().map_or(0, |b| b.wide.depth());
+    let depth = glint_core::bvh::instances::deepest_tree(scene.bvh(), scene.instances());
     let module = ctx
         .device
         .create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -76,4 +83,9 @@ pub(super) fn pathtrace_pipeline(
             },
             cache: None,
         })
+}
+
+/// The top tree's root in the GPU's node array (0 without instances).
+fn top_root(scene: &Scene) -> u32 {
+    glint_core::bvh::instances::top_root(scene.bvh(), scene.instances())
 }

@@ -113,5 +113,6 @@ pub struct BvhResult {
     pub b2: f32,
     pub kind: u32,
     pub occluded: u32,
-    pub _pad: [u32; 2],
+    pub instance: u32,
+    pub _pad: u32,
 }

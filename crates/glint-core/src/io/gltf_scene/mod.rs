@@ -17,6 +17,7 @@
 //! texture, transmission, unknown extensions, alpha blending) is reported
 //! once, by name, in the scene's warnings.
 
+mod instancing;
 mod lights;
 mod material;
 mod mesh;
@@ -26,7 +27,7 @@ mod validate;
 
 use glam::Mat4;
 
-use crate::builder::{Builder, EnvironmentChoice, LoadOptions, Source};
+use crate::builder::{Builder, EnvironmentChoice, Instancing, LoadOptions, Source};
 use crate::error::SceneError;
 use crate::light::studio::studio_environment;
 use crate::scene::Scene;
@@ -34,7 +35,8 @@ use nodes::{Append, append_document, choose_camera};
 use validate::{check_accessors, check_asset_version, check_required_extensions};
 
 /// Extensions whose meaning is implemented.
-const SUPPORTED_EXTENSIONS: [&str; 6] = [
+const SUPPORTED_EXTENSIONS: [&str; 7] = [
+    "EXT_mesh_gpu_instancing",
     "KHR_materials_specular",
     "KHR_materials_unlit",
     "KHR_materials_emissive_strength",
@@ -155,6 +157,7 @@ fn load_gltf_unguarded(
         xf: Mat4::IDENTITY,
         override_mat: None,
         scene: opts.scene,
+        instancing: opts.instancing,
     };
     let cameras = append_document(&doc, &buffers, source, path, &append, &mut b)?;
     let camera = choose_camera(cameras, opts.camera.as_deref(), path)?;
@@ -192,6 +195,7 @@ pub(in crate::io) fn append_gltf(
             xf: *xf,
             override_mat,
             scene: None,
+            instancing: Instancing::Auto,
         };
         append_document(&doc, &buffers, source, path, &append, b)?;
         Ok(())

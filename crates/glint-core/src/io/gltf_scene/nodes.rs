@@ -1,8 +1,12 @@
 //! The node hierarchy of the chosen scene: world transforms (world =
-//! parent · T·R·S), perspective cameras, meshes and punctual lights.
+//! parent · T·R·S), perspective cameras, meshes (once per instance of
+//! `EXT_mesh_gpu_instancing`) and punctual lights.
+
+use std::collections::HashMap;
 
 use glam::{Mat4, Vec3};
 
+use super::instancing::{draws as draws_of, instance_transforms};
 use super::lights::punctual_light;
 use super::material::{SLOTS, map_material};
 use super::mesh::Primitive;
@@ -10,7 +14,7 @@ use super::textures::TextureLoader;
 use super::validate::{check_material_ranges, check_node_rotation, check_perspective, label};
 use super::{SUPPORTED_EXTENSIONS, gerr, report_ignored};
 use crate::brdf::Material;
-use crate::builder::{AUTO_CAMERA, Builder, Source};
+use crate::builder::{AUTO_CAMERA, Builder, Instancing, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::texture::TextureRef;
@@ -24,10 +28,13 @@ pub(super) struct Append {
     pub xf: Mat4,
     pub override_mat: Option<u32>,
     pub scene: Option<usize>,
+    /// Which meshes drawn more than once are stored once and instanced.
+    pub instancing: Instancing,
 }
 
 /// A document being appended to a builder.
 struct DocumentImport<'a> {
+    doc: &'a gltf::Document,
     buffers: &'a [gltf::buffer::Data],
     path: &'a str,
     override_mat: Option<u32>,
@@ -38,6 +45,13 @@ struct DocumentImport<'a> {
     default_mat: Option<u32>,
     /// The perspective cameras met, by name.
     cameras: Vec<(String, Camera)>,
+    /// Per glTF mesh: whether it is instanced ([`Instancing::instances`]
+    /// of its triangles and how many times the nodes draw it).
+    instance: Vec<bool>,
+    /// Per glTF mesh and the sign of the determinant (mirrored or not):
+    /// its instanced mesh in the builder, or `None` where it is flattened
+    /// (a mesh that emits: instanced meshes are never lights).
+    instanced: HashMap<(usize, bool), Option<u32>>,
 }
 
 /// Appends the chosen scene of `doc` to `b`; returns its perspective
@@ -63,12 +77,15 @@ pub(super) fn append_document(
     };
     let mut loader = TextureLoader::new(buffers, base, path);
     let mut import = DocumentImport {
+        doc,
         buffers,
         path,
         override_mat: append.override_mat,
         materials: Vec::new(),
         default_mat: None,
         cameras: Vec::new(),
+        instance: instanced_meshes(doc, append.instancing),
+        instanced: HashMap::new(),
     };
     if append.override_mat.is_none() {
         for (i, m) in doc.materials().enumerate() {
@@ -111,6 +128,30 @@ pub(super) fn append_document(
         stack.extend(children.into_iter().rev());
     }
     Ok(import.cameras)
+}
+
+/// Per mesh of `doc`: whether `instancing` stores it once, from its
+/// triangles (its primitives' indices, or vertices, over 3) and how many
+/// times the document's nodes draw it (instances included).
+fn instanced_meshes(doc: &gltf::Document, instancing: Instancing) -> Vec<bool> {
+    let mut draws = vec![0u64; doc.meshes().len()];
+    for node in doc.nodes() {
+        if let Some(mesh) = node.mesh() {
+            draws[mesh.index()] += draws_of(&node, doc) as u64;
+        }
+    }
+    doc.meshes()
+        .map(|m| {
+            let triangles: usize = m
+                .primitives()
+                .map(|p| match p.indices() {
+                    Some(i) => i.count(),
+                    None => p.get(&gltf::Semantic::Positions).map_or(0, |a| a.count()),
+                } / 3)
+                .sum();
+            instancing.instances(triangles as u64, draws[m.index()])
+        })
+        .collect()
 }
 
 /// The scene `index` of the file, or its default scene (the first without
@@ -162,23 +203,11 @@ impl DocumentImport<'_> {
             self.camera(&cam, node, &world)?;
         }
         if let Some(mesh) = node.mesh() {
-            let xf = MeshTransform::new(world);
-            let mesh_label = label("mesh", mesh.index(), mesh.name());
-            for (pi, prim) in mesh.primitives().enumerate() {
-                let at = format!("{mesh_label} primitive {pi}");
-                if prim.mode() != gltf::mesh::Mode::Triangles {
-                    return Err(SceneError::Unsupported {
-                        path: path.to_string(),
-                        message: format!(
-                            "{at} has mode {:?}: only triangles are supported",
-                            prim.mode()
-                        ),
-                    });
-                }
-                let (material, refs) = self.primitive_material(&prim, b);
-                let p = Primitive::read(&prim, self.buffers, refs.as_ref(), &at, path, b)?;
-                p.push_triangles(&xf, refs.as_ref(), material, b);
-            }
+            let placements = match instance_transforms(node, self.doc, self.buffers, path)? {
+                Some(instances) => instances.iter().map(|i| world * *i).collect(),
+                None => vec![world],
+            };
+            self.mesh(&mesh, &placements, b)?;
         }
         if let Some(light) = node.light() {
             let l = punctual_light(&light, &world, path)?;
@@ -190,6 +219,86 @@ impl DocumentImport<'_> {
             b.punctual_lights.push(l);
         }
         Ok(world)
+    }
+
+    /// Draws `mesh` at each of `placements`: once per placement, or, for a
+    /// mesh drawn more than once that does not emit, as instances of the
+    /// mesh stored once.
+    fn mesh(
+        &mut self,
+        mesh: &gltf::Mesh,
+        placements: &[Mat4],
+        b: &mut Builder,
+    ) -> Result<(), SceneError> {
+        let drawn_again = self.instance[mesh.index()];
+        for world in placements {
+            let flip = world.determinant() < 0.0;
+            let instanced = match drawn_again {
+                true => self.instanced_mesh(mesh, flip, b)?,
+                false => None,
+            };
+            match instanced {
+                Some(id) => b.instances.push((id, *world)),
+                None => self.primitives(mesh, &MeshTransform::new(*world), b)?,
+            }
+        }
+        Ok(())
+    }
+
+    /// The builder's instanced mesh of `mesh` wound for `flip`, stored on
+    /// first use; `None` when the mesh emits (it is flattened instead).
+    fn instanced_mesh(
+        &mut self,
+        mesh: &gltf::Mesh,
+        flip: bool,
+        b: &mut Builder,
+    ) -> Result<Option<u32>, SceneError> {
+        if let Some(&id) = self.instanced.get(&(mesh.index(), flip)) {
+            return Ok(id);
+        }
+        let emits = mesh.primitives().any(|prim| {
+            let m = self.primitive_material(&prim, b).0;
+            b.materials[m as usize].1.emission.max_element() > 0.0
+        });
+        let id = if emits {
+            None
+        } else {
+            let own = std::mem::take(&mut b.triangles);
+            let stored = self.primitives(mesh, &MeshTransform::object_space(flip), b);
+            let triangles = std::mem::replace(&mut b.triangles, own);
+            stored?;
+            b.meshes.push(triangles);
+            Some(b.meshes.len() as u32 - 1)
+        };
+        self.instanced.insert((mesh.index(), flip), id);
+        Ok(id)
+    }
+
+    /// Appends `mesh`'s primitives under `xf`.
+    fn primitives(
+        &mut self,
+        mesh: &gltf::Mesh,
+        xf: &MeshTransform,
+        b: &mut Builder,
+    ) -> Result<(), SceneError> {
+        let path = self.path;
+        let mesh_label = label("mesh", mesh.index(), mesh.name());
+        for (pi, prim) in mesh.primitives().enumerate() {
+            let at = format!("{mesh_label} primitive {pi}");
+            if prim.mode() != gltf::mesh::Mode::Triangles {
+                return Err(SceneError::Unsupported {
+                    path: path.to_string(),
+                    message: format!(
+                        "{at} has mode {:?}: only triangles are supported",
+                        prim.mode()
+                    ),
+                });
+            }
+            let (material, refs) = self.primitive_material(&prim, b);
+            let p = Primitive::read(&prim, self.buffers, refs.as_ref(), &at, path, b)?;
+            p.push_triangles(xf, refs.as_ref(), material, b);
+        }
+        Ok(())
     }
 
     /// A node's camera, kept by name (the camera's, else the node's, else
