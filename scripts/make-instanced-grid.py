@@ -28,9 +28,9 @@ def sphere(rings):
         for j in range(segs):
             a, b = i * (segs + 1) + j, (i + 1) * (segs + 1) + j
             if i != 0:
-                idx.append((a, b, a + 1))
+                idx.append((a, a + 1, b))
             if i != rings - 1:
-                idx.append((a + 1, b, b + 1))
+                idx.append((a + 1, b + 1, b))
     return pos.astype(np.float32), np.array(idx, dtype=np.uint32).reshape(-1)
 
 
@@ -43,7 +43,7 @@ def main():
     a = ap.parse_args()
     pos, idx = sphere(a.rings)
     side = math.ceil(math.sqrt(a.nodes))
-    grid = [(2.5 * (k % side), 0.0, 2.5 * (k // side)) for k in range(a.nodes)]
+    grid = [(2.5 * (k % side), 2.5 * (k // side), 0.0) for k in range(a.nodes)]
     blobs = [idx.tobytes(), pos.tobytes()]
     views = [
         {"buffer": 0, "byteOffset": 0, "byteLength": len(blobs[0]), "target": 34963},

@@ -294,7 +294,8 @@ impl Builder {
     /// The bounds of everything drawn: instanced meshes' vertices where
     /// their instances place them.
     fn bounding_sphere(&self) -> Option<(Vec3, f32)> {
-        let placed: Vec<Vec3> = self
+        // The box of the placed vertices, without holding them.
+        let (lo, hi) = self
             .instances
             .iter()
             .flat_map(|(m, xf)| {
@@ -303,8 +304,16 @@ impl Builder {
                     .flat_map(|t| t.vertices())
                     .map(|p| xf.transform_point3(p))
             })
-            .collect();
-        crate::geometry::bounding_sphere_of(&self.triangles, &self.spheres, &placed)
+            .filter(|p| p.is_finite())
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p), hi.max(p))
+            });
+        let corners: &[Vec3] = if self.instances.is_empty() {
+            &[]
+        } else {
+            &[lo, hi]
+        };
+        crate::geometry::bounding_sphere_of(&self.triangles, &self.spheres, corners)
     }
 
     /// glint's studio for a scene without light: a key sphere light up and

@@ -35,6 +35,9 @@ pub struct Instances {
     pub meshes: Vec<InstancedMesh>,
     pub instances: Vec<Instance>,
     pub top: WideBvh,
+    /// Each instance's world box: its mesh's vertices where the instance
+    /// places them.
+    pub boxes: Vec<Aabb>,
 }
 
 /// The stack of the top tree's traversal; its depth is that of any tree
@@ -60,10 +63,12 @@ impl Instances {
         let (nodes, order) = build_over_boxes(&boxes);
         let top = WideBvh::collapse_boxes(&nodes);
         let instances = order.iter().map(|&k| instances[k as usize]).collect();
+        let boxes = order.iter().map(|&k| boxes[k as usize]).collect();
         Some(Self {
             meshes,
             instances,
             top,
+            boxes,
         })
     }
 
@@ -107,13 +112,6 @@ impl Instances {
                     )
                 })
             })
-    }
-
-    /// Every instance's world box, for the scene's bounds.
-    pub fn world_boxes<'a>(&'a self, triangles: &'a [Triangle]) -> impl Iterator<Item = Aabb> + 'a {
-        self.instances
-            .iter()
-            .map(move |i| world_box(i, &self.meshes[i.mesh as usize], triangles))
     }
 
     /// Triangles drawn, counting each instance's mesh once per instance.

@@ -74,7 +74,7 @@ impl Scene {
         let corners: Vec<glam::Vec3> = self
             .instances
             .iter()
-            .flat_map(|i| i.world_boxes(&self.triangles))
+            .flat_map(|i| &i.boxes)
             .flat_map(|b| [b.min, b.max])
             .collect();
         crate::geometry::bounding_sphere_of(own, &self.spheres, &corners)
