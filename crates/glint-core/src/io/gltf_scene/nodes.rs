@@ -221,28 +221,31 @@ impl DocumentImport<'_> {
         Ok(world)
     }
 
-    /// Draws `mesh` at each of `placements`: once per placement, or, for a
-    /// mesh drawn more than once that does not emit, as instances of the
-    /// mesh stored once.
+    /// Draws `mesh` at each of `placements`: as instances of the mesh
+    /// stored once where it is instanced (drawn more than once, and it
+    /// does not emit), else as copies, its primitives read once.
     fn mesh(
         &mut self,
         mesh: &gltf::Mesh,
         placements: &[Mat4],
         b: &mut Builder,
     ) -> Result<(), SceneError> {
-        let drawn_again = self.instance[mesh.index()];
+        let mut copies = Vec::new();
         for world in placements {
             let flip = world.determinant() < 0.0;
-            let instanced = match drawn_again {
+            let instanced = match self.instance[mesh.index()] {
                 true => self.instanced_mesh(mesh, flip, b)?,
                 false => None,
             };
             match instanced {
                 Some(id) => b.instances.push((id, *world)),
-                None => self.primitives(mesh, &MeshTransform::new(*world), b)?,
+                None => copies.push(MeshTransform::new(*world)),
             }
         }
-        Ok(())
+        if copies.is_empty() {
+            return Ok(());
+        }
+        self.primitives(mesh, &copies, b)
     }
 
     /// The builder's instanced mesh of `mesh` wound for `flip`, stored on
@@ -264,7 +267,7 @@ impl DocumentImport<'_> {
             None
         } else {
             let own = std::mem::take(&mut b.triangles);
-            let stored = self.primitives(mesh, &MeshTransform::object_space(flip), b);
+            let stored = self.primitives(mesh, &[MeshTransform::object_space(flip)], b);
             let triangles = std::mem::replace(&mut b.triangles, own);
             stored?;
             b.meshes.push(triangles);
@@ -274,11 +277,12 @@ impl DocumentImport<'_> {
         Ok(id)
     }
 
-    /// Appends `mesh`'s primitives under `xf`.
+    /// Appends `mesh`'s primitives under each of `xfs`, each primitive
+    /// read once.
     fn primitives(
         &mut self,
         mesh: &gltf::Mesh,
-        xf: &MeshTransform,
+        xfs: &[MeshTransform],
         b: &mut Builder,
     ) -> Result<(), SceneError> {
         let path = self.path;
@@ -296,7 +300,9 @@ impl DocumentImport<'_> {
             }
             let (material, refs) = self.primitive_material(&prim, b);
             let p = Primitive::read(&prim, self.buffers, refs.as_ref(), &at, path, b)?;
-            p.push_triangles(xf, refs.as_ref(), material, b);
+            for xf in xfs {
+                p.push_triangles(xf, refs.as_ref(), material, b);
+            }
         }
         Ok(())
     }
