@@ -984,3 +984,82 @@ fn instanced_meshes_render_as_their_flattened_copies() {
         assert!(rel < 1e-4, "{name}: means differ by {rel}");
     }
 }
+
+/// Khronos's AlphaBlendModeTest, judged as its README says: each MASK bar
+/// (cutoff 0.25, the default 0.5 and 0.75) is cut where its green arrow
+/// points, the arrows being geometry the asset's author placed (the
+/// `GreenArrows` mesh: a triangle beside each bar, symmetric about its
+/// tip, so that its vertices' mean height is the tip's). Camera rays straight at each bar's centre line,
+/// 1 mm apart, meet the bar below the cut and pass through it above; the
+/// highest that meets it must lie within 1.5 cm of the arrow (measured:
+/// within 0.4 cm, about one texel of the 1.87 m bar's alpha ramp plus
+/// the arrow's own asymmetry). A cutoff compared the wrong way keeps the
+/// top of the bar and loses the bottom; an alpha from the wrong channel or
+/// UV set, or a cutoff ignored, moves or removes the cut.
+#[test]
+fn alpha_blend_mode_test_cuts_at_its_arrows() {
+    use glint_core::ray::{HitKind, Ray};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/gltf/AlphaBlendModeTest/AlphaBlendModeTest.gltf"
+    );
+    let scene = load_scene(path, &LoadOptions::default()).unwrap();
+    let material = |name: &str| scene.material_index(name).unwrap() as u32;
+    let opaque = material("MatOpaque");
+    for (name, x) in [
+        ("MatCutoff25", 0.0f32),
+        ("MatCutoffDefault", 1.5),
+        ("MatCutoff75", 3.0),
+    ] {
+        let bar = material(name);
+        // The arrow beside this bar: opaque triangles in the arrows' plane
+        // (z = 0.005) just to the bar's right (its tip 5 cm from the bar's
+        // edge, pointing at it).
+        let arrow: Vec<Vec3> = scene
+            .triangles()
+            .iter()
+            .filter(|t| t.material == opaque)
+            .map(|t| t.vertices())
+            .filter(|v| {
+                v.iter()
+                    .all(|p| (p.z - 0.005).abs() < 1e-3 && p.x > x + 0.4 && p.x < x + 1.0)
+            })
+            .flatten()
+            .collect();
+        assert!(!arrow.is_empty(), "{name}: its arrow");
+        let arrow_y = arrow.iter().map(|p| p.y).sum::<f32>() / arrow.len() as f32;
+        let meets = |y: f32| {
+            let ray = Ray {
+                origin: Vec3::new(x, y, 5.0),
+                dir: Vec3::NEG_Z,
+            };
+            scene.intersect_camera_ray(&ray).is_some_and(|h| {
+                matches!(h.kind, HitKind::Triangle(i) if scene.triangles()[i as usize].material == bar)
+            })
+        };
+        let heights: Vec<f32> = (0..1870).map(|k| 0.1 + 0.001 * k as f32).collect();
+        let met: Vec<bool> = heights.iter().map(|&y| meets(y)).collect();
+        // The bar's ramp: the longest run of heights that meet it (a
+        // label strip at its top is opaque too, and its foot is a label).
+        let (mut best, mut start) = ((0.0f32, 0.0f32), None);
+        for (k, (&y, &m)) in heights.iter().zip(&met).enumerate() {
+            match (m, start) {
+                (true, None) => start = Some(y),
+                (false, Some(y0)) => {
+                    if heights[k - 1] - y0 > best.1 - best.0 {
+                        best = (y0, heights[k - 1]);
+                    }
+                    start = None;
+                }
+                _ => {}
+            }
+        }
+        let (foot, top) = best;
+        let cut = (top - arrow_y).abs();
+        eprintln!(
+            "{name}: met from y = {foot:.4} to {top:.4}, its arrow at {arrow_y:.4} ({cut:.4} apart)"
+        );
+        assert!(top - foot > 0.3, "{name}: the bar is {foot}..{top}");
+        assert!(cut < 0.015, "{name}: cut at {top}, the arrow at {arrow_y}");
+    }
+}

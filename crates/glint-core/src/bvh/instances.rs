@@ -7,7 +7,7 @@
 //! layout of pbrt-v4's `BVHAggregate` over `Transform`ed primitives, and of
 //! every GPU ray-tracing API's TLAS/BLAS).
 //!
-//! The GPU traverses the same trees (`shaders/bvh.wgsl`'s
+//! The GPU traverses the same trees (`shaders/bvh_instances.wgsl`'s
 //! `instances_intersect`), from one node array that [`pack`] lays out.
 
 use glam::Vec3;
