@@ -38,27 +38,26 @@ fn bias_estimate_separates_biased_from_unbiased_settings() {
         let se = relative_bias_stderr(&f.variance_of_mean(), &r);
         (m.relative_bias, (se * se + se_ref * se_ref).sqrt())
     };
-    let (b, se) = measure(TraceSettings {
+    let seed_7 = TraceSettings {
         seed: 7,
         ..Default::default()
-    });
+    };
+    let (b, se) = measure(seed_7);
     assert!(
         b.abs() < 4.0 * se,
         "unbiased settings show bias {b:+.4} ± {se:.4}"
     );
     let (b, se) = measure(TraceSettings {
-        seed: 7,
         max_depth: 2,
-        ..Default::default()
+        ..seed_7
     });
     assert!(
         b < -0.2 && b.abs() > 10.0 * se,
         "direct light only: bias {b:+.4} ± {se:.4}"
     );
     let (b, se) = measure(TraceSettings {
-        seed: 7,
         clamp: 0.02,
-        ..Default::default()
+        ..seed_7
     });
     assert!(
         b < 0.0 && b.abs() > 10.0 * se,

@@ -5,7 +5,7 @@
 //! emitters besides when it has them.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Output};
 
 use glint_core::image_io::read_exr;
 
@@ -35,20 +35,7 @@ fn every_real_asset_renders_finite_and_lit_on_both_backends() {
         let name = file.file_stem().unwrap().to_string_lossy().into_owned();
         for backend in ["cpu", "gpu"] {
             let exr = out.join(format!("{name}-{backend}.exr"));
-            let mut cmd = Command::new(env!("CARGO_BIN_EXE_glint"));
-            cmd.arg("render")
-                .arg(file)
-                .args(["--width", "48", "--height", "36", "--spp", "4"])
-                .args(["--backend", backend])
-                .arg("--out")
-                .arg(&exr);
-            if std::env::var_os("GLINT_ADAPTER").is_none() {
-                cmd.env("GLINT_ADAPTER", "software");
-            }
-            if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
-                cmd.env("XDG_RUNTIME_DIR", std::env::temp_dir());
-            }
-            let o = cmd.output().expect("glint runs");
+            let o = glint_render(file, backend, (48, 36, 4), &exr);
             let (stdout, stderr) = (
                 String::from_utf8_lossy(&o.stdout),
                 String::from_utf8_lossy(&o.stderr),
@@ -87,14 +74,25 @@ fn every_real_asset_renders_finite_and_lit_on_both_backends() {
     std::fs::remove_dir_all(&out).unwrap();
 }
 
-/// `glint render FILE` with no other argument than the size, the sample
-/// count, the backend and the output, read back.
-fn render(file: &Path, backend: &str, out: &Path) -> (usize, usize, Vec<[f32; 3]>) {
+/// `glint render FILE` with no other argument than the size and sample
+/// count, the backend and the output, on the software adapter unless the
+/// caller's environment names one.
+fn glint_render(
+    file: &Path,
+    backend: &str,
+    (width, height, spp): (u32, u32, u32),
+    out: &Path,
+) -> Output {
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_glint"));
     cmd.arg("render")
         .arg(file)
-        .args(["--width", "320", "--height", "240", "--spp", "8"])
-        .args(["--backend", backend])
+        .args([
+            "--width",
+            &width.to_string(),
+            "--height",
+            &height.to_string(),
+        ])
+        .args(["--spp", &spp.to_string(), "--backend", backend])
         .arg("--out")
         .arg(out);
     if std::env::var_os("GLINT_ADAPTER").is_none() {
@@ -103,7 +101,12 @@ fn render(file: &Path, backend: &str, out: &Path) -> (usize, usize, Vec<[f32; 3]
     if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
         cmd.env("XDG_RUNTIME_DIR", std::env::temp_dir());
     }
-    let o = cmd.output().expect("glint runs");
+    cmd.output().expect("glint runs")
+}
+
+/// [`glint_render`] at 320 × 240 and 8 spp, read back.
+fn render(file: &Path, backend: &str, out: &Path) -> (usize, usize, Vec<[f32; 3]>) {
+    let o = glint_render(file, backend, (320, 240, 8), out);
     assert!(
         o.status.success(),
         "{} ({backend}) failed:\n{}",

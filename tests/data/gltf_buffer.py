@@ -35,6 +35,16 @@ class Buffer:
         a_i = self.add(idx, "<H", 6, "SCALAR", 5123, 34963)
         return a_p, a_n, a_i
 
+    def quad_meshes(self, meshes):
+        """One glTF mesh per `(name, (pos, nrm, idx), material)`: its quad's
+        accessors and its material."""
+        out = []
+        for name, (pos, nrm, idx), mat in meshes:
+            a_p, a_n, a_i = self.add_quad(pos, nrm, idx)
+            prim = {"attributes": {"POSITION": a_p, "NORMAL": a_n}, "indices": a_i, "material": mat}
+            out.append({"name": name, "primitives": [prim]})
+        return out
+
     def gltf_fields(self):
         """The `buffers`, `bufferViews` and `accessors` of the file."""
         uri = "data:application/octet-stream;base64," + base64.b64encode(self.blob).decode()

@@ -76,14 +76,24 @@ fn binning_for(v: Vec3, mat: &Material) -> Chi2Binning {
     }
 }
 
+/// χ² of `sample` against `pdf`, in the cells of `mat`'s lobe seen from `v`.
+fn chi2_in_lobe(
+    v: Vec3,
+    mat: &Material,
+    sample: &(dyn Fn(u32) -> Option<Vec3> + Sync),
+    pdf: &(dyn Fn(Vec3) -> f32 + Sync),
+) -> Chi2Result {
+    chi2_test(sample, pdf, &binning_for(v, mat), SAMPLES)
+}
+
 fn run_case(mat: Material, theta_deg: f32, seed: u32) -> Chi2Result {
     let n = Vec3::Z;
     let v = view(theta_deg);
-    chi2_test(
+    chi2_in_lobe(
+        v,
+        &mat,
         &|i| sample_brdf(n, v, &mat, uniforms(seed, i)).map(|s| s.l),
         &|l| pdf_brdf(n, l, v, &mat),
-        &binning_for(v, &mat),
-        SAMPLES,
     )
 }
 
@@ -181,11 +191,11 @@ fn chi2_rejects_pdf_missing_jacobian() {
             }
             PhongNdf::new(alpha).distribution(n, m) * m.z
         };
-        let r = chi2_test(
+        let r = chi2_in_lobe(
+            v,
+            &mat,
             &|i| sample_brdf(n, v, &mat, uniforms(5, i)).map(|s| s.l),
             &wrong_pdf,
-            &binning_for(v, &mat),
-            SAMPLES,
         );
         assert!(
             r.p_value < 1e-6,
@@ -210,12 +220,7 @@ fn chi2_rejects_sampler_that_resamples_invalid_draws() {
         }
         None
     };
-    let r = chi2_test(
-        &resampling,
-        &|l| pdf_brdf(n, l, v, &mat),
-        &binning_for(v, &mat),
-        SAMPLES,
-    );
+    let r = chi2_in_lobe(v, &mat, &resampling, &|l| pdf_brdf(n, l, v, &mat));
     assert!(
         r.p_value < 1e-6,
         "resampling of invalid draws not detected: p = {}",

@@ -137,6 +137,17 @@ impl Worst {
             self.at = at();
         }
     }
+
+    /// Fails unless the worst relative error met is below `bound`.
+    fn assert_below(&self, bound: f64, what: &str) {
+        assert!(
+            self.rel < bound,
+            "{what} worst rel error {:.3e} at {} ({} points)",
+            self.rel,
+            self.at,
+            self.count
+        );
+    }
 }
 
 fn dir(sin2: f64, phi: f64) -> DVec3 {
@@ -183,13 +194,7 @@ fn distribution_phong_matches_f64_oracle() {
     // Bound: 1e-5. exp(α/2·log1p(−s²)) has an argument of up to ~87 whose
     // f32 rounding (6e-8 relative) becomes 87·6e-8 ≈ 5e-6 in the result;
     // the literal pow(cos, α) is off by 90% at α = 1e8.
-    assert!(
-        worst.rel < 1e-5,
-        "D worst rel error {:.3e} at {} ({} points)",
-        worst.rel,
-        worst.at,
-        worst.count
-    );
+    worst.assert_below(1e-5, "D");
     eprintln!(
         "distribution_phong: worst rel error {:.3e} at {}",
         worst.rel, worst.at
@@ -226,18 +231,8 @@ fn geometry_and_fresnel_match_f64_oracle() {
     // Bounds: G1 is a rational function of a = sqrt(α/2+1)·cot θ: a few
     // ULP (1e-6). F is a polynomial in 1 − |L·m| computed from f32
     // directions: 1e-5 (the dot product's rounding at grazing).
-    assert!(
-        wg.rel < 1e-6,
-        "G1 worst rel error {:.3e} at {}",
-        wg.rel,
-        wg.at
-    );
-    assert!(
-        wf.rel < 1e-5,
-        "F worst rel error {:.3e} at {}",
-        wf.rel,
-        wf.at
-    );
+    wg.assert_below(1e-6, "G1");
+    wf.assert_below(1e-5, "F");
     eprintln!(
         "geometry_phong_g1: {:.3e} at {}; fresnel_schlick: {:.3e} at {}",
         wg.rel, wg.at, wf.rel, wf.at
@@ -322,30 +317,10 @@ fn eval_pdf_and_sampler_match_f64_oracle() {
     // wrong by ~100% at α = 1e8) and 5e-5 for the weight eval/pdf, a quotient
     // of two such values. Measured figures are printed above and quoted in
     // docs/validation.md.
-    assert!(
-        we.rel < 2e-5,
-        "eval_scattering worst rel error {:.3e} at {}",
-        we.rel,
-        we.at
-    );
-    assert!(
-        wp.rel < 2e-5,
-        "pdf_brdf worst rel error {:.3e} at {}",
-        wp.rel,
-        wp.at
-    );
-    assert!(
-        ws.rel < 1e-6,
-        "sample_phong_sin2 worst rel error {:.3e} at {}",
-        ws.rel,
-        ws.at
-    );
-    assert!(
-        ww.rel < 5e-5,
-        "sample weight worst rel error {:.3e} at {}",
-        ww.rel,
-        ww.at
-    );
+    we.assert_below(2e-5, "eval_scattering");
+    wp.assert_below(2e-5, "pdf_brdf");
+    ws.assert_below(1e-6, "sample_phong_sin2");
+    ww.assert_below(5e-5, "sample weight");
 }
 
 /// No NaN or Inf from any function for any direction pair on the sphere

@@ -18,6 +18,9 @@ use std::f64::consts::PI;
 mod sky;
 use sky::{Sun, sky_texel};
 
+mod support;
+use support::{channel_means, square_camera};
+
 /// A `w × h` map from `f(u, v)` at texel centres.
 fn map_of(w: u32, h: u32, rotate_deg: f32, f: impl Fn(f32, f32) -> [f32; 3]) -> EnvironmentMap {
     let texels = (0..w * h)
@@ -195,17 +198,6 @@ fn under_map(
     .expect("scene")
 }
 
-/// Mean and standard error per channel over all pixels.
-fn means(film: &Film) -> [(f64, f64); 3] {
-    let (m, v) = (film.mean(), film.variance_of_mean());
-    let n = m.len() as f64;
-    [0, 1, 2].map(|c| {
-        let mean = m.iter().map(|x| f64::from(x[c])).sum::<f64>() / n;
-        let var = v.iter().map(|x| f64::from(x[c])).sum::<f64>() / (n * n);
-        (mean, var.sqrt())
-    })
-}
-
 /// A single-sided square facing `normal` at the origin, seen head-on from
 /// 1 m through a 0.2° view, so every pixel sees its centre.
 fn facing(normal: Vec3) -> (Camera, Vec<Triangle>) {
@@ -291,7 +283,7 @@ fn hemispheres_light_the_faces_that_see_them() {
 /// Asserts that every channel of the film's mean is Kd·L within 4 of its
 /// standard errors (the furnace's closed form).
 fn assert_shows_kd_times_l(film: &Film, kd: Vec3, l: Vec3, what: &str) {
-    for (c, (mean, se)) in means(film).into_iter().enumerate() {
+    for (c, (mean, se)) in channel_means(film).into_iter().enumerate() {
         let want = f64::from(kd[c] * l[c]);
         eprintln!("{what}, ch {c}: {mean:.5} ± {se:.5} vs {want:.5}");
         assert!(
@@ -309,14 +301,12 @@ fn assert_shows_kd_times_l(film: &Film, kd: Vec3, l: Vec3, what: &str) {
 fn furnace_under_a_constant_map_shows_kd_times_l() {
     let kd = Vec3::new(0.8, 0.5, 0.2);
     let l = Vec3::new(1.0, 2.0, 0.5);
-    let cam = Camera::look_at(
+    let cam = square_camera(
         Vec3::new(0.0, 0.0, 3.0),
         Vec3::ZERO,
         Vec3::Y,
         6f32.to_radians(),
-        1.0,
-    )
-    .unwrap();
+    );
     let ball = Sphere {
         center: [0.0; 3],
         radius: 0.5,
@@ -361,14 +351,12 @@ fn mis_modes_agree_under_a_small_sun() {
             [0.1, 0.08, 0.05]
         }
     });
-    let cam = Camera::look_at(
+    let cam = square_camera(
         Vec3::new(0.0, 0.8, 3.0),
         Vec3::ZERO,
         Vec3::Y,
         35f32.to_radians(),
-        1.0,
-    )
-    .unwrap();
+    );
     let floor = {
         let c = Vec3::new(-2.0, -0.5, -2.0);
         let (u, v) = (Vec3::Z * 4.0, Vec3::X * 4.0);
@@ -416,7 +404,7 @@ fn mis_modes_agree_under_a_small_sun() {
             (mis, render(&scene, &s, 24, 24, 256))
         })
         .collect();
-    let reference = means(&films[3].1);
+    let reference = channel_means(&films[3].1);
     let var = |f: &Film| {
         f.variance_of_mean()
             .iter()
@@ -424,7 +412,7 @@ fn mis_modes_agree_under_a_small_sun() {
             .sum::<f64>()
     };
     for (mis, film) in &films {
-        for (c, ((a, sa), (b, sb))) in means(film).into_iter().zip(reference).enumerate() {
+        for (c, ((a, sa), (b, sb))) in channel_means(film).into_iter().zip(reference).enumerate() {
             let z = (a - b) / (sa * sa + sb * sb).sqrt().max(1e-12);
             eprintln!(
                 "{} ch {c}: {a:.5} ± {sa:.5} vs power {b:.5} (z = {z:.2})",

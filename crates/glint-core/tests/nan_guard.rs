@@ -4,11 +4,13 @@
 //! any non-finite sample is dropped and counted, never accumulated.
 
 use glint_core::brdf::{ALPHA_MAX, Material};
-use glint_core::camera::Camera;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::progressive::render;
 use glint_core::scene::{Scene, Sphere, Triangle};
+
+mod support;
+use support::square_camera;
 
 fn mat(kd: f32, ks: f32, alpha: f32, e: f32) -> Material {
     Material::cook_torrance(Vec3::splat(kd), Vec3::splat(ks), alpha).with_emission(Vec3::splat(e))
@@ -56,14 +58,7 @@ fn provoking_scenes_render_finite_images() {
     ];
     // Huge coordinates: squared distances near f32::MAX.
     let big = 1e18f32;
-    let cam = Camera::look_at(
-        Vec3::new(0.0, 0.0, 3.0 * big),
-        Vec3::ZERO,
-        Vec3::Y,
-        0.5,
-        1.0,
-    )
-    .unwrap();
+    let cam = square_camera(Vec3::new(0.0, 0.0, 3.0 * big), Vec3::ZERO, Vec3::Y, 0.5);
     let tris = vec![
         Triangle::new(
             [
@@ -93,14 +88,12 @@ fn provoking_scenes_render_finite_images() {
 
     // A tiny emitting sphere (radius² subnormal) over a needle-lobe floor
     // seen at grazing.
-    let cam = Camera::look_at(
+    let cam = square_camera(
         Vec3::new(0.0, 1e-3, 5.0),
         Vec3::new(0.0, 0.0, -5.0),
         Vec3::Y,
         0.3,
-        1.0,
-    )
-    .unwrap();
+    );
     let floor = vec![
         Triangle::new(
             [
@@ -143,14 +136,12 @@ fn provoking_scenes_render_finite_images() {
     );
 
     // The camera inside an emitting sphere, and an emitter seen edge-on.
-    let cam = Camera::look_at(
+    let cam = square_camera(
         Vec3::new(0.0, 0.5, 0.0),
         Vec3::new(0.0, 0.5, -1.0),
         Vec3::Y,
         1.0,
-        1.0,
-    )
-    .unwrap();
+    );
     let mut tris = floor;
     tris.push(Triangle::new(
         [
@@ -179,14 +170,12 @@ fn provoking_scenes_render_finite_images() {
     // dropped and counted, and the image stays finite.
     let mut m = mats;
     m[1].1.emission = Vec3::splat(f32::MAX / 2.0);
-    let cam = Camera::look_at(
+    let cam = square_camera(
         Vec3::new(0.0, 2.0, 4.0),
         Vec3::new(0.0, 0.0, -2.0),
         Vec3::Y,
         1.0,
-        1.0,
-    )
-    .unwrap();
+    );
     let spheres = vec![Sphere {
         center: [0.0, 1.5, -2.0],
         radius: 0.5,

@@ -12,6 +12,9 @@ use glint_core::mis::MisMode;
 use glint_core::progressive::render;
 use glint_core::scene::{Scene, SceneParts, Sphere, Triangle};
 
+mod support;
+use support::{channel_means, square_camera, test_data};
+
 fn quad(c: Vec3, u: Vec3, v: Vec3, m: u32) -> [Triangle; 2] {
     [
         Triangle::new([c, c + u, c + u + v], None, m, false),
@@ -54,14 +57,12 @@ fn furnace_converges_to_le_over_one_minus_albedo() {
         for mis in MisMode::ALL {
             let mat = Material::cook_torrance(Vec3::splat(a), Vec3::ZERO, 1.0)
                 .with_emission(Vec3::splat(le));
-            let cam = Camera::look_at(
+            let cam = square_camera(
                 Vec3::new(0.1, 0.2, 0.5),
                 Vec3::new(-0.3, -0.2, -1.0),
                 Vec3::Y,
                 1.2,
-                1.0,
-            )
-            .unwrap();
+            );
             let scene = Scene::new(
                 cam,
                 vec![("wall".into(), mat)],
@@ -109,14 +110,12 @@ fn within_4_se(what: &str, mis: MisMode, mean: f64, se: f64, expect: f64) {
 
 fn looking_down_at_origin() -> Camera {
     // A narrow view of the plane's point under the light: 0.2° across.
-    Camera::look_at(
+    square_camera(
         Vec3::new(0.0, 1.0, 0.0),
         Vec3::ZERO,
         Vec3::Z,
         0.2f32.to_radians(),
-        1.0,
     )
-    .unwrap()
 }
 
 /// Irradiance at a point at distance c below the corner of a parallel
@@ -461,17 +460,6 @@ fn environment_furnace_shows_kd_times_l() {
     }
 }
 
-/// Per-channel image mean and its standard error.
-fn channel_means(film: &Film) -> [(f64, f64); 3] {
-    let (m, v) = (film.mean(), film.variance_of_mean());
-    let n = m.len() as f64;
-    [0, 1, 2].map(|ch| {
-        let mean = m.iter().map(|x| f64::from(x[ch])).sum::<f64>() / n;
-        let var = v.iter().map(|x| f64::from(x[ch])).sum::<f64>() / (n * n);
-        (mean, var.sqrt())
-    })
-}
-
 /// Punctual lights against their closed forms at the origin of a coloured
 /// diffuse plane (Kd = (0.8, 0.5, 0.2)), `L_out = Kd/π · E`:
 /// - a point light of intensity I at c: `E = I·cos θ / |c|²`, cos θ = c_y/|c|;
@@ -661,10 +649,7 @@ fn the_near_mirror_rule_is_unbiased() {
 /// `tests/data/single-sided/single-sided.gltf` (its `make.py` says what it
 /// holds) under a constant environment L, scene `index`.
 fn single_sided(index: usize, l: Vec3) -> Scene {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/single-sided/single-sided.gltf"
-    );
+    let path = &test_data("single-sided/single-sided.gltf");
     load_scene(
         path,
         &LoadOptions {
@@ -802,10 +787,7 @@ fn covered_by(scene: &Scene, w: usize, h: usize, name: &str) -> Vec<usize> {
 /// the wrong way or an invisible emitter left in the light set fails.
 #[test]
 fn alpha_modes_show_what_the_spec_says() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/alpha/alpha.gltf"
-    );
+    let path = &test_data("alpha/alpha.gltf");
     let opts = LoadOptions::own_light();
     let scene = load_scene(path, &opts).unwrap();
     let le = Vec3::new(1.0, 0.8, 0.6) * 2.0;
@@ -861,10 +843,7 @@ fn alpha_modes_show_what_the_spec_says() {
 /// masked quad opaque; both fail.
 #[test]
 fn vertex_colours_multiply_the_base_colour_and_alpha() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/vertex-colors/vertex-colors.gltf"
-    );
+    let path = &test_data("vertex-colors/vertex-colors.gltf");
     let l = Vec3::new(0.5, 0.4, 0.3);
     let opts = LoadOptions {
         environment: glint_core::io::EnvironmentChoice::Replace(
@@ -999,10 +978,7 @@ fn instanced_meshes_render_as_their_flattened_copies() {
 #[test]
 fn alpha_blend_mode_test_cuts_at_its_arrows() {
     use glint_core::ray::{HitKind, Ray};
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/gltf/AlphaBlendModeTest/AlphaBlendModeTest.gltf"
-    );
+    let path = &test_data("gltf/AlphaBlendModeTest/AlphaBlendModeTest.gltf");
     let scene = load_scene(path, &LoadOptions::default()).unwrap();
     let material = |name: &str| scene.material_index(name).unwrap() as u32;
     let opaque = material("MatOpaque");

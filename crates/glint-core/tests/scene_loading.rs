@@ -12,6 +12,9 @@ use glint_core::io::{
 };
 use glint_core::metallic_roughness::alpha_from_roughness;
 
+mod support;
+use support::test_data;
+
 /// The Cook–Torrance parameters of a test material.
 fn ct(m: &Material) -> CookTorrance {
     *m.model
@@ -878,10 +881,7 @@ fn obj_loads_directly_with_its_mtl() {
 #[test]
 fn specular_textures_of_the_real_asset_are_read() {
     use glint_core::texture::NO_TEXTURE;
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/gltf/SpecularTest/SpecularTest.gltf"
-    );
+    let path = &test_data("gltf/SpecularTest/SpecularTest.gltf");
     let scene = load_scene(path, &LoadOptions::default()).unwrap();
     let slots = |name: &str| {
         let i = scene

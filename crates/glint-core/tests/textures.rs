@@ -3,7 +3,6 @@
 //! environment, each texel where the glTF UV convention puts it.
 
 use glint_core::brdf::Material;
-use glint_core::camera::Camera;
 use glint_core::glam::Vec3;
 use glint_core::integrator::TraceSettings;
 use glint_core::light::EnvironmentLight;
@@ -11,6 +10,9 @@ use glint_core::mis::MisMode;
 use glint_core::progressive::render;
 use glint_core::scene::{Scene, SceneParts, Triangle, TriangleUvs};
 use glint_core::texture::{MaterialTextures, TextureInfo, Textures, WRAP_CLAMP};
+
+mod support;
+use support::{square_camera, test_data};
 
 /// An upward-facing 2 × 2 quad at y = 0 whose UV (0, 0) is at (−1, 0, −1)
 /// and (1, 1) at (1, 0, 1), textured with a 2 × 2 nearest checker (rows
@@ -46,14 +48,12 @@ fn checker_quad(linear: bool) -> Scene {
             tangent: [[1.0, 0.0, 0.0, 1.0]; 3],
         });
     }
-    let cam = Camera::look_at(
+    let cam = square_camera(
         Vec3::new(0.0, 3.0, 0.0),
         Vec3::ZERO,
         Vec3::NEG_Z,
         30f32.to_radians(),
-        1.0,
-    )
-    .unwrap();
+    );
     let mut scene = Scene::build(SceneParts {
         materials: vec![(
             "checker".into(),
@@ -220,10 +220,7 @@ fn irradiance_rect(x0: f64, x1: f64, z0: f64, z1: f64, c: f64) -> f64 {
 #[test]
 fn an_emissive_texture_emits_exactly_its_texels() {
     use glint_core::io::{LoadOptions, load_scene};
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/emissive-texture/emissive-quad.gltf"
-    );
+    let path = &test_data("emissive-texture/emissive-quad.gltf");
     // Its own light alone: the studio environment would take a share.
     let own_light = LoadOptions::own_light();
     let mut scene = load_scene(path, &own_light).expect("loads");
@@ -283,16 +280,12 @@ fn an_emissive_texture_emits_exactly_its_texels() {
     scene
         .set_material(floor, Material::cook_torrance(kd, Vec3::ZERO, 1.0))
         .unwrap();
-    scene.set_camera(
-        Camera::look_at(
-            Vec3::new(0.0, 1.0, 0.0),
-            Vec3::ZERO,
-            Vec3::Z,
-            0.2f32.to_radians(),
-            1.0,
-        )
-        .unwrap(),
-    );
+    scene.set_camera(square_camera(
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::ZERO,
+        Vec3::Z,
+        0.2f32.to_radians(),
+    ));
     let mut e = Vec3::ZERO.as_dvec3();
     for j in 0..4 {
         for i in 0..4 {
@@ -357,10 +350,7 @@ fn surface_below(scene: &Scene, at: Vec3) -> glint_core::ray::SurfacePoint {
 #[test]
 fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
     use glint_core::io::{LoadOptions, load_scene};
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/normal-map/normal-quad.gltf"
-    );
+    let path = &test_data("normal-map/normal-quad.gltf");
     let scene = load_scene(path, &LoadOptions::default()).expect("loads");
     let c = |b: f32| 2.0 * b / 255.0 - 1.0;
     let (t, b, n) = (Vec3::X, Vec3::NEG_Z, Vec3::Y);
@@ -394,10 +384,7 @@ fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
 #[test]
 fn a_mirrored_tangent_frame_and_a_normal_scale_bend_as_gltf_defines() {
     use glint_core::io::{LoadOptions, load_scene};
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/normal-map/normal-quad-mirrored.gltf"
-    );
+    let path = &test_data("normal-map/normal-quad-mirrored.gltf");
     let scene = load_scene(path, &LoadOptions::default()).expect("loads");
     let c = |b: f32| 2.0 * b / 255.0 - 1.0;
     let (t, b, n) = (Vec3::NEG_X, Vec3::NEG_Z, Vec3::Y);

@@ -29,10 +29,7 @@ meshes = [
     ("ghost", quad(-1.0, 1.0, 0.8, 1.2, 0.5), 4),
 ]
 buf = Buffer()
-gmeshes = []
-for name, (pos, nrm, idx), mat in meshes:
-    a_p, a_n, a_i = buf.add_quad(pos, nrm, idx)
-    gmeshes.append({"name": name, "primitives": [{"attributes": {"POSITION": a_p, "NORMAL": a_n}, "indices": a_i, "material": mat}]})
+gmeshes = buf.quad_meshes(meshes)
 
 def black(name, mode, alpha):
     m = {"name": name, "alphaMode": mode,

@@ -36,10 +36,7 @@ meshes = [
     ("roof", quad(-10, 10, 1, 1, -10, 10, (0, 1, 0)), 3),
 ]
 buf = Buffer()
-gmeshes = []
-for name, (pos, nrm, idx), mat in meshes:
-    a_p, a_n, a_i = buf.add_quad(pos, nrm, idx)
-    gmeshes.append({"name": name, "primitives": [{"attributes": {"POSITION": a_p, "NORMAL": a_n}, "indices": a_i, "material": mat}]})
+gmeshes = buf.quad_meshes(meshes)
 
 def lambert(name, rgb, double_sided):
     return {"name": name, "doubleSided": double_sided,
