@@ -1,6 +1,6 @@
 // Mirror of glint-core::brdf (mod.rs): the material seam. The model
 // functions dispatch on `Material.model` to the model's file
-// (brdf_cook_torrance.wgsl); an unknown tag scatters nothing. A WGSL
+// (brdf_cook_torrance.wgsl, brdf_gltf_pbr.wgsl); an unknown tag scatters nothing. A WGSL
 // Material is its model's tag and payload, so Rust's model_eval_pdf and
 // model_sample are eval_pdf and sample_brdf here; the bsdf_* functions are
 // brdf::Bsdf's. The contract every model follows is in mod.rs's doc
@@ -77,6 +77,9 @@ fn model_lobes(mat: Material) -> u32 {
         case MODEL_COOK_TORRANCE: {
             return cook_torrance_lobes(cook_torrance_from_material(mat));
         }
+        case MODEL_GLTF_PBR: {
+            return gltf_pbr_lobes(gltf_pbr_from_material(mat));
+        }
         default: {
             return 0u;
         }
@@ -87,6 +90,9 @@ fn eval_scattering_lobes(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, mat: Material
     switch mat.model {
         case MODEL_COOK_TORRANCE: {
             return cook_torrance_eval_lobes(cook_torrance_from_material(mat), n, l, v);
+        }
+        case MODEL_GLTF_PBR: {
+            return gltf_pbr_eval_lobes(gltf_pbr_from_material(mat), n, l, v);
         }
         default: {
             return Lobes(vec3<f32>(0.0), vec3<f32>(0.0));
@@ -104,6 +110,9 @@ fn pdf_brdf(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, mat: Material) -> f32 {
         case MODEL_COOK_TORRANCE: {
             return cook_torrance_pdf(cook_torrance_from_material(mat), n, l, v);
         }
+        case MODEL_GLTF_PBR: {
+            return gltf_pbr_pdf(gltf_pbr_from_material(mat), n, l, v);
+        }
         default: {
             return 0.0;
         }
@@ -117,6 +126,10 @@ fn eval_pdf(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, mat: Material) -> vec4<f32
             let lp = cook_torrance_eval_pdf_lobes(cook_torrance_from_material(mat), n, l, v);
             return vec4<f32>(lp.lobes.diffuse + lp.lobes.specular, lp.pdf);
         }
+        case MODEL_GLTF_PBR: {
+            let lp = gltf_pbr_eval_pdf_lobes(gltf_pbr_from_material(mat), n, l, v);
+            return vec4<f32>(lp.lobes.diffuse + lp.lobes.specular, lp.pdf);
+        }
         default: {
             return vec4<f32>(0.0);
         }
@@ -127,6 +140,9 @@ fn sample_brdf(n: vec3<f32>, v: vec3<f32>, mat: Material, u: vec3<f32>) -> BsdfS
     switch mat.model {
         case MODEL_COOK_TORRANCE: {
             return cook_torrance_sample(cook_torrance_from_material(mat), n, v, u);
+        }
+        case MODEL_GLTF_PBR: {
+            return gltf_pbr_sample(gltf_pbr_from_material(mat), n, v, u);
         }
         default: {
             return invalid_sample();

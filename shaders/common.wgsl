@@ -14,6 +14,8 @@ const G1_EXACT: u32 = 1u;
 const SQRT_PI: f32 = 1.7724539;
 const NO_LIGHT: u32 = 0xffffffffu;
 const MODEL_COOK_TORRANCE: u32 = 0u;
+const MODEL_GLTF_PBR: u32 = 1u;
+const GGX_ALPHA_MIN: f32 = 1.0e-4;
 const LIGHT_TRIANGLE: u32 = 0u;
 const LIGHT_SPHERE: u32 = 1u;
 const LIGHT_ENVIRONMENT: u32 = 2u;
@@ -129,7 +131,7 @@ struct TextureInfo {
 
 struct MaterialTextures {
     base_metallic: vec4<f32>,
-    f0_roughness: vec4<f32>,
+    specular_color_roughness: vec4<f32>,
     base_color: u32,
     metallic_roughness: u32,
     emissive: u32,
@@ -137,7 +139,12 @@ struct MaterialTextures {
     normal_scale: f32,
     specular: u32,
     specular_color: u32,
-    _pad: f32,
+    specular_factor: f32,
+    ior: f32,
+    // MODEL_GLTF_PBR or MODEL_COOK_TORRANCE: the model the factors map onto.
+    model: u32,
+    _pad0: u32,
+    _pad1: u32,
 }
 
 // Per slot, its UV set with its KHR_texture_transform applied.

@@ -22,6 +22,10 @@ fn frame_to_world(f: Frame, v: vec3<f32>) -> vec3<f32> {
     return f.t * v.x + f.b * v.y + f.n * v.z;
 }
 
+fn frame_to_local(f: Frame, v: vec3<f32>) -> vec3<f32> {
+    return vec3<f32>(dot3(v, f.t), dot3(v, f.b), dot3(v, f.n));
+}
+
 fn sample_cosine_hemisphere(u1: f32, u2: f32) -> vec3<f32> {
     let cos_t = sqrt(1.0 - u1);
     let sin_t = sqrt(u1);

@@ -21,14 +21,11 @@ struct TextureQuery {
 
 struct TextureResult {
     sample: vec4<f32>,
-    kd: vec3<f32>,
-    alpha: f32,
-    ks: vec3<f32>,
-    _pad: f32,
+    payload: array<f32, MATERIAL_PAYLOAD_WORDS>,
     emission: vec3<f32>,
-    _pad1: f32,
+    model: u32,
     normal: vec3<f32>,
-    _pad2: f32,
+    _pad: f32,
 }
 
 @compute @workgroup_size(64)
@@ -41,6 +38,5 @@ fn texture_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
     let s = sample_texture(texture_infos[q.texture], q.uv0);
     let m = textured_material(texture_slots[q.slots], SlotUvs(q.uv0, q.uv1, q.uv2, q.uv1 * 0.5, q.uv2 * 1.5), vec3<f32>(3.0, 0.5, 1.25));
     let n = normal_mapped(texture_slots[q.slots], q.uv0, q.s.xyz, q.tangent, q.ng.xyz);
-    let ct = cook_torrance_from_material(m);
-    texture_results[i] = TextureResult(s, ct.kd, ct.alpha, ct.ks, 0.0, m.emission, 0.0, n, 0.0);
+    texture_results[i] = TextureResult(s, m.payload, m.emission, m.model, n, 0.0);
 }

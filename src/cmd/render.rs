@@ -89,6 +89,12 @@ pub struct RenderArgs {
     /// triangles), `always`, or `never` (every draw flattened).
     #[arg(long, value_enum, default_value = "auto")]
     pub instancing: InstancingArg,
+    /// The BRDF of a glTF file's materials: `ggx`, glTF 2.0's own (GGX,
+    /// height-correlated Smith, the metallic mix), or `phong`, the
+    /// chapter's Cook–Torrance through Walter's Beckmann-to-Phong map, for
+    /// comparison. Scene files keep the chapter's model.
+    #[arg(long = "gltf-brdf", value_enum, default_value = "ggx")]
+    pub gltf_brdf: GltfBrdfArg,
     /// An environment replacing the scene's own: an equirectangular .hdr or
     /// .exr map (its centre faces −Z, +Y up), a constant radiance R,G,B
     /// (linear), `studio` (glint's studio environment, a glTF file's
@@ -171,6 +177,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             environment: environment_choice(args.env.as_ref())?,
             scene: args.scene_index,
             instancing: args.instancing.into(),
+            gltf_brdf: args.gltf_brdf.into(),
         },
     )
     .with_context(|| format!("cannot load scene '{}'", args.scene))?;
@@ -426,6 +433,22 @@ fn map_environment(path: &std::path::Path) -> Result<Environment> {
         radiance: glint_core::glam::Vec3::ONE,
         map: Some(map),
     })
+}
+
+/// `--gltf-brdf`.
+#[derive(Clone, Copy, Debug, clap::ValueEnum)]
+pub enum GltfBrdfArg {
+    Ggx,
+    Phong,
+}
+
+impl From<GltfBrdfArg> for glint_core::io::GltfBrdf {
+    fn from(a: GltfBrdfArg) -> Self {
+        match a {
+            GltfBrdfArg::Ggx => Self::Ggx,
+            GltfBrdfArg::Phong => Self::Phong,
+        }
+    }
 }
 
 /// `--instancing`.

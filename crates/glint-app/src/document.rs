@@ -93,6 +93,12 @@ impl Document {
                 ct.kd, ct.ks, ct.alpha
             ));
         }
+        if let Some(g) = m.model.as_gltf_pbr() {
+            s.push_str(&format!(
+                ": base {:.3} metallic {:.3} roughness {:.3} specular {:.3} × {:.3} ior {:.3}",
+                g.base_color, g.metallic, g.roughness, g.specular, g.specular_color, g.ior
+            ));
+        }
         if m.emission != Vec3::ZERO {
             s.push_str(&format!(" emission {:.3}", m.emission));
         }

@@ -93,15 +93,24 @@ impl Inspector {
         });
         f.base_metallic[..3].copy_from_slice(&base);
         ui.add(egui::Slider::new(&mut f.base_metallic[3], 0.0..=1.0).text("metallic factor"));
-        ui.add(egui::Slider::new(&mut f.f0_roughness[3], 0.0..=1.0).text("roughness factor"));
-        let mut f0 = [f.f0_roughness[0], f.f0_roughness[1], f.f0_roughness[2]];
+        ui.add(
+            egui::Slider::new(&mut f.specular_color_roughness[3], 0.0..=1.0)
+                .text("roughness factor"),
+        );
+        ui.add(egui::Slider::new(&mut f.specular_factor, 0.0..=1.0).text("specular factor"));
+        let mut tint = [
+            f.specular_color_roughness[0],
+            f.specular_color_roughness[1],
+            f.specular_color_roughness[2],
+        ];
         ui.horizontal(|ui| {
-            ui.label("F0 (0.04 × specular)");
-            for c in &mut f0 {
-                ui.add(egui::DragValue::new(c).range(0.0..=1.0).speed(0.002));
+            ui.label("specular colour factor");
+            for c in &mut tint {
+                ui.add(egui::DragValue::new(c).range(0.0..=10.0).speed(0.01));
             }
         });
-        f.f0_roughness[..3].copy_from_slice(&f0);
+        f.specular_color_roughness[..3].copy_from_slice(&tint);
+        ui.add(egui::Slider::new(&mut f.ior, 1.0..=3.0).text("ior"));
         let factors_only = self.doc.factors_alone();
         if mt.normal != NO_TEXTURE || factors_only {
             ui.add(egui::Slider::new(&mut f.normal_scale, 0.0..=2.0).text("normal scale"));

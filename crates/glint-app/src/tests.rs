@@ -419,12 +419,12 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
     h.step();
     let app = h.state();
     assert_eq!(
-        app.doc.scene.material_textures()[emitter].f0_roughness[3],
+        app.doc.scene.material_textures()[emitter].specular_color_roughness[3],
         0.25
     );
     let gpu = app.a.renderer.read_material_textures().unwrap();
     assert_eq!(
-        gpu[emitter].f0_roughness[3], 0.25,
+        gpu[emitter].specular_color_roughness[3], 0.25,
         "the GPU's factors were not updated"
     );
     assert_eq!(
@@ -476,7 +476,10 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         reloaded.material_textures()[emitter],
         scene.material_textures()[emitter]
     );
-    assert_eq!(reloaded.material_textures()[emitter].f0_roughness[3], 0.25);
+    assert_eq!(
+        reloaded.material_textures()[emitter].specular_color_roughness[3],
+        0.25
+    );
     assert!(reloaded.factors_alone().eq(scene.factors_alone()));
     h.step();
     h.get_by_label("factors alone (textures off)")
@@ -484,7 +487,10 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
     h.step();
     let back = h.state().doc.scene.material_textures()[emitter];
     assert_eq!(back.emissive, emissive, "the textures came back");
-    assert_eq!(back.f0_roughness[3], 0.25, "with the factor as edited");
+    assert_eq!(
+        back.specular_color_roughness[3], 0.25,
+        "with the factor as edited"
+    );
     assert_eq!(pmfs(&h), before);
     run_until_passes(&mut h, 1);
     // A click on the emitter's underside, seen from the camera: its

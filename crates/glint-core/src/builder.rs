@@ -55,6 +55,40 @@ pub struct LoadOptions {
     /// Which glTF meshes drawn more than once are stored once and
     /// instanced (`--instancing`).
     pub instancing: Instancing,
+    /// The BRDF glTF materials render with (`--gltf-brdf`).
+    pub gltf_brdf: GltfBrdf,
+}
+
+/// The BRDF a glTF asset's metallic-roughness materials render with.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum GltfBrdf {
+    /// glTF 2.0's own: GGX, the height-correlated Smith visibility and
+    /// the metallic mix of its Appendix B ([`crate::brdf::GltfPbr`]).
+    #[default]
+    Ggx,
+    /// The chapter's Cook–Torrance with the Phong NDF, through Walter's
+    /// Beckmann-to-Phong map ([`crate::metallic_roughness`]), for comparison.
+    Phong,
+}
+
+impl GltfBrdf {
+    pub const ALL: [GltfBrdf; 2] = [GltfBrdf::Ggx, GltfBrdf::Phong];
+
+    /// The name `--gltf-brdf` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            GltfBrdf::Ggx => "ggx",
+            GltfBrdf::Phong => "phong",
+        }
+    }
+
+    /// The model its materials are.
+    pub fn model(self) -> crate::brdf::ModelKind {
+        match self {
+            GltfBrdf::Ggx => crate::brdf::ModelKind::GltfPbr,
+            GltfBrdf::Phong => crate::brdf::ModelKind::CookTorrance,
+        }
+    }
 }
 
 /// Which meshes drawn more than once are stored once, under a two-level

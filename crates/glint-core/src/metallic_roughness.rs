@@ -1,28 +1,69 @@
-//! glTF 2.0's metallic-roughness material mapped onto the chapter's
-//! Cook–Torrance model: the one place where a glTF material, its factors
-//! times its texels at a hit, becomes a scattering model (Falcor's
-//! `setupMaterialInstance`). `Kd = base·(1−m)`, `Ks = lerp(F0, base, m)`
-//! with `F0 = 0.04·specular·specularColor` (`KHR_materials_specular`), and
-//! `alpha = 2/r⁴ − 2` (Walter et al. 2007's Beckmann-to-Phong map with
-//! `αb = r²`). Mirrored in `shaders/metallic_roughness.wgsl`.
+//! glTF 2.0's metallic-roughness material as a scattering model: the one
+//! place where a glTF material, its factors times its texels at a hit,
+//! becomes a model (Falcor's `setupMaterialInstance`). By default it is
+//! glTF's own BRDF ([`GltfPbr`]: the factors are its parameters, one for
+//! one). `--gltf-brdf phong` maps it onto the chapter's Cook–Torrance
+//! instead: `Kd = base·(1−m)`, `Ks = lerp(F0, base, m)` with `F0 =
+//! f0(ior)·specular·specularColor` (0.04 at glTF's defaults)
+//! and `alpha = 2/r⁴ − 2` (Walter et al. 2007's Beckmann-to-Phong map with
+//! `αb = r²`). [`MaterialTextures::model`] says which. Mirrored in
+//! `shaders/metallic_roughness.wgsl`.
 
 use glam::{Vec3, Vec4};
 
-use crate::brdf::Material;
+use crate::brdf::gltf_pbr::f0_of_ior;
+use crate::brdf::{GltfPbr, MODEL_COOK_TORRANCE, Material, Model};
 use crate::texture::{MaterialTextures, SlotUvs, Textures, sample_slot, textured_emission};
+
+/// glTF's factors, or its factors times its texels at a hit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Inputs {
+    base: Vec3,
+    metallic: f32,
+    roughness: f32,
+    specular: f32,
+    specular_color: Vec3,
+    ior: f32,
+}
+
+impl Inputs {
+    /// The model [`MaterialTextures::model`] names, from these inputs.
+    fn material(&self, model: u32, emission: Vec3) -> Material {
+        if model == MODEL_COOK_TORRANCE {
+            let f0 = f0_of_ior(self.ior) * self.specular * self.specular_color;
+            let kd = self.base * (1.0 - self.metallic);
+            let ks = f0 + (self.base - f0) * self.metallic;
+            return Material::cook_torrance(kd, ks, alpha_from_roughness(self.roughness))
+                .with_emission(emission);
+        }
+        Material {
+            model: Model::GltfPbr(GltfPbr {
+                base_color: self.base,
+                metallic: self.metallic,
+                roughness: self.roughness,
+                ior: self.ior,
+                specular: self.specular,
+                specular_color: self.specular_color,
+            }),
+            emission,
+        }
+    }
+}
 
 impl MaterialTextures {
     /// The material the factors alone give (where a triangle has no UVs,
-    /// and what the inspector shows with the textures off): `Kd =
-    /// base·(1−m)`, `Ks = lerp(F0, base, m)`, `alpha` from the roughness.
+    /// and what the inspector shows with the textures off).
     pub fn factor_material(&self, emission: Vec3) -> Material {
-        let base = Vec4::from(self.base_metallic).truncate();
-        let metallic = self.base_metallic[3];
-        let f0 = Vec4::from(self.f0_roughness).truncate();
-        let kd = base * (1.0 - metallic);
-        let ks = f0.lerp(base, metallic);
-        let alpha = alpha_from_roughness(self.f0_roughness[3]);
-        Material::cook_torrance(kd, ks, alpha).with_emission(emission)
+        let [sr, sg, sb, roughness] = self.specular_color_roughness;
+        Inputs {
+            base: Vec4::from(self.base_metallic).truncate(),
+            metallic: self.base_metallic[3],
+            roughness,
+            specular: self.specular_factor,
+            specular_color: Vec3::new(sr, sg, sb),
+            ior: self.ior,
+        }
+        .material(self.model, emission)
     }
 }
 
@@ -39,11 +80,11 @@ pub fn alpha_from_roughness(r: f32) -> f32 {
     }
 }
 
-/// The Cook–Torrance material at a textured hit whose slots are at `uv`:
-/// the factors times the texels, mapped as the untextured import maps the
-/// factors (`F0 = 0.04·specular·specularColor`, each factor times its
-/// texture: the specular texture's alpha, the colour texture's RGB);
-/// `emission` is the material's own.
+/// The material at a textured hit whose slots are at `uv`: each factor
+/// times its texel (the base colour's RGB, the metallic-roughness texel's
+/// B and G, the specular texture's alpha, the specular colour texture's
+/// RGB), as the model [`MaterialTextures::model`] names; `emission` is the
+/// material's own.
 pub fn textured_material(
     tex: &Textures,
     m: &MaterialTextures,
@@ -54,24 +95,31 @@ pub fn textured_material(
         * sample_slot(tex, m.base_color, uv.base_color).truncate();
     let mr = sample_slot(tex, m.metallic_roughness, uv.metallic_roughness);
     let metallic = (m.base_metallic[3] * mr.z).clamp(0.0, 1.0);
-    let roughness = (m.f0_roughness[3] * mr.y).clamp(0.0, 1.0);
-    let f0 = Vec4::from(m.f0_roughness).truncate()
-        * sample_slot(tex, m.specular_color, uv.specular_color).truncate()
-        * sample_slot(tex, m.specular, uv.specular).w;
-    let kd = base * (1.0 - metallic);
-    let ks = f0 + (base - f0) * metallic;
-    Material::cook_torrance(kd, ks, alpha_from_roughness(roughness))
-        .with_emission(textured_emission(tex, m, uv.emissive, emission))
+    let roughness = (m.specular_color_roughness[3] * mr.y).clamp(0.0, 1.0);
+    let specular_color = Vec4::from(m.specular_color_roughness).truncate()
+        * sample_slot(tex, m.specular_color, uv.specular_color).truncate();
+    let specular = m.specular_factor * sample_slot(tex, m.specular, uv.specular).w;
+    Inputs {
+        base,
+        metallic,
+        roughness,
+        specular,
+        specular_color,
+        ior: m.ior,
+    }
+    .material(m.model, textured_emission(tex, m, uv.emissive, emission))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::brdf::ModelKind;
     use crate::texture::{TextureInfo, WRAP_CLAMP};
 
     /// `KHR_materials_specular`'s textures scale F0 per texel: the specular
     /// texture by its alpha, the colour texture by its RGB, both on top of
-    /// the factors (`F0 = 0.04·s·c` at metallic 0, Ks = F0, Kd = base).
+    /// the factors (under the chapter's model `F0 = 0.04·s·c` at metallic
+    /// 0, Ks = F0, Kd = base).
     #[test]
     fn specular_textures_scale_f0_per_texel() {
         let mut tex = Textures::default();
@@ -79,7 +127,9 @@ mod tests {
         let spec = tex.push(1, 1, &[[0.9, 0.9, 0.9, 0.5]], sampler);
         let colour = tex.push(1, 1, &[[1.0, 0.5, 0.25, 1.0]], sampler);
         let f0 = Vec3::new(0.04, 0.03, 0.02);
-        let mut m = MaterialTextures::factors(Vec3::new(0.7, 0.6, 0.5), 0.0, f0, 0.5);
+        let mut m = MaterialTextures::factors(Vec3::new(0.7, 0.6, 0.5), 0.0, 0.5)
+            .with_specular(1.0, Vec3::new(1.0, 0.75, 0.5), 1.5)
+            .with_model(ModelKind::CookTorrance);
         m.specular = spec;
         m.specular_color = colour;
         let mat = textured_material(&tex, &m, &SlotUvs::default(), Vec3::ZERO);
@@ -108,8 +158,8 @@ mod tests {
         let sampler = TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, false);
         let base = tex.push(1, 1, &[[0.5, 1.0, 0.25, 1.0]], sampler);
         let mr = tex.push(1, 1, &[[0.9, 0.6, 0.5, 1.0]], sampler);
-        let mut m =
-            MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, Vec3::splat(0.04), 0.5);
+        let mut m = MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, 0.5)
+            .with_model(ModelKind::CookTorrance);
         m.base_color = base;
         m.metallic_roughness = mr;
         let mat = textured_material(&tex, &m, &SlotUvs::default(), Vec3::ZERO);
@@ -122,6 +172,48 @@ mod tests {
             (f64::from(ct.alpha) - want).abs() < 1e-5 * want,
             "alpha {} ≠ {want}",
             ct.alpha
+        );
+    }
+
+    /// Under glTF's own BRDF the factors times the texels are the model's
+    /// parameters one for one: base colour = factor × texel RGB, metalness
+    /// × B, roughness × G, specular × the specular texel's alpha, specular
+    /// colour × the colour texel's RGB, and the ior as given. A channel
+    /// swapped or a factor not multiplied fails; bound 1e-7, f32 rounding
+    /// of one product.
+    #[test]
+    fn gltf_brdf_takes_the_factors_times_the_texels() {
+        let mut tex = Textures::default();
+        let sampler = TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, false);
+        let base = tex.push(1, 1, &[[0.5, 1.0, 0.25, 1.0]], sampler);
+        let mr = tex.push(1, 1, &[[0.9, 0.6, 0.5, 1.0]], sampler);
+        let spec = tex.push(1, 1, &[[0.9, 0.9, 0.9, 0.5]], sampler);
+        let colour = tex.push(1, 1, &[[1.0, 0.5, 0.25, 1.0]], sampler);
+        let mut m = MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, 0.5).with_specular(
+            0.6,
+            Vec3::new(2.0, 1.0, 0.5),
+            1.7,
+        );
+        m.base_color = base;
+        m.metallic_roughness = mr;
+        m.specular = spec;
+        m.specular_color = colour;
+        let mat = textured_material(&tex, &m, &SlotUvs::default(), Vec3::ZERO);
+        let g = mat.model.as_gltf_pbr().expect("glTF's BRDF by default");
+        let close = |a: Vec3, b: Vec3| (a - b).abs().max_element() < 1e-7;
+        assert!(close(g.base_color, Vec3::new(0.4, 0.6, 0.1)), "{g:?}");
+        assert!(
+            (g.metallic - 0.4).abs() < 1e-7 && (g.roughness - 0.3).abs() < 1e-7,
+            "{g:?}"
+        );
+        assert!((g.specular - 0.3).abs() < 1e-7, "{g:?}");
+        assert!(close(g.specular_color, Vec3::new(2.0, 0.5, 0.125)), "{g:?}");
+        assert_eq!(g.ior, 1.7);
+        let alone = m.factor_material(Vec3::ZERO);
+        let g = alone.model.as_gltf_pbr().unwrap();
+        assert_eq!(
+            (g.metallic, g.roughness, g.specular, g.ior),
+            (0.8, 0.5, 0.6, 1.7)
         );
     }
 }

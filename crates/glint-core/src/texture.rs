@@ -126,8 +126,8 @@ impl TextureRef {
 pub struct MaterialTextures {
     /// baseColorFactor (rgb) and metallicFactor.
     pub base_metallic: [f32; 4],
-    /// F0 = 0.04 · KHR_materials_specular (rgb) and roughnessFactor.
-    pub f0_roughness: [f32; 4],
+    /// KHR_materials_specular's specularColorFactor (rgb) and roughnessFactor.
+    pub specular_color_roughness: [f32; 4],
     pub base_color: u32,
     /// Roughness in G, metalness in B (glTF).
     pub metallic_roughness: u32,
@@ -137,24 +137,37 @@ pub struct MaterialTextures {
     pub normal: u32,
     pub normal_scale: f32,
     /// `KHR_materials_specular`: specularTexture (its alpha scales the
-    /// specular factor) and specularColorTexture (sRGB RGB), both on F0.
+    /// specular factor) and specularColorTexture (sRGB RGB, scales the
+    /// specular colour).
     pub specular: u32,
     pub specular_color: u32,
-    pub _pad: f32,
+    /// KHR_materials_specular's specularFactor.
+    pub specular_factor: f32,
+    /// KHR_materials_ior's ior (1.5 without it; 0 makes the specular
+    /// colour F0 itself, as a specular-glossiness material is mapped).
+    pub ior: f32,
+    /// The model the factors map onto: [`crate::brdf::MODEL_GLTF_PBR`]
+    /// (glTF's own BRDF), or [`crate::brdf::MODEL_COOK_TORRANCE`] (the
+    /// chapter's model, `--gltf-brdf phong`).
+    pub model: u32,
+    pub _pad0: u32,
+    pub _pad1: u32,
 }
 
 impl Default for MaterialTextures {
     fn default() -> Self {
-        Self::factors(Vec3::ONE, 0.0, Vec3::ZERO, 1.0)
+        Self::factors(Vec3::ONE, 0.0, 1.0)
     }
 }
 
 impl MaterialTextures {
-    /// The factors alone (no textures): what the untextured import maps.
-    pub fn factors(base: Vec3, metallic: f32, f0: Vec3, roughness: f32) -> Self {
+    /// The factors alone (no textures), with glTF's specular defaults
+    /// (factor 1, white, ior 1.5) on glTF's own BRDF: what the untextured
+    /// import maps.
+    pub fn factors(base: Vec3, metallic: f32, roughness: f32) -> Self {
         Self {
             base_metallic: base.extend(metallic).into(),
-            f0_roughness: f0.extend(roughness).into(),
+            specular_color_roughness: Vec3::ONE.extend(roughness).into(),
             base_color: NO_TEXTURE,
             metallic_roughness: NO_TEXTURE,
             emissive: NO_TEXTURE,
@@ -162,7 +175,44 @@ impl MaterialTextures {
             normal_scale: 1.0,
             specular: NO_TEXTURE,
             specular_color: NO_TEXTURE,
-            _pad: 0.0,
+            specular_factor: 1.0,
+            ior: 1.5,
+            model: crate::brdf::MODEL_GLTF_PBR,
+            _pad0: 0,
+            _pad1: 0,
+        }
+    }
+
+    /// The same with KHR_materials_specular's factor and colour and
+    /// KHR_materials_ior's ior.
+    pub fn with_specular(self, factor: f32, colour: Vec3, ior: f32) -> Self {
+        let r = self.specular_color_roughness[3];
+        Self {
+            specular_color_roughness: colour.extend(r).into(),
+            specular_factor: factor,
+            ior,
+            ..self
+        }
+    }
+
+    /// The same mapped onto `model`.
+    pub fn with_model(self, model: crate::brdf::ModelKind) -> Self {
+        Self {
+            model: model as u32,
+            ..self
+        }
+    }
+
+    /// These factors with the texture slots of `slots`.
+    pub fn with_slots_of(&self, slots: &MaterialTextures) -> Self {
+        Self {
+            base_color: slots.base_color,
+            metallic_roughness: slots.metallic_roughness,
+            emissive: slots.emissive,
+            normal: slots.normal,
+            specular: slots.specular,
+            specular_color: slots.specular_color,
+            ..*self
         }
     }
 

@@ -296,3 +296,79 @@ fn chi2_over_the_sphere_tests_lobes_below_the_surface() {
         r.p_value
     );
 }
+
+/// glTF's BRDF ([`glint_core::brdf::GltfPbr`]): its two-lobe sampler (a
+/// cosine lobe, or a GGX visible normal reflected, chosen by the Fresnel
+/// albedo estimate) against its mixture pdf over the whole sphere, for a
+/// coloured metal, a coloured dielectric and a half-metal with a tinted
+/// specular at roughness 0 (the α floor), 0.05, 0.3 and 1, from normal to
+/// grazing view. Cells are sized for the GGX lobe (width 2α, as a Phong
+/// lobe of exponent 2/α² − 2). The family rejects a correct sampler with
+/// probability 0.01. A pdf with D·(N·m)/(4 V·m) (the full-NDF pdf) in
+/// place of the visible-normal pdf, or the lobe choice at `1 − ps`
+/// swapped, fails.
+#[test]
+fn gltf_brdf_sampler_matches_its_pdf_chi2() {
+    use glint_core::brdf::{GltfPbr, Model};
+    let mats = [
+        (Vec3::new(0.95, 0.64, 0.54), 1.0, 1.0, Vec3::ONE),
+        (Vec3::new(0.8, 0.3, 0.1), 0.0, 1.0, Vec3::ONE),
+        (Vec3::new(0.5, 0.6, 0.7), 0.5, 0.7, Vec3::new(1.0, 2.0, 0.5)),
+    ];
+    let mut cases = Vec::new();
+    for (base, metallic, specular, colour) in mats {
+        for roughness in [0.0f32, 0.05, 0.3, 1.0] {
+            for theta in [0.0f32, 45.0, 80.0, 89.0] {
+                let m = GltfPbr {
+                    base_color: base,
+                    metallic,
+                    roughness,
+                    ior: 1.5,
+                    specular,
+                    specular_color: colour,
+                };
+                cases.push((m, theta));
+            }
+        }
+    }
+    let level = sidak(0.01, cases.len());
+    let n = Vec3::Z;
+    let results: Vec<_> = cases
+        .par_iter()
+        .enumerate()
+        .map(|(k, (g, theta))| {
+            let mat = Material {
+                model: Model::GltfPbr(*g),
+                emission: Vec3::ZERO,
+            };
+            let v = view(*theta);
+            let alpha = g.ndf().alpha;
+            let phong = (2.0 / (alpha * alpha) - 2.0).clamp(0.0, 1e8);
+            let binning = Chi2Binning::for_lobe(Vec3::new(-v.x, -v.y, v.z), phong);
+            let r = chi2_test(
+                &|i| sample_brdf(n, v, &mat, uniforms(2000 + k as u32, i)).map(|s| s.l),
+                &|l| pdf_brdf(n, l, v, &mat),
+                &binning,
+                SAMPLES,
+            );
+            (*g, *theta, r)
+        })
+        .collect();
+    let mut failures = Vec::new();
+    let (mut p_min, mut p_max) = (1.0f64, 0.0f64);
+    for (g, theta, r) in &results {
+        p_min = p_min.min(r.p_value);
+        p_max = p_max.max(r.p_value);
+        if r.p_value < level {
+            failures.push(format!(
+                "roughness={} metallic={} theta={theta}: p={:.3e} chi2={:.1} dof={} invalid {}/{:.0}",
+                g.roughness, g.metallic, r.p_value, r.statistic, r.dof, r.invalid_observed, r.invalid_expected
+            ));
+        }
+    }
+    eprintln!(
+        "gltf-pbr chi2: {} cases, p in [{p_min:.3e}, {p_max:.3}], per-case level {level:.2e}",
+        results.len()
+    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}

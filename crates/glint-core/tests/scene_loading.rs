@@ -8,7 +8,7 @@ use glint_core::brdf::{ALPHA_MAX, CookTorrance, Material};
 use glint_core::error::SceneError;
 use glint_core::glam::{Vec3, vec3};
 use glint_core::io::{
-    EnvironmentChoice, LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml,
+    EnvironmentChoice, GltfBrdf, LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml,
 };
 use glint_core::metallic_roughness::alpha_from_roughness;
 
@@ -20,6 +20,15 @@ fn ct(m: &Material) -> CookTorrance {
     *m.model
         .as_cook_torrance()
         .expect("a Cook–Torrance material")
+}
+
+/// The chapter's mapping of glTF materials (`--gltf-brdf phong`), which
+/// the tests of that mapping load with.
+fn phong() -> LoadOptions {
+    LoadOptions {
+        gltf_brdf: GltfBrdf::Phong,
+        ..LoadOptions::default()
+    }
 }
 
 fn temp_dir(name: &str) -> PathBuf {
@@ -79,9 +88,32 @@ fn close(a: Vec3, b: Vec3) -> bool {
 fn gltf_import_maps_transforms_camera_and_materials() {
     let dir = temp_dir("gltf");
     let path = write_gltf(&dir, None);
-    let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).expect("loads");
+    let scene = load_scene(path.to_str().unwrap(), &phong()).expect("loads");
     let alone = LoadOptions::own_light();
     let own_light = load_scene(path.to_str().unwrap(), &alone).expect("loads");
+    // glTF's own BRDF by default: the factors are its parameters.
+    let g = *own_light.materials()[0]
+        .model
+        .as_gltf_pbr()
+        .expect("glTF's BRDF");
+    assert_eq!(
+        (
+            g.base_color,
+            g.metallic,
+            g.roughness,
+            g.specular,
+            g.specular_color,
+            g.ior
+        ),
+        (
+            vec3(0.8, 0.4, 0.2),
+            0.25,
+            0.5,
+            0.5,
+            vec3(1.0, 0.5, 0.25),
+            1.5
+        )
+    );
 
     // World = parent · child: p ↦ T(0,0,−5) · R_y(90°) · (T(1,0,0) · S(2) · p).
     // R_y(90°) maps +X to −Z and +Y to +Y: (0,0,0) ↦ (1,0,0) ↦ (0,0,−1) ↦
@@ -101,7 +133,7 @@ fn gltf_import_maps_transforms_camera_and_materials() {
     let base = vec3(0.8, 0.4, 0.2);
     let f0 = 0.04 * 0.5 * vec3(1.0, 0.5, 0.25);
     assert_eq!(ct(&m).kd, base * 0.75);
-    assert_eq!(ct(&m).ks, f0.lerp(base, 0.25));
+    assert_eq!(ct(&m).ks, f0 + (base - f0) * 0.25);
     assert_eq!(m.emission, vec3(4.0, 2.0, 1.0));
     // roughness 0.5: αb = 0.25, alpha = 2/0.0625 − 2 = 30.
     assert_eq!(ct(&m).alpha, 30.0);
@@ -646,7 +678,7 @@ fn textured_gltf(dir: &std::path::Path) -> PathBuf {
 fn gltf_textures_transforms_and_specular_glossiness_load() {
     use glint_core::texture::{TextureInfo, WRAP_CLAMP, WRAP_MIRROR, srgb_to_linear};
     let path = textured_gltf(&temp_dir("textured"));
-    let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let scene = load_scene(path.to_str().unwrap(), &phong()).unwrap();
     assert_eq!(scene.textures().infos.len(), 1);
     let info = scene.textures().infos[0];
     assert_eq!((info.width, info.height), (2, 2));
@@ -698,7 +730,9 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     // As the inspector's factor sliders set them.
     let mut mt = imported;
     mt.base_metallic = [0.25, 0.5, 0.75, 0.3];
-    mt.f0_roughness = [0.02, 0.03, 0.05, 0.6];
+    mt.specular_color_roughness = [0.5, 0.75, 1.25, 0.6];
+    mt.specular_factor = 0.4;
+    mt.ior = 1.7;
     mt.normal_scale = 0.5;
     let emission = vec3(0.5, 0.25, 0.0);
     scene
@@ -747,7 +781,7 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     };
     let rough = nested("roughness = 0.9\n");
     let mut want = alone;
-    want.f0_roughness[3] = 0.9;
+    want.specular_color_roughness[3] = 0.9;
     assert_eq!(rough.material_textures()[tex], want);
     assert_eq!(rough.materials()[tex].emission, emission);
     let on = nested("textures = true\n");
@@ -760,12 +794,15 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
         std::fs::write(&path, format!("base = {spec:?}\n{body}")).unwrap();
         load_scene(path.to_str().unwrap(), &LoadOptions::default())
     };
-    // F0 has no upper bound (KHR_materials_specular's colour has none).
-    let bright = load("[materials.tex.factors]\nf0 = [2.0, 0.5, 0.5]\n").unwrap();
-    assert_eq!(bright.material_textures()[tex].f0_roughness[0], 2.0);
+    // KHR_materials_specular's colour has no upper bound.
+    let bright = load("[materials.tex.factors]\nspecular_color = [2.0, 0.5, 0.5]\n").unwrap();
+    assert_eq!(
+        bright.material_textures()[tex].specular_color_roughness[0],
+        2.0
+    );
     let rough = load("[materials.tex.factors]\nroughness = 0.9\n").unwrap();
     let got = rough.material_textures()[tex];
-    assert_eq!(got.f0_roughness[3], 0.9);
+    assert_eq!(got.specular_color_roughness[3], 0.9);
     assert_eq!(got.base_metallic, imported.base_metallic);
     assert_eq!(got.base_color, imported.base_color);
     for (body, says) in [
@@ -786,8 +823,12 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
             "unknown table or key `factors.shininess`",
         ),
         (
-            "[materials.tex.factors]\nf0 = [0.5, -0.1, 0.5]\n",
-            "`factors.f0` must have each channel finite and ≥ 0",
+            "[materials.tex.factors]\nspecular_color = [0.5, -0.1, 0.5]\n",
+            "`factors.specular_color` must have each channel finite and ≥ 0",
+        ),
+        (
+            "[materials.tex.factors]\nior = 0.5\n",
+            "`factors.ior` must be 0 or a number of at least 1",
         ),
         // The untextured material's MaterialTextures holds defaults, not
         // its factors.

@@ -80,7 +80,7 @@ fn checker_quad(linear: bool) -> Scene {
         &texels,
         TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, linear),
     );
-    let mut mt = MaterialTextures::factors(Vec3::ONE, 0.0, Vec3::ZERO, 1.0);
+    let mut mt = MaterialTextures::factors(Vec3::ONE, 0.0, 1.0).with_specular(0.0, Vec3::ONE, 1.5);
     mt.base_color = 0;
     scene.set_textures(tex, vec![mt, MaterialTextures::default()], uvs);
     scene

@@ -41,6 +41,8 @@ pub const BRDF: ShaderFile = wgsl!("brdf.wgsl");
 pub const BRDF_FLAGS: ShaderFile = wgsl!("brdf_flags.wgsl");
 pub const PHONG: ShaderFile = wgsl!("brdf_phong.wgsl");
 pub const COOK_TORRANCE: ShaderFile = wgsl!("brdf_cook_torrance.wgsl");
+pub const GGX: ShaderFile = wgsl!("brdf_ggx.wgsl");
+pub const GLTF_PBR: ShaderFile = wgsl!("brdf_gltf_pbr.wgsl");
 pub const MIS: ShaderFile = wgsl!("mis.wgsl");
 pub const PATHTRACE_BINDINGS: ShaderFile = wgsl!("pathtrace_bindings.wgsl");
 pub const RAY: ShaderFile = wgsl!("ray.wgsl");
@@ -64,6 +66,7 @@ pub const TEXTURE_PARITY: ShaderFile = wgsl!("texture_parity.wgsl");
 pub const ENVIRONMENT_MAP_PARITY: ShaderFile = wgsl!("environment_map_parity.wgsl");
 pub const DISPLAY: ShaderFile = wgsl!("display.wgsl");
 pub const PARITY: ShaderFile = wgsl!("brdf_parity.wgsl");
+pub const MODEL_PARITY: ShaderFile = wgsl!("model_parity.wgsl");
 pub const RNG_PARITY: ShaderFile = wgsl!("rng_parity.wgsl");
 pub const MATH_PARITY: ShaderFile = wgsl!("math_parity.wgsl");
 pub const ACCUMULATE_DEMO: ShaderFile = wgsl!("accumulate_demo.wgsl");
@@ -72,8 +75,8 @@ pub const ACCUMULATE_DEMO: ShaderFile = wgsl!("accumulate_demo.wgsl");
 pub const RNG_SET: &[ShaderFile] = &[COMMON, MATH, RNG];
 
 /// The material models, one file each after the dispatch and the lobe
-/// flags, and the microfacet distribution they use.
-pub const MODEL_SET: &[ShaderFile] = &[BRDF, BRDF_FLAGS, COOK_TORRANCE, PHONG];
+/// flags, and the microfacet distributions they use.
+pub const MODEL_SET: &[ShaderFile] = &[BRDF, BRDF_FLAGS, COOK_TORRANCE, PHONG, GLTF_PBR, GGX];
 
 /// What the material models use: shared structs and constants, exp/log,
 /// random streams and warps (no bindings).
@@ -150,6 +153,11 @@ pub fn brdf_source() -> String {
 /// Test kernels: BRDF function parity and BRDF sampling (`brdf_parity`).
 pub fn parity_source() -> String {
     compose(&[BASE_SET, MODEL_SET, &[MIS, PARITY]])
+}
+
+/// Test kernel: any material model through the dispatch (`model_parity`).
+pub fn model_parity_source() -> String {
+    compose(&[BASE_SET, MODEL_SET, &[MIS, MODEL_PARITY]])
 }
 
 /// Test kernel: texture sampling and the textured material

@@ -25,7 +25,8 @@ use glint_gpu::device::AdapterChoice;
 use glint_gpu::shader::{parity_source, rng_parity_source};
 use glint_gpu::{GpuContext, GpuRenderer, Specialization};
 use parity::{
-    BvhQuery, BvhResult, MapQuery, MapResult, ParityIn, ParityOut, TextureQuery, TextureResult,
+    BvhQuery, BvhResult, MapQuery, MapResult, ModelParityIn, ModelParityOut, ParityIn, ParityOut,
+    TextureQuery, TextureResult,
 };
 
 /// The Cook–Torrance parameters of a test material.
@@ -220,6 +221,187 @@ fn bsdf_flags_match_cpu_under_the_near_mirror_rule() {
     assert!(
         specular_lobes > 1000 && specular_samples > 100,
         "the battery has {specular_lobes} near-mirror lobes and {specular_samples} specular samples"
+    );
+}
+
+/// glTF's BRDF over its extremes: roughness 0 (the α floor) to 1,
+/// dielectric, metal, a mix, coloured specular above 1, ior 0 and black;
+/// V from grazing (N·V = 1e-8) to normal, L reflected about microfacet
+/// normals from the pole out to the tail and random pairs on the sphere in
+/// random frames; each with its three uniforms.
+fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
+    use glint_core::brdf::{GltfPbr, Model};
+    let mut mats = Vec::new();
+    for (base, metallic, specular, colour, ior) in [
+        (Vec3::new(0.8, 0.5, 0.2), 0.0, 1.0, Vec3::ONE, 1.5),
+        (Vec3::new(0.95, 0.64, 0.54), 1.0, 1.0, Vec3::ONE, 1.5),
+        (Vec3::splat(0.7), 0.4, 0.5, Vec3::new(1.0, 0.5, 2.0), 1.8),
+        (Vec3::ZERO, 0.0, 1.0, Vec3::new(0.9, 0.6, 0.3), 0.0),
+        (Vec3::ZERO, 0.0, 0.0, Vec3::ONE, 1.5),
+    ] {
+        for roughness in [0.0f32, 0.005, 0.01, 0.05, 0.2, 0.5, 0.8, 1.0] {
+            mats.push(Model::GltfPbr(GltfPbr {
+                base_color: base,
+                metallic,
+                roughness,
+                ior,
+                specular,
+                specular_color: colour,
+            }));
+        }
+    }
+    let mut out = Vec::new();
+    let mut k = 0u32;
+    for m in &mats {
+        let payload = m.gpu_payload();
+        for nv in [1e-8f32, 1e-4, 1e-2, 0.3, 0.8, 1.0] {
+            let v = Vec3::new((1.0 - nv * nv).max(0.0).sqrt(), 0.0, nv);
+            for s2 in [0.0f32, 1e-9, 1e-7, 1e-5, 1e-3, 0.01, 0.1, 0.5, 0.9] {
+                for phi in [0.0f32, 1.3, 3.0] {
+                    let h = dir(s2 * 0.25, phi);
+                    let l = 2.0 * v.dot(h) * h - v;
+                    let mut r = SampleStream::new(81, k, 0);
+                    k += 1;
+                    out.push(ModelParityIn {
+                        n: Vec3::Z.into(),
+                        model: m.kind() as u32,
+                        l: l.into(),
+                        v: v.into(),
+                        u: [r.next_f32(), r.next_f32(), r.next_f32()],
+                        payload,
+                        ..Default::default()
+                    });
+                }
+            }
+        }
+    }
+    for i in 0..20_000u32 {
+        let mut r = SampleStream::new(82, i, 0);
+        let mut rd = || {
+            let z = 2.0 * r.next_f32() - 1.0;
+            let phi = std::f32::consts::TAU * r.next_f32();
+            let s = (1.0 - z * z).max(0.0).sqrt();
+            Vec3::new(s * phi.cos(), s * phi.sin(), z)
+        };
+        let (n, l, v) = (rd(), rd(), rd());
+        let m = mats[(i as usize) % mats.len()];
+        let mut r = SampleStream::new(83, i, 0);
+        out.push(ModelParityIn {
+            n: n.into(),
+            model: m.kind() as u32,
+            l: l.into(),
+            v: v.into(),
+            u: [r.next_f32(), r.next_f32(), r.next_f32()],
+            payload: m.gpu_payload(),
+            ..Default::default()
+        });
+    }
+    out
+}
+
+/// The CPU's values of the model kernel's input `x`.
+fn cpu_model_parity(x: &ModelParityIn) -> ModelParityOut {
+    use glint_core::brdf::{GgxNdf, Model, eval_scattering_lobes};
+    let (n, l, v) = (Vec3::from(x.n), Vec3::from(x.l), Vec3::from(x.v));
+    let model = Model::from_gpu(x.model, &x.payload).expect("a known model");
+    let mat = Material {
+        model,
+        emission: Vec3::ZERO,
+    };
+    let bsdf = mat.bsdf(&BsdfContext::default());
+    let s = bsdf.sample(n, v, x.u);
+    let lobes = eval_scattering_lobes(n, l, v, &mat);
+    let (eval_pdf_f, eval_pdf_pdf) = eval_pdf(n, l, v, &mat);
+    let (mut d, mut vis, mut g1) = (0.0, 0.0, 0.0);
+    if let Some(g) = model.as_gltf_pbr() {
+        let ndf: GgxNdf = g.ndf();
+        let m = half_vector(l, v).unwrap_or(n);
+        d = ndf.distribution(n, m);
+        vis = ndf.visibility(l.dot(n), v.dot(n));
+        g1 = ndf.g1(v.dot(n));
+    }
+    ModelParityOut {
+        eval: eval_scattering(n, l, v, &mat).into(),
+        pdf: pdf_brdf(n, l, v, &mat),
+        eval_pdf_f: eval_pdf_f.into(),
+        eval_pdf_pdf,
+        sample_l: s.map_or([0.0; 3], |s| s.l.into()),
+        sample_pdf: s.map_or(0.0, |s| s.pdf),
+        sample_weight: s.map_or([0.0; 3], |s| s.weight.into()),
+        sample_valid: if s.is_some() { 1.0 } else { 0.0 },
+        diffuse: lobes.diffuse.into(),
+        sample_flags: s.map_or(0, |s| s.flags.0),
+        specular: lobes.specular.into(),
+        sample_eta: s.map_or(1.0, |s| s.eta),
+        d,
+        vis,
+        g1,
+        lobes: bsdf.flags().0,
+    }
+}
+
+/// glTF's BRDF on the adapter, bit for bit against the CPU's, over the
+/// extreme battery (26 480 inputs): D, V, G1, both lobes, eval, pdf,
+/// eval+pdf, the lobe flags, and the sample (validity, direction, pdf,
+/// weight, flags, η). Changing one operation on either side breaks it: D
+/// as `α²/(π·t²)` was 1–2 ULP off, and the cap sampler's `z + wi.z` up to
+/// 45 000 ULP in the sampled pdf at α's floor (ggx.rs says why). The
+/// battery is checked not to be vacuous (measured: 8 291 inputs with a
+/// non-zero pdf, 3 458 diffuse and 9 173 glossy samples).
+#[test]
+fn gltf_brdf_matches_cpu_bit_for_bit() {
+    let ctx = ctx();
+    let input = gltf_pbr_inputs();
+    let bytes = run_kernel(
+        &ctx,
+        &glint_gpu::shader::model_parity_source(),
+        "model_parity",
+        bytemuck::cast_slice(&input),
+        (input.len() * size_of::<ModelParityOut>()) as u64,
+        input.len() as u32,
+    )
+    .expect("model parity kernel");
+    let gpu: &[ModelParityOut] = bytemuck::cast_slice(&bytes);
+    // Worst ULP distance per output word, and where the first one is.
+    let mut worst = [0u64; 28];
+    let mut at = String::new();
+    let (mut positive, mut diffuse_samples, mut glossy_samples) = (0, 0, 0);
+    for (x, g) in input.iter().zip(gpu) {
+        let c = cpu_model_parity(x);
+        let cw: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&c));
+        let gw: &[f32] = bytemuck::cast_slice(std::slice::from_ref(g));
+        for (i, (a, b)) in cw.iter().zip(gw).enumerate() {
+            assert!(
+                !b.is_nan() || a.is_nan(),
+                "NaN on the GPU in word {i} of {x:?}"
+            );
+            let d = ulps(*a, *b);
+            if d > 0 && at.is_empty() {
+                at = format!("word {i}: cpu {a:e} gpu {b:e} for {x:?}");
+            }
+            worst[i] = worst[i].max(d);
+        }
+        positive += usize::from(c.pdf > 0.0);
+        if c.sample_valid == 1.0 {
+            diffuse_samples += usize::from(
+                c.sample_flags & glint_core::brdf::BsdfFlags::DIFFUSE_REFLECTION.0
+                    == glint_core::brdf::BsdfFlags::DIFFUSE_REFLECTION.0,
+            );
+            glossy_samples +=
+                usize::from(c.sample_flags == glint_core::brdf::BsdfFlags::GLOSSY_REFLECTION.0);
+        }
+    }
+    eprintln!(
+        "{} inputs: {positive} with pdf > 0, {diffuse_samples} diffuse and {glossy_samples} glossy samples",
+        input.len()
+    );
+    assert_eq!(
+        worst, [0; 28],
+        "glTF's BRDF differs (ULP per word of ModelParityOut), first at {at}"
+    );
+    assert!(
+        positive > 7_000 && diffuse_samples > 3_000 && glossy_samples > 8_000,
+        "a vacuous battery: {positive} positive pdfs, {diffuse_samples} diffuse and {glossy_samples} glossy samples"
     );
 }
 
@@ -1280,11 +1462,10 @@ fn texture_functions_match_cpu_bit_for_bit() {
         let texels: Vec<[f32; 4]> = (0..w * h).map(|k| texel(base + k)).collect();
         tex.push(w, h, &texels, TextureInfo::sampler_bits(s, t, linear));
     }
-    let mut slots = MaterialTextures::factors(
-        Vec3::new(0.9, 0.7, 0.5),
-        0.8,
-        Vec3::new(0.04, 0.05, 0.06),
-        0.6,
+    let mut slots = MaterialTextures::factors(Vec3::new(0.9, 0.7, 0.5), 0.8, 0.6).with_specular(
+        0.7,
+        Vec3::new(1.0, 1.25, 1.5),
+        1.6,
     );
     slots.base_color = 1;
     slots.metallic_roughness = 2;
@@ -1293,7 +1474,12 @@ fn texture_functions_match_cpu_bit_for_bit() {
     slots.normal_scale = 0.8;
     slots.specular = 2;
     slots.specular_color = 1;
-    let slot_list = [slots, MaterialTextures::default()];
+    // glTF's BRDF, the chapter's mapping of the same slots, and the factors alone.
+    let slot_list = [
+        slots,
+        slots.with_model(glint_core::brdf::ModelKind::CookTorrance),
+        MaterialTextures::default(),
+    ];
     let queries: Vec<TextureQuery> = (0..8192u32)
         .map(|i| {
             let u = -2.3 + 5.5 * ((i * 37 % 8192) as f32 / 8192.0);
@@ -1303,7 +1489,7 @@ fn texture_functions_match_cpu_bit_for_bit() {
                 uv1: [v * 0.7, u * 1.3],
                 uv2: [u * 0.9 + 0.1, v * 1.1],
                 texture: i % 3,
-                slots: (i / 3) % 2,
+                slots: (i / 3) % 3,
                 // A vertex normal, a tangent not orthogonal to it (of
                 // either handedness) and a geometric normal near it.
                 s: Vec3::new(u, 1.0, v).normalize().extend(0.0).into(),
@@ -1346,15 +1532,11 @@ fn texture_functions_match_cpu_bit_for_bit() {
             &uvs,
             Vec3::new(3.0, 0.5, 1.25),
         );
-        let ct = m.model.as_cook_torrance().unwrap();
         let cpu = TextureResult {
             sample: s.into(),
-            kd: ct.kd.into(),
-            alpha: ct.alpha,
-            ks: ct.ks.into(),
-            _pad: 0.0,
+            payload: m.model.gpu_payload(),
             emission: m.emission.into(),
-            _pad1: 0.0,
+            model: m.model.kind() as u32,
             normal: glint_core::texture::normal_mapped(
                 &tex,
                 &slot_list[q.slots as usize],
@@ -1364,7 +1546,7 @@ fn texture_functions_match_cpu_bit_for_bit() {
                 Vec4::from(q.ng).truncate(),
             )
             .into(),
-            _pad2: 0.0,
+            _pad: 0.0,
         };
         let c: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&cpu));
         let gg: &[f32] = bytemuck::cast_slice(std::slice::from_ref(g));

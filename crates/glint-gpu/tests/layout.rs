@@ -85,6 +85,11 @@ fn wgsl_constants_are_the_rust_constants() {
             "MODEL_COOK_TORRANCE",
             Value::U32(glint_core::brdf::ModelKind::CookTorrance as u32),
         ),
+        (
+            "MODEL_GLTF_PBR",
+            Value::U32(glint_core::brdf::ModelKind::GltfPbr as u32),
+        ),
+        ("GGX_ALPHA_MIN", Value::F32(glint_core::brdf::GGX_ALPHA_MIN)),
         ("LIGHT_TRIANGLE", Value::U32(LightKind::Triangle as u32)),
         ("LIGHT_SPHERE", Value::U32(LightKind::Sphere as u32)),
         (
@@ -323,7 +328,7 @@ fn rust_structs_match_wgsl_reflection() {
             MaterialTextures,
             [
                 base_metallic,
-                f0_roughness,
+                specular_color_roughness,
                 base_color,
                 metallic_roughness,
                 emissive,
@@ -331,7 +336,11 @@ fn rust_structs_match_wgsl_reflection() {
                 normal_scale,
                 specular,
                 specular_color,
-                _pad
+                specular_factor,
+                ior,
+                model,
+                _pad0,
+                _pad1
             ]
         ),
         layout!(
@@ -436,7 +445,39 @@ fn parity_kernel_structs_match_wgsl_reflection() {
             layout!(
                 "TextureResult",
                 TextureResult,
-                [sample, kd, alpha, ks, _pad, emission, _pad1, normal, _pad2]
+                [sample, payload, emission, model, normal, _pad]
+            ),
+        ],
+    );
+    check(
+        &glint_gpu::shader::model_parity_source(),
+        vec![
+            layout!(
+                "ModelParityIn",
+                ModelParityIn,
+                [n, model, l, _pad0, v, _pad1, u, _pad2, payload]
+            ),
+            layout!(
+                "ModelParityOut",
+                ModelParityOut,
+                [
+                    eval,
+                    pdf,
+                    eval_pdf_f,
+                    eval_pdf_pdf,
+                    sample_l,
+                    sample_pdf,
+                    sample_weight,
+                    sample_valid,
+                    diffuse,
+                    sample_flags,
+                    specular,
+                    sample_eta,
+                    d,
+                    vis,
+                    g1,
+                    lobes
+                ]
             ),
         ],
     );

@@ -1,10 +1,13 @@
 //! The material seam. A material is its emitted radiance plus a scattering
 //! *model*, one of a closed set dispatched by tag (pbrt-v4's `BxDF`); each
-//! model lives in its own file with its parameter list. Today's one model is
-//! the chapter's Cook–Torrance with the Phong NDF ([`cook_torrance`],
-//! [`phong`]). `shaders/brdf.wgsl` mirrors this dispatch with a `switch` on
-//! `Material.model`; `shaders/brdf_cook_torrance.wgsl` and `shaders/brdf_phong.wgsl`
-//! mirror the model function for function, in the same order of operations.
+//! model lives in its own file with its parameter list: the chapter's
+//! Cook–Torrance with the Phong NDF ([`cook_torrance`], [`phong`]), and
+//! glTF 2.0's metallic-roughness BRDF with GGX ([`gltf_pbr`], [`ggx`]).
+//! `shaders/brdf.wgsl` mirrors this dispatch with a `switch` on
+//! `Material.model`, and each model file has its WGSL twin named after it
+//! (`brdf_cook_torrance.wgsl`, `brdf_phong.wgsl`, `brdf_gltf_pbr.wgsl`,
+//! `brdf_ggx.wgsl`), function for function, in the same order of
+//! operations.
 //!
 //! At a hit the integrator turns the material into a [`Bsdf`] (the model
 //! with the trace's [`BsdfContext`] applied) and asks it for its lobe
@@ -40,16 +43,22 @@ use glam::{DVec3, Vec3};
 
 pub mod cook_torrance;
 pub mod flags;
+pub mod ggx;
+pub mod gltf_pbr;
 pub mod params;
 pub mod phong;
 
 pub use cook_torrance::{CookTorrance, NV_EPSILON, fresnel_schlick};
 pub use flags::BsdfFlags;
+pub use ggx::{GGX_ALPHA_MIN, GgxNdf};
+pub use gltf_pbr::GltfPbr;
 pub use params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 pub use phong::{ALPHA_MAX, G1_FIT_LIMIT, G1Form, PhongNdf, SQRT_PI, clamp_alpha};
 
 /// `Material.model` of [`ModelKind::CookTorrance`], shared with WGSL.
 pub const MODEL_COOK_TORRANCE: u32 = 0;
+/// `Material.model` of [`ModelKind::GltfPbr`], shared with WGSL.
+pub const MODEL_GLTF_PBR: u32 = 1;
 
 /// The scattering models, by the tag the GPU material carries.
 #[repr(u32)]
@@ -57,15 +66,18 @@ pub const MODEL_COOK_TORRANCE: u32 = 0;
 pub enum ModelKind {
     /// The chapter's Cook–Torrance with the Phong NDF ([`CookTorrance`]).
     CookTorrance = MODEL_COOK_TORRANCE,
+    /// glTF 2.0's metallic-roughness BRDF with GGX ([`GltfPbr`]).
+    GltfPbr = MODEL_GLTF_PBR,
 }
 
 impl ModelKind {
-    pub const ALL: &[ModelKind] = &[ModelKind::CookTorrance];
+    pub const ALL: &[ModelKind] = &[ModelKind::CookTorrance, ModelKind::GltfPbr];
 
     /// The name scene files and `glint brdf --model` use.
     pub fn name(self) -> &'static str {
         match self {
             ModelKind::CookTorrance => "cook-torrance",
+            ModelKind::GltfPbr => "gltf-pbr",
         }
     }
 
@@ -76,6 +88,7 @@ impl ModelKind {
     pub fn params(self) -> &'static [Param] {
         match self {
             ModelKind::CookTorrance => cook_torrance::PARAMS,
+            ModelKind::GltfPbr => gltf_pbr::PARAMS,
         }
     }
 
@@ -83,6 +96,7 @@ impl ModelKind {
     pub fn default_model(self) -> Model {
         match self {
             ModelKind::CookTorrance => Model::CookTorrance(CookTorrance::default()),
+            ModelKind::GltfPbr => Model::GltfPbr(GltfPbr::default()),
         }
     }
 }
@@ -91,12 +105,14 @@ impl ModelKind {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Model {
     CookTorrance(CookTorrance),
+    GltfPbr(GltfPbr),
 }
 
 impl Model {
     pub fn kind(&self) -> ModelKind {
         match self {
             Model::CookTorrance(_) => ModelKind::CookTorrance,
+            Model::GltfPbr(_) => ModelKind::GltfPbr,
         }
     }
 
@@ -108,6 +124,7 @@ impl Model {
     pub fn values(&self) -> Vec<ParamValue> {
         match self {
             Model::CookTorrance(m) => m.values(),
+            Model::GltfPbr(m) => m.values(),
         }
     }
 
@@ -115,6 +132,7 @@ impl Model {
     pub fn values_mut(&mut self) -> Vec<ParamMut<'_>> {
         match self {
             Model::CookTorrance(m) => m.values_mut(),
+            Model::GltfPbr(m) => m.values_mut(),
         }
     }
 
@@ -152,6 +170,7 @@ impl Model {
     pub fn in_context(self, ctx: &BsdfContext) -> Self {
         match self {
             Model::CookTorrance(m) => Model::CookTorrance(m.in_context(ctx)),
+            Model::GltfPbr(m) => Model::GltfPbr(m),
         }
     }
 
@@ -159,19 +178,51 @@ impl Model {
     pub fn lobes(&self, ctx: &BsdfContext) -> BsdfFlags {
         match self {
             Model::CookTorrance(m) => m.lobes(ctx),
+            Model::GltfPbr(m) => m.lobes(ctx),
         }
+    }
+
+    /// The model a GPU material's tag and payload hold, the inverse of
+    /// [`Self::gpu_payload`]; `None` for a tag no model has.
+    pub fn from_gpu(tag: u32, payload: &[f32; MATERIAL_PAYLOAD_WORDS]) -> Option<Self> {
+        let kind = ModelKind::ALL.iter().copied().find(|k| *k as u32 == tag)?;
+        let mut model = kind.default_model();
+        let mut i = 0;
+        for slot in model.values_mut() {
+            match slot {
+                ParamMut::Scalar(x) => {
+                    *x = payload[i];
+                    i += 1;
+                }
+                ParamMut::Colour(c) => {
+                    *c = Vec3::new(payload[i], payload[i + 1], payload[i + 2]);
+                    i += 3;
+                }
+            }
+        }
+        Some(model)
     }
 
     /// The Cook–Torrance parameters, when that is the model.
     pub fn as_cook_torrance(&self) -> Option<&CookTorrance> {
         match self {
             Model::CookTorrance(m) => Some(m),
+            _ => None,
         }
     }
 
     pub fn as_cook_torrance_mut(&mut self) -> Option<&mut CookTorrance> {
         match self {
             Model::CookTorrance(m) => Some(m),
+            _ => None,
+        }
+    }
+
+    /// The glTF parameters, when that is the model.
+    pub fn as_gltf_pbr(&self) -> Option<&GltfPbr> {
+        match self {
+            Model::GltfPbr(m) => Some(m),
+            _ => None,
         }
     }
 
@@ -357,6 +408,7 @@ pub struct BsdfSample {
 pub fn eval_scattering_lobes(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> Lobes {
     match &mat.model {
         Model::CookTorrance(m) => m.eval_lobes(n, l, v),
+        Model::GltfPbr(m) => m.eval_lobes(n, l, v),
     }
 }
 
@@ -371,6 +423,7 @@ pub fn eval_scattering(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> Vec3 {
 pub fn pdf_brdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> f32 {
     match &mat.model {
         Model::CookTorrance(m) => m.pdf(n, l, v),
+        Model::GltfPbr(m) => m.pdf(n, l, v),
     }
 }
 
@@ -388,6 +441,10 @@ fn model_eval_pdf(model: &Model, n: Vec3, l: Vec3, v: Vec3) -> (Vec3, f32) {
             let (lobes, pdf) = m.eval_pdf_lobes(n, l, v);
             (lobes.total(), pdf)
         }
+        Model::GltfPbr(m) => {
+            let (lobes, pdf) = m.eval_pdf_lobes(n, l, v);
+            (lobes.total(), pdf)
+        }
     }
 }
 
@@ -400,6 +457,7 @@ pub fn sample_brdf(n: Vec3, v: Vec3, mat: &Material, u: [f32; 3]) -> Option<Bsdf
 fn model_sample(model: &Model, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
     match model {
         Model::CookTorrance(m) => m.sample(n, v, u),
+        Model::GltfPbr(m) => m.sample(n, v, u),
     }
 }
 

@@ -305,12 +305,7 @@ impl Scene {
             self.textures_off.insert(index, mt);
             Ok(change)
         } else if let Some(slots) = self.textures_off.get(&index).filter(|_| !alone) {
-            let back = MaterialTextures {
-                base_metallic: mt.base_metallic,
-                f0_roughness: mt.f0_roughness,
-                normal_scale: mt.normal_scale,
-                ..*slots
-            };
+            let back = mt.with_slots_of(slots);
             let change = self.set_material_textures(index, back, back.factor_material(emission))?;
             self.textures_off.remove(&index);
             Ok(change)

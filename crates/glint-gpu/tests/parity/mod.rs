@@ -62,14 +62,48 @@ pub struct TextureQuery {
 #[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
 pub struct TextureResult {
     pub sample: [f32; 4],
-    pub kd: [f32; 3],
-    pub alpha: f32,
-    pub ks: [f32; 3],
-    pub _pad: f32,
+    /// The textured material's payload (`Model::gpu_payload`) and tag.
+    pub payload: [f32; 12],
     pub emission: [f32; 3],
-    pub _pad1: f32,
+    pub model: u32,
     pub normal: [f32; 3],
+    pub _pad: f32,
+}
+
+/// A material and directions of `shaders/model_parity.wgsl`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ModelParityIn {
+    pub n: [f32; 3],
+    pub model: u32,
+    pub l: [f32; 3],
+    pub _pad0: f32,
+    pub v: [f32; 3],
+    pub _pad1: f32,
+    pub u: [f32; 3],
     pub _pad2: f32,
+    pub payload: [f32; 12],
+}
+
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, Pod, Zeroable)]
+pub struct ModelParityOut {
+    pub eval: [f32; 3],
+    pub pdf: f32,
+    pub eval_pdf_f: [f32; 3],
+    pub eval_pdf_pdf: f32,
+    pub sample_l: [f32; 3],
+    pub sample_pdf: f32,
+    pub sample_weight: [f32; 3],
+    pub sample_valid: f32,
+    pub diffuse: [f32; 3],
+    pub sample_flags: u32,
+    pub specular: [f32; 3],
+    pub sample_eta: f32,
+    pub d: f32,
+    pub vis: f32,
+    pub g1: f32,
+    pub lobes: u32,
 }
 
 #[repr(C)]

@@ -4,7 +4,7 @@
 use glam::Vec3;
 
 use super::textures::TextureLoader;
-use crate::brdf::Material;
+use crate::brdf::{Material, ModelKind};
 use crate::builder::Builder;
 use crate::coverage::{ALPHA_BLEND, ALPHA_MASK, Coverage};
 use crate::texture::{MaterialTextures, TextureRef};
@@ -16,7 +16,7 @@ pub(super) const SLOTS: usize = 6;
 
 /// A glTF material as glint holds it.
 pub(super) struct Mapped {
-    /// The chapter's parameters (as [`crate::metallic_roughness`] maps them).
+    /// Its model and parameters (as [`crate::metallic_roughness`] maps them).
     pub material: Material,
     pub double_sided: bool,
     /// Its texture slots ([`SLOTS`]) when it has them.
@@ -25,24 +25,26 @@ pub(super) struct Mapped {
     pub coverage: Coverage,
 }
 
-/// A glTF material as the chapter's parameters (as [`crate::metallic_roughness`]
-/// maps them), its texture slots ([`SLOTS`]) when it has them, whether it is
+/// A glTF material as `model` (as [`crate::metallic_roughness`] maps it),
+/// its texture slots ([`SLOTS`]) when it has them, whether it is
 /// double-sided and its coverage.
-/// `KHR_materials_pbrSpecularGlossiness` is the chapter's own
-/// parameterisation: diffuse → Kd, specular → Ks, glossiness g → alpha as
-/// roughness 1 − g; which is the metallic-roughness mapping at metallic 0
-/// with base = diffuse and F0 = specular, so its diffuse texture fills the
-/// base-colour slot (its specular-glossiness texture is not read).
+/// `KHR_materials_pbrSpecularGlossiness` is mapped as KHR_materials_specular
+/// converts it: metallic 0, base = diffuse, roughness 1 − glossiness, the
+/// specular colour as F0 itself (ior 0), so its diffuse texture fills the
+/// base-colour slot (its specular-glossiness texture is not read); under
+/// the chapter's model that is its own parameterisation (diffuse → Kd,
+/// specular → Ks).
 pub(super) fn map_material(
     m: &gltf::Material,
     name: &str,
     path: &str,
+    model: ModelKind,
     loader: &mut TextureLoader,
     b: &mut Builder,
 ) -> Mapped {
     let pbr = m.pbr_metallic_roughness();
     if m.unlit() {
-        return unlit_material(m, name, loader, b);
+        return unlit_material(m, name, model, loader, b);
     }
     if m.occlusion_texture().is_some() {
         b.warn_once(format!(
@@ -64,8 +66,8 @@ pub(super) fn map_material(
             }
             let diffuse = Vec3::from_slice(&sg.diffuse_factor()[..3]);
             let specular = Vec3::from(sg.specular_factor());
-            let slots =
-                MaterialTextures::factors(diffuse, 0.0, specular, 1.0 - sg.glossiness_factor());
+            let slots = MaterialTextures::factors(diffuse, 0.0, 1.0 - sg.glossiness_factor())
+                .with_specular(1.0, specular, 0.0);
             let mut refs = [TextureRef::none(); SLOTS];
             if let Some(t) = sg.diffuse_texture() {
                 let what = format!("material '{name}' diffuseTexture");
@@ -79,9 +81,10 @@ pub(super) fn map_material(
                 Some(s) => (s.specular_factor(), Vec3::from(s.specular_color_factor())),
                 None => (1.0, Vec3::ONE),
             };
-            let f0 = 0.04 * spec_factor * spec_color;
+            let ior = m.ior().unwrap_or(1.5);
             let slots =
-                MaterialTextures::factors(base, pbr.metallic_factor(), f0, pbr.roughness_factor());
+                MaterialTextures::factors(base, pbr.metallic_factor(), pbr.roughness_factor())
+                    .with_specular(spec_factor, spec_color, ior);
             let mut refs = [TextureRef::none(); SLOTS];
             if let Some(t) = pbr.base_color_texture() {
                 let what = format!("material '{name}' baseColorTexture");
@@ -130,6 +133,7 @@ pub(super) fn map_material(
     slots.normal = refs[3].index;
     slots.specular = refs[4].index;
     slots.specular_color = refs[5].index;
+    let slots = slots.with_model(model);
     Mapped {
         material: slots.factor_material(emission),
         double_sided: m.double_sided(),
@@ -166,12 +170,15 @@ fn coverage(m: &gltf::Material, alpha: f32, texture: u32) -> Coverage {
 fn unlit_material(
     m: &gltf::Material,
     name: &str,
+    model: ModelKind,
     loader: &mut TextureLoader,
     b: &mut Builder,
 ) -> Mapped {
     let pbr = m.pbr_metallic_roughness();
     let base = Vec3::from_slice(&pbr.base_color_factor()[..3]);
-    let mut slots = MaterialTextures::factors(Vec3::ZERO, 0.0, Vec3::ZERO, 1.0);
+    let mut slots = MaterialTextures::factors(Vec3::ZERO, 0.0, 1.0)
+        .with_specular(0.0, Vec3::ONE, 1.5)
+        .with_model(model);
     let mut refs = [TextureRef::none(); SLOTS];
     if let Some(t) = pbr.base_color_texture() {
         let what = format!("material '{name}' baseColorTexture (unlit)");

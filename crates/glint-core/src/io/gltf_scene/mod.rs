@@ -27,6 +27,7 @@ mod validate;
 
 use glam::Mat4;
 
+use crate::brdf::ModelKind;
 use crate::builder::{Builder, EnvironmentChoice, Instancing, LoadOptions, Source};
 use crate::error::SceneError;
 use crate::light::studio::studio_environment;
@@ -35,9 +36,10 @@ use nodes::{Append, append_document, choose_camera};
 use validate::{check_accessors, check_asset_version, check_required_extensions};
 
 /// Extensions whose meaning is implemented.
-const SUPPORTED_EXTENSIONS: [&str; 7] = [
+const SUPPORTED_EXTENSIONS: [&str; 8] = [
     "EXT_mesh_gpu_instancing",
     "KHR_materials_specular",
+    "KHR_materials_ior",
     "KHR_materials_unlit",
     "KHR_materials_emissive_strength",
     "KHR_lights_punctual",
@@ -158,6 +160,7 @@ fn load_gltf_unguarded(
         override_mat: None,
         scene: opts.scene,
         instancing: opts.instancing,
+        brdf: opts.gltf_brdf.model(),
     };
     let cameras = append_document(&doc, &buffers, source, path, &append, &mut b)?;
     let camera = choose_camera(cameras, opts.camera.as_deref(), path)?;
@@ -196,6 +199,8 @@ pub(in crate::io) fn append_gltf(
             override_mat,
             scene: None,
             instancing: Instancing::Auto,
+            // A scene file keeps the chapter's model, its glTF meshes too.
+            brdf: ModelKind::CookTorrance,
         };
         append_document(&doc, &buffers, source, path, &append, b)?;
         Ok(())

@@ -13,7 +13,7 @@ use super::mesh::Primitive;
 use super::textures::TextureLoader;
 use super::validate::{check_material_ranges, check_node_rotation, check_perspective, label};
 use super::{SUPPORTED_EXTENSIONS, gerr, report_ignored};
-use crate::brdf::Material;
+use crate::brdf::{GltfPbr, Material, Model, ModelKind};
 use crate::builder::{AUTO_CAMERA, Builder, Instancing, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
@@ -30,6 +30,8 @@ pub(super) struct Append {
     pub scene: Option<usize>,
     /// Which meshes drawn more than once are stored once and instanced.
     pub instancing: Instancing,
+    /// The model glTF's materials map onto.
+    pub brdf: ModelKind,
 }
 
 /// A document being appended to a builder.
@@ -38,6 +40,8 @@ struct DocumentImport<'a> {
     buffers: &'a [gltf::buffer::Data],
     path: &'a str,
     override_mat: Option<u32>,
+    /// The model glTF's materials map onto.
+    brdf: ModelKind,
     /// Per glTF material: its builder id and its slots' UV sets and
     /// transforms (empty under an override).
     materials: Vec<(u32, Option<[TextureRef; SLOTS]>)>,
@@ -81,6 +85,7 @@ pub(super) fn append_document(
         buffers,
         path,
         override_mat: append.override_mat,
+        brdf: append.brdf,
         materials: Vec::new(),
         default_mat: None,
         cameras: Vec::new(),
@@ -94,7 +99,7 @@ pub(super) fn append_document(
                 .map(str::to_string)
                 .unwrap_or_else(|| format!("material{i}"));
             check_material_ranges(&m, &name, path)?;
-            let mapped = map_material(&m, &name, path, &mut loader, b);
+            let mapped = map_material(&m, &name, path, append.brdf, &mut loader, b);
             let (ds, textures) = (mapped.double_sided, mapped.textures);
             let id = b.add_material(name, mapped.material, ds);
             b.coverage[id as usize] = mapped.coverage;
@@ -359,12 +364,22 @@ impl DocumentImport<'_> {
         match prim.material().index() {
             Some(i) => self.materials[i],
             None => {
+                // glTF 2.0 §3.9.1: "a material with no properties
+                // specified", a white rough metal under glTF's BRDF (as
+                // three.js makes it); the chapter's mapping has always
+                // made it a white rough dielectric.
+                let brdf = self.brdf;
                 let id = *self.default_mat.get_or_insert_with(|| {
-                    b.add_material(
-                        "gltf-default".into(),
-                        Material::cook_torrance(Vec3::ONE, Vec3::splat(0.04), 0.0),
-                        false,
-                    )
+                    let m = match brdf {
+                        ModelKind::GltfPbr => Material {
+                            model: Model::GltfPbr(GltfPbr::default()),
+                            emission: Vec3::ZERO,
+                        },
+                        ModelKind::CookTorrance => {
+                            Material::cook_torrance(Vec3::ONE, Vec3::splat(0.04), 0.0)
+                        }
+                    };
+                    b.add_material("gltf-default".into(), m, false)
                 });
                 (id, None)
             }

@@ -140,6 +140,14 @@ pub(super) fn check_material_ranges(
             "each component ≥ 0",
         ));
     }
+    if let Some(ior) = m.ior() {
+        checks.push((
+            "KHR_materials_ior.ior",
+            vec![ior],
+            |v| v == 0.0 || v >= 1.0,
+            "0 or at least 1",
+        ));
+    }
     if let Some(sg) = m.pbr_specular_glossiness() {
         checks.push((
             "KHR_materials_pbrSpecularGlossiness.diffuseFactor",

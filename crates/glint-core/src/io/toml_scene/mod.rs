@@ -69,7 +69,9 @@
 //! base_color = [0.9, 0.6, 0.5]
 //! metallic = 1.0
 //! roughness = 0.4
-//! f0 = [0.04, 0.04, 0.04]   # 0.04 × KHR_materials_specular
+//! specular = 1.0           # KHR_materials_specular
+//! specular_color = [1.0, 1.0, 1.0]
+//! ior = 1.5                 # KHR_materials_ior
 //! normal_scale = 1.0
 //! textures = true           # false: the factors alone, textures off
 //! ```

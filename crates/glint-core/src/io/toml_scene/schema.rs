@@ -198,8 +198,12 @@ pub struct FactorsDesc {
     pub metallic: Option<f32>,
     /// roughnessFactor, in [0, 1].
     pub roughness: Option<f32>,
-    /// F0 = 0.04 · KHR_materials_specular's factors, each ≥ 0.
-    pub f0: Option<Vec3>,
+    /// KHR_materials_specular's specularFactor, in [0, 1].
+    pub specular: Option<f32>,
+    /// KHR_materials_specular's specularColorFactor, each channel ≥ 0.
+    pub specular_color: Option<Vec3>,
+    /// KHR_materials_ior's ior: 0 or at least 1.
+    pub ior: Option<f32>,
     /// normalTexture's scale.
     pub normal_scale: Option<f32>,
     /// `false`: the factors alone, the textures off.
@@ -210,11 +214,13 @@ pub struct FactorsDesc {
 }
 
 impl FactorsDesc {
-    const KEYS: [&str; 6] = [
+    const KEYS: [&str; 8] = [
         "base_color",
         "metallic",
         "roughness",
-        "f0",
+        "specular",
+        "specular_color",
+        "ior",
         "normal_scale",
         "textures",
     ];
@@ -222,12 +228,14 @@ impl FactorsDesc {
     /// Every factor of `mt`, whether its textures are on, and `emission`.
     pub fn from_textures(mt: &MaterialTextures, textures: bool, emission: Vec3) -> Self {
         let [r, g, b, metallic] = mt.base_metallic;
-        let [f0r, f0g, f0b, roughness] = mt.f0_roughness;
+        let [sr, sg, sb, roughness] = mt.specular_color_roughness;
         Self {
             base_color: Some(Vec3::new(r, g, b)),
             metallic: Some(metallic),
             roughness: Some(roughness),
-            f0: Some(Vec3::new(f0r, f0g, f0b)),
+            specular: Some(mt.specular_factor),
+            specular_color: Some(Vec3::new(sr, sg, sb)),
+            ior: Some(mt.ior),
             normal_scale: Some(mt.normal_scale),
             textures: Some(textures),
             emission: Some(emission),
@@ -244,11 +252,17 @@ impl FactorsDesc {
         if let Some(m) = self.metallic {
             mt.base_metallic[3] = m;
         }
-        if let Some(f0) = self.f0 {
-            mt.f0_roughness[..3].copy_from_slice(&f0.to_array());
+        if let Some(s) = self.specular {
+            mt.specular_factor = s;
+        }
+        if let Some(c) = self.specular_color {
+            mt.specular_color_roughness[..3].copy_from_slice(&c.to_array());
+        }
+        if let Some(ior) = self.ior {
+            mt.ior = ior;
         }
         if let Some(r) = self.roughness {
-            mt.f0_roughness[3] = r;
+            mt.specular_color_roughness[3] = r;
         }
         if let Some(n) = self.normal_scale {
             mt.normal_scale = n;
@@ -273,15 +287,20 @@ impl FactorsDesc {
                 Err(format!("`factors.{key}` must have each channel in [0, 1]"))
             }
         };
-        // KHR_materials_specular's colour factor has no upper bound, so
-        // neither has F0.
-        let f0 = |v: &toml::Value| {
-            let c = colour("factors.f0", v)?;
+        // KHR_materials_specular's colour factor has no upper bound.
+        let specular_colour = |v: &toml::Value| {
+            let c = colour("factors.specular_color", v)?;
             if c.cmpge(Vec3::ZERO).all() && c.is_finite() {
                 Ok(c)
             } else {
-                Err("`factors.f0` must have each channel finite and ≥ 0".to_string())
+                Err("`factors.specular_color` must have each channel finite and ≥ 0".to_string())
             }
+        };
+        let ior = |v: &toml::Value| match number(v) {
+            Some(x) if x == 0.0 || (x >= 1.0 && x.is_finite()) => Ok(x),
+            _ => Err(
+                "`factors.ior` must be 0 or a number of at least 1 (KHR_materials_ior)".to_string(),
+            ),
         };
         let mut f = FactorsDesc::default();
         for (key, value) in t {
@@ -289,7 +308,9 @@ impl FactorsDesc {
                 "base_color" => f.base_color = Some(unit_colour(key, value)?),
                 "metallic" => f.metallic = Some(unit(key, value)?),
                 "roughness" => f.roughness = Some(unit(key, value)?),
-                "f0" => f.f0 = Some(f0(value)?),
+                "specular" => f.specular = Some(unit(key, value)?),
+                "specular_color" => f.specular_color = Some(specular_colour(value)?),
+                "ior" => f.ior = Some(ior(value)?),
                 "normal_scale" => {
                     f.normal_scale = Some(
                         number(value)
@@ -326,8 +347,14 @@ impl FactorsDesc {
         if let Some(r) = self.roughness {
             t.insert("roughness".into(), scalar(r));
         }
-        if let Some(f0) = self.f0 {
-            t.insert("f0".into(), colour_value(f0));
+        if let Some(s) = self.specular {
+            t.insert("specular".into(), scalar(s));
+        }
+        if let Some(c) = self.specular_color {
+            t.insert("specular_color".into(), colour_value(c));
+        }
+        if let Some(ior) = self.ior {
+            t.insert("ior".into(), scalar(ior));
         }
         if let Some(n) = self.normal_scale {
             t.insert("normal_scale".into(), scalar(n));

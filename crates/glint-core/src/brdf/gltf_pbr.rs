@@ -1,0 +1,515 @@
+//! glTF 2.0's own metallic-roughness BRDF (the specification's Appendix B,
+//! with `KHR_materials_ior` and `KHR_materials_specular`), beside the
+//! chapter's model: what the Khronos Sample Viewer, Blender and three.js
+//! render glTF assets with.
+//!
+//! ```text
+//! f·cos = (N·L)·[ (1 − m)·((1 − s·max(Fd))·base/π + s·Fd·D·V) + m·Fm·D·V ]
+//! Fd = F0 + (1 − F0)·(1 − |V·H|)⁵,  F0 = min(((ior − 1)/(ior + 1))²·specular_colour, 1)
+//! Fm = base + (1 − base)·(1 − |V·H|)⁵
+//! ```
+//!
+//! with `m` the metalness, `s` the specular factor, `H = normalize(L + V)`
+//! and the GGX `D` and height-correlated `V` of [`GgxNdf`] at `α =
+//! roughness²`. The dielectric term is KHR_materials_specular's
+//! `fresnel_mix` (the diffuse base weighed by `1 − s·max(Fd)`), the metal
+//! term Appendix B's `conductor_fresnel`, and the two are mixed by the
+//! metalness. `ior = 0` gives `F0 = specular_colour` (the extension's
+//! specular-glossiness conversion).
+//!
+//! Sampled as a two-lobe mixture: a cosine lobe, or a GGX visible normal
+//! reflected (Dupuy & Benyoub 2023), chosen with the probability
+//! [`GltfPbr::specular_probability`] estimates from each lobe's albedo
+//! under Schlick's F at `N·V`; the pdf is the exact mixture. Mirrored by
+//! `shaders/brdf_gltf_pbr.wgsl`, function for function.
+//!
+//! | parameter | range | meaning |
+//! | --- | --- | --- |
+//! | `base_color` | colour ≥ 0 | diffuse albedo of the dielectric, F0 of the metal |
+//! | `metallic` | 0 … 1 | the mix of metal over dielectric |
+//! | `roughness` | 0 … 1 | `α = roughness²` (held to `GGX_ALPHA_MIN` and above) |
+//! | `ior` | 0 … 10 | the dielectric's F0 `((ior − 1)/(ior + 1))²` (1.5: 0.04) |
+//! | `specular` | 0 … 1 | the dielectric's specular strength |
+//! | `specular_color` | colour ≥ 0 | the dielectric's F0 tint |
+
+use glam::Vec3;
+use std::f32::consts::PI;
+
+use super::ggx::{GgxNdf, ggx_alpha_from_roughness};
+use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
+use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector};
+use crate::sampling::{Frame, sample_cosine_hemisphere};
+
+/// glTF's metallic-roughness parameters (their names are glTF's).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GltfPbr {
+    pub base_color: Vec3,
+    pub metallic: f32,
+    pub roughness: f32,
+    pub ior: f32,
+    pub specular: f32,
+    pub specular_color: Vec3,
+}
+
+/// The parameters, in the order of [`GltfPbr::values`]; defaults are
+/// glTF's (a white rough metal, as an empty `pbrMetallicRoughness` is).
+pub const PARAMS: &[Param] = &[
+    Param {
+        name: "base_color",
+        label: "base colour",
+        kind: ParamKind::Colour { default: [1.0; 3] },
+        doc: "Base colour, linear RGB: the dielectric's diffuse albedo and the metal's F0.",
+    },
+    Param {
+        name: "metallic",
+        label: "metallic",
+        kind: ParamKind::Scalar {
+            default: 1.0,
+            min: 0.0,
+            max: 1.0,
+            scale: Scale::Linear,
+        },
+        doc: "Metalness: 0 a dielectric, 1 a metal (larger values clamp).",
+    },
+    Param {
+        name: "roughness",
+        label: "roughness",
+        kind: ParamKind::Scalar {
+            default: 1.0,
+            min: 0.0,
+            max: 1.0,
+            scale: Scale::Linear,
+        },
+        doc: "Perceptual roughness: GGX alpha = roughness² (0.01 and below are one mirror-like lobe).",
+    },
+    Param {
+        name: "ior",
+        label: "ior",
+        kind: ParamKind::Scalar {
+            default: 1.5,
+            min: 0.0,
+            max: 10.0,
+            scale: Scale::Linear,
+        },
+        doc: "Index of refraction of the dielectric: F0 = ((ior − 1)/(ior + 1))² (1.5 gives 0.04).",
+    },
+    Param {
+        name: "specular",
+        label: "specular",
+        kind: ParamKind::Scalar {
+            default: 1.0,
+            min: 0.0,
+            max: 1.0,
+            scale: Scale::Linear,
+        },
+        doc: "Strength of the dielectric's specular reflection (KHR_materials_specular).",
+    },
+    Param {
+        name: "specular_color",
+        label: "specular colour",
+        kind: ParamKind::Colour { default: [1.0; 3] },
+        doc: "Tint of the dielectric's F0, linear RGB (KHR_materials_specular).",
+    },
+];
+
+impl Default for GltfPbr {
+    fn default() -> Self {
+        let mut m = Self {
+            base_color: Vec3::ZERO,
+            metallic: 0.0,
+            roughness: 0.0,
+            ior: 0.0,
+            specular: 0.0,
+            specular_color: Vec3::ZERO,
+        };
+        for (slot, v) in m
+            .values_mut()
+            .into_iter()
+            .zip(super::params::defaults(PARAMS))
+        {
+            slot.set(v);
+        }
+        m
+    }
+}
+
+/// The reflectance at normal incidence of a dielectric of index `ior` in
+/// air, `((ior − 1)/(ior + 1))²` (KHR_materials_ior); at glTF's default
+/// 1.5 the core spec's literal 0.04 (the f32 square of 0.2 rounds to
+/// 0.040000003), so an asset without the extension gets the spec's F0.
+pub fn f0_of_ior(ior: f32) -> f32 {
+    if ior == 1.5 {
+        return 0.04;
+    }
+    let r = (ior - 1.0) / (ior + 1.0);
+    r * r
+}
+
+/// Schlick's weight `(1 − c)⁵` for `c = |V·H|` or `N·V`, `c` held to 1.
+fn schlick_weight(c: f32) -> f32 {
+    let t = 1.0 - c.abs().min(1.0);
+    let t2 = t * t;
+    t2 * t2 * t
+}
+
+/// The mean of a colour's channels.
+fn mean(c: Vec3) -> f32 {
+    (c.x + c.y + c.z) / 3.0
+}
+
+impl GltfPbr {
+    /// Values in [`PARAMS`] order.
+    pub fn values(&self) -> Vec<ParamValue> {
+        vec![
+            ParamValue::Colour(self.base_color),
+            ParamValue::Scalar(self.metallic),
+            ParamValue::Scalar(self.roughness),
+            ParamValue::Scalar(self.ior),
+            ParamValue::Scalar(self.specular),
+            ParamValue::Colour(self.specular_color),
+        ]
+    }
+
+    /// Mutable values in [`PARAMS`] order.
+    pub fn values_mut(&mut self) -> Vec<ParamMut<'_>> {
+        vec![
+            ParamMut::Colour(&mut self.base_color),
+            ParamMut::Scalar(&mut self.metallic),
+            ParamMut::Scalar(&mut self.roughness),
+            ParamMut::Scalar(&mut self.ior),
+            ParamMut::Scalar(&mut self.specular),
+            ParamMut::Colour(&mut self.specular_color),
+        ]
+    }
+
+    /// The metalness and specular factor held to [0, 1].
+    fn metallic_clamped(&self) -> f32 {
+        self.metallic.clamp(0.0, 1.0)
+    }
+
+    fn specular_clamped(&self) -> f32 {
+        self.specular.clamp(0.0, 1.0)
+    }
+
+    /// The GGX distribution of its roughness.
+    pub fn ndf(&self) -> GgxNdf {
+        GgxNdf {
+            alpha: ggx_alpha_from_roughness(self.roughness),
+        }
+    }
+
+    /// The dielectric's F0, `min(f0(ior)·specular_colour, 1)`
+    /// (KHR_materials_specular's `fresnel_mix`; [`f0_of_ior`]).
+    pub fn dielectric_f0(&self) -> Vec3 {
+        (f0_of_ior(self.ior) * self.specular_color).min(Vec3::ONE)
+    }
+
+    /// Its lobes: diffuse reflection where the dielectric part has a base
+    /// colour, glossy reflection where there is metal or a specular
+    /// factor. Under the near-mirror rule a lone GGX lobe as narrow as a
+    /// Phong lobe of exponent ≥ the context's (Walter's `αp = 2/α² − 2`)
+    /// counts as specular. A black, non-specular material has none.
+    pub fn lobes(&self, ctx: &BsdfContext) -> BsdfFlags {
+        let metallic = self.metallic_clamped();
+        let diffuse = metallic < 1.0 && self.base_color != Vec3::ZERO;
+        let glossy = metallic > 0.0 || self.specular_clamped() > 0.0;
+        if !diffuse && ctx.near_mirror_alpha > 0.0 {
+            let a = self.ndf().alpha;
+            if 2.0 / (a * a) - 2.0 >= ctx.near_mirror_alpha {
+                return if glossy {
+                    BsdfFlags::SPECULAR_REFLECTION
+                } else {
+                    BsdfFlags::EMPTY
+                };
+            }
+        }
+        let mut flags = BsdfFlags::EMPTY;
+        if diffuse {
+            flags = flags | BsdfFlags::DIFFUSE_REFLECTION;
+        }
+        if glossy {
+            flags = flags | BsdfFlags::GLOSSY_REFLECTION;
+        }
+        flags
+    }
+
+    /// The probability of drawing the specular lobe: its albedo estimate
+    /// over both, each under Schlick's F at `N·V` (the dielectric's
+    /// `s·mean(Fd)` and the metal's `mean(Fm)` against the diffuse
+    /// `(1 − s·max(Fd))·mean(base)`, mixed by the metalness). `None` when
+    /// both are 0: nothing is scattered.
+    pub fn specular_probability(&self, n_dot_v: f32) -> Option<f32> {
+        let metallic = self.metallic_clamped();
+        let s = self.specular_clamped();
+        let w = schlick_weight(n_dot_v);
+        let f0 = self.dielectric_f0();
+        let fd = f0 + (Vec3::ONE - f0) * w;
+        let fm = self.base_color + (Vec3::ONE - self.base_color) * w;
+        let specular = (1.0 - metallic) * (s * mean(fd)) + metallic * mean(fm);
+        let diffuse = (1.0 - metallic) * ((1.0 - s * fd.max_element()) * mean(self.base_color));
+        let total = specular + diffuse;
+        if total > 0.0 {
+            Some(specular / total)
+        } else {
+            None
+        }
+    }
+
+    /// `f·cos` lobe by lobe: the diffuse base and the two specular terms.
+    /// Zero when L or V is below the surface.
+    pub fn eval_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> Lobes {
+        self.eval_pdf_parts::<true, false>(n, l, v).0
+    }
+
+    /// The solid-angle pdf of [`Self::sample`]:
+    /// `(1 − ps)·(N·L)/π + ps·G1(V)·D(H)/(4·N·V)`, not renormalised for
+    /// the reflected visible normals that land below the surface.
+    pub fn pdf(&self, n: Vec3, l: Vec3, v: Vec3) -> f32 {
+        self.eval_pdf_parts::<false, true>(n, l, v).1
+    }
+
+    /// [`Self::eval_lobes`] and [`Self::pdf`] together, sharing H and D:
+    /// bit for bit the values of the two.
+    pub fn eval_pdf_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> (Lobes, f32) {
+        self.eval_pdf_parts::<true, true>(n, l, v)
+    }
+
+    /// The one body of eval, pdf and eval+pdf (`gltf_pbr_eval_pdf_lobes` in
+    /// WGSL, which computes both): `EVAL` and `PDF` only skip work.
+    #[inline(always)]
+    fn eval_pdf_parts<const EVAL: bool, const PDF: bool>(
+        &self,
+        n: Vec3,
+        l: Vec3,
+        v: Vec3,
+    ) -> (Lobes, f32) {
+        let n_dot_l = l.dot(n);
+        let n_dot_v = v.dot(n);
+        if n_dot_l <= 0.0 || n_dot_v <= 0.0 {
+            return (Lobes::default(), 0.0);
+        }
+        let Some(ps) = self.specular_probability(n_dot_v) else {
+            return (Lobes::default(), 0.0);
+        };
+        let Some(h) = half_vector(l, v) else {
+            return (Lobes::default(), 0.0);
+        };
+        let metallic = self.metallic_clamped();
+        let s = self.specular_clamped();
+        let ndf = self.ndf();
+        let d = ndf.distribution(n, h);
+        let lobes = if EVAL {
+            let w = schlick_weight(v.dot(h));
+            let f0 = self.dielectric_f0();
+            let fd = f0 + (Vec3::ONE - f0) * w;
+            let fm = self.base_color + (Vec3::ONE - self.base_color) * w;
+            let dv = d * ndf.visibility(n_dot_l, n_dot_v);
+            let base = (1.0 - metallic) * (1.0 - s * fd.max_element());
+            let tint = (1.0 - metallic) * s * fd + metallic * fm;
+            Lobes {
+                diffuse: n_dot_l * (base * self.base_color / PI),
+                specular: n_dot_l * (dv * tint),
+            }
+        } else {
+            Lobes::default()
+        };
+        let pdf = if PDF {
+            let p_diffuse = n_dot_l / PI;
+            let p_specular = ndf.pdf_visible_reflected_given_d(d, n_dot_v);
+            (1.0 - ps) * p_diffuse + ps * p_specular
+        } else {
+            0.0
+        };
+        (lobes, pdf)
+    }
+
+    /// A direction from two lobes, `u` three uniforms in [0, 1): with
+    /// probability `1 − ps` the cosine lobe, else a visible normal of V
+    /// reflected (`L = 2(V·m)m − V`). A reflection below the surface is
+    /// invalid (`None`, no resampling), as are V below the surface and a
+    /// material that scatters nothing.
+    pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
+        let n_dot_v = v.dot(n);
+        if n_dot_v <= 0.0 {
+            return None;
+        }
+        let ps = self.specular_probability(n_dot_v)?;
+        let frame = Frame::from_normal(n);
+        let (l, flags) = if u[0] < 1.0 - ps {
+            (
+                frame.to_world(sample_cosine_hemisphere(u[1], u[2])),
+                BsdfFlags::DIFFUSE_REFLECTION,
+            )
+        } else {
+            let m_local = self
+                .ndf()
+                .sample_visible_normal(frame.to_local(v), u[1], u[2]);
+            let m = frame.to_world(m_local);
+            let v_dot_m = v.dot(m);
+            if v_dot_m <= 0.0 {
+                return None;
+            }
+            (2.0 * v_dot_m * m - v, BsdfFlags::GLOSSY_REFLECTION)
+        };
+        if l.dot(n) <= 0.0 {
+            return None;
+        }
+        let (lobes, pdf) = self.eval_pdf_lobes(n, l, v);
+        if !(pdf > 0.0 && pdf.is_finite()) {
+            return None;
+        }
+        let weight = lobes.total() / pdf;
+        if !weight.is_finite() {
+            return None;
+        }
+        Some(BsdfSample {
+            l,
+            pdf,
+            weight,
+            flags,
+            eta: 1.0,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::brdf::GGX_ALPHA_MIN;
+    use crate::rng::SampleStream;
+
+    fn materials() -> Vec<GltfPbr> {
+        let mut out = Vec::new();
+        for (base, metallic, specular, colour, ior) in [
+            (Vec3::new(0.8, 0.5, 0.2), 0.0, 1.0, Vec3::ONE, 1.5),
+            (Vec3::new(0.9, 0.6, 0.3), 1.0, 1.0, Vec3::ONE, 1.5),
+            (
+                Vec3::new(0.7, 0.7, 0.7),
+                0.4,
+                0.5,
+                Vec3::new(1.0, 0.5, 2.0),
+                1.8,
+            ),
+            (Vec3::ZERO, 0.0, 0.0, Vec3::ONE, 1.5),
+            (Vec3::ZERO, 0.0, 1.0, Vec3::ONE, 0.0),
+            (Vec3::new(0.5, 0.5, 0.5), 0.0, 0.0, Vec3::ONE, 1.5),
+        ] {
+            for roughness in [0.0, 0.01, 0.1, 0.3, 0.7, 1.0] {
+                out.push(GltfPbr {
+                    base_color: base,
+                    metallic,
+                    roughness,
+                    ior,
+                    specular,
+                    specular_color: colour,
+                });
+            }
+        }
+        out
+    }
+
+    /// The combined eval+pdf changes no bit of either, over dielectrics,
+    /// metals, a mix, black and pure-diffuse materials at every roughness
+    /// and random directions on the whole sphere. Reusing D for the wrong
+    /// half vector, or a pdf term without its lobe's probability, fails.
+    #[test]
+    fn eval_pdf_is_eval_and_pdf() {
+        let mut checked = 0;
+        for m in materials() {
+            for i in 0..2000 {
+                let mut r = SampleStream::new(6, i, 0);
+                let mut dir = || {
+                    let z = 2.0 * r.next_f32() - 1.0;
+                    let phi = 2.0 * PI * r.next_f32();
+                    let s = (1.0 - z * z).max(0.0).sqrt();
+                    Vec3::new(s * phi.cos(), s * phi.sin(), z)
+                };
+                let (l, v) = (dir(), dir());
+                let (lobes, pdf) = m.eval_pdf_lobes(Vec3::Z, l, v);
+                let (e, p) = (m.eval_lobes(Vec3::Z, l, v), m.pdf(Vec3::Z, l, v));
+                assert_eq!(
+                    lobes.diffuse.to_array().map(f32::to_bits),
+                    e.diffuse.to_array().map(f32::to_bits),
+                    "{m:?} {l} {v}"
+                );
+                assert_eq!(
+                    lobes.specular.to_array().map(f32::to_bits),
+                    e.specular.to_array().map(f32::to_bits),
+                    "{m:?} {l} {v}"
+                );
+                assert_eq!(pdf.to_bits(), p.to_bits(), "{m:?} {l} {v}");
+                checked += usize::from(pdf > 0.0);
+            }
+        }
+        // Both directions up in 1/4 of the 72 000 draws, a black material
+        // in 1/6 of those: ~15 000. The bound says the sweep is not vacuous.
+        assert!(checked > 12_000, "only {checked} inputs had a non-zero pdf");
+    }
+
+    /// The lobes by hand: a dielectric is diffuse and glossy, a metal
+    /// glossy only, specular 0 leaves the diffuse lobe alone, a black
+    /// dielectric without specular has none, and under the near-mirror
+    /// rule (Phong 1000 ↔ GGX α ≈ 0.0447) a smooth metal is specular and
+    /// a rough one glossy. Swapping a flag or ignoring the metalness fails.
+    #[test]
+    fn lobes_follow_the_parameters() {
+        let off = BsdfContext::default();
+        let rule = BsdfContext {
+            near_mirror_alpha: 1000.0,
+            ..off
+        };
+        let m = |metallic, specular, roughness, base| GltfPbr {
+            base_color: base,
+            metallic,
+            roughness,
+            specular,
+            ..GltfPbr::default()
+        };
+        let c = Vec3::new(0.6, 0.3, 0.1);
+        let plastic = BsdfFlags::DIFFUSE_REFLECTION | BsdfFlags::GLOSSY_REFLECTION;
+        assert_eq!(m(0.0, 1.0, 0.5, c).lobes(&off), plastic);
+        assert_eq!(
+            m(1.0, 1.0, 0.5, c).lobes(&off),
+            BsdfFlags::GLOSSY_REFLECTION
+        );
+        assert_eq!(
+            m(0.0, 0.0, 0.5, c).lobes(&off),
+            BsdfFlags::DIFFUSE_REFLECTION
+        );
+        assert_eq!(m(0.0, 0.0, 0.5, Vec3::ZERO).lobes(&off), BsdfFlags::EMPTY);
+        assert_eq!(
+            m(1.0, 1.0, 0.2, c).lobes(&rule),
+            BsdfFlags::SPECULAR_REFLECTION
+        );
+        assert_eq!(
+            m(1.0, 1.0, 0.22, c).lobes(&rule),
+            BsdfFlags::GLOSSY_REFLECTION
+        );
+        assert_eq!(m(0.0, 1.0, 0.0, c).lobes(&rule), plastic);
+    }
+
+    /// The declared defaults are glTF's: white base colour, metallic and
+    /// roughness 1, ior 1.5, specular 1 and a white specular colour.
+    #[test]
+    fn defaults_are_gltfs() {
+        let d = GltfPbr::default();
+        assert_eq!(
+            (
+                d.base_color,
+                d.metallic,
+                d.roughness,
+                d.ior,
+                d.specular,
+                d.specular_color
+            ),
+            (Vec3::ONE, 1.0, 1.0, 1.5, 1.0, Vec3::ONE)
+        );
+        assert!((d.dielectric_f0() - Vec3::splat(0.04)).abs().max_element() < 1e-8);
+        assert_eq!(d.ndf().alpha, 1.0);
+        let smooth = GltfPbr {
+            roughness: 0.0,
+            ..d
+        };
+        assert_eq!(smooth.ndf().alpha, GGX_ALPHA_MIN);
+    }
+}

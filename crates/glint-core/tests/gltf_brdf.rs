@@ -1,0 +1,311 @@
+//! glTF 2.0's BRDF ([`GltfPbr`]) against what it must be: its GGX pieces
+//! against an f64 oracle written from the spec's Appendix B down to the α
+//! floor and at grazing, its directional albedo by the sampler against a
+//! quadrature of its eval, reciprocity, a white furnace, and no NaN over
+//! the extreme sweep.
+
+use glint_core::brdf::{
+    GGX_ALPHA_MIN, GgxNdf, GltfPbr, Material, Model, directional_albedo, eval_scattering, pdf_brdf,
+    sample_brdf,
+};
+use glint_core::glam::{DVec3, Vec3};
+use glint_core::rng::SampleStream;
+use std::f64::consts::PI;
+
+fn material(g: GltfPbr) -> Material {
+    Material {
+        model: Model::GltfPbr(g),
+        emission: Vec3::ZERO,
+    }
+}
+
+fn metal(base: Vec3, roughness: f32) -> GltfPbr {
+    GltfPbr {
+        base_color: base,
+        metallic: 1.0,
+        roughness,
+        ..GltfPbr::default()
+    }
+}
+
+fn dielectric(base: Vec3, roughness: f32) -> GltfPbr {
+    GltfPbr {
+        base_color: base,
+        metallic: 0.0,
+        roughness,
+        ..GltfPbr::default()
+    }
+}
+
+/// glTF 2.0 Appendix B.3.2 in f64, literally: `D = α²/(π((N·H)²(α²−1)+1)²)`
+/// (computed with `sin²` to keep it exact at the pole) and the
+/// height-correlated `V`.
+mod oracle {
+    use super::*;
+
+    pub fn d(n: DVec3, m: DVec3, alpha: f64) -> f64 {
+        let c = m.dot(n);
+        if c <= 0.0 {
+            return 0.0;
+        }
+        let s2 = m.cross(n).length_squared();
+        let a2 = alpha * alpha;
+        let t = a2 * c * c + s2;
+        a2 / (PI * t * t)
+    }
+
+    pub fn v(nl: f64, nv: f64, alpha: f64) -> f64 {
+        let a2 = alpha * alpha;
+        let gl = nv * (nl * nl * (1.0 - a2) + a2).sqrt();
+        let gv = nl * (nv * nv * (1.0 - a2) + a2).sqrt();
+        0.5 / (gl + gv)
+    }
+
+    pub fn g1(nv: f64, alpha: f64) -> f64 {
+        let a2 = alpha * alpha;
+        2.0 * nv / (nv + (a2 + (1.0 - a2) * nv * nv).sqrt())
+    }
+}
+
+fn rel(got: f32, want: f64) -> f64 {
+    let got = f64::from(got);
+    if want == 0.0 {
+        got.abs()
+    } else {
+        (got - want).abs() / want.abs()
+    }
+}
+
+/// D, V and G1 in f32 against the f64 oracle from α's floor (1e-4) to 1,
+/// microfacet normals from the pole out to 60° and N·V, N·L from 1e-6
+/// (grazing) to 1. Bounds from the measured worst: D within 2e-6 (its
+/// denominator's `α²cos² + sin²` is two rounded products and a sum,
+/// squared), V and G1 within 1e-6 (square roots of sums of products). The
+/// literal `(N·H)²(α²−1)+1` of D, in f32, is 0 at the pole for α below
+/// 2.4e-4 (D infinite) and fails here.
+#[test]
+fn ggx_matches_the_f64_oracle_at_the_extremes() {
+    let (mut wd, mut wv, mut wg) = (0.0f64, 0.0f64, 0.0f64);
+    for alpha in [GGX_ALPHA_MIN, 2e-4, 1e-3, 0.01, 0.1, 0.5, 1.0] {
+        let ndf = GgxNdf::new(alpha);
+        let a = f64::from(ndf.alpha);
+        for k in 0..200 {
+            // sin θm from 0 through multiples of α to sin 60°.
+            let s = (f64::from(k) / 200.0).powi(3) * 0.866;
+            let m = DVec3::new(s, 0.0, (1.0 - s * s).sqrt());
+            let mf = m.as_vec3();
+            let got = ndf.distribution(Vec3::Z, mf);
+            let want = oracle::d(DVec3::Z, mf.as_dvec3(), a);
+            wd = wd.max(rel(got, want));
+        }
+        for nl in [1e-6f32, 1e-4, 0.01, 0.3, 0.7, 1.0] {
+            for nv in [1e-6f32, 1e-4, 0.01, 0.3, 0.7, 1.0] {
+                let got = ndf.visibility(nl, nv);
+                wv = wv.max(rel(got, oracle::v(f64::from(nl), f64::from(nv), a)));
+            }
+            wg = wg.max(rel(ndf.g1(nl), oracle::g1(f64::from(nl), a)));
+        }
+    }
+    eprintln!("GGX worst rel error: D {wd:.2e}, V {wv:.2e}, G1 {wg:.2e}");
+    assert!(wd < 2e-6, "D worst rel error {wd:e}");
+    assert!(wv < 1e-6, "V worst rel error {wv:e}");
+    assert!(wg < 1e-6, "G1 worst rel error {wg:e}");
+}
+
+/// `∫ f·cos dL` over the hemisphere by a midpoint rule in (cos θ, φ) in f64
+/// sums of the f32 eval, on a grid fine for lobes of roughness ≥ 0.3.
+fn albedo_by_quadrature(mat: &Material, theta_v: f64) -> DVec3 {
+    let v = DVec3::new(theta_v.sin(), 0.0, theta_v.cos()).as_vec3();
+    let (nt, np) = (600, 600);
+    let mut sum = DVec3::ZERO;
+    for i in 0..nt {
+        let mu = (f64::from(i) + 0.5) / f64::from(nt);
+        let s = (1.0 - mu * mu).sqrt();
+        for j in 0..np {
+            let phi = (f64::from(j) + 0.5) / f64::from(np) * 2.0 * PI;
+            let l = DVec3::new(s * phi.cos(), s * phi.sin(), mu).as_vec3();
+            sum += eval_scattering(Vec3::Z, l, v, mat).as_dvec3();
+        }
+    }
+    // dω = dμ dφ; eval holds the cosine already.
+    sum * (2.0 * PI / (f64::from(nt) * f64::from(np)))
+}
+
+/// The directional albedo the renderer's estimator sees (sample weights
+/// eval/pdf, 400 000 draws) equals the quadrature of eval, within 4
+/// standard errors plus the grid's error (1e-3), for a coloured metal, a
+/// coloured dielectric and a half metal with a tinted specular, at
+/// roughness 0.3, 0.6 and 1 and three view angles. A weight that is not
+/// eval/pdf, a pdf that does not integrate its sampler's density, or a
+/// Fresnel term mixed differently in sample and eval, fails.
+#[test]
+fn sampled_albedo_matches_the_quadrature_of_eval() {
+    let mats = [
+        metal(Vec3::new(0.95, 0.64, 0.54), 0.3),
+        dielectric(Vec3::new(0.8, 0.3, 0.1), 0.6),
+        GltfPbr {
+            base_color: Vec3::new(0.5, 0.6, 0.7),
+            metallic: 0.5,
+            roughness: 1.0,
+            ior: 1.8,
+            specular: 0.7,
+            specular_color: Vec3::new(1.0, 2.0, 0.5),
+        },
+    ];
+    for g in mats {
+        let mat = material(g);
+        for theta in [0.0f64, 50.0, 80.0] {
+            let t = theta.to_radians();
+            let (mc, se) = directional_albedo(&mat, t as f32, 400_000, 11);
+            let q = albedo_by_quadrature(&mat, t);
+            let mc = mc.total().as_dvec3();
+            for c in 0..3 {
+                let bound = 4.0 * f64::from(se[c]) + 1e-3;
+                assert!(
+                    (mc[c] - q[c]).abs() < bound,
+                    "{g:?} θ={theta}: sampled {mc} against quadrature {q} (bound {bound:.1e})"
+                );
+            }
+        }
+    }
+}
+
+/// `f(L, V) = f(V, L)`: eval/(N·L) against eval with the directions
+/// swapped/(N·V), over random pairs, all roughness and both specular
+/// models of the mix (relative 1e-5: f32 rounding of the half vector and
+/// the two square roots of V). A diffuse weight taken at N·V instead of
+/// V·H (Schlick's F at the view only) breaks it.
+#[test]
+fn gltf_brdf_is_reciprocal() {
+    let mut checked = 0;
+    for roughness in [0.05f32, 0.3, 0.7, 1.0] {
+        for g in [
+            metal(Vec3::new(0.9, 0.6, 0.3), roughness),
+            dielectric(Vec3::new(0.2, 0.5, 0.8), roughness),
+        ] {
+            let mat = material(g);
+            for i in 0..4000 {
+                let mut r = SampleStream::new(31, i, 0);
+                let mut up = || {
+                    let z = r.next_f32().max(1e-3);
+                    let phi = 2.0 * std::f32::consts::PI * r.next_f32();
+                    let s = (1.0 - z * z).sqrt();
+                    Vec3::new(s * phi.cos(), s * phi.sin(), z)
+                };
+                let (l, v) = (up(), up());
+                let a = eval_scattering(Vec3::Z, l, v, &mat) / l.z;
+                let b = eval_scattering(Vec3::Z, v, l, &mat) / v.z;
+                let err = ((a - b).abs() / a.max(b).max(Vec3::splat(1e-30))).max_element();
+                assert!(err < 1e-5, "{g:?} l={l} v={v}: {a} ≠ {b}");
+                checked += 1;
+            }
+        }
+    }
+    assert_eq!(checked, 32_000);
+}
+
+/// A white metal (base colour 1, so F = 1) in a white furnace: its albedo
+/// is the single-scattering energy of GGX, 1 for a mirror and below it as
+/// microfacets shadow each other. At roughness 1 (α = 1) D is `1/π` and
+/// V is `1/(2(N·V + N·L))`, so at normal incidence the albedo has the
+/// closed form `∫₀¹ μ/(1 + μ) dμ = 1 − ln 2 = 0.3069`: held to 4σ
+/// (400 000 draws, measured 0.3056 ± 0.0006; a V missing its 1/2 gives
+/// twice the value, a D missing its 1/π π times). Elsewhere: ≤ 1 + 4σ,
+/// within 2e-3 of 1 at roughness
+/// 0, and falling with roughness (measured in docs/speed-vs-accuracy.md,
+/// "GGX's missing energy").
+#[test]
+fn a_white_metal_in_a_furnace_loses_what_single_scattering_ggx_loses() {
+    let mut last = f32::INFINITY;
+    let mut table = Vec::new();
+    for roughness in [0.0f32, 0.25, 0.5, 0.75, 1.0] {
+        let mat = material(metal(Vec3::ONE, roughness));
+        let (a, se) = directional_albedo(&mat, 0.0, 400_000, 5);
+        let e = a.total().x;
+        table.push(format!("{roughness}: {e:.4} ± {:.4}", se.x));
+        assert!(
+            e <= 1.0 + 4.0 * se.x,
+            "roughness {roughness}: albedo {e} > 1"
+        );
+        assert!(
+            e < last + 4.0 * se.x,
+            "roughness {roughness}: albedo {e} rose from {last}"
+        );
+        last = e;
+        if roughness == 0.0 {
+            assert!((e - 1.0).abs() < 2e-3, "a mirror's albedo {e}");
+        }
+        if roughness == 1.0 {
+            let want = 1.0 - std::f32::consts::LN_2;
+            assert!(
+                (e - want).abs() < 4.0 * se.x,
+                "roughness 1: albedo {e} ≠ 1 − ln 2 = {want} (σ {})",
+                se.x
+            );
+        }
+    }
+    eprintln!("white metal, normal incidence: {}", table.join(", "));
+}
+
+/// No NaN or infinity from eval, pdf or a sample over the extremes: every
+/// roughness from 0 to 1 (and NaN, negative, above 1), ior 0, 1 and 10,
+/// specular colours up to 100, view and light from N·V = 1e-8 to 1 and
+/// below the surface, and the uniforms' ends 0 and 1 − 2⁻²⁴.
+#[test]
+fn gltf_brdf_is_finite_at_the_extremes() {
+    let one_minus = 1.0 - f32::EPSILON / 2.0;
+    let mut n = 0;
+    for roughness in [0.0f32, 1e-8, 0.01, 0.5, 1.0, -1.0, 7.0, f32::NAN] {
+        for ior in [0.0f32, 1.0, 1.5, 10.0] {
+            for (metallic, colour) in [
+                (0.0, Vec3::ONE),
+                (1.0, Vec3::ONE),
+                (0.3, Vec3::splat(100.0)),
+            ] {
+                let mat = material(GltfPbr {
+                    base_color: Vec3::new(1.0, 0.5, 0.0),
+                    metallic,
+                    roughness,
+                    ior,
+                    specular: 1.0,
+                    specular_color: colour,
+                });
+                for nv in [1e-8f32, 1e-4, 0.5, 1.0, -0.5] {
+                    let v = Vec3::new((1.0 - nv * nv).max(0.0).sqrt(), 0.0, nv);
+                    for nl in [1e-8f32, 1e-3, 0.5, 1.0, -0.2] {
+                        for phi in [0.0f32, 3.1] {
+                            let s = (1.0 - nl * nl).max(0.0).sqrt();
+                            let l = Vec3::new(s * phi.cos(), s * phi.sin(), nl);
+                            let e = eval_scattering(Vec3::Z, l, v, &mat);
+                            let p = pdf_brdf(Vec3::Z, l, v, &mat);
+                            assert!(
+                                e.is_finite() && e.min_element() >= 0.0,
+                                "eval {e} {mat:?} {l} {v}"
+                            );
+                            assert!(p.is_finite() && p >= 0.0, "pdf {p} {mat:?} {l} {v}");
+                        }
+                    }
+                    for u in [
+                        [0.0, 0.0, 0.0],
+                        [one_minus; 3],
+                        [0.5, 0.0, one_minus],
+                        [one_minus, one_minus, 0.0],
+                    ] {
+                        if let Some(s) = sample_brdf(Vec3::Z, v, &mat, u) {
+                            assert!(
+                                s.weight.is_finite() && s.pdf.is_finite() && s.pdf > 0.0,
+                                "{s:?} {mat:?}"
+                            );
+                            assert!(
+                                s.l.is_finite() && (s.l.length() - 1.0).abs() < 1e-5,
+                                "{s:?}"
+                            );
+                        }
+                        n += 1;
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!(n, 8 * 4 * 3 * 5 * 4);
+}
