@@ -15,7 +15,9 @@ struct GltfPbr {
 }
 
 // The material's payload as `Model::gpu_payload` packs it (PARAMS order:
-// base_color, metallic, roughness, ior, specular, specular_color).
+// base_color, metallic, roughness, ior, specular, specular_color). The
+// energy compensation of GltfPbr::in_context is not mirrored yet (the
+// renderer refuses it).
 fn gltf_pbr_from_material(mat: Material) -> GltfPbr {
     let p = mat.payload;
     return GltfPbr(vec3<f32>(p[0], p[1], p[2]), p[3], p[4], p[5], p[6], vec3<f32>(p[7], p[8], p[9]));

@@ -65,6 +65,10 @@ pub struct ConvergeArgs {
     /// Kd = 0 and alpha at or above it (0 = off).
     #[arg(long, value_delimiter = ',', default_value = "0", allow_negative_numbers = true, value_parser = super::parse::non_negative)]
     pub near_mirror_alpha: Vec<f32>,
+    /// Energy compensation of glTF's GGX lobes in every configuration
+    /// (Turquin 2019; off: glTF's BRDF has none).
+    #[arg(long)]
+    pub ggx_compensation: bool,
     /// Measure only the pixels whose centre ray first hits this material
     /// (e.g. `metal`, the seed's α = 5000 sphere), not the whole image.
     #[arg(long)]
@@ -157,6 +161,7 @@ fn configs(args: &ConvergeArgs) -> Vec<Config> {
                                     clamp,
                                     g1,
                                     near_mirror_alpha,
+                                    ggx_compensation: args.ggx_compensation,
                                 };
                                 out.push(Config {
                                     label,

@@ -69,6 +69,12 @@ pub struct RenderArgs {
     /// alpha at or above this (0 = off; docs/speed-vs-accuracy.md measures it).
     #[arg(long, default_value_t = 0.0, allow_negative_numbers = true, value_parser = super::parse::non_negative)]
     pub near_mirror_alpha: f32,
+    /// Energy compensation of glTF's GGX lobes (Turquin 2019): the light
+    /// single scattering loses between microfacets, returned (off: glTF's
+    /// BRDF has none; docs/speed-vs-accuracy.md measures both). CPU only:
+    /// the GPU mirror refuses it.
+    #[arg(long)]
+    pub ggx_compensation: bool,
     /// Output image: .exr (linear float) or .png (sRGB).
     #[arg(long, default_value = "render.png")]
     pub out: PathBuf,
@@ -327,6 +333,7 @@ fn trace_settings(args: &RenderArgs) -> (TraceSettings, u32) {
         clamp: args.clamp.or(preset.map(|p| p.clamp)).unwrap_or(0.0),
         g1: args.g1,
         near_mirror_alpha: args.near_mirror_alpha,
+        ggx_compensation: args.ggx_compensation,
     };
     let target_spp = args
         .spp

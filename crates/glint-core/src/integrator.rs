@@ -52,6 +52,12 @@ pub struct TraceSettings {
     /// sample). Unbiased either way: it trades shadow rays for variance.
     #[serde(default)]
     pub near_mirror_alpha: f32,
+    /// Energy compensation of glTF's GGX lobes (Turquin 2019): the light
+    /// single scattering loses between microfacets, returned. Off by
+    /// default, as glTF's BRDF has none (docs/speed-vs-accuracy.md, "GGX's
+    /// missing energy").
+    #[serde(default)]
+    pub ggx_compensation: bool,
 }
 
 impl TraceSettings {
@@ -60,6 +66,7 @@ impl TraceSettings {
         BsdfContext {
             g1: self.g1,
             near_mirror_alpha: self.near_mirror_alpha,
+            ggx_compensation: self.ggx_compensation,
         }
     }
 }
@@ -77,6 +84,7 @@ impl Default for TraceSettings {
             clamp: 0.0,
             g1: G1Form::Fit,
             near_mirror_alpha: 0.0,
+            ggx_compensation: false,
         }
     }
 }

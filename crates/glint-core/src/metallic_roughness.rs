@@ -44,6 +44,7 @@ impl Inputs {
                 ior: self.ior,
                 specular: self.specular,
                 specular_color: self.specular_color,
+                energy_compensation: false,
             }),
             emission,
         }

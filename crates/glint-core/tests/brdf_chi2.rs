@@ -326,6 +326,7 @@ fn gltf_brdf_sampler_matches_its_pdf_chi2() {
                     ior: 1.5,
                     specular,
                     specular_color: colour,
+                    energy_compensation: false,
                 };
                 cases.push((m, theta));
             }

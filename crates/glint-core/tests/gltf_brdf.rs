@@ -150,6 +150,7 @@ fn sampled_albedo_matches_the_quadrature_of_eval() {
             ior: 1.8,
             specular: 0.7,
             specular_color: Vec3::new(1.0, 2.0, 0.5),
+            energy_compensation: false,
         },
     ];
     for g in mats {
@@ -269,6 +270,7 @@ fn gltf_brdf_is_finite_at_the_extremes() {
                     ior,
                     specular: 1.0,
                     specular_color: colour,
+                    energy_compensation: false,
                 });
                 for nv in [1e-8f32, 1e-4, 0.5, 1.0, -0.5] {
                     let v = Vec3::new((1.0 - nv * nv).max(0.0).sqrt(), 0.0, nv);
@@ -308,4 +310,58 @@ fn gltf_brdf_is_finite_at_the_extremes() {
         }
     }
     assert_eq!(n, 8 * 4 * 3 * 5 * 4);
+}
+
+/// The energy compensation (`--ggx-compensation`, Turquin 2019) on its
+/// table of GGX's albedo. First the table itself: `ggx_albedo(N·V,
+/// roughness)` between its nodes against the white metal's albedo by the
+/// sampler (200 000 draws), within 4σ + 2e-3 (bilinear interpolation on
+/// the 33 × 33 grid; a table read with its axes swapped is off by up to
+/// 0.3). Then the compensated white metal in the furnace: it reflects what
+/// it receives, 1 within 1% at every roughness and at normal and 60°
+/// incidence (the table's interpolation and the Turquin factor's
+/// approximation of the multiple-scattering lobe; measured worst in
+/// docs/speed-vs-accuracy.md). A compensation that divides by E twice, or
+/// not at all, fails.
+#[test]
+fn energy_compensation_returns_what_a_white_metal_loses() {
+    use glint_core::brdf::BsdfContext;
+    use glint_core::brdf::ggx::ggx_albedo;
+    let on = BsdfContext {
+        ggx_compensation: true,
+        ..BsdfContext::default()
+    };
+    let mut table = Vec::new();
+    for theta in [0.0f32, 60.0] {
+        let mu = theta.to_radians().cos();
+        for roughness in [0.3f32, 0.55, 0.8, 1.0] {
+            let g = metal(Vec3::ONE, roughness);
+            let (e, se) = directional_albedo(&material(g), theta.to_radians(), 200_000, 9);
+            let looked_up = ggx_albedo(mu, roughness);
+            assert!(
+                (e.total().x - looked_up).abs() < 4.0 * se.x + 2e-3,
+                "E(μ={mu}, r={roughness}): sampled {} against the table's {looked_up}",
+                e.total().x
+            );
+            let (c, se) = directional_albedo(
+                &material(g.in_context(&on)),
+                theta.to_radians(),
+                200_000,
+                10,
+            );
+            let c = c.total().x;
+            table.push(format!(
+                "θ={theta} r={roughness}: {:.4} → {c:.4}",
+                e.total().x
+            ));
+            assert!(
+                (c - 1.0).abs() < 0.01 + 4.0 * se.x,
+                "compensated white metal at θ={theta}, roughness {roughness}: albedo {c}"
+            );
+        }
+    }
+    eprintln!(
+        "white metal, without → with compensation: {}",
+        table.join(", ")
+    );
 }

@@ -247,6 +247,7 @@ fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
                 ior,
                 specular,
                 specular_color: colour,
+                energy_compensation: false,
             }));
         }
     }
@@ -299,16 +300,19 @@ fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
     out
 }
 
-/// The CPU's values of the model kernel's input `x`.
-fn cpu_model_parity(x: &ModelParityIn) -> ModelParityOut {
+/// The CPU's values of the model kernel's input `x` under `ctx` (the
+/// kernel's overrides).
+fn cpu_model_parity(x: &ModelParityIn, ctx: &BsdfContext) -> ModelParityOut {
     use glint_core::brdf::{GgxNdf, Model, eval_scattering_lobes};
     let (n, l, v) = (Vec3::from(x.n), Vec3::from(x.l), Vec3::from(x.v));
-    let model = Model::from_gpu(x.model, &x.payload).expect("a known model");
+    let model = Model::from_gpu(x.model, &x.payload)
+        .expect("a known model")
+        .in_context(ctx);
     let mat = Material {
         model,
         emission: Vec3::ZERO,
     };
-    let bsdf = mat.bsdf(&BsdfContext::default());
+    let bsdf = mat.bsdf(ctx);
     let s = bsdf.sample(n, v, x.u);
     let lobes = eval_scattering_lobes(n, l, v, &mat);
     let (eval_pdf_f, eval_pdf_pdf) = eval_pdf(n, l, v, &mat);
@@ -350,6 +354,31 @@ fn cpu_model_parity(x: &ModelParityIn) -> ModelParityOut {
 /// non-zero pdf, 3 458 diffuse and 9 173 glossy samples).
 #[test]
 fn gltf_brdf_matches_cpu_bit_for_bit() {
+    gltf_brdf_parity(&BsdfContext::default());
+}
+
+/// The GGX energy compensation is not on the GPU mirror yet: a renderer
+/// asked for it is refused with an error that says so and what to use,
+/// never a silently different image.
+#[test]
+fn energy_compensation_is_refused_on_the_gpu_with_a_clear_error() {
+    let ctx = ctx();
+    let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
+    let settings = TraceSettings {
+        ggx_compensation: true,
+        ..TraceSettings::default()
+    };
+    let e = GpuRenderer::new(&ctx, &scene, &settings, 8, 8, Specialization::Scene)
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("--ggx-compensation") && e.contains("--backend cpu"),
+        "{e}"
+    );
+}
+
+fn gltf_brdf_parity(bsdf: &BsdfContext) {
     let ctx = ctx();
     let input = gltf_pbr_inputs();
     let bytes = run_kernel(
@@ -367,7 +396,7 @@ fn gltf_brdf_matches_cpu_bit_for_bit() {
     let mut at = String::new();
     let (mut positive, mut diffuse_samples, mut glossy_samples) = (0, 0, 0);
     for (x, g) in input.iter().zip(gpu) {
-        let c = cpu_model_parity(x);
+        let c = cpu_model_parity(x, bsdf);
         let cw: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&c));
         let gw: &[f32] = bytemuck::cast_slice(std::slice::from_ref(g));
         for (i, (a, b)) in cw.iter().zip(gw).enumerate() {

@@ -133,6 +133,30 @@ impl GgxNdf {
     }
 }
 
+/// The directional albedo `E(N·V, roughness)` of the GGX lobe with F = 1
+/// ([`super::ggx_albedo::GGX_ALBEDO`], written by
+/// `scripts/ggx-albedo-table.py`), bilinear between the table's nodes
+/// (N·V and roughness each clamped to [0, 1]). What the energy
+/// compensation of [`super::GltfPbr`] divides by.
+pub fn ggx_albedo(n_dot_v: f32, roughness: f32) -> f32 {
+    use super::ggx_albedo::{GGX_ALBEDO, GGX_ALBEDO_NODES};
+    let cells = (GGX_ALBEDO_NODES - 1) as f32;
+    let x = n_dot_v.clamp(0.0, 1.0) * cells;
+    let y = roughness.clamp(0.0, 1.0) * cells;
+    let i = x.floor().min(cells - 1.0);
+    let j = y.floor().min(cells - 1.0);
+    let (fx, fy) = (x - i, y - j);
+    let k = i as usize * GGX_ALBEDO_NODES + j as usize;
+    let (e00, e01) = (GGX_ALBEDO[k], GGX_ALBEDO[k + 1]);
+    let (e10, e11) = (
+        GGX_ALBEDO[k + GGX_ALBEDO_NODES],
+        GGX_ALBEDO[k + GGX_ALBEDO_NODES + 1],
+    );
+    let low = e00 + (e01 - e00) * fy;
+    let high = e10 + (e11 - e10) * fy;
+    low + (high - low) * fx
+}
+
 /// `v / √(v·v)` (`unit_ggx` in WGSL): a quotient by the square root, as
 /// [`super::half_vector`] normalises. glam's `normalize`, `v·(1/√(v·v))`,
 /// is not bit-exact on the software adapter, whose compiler turns

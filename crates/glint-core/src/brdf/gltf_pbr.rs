@@ -17,6 +17,15 @@
 //! metalness. `ior = 0` gives `F0 = specular_colour` (the extension's
 //! specular-glossiness conversion).
 //!
+//! With the context's energy compensation on (`--ggx-compensation`, off by
+//! default: the spec's BRDF has none) each specular term is scaled by
+//! `1 + F0·(1 − E)/E` (Turquin 2019, "Practical multiple scattering
+//! compensation for microfacet models"), `E` the GGX lobe's albedo with
+//! F = 1 at `N·V` ([`ggx_albedo`]), `F0` the dielectric's F0 or the base
+//! colour: a white metal then reflects all it receives. The CPU reference
+//! only, for now: the GPU renderer refuses it with an error (its table
+//! wants a storage binding on the GPU; docs/speed-vs-accuracy.md).
+//!
 //! Sampled as a two-lobe mixture: a cosine lobe, or a GGX visible normal
 //! reflected (Dupuy & Benyoub 2023), chosen with the probability
 //! [`GltfPbr::specular_probability`] estimates from each lobe's albedo
@@ -35,12 +44,15 @@
 use glam::Vec3;
 use std::f32::consts::PI;
 
-use super::ggx::{GgxNdf, ggx_alpha_from_roughness};
+use super::ggx::{GgxNdf, ggx_albedo, ggx_alpha_from_roughness};
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector};
 use crate::sampling::{Frame, sample_cosine_hemisphere};
 
-/// glTF's metallic-roughness parameters (their names are glTF's).
+/// glTF's metallic-roughness parameters (their names are glTF's);
+/// `energy_compensation` is the trace's (not a material parameter:
+/// [`Self::in_context`] stamps the context's on each hit's BSDF, as the
+/// GPU's `GGX_COMPENSATION` override does).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GltfPbr {
     pub base_color: Vec3,
@@ -49,6 +61,7 @@ pub struct GltfPbr {
     pub ior: f32,
     pub specular: f32,
     pub specular_color: Vec3,
+    pub energy_compensation: bool,
 }
 
 /// The parameters, in the order of [`GltfPbr::values`]; defaults are
@@ -121,6 +134,7 @@ impl Default for GltfPbr {
             ior: 0.0,
             specular: 0.0,
             specular_color: Vec3::ZERO,
+            energy_compensation: false,
         };
         for (slot, v) in m
             .values_mut()
@@ -180,6 +194,14 @@ impl GltfPbr {
             ParamMut::Scalar(&mut self.specular),
             ParamMut::Colour(&mut self.specular_color),
         ]
+    }
+
+    /// The model under the trace's context: its energy compensation.
+    pub fn in_context(self, ctx: &BsdfContext) -> Self {
+        Self {
+            energy_compensation: ctx.ggx_compensation,
+            ..self
+        }
     }
 
     /// The metalness and specular factor held to [0, 1].
@@ -305,7 +327,16 @@ impl GltfPbr {
             let fm = self.base_color + (Vec3::ONE - self.base_color) * w;
             let dv = d * ndf.visibility(n_dot_l, n_dot_v);
             let base = (1.0 - metallic) * (1.0 - s * fd.max_element());
-            let tint = (1.0 - metallic) * s * fd + metallic * fm;
+            let tint = if self.energy_compensation {
+                // Turquin 2019: each GGX lobe scaled by 1 + F0·(1 − E)/E,
+                // E its albedo with F = 1 at this view.
+                let e = ggx_albedo(n_dot_v, self.roughness);
+                let k = (1.0 - e) / e;
+                (1.0 - metallic) * s * (fd * (Vec3::ONE + f0 * k))
+                    + metallic * (fm * (Vec3::ONE + self.base_color * k))
+            } else {
+                (1.0 - metallic) * s * fd + metallic * fm
+            };
             Lobes {
                 diffuse: n_dot_l * (base * self.base_color / PI),
                 specular: n_dot_l * (dv * tint),
@@ -402,6 +433,7 @@ mod tests {
                     ior,
                     specular,
                     specular_color: colour,
+                    energy_compensation: false,
                 });
             }
         }

@@ -44,6 +44,7 @@ use glam::{DVec3, Vec3};
 pub mod cook_torrance;
 pub mod flags;
 pub mod ggx;
+pub mod ggx_albedo;
 pub mod gltf_pbr;
 pub mod params;
 pub mod phong;
@@ -170,7 +171,7 @@ impl Model {
     pub fn in_context(self, ctx: &BsdfContext) -> Self {
         match self {
             Model::CookTorrance(m) => Model::CookTorrance(m.in_context(ctx)),
-            Model::GltfPbr(m) => Model::GltfPbr(m),
+            Model::GltfPbr(m) => Model::GltfPbr(m.in_context(ctx)),
         }
     }
 
@@ -249,6 +250,10 @@ pub struct BsdfContext {
     /// sampled there and an emitter its ray hits gets MIS weight 1. 0 = off.
     /// Unbiased either way: it trades shadow rays for variance.
     pub near_mirror_alpha: f32,
+    /// Energy compensation of every GGX lobe (Turquin 2019): what
+    /// single scattering loses, returned. Off by default, as glTF's BRDF
+    /// has none.
+    pub ggx_compensation: bool,
 }
 
 /// The scattering at one surface point: the model with the trace's
