@@ -7,9 +7,9 @@ compensation of glint's gltf-pbr model (Turquin 2019) divides by it.
 
 Output, from the repository root (`python3 scripts/ggx-albedo-table.py`,
 about a minute): crates/glint-core/src/brdf/ggx_albedo.rs, the table as a
-Rust constant. The GPU mirror has no copy yet: a WGSL array this size,
-indexed at run time, took lavapipe 100 s to 7 min to compile; it wants a
-storage binding.
+Rust constant, which the GPU renderer uploads as a storage binding
+(`ggx_albedo_table`; a WGSL array this size indexed at run time took
+lavapipe 100 s to 7 min to compile).
 
 The integral is a midpoint rule in (theta_h, phi_h), theta_h = atan(alpha
 tan tau) so that the narrowest lobe is resolved, with the Jacobian

@@ -12,6 +12,8 @@
 // it fits) and the near-mirror alpha (0: off).
 override G1_FORM: u32 = 0u;
 override NEAR_MIRROR_ALPHA: f32 = 0.0;
+// brdf::BsdfContext::ggx_compensation: 1 on (Turquin 2019), 0 off.
+override GGX_COMPENSATION: u32 = 0u;
 
 // (m, 1) or (0, 0) where |L + V| is too small to give a direction.
 fn half_vector(l: vec3<f32>, v: vec3<f32>) -> vec4<f32> {

@@ -70,6 +70,28 @@ fn ggx_ndf_sample_visible_normal(ndf: GgxNdf, v_local: vec3<f32>, u1: f32, u2: f
     return unit_ggx(vec3<f32>(a * hx, a * hy, hz));
 }
 
+// The table is `ggx_albedo_table`: a storage binding of the path tracer
+// (pathtrace_bindings.wgsl) and of model_parity.wgsl, a one-entry stand-in
+// in the other test kernels (brdf_ggx_albedo_unbound.wgsl), which never
+// turn the compensation on.
+fn ggx_albedo(n_dot_v: f32, roughness: f32) -> f32 {
+    let cells = 32.0;
+    let x = clamp(n_dot_v, 0.0, 1.0) * cells;
+    let y = clamp(roughness, 0.0, 1.0) * cells;
+    let i = min(floor(x), cells - 1.0);
+    let j = min(floor(y), cells - 1.0);
+    let fx = x - i;
+    let fy = y - j;
+    let k = u32(i) * 33u + u32(j);
+    let e00 = ggx_albedo_table[k];
+    let e01 = ggx_albedo_table[k + 1u];
+    let e10 = ggx_albedo_table[k + 33u];
+    let e11 = ggx_albedo_table[k + 34u];
+    let low = e00 + (e01 - e00) * fy;
+    let high = e10 + (e11 - e10) * fy;
+    return low + (high - low) * fx;
+}
+
 // ggx.rs's `normalize`: v / sqrt(v·v).
 fn unit_ggx(v: vec3<f32>) -> vec3<f32> {
     return v / sqrt(dot3(v, v));

@@ -12,15 +12,17 @@ struct GltfPbr {
     ior: f32,
     specular: f32,
     specular_color: vec3<f32>,
+    // The trace's energy compensation (GGX_COMPENSATION), as
+    // GltfPbr::energy_compensation.
+    compensate: u32,
 }
 
 // The material's payload as `Model::gpu_payload` packs it (PARAMS order:
-// base_color, metallic, roughness, ior, specular, specular_color). The
-// energy compensation of GltfPbr::in_context is not mirrored yet (the
-// renderer refuses it).
+// base_color, metallic, roughness, ior, specular, specular_color), under
+// the context's energy compensation (`GltfPbr::in_context`).
 fn gltf_pbr_from_material(mat: Material) -> GltfPbr {
     let p = mat.payload;
-    return GltfPbr(vec3<f32>(p[0], p[1], p[2]), p[3], p[4], p[5], p[6], vec3<f32>(p[7], p[8], p[9]));
+    return GltfPbr(vec3<f32>(p[0], p[1], p[2]), p[3], p[4], p[5], p[6], vec3<f32>(p[7], p[8], p[9]), GGX_COMPENSATION);
 }
 
 // Material { model: GltfPbr(g), emission }.
@@ -148,7 +150,15 @@ fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>)
     let fm = g.base_color + (vec3<f32>(1.0) - g.base_color) * w;
     let dv = d * ggx_ndf_visibility(ndf, n_dot_l, n_dot_v);
     let base = (1.0 - metallic) * (1.0 - s * max_element3(fd));
-    let tint = (1.0 - metallic) * s * fd + metallic * fm;
+    var tint: vec3<f32>;
+    if (g.compensate != 0u) {
+        let e = ggx_albedo(n_dot_v, g.roughness);
+        let k = (1.0 - e) / e;
+        tint = (1.0 - metallic) * s * (fd * (vec3<f32>(1.0) + f0 * k))
+            + metallic * (fm * (vec3<f32>(1.0) + g.base_color * k));
+    } else {
+        tint = (1.0 - metallic) * s * fd + metallic * fm;
+    }
     let lobes = Lobes(n_dot_l * (base * g.base_color / PI), n_dot_l * (dv * tint));
     let p_diffuse = n_dot_l / PI;
     let p_specular = ggx_ndf_pdf_visible_reflected_given_d(ndf, d, n_dot_v);

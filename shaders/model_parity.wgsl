@@ -35,7 +35,9 @@ struct ModelParityOut {
 }
 
 @group(0) @binding(0) var<storage, read> model_parity_in: array<ModelParityIn>;
-@group(0) @binding(1) var<storage, read_write> model_parity_out: array<ModelParityOut>;
+// glint-core's brdf::ggx_albedo::GGX_ALBEDO (brdf_ggx.wgsl's ggx_albedo).
+@group(0) @binding(1) var<storage, read> ggx_albedo_table: array<f32>;
+@group(0) @binding(2) var<storage, read_write> model_parity_out: array<ModelParityOut>;
 
 @compute @workgroup_size(64, 1, 1)
 fn model_parity(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {

@@ -75,3 +75,6 @@ override CLAMP: f32 = 0.0;
 // Instances of the meshes stored once (instance.wgsl, bvh_instances.wgsl),
 // in the top tree's order; one unused entry without instances.
 @group(0) @binding(19) var<storage, read> instances: array<Instance>;
+// glint-core's brdf::ggx_albedo::GGX_ALBEDO: the GGX lobe's albedo table
+// of the energy compensation (brdf_ggx.wgsl's ggx_albedo reads it).
+@group(0) @binding(20) var<storage, read> ggx_albedo_table: array<f32>;

@@ -71,8 +71,7 @@ pub struct RenderArgs {
     pub near_mirror_alpha: f32,
     /// Energy compensation of glTF's GGX lobes (Turquin 2019): the light
     /// single scattering loses between microfacets, returned (off: glTF's
-    /// BRDF has none; docs/speed-vs-accuracy.md measures both). CPU only:
-    /// the GPU mirror refuses it.
+    /// BRDF has none; docs/speed-vs-accuracy.md measures both).
     #[arg(long)]
     pub ggx_compensation: bool,
     /// Output image: .exr (linear float) or .png (sRGB).

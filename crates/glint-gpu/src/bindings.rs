@@ -34,10 +34,11 @@ pub enum Binding {
     Coverage = 17,
     TriangleColors = 18,
     Instances = 19,
+    GgxAlbedo = 20,
 }
 
 impl Binding {
-    pub const ALL: [Binding; 20] = [
+    pub const ALL: [Binding; 21] = [
         Binding::Params,
         Binding::Materials,
         Binding::TriangleWords,
@@ -58,6 +59,7 @@ impl Binding {
         Binding::Coverage,
         Binding::TriangleColors,
         Binding::Instances,
+        Binding::GgxAlbedo,
     ];
 
     pub const fn index(self) -> u32 {
@@ -87,6 +89,7 @@ impl Binding {
             Binding::Coverage => "coverage",
             Binding::TriangleColors => "triangle_colors",
             Binding::Instances => "instances",
+            Binding::GgxAlbedo => "ggx_albedo_table",
         }
     }
 

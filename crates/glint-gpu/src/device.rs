@@ -30,8 +30,6 @@ pub enum GpuError {
     DeviceLost { adapter: String, reason: String },
     #[error("GPU error: {0}")]
     Wgpu(String),
-    #[error("{0} is not on the GPU mirror yet; render with `--backend cpu`")]
-    NotMirrored(&'static str),
 }
 
 /// A device and queue, and the adapter they came from. Cheap to clone (wgpu

@@ -42,6 +42,7 @@ pub const BRDF_FLAGS: ShaderFile = wgsl!("brdf_flags.wgsl");
 pub const PHONG: ShaderFile = wgsl!("brdf_phong.wgsl");
 pub const COOK_TORRANCE: ShaderFile = wgsl!("brdf_cook_torrance.wgsl");
 pub const GGX: ShaderFile = wgsl!("brdf_ggx.wgsl");
+pub const GGX_ALBEDO_UNBOUND: ShaderFile = wgsl!("brdf_ggx_albedo_unbound.wgsl");
 pub const GLTF_PBR: ShaderFile = wgsl!("brdf_gltf_pbr.wgsl");
 pub const MIS: ShaderFile = wgsl!("mis.wgsl");
 pub const PATHTRACE_BINDINGS: ShaderFile = wgsl!("pathtrace_bindings.wgsl");
@@ -147,12 +148,12 @@ fn wide_stack(depth: usize) -> String {
 
 /// The BRDF-only set, for kernels that test functions.
 pub fn brdf_source() -> String {
-    compose(&[BASE_SET, MODEL_SET, &[MIS]])
+    compose(&[BASE_SET, MODEL_SET, &[GGX_ALBEDO_UNBOUND, MIS]])
 }
 
 /// Test kernels: BRDF function parity and BRDF sampling (`brdf_parity`).
 pub fn parity_source() -> String {
-    compose(&[BASE_SET, MODEL_SET, &[MIS, PARITY]])
+    compose(&[BASE_SET, MODEL_SET, &[GGX_ALBEDO_UNBOUND, MIS, PARITY]])
 }
 
 /// Test kernel: any material model through the dispatch (`model_parity`).
@@ -166,7 +167,12 @@ pub fn texture_parity_source() -> String {
     compose(&[
         BASE_SET,
         MODEL_SET,
-        &[TEXTURE, METALLIC_ROUGHNESS, TEXTURE_PARITY],
+        &[
+            GGX_ALBEDO_UNBOUND,
+            TEXTURE,
+            METALLIC_ROUGHNESS,
+            TEXTURE_PARITY,
+        ],
     ])
 }
 

@@ -357,35 +357,34 @@ fn gltf_brdf_matches_cpu_bit_for_bit() {
     gltf_brdf_parity(&BsdfContext::default());
 }
 
-/// The GGX energy compensation is not on the GPU mirror yet: a renderer
-/// asked for it is refused with an error that says so and what to use,
-/// never a silently different image.
+/// The same with the energy compensation on (`GGX_COMPENSATION`, Turquin
+/// 2019: the albedo table's lookup from its storage binding and the scaled
+/// specular terms): bit for bit too.
 #[test]
-fn energy_compensation_is_refused_on_the_gpu_with_a_clear_error() {
-    let ctx = ctx();
-    let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
-    let settings = TraceSettings {
+fn gltf_brdf_with_energy_compensation_matches_cpu_bit_for_bit() {
+    gltf_brdf_parity(&BsdfContext {
         ggx_compensation: true,
-        ..TraceSettings::default()
-    };
-    let e = GpuRenderer::new(&ctx, &scene, &settings, 8, 8, Specialization::Scene)
-        .err()
-        .expect("refused")
-        .to_string();
-    assert!(
-        e.contains("--ggx-compensation") && e.contains("--backend cpu"),
-        "{e}"
-    );
+        ..BsdfContext::default()
+    });
 }
 
 fn gltf_brdf_parity(bsdf: &BsdfContext) {
+    use glint_core::brdf::ggx_albedo::GGX_ALBEDO;
+    use glint_gpu::compute::run_kernel_specialised;
     let ctx = ctx();
     let input = gltf_pbr_inputs();
-    let bytes = run_kernel(
+    let bytes = run_kernel_specialised(
         &ctx,
         &glint_gpu::shader::model_parity_source(),
         "model_parity",
-        bytemuck::cast_slice(&input),
+        &[
+            bytemuck::cast_slice(&input),
+            bytemuck::cast_slice(&GGX_ALBEDO),
+        ],
+        &[(
+            "GGX_COMPENSATION",
+            f64::from(u32::from(bsdf.ggx_compensation)),
+        )],
         (input.len() * size_of::<ModelParityOut>()) as u64,
         input.len() as u32,
     )

@@ -22,9 +22,8 @@
 //! `1 + F0·(1 − E)/E` (Turquin 2019, "Practical multiple scattering
 //! compensation for microfacet models"), `E` the GGX lobe's albedo with
 //! F = 1 at `N·V` ([`ggx_albedo`]), `F0` the dielectric's F0 or the base
-//! colour: a white metal then reflects all it receives. The CPU reference
-//! only, for now: the GPU renderer refuses it with an error (its table
-//! wants a storage binding on the GPU; docs/speed-vs-accuracy.md).
+//! colour: a white metal then reflects all it receives. The GPU reads the
+//! same table from a storage binding.
 //!
 //! Sampled as a two-lobe mixture: a cosine lobe, or a GGX visible normal
 //! reflected (Dupuy & Benyoub 2023), chosen with the probability

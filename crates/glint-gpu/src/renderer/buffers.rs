@@ -31,6 +31,9 @@ pub(super) struct SceneBuffers {
     pub coverage: wgpu::Buffer,
     pub triangle_colors: wgpu::Buffer,
     pub instances: wgpu::Buffer,
+    /// glint-core's `brdf::ggx_albedo::GGX_ALBEDO`, for the energy
+    /// compensation.
+    pub ggx_albedo: wgpu::Buffer,
 }
 
 impl SceneBuffers {
@@ -52,6 +55,12 @@ impl SceneBuffers {
             wide_nodes: storage(ctx, "wide_nodes", &packed.nodes, copy_dst)?,
             wide_leaves: storage::<[u32; 2]>(ctx, "wide_leaves", &packed.leaves, copy_dst)?,
             instances: storage::<Instance>(ctx, "instances", &packed.instances, copy_dst)?,
+            ggx_albedo: storage::<f32>(
+                ctx,
+                "ggx_albedo",
+                &glint_core::brdf::ggx_albedo::GGX_ALBEDO,
+                copy_dst,
+            )?,
             spheres: storage::<Sphere>(ctx, "spheres", scene.spheres(), copy_dst)?,
             lights: storage::<Light>(ctx, "lights", &scene.lights().lights, edited)?,
             punctual_lights: storage::<PunctualLight>(
@@ -139,7 +148,7 @@ impl PassBuffers {
 pub(super) fn bindings<'a>(
     scene: &'a SceneBuffers,
     pass: &'a PassBuffers,
-) -> [(Binding, &'a wgpu::Buffer); 20] {
+) -> [(Binding, &'a wgpu::Buffer); 21] {
     [
         (Binding::Params, &pass.params),
         (Binding::Materials, &scene.materials),
@@ -161,6 +170,7 @@ pub(super) fn bindings<'a>(
         (Binding::Coverage, &scene.coverage),
         (Binding::TriangleColors, &scene.triangle_colors),
         (Binding::Instances, &scene.instances),
+        (Binding::GgxAlbedo, &scene.ggx_albedo),
     ]
 }
 

@@ -146,11 +146,6 @@ impl GpuRenderer {
         height: u32,
         spec: Specialization,
     ) -> Result<Self, GpuError> {
-        if settings.ggx_compensation {
-            return Err(GpuError::NotMirrored(
-                "GGX energy compensation (--ggx-compensation)",
-            ));
-        }
         let scene_bufs = SceneBuffers::upload(ctx, scene)?;
         let params = GpuParams::new(
             &scene.camera(),

@@ -52,6 +52,10 @@ pub(super) fn constants(
         ("CLAMP", f64::from(settings.clamp)),
         ("NEAR_MIRROR_ALPHA", f64::from(ctx.near_mirror_alpha)),
         ("G1_FORM", f64::from(ctx.g1.index())),
+        (
+            "GGX_COMPENSATION",
+            f64::from(u32::from(ctx.ggx_compensation)),
+        ),
     ]
 }
 
