@@ -50,6 +50,21 @@ fn invalid_sample() -> BsdfSample {
     return BsdfSample(vec3<f32>(0.0), 0.0, vec3<f32>(0.0), 0u, 1.0, false);
 }
 
+// brdf::reflected_sample: `l` drawn with the lobe `flags`, given its eval
+// and pdf there; invalid where the pdf is not positive and finite or the
+// weight is not finite.
+fn reflected_sample(l: vec3<f32>, lp: LobesPdf, flags: u32) -> BsdfSample {
+    let pdf = lp.pdf;
+    if (!(pdf > 0.0 && pdf < f32_inf())) {
+        return invalid_sample();
+    }
+    let weight = (lp.lobes.diffuse + lp.lobes.specular) / pdf;
+    if (!is_finite3(weight)) {
+        return invalid_sample();
+    }
+    return BsdfSample(l, pdf, weight, flags, 1.0, true);
+}
+
 // brdf::Bsdf: the material's model under the context (the G1_FORM and
 // NEAR_MIRROR_ALPHA overrides) and its lobes.
 struct Bsdf {

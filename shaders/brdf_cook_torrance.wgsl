@@ -129,16 +129,7 @@ fn cook_torrance_sample(ct: CookTorrance, n: vec3<f32>, v: vec3<f32>, u: vec3<f3
     if (dot3(l, n) <= 0.0) {
         return invalid_sample();
     }
-    let lp = cook_torrance_eval_pdf_lobes(ct, n, l, v);
-    let pdf = lp.pdf;
-    if (!(pdf > 0.0 && pdf < f32_inf())) {
-        return invalid_sample();
-    }
-    let weight = (lp.lobes.diffuse + lp.lobes.specular) / pdf;
-    if (!is_finite3(weight)) {
-        return invalid_sample();
-    }
-    return BsdfSample(l, pdf, weight, flags, 1.0, true);
+    return reflected_sample(l, cook_torrance_eval_pdf_lobes(ct, n, l, v), flags);
 }
 
 fn fresnel_schlick(l: vec3<f32>, m: vec3<f32>, ks: vec3<f32>) -> vec3<f32> {

@@ -193,14 +193,5 @@ fn gltf_pbr_sample(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> Bsdf
     if (dot3(l, n) <= 0.0) {
         return invalid_sample();
     }
-    let lp = gltf_pbr_eval_pdf_lobes(g, n, l, v);
-    let pdf = lp.pdf;
-    if (!(pdf > 0.0 && pdf < f32_inf())) {
-        return invalid_sample();
-    }
-    let weight = (lp.lobes.diffuse + lp.lobes.specular) / pdf;
-    if (!is_finite3(weight)) {
-        return invalid_sample();
-    }
-    return BsdfSample(l, pdf, weight, flags, 1.0, true);
+    return reflected_sample(l, gltf_pbr_eval_pdf_lobes(g, n, l, v), flags);
 }

@@ -117,16 +117,22 @@ mod tests {
     use crate::brdf::ModelKind;
     use crate::texture::{TextureInfo, WRAP_CLAMP};
 
+    /// One 1 × 1 texture per texel, and their indices.
+    fn one_texel_textures<const N: usize>(texels: [[f32; 4]; N]) -> (Textures, [u32; N]) {
+        let mut tex = Textures::default();
+        let sampler = TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, false);
+        let slots = texels.map(|t| tex.push(1, 1, &[t], sampler));
+        (tex, slots)
+    }
+
     /// `KHR_materials_specular`'s textures scale F0 per texel: the specular
     /// texture by its alpha, the colour texture by its RGB, both on top of
     /// the factors (under the chapter's model `F0 = 0.04·s·c` at metallic
     /// 0, Ks = F0, Kd = base).
     #[test]
     fn specular_textures_scale_f0_per_texel() {
-        let mut tex = Textures::default();
-        let sampler = TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, false);
-        let spec = tex.push(1, 1, &[[0.9, 0.9, 0.9, 0.5]], sampler);
-        let colour = tex.push(1, 1, &[[1.0, 0.5, 0.25, 1.0]], sampler);
+        let (tex, [spec, colour]) =
+            one_texel_textures([[0.9, 0.9, 0.9, 0.5], [1.0, 0.5, 0.25, 1.0]]);
         let f0 = Vec3::new(0.04, 0.03, 0.02);
         let mut m = MaterialTextures::factors(Vec3::new(0.7, 0.6, 0.5), 0.0, 0.5)
             .with_specular(1.0, Vec3::new(1.0, 0.75, 0.5), 1.5)
@@ -155,10 +161,7 @@ mod tests {
     /// mapping, which the parity test cannot see. Bound 1e-6: f32 rounding.
     #[test]
     fn metallic_roughness_texels_map_as_gltf_defines() {
-        let mut tex = Textures::default();
-        let sampler = TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, false);
-        let base = tex.push(1, 1, &[[0.5, 1.0, 0.25, 1.0]], sampler);
-        let mr = tex.push(1, 1, &[[0.9, 0.6, 0.5, 1.0]], sampler);
+        let (tex, [base, mr]) = one_texel_textures([[0.5, 1.0, 0.25, 1.0], [0.9, 0.6, 0.5, 1.0]]);
         let mut m = MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, 0.5)
             .with_model(ModelKind::CookTorrance);
         m.base_color = base;
@@ -184,12 +187,12 @@ mod tests {
     /// of one product.
     #[test]
     fn gltf_brdf_takes_the_factors_times_the_texels() {
-        let mut tex = Textures::default();
-        let sampler = TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, false);
-        let base = tex.push(1, 1, &[[0.5, 1.0, 0.25, 1.0]], sampler);
-        let mr = tex.push(1, 1, &[[0.9, 0.6, 0.5, 1.0]], sampler);
-        let spec = tex.push(1, 1, &[[0.9, 0.9, 0.9, 0.5]], sampler);
-        let colour = tex.push(1, 1, &[[1.0, 0.5, 0.25, 1.0]], sampler);
+        let (tex, [base, mr, spec, colour]) = one_texel_textures([
+            [0.5, 1.0, 0.25, 1.0],
+            [0.9, 0.6, 0.5, 1.0],
+            [0.9, 0.9, 0.9, 0.5],
+            [1.0, 0.5, 0.25, 1.0],
+        ]);
         let mut m = MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, 0.5).with_specular(
             0.6,
             Vec3::new(2.0, 1.0, 0.5),

@@ -123,17 +123,32 @@ fn sample_brdf_matches_pdf_brdf_chi2() {
         .enumerate()
         .map(|(k, (mat, theta))| (*mat, *theta, run_case(*mat, *theta, 1000 + k as u32)))
         .collect();
+    assert_family_passes("chi2", &results, level, |mat, theta| {
+        format!(
+            "alpha={} theta={theta} pd={:.1}",
+            ct(mat).alpha,
+            ct(mat).diffuse_probability().unwrap()
+        )
+    });
+}
+
+/// Fails with every case of a χ² family whose p-value is below `level`
+/// (described by `case`), and prints the family's p-value range.
+fn assert_family_passes<M>(
+    family: &str,
+    results: &[(M, f32, Chi2Result)],
+    level: f64,
+    case: impl Fn(&M, f32) -> String,
+) {
     let mut failures = Vec::new();
     let (mut p_min, mut p_max) = (1.0f64, 0.0f64);
-    for (mat, theta, r) in &results {
+    for (m, theta, r) in results {
         p_min = p_min.min(r.p_value);
         p_max = p_max.max(r.p_value);
         if r.p_value < level {
             failures.push(format!(
-                "alpha={} theta={} pd={:.1}: p={:.3e} chi2={:.1} dof={} invalid {}/{:.0}",
-                ct(mat).alpha,
-                theta,
-                ct(mat).diffuse_probability().unwrap(),
+                "{}: p={:.3e} chi2={:.1} dof={} invalid {}/{:.0}",
+                case(m, *theta),
                 r.p_value,
                 r.statistic,
                 r.dof,
@@ -143,7 +158,7 @@ fn sample_brdf_matches_pdf_brdf_chi2() {
         }
     }
     eprintln!(
-        "chi2: {} cases, p in [{p_min:.3e}, {p_max:.3}], per-case level {level:.2e}",
+        "{family}: {} cases, p in [{p_min:.3e}, {p_max:.3}], per-case level {level:.2e}",
         results.len()
     );
     assert!(
@@ -355,21 +370,10 @@ fn gltf_brdf_sampler_matches_its_pdf_chi2() {
             (*g, *theta, r)
         })
         .collect();
-    let mut failures = Vec::new();
-    let (mut p_min, mut p_max) = (1.0f64, 0.0f64);
-    for (g, theta, r) in &results {
-        p_min = p_min.min(r.p_value);
-        p_max = p_max.max(r.p_value);
-        if r.p_value < level {
-            failures.push(format!(
-                "roughness={} metallic={} theta={theta}: p={:.3e} chi2={:.1} dof={} invalid {}/{:.0}",
-                g.roughness, g.metallic, r.p_value, r.statistic, r.dof, r.invalid_observed, r.invalid_expected
-            ));
-        }
-    }
-    eprintln!(
-        "gltf-pbr chi2: {} cases, p in [{p_min:.3e}, {p_max:.3}], per-case level {level:.2e}",
-        results.len()
-    );
-    assert!(failures.is_empty(), "{}", failures.join("\n"));
+    assert_family_passes("gltf-pbr chi2", &results, level, |g, theta| {
+        format!(
+            "roughness={} metallic={} theta={theta}",
+            g.roughness, g.metallic
+        )
+    });
 }

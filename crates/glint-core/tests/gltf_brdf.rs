@@ -19,22 +19,23 @@ fn material(g: GltfPbr) -> Material {
     }
 }
 
-fn metal(base: Vec3, roughness: f32) -> GltfPbr {
+/// glTF's BRDF with these factors and the defaults for the rest (ior 1.5,
+/// specular 1, white specular colour).
+fn gltf(base: Vec3, metallic: f32, roughness: f32) -> GltfPbr {
     GltfPbr {
         base_color: base,
-        metallic: 1.0,
+        metallic,
         roughness,
         ..GltfPbr::default()
     }
 }
 
+fn metal(base: Vec3, roughness: f32) -> GltfPbr {
+    gltf(base, 1.0, roughness)
+}
+
 fn dielectric(base: Vec3, roughness: f32) -> GltfPbr {
-    GltfPbr {
-        base_color: base,
-        metallic: 0.0,
-        roughness,
-        ..GltfPbr::default()
-    }
+    gltf(base, 0.0, roughness)
 }
 
 /// glTF 2.0 Appendix B.3.2 in f64, literally: `D = α²/(π((N·H)²(α²−1)+1)²)`

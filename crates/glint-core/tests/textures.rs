@@ -349,17 +349,14 @@ fn surface_below(scene: &Scene, at: Vec3) -> glint_core::ray::SurfacePoint {
 /// rotate the tilts, and a map read as sRGB shortens them: each fails.
 #[test]
 fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
-    use glint_core::io::{LoadOptions, load_scene};
-    let path = &test_data("normal-map/normal-quad.gltf");
-    let scene = load_scene(path, &LoadOptions::default()).expect("loads");
-    let c = |b: f32| 2.0 * b / 255.0 - 1.0;
-    let (t, b, n) = (Vec3::X, Vec3::NEG_Z, Vec3::Y);
+    let scene = normal_map_fixture("normal-quad.gltf");
+    let frame = (Vec3::X, Vec3::NEG_Z, Vec3::Y);
     for (at, texel) in [
         (Vec3::new(-0.5, 1.0, 0.3), [128.0, 218.0, 218.0]),
         (Vec3::new(0.5, 1.0, -0.5), [218.0, 128.0, 218.0]),
     ] {
         let sp = surface_below(&scene, at);
-        let want = (t * c(texel[0]) + b * c(texel[1]) + n * c(texel[2])).normalize();
+        let want = normal_of_texel(texel, frame, 1.0);
         let err = (sp.ns - want).length();
         assert!(
             err < 1e-6,
@@ -383,11 +380,8 @@ fn a_normal_texture_bends_the_shading_normal_as_gltf_defines() {
 /// the scale bent each normal by ~0.2 too much or too little, unseen.
 #[test]
 fn a_mirrored_tangent_frame_and_a_normal_scale_bend_as_gltf_defines() {
-    use glint_core::io::{LoadOptions, load_scene};
-    let path = &test_data("normal-map/normal-quad-mirrored.gltf");
-    let scene = load_scene(path, &LoadOptions::default()).expect("loads");
-    let c = |b: f32| 2.0 * b / 255.0 - 1.0;
-    let (t, b, n) = (Vec3::NEG_X, Vec3::NEG_Z, Vec3::Y);
+    let scene = normal_map_fixture("normal-quad-mirrored.gltf");
+    let frame = (Vec3::NEG_X, Vec3::NEG_Z, Vec3::Y);
     for (offset, scale) in [(0.0, 0.5), (2.5, 1.5)] {
         // u < ½ (the first texel) lies at x > 0 on a mirrored quad.
         for (at, texel) in [
@@ -395,8 +389,7 @@ fn a_mirrored_tangent_frame_and_a_normal_scale_bend_as_gltf_defines() {
             (Vec3::new(-0.5 + offset, 1.0, 0.3), [218.0, 128.0, 218.0]),
         ] {
             let sp = surface_below(&scene, at);
-            let want = (t * (c(texel[0]) * scale) + b * (c(texel[1]) * scale) + n * c(texel[2]))
-                .normalize();
+            let want = normal_of_texel(texel, frame, scale);
             let err = (sp.ns - want).length();
             assert!(
                 err < 1e-6,
@@ -405,6 +398,21 @@ fn a_mirrored_tangent_frame_and_a_normal_scale_bend_as_gltf_defines() {
             );
         }
     }
+}
+
+/// A fixture of `tests/data/normal-map` (its `make.py`), loaded.
+fn normal_map_fixture(name: &str) -> Scene {
+    use glint_core::io::{LoadOptions, load_scene};
+    let path = test_data(&format!("normal-map/{name}"));
+    load_scene(&path, &LoadOptions::default()).expect("loads")
+}
+
+/// glTF 2.0 §3.9.3's shading normal for an 8-bit texel in the frame
+/// `(T, B, N)`: `normalize(T·x·scale + B·y·scale + N·z)` with each channel
+/// `2·c/255 − 1`.
+fn normal_of_texel(texel: [f32; 3], (t, b, n): (Vec3, Vec3, Vec3), scale: f32) -> Vec3 {
+    let c = |v: f32| 2.0 * v / 255.0 - 1.0;
+    (t * (c(texel[0]) * scale) + b * (c(texel[1]) * scale) + n * c(texel[2])).normalize()
 }
 
 /// The real normal-mapped assets (Avocado, LightsPunctualLamp): at every
@@ -418,10 +426,7 @@ fn a_mirrored_tangent_frame_and_a_normal_scale_bend_as_gltf_defines() {
 fn real_normal_maps_stay_in_the_geometric_hemisphere() {
     use glint_core::io::{LoadOptions, load_scene};
     for name in ["Avocado", "LightsPunctualLamp"] {
-        let path = format!(
-            "{}/../../tests/data/gltf/{name}/{name}.gltf",
-            env!("CARGO_MANIFEST_DIR")
-        );
+        let path = test_data(&format!("gltf/{name}/{name}.gltf"));
         let scene = load_scene(&path, &LoadOptions::default()).expect("loads");
         let mut flat = scene.clone();
         for i in 0..flat.materials().len() {

@@ -94,6 +94,19 @@ fn dir(sin2: f32, phi: f32) -> Vec3 {
     )
 }
 
+/// Three random unit vectors (a normal, a light and a view direction on
+/// the whole sphere) from stream `(seed, i)`.
+fn random_triple(seed: u32, i: u32) -> (Vec3, Vec3, Vec3) {
+    let mut r = SampleStream::new(seed, i, 0);
+    let mut rd = || {
+        let z = 2.0 * r.next_f32() - 1.0;
+        let phi = std::f32::consts::TAU * r.next_f32();
+        let s = (1.0 - z * z).max(0.0).sqrt();
+        Vec3::new(s * phi.cos(), s * phi.sin(), z)
+    };
+    (rd(), rd(), rd())
+}
+
 /// The glint-core extreme sweep (alpha 0 … 1e8, grazing N·V down to 1e-8,
 /// black, diffuse, pure-specular and Ks = 1 materials), plus random
 /// directions in random frames.
@@ -141,14 +154,7 @@ fn inputs() -> Vec<ParityIn> {
         }
     }
     for i in 0..20_000u32 {
-        let mut r = SampleStream::new(78, i, 0);
-        let mut rd = || {
-            let z = 2.0 * r.next_f32() - 1.0;
-            let phi = std::f32::consts::TAU * r.next_f32();
-            let s = (1.0 - z * z).max(0.0).sqrt();
-            Vec3::new(s * phi.cos(), s * phi.sin(), z)
-        };
-        let (n, l, v) = (rd(), rd(), rd());
+        let (n, l, v) = random_triple(78, i);
         let mut r = SampleStream::new(79, i, 0);
         let (kd, ks) = mats[(i % 4) as usize];
         out.push(ParityIn {
@@ -277,14 +283,7 @@ fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
         }
     }
     for i in 0..20_000u32 {
-        let mut r = SampleStream::new(82, i, 0);
-        let mut rd = || {
-            let z = 2.0 * r.next_f32() - 1.0;
-            let phi = std::f32::consts::TAU * r.next_f32();
-            let s = (1.0 - z * z).max(0.0).sqrt();
-            Vec3::new(s * phi.cos(), s * phi.sin(), z)
-        };
-        let (n, l, v) = (rd(), rd(), rd());
+        let (n, l, v) = random_triple(82, i);
         let m = mats[(i as usize) % mats.len()];
         let mut r = SampleStream::new(83, i, 0);
         out.push(ModelParityIn {

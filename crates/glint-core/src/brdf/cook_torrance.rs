@@ -23,7 +23,7 @@ use std::f32::consts::PI;
 
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 use super::phong::{ALPHA_MAX, G1Form, PhongNdf, clamp_alpha};
-use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector};
+use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector, reflected_sample};
 use crate::sampling::{Frame, sample_cosine_hemisphere};
 
 /// The denominator clamp of the chapter's `EvalScattering`: `4·max(N·V, ε)`.
@@ -281,21 +281,7 @@ impl CookTorrance {
         if l.dot(n) <= 0.0 {
             return None;
         }
-        let (lobes, pdf) = self.eval_pdf_lobes(n, l, v);
-        if !(pdf > 0.0 && pdf.is_finite()) {
-            return None;
-        }
-        let weight = lobes.total() / pdf;
-        if !weight.is_finite() {
-            return None;
-        }
-        Some(BsdfSample {
-            l,
-            pdf,
-            weight,
-            flags,
-            eta: 1.0,
-        })
+        reflected_sample(l, self.eval_pdf_lobes(n, l, v), flags)
     }
 }
 

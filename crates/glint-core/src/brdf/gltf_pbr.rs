@@ -45,7 +45,7 @@ use std::f32::consts::PI;
 
 use super::ggx::{GgxNdf, ggx_albedo, ggx_alpha_from_roughness};
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
-use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector};
+use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector, reflected_sample};
 use crate::sampling::{Frame, sample_cosine_hemisphere};
 
 /// glTF's metallic-roughness parameters (their names are glTF's);
@@ -384,21 +384,7 @@ impl GltfPbr {
         if l.dot(n) <= 0.0 {
             return None;
         }
-        let (lobes, pdf) = self.eval_pdf_lobes(n, l, v);
-        if !(pdf > 0.0 && pdf.is_finite()) {
-            return None;
-        }
-        let weight = lobes.total() / pdf;
-        if !weight.is_finite() {
-            return None;
-        }
-        Some(BsdfSample {
-            l,
-            pdf,
-            weight,
-            flags,
-            eta: 1.0,
-        })
+        reflected_sample(l, self.eval_pdf_lobes(n, l, v), flags)
     }
 }
 
@@ -496,27 +482,20 @@ mod tests {
             specular,
             ..GltfPbr::default()
         };
-        let c = Vec3::new(0.6, 0.3, 0.1);
+        let (c, z) = (Vec3::new(0.6, 0.3, 0.1), Vec3::ZERO);
         let plastic = BsdfFlags::DIFFUSE_REFLECTION | BsdfFlags::GLOSSY_REFLECTION;
-        assert_eq!(m(0.0, 1.0, 0.5, c).lobes(&off), plastic);
-        assert_eq!(
-            m(1.0, 1.0, 0.5, c).lobes(&off),
-            BsdfFlags::GLOSSY_REFLECTION
-        );
-        assert_eq!(
-            m(0.0, 0.0, 0.5, c).lobes(&off),
-            BsdfFlags::DIFFUSE_REFLECTION
-        );
-        assert_eq!(m(0.0, 0.0, 0.5, Vec3::ZERO).lobes(&off), BsdfFlags::EMPTY);
-        assert_eq!(
-            m(1.0, 1.0, 0.2, c).lobes(&rule),
-            BsdfFlags::SPECULAR_REFLECTION
-        );
-        assert_eq!(
-            m(1.0, 1.0, 0.22, c).lobes(&rule),
-            BsdfFlags::GLOSSY_REFLECTION
-        );
-        assert_eq!(m(0.0, 1.0, 0.0, c).lobes(&rule), plastic);
+        for (metallic, specular, roughness, base, ctx, want) in [
+            (0.0, 1.0, 0.5, c, &off, plastic),
+            (1.0, 1.0, 0.5, c, &off, BsdfFlags::GLOSSY_REFLECTION),
+            (0.0, 0.0, 0.5, c, &off, BsdfFlags::DIFFUSE_REFLECTION),
+            (0.0, 0.0, 0.5, z, &off, BsdfFlags::EMPTY),
+            (1.0, 1.0, 0.2, c, &rule, BsdfFlags::SPECULAR_REFLECTION),
+            (1.0, 1.0, 0.22, c, &rule, BsdfFlags::GLOSSY_REFLECTION),
+            (0.0, 1.0, 0.0, c, &rule, plastic),
+        ] {
+            let g = m(metallic, specular, roughness, base);
+            assert_eq!(g.lobes(ctx), want, "{g:?} under {ctx:?}");
+        }
     }
 
     /// The declared defaults are glTF's: white base colour, metallic and

@@ -409,6 +409,30 @@ pub struct BsdfSample {
     pub eta: f32,
 }
 
+/// A reflected direction `l` a model drew with the lobe `flags`, given its
+/// eval and pdf there: `None` where the pdf is not positive and finite or
+/// the weight `eval/pdf` is not finite (the sampler's invalid draws), η = 1.
+pub(crate) fn reflected_sample(
+    l: Vec3,
+    (lobes, pdf): (Lobes, f32),
+    flags: BsdfFlags,
+) -> Option<BsdfSample> {
+    if !(pdf > 0.0 && pdf.is_finite()) {
+        return None;
+    }
+    let weight = lobes.total() / pdf;
+    if !weight.is_finite() {
+        return None;
+    }
+    Some(BsdfSample {
+        l,
+        pdf,
+        weight,
+        flags,
+        eta: 1.0,
+    })
+}
+
 /// `f(L, V)·(N·L)` lobe by lobe, the chapter's `EvalScattering`.
 pub fn eval_scattering_lobes(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> Lobes {
     match &mat.model {
