@@ -110,7 +110,7 @@ impl Inspector {
             }
         });
         f.specular_color_roughness[..3].copy_from_slice(&tint);
-        ui.add(egui::Slider::new(&mut f.ior, 1.0..=3.0).text("ior"));
+        ui.add(egui::Slider::new(&mut f.ior, 0.0..=3.0).text("ior (0: F0 = the specular colour)"));
         let factors_only = self.doc.factors_alone();
         if mt.normal != NO_TEXTURE || factors_only {
             ui.add(egui::Slider::new(&mut f.normal_scale, 0.0..=2.0).text("normal scale"));
