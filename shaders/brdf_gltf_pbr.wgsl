@@ -79,6 +79,19 @@ fn gltf_pbr_dielectric_f0(g: GltfPbr) -> vec3<f32> {
     return min(f0_of_ior(g.ior) * g.specular_color, vec3<f32>(1.0));
 }
 
+// GltfPbr::fresnels: Schlick's F of the dielectric and of the metal.
+struct Fresnels {
+    dielectric: vec3<f32>,
+    metal: vec3<f32>,
+}
+
+fn gltf_pbr_fresnels(g: GltfPbr, w: f32) -> Fresnels {
+    let f0 = gltf_pbr_dielectric_f0(g);
+    let fd = f0 + (vec3<f32>(1.0) - f0) * w;
+    let fm = g.base_color + (vec3<f32>(1.0) - g.base_color) * w;
+    return Fresnels(fd, fm);
+}
+
 fn gltf_pbr_lobes(g: GltfPbr) -> u32 {
     let metallic = gltf_pbr_metallic_clamped(g);
     let diffuse = metallic < 1.0 && any(g.base_color != vec3<f32>(0.0));
@@ -103,10 +116,9 @@ fn gltf_pbr_lobes(g: GltfPbr) -> u32 {
 fn gltf_pbr_specular_probability(g: GltfPbr, n_dot_v: f32) -> f32 {
     let metallic = gltf_pbr_metallic_clamped(g);
     let s = gltf_pbr_specular_clamped(g);
-    let w = schlick_weight(n_dot_v);
-    let f0 = gltf_pbr_dielectric_f0(g);
-    let fd = f0 + (vec3<f32>(1.0) - f0) * w;
-    let fm = g.base_color + (vec3<f32>(1.0) - g.base_color) * w;
+    let fr = gltf_pbr_fresnels(g, schlick_weight(n_dot_v));
+    let fd = fr.dielectric;
+    let fm = fr.metal;
     let specular = (1.0 - metallic) * (s * mean3(fd)) + metallic * mean3(fm);
     let diffuse = (1.0 - metallic) * ((1.0 - s * max_element3(fd)) * mean3(g.base_color));
     let total = specular + diffuse;
@@ -144,16 +156,16 @@ fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>)
     let s = gltf_pbr_specular_clamped(g);
     let ndf = gltf_pbr_ndf(g);
     let d = ggx_ndf_distribution(ndf, n, h);
-    let w = schlick_weight(dot3(v, h));
-    let f0 = gltf_pbr_dielectric_f0(g);
-    let fd = f0 + (vec3<f32>(1.0) - f0) * w;
-    let fm = g.base_color + (vec3<f32>(1.0) - g.base_color) * w;
+    let fr = gltf_pbr_fresnels(g, schlick_weight(dot3(v, h)));
+    let fd = fr.dielectric;
+    let fm = fr.metal;
     let dv = d * ggx_ndf_visibility(ndf, n_dot_l, n_dot_v);
     let base = (1.0 - metallic) * (1.0 - s * max_element3(fd));
     var tint: vec3<f32>;
     if (g.compensate != 0u) {
         let e = ggx_albedo(n_dot_v, g.roughness);
         let k = (1.0 - e) / e;
+        let f0 = gltf_pbr_dielectric_f0(g);
         tint = (1.0 - metallic) * s * (fd * (vec3<f32>(1.0) + f0 * k))
             + metallic * (fm * (vec3<f32>(1.0) + g.base_color * k));
     } else {

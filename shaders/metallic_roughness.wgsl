@@ -12,7 +12,8 @@ fn alpha_from_roughness(r: f32) -> f32 {
     return clamp(2.0 / ab2 - 2.0, 0.0, ALPHA_MAX);
 }
 
-// Inputs::material: `g` holds glTF's inputs (factors times texels).
+// metallic_roughness.rs's metallic_roughness_material: `g` holds glTF's inputs
+// (its factors, or its factors times its texels).
 fn metallic_roughness_material(g: GltfPbr, model: u32, emission: vec3<f32>) -> Material {
     if (model == MODEL_COOK_TORRANCE) {
         let f0 = f0_of_ior(g.ior) * g.specular * g.specular_color;

@@ -15,39 +15,21 @@ use crate::brdf::gltf_pbr::f0_of_ior;
 use crate::brdf::{GltfPbr, MODEL_COOK_TORRANCE, Material, Model};
 use crate::texture::{MaterialTextures, SlotUvs, Textures, sample_slot, textured_emission};
 
-/// glTF's factors, or its factors times its texels at a hit.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Inputs {
-    base: Vec3,
-    metallic: f32,
-    roughness: f32,
-    specular: f32,
-    specular_color: Vec3,
-    ior: f32,
-}
-
-impl Inputs {
-    /// The model [`MaterialTextures::model`] names, from these inputs.
-    fn material(&self, model: u32, emission: Vec3) -> Material {
-        if model == MODEL_COOK_TORRANCE {
-            let f0 = f0_of_ior(self.ior) * self.specular * self.specular_color;
-            let kd = self.base * (1.0 - self.metallic);
-            let ks = f0 + (self.base - f0) * self.metallic;
-            return Material::cook_torrance(kd, ks, alpha_from_roughness(self.roughness))
-                .with_emission(emission);
-        }
-        Material {
-            model: Model::GltfPbr(GltfPbr {
-                base_color: self.base,
-                metallic: self.metallic,
-                roughness: self.roughness,
-                ior: self.ior,
-                specular: self.specular,
-                specular_color: self.specular_color,
-                energy_compensation: false,
-            }),
-            emission,
-        }
+/// The material `model` (a [`MaterialTextures::model`] tag) makes of
+/// glTF's inputs `g`, its factors or its factors times its texels at a hit
+/// (`metallic_roughness_material` in WGSL): glTF's BRDF takes them as they
+/// are, the chapter's model through the mapping of the module's doc.
+fn metallic_roughness_material(g: GltfPbr, model: u32, emission: Vec3) -> Material {
+    if model == MODEL_COOK_TORRANCE {
+        let f0 = f0_of_ior(g.ior) * g.specular * g.specular_color;
+        let kd = g.base_color * (1.0 - g.metallic);
+        let ks = f0 + (g.base_color - f0) * g.metallic;
+        return Material::cook_torrance(kd, ks, alpha_from_roughness(g.roughness))
+            .with_emission(emission);
+    }
+    Material {
+        model: Model::GltfPbr(g),
+        emission,
     }
 }
 
@@ -56,15 +38,16 @@ impl MaterialTextures {
     /// and what the inspector shows with the textures off).
     pub fn factor_material(&self, emission: Vec3) -> Material {
         let [sr, sg, sb, roughness] = self.specular_color_roughness;
-        Inputs {
-            base: Vec4::from(self.base_metallic).truncate(),
+        let g = GltfPbr {
+            base_color: Vec4::from(self.base_metallic).truncate(),
             metallic: self.base_metallic[3],
             roughness,
+            ior: self.ior,
             specular: self.specular_factor,
             specular_color: Vec3::new(sr, sg, sb),
-            ior: self.ior,
-        }
-        .material(self.model, emission)
+            energy_compensation: false,
+        };
+        metallic_roughness_material(g, self.model, emission)
     }
 }
 
@@ -100,15 +83,16 @@ pub fn textured_material(
     let specular_color = Vec4::from(m.specular_color_roughness).truncate()
         * sample_slot(tex, m.specular_color, uv.specular_color).truncate();
     let specular = m.specular_factor * sample_slot(tex, m.specular, uv.specular).w;
-    Inputs {
-        base,
+    let g = GltfPbr {
+        base_color: base,
         metallic,
         roughness,
+        ior: m.ior,
         specular,
         specular_color,
-        ior: m.ior,
-    }
-    .material(m.model, textured_emission(tex, m, uv.emissive, emission))
+        energy_compensation: false,
+    };
+    metallic_roughness_material(g, m.model, textured_emission(tex, m, uv.emissive, emission))
 }
 
 #[cfg(test)]

@@ -225,6 +225,15 @@ impl GltfPbr {
         (f0_of_ior(self.ior) * self.specular_color).min(Vec3::ONE)
     }
 
+    /// Schlick's F of the dielectric and of the metal for the weight `w`
+    /// (`Fd = F0 + (1 − F0)·w`, `Fm = base + (1 − base)·w`).
+    fn fresnels(&self, w: f32) -> (Vec3, Vec3) {
+        let f0 = self.dielectric_f0();
+        let fd = f0 + (Vec3::ONE - f0) * w;
+        let fm = self.base_color + (Vec3::ONE - self.base_color) * w;
+        (fd, fm)
+    }
+
     /// Its lobes: diffuse reflection where the dielectric part has a base
     /// colour, glossy reflection where there is metal or a specular
     /// factor. Under the near-mirror rule a lone GGX lobe as narrow as a
@@ -262,10 +271,7 @@ impl GltfPbr {
     pub fn specular_probability(&self, n_dot_v: f32) -> Option<f32> {
         let metallic = self.metallic_clamped();
         let s = self.specular_clamped();
-        let w = schlick_weight(n_dot_v);
-        let f0 = self.dielectric_f0();
-        let fd = f0 + (Vec3::ONE - f0) * w;
-        let fm = self.base_color + (Vec3::ONE - self.base_color) * w;
+        let (fd, fm) = self.fresnels(schlick_weight(n_dot_v));
         let specular = (1.0 - metallic) * (s * mean(fd)) + metallic * mean(fm);
         let diffuse = (1.0 - metallic) * ((1.0 - s * fd.max_element()) * mean(self.base_color));
         let total = specular + diffuse;
@@ -320,10 +326,7 @@ impl GltfPbr {
         let ndf = self.ndf();
         let d = ndf.distribution(n, h);
         let lobes = if EVAL {
-            let w = schlick_weight(v.dot(h));
-            let f0 = self.dielectric_f0();
-            let fd = f0 + (Vec3::ONE - f0) * w;
-            let fm = self.base_color + (Vec3::ONE - self.base_color) * w;
+            let (fd, fm) = self.fresnels(schlick_weight(v.dot(h)));
             let dv = d * ndf.visibility(n_dot_l, n_dot_v);
             let base = (1.0 - metallic) * (1.0 - s * fd.max_element());
             let tint = if self.energy_compensation {
@@ -331,6 +334,7 @@ impl GltfPbr {
                 // E its albedo with F = 1 at this view.
                 let e = ggx_albedo(n_dot_v, self.roughness);
                 let k = (1.0 - e) / e;
+                let f0 = self.dielectric_f0();
                 (1.0 - metallic) * s * (fd * (Vec3::ONE + f0 * k))
                     + metallic * (fm * (Vec3::ONE + self.base_color * k))
             } else {
