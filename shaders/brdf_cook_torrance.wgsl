@@ -33,19 +33,8 @@ fn cook_torrance_material(kd: vec3<f32>, ks: vec3<f32>, alpha: f32, emission: ve
 }
 
 fn cook_torrance_lobes(ct: CookTorrance) -> u32 {
-    let diffuse = any(ct.kd != vec3<f32>(0.0));
-    let specular = any(ct.ks != vec3<f32>(0.0));
-    if (!diffuse && (NEAR_MIRROR_ALPHA > 0.0 && ct.alpha >= NEAR_MIRROR_ALPHA)) {
-        return select(0u, BSDF_SPECULAR | BSDF_REFLECTION, specular);
-    }
-    var flags = 0u;
-    if (diffuse) {
-        flags = flags | (BSDF_DIFFUSE | BSDF_REFLECTION);
-    }
-    if (specular) {
-        flags = flags | (BSDF_GLOSSY | BSDF_REFLECTION);
-    }
-    return flags;
+    let near_mirror = NEAR_MIRROR_ALPHA > 0.0 && ct.alpha >= NEAR_MIRROR_ALPHA;
+    return bsdf_flags_reflection(any(ct.kd != vec3<f32>(0.0)), any(ct.ks != vec3<f32>(0.0)), near_mirror);
 }
 
 fn cook_torrance_diffuse_probability(ct: CookTorrance) -> f32 {

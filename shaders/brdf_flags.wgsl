@@ -22,6 +22,20 @@ fn bsdf_flags_as_specular(f: u32) -> u32 {
     return (f & ~(BSDF_DIFFUSE | BSDF_GLOSSY)) | BSDF_SPECULAR;
 }
 
+fn bsdf_flags_reflection(diffuse: bool, glossy: bool, near_mirror: bool) -> u32 {
+    if (!diffuse && near_mirror) {
+        return select(0u, BSDF_SPECULAR | BSDF_REFLECTION, glossy);
+    }
+    var flags = 0u;
+    if (diffuse) {
+        flags = flags | (BSDF_DIFFUSE | BSDF_REFLECTION);
+    }
+    if (glossy) {
+        flags = flags | (BSDF_GLOSSY | BSDF_REFLECTION);
+    }
+    return flags;
+}
+
 fn bsdf_flags_scatters_to(f: u32, cos_ng: f32) -> bool {
     return (cos_ng > 0.0 && bsdf_flags_is_reflective(f)) || (cos_ng < 0.0 && bsdf_flags_is_transmissive(f));
 }

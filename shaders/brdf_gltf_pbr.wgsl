@@ -96,20 +96,9 @@ fn gltf_pbr_lobes(g: GltfPbr) -> u32 {
     let metallic = gltf_pbr_metallic_clamped(g);
     let diffuse = metallic < 1.0 && any(g.base_color != vec3<f32>(0.0));
     let glossy = metallic > 0.0 || gltf_pbr_specular_clamped(g) > 0.0;
-    if (!diffuse && NEAR_MIRROR_ALPHA > 0.0) {
-        let a = gltf_pbr_ndf(g).alpha;
-        if (2.0 / (a * a) - 2.0 >= NEAR_MIRROR_ALPHA) {
-            return select(0u, BSDF_SPECULAR | BSDF_REFLECTION, glossy);
-        }
-    }
-    var flags = 0u;
-    if (diffuse) {
-        flags = flags | (BSDF_DIFFUSE | BSDF_REFLECTION);
-    }
-    if (glossy) {
-        flags = flags | (BSDF_GLOSSY | BSDF_REFLECTION);
-    }
-    return flags;
+    let a = gltf_pbr_ndf(g).alpha;
+    let near_mirror = NEAR_MIRROR_ALPHA > 0.0 && 2.0 / (a * a) - 2.0 >= NEAR_MIRROR_ALPHA;
+    return bsdf_flags_reflection(diffuse, glossy, near_mirror);
 }
 
 // GltfPbr::specular_probability; a negative value is Rust's `None`.

@@ -116,23 +116,8 @@ impl CookTorrance {
     /// where `Ks ≠ 0`; a lone Phong lobe at or above the context's
     /// near-mirror alpha counts as specular. A black material has none.
     pub fn lobes(&self, ctx: &BsdfContext) -> BsdfFlags {
-        let diffuse = self.kd != Vec3::ZERO;
-        let specular = self.ks != Vec3::ZERO;
-        if !diffuse && (ctx.near_mirror_alpha > 0.0 && self.alpha >= ctx.near_mirror_alpha) {
-            return if specular {
-                BsdfFlags::SPECULAR_REFLECTION
-            } else {
-                BsdfFlags::EMPTY
-            };
-        }
-        let mut flags = BsdfFlags::EMPTY;
-        if diffuse {
-            flags = flags | BsdfFlags::DIFFUSE_REFLECTION;
-        }
-        if specular {
-            flags = flags | BsdfFlags::GLOSSY_REFLECTION;
-        }
-        flags
+        let near_mirror = ctx.near_mirror_alpha > 0.0 && self.alpha >= ctx.near_mirror_alpha;
+        BsdfFlags::reflection(self.kd != Vec3::ZERO, self.ks != Vec3::ZERO, near_mirror)
     }
 
     /// The alpha the BRDF uses (see [`clamp_alpha`]).

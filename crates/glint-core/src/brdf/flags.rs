@@ -70,6 +70,29 @@ impl BsdfFlags {
         Self((self.0 & !(FLAG_DIFFUSE | FLAG_GLOSSY)) | FLAG_SPECULAR)
     }
 
+    /// The lobes of a reflective model with a diffuse and a glossy lobe
+    /// (each where its flag is set). A glossy lobe with no diffuse beside
+    /// it that the near-mirror rule covers (`near_mirror`: the model's
+    /// lobe is at least as narrow as the context's threshold) counts as
+    /// specular, so no light is sampled there.
+    pub fn reflection(diffuse: bool, glossy: bool, near_mirror: bool) -> Self {
+        if !diffuse && near_mirror {
+            return if glossy {
+                Self::SPECULAR_REFLECTION
+            } else {
+                Self::EMPTY
+            };
+        }
+        let mut flags = Self::EMPTY;
+        if diffuse {
+            flags = flags | Self::DIFFUSE_REFLECTION;
+        }
+        if glossy {
+            flags = flags | Self::GLOSSY_REFLECTION;
+        }
+        flags
+    }
+
     /// Whether these lobes send light to a direction whose cosine with the
     /// geometric normal on the viewer's side is `cos_ng`: reflection above
     /// the surface (> 0), transmission below (< 0), nothing in its plane.

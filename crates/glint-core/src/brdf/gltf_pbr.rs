@@ -243,24 +243,10 @@ impl GltfPbr {
         let metallic = self.metallic_clamped();
         let diffuse = metallic < 1.0 && self.base_color != Vec3::ZERO;
         let glossy = metallic > 0.0 || self.specular_clamped() > 0.0;
-        if !diffuse && ctx.near_mirror_alpha > 0.0 {
-            let a = self.ndf().alpha;
-            if 2.0 / (a * a) - 2.0 >= ctx.near_mirror_alpha {
-                return if glossy {
-                    BsdfFlags::SPECULAR_REFLECTION
-                } else {
-                    BsdfFlags::EMPTY
-                };
-            }
-        }
-        let mut flags = BsdfFlags::EMPTY;
-        if diffuse {
-            flags = flags | BsdfFlags::DIFFUSE_REFLECTION;
-        }
-        if glossy {
-            flags = flags | BsdfFlags::GLOSSY_REFLECTION;
-        }
-        flags
+        let a = self.ndf().alpha;
+        let near_mirror =
+            ctx.near_mirror_alpha > 0.0 && 2.0 / (a * a) - 2.0 >= ctx.near_mirror_alpha;
+        BsdfFlags::reflection(diffuse, glossy, near_mirror)
     }
 
     /// The probability of drawing the specular lobe: its albedo estimate
