@@ -8,7 +8,7 @@ compensation of glint's gltf-pbr model (Turquin 2019) divides by it.
 Output, from the repository root (`python3 scripts/ggx-albedo-table.py`,
 about a minute): crates/glint-core/src/brdf/ggx_albedo.rs, the table as a
 Rust constant, which the GPU renderer uploads as a storage binding
-(`ggx_albedo_table`; a WGSL array this size indexed at run time took
+(`albedo_tables`, before the sheen's; a WGSL array this size indexed at run time took
 lavapipe 100 s to 7 min to compile).
 
 The integral is a midpoint rule in (theta_h, phi_h), theta_h = atan(alpha
@@ -55,8 +55,7 @@ def main():
         f.write(f"//! The directional albedo of glTF's GGX lobe with F = 1 ({head}).\n")
         f.write("//! `GGX_ALBEDO[j·33 + i]` is E(N·V = j/32, roughness = i/32), row 0 at\n")
         f.write("//! N·V = 1e-3.\n\n")
-        f.write("/// Nodes per axis of [`GGX_ALBEDO`].\npub const GGX_ALBEDO_NODES: usize = 33;\n\n")
-        f.write("#[rustfmt::skip]\npub const GGX_ALBEDO: [f32; 1089] = [\n")
+        f.write("#[allow(clippy::excessive_precision)] // nine digits round-trip an f32\n#[rustfmt::skip]\npub const GGX_ALBEDO: [f32; 1089] = [\n")
         for row in rows:
             f.write(f"    {row},\n")
         f.write("];\n")

@@ -70,11 +70,18 @@ fn ggx_ndf_sample_visible_normal(ndf: GgxNdf, v_local: vec3<f32>, u1: f32, u2: f
     return unit_ggx(vec3<f32>(a * hx, a * hy, hz));
 }
 
-// The table is `ggx_albedo_table`: a storage binding of the path tracer
+// The tables are `albedo_tables`, GGX's (from GGX_ALBEDO_OFFSET) then the
+// sheen's (SHEEN_ALBEDO_OFFSET): a storage binding of the path tracer
 // (pathtrace_bindings.wgsl) and of model_parity.wgsl, a one-entry stand-in
-// in the other test kernels (brdf_ggx_albedo_unbound.wgsl), which never
-// turn the compensation on.
+// in the other test kernels (brdf_albedo_tables_unbound.wgsl), which never
+// evaluate a sheen or turn the compensation on.
+const GGX_ALBEDO_OFFSET: u32 = 0u;
+
 fn ggx_albedo(n_dot_v: f32, roughness: f32) -> f32 {
+    return albedo_lookup(GGX_ALBEDO_OFFSET, n_dot_v, roughness);
+}
+
+fn albedo_lookup(offset: u32, n_dot_v: f32, roughness: f32) -> f32 {
     let cells = 32.0;
     let x = clamp(n_dot_v, 0.0, 1.0) * cells;
     let y = clamp(roughness, 0.0, 1.0) * cells;
@@ -82,11 +89,11 @@ fn ggx_albedo(n_dot_v: f32, roughness: f32) -> f32 {
     let j = min(floor(y), cells - 1.0);
     let fx = x - i;
     let fy = y - j;
-    let k = u32(i) * 33u + u32(j);
-    let e00 = ggx_albedo_table[k];
-    let e01 = ggx_albedo_table[k + 1u];
-    let e10 = ggx_albedo_table[k + 33u];
-    let e11 = ggx_albedo_table[k + 34u];
+    let k = offset + u32(i) * 33u + u32(j);
+    let e00 = albedo_tables[k];
+    let e01 = albedo_tables[k + 1u];
+    let e10 = albedo_tables[k + 33u];
+    let e11 = albedo_tables[k + 34u];
     let low = e00 + (e01 - e00) * fy;
     let high = e10 + (e11 - e10) * fy;
     return low + (high - low) * fx;

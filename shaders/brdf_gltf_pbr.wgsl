@@ -1,9 +1,10 @@
 // Mirror of glint-core::brdf::gltf_pbr, function for function and in the
 // same order of operations: glTF 2.0's metallic-roughness BRDF (Appendix B
 // with KHR_materials_ior and KHR_materials_specular) over the GGX of
-// brdf_ggx.wgsl, its two-lobe sampler and its pdf. A Rust method
-// `GltfPbr::name` is `gltf_pbr_name` here. See brdf/gltf_pbr.rs for the
-// formulas and their sources.
+// brdf_ggx.wgsl, under KHR_materials_sheen's layer (brdf_sheen.wgsl) and
+// KHR_materials_clearcoat's, its four-lobe sampler and its pdf. A Rust
+// method `GltfPbr::name` is `gltf_pbr_name` here. See brdf/gltf_pbr.rs for
+// the formulas and their sources.
 
 struct GltfPbr {
     base_color: vec3<f32>,
@@ -12,17 +13,22 @@ struct GltfPbr {
     ior: f32,
     specular: f32,
     specular_color: vec3<f32>,
+    clearcoat: f32,
+    clearcoat_roughness: f32,
+    sheen_color: vec3<f32>,
+    sheen_roughness: f32,
     // The trace's energy compensation (GGX_COMPENSATION), as
     // GltfPbr::energy_compensation.
     compensate: u32,
 }
 
 // The material's payload as `Model::gpu_payload` packs it (PARAMS order:
-// base_color, metallic, roughness, ior, specular, specular_color), under
-// the context's energy compensation (`GltfPbr::in_context`).
+// base_color, metallic, roughness, ior, specular, specular_color,
+// clearcoat, clearcoat_roughness, sheen_color, sheen_roughness), under the
+// context's energy compensation (`GltfPbr::in_context`).
 fn gltf_pbr_from_material(mat: Material) -> GltfPbr {
     let p = mat.payload;
-    return GltfPbr(vec3<f32>(p[0], p[1], p[2]), p[3], p[4], p[5], p[6], vec3<f32>(p[7], p[8], p[9]), GGX_COMPENSATION);
+    return GltfPbr(vec3<f32>(p[0], p[1], p[2]), p[3], p[4], p[5], p[6], vec3<f32>(p[7], p[8], p[9]), p[10], p[11], vec3<f32>(p[12], p[13], p[14]), p[15], GGX_COMPENSATION);
 }
 
 // Material { model: GltfPbr(g), emission }.
@@ -38,6 +44,12 @@ fn gltf_pbr_material(g: GltfPbr, emission: vec3<f32>) -> Material {
     p[7] = g.specular_color.x;
     p[8] = g.specular_color.y;
     p[9] = g.specular_color.z;
+    p[10] = g.clearcoat;
+    p[11] = g.clearcoat_roughness;
+    p[12] = g.sheen_color.x;
+    p[13] = g.sheen_color.y;
+    p[14] = g.sheen_color.z;
+    p[15] = g.sheen_roughness;
     return Material(emission, MODEL_GLTF_PBR, p);
 }
 
@@ -63,8 +75,25 @@ fn gltf_pbr_specular_clamped(g: GltfPbr) -> f32 {
     return clamp(g.specular, 0.0, 1.0);
 }
 
+fn gltf_pbr_clearcoat_clamped(g: GltfPbr) -> f32 {
+    return clamp(g.clearcoat, 0.0, 1.0);
+}
+
 fn gltf_pbr_ndf(g: GltfPbr) -> GgxNdf {
     return GgxNdf(ggx_alpha_from_roughness(g.roughness));
+}
+
+fn gltf_pbr_coat_ndf(g: GltfPbr) -> GgxNdf {
+    return GgxNdf(ggx_alpha_from_roughness(g.clearcoat_roughness));
+}
+
+// GltfPbr::sheen: `has_sheen` is Rust's `is_some()`.
+fn gltf_pbr_has_sheen(g: GltfPbr) -> bool {
+    return max_element3(g.sheen_color) > 0.0;
+}
+
+fn gltf_pbr_sheen(g: GltfPbr) -> CharlieSheen {
+    return charlie_sheen_from_roughness(g.sheen_roughness);
 }
 
 fn f0_of_ior(ior: f32) -> f32 {
@@ -92,29 +121,70 @@ fn gltf_pbr_fresnels(g: GltfPbr, w: f32) -> Fresnels {
     return Fresnels(fd, fm);
 }
 
+fn gltf_pbr_coat_fresnel(g: GltfPbr, n_dot_v: f32) -> f32 {
+    let w = schlick_weight(n_dot_v);
+    return w + 0.04 * (1.0 - w);
+}
+
+fn gltf_pbr_coat_weight(g: GltfPbr, n_dot_v: f32) -> f32 {
+    return gltf_pbr_clearcoat_clamped(g) * gltf_pbr_coat_fresnel(g, n_dot_v);
+}
+
+fn gltf_pbr_sheen_albedo_scaling(g: GltfPbr, n_dot_l: f32, n_dot_v: f32) -> f32 {
+    let c = max_element3(g.sheen_color);
+    let ev = sheen_albedo(n_dot_v, g.sheen_roughness);
+    let el = sheen_albedo(n_dot_l, g.sheen_roughness);
+    return clamp(min(1.0 - c * ev, 1.0 - c * el), 0.0, 1.0);
+}
+
+fn gltf_pbr_narrow(a: f32) -> bool {
+    return NEAR_MIRROR_ALPHA > 0.0 && 2.0 / (a * a) - 2.0 >= NEAR_MIRROR_ALPHA;
+}
+
 fn gltf_pbr_lobes(g: GltfPbr) -> u32 {
     let metallic = gltf_pbr_metallic_clamped(g);
+    let has_coat = gltf_pbr_clearcoat_clamped(g) > 0.0;
+    let has_sheen = gltf_pbr_has_sheen(g);
     let diffuse = metallic < 1.0 && any(g.base_color != vec3<f32>(0.0));
-    let glossy = metallic > 0.0 || gltf_pbr_specular_clamped(g) > 0.0;
-    let a = gltf_pbr_ndf(g).alpha;
-    let near_mirror = NEAR_MIRROR_ALPHA > 0.0 && 2.0 / (a * a) - 2.0 >= NEAR_MIRROR_ALPHA;
+    let glossy = metallic > 0.0 || gltf_pbr_specular_clamped(g) > 0.0 || has_coat || has_sheen;
+    let near_mirror = gltf_pbr_narrow(gltf_pbr_ndf(g).alpha)
+        && (!has_coat || gltf_pbr_narrow(gltf_pbr_coat_ndf(g).alpha))
+        && !has_sheen;
     return bsdf_flags_reflection(diffuse, glossy, near_mirror);
 }
 
-// GltfPbr::specular_probability; a negative value is Rust's `None`.
-fn gltf_pbr_specular_probability(g: GltfPbr, n_dot_v: f32) -> f32 {
+// GltfPbr's LobeProbabilities; `valid` false is Rust's `None`.
+struct LobeProbabilities {
+    diffuse: f32,
+    specular: f32,
+    clearcoat: f32,
+    sheen: f32,
+    valid: bool,
+}
+
+fn gltf_pbr_lobe_probabilities(g: GltfPbr, n_dot_v: f32) -> LobeProbabilities {
     let metallic = gltf_pbr_metallic_clamped(g);
     let s = gltf_pbr_specular_clamped(g);
     let fr = gltf_pbr_fresnels(g, schlick_weight(n_dot_v));
     let fd = fr.dielectric;
     let fm = fr.metal;
-    let specular = (1.0 - metallic) * (s * mean3(fd)) + metallic * mean3(fm);
-    let diffuse = (1.0 - metallic) * ((1.0 - s * max_element3(fd)) * mean3(g.base_color));
-    let total = specular + diffuse;
-    if (total > 0.0) {
-        return specular / total;
+    var specular = (1.0 - metallic) * (s * mean3(fd)) + metallic * mean3(fm);
+    var diffuse = (1.0 - metallic) * ((1.0 - s * max_element3(fd)) * mean3(g.base_color));
+    var sheen = 0.0;
+    if (gltf_pbr_has_sheen(g)) {
+        let e = sheen_albedo(n_dot_v, g.sheen_roughness);
+        let scale = clamp(1.0 - max_element3(g.sheen_color) * e, 0.0, 1.0);
+        specular = specular * scale;
+        diffuse = diffuse * scale;
+        sheen = mean3(g.sheen_color) * e;
     }
-    return -1.0;
+    let coat = gltf_pbr_coat_weight(g, n_dot_v);
+    let under = 1.0 - coat;
+    let total = under * (diffuse + specular + sheen) + coat;
+    if (total > 0.0) {
+        return LobeProbabilities(under * diffuse / total, under * specular / total, coat / total, under * sheen / total, true);
+    }
+    return LobeProbabilities(0.0, 0.0, 0.0, 0.0, false);
 }
 
 fn gltf_pbr_eval_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> Lobes {
@@ -132,8 +202,8 @@ fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>)
     if (n_dot_l <= 0.0 || n_dot_v <= 0.0) {
         return none;
     }
-    let ps = gltf_pbr_specular_probability(g, n_dot_v);
-    if (ps < 0.0) {
+    let p = gltf_pbr_lobe_probabilities(g, n_dot_v);
+    if (!p.valid) {
         return none;
     }
     let hm = half_vector(l, v);
@@ -145,6 +215,12 @@ fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>)
     let s = gltf_pbr_specular_clamped(g);
     let ndf = gltf_pbr_ndf(g);
     let d = ggx_ndf_distribution(ndf, n, h);
+    let has_coat = gltf_pbr_clearcoat_clamped(g) > 0.0;
+    let coat_ndf = gltf_pbr_coat_ndf(g);
+    var dc = 0.0;
+    if (has_coat) {
+        dc = ggx_ndf_distribution(coat_ndf, n, h);
+    }
     let fr = gltf_pbr_fresnels(g, schlick_weight(dot3(v, h)));
     let fd = fr.dielectric;
     let fm = fr.metal;
@@ -160,10 +236,30 @@ fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>)
     } else {
         tint = (1.0 - metallic) * s * fd + metallic * fm;
     }
-    let lobes = Lobes(n_dot_l * (base * g.base_color / PI), n_dot_l * (dv * tint));
-    let p_diffuse = n_dot_l / PI;
-    let p_specular = ggx_ndf_pdf_visible_reflected_given_d(ndf, d, n_dot_v);
-    return LobesPdf(lobes, (1.0 - ps) * p_diffuse + ps * p_specular);
+    var diffuse = n_dot_l * (base * g.base_color / PI);
+    var specular = n_dot_l * (dv * tint);
+    if (gltf_pbr_has_sheen(g)) {
+        let sheen = gltf_pbr_sheen(g);
+        let scale = gltf_pbr_sheen_albedo_scaling(g, n_dot_l, n_dot_v);
+        let ds = charlie_sheen_distribution(sheen, n, h) * charlie_sheen_visibility(sheen, n_dot_l, n_dot_v);
+        diffuse = scale * diffuse;
+        specular = n_dot_l * (ds * g.sheen_color) + scale * specular;
+    }
+    if (has_coat) {
+        let wc = gltf_pbr_coat_weight(g, n_dot_v);
+        let coat = n_dot_l * (dc * ggx_ndf_visibility(coat_ndf, n_dot_l, n_dot_v));
+        diffuse = (1.0 - wc) * diffuse;
+        specular = (1.0 - wc) * specular + vec3<f32>(wc * coat);
+    }
+    var pdf = p.diffuse * (n_dot_l / PI)
+        + p.specular * ggx_ndf_pdf_visible_reflected_given_d(ndf, d, n_dot_v);
+    if (has_coat) {
+        pdf = pdf + p.clearcoat * ggx_ndf_pdf_visible_reflected_given_d(coat_ndf, dc, n_dot_v);
+    }
+    if (gltf_pbr_has_sheen(g)) {
+        pdf = pdf + p.sheen / (2.0 * PI);
+    }
+    return LobesPdf(Lobes(diffuse, specular), pdf);
 }
 
 fn gltf_pbr_sample(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> BsdfSample {
@@ -171,24 +267,32 @@ fn gltf_pbr_sample(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> Bsdf
     if (n_dot_v <= 0.0) {
         return invalid_sample();
     }
-    let ps = gltf_pbr_specular_probability(g, n_dot_v);
-    if (ps < 0.0) {
+    let p = gltf_pbr_lobe_probabilities(g, n_dot_v);
+    if (!p.valid) {
         return invalid_sample();
     }
     let frame = frame_from_normal(n);
+    let to_specular = p.diffuse + p.specular;
+    let to_coat = p.diffuse + p.specular + p.clearcoat;
     var l: vec3<f32>;
     var flags: u32;
-    if (u.x < 1.0 - ps) {
+    if (u.x < p.diffuse) {
         l = frame_to_world(frame, sample_cosine_hemisphere(u.y, u.z));
         flags = BSDF_DIFFUSE | BSDF_REFLECTION;
-    } else {
-        let m_local = ggx_ndf_sample_visible_normal(gltf_pbr_ndf(g), frame_to_local(frame, v), u.y, u.z);
-        let m = frame_to_world(frame, m_local);
+    } else if (u.x < to_coat || p.sheen == 0.0) {
+        var ndf = gltf_pbr_ndf(g);
+        if (!(u.x < to_specular || p.clearcoat == 0.0)) {
+            ndf = gltf_pbr_coat_ndf(g);
+        }
+        let m = frame_to_world(frame, ggx_ndf_sample_visible_normal(ndf, frame_to_local(frame, v), u.y, u.z));
         let v_dot_m = dot3(v, m);
         if (v_dot_m <= 0.0) {
             return invalid_sample();
         }
         l = 2.0 * v_dot_m * m - v;
+        flags = BSDF_GLOSSY | BSDF_REFLECTION;
+    } else {
+        l = frame_to_world(frame, sample_uniform_cone(u.y, u.z, 1.0));
         flags = BSDF_GLOSSY | BSDF_REFLECTION;
     }
     if (dot3(l, n) <= 0.0) {

@@ -16,6 +16,8 @@ const NO_LIGHT: u32 = 0xffffffffu;
 const MODEL_COOK_TORRANCE: u32 = 0u;
 const MODEL_GLTF_PBR: u32 = 1u;
 const GGX_ALPHA_MIN: f32 = 1.0e-4;
+const SHEEN_ROUGHNESS_MIN: f32 = 0.03125;
+const SHEEN_ALBEDO_OFFSET: u32 = 1089u;
 const LIGHT_TRIANGLE: u32 = 0u;
 const LIGHT_SPHERE: u32 = 1u;
 const LIGHT_ENVIRONMENT: u32 = 2u;
@@ -54,7 +56,7 @@ const BSDF_DIFFUSE: u32 = 4u;
 const BSDF_GLOSSY: u32 = 8u;
 const BSDF_SPECULAR: u32 = 16u;
 // brdf::MATERIAL_PAYLOAD_WORDS: room for any model's parameters.
-const MATERIAL_PAYLOAD_WORDS: u32 = 12u;
+const MATERIAL_PAYLOAD_WORDS: u32 = 16u;
 
 // A material (glint-gpu's GpuMaterial): a header of the emitted radiance
 // and the model's tag, then the model's parameters in its parameter-list
@@ -143,8 +145,11 @@ struct MaterialTextures {
     ior: f32,
     // MODEL_GLTF_PBR or MODEL_COOK_TORRANCE: the model the factors map onto.
     model: u32,
-    _pad0: u32,
-    _pad1: u32,
+    // KHR_materials_clearcoat's factor and roughness factor.
+    clearcoat: f32,
+    clearcoat_roughness: f32,
+    // KHR_materials_sheen's colour factor (rgb) and roughness factor.
+    sheen_color_roughness: vec4<f32>,
 }
 
 // Per slot, its UV set with its KHR_texture_transform applied.

@@ -32,6 +32,6 @@ fn textured_material(m: MaterialTextures, uv: SlotUvs, emission: vec3<f32>) -> M
     let roughness = clamp(m.specular_color_roughness.w * mr.y, 0.0, 1.0);
     let specular_color = m.specular_color_roughness.xyz * sample_slot(m.specular_color, uv.specular_color).xyz;
     let specular = m.specular_factor * sample_slot(m.specular, uv.specular).w;
-    let g = GltfPbr(base, metallic, roughness, m.ior, specular, specular_color, 0u);
+    let g = GltfPbr(base, metallic, roughness, m.ior, specular, specular_color, m.clearcoat, m.clearcoat_roughness, m.sheen_color_roughness.xyz, m.sheen_color_roughness.w, 0u);
     return metallic_roughness_material(g, m.model, textured_emission(m, uv.emissive, emission));
 }

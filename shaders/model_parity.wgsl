@@ -35,8 +35,8 @@ struct ModelParityOut {
 }
 
 @group(0) @binding(0) var<storage, read> model_parity_in: array<ModelParityIn>;
-// glint-core's brdf::ggx_albedo::GGX_ALBEDO (brdf_ggx.wgsl's ggx_albedo).
-@group(0) @binding(1) var<storage, read> ggx_albedo_table: array<f32>;
+// glint-core's brdf::albedo_tables() (brdf_ggx.wgsl's albedo_lookup).
+@group(0) @binding(1) var<storage, read> albedo_tables: array<f32>;
 @group(0) @binding(2) var<storage, read_write> model_parity_out: array<ModelParityOut>;
 
 @compute @workgroup_size(64, 1, 1)

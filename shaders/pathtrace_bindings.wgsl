@@ -75,6 +75,7 @@ override CLAMP: f32 = 0.0;
 // Instances of the meshes stored once (instance.wgsl, bvh_instances.wgsl),
 // in the top tree's order; one unused entry without instances.
 @group(0) @binding(19) var<storage, read> instances: array<Instance>;
-// glint-core's brdf::ggx_albedo::GGX_ALBEDO: the GGX lobe's albedo table
-// of the energy compensation (brdf_ggx.wgsl's ggx_albedo reads it).
-@group(0) @binding(20) var<storage, read> ggx_albedo_table: array<f32>;
+// glint-core's brdf::albedo_tables(): the GGX lobe's albedo table (the
+// energy compensation's) and the sheen's (its albedo scaling's), which
+// brdf_ggx.wgsl's albedo_lookup reads.
+@group(0) @binding(20) var<storage, read> albedo_tables: array<f32>;

@@ -98,6 +98,18 @@ impl Document {
                 ": base {:.3} metallic {:.3} roughness {:.3} specular {:.3} × {:.3} ior {:.3}",
                 g.base_color, g.metallic, g.roughness, g.specular, g.specular_color, g.ior
             ));
+            if g.clearcoat > 0.0 {
+                s.push_str(&format!(
+                    " clear coat {:.3} (roughness {:.3})",
+                    g.clearcoat, g.clearcoat_roughness
+                ));
+            }
+            if g.sheen_color != Vec3::ZERO {
+                s.push_str(&format!(
+                    " sheen {:.3} (roughness {:.3})",
+                    g.sheen_color, g.sheen_roughness
+                ));
+            }
         }
         if m.emission != Vec3::ZERO {
             s.push_str(&format!(" emission {:.3}", m.emission));

@@ -80,8 +80,8 @@ impl Inspector {
 
     /// A textured material's glTF factors, which multiply its texels: base
     /// colour, metallic, roughness, F0 (0.04 × the specular factors), the
-    /// normal scale and the emission; and a toggle that shows the factors
-    /// alone.
+    /// clear coat and the sheen, the normal scale and the emission; and a
+    /// toggle that shows the factors alone.
     fn factor_widgets(&mut self, ui: &mut egui::Ui, mt: MaterialTextures, emission: Vec3) {
         ui.label("textured (glTF): these factors multiply its textures");
         let mut f = mt;
@@ -111,6 +111,24 @@ impl Inspector {
         });
         f.specular_color_roughness[..3].copy_from_slice(&tint);
         ui.add(egui::Slider::new(&mut f.ior, 0.0..=3.0).text("ior (0: F0 = the specular colour)"));
+        ui.add(egui::Slider::new(&mut f.clearcoat, 0.0..=1.0).text("clear coat factor"));
+        ui.add(
+            egui::Slider::new(&mut f.clearcoat_roughness, 0.0..=1.0).text("coat roughness factor"),
+        );
+        let mut sheen = [
+            f.sheen_color_roughness[0],
+            f.sheen_color_roughness[1],
+            f.sheen_color_roughness[2],
+        ];
+        ui.horizontal(|ui| {
+            ui.label("sheen colour factor");
+            ui.color_edit_button_rgb(&mut sheen);
+        });
+        f.sheen_color_roughness[..3].copy_from_slice(&sheen);
+        ui.add(
+            egui::Slider::new(&mut f.sheen_color_roughness[3], 0.0..=1.0)
+                .text("sheen roughness factor"),
+        );
         let factors_only = self.doc.factors_alone();
         if mt.normal != NO_TEXTURE || factors_only {
             ui.add(egui::Slider::new(&mut f.normal_scale, 0.0..=2.0).text("normal scale"));

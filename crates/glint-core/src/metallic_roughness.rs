@@ -45,6 +45,10 @@ impl MaterialTextures {
             ior: self.ior,
             specular: self.specular_factor,
             specular_color: Vec3::new(sr, sg, sb),
+            clearcoat: self.clearcoat,
+            clearcoat_roughness: self.clearcoat_roughness,
+            sheen_color: Vec4::from(self.sheen_color_roughness).truncate(),
+            sheen_roughness: self.sheen_color_roughness[3],
             energy_compensation: false,
         };
         metallic_roughness_material(g, self.model, emission)
@@ -90,6 +94,10 @@ pub fn textured_material(
         ior: m.ior,
         specular,
         specular_color,
+        clearcoat: m.clearcoat,
+        clearcoat_roughness: m.clearcoat_roughness,
+        sheen_color: Vec4::from(m.sheen_color_roughness).truncate(),
+        sheen_roughness: m.sheen_color_roughness[3],
         energy_compensation: false,
     };
     metallic_roughness_material(g, m.model, textured_emission(tex, m, uv.emissive, emission))

@@ -150,8 +150,13 @@ pub struct MaterialTextures {
     /// (glTF's own BRDF), or [`crate::brdf::MODEL_COOK_TORRANCE`] (the
     /// chapter's model, `--gltf-brdf phong`).
     pub model: u32,
-    pub _pad0: u32,
-    pub _pad1: u32,
+    /// KHR_materials_clearcoat's clearcoatFactor and
+    /// clearcoatRoughnessFactor (0 and 0 without it: no coat).
+    pub clearcoat: f32,
+    pub clearcoat_roughness: f32,
+    /// KHR_materials_sheen's sheenColorFactor (rgb) and
+    /// sheenRoughnessFactor (black and 0 without it: no sheen).
+    pub sheen_color_roughness: [f32; 4],
 }
 
 impl Default for MaterialTextures {
@@ -178,8 +183,9 @@ impl MaterialTextures {
             specular_factor: 1.0,
             ior: 1.5,
             model: crate::brdf::MODEL_GLTF_PBR,
-            _pad0: 0,
-            _pad1: 0,
+            clearcoat: 0.0,
+            clearcoat_roughness: 0.0,
+            sheen_color_roughness: [0.0; 4],
         }
     }
 
@@ -191,6 +197,23 @@ impl MaterialTextures {
             specular_color_roughness: colour.extend(r).into(),
             specular_factor: factor,
             ior,
+            ..self
+        }
+    }
+
+    /// The same with KHR_materials_clearcoat's factor and roughness and
+    /// KHR_materials_sheen's colour and roughness.
+    pub fn with_layers(
+        self,
+        clearcoat: f32,
+        clearcoat_roughness: f32,
+        sheen_color: Vec3,
+        sheen_roughness: f32,
+    ) -> Self {
+        Self {
+            clearcoat,
+            clearcoat_roughness,
+            sheen_color_roughness: sheen_color.extend(sheen_roughness).into(),
             ..self
         }
     }

@@ -312,16 +312,19 @@ fn chi2_over_the_sphere_tests_lobes_below_the_surface() {
     );
 }
 
-/// glTF's BRDF ([`glint_core::brdf::GltfPbr`]): its two-lobe sampler (a
-/// cosine lobe, or a GGX visible normal reflected, chosen by the Fresnel
-/// albedo estimate) against its mixture pdf over the whole sphere, for a
+/// glTF's BRDF ([`glint_core::brdf::GltfPbr`]): its four-lobe sampler (a
+/// cosine lobe, a GGX visible normal of the base or of the clear coat
+/// reflected, or a uniform direction for the sheen, chosen by the albedo
+/// estimates) against its mixture pdf over the whole sphere, for a
 /// coloured metal, a coloured dielectric and a half-metal with a tinted
-/// specular at roughness 0 (the α floor), 0.05, 0.3 and 1, from normal to
-/// grazing view. Cells are sized for the GGX lobe (width 2α, as a Phong
-/// lobe of exponent 2/α² − 2). The family rejects a correct sampler with
-/// probability 0.01. A pdf with D·(N·m)/(4 V·m) (the full-NDF pdf) in
-/// place of the visible-normal pdf, or the lobe choice at `1 − ps`
-/// swapped, fails.
+/// specular at roughness 0 (the α floor), 0.05, 0.3 and 1, and for a
+/// smooth coat, a sheen at its roughness floor and both over a metal, from
+/// normal to grazing view. Cells are sized for the narrowest GGX lobe
+/// (width 2α, as a Phong lobe of exponent 2/α² − 2). The family rejects a
+/// correct sampler with probability 0.01. A pdf with D·(N·m)/(4 V·m) (the
+/// full-NDF pdf) in place of the visible-normal pdf, the lobe choice
+/// swapped, the coat drawn with the base's α, or the sheen's density
+/// without its probability, fails.
 #[test]
 fn gltf_brdf_sampler_matches_its_pdf_chi2() {
     use glint_core::brdf::{GltfPbr, Model};
@@ -341,10 +344,44 @@ fn gltf_brdf_sampler_matches_its_pdf_chi2() {
                     ior: 1.5,
                     specular,
                     specular_color: colour,
-                    energy_compensation: false,
+                    ..GltfPbr::default()
                 };
                 cases.push((m, theta));
             }
+        }
+    }
+    // The layers: a smooth coat over a rough dielectric, a coloured sheen
+    // at its roughness floor and a rough one, and both over a metal.
+    let dielectric = GltfPbr {
+        base_color: Vec3::new(0.8, 0.3, 0.1),
+        metallic: 0.0,
+        roughness: 0.6,
+        ..GltfPbr::default()
+    };
+    for layered in [
+        GltfPbr {
+            clearcoat: 1.0,
+            clearcoat_roughness: 0.05,
+            ..dielectric
+        },
+        GltfPbr {
+            sheen_color: Vec3::new(0.9, 0.5, 0.2),
+            sheen_roughness: 0.0,
+            ..dielectric
+        },
+        GltfPbr {
+            clearcoat: 0.5,
+            clearcoat_roughness: 0.3,
+            sheen_color: Vec3::splat(0.7),
+            sheen_roughness: 0.6,
+            base_color: Vec3::new(0.95, 0.64, 0.54),
+            metallic: 1.0,
+            roughness: 0.2,
+            ..GltfPbr::default()
+        },
+    ] {
+        for theta in [0.0f32, 45.0, 80.0, 89.0] {
+            cases.push((layered, theta));
         }
     }
     let level = sidak(0.01, cases.len());
@@ -358,7 +395,13 @@ fn gltf_brdf_sampler_matches_its_pdf_chi2() {
                 emission: Vec3::ZERO,
             };
             let v = view(*theta);
-            let alpha = g.ndf().alpha;
+            // Bins fine enough for the narrowest GGX lobe (the coat's where
+            // it is narrower).
+            let alpha = if g.clearcoat > 0.0 {
+                g.ndf().alpha.min(g.coat_ndf().alpha)
+            } else {
+                g.ndf().alpha
+            };
             let phong = (2.0 / (alpha * alpha) - 2.0).clamp(0.0, 1e8);
             let binning = Chi2Binning::for_lobe(Vec3::new(-v.x, -v.y, v.z), phong);
             let r = chi2_test(
@@ -372,8 +415,8 @@ fn gltf_brdf_sampler_matches_its_pdf_chi2() {
         .collect();
     assert_family_passes("gltf-pbr chi2", &results, level, |g, theta| {
         format!(
-            "roughness={} metallic={} theta={theta}",
-            g.roughness, g.metallic
+            "roughness={} metallic={} clearcoat={} sheen={} theta={theta}",
+            g.roughness, g.metallic, g.clearcoat, g.sheen_color
         )
     });
 }

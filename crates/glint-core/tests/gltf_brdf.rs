@@ -2,7 +2,9 @@
 //! against an f64 oracle written from the spec's Appendix B down to the α
 //! floor and at grazing, its directional albedo by the sampler against a
 //! quadrature of its eval, reciprocity, a white furnace, and no NaN over
-//! the extreme sweep.
+//! the extreme sweep; and its clear-coat and sheen layers: the Charlie
+//! sheen against its f64 oracle, its albedo table against the sampler,
+//! the coat's Fresnel weight over black, and energy over white.
 
 use glint_core::brdf::{
     GGX_ALPHA_MIN, GgxNdf, GltfPbr, Material, Model, directional_albedo, eval_scattering, pdf_brdf,
@@ -136,7 +138,8 @@ fn albedo_by_quadrature(mat: &Material, theta_v: f64) -> DVec3 {
 /// eval/pdf, 400 000 draws) equals the quadrature of eval, within 4
 /// standard errors plus the grid's error (1e-3), for a coloured metal, a
 /// coloured dielectric and a half metal with a tinted specular, at
-/// roughness 0.3, 0.6 and 1 and three view angles. A weight that is not
+/// roughness 0.3, 0.6 and 1, the dielectric under a clear coat, under a
+/// coloured sheen, and the metal under both, at three view angles. A weight that is not
 /// eval/pdf, a pdf that does not integrate its sampler's density, or a
 /// Fresnel term mixed differently in sample and eval, fails.
 #[test]
@@ -151,7 +154,24 @@ fn sampled_albedo_matches_the_quadrature_of_eval() {
             ior: 1.8,
             specular: 0.7,
             specular_color: Vec3::new(1.0, 2.0, 0.5),
-            energy_compensation: false,
+            ..GltfPbr::default()
+        },
+        GltfPbr {
+            clearcoat: 1.0,
+            clearcoat_roughness: 0.3,
+            ..dielectric(Vec3::new(0.8, 0.3, 0.1), 0.6)
+        },
+        GltfPbr {
+            sheen_color: Vec3::new(0.9, 0.5, 0.2),
+            sheen_roughness: 0.5,
+            ..dielectric(Vec3::new(0.2, 0.3, 0.8), 0.6)
+        },
+        GltfPbr {
+            clearcoat: 0.6,
+            clearcoat_roughness: 0.4,
+            sheen_color: Vec3::splat(0.6),
+            sheen_roughness: 0.8,
+            ..metal(Vec3::new(0.95, 0.64, 0.54), 0.3)
         },
     ];
     for g in mats {
@@ -174,9 +194,12 @@ fn sampled_albedo_matches_the_quadrature_of_eval() {
 
 /// `f(L, V) = f(V, L)`: eval/(N·L) against eval with the directions
 /// swapped/(N·V), over random pairs, all roughness and both specular
-/// models of the mix (relative 1e-5: f32 rounding of the half vector and
-/// the two square roots of V). A diffuse weight taken at N·V instead of
-/// V·H (Schlick's F at the view only) breaks it.
+/// models of the mix, and a dielectric under a sheen (relative 1e-5: f32
+/// rounding of the half vector and the two square roots of V). A diffuse
+/// weight taken at N·V instead of V·H (Schlick's F at the view only), or
+/// the sheen's albedo scaling at N·V alone (the extension's cheaper form),
+/// breaks it. The clear coat is not reciprocal by its definition (its
+/// Fresnel weight is at N·V) and is left out.
 #[test]
 fn gltf_brdf_is_reciprocal() {
     let mut checked = 0;
@@ -184,6 +207,11 @@ fn gltf_brdf_is_reciprocal() {
         for g in [
             metal(Vec3::new(0.9, 0.6, 0.3), roughness),
             dielectric(Vec3::new(0.2, 0.5, 0.8), roughness),
+            GltfPbr {
+                sheen_color: Vec3::new(0.8, 0.4, 0.2),
+                sheen_roughness: roughness,
+                ..dielectric(Vec3::new(0.2, 0.5, 0.8), 0.5)
+            },
         ] {
             let mat = material(g);
             for i in 0..4000 {
@@ -203,7 +231,7 @@ fn gltf_brdf_is_reciprocal() {
             }
         }
     }
-    assert_eq!(checked, 32_000);
+    assert_eq!(checked, 48_000);
 }
 
 /// A white metal (base colour 1, so F = 1) in a white furnace: its albedo
@@ -252,12 +280,16 @@ fn a_white_metal_in_a_furnace_loses_what_single_scattering_ggx_loses() {
 /// No NaN or infinity from eval, pdf or a sample over the extremes: every
 /// roughness from 0 to 1 (and NaN, negative, above 1), ior 0, 1 and 10,
 /// specular colours up to 100, view and light from N·V = 1e-8 to 1 and
-/// below the surface, and the uniforms' ends 0 and 1 − 2⁻²⁴.
+/// below the surface, and the uniforms' ends 0 and 1 − 2⁻²⁴; each bare and
+/// under a clear coat and a white sheen of the same roughness.
 #[test]
 fn gltf_brdf_is_finite_at_the_extremes() {
     let one_minus = 1.0 - f32::EPSILON / 2.0;
     let mut n = 0;
-    for roughness in [0.0f32, 1e-8, 0.01, 0.5, 1.0, -1.0, 7.0, f32::NAN] {
+    for (roughness, layered) in [0.0f32, 1e-8, 0.01, 0.5, 1.0, -1.0, 7.0, f32::NAN]
+        .into_iter()
+        .flat_map(|r| [(r, false), (r, true)])
+    {
         for ior in [0.0f32, 1.0, 1.5, 10.0] {
             for (metallic, colour) in [
                 (0.0, Vec3::ONE),
@@ -271,7 +303,11 @@ fn gltf_brdf_is_finite_at_the_extremes() {
                     ior,
                     specular: 1.0,
                     specular_color: colour,
-                    energy_compensation: false,
+                    clearcoat: if layered { 1.0 } else { 0.0 },
+                    clearcoat_roughness: roughness,
+                    sheen_color: if layered { Vec3::ONE } else { Vec3::ZERO },
+                    sheen_roughness: roughness,
+                    ..GltfPbr::default()
                 });
                 for nv in [1e-8f32, 1e-4, 0.5, 1.0, -0.5] {
                     let v = Vec3::new((1.0 - nv * nv).max(0.0).sqrt(), 0.0, nv);
@@ -310,7 +346,7 @@ fn gltf_brdf_is_finite_at_the_extremes() {
             }
         }
     }
-    assert_eq!(n, 8 * 4 * 3 * 5 * 4);
+    assert_eq!(n, 2 * 8 * 4 * 3 * 5 * 4);
 }
 
 /// The energy compensation (`--ggx-compensation`, Turquin 2019) on its
@@ -365,4 +401,206 @@ fn energy_compensation_returns_what_a_white_metal_loses() {
         "white metal, without → with compensation: {}",
         table.join(", ")
     );
+}
+
+/// KHR_materials_sheen's implementation notes in f64, literally: the
+/// Charlie `D = (2 + 1/α)·sin^(1/α)θ / (2π)` and the fitted `Λ` with its
+/// `mix` of the r = 0 and r = 1 coefficients.
+mod sheen_oracle {
+    /// D of a microfacet normal at `sin2 = sin²θm` (taken from the f32
+    /// normal's own components, as `|m × N|²`: `1 − cos²` of an f32 unit
+    /// vector is off by its norm's rounding, 6e-8, which near the pole is
+    /// most of sin²).
+    pub fn d(sin2: f64, alpha: f64) -> f64 {
+        let inv = 1.0 / alpha;
+        (2.0 + inv) * sin2.powf(inv * 0.5) / (2.0 * std::f64::consts::PI)
+    }
+
+    fn l(x: f64, alpha: f64) -> f64 {
+        let t = (1.0 - alpha) * (1.0 - alpha);
+        let mix = |r1: f64, r0: f64| r1 * (1.0 - t) + r0 * t;
+        let a = mix(21.5473, 25.3245);
+        let b = mix(3.82987, 3.32435);
+        let c = mix(0.19823, 0.16801);
+        let d = mix(-1.97760, -1.27393);
+        let e = mix(-4.32054, -4.85967);
+        a / (1.0 + b * x.powf(c)) + d * x + e
+    }
+
+    pub fn lambda(cos: f64, alpha: f64) -> f64 {
+        if cos < 0.5 {
+            l(cos, alpha).exp()
+        } else {
+            (2.0 * l(0.5, alpha) - l(1.0 - cos, alpha)).exp()
+        }
+    }
+}
+
+/// The Charlie sheen's D and Λ in f32 against the f64 oracle, from the
+/// roughness floor (α = 1/1024) to 1, microfacet normals from 1e-3 rad off
+/// the pole to the horizon and cosines from 1e-6 to 1. Bounds from the
+/// measured worst (3.0e-5 and 2.1e-6): D within 1e-4 (its power
+/// `sin^(1/α)` is `exp` of up to 512 times a logarithm, whose f32 rounding
+/// the exponent scales), Λ within 1e-5 (`e^l` with |l| up to ~20: l's own
+/// rounding times 20). A Λ with r0 and r1 swapped in the mix, or D with
+/// `sin^(1/(2α))`, fails by far.
+#[test]
+fn sheen_matches_the_f64_oracle_at_the_extremes() {
+    use glint_core::brdf::{CharlieSheen, SHEEN_ROUGHNESS_MIN};
+    let (mut wd, mut wl) = (0.0f64, 0.0f64);
+    for r in [SHEEN_ROUGHNESS_MIN, 0.1, 0.3, 0.5, 0.8, 1.0] {
+        let sheen = CharlieSheen::from_roughness(r);
+        let a = f64::from(sheen.alpha);
+        for k in 0..400 {
+            // θm from 1e-3 rad to the horizon, denser near it, where D peaks.
+            let t = f64::from(k) / 399.0;
+            let theta = 1e-3 + (std::f64::consts::FRAC_PI_2 - 1e-3) * (1.0 - (1.0 - t).powi(3));
+            let m = DVec3::new(theta.sin(), 0.0, theta.cos()).as_vec3();
+            let got = sheen.distribution(Vec3::Z, m);
+            let sin2 = m.as_dvec3().cross(DVec3::Z).length_squared();
+            let want = sheen_oracle::d(sin2, a);
+            // Only where D is not negligible next to its peak.
+            if want > 1e-6 * sheen_oracle::d(1.0, a) {
+                wd = wd.max(rel(got, want));
+            }
+        }
+        for cos in [1e-6f32, 1e-4, 0.01, 0.2, 0.49, 0.5, 0.51, 0.8, 0.999, 1.0] {
+            wl = wl.max(rel(
+                sheen.lambda(cos),
+                sheen_oracle::lambda(f64::from(cos), a),
+            ));
+        }
+    }
+    eprintln!("Charlie sheen worst rel error: D {wd:.2e}, Λ {wl:.2e}");
+    assert!(wd < 1e-4, "D worst rel error {wd:e}");
+    assert!(wl < 1e-5, "Λ worst rel error {wl:e}");
+}
+
+/// The sheen's albedo table (`scripts/sheen-albedo-table.py`, by f64
+/// quadrature) against the sampler: a white sheen over a black base, whose
+/// albedo is the sheen lobe's alone, at four roughnesses between the
+/// table's nodes and three views, 200 000 draws, within 4σ + 2e-3 (the
+/// bilinear interpolation). A table read with its axes swapped, or a lobe
+/// whose eval and table disagree on α = roughness², fails.
+#[test]
+fn sheen_albedo_table_matches_the_sampler() {
+    use glint_core::brdf::sheen::sheen_albedo;
+    let mut table = Vec::new();
+    for theta in [0.0f32, 45.0, 75.0] {
+        let mu = theta.to_radians().cos();
+        for r in [0.3f32, 0.55, 0.8, 1.0] {
+            let g = GltfPbr {
+                base_color: Vec3::ZERO,
+                metallic: 0.0,
+                specular: 0.0,
+                sheen_color: Vec3::ONE,
+                sheen_roughness: r,
+                ..GltfPbr::default()
+            };
+            let (e, se) = directional_albedo(&material(g), theta.to_radians(), 200_000, 12);
+            let e = e.total().x;
+            let looked_up = sheen_albedo(mu, r);
+            table.push(format!("θ={theta} r={r}: {e:.4} (table {looked_up:.4})"));
+            assert!(
+                (e - looked_up).abs() < 4.0 * se.x + 2e-3,
+                "E(μ={mu}, r={r}): sampled {e} ± {} against the table's {looked_up}",
+                se.x
+            );
+        }
+    }
+    eprintln!("white sheen over black: {}", table.join(", "));
+}
+
+/// KHR_materials_clearcoat's layering over a black base reflects the
+/// coat's Fresnel weight times its GGX albedo, `clearcoat·(0.04 + 0.96·(1
+/// − N·V)⁵)·E(N·V, clearcoat_roughness)` (E the GGX table), at normal,
+/// 60° and 80° incidence and two coat strengths, within 4σ + 1%·value
+/// (the table's interpolation). A coat weighed by Fresnel at V·H instead,
+/// or drawn with the base's roughness, fails.
+#[test]
+fn a_clear_coat_over_black_reflects_its_fresnel_weight() {
+    use glint_core::brdf::ggx::ggx_albedo;
+    for (clearcoat, coat_roughness) in [(1.0f32, 0.3f32), (0.5, 0.6)] {
+        for theta in [0.0f32, 60.0, 80.0] {
+            let mu = theta.to_radians().cos();
+            let g = GltfPbr {
+                base_color: Vec3::ZERO,
+                metallic: 0.0,
+                specular: 0.0,
+                roughness: 1.0,
+                clearcoat,
+                clearcoat_roughness: coat_roughness,
+                ..GltfPbr::default()
+            };
+            let (e, se) = directional_albedo(&material(g), theta.to_radians(), 200_000, 13);
+            let e = e.total().x;
+            let w = clearcoat * (0.04 + 0.96 * (1.0 - mu).powi(5));
+            let want = w * ggx_albedo(mu, coat_roughness);
+            assert!(
+                (e - want).abs() < 4.0 * se.x + 0.01 * want,
+                "coat {clearcoat} (roughness {coat_roughness}) at θ={theta}: albedo {e} ≠ {want}"
+            );
+        }
+    }
+}
+
+/// Over a white Lambertian base (base colour 1, no specular) the layers
+/// compose as their extensions say. A white sheen's albedo is its lobe's,
+/// `E(N·V)`, plus the base's under the albedo scaling, `2∫ min(1 − E(N·V),
+/// 1 − E(N·L))·(N·L) dN·L` (the Lambertian's albedo 1 weighed by the
+/// scaling; E from the sheen's table, the integral a midpoint rule in this
+/// test); a full clear coat over that mixes it with the coat's GGX albedo
+/// by its Fresnel weight, `(1 − wc)·A + wc·E_ggx`. Sampled (200 000 draws)
+/// against that, within 4σ + 3e-3 (the tables' bilinear interpolation),
+/// at sheen roughness 0.5 and 1, at normal, 60° and 80° incidence; and
+/// none reflects more than it receives (≤ 1 + 4σ). The min form takes
+/// more than the sheen adds where L is grazing (measured 0.88 at normal
+/// incidence for roughness 0.5). A sheen added without scaling the base,
+/// or scaled at N·V alone, fails.
+#[test]
+fn layers_over_white_compose_as_their_extensions_say() {
+    use glint_core::brdf::ggx::ggx_albedo;
+    use glint_core::brdf::sheen::sheen_albedo;
+    let mut table = Vec::new();
+    for (sheen_roughness, clearcoat) in [(0.5f32, 0.0f32), (1.0, 0.0), (0.5, 1.0)] {
+        for theta in [0.0f32, 60.0, 80.0] {
+            let mu = theta.to_radians().cos();
+            let g = GltfPbr {
+                base_color: Vec3::ONE,
+                metallic: 0.0,
+                specular: 0.0,
+                sheen_color: Vec3::ONE,
+                sheen_roughness,
+                clearcoat,
+                clearcoat_roughness: 0.2,
+                ..GltfPbr::default()
+            };
+            let ev = f64::from(sheen_albedo(mu, sheen_roughness));
+            let steps = 4000;
+            let scaled_base: f64 = (0..steps)
+                .map(|i| {
+                    let mu_l = (f64::from(i) + 0.5) / f64::from(steps);
+                    let el = f64::from(sheen_albedo(mu_l as f32, sheen_roughness));
+                    (1.0 - ev).min(1.0 - el).clamp(0.0, 1.0) * mu_l
+                })
+                .sum::<f64>()
+                * 2.0
+                / f64::from(steps);
+            let sheen_layer = ev + scaled_base;
+            let wc = f64::from(clearcoat) * (0.04 + 0.96 * (1.0 - f64::from(mu)).powi(5));
+            let want = (1.0 - wc) * sheen_layer + wc * f64::from(ggx_albedo(mu, 0.2));
+            let (e, se) = directional_albedo(&material(g), theta.to_radians(), 200_000, 14);
+            let e = f64::from(e.total().x);
+            let se = f64::from(se.x);
+            table.push(format!(
+                "sheen r={sheen_roughness} coat {clearcoat} θ={theta}: {e:.4} ± {se:.4} (want {want:.4})"
+            ));
+            assert!(e <= 1.0 + 4.0 * se, "{g:?} at θ={theta}: albedo {e} > 1");
+            assert!(
+                (e - want).abs() < 4.0 * se + 3e-3,
+                "{g:?} at θ={theta}: albedo {e} ≠ {want}"
+            );
+        }
+    }
+    eprintln!("white layers over white: {}", table.join(", "));
 }

@@ -51,7 +51,7 @@ fn write_gltf(dir: &std::path::Path, mode: Option<u32>) -> PathBuf {
     let json = format!(
         r#"{{
   "asset": {{"version": "2.0"}},
-  "extensionsUsed": ["KHR_materials_specular", "KHR_materials_emissive_strength", "KHR_materials_clearcoat"],
+  "extensionsUsed": ["KHR_materials_specular", "KHR_materials_emissive_strength", "KHR_materials_clearcoat", "KHR_materials_sheen", "KHR_materials_iridescence"],
   "scene": 0,
   "scenes": [{{"nodes": [0, 2]}}],
   "nodes": [
@@ -67,7 +67,9 @@ fn write_gltf(dir: &std::path::Path, mode: Option<u32>) -> PathBuf {
     "emissiveFactor": [1, 0.5, 0.25],
     "extensions": {{
       "KHR_materials_emissive_strength": {{"emissiveStrength": 4}},
-      "KHR_materials_specular": {{"specularFactor": 0.5, "specularColorFactor": [1, 0.5, 0.25]}}
+      "KHR_materials_specular": {{"specularFactor": 0.5, "specularColorFactor": [1, 0.5, 0.25]}},
+      "KHR_materials_clearcoat": {{"clearcoatFactor": 0.75, "clearcoatRoughnessFactor": 0.25}},
+      "KHR_materials_sheen": {{"sheenColorFactor": [0.5, 0.25, 0.125], "sheenRoughnessFactor": 0.625}}
     }}
   }}],
   "buffers": [{{"uri": "tri.bin", "byteLength": 36}}],
@@ -114,6 +116,24 @@ fn gltf_import_maps_transforms_camera_and_materials() {
             1.5
         )
     );
+    // KHR_materials_clearcoat's and KHR_materials_sheen's factors.
+    assert_eq!(
+        (
+            g.clearcoat,
+            g.clearcoat_roughness,
+            g.sheen_color,
+            g.sheen_roughness
+        ),
+        (0.75, 0.25, vec3(0.5, 0.25, 0.125), 0.625)
+    );
+    assert!(
+        scene
+            .warnings()
+            .iter()
+            .any(|w| w.contains("clear coat and sheen are ignored under --gltf-brdf phong")),
+        "the chapter's model drops the layers silently: {:?}",
+        scene.warnings()
+    );
 
     // World = parent · child: p ↦ T(0,0,−5) · R_y(90°) · (T(1,0,0) · S(2) · p).
     // R_y(90°) maps +X to −Z and +Y to +Y: (0,0,0) ↦ (1,0,0) ↦ (0,0,−1) ↦
@@ -143,7 +163,7 @@ fn gltf_import_maps_transforms_camera_and_materials() {
         scene
             .warnings()
             .iter()
-            .any(|w| w.contains("KHR_materials_clearcoat")),
+            .any(|w| w.contains("KHR_materials_iridescence")),
         "unsupported extension not reported: {:?}",
         scene.warnings()
     );
@@ -734,6 +754,9 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     mt.specular_factor = 0.4;
     mt.ior = 1.7;
     mt.normal_scale = 0.5;
+    mt.clearcoat = 0.8;
+    mt.clearcoat_roughness = 0.3;
+    mt.sheen_color_roughness = [0.5, 0.25, 0.75, 0.4];
     let emission = vec3(0.5, 0.25, 0.0);
     scene
         .set_material_textures(tex, mt, mt.factor_material(emission))

@@ -34,7 +34,7 @@ pub enum Binding {
     Coverage = 17,
     TriangleColors = 18,
     Instances = 19,
-    GgxAlbedo = 20,
+    AlbedoTables = 20,
 }
 
 impl Binding {
@@ -59,7 +59,7 @@ impl Binding {
         Binding::Coverage,
         Binding::TriangleColors,
         Binding::Instances,
-        Binding::GgxAlbedo,
+        Binding::AlbedoTables,
     ];
 
     pub const fn index(self) -> u32 {
@@ -89,7 +89,7 @@ impl Binding {
             Binding::Coverage => "coverage",
             Binding::TriangleColors => "triangle_colors",
             Binding::Instances => "instances",
-            Binding::GgxAlbedo => "ggx_albedo_table",
+            Binding::AlbedoTables => "albedo_tables",
         }
     }
 

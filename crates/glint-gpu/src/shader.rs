@@ -42,8 +42,9 @@ pub const BRDF_FLAGS: ShaderFile = wgsl!("brdf_flags.wgsl");
 pub const PHONG: ShaderFile = wgsl!("brdf_phong.wgsl");
 pub const COOK_TORRANCE: ShaderFile = wgsl!("brdf_cook_torrance.wgsl");
 pub const GGX: ShaderFile = wgsl!("brdf_ggx.wgsl");
-pub const GGX_ALBEDO_UNBOUND: ShaderFile = wgsl!("brdf_ggx_albedo_unbound.wgsl");
+pub const ALBEDO_TABLES_UNBOUND: ShaderFile = wgsl!("brdf_albedo_tables_unbound.wgsl");
 pub const GLTF_PBR: ShaderFile = wgsl!("brdf_gltf_pbr.wgsl");
+pub const SHEEN: ShaderFile = wgsl!("brdf_sheen.wgsl");
 pub const MIS: ShaderFile = wgsl!("mis.wgsl");
 pub const PATHTRACE_BINDINGS: ShaderFile = wgsl!("pathtrace_bindings.wgsl");
 pub const RAY: ShaderFile = wgsl!("ray.wgsl");
@@ -77,7 +78,8 @@ pub const RNG_SET: &[ShaderFile] = &[COMMON, MATH, RNG];
 
 /// The material models, one file each after the dispatch and the lobe
 /// flags, and the microfacet distributions they use.
-pub const MODEL_SET: &[ShaderFile] = &[BRDF, BRDF_FLAGS, COOK_TORRANCE, PHONG, GLTF_PBR, GGX];
+pub const MODEL_SET: &[ShaderFile] =
+    &[BRDF, BRDF_FLAGS, COOK_TORRANCE, PHONG, GLTF_PBR, GGX, SHEEN];
 
 /// What the material models use: shared structs and constants, exp/log,
 /// random streams and warps (no bindings).
@@ -148,12 +150,12 @@ fn wide_stack(depth: usize) -> String {
 
 /// The BRDF-only set, for kernels that test functions.
 pub fn brdf_source() -> String {
-    compose(&[BASE_SET, MODEL_SET, &[GGX_ALBEDO_UNBOUND, MIS]])
+    compose(&[BASE_SET, MODEL_SET, &[ALBEDO_TABLES_UNBOUND, MIS]])
 }
 
 /// Test kernels: BRDF function parity and BRDF sampling (`brdf_parity`).
 pub fn parity_source() -> String {
-    compose(&[BASE_SET, MODEL_SET, &[GGX_ALBEDO_UNBOUND, MIS, PARITY]])
+    compose(&[BASE_SET, MODEL_SET, &[ALBEDO_TABLES_UNBOUND, MIS, PARITY]])
 }
 
 /// Test kernel: any material model through the dispatch (`model_parity`).
@@ -168,7 +170,7 @@ pub fn texture_parity_source() -> String {
         BASE_SET,
         MODEL_SET,
         &[
-            GGX_ALBEDO_UNBOUND,
+            ALBEDO_TABLES_UNBOUND,
             TEXTURE,
             METALLIC_ROUGHNESS,
             TEXTURE_PARITY,

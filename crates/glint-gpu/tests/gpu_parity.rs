@@ -231,7 +231,9 @@ fn bsdf_flags_match_cpu_under_the_near_mirror_rule() {
 }
 
 /// glTF's BRDF over its extremes: roughness 0 (the α floor) to 1,
-/// dielectric, metal, a mix, coloured specular above 1, ior 0 and black;
+/// dielectric, metal, a mix, coloured specular above 1, ior 0 and black,
+/// and each of the first three under a clear coat (smooth and rough), a
+/// coloured sheen (at the roughness floor and rough) and both;
 /// V from grazing (N·V = 1e-8) to normal, L reflected about microfacet
 /// normals from the pole out to the tail and random pairs on the sphere in
 /// random frames; each with its three uniforms.
@@ -253,10 +255,44 @@ fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
                 ior,
                 specular,
                 specular_color: colour,
-                energy_compensation: false,
+                ..GltfPbr::default()
             }));
         }
     }
+    let layered: Vec<_> = mats
+        .iter()
+        .step_by(8)
+        .take(3)
+        .flat_map(|m| {
+            let Model::GltfPbr(g) = *m else {
+                unreachable!()
+            };
+            let sheen = Vec3::new(0.9, 0.5, 0.2);
+            [
+                (1.0, 0.0, Vec3::ZERO, 0.0),
+                (0.6, 0.4, Vec3::ZERO, 0.0),
+                (0.0, 0.0, sheen, 0.0),
+                (0.0, 0.0, sheen, 0.7),
+                (0.7, 0.1, Vec3::splat(0.6), 1.0),
+            ]
+            .into_iter()
+            .flat_map(
+                move |(clearcoat, clearcoat_roughness, sheen_color, sheen_roughness)| {
+                    [0.0f32, 0.2, 0.8].map(|roughness| {
+                        Model::GltfPbr(GltfPbr {
+                            roughness,
+                            clearcoat,
+                            clearcoat_roughness,
+                            sheen_color,
+                            sheen_roughness,
+                            ..g
+                        })
+                    })
+                },
+            )
+        })
+        .collect();
+    mats.extend(layered);
     let mut out = Vec::new();
     let mut k = 0u32;
     for m in &mats {
@@ -368,7 +404,6 @@ fn gltf_brdf_with_energy_compensation_matches_cpu_bit_for_bit() {
 }
 
 fn gltf_brdf_parity(bsdf: &BsdfContext) {
-    use glint_core::brdf::ggx_albedo::GGX_ALBEDO;
     use glint_gpu::compute::run_kernel_specialised;
     let ctx = ctx();
     let input = gltf_pbr_inputs();
@@ -378,7 +413,7 @@ fn gltf_brdf_parity(bsdf: &BsdfContext) {
         "model_parity",
         &[
             bytemuck::cast_slice(&input),
-            bytemuck::cast_slice(&GGX_ALBEDO),
+            bytemuck::cast_slice(&glint_core::brdf::albedo_tables()),
         ],
         &[(
             "GGX_COMPENSATION",
@@ -783,7 +818,8 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 /// are taken), textures (a real textured asset, an emissive texture), glTF's
 /// back-face culling, alpha modes and vertex colours, an orthographic
 /// camera, instanced meshes, and every material class (diffuse,
-/// glossy, near-mirror, coloured glossy floor).
+/// glossy, near-mirror, coloured glossy floor, glTF's BRDF with its clear
+/// coat and sheen, with and without the energy compensation).
 #[test]
 fn images_match_cpu_within_noise() {
     let ctx = ctx();
@@ -807,6 +843,8 @@ fn images_match_cpu_within_noise() {
         ("Cameras-orthographic", 64, MisMode::Power),
         ("vertex-colors", 64, MisMode::Power),
         ("SimpleInstancing", 64, MisMode::Power),
+        ("layers", 64, MisMode::Power),
+        ("layers-compensated", 64, MisMode::Power),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
@@ -927,6 +965,16 @@ fn images_match_cpu_within_noise() {
                 assert!(scene.triangles().iter().any(|t| t.camera_culls_back != 0));
                 scene
             }
+            "layers" | "layers-compensated" => {
+                // glTF's BRDF with its clear coat and sheen on spheres under
+                // the studio environment, and again with the GGX energy
+                // compensation (its albedo table).
+                let path = concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../tests/data/layers/layers.toml"
+                );
+                load_scene(path, &LoadOptions::default()).unwrap()
+            }
             _ => load_scene(name, &LoadOptions::default()).unwrap(),
         };
         let s = TraceSettings {
@@ -944,6 +992,7 @@ fn images_match_cpu_within_noise() {
             } else {
                 0.0
             },
+            ggx_compensation: name == "layers-compensated",
             ..Default::default()
         };
         let name = format!("{name} (mis {})", mis.name());

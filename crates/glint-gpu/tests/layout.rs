@@ -90,6 +90,14 @@ fn wgsl_constants_are_the_rust_constants() {
             Value::U32(glint_core::brdf::ModelKind::GltfPbr as u32),
         ),
         ("GGX_ALPHA_MIN", Value::F32(glint_core::brdf::GGX_ALPHA_MIN)),
+        (
+            "SHEEN_ROUGHNESS_MIN",
+            Value::F32(glint_core::brdf::SHEEN_ROUGHNESS_MIN),
+        ),
+        (
+            "SHEEN_ALBEDO_OFFSET",
+            Value::U32(glint_core::brdf::SHEEN_ALBEDO_OFFSET as u32),
+        ),
         ("LIGHT_TRIANGLE", Value::U32(LightKind::Triangle as u32)),
         ("LIGHT_SPHERE", Value::U32(LightKind::Sphere as u32)),
         (
@@ -339,8 +347,9 @@ fn rust_structs_match_wgsl_reflection() {
                 specular_factor,
                 ior,
                 model,
-                _pad0,
-                _pad1
+                clearcoat,
+                clearcoat_roughness,
+                sheen_color_roughness
             ]
         ),
         layout!(

@@ -135,23 +135,33 @@ impl GgxNdf {
 
 /// The directional albedo `E(N·V, roughness)` of the GGX lobe with F = 1
 /// ([`super::ggx_albedo::GGX_ALBEDO`], written by
-/// `scripts/ggx-albedo-table.py`), bilinear between the table's nodes
-/// (N·V and roughness each clamped to [0, 1]). What the energy
-/// compensation of [`super::GltfPbr`] divides by.
+/// `scripts/ggx-albedo-table.py`), bilinear between the table's nodes. What
+/// the energy compensation of [`super::GltfPbr`] divides by.
 pub fn ggx_albedo(n_dot_v: f32, roughness: f32) -> f32 {
-    use super::ggx_albedo::{GGX_ALBEDO, GGX_ALBEDO_NODES};
-    let cells = (GGX_ALBEDO_NODES - 1) as f32;
+    albedo_lookup(&super::ggx_albedo::GGX_ALBEDO, n_dot_v, roughness)
+}
+
+/// Nodes per axis of an albedo table: `table[j·33 + i]` is E at `N·V =
+/// j/32` and roughness `i/32`.
+pub const ALBEDO_NODES: usize = 33;
+
+/// A 33 × 33 albedo table read bilinearly at (`N·V`, roughness), each
+/// clamped to [0, 1] (`albedo_lookup` in WGSL, with the table's offset in
+/// the `albedo_tables` binding).
+pub fn albedo_lookup(
+    table: &[f32; ALBEDO_NODES * ALBEDO_NODES],
+    n_dot_v: f32,
+    roughness: f32,
+) -> f32 {
+    let cells = (ALBEDO_NODES - 1) as f32;
     let x = n_dot_v.clamp(0.0, 1.0) * cells;
     let y = roughness.clamp(0.0, 1.0) * cells;
     let i = x.floor().min(cells - 1.0);
     let j = y.floor().min(cells - 1.0);
     let (fx, fy) = (x - i, y - j);
-    let k = i as usize * GGX_ALBEDO_NODES + j as usize;
-    let (e00, e01) = (GGX_ALBEDO[k], GGX_ALBEDO[k + 1]);
-    let (e10, e11) = (
-        GGX_ALBEDO[k + GGX_ALBEDO_NODES],
-        GGX_ALBEDO[k + GGX_ALBEDO_NODES + 1],
-    );
+    let k = i as usize * ALBEDO_NODES + j as usize;
+    let (e00, e01) = (table[k], table[k + 1]);
+    let (e10, e11) = (table[k + ALBEDO_NODES], table[k + ALBEDO_NODES + 1]);
     let low = e00 + (e01 - e00) * fy;
     let high = e10 + (e11 - e10) * fy;
     low + (high - low) * fx

@@ -25,10 +25,27 @@
 //! colour: a white metal then reflects all it receives. The GPU reads the
 //! same table from a storage binding.
 //!
-//! Sampled as a two-lobe mixture: a cosine lobe, or a GGX visible normal
-//! reflected (Dupuy & Benyoub 2023), chosen with the probability
-//! [`GltfPbr::specular_probability`] estimates from each lobe's albedo
-//! under Schlick's F at `N·V`; the pdf is the exact mixture. Mirrored by
+//! Two layers go over it, as their extensions define them (outermost
+//! first):
+//!
+//! ```text
+//! f·cos = (1 − wc)·(f_sheen·cos + s_sheen·f_base·cos) + wc·Dc·Vc·(N·L)
+//! wc = clearcoat·(0.04 + 0.96·(1 − N·V)⁵)            (KHR_materials_clearcoat's fresnel_coat)
+//! s_sheen = min(1 − max(sheen_colour)·E(N·V), 1 − max(sheen_colour)·E(N·L))
+//! ```
+//!
+//! with `Dc`, `Vc` GGX at `α = clearcoat_roughness²` and `f_sheen` the
+//! Charlie lobe of [`super::sheen`] (KHR_materials_sheen, its albedo
+//! scaling `s_sheen` with the table [`sheen_albedo`], held to [0, 1]). The
+//! coat's Fresnel weight depends on `N·V` alone, as the extension defines
+//! it, so a coated material is not reciprocal; the rest is.
+//!
+//! Sampled as a four-lobe mixture: a cosine lobe, a GGX visible normal of
+//! the base reflected (Dupuy & Benyoub 2023), one of the coat, or a
+//! uniform direction for the sheen (whose `f·cos` does not vanish at
+//! grazing `L`), chosen with the probabilities
+//! [`GltfPbr::lobe_probabilities`] estimates from each lobe's albedo at
+//! `N·V`; the pdf is the exact mixture. Mirrored by
 //! `shaders/brdf_gltf_pbr.wgsl`, function for function.
 //!
 //! | parameter | range | meaning |
@@ -39,14 +56,19 @@
 //! | `ior` | 0 … 10 | the dielectric's F0 `((ior − 1)/(ior + 1))²` (1.5: 0.04) |
 //! | `specular` | 0 … 1 | the dielectric's specular strength |
 //! | `specular_color` | colour ≥ 0 | the dielectric's F0 tint |
+//! | `clearcoat` | 0 … 1 | the clear coat's strength (KHR_materials_clearcoat) |
+//! | `clearcoat_roughness` | 0 … 1 | the coat's GGX `α = clearcoat_roughness²` |
+//! | `sheen_color` | colour ≥ 0 | the sheen's colour; black: no sheen (KHR_materials_sheen) |
+//! | `sheen_roughness` | 0 … 1 | the sheen's `α = sheen_roughness²` (held to 1/32 and above) |
 
 use glam::Vec3;
 use std::f32::consts::PI;
 
 use super::ggx::{GgxNdf, ggx_albedo, ggx_alpha_from_roughness};
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
+use super::sheen::{CharlieSheen, sheen_albedo};
 use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector, reflected_sample};
-use crate::sampling::{Frame, sample_cosine_hemisphere};
+use crate::sampling::{Frame, sample_cosine_hemisphere, sample_uniform_cone};
 
 /// glTF's metallic-roughness parameters (their names are glTF's);
 /// `energy_compensation` is the trace's (not a material parameter:
@@ -60,6 +82,10 @@ pub struct GltfPbr {
     pub ior: f32,
     pub specular: f32,
     pub specular_color: Vec3,
+    pub clearcoat: f32,
+    pub clearcoat_roughness: f32,
+    pub sheen_color: Vec3,
+    pub sheen_roughness: f32,
     pub energy_compensation: bool,
 }
 
@@ -122,6 +148,45 @@ pub const PARAMS: &[Param] = &[
         kind: ParamKind::Colour { default: [1.0; 3] },
         doc: "Tint of the dielectric's F0, linear RGB (KHR_materials_specular).",
     },
+    Param {
+        name: "clearcoat",
+        label: "clear coat",
+        kind: ParamKind::Scalar {
+            default: 0.0,
+            min: 0.0,
+            max: 1.0,
+            scale: Scale::Linear,
+        },
+        doc: "Strength of a clear dielectric coat (ior 1.5) over the material (KHR_materials_clearcoat).",
+    },
+    Param {
+        name: "clearcoat_roughness",
+        label: "coat roughness",
+        kind: ParamKind::Scalar {
+            default: 0.0,
+            min: 0.0,
+            max: 1.0,
+            scale: Scale::Linear,
+        },
+        doc: "Roughness of the clear coat: GGX alpha = clearcoat_roughness².",
+    },
+    Param {
+        name: "sheen_color",
+        label: "sheen colour",
+        kind: ParamKind::Colour { default: [0.0; 3] },
+        doc: "Colour of a velvet-like sheen over the base, linear RGB; black is none (KHR_materials_sheen).",
+    },
+    Param {
+        name: "sheen_roughness",
+        label: "sheen roughness",
+        kind: ParamKind::Scalar {
+            default: 0.0,
+            min: 0.0,
+            max: 1.0,
+            scale: Scale::Linear,
+        },
+        doc: "Roughness of the sheen's fibres: Charlie alpha = sheen_roughness² (1/32 and below are one).",
+    },
 ];
 
 impl Default for GltfPbr {
@@ -133,6 +198,10 @@ impl Default for GltfPbr {
             ior: 0.0,
             specular: 0.0,
             specular_color: Vec3::ZERO,
+            clearcoat: 0.0,
+            clearcoat_roughness: 0.0,
+            sheen_color: Vec3::ZERO,
+            sheen_roughness: 0.0,
             energy_compensation: false,
         };
         for (slot, v) in m
@@ -180,6 +249,10 @@ impl GltfPbr {
             ParamValue::Scalar(self.ior),
             ParamValue::Scalar(self.specular),
             ParamValue::Colour(self.specular_color),
+            ParamValue::Scalar(self.clearcoat),
+            ParamValue::Scalar(self.clearcoat_roughness),
+            ParamValue::Colour(self.sheen_color),
+            ParamValue::Scalar(self.sheen_roughness),
         ]
     }
 
@@ -192,6 +265,10 @@ impl GltfPbr {
             ParamMut::Scalar(&mut self.ior),
             ParamMut::Scalar(&mut self.specular),
             ParamMut::Colour(&mut self.specular_color),
+            ParamMut::Scalar(&mut self.clearcoat),
+            ParamMut::Scalar(&mut self.clearcoat_roughness),
+            ParamMut::Colour(&mut self.sheen_color),
+            ParamMut::Scalar(&mut self.sheen_roughness),
         ]
     }
 
@@ -203,7 +280,7 @@ impl GltfPbr {
         }
     }
 
-    /// The metalness and specular factor held to [0, 1].
+    /// The metalness, specular factor and clear coat held to [0, 1].
     fn metallic_clamped(&self) -> f32 {
         self.metallic.clamp(0.0, 1.0)
     }
@@ -212,11 +289,29 @@ impl GltfPbr {
         self.specular.clamp(0.0, 1.0)
     }
 
+    fn clearcoat_clamped(&self) -> f32 {
+        self.clearcoat.clamp(0.0, 1.0)
+    }
+
     /// The GGX distribution of its roughness.
     pub fn ndf(&self) -> GgxNdf {
         GgxNdf {
             alpha: ggx_alpha_from_roughness(self.roughness),
         }
+    }
+
+    /// The GGX distribution of its clear coat.
+    pub fn coat_ndf(&self) -> GgxNdf {
+        GgxNdf {
+            alpha: ggx_alpha_from_roughness(self.clearcoat_roughness),
+        }
+    }
+
+    /// Its sheen lobe, `None` where the sheen colour is black (the layer is
+    /// off, as the extension says).
+    pub fn sheen(&self) -> Option<CharlieSheen> {
+        (self.sheen_color.max_element() > 0.0)
+            .then(|| CharlieSheen::from_roughness(self.sheen_roughness))
     }
 
     /// The dielectric's F0, `min(f0(ior)·specular_colour, 1)`
@@ -234,49 +329,103 @@ impl GltfPbr {
         (fd, fm)
     }
 
+    /// KHR_materials_clearcoat's Fresnel weight of the coat seen from
+    /// `N·V`, `0.04 + (1 − 0.04)·(1 − N·V)⁵` (its ior 1.5), written as
+    /// Schlick's `w + F0·(1 − w)`: the software adapter's compiler
+    /// evaluates `0.04 + 0.96·w`, a constant plus a constant times, in
+    /// another rounding (its fused multiply-add), so that form was not
+    /// bit-exact.
+    pub fn coat_fresnel(&self, n_dot_v: f32) -> f32 {
+        let w = schlick_weight(n_dot_v);
+        w + 0.04 * (1.0 - w)
+    }
+
+    /// The coat's share of what is seen from `N·V`, `wc =
+    /// clearcoat·`[`Self::coat_fresnel`].
+    pub fn coat_weight(&self, n_dot_v: f32) -> f32 {
+        self.clearcoat_clamped() * self.coat_fresnel(n_dot_v)
+    }
+
+    /// KHR_materials_sheen's albedo scaling of the layers beneath the
+    /// sheen, `min(1 − max(c)·E(N·V), 1 − max(c)·E(N·L))` with `c` the
+    /// sheen colour and `E` [`sheen_albedo`], held to [0, 1] (where the
+    /// fitted Λ lets E pass 1, at grazing views of a smooth sheen).
+    pub fn sheen_albedo_scaling(&self, n_dot_l: f32, n_dot_v: f32) -> f32 {
+        let c = self.sheen_color.max_element();
+        let ev = sheen_albedo(n_dot_v, self.sheen_roughness);
+        let el = sheen_albedo(n_dot_l, self.sheen_roughness);
+        (1.0 - c * ev).min(1.0 - c * el).clamp(0.0, 1.0)
+    }
+
     /// Its lobes: diffuse reflection where the dielectric part has a base
-    /// colour, glossy reflection where there is metal or a specular
-    /// factor. Under the near-mirror rule a lone GGX lobe as narrow as a
-    /// Phong lobe of exponent ≥ the context's (Walter's `αp = 2/α² − 2`)
-    /// counts as specular. A black, non-specular material has none.
+    /// colour, glossy reflection where there is metal, a specular factor,
+    /// a coat or a sheen. Under the near-mirror rule a material whose GGX
+    /// lobes (the base's, and the coat's if it has one) are each as narrow
+    /// as a Phong lobe of exponent ≥ the context's (Walter's `αp = 2/α² −
+    /// 2`), with no sheen, counts as specular. A black, non-specular
+    /// material has none.
     pub fn lobes(&self, ctx: &BsdfContext) -> BsdfFlags {
         let metallic = self.metallic_clamped();
+        let has_coat = self.clearcoat_clamped() > 0.0;
+        let has_sheen = self.sheen().is_some();
         let diffuse = metallic < 1.0 && self.base_color != Vec3::ZERO;
-        let glossy = metallic > 0.0 || self.specular_clamped() > 0.0;
-        let a = self.ndf().alpha;
+        let glossy = metallic > 0.0 || self.specular_clamped() > 0.0 || has_coat || has_sheen;
+        let narrow =
+            |a: f32| ctx.near_mirror_alpha > 0.0 && 2.0 / (a * a) - 2.0 >= ctx.near_mirror_alpha;
         let near_mirror =
-            ctx.near_mirror_alpha > 0.0 && 2.0 / (a * a) - 2.0 >= ctx.near_mirror_alpha;
+            narrow(self.ndf().alpha) && (!has_coat || narrow(self.coat_ndf().alpha)) && !has_sheen;
         BsdfFlags::reflection(diffuse, glossy, near_mirror)
     }
 
-    /// The probability of drawing the specular lobe: its albedo estimate
-    /// over both, each under Schlick's F at `N·V` (the dielectric's
-    /// `s·mean(Fd)` and the metal's `mean(Fm)` against the diffuse
-    /// `(1 − s·max(Fd))·mean(base)`, mixed by the metalness). `None` when
-    /// both are 0: nothing is scattered.
-    pub fn specular_probability(&self, n_dot_v: f32) -> Option<f32> {
+    /// The probabilities of drawing each lobe at `N·V`, in proportion to
+    /// its albedo estimate: the base's diffuse `(1 − s·max(Fd))·mean(base)`
+    /// and specular `s·mean(Fd)`, mixed with the metal's `mean(Fm)` by the
+    /// metalness (Schlick's F at `N·V`), both scaled by the sheen's
+    /// `1 − max(c)·E(N·V)`; the sheen's `mean(c)·E(N·V)`; all beneath the
+    /// coat's `1 − wc`; and the coat's `wc`. `None` when all are 0:
+    /// nothing is scattered.
+    pub fn lobe_probabilities(&self, n_dot_v: f32) -> Option<LobeProbabilities> {
         let metallic = self.metallic_clamped();
         let s = self.specular_clamped();
         let (fd, fm) = self.fresnels(schlick_weight(n_dot_v));
-        let specular = (1.0 - metallic) * (s * mean(fd)) + metallic * mean(fm);
-        let diffuse = (1.0 - metallic) * ((1.0 - s * fd.max_element()) * mean(self.base_color));
-        let total = specular + diffuse;
+        let mut specular = (1.0 - metallic) * (s * mean(fd)) + metallic * mean(fm);
+        let mut diffuse = (1.0 - metallic) * ((1.0 - s * fd.max_element()) * mean(self.base_color));
+        let mut sheen = 0.0;
+        if self.sheen().is_some() {
+            let e = sheen_albedo(n_dot_v, self.sheen_roughness);
+            let scale = (1.0 - self.sheen_color.max_element() * e).clamp(0.0, 1.0);
+            specular *= scale;
+            diffuse *= scale;
+            sheen = mean(self.sheen_color) * e;
+        }
+        // The sum beneath the coat is taken once, and each share of it
+        // scaled: the software adapter's compiler factors `u·a + u·b` into
+        // `u·(a + b)`, so the sum of the scaled shares was not bit-exact.
+        let coat = self.coat_weight(n_dot_v);
+        let under = 1.0 - coat;
+        let total = under * (diffuse + specular + sheen) + coat;
         if total > 0.0 {
-            Some(specular / total)
+            Some(LobeProbabilities {
+                diffuse: under * diffuse / total,
+                specular: under * specular / total,
+                clearcoat: coat / total,
+                sheen: under * sheen / total,
+            })
         } else {
             None
         }
     }
 
-    /// `f·cos` lobe by lobe: the diffuse base and the two specular terms.
-    /// Zero when L or V is below the surface.
+    /// `f·cos` lobe by lobe: the diffuse base (under the coat and the
+    /// sheen) and the rest. Zero when L or V is below the surface.
     pub fn eval_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> Lobes {
         self.eval_pdf_parts::<true, false>(n, l, v).0
     }
 
-    /// The solid-angle pdf of [`Self::sample`]:
-    /// `(1 − ps)·(N·L)/π + ps·G1(V)·D(H)/(4·N·V)`, not renormalised for
-    /// the reflected visible normals that land below the surface.
+    /// The solid-angle pdf of [`Self::sample`]: `pd·(N·L)/π +
+    /// ps·G1(V)·D(H)/(4·N·V) + pc·G1c(V)·Dc(H)/(4·N·V) + psh/(2π)`, not
+    /// renormalised for the reflected visible normals that land below the
+    /// surface.
     pub fn pdf(&self, n: Vec3, l: Vec3, v: Vec3) -> f32 {
         self.eval_pdf_parts::<false, true>(n, l, v).1
     }
@@ -301,7 +450,7 @@ impl GltfPbr {
         if n_dot_l <= 0.0 || n_dot_v <= 0.0 {
             return (Lobes::default(), 0.0);
         }
-        let Some(ps) = self.specular_probability(n_dot_v) else {
+        let Some(p) = self.lobe_probabilities(n_dot_v) else {
             return (Lobes::default(), 0.0);
         };
         let Some(h) = half_vector(l, v) else {
@@ -311,6 +460,13 @@ impl GltfPbr {
         let s = self.specular_clamped();
         let ndf = self.ndf();
         let d = ndf.distribution(n, h);
+        let has_coat = self.clearcoat_clamped() > 0.0;
+        let coat_ndf = self.coat_ndf();
+        let dc = if has_coat {
+            coat_ndf.distribution(n, h)
+        } else {
+            0.0
+        };
         let lobes = if EVAL {
             let (fd, fm) = self.fresnels(schlick_weight(v.dot(h)));
             let dv = d * ndf.visibility(n_dot_l, n_dot_v);
@@ -326,56 +482,95 @@ impl GltfPbr {
             } else {
                 (1.0 - metallic) * s * fd + metallic * fm
             };
-            Lobes {
-                diffuse: n_dot_l * (base * self.base_color / PI),
-                specular: n_dot_l * (dv * tint),
+            let mut diffuse = n_dot_l * (base * self.base_color / PI);
+            let mut specular = n_dot_l * (dv * tint);
+            if let Some(sheen) = self.sheen() {
+                let scale = self.sheen_albedo_scaling(n_dot_l, n_dot_v);
+                let ds = sheen.distribution(n, h) * sheen.visibility(n_dot_l, n_dot_v);
+                diffuse = scale * diffuse;
+                specular = n_dot_l * (ds * self.sheen_color) + scale * specular;
             }
+            if has_coat {
+                let wc = self.coat_weight(n_dot_v);
+                let coat = n_dot_l * (dc * coat_ndf.visibility(n_dot_l, n_dot_v));
+                diffuse = (1.0 - wc) * diffuse;
+                specular = (1.0 - wc) * specular + Vec3::splat(wc * coat);
+            }
+            Lobes { diffuse, specular }
         } else {
             Lobes::default()
         };
         let pdf = if PDF {
-            let p_diffuse = n_dot_l / PI;
-            let p_specular = ndf.pdf_visible_reflected_given_d(d, n_dot_v);
-            (1.0 - ps) * p_diffuse + ps * p_specular
+            let mut pdf = p.diffuse * (n_dot_l / PI)
+                + p.specular * ndf.pdf_visible_reflected_given_d(d, n_dot_v);
+            if has_coat {
+                pdf += p.clearcoat * coat_ndf.pdf_visible_reflected_given_d(dc, n_dot_v);
+            }
+            if self.sheen().is_some() {
+                pdf += p.sheen / (2.0 * PI);
+            }
+            pdf
         } else {
             0.0
         };
         (lobes, pdf)
     }
 
-    /// A direction from two lobes, `u` three uniforms in [0, 1): with
-    /// probability `1 − ps` the cosine lobe, else a visible normal of V
-    /// reflected (`L = 2(V·m)m − V`). A reflection below the surface is
-    /// invalid (`None`, no resampling), as are V below the surface and a
-    /// material that scatters nothing.
+    /// A direction from four lobes, `u` three uniforms in [0, 1): `u[0]`
+    /// picks the lobe by [`Self::lobe_probabilities`] (diffuse, specular,
+    /// coat, sheen in that order), then the cosine lobe, a visible normal
+    /// of the base's or the coat's GGX with V reflected (`L = 2(V·m)m −
+    /// V`), or a uniform direction of the hemisphere. A reflection below
+    /// the surface is invalid (`None`, no resampling), as are V below the
+    /// surface and a material that scatters nothing.
     pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
         let n_dot_v = v.dot(n);
         if n_dot_v <= 0.0 {
             return None;
         }
-        let ps = self.specular_probability(n_dot_v)?;
+        let p = self.lobe_probabilities(n_dot_v)?;
         let frame = Frame::from_normal(n);
-        let (l, flags) = if u[0] < 1.0 - ps {
+        // The last lobe with a probability takes what rounding leaves above
+        // the sum.
+        let (to_specular, to_coat) = (p.diffuse + p.specular, p.diffuse + p.specular + p.clearcoat);
+        let (l, flags) = if u[0] < p.diffuse {
             (
                 frame.to_world(sample_cosine_hemisphere(u[1], u[2])),
                 BsdfFlags::DIFFUSE_REFLECTION,
             )
-        } else {
-            let m_local = self
-                .ndf()
-                .sample_visible_normal(frame.to_local(v), u[1], u[2]);
-            let m = frame.to_world(m_local);
+        } else if u[0] < to_coat || p.sheen == 0.0 {
+            let ndf = if u[0] < to_specular || p.clearcoat == 0.0 {
+                self.ndf()
+            } else {
+                self.coat_ndf()
+            };
+            let m = frame.to_world(ndf.sample_visible_normal(frame.to_local(v), u[1], u[2]));
             let v_dot_m = v.dot(m);
             if v_dot_m <= 0.0 {
                 return None;
             }
             (2.0 * v_dot_m * m - v, BsdfFlags::GLOSSY_REFLECTION)
+        } else {
+            (
+                frame.to_world(sample_uniform_cone(u[1], u[2], 1.0)),
+                BsdfFlags::GLOSSY_REFLECTION,
+            )
         };
         if l.dot(n) <= 0.0 {
             return None;
         }
         reflected_sample(l, self.eval_pdf_lobes(n, l, v), flags)
     }
+}
+
+/// The lobe choice of [`GltfPbr::sample`] at one view: each ≥ 0, summing
+/// to 1.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LobeProbabilities {
+    pub diffuse: f32,
+    pub specular: f32,
+    pub clearcoat: f32,
+    pub sheen: f32,
 }
 
 #[cfg(test)]
@@ -408,7 +603,24 @@ mod tests {
                     ior,
                     specular,
                     specular_color: colour,
-                    energy_compensation: false,
+                    ..GltfPbr::default()
+                });
+            }
+        }
+        // The first material under a coat, a sheen and both.
+        let plastic = out[2];
+        for (clearcoat, sheen_color) in [
+            (1.0, Vec3::ZERO),
+            (0.0, Vec3::new(0.9, 0.5, 0.2)),
+            (0.5, Vec3::splat(0.6)),
+        ] {
+            for roughness in [0.0, 0.3, 1.0] {
+                out.push(GltfPbr {
+                    clearcoat,
+                    clearcoat_roughness: roughness,
+                    sheen_color,
+                    sheen_roughness: roughness,
+                    ..plastic
                 });
             }
         }
@@ -448,16 +660,18 @@ mod tests {
                 checked += usize::from(pdf > 0.0);
             }
         }
-        // Both directions up in 1/4 of the 72 000 draws, a black material
-        // in 1/6 of those: ~15 000. The bound says the sweep is not vacuous.
-        assert!(checked > 12_000, "only {checked} inputs had a non-zero pdf");
+        // Both directions up in 1/4 of the 90 000 draws, a black material
+        // in 6 of 45: ~19 500. The bound says the sweep is not vacuous.
+        assert!(checked > 16_000, "only {checked} inputs had a non-zero pdf");
     }
 
     /// The lobes by hand: a dielectric is diffuse and glossy, a metal
     /// glossy only, specular 0 leaves the diffuse lobe alone, a black
     /// dielectric without specular has none, and under the near-mirror
     /// rule (Phong 1000 ↔ GGX α ≈ 0.0447) a smooth metal is specular and
-    /// a rough one glossy. Swapping a flag or ignoring the metalness fails.
+    /// a rough one glossy, and so is a smooth metal under a rough coat or
+    /// a sheen; a coat or a sheen alone over black is glossy. Swapping a
+    /// flag, ignoring the metalness or a layer, fails.
     #[test]
     fn lobes_follow_the_parameters() {
         let off = BsdfContext::default();
@@ -486,10 +700,46 @@ mod tests {
             let g = m(metallic, specular, roughness, base);
             assert_eq!(g.lobes(ctx), want, "{g:?} under {ctx:?}");
         }
+        let smooth_metal = m(1.0, 1.0, 0.2, c);
+        let coat = |clearcoat, clearcoat_roughness| GltfPbr {
+            clearcoat,
+            clearcoat_roughness,
+            ..smooth_metal
+        };
+        let sheen = GltfPbr {
+            sheen_color: c,
+            ..smooth_metal
+        };
+        let black = m(0.0, 0.0, 0.5, z);
+        for (g, ctx, want) in [
+            (coat(1.0, 0.1), &rule, BsdfFlags::SPECULAR_REFLECTION),
+            (coat(1.0, 0.5), &rule, BsdfFlags::GLOSSY_REFLECTION),
+            (coat(0.0, 0.5), &rule, BsdfFlags::SPECULAR_REFLECTION),
+            (sheen, &rule, BsdfFlags::GLOSSY_REFLECTION),
+            (
+                GltfPbr {
+                    clearcoat: 1.0,
+                    ..black
+                },
+                &off,
+                BsdfFlags::GLOSSY_REFLECTION,
+            ),
+            (
+                GltfPbr {
+                    sheen_color: c,
+                    ..black
+                },
+                &off,
+                BsdfFlags::GLOSSY_REFLECTION,
+            ),
+        ] {
+            assert_eq!(g.lobes(ctx), want, "{g:?} under {ctx:?}");
+        }
     }
 
     /// The declared defaults are glTF's: white base colour, metallic and
-    /// roughness 1, ior 1.5, specular 1 and a white specular colour.
+    /// roughness 1, ior 1.5, specular 1 and a white specular colour, no
+    /// clear coat (factor 0, roughness 0) and no sheen (black, roughness 0).
     #[test]
     fn defaults_are_gltfs() {
         let d = GltfPbr::default();
@@ -504,6 +754,16 @@ mod tests {
             ),
             (Vec3::ONE, 1.0, 1.0, 1.5, 1.0, Vec3::ONE)
         );
+        assert_eq!(
+            (
+                d.clearcoat,
+                d.clearcoat_roughness,
+                d.sheen_color,
+                d.sheen_roughness
+            ),
+            (0.0, 0.0, Vec3::ZERO, 0.0)
+        );
+        assert!(d.sheen().is_none());
         assert!((d.dielectric_f0() - Vec3::splat(0.04)).abs().max_element() < 1e-8);
         assert_eq!(d.ndf().alpha, 1.0);
         let smooth = GltfPbr {

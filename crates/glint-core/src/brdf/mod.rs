@@ -2,11 +2,12 @@
 //! *model*, one of a closed set dispatched by tag (pbrt-v4's `BxDF`); each
 //! model lives in its own file with its parameter list: the chapter's
 //! Cook–Torrance with the Phong NDF ([`cook_torrance`], [`phong`]), and
-//! glTF 2.0's metallic-roughness BRDF with GGX ([`gltf_pbr`], [`ggx`]).
+//! glTF 2.0's metallic-roughness BRDF with GGX and its clear-coat and
+//! sheen layers ([`gltf_pbr`], [`ggx`], [`sheen`]).
 //! `shaders/brdf.wgsl` mirrors this dispatch with a `switch` on
 //! `Material.model`, and each model file has its WGSL twin named after it
 //! (`brdf_cook_torrance.wgsl`, `brdf_phong.wgsl`, `brdf_gltf_pbr.wgsl`,
-//! `brdf_ggx.wgsl`), function for function, in the same order of
+//! `brdf_ggx.wgsl`, `brdf_sheen.wgsl`), function for function, in the same order of
 //! operations.
 //!
 //! At a hit the integrator turns the material into a [`Bsdf`] (the model
@@ -48,6 +49,8 @@ pub mod ggx_albedo;
 pub mod gltf_pbr;
 pub mod params;
 pub mod phong;
+pub mod sheen;
+pub mod sheen_albedo;
 
 pub use cook_torrance::{CookTorrance, NV_EPSILON, fresnel_schlick};
 pub use flags::BsdfFlags;
@@ -55,6 +58,7 @@ pub use ggx::{GGX_ALPHA_MIN, GgxNdf};
 pub use gltf_pbr::GltfPbr;
 pub use params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 pub use phong::{ALPHA_MAX, G1_FIT_LIMIT, G1Form, PhongNdf, SQRT_PI, clamp_alpha};
+pub use sheen::{CharlieSheen, SHEEN_ROUGHNESS_MIN};
 
 /// `Material.model` of [`ModelKind::CookTorrance`], shared with WGSL.
 pub const MODEL_COOK_TORRANCE: u32 = 0;
@@ -234,10 +238,21 @@ impl Model {
     }
 }
 
+/// Where the sheen's albedo table starts in [`albedo_tables`]
+/// (`SHEEN_ALBEDO_OFFSET` in `shaders/common.wgsl`).
+pub const SHEEN_ALBEDO_OFFSET: usize = ggx::ALBEDO_NODES * ggx::ALBEDO_NODES;
+
+/// The GPU's `albedo_tables` binding: GGX's albedo table
+/// ([`ggx_albedo::GGX_ALBEDO`]) then the sheen's
+/// ([`sheen_albedo::SHEEN_ALBEDO`], from [`SHEEN_ALBEDO_OFFSET`]).
+pub fn albedo_tables() -> Vec<f32> {
+    [ggx_albedo::GGX_ALBEDO, sheen_albedo::SHEEN_ALBEDO].concat()
+}
+
 /// The words of the GPU material's payload (`MATERIAL_PAYLOAD_WORDS` in
 /// `shaders/common.wgsl`): room for any model's parameter list, a colour
 /// taking three (glint-gpu's layout test checks every model fits).
-pub const MATERIAL_PAYLOAD_WORDS: usize = 12;
+pub const MATERIAL_PAYLOAD_WORDS: usize = 16;
 
 /// What the trace tells every BSDF it builds, beside the material's own
 /// parameters (Mitsuba 3's `BSDFContext`).

@@ -31,9 +31,9 @@ pub(super) struct SceneBuffers {
     pub coverage: wgpu::Buffer,
     pub triangle_colors: wgpu::Buffer,
     pub instances: wgpu::Buffer,
-    /// glint-core's `brdf::ggx_albedo::GGX_ALBEDO`, for the energy
-    /// compensation.
-    pub ggx_albedo: wgpu::Buffer,
+    /// glint-core's `brdf::albedo_tables()`: GGX's albedo, for the energy
+    /// compensation, and the sheen's, for its albedo scaling.
+    pub albedo_tables: wgpu::Buffer,
 }
 
 impl SceneBuffers {
@@ -55,10 +55,10 @@ impl SceneBuffers {
             wide_nodes: storage(ctx, "wide_nodes", &packed.nodes, copy_dst)?,
             wide_leaves: storage::<[u32; 2]>(ctx, "wide_leaves", &packed.leaves, copy_dst)?,
             instances: storage::<Instance>(ctx, "instances", &packed.instances, copy_dst)?,
-            ggx_albedo: storage::<f32>(
+            albedo_tables: storage::<f32>(
                 ctx,
-                "ggx_albedo",
-                &glint_core::brdf::ggx_albedo::GGX_ALBEDO,
+                "albedo_tables",
+                &glint_core::brdf::albedo_tables(),
                 copy_dst,
             )?,
             spheres: storage::<Sphere>(ctx, "spheres", scene.spheres(), copy_dst)?,
@@ -170,7 +170,7 @@ pub(super) fn bindings<'a>(
         (Binding::Coverage, &scene.coverage),
         (Binding::TriangleColors, &scene.triangle_colors),
         (Binding::Instances, &scene.instances),
-        (Binding::GgxAlbedo, &scene.ggx_albedo),
+        (Binding::AlbedoTables, &scene.albedo_tables),
     ]
 }
 

@@ -63,7 +63,7 @@ pub struct TextureQuery {
 pub struct TextureResult {
     pub sample: [f32; 4],
     /// The textured material's payload (`Model::gpu_payload`) and tag.
-    pub payload: [f32; 12],
+    pub payload: [f32; glint_core::brdf::MATERIAL_PAYLOAD_WORDS],
     pub emission: [f32; 3],
     pub model: u32,
     pub normal: [f32; 3],
@@ -82,7 +82,7 @@ pub struct ModelParityIn {
     pub _pad1: f32,
     pub u: [f32; 3],
     pub _pad2: f32,
-    pub payload: [f32; 12],
+    pub payload: [f32; glint_core::brdf::MATERIAL_PAYLOAD_WORDS],
 }
 
 #[repr(C)]

@@ -14,6 +14,75 @@ use crate::texture::{MaterialTextures, TextureRef};
 /// colour.
 pub(super) const SLOTS: usize = 6;
 
+/// KHR_materials_clearcoat's and KHR_materials_sheen's factors, with the
+/// extensions' defaults where a field is absent (no coat, no sheen). The
+/// gltf crate reads neither extension: they come from the material's
+/// extension JSON.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct LayerFactors {
+    pub clearcoat: f32,
+    pub clearcoat_roughness: f32,
+    pub sheen_color: Vec3,
+    pub sheen_roughness: f32,
+    /// The layers' textures the material names (not read yet).
+    pub textures: [Option<&'static str>; 5],
+}
+
+/// The clear coat's and the sheen's factors of `m`, or what is wrong with
+/// them (a field of the wrong JSON type; their ranges are
+/// [`super::validate::check_material_ranges`]'s).
+pub(super) fn layer_factors(m: &gltf::Material) -> Result<LayerFactors, String> {
+    let number = |ext: &str, v: &gltf::json::Value, key: &str, default: f32| match v.get(key) {
+        None => Ok(default),
+        Some(x) => x
+            .as_f64()
+            .map(|x| x as f32)
+            .ok_or_else(|| format!("{ext}.{key} is {x}, not a number")),
+    };
+    let mut out = LayerFactors {
+        clearcoat: 0.0,
+        clearcoat_roughness: 0.0,
+        sheen_color: Vec3::ZERO,
+        sheen_roughness: 0.0,
+        textures: [None; 5],
+    };
+    const COAT: &str = "KHR_materials_clearcoat";
+    const SHEEN: &str = "KHR_materials_sheen";
+    if let Some(c) = m.extension_value(COAT) {
+        out.clearcoat = number(COAT, c, "clearcoatFactor", 0.0)?;
+        out.clearcoat_roughness = number(COAT, c, "clearcoatRoughnessFactor", 0.0)?;
+        for (i, key) in [
+            "clearcoatTexture",
+            "clearcoatRoughnessTexture",
+            "clearcoatNormalTexture",
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            out.textures[i] = c.get(key).map(|_| key);
+        }
+    }
+    if let Some(s) = m.extension_value(SHEEN) {
+        out.sheen_roughness = number(SHEEN, s, "sheenRoughnessFactor", 0.0)?;
+        if let Some(c) = s.get("sheenColorFactor") {
+            let rgb: Option<Vec<f32>> = c
+                .as_array()
+                .filter(|a| a.len() == 3)
+                .and_then(|a| a.iter().map(|x| x.as_f64().map(|x| x as f32)).collect());
+            out.sheen_color = Vec3::from_slice(&rgb.ok_or_else(|| {
+                format!("{SHEEN}.sheenColorFactor is {c}, not an array of 3 numbers")
+            })?);
+        }
+        for (i, key) in ["sheenColorTexture", "sheenRoughnessTexture"]
+            .into_iter()
+            .enumerate()
+        {
+            out.textures[3 + i] = s.get(key).map(|_| key);
+        }
+    }
+    Ok(out)
+}
+
 /// A glTF material as glint holds it.
 pub(super) struct Mapped {
     /// Its model and parameters (as [`crate::metallic_roughness`] maps them).
@@ -76,6 +145,20 @@ pub(super) fn map_material(
             (slots, refs, sg.diffuse_factor()[3])
         }
         None => {
+            // check_material_ranges has read them already.
+            let layers = layer_factors(m).unwrap_or_else(|e| unreachable!("{e}"));
+            for t in layers.textures.into_iter().flatten() {
+                b.warn_once(format!(
+                    "{path}: material '{name}': its {t} is not read yet; the factor alone is used"
+                ));
+            }
+            if model == ModelKind::CookTorrance
+                && (layers.clearcoat > 0.0 || layers.sheen_color != Vec3::ZERO)
+            {
+                b.warn_once(format!(
+                    "{path}: material '{name}': its clear coat and sheen are ignored under --gltf-brdf phong (the chapter's model has neither)"
+                ));
+            }
             let base = Vec3::from_slice(&pbr.base_color_factor()[..3]);
             let (spec_factor, spec_color) = match m.specular() {
                 Some(s) => (s.specular_factor(), Vec3::from(s.specular_color_factor())),
@@ -84,7 +167,13 @@ pub(super) fn map_material(
             let ior = m.ior().unwrap_or(1.5);
             let slots =
                 MaterialTextures::factors(base, pbr.metallic_factor(), pbr.roughness_factor())
-                    .with_specular(spec_factor, spec_color, ior);
+                    .with_specular(spec_factor, spec_color, ior)
+                    .with_layers(
+                        layers.clearcoat,
+                        layers.clearcoat_roughness,
+                        layers.sheen_color,
+                        layers.sheen_roughness,
+                    );
             let mut refs = [TextureRef::none(); SLOTS];
             if let Some(t) = pbr.base_color_texture() {
                 let what = format!("material '{name}' baseColorTexture");

@@ -1,8 +1,11 @@
 //! glTF 2.0 import (`gltf` crate), following the spec: node hierarchy
 //! transforms (world = parent · T·R·S), normals by the inverse transpose,
 //! windings flipped under a negative determinant, triangle primitives only,
-//! perspective cameras, and metallic-roughness materials mapped onto the
-//! chapter's model:
+//! perspective cameras, and metallic-roughness materials on glTF's own BRDF
+//! (the `gltf-pbr` model: [`crate::brdf::gltf_pbr`]) with their
+//! `KHR_materials_specular`, `KHR_materials_ior`, `KHR_materials_clearcoat`
+//! and `KHR_materials_sheen` factors, or under `--gltf-brdf phong` mapped
+//! onto the chapter's model (which has no coat or sheen):
 //!
 //! - `Kd = baseColor · (1 − metallic)`
 //! - `Ks = lerp(F0, baseColor, metallic)`, `F0 = 0.04 · specularFactor · specularColorFactor`
@@ -36,10 +39,12 @@ use nodes::{Append, append_document, choose_camera};
 use validate::{check_accessors, check_asset_version, check_required_extensions};
 
 /// Extensions whose meaning is implemented.
-const SUPPORTED_EXTENSIONS: [&str; 8] = [
+const SUPPORTED_EXTENSIONS: [&str; 10] = [
     "EXT_mesh_gpu_instancing",
     "KHR_materials_specular",
     "KHR_materials_ior",
+    "KHR_materials_clearcoat",
+    "KHR_materials_sheen",
     "KHR_materials_unlit",
     "KHR_materials_emissive_strength",
     "KHR_lights_punctual",

@@ -168,6 +168,36 @@ pub(super) fn check_material_ranges(
             "in [0, 1]",
         ));
     }
+    let layers = super::material::layer_factors(m)
+        .map_err(|e| gerr(path, format!("material '{name}': {e}")))?;
+    if m.extension_value("KHR_materials_clearcoat").is_some() {
+        checks.push((
+            "KHR_materials_clearcoat.clearcoatFactor",
+            vec![layers.clearcoat],
+            unit,
+            "in [0, 1]",
+        ));
+        checks.push((
+            "KHR_materials_clearcoat.clearcoatRoughnessFactor",
+            vec![layers.clearcoat_roughness],
+            unit,
+            "in [0, 1]",
+        ));
+    }
+    if m.extension_value("KHR_materials_sheen").is_some() {
+        checks.push((
+            "KHR_materials_sheen.sheenColorFactor",
+            layers.sheen_color.to_array().to_vec(),
+            unit,
+            "each component in [0, 1]",
+        ));
+        checks.push((
+            "KHR_materials_sheen.sheenRoughnessFactor",
+            vec![layers.sheen_roughness],
+            unit,
+            "in [0, 1]",
+        ));
+    }
     for (field, values, ok, rule) in checks {
         if let Some(v) = values.iter().find(|v| !(v.is_finite() && ok(**v))) {
             return Err(gerr(

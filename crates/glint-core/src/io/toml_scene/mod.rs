@@ -73,6 +73,10 @@
 //! specular_color = [1.0, 1.0, 1.0]
 //! ior = 1.5                 # KHR_materials_ior
 //! normal_scale = 1.0
+//! clearcoat = 0.0           # KHR_materials_clearcoat
+//! clearcoat_roughness = 0.0
+//! sheen_color = [0.0, 0.0, 0.0]   # KHR_materials_sheen
+//! sheen_roughness = 0.0
 //! textures = true           # false: the factors alone, textures off
 //! ```
 

@@ -4,7 +4,7 @@
 
 use std::collections::BTreeMap;
 
-use glam::{EulerRot, Mat4, Quat, Vec3};
+use glam::{EulerRot, Mat4, Quat, Vec3, Vec4};
 use serde::{Deserialize, Serialize};
 
 use super::errors::{model_names, quoted, toml_message};
@@ -206,6 +206,14 @@ pub struct FactorsDesc {
     pub ior: Option<f32>,
     /// normalTexture's scale.
     pub normal_scale: Option<f32>,
+    /// KHR_materials_clearcoat's clearcoatFactor and
+    /// clearcoatRoughnessFactor, each in [0, 1].
+    pub clearcoat: Option<f32>,
+    pub clearcoat_roughness: Option<f32>,
+    /// KHR_materials_sheen's sheenColorFactor (each in [0, 1]) and
+    /// sheenRoughnessFactor (in [0, 1]).
+    pub sheen_color: Option<Vec3>,
+    pub sheen_roughness: Option<f32>,
     /// `false`: the factors alone, the textures off.
     pub textures: Option<bool>,
     /// The material's `emission` (emissiveFactor × strength), when its
@@ -214,7 +222,7 @@ pub struct FactorsDesc {
 }
 
 impl FactorsDesc {
-    const KEYS: [&str; 8] = [
+    const KEYS: [&str; 12] = [
         "base_color",
         "metallic",
         "roughness",
@@ -222,6 +230,10 @@ impl FactorsDesc {
         "specular_color",
         "ior",
         "normal_scale",
+        "clearcoat",
+        "clearcoat_roughness",
+        "sheen_color",
+        "sheen_roughness",
         "textures",
     ];
 
@@ -237,6 +249,10 @@ impl FactorsDesc {
             specular_color: Some(Vec3::new(sr, sg, sb)),
             ior: Some(mt.ior),
             normal_scale: Some(mt.normal_scale),
+            clearcoat: Some(mt.clearcoat),
+            clearcoat_roughness: Some(mt.clearcoat_roughness),
+            sheen_color: Some(Vec4::from(mt.sheen_color_roughness).truncate()),
+            sheen_roughness: Some(mt.sheen_color_roughness[3]),
             textures: Some(textures),
             emission: Some(emission),
         }
@@ -266,6 +282,18 @@ impl FactorsDesc {
         }
         if let Some(n) = self.normal_scale {
             mt.normal_scale = n;
+        }
+        if let Some(c) = self.clearcoat {
+            mt.clearcoat = c;
+        }
+        if let Some(r) = self.clearcoat_roughness {
+            mt.clearcoat_roughness = r;
+        }
+        if let Some(c) = self.sheen_color {
+            mt.sheen_color_roughness[..3].copy_from_slice(&c.to_array());
+        }
+        if let Some(r) = self.sheen_roughness {
+            mt.sheen_color_roughness[3] = r;
         }
         mt
     }
@@ -311,6 +339,10 @@ impl FactorsDesc {
                 "specular" => f.specular = Some(unit(key, value)?),
                 "specular_color" => f.specular_color = Some(specular_colour(value)?),
                 "ior" => f.ior = Some(ior(value)?),
+                "clearcoat" => f.clearcoat = Some(unit(key, value)?),
+                "clearcoat_roughness" => f.clearcoat_roughness = Some(unit(key, value)?),
+                "sheen_color" => f.sheen_color = Some(unit_colour(key, value)?),
+                "sheen_roughness" => f.sheen_roughness = Some(unit(key, value)?),
                 "normal_scale" => {
                     f.normal_scale = Some(
                         number(value)
@@ -358,6 +390,18 @@ impl FactorsDesc {
         }
         if let Some(n) = self.normal_scale {
             t.insert("normal_scale".into(), scalar(n));
+        }
+        if let Some(c) = self.clearcoat {
+            t.insert("clearcoat".into(), scalar(c));
+        }
+        if let Some(r) = self.clearcoat_roughness {
+            t.insert("clearcoat_roughness".into(), scalar(r));
+        }
+        if let Some(c) = self.sheen_color {
+            t.insert("sheen_color".into(), colour_value(c));
+        }
+        if let Some(r) = self.sheen_roughness {
+            t.insert("sheen_roughness".into(), scalar(r));
         }
         if let Some(on) = self.textures {
             t.insert("textures".into(), on.into());
