@@ -15,8 +15,10 @@ storage binding (`albedo_tables`).
 The integral is a midpoint rule over the half vector (theta_h, phi_h) with
 the Jacobian 4 (V·H) of reflection, in f64 (numpy), 1600 × 256 cells over
 the hemisphere of H: the narrowest lobe (alpha = 1/1024) is ~0.03 rad wide,
-~30 cells. Doubling both resolutions changes no entry by more than the
-bound printed at the end (run with --check)."""
+~30 cells. Doubling both resolutions (--check, a few minutes) moves an
+entry by at most 1.2e-2, at the largest, E = 6.18 (N·V = 1e-3, roughness
+1/32: 0.2%); 7e-4 at N·V = 1e-3 and roughness 1/8, and below 1e-6 from
+N·V = 1/8 on."""
 import sys
 
 import numpy as np

@@ -26,6 +26,19 @@ const LIGHT_SPOT: u32 = 4u;
 const LIGHT_DIRECTIONAL: u32 = 5u;
 const LIGHT_ENVIRONMENT_MAP: u32 = 6u;
 const NO_TEXTURE: u32 = 0xffffffffu;
+// texture::Slot and its sizes.
+const SLOTS: u32 = 10u;
+const UV_ROWS: u32 = 6u;
+const SLOT_BASE_COLOR: u32 = 0u;
+const SLOT_METALLIC_ROUGHNESS: u32 = 1u;
+const SLOT_EMISSIVE: u32 = 2u;
+const SLOT_NORMAL: u32 = 3u;
+const SLOT_SPECULAR: u32 = 4u;
+const SLOT_SPECULAR_COLOR: u32 = 5u;
+const SLOT_CLEARCOAT: u32 = 6u;
+const SLOT_CLEARCOAT_ROUGHNESS: u32 = 7u;
+const SLOT_SHEEN_COLOR: u32 = 8u;
+const SLOT_SHEEN_ROUGHNESS: u32 = 9u;
 const NO_UV: u32 = 0xffffffffu;
 const NO_COLOR: u32 = 0xffffffffu;
 // How many surfaces a ray passes through at most (glint-core's
@@ -134,13 +147,13 @@ struct TextureInfo {
 struct MaterialTextures {
     base_metallic: vec4<f32>,
     specular_color_roughness: vec4<f32>,
-    base_color: u32,
-    metallic_roughness: u32,
-    emissive: u32,
-    normal: u32,
+    // KHR_materials_sheen's colour factor (rgb) and roughness factor.
+    sheen_color_roughness: vec4<f32>,
+    // Each slot's texture (SLOT_* indices) or NO_TEXTURE.
+    slots: array<u32, SLOTS>,
+    // Each slot's UV row, 3 bits per slot from slot 0 up.
+    slot_rows: u32,
     normal_scale: f32,
-    specular: u32,
-    specular_color: u32,
     specular_factor: f32,
     ior: f32,
     // MODEL_GLTF_PBR or MODEL_COOK_TORRANCE: the model the factors map onto.
@@ -148,18 +161,13 @@ struct MaterialTextures {
     // KHR_materials_clearcoat's factor and roughness factor.
     clearcoat: f32,
     clearcoat_roughness: f32,
-    // KHR_materials_sheen's colour factor (rgb) and roughness factor.
-    sheen_color_roughness: vec4<f32>,
+    _pad: array<u32, 3>,
 }
 
-// Per slot, its UV set with its KHR_texture_transform applied.
+// The UV rows (a texCoord set under one KHR_texture_transform) its
+// material's slots read, at the three vertices.
 struct TriangleUvs {
-    base_color: array<vec2<f32>, 3>,
-    metallic_roughness: array<vec2<f32>, 3>,
-    emissive: array<vec2<f32>, 3>,
-    normal: array<vec2<f32>, 3>,
-    specular: array<vec2<f32>, 3>,
-    specular_color: array<vec2<f32>, 3>,
+    rows: array<array<vec2<f32>, 3>, UV_ROWS>,
     // xyz and the bitangent's handedness w (TANGENT or MikkTSpace).
     tangent: array<vec4<f32>, 3>,
 }

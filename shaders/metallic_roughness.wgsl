@@ -25,13 +25,18 @@ fn metallic_roughness_material(g: GltfPbr, model: u32, emission: vec3<f32>) -> M
 }
 
 // textured_material: the factors times the texels, as MaterialTextures.model says.
-fn textured_material(m: MaterialTextures, uv: SlotUvs, emission: vec3<f32>) -> Material {
-    let base = m.base_metallic.xyz * sample_slot(m.base_color, uv.base_color).xyz;
-    let mr = sample_slot(m.metallic_roughness, uv.metallic_roughness);
+fn textured_material(m: MaterialTextures, uv: HitUvs, emission: vec3<f32>) -> Material {
+    let base = m.base_metallic.xyz * sample_material_slot(m, SLOT_BASE_COLOR, uv).xyz;
+    let mr = sample_material_slot(m, SLOT_METALLIC_ROUGHNESS, uv);
     let metallic = clamp(m.base_metallic.w * mr.z, 0.0, 1.0);
     let roughness = clamp(m.specular_color_roughness.w * mr.y, 0.0, 1.0);
-    let specular_color = m.specular_color_roughness.xyz * sample_slot(m.specular_color, uv.specular_color).xyz;
-    let specular = m.specular_factor * sample_slot(m.specular, uv.specular).w;
-    let g = GltfPbr(base, metallic, roughness, m.ior, specular, specular_color, m.clearcoat, m.clearcoat_roughness, m.sheen_color_roughness.xyz, m.sheen_color_roughness.w, 0u);
-    return metallic_roughness_material(g, m.model, textured_emission(m, uv.emissive, emission));
+    let specular_color = m.specular_color_roughness.xyz * sample_material_slot(m, SLOT_SPECULAR_COLOR, uv).xyz;
+    let specular = m.specular_factor * sample_material_slot(m, SLOT_SPECULAR, uv).w;
+    let clearcoat = m.clearcoat * sample_material_slot(m, SLOT_CLEARCOAT, uv).x;
+    let clearcoat_roughness = m.clearcoat_roughness * sample_material_slot(m, SLOT_CLEARCOAT_ROUGHNESS, uv).y;
+    let sheen_color = m.sheen_color_roughness.xyz * sample_material_slot(m, SLOT_SHEEN_COLOR, uv).xyz;
+    let sheen_roughness = m.sheen_color_roughness.w * sample_material_slot(m, SLOT_SHEEN_ROUGHNESS, uv).w;
+    let g = GltfPbr(base, metallic, roughness, m.ior, specular, specular_color, clearcoat, clearcoat_roughness, sheen_color, sheen_roughness, 0u);
+    let uv_e = hit_uvs_of(uv, m, SLOT_EMISSIVE);
+    return metallic_roughness_material(g, m.model, textured_emission(m, uv_e, emission));
 }

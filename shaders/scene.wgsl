@@ -124,7 +124,7 @@ fn surface(ray: Ray, hit: Hit) -> SurfacePoint {
 // handedness vertex 0's).
 fn mapped_normal(t: Triangle, hit: Hit, s: vec3<f32>, ng: vec3<f32>) -> vec3<f32> {
     let mt = material_textures[t.material];
-    if (t.uvs == NO_UV || mt.normal == NO_TEXTURE) {
+    if (t.uvs == NO_UV || mt.slots[SLOT_NORMAL] == NO_TEXTURE) {
         return s;
     }
     let uv = triangle_uvs[t.uvs];
@@ -134,7 +134,7 @@ fn mapped_normal(t: Triangle, hit: Hit, s: vec3<f32>, ng: vec3<f32>) -> vec3<f32
         tangent3 = instance_world_vector(instances[hit.instance], tangent3);
     }
     let tangent = vec4<f32>(tangent3, uv.tangent[0].w);
-    let uv_n = interpolate_uv(uv.normal, b0, hit.b1, hit.b2);
+    let uv_n = interpolate_uv(uv.rows[material_row(mt, SLOT_NORMAL)], b0, hit.b1, hit.b2);
     return normal_mapped(mt, uv_n, s, tangent, ng);
 }
 
@@ -164,12 +164,6 @@ fn shading_material(hit: Hit, material: u32) -> Material {
         let c = triangle_color_at(t.colors, b0, hit.b1, hit.b2);
         mtc.base_metallic = vec4<f32>(mt.base_metallic.xyz * c.xyz, mt.base_metallic.w);
     }
-    let slots = SlotUvs(
-        interpolate_uv(uv.base_color, b0, hit.b1, hit.b2),
-        interpolate_uv(uv.metallic_roughness, b0, hit.b1, hit.b2),
-        interpolate_uv(uv.emissive, b0, hit.b1, hit.b2),
-        interpolate_uv(uv.specular, b0, hit.b1, hit.b2),
-        interpolate_uv(uv.specular_color, b0, hit.b1, hit.b2));
-    return textured_material(mtc, slots, m.emission);
+    return textured_material(mtc, HitUvs(t.uvs, vec3<f32>(b0, hit.b1, hit.b2)), m.emission);
 }
 

@@ -66,33 +66,54 @@ fn sample_slot(index: u32, uv: vec2<f32>) -> vec4<f32> {
 }
 
 fn is_textured(m: MaterialTextures) -> bool {
-    return m.base_color != NO_TEXTURE || m.metallic_roughness != NO_TEXTURE || m.emissive != NO_TEXTURE
-        || m.normal != NO_TEXTURE || m.specular != NO_TEXTURE || m.specular_color != NO_TEXTURE;
+    for (var k = 0u; k < SLOTS; k++) {
+        if (m.slots[k] != NO_TEXTURE) {
+            return true;
+        }
+    }
+    return false;
 }
 
-// texture::SlotUvs: a textured material's slots' coordinates at a hit.
-struct SlotUvs {
-    base_color: vec2<f32>,
-    metallic_roughness: vec2<f32>,
-    emissive: vec2<f32>,
-    specular: vec2<f32>,
-    specular_color: vec2<f32>,
+// MaterialTextures::row: the UV row a slot reads.
+fn material_row(m: MaterialTextures, slot: u32) -> u32 {
+    return (m.slot_rows >> (3u * slot)) & 7u;
+}
+
+// texture::HitUvs: a textured triangle's UV rows (its index in
+// triangle_uvs, read in place) at a hit's barycentrics.
+struct HitUvs {
+    uvs: u32,
+    b: vec3<f32>,
 }
 
 fn interpolate_uv(s: array<vec2<f32>, 3>, b0: f32, b1: f32, b2: f32) -> vec2<f32> {
     return s[0] * b0 + s[1] * b1 + s[2] * b2;
 }
 
+// HitUvs::of: a slot's UV, its row interpolated.
+fn hit_uvs_of(uv: HitUvs, m: MaterialTextures, slot: u32) -> vec2<f32> {
+    return interpolate_uv(triangle_uvs[uv.uvs].rows[material_row(m, slot)], uv.b.x, uv.b.y, uv.b.z);
+}
+
+// sample_material_slot: a slot's texel at the hit, 1 for an empty slot.
+fn sample_material_slot(m: MaterialTextures, slot: u32, uv: HitUvs) -> vec4<f32> {
+    let index = m.slots[slot];
+    if (index == NO_TEXTURE) {
+        return vec4<f32>(1.0);
+    }
+    return sample_slot(index, hit_uvs_of(uv, m, slot));
+}
+
 // textured_emission: emissiveFactor × strength times the emissive texels.
 fn textured_emission(m: MaterialTextures, uv_e: vec2<f32>, emission: vec3<f32>) -> vec3<f32> {
-    return emission * sample_slot(m.emissive, uv_e).xyz;
+    return emission * sample_slot(m.slots[SLOT_EMISSIVE], uv_e).xyz;
 }
 
 // normal_mapped: the texel as a tangent-space normal in the frame of the
 // vertex normal s, its Gram-Schmidt tangent and bitangent cross(s, t)·w;
 // s itself where that would leave s's side of ng or the frame degenerates.
 fn normal_mapped(m: MaterialTextures, uv_n: vec2<f32>, s: vec3<f32>, tangent: vec4<f32>, ng: vec3<f32>) -> vec3<f32> {
-    let c = sample_slot(m.normal, uv_n);
+    let c = sample_slot(m.slots[SLOT_NORMAL], uv_n);
     let x = (c.x * 2.0 - 1.0) * m.normal_scale;
     let y = (c.y * 2.0 - 1.0) * m.normal_scale;
     let z = c.z * 2.0 - 1.0;

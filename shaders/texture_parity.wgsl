@@ -6,7 +6,9 @@
 @group(0) @binding(1) var<storage, read> texels: array<vec4<f32>>;
 @group(0) @binding(2) var<storage, read> texture_infos: array<TextureInfo>;
 @group(0) @binding(3) var<storage, read> texture_slots: array<MaterialTextures>;
-@group(0) @binding(4) var<storage, read_write> texture_results: array<TextureResult>;
+// One triangle's UV rows per query, built by the test from its UVs.
+@group(0) @binding(4) var<storage, read> triangle_uvs: array<TriangleUvs>;
+@group(0) @binding(5) var<storage, read_write> texture_results: array<TextureResult>;
 
 struct TextureQuery {
     uv0: vec2<f32>,
@@ -36,7 +38,7 @@ fn texture_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
     }
     let q = texture_queries[i];
     let s = sample_texture(texture_infos[q.texture], q.uv0);
-    let m = textured_material(texture_slots[q.slots], SlotUvs(q.uv0, q.uv1, q.uv2, q.uv1 * 0.5, q.uv2 * 1.5), vec3<f32>(3.0, 0.5, 1.25));
+    let m = textured_material(texture_slots[q.slots], HitUvs(i, vec3<f32>(0.2, 0.3, 0.5)), vec3<f32>(3.0, 0.5, 1.25));
     let n = normal_mapped(texture_slots[q.slots], q.uv0, q.s.xyz, q.tangent, q.ng.xyz);
     texture_results[i] = TextureResult(s, m.payload, m.emission, m.model, n, 0.0);
 }

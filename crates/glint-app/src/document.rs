@@ -9,7 +9,7 @@ use glint_core::glam::Vec3;
 use glint_core::io::{LoadOptions, load_scene, save_scene_text, tweaks_toml};
 use glint_core::ray::{Hit, HitKind, Ray};
 use glint_core::scene::{NO_UV, Scene, SceneChange};
-use glint_core::texture::{MaterialTextures, NO_TEXTURE, interpolate_uv, sample_slot};
+use glint_core::texture::{MaterialTextures, NO_TEXTURE, Slot, interpolate_uv, sample_slot};
 
 pub struct Document {
     pub scene: Scene,
@@ -126,24 +126,17 @@ impl Document {
         }
         let uv = &scene.triangle_uvs()[t.uvs as usize];
         let b0 = 1.0 - hit.b1 - hit.b2;
-        for (slot, index, uvs) in [
-            ("base colour", mt.base_color, &uv.base_color),
-            (
-                "metallic-roughness",
-                mt.metallic_roughness,
-                &uv.metallic_roughness,
-            ),
-            ("emissive", mt.emissive, &uv.emissive),
-            ("normal", mt.normal, &uv.normal),
-            ("specular", mt.specular, &uv.specular),
-            ("specular colour", mt.specular_color, &uv.specular_color),
-        ] {
+        for slot in Slot::ALL {
+            let index = mt.slot(slot);
             if index == NO_TEXTURE {
                 continue;
             }
-            let at = interpolate_uv(uvs, b0, hit.b1, hit.b2);
+            let at = interpolate_uv(&uv.rows[mt.row(slot)], b0, hit.b1, hit.b2);
             let texel = sample_slot(scene.textures(), index, at);
-            s.push_str(&format!("\n  {slot} texel {texel:.3} at uv {at:.3}"));
+            s.push_str(&format!(
+                "\n  {} texel {texel:.3} at uv {at:.3}",
+                slot.label()
+            ));
         }
         s
     }

@@ -8,7 +8,7 @@ use eframe::egui;
 use glint_core::brdf::{Param, ParamKind, ParamMut, Scale};
 use glint_core::glam::Vec3;
 use glint_core::mis::MisMode;
-use glint_core::texture::{MaterialTextures, NO_TEXTURE};
+use glint_core::texture::{MaterialTextures, NO_TEXTURE, Slot};
 
 use crate::{EXPOSURE_STOPS, Inspector, plots};
 
@@ -130,7 +130,7 @@ impl Inspector {
                 .text("sheen roughness factor"),
         );
         let factors_only = self.doc.factors_alone();
-        if mt.normal != NO_TEXTURE || factors_only {
+        if mt.slot(Slot::Normal) != NO_TEXTURE || factors_only {
             ui.add(egui::Slider::new(&mut f.normal_scale, 0.0..=2.0).text("normal scale"));
         }
         color_strength(ui, "emission", &mut e, 100.0);

@@ -431,7 +431,8 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         app.a.renderer.passes, 0,
         "the edit did not reset the accumulation"
     );
-    let emissive = app.doc.scene.material_textures()[emitter].emissive;
+    let emissive =
+        app.doc.scene.material_textures()[emitter].slot(glint_core::texture::Slot::Emissive);
     assert_ne!(emissive, glint_core::texture::NO_TEXTURE);
     // The textures off: every slot empty on both sides, and the factor's
     // emission now lights the whole quad, so the light set changed.
@@ -456,7 +457,8 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         "still shown with its factor widgets"
     );
     assert_eq!(
-        app.a.renderer.read_material_textures().unwrap()[emitter].emissive,
+        app.a.renderer.read_material_textures().unwrap()[emitter]
+            .slot(glint_core::texture::Slot::Emissive),
         glint_core::texture::NO_TEXTURE
     );
     assert_ne!(
@@ -486,7 +488,11 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         .click_accesskit();
     h.step();
     let back = h.state().doc.scene.material_textures()[emitter];
-    assert_eq!(back.emissive, emissive, "the textures came back");
+    assert_eq!(
+        back.slot(glint_core::texture::Slot::Emissive),
+        emissive,
+        "the textures came back"
+    );
     assert_eq!(
         back.specular_color_roughness[3], 0.25,
         "with the factor as edited"

@@ -11,21 +11,19 @@ pub const NO_LIGHT: u32 = u32::MAX;
 /// Marks "no texture coordinates" in [`Triangle::uvs`].
 pub const NO_UV: u32 = u32::MAX;
 
-/// A triangle's texture coordinates at its three vertices, per texture
-/// slot of its material (base colour, metallic-roughness, emissive,
-/// normal, specular, specular colour): each slot's `texCoord` set with its `KHR_texture_transform`
-/// applied; and the vertex tangents a normal texture is read in (xyz, and
-/// w = ±1, the bitangent's handedness: glTF's `TANGENT`, or MikkTSpace's);
-/// `Scene::triangle_uvs`.
+/// A triangle's texture coordinates at its three vertices, one row per
+/// distinct UV mapping its material's textures use (a `texCoord` set with
+/// a `KHR_texture_transform` applied, [`crate::texture::uv_rows`]), so
+/// slots that share a mapping share a row; and the vertex tangents a
+/// normal texture is read in (xyz, and w = ±1, the bitangent's
+/// handedness: glTF's `TANGENT`, or MikkTSpace's); `Scene::triangle_uvs`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct TriangleUvs {
-    pub base_color: [[f32; 2]; 3],
-    pub metallic_roughness: [[f32; 2]; 3],
-    pub emissive: [[f32; 2]; 3],
-    pub normal: [[f32; 2]; 3],
-    pub specular: [[f32; 2]; 3],
-    pub specular_color: [[f32; 2]; 3],
+    /// The UV rows: each a `texCoord` set under one `KHR_texture_transform`
+    /// at the three vertices; a slot reads the row
+    /// [`crate::texture::MaterialTextures::row`] names.
+    pub rows: [[[f32; 2]; 3]; crate::texture::UV_ROWS],
     pub tangent: [[f32; 4]; 3],
 }
 

@@ -13,7 +13,9 @@ use glam::{Vec3, Vec4};
 
 use crate::brdf::gltf_pbr::f0_of_ior;
 use crate::brdf::{GltfPbr, MODEL_COOK_TORRANCE, Material, Model};
-use crate::texture::{MaterialTextures, SlotUvs, Textures, sample_slot, textured_emission};
+use crate::texture::{
+    HitUvs, MaterialTextures, Slot, Textures, sample_material_slot, textured_emission,
+};
 
 /// The material `model` (a [`MaterialTextures::model`] tag) makes of
 /// glTF's inputs `g`, its factors or its factors times its texels at a hit
@@ -68,25 +70,32 @@ pub fn alpha_from_roughness(r: f32) -> f32 {
     }
 }
 
-/// The material at a textured hit whose slots are at `uv`: each factor
-/// times its texel (the base colour's RGB, the metallic-roughness texel's
-/// B and G, the specular texture's alpha, the specular colour texture's
-/// RGB), as the model [`MaterialTextures::model`] names; `emission` is the
-/// material's own.
+/// The material at a textured hit whose slots are read at `uv`: each
+/// factor times its texel (the base colour's RGB, the metallic-roughness
+/// texel's B and G, the specular texture's alpha, the specular colour
+/// texture's RGB, the clear coat's R and its roughness's G, the sheen
+/// colour's RGB and the sheen roughness's alpha, as their extensions
+/// define them), as the model [`MaterialTextures::model`] names;
+/// `emission` is the material's own.
 pub fn textured_material(
     tex: &Textures,
     m: &MaterialTextures,
-    uv: &SlotUvs,
+    uv: &HitUvs,
     emission: Vec3,
 ) -> Material {
-    let base = Vec4::from(m.base_metallic).truncate()
-        * sample_slot(tex, m.base_color, uv.base_color).truncate();
-    let mr = sample_slot(tex, m.metallic_roughness, uv.metallic_roughness);
+    let texel = |slot| sample_material_slot(tex, m, slot, uv);
+    let base = Vec4::from(m.base_metallic).truncate() * texel(Slot::BaseColor).truncate();
+    let mr = texel(Slot::MetallicRoughness);
     let metallic = (m.base_metallic[3] * mr.z).clamp(0.0, 1.0);
     let roughness = (m.specular_color_roughness[3] * mr.y).clamp(0.0, 1.0);
-    let specular_color = Vec4::from(m.specular_color_roughness).truncate()
-        * sample_slot(tex, m.specular_color, uv.specular_color).truncate();
-    let specular = m.specular_factor * sample_slot(tex, m.specular, uv.specular).w;
+    let specular_color =
+        Vec4::from(m.specular_color_roughness).truncate() * texel(Slot::SpecularColor).truncate();
+    let specular = m.specular_factor * texel(Slot::Specular).w;
+    let clearcoat = m.clearcoat * texel(Slot::Clearcoat).x;
+    let clearcoat_roughness = m.clearcoat_roughness * texel(Slot::ClearcoatRoughness).y;
+    let sheen_color =
+        Vec4::from(m.sheen_color_roughness).truncate() * texel(Slot::SheenColor).truncate();
+    let sheen_roughness = m.sheen_color_roughness[3] * texel(Slot::SheenRoughness).w;
     let g = GltfPbr {
         base_color: base,
         metallic,
@@ -94,20 +103,31 @@ pub fn textured_material(
         ior: m.ior,
         specular,
         specular_color,
-        clearcoat: m.clearcoat,
-        clearcoat_roughness: m.clearcoat_roughness,
-        sheen_color: Vec4::from(m.sheen_color_roughness).truncate(),
-        sheen_roughness: m.sheen_color_roughness[3],
+        clearcoat,
+        clearcoat_roughness,
+        sheen_color,
+        sheen_roughness,
         energy_compensation: false,
     };
-    metallic_roughness_material(g, m.model, textured_emission(tex, m, uv.emissive, emission))
+    let uv_e = uv.of(m, Slot::Emissive);
+    metallic_roughness_material(g, m.model, textured_emission(tex, m, uv_e, emission))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::brdf::ModelKind;
+    use crate::geometry::TriangleUvs;
     use crate::texture::{TextureInfo, WRAP_CLAMP};
+
+    /// A hit on a triangle whose UV rows are all 0 (the 1 × 1 textures
+    /// read the same texel anywhere).
+    fn at_a_hit(uvs: &TriangleUvs) -> HitUvs<'_> {
+        HitUvs {
+            uvs,
+            b: [0.2, 0.3, 0.5],
+        }
+    }
 
     /// One 1 × 1 texture per texel, and their indices.
     fn one_texel_textures<const N: usize>(texels: [[f32; 4]; N]) -> (Textures, [u32; N]) {
@@ -129,9 +149,9 @@ mod tests {
         let mut m = MaterialTextures::factors(Vec3::new(0.7, 0.6, 0.5), 0.0, 0.5)
             .with_specular(1.0, Vec3::new(1.0, 0.75, 0.5), 1.5)
             .with_model(ModelKind::CookTorrance);
-        m.specular = spec;
-        m.specular_color = colour;
-        let mat = textured_material(&tex, &m, &SlotUvs::default(), Vec3::ZERO);
+        m.slots[Slot::Specular as usize] = spec;
+        m.slots[Slot::SpecularColor as usize] = colour;
+        let mat = textured_material(&tex, &m, &at_a_hit(&TriangleUvs::default()), Vec3::ZERO);
         let ct = mat.model.as_cook_torrance().unwrap();
         let want = f0 * Vec3::new(1.0, 0.5, 0.25) * 0.5;
         assert!(
@@ -156,9 +176,9 @@ mod tests {
         let (tex, [base, mr]) = one_texel_textures([[0.5, 1.0, 0.25, 1.0], [0.9, 0.6, 0.5, 1.0]]);
         let mut m = MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, 0.5)
             .with_model(ModelKind::CookTorrance);
-        m.base_color = base;
-        m.metallic_roughness = mr;
-        let mat = textured_material(&tex, &m, &SlotUvs::default(), Vec3::ZERO);
+        m.slots[Slot::BaseColor as usize] = base;
+        m.slots[Slot::MetallicRoughness as usize] = mr;
+        let mat = textured_material(&tex, &m, &at_a_hit(&TriangleUvs::default()), Vec3::ZERO);
         let ct = mat.model.as_cook_torrance().unwrap();
         let close = |a: Vec3, b: Vec3| (a - b).abs().max_element() < 1e-6;
         assert!(close(ct.kd, Vec3::new(0.24, 0.36, 0.06)), "Kd {}", ct.kd);
@@ -174,27 +194,35 @@ mod tests {
     /// Under glTF's own BRDF the factors times the texels are the model's
     /// parameters one for one: base colour = factor × texel RGB, metalness
     /// × B, roughness × G, specular × the specular texel's alpha, specular
-    /// colour × the colour texel's RGB, and the ior as given. A channel
-    /// swapped or a factor not multiplied fails; bound 1e-7, f32 rounding
-    /// of one product.
+    /// colour × the colour texel's RGB, the clear coat × R and its
+    /// roughness × G, the sheen colour × RGB and its roughness × alpha,
+    /// and the ior as given. A channel swapped or a factor not multiplied
+    /// fails; bound 1e-7, f32 rounding of one product.
     #[test]
     fn gltf_brdf_takes_the_factors_times_the_texels() {
-        let (tex, [base, mr, spec, colour]) = one_texel_textures([
+        let (tex, [base, mr, spec, colour, coat]) = one_texel_textures([
             [0.5, 1.0, 0.25, 1.0],
             [0.9, 0.6, 0.5, 1.0],
             [0.9, 0.9, 0.9, 0.5],
             [1.0, 0.5, 0.25, 1.0],
+            [0.5, 0.25, 0.125, 0.75],
         ]);
-        let mut m = MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, 0.5).with_specular(
-            0.6,
-            Vec3::new(2.0, 1.0, 0.5),
-            1.7,
-        );
-        m.base_color = base;
-        m.metallic_roughness = mr;
-        m.specular = spec;
-        m.specular_color = colour;
-        let mat = textured_material(&tex, &m, &SlotUvs::default(), Vec3::ZERO);
+        let mut m = MaterialTextures::factors(Vec3::new(0.8, 0.6, 0.4), 0.8, 0.5)
+            .with_specular(0.6, Vec3::new(2.0, 1.0, 0.5), 1.7)
+            .with_layers(0.9, 0.6, Vec3::new(1.0, 0.5, 0.25), 0.8);
+        for (slot, t) in [
+            (Slot::BaseColor, base),
+            (Slot::MetallicRoughness, mr),
+            (Slot::Specular, spec),
+            (Slot::SpecularColor, colour),
+            (Slot::Clearcoat, coat),
+            (Slot::ClearcoatRoughness, coat),
+            (Slot::SheenColor, coat),
+            (Slot::SheenRoughness, coat),
+        ] {
+            m.slots[slot as usize] = t;
+        }
+        let mat = textured_material(&tex, &m, &at_a_hit(&TriangleUvs::default()), Vec3::ZERO);
         let g = mat.model.as_gltf_pbr().expect("glTF's BRDF by default");
         let close = |a: Vec3, b: Vec3| (a - b).abs().max_element() < 1e-7;
         assert!(close(g.base_color, Vec3::new(0.4, 0.6, 0.1)), "{g:?}");
@@ -205,6 +233,15 @@ mod tests {
         assert!((g.specular - 0.3).abs() < 1e-7, "{g:?}");
         assert!(close(g.specular_color, Vec3::new(2.0, 0.5, 0.125)), "{g:?}");
         assert_eq!(g.ior, 1.7);
+        assert!(
+            (g.clearcoat - 0.45).abs() < 1e-7 && (g.clearcoat_roughness - 0.15).abs() < 1e-7,
+            "{g:?}"
+        );
+        assert!(
+            close(g.sheen_color, Vec3::new(0.5, 0.125, 0.03125)),
+            "{g:?}"
+        );
+        assert!((g.sheen_roughness - 0.6).abs() < 1e-7, "{g:?}");
         let alone = m.factor_material(Vec3::ZERO);
         let g = alone.model.as_gltf_pbr().unwrap();
         assert_eq!(

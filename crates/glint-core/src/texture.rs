@@ -104,7 +104,7 @@ impl TextureRef {
     }
 
     /// The transformed UV of this slot. Applied to each vertex's UV when
-    /// the mesh loads ([`TriangleUvs`](crate::geometry::TriangleUvs) holds each slot's transformed UVs):
+    /// the mesh loads ([`TriangleUvs`](crate::geometry::TriangleUvs) holds each UV row, a mapping its slots share):
     /// the transform is affine, so it commutes with the barycentric
     /// interpolation at a hit, and the GPU then does no transform (whose
     /// `a·u + b·v + c` the software adapter's compiler rounds its own way).
@@ -116,11 +116,135 @@ impl TextureRef {
     }
 }
 
+/// A material's texture slots, the indices of [`MaterialTextures::slots`]
+/// (`SLOT_*` in `shaders/common.wgsl`). Adding a texture of a material is
+/// a slot here, its place in the loader (`io/gltf_scene/material.rs`) and
+/// its use in [`crate::metallic_roughness::textured_material`] and its WGSL
+/// twin; UV storage, emptying and the parity follow.
+#[repr(usize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Slot {
+    /// sRGB RGB scales the base colour, its alpha the coverage.
+    BaseColor = 0,
+    /// Roughness in G, metalness in B (glTF).
+    MetallicRoughness = 1,
+    /// sRGB; scales the material's emission (emissiveFactor × strength).
+    Emissive = 2,
+    /// Tangent-space normals (linear), with `normal_scale` on X and Y.
+    Normal = 3,
+    /// KHR_materials_specular's specularTexture: its alpha scales the
+    /// specular factor.
+    Specular = 4,
+    /// KHR_materials_specular's specularColorTexture: sRGB RGB scales the
+    /// specular colour.
+    SpecularColor = 5,
+    /// KHR_materials_clearcoat's clearcoatTexture: R scales the coat.
+    Clearcoat = 6,
+    /// KHR_materials_clearcoat's clearcoatRoughnessTexture: G scales the
+    /// coat's roughness.
+    ClearcoatRoughness = 7,
+    /// KHR_materials_sheen's sheenColorTexture: sRGB RGB scales the sheen
+    /// colour.
+    SheenColor = 8,
+    /// KHR_materials_sheen's sheenRoughnessTexture: alpha scales the
+    /// sheen's roughness.
+    SheenRoughness = 9,
+}
+
+/// The number of [`Slot`]s.
+pub const SLOTS: usize = 10;
+
+/// The most distinct UV mappings (a `texCoord` set under one
+/// `KHR_texture_transform`) a material's slots may use: the rows of a
+/// [`TriangleUvs`](crate::geometry::TriangleUvs).
+pub const UV_ROWS: usize = 6;
+
+/// Bits of [`MaterialTextures::slot_rows`] per slot.
+const ROW_BITS: usize = 3;
+
+impl Slot {
+    /// Its name in messages and the inspector.
+    pub fn label(self) -> &'static str {
+        match self {
+            Slot::BaseColor => "base colour",
+            Slot::MetallicRoughness => "metallic-roughness",
+            Slot::Emissive => "emissive",
+            Slot::Normal => "normal",
+            Slot::Specular => "specular",
+            Slot::SpecularColor => "specular colour",
+            Slot::Clearcoat => "clear coat",
+            Slot::ClearcoatRoughness => "coat roughness",
+            Slot::SheenColor => "sheen colour",
+            Slot::SheenRoughness => "sheen roughness",
+        }
+    }
+
+    pub const ALL: [Slot; SLOTS] = [
+        Slot::BaseColor,
+        Slot::MetallicRoughness,
+        Slot::Emissive,
+        Slot::Normal,
+        Slot::Specular,
+        Slot::SpecularColor,
+        Slot::Clearcoat,
+        Slot::ClearcoatRoughness,
+        Slot::SheenColor,
+        Slot::SheenRoughness,
+    ];
+}
+
+/// A material's UV rows ([`uv_rows`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct UvRows {
+    /// Each row's mapping (the set and transform of its first slot).
+    pub rows: [TextureRef; UV_ROWS],
+    /// Each slot's row, as [`MaterialTextures::slot_rows`] holds it.
+    pub packed: u32,
+    /// More distinct mappings than [`UV_ROWS`]: the slots past them read
+    /// row 0.
+    pub overflow: bool,
+}
+
+/// The UV rows of a material whose slots reference `refs` (in [`Slot`]
+/// order): the distinct mappings (set and transform) of the slots with a
+/// texture, in slot order, and each slot's row (an empty slot reads row
+/// 0).
+pub fn uv_rows(refs: &[TextureRef; SLOTS]) -> UvRows {
+    let mut out = UvRows {
+        rows: [TextureRef::none(); UV_ROWS],
+        packed: 0,
+        overflow: false,
+    };
+    let mut used = 0;
+    let same =
+        |a: &TextureRef, b: &TextureRef| a.tex_coord == b.tex_coord && a.m0 == b.m0 && a.m1 == b.m1;
+    for (k, r) in refs.iter().enumerate() {
+        if r.index == NO_TEXTURE {
+            continue;
+        }
+        let row = match out.rows[..used].iter().position(|x| same(x, r)) {
+            Some(i) => i,
+            None if used < UV_ROWS => {
+                out.rows[used] = *r;
+                used += 1;
+                used - 1
+            }
+            None => {
+                out.overflow = true;
+                0
+            }
+        };
+        out.packed |= (row as u32) << (ROW_BITS * k);
+    }
+    out
+}
+
 /// A material's glTF metallic-roughness inputs, kept so that textures can
 /// scale them per texel (`MaterialTextures` in `shaders/common.wgsl`, one
-/// per material, uploaded only for a textured scene): the factors and the
-/// slots' texture indices (their UV sets and transforms are resolved into
-/// each triangle's [`TriangleUvs`](crate::geometry::TriangleUvs) when the mesh loads).
+/// per material, uploaded only for a textured scene): the factors, the
+/// slots' texture indices and the UV row each slot reads (the rows' sets
+/// and transforms are resolved into each triangle's
+/// [`TriangleUvs`](crate::geometry::TriangleUvs) when the mesh loads).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct MaterialTextures {
@@ -128,19 +252,15 @@ pub struct MaterialTextures {
     pub base_metallic: [f32; 4],
     /// KHR_materials_specular's specularColorFactor (rgb) and roughnessFactor.
     pub specular_color_roughness: [f32; 4],
-    pub base_color: u32,
-    /// Roughness in G, metalness in B (glTF).
-    pub metallic_roughness: u32,
-    /// sRGB; scales the material's emission (emissiveFactor × strength).
-    pub emissive: u32,
-    /// Tangent-space normals (linear), with `normal_scale` on X and Y.
-    pub normal: u32,
+    /// KHR_materials_sheen's sheenColorFactor (rgb) and
+    /// sheenRoughnessFactor (black and 0 without it: no sheen).
+    pub sheen_color_roughness: [f32; 4],
+    /// Each [`Slot`]'s texture, or [`NO_TEXTURE`].
+    pub slots: [u32; SLOTS],
+    /// Each slot's UV row, 3 bits per slot from slot 0 up ([`Self::row`]).
+    pub slot_rows: u32,
+    /// normalTexture's scale.
     pub normal_scale: f32,
-    /// `KHR_materials_specular`: specularTexture (its alpha scales the
-    /// specular factor) and specularColorTexture (sRGB RGB, scales the
-    /// specular colour).
-    pub specular: u32,
-    pub specular_color: u32,
     /// KHR_materials_specular's specularFactor.
     pub specular_factor: f32,
     /// KHR_materials_ior's ior (1.5 without it; 0 makes the specular
@@ -154,9 +274,7 @@ pub struct MaterialTextures {
     /// clearcoatRoughnessFactor (0 and 0 without it: no coat).
     pub clearcoat: f32,
     pub clearcoat_roughness: f32,
-    /// KHR_materials_sheen's sheenColorFactor (rgb) and
-    /// sheenRoughnessFactor (black and 0 without it: no sheen).
-    pub sheen_color_roughness: [f32; 4],
+    pub _pad: [u32; 3],
 }
 
 impl Default for MaterialTextures {
@@ -173,20 +291,27 @@ impl MaterialTextures {
         Self {
             base_metallic: base.extend(metallic).into(),
             specular_color_roughness: Vec3::ONE.extend(roughness).into(),
-            base_color: NO_TEXTURE,
-            metallic_roughness: NO_TEXTURE,
-            emissive: NO_TEXTURE,
-            normal: NO_TEXTURE,
+            sheen_color_roughness: [0.0; 4],
+            slots: [NO_TEXTURE; SLOTS],
+            slot_rows: 0,
             normal_scale: 1.0,
-            specular: NO_TEXTURE,
-            specular_color: NO_TEXTURE,
             specular_factor: 1.0,
             ior: 1.5,
             model: crate::brdf::MODEL_GLTF_PBR,
             clearcoat: 0.0,
             clearcoat_roughness: 0.0,
-            sheen_color_roughness: [0.0; 4],
+            _pad: [0; 3],
         }
+    }
+
+    /// The texture of `slot`, or [`NO_TEXTURE`].
+    pub fn slot(&self, slot: Slot) -> u32 {
+        self.slots[slot as usize]
+    }
+
+    /// The UV row `slot` reads.
+    pub fn row(&self, slot: Slot) -> usize {
+        ((self.slot_rows >> (ROW_BITS * slot as usize)) & ((1 << ROW_BITS) - 1)) as usize
     }
 
     /// The same with KHR_materials_specular's factor and colour and
@@ -226,15 +351,11 @@ impl MaterialTextures {
         }
     }
 
-    /// These factors with the texture slots of `slots`.
+    /// These factors with the texture slots (and their rows) of `slots`.
     pub fn with_slots_of(&self, slots: &MaterialTextures) -> Self {
         Self {
-            base_color: slots.base_color,
-            metallic_roughness: slots.metallic_roughness,
-            emissive: slots.emissive,
-            normal: slots.normal,
-            specular: slots.specular,
-            specular_color: slots.specular_color,
+            slots: slots.slots,
+            slot_rows: slots.slot_rows,
             ..*self
         }
     }
@@ -242,23 +363,13 @@ impl MaterialTextures {
     /// The same factors with every slot emptied.
     pub fn factors_alone(&self) -> Self {
         Self {
-            base_color: NO_TEXTURE,
-            metallic_roughness: NO_TEXTURE,
-            emissive: NO_TEXTURE,
-            normal: NO_TEXTURE,
-            specular: NO_TEXTURE,
-            specular_color: NO_TEXTURE,
+            slots: [NO_TEXTURE; SLOTS],
             ..*self
         }
     }
 
     pub fn is_textured(&self) -> bool {
-        self.base_color != NO_TEXTURE
-            || self.metallic_roughness != NO_TEXTURE
-            || self.emissive != NO_TEXTURE
-            || self.normal != NO_TEXTURE
-            || self.specular != NO_TEXTURE
-            || self.specular_color != NO_TEXTURE
+        self.slots.iter().any(|&t| t != NO_TEXTURE)
     }
 }
 
@@ -350,7 +461,7 @@ pub fn interpolate_uv(s: &[[f32; 2]; 3], b0: f32, b1: f32, b2: f32) -> Vec2 {
 /// glTF's emission at `uv_e`: the material's `emission` (emissiveFactor ×
 /// emissiveStrength) times the emissive texels' RGB.
 pub fn textured_emission(tex: &Textures, m: &MaterialTextures, uv_e: Vec2, emission: Vec3) -> Vec3 {
-    emission * sample_slot(tex, m.emissive, uv_e).truncate()
+    emission * sample_slot(tex, m.slot(Slot::Emissive), uv_e).truncate()
 }
 
 /// The mean RGB of the emissive slot over a triangle whose slot has vertex
@@ -362,10 +473,11 @@ pub fn textured_emission(tex: &Textures, m: &MaterialTextures, uv_e: Vec2, emiss
 /// triangle (its power is mean × area); a triangle whose texels are all
 /// black gets 0 and is no light.
 pub fn mean_emissive_texels(tex: &Textures, m: &MaterialTextures, uv_e: &[[f32; 2]; 3]) -> Vec3 {
-    if m.emissive == NO_TEXTURE {
+    let emissive = m.slot(Slot::Emissive);
+    if emissive == NO_TEXTURE {
         return Vec3::ONE;
     }
-    let t = &tex.infos[m.emissive as usize];
+    let t = &tex.infos[emissive as usize];
     let size = Vec2::new(t.width as f32, t.height as f32);
     let edge = |a: usize, b: usize| ((Vec2::from(uv_e[a]) - Vec2::from(uv_e[b])) * size).length();
     let longest = edge(0, 1).max(edge(1, 2)).max(edge(2, 0));
@@ -378,7 +490,7 @@ pub fn mean_emissive_texels(tex: &Textures, m: &MaterialTextures, uv_e: &[[f32; 
             let mut at = |bi: f32, bj: f32| {
                 let (b1, b2) = (bi / nf, bj / nf);
                 let uv = interpolate_uv(uv_e, 1.0 - b1 - b2, b1, b2);
-                sum += sample_slot(tex, m.emissive, uv).truncate();
+                sum += sample_slot(tex, emissive, uv).truncate();
             };
             at(i as f32 + 1.0 / 3.0, j as f32 + 1.0 / 3.0);
             if i + j + 1 < n {
@@ -394,14 +506,30 @@ pub fn mean_emissive_texels(tex: &Textures, m: &MaterialTextures, uv_e: &[[f32; 
 /// which leaves the render unbiased (sampling within a triangle is by area).
 pub const EMISSION_QUADRATURE_MAX: u32 = 64;
 
-/// The texture coordinates of a textured material's slots at a hit.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct SlotUvs {
-    pub base_color: Vec2,
-    pub metallic_roughness: Vec2,
-    pub emissive: Vec2,
-    pub specular: Vec2,
-    pub specular_color: Vec2,
+/// A textured triangle's UV rows at a hit's barycentrics `(b0, b1, b2)`:
+/// where each slot's texel is read ([`Self::of`]).
+#[derive(Clone, Copy, Debug)]
+pub struct HitUvs<'a> {
+    pub uvs: &'a crate::geometry::TriangleUvs,
+    pub b: [f32; 3],
+}
+
+impl HitUvs<'_> {
+    /// `slot`'s UV: its row interpolated ([`interpolate_uv`]).
+    pub fn of(&self, m: &MaterialTextures, slot: Slot) -> Vec2 {
+        let [b0, b1, b2] = self.b;
+        interpolate_uv(&self.uvs.rows[m.row(slot)], b0, b1, b2)
+    }
+}
+
+/// `slot`'s texel at the hit, or 1 for an empty slot (its UV is then not
+/// interpolated).
+pub fn sample_material_slot(tex: &Textures, m: &MaterialTextures, slot: Slot, uv: &HitUvs) -> Vec4 {
+    let index = m.slot(slot);
+    if index == NO_TEXTURE {
+        return Vec4::ONE;
+    }
+    sample_slot(tex, index, uv.of(m, slot))
 }
 
 /// The shading normal a normal texture gives at `uv_n` (glTF 2.0 §3.9.3):
@@ -420,7 +548,7 @@ pub fn normal_mapped(
     tangent: Vec4,
     ng: Vec3,
 ) -> Vec3 {
-    let c = sample_slot(tex, m.normal, uv_n);
+    let c = sample_slot(tex, m.slot(Slot::Normal), uv_n);
     let x = (c.x * 2.0 - 1.0) * m.normal_scale;
     let y = (c.y * 2.0 - 1.0) * m.normal_scale;
     let z = c.z * 2.0 - 1.0;
@@ -453,6 +581,48 @@ pub fn srgb_to_linear(c: f32) -> f32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Slots that share a set and transform share a row, in slot order;
+    /// more distinct mappings than [`UV_ROWS`] are flagged, with the ones
+    /// past them on row 0. Rows compared by index instead of
+    /// mapping, or a row counter that wraps, fail.
+    #[test]
+    fn uv_rows_are_the_distinct_mappings_in_slot_order() {
+        let at = |index, tex_coord, dx: f32| {
+            TextureRef::transformed(index, tex_coord, Vec2::new(dx, 0.0), 0.0, Vec2::ONE)
+        };
+        let mut refs = [TextureRef::none(); SLOTS];
+        refs[Slot::BaseColor as usize] = at(0, 0, 0.0);
+        refs[Slot::Normal as usize] = at(3, 0, 0.0);
+        refs[Slot::Emissive as usize] = at(1, 1, 0.0);
+        refs[Slot::SheenColor as usize] = at(2, 0, 0.5);
+        let UvRows {
+            rows,
+            packed,
+            overflow,
+        } = uv_rows(&refs);
+        assert!(!overflow, "three mappings");
+        let row = |s: Slot| (packed >> (3 * s as usize)) & 7;
+        assert_eq!(
+            [
+                Slot::BaseColor,
+                Slot::Emissive,
+                Slot::Normal,
+                Slot::SheenColor
+            ]
+            .map(row),
+            [0, 1, 0, 2]
+        );
+        assert_eq!((rows[1].tex_coord, rows[2].m0[2]), (1, 0.5));
+        for (k, r) in refs.iter_mut().enumerate() {
+            *r = at(k as u32, 0, k as f32);
+        }
+        let rows = uv_rows(&refs);
+        assert!(rows.overflow, "ten mappings");
+        let packed = rows.packed;
+        assert_eq!((packed >> (3 * 5)) & 7, 5);
+        assert_eq!((packed >> (3 * 6)) & 7, 0, "past the rows: row 0");
+    }
 
     fn checker() -> (Textures, u32) {
         let mut t = Textures::default();
@@ -637,10 +807,8 @@ mod normal_map_tests {
         let s = Vec3::Y;
         let tangent = Vec4::new(1.0, 0.2, 0.0, 1.0);
         let at = |k: u32, ng: Vec3| {
-            let m = MaterialTextures {
-                normal: k,
-                ..MaterialTextures::default()
-            };
+            let mut m = MaterialTextures::default();
+            m.slots[Slot::Normal as usize] = k;
             normal_mapped(&tex, &m, Vec2::splat(0.5), s, tangent, ng)
         };
         assert_eq!(at(0, Vec3::Y), s, "bent below the surface");

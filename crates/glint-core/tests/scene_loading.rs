@@ -11,6 +11,7 @@ use glint_core::io::{
     EnvironmentChoice, GltfBrdf, LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml,
 };
 use glint_core::metallic_roughness::alpha_from_roughness;
+use glint_core::texture::Slot;
 
 mod support;
 use support::test_data;
@@ -688,6 +689,84 @@ fn textured_gltf(dir: &std::path::Path) -> PathBuf {
     path
 }
 
+/// The clear coat's and the sheen's textures load into their slots, each
+/// with its `texCoord` and `KHR_texture_transform`, and slots that share a
+/// mapping share a UV row: the base colour, the coat's roughness and the
+/// sheen's roughness (TEXCOORD_0, untransformed) read row 0, the coat
+/// (TEXCOORD_1) row 1 and the sheen colour (TEXCOORD_0 scaled by 2, sRGB:
+/// a second decoding of the image) row 2. The coat's normal texture is
+/// named as not read. A slot read through another's row, or a layer
+/// texture left unread, fails.
+#[test]
+fn layer_textures_load_into_their_slots_and_rows() {
+    let dir = temp_dir("layer-textures");
+    textured_gltf(&dir);
+    let tx = |extra: &str| format!(r#"{{"index": 0{extra}}}"#);
+    let gltf = format!(
+        r#"{{
+      "asset": {{"version": "2.0"}},
+      "extensionsUsed": ["KHR_texture_transform", "KHR_materials_clearcoat", "KHR_materials_sheen"],
+      "scene": 0,
+      "scenes": [{{"nodes": [0]}}],
+      "nodes": [{{"mesh": 0}}],
+      "images": [{{"uri": "checker.png"}}],
+      "textures": [{{"source": 0}}],
+      "materials": [{{"name": "cloth",
+        "pbrMetallicRoughness": {{"baseColorTexture": {base}}},
+        "extensions": {{
+          "KHR_materials_clearcoat": {{"clearcoatFactor": 1, "clearcoatTexture": {coat},
+            "clearcoatRoughnessFactor": 0.5, "clearcoatRoughnessTexture": {base},
+            "clearcoatNormalTexture": {base}}},
+          "KHR_materials_sheen": {{"sheenColorFactor": [1, 1, 1], "sheenColorTexture": {sheen},
+            "sheenRoughnessFactor": 1, "sheenRoughnessTexture": {base}}}
+        }}}}],
+      "meshes": [{{"primitives": [{{"attributes": {{"POSITION": 0, "TEXCOORD_0": 1, "TEXCOORD_1": 2}}, "material": 0}}]}}],
+      "buffers": [{{"uri": "tri.bin", "byteLength": 84}}],
+      "bufferViews": [
+        {{"buffer": 0, "byteOffset": 0, "byteLength": 36}},
+        {{"buffer": 0, "byteOffset": 36, "byteLength": 24}},
+        {{"buffer": 0, "byteOffset": 60, "byteLength": 24}}
+      ],
+      "accessors": [
+        {{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}},
+        {{"bufferView": 1, "componentType": 5126, "count": 3, "type": "VEC2"}},
+        {{"bufferView": 2, "componentType": 5126, "count": 3, "type": "VEC2"}}
+      ]
+    }}"#,
+        base = tx(""),
+        coat = tx(r#", "texCoord": 1"#),
+        sheen = tx(r#", "extensions": {"KHR_texture_transform": {"scale": [2, 2]}}"#),
+    );
+    let path = dir.join("layers.gltf");
+    std::fs::write(&path, gltf).unwrap();
+    let scene = load_scene(path.to_str().unwrap(), &LoadOptions::default()).unwrap();
+    let mt = scene.material_textures()[0];
+    let (linear, srgb) = (mt.slot(Slot::ClearcoatRoughness), mt.slot(Slot::SheenColor));
+    assert_ne!(linear, srgb, "the sheen colour is decoded from sRGB");
+    for (slot, texture, row) in [
+        (Slot::BaseColor, srgb, 0),
+        (Slot::Clearcoat, linear, 1),
+        (Slot::ClearcoatRoughness, linear, 0),
+        (Slot::SheenColor, srgb, 2),
+        (Slot::SheenRoughness, linear, 0),
+    ] {
+        assert_eq!((mt.slot(slot), mt.row(slot)), (texture, row), "{slot:?}");
+    }
+    let uv = scene.triangle_uvs()[scene.triangles()[0].uvs as usize];
+    // TEXCOORD_0 = (0, 0), (1, 0), (0, 1); TEXCOORD_1 starts at (0.1, 0.2).
+    assert_eq!(uv.rows[0][1], [1.0, 0.0]);
+    assert_eq!(uv.rows[1][0], [0.1, 0.2]);
+    assert_eq!(uv.rows[2][1], [2.0, 0.0]);
+    assert!(
+        scene
+            .warnings()
+            .iter()
+            .any(|w| w.contains("clearcoatNormalTexture is not read yet")),
+        "{:?}",
+        scene.warnings()
+    );
+}
+
 /// A glTF that requires `KHR_texture_transform` and
 /// `KHR_materials_pbrSpecularGlossiness` loads: its base-colour texture
 /// (a PNG, sRGB-decoded) with the sampler's wrap modes and nearest filter,
@@ -709,13 +788,14 @@ fn gltf_textures_transforms_and_specular_glossiness_load() {
     assert_eq!(scene.textures().texels[1][1], srgb_to_linear(128.0 / 255.0));
     assert_eq!(scene.textures().texels[0], [1.0, 0.0, 0.0, 1.0]);
     let tex = scene.material_index("tex").unwrap();
-    assert_eq!(scene.material_textures()[tex].base_color, 0);
+    assert_eq!(scene.material_textures()[tex].slot(Slot::BaseColor), 0);
     let t = scene
         .triangles()
         .iter()
         .find(|t| t.material == tex as u32)
         .unwrap();
-    let uv = scene.triangle_uvs()[t.uvs as usize].base_color;
+    let mt = scene.material_textures()[tex];
+    let uv = scene.triangle_uvs()[t.uvs as usize].rows[mt.row(Slot::BaseColor)];
     // TEXCOORD_1 (0.1, 0.2) scaled by (2, 1) and offset by (0.5, 0).
     let want = [[0.7, 0.2], [1.1, 0.4], [1.5, 0.6]];
     for (got, want) in uv.iter().zip(want) {
@@ -827,7 +907,7 @@ fn a_saved_tweak_keeps_a_textured_materials_factors() {
     let got = rough.material_textures()[tex];
     assert_eq!(got.specular_color_roughness[3], 0.9);
     assert_eq!(got.base_metallic, imported.base_metallic);
-    assert_eq!(got.base_color, imported.base_color);
+    assert_eq!(got.slot(Slot::BaseColor), imported.slot(Slot::BaseColor));
     for (body, says) in [
         (
             "[materials.tex]\nkd = [0.5, 0.5, 0.5]\n[materials.tex.factors]\nroughness = 0.9\n",
@@ -953,9 +1033,9 @@ fn specular_textures_of_the_real_asset_are_read() {
             .unwrap_or_else(|| panic!("material {name}"));
         scene.material_textures()[i]
     };
-    assert_ne!(slots("M2_SpecTex").specular, NO_TEXTURE);
-    assert_ne!(slots("M4_whiteTex").specular_color, NO_TEXTURE);
-    assert_ne!(slots("M6_yellowTex").specular_color, NO_TEXTURE);
+    assert_ne!(slots("M2_SpecTex").slot(Slot::Specular), NO_TEXTURE);
+    assert_ne!(slots("M4_whiteTex").slot(Slot::SpecularColor), NO_TEXTURE);
+    assert_ne!(slots("M6_yellowTex").slot(Slot::SpecularColor), NO_TEXTURE);
     assert!(
         !scene
             .warnings()

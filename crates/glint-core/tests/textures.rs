@@ -9,7 +9,7 @@ use glint_core::light::EnvironmentLight;
 use glint_core::mis::MisMode;
 use glint_core::progressive::render;
 use glint_core::scene::{Scene, SceneParts, Triangle, TriangleUvs};
-use glint_core::texture::{MaterialTextures, TextureInfo, Textures, WRAP_CLAMP};
+use glint_core::texture::{MaterialTextures, Slot, TextureInfo, Textures, WRAP_CLAMP};
 
 mod support;
 use support::{square_camera, test_data};
@@ -39,12 +39,7 @@ fn checker_quad(linear: bool) -> Scene {
         tris.push(t);
         let set = f.map(|i| uv[i]);
         uvs.push(TriangleUvs {
-            base_color: set,
-            metallic_roughness: set,
-            emissive: set,
-            normal: set,
-            specular: set,
-            specular_color: set,
+            rows: [set; glint_core::texture::UV_ROWS],
             tangent: [[1.0, 0.0, 0.0, 1.0]; 3],
         });
     }
@@ -81,7 +76,7 @@ fn checker_quad(linear: bool) -> Scene {
         TextureInfo::sampler_bits(WRAP_CLAMP, WRAP_CLAMP, linear),
     );
     let mut mt = MaterialTextures::factors(Vec3::ONE, 0.0, 1.0).with_specular(0.0, Vec3::ONE, 1.5);
-    mt.base_color = 0;
+    mt.slots[Slot::BaseColor as usize] = 0;
     scene.set_textures(tex, vec![mt, MaterialTextures::default()], uvs);
     scene
 }
@@ -262,7 +257,7 @@ fn an_emissive_texture_emits_exactly_its_texels() {
     let pmf = |t: &glint_core::scene::Triangle| scene.lights().lights[t.light as usize].pmf;
     let (lower, upper) = (texel_power(false), texel_power(true));
     for t in &lights {
-        let uv = scene.triangle_uvs()[t.uvs as usize].emissive;
+        let uv = scene.triangle_uvs()[t.uvs as usize].rows[0];
         let is_upper = uv.iter().any(|v| v[0] + v[1] > 1.5);
         let want = if is_upper { upper } else { lower } / (lower + upper);
         let got = f64::from(pmf(t));
@@ -430,10 +425,8 @@ fn real_normal_maps_stay_in_the_geometric_hemisphere() {
         let scene = load_scene(&path, &LoadOptions::default()).expect("loads");
         let mut flat = scene.clone();
         for i in 0..flat.materials().len() {
-            let mt = glint_core::texture::MaterialTextures {
-                normal: glint_core::texture::NO_TEXTURE,
-                ..flat.material_textures()[i]
-            };
+            let mut mt = flat.material_textures()[i];
+            mt.slots[Slot::Normal as usize] = glint_core::texture::NO_TEXTURE;
             let m = flat.materials()[i];
             flat.set_material_textures(i, mt, m).unwrap();
         }
@@ -451,7 +444,7 @@ fn real_normal_maps_stay_in_the_geometric_hemisphere() {
                     glint_core::ray::HitKind::Triangle(i) => &scene.triangles()[i as usize],
                     _ => continue,
                 };
-                if scene.material_textures()[t.material as usize].normal
+                if scene.material_textures()[t.material as usize].slot(Slot::Normal)
                     == glint_core::texture::NO_TEXTURE
                 {
                     continue;

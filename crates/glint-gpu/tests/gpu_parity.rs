@@ -884,7 +884,7 @@ fn images_match_cpu_within_noise() {
                     scene
                         .material_textures()
                         .iter()
-                        .any(|m| m.normal != u32::MAX)
+                        .any(|m| m.slot(glint_core::texture::Slot::Normal) != u32::MAX)
                 );
                 scene
             }
@@ -1516,11 +1516,12 @@ fn complete_pass_after_a_partial_pass_gives_whole_passes() {
 /// either side (a bilinear weight, a wrap) breaks bit equality.
 #[test]
 fn texture_functions_match_cpu_bit_for_bit() {
+    use glint_core::geometry::TriangleUvs;
     use glint_core::glam::{Vec2, Vec4};
     use glint_core::metallic_roughness::textured_material;
     use glint_core::texture::{
-        MaterialTextures, SlotUvs, TextureInfo, Textures, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT,
-        sample_texture,
+        HitUvs, MaterialTextures, SLOTS, TextureInfo, Textures, WRAP_CLAMP, WRAP_MIRROR,
+        WRAP_REPEAT, sample_texture,
     };
     let ctx = ctx();
     let mut tex = Textures::default();
@@ -1538,18 +1539,14 @@ fn texture_functions_match_cpu_bit_for_bit() {
         let texels: Vec<[f32; 4]> = (0..w * h).map(|k| texel(base + k)).collect();
         tex.push(w, h, &texels, TextureInfo::sampler_bits(s, t, linear));
     }
-    let mut slots = MaterialTextures::factors(Vec3::new(0.9, 0.7, 0.5), 0.8, 0.6).with_specular(
-        0.7,
-        Vec3::new(1.0, 1.25, 1.5),
-        1.6,
-    );
-    slots.base_color = 1;
-    slots.metallic_roughness = 2;
-    slots.emissive = 0;
-    slots.normal = 1;
+    let mut slots = MaterialTextures::factors(Vec3::new(0.9, 0.7, 0.5), 0.8, 0.6)
+        .with_specular(0.7, Vec3::new(1.0, 1.25, 1.5), 1.6)
+        .with_layers(0.8, 0.4, Vec3::new(0.9, 0.6, 0.3), 0.7);
+    // Every slot textured, slot k reading UV row k mod 6 (of the six the
+    // kernel builds).
+    slots.slots = [1, 2, 0, 1, 2, 1, 0, 2, 1, 0];
+    slots.slot_rows = (0..SLOTS).map(|k| ((k % 6) as u32) << (3 * k)).sum();
     slots.normal_scale = 0.8;
-    slots.specular = 2;
-    slots.specular_color = 1;
     // glTF's BRDF, the chapter's mapping of the same slots, and the factors alone.
     let slot_list = [
         slots,
@@ -1577,6 +1574,26 @@ fn texture_functions_match_cpu_bit_for_bit() {
             }
         })
         .collect();
+    // Six UV rows per query from its three UVs.
+    let triangle_uvs: Vec<TriangleUvs> = queries
+        .iter()
+        .map(|q| {
+            let (a, b, c) = (Vec2::from(q.uv0), Vec2::from(q.uv1), Vec2::from(q.uv2));
+            let rows = [
+                [a, b, c],
+                [b, c, a],
+                [c * 1.5, a, b * 0.5],
+                [a * 0.5, c, b],
+                [b * 1.5, b, a],
+                [c, c * 0.5, a * 1.5],
+            ]
+            .map(|r| r.map(|uv| uv.to_array()));
+            TriangleUvs {
+                rows,
+                tangent: [[0.0; 4]; 3],
+            }
+        })
+        .collect();
     let out = glint_gpu::compute::run_kernel_with(
         &ctx,
         &glint_gpu::shader::texture_parity_source(),
@@ -1586,6 +1603,7 @@ fn texture_functions_match_cpu_bit_for_bit() {
             bytemuck::cast_slice(&tex.texels),
             bytemuck::cast_slice(&tex.infos),
             bytemuck::cast_slice(&slot_list),
+            bytemuck::cast_slice(&triangle_uvs),
         ],
         (queries.len() * size_of::<TextureResult>()) as u64,
         queries.len() as u32,
@@ -1593,14 +1611,11 @@ fn texture_functions_match_cpu_bit_for_bit() {
     .unwrap();
     let gpu: Vec<TextureResult> = bytemuck::pod_collect_to_vec(&out);
     let mut worst = 0u64;
-    for (q, g) in queries.iter().zip(&gpu) {
+    for ((q, g), tuv) in queries.iter().zip(&gpu).zip(&triangle_uvs) {
         let s = sample_texture(&tex, &tex.infos[q.texture as usize], Vec2::from(q.uv0));
-        let uvs = SlotUvs {
-            base_color: Vec2::from(q.uv0),
-            metallic_roughness: Vec2::from(q.uv1),
-            emissive: Vec2::from(q.uv2),
-            specular: Vec2::from(q.uv1) * 0.5,
-            specular_color: Vec2::from(q.uv2) * 1.5,
+        let uvs = HitUvs {
+            uvs: tuv,
+            b: [0.2, 0.3, 0.5],
         };
         let m = textured_material(
             &tex,

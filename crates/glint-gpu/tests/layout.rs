@@ -56,6 +56,7 @@ fn wgsl_constants_are_the_rust_constants() {
     use glint_core::integrator::{DIMS_CAMERA, DIMS_PER_BOUNCE, RAY_EPS};
     use glint_core::light::LightKind;
     use glint_core::mis::MisMode;
+    use glint_core::texture::Slot;
     use std::f32::consts::{PI, TAU};
     let rust = [
         ("PI", Value::F32(PI)),
@@ -106,6 +107,30 @@ fn wgsl_constants_are_the_rust_constants() {
         ),
         ("LIGHT_POINT", Value::U32(LightKind::Point as u32)),
         ("NO_TEXTURE", Value::U32(glint_core::texture::NO_TEXTURE)),
+        ("SLOTS", Value::U32(glint_core::texture::SLOTS as u32)),
+        ("UV_ROWS", Value::U32(glint_core::texture::UV_ROWS as u32)),
+        ("SLOT_BASE_COLOR", Value::U32(Slot::BaseColor as u32)),
+        (
+            "SLOT_METALLIC_ROUGHNESS",
+            Value::U32(Slot::MetallicRoughness as u32),
+        ),
+        ("SLOT_EMISSIVE", Value::U32(Slot::Emissive as u32)),
+        ("SLOT_NORMAL", Value::U32(Slot::Normal as u32)),
+        ("SLOT_SPECULAR", Value::U32(Slot::Specular as u32)),
+        (
+            "SLOT_SPECULAR_COLOR",
+            Value::U32(Slot::SpecularColor as u32),
+        ),
+        ("SLOT_CLEARCOAT", Value::U32(Slot::Clearcoat as u32)),
+        (
+            "SLOT_CLEARCOAT_ROUGHNESS",
+            Value::U32(Slot::ClearcoatRoughness as u32),
+        ),
+        ("SLOT_SHEEN_COLOR", Value::U32(Slot::SheenColor as u32)),
+        (
+            "SLOT_SHEEN_ROUGHNESS",
+            Value::U32(Slot::SheenRoughness as u32),
+        ),
         ("NO_UV", Value::U32(glint_core::scene::NO_UV)),
         ("WRAP_REPEAT", Value::U32(glint_core::texture::WRAP_REPEAT)),
         ("WRAP_CLAMP", Value::U32(glint_core::texture::WRAP_CLAMP)),
@@ -337,34 +362,19 @@ fn rust_structs_match_wgsl_reflection() {
             [
                 base_metallic,
                 specular_color_roughness,
-                base_color,
-                metallic_roughness,
-                emissive,
-                normal,
+                sheen_color_roughness,
+                slots,
+                slot_rows,
                 normal_scale,
-                specular,
-                specular_color,
                 specular_factor,
                 ior,
                 model,
                 clearcoat,
                 clearcoat_roughness,
-                sheen_color_roughness
+                _pad
             ]
         ),
-        layout!(
-            "TriangleUvs",
-            TriangleUvs,
-            [
-                base_color,
-                metallic_roughness,
-                emissive,
-                normal,
-                specular,
-                specular_color,
-                tangent
-            ]
-        ),
+        layout!("TriangleUvs", TriangleUvs, [rows, tangent]),
         layout!(
             "PunctualLight",
             PunctualLight,

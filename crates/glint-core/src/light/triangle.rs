@@ -7,7 +7,7 @@ use glam::Vec3;
 use super::{LightSample, Surfaces, pdf_area_to_solid_angle};
 use crate::geometry::{NO_UV, Triangle};
 use crate::sampling::sample_uniform_triangle;
-use crate::texture::{NO_TEXTURE, interpolate_uv, textured_emission};
+use crate::texture::{NO_TEXTURE, Slot, interpolate_uv, textured_emission};
 
 /// Emitted power up to the constant π: luminance × area, twice for a
 /// double-sided triangle. What the power-proportional selection weighs.
@@ -21,8 +21,9 @@ pub fn power(t: &Triangle, luminance: f32) -> f32 {
 pub fn triangle_emission(s: &Surfaces, t: &Triangle, b0: f32, b1: f32, b2: f32) -> Vec3 {
     let e = s.materials[t.material as usize].emission;
     match s.material_textures.get(t.material as usize) {
-        Some(mt) if t.uvs != NO_UV && mt.emissive != NO_TEXTURE => {
-            let uv = interpolate_uv(&s.triangle_uvs[t.uvs as usize].emissive, b0, b1, b2);
+        Some(mt) if t.uvs != NO_UV && mt.slot(Slot::Emissive) != NO_TEXTURE => {
+            let row = &s.triangle_uvs[t.uvs as usize].rows[mt.row(Slot::Emissive)];
+            let uv = interpolate_uv(row, b0, b1, b2);
             textured_emission(s.textures, mt, uv, e)
         }
         _ => e,

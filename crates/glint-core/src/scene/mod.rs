@@ -16,7 +16,7 @@ pub use crate::geometry::{NO_LIGHT, NO_UV, Sphere, Triangle, TriangleColors, Tri
 use crate::light::{
     Emitters, Environment, EnvironmentLight, EnvironmentMap, LightSet, PunctualLight, Surfaces,
 };
-use crate::texture::{MaterialTextures, Textures, mean_emissive_texels};
+use crate::texture::{MaterialTextures, Slot, Textures, mean_emissive_texels};
 
 mod access;
 mod change;
@@ -260,7 +260,7 @@ impl Scene {
         m: Material,
     ) -> Result<SceneChange, SceneError> {
         let old = std::mem::replace(&mut self.material_textures[index], mt);
-        if old.emissive != mt.emissive {
+        if old.slot(Slot::Emissive) != mt.slot(Slot::Emissive) {
             self.update_emissive_texel_means();
         }
         // The texel means do not touch the light set, so the change
@@ -268,7 +268,7 @@ impl Scene {
         let result = self.set_material(index, m);
         if result.is_err() {
             self.material_textures[index] = old;
-            if old.emissive != mt.emissive {
+            if old.slot(Slot::Emissive) != mt.slot(Slot::Emissive) {
                 self.update_emissive_texel_means();
             }
             self.lights = self.build_lights();
@@ -443,7 +443,7 @@ impl Scene {
                 Some(mt) if t.uvs != NO_UV => mean_emissive_texels(
                     &self.textures,
                     mt,
-                    &self.triangle_uvs[t.uvs as usize].emissive,
+                    &self.triangle_uvs[t.uvs as usize].rows[mt.row(Slot::Emissive)],
                 ),
                 _ => Vec3::ONE,
             })

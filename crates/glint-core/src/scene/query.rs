@@ -9,7 +9,7 @@ use crate::coverage::{ALPHA_BLEND, hit_uniform};
 use crate::geometry::{NO_UV, Triangle};
 use crate::metallic_roughness::textured_material;
 use crate::ray::{Hit, HitKind, NO_INSTANCE, Ray, SurfacePoint, intersect_sphere};
-use crate::texture::{NO_TEXTURE, SlotUvs, interpolate_uv, normal_mapped};
+use crate::texture::{HitUvs, NO_TEXTURE, Slot, interpolate_uv, normal_mapped};
 
 /// How many surfaces a ray passes through (culled back faces, or
 /// transparent hits) before it is taken to meet nothing (the WGSL's
@@ -77,7 +77,13 @@ impl Scene {
         let mut alpha = c.alpha;
         let b0 = 1.0 - hit.b1 - hit.b2;
         if tri.uvs != NO_UV && c.texture != NO_TEXTURE {
-            let uvs = &self.triangle_uvs[tri.uvs as usize].base_color;
+            // The base colour's row (an unlit material's texture, its only
+            // one, is in row 0 too).
+            let row = self
+                .material_textures
+                .get(tri.material as usize)
+                .map_or(0, |m| m.row(Slot::BaseColor));
+            let uvs = &self.triangle_uvs[tri.uvs as usize].rows[row];
             alpha = c.alpha_at(&self.textures, uvs, Vec3::new(b0, hit.b1, hit.b2));
         }
         if let Some(vc) = self.triangle_colors.get(tri.colors as usize) {
@@ -182,15 +188,11 @@ impl Scene {
                 mt.base_metallic[k] *= c[k];
             }
         }
-        let at = |s: &[[f32; 2]; 3]| interpolate_uv(s, b0, hit.b1, hit.b2);
-        let slots = SlotUvs {
-            base_color: at(&uv.base_color),
-            metallic_roughness: at(&uv.metallic_roughness),
-            emissive: at(&uv.emissive),
-            specular: at(&uv.specular),
-            specular_color: at(&uv.specular_color),
+        let at = HitUvs {
+            uvs: uv,
+            b: [b0, hit.b1, hit.b2],
         };
-        textured_material(&self.textures, &mt, &slots, m.emission)
+        textured_material(&self.textures, &mt, &at, m.emission)
     }
 
     /// The interpolated vertex normal `s` at `hit` on triangle `t`, bent by
@@ -201,7 +203,7 @@ impl Scene {
         let Some(mt) = self.material_textures.get(t.material as usize) else {
             return s;
         };
-        if t.uvs == NO_UV || mt.normal == NO_TEXTURE {
+        if t.uvs == NO_UV || mt.slot(Slot::Normal) == NO_TEXTURE {
             return s;
         }
         let uv = &self.triangle_uvs[t.uvs as usize];
@@ -214,7 +216,7 @@ impl Scene {
             tangent = inst.instances[hit.instance as usize].world_vector(tangent);
         }
         let tangent = tangent.extend(t0.w);
-        let uv_n = interpolate_uv(&uv.normal, b0, hit.b1, hit.b2);
+        let uv_n = interpolate_uv(&uv.rows[mt.row(Slot::Normal)], b0, hit.b1, hit.b2);
         normal_mapped(&self.textures, mt, uv_n, s, tangent, ng)
     }
 

@@ -7,31 +7,38 @@ use super::textures::TextureLoader;
 use crate::brdf::{Material, ModelKind};
 use crate::builder::Builder;
 use crate::coverage::{ALPHA_BLEND, ALPHA_MASK, Coverage};
-use crate::texture::{MaterialTextures, TextureRef};
-
-/// The texture slots a glTF material can fill, in [`crate::geometry::TriangleUvs`] order:
-/// base colour, metallic-roughness, emissive, normal, specular, specular
-/// colour.
-pub(super) const SLOTS: usize = 6;
+use crate::texture::{MaterialTextures, SLOTS, Slot, TextureRef, UV_ROWS, uv_rows};
 
 /// KHR_materials_clearcoat's and KHR_materials_sheen's factors, with the
 /// extensions' defaults where a field is absent (no coat, no sheen). The
 /// gltf crate reads neither extension: they come from the material's
 /// extension JSON.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(super) struct LayerFactors {
+pub(super) struct LayerFactors<'a> {
     pub clearcoat: f32,
     pub clearcoat_roughness: f32,
     pub sheen_color: Vec3,
     pub sheen_roughness: f32,
-    /// The layers' textures the material names (not read yet).
-    pub textures: [Option<&'static str>; 5],
+    /// The layers' `textureInfo`s the material names, by field: the
+    /// coat's, its roughness's and normal texture's, the sheen colour's
+    /// and roughness's.
+    pub textures: [Option<(&'static str, &'a gltf::json::Value)>; 5],
 }
+
+/// The slot of each of [`LayerFactors::textures`] and whether its texels
+/// are sRGB; `None`: not read (the coat's normal texture).
+const LAYER_SLOTS: [Option<(Slot, bool)>; 5] = [
+    Some((Slot::Clearcoat, false)),
+    Some((Slot::ClearcoatRoughness, false)),
+    None,
+    Some((Slot::SheenColor, true)),
+    Some((Slot::SheenRoughness, false)),
+];
 
 /// The clear coat's and the sheen's factors of `m`, or what is wrong with
 /// them (a field of the wrong JSON type; their ranges are
 /// [`super::validate::check_material_ranges`]'s).
-pub(super) fn layer_factors(m: &gltf::Material) -> Result<LayerFactors, String> {
+pub(super) fn layer_factors<'a>(m: &'a gltf::Material) -> Result<LayerFactors<'a>, String> {
     let number = |ext: &str, v: &gltf::json::Value, key: &str, default: f32| match v.get(key) {
         None => Ok(default),
         Some(x) => x
@@ -59,7 +66,7 @@ pub(super) fn layer_factors(m: &gltf::Material) -> Result<LayerFactors, String> 
         .into_iter()
         .enumerate()
         {
-            out.textures[i] = c.get(key).map(|_| key);
+            out.textures[i] = c.get(key).map(|t| (key, t));
         }
     }
     if let Some(s) = m.extension_value(SHEEN) {
@@ -77,7 +84,7 @@ pub(super) fn layer_factors(m: &gltf::Material) -> Result<LayerFactors, String> 
             .into_iter()
             .enumerate()
         {
-            out.textures[3 + i] = s.get(key).map(|_| key);
+            out.textures[3 + i] = s.get(key).map(|t| (key, t));
         }
     }
     Ok(out)
@@ -88,14 +95,14 @@ pub(super) struct Mapped {
     /// Its model and parameters (as [`crate::metallic_roughness`] maps them).
     pub material: Material,
     pub double_sided: bool,
-    /// Its texture slots ([`SLOTS`]) when it has them.
+    /// Its texture slots ([`crate::texture::Slot`]) when it has them.
     pub textures: Option<(MaterialTextures, [TextureRef; SLOTS])>,
     /// Its `alphaMode`, `alphaCutoff` and base-colour alpha.
     pub coverage: Coverage,
 }
 
 /// A glTF material as `model` (as [`crate::metallic_roughness`] maps it),
-/// its texture slots ([`SLOTS`]) when it has them, whether it is
+/// its texture slots ([`crate::texture::Slot`]) when it has them, whether it is
 /// double-sided and its coverage.
 /// `KHR_materials_pbrSpecularGlossiness` is mapped as KHR_materials_specular
 /// converts it: metallic 0, base = diffuse, roughness 1 − glossiness, the
@@ -104,6 +111,7 @@ pub(super) struct Mapped {
 /// the chapter's model that is its own parameterisation (diffuse → Kd,
 /// specular → Ks).
 pub(super) fn map_material(
+    doc: &gltf::Document,
     m: &gltf::Material,
     name: &str,
     path: &str,
@@ -140,18 +148,14 @@ pub(super) fn map_material(
             let mut refs = [TextureRef::none(); SLOTS];
             if let Some(t) = sg.diffuse_texture() {
                 let what = format!("material '{name}' diffuseTexture");
-                refs[0] = loader.slot(&t, true, &what, b).unwrap_or_default();
+                refs[Slot::BaseColor as usize] =
+                    loader.slot(&t, true, &what, b).unwrap_or_default();
             }
             (slots, refs, sg.diffuse_factor()[3])
         }
         None => {
             // check_material_ranges has read them already.
             let layers = layer_factors(m).unwrap_or_else(|e| unreachable!("{e}"));
-            for t in layers.textures.into_iter().flatten() {
-                b.warn_once(format!(
-                    "{path}: material '{name}': its {t} is not read yet; the factor alone is used"
-                ));
-            }
             if model == ModelKind::CookTorrance
                 && (layers.clearcoat > 0.0 || layers.sheen_color != Vec3::ZERO)
             {
@@ -177,20 +181,38 @@ pub(super) fn map_material(
             let mut refs = [TextureRef::none(); SLOTS];
             if let Some(t) = pbr.base_color_texture() {
                 let what = format!("material '{name}' baseColorTexture");
-                refs[0] = loader.slot(&t, true, &what, b).unwrap_or_default();
+                refs[Slot::BaseColor as usize] =
+                    loader.slot(&t, true, &what, b).unwrap_or_default();
             }
             if let Some(t) = pbr.metallic_roughness_texture() {
                 let what = format!("material '{name}' metallicRoughnessTexture");
-                refs[1] = loader.slot(&t, false, &what, b).unwrap_or_default();
+                refs[Slot::MetallicRoughness as usize] =
+                    loader.slot(&t, false, &what, b).unwrap_or_default();
             }
             if let Some(s) = m.specular() {
                 if let Some(t) = s.specular_texture() {
                     let what = format!("material '{name}' specularTexture");
-                    refs[4] = loader.slot(&t, false, &what, b).unwrap_or_default();
+                    refs[Slot::Specular as usize] =
+                        loader.slot(&t, false, &what, b).unwrap_or_default();
                 }
                 if let Some(t) = s.specular_color_texture() {
                     let what = format!("material '{name}' specularColorTexture");
-                    refs[5] = loader.slot(&t, true, &what, b).unwrap_or_default();
+                    refs[Slot::SpecularColor as usize] =
+                        loader.slot(&t, true, &what, b).unwrap_or_default();
+                }
+            }
+            for (t, slot) in layers.textures.iter().zip(LAYER_SLOTS) {
+                let Some((key, info)) = t else { continue };
+                let what = format!("material '{name}' {key}");
+                match slot {
+                    Some((slot, srgb)) => {
+                        refs[slot as usize] = loader
+                            .json_slot(doc, info, srgb, &what, b)
+                            .unwrap_or_default();
+                    }
+                    None => b.warn_once(format!(
+                        "{path}: {what} is not read yet: the coat follows the shading normal"
+                    )),
                 }
             }
             (slots, refs, pbr.base_color_factor()[3])
@@ -201,7 +223,7 @@ pub(super) fn map_material(
     {
         let what = format!("material '{name}' emissiveTexture");
         match loader.slot(&t, true, &what, b) {
-            Some(r) => refs[2] = r,
+            Some(r) => refs[Slot::Emissive as usize] = r,
             // The texture says where the surface emits; its factor alone
             // would make the whole mesh a lamp (the factor is often 1 and
             // the texels mostly 0).
@@ -213,21 +235,23 @@ pub(super) fn map_material(
     }
     if let Some(n) = m.normal_texture() {
         let what = format!("material '{name}' normalTexture");
-        refs[3] = loader.normal_slot(&n, &what, b).unwrap_or_default();
+        refs[Slot::Normal as usize] = loader.normal_slot(&n, &what, b).unwrap_or_default();
         slots.normal_scale = n.scale();
     }
-    slots.base_color = refs[0].index;
-    slots.metallic_roughness = refs[1].index;
-    slots.emissive = refs[2].index;
-    slots.normal = refs[3].index;
-    slots.specular = refs[4].index;
-    slots.specular_color = refs[5].index;
+    slots.slots = refs.map(|r| r.index);
+    let rows = uv_rows(&refs);
+    if rows.overflow {
+        b.warn_once(format!(
+            "{path}: material '{name}': its textures use more than {UV_ROWS} distinct UV mappings (texCoord and KHR_texture_transform); those past {UV_ROWS} are read through the first's"
+        ));
+    }
+    slots.slot_rows = rows.packed;
     let slots = slots.with_model(model);
     Mapped {
         material: slots.factor_material(emission),
         double_sided: m.double_sided(),
         textures: slots.is_textured().then_some((slots, refs)),
-        coverage: coverage(m, alpha, refs[0].index),
+        coverage: coverage(m, alpha, refs[Slot::BaseColor as usize].index),
     }
 }
 
@@ -271,13 +295,17 @@ fn unlit_material(
     let mut refs = [TextureRef::none(); SLOTS];
     if let Some(t) = pbr.base_color_texture() {
         let what = format!("material '{name}' baseColorTexture (unlit)");
-        refs[2] = loader.slot(&t, true, &what, b).unwrap_or_default();
+        refs[Slot::Emissive as usize] = loader.slot(&t, true, &what, b).unwrap_or_default();
     }
-    slots.emissive = refs[2].index;
+    slots.slots = refs.map(|r| r.index);
     Mapped {
         material: slots.factor_material(base),
         double_sided: m.double_sided(),
         textures: slots.is_textured().then_some((slots, refs)),
-        coverage: coverage(m, pbr.base_color_factor()[3], refs[2].index),
+        coverage: coverage(
+            m,
+            pbr.base_color_factor()[3],
+            refs[Slot::Emissive as usize].index,
+        ),
     }
 }

@@ -1,15 +1,14 @@
 //! A mesh primitive's triangles: positions, normals, both texture
 //! coordinate sets and tangents (the file's TANGENT, else MikkTSpace's),
-//! each checked, then pushed transformed with every slot's UVs.
+//! each checked, then pushed transformed with its material's UV rows.
 
 use glam::{Vec2, Vec3, Vec4};
 
 use super::gerr;
-use super::material::SLOTS;
 use crate::builder::Builder;
 use crate::error::SceneError;
 use crate::geometry::{TriangleColors, TriangleUvs};
-use crate::texture::{NO_TEXTURE, TextureRef};
+use crate::texture::{NO_TEXTURE, SLOTS, Slot, TextureRef, UV_ROWS, uv_rows};
 use crate::transform::MeshTransform;
 
 /// A primitive's vertex data, read and checked.
@@ -124,7 +123,8 @@ impl Primitive {
         let (Some(sets), Some(refs)) = (&self.uvs, refs) else {
             return None;
         };
-        if refs[3].index == NO_TEXTURE {
+        let normal = refs[Slot::Normal as usize];
+        if normal.index == NO_TEXTURE {
             return None;
         }
         match (file, &self.normals) {
@@ -136,7 +136,7 @@ impl Primitive {
             (None, Some(n)) => Some(mikktspace_tangents(
                 &self.positions,
                 n,
-                &sets[(refs[3].tex_coord & 1) as usize],
+                &sets[(normal.tex_coord & 1) as usize],
                 &self.indices,
             )),
             (None, None) => {
@@ -148,8 +148,9 @@ impl Primitive {
         }
     }
 
-    /// Pushes the triangles transformed by `xf` with `material`, and each
-    /// slot's UVs (`refs`) where the primitive has texture coordinates.
+    /// Pushes the triangles transformed by `xf` with `material`, and the
+    /// UV rows of its slots (`refs`, [`uv_rows`]) where the primitive has
+    /// texture coordinates.
     pub fn push_triangles(
         &self,
         xf: &MeshTransform,
@@ -157,6 +158,8 @@ impl Primitive {
         material: u32,
         b: &mut Builder,
     ) {
+        // The material's loader has reported rows past UV_ROWS.
+        let rows = refs.map(|r| uv_rows(r).rows);
         for (fi, f) in self.indices.chunks_exact(3).enumerate() {
             let p = [0, 1, 2].map(|k| xf.point(self.positions[f[k] as usize]));
             let n = self
@@ -164,9 +167,9 @@ impl Primitive {
                 .as_ref()
                 .map(|ns| [0, 1, 2].map(|k| xf.normal(ns[f[k] as usize])));
             let wound = xf.wind(p, n);
-            match (&self.uvs, refs) {
-                (Some(sets), Some(refs)) => {
-                    let tuv = self.triangle_uvs(sets, refs, xf, fi, f);
+            match (&self.uvs, &rows) {
+                (Some(sets), Some(rows)) => {
+                    let tuv = self.triangle_uvs(sets, rows, xf, fi, f);
                     b.push_triangle_with_uvs(wound.0, wound.1, tuv, material);
                     if let Some(c) = &self.colors {
                         let mut rgba = [0, 1, 2].map(|k| c[f[k] as usize]);
@@ -182,18 +185,18 @@ impl Primitive {
         }
     }
 
-    /// Face `fi`'s (vertices `f`) UVs of every slot, transformed at the
+    /// Face `fi`'s (vertices `f`) UVs of every row, transformed at the
     /// vertices, and its tangents.
     fn triangle_uvs(
         &self,
         sets: &[Vec<[f32; 2]>; 2],
-        refs: &[TextureRef; SLOTS],
+        rows: &[TextureRef; UV_ROWS],
         xf: &MeshTransform,
         fi: usize,
         f: &[u32],
     ) -> TriangleUvs {
-        // Each slot's set, transformed at the vertices.
-        let slot = |r: &TextureRef| {
+        // Each row's set, transformed at the vertices.
+        let row = |r: &TextureRef| {
             let s = &sets[(r.tex_coord & 1) as usize];
             [0, 1, 2].map(|k| r.uv(Vec2::from(s[f[k] as usize])).to_array())
         };
@@ -211,23 +214,15 @@ impl Primitive {
             None => [0.0; 4],
         });
         let mut tuv = TriangleUvs {
-            base_color: slot(&refs[0]),
-            metallic_roughness: slot(&refs[1]),
-            emissive: slot(&refs[2]),
-            normal: slot(&refs[3]),
-            specular: slot(&refs[4]),
-            specular_color: slot(&refs[5]),
+            rows: rows.map(|r| row(&r)),
             tangent,
         };
         // The winding flip of a mirroring transform swaps vertices 1 and 2;
         // their UVs follow.
         if xf.flip {
-            tuv.base_color.swap(1, 2);
-            tuv.metallic_roughness.swap(1, 2);
-            tuv.emissive.swap(1, 2);
-            tuv.normal.swap(1, 2);
-            tuv.specular.swap(1, 2);
-            tuv.specular_color.swap(1, 2);
+            for r in &mut tuv.rows {
+                r.swap(1, 2);
+            }
             tuv.tangent.swap(1, 2);
         }
         tuv

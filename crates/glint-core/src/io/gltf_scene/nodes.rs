@@ -8,7 +8,7 @@ use glam::{Mat4, Vec3};
 
 use super::instancing::{draws as draws_of, instance_transforms};
 use super::lights::punctual_light;
-use super::material::{SLOTS, map_material};
+use super::material::map_material;
 use super::mesh::Primitive;
 use super::textures::TextureLoader;
 use super::validate::{check_material_ranges, check_node_rotation, check_perspective, label};
@@ -17,7 +17,7 @@ use crate::brdf::{GltfPbr, Material, Model, ModelKind};
 use crate::builder::{AUTO_CAMERA, Builder, Instancing, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
-use crate::texture::TextureRef;
+use crate::texture::{SLOTS, TextureRef};
 use crate::transform::MeshTransform;
 
 /// How a document is appended: under a transform (a scene file's mesh
@@ -99,7 +99,7 @@ pub(super) fn append_document(
                 .map(str::to_string)
                 .unwrap_or_else(|| format!("material{i}"));
             check_material_ranges(&m, &name, path)?;
-            let mapped = map_material(&m, &name, path, append.brdf, &mut loader, b);
+            let mapped = map_material(doc, &m, &name, path, append.brdf, &mut loader, b);
             let (ds, textures) = (mapped.double_sided, mapped.textures);
             let id = b.add_material(name, mapped.material, ds);
             b.coverage[id as usize] = mapped.coverage;

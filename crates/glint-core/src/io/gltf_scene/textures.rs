@@ -30,6 +30,27 @@ struct Transform {
     tex_coord: Option<u32>,
 }
 
+/// `KHR_texture_transform` from its JSON (for the texture references the
+/// gltf crate leaves in their extensions): each field its default where
+/// absent.
+fn transform_of_json(t: &gltf::json::Value) -> Transform {
+    let pair = |k: &str, d: f32| -> Vec2 {
+        let v = t.get(k).and_then(|v| v.as_array());
+        let at = |i: usize| {
+            v.and_then(|v| v.get(i))
+                .and_then(|x| x.as_f64())
+                .map_or(d, |x| x as f32)
+        };
+        Vec2::new(at(0), at(1))
+    };
+    Transform {
+        offset: pair("offset", 0.0),
+        rotation: t.get("rotation").and_then(|r| r.as_f64()).unwrap_or(0.0) as f32,
+        scale: pair("scale", 1.0),
+        tex_coord: t.get("texCoord").and_then(|c| c.as_u64()).map(|c| c as u32),
+    }
+}
+
 fn wrap(mode: gltf::texture::WrappingMode) -> u32 {
     match mode {
         gltf::texture::WrappingMode::ClampToEdge => WRAP_CLAMP,
@@ -75,24 +96,38 @@ impl<'a> TextureLoader<'a> {
         what: &str,
         b: &mut Builder,
     ) -> Option<TextureRef> {
-        let transform = n.extension_value("KHR_texture_transform").map(|t| {
-            let pair = |k: &str, d: f32| -> Vec2 {
-                let v = t.get(k).and_then(|v| v.as_array());
-                let at = |i: usize| {
-                    v.and_then(|v| v.get(i))
-                        .and_then(|x| x.as_f64())
-                        .map_or(d, |x| x as f32)
-                };
-                Vec2::new(at(0), at(1))
-            };
-            Transform {
-                offset: pair("offset", 0.0),
-                rotation: t.get("rotation").and_then(|r| r.as_f64()).unwrap_or(0.0) as f32,
-                scale: pair("scale", 1.0),
-                tex_coord: t.get("texCoord").and_then(|c| c.as_u64()).map(|c| c as u32),
-            }
-        });
+        let transform = n
+            .extension_value("KHR_texture_transform")
+            .map(transform_of_json);
         self.slot_of(n.texture(), n.tex_coord(), transform, false, what, b)
+    }
+
+    /// [`Self::slot`] for a `textureInfo` the gltf crate does not read (an
+    /// extension's, as JSON: `index`, `texCoord` and its
+    /// `KHR_texture_transform`); `None` with a warning when it names no
+    /// texture of `doc` or the image cannot be decoded.
+    pub fn json_slot(
+        &mut self,
+        doc: &gltf::Document,
+        info: &gltf::json::Value,
+        srgb: bool,
+        what: &str,
+        b: &mut Builder,
+    ) -> Option<TextureRef> {
+        let index = info.get("index").and_then(|i| i.as_u64());
+        let Some(texture) = index.and_then(|i| doc.textures().nth(i as usize)) else {
+            b.warn_once(format!(
+                "{}: {what}: {info} names no texture of the file; its factor alone is used",
+                self.path
+            ));
+            return None;
+        };
+        let tex_coord = info.get("texCoord").and_then(|c| c.as_u64()).unwrap_or(0) as u32;
+        let transform = info
+            .get("extensions")
+            .and_then(|e| e.get("KHR_texture_transform"))
+            .map(transform_of_json);
+        self.slot_of(texture, tex_coord, transform, srgb, what, b)
     }
 
     fn slot_of(
