@@ -102,7 +102,8 @@ pub(super) struct Mapped {
 }
 
 /// A glTF material as `model` (as [`crate::metallic_roughness`] maps it),
-/// its texture slots ([`crate::texture::Slot`]) when it has them, whether it is
+/// with its clear coat and sheen `layers` (as
+/// [`super::validate::check_material_ranges`] read them), its texture slots ([`crate::texture::Slot`]) when it has them, whether it is
 /// double-sided and its coverage.
 /// `KHR_materials_pbrSpecularGlossiness` is mapped as KHR_materials_specular
 /// converts it: metallic 0, base = diffuse, roughness 1 − glossiness, the
@@ -110,9 +111,11 @@ pub(super) struct Mapped {
 /// base-colour slot (its specular-glossiness texture is not read); under
 /// the chapter's model that is its own parameterisation (diffuse → Kd,
 /// specular → Ks).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn map_material(
     doc: &gltf::Document,
     m: &gltf::Material,
+    layers: &LayerFactors,
     name: &str,
     path: &str,
     model: ModelKind,
@@ -154,8 +157,6 @@ pub(super) fn map_material(
             (slots, refs, sg.diffuse_factor()[3])
         }
         None => {
-            // check_material_ranges has read them already.
-            let layers = layer_factors(m).unwrap_or_else(|e| unreachable!("{e}"));
             if model == ModelKind::CookTorrance
                 && (layers.clearcoat > 0.0 || layers.sheen_color != Vec3::ZERO)
             {

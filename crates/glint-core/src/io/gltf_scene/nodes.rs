@@ -98,8 +98,8 @@ pub(super) fn append_document(
                 .name()
                 .map(str::to_string)
                 .unwrap_or_else(|| format!("material{i}"));
-            check_material_ranges(&m, &name, path)?;
-            let mapped = map_material(doc, &m, &name, path, append.brdf, &mut loader, b);
+            let layers = check_material_ranges(&m, &name, path)?;
+            let mapped = map_material(doc, &m, &layers, &name, path, append.brdf, &mut loader, b);
             let (ds, textures) = (mapped.double_sided, mapped.textures);
             let id = b.add_material(name, mapped.material, ds);
             b.coverage[id as usize] = mapped.coverage;

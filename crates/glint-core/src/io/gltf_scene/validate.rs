@@ -2,6 +2,7 @@
 //! extensions, the asset version, material ranges, cameras and accessor
 //! types, each refused with what was wrong and where.
 
+use super::material::{LayerFactors, layer_factors};
 use super::{SUPPORTED_EXTENSIONS, gerr};
 use crate::error::SceneError;
 
@@ -81,12 +82,13 @@ pub(super) fn label(kind: &str, index: usize, name: Option<&str>) -> String {
 
 /// The glTF 2.0 schema's ranges for a material's factors (and its
 /// extensions'): each is refused with the field and the rule, as a
-/// validator would, rather than rendered as a guess.
-pub(super) fn check_material_ranges(
-    m: &gltf::Material,
+/// validator would, rather than rendered as a guess. Gives the clear
+/// coat's and sheen's factors it read and checked.
+pub(super) fn check_material_ranges<'a>(
+    m: &'a gltf::Material,
     name: &str,
     path: &str,
-) -> Result<(), SceneError> {
+) -> Result<LayerFactors<'a>, SceneError> {
     let unit = |v: f32| (0.0..=1.0).contains(&v);
     let pbr = m.pbr_metallic_roughness();
     let mut checks: Vec<RangeCheck> = vec![
@@ -168,8 +170,7 @@ pub(super) fn check_material_ranges(
             "in [0, 1]",
         ));
     }
-    let layers = super::material::layer_factors(m)
-        .map_err(|e| gerr(path, format!("material '{name}': {e}")))?;
+    let layers = layer_factors(m).map_err(|e| gerr(path, format!("material '{name}': {e}")))?;
     if m.extension_value("KHR_materials_clearcoat").is_some() {
         checks.push((
             "KHR_materials_clearcoat.clearcoatFactor",
@@ -206,7 +207,7 @@ pub(super) fn check_material_ranges(
             ));
         }
     }
-    Ok(())
+    Ok(layers)
 }
 
 /// glTF 2.0's ranges for a perspective camera: yfov in (0, π),
