@@ -332,9 +332,9 @@ impl GltfPbr {
     /// KHR_materials_clearcoat's Fresnel weight of the coat seen from
     /// `N·V`, `0.04 + (1 − 0.04)·(1 − N·V)⁵` (its ior 1.5), written as
     /// Schlick's `w + F0·(1 − w)`: the software adapter's compiler
-    /// evaluates `0.04 + 0.96·w`, a constant plus a constant times, in
-    /// another rounding (its fused multiply-add), so that form was not
-    /// bit-exact.
+    /// rounds `0.04 + 0.96·w` (a constant plus a constant times) its own
+    /// way, 1 ULP off the CPU's (which `1 − wc` amplified to ~2000 ULP at
+    /// `N·V` = 1e-4), and this form exactly as written.
     pub fn coat_fresnel(&self, n_dot_v: f32) -> f32 {
         let w = schlick_weight(n_dot_v);
         w + 0.04 * (1.0 - w)
