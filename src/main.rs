@@ -44,6 +44,14 @@ struct ViewArgs {
     /// while editing and the edit-to-screen times.
     #[arg(long, requires = "frames")]
     sweep_alpha: bool,
+    /// The BRDF of glTF files' materials: `ggx`, glTF 2.0's own, or
+    /// `phong`, the chapter's model through Walter's map, for comparison.
+    #[arg(long = "gltf-brdf", value_enum, default_value = "ggx")]
+    gltf_brdf: cmd::render::GltfBrdfArg,
+    /// Energy compensation of glTF's GGX lobes (Turquin 2019; off: glTF's
+    /// BRDF has none).
+    #[arg(long)]
+    ggx_compensation: bool,
 }
 
 fn view(args: ViewArgs) -> anyhow::Result<()> {
@@ -52,6 +60,8 @@ fn view(args: ViewArgs) -> anyhow::Result<()> {
         frames: args.frames,
         screenshot: args.screenshot,
         sweep_alpha: args.sweep_alpha,
+        gltf_brdf: args.gltf_brdf.into(),
+        ggx_compensation: args.ggx_compensation,
     })
     .map_err(anyhow::Error::msg)
 }
@@ -70,6 +80,8 @@ fn main() {
             frames: None,
             screenshot: None,
             sweep_alpha: false,
+            gltf_brdf: cmd::render::GltfBrdfArg::Ggx,
+            ggx_compensation: false,
         }),
         Some(Command::View(args)) => view(args),
         Some(Command::Brdf(args)) => cmd::brdf::run(&args),

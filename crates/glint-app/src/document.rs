@@ -35,9 +35,14 @@ impl Document {
         }
     }
 
-    /// Loads the scene at `spec` (a path or a built-in name).
-    pub fn load(spec: &str) -> Result<Scene, String> {
-        load_scene(spec, &LoadOptions::default()).map_err(|e| e.to_string())
+    /// Loads the scene at `spec` (a path or a built-in name), its glTF
+    /// materials on `gltf_brdf`.
+    pub fn load(spec: &str, gltf_brdf: glint_core::io::GltfBrdf) -> Result<Scene, String> {
+        let opts = LoadOptions {
+            gltf_brdf,
+            ..LoadOptions::default()
+        };
+        load_scene(spec, &opts).map_err(|e| e.to_string())
     }
 
     /// Replaces the scene (a file was opened); the first material is selected.

@@ -54,6 +54,11 @@ pub struct ViewerOptions {
     /// first half of the frames (as dragging its slider does), then leave it,
     /// and print the frame rate while editing and the edit-to-screen times.
     pub sweep_alpha: bool,
+    /// The BRDF of glTF files' materials (this scene's and those opened
+    /// later): glTF's own GGX, or the chapter's model (`--gltf-brdf`).
+    pub gltf_brdf: glint_core::io::GltfBrdf,
+    /// The GGX energy compensation (`--ggx-compensation`).
+    pub ggx_compensation: bool,
 }
 
 /// Rows of the inspector's render; the width follows the camera's aspect.
@@ -70,7 +75,7 @@ pub fn run(opts: ViewerOptions) -> Result<(), String> {
     {
         return Err("no display (neither DISPLAY nor WAYLAND_DISPLAY is set): the viewer needs a desktop; use `glint render` for headless renders".into());
     }
-    let scene = Document::load(&opts.scene)
+    let scene = Document::load(&opts.scene, opts.gltf_brdf)
         .map_err(|e| format!("cannot load scene '{}': {e}", opts.scene))?;
     let mut native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
@@ -112,6 +117,8 @@ pub struct Inspector {
     ctx: GpuContext,
     /// The trace settings; `settings.mis` is the main view's MIS mode.
     settings: TraceSettings,
+    /// The BRDF of glTF files' materials, for the files opened later.
+    gltf_brdf: glint_core::io::GltfBrdf,
     /// The main view, and the split view's second one (another MIS mode).
     a: View,
     b: Option<View>,
@@ -161,13 +168,17 @@ impl Inspector {
         let ctx = GpuContext::from_parts(rs.adapter.clone(), rs.device.clone(), rs.queue.clone());
         let size = render_size(&scene);
         let (scene_camera, scene_centre) = (scene.camera(), centre(&scene));
-        let settings = TraceSettings::default();
+        let settings = TraceSettings {
+            ggx_compensation: opts.ggx_compensation,
+            ..TraceSettings::default()
+        };
         let a =
             View::new(&ctx, &scene, &settings, settings.mis, size).map_err(|e| e.to_string())?;
         let mut app = Self {
             doc: Document::new(scene, scene_name),
             ctx,
             settings,
+            gltf_brdf: opts.gltf_brdf,
             a,
             b: None,
             mis_b: MisMode::Equal,
@@ -353,7 +364,7 @@ impl Inspector {
     /// Opens another scene; one that fails to load leaves the current one.
     fn open(&mut self, path: &Path) {
         let spec = path.to_string_lossy().into_owned();
-        let opened = Document::load(&spec).and_then(|scene| {
+        let opened = Document::load(&spec, self.gltf_brdf).and_then(|scene| {
             let size = render_size(&scene);
             View::new(&self.ctx, &scene, &self.settings, self.settings.mis, size)
                 .map(|v| (scene, v, size))

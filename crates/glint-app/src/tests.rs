@@ -570,7 +570,10 @@ fn a_tweak_is_not_saved_over_its_base() {
     let text = "base = \"mirrors\"\n";
     std::fs::write(&base, text).unwrap();
     let spec = base.to_string_lossy().into_owned();
-    let doc = document::Document::new(document::Document::load(&spec).unwrap(), spec.clone());
+    let doc = document::Document::new(
+        document::Document::load(&spec, Default::default()).unwrap(),
+        spec.clone(),
+    );
     let e = doc.save_tweaks(&base).unwrap_err();
     assert!(e.contains("is the scene this tweak is based on"), "{e}");
     assert_eq!(std::fs::read_to_string(&base).unwrap(), text);
@@ -578,4 +581,27 @@ fn a_tweak_is_not_saved_over_its_base() {
     doc.save_tweaks(&other).unwrap();
     load_scene(other.to_str().unwrap(), &LoadOptions::default()).unwrap();
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// `glint view --gltf-brdf phong` loads a glTF file's materials onto the
+/// chapter's model, as `glint render` does, and the default onto glTF's
+/// own (the inspector then shows Kd, Ks and alpha, or the glTF
+/// parameters). A viewer that ignored the option fails.
+#[test]
+fn the_viewer_loads_gltf_materials_on_the_chosen_brdf() {
+    use glint_core::io::GltfBrdf;
+    let spec = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/gltf/SpecularTest/SpecularTest.gltf"
+    );
+    for (brdf, phong) in [(GltfBrdf::Ggx, false), (GltfBrdf::Phong, true)] {
+        let scene = document::Document::load(spec, brdf).unwrap();
+        assert!(
+            scene
+                .materials()
+                .iter()
+                .all(|m| m.model.as_cook_torrance().is_some() == phong),
+            "{brdf:?}"
+        );
+    }
 }
