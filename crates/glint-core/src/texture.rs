@@ -54,7 +54,8 @@ impl TextureInfo {
 /// texture, which UV set, and the `KHR_texture_transform` matrix (rows
 /// `m0`, `m1` of `uv' = M · (u, v, 1)`; the identity without the
 /// extension). The loader applies it to the vertices' UVs
-/// ([`TriangleUvs`](crate::geometry::TriangleUvs)); the renderers see only the texture index.
+/// ([`TriangleUvs`](crate::geometry::TriangleUvs), one row per distinct mapping); the renderers
+/// see only the texture index and the row its slot reads.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct TextureRef {
