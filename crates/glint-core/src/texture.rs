@@ -163,6 +163,9 @@ pub const UV_ROWS: usize = 6;
 /// Bits of [`MaterialTextures::slot_rows`] per slot.
 const ROW_BITS: usize = 3;
 
+// Every slot's row fits the one word of `slot_rows`, and every row its bits.
+const _: () = assert!(SLOTS * ROW_BITS <= 32 && UV_ROWS <= 1 << ROW_BITS);
+
 impl Slot {
     /// Its name in messages and the inspector.
     pub fn label(self) -> &'static str {
