@@ -86,12 +86,7 @@ impl Inspector {
         ui.label("textured (glTF): these factors multiply its textures");
         let mut f = mt;
         let mut e = emission;
-        let mut base = [f.base_metallic[0], f.base_metallic[1], f.base_metallic[2]];
-        ui.horizontal(|ui| {
-            ui.label("base colour factor");
-            ui.color_edit_button_rgb(&mut base);
-        });
-        f.base_metallic[..3].copy_from_slice(&base);
+        colour_factor(ui, "base colour factor", &mut f.base_metallic);
         ui.add(egui::Slider::new(&mut f.base_metallic[3], 0.0..=1.0).text("metallic factor"));
         ui.add(
             egui::Slider::new(&mut f.specular_color_roughness[3], 0.0..=1.0)
@@ -115,16 +110,7 @@ impl Inspector {
         ui.add(
             egui::Slider::new(&mut f.clearcoat_roughness, 0.0..=1.0).text("coat roughness factor"),
         );
-        let mut sheen = [
-            f.sheen_color_roughness[0],
-            f.sheen_color_roughness[1],
-            f.sheen_color_roughness[2],
-        ];
-        ui.horizontal(|ui| {
-            ui.label("sheen colour factor");
-            ui.color_edit_button_rgb(&mut sheen);
-        });
-        f.sheen_color_roughness[..3].copy_from_slice(&sheen);
+        colour_factor(ui, "sheen colour factor", &mut f.sheen_color_roughness);
         ui.add(
             egui::Slider::new(&mut f.sheen_color_roughness[3], 0.0..=1.0)
                 .text("sheen roughness factor"),
@@ -288,4 +274,15 @@ fn color_strength(ui: &mut egui::Ui, label: &str, c: &mut Vec3, max: f32) {
     if (new - *c).abs().max_element() > 1e-7 {
         *c = new;
     }
+}
+
+/// A colour factor's picker on the first three channels of `rgba` (its
+/// fourth is another factor: metalness, the sheen's roughness).
+fn colour_factor(ui: &mut egui::Ui, label: &str, rgba: &mut [f32; 4]) {
+    let mut rgb = [rgba[0], rgba[1], rgba[2]];
+    ui.horizontal(|ui| {
+        ui.label(label);
+        ui.color_edit_button_rgb(&mut rgb);
+    });
+    rgba[..3].copy_from_slice(&rgb);
 }
