@@ -9,6 +9,31 @@ use crate::builder::Builder;
 use crate::coverage::{ALPHA_BLEND, ALPHA_MASK, Coverage};
 use crate::texture::{MaterialTextures, SLOTS, Slot, TextureRef, UV_ROWS, uv_rows};
 
+/// The clear coat's and the sheen's extensions.
+pub(super) const COAT: &str = "KHR_materials_clearcoat";
+pub(super) const SHEEN: &str = "KHR_materials_sheen";
+
+/// A layer's texture: its extension and field, and the slot it fills with
+/// whether its texels are sRGB (`None`: not read).
+type LayerTexture = (&'static str, &'static str, Option<(Slot, bool)>);
+
+/// The layers' textures (the coat's normal texture is not read yet).
+const LAYER_TEXTURES: [LayerTexture; 5] = [
+    (COAT, "clearcoatTexture", Some((Slot::Clearcoat, false))),
+    (
+        COAT,
+        "clearcoatRoughnessTexture",
+        Some((Slot::ClearcoatRoughness, false)),
+    ),
+    (COAT, "clearcoatNormalTexture", None),
+    (SHEEN, "sheenColorTexture", Some((Slot::SheenColor, true))),
+    (
+        SHEEN,
+        "sheenRoughnessTexture",
+        Some((Slot::SheenRoughness, false)),
+    ),
+];
+
 /// KHR_materials_clearcoat's and KHR_materials_sheen's factors, with the
 /// extensions' defaults where a field is absent (no coat, no sheen). The
 /// gltf crate reads neither extension: they come from the material's
@@ -19,21 +44,9 @@ pub(super) struct LayerFactors<'a> {
     pub clearcoat_roughness: f32,
     pub sheen_color: Vec3,
     pub sheen_roughness: f32,
-    /// The layers' `textureInfo`s the material names, by field: the
-    /// coat's, its roughness's and normal texture's, the sheen colour's
-    /// and roughness's.
-    pub textures: [Option<(&'static str, &'a gltf::json::Value)>; 5],
+    /// The `textureInfo` of each of [`LAYER_TEXTURES`] the material names.
+    pub textures: [Option<&'a gltf::json::Value>; 5],
 }
-
-/// The slot of each of [`LayerFactors::textures`] and whether its texels
-/// are sRGB; `None`: not read (the coat's normal texture).
-const LAYER_SLOTS: [Option<(Slot, bool)>; 5] = [
-    Some((Slot::Clearcoat, false)),
-    Some((Slot::ClearcoatRoughness, false)),
-    None,
-    Some((Slot::SheenColor, true)),
-    Some((Slot::SheenRoughness, false)),
-];
 
 /// The clear coat's and the sheen's factors of `m`, or what is wrong with
 /// them (a field of the wrong JSON type; their ranges are
@@ -51,23 +64,12 @@ pub(super) fn layer_factors<'a>(m: &'a gltf::Material) -> Result<LayerFactors<'a
         clearcoat_roughness: 0.0,
         sheen_color: Vec3::ZERO,
         sheen_roughness: 0.0,
-        textures: [None; 5],
+        textures: LAYER_TEXTURES
+            .map(|(ext, key, _)| m.extension_value(ext).and_then(|e| e.get(key))),
     };
-    const COAT: &str = "KHR_materials_clearcoat";
-    const SHEEN: &str = "KHR_materials_sheen";
     if let Some(c) = m.extension_value(COAT) {
         out.clearcoat = number(COAT, c, "clearcoatFactor", 0.0)?;
         out.clearcoat_roughness = number(COAT, c, "clearcoatRoughnessFactor", 0.0)?;
-        for (i, key) in [
-            "clearcoatTexture",
-            "clearcoatRoughnessTexture",
-            "clearcoatNormalTexture",
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            out.textures[i] = c.get(key).map(|t| (key, t));
-        }
     }
     if let Some(s) = m.extension_value(SHEEN) {
         out.sheen_roughness = number(SHEEN, s, "sheenRoughnessFactor", 0.0)?;
@@ -79,12 +81,6 @@ pub(super) fn layer_factors<'a>(m: &'a gltf::Material) -> Result<LayerFactors<'a
             out.sheen_color = Vec3::from_slice(&rgb.ok_or_else(|| {
                 format!("{SHEEN}.sheenColorFactor is {c}, not an array of 3 numbers")
             })?);
-        }
-        for (i, key) in ["sheenColorTexture", "sheenRoughnessTexture"]
-            .into_iter()
-            .enumerate()
-        {
-            out.textures[3 + i] = s.get(key).map(|t| (key, t));
         }
     }
     Ok(out)
@@ -202,8 +198,8 @@ pub(super) fn map_material(
                         loader.slot(&t, true, &what, b).unwrap_or_default();
                 }
             }
-            for (t, slot) in layers.textures.iter().zip(LAYER_SLOTS) {
-                let Some((key, info)) = t else { continue };
+            for (info, (_, key, slot)) in layers.textures.iter().zip(LAYER_TEXTURES) {
+                let Some(info) = info else { continue };
                 let what = format!("material '{name}' {key}");
                 match slot {
                     Some((slot, srgb)) => {

@@ -2,7 +2,7 @@
 //! extensions, the asset version, material ranges, cameras and accessor
 //! types, each refused with what was wrong and where.
 
-use super::material::{LayerFactors, layer_factors};
+use super::material::{COAT, LayerFactors, SHEEN, layer_factors};
 use super::{SUPPORTED_EXTENSIONS, gerr};
 use crate::error::SceneError;
 
@@ -171,7 +171,7 @@ pub(super) fn check_material_ranges<'a>(
         ));
     }
     let layers = layer_factors(m).map_err(|e| gerr(path, format!("material '{name}': {e}")))?;
-    if m.extension_value("KHR_materials_clearcoat").is_some() {
+    if m.extension_value(COAT).is_some() {
         checks.push((
             "KHR_materials_clearcoat.clearcoatFactor",
             vec![layers.clearcoat],
@@ -185,7 +185,7 @@ pub(super) fn check_material_ranges<'a>(
             "in [0, 1]",
         ));
     }
-    if m.extension_value("KHR_materials_sheen").is_some() {
+    if m.extension_value(SHEEN).is_some() {
         checks.push((
             "KHR_materials_sheen.sheenColorFactor",
             layers.sheen_color.to_array().to_vec(),
