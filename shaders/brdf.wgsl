@@ -76,6 +76,15 @@ fn bsdf_new(mat: Material) -> Bsdf {
     return Bsdf(mat, model_lobes(mat));
 }
 
+// Bsdf::with_coat_normal: the coat's own shading normal at this hit (0:
+// the shading normal), for the models with a coat (Model::with_coat_normal).
+fn bsdf_with_coat_normal(b: Bsdf, nc: vec3<f32>) -> Bsdf {
+    if (b.mat.model == MODEL_GLTF_PBR) {
+        return Bsdf(gltf_pbr_material_with_coat_normal(b.mat, nc), b.flags);
+    }
+    return b;
+}
+
 fn bsdf_eval_pdf(b: Bsdf, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> vec4<f32> {
     return eval_pdf(n, l, v, b.mat);
 }

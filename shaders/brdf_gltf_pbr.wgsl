@@ -20,15 +20,27 @@ struct GltfPbr {
     // The trace's energy compensation (GGX_COMPENSATION), as
     // GltfPbr::energy_compensation.
     compensate: u32,
+    // The hit's coat normal, 0 for n (GltfPbr::coat_normal).
+    coat_normal: vec3<f32>,
 }
 
 // The material's payload as `Model::gpu_payload` packs it (PARAMS order:
 // base_color, metallic, roughness, ior, specular, specular_color,
-// clearcoat, clearcoat_roughness, sheen_color, sheen_roughness), under the
-// context's energy compensation (`GltfPbr::in_context`).
+// clearcoat, clearcoat_roughness, sheen_color, sheen_roughness, then the
+// hit's coat normal), under the context's energy compensation
+// (`GltfPbr::in_context`).
 fn gltf_pbr_from_material(mat: Material) -> GltfPbr {
     let p = mat.payload;
-    return GltfPbr(vec3<f32>(p[0], p[1], p[2]), p[3], p[4], p[5], p[6], vec3<f32>(p[7], p[8], p[9]), p[10], p[11], vec3<f32>(p[12], p[13], p[14]), p[15], GGX_COMPENSATION);
+    return GltfPbr(vec3<f32>(p[0], p[1], p[2]), p[3], p[4], p[5], p[6], vec3<f32>(p[7], p[8], p[9]), p[10], p[11], vec3<f32>(p[12], p[13], p[14]), p[15], GGX_COMPENSATION, vec3<f32>(p[16], p[17], p[18]));
+}
+
+// Model::with_coat_normal for this model: the payload's coat normal set.
+fn gltf_pbr_material_with_coat_normal(mat: Material, nc: vec3<f32>) -> Material {
+    var m = mat;
+    m.payload[GLTF_PBR_COAT_NORMAL_WORD] = nc.x;
+    m.payload[GLTF_PBR_COAT_NORMAL_WORD + 1u] = nc.y;
+    m.payload[GLTF_PBR_COAT_NORMAL_WORD + 2u] = nc.z;
+    return m;
 }
 
 // Material { model: GltfPbr(g), emission }.
@@ -50,6 +62,9 @@ fn gltf_pbr_material(g: GltfPbr, emission: vec3<f32>) -> Material {
     p[13] = g.sheen_color.y;
     p[14] = g.sheen_color.z;
     p[15] = g.sheen_roughness;
+    p[16] = g.coat_normal.x;
+    p[17] = g.coat_normal.y;
+    p[18] = g.coat_normal.z;
     return Material(emission, MODEL_GLTF_PBR, p);
 }
 
@@ -121,13 +136,23 @@ fn gltf_pbr_fresnels(g: GltfPbr, w: f32) -> Fresnels {
     return Fresnels(fd, fm);
 }
 
+fn gltf_pbr_coat_normal_or(g: GltfPbr, n: vec3<f32>) -> vec3<f32> {
+    if (all(g.coat_normal == vec3<f32>(0.0))) {
+        return n;
+    }
+    return g.coat_normal;
+}
+
 fn gltf_pbr_coat_fresnel(g: GltfPbr, n_dot_v: f32) -> f32 {
     let w = schlick_weight(n_dot_v);
     return w + 0.04 * (1.0 - w);
 }
 
-fn gltf_pbr_coat_weight(g: GltfPbr, n_dot_v: f32) -> f32 {
-    return gltf_pbr_clearcoat_clamped(g) * gltf_pbr_coat_fresnel(g, n_dot_v);
+fn gltf_pbr_coat_weight(g: GltfPbr, nc_dot_v: f32) -> f32 {
+    if (nc_dot_v > 0.0) {
+        return gltf_pbr_clearcoat_clamped(g) * gltf_pbr_coat_fresnel(g, nc_dot_v);
+    }
+    return 0.0;
 }
 
 fn gltf_pbr_sheen_albedo_scaling(g: GltfPbr, n_dot_l: f32, n_dot_v: f32) -> f32 {
@@ -162,7 +187,7 @@ struct LobeProbabilities {
     valid: bool,
 }
 
-fn gltf_pbr_lobe_probabilities(g: GltfPbr, n_dot_v: f32) -> LobeProbabilities {
+fn gltf_pbr_lobe_probabilities(g: GltfPbr, n_dot_v: f32, nc_dot_v: f32) -> LobeProbabilities {
     let metallic = gltf_pbr_metallic_clamped(g);
     let s = gltf_pbr_specular_clamped(g);
     let fr = gltf_pbr_fresnels(g, schlick_weight(n_dot_v));
@@ -178,7 +203,7 @@ fn gltf_pbr_lobe_probabilities(g: GltfPbr, n_dot_v: f32) -> LobeProbabilities {
         diffuse = diffuse * scale;
         sheen = mean3(g.sheen_color) * e;
     }
-    let coat = gltf_pbr_coat_weight(g, n_dot_v);
+    let coat = gltf_pbr_coat_weight(g, nc_dot_v);
     let under = 1.0 - coat;
     let total = under * (diffuse + specular + sheen) + coat;
     if (total > 0.0) {
@@ -202,7 +227,10 @@ fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>)
     if (n_dot_l <= 0.0 || n_dot_v <= 0.0) {
         return none;
     }
-    let p = gltf_pbr_lobe_probabilities(g, n_dot_v);
+    let nc = gltf_pbr_coat_normal_or(g, n);
+    let nc_dot_l = dot3(l, nc);
+    let nc_dot_v = dot3(v, nc);
+    let p = gltf_pbr_lobe_probabilities(g, n_dot_v, nc_dot_v);
     if (!p.valid) {
         return none;
     }
@@ -219,7 +247,7 @@ fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>)
     let coat_ndf = gltf_pbr_coat_ndf(g);
     var dc = 0.0;
     if (has_coat) {
-        dc = ggx_ndf_distribution(coat_ndf, n, h);
+        dc = ggx_ndf_distribution(coat_ndf, nc, h);
     }
     let fr = gltf_pbr_fresnels(g, schlick_weight(dot3(v, h)));
     let fd = fr.dielectric;
@@ -246,15 +274,18 @@ fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>)
         specular = n_dot_l * (ds * g.sheen_color) + scale * specular;
     }
     if (has_coat) {
-        let wc = gltf_pbr_coat_weight(g, n_dot_v);
-        let coat = n_dot_l * (dc * ggx_ndf_visibility(coat_ndf, n_dot_l, n_dot_v));
+        let wc = gltf_pbr_coat_weight(g, nc_dot_v);
+        var coat = 0.0;
+        if (nc_dot_l > 0.0 && nc_dot_v > 0.0) {
+            coat = nc_dot_l * (dc * ggx_ndf_visibility(coat_ndf, nc_dot_l, nc_dot_v));
+        }
         diffuse = (1.0 - wc) * diffuse;
         specular = (1.0 - wc) * specular + vec3<f32>(wc * coat);
     }
     var pdf = p.diffuse * (n_dot_l / PI)
         + p.specular * ggx_ndf_pdf_visible_reflected_given_d(ndf, d, n_dot_v);
     if (has_coat) {
-        pdf = pdf + p.clearcoat * ggx_ndf_pdf_visible_reflected_given_d(coat_ndf, dc, n_dot_v);
+        pdf = pdf + p.clearcoat * ggx_ndf_pdf_visible_reflected_given_d(coat_ndf, dc, nc_dot_v);
     }
     if (gltf_pbr_has_sheen(g)) {
         pdf = pdf + p.sheen / (2.0 * PI);
@@ -267,7 +298,8 @@ fn gltf_pbr_sample(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> Bsdf
     if (n_dot_v <= 0.0) {
         return invalid_sample();
     }
-    let p = gltf_pbr_lobe_probabilities(g, n_dot_v);
+    let nc = gltf_pbr_coat_normal_or(g, n);
+    let p = gltf_pbr_lobe_probabilities(g, n_dot_v, dot3(v, nc));
     if (!p.valid) {
         return invalid_sample();
     }
@@ -281,10 +313,12 @@ fn gltf_pbr_sample(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> Bsdf
         flags = BSDF_DIFFUSE | BSDF_REFLECTION;
     } else if (u.x < to_coat || p.sheen == 0.0) {
         var ndf = gltf_pbr_ndf(g);
+        var lobe_frame = frame;
         if (!(u.x < to_specular || p.clearcoat == 0.0)) {
             ndf = gltf_pbr_coat_ndf(g);
+            lobe_frame = frame_from_normal(nc);
         }
-        let m = frame_to_world(frame, ggx_ndf_sample_visible_normal(ndf, frame_to_local(frame, v), u.y, u.z));
+        let m = frame_to_world(lobe_frame, ggx_ndf_sample_visible_normal(ndf, frame_to_local(lobe_frame, v), u.y, u.z));
         let v_dot_m = dot3(v, m);
         if (v_dot_m <= 0.0) {
             return invalid_sample();

@@ -27,8 +27,11 @@ const LIGHT_DIRECTIONAL: u32 = 5u;
 const LIGHT_ENVIRONMENT_MAP: u32 = 6u;
 const NO_TEXTURE: u32 = 0xffffffffu;
 // texture::Slot and its sizes.
-const SLOTS: u32 = 10u;
+const SLOTS: u32 = 11u;
 const UV_ROWS: u32 = 6u;
+const ROW_WORDS: u32 = 2u;
+const ROW_BITS: u32 = 3u;
+const SLOTS_PER_ROW_WORD: u32 = 10u;
 const SLOT_BASE_COLOR: u32 = 0u;
 const SLOT_METALLIC_ROUGHNESS: u32 = 1u;
 const SLOT_EMISSIVE: u32 = 2u;
@@ -39,6 +42,7 @@ const SLOT_CLEARCOAT: u32 = 6u;
 const SLOT_CLEARCOAT_ROUGHNESS: u32 = 7u;
 const SLOT_SHEEN_COLOR: u32 = 8u;
 const SLOT_SHEEN_ROUGHNESS: u32 = 9u;
+const SLOT_CLEARCOAT_NORMAL: u32 = 10u;
 const NO_UV: u32 = 0xffffffffu;
 const NO_COLOR: u32 = 0xffffffffu;
 // How many surfaces a ray passes through at most (glint-core's
@@ -68,8 +72,11 @@ const BSDF_TRANSMISSION: u32 = 2u;
 const BSDF_DIFFUSE: u32 = 4u;
 const BSDF_GLOSSY: u32 = 8u;
 const BSDF_SPECULAR: u32 = 16u;
-// brdf::MATERIAL_PAYLOAD_WORDS: room for any model's parameters.
-const MATERIAL_PAYLOAD_WORDS: u32 = 16u;
+// brdf::MATERIAL_PAYLOAD_WORDS: room for any model's parameters and per-hit inputs.
+const MATERIAL_PAYLOAD_WORDS: u32 = 20u;
+// brdf::gltf_pbr::COAT_NORMAL_WORD: glTF's per-hit coat normal, past its
+// parameters.
+const GLTF_PBR_COAT_NORMAL_WORD: u32 = 16u;
 
 // A material (glint-gpu's GpuMaterial): a header of the emitted radiance
 // and the model's tag, then the model's parameters in its parameter-list
@@ -151,8 +158,8 @@ struct MaterialTextures {
     sheen_color_roughness: vec4<f32>,
     // Each slot's texture (SLOT_* indices) or NO_TEXTURE.
     slots: array<u32, SLOTS>,
-    // Each slot's UV row, 3 bits per slot from slot 0 up.
-    slot_rows: u32,
+    // Each slot's UV row, 3 bits per slot from slot 0 up, ten a word.
+    slot_rows: array<u32, ROW_WORDS>,
     normal_scale: f32,
     specular_factor: f32,
     ior: f32,
@@ -161,7 +168,7 @@ struct MaterialTextures {
     // KHR_materials_clearcoat's factor and roughness factor.
     clearcoat: f32,
     clearcoat_roughness: f32,
-    _pad: array<u32, 3>,
+    clearcoat_normal_scale: f32,
 }
 
 // The UV rows (a texCoord set under one KHR_texture_transform) its

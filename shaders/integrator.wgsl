@@ -133,7 +133,16 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         let wo = -ray.dir;
         let front = dot3(wo, sp.ng) > 0.0;
         let mat = shading_material(hit, sp.material);
-        let bsdf = bsdf_new(mat);
+        // The normals on the viewer's side, the clear coat's with them.
+        var ng = sp.ng;
+        var ns = sp.ns;
+        var nc = sp.nc;
+        if (!front) {
+            ng = -sp.ng;
+            ns = -sp.ns;
+            nc = -sp.nc;
+        }
+        let bsdf = bsdf_with_coat_normal(bsdf_new(mat), nc);
 
         if (any(mat.emission != vec3<f32>(0.0)) && (front || sp.double_sided)) {
             let w = hit_emitter_weight(prev, sp.light, sp.p, sp.ng);
@@ -147,12 +156,6 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
             break;
         }
         let base = DIMS_CAMERA + (depth - 1u) * DIMS_PER_BOUNCE;
-        var ng = sp.ng;
-        var ns = sp.ns;
-        if (!front) {
-            ng = -sp.ng;
-            ns = -sp.ns;
-        }
         let lobes = bsdf.flags;
         let v = Vertex(sp.p, ng, ns, wo, light_reference(sp.p, ng, lobes));
         let sample_lights_here = light_sampling && bsdf_flags_is_non_specular(lobes);

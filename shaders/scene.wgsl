@@ -88,6 +88,8 @@ struct SurfacePoint {
     p: vec3<f32>,
     ng: vec3<f32>,
     ns: vec3<f32>,
+    // The clear coat's shading normal, 0 where it is ns.
+    nc: vec3<f32>,
     material: u32,
     light: u32,
     double_sided: bool,
@@ -98,7 +100,7 @@ fn surface(ray: Ray, hit: Hit) -> SurfacePoint {
     if (hit.kind == 1u) {
         let s = spheres[hit.index];
         let n = normalize3(p - s.center);
-        return SurfacePoint(p, n, n, s.material, s.light, false);
+        return SurfacePoint(p, n, n, vec3<f32>(0.0), s.material, s.light, false);
     }
     let t = hit_triangle(hit);
     let ng = normalize3(cross3(t.p1 - t.p0, t.p2 - t.p0));
@@ -109,23 +111,38 @@ fn surface(ray: Ray, hit: Hit) -> SurfacePoint {
     if (rcp < f32_inf() && rcp > 0.0) {
         sn = s * rcp;
     }
+    var sc = vec3<f32>(0.0);
     if (HAS_TEXTURES) {
-        sn = mapped_normal(t, hit, sn, ng);
+        let mapped = mapped_normals(t, hit, sn, ng);
+        sn = mapped.base;
+        sc = mapped.coat;
     }
-    var ns = sn;
-    if (dot3(ns, ng) < 0.0) {
-        ns = -ns;
-    }
-    return SurfacePoint(p, ng, ns, t.material, t.light, t.double_sided != 0u);
+    return SurfacePoint(p, ng, to_ng_side(sn, ng), to_ng_side(sc, ng), t.material, t.light, t.double_sided != 0u);
 }
 
-// Scene::mapped_normal: the vertex normal s bent by the material's normal
-// texture, if it has one (the tangent interpolated like the normal, its
-// handedness vertex 0's).
-fn mapped_normal(t: Triangle, hit: Hit, s: vec3<f32>, ng: vec3<f32>) -> vec3<f32> {
+fn to_ng_side(s: vec3<f32>, ng: vec3<f32>) -> vec3<f32> {
+    if (dot3(s, ng) < 0.0) {
+        return -s;
+    }
+    return s;
+}
+
+// Scene::mapped_normals: the base's shading normal and the clear coat's (0
+// where the material has neither normal texture).
+struct MappedNormals {
+    base: vec3<f32>,
+    coat: vec3<f32>,
+}
+
+// Scene::mapped_normals: the vertex normal s bent by the material's normal
+// texture and by its clearcoatNormalTexture, where it has them (the
+// tangent interpolated like the normal, its handedness vertex 0's).
+fn mapped_normals(t: Triangle, hit: Hit, s: vec3<f32>, ng: vec3<f32>) -> MappedNormals {
     let mt = material_textures[t.material];
-    if (t.uvs == NO_UV || mt.slots[SLOT_NORMAL] == NO_TEXTURE) {
-        return s;
+    let has_base = mt.slots[SLOT_NORMAL] != NO_TEXTURE;
+    let has_coat = mt.slots[SLOT_CLEARCOAT_NORMAL] != NO_TEXTURE;
+    if (t.uvs == NO_UV || !(has_base || has_coat)) {
+        return MappedNormals(s, vec3<f32>(0.0));
     }
     let uv = triangle_uvs[t.uvs];
     let b0 = 1.0 - hit.b1 - hit.b2;
@@ -134,8 +151,17 @@ fn mapped_normal(t: Triangle, hit: Hit, s: vec3<f32>, ng: vec3<f32>) -> vec3<f32
         tangent3 = instance_world_vector(instances[hit.instance], tangent3);
     }
     let tangent = vec4<f32>(tangent3, uv.tangent[0].w);
-    let uv_n = interpolate_uv(uv.rows[material_row(mt, SLOT_NORMAL)], b0, hit.b1, hit.b2);
-    return normal_mapped(mt, uv_n, s, tangent, ng);
+    var base = s;
+    if (has_base) {
+        let uv_n = interpolate_uv(uv.rows[material_row(mt, SLOT_NORMAL)], b0, hit.b1, hit.b2);
+        base = normal_mapped(mt, SLOT_NORMAL, uv_n, s, tangent, ng);
+    }
+    var coat = s;
+    if (has_coat) {
+        let uv_c = interpolate_uv(uv.rows[material_row(mt, SLOT_CLEARCOAT_NORMAL)], b0, hit.b1, hit.b2);
+        coat = normal_mapped(mt, SLOT_CLEARCOAT_NORMAL, uv_c, s, tangent, ng);
+    }
+    return MappedNormals(base, coat);
 }
 
 // TriangleColors::at.

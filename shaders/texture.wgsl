@@ -76,7 +76,20 @@ fn is_textured(m: MaterialTextures) -> bool {
 
 // MaterialTextures::row: the UV row a slot reads.
 fn material_row(m: MaterialTextures, slot: u32) -> u32 {
-    return (m.slot_rows >> (3u * slot)) & 7u;
+    let word = slot / SLOTS_PER_ROW_WORD;
+    let shift = ROW_BITS * (slot % SLOTS_PER_ROW_WORD);
+    return (m.slot_rows[word] >> shift) & ((1u << ROW_BITS) - 1u);
+}
+
+// MaterialTextures::normal_scale_of: a normal texture's X and Y scale.
+fn material_normal_scale_of(m: MaterialTextures, slot: u32) -> f32 {
+    if (slot == SLOT_NORMAL) {
+        return m.normal_scale;
+    }
+    if (slot == SLOT_CLEARCOAT_NORMAL) {
+        return m.clearcoat_normal_scale;
+    }
+    return 1.0;
 }
 
 // texture::HitUvs: a textured triangle's UV rows (its index in
@@ -109,13 +122,15 @@ fn textured_emission(m: MaterialTextures, uv_e: vec2<f32>, emission: vec3<f32>) 
     return emission * sample_slot(m.slots[SLOT_EMISSIVE], uv_e).xyz;
 }
 
-// normal_mapped: the texel as a tangent-space normal in the frame of the
-// vertex normal s, its Gram-Schmidt tangent and bitangent cross(s, t)·w;
-// s itself where that would leave s's side of ng or the frame degenerates.
-fn normal_mapped(m: MaterialTextures, uv_n: vec2<f32>, s: vec3<f32>, tangent: vec4<f32>, ng: vec3<f32>) -> vec3<f32> {
-    let c = sample_slot(m.slots[SLOT_NORMAL], uv_n);
-    let x = (c.x * 2.0 - 1.0) * m.normal_scale;
-    let y = (c.y * 2.0 - 1.0) * m.normal_scale;
+// normal_mapped: the texel of `slot` (SLOT_NORMAL or SLOT_CLEARCOAT_NORMAL)
+// as a tangent-space normal in the frame of the vertex normal s, its
+// Gram-Schmidt tangent and bitangent cross(s, t)·w; s itself where that
+// would leave s's side of ng or the frame degenerates.
+fn normal_mapped(m: MaterialTextures, slot: u32, uv_n: vec2<f32>, s: vec3<f32>, tangent: vec4<f32>, ng: vec3<f32>) -> vec3<f32> {
+    let c = sample_slot(m.slots[slot], uv_n);
+    let scale = material_normal_scale_of(m, slot);
+    let x = (c.x * 2.0 - 1.0) * scale;
+    let y = (c.y * 2.0 - 1.0) * scale;
     let z = c.z * 2.0 - 1.0;
     let t0 = tangent.xyz;
     let t1 = t0 - s * dot3(s, t0);

@@ -28,6 +28,8 @@ struct TextureResult {
     model: u32,
     normal: vec3<f32>,
     _pad: f32,
+    coat_normal: vec3<f32>,
+    _pad1: f32,
 }
 
 @compute @workgroup_size(64)
@@ -39,6 +41,7 @@ fn texture_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
     let q = texture_queries[i];
     let s = sample_texture(texture_infos[q.texture], q.uv0);
     let m = textured_material(texture_slots[q.slots], HitUvs(i, vec3<f32>(0.2, 0.3, 0.5)), vec3<f32>(3.0, 0.5, 1.25));
-    let n = normal_mapped(texture_slots[q.slots], q.uv0, q.s.xyz, q.tangent, q.ng.xyz);
-    texture_results[i] = TextureResult(s, m.payload, m.emission, m.model, n, 0.0);
+    let n = normal_mapped(texture_slots[q.slots], SLOT_NORMAL, q.uv0, q.s.xyz, q.tangent, q.ng.xyz);
+    let nc = normal_mapped(texture_slots[q.slots], SLOT_CLEARCOAT_NORMAL, q.uv0, q.s.xyz, q.tangent, q.ng.xyz);
+    texture_results[i] = TextureResult(s, m.payload, m.emission, m.model, n, 0.0, nc, 0.0);
 }

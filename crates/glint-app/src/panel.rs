@@ -119,6 +119,12 @@ impl Inspector {
         if mt.slot(Slot::Normal) != NO_TEXTURE || factors_only {
             ui.add(egui::Slider::new(&mut f.normal_scale, 0.0..=2.0).text("normal scale"));
         }
+        if mt.slot(Slot::ClearcoatNormal) != NO_TEXTURE || factors_only {
+            ui.add(
+                egui::Slider::new(&mut f.clearcoat_normal_scale, 0.0..=2.0)
+                    .text("coat normal scale"),
+            );
+        }
         color_strength(ui, "emission", &mut e, 100.0);
         if f != mt || e != emission {
             self.set_factors(f, e);

@@ -273,7 +273,13 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         let wo = -ray.dir;
         let front = wo.dot(sp.ng) > 0.0;
         let mat = scene.shading_material(&hit, sp.material);
-        let bsdf = mat.bsdf(&ctx);
+        // The normals on the viewer's side, the clear coat's with them.
+        let (ng, ns, nc) = if front {
+            (sp.ng, sp.ns, sp.nc)
+        } else {
+            (-sp.ng, -sp.ns, -sp.nc)
+        };
+        let bsdf = mat.bsdf(&ctx).with_coat_normal(nc);
 
         // An emitter's radiance, MIS-weighted against light sampling; a
         // textured emitter whose mean emission is 0 (no light) can still
@@ -290,11 +296,6 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
             break;
         }
         let base = DIMS_CAMERA + (depth - 1) * DIMS_PER_BOUNCE;
-        let (ng, ns) = if front {
-            (sp.ng, sp.ns)
-        } else {
-            (-sp.ng, -sp.ns)
-        };
         let lobes = bsdf.flags();
         let v = Vertex {
             p: sp.p,

@@ -52,6 +52,7 @@ impl MaterialTextures {
             sheen_color: Vec4::from(self.sheen_color_roughness).truncate(),
             sheen_roughness: self.sheen_color_roughness[3],
             energy_compensation: false,
+            coat_normal: Vec3::ZERO,
         };
         metallic_roughness_material(g, self.model, emission)
     }
@@ -108,6 +109,7 @@ pub fn textured_material(
         sheen_color,
         sheen_roughness,
         energy_compensation: false,
+        coat_normal: Vec3::ZERO,
     };
     let uv_e = uv.of(m, Slot::Emissive);
     metallic_roughness_material(g, m.model, textured_emission(tex, m, uv_e, emission))

@@ -42,6 +42,9 @@ pub struct SurfacePoint {
     pub ng: Vec3,
     /// Shading normal, unit, on the same side as `ng`.
     pub ns: Vec3,
+    /// The clear coat's shading normal, unit, on the same side as `ng`
+    /// (KHR_materials_clearcoat's), or `ZERO` where it is `ns`.
+    pub nc: Vec3,
     pub material: u32,
     pub light: u32,
     pub double_sided: bool,

@@ -150,21 +150,43 @@ pub enum Slot {
     /// KHR_materials_sheen's sheenRoughnessTexture: alpha scales the
     /// sheen's roughness.
     SheenRoughness = 9,
+    /// KHR_materials_clearcoat's clearcoatNormalTexture: the coat's own
+    /// tangent-space normals, with `clearcoat_normal_scale` (without it
+    /// the coat takes the interpolated vertex normal, not `Normal`'s).
+    ClearcoatNormal = 10,
 }
 
 /// The number of [`Slot`]s.
-pub const SLOTS: usize = 10;
+pub const SLOTS: usize = 11;
 
 /// The most distinct UV mappings (a `texCoord` set under one
 /// `KHR_texture_transform`) a material's slots may use: the rows of a
 /// [`TriangleUvs`](crate::geometry::TriangleUvs).
 pub const UV_ROWS: usize = 6;
 
-/// Bits of [`MaterialTextures::slot_rows`] per slot.
-const ROW_BITS: usize = 3;
+/// Bits of [`MaterialTextures::slot_rows`] per slot (`ROW_BITS` in
+/// `shaders/common.wgsl`).
+pub const ROW_BITS: usize = 3;
 
-// Every slot's row fits the one word of `slot_rows`, and every row its bits.
-const _: () = assert!(SLOTS * ROW_BITS <= 32 && UV_ROWS <= 1 << ROW_BITS);
+/// Slots whose rows one word of [`MaterialTextures::slot_rows`] holds
+/// (`SLOTS_PER_ROW_WORD` in `shaders/common.wgsl`).
+pub const SLOTS_PER_ROW_WORD: usize = 32 / ROW_BITS;
+
+/// The words of [`MaterialTextures::slot_rows`] (`ROW_WORDS` in
+/// `shaders/common.wgsl`).
+pub const ROW_WORDS: usize = SLOTS.div_ceil(SLOTS_PER_ROW_WORD);
+
+// Every row fits its bits.
+const _: () = assert!(UV_ROWS <= 1 << ROW_BITS);
+
+/// Where `slot`'s row sits in [`MaterialTextures::slot_rows`]: its word and
+/// the shift within it (`material_row` in `shaders/texture.wgsl`).
+fn row_place(slot: usize) -> (usize, usize) {
+    (
+        slot / SLOTS_PER_ROW_WORD,
+        ROW_BITS * (slot % SLOTS_PER_ROW_WORD),
+    )
+}
 
 impl Slot {
     /// Its name in messages and the inspector.
@@ -180,6 +202,7 @@ impl Slot {
             Slot::ClearcoatRoughness => "coat roughness",
             Slot::SheenColor => "sheen colour",
             Slot::SheenRoughness => "sheen roughness",
+            Slot::ClearcoatNormal => "coat normal",
         }
     }
 
@@ -194,6 +217,7 @@ impl Slot {
         Slot::ClearcoatRoughness,
         Slot::SheenColor,
         Slot::SheenRoughness,
+        Slot::ClearcoatNormal,
     ];
 }
 
@@ -203,7 +227,7 @@ pub struct UvRows {
     /// Each row's mapping (the set and transform of its first slot).
     pub rows: [TextureRef; UV_ROWS],
     /// Each slot's row, as [`MaterialTextures::slot_rows`] holds it.
-    pub packed: u32,
+    pub packed: [u32; ROW_WORDS],
     /// More distinct mappings than [`UV_ROWS`]: the slots past them read
     /// row 0.
     pub overflow: bool,
@@ -216,10 +240,11 @@ pub struct UvRows {
 pub fn uv_rows(refs: &[TextureRef; SLOTS]) -> UvRows {
     let mut out = UvRows {
         rows: [TextureRef::none(); UV_ROWS],
-        packed: 0,
+        packed: [0; ROW_WORDS],
         overflow: false,
     };
     let mut used = 0;
+    let mut rows = [0; SLOTS];
     let same =
         |a: &TextureRef, b: &TextureRef| a.tex_coord == b.tex_coord && a.m0 == b.m0 && a.m1 == b.m1;
     for (k, r) in refs.iter().enumerate() {
@@ -238,9 +263,20 @@ pub fn uv_rows(refs: &[TextureRef; SLOTS]) -> UvRows {
                 0
             }
         };
-        out.packed |= (row as u32) << (ROW_BITS * k);
+        rows[k] = row;
     }
+    out.packed = pack_rows(&rows);
     out
+}
+
+/// Each slot's UV row packed as [`MaterialTextures::slot_rows`] holds them.
+pub fn pack_rows(rows: &[usize; SLOTS]) -> [u32; ROW_WORDS] {
+    let mut packed = [0; ROW_WORDS];
+    for (k, &row) in rows.iter().enumerate() {
+        let (word, shift) = row_place(k);
+        packed[word] |= (row as u32) << shift;
+    }
+    packed
 }
 
 /// A material's glTF metallic-roughness inputs, kept so that textures can
@@ -261,8 +297,9 @@ pub struct MaterialTextures {
     pub sheen_color_roughness: [f32; 4],
     /// Each [`Slot`]'s texture, or [`NO_TEXTURE`].
     pub slots: [u32; SLOTS],
-    /// Each slot's UV row, 3 bits per slot from slot 0 up ([`Self::row`]).
-    pub slot_rows: u32,
+    /// Each slot's UV row, 3 bits per slot from slot 0 up, ten slots a
+    /// word ([`Self::row`]).
+    pub slot_rows: [u32; ROW_WORDS],
     /// normalTexture's scale.
     pub normal_scale: f32,
     /// KHR_materials_specular's specularFactor.
@@ -278,7 +315,8 @@ pub struct MaterialTextures {
     /// clearcoatRoughnessFactor (0 and 0 without it: no coat).
     pub clearcoat: f32,
     pub clearcoat_roughness: f32,
-    pub _pad: [u32; 3],
+    /// clearcoatNormalTexture's scale.
+    pub clearcoat_normal_scale: f32,
 }
 
 impl Default for MaterialTextures {
@@ -297,14 +335,14 @@ impl MaterialTextures {
             specular_color_roughness: Vec3::ONE.extend(roughness).into(),
             sheen_color_roughness: [0.0; 4],
             slots: [NO_TEXTURE; SLOTS],
-            slot_rows: 0,
+            slot_rows: [0; ROW_WORDS],
             normal_scale: 1.0,
             specular_factor: 1.0,
             ior: 1.5,
             model: crate::brdf::MODEL_GLTF_PBR,
             clearcoat: 0.0,
             clearcoat_roughness: 0.0,
-            _pad: [0; 3],
+            clearcoat_normal_scale: 1.0,
         }
     }
 
@@ -315,7 +353,18 @@ impl MaterialTextures {
 
     /// The UV row `slot` reads.
     pub fn row(&self, slot: Slot) -> usize {
-        ((self.slot_rows >> (ROW_BITS * slot as usize)) & ((1 << ROW_BITS) - 1)) as usize
+        let (word, shift) = row_place(slot as usize);
+        ((self.slot_rows[word] >> shift) & ((1 << ROW_BITS) - 1)) as usize
+    }
+
+    /// The scale of a normal texture's X and Y in `slot` (`Normal` or
+    /// `ClearcoatNormal`; 1 for any other).
+    pub fn normal_scale_of(&self, slot: Slot) -> f32 {
+        match slot {
+            Slot::Normal => self.normal_scale,
+            Slot::ClearcoatNormal => self.clearcoat_normal_scale,
+            _ => 1.0,
+        }
     }
 
     /// The same with KHR_materials_specular's factor and colour and
@@ -536,9 +585,10 @@ pub fn sample_material_slot(tex: &Textures, m: &MaterialTextures, slot: Slot, uv
     sample_slot(tex, index, uv.of(m, slot))
 }
 
-/// The shading normal a normal texture gives at `uv_n` (glTF 2.0 §3.9.3):
+/// The shading normal the normal texture of `slot` (`Normal`, or the
+/// coat's `ClearcoatNormal`) gives at `uv_n` (glTF 2.0 §3.9.3):
 /// the texel `c` read as `n_t = ((2c.x − 1)·scale, (2c.y − 1)·scale,
-/// 2c.z − 1)` in the frame of the interpolated vertex normal `s`, the
+/// 2c.z − 1)` ([`MaterialTextures::normal_scale_of`]) in the frame of the interpolated vertex normal `s`, the
 /// vertex tangent `tangent.xyz` made orthogonal to it (Gram–Schmidt) and
 /// the bitangent `cross(s, t)·tangent.w`; `normalize(t·x + b·y + s·z)`.
 /// Where the result would leave the side of the geometric normal `ng` that
@@ -547,14 +597,16 @@ pub fn sample_material_slot(tex: &Textures, m: &MaterialTextures, slot: Slot, uv
 pub fn normal_mapped(
     tex: &Textures,
     m: &MaterialTextures,
+    slot: Slot,
     uv_n: Vec2,
     s: Vec3,
     tangent: Vec4,
     ng: Vec3,
 ) -> Vec3 {
-    let c = sample_slot(tex, m.slot(Slot::Normal), uv_n);
-    let x = (c.x * 2.0 - 1.0) * m.normal_scale;
-    let y = (c.y * 2.0 - 1.0) * m.normal_scale;
+    let c = sample_slot(tex, m.slot(slot), uv_n);
+    let scale = m.normal_scale_of(slot);
+    let x = (c.x * 2.0 - 1.0) * scale;
+    let y = (c.y * 2.0 - 1.0) * scale;
     let z = c.z * 2.0 - 1.0;
     let t = tangent.truncate();
     let t = t - s * s.dot(t);
@@ -600,32 +652,45 @@ mod tests {
         refs[Slot::Normal as usize] = at(3, 0, 0.0);
         refs[Slot::Emissive as usize] = at(1, 1, 0.0);
         refs[Slot::SheenColor as usize] = at(2, 0, 0.5);
+        // The eleventh slot's row is in the second word.
+        refs[Slot::ClearcoatNormal as usize] = at(4, 1, 0.0);
         let UvRows {
             rows,
             packed,
             overflow,
         } = uv_rows(&refs);
         assert!(!overflow, "three mappings");
-        let row = |s: Slot| (packed >> (3 * s as usize)) & 7;
+        let read = |packed| {
+            move |s: Slot| {
+                MaterialTextures {
+                    slot_rows: packed,
+                    ..MaterialTextures::default()
+                }
+                .row(s)
+            }
+        };
+        let row = read(packed);
         assert_eq!(
             [
                 Slot::BaseColor,
                 Slot::Emissive,
                 Slot::Normal,
-                Slot::SheenColor
+                Slot::SheenColor,
+                Slot::ClearcoatNormal
             ]
             .map(row),
-            [0, 1, 0, 2]
+            [0, 1, 0, 2, 1]
         );
+        assert_eq!(packed[1], 1, "slot 10 is the second word's first");
         assert_eq!((rows[1].tex_coord, rows[2].m0[2]), (1, 0.5));
         for (k, r) in refs.iter_mut().enumerate() {
             *r = at(k as u32, 0, k as f32);
         }
         let rows = uv_rows(&refs);
-        assert!(rows.overflow, "ten mappings");
-        let packed = rows.packed;
-        assert_eq!((packed >> (3 * 5)) & 7, 5);
-        assert_eq!((packed >> (3 * 6)) & 7, 0, "past the rows: row 0");
+        assert!(rows.overflow, "eleven mappings");
+        let row = read(rows.packed);
+        assert_eq!(row(Slot::SpecularColor), 5);
+        assert_eq!(row(Slot::Clearcoat), 0, "past the rows: row 0");
     }
 
     fn checker() -> (Textures, u32) {
@@ -813,7 +878,7 @@ mod normal_map_tests {
         let at = |k: u32, ng: Vec3| {
             let mut m = MaterialTextures::default();
             m.slots[Slot::Normal as usize] = k;
-            normal_mapped(&tex, &m, Vec2::splat(0.5), s, tangent, ng)
+            normal_mapped(&tex, &m, Slot::Normal, Vec2::splat(0.5), s, tangent, ng)
         };
         assert_eq!(at(0, Vec3::Y), s, "bent below the surface");
         assert_eq!(at(1, Vec3::Y), s, "no direction");

@@ -319,12 +319,13 @@ fn chi2_over_the_sphere_tests_lobes_below_the_surface() {
 /// coloured metal, a coloured dielectric and a half-metal with a tinted
 /// specular at roughness 0 (the α floor), 0.05, 0.3 and 1, and for a
 /// smooth coat, a sheen at its roughness floor and both over a metal, from
-/// normal to grazing view. Cells are sized for the narrowest GGX lobe
+/// normal to grazing view, and for a coat with its own normal tilted
+/// towards and away from the view. Cells are sized for the narrowest GGX lobe
 /// (width 2α, as a Phong lobe of exponent 2/α² − 2). The family rejects a
 /// correct sampler with probability 0.01. A pdf with D·(N·m)/(4 V·m) (the
 /// full-NDF pdf) in place of the visible-normal pdf, the lobe choice
-/// swapped, the coat drawn with the base's α, or the sheen's density
-/// without its probability, fails.
+/// swapped, the coat drawn with the base's α or about the base's normal,
+/// or the sheen's density without its probability, fails.
 #[test]
 fn gltf_brdf_sampler_matches_its_pdf_chi2() {
     use glint_core::brdf::{GltfPbr, Model};
@@ -384,6 +385,21 @@ fn gltf_brdf_sampler_matches_its_pdf_chi2() {
             cases.push((layered, theta));
         }
     }
+    // A coat with its own normal (a clearcoatNormalTexture's), tilted 20°
+    // towards the view and 60° away from it (V below the coat from 45° on:
+    // the coat's lobe is then never drawn).
+    for (tilt, towards) in [(20.0f32, 1.0f32), (60.0, -1.0)] {
+        let (st, ct) = tilt.to_radians().sin_cos();
+        let coated = GltfPbr {
+            clearcoat: 1.0,
+            clearcoat_roughness: 0.3,
+            coat_normal: Vec3::new(towards * st, 0.0, ct),
+            ..dielectric
+        };
+        for theta in [0.0f32, 45.0, 80.0, 89.0] {
+            cases.push((coated, theta));
+        }
+    }
     let level = sidak(0.01, cases.len());
     let n = Vec3::Z;
     let results: Vec<_> = cases
@@ -403,7 +419,15 @@ fn gltf_brdf_sampler_matches_its_pdf_chi2() {
                 g.ndf().alpha
             };
             let phong = (2.0 / (alpha * alpha) - 2.0).clamp(0.0, 1e8);
-            let binning = Chi2Binning::for_lobe(Vec3::new(-v.x, -v.y, v.z), phong);
+            // Centred on the coat's mirror direction where it has its own
+            // normal and V is above it.
+            let nc = g.coat_normal_or(n);
+            let mirror = if nc.dot(v) > 0.0 {
+                2.0 * nc.dot(v) * nc - v
+            } else {
+                Vec3::new(-v.x, -v.y, v.z)
+            };
+            let binning = Chi2Binning::for_lobe(mirror, phong);
             let r = chi2_test(
                 &|i| sample_brdf(n, v, &mat, uniforms(2000 + k as u32, i)).map(|s| s.l),
                 &|l| pdf_brdf(n, l, v, &mat),
@@ -415,8 +439,8 @@ fn gltf_brdf_sampler_matches_its_pdf_chi2() {
         .collect();
     assert_family_passes("gltf-pbr chi2", &results, level, |g, theta| {
         format!(
-            "roughness={} metallic={} clearcoat={} sheen={} theta={theta}",
-            g.roughness, g.metallic, g.clearcoat, g.sheen_color
+            "roughness={} metallic={} clearcoat={} coat normal={} sheen={} theta={theta}",
+            g.roughness, g.metallic, g.clearcoat, g.coat_normal, g.sheen_color
         )
     });
 }

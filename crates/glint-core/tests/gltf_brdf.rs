@@ -544,6 +544,113 @@ fn a_clear_coat_over_black_reflects_its_fresnel_weight() {
     }
 }
 
+/// A black base under a coat with its own normal `Nc` (a
+/// clearcoatNormalTexture's) is that coat seen about `Nc`: wherever L and
+/// V are above both normals, eval, pdf and the sampled direction are bit
+/// for bit those of the same coat without its own normal evaluated with
+/// `Nc` as the shading normal; nothing is reflected below either normal
+/// (the coat's sampler may still draw L below `Nc`, with weight 0, and
+/// the pdf counts it) or drawn below the shading normal. Over 20 000 random direction pairs, two coat
+/// roughnesses and coat normals tilted 15° and 75°. The coat's D, its V,
+/// its Fresnel weight, its pdf or its sampling frame taken about the
+/// shading normal instead, fails.
+#[test]
+fn a_coat_with_its_own_normal_is_that_coat_seen_about_it() {
+    use glint_core::brdf::{eval_pdf, sample_brdf};
+    use glint_core::sampling::sample_uniform_sphere;
+    let n = Vec3::Z;
+    let mut above = 0;
+    for (k, (clearcoat_roughness, tilt)) in [(0.1f32, 15.0f32), (0.5, 75.0)].into_iter().enumerate()
+    {
+        let (st, ct) = tilt.to_radians().sin_cos();
+        let nc = Vec3::new(st * 0.6, st * 0.8, ct);
+        let plain = GltfPbr {
+            base_color: Vec3::ZERO,
+            metallic: 0.0,
+            specular: 0.0,
+            clearcoat: 0.8,
+            clearcoat_roughness,
+            ..GltfPbr::default()
+        };
+        let tilted = material(GltfPbr {
+            coat_normal: nc,
+            ..plain
+        });
+        let plain = material(plain);
+        for i in 0..10_000u32 {
+            let mut r = SampleStream::new(70 + k as u32, i, 0);
+            let mut u = || r.next_f32();
+            let (l, v) = (
+                sample_uniform_sphere(u(), u()),
+                sample_uniform_sphere(u(), u()),
+            );
+            let uv = [u(), u(), u()];
+            let bits = |(f, p): (Vec3, f32)| (f.to_array().map(f32::to_bits), p.to_bits());
+            let got = eval_pdf(n, l, v, &tilted);
+            let up = |d: Vec3| d.dot(n) > 0.0 && d.dot(nc) > 0.0;
+            if up(l) && up(v) {
+                above += 1;
+                assert_eq!(bits(got), bits(eval_pdf(nc, l, v, &plain)), "L={l} V={v}");
+            } else {
+                assert_eq!(got.0, Vec3::ZERO, "below a normal: L={l} V={v}");
+            }
+            if v.dot(n) > 0.0 {
+                let s = sample_brdf(n, v, &tilted, uv);
+                if let Some(s) = s.filter(|s| s.l.dot(nc) <= 0.0) {
+                    assert_eq!(s.weight, Vec3::ZERO, "drawn below the coat at V={v}");
+                }
+                let want = sample_brdf(nc, v, &plain, uv).filter(|s| s.l.dot(n) > 0.0);
+                assert_eq!(
+                    s.filter(|s| s.l.dot(nc) > 0.0)
+                        .map(|s| (s.l, s.pdf, s.weight)),
+                    want.map(|s| (s.l, s.pdf, s.weight)),
+                    "sample at V={v}"
+                );
+            }
+        }
+    }
+    // A direction is above two normals τ apart with probability
+    // (180° − τ)/360°, so both are in ((180 − τ)/360)² of the pairs:
+    // 0.21 under the 15° coat and 0.085 under the 75° one, ~2950 of
+    // 20 000 (2904 drawn).
+    assert!(above > 2_500, "only {above} pairs above both normals");
+}
+
+/// The coat's albedo over black is taken at its own normal's `Nc·V`:
+/// `clearcoat·(0.04 + 0.96·(1 − Nc·V)⁵)·E(Nc·V)` for a coat normal tilted
+/// from the shading normal, at views where the coat's lobe (roughness 0.2)
+/// lies well above the surface (V at 80° under a coat tilted 50° towards
+/// it, at 0° under 30°, at 85° under 10°: Nc·V = 0.87, 0.87 and 0.26, where
+/// N·V = 0.17, 1 and 0.09 give Fresnel weights up to 16× apart), within
+/// 4σ plus 1% of the value, the bound of the untilted test. A weight
+/// taken at N·V fails.
+#[test]
+fn a_tilted_coat_over_black_reflects_its_fresnel_weight_at_its_own_normal() {
+    use glint_core::brdf::ggx::ggx_albedo;
+    for (theta, tilt) in [(80.0f32, 50.0f32), (0.0, 30.0), (85.0, 10.0)] {
+        let (st, ct) = tilt.to_radians().sin_cos();
+        let nc = Vec3::new(st, 0.0, ct);
+        let g = GltfPbr {
+            base_color: Vec3::ZERO,
+            metallic: 0.0,
+            specular: 0.0,
+            clearcoat: 1.0,
+            clearcoat_roughness: 0.2,
+            coat_normal: nc,
+            ..GltfPbr::default()
+        };
+        let (e, se) = directional_albedo(&material(g), theta.to_radians(), 200_000, 17);
+        let e = e.total().x;
+        let mu = (theta - tilt).to_radians().cos();
+        let want = (0.04 + 0.96 * (1.0 - mu).powi(5)) * ggx_albedo(mu, 0.2);
+        assert!(
+            (e - want).abs() < 4.0 * se.x + 0.01 * want,
+            "coat tilted {tilt}° seen at θ={theta}: albedo {e} ± {} ≠ {want}",
+            se.x
+        );
+    }
+}
+
 /// Over a white Lambertian base (base colour 1, no specular) the layers
 /// compose as their extensions say. A white sheen's albedo is its lobe's,
 /// `E(N·V)`, plus the base's under the albedo scaling, `2∫ min(1 − E(N·V),

@@ -693,10 +693,11 @@ fn textured_gltf(dir: &std::path::Path) -> PathBuf {
 /// with its `texCoord` and `KHR_texture_transform`, and slots that share a
 /// mapping share a UV row: the base colour, the coat's roughness and the
 /// sheen's roughness (TEXCOORD_0, untransformed) read row 0, the coat
-/// (TEXCOORD_1) row 1 and the sheen colour (TEXCOORD_0 scaled by 2, sRGB:
-/// a second decoding of the image) row 2. The coat's normal texture is
-/// named as not read. A slot read through another's row, or a layer
-/// texture left unread, fails.
+/// (TEXCOORD_1) and the coat's normal texture (TEXCOORD_1, linear, with
+/// its scale) row 1 and the sheen colour (TEXCOORD_0 scaled by 2, sRGB:
+/// a second decoding of the image) row 2. A slot read through another's
+/// row, a layer texture left unread, or the coat normal's scale dropped,
+/// fails.
 #[test]
 fn layer_textures_load_into_their_slots_and_rows() {
     let dir = temp_dir("layer-textures");
@@ -716,7 +717,7 @@ fn layer_textures_load_into_their_slots_and_rows() {
         "extensions": {{
           "KHR_materials_clearcoat": {{"clearcoatFactor": 1, "clearcoatTexture": {coat},
             "clearcoatRoughnessFactor": 0.5, "clearcoatRoughnessTexture": {base},
-            "clearcoatNormalTexture": {base}}},
+            "clearcoatNormalTexture": {coat_normal}}},
           "KHR_materials_sheen": {{"sheenColorFactor": [1, 1, 1], "sheenColorTexture": {sheen},
             "sheenRoughnessFactor": 1, "sheenRoughnessTexture": {base}}}
         }}}}],
@@ -735,6 +736,7 @@ fn layer_textures_load_into_their_slots_and_rows() {
     }}"#,
         base = tx(""),
         coat = tx(r#", "texCoord": 1"#),
+        coat_normal = tx(r#", "texCoord": 1, "scale": 0.5"#),
         sheen = tx(r#", "extensions": {"KHR_texture_transform": {"scale": [2, 2]}}"#),
     );
     let path = dir.join("layers.gltf");
@@ -749,6 +751,7 @@ fn layer_textures_load_into_their_slots_and_rows() {
         (Slot::ClearcoatRoughness, linear, 0),
         (Slot::SheenColor, srgb, 2),
         (Slot::SheenRoughness, linear, 0),
+        (Slot::ClearcoatNormal, linear, 1),
     ] {
         assert_eq!((mt.slot(slot), mt.row(slot)), (texture, row), "{slot:?}");
     }
@@ -757,11 +760,9 @@ fn layer_textures_load_into_their_slots_and_rows() {
     assert_eq!(uv.rows[0][1], [1.0, 0.0]);
     assert_eq!(uv.rows[1][0], [0.1, 0.2]);
     assert_eq!(uv.rows[2][1], [2.0, 0.0]);
+    assert_eq!(mt.clearcoat_normal_scale, 0.5);
     assert!(
-        scene
-            .warnings()
-            .iter()
-            .any(|w| w.contains("clearcoatNormalTexture is not read yet")),
+        !scene.warnings().iter().any(|w| w.contains("not read")),
         "{:?}",
         scene.warnings()
     );

@@ -233,7 +233,8 @@ fn bsdf_flags_match_cpu_under_the_near_mirror_rule() {
 /// glTF's BRDF over its extremes: roughness 0 (the α floor) to 1,
 /// dielectric, metal, a mix, coloured specular above 1, ior 0 and black,
 /// and each of the first three under a clear coat (smooth and rough), a
-/// coloured sheen (at the roughness floor and rough) and both;
+/// coloured sheen (at the roughness floor and rough) and both, and the
+/// coated ones with the coat's own normal tilted from n;
 /// V from grazing (N·V = 1e-8) to normal, L reflected about microfacet
 /// normals from the pole out to the tail and random pairs on the sphere in
 /// random frames; each with its three uniforms.
@@ -292,11 +293,36 @@ fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
             )
         })
         .collect();
+    // The coated ones again with the coat's own normal, tilted 25° and 70°
+    // from n (the second puts V below the coat at some views), held in n's
+    // frame and turned into each input's by `payload_at`.
+    let tilted: Vec<_> = layered
+        .iter()
+        .filter_map(|m| m.as_gltf_pbr().filter(|g| g.clearcoat > 0.0))
+        .flat_map(|g| {
+            [(25.0f32, 0.7f32), (70.0, 2.0)].map(|(tilt, phi)| {
+                let (st, ct) = tilt.to_radians().sin_cos();
+                Model::GltfPbr(GltfPbr {
+                    coat_normal: Vec3::new(st * phi.cos(), st * phi.sin(), ct),
+                    ..*g
+                })
+            })
+        })
+        .collect();
     mats.extend(layered);
+    mats.extend(tilted);
+    let payload_at = |m: &Model, n: Vec3| match m {
+        Model::GltfPbr(g) if g.coat_normal != Vec3::ZERO => Model::GltfPbr(GltfPbr {
+            coat_normal: glint_core::sampling::Frame::from_normal(n).to_world(g.coat_normal),
+            ..*g
+        })
+        .gpu_payload(),
+        _ => m.gpu_payload(),
+    };
     let mut out = Vec::new();
     let mut k = 0u32;
     for m in &mats {
-        let payload = m.gpu_payload();
+        let payload = payload_at(m, Vec3::Z);
         for nv in [1e-8f32, 1e-4, 1e-2, 0.3, 0.8, 1.0] {
             let v = Vec3::new((1.0 - nv * nv).max(0.0).sqrt(), 0.0, nv);
             for s2 in [0.0f32, 1e-9, 1e-7, 1e-5, 1e-3, 0.01, 0.1, 0.5, 0.9] {
@@ -328,7 +354,7 @@ fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
             l: l.into(),
             v: v.into(),
             u: [r.next_f32(), r.next_f32(), r.next_f32()],
-            payload: m.gpu_payload(),
+            payload: payload_at(&m, n),
             ..Default::default()
         });
     }
@@ -835,6 +861,7 @@ fn images_match_cpu_within_noise() {
         ("textured", 64, MisMode::Power),
         ("emissive-textured", 64, MisMode::Power),
         ("normal-mapped", 64, MisMode::Power),
+        ("coat-normal", 64, MisMode::Power),
         ("mirrors-exact-g1", 64, MisMode::Power),
         ("mirrors-near-mirror", 64, MisMode::Power),
         ("Avocado", 64, MisMode::Power),
@@ -865,14 +892,20 @@ fn images_match_cpu_within_noise() {
                 assert!(!scene.textures().is_empty());
                 scene
             }
-            "normal-mapped" | "Avocado" => {
+            "normal-mapped" | "coat-normal" | "Avocado" => {
                 // Normal textures: a flat quad's two tilts under a
-                // directional and a point light, and a real asset's
+                // directional and a point light; the same under a clear
+                // coat that keeps the vertex normal, beside a coat bent by
+                // the texture (the coat's own normal); and a real asset's
                 // bilinear map on its MikkTSpace tangents.
                 let path = match name {
                     "Avocado" => concat!(
                         env!("CARGO_MANIFEST_DIR"),
                         "/../../tests/data/gltf/Avocado/Avocado.gltf"
+                    ),
+                    "coat-normal" => concat!(
+                        env!("CARGO_MANIFEST_DIR"),
+                        "/../../tests/data/normal-map/coat-normal-quad.gltf"
                     ),
                     _ => concat!(
                         env!("CARGO_MANIFEST_DIR"),
@@ -1508,8 +1541,9 @@ fn complete_pass_after_a_partial_pass_gives_whole_passes() {
 
 /// Texel fetch, the three wrap modes, nearest and bilinear filtering and
 /// the metallic-roughness mapping (with both specular slots), the
-/// emission and the normal-mapped shading normal of a textured material
-/// (six slots at their own UVs) give the same bits on the GPU as on the CPU, for 8192
+/// emission and the normal-mapped shading normals (the base's and the
+/// clear coat's, at their own scales) of a textured material (every slot
+/// textured, reading the six UV rows in turn) give the same bits on the GPU as on the CPU, for 8192
 /// UVs from −2.3 to 3.2 (every wrap period and edge). texCoord and
 /// KHR_texture_transform are resolved into the vertices' UVs at load, so
 /// the GPU interpolates them as it does normals. Changing one operation of
@@ -1520,8 +1554,8 @@ fn texture_functions_match_cpu_bit_for_bit() {
     use glint_core::glam::{Vec2, Vec4};
     use glint_core::metallic_roughness::textured_material;
     use glint_core::texture::{
-        HitUvs, MaterialTextures, SLOTS, TextureInfo, Textures, WRAP_CLAMP, WRAP_MIRROR,
-        WRAP_REPEAT, sample_texture,
+        HitUvs, MaterialTextures, Slot, TextureInfo, Textures, WRAP_CLAMP, WRAP_MIRROR,
+        WRAP_REPEAT, pack_rows, sample_texture,
     };
     let ctx = ctx();
     let mut tex = Textures::default();
@@ -1544,9 +1578,10 @@ fn texture_functions_match_cpu_bit_for_bit() {
         .with_layers(0.8, 0.4, Vec3::new(0.9, 0.6, 0.3), 0.7);
     // Every slot textured, slot k reading UV row k mod 6 (of the six the
     // kernel builds).
-    slots.slots = [1, 2, 0, 1, 2, 1, 0, 2, 1, 0];
-    slots.slot_rows = (0..SLOTS).map(|k| ((k % 6) as u32) << (3 * k)).sum();
+    slots.slots = [1, 2, 0, 1, 2, 1, 0, 2, 1, 0, 2];
+    slots.slot_rows = pack_rows(&std::array::from_fn(|k| k % 6));
     slots.normal_scale = 0.8;
+    slots.clearcoat_normal_scale = 1.3;
     // glTF's BRDF, the chapter's mapping of the same slots, and the factors alone.
     let slot_list = [
         slots,
@@ -1623,21 +1658,27 @@ fn texture_functions_match_cpu_bit_for_bit() {
             &uvs,
             Vec3::new(3.0, 0.5, 1.25),
         );
-        let cpu = TextureResult {
-            sample: s.into(),
-            payload: m.model.gpu_payload(),
-            emission: m.emission.into(),
-            model: m.model.kind() as u32,
-            normal: glint_core::texture::normal_mapped(
+        let normal = |slot| {
+            glint_core::texture::normal_mapped(
                 &tex,
                 &slot_list[q.slots as usize],
+                slot,
                 Vec2::from(q.uv0),
                 Vec4::from(q.s).truncate(),
                 Vec4::from(q.tangent),
                 Vec4::from(q.ng).truncate(),
             )
-            .into(),
+            .into()
+        };
+        let cpu = TextureResult {
+            sample: s.into(),
+            payload: m.model.gpu_payload(),
+            emission: m.emission.into(),
+            model: m.model.kind() as u32,
+            normal: normal(Slot::Normal),
             _pad: 0.0,
+            coat_normal: normal(Slot::ClearcoatNormal),
+            _pad1: 0.0,
         };
         let c: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&cpu));
         let gg: &[f32] = bytemuck::cast_slice(std::slice::from_ref(g));

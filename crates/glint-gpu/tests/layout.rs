@@ -109,6 +109,15 @@ fn wgsl_constants_are_the_rust_constants() {
         ("NO_TEXTURE", Value::U32(glint_core::texture::NO_TEXTURE)),
         ("SLOTS", Value::U32(glint_core::texture::SLOTS as u32)),
         ("UV_ROWS", Value::U32(glint_core::texture::UV_ROWS as u32)),
+        (
+            "ROW_WORDS",
+            Value::U32(glint_core::texture::ROW_WORDS as u32),
+        ),
+        ("ROW_BITS", Value::U32(glint_core::texture::ROW_BITS as u32)),
+        (
+            "SLOTS_PER_ROW_WORD",
+            Value::U32(glint_core::texture::SLOTS_PER_ROW_WORD as u32),
+        ),
         ("SLOT_BASE_COLOR", Value::U32(Slot::BaseColor as u32)),
         (
             "SLOT_METALLIC_ROUGHNESS",
@@ -130,6 +139,14 @@ fn wgsl_constants_are_the_rust_constants() {
         (
             "SLOT_SHEEN_ROUGHNESS",
             Value::U32(Slot::SheenRoughness as u32),
+        ),
+        (
+            "SLOT_CLEARCOAT_NORMAL",
+            Value::U32(Slot::ClearcoatNormal as u32),
+        ),
+        (
+            "GLTF_PBR_COAT_NORMAL_WORD",
+            Value::U32(glint_core::brdf::gltf_pbr::COAT_NORMAL_WORD as u32),
         ),
         ("NO_UV", Value::U32(glint_core::scene::NO_UV)),
         ("WRAP_REPEAT", Value::U32(glint_core::texture::WRAP_REPEAT)),
@@ -227,12 +244,39 @@ fn every_model_packs_its_parameters_into_the_payload_in_order() {
         }
         want.resize(MATERIAL_PAYLOAD_WORDS, 0.0);
         assert_eq!(model.gpu_payload().to_vec(), want, "{}", kind.name());
+        assert_eq!(
+            glint_core::brdf::Model::from_gpu(*kind as u32, &model.gpu_payload()),
+            Some(model),
+            "{}",
+            kind.name()
+        );
         let gpu = GpuMaterial::from(&glint_core::brdf::Material {
             model,
             emission: Vec3::new(7.0, 8.0, 9.0),
         });
         assert_eq!((gpu.emission, gpu.model), ([7.0, 8.0, 9.0], *kind as u32));
     }
+}
+
+/// glTF's per-hit coat normal rides in the payload past the parameters,
+/// at `COAT_NORMAL_WORD` (the WGSL's `GLTF_PBR_COAT_NORMAL_WORD`, checked
+/// with the constants), and comes back from it: overlapping a parameter,
+/// or a `from_gpu` that drops it, fails.
+#[test]
+fn the_coat_normal_rides_in_the_payload_past_the_parameters() {
+    use glint_core::brdf::gltf_pbr::{COAT_NORMAL_WORD, PARAMS};
+    use glint_core::brdf::{GltfPbr, MATERIAL_PAYLOAD_WORDS, Model};
+    use glint_core::glam::Vec3;
+    let words: usize = PARAMS.iter().map(|p| p.kind.words()).sum();
+    assert!(words <= COAT_NORMAL_WORD && COAT_NORMAL_WORD + 3 <= MATERIAL_PAYLOAD_WORDS);
+    let nc = Vec3::new(0.36, -0.48, 0.8);
+    let m = Model::GltfPbr(GltfPbr {
+        coat_normal: nc,
+        ..GltfPbr::default()
+    });
+    let p = m.gpu_payload();
+    assert_eq!(p[COAT_NORMAL_WORD..COAT_NORMAL_WORD + 3], nc.to_array());
+    assert_eq!(Model::from_gpu(m.kind() as u32, &p), Some(m));
 }
 
 /// The renderer's binding table is the WGSL's: every `@binding` of the
@@ -371,7 +415,7 @@ fn rust_structs_match_wgsl_reflection() {
                 model,
                 clearcoat,
                 clearcoat_roughness,
-                _pad
+                clearcoat_normal_scale
             ]
         ),
         layout!("TriangleUvs", TriangleUvs, [rows, tangent]),
@@ -464,7 +508,16 @@ fn parity_kernel_structs_match_wgsl_reflection() {
             layout!(
                 "TextureResult",
                 TextureResult,
-                [sample, payload, emission, model, normal, _pad]
+                [
+                    sample,
+                    payload,
+                    emission,
+                    model,
+                    normal,
+                    _pad,
+                    coat_normal,
+                    _pad1
+                ]
             ),
         ],
     );

@@ -10,6 +10,10 @@ tangent is -x and its handedness w = -1, twice: without TANGENT (glint's
 MikkTSpace must find w = -1) with normalTexture.scale 0.5, and beside it
 (x + 2.5) with an explicit TANGENT (-1, 0, 0, -1) and scale 1.5.
 
+And coat-normal-quad.gltf: the quad under a clear coat that keeps the
+vertex normal, and beside it (x + 2.5) a plain quad under a coat bent by
+the texture (clearcoatNormalTexture, scale 0.8).
+
 The texels are repeated in crates/glint-core/tests/textures.rs; run
 `python3 make.py` here after changing either."""
 import base64, io, json, math, struct
@@ -21,7 +25,7 @@ for i, t in enumerate(TEXELS):
     img.putpixel((i, 0), t)
 png = io.BytesIO(); img.save(png, "PNG")
 
-def write(name, mirrored):
+def write(name, mirrored=False, coated=False):
     global blob, views, accessors
     pos = [(-1.0, 0.0, -1.0), (1.0, 0.0, -1.0), (-1.0, 0.0, 1.0), (1.0, 0.0, 1.0)]
     uv = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
@@ -78,17 +82,30 @@ def write(name, mirrored):
         "bufferViews": views,
         "accessors": accessors,
     }
-    if mirrored:
+    if coated:
+        # The coat's own normal (KHR_materials_clearcoat): the bumpy base
+        # under a coat that keeps the vertex normal, and beside it a plain
+        # base under a coat bent by the same texture (its tangents from
+        # MikkTSpace on the coat's texture alone).
+        gltf["extensionsUsed"].append("KHR_materials_clearcoat")
+        gltf["materials"][0]["extensions"] = {"KHR_materials_clearcoat": {"clearcoatFactor": 1.0, "clearcoatRoughnessFactor": 0.25}}
+        gltf["materials"].append({"name": "coat-bumpy", "pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.5, 0.8, 1], "metallicFactor": 0.0, "roughnessFactor": 0.5},
+                                  "extensions": {"KHR_materials_clearcoat": {"clearcoatFactor": 1.0, "clearcoatRoughnessFactor": 0.25,
+                                                                             "clearcoatNormalTexture": {"index": 0, "scale": 0.8}}}})
+        gltf["meshes"].append({"primitives": [{"attributes": {"POSITION": a_p, "NORMAL": a_n, "TEXCOORD_0": a_t}, "indices": a_i, "material": 2}]})
+    if mirrored or coated:
         gltf["scenes"][0]["nodes"].append(5)
-        gltf["nodes"].append({"mesh": 2, "name": "quad with TANGENT", "translation": [2.5, 0.0, 0.0]})
+        gltf["nodes"].append({"mesh": 2, "name": "quad with TANGENT" if mirrored else "coat-bumpy quad", "translation": [2.5, 0.0, 0.0]})
         gltf["nodes"][2]["translation"] = [1.25, 2.2, 3.4]
         down = math.atan2(2.2, 3.4) / 2  # look at the quads' centre line
         gltf["nodes"][2]["rotation"] = [-math.sin(down), 0.0, 0.0, math.cos(down)]
+    if mirrored:
         gltf["meshes"].append({"primitives": [{"attributes": {"POSITION": a_p, "NORMAL": a_n, "TEXCOORD_0": a_t, "TANGENT": a_tan}, "indices": a_i, "material": 2}]})
         gltf["materials"][0]["normalTexture"]["scale"] = 0.5
         gltf["materials"].append({"name": "bumpy with TANGENT", "pbrMetallicRoughness": {"baseColorFactor": [0.2, 0.5, 0.8, 1], "metallicFactor": 0.0, "roughnessFactor": 0.5},
                                   "normalTexture": {"index": 0, "scale": 1.5}})
     json.dump(gltf, open(name, "w"), indent=1)
 
-write("normal-quad.gltf", False)
-write("normal-quad-mirrored.gltf", True)
+write("normal-quad.gltf")
+write("normal-quad-mirrored.gltf", mirrored=True)
+write("coat-normal-quad.gltf", coated=True)

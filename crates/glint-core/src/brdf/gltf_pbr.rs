@@ -29,12 +29,14 @@
 //! first):
 //!
 //! ```text
-//! f·cos = (1 − wc)·(f_sheen·cos + s_sheen·f_base·cos) + wc·Dc·Vc·(N·L)
-//! wc = clearcoat·(0.04 + 0.96·(1 − N·V)⁵)            (KHR_materials_clearcoat's fresnel_coat)
+//! f·cos = (1 − wc)·(f_sheen·cos + s_sheen·f_base·cos) + wc·Dc·Vc·(Nc·L)
+//! wc = clearcoat·(0.04 + 0.96·(1 − Nc·V)⁵)            (KHR_materials_clearcoat's fresnel_coat)
 //! s_sheen = min(1 − max(sheen_colour)·E(N·V), 1 − max(sheen_colour)·E(N·L))
 //! ```
 //!
-//! with `Dc`, `Vc` GGX at `α = clearcoat_roughness²` and `f_sheen` the
+//! with `Dc`, `Vc` GGX at `α = clearcoat_roughness²` about the coat's own
+//! normal `Nc` (its clearcoatNormalTexture's, else the vertex normal:
+//! [`GltfPbr::coat_normal`]; 0 where L or V is below it) and `f_sheen` the
 //! Charlie lobe of [`super::sheen`] (KHR_materials_sheen, its albedo
 //! scaling `s_sheen` with the table [`sheen_albedo`], held to [0, 1]). The
 //! coat's Fresnel weight depends on `N·V` alone, as the extension defines
@@ -73,7 +75,7 @@ use crate::sampling::{Frame, sample_cosine_hemisphere, sample_uniform_cone};
 /// glTF's metallic-roughness parameters (their names are glTF's);
 /// `energy_compensation` is the trace's (not a material parameter:
 /// [`Self::in_context`] stamps the context's on each hit's BSDF, as the
-/// GPU's `GGX_COMPENSATION` override does).
+/// GPU's `GGX_COMPENSATION` override does) and `coat_normal` the hit's.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GltfPbr {
     pub base_color: Vec3,
@@ -87,7 +89,19 @@ pub struct GltfPbr {
     pub sheen_color: Vec3,
     pub sheen_roughness: f32,
     pub energy_compensation: bool,
+    /// The clear coat's own shading normal at this hit, on the viewer's
+    /// side, or `ZERO` for the shading normal `n` the BSDF is given:
+    /// KHR_materials_clearcoat's clearcoatNormalTexture, or the vertex
+    /// normal where only the base is normal-mapped
+    /// ([`super::Bsdf::with_coat_normal`]). Not a material parameter: the
+    /// payload carries it at [`COAT_NORMAL_WORD`].
+    pub coat_normal: Vec3,
 }
+
+/// Where [`GltfPbr::coat_normal`] sits in the GPU material's payload, past
+/// the parameters (`GLTF_PBR_COAT_NORMAL_WORD` in
+/// `shaders/common.wgsl`).
+pub const COAT_NORMAL_WORD: usize = 16;
 
 /// The parameters, in the order of [`GltfPbr::values`]; defaults are
 /// glTF's (a white rough metal, as an empty `pbrMetallicRoughness` is).
@@ -203,6 +217,7 @@ impl Default for GltfPbr {
             sheen_color: Vec3::ZERO,
             sheen_roughness: 0.0,
             energy_compensation: false,
+            coat_normal: Vec3::ZERO,
         };
         for (slot, v) in m
             .values_mut()
@@ -329,6 +344,16 @@ impl GltfPbr {
         (fd, fm)
     }
 
+    /// The clear coat's normal where the shading normal is `n`
+    /// ([`Self::coat_normal`]).
+    pub fn coat_normal_or(&self, n: Vec3) -> Vec3 {
+        if self.coat_normal == Vec3::ZERO {
+            n
+        } else {
+            self.coat_normal
+        }
+    }
+
     /// KHR_materials_clearcoat's Fresnel weight of the coat seen from
     /// `N·V`, `0.04 + (1 − 0.04)·(1 − N·V)⁵` (its ior 1.5), written as
     /// Schlick's `w + F0·(1 − w)`: the software adapter's compiler
@@ -340,10 +365,16 @@ impl GltfPbr {
         w + 0.04 * (1.0 - w)
     }
 
-    /// The coat's share of what is seen from `N·V`, `wc =
-    /// clearcoat·`[`Self::coat_fresnel`].
-    pub fn coat_weight(&self, n_dot_v: f32) -> f32 {
-        self.clearcoat_clamped() * self.coat_fresnel(n_dot_v)
+    /// The coat's share of what is seen from `Nc·V` (`Nc` the coat's
+    /// normal), `wc = clearcoat·`[`Self::coat_fresnel`]; 0 where V is
+    /// below the coat (`Nc·V ≤ 0`, which only a coat normal tilted from
+    /// the shading normal gives): the coat then neither reflects nor dims.
+    pub fn coat_weight(&self, nc_dot_v: f32) -> f32 {
+        if nc_dot_v > 0.0 {
+            self.clearcoat_clamped() * self.coat_fresnel(nc_dot_v)
+        } else {
+            0.0
+        }
     }
 
     /// KHR_materials_sheen's albedo scaling of the layers beneath the
@@ -382,9 +413,9 @@ impl GltfPbr {
     /// and specular `s·mean(Fd)`, mixed with the metal's `mean(Fm)` by the
     /// metalness (Schlick's F at `N·V`), both scaled by the sheen's
     /// `1 − max(c)·E(N·V)`; the sheen's `mean(c)·E(N·V)`; all beneath the
-    /// coat's `1 − wc`; and the coat's `wc`. `None` when all are 0:
-    /// nothing is scattered.
-    pub fn lobe_probabilities(&self, n_dot_v: f32) -> Option<LobeProbabilities> {
+    /// coat's `1 − wc`; and the coat's `wc` (at the coat's `Nc·V`). `None`
+    /// when all are 0: nothing is scattered.
+    pub fn lobe_probabilities(&self, n_dot_v: f32, nc_dot_v: f32) -> Option<LobeProbabilities> {
         let metallic = self.metallic_clamped();
         let s = self.specular_clamped();
         let (fd, fm) = self.fresnels(schlick_weight(n_dot_v));
@@ -401,7 +432,7 @@ impl GltfPbr {
         // The sum beneath the coat is taken once, and each share of it
         // scaled: the software adapter's compiler factors `u·a + u·b` into
         // `u·(a + b)`, so the sum of the scaled shares was not bit-exact.
-        let coat = self.coat_weight(n_dot_v);
+        let coat = self.coat_weight(nc_dot_v);
         let under = 1.0 - coat;
         let total = under * (diffuse + specular + sheen) + coat;
         if total > 0.0 {
@@ -423,9 +454,9 @@ impl GltfPbr {
     }
 
     /// The solid-angle pdf of [`Self::sample`]: `pd·(N·L)/π +
-    /// ps·G1(V)·D(H)/(4·N·V) + pc·G1c(V)·Dc(H)/(4·N·V) + psh/(2π)`, not
-    /// renormalised for the reflected visible normals that land below the
-    /// surface.
+    /// ps·G1(V)·D(H)/(4·N·V) + pc·G1c(V)·Dc(H)/(4·Nc·V) + psh/(2π)` (the
+    /// coat's terms about its normal `Nc`), not renormalised for the
+    /// reflected visible normals that land below the surface.
     pub fn pdf(&self, n: Vec3, l: Vec3, v: Vec3) -> f32 {
         self.eval_pdf_parts::<false, true>(n, l, v).1
     }
@@ -450,7 +481,9 @@ impl GltfPbr {
         if n_dot_l <= 0.0 || n_dot_v <= 0.0 {
             return (Lobes::default(), 0.0);
         }
-        let Some(p) = self.lobe_probabilities(n_dot_v) else {
+        let nc = self.coat_normal_or(n);
+        let (nc_dot_l, nc_dot_v) = (l.dot(nc), v.dot(nc));
+        let Some(p) = self.lobe_probabilities(n_dot_v, nc_dot_v) else {
             return (Lobes::default(), 0.0);
         };
         let Some(h) = half_vector(l, v) else {
@@ -463,7 +496,7 @@ impl GltfPbr {
         let has_coat = self.clearcoat_clamped() > 0.0;
         let coat_ndf = self.coat_ndf();
         let dc = if has_coat {
-            coat_ndf.distribution(n, h)
+            coat_ndf.distribution(nc, h)
         } else {
             0.0
         };
@@ -491,8 +524,14 @@ impl GltfPbr {
                 specular = n_dot_l * (ds * self.sheen_color) + scale * specular;
             }
             if has_coat {
-                let wc = self.coat_weight(n_dot_v);
-                let coat = n_dot_l * (dc * coat_ndf.visibility(n_dot_l, n_dot_v));
+                let wc = self.coat_weight(nc_dot_v);
+                // The coat reflects where L and V are both above it; its
+                // sampler can still draw L below it (the pdf's term).
+                let coat = if nc_dot_l > 0.0 && nc_dot_v > 0.0 {
+                    nc_dot_l * (dc * coat_ndf.visibility(nc_dot_l, nc_dot_v))
+                } else {
+                    0.0
+                };
                 diffuse = (1.0 - wc) * diffuse;
                 specular = (1.0 - wc) * specular + Vec3::splat(wc * coat);
             }
@@ -504,7 +543,7 @@ impl GltfPbr {
             let mut pdf = p.diffuse * (n_dot_l / PI)
                 + p.specular * ndf.pdf_visible_reflected_given_d(d, n_dot_v);
             if has_coat {
-                pdf += p.clearcoat * coat_ndf.pdf_visible_reflected_given_d(dc, n_dot_v);
+                pdf += p.clearcoat * coat_ndf.pdf_visible_reflected_given_d(dc, nc_dot_v);
             }
             if self.sheen().is_some() {
                 pdf += p.sheen / (2.0 * PI);
@@ -519,16 +558,18 @@ impl GltfPbr {
     /// A direction from four lobes, `u` three uniforms in [0, 1): `u[0]`
     /// picks the lobe by [`Self::lobe_probabilities`] (diffuse, specular,
     /// coat, sheen in that order), then the cosine lobe, a visible normal
-    /// of the base's or the coat's GGX with V reflected (`L = 2(V·m)m −
-    /// V`), or a uniform direction of the hemisphere. A reflection below
-    /// the surface is invalid (`None`, no resampling), as are V below the
-    /// surface and a material that scatters nothing.
+    /// of the base's GGX or of the coat's (about its own normal) with V
+    /// reflected (`L = 2(V·m)m − V`), or a uniform direction of the
+    /// hemisphere. A reflection below the surface is invalid (`None`, no
+    /// resampling), as are V below the surface and a material that
+    /// scatters nothing.
     pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
         let n_dot_v = v.dot(n);
         if n_dot_v <= 0.0 {
             return None;
         }
-        let p = self.lobe_probabilities(n_dot_v)?;
+        let nc = self.coat_normal_or(n);
+        let p = self.lobe_probabilities(n_dot_v, v.dot(nc))?;
         let frame = Frame::from_normal(n);
         // The last lobe with a probability takes what rounding leaves above
         // the sum.
@@ -539,10 +580,10 @@ impl GltfPbr {
                 BsdfFlags::DIFFUSE_REFLECTION,
             )
         } else if u[0] < to_coat || p.sheen == 0.0 {
-            let ndf = if u[0] < to_specular || p.clearcoat == 0.0 {
-                self.ndf()
+            let (ndf, frame) = if u[0] < to_specular || p.clearcoat == 0.0 {
+                (self.ndf(), frame)
             } else {
-                self.coat_ndf()
+                (self.coat_ndf(), Frame::from_normal(nc))
             };
             let m = frame.to_world(ndf.sample_visible_normal(frame.to_local(v), u[1], u[2]));
             let v_dot_m = v.dot(m);

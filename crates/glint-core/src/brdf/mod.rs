@@ -153,8 +153,9 @@ impl Model {
 
     /// The parameters as the GPU material's payload holds them: the
     /// values in [`Self::params`] order, a colour as three words (its
-    /// red, green, blue), the rest 0. The model's WGSL file reads them
-    /// back in `MODEL_from_material`.
+    /// red, green, blue), then the model's per-hit inputs (glTF's coat
+    /// normal at [`gltf_pbr::COAT_NORMAL_WORD`]), the rest 0. The model's
+    /// WGSL file reads them back in `MODEL_from_material`.
     pub fn gpu_payload(&self) -> [f32; MATERIAL_PAYLOAD_WORDS] {
         let mut words = [0.0; MATERIAL_PAYLOAD_WORDS];
         let mut i = 0;
@@ -167,6 +168,10 @@ impl Model {
             words[i..i + n].copy_from_slice(&w[..n]);
             i += n;
         }
+        if let Model::GltfPbr(m) = self {
+            let at = gltf_pbr::COAT_NORMAL_WORD;
+            words[at..at + 3].copy_from_slice(&m.coat_normal.to_array());
+        }
         words
     }
 
@@ -176,6 +181,19 @@ impl Model {
         match self {
             Model::CookTorrance(m) => Model::CookTorrance(m.in_context(ctx)),
             Model::GltfPbr(m) => Model::GltfPbr(m.in_context(ctx)),
+        }
+    }
+
+    /// The model at a hit whose clear coat has its own shading normal `nc`
+    /// (`ZERO`: the shading normal): glTF's coat
+    /// ([`GltfPbr::coat_normal`]); the chapter's model has no coat.
+    pub fn with_coat_normal(self, nc: Vec3) -> Self {
+        match self {
+            Model::CookTorrance(m) => Model::CookTorrance(m),
+            Model::GltfPbr(m) => Model::GltfPbr(GltfPbr {
+                coat_normal: nc,
+                ..m
+            }),
         }
     }
 
@@ -204,6 +222,10 @@ impl Model {
                     i += 3;
                 }
             }
+        }
+        if let Model::GltfPbr(m) = &mut model {
+            let at = gltf_pbr::COAT_NORMAL_WORD;
+            m.coat_normal = Vec3::from_slice(&payload[at..at + 3]);
         }
         Some(model)
     }
@@ -251,8 +273,9 @@ pub fn albedo_tables() -> Vec<f32> {
 
 /// The words of the GPU material's payload (`MATERIAL_PAYLOAD_WORDS` in
 /// `shaders/common.wgsl`): room for any model's parameter list, a colour
-/// taking three (glint-gpu's layout test checks every model fits).
-pub const MATERIAL_PAYLOAD_WORDS: usize = 16;
+/// taking three, and its per-hit inputs (glint-gpu's layout test checks
+/// every model fits); 20 keeps the GPU material a multiple of 16 bytes.
+pub const MATERIAL_PAYLOAD_WORDS: usize = 20;
 
 /// What the trace tells every BSDF it builds, beside the material's own
 /// parameters (Mitsuba 3's `BSDFContext`).
@@ -287,6 +310,16 @@ impl Bsdf {
         Self {
             model: model.in_context(ctx),
             flags,
+        }
+    }
+
+    /// The same at a point whose clear coat has its own shading normal
+    /// `nc` (on the viewer's side; `ZERO`: the shading normal), for the
+    /// models that have a coat ([`Model::with_coat_normal`]).
+    pub fn with_coat_normal(self, nc: Vec3) -> Self {
+        Self {
+            model: self.model.with_coat_normal(nc),
+            ..self
         }
     }
 

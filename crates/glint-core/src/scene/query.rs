@@ -195,16 +195,20 @@ impl Scene {
         textured_material(&self.textures, &mt, &at, m.emission)
     }
 
-    /// The interpolated vertex normal `s` at `hit` on triangle `t`, bent by
-    /// its material's normal texture when it has one ([`normal_mapped`]:
-    /// the tangent interpolated like the normal, its handedness vertex
-    /// 0's).
-    fn mapped_normal(&self, t: &Triangle, hit: &Hit, s: Vec3, ng: Vec3) -> Vec3 {
+    /// The shading normals at `hit` on triangle `t` of interpolated vertex
+    /// normal `s`: the base's, `s` bent by its material's normal texture,
+    /// and the clear coat's, `s` bent by its clearcoatNormalTexture (both
+    /// [`normal_mapped`]: the tangent interpolated like the normal, its
+    /// handedness vertex 0's). The coat's is `ZERO` (the base's) where the
+    /// material has neither texture, as KHR_materials_clearcoat has the
+    /// coat keep the vertex normal where the base's is mapped.
+    fn mapped_normals(&self, t: &Triangle, hit: &Hit, s: Vec3, ng: Vec3) -> (Vec3, Vec3) {
         let Some(mt) = self.material_textures.get(t.material as usize) else {
-            return s;
+            return (s, Vec3::ZERO);
         };
-        if t.uvs == NO_UV || mt.slot(Slot::Normal) == NO_TEXTURE {
-            return s;
+        let has = |slot| mt.slot(slot) != NO_TEXTURE;
+        if t.uvs == NO_UV || !(has(Slot::Normal) || has(Slot::ClearcoatNormal)) {
+            return (s, Vec3::ZERO);
         }
         let uv = &self.triangle_uvs[t.uvs as usize];
         let b0 = 1.0 - hit.b1 - hit.b2;
@@ -216,8 +220,14 @@ impl Scene {
             tangent = inst.instances[hit.instance as usize].world_vector(tangent);
         }
         let tangent = tangent.extend(t0.w);
-        let uv_n = interpolate_uv(&uv.rows[mt.row(Slot::Normal)], b0, hit.b1, hit.b2);
-        normal_mapped(&self.textures, mt, uv_n, s, tangent, ng)
+        let mapped = |slot| {
+            if !has(slot) {
+                return s;
+            }
+            let uv_n = interpolate_uv(&uv.rows[mt.row(slot)], b0, hit.b1, hit.b2);
+            normal_mapped(&self.textures, mt, slot, uv_n, s, tangent, ng)
+        };
+        (mapped(Slot::Normal), mapped(Slot::ClearcoatNormal))
     }
 
     pub fn surface(&self, ray: &Ray, hit: &Hit) -> SurfacePoint {
@@ -230,6 +240,7 @@ impl Scene {
                     p,
                     ng: n,
                     ns: n,
+                    nc: Vec3::ZERO,
                     material: s.material,
                     light: s.light,
                     double_sided: false,
@@ -243,12 +254,13 @@ impl Scene {
                     (Vec3::from(t.n0) * b0 + Vec3::from(t.n1) * hit.b1 + Vec3::from(t.n2) * hit.b2)
                         .try_normalize()
                         .unwrap_or(ng);
-                let s = self.mapped_normal(t, hit, s, ng);
-                let ns = if s.dot(ng) < 0.0 { -s } else { s };
+                let (s, sc) = self.mapped_normals(t, hit, s, ng);
+                let to_ng_side = |s: Vec3| if s.dot(ng) < 0.0 { -s } else { s };
                 SurfacePoint {
                     p,
                     ng,
-                    ns,
+                    ns: to_ng_side(s),
+                    nc: to_ng_side(sc),
                     material: t.material,
                     light: t.light,
                     double_sided: t.double_sided != 0,

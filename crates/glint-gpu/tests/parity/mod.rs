@@ -68,6 +68,9 @@ pub struct TextureResult {
     pub model: u32,
     pub normal: [f32; 3],
     pub _pad: f32,
+    /// The clear coat's normal texture's normal.
+    pub coat_normal: [f32; 3],
+    pub _pad1: f32,
 }
 
 /// A material and directions of `shaders/model_parity.wgsl`.

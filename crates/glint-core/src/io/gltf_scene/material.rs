@@ -14,24 +14,21 @@ pub(super) const COAT: &str = "KHR_materials_clearcoat";
 pub(super) const SHEEN: &str = "KHR_materials_sheen";
 
 /// A layer's texture: its extension and field, and the slot it fills with
-/// whether its texels are sRGB (`None`: not read).
-type LayerTexture = (&'static str, &'static str, Option<(Slot, bool)>);
+/// whether its texels are sRGB.
+type LayerTexture = (&'static str, &'static str, Slot, bool);
 
-/// The layers' textures (the coat's normal texture is not read yet).
+/// The layers' textures.
 const LAYER_TEXTURES: [LayerTexture; 5] = [
-    (COAT, "clearcoatTexture", Some((Slot::Clearcoat, false))),
+    (COAT, "clearcoatTexture", Slot::Clearcoat, false),
     (
         COAT,
         "clearcoatRoughnessTexture",
-        Some((Slot::ClearcoatRoughness, false)),
+        Slot::ClearcoatRoughness,
+        false,
     ),
-    (COAT, "clearcoatNormalTexture", None),
-    (SHEEN, "sheenColorTexture", Some((Slot::SheenColor, true))),
-    (
-        SHEEN,
-        "sheenRoughnessTexture",
-        Some((Slot::SheenRoughness, false)),
-    ),
+    (COAT, "clearcoatNormalTexture", Slot::ClearcoatNormal, false),
+    (SHEEN, "sheenColorTexture", Slot::SheenColor, true),
+    (SHEEN, "sheenRoughnessTexture", Slot::SheenRoughness, false),
 ];
 
 /// KHR_materials_clearcoat's and KHR_materials_sheen's factors, with the
@@ -44,6 +41,8 @@ pub(super) struct LayerFactors<'a> {
     pub clearcoat_roughness: f32,
     pub sheen_color: Vec3,
     pub sheen_roughness: f32,
+    /// The clearcoatNormalTexture's scale (1 without one).
+    pub clearcoat_normal_scale: f32,
     /// The `textureInfo` of each of [`LAYER_TEXTURES`] the material names.
     pub textures: [Option<&'a gltf::json::Value>; 5],
 }
@@ -64,12 +63,16 @@ pub(super) fn layer_factors<'a>(m: &'a gltf::Material) -> Result<LayerFactors<'a
         clearcoat_roughness: 0.0,
         sheen_color: Vec3::ZERO,
         sheen_roughness: 0.0,
+        clearcoat_normal_scale: 1.0,
         textures: LAYER_TEXTURES
-            .map(|(ext, key, _)| m.extension_value(ext).and_then(|e| e.get(key))),
+            .map(|(ext, key, ..)| m.extension_value(ext).and_then(|e| e.get(key))),
     };
     if let Some(c) = m.extension_value(COAT) {
         out.clearcoat = number(COAT, c, "clearcoatFactor", 0.0)?;
         out.clearcoat_roughness = number(COAT, c, "clearcoatRoughnessFactor", 0.0)?;
+        if let Some(t) = c.get("clearcoatNormalTexture") {
+            out.clearcoat_normal_scale = number(COAT, t, "scale", 1.0)?;
+        }
     }
     if let Some(s) = m.extension_value(SHEEN) {
         out.sheen_roughness = number(SHEEN, s, "sheenRoughnessFactor", 0.0)?;
@@ -166,7 +169,7 @@ pub(super) fn map_material(
                 None => (1.0, Vec3::ONE),
             };
             let ior = m.ior().unwrap_or(1.5);
-            let slots =
+            let mut slots =
                 MaterialTextures::factors(base, pbr.metallic_factor(), pbr.roughness_factor())
                     .with_specular(spec_factor, spec_color, ior)
                     .with_layers(
@@ -198,20 +201,14 @@ pub(super) fn map_material(
                         loader.slot(&t, true, &what, b).unwrap_or_default();
                 }
             }
-            for (info, (_, key, slot)) in layers.textures.iter().zip(LAYER_TEXTURES) {
+            for (info, (_, key, slot, srgb)) in layers.textures.iter().zip(LAYER_TEXTURES) {
                 let Some(info) = info else { continue };
                 let what = format!("material '{name}' {key}");
-                match slot {
-                    Some((slot, srgb)) => {
-                        refs[slot as usize] = loader
-                            .json_slot(doc, info, srgb, &what, b)
-                            .unwrap_or_default();
-                    }
-                    None => b.warn_once(format!(
-                        "{path}: {what} is not read yet: the coat follows the shading normal"
-                    )),
-                }
+                refs[slot as usize] = loader
+                    .json_slot(doc, info, srgb, &what, b)
+                    .unwrap_or_default();
             }
+            slots.clearcoat_normal_scale = layers.clearcoat_normal_scale;
             (slots, refs, pbr.base_color_factor()[3])
         }
     };

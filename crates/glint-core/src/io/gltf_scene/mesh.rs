@@ -109,9 +109,10 @@ impl Primitive {
         Ok(p)
     }
 
-    /// A normal texture's tangents, per face corner: the primitive's
-    /// TANGENT, else MikkTSpace's (glTF 2.0 §3.7.2.1); none without a
-    /// normal texture, or without normals to build them on.
+    /// A normal texture's tangents (the base's or the clear coat's), per
+    /// face corner: the primitive's TANGENT, else MikkTSpace's (glTF 2.0
+    /// §3.7.2.1); none without a normal texture, or without normals to
+    /// build them on.
     fn tangents(
         &self,
         file: Option<gltf::mesh::util::ReadTangents>,
@@ -123,10 +124,12 @@ impl Primitive {
         let (Some(sets), Some(refs)) = (&self.uvs, refs) else {
             return None;
         };
-        let normal = refs[Slot::Normal as usize];
-        if normal.index == NO_TEXTURE {
-            return None;
-        }
+        // One tangent frame serves both normal textures, built on the
+        // base's UV set if it has one, else the coat's.
+        let normal = [Slot::Normal, Slot::ClearcoatNormal]
+            .map(|slot| refs[slot as usize])
+            .into_iter()
+            .find(|r| r.index != NO_TEXTURE)?;
         match (file, &self.normals) {
             (Some(t), _) => {
                 let t: Vec<Vec4> = t.map(Vec4::from).collect();
@@ -141,7 +144,7 @@ impl Primitive {
             )),
             (None, None) => {
                 b.warn_once(format!(
-                    "{path}: {at} has a normalTexture but no NORMAL: the texture is ignored there (give the mesh normals)"
+                    "{path}: {at} has a normal texture but no NORMAL: the texture is ignored there (give the mesh normals)"
                 ));
                 None
             }

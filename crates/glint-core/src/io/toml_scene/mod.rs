@@ -75,6 +75,7 @@
 //! normal_scale = 1.0
 //! clearcoat = 0.0           # KHR_materials_clearcoat
 //! clearcoat_roughness = 0.0
+//! clearcoat_normal_scale = 1.0
 //! sheen_color = [0.0, 0.0, 0.0]   # KHR_materials_sheen
 //! sheen_roughness = 0.0
 //! textures = true           # false: the factors alone, textures off

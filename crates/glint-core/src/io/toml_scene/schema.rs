@@ -210,6 +210,8 @@ pub struct FactorsDesc {
     /// clearcoatRoughnessFactor, each in [0, 1].
     pub clearcoat: Option<f32>,
     pub clearcoat_roughness: Option<f32>,
+    /// clearcoatNormalTexture's scale.
+    pub clearcoat_normal_scale: Option<f32>,
     /// KHR_materials_sheen's sheenColorFactor (each in [0, 1]) and
     /// sheenRoughnessFactor (in [0, 1]).
     pub sheen_color: Option<Vec3>,
@@ -222,7 +224,7 @@ pub struct FactorsDesc {
 }
 
 impl FactorsDesc {
-    const KEYS: [&str; 12] = [
+    const KEYS: [&str; 13] = [
         "base_color",
         "metallic",
         "roughness",
@@ -232,6 +234,7 @@ impl FactorsDesc {
         "normal_scale",
         "clearcoat",
         "clearcoat_roughness",
+        "clearcoat_normal_scale",
         "sheen_color",
         "sheen_roughness",
         "textures",
@@ -251,6 +254,7 @@ impl FactorsDesc {
             normal_scale: Some(mt.normal_scale),
             clearcoat: Some(mt.clearcoat),
             clearcoat_roughness: Some(mt.clearcoat_roughness),
+            clearcoat_normal_scale: Some(mt.clearcoat_normal_scale),
             sheen_color: Some(Vec4::from(mt.sheen_color_roughness).truncate()),
             sheen_roughness: Some(mt.sheen_color_roughness[3]),
             textures: Some(textures),
@@ -288,6 +292,9 @@ impl FactorsDesc {
         }
         if let Some(r) = self.clearcoat_roughness {
             mt.clearcoat_roughness = r;
+        }
+        if let Some(n) = self.clearcoat_normal_scale {
+            mt.clearcoat_normal_scale = n;
         }
         if let Some(c) = self.sheen_color {
             mt.sheen_color_roughness[..3].copy_from_slice(&c.to_array());
@@ -330,6 +337,11 @@ impl FactorsDesc {
                 "`factors.ior` must be 0 or a number of at least 1 (KHR_materials_ior)".to_string(),
             ),
         };
+        let finite = |key: &str, v: &toml::Value| {
+            number(v)
+                .filter(|x| x.is_finite())
+                .ok_or_else(|| format!("`factors.{key}` must be a number"))
+        };
         let mut f = FactorsDesc::default();
         for (key, value) in t {
             match key.as_str() {
@@ -343,13 +355,8 @@ impl FactorsDesc {
                 "clearcoat_roughness" => f.clearcoat_roughness = Some(unit(key, value)?),
                 "sheen_color" => f.sheen_color = Some(unit_colour(key, value)?),
                 "sheen_roughness" => f.sheen_roughness = Some(unit(key, value)?),
-                "normal_scale" => {
-                    f.normal_scale = Some(
-                        number(value)
-                            .filter(|x| x.is_finite())
-                            .ok_or_else(|| "`factors.normal_scale` must be a number".to_string())?,
-                    )
-                }
+                "normal_scale" => f.normal_scale = Some(finite(key, value)?),
+                "clearcoat_normal_scale" => f.clearcoat_normal_scale = Some(finite(key, value)?),
                 "textures" => {
                     f.textures =
                         Some(value.as_bool().ok_or_else(|| {
@@ -396,6 +403,9 @@ impl FactorsDesc {
         }
         if let Some(r) = self.clearcoat_roughness {
             t.insert("clearcoat_roughness".into(), scalar(r));
+        }
+        if let Some(n) = self.clearcoat_normal_scale {
+            t.insert("clearcoat_normal_scale".into(), scalar(n));
         }
         if let Some(c) = self.sheen_color {
             t.insert("sheen_color".into(), colour_value(c));
