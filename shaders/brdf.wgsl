@@ -1,6 +1,6 @@
 // Mirror of glint-core::brdf (mod.rs): the material seam. The model
 // functions dispatch on `Material.model` to the model's file
-// (brdf_cook_torrance.wgsl, brdf_gltf_pbr.wgsl); an unknown tag scatters nothing. A WGSL
+// (brdf_cook_torrance.wgsl, brdf_gltf_pbr.wgsl, brdf_dielectric.wgsl); an unknown tag scatters nothing. A WGSL
 // Material is its model's tag and payload, so Rust's model_eval_pdf and
 // model_sample are eval_pdf and sample_brdf here; the bsdf_* functions are
 // brdf::Bsdf's. The contract every model follows is in mod.rs's doc
@@ -14,6 +14,12 @@ override G1_FORM: u32 = 0u;
 override NEAR_MIRROR_ALPHA: f32 = 0.0;
 // brdf::BsdfContext::ggx_compensation: 1 on (Turquin 2019), 0 off.
 override GGX_COMPENSATION: u32 = 0u;
+// The scene's model kinds, a bit per MODEL_* tag (Scene::model_kinds_mask):
+// a model the scene lacks has its arms compiled out of every dispatch
+// (the chapter's is always in: emitters and defaults use it).
+override MODEL_KINDS: u32 = 0xffffffffu;
+override HAS_GLTF_PBR: bool = (MODEL_KINDS & (1u << MODEL_GLTF_PBR)) != 0u;
+override HAS_DIELECTRIC: bool = (MODEL_KINDS & (1u << MODEL_DIELECTRIC)) != 0u;
 
 // (m, 1) or (0, 0) where |L + V| is too small to give a direction.
 fn half_vector(l: vec3<f32>, v: vec3<f32>) -> vec4<f32> {
@@ -76,12 +82,26 @@ fn bsdf_new(mat: Material) -> Bsdf {
     return Bsdf(mat, model_lobes(mat));
 }
 
-// Bsdf::with_coat_normal: the coat's own shading normal at this hit (0:
-// the shading normal), for the models with a coat (Model::with_coat_normal).
-fn bsdf_with_coat_normal(b: Bsdf, nc: vec3<f32>) -> Bsdf {
-    if (b.mat.model == MODEL_GLTF_PBR) {
-        return Bsdf(gltf_pbr_material_with_coat_normal(b.mat, nc), b.flags);
+// Bsdf::at_hit (brdf::HitShading): the coat's own shading normal at this
+// hit (0: the shading normal) for the models with a coat, and whether V is
+// on the front of the surface for the dielectric.
+fn bsdf_at_hit(b: Bsdf, nc: vec3<f32>, front: bool) -> Bsdf {
+    switch b.mat.model {
+        case MODEL_GLTF_PBR: {
+            if (HAS_GLTF_PBR) {
+                return Bsdf(gltf_pbr_material_with_coat_normal(b.mat, nc), b.flags);
+            }
+        }
+        case MODEL_DIELECTRIC: {
+            if (HAS_DIELECTRIC) {
+                return Bsdf(dielectric_material_at_hit(b.mat, front), b.flags);
+            }
+        }
+        default: {
+            return b;
+        }
     }
+    // A model compiled out (not in MODEL_KINDS) takes nothing from the hit.
     return b;
 }
 
@@ -104,12 +124,21 @@ fn model_lobes(mat: Material) -> u32 {
             return cook_torrance_lobes(cook_torrance_from_material(mat));
         }
         case MODEL_GLTF_PBR: {
-            return gltf_pbr_lobes(gltf_pbr_from_material(mat));
+            if (HAS_GLTF_PBR) {
+                return gltf_pbr_lobes(gltf_pbr_from_material(mat));
+            }
+        }
+        case MODEL_DIELECTRIC: {
+            if (HAS_DIELECTRIC) {
+                return dielectric_lobes(dielectric_from_material(mat));
+            }
         }
         default: {
             return 0u;
         }
     }
+    // A model compiled out (not in MODEL_KINDS) scatters nothing.
+    return 0u;
 }
 
 fn eval_scattering_lobes(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, mat: Material) -> Lobes {
@@ -118,12 +147,21 @@ fn eval_scattering_lobes(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, mat: Material
             return cook_torrance_eval_lobes(cook_torrance_from_material(mat), n, l, v);
         }
         case MODEL_GLTF_PBR: {
-            return gltf_pbr_eval_lobes(gltf_pbr_from_material(mat), n, l, v);
+            if (HAS_GLTF_PBR) {
+                return gltf_pbr_eval_lobes(gltf_pbr_from_material(mat), n, l, v);
+            }
+        }
+        case MODEL_DIELECTRIC: {
+            if (HAS_DIELECTRIC) {
+                return dielectric_eval_lobes(dielectric_from_material(mat), n, l, v);
+            }
         }
         default: {
             return Lobes(vec3<f32>(0.0), vec3<f32>(0.0));
         }
     }
+    // A model compiled out (not in MODEL_KINDS) scatters nothing.
+    return Lobes(vec3<f32>(0.0), vec3<f32>(0.0));
 }
 
 fn eval_scattering(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, mat: Material) -> vec3<f32> {
@@ -137,12 +175,21 @@ fn pdf_brdf(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, mat: Material) -> f32 {
             return cook_torrance_pdf(cook_torrance_from_material(mat), n, l, v);
         }
         case MODEL_GLTF_PBR: {
-            return gltf_pbr_pdf(gltf_pbr_from_material(mat), n, l, v);
+            if (HAS_GLTF_PBR) {
+                return gltf_pbr_pdf(gltf_pbr_from_material(mat), n, l, v);
+            }
+        }
+        case MODEL_DIELECTRIC: {
+            if (HAS_DIELECTRIC) {
+                return dielectric_pdf(dielectric_from_material(mat), n, l, v);
+            }
         }
         default: {
             return 0.0;
         }
     }
+    // A model compiled out (not in MODEL_KINDS) scatters nothing.
+    return 0.0;
 }
 
 // Rust's `eval_pdf`: (f·cos, pdf) as (xyz, w).
@@ -153,13 +200,23 @@ fn eval_pdf(n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, mat: Material) -> vec4<f32
             return vec4<f32>(lp.lobes.diffuse + lp.lobes.specular, lp.pdf);
         }
         case MODEL_GLTF_PBR: {
-            let lp = gltf_pbr_eval_pdf_lobes(gltf_pbr_from_material(mat), n, l, v);
-            return vec4<f32>(lp.lobes.diffuse + lp.lobes.specular, lp.pdf);
+            if (HAS_GLTF_PBR) {
+                let lp = gltf_pbr_eval_pdf_lobes(gltf_pbr_from_material(mat), n, l, v);
+                return vec4<f32>(lp.lobes.diffuse + lp.lobes.specular, lp.pdf);
+            }
+        }
+        case MODEL_DIELECTRIC: {
+            if (HAS_DIELECTRIC) {
+                let lp = dielectric_eval_pdf_lobes(dielectric_from_material(mat), n, l, v);
+                return vec4<f32>(lp.lobes.diffuse + lp.lobes.specular, lp.pdf);
+            }
         }
         default: {
             return vec4<f32>(0.0);
         }
     }
+    // A model compiled out (not in MODEL_KINDS) scatters nothing.
+    return vec4<f32>(0.0);
 }
 
 fn sample_brdf(n: vec3<f32>, v: vec3<f32>, mat: Material, u: vec3<f32>) -> BsdfSample {
@@ -168,10 +225,19 @@ fn sample_brdf(n: vec3<f32>, v: vec3<f32>, mat: Material, u: vec3<f32>) -> BsdfS
             return cook_torrance_sample(cook_torrance_from_material(mat), n, v, u);
         }
         case MODEL_GLTF_PBR: {
-            return gltf_pbr_sample(gltf_pbr_from_material(mat), n, v, u);
+            if (HAS_GLTF_PBR) {
+                return gltf_pbr_sample(gltf_pbr_from_material(mat), n, v, u);
+            }
+        }
+        case MODEL_DIELECTRIC: {
+            if (HAS_DIELECTRIC) {
+                return dielectric_sample(dielectric_from_material(mat), n, v, u);
+            }
         }
         default: {
             return invalid_sample();
         }
     }
+    // A model compiled out (not in MODEL_KINDS) scatters nothing.
+    return invalid_sample();
 }

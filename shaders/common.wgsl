@@ -15,6 +15,7 @@ const SQRT_PI: f32 = 1.7724539;
 const NO_LIGHT: u32 = 0xffffffffu;
 const MODEL_COOK_TORRANCE: u32 = 0u;
 const MODEL_GLTF_PBR: u32 = 1u;
+const MODEL_DIELECTRIC: u32 = 2u;
 const GGX_ALPHA_MIN: f32 = 1.0e-4;
 const SHEEN_ROUGHNESS_MIN: f32 = 0.03125;
 const SHEEN_ALBEDO_OFFSET: u32 = 1089u;
@@ -77,6 +78,10 @@ const MATERIAL_PAYLOAD_WORDS: u32 = 20u;
 // brdf::gltf_pbr::COAT_NORMAL_WORD: glTF's per-hit coat normal, past its
 // parameters.
 const GLTF_PBR_COAT_NORMAL_WORD: u32 = 16u;
+// brdf::dielectric::ENTERING_WORD: the dielectric's per-hit side (1: V
+// outside), past its parameters; and its IOR_MIN.
+const DIELECTRIC_ENTERING_WORD: u32 = 5u;
+const DIELECTRIC_IOR_MIN: f32 = 1.01;
 
 // A material (glint-gpu's GpuMaterial): a header of the emitted radiance
 // and the model's tag, then the model's parameters in its parameter-list

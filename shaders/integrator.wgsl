@@ -142,7 +142,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
             ns = -sp.ns;
             nc = -sp.nc;
         }
-        let bsdf = bsdf_with_coat_normal(bsdf_new(mat), nc);
+        let bsdf = bsdf_at_hit(bsdf_new(mat), nc, front);
 
         if (any(mat.emission != vec3<f32>(0.0)) && (front || sp.double_sided)) {
             let w = hit_emitter_weight(prev, sp.light, sp.p, sp.ng);

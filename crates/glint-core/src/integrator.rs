@@ -14,7 +14,7 @@
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::brdf::{Bsdf, BsdfContext, BsdfFlags, G1Form};
+use crate::brdf::{Bsdf, BsdfContext, BsdfFlags, G1Form, HitShading};
 use crate::mis::{MisMode, mis_weight};
 use crate::ray::Ray;
 use crate::rng::SampleStream;
@@ -279,7 +279,10 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         } else {
             (-sp.ng, -sp.ns, -sp.nc)
         };
-        let bsdf = mat.bsdf(&ctx).with_coat_normal(nc);
+        let bsdf = mat.bsdf(&ctx).at_hit(&HitShading {
+            coat_normal: nc,
+            front,
+        });
 
         // An emitter's radiance, MIS-weighted against light sampling; a
         // textured emitter whose mean emission is 0 (no light) can still

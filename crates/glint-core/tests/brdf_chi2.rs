@@ -444,3 +444,59 @@ fn gltf_brdf_sampler_matches_its_pdf_chi2() {
         )
     });
 }
+
+/// The rough dielectric ([`glint_core::brdf::RoughDielectric`]): a Phong
+/// microfacet normal, reflected with probability F(V·m) or refracted,
+/// against its pdf over the whole sphere (the lower hemisphere's bins
+/// centred on the refracted direction), at alpha 10, 100 and 1000, from
+/// outside glass (η = 1.5) and from inside it (η = 1/1.5, whose critical
+/// angle is 41.8°: at 60° and 80° most draws are totally reflected), from
+/// normal to grazing view. The family rejects a correct sampler with
+/// probability 0.01. A transmitted pdf without the refraction Jacobian's
+/// `η²` (of `η²·|L·h|/(V·h + η·L·h)²`) fails every case (p = 0).
+#[test]
+fn dielectric_sampler_matches_its_pdf_chi2() {
+    use glint_core::brdf::dielectric::refract;
+    use glint_core::brdf::{Model, RoughDielectric};
+    let mut cases = Vec::new();
+    for alpha in [10.0f32, 100.0, 1000.0] {
+        for entering in [true, false] {
+            for theta in [0.0f32, 30.0, 60.0, 80.0] {
+                let d = RoughDielectric {
+                    alpha,
+                    ior: 1.5,
+                    transmittance: Vec3::new(0.9, 0.7, 0.4),
+                    entering,
+                    ..RoughDielectric::default()
+                };
+                cases.push((d, theta));
+            }
+        }
+    }
+    let level = sidak(0.01, cases.len());
+    let n = Vec3::Z;
+    let results: Vec<_> = cases
+        .par_iter()
+        .enumerate()
+        .map(|(k, (d, theta))| {
+            let mat = Material {
+                model: Model::Dielectric(*d),
+                emission: Vec3::ZERO,
+            };
+            let v = view(*theta);
+            let through = refract(v, n, d.eta()).unwrap_or(-n);
+            let binning = Chi2Binning::for_lobe(Vec3::new(-v.x, -v.y, v.z), d.alpha)
+                .with_transmitted(through);
+            let r = chi2_test(
+                &|i| sample_brdf(n, v, &mat, uniforms(3000 + k as u32, i)).map(|s| s.l),
+                &|l| pdf_brdf(n, l, v, &mat),
+                &binning,
+                SAMPLES,
+            );
+            (*d, *theta, r)
+        })
+        .collect();
+    assert_family_passes("dielectric chi2", &results, level, |d, theta| {
+        format!("alpha={} eta={} theta={theta}", d.alpha, d.eta())
+    });
+}

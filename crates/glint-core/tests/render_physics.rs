@@ -460,6 +460,71 @@ fn environment_furnace_shows_kd_times_l() {
     }
 }
 
+/// The glass furnace: a closed, clear dielectric sphere (ior 1.5) under a
+/// constant coloured environment L = (1, 2, 0.5) lets through, reflects and
+/// traps nothing for good, so every pixel it covers shows L. A smooth
+/// sphere's paths each carry weight 1 (reflections 1, an entry's 1/η²
+/// undone by the exit's η²): the covered pixels' mean is L within 4
+/// standard errors (Russian roulette's noise). A rough one (alpha 100)
+/// loses what single scattering loses at each crossing (its microfacets'
+/// masked light): measured 0.992 ± 0.002 of L, held to [0.97, 1 + 4σ]. η taken from
+/// the wrong side (the material's ior inside as outside) darkens the
+/// smooth sphere to 0.20 of L and fails.
+#[test]
+fn glass_furnace_shows_the_environment_through_a_clear_sphere() {
+    let l = Vec3::new(1.0, 2.0, 0.5);
+    let (w, h) = (32usize, 32usize);
+    for (alpha, spp) in [(1e8f32, 64u32), (100.0, 256)] {
+        let toml = format!(
+            "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 30\n\
+             [environment]\nradiance = [{}, {}, {}]\n\
+             [materials.glass]\nmodel = \"dielectric\"\nalpha = {alpha:e}\nior = 1.5\n\
+             [[spheres]]\ncenter = [0, 0, 0]\nradius = 0.5\nmaterial = \"glass\"\n",
+            l.x, l.y, l.z
+        );
+        let scene = glint_core::io::scene_from_toml(
+            &toml,
+            "glass furnace",
+            &glint_core::io::Source::Builtin,
+        )
+        .expect("scene");
+        let s = TraceSettings {
+            seed: 37,
+            ..Default::default()
+        };
+        let film = render(&scene, &s, w as u32, h as u32, spp);
+        let (m, v) = (film.mean(), film.variance_of_mean());
+        let covered = pixels_where(&scene, w, h, |ray| {
+            (ray.origin + ray.dir * (-ray.origin.dot(ray.dir))).length() < 0.45
+        });
+        assert!(covered.len() > 100, "{} covered pixels", covered.len());
+        for ch in 0..3 {
+            let n = covered.len() as f64;
+            let mean = covered.iter().map(|&i| f64::from(m[i][ch])).sum::<f64>() / n;
+            let se =
+                ((covered.iter().map(|&i| f64::from(v[i][ch])).sum::<f64>()).sqrt() / n).max(1e-6);
+            let want = f64::from(l[ch]);
+            let ratio = mean / want;
+            eprintln!(
+                "alpha {alpha:e} ch {ch}: {mean:.5} vs {want:.5} ({ratio:.4} ± {:.4})",
+                se / want
+            );
+            if alpha >= 1e8 {
+                let t = (mean - want) / se;
+                assert!(
+                    t.abs() < 4.0,
+                    "smooth glass, channel {ch}: {mean} vs L = {want} (t = {t:.1})"
+                );
+            } else {
+                assert!(
+                    ratio > 0.97 && mean < want + 4.0 * se,
+                    "rough glass, channel {ch}: {ratio:.4} of L"
+                );
+            }
+        }
+    }
+}
+
 /// Punctual lights against their closed forms at the origin of a coloured
 /// diffuse plane (Kd = (0.8, 0.5, 0.2)), `L_out = Kd/π · E`:
 /// - a point light of intensity I at c: `E = I·cos θ / |c|²`, cos θ = c_y/|c|;

@@ -1052,8 +1052,9 @@ fn specular_textures_of_the_real_asset_are_read() {
 /// the material alone; emission on a surface that had none adds an
 /// emitter (the views are rebuilt); a brighter one of two emitters moves
 /// only the choice between them (new probabilities are uploaded); an
-/// untextured material's factors-alone toggle changes nothing. A wrong
-/// answer here leaves a GPU light table stale.
+/// untextured material's factors-alone toggle changes nothing; a material
+/// turned glass (and back) changes the scene's model kinds. A wrong answer
+/// here leaves a GPU light table or pipeline stale.
 #[test]
 fn an_edit_says_what_it_changed() {
     use glint_core::scene::{LightsChange, SceneChange};
@@ -1066,9 +1067,24 @@ fn an_edit_says_what_it_changed() {
         SceneChange {
             material: Some(metal),
             environment: false,
-            lights: LightsChange::Unchanged
+            lights: LightsChange::Unchanged,
+            models: false,
         }
     );
+    // A material turned glass brings a model kind the scene lacked (the
+    // GPU's pipeline is specialised on them); turned back, it takes it away.
+    let before = scene.model_kinds_mask();
+    let glass = Material {
+        model: glint_core::brdf::ModelKind::Dielectric.default_model(),
+        emission: Vec3::ZERO,
+    };
+    assert!(scene.set_material(metal, glass).unwrap().models);
+    assert_eq!(
+        scene.model_kinds_mask(),
+        before | 1 << glint_core::brdf::MODEL_DIELECTRIC
+    );
+    assert!(scene.set_material(metal, tinted).unwrap().models);
+    assert_eq!(scene.model_kinds_mask(), before);
     let glowing = tinted.with_emission(Vec3::splat(0.5));
     assert_eq!(
         scene.set_material(metal, glowing).unwrap().lights,
@@ -1099,7 +1115,8 @@ fn an_edit_says_what_it_changed() {
         SceneChange {
             material: None,
             environment: true,
-            lights: LightsChange::Weights
+            lights: LightsChange::Weights,
+            models: false,
         }
     );
     assert_eq!(scene.materials().len(), materials, "no material holds it");

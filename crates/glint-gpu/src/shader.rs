@@ -45,6 +45,7 @@ pub const GGX: ShaderFile = wgsl!("brdf_ggx.wgsl");
 pub const ALBEDO_TABLES_UNBOUND: ShaderFile = wgsl!("brdf_albedo_tables_unbound.wgsl");
 pub const GLTF_PBR: ShaderFile = wgsl!("brdf_gltf_pbr.wgsl");
 pub const SHEEN: ShaderFile = wgsl!("brdf_sheen.wgsl");
+pub const DIELECTRIC: ShaderFile = wgsl!("brdf_dielectric.wgsl");
 pub const MIS: ShaderFile = wgsl!("mis.wgsl");
 pub const PATHTRACE_BINDINGS: ShaderFile = wgsl!("pathtrace_bindings.wgsl");
 pub const RAY: ShaderFile = wgsl!("ray.wgsl");
@@ -78,8 +79,16 @@ pub const RNG_SET: &[ShaderFile] = &[COMMON, MATH, RNG];
 
 /// The material models, one file each after the dispatch and the lobe
 /// flags, and the microfacet distributions they use.
-pub const MODEL_SET: &[ShaderFile] =
-    &[BRDF, BRDF_FLAGS, COOK_TORRANCE, PHONG, GLTF_PBR, GGX, SHEEN];
+pub const MODEL_SET: &[ShaderFile] = &[
+    BRDF,
+    BRDF_FLAGS,
+    COOK_TORRANCE,
+    PHONG,
+    GLTF_PBR,
+    GGX,
+    SHEEN,
+    DIELECTRIC,
+];
 
 /// What the material models use: shared structs and constants, exp/log,
 /// random streams and warps (no bindings).

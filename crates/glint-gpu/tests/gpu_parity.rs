@@ -406,7 +406,7 @@ fn cpu_model_parity(x: &ModelParityIn, ctx: &BsdfContext) -> ModelParityOut {
 }
 
 /// glTF's BRDF on the adapter, bit for bit against the CPU's, over the
-/// extreme battery (26 480 inputs): D, V, G1, both lobes, eval, pdf,
+/// extreme battery (42 518 inputs): D, V, G1, both lobes, eval, pdf,
 /// eval+pdf, the lobe flags, and the sample (validity, direction, pdf,
 /// weight, flags, η). Changing one operation on either side breaks it: D
 /// as `α²/(π·t²)` was 1–2 ULP off, and the cap sampler's `z + wi.z` up to
@@ -430,15 +430,44 @@ fn gltf_brdf_with_energy_compensation_matches_cpu_bit_for_bit() {
 }
 
 fn gltf_brdf_parity(bsdf: &BsdfContext) {
+    let cpu = model_parity(&gltf_pbr_inputs(), bsdf, "glTF's BRDF");
+    let positive = cpu.iter().filter(|c| c.pdf > 0.0).count();
+    let sampled = |flags: glint_core::brdf::BsdfFlags| {
+        cpu.iter()
+            .filter(|c| c.sample_valid == 1.0 && c.sample_flags & flags.0 == flags.0)
+            .count()
+    };
+    let diffuse_samples = sampled(glint_core::brdf::BsdfFlags::DIFFUSE_REFLECTION);
+    let glossy_samples = cpu
+        .iter()
+        .filter(|c| {
+            c.sample_valid == 1.0
+                && c.sample_flags == glint_core::brdf::BsdfFlags::GLOSSY_REFLECTION.0
+        })
+        .count();
+    eprintln!(
+        "{} inputs: {positive} with pdf > 0, {diffuse_samples} diffuse and {glossy_samples} glossy samples",
+        cpu.len()
+    );
+    assert!(
+        positive > 7_000 && diffuse_samples > 3_000 && glossy_samples > 8_000,
+        "a vacuous battery: {positive} positive pdfs, {diffuse_samples} diffuse and {glossy_samples} glossy samples"
+    );
+}
+
+/// The model kernel on `input` under `bsdf`, bit for bit against the CPU
+/// in every word of `ModelParityOut` (no NaN on the GPU that the CPU does
+/// not have); the CPU's outputs, for the caller's count of what the
+/// battery exercised.
+fn model_parity(input: &[ModelParityIn], bsdf: &BsdfContext, what: &str) -> Vec<ModelParityOut> {
     use glint_gpu::compute::run_kernel_specialised;
     let ctx = ctx();
-    let input = gltf_pbr_inputs();
     let bytes = run_kernel_specialised(
         &ctx,
         &glint_gpu::shader::model_parity_source(),
         "model_parity",
         &[
-            bytemuck::cast_slice(&input),
+            bytemuck::cast_slice(input),
             bytemuck::cast_slice(&glint_core::brdf::albedo_tables()),
         ],
         &[(
@@ -453,7 +482,7 @@ fn gltf_brdf_parity(bsdf: &BsdfContext) {
     // Worst ULP distance per output word, and where the first one is.
     let mut worst = [0u64; 28];
     let mut at = String::new();
-    let (mut positive, mut diffuse_samples, mut glossy_samples) = (0, 0, 0);
+    let mut out = Vec::with_capacity(input.len());
     for (x, g) in input.iter().zip(gpu) {
         let c = cpu_model_parity(x, bsdf);
         let cw: &[f32] = bytemuck::cast_slice(std::slice::from_ref(&c));
@@ -469,27 +498,131 @@ fn gltf_brdf_parity(bsdf: &BsdfContext) {
             }
             worst[i] = worst[i].max(d);
         }
-        positive += usize::from(c.pdf > 0.0);
-        if c.sample_valid == 1.0 {
-            diffuse_samples += usize::from(
-                c.sample_flags & glint_core::brdf::BsdfFlags::DIFFUSE_REFLECTION.0
-                    == glint_core::brdf::BsdfFlags::DIFFUSE_REFLECTION.0,
-            );
-            glossy_samples +=
-                usize::from(c.sample_flags == glint_core::brdf::BsdfFlags::GLOSSY_REFLECTION.0);
-        }
+        out.push(c);
     }
-    eprintln!(
-        "{} inputs: {positive} with pdf > 0, {diffuse_samples} diffuse and {glossy_samples} glossy samples",
-        input.len()
-    );
     assert_eq!(
         worst, [0; 28],
-        "glTF's BRDF differs (ULP per word of ModelParityOut), first at {at}"
+        "{what} differs (ULP per word of ModelParityOut), first at {at}"
+    );
+    out
+}
+
+/// The rough dielectric over its extremes: alpha 0 to 1e5 and smooth (1e8),
+/// glass, water and diamond, from outside and from inside (past the
+/// critical angle), V from grazing (N·V = 1e-6) to normal, L reflected
+/// about and refracted through microfacet normals from the pole out to the
+/// tail, and random pairs on the sphere in random frames; each with its
+/// three uniforms.
+fn dielectric_inputs() -> Vec<ModelParityIn> {
+    use glint_core::brdf::dielectric::refract;
+    use glint_core::brdf::{Model, RoughDielectric};
+    let mut mats = Vec::new();
+    for alpha in [0.0f32, 1.0, 10.0, 300.0, 1e5, 1e8] {
+        for ior in [1.33f32, 1.5, 2.42] {
+            for entering in [true, false] {
+                mats.push(Model::Dielectric(RoughDielectric {
+                    alpha,
+                    ior,
+                    transmittance: Vec3::new(0.95, 0.8, 0.5),
+                    entering,
+                    ..RoughDielectric::default()
+                }));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    let mut k = 0u32;
+    for m in &mats {
+        let Model::Dielectric(d) = m else {
+            unreachable!()
+        };
+        let payload = m.gpu_payload();
+        for nv in [1e-6f32, 1e-2, 0.3, 0.8, 1.0] {
+            let v = Vec3::new((1.0 - nv * nv).max(0.0).sqrt(), 0.0, nv);
+            for s2 in [0.0f32, 1e-7, 1e-4, 1e-2, 0.1, 0.5] {
+                for phi in [0.0f32, 1.3, 3.0] {
+                    let h = dir(s2, phi);
+                    let reflected = 2.0 * v.dot(h) * h - v;
+                    let refracted = refract(v, h, d.eta()).unwrap_or(-reflected);
+                    for l in [reflected, refracted] {
+                        let mut r = SampleStream::new(91, k, 0);
+                        k += 1;
+                        out.push(ModelParityIn {
+                            n: Vec3::Z.into(),
+                            model: m.kind() as u32,
+                            l: l.into(),
+                            v: v.into(),
+                            u: [r.next_f32(), r.next_f32(), r.next_f32()],
+                            payload,
+                            ..Default::default()
+                        });
+                    }
+                }
+            }
+        }
+    }
+    for i in 0..20_000u32 {
+        let (n, l, v) = random_triple(92, i);
+        let m = mats[(i as usize) % mats.len()];
+        let mut r = SampleStream::new(93, i, 0);
+        out.push(ModelParityIn {
+            n: n.into(),
+            model: m.kind() as u32,
+            l: l.into(),
+            v: v.into(),
+            u: [r.next_f32(), r.next_f32(), r.next_f32()],
+            payload: m.gpu_payload(),
+            ..Default::default()
+        });
+    }
+    out
+}
+
+/// The rough dielectric on the adapter, bit for bit against the CPU's,
+/// over its extreme battery (26 480 inputs): both lobes, eval, pdf,
+/// eval+pdf, the lobe flags and the sample (validity, direction, pdf,
+/// weight, flags, η), for glossy and specular interfaces from either
+/// side. Checked not to be vacuous: reflected and transmitted values and
+/// samples, glossy and specular, are all present.
+#[test]
+fn dielectric_matches_cpu_bit_for_bit() {
+    use glint_core::brdf::BsdfFlags;
+    let input = dielectric_inputs();
+    let cpu = model_parity(&input, &BsdfContext::default(), "the dielectric");
+    // Values with a pdf above (reflected) and below (transmitted) the surface.
+    let valued = |below: bool| {
+        input
+            .iter()
+            .zip(&cpu)
+            .filter(|(x, c)| c.pdf > 0.0 && (Vec3::from(x.l).dot(Vec3::from(x.n)) < 0.0) == below)
+            .count()
+    };
+    let sampled = |flags: BsdfFlags| {
+        cpu.iter()
+            .filter(|c| c.sample_valid == 1.0 && c.sample_flags == flags.0)
+            .count()
+    };
+    let counts = [
+        valued(false),
+        valued(true),
+        sampled(BsdfFlags::GLOSSY_REFLECTION),
+        sampled(BsdfFlags::GLOSSY_TRANSMISSION),
+        sampled(BsdfFlags::SPECULAR_REFLECTION),
+        sampled(BsdfFlags::SPECULAR_TRANSMISSION),
+    ];
+    eprintln!(
+        "{} inputs: values R {} T {}, samples glossy R {} T {}, specular R {} T {}",
+        cpu.len(),
+        counts[0],
+        counts[1],
+        counts[2],
+        counts[3],
+        counts[4],
+        counts[5]
     );
     assert!(
-        positive > 7_000 && diffuse_samples > 3_000 && glossy_samples > 8_000,
-        "a vacuous battery: {positive} positive pdfs, {diffuse_samples} diffuse and {glossy_samples} glossy samples"
+        counts.iter().all(|&c| c > 500),
+        "a vacuous battery: {counts:?}"
     );
 }
 
@@ -845,7 +978,8 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
 /// back-face culling, alpha modes and vertex colours, an orthographic
 /// camera, instanced meshes, and every material class (diffuse,
 /// glossy, near-mirror, coloured glossy floor, glTF's BRDF with its clear
-/// coat and sheen, with and without the energy compensation).
+/// coat and sheen, with and without the energy compensation, and smooth,
+/// rough and tinted glass).
 #[test]
 fn images_match_cpu_within_noise() {
     let ctx = ctx();
@@ -872,6 +1006,7 @@ fn images_match_cpu_within_noise() {
         ("SimpleInstancing", 64, MisMode::Power),
         ("layers", 64, MisMode::Power),
         ("layers-compensated", 64, MisMode::Power),
+        ("glass", 64, MisMode::Power),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
@@ -997,6 +1132,17 @@ fn images_match_cpu_within_noise() {
                 let scene = load_scene(path, &opts).unwrap();
                 assert!(scene.triangles().iter().any(|t| t.camera_culls_back != 0));
                 scene
+            }
+            "glass" => {
+                // The rough dielectric: smooth, rough and tinted glass
+                // spheres (reflection, refraction from both sides, total
+                // internal reflection) over two tiles and before a ball,
+                // under the studio environment.
+                let path = concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../tests/data/glass/glass.toml"
+                );
+                load_scene(path, &LoadOptions::default()).unwrap()
             }
             "layers" | "layers-compensated" => {
                 // glTF's BRDF with its clear coat and sheen on spheres under

@@ -90,6 +90,18 @@ fn wgsl_constants_are_the_rust_constants() {
             "MODEL_GLTF_PBR",
             Value::U32(glint_core::brdf::ModelKind::GltfPbr as u32),
         ),
+        (
+            "MODEL_DIELECTRIC",
+            Value::U32(glint_core::brdf::ModelKind::Dielectric as u32),
+        ),
+        (
+            "DIELECTRIC_ENTERING_WORD",
+            Value::U32(glint_core::brdf::dielectric::ENTERING_WORD as u32),
+        ),
+        (
+            "DIELECTRIC_IOR_MIN",
+            Value::F32(glint_core::brdf::dielectric::IOR_MIN),
+        ),
         ("GGX_ALPHA_MIN", Value::F32(glint_core::brdf::GGX_ALPHA_MIN)),
         (
             "SHEEN_ROUGHNESS_MIN",
@@ -242,8 +254,9 @@ fn every_model_packs_its_parameters_into_the_payload_in_order() {
                 ParamValue::Colour(c) => want.extend(c.to_array()),
             }
         }
-        want.resize(MATERIAL_PAYLOAD_WORDS, 0.0);
-        assert_eq!(model.gpu_payload().to_vec(), want, "{}", kind.name());
+        // The words past the parameters are the model's per-hit inputs
+        // (`the_per_hit_inputs_ride_in_the_payload_past_the_parameters`).
+        assert_eq!(model.gpu_payload()[..words], want, "{}", kind.name());
         assert_eq!(
             glint_core::brdf::Model::from_gpu(*kind as u32, &model.gpu_payload()),
             Some(model),
@@ -258,12 +271,13 @@ fn every_model_packs_its_parameters_into_the_payload_in_order() {
     }
 }
 
-/// glTF's per-hit coat normal rides in the payload past the parameters,
-/// at `COAT_NORMAL_WORD` (the WGSL's `GLTF_PBR_COAT_NORMAL_WORD`, checked
-/// with the constants), and comes back from it: overlapping a parameter,
-/// or a `from_gpu` that drops it, fails.
+/// The models' per-hit inputs ride in the payload past their parameters:
+/// glTF's coat normal at `COAT_NORMAL_WORD` and the dielectric's side at
+/// `ENTERING_WORD` (their WGSL twins checked with the constants), and come
+/// back from it: overlapping a parameter, or a `from_gpu` that drops one,
+/// fails.
 #[test]
-fn the_coat_normal_rides_in_the_payload_past_the_parameters() {
+fn the_per_hit_inputs_ride_in_the_payload_past_the_parameters() {
     use glint_core::brdf::gltf_pbr::{COAT_NORMAL_WORD, PARAMS};
     use glint_core::brdf::{GltfPbr, MATERIAL_PAYLOAD_WORDS, Model};
     use glint_core::glam::Vec3;
@@ -277,6 +291,19 @@ fn the_coat_normal_rides_in_the_payload_past_the_parameters() {
     let p = m.gpu_payload();
     assert_eq!(p[COAT_NORMAL_WORD..COAT_NORMAL_WORD + 3], nc.to_array());
     assert_eq!(Model::from_gpu(m.kind() as u32, &p), Some(m));
+    use glint_core::brdf::RoughDielectric;
+    use glint_core::brdf::dielectric::{ENTERING_WORD, PARAMS as DIELECTRIC};
+    let words: usize = DIELECTRIC.iter().map(|p| p.kind.words()).sum();
+    assert!(words <= ENTERING_WORD && ENTERING_WORD < MATERIAL_PAYLOAD_WORDS);
+    for entering in [true, false] {
+        let m = Model::Dielectric(RoughDielectric {
+            entering,
+            ..RoughDielectric::default()
+        });
+        let p = m.gpu_payload();
+        assert_eq!(p[ENTERING_WORD], f32::from(u8::from(entering)));
+        assert_eq!(Model::from_gpu(m.kind() as u32, &p), Some(m));
+    }
 }
 
 /// The renderer's binding table is the WGSL's: every `@binding` of the

@@ -93,7 +93,7 @@ pub struct GltfPbr {
     /// side, or `ZERO` for the shading normal `n` the BSDF is given:
     /// KHR_materials_clearcoat's clearcoatNormalTexture, or the vertex
     /// normal where only the base is normal-mapped
-    /// ([`super::Bsdf::with_coat_normal`]). Not a material parameter: the
+    /// ([`super::Bsdf::at_hit`]). Not a material parameter: the
     /// payload carries it at [`COAT_NORMAL_WORD`].
     pub coat_normal: Vec3,
 }

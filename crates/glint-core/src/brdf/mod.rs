@@ -43,6 +43,7 @@
 use glam::{DVec3, Vec3};
 
 pub mod cook_torrance;
+pub mod dielectric;
 pub mod flags;
 pub mod ggx;
 pub mod ggx_albedo;
@@ -53,6 +54,7 @@ pub mod sheen;
 pub mod sheen_albedo;
 
 pub use cook_torrance::{CookTorrance, NV_EPSILON, fresnel_schlick};
+pub use dielectric::{RoughDielectric, fresnel_dielectric};
 pub use flags::BsdfFlags;
 pub use ggx::{GGX_ALPHA_MIN, GgxNdf};
 pub use gltf_pbr::GltfPbr;
@@ -64,6 +66,8 @@ pub use sheen::{CharlieSheen, SHEEN_ROUGHNESS_MIN};
 pub const MODEL_COOK_TORRANCE: u32 = 0;
 /// `Material.model` of [`ModelKind::GltfPbr`], shared with WGSL.
 pub const MODEL_GLTF_PBR: u32 = 1;
+/// `Material.model` of [`ModelKind::Dielectric`], shared with WGSL.
+pub const MODEL_DIELECTRIC: u32 = 2;
 
 /// The scattering models, by the tag the GPU material carries.
 #[repr(u32)]
@@ -73,16 +77,24 @@ pub enum ModelKind {
     CookTorrance = MODEL_COOK_TORRANCE,
     /// glTF 2.0's metallic-roughness BRDF with GGX ([`GltfPbr`]).
     GltfPbr = MODEL_GLTF_PBR,
+    /// A rough dielectric interface with the Phong NDF, reflecting and
+    /// refracting ([`RoughDielectric`]).
+    Dielectric = MODEL_DIELECTRIC,
 }
 
 impl ModelKind {
-    pub const ALL: &[ModelKind] = &[ModelKind::CookTorrance, ModelKind::GltfPbr];
+    pub const ALL: &[ModelKind] = &[
+        ModelKind::CookTorrance,
+        ModelKind::GltfPbr,
+        ModelKind::Dielectric,
+    ];
 
     /// The name scene files and `glint brdf --model` use.
     pub fn name(self) -> &'static str {
         match self {
             ModelKind::CookTorrance => "cook-torrance",
             ModelKind::GltfPbr => "gltf-pbr",
+            ModelKind::Dielectric => "dielectric",
         }
     }
 
@@ -94,6 +106,7 @@ impl ModelKind {
         match self {
             ModelKind::CookTorrance => cook_torrance::PARAMS,
             ModelKind::GltfPbr => gltf_pbr::PARAMS,
+            ModelKind::Dielectric => dielectric::PARAMS,
         }
     }
 
@@ -102,6 +115,7 @@ impl ModelKind {
         match self {
             ModelKind::CookTorrance => Model::CookTorrance(CookTorrance::default()),
             ModelKind::GltfPbr => Model::GltfPbr(GltfPbr::default()),
+            ModelKind::Dielectric => Model::Dielectric(RoughDielectric::default()),
         }
     }
 }
@@ -111,6 +125,7 @@ impl ModelKind {
 pub enum Model {
     CookTorrance(CookTorrance),
     GltfPbr(GltfPbr),
+    Dielectric(RoughDielectric),
 }
 
 impl Model {
@@ -118,6 +133,7 @@ impl Model {
         match self {
             Model::CookTorrance(_) => ModelKind::CookTorrance,
             Model::GltfPbr(_) => ModelKind::GltfPbr,
+            Model::Dielectric(_) => ModelKind::Dielectric,
         }
     }
 
@@ -130,6 +146,7 @@ impl Model {
         match self {
             Model::CookTorrance(m) => m.values(),
             Model::GltfPbr(m) => m.values(),
+            Model::Dielectric(m) => m.values(),
         }
     }
 
@@ -138,6 +155,7 @@ impl Model {
         match self {
             Model::CookTorrance(m) => m.values_mut(),
             Model::GltfPbr(m) => m.values_mut(),
+            Model::Dielectric(m) => m.values_mut(),
         }
     }
 
@@ -168,9 +186,15 @@ impl Model {
             words[i..i + n].copy_from_slice(&w[..n]);
             i += n;
         }
-        if let Model::GltfPbr(m) = self {
-            let at = gltf_pbr::COAT_NORMAL_WORD;
-            words[at..at + 3].copy_from_slice(&m.coat_normal.to_array());
+        match self {
+            Model::GltfPbr(m) => {
+                let at = gltf_pbr::COAT_NORMAL_WORD;
+                words[at..at + 3].copy_from_slice(&m.coat_normal.to_array());
+            }
+            Model::Dielectric(m) => {
+                words[dielectric::ENTERING_WORD] = f32::from(u8::from(m.entering));
+            }
+            Model::CookTorrance(_) => {}
         }
         words
     }
@@ -181,17 +205,22 @@ impl Model {
         match self {
             Model::CookTorrance(m) => Model::CookTorrance(m.in_context(ctx)),
             Model::GltfPbr(m) => Model::GltfPbr(m.in_context(ctx)),
+            Model::Dielectric(m) => Model::Dielectric(m.in_context(ctx)),
         }
     }
 
-    /// The model at a hit whose clear coat has its own shading normal `nc`
-    /// (`ZERO`: the shading normal): glTF's coat
-    /// ([`GltfPbr::coat_normal`]); the chapter's model has no coat.
-    pub fn with_coat_normal(self, nc: Vec3) -> Self {
+    /// The model at a hit ([`HitShading`]): glTF's coat takes its own
+    /// normal ([`GltfPbr::coat_normal`]), the dielectric the side V is on
+    /// ([`RoughDielectric::entering`]); the chapter's model takes nothing.
+    pub fn at_hit(self, hit: &HitShading) -> Self {
         match self {
             Model::CookTorrance(m) => Model::CookTorrance(m),
             Model::GltfPbr(m) => Model::GltfPbr(GltfPbr {
-                coat_normal: nc,
+                coat_normal: hit.coat_normal,
+                ..m
+            }),
+            Model::Dielectric(m) => Model::Dielectric(RoughDielectric {
+                entering: hit.front,
                 ..m
             }),
         }
@@ -202,6 +231,7 @@ impl Model {
         match self {
             Model::CookTorrance(m) => m.lobes(ctx),
             Model::GltfPbr(m) => m.lobes(ctx),
+            Model::Dielectric(m) => m.lobes(ctx),
         }
     }
 
@@ -223,9 +253,13 @@ impl Model {
                 }
             }
         }
-        if let Model::GltfPbr(m) = &mut model {
-            let at = gltf_pbr::COAT_NORMAL_WORD;
-            m.coat_normal = Vec3::from_slice(&payload[at..at + 3]);
+        match &mut model {
+            Model::GltfPbr(m) => {
+                let at = gltf_pbr::COAT_NORMAL_WORD;
+                m.coat_normal = Vec3::from_slice(&payload[at..at + 3]);
+            }
+            Model::Dielectric(m) => m.entering = payload[dielectric::ENTERING_WORD] != 0.0,
+            Model::CookTorrance(_) => {}
         }
         Some(model)
     }
@@ -294,6 +328,18 @@ pub struct BsdfContext {
     pub ggx_compensation: bool,
 }
 
+/// What a model may take from the hit beside its material (pbrt-v4's
+/// `SurfaceInteraction` as a `BSDF` sees it), given on the viewer's side:
+/// `bsdf_at_hit` in WGSL.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HitShading {
+    /// The clear coat's own shading normal (`ZERO`: the shading normal).
+    pub coat_normal: Vec3,
+    /// V is on the front of the surface (the side its geometric normal
+    /// points to: outside a closed mesh).
+    pub front: bool,
+}
+
 /// The scattering at one surface point: the model with the trace's
 /// context applied, and its lobes (pbrt-v4's `BSDF`). Made by
 /// [`Material::bsdf`] at each hit; `eval_pdf` and `sample` follow the
@@ -313,12 +359,11 @@ impl Bsdf {
         }
     }
 
-    /// The same at a point whose clear coat has its own shading normal
-    /// `nc` (on the viewer's side; `ZERO`: the shading normal), for the
-    /// models that have a coat ([`Model::with_coat_normal`]).
-    pub fn with_coat_normal(self, nc: Vec3) -> Self {
+    /// The same at a hit ([`Model::at_hit`]): what a model takes from
+    /// the point beside its material.
+    pub fn at_hit(self, hit: &HitShading) -> Self {
         Self {
-            model: self.model.with_coat_normal(nc),
+            model: self.model.at_hit(hit),
             ..self
         }
     }
@@ -486,6 +531,7 @@ pub fn eval_scattering_lobes(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> Lobes
     match &mat.model {
         Model::CookTorrance(m) => m.eval_lobes(n, l, v),
         Model::GltfPbr(m) => m.eval_lobes(n, l, v),
+        Model::Dielectric(m) => m.eval_lobes(n, l, v),
     }
 }
 
@@ -501,6 +547,7 @@ pub fn pdf_brdf(n: Vec3, l: Vec3, v: Vec3, mat: &Material) -> f32 {
     match &mat.model {
         Model::CookTorrance(m) => m.pdf(n, l, v),
         Model::GltfPbr(m) => m.pdf(n, l, v),
+        Model::Dielectric(m) => m.pdf(n, l, v),
     }
 }
 
@@ -522,6 +569,10 @@ fn model_eval_pdf(model: &Model, n: Vec3, l: Vec3, v: Vec3) -> (Vec3, f32) {
             let (lobes, pdf) = m.eval_pdf_lobes(n, l, v);
             (lobes.total(), pdf)
         }
+        Model::Dielectric(m) => {
+            let (lobes, pdf) = m.eval_pdf_lobes(n, l, v);
+            (lobes.total(), pdf)
+        }
     }
 }
 
@@ -535,6 +586,7 @@ fn model_sample(model: &Model, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSamp
     match model {
         Model::CookTorrance(m) => m.sample(n, v, u),
         Model::GltfPbr(m) => m.sample(n, v, u),
+        Model::Dielectric(m) => m.sample(n, v, u),
     }
 }
 

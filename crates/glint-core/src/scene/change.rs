@@ -13,6 +13,9 @@ pub struct SceneChange {
     /// The environment's radiance rewritten.
     pub environment: bool,
     pub lights: LightsChange,
+    /// The scene's set of model kinds changed ([`super::Scene::model_kinds_mask`]:
+    /// the GPU's pipeline is specialised on it, so a new one is needed).
+    pub models: bool,
 }
 
 impl SceneChange {
@@ -21,6 +24,7 @@ impl SceneChange {
         material: None,
         environment: false,
         lights: LightsChange::Unchanged,
+        models: false,
     };
 }
 

@@ -217,6 +217,16 @@ impl Scene {
         }
     }
 
+    /// The scattering models its materials use, one bit per
+    /// [`crate::brdf::ModelKind`] tag (the GPU's `MODEL_KINDS`, on which its
+    /// pipeline is specialised: no transmission code without a
+    /// dielectric).
+    pub fn model_kinds_mask(&self) -> u32 {
+        self.materials
+            .iter()
+            .fold(0, |mask, m| mask | 1 << m.model.kind() as u32)
+    }
+
     pub fn material_index(&self, name: &str) -> Option<usize> {
         self.material_names.iter().position(|n| n == name)
     }
@@ -231,6 +241,7 @@ impl Scene {
                 field,
             });
         }
+        let models = self.model_kinds_mask();
         let old = std::mem::replace(&mut self.materials[index], m);
         let lights = self.build_lights();
         if lights.is_empty() {
@@ -241,6 +252,7 @@ impl Scene {
         let change = SceneChange {
             material: Some(index),
             lights: LightsChange::between(&self.lights, &lights),
+            models: self.model_kinds_mask() != models,
             ..SceneChange::NONE
         };
         self.lights = lights;

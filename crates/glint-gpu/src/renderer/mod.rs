@@ -230,10 +230,14 @@ impl GpuRenderer {
     /// light set's new selection probabilities, then the edited material
     /// and its texture factors or the environment's radiance, and resets
     /// the accumulation once. Returns
-    /// false, having applied nothing, when emitters appeared or went: that
-    /// needs a new renderer (the triangles hold their light indices, and
-    /// the pipeline is specialised on the kinds present).
+    /// false, having applied nothing, when emitters appeared or went, or
+    /// a material's model kind changed the scene's set of them: that needs
+    /// a new renderer (the triangles hold their light indices, and the
+    /// pipeline is specialised on the light and model kinds present).
     pub fn apply(&mut self, scene: &Scene, change: &SceneChange) -> bool {
+        if change.models {
+            return false;
+        }
         match change.lights {
             LightsChange::Emitters => return false,
             LightsChange::Weights => {

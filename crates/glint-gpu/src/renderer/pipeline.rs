@@ -12,7 +12,7 @@ use crate::shader::pathtrace_source_for;
 /// The override constants for `scene` traced with `settings`: the scene's
 /// geometry and light kinds (all of them for [`Specialization::Generic`]),
 /// whether it has textures, non-opaque materials, camera-culled faces and
-/// vertex colours, the MIS mode, depths and clamp, and the BSDF context.
+/// vertex colours, its materials' model kinds, the MIS mode, depths and clamp, and the BSDF context.
 pub(super) fn constants(
     scene: &Scene,
     settings: &TraceSettings,
@@ -44,6 +44,14 @@ pub(super) fn constants(
                 u32::MAX
             } else {
                 scene.lights().kinds_mask()
+            }),
+        ),
+        (
+            "MODEL_KINDS",
+            f64::from(if generic {
+                u32::MAX
+            } else {
+                scene.model_kinds_mask()
             }),
         ),
         ("MIS_MODE", f64::from(settings.mis.index())),

@@ -30,8 +30,7 @@ mod validate;
 
 use glam::Mat4;
 
-use crate::brdf::ModelKind;
-use crate::builder::{Builder, EnvironmentChoice, Instancing, LoadOptions, Source};
+use crate::builder::{Builder, EnvironmentChoice, GltfBrdf, Instancing, LoadOptions, Source};
 use crate::error::SceneError;
 use crate::light::studio::studio_environment;
 use crate::scene::Scene;
@@ -165,7 +164,7 @@ fn load_gltf_unguarded(
         override_mat: None,
         scene: opts.scene,
         instancing: opts.instancing,
-        brdf: opts.gltf_brdf.model(),
+        brdf: opts.gltf_brdf,
     };
     let cameras = append_document(&doc, &buffers, source, path, &append, &mut b)?;
     let camera = choose_camera(cameras, opts.camera.as_deref(), path)?;
@@ -205,7 +204,7 @@ pub(in crate::io) fn append_gltf(
             scene: None,
             instancing: Instancing::Auto,
             // A scene file keeps the chapter's model, its glTF meshes too.
-            brdf: ModelKind::CookTorrance,
+            brdf: GltfBrdf::Phong,
         };
         append_document(&doc, &buffers, source, path, &append, b)?;
         Ok(())

@@ -13,8 +13,8 @@ use super::mesh::Primitive;
 use super::textures::TextureLoader;
 use super::validate::{check_material_ranges, check_node_rotation, check_perspective, label};
 use super::{SUPPORTED_EXTENSIONS, gerr, report_ignored};
-use crate::brdf::{GltfPbr, Material, Model, ModelKind};
-use crate::builder::{AUTO_CAMERA, Builder, Instancing, Source};
+use crate::brdf::{GltfPbr, Material, Model};
+use crate::builder::{AUTO_CAMERA, Builder, GltfBrdf, Instancing, Source};
 use crate::camera::Camera;
 use crate::error::SceneError;
 use crate::texture::{SLOTS, TextureRef};
@@ -30,8 +30,8 @@ pub(super) struct Append {
     pub scene: Option<usize>,
     /// Which meshes drawn more than once are stored once and instanced.
     pub instancing: Instancing,
-    /// The model glTF's materials map onto.
-    pub brdf: ModelKind,
+    /// The BRDF glTF's materials map onto.
+    pub brdf: GltfBrdf,
 }
 
 /// A document being appended to a builder.
@@ -40,8 +40,8 @@ struct DocumentImport<'a> {
     buffers: &'a [gltf::buffer::Data],
     path: &'a str,
     override_mat: Option<u32>,
-    /// The model glTF's materials map onto.
-    brdf: ModelKind,
+    /// The BRDF glTF's materials map onto.
+    brdf: GltfBrdf,
     /// Per glTF material: its builder id and its slots' UV sets and
     /// transforms (empty under an override).
     materials: Vec<(u32, Option<[TextureRef; SLOTS]>)>,
@@ -99,7 +99,16 @@ pub(super) fn append_document(
                 .map(str::to_string)
                 .unwrap_or_else(|| format!("material{i}"));
             let layers = check_material_ranges(&m, &name, path)?;
-            let mapped = map_material(doc, &m, &layers, &name, path, append.brdf, &mut loader, b);
+            let mapped = map_material(
+                doc,
+                &m,
+                &layers,
+                &name,
+                path,
+                append.brdf.model(),
+                &mut loader,
+                b,
+            );
             let (ds, textures) = (mapped.double_sided, mapped.textures);
             let id = b.add_material(name, mapped.material, ds);
             b.coverage[id as usize] = mapped.coverage;
@@ -371,11 +380,11 @@ impl DocumentImport<'_> {
                 let brdf = self.brdf;
                 let id = *self.default_mat.get_or_insert_with(|| {
                     let m = match brdf {
-                        ModelKind::GltfPbr => Material {
+                        GltfBrdf::Ggx => Material {
                             model: Model::GltfPbr(GltfPbr::default()),
                             emission: Vec3::ZERO,
                         },
-                        ModelKind::CookTorrance => {
+                        GltfBrdf::Phong => {
                             Material::cook_torrance(Vec3::ONE, Vec3::splat(0.04), 0.0)
                         }
                     };

@@ -1,0 +1,373 @@
+//! A rough dielectric interface with the chapter's Phong NDF: glass, water
+//! or amber, reflecting and refracting (Walter et al. 2007, "Microfacet
+//! Models for Refraction through Rough Surfaces", the paper the chapter's
+//! G1 fit comes from). With `η = η_t/η_i` the relative index across the
+//! interface seen from V (the material's `ior` where V is outside, its
+//! reciprocal inside: [`RoughDielectric::entering`]):
+//!
+//! ```text
+//! reflection (N·L > 0):    f·cos = F(V·h)·D(h)·G / (4·N·V),            h = normalize(L + V)
+//! transmission (N·L < 0):  f·cos = T·|V·h|·|L·h|·(1 − F(V·h))·D(h)·G / (N·V·(V·h + η·L·h)²),
+//!                          h = ±normalize(V + η·L) (towards N)
+//! ```
+//!
+//! with `F` the exact dielectric Fresnel [`fresnel_dielectric`] (1 past the
+//! critical angle), `G = G1(V)·G1(L)` the chapter's Smith G1 about `h`
+//! (`L` seen from below for transmission), `T` the transmittance tint.
+//! The transmitted radiance carries pbrt-v4's `TransportMode::Radiance`
+//! scale `1/η²`, which cancels Walter's `η²` (eq. 21). Sampled by drawing
+//! `h` from `D(h)·(h·N)` and reflecting with probability `F(V·h)`, else
+//! refracting; the pdf is `F·D·(h·N)/(4·V·h)` or `(1 − F)·D·(h·N)·η²·|L·h|
+//! / (V·h + η·L·h)²` (Walter eqs. 38, 14 and 17).
+//!
+//! At `alpha ≥` [`ALPHA_MAX`] the interface is smooth: a specular pair
+//! (eval and pdf 0, samples carry the lobe's probability), reflected with
+//! probability `F(N·V)`, else refracted by Snell's law with weight `T/η²`.
+//! Mirrored by `shaders/brdf_dielectric.wgsl`, function for function.
+//!
+//! | parameter | range | meaning |
+//! | --- | --- | --- |
+//! | `alpha` | 0 … 1e8 | Phong exponent of the interface's roughness (1e8: smooth) |
+//! | `ior` | 1.01 … 4 | index of refraction inside (the side the normal points away from) |
+//! | `transmittance` | colour ≥ 0 | tint of the refracted light |
+
+use glam::Vec3;
+use std::f32::consts::PI;
+
+use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
+use super::phong::{ALPHA_MAX, G1Form, PhongNdf, clamp_alpha};
+use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector};
+use crate::sampling::Frame;
+
+/// The rough dielectric's parameters; `g1` is the trace's (as
+/// [`super::CookTorrance::g1`]) and `entering` the hit's (stamped by
+/// [`super::Bsdf::at_hit`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RoughDielectric {
+    pub alpha: f32,
+    pub ior: f32,
+    pub transmittance: Vec3,
+    pub g1: G1Form,
+    /// V is outside (on the side the geometric normal points to): the
+    /// light crosses into the material, `η = ior`; else `η = 1/ior`. Not
+    /// a material parameter: the payload carries it at [`ENTERING_WORD`].
+    pub entering: bool,
+}
+
+/// Where [`RoughDielectric::entering`] sits in the GPU material's payload,
+/// past the parameters (`DIELECTRIC_ENTERING_WORD` in
+/// `shaders/common.wgsl`): 1 entering, 0 leaving.
+pub const ENTERING_WORD: usize = 5;
+
+/// The smallest `ior`: an index-matched interface (1) is no interface.
+pub const IOR_MIN: f32 = 1.01;
+
+pub const PARAMS: &[Param] = &[
+    Param {
+        name: "alpha",
+        label: "alpha (Phong exponent)",
+        kind: ParamKind::Scalar {
+            default: ALPHA_MAX,
+            min: 0.0,
+            max: ALPHA_MAX,
+            scale: Scale::Log,
+        },
+        doc: "Phong exponent of the interface (0 = rough … 1e8 = smooth glass; larger values clamp).",
+    },
+    Param {
+        name: "ior",
+        label: "ior",
+        kind: ParamKind::Scalar {
+            default: 1.5,
+            min: IOR_MIN,
+            max: 4.0,
+            scale: Scale::Linear,
+        },
+        doc: "Index of refraction of the inside (glass 1.5, water 1.33, amber 1.55).",
+    },
+    Param {
+        name: "transmittance",
+        label: "transmittance",
+        kind: ParamKind::Colour { default: [1.0; 3] },
+        doc: "Tint of the refracted light, linear RGB (1: clear).",
+    },
+];
+
+impl Default for RoughDielectric {
+    fn default() -> Self {
+        let mut m = Self {
+            alpha: 0.0,
+            ior: 0.0,
+            transmittance: Vec3::ZERO,
+            g1: G1Form::Fit,
+            entering: true,
+        };
+        for (slot, v) in m
+            .values_mut()
+            .into_iter()
+            .zip(super::params::defaults(PARAMS))
+        {
+            slot.set(v);
+        }
+        m
+    }
+}
+
+/// The exact Fresnel reflectance of a dielectric interface for unpolarised
+/// light arriving at `cos_i > 0` from the side of index 1 to the side of
+/// index `eta`: `(r_s² + r_p²)/2` with `r_s = (cos_i − η·cos_t)/(cos_i +
+/// η·cos_t)`, `r_p = (η·cos_i − cos_t)/(η·cos_i + cos_t)` and Snell's
+/// `sin²θ_t = (1 − cos²θ_i)/η²`; 1 past the critical angle (total internal
+/// reflection, `sin²θ_t ≥ 1`).
+pub fn fresnel_dielectric(cos_i: f32, eta: f32) -> f32 {
+    let c = cos_i.min(1.0);
+    let sin2_t = (1.0 - c * c) / (eta * eta);
+    if sin2_t >= 1.0 {
+        return 1.0;
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    let rs = (c - eta * cos_t) / (c + eta * cos_t);
+    let rp = (eta * c - cos_t) / (eta * c + cos_t);
+    0.5 * (rs * rs + rp * rp)
+}
+
+/// `v` (on `m`'s side, `V·m > 0`) refracted through the interface of
+/// normal `m` into the side of relative index `eta`: `L = −V/η + (V·m/η −
+/// cos_t)·m`; `None` past the critical angle.
+pub fn refract(v: Vec3, m: Vec3, eta: f32) -> Option<Vec3> {
+    let cos_i = v.dot(m);
+    let sin2_t = (1.0 - cos_i * cos_i) / (eta * eta);
+    if sin2_t >= 1.0 {
+        return None;
+    }
+    let cos_t = (1.0 - sin2_t).sqrt();
+    Some(-v / eta + (cos_i / eta - cos_t) * m)
+}
+
+impl RoughDielectric {
+    /// Values in [`PARAMS`] order.
+    pub fn values(&self) -> Vec<ParamValue> {
+        vec![
+            ParamValue::Scalar(self.alpha),
+            ParamValue::Scalar(self.ior),
+            ParamValue::Colour(self.transmittance),
+        ]
+    }
+
+    /// Mutable values in [`PARAMS`] order.
+    pub fn values_mut(&mut self) -> Vec<ParamMut<'_>> {
+        vec![
+            ParamMut::Scalar(&mut self.alpha),
+            ParamMut::Scalar(&mut self.ior),
+            ParamMut::Colour(&mut self.transmittance),
+        ]
+    }
+
+    /// The model under the trace's context: its G1 form.
+    pub fn in_context(self, ctx: &BsdfContext) -> Self {
+        Self { g1: ctx.g1, ..self }
+    }
+
+    /// Whether the interface is smooth (`alpha ≥ ALPHA_MAX`): a specular
+    /// pair.
+    pub fn is_smooth(&self) -> bool {
+        clamp_alpha(self.alpha) >= ALPHA_MAX
+    }
+
+    /// The relative index `η = η_t/η_i` seen from V: `ior` entering,
+    /// `1/ior` leaving, the `ior` held to [`IOR_MIN`] and above.
+    pub fn eta(&self) -> f32 {
+        let ior = self.ior.max(IOR_MIN);
+        if self.entering { ior } else { 1.0 / ior }
+    }
+
+    /// Glossy reflection and transmission, or the specular pair when
+    /// smooth.
+    pub fn lobes(&self, _ctx: &BsdfContext) -> BsdfFlags {
+        if self.is_smooth() {
+            BsdfFlags::SPECULAR_REFLECTION.union(BsdfFlags::SPECULAR_TRANSMISSION)
+        } else {
+            BsdfFlags::GLOSSY_REFLECTION.union(BsdfFlags::GLOSSY_TRANSMISSION)
+        }
+    }
+
+    fn ndf(&self) -> PhongNdf {
+        PhongNdf::with_g1(self.alpha, self.g1)
+    }
+
+    /// `f·|cos|`, all in [`Lobes::specular`].
+    pub fn eval_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> Lobes {
+        self.eval_pdf_lobes(n, l, v).0
+    }
+
+    /// The solid-angle pdf of [`Self::sample`] (0 for the smooth pair).
+    pub fn pdf(&self, n: Vec3, l: Vec3, v: Vec3) -> f32 {
+        self.eval_pdf_lobes(n, l, v).1
+    }
+
+    /// Eval and pdf together: the reflected lobe above the surface, the
+    /// transmitted one below it (module doc). Zero for V below the
+    /// surface, L in its plane, a half vector that does not exist and the
+    /// smooth interface.
+    pub fn eval_pdf_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> (Lobes, f32) {
+        let none = (Lobes::default(), 0.0);
+        let n_dot_v = v.dot(n);
+        let n_dot_l = l.dot(n);
+        if n_dot_v <= 0.0 || n_dot_l == 0.0 || self.is_smooth() {
+            return none;
+        }
+        let ndf = self.ndf();
+        let eta = self.eta();
+        if n_dot_l > 0.0 {
+            let Some(h) = half_vector(l, v) else {
+                return none;
+            };
+            let v_dot_h = v.dot(h);
+            let d = ndf.distribution(n, h);
+            let f = fresnel_dielectric(v_dot_h, eta);
+            let g = ndf.g1(n, l, h) * ndf.g1(n, v, h);
+            let value = f * (d * g) / (4.0 * n_dot_v);
+            let pdf = f * ndf.pdf_reflected_given_d(d, n, h, v);
+            return (
+                Lobes {
+                    diffuse: Vec3::ZERO,
+                    specular: Vec3::splat(value),
+                },
+                pdf,
+            );
+        }
+        // The generalised half vector (Walter eq. 16), turned towards N.
+        let Some(h) = half_vector(eta * l, v) else {
+            return none;
+        };
+        let h = if h.dot(n) < 0.0 { -h } else { h };
+        let v_dot_h = v.dot(h);
+        let l_dot_h = l.dot(h);
+        // V and L on opposite sides of the microfacet, as refraction has them.
+        if v_dot_h <= 0.0 || l_dot_h >= 0.0 {
+            return none;
+        }
+        let d = ndf.distribution(n, h);
+        let f = fresnel_dielectric(v_dot_h, eta);
+        let g = ndf.g1(n, v, h) * ndf.g1(-n, l, -h);
+        let denom = v_dot_h + eta * l_dot_h;
+        let denom2 = denom * denom;
+        let value = (v_dot_h * -l_dot_h) * ((1.0 - f) * (d * g)) / (n_dot_v * denom2);
+        let pdf = (1.0 - f) * (d * h.dot(n)) * (eta * eta * -l_dot_h) / denom2;
+        (
+            Lobes {
+                diffuse: Vec3::ZERO,
+                specular: self.transmittance * value,
+            },
+            pdf,
+        )
+    }
+
+    /// A direction from three uniforms: `u[1]`, `u[2]` draw a microfacet
+    /// normal from `D(m)·(m·N)` (the normal itself when smooth), `u[0] <
+    /// F(V·m)` reflects V about it, else V is refracted. A reflection below
+    /// the surface or a refraction above it is invalid (`None`, no
+    /// resampling), as is V below the surface.
+    pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
+        let n_dot_v = v.dot(n);
+        if n_dot_v <= 0.0 {
+            return None;
+        }
+        let eta = self.eta();
+        if self.is_smooth() {
+            let f = fresnel_dielectric(n_dot_v, eta);
+            if u[0] < f {
+                return Some(BsdfSample {
+                    l: 2.0 * n_dot_v * n - v,
+                    pdf: f,
+                    weight: Vec3::ONE,
+                    flags: BsdfFlags::SPECULAR_REFLECTION,
+                    eta: 1.0,
+                });
+            }
+            let l = refract(v, n, eta)?;
+            return Some(BsdfSample {
+                l,
+                pdf: 1.0 - f,
+                weight: self.transmittance / (eta * eta),
+                flags: BsdfFlags::SPECULAR_TRANSMISSION,
+                eta,
+            });
+        }
+        let frame = Frame::from_normal(n);
+        let sin2 = self.ndf().sample_sin2(1.0 - u[1]);
+        let cos_t = (1.0 - sin2).sqrt();
+        let sin_t = sin2.sqrt();
+        let phi = 2.0 * PI * u[2];
+        let (sin_phi, cos_phi) = crate::math::sin_cos(phi);
+        let m = frame.to_world(Vec3::new(sin_t * cos_phi, sin_t * sin_phi, cos_t));
+        let v_dot_m = v.dot(m);
+        if v_dot_m <= 0.0 {
+            return None;
+        }
+        let f = fresnel_dielectric(v_dot_m, eta);
+        let (l, flags, eta_crossed) = if u[0] < f {
+            let l = 2.0 * v_dot_m * m - v;
+            if l.dot(n) <= 0.0 {
+                return None;
+            }
+            (l, BsdfFlags::GLOSSY_REFLECTION, 1.0)
+        } else {
+            let l = refract(v, m, eta)?;
+            if l.dot(n) >= 0.0 {
+                return None;
+            }
+            (l, BsdfFlags::GLOSSY_TRANSMISSION, eta)
+        };
+        let (lobes, pdf) = self.eval_pdf_lobes(n, l, v);
+        if !(pdf > 0.0 && pdf.is_finite()) {
+            return None;
+        }
+        let weight = lobes.total() / pdf;
+        if !weight.is_finite() {
+            return None;
+        }
+        Some(BsdfSample {
+            l,
+            pdf,
+            weight,
+            flags,
+            eta: eta_crossed,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Normal incidence gives `((η − 1)/(η + 1))²` (0.04 for glass), the
+    /// critical angle of glass seen from inside (`sin θ = 1/1.5`) splits
+    /// partial from total reflection, and grazing reflects everything.
+    #[test]
+    fn fresnel_limits() {
+        assert!((fresnel_dielectric(1.0, 1.5) - 0.04).abs() < 1e-7);
+        assert!((fresnel_dielectric(1.0, 1.0 / 1.5) - 0.04).abs() < 1e-7);
+        let critical = (1.0f32 - (1.0 / 1.5f32).powi(2)).sqrt();
+        assert!(fresnel_dielectric(critical + 1e-3, 1.0 / 1.5) < 1.0);
+        assert_eq!(fresnel_dielectric(critical - 1e-3, 1.0 / 1.5), 1.0);
+        assert!((fresnel_dielectric(0.0, 1.5) - 1.0).abs() < 1e-6);
+    }
+
+    /// Snell's law holds for the refracted direction (`sin θ_t = sin θ_i
+    /// / η`), it is unit and below the interface, and none exists past the
+    /// critical angle.
+    #[test]
+    fn refraction_obeys_snell() {
+        for (theta, eta) in [(30.0f32, 1.5f32), (60.0, 1.33), (20.0, 1.0 / 1.5)] {
+            let (s, c) = theta.to_radians().sin_cos();
+            let v = Vec3::new(s, 0.0, c);
+            let l = refract(v, Vec3::Z, eta).unwrap();
+            assert!((l.length() - 1.0).abs() < 1e-6 && l.z < 0.0);
+            assert!((l.x.abs() - s / eta).abs() < 1e-6, "{l}");
+            assert!(l.x < 0.0, "through the normal, to the other side");
+        }
+        let (s, c) = 50.0f32.to_radians().sin_cos();
+        assert_eq!(refract(Vec3::new(s, 0.0, c), Vec3::Z, 1.0 / 1.5), None);
+    }
+}
