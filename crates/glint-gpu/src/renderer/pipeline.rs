@@ -10,9 +10,10 @@ use crate::device::GpuContext;
 use crate::shader::pathtrace_source_for;
 
 /// The override constants for `scene` traced with `settings`: the scene's
-/// geometry and light kinds (all of them for [`Specialization::Generic`]),
-/// whether it has textures, non-opaque materials, camera-culled faces and
-/// vertex colours, its materials' model kinds, the MIS mode, depths and clamp, and the BSDF context.
+/// geometry, light kinds and model kinds (all of them for
+/// [`Specialization::Generic`]), whether it has textures, non-opaque
+/// materials, camera-culled faces and vertex colours, the MIS mode, depths
+/// and clamp, and the BSDF context.
 pub(super) fn constants(
     scene: &Scene,
     settings: &TraceSettings,
