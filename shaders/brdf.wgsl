@@ -60,6 +60,11 @@ fn invalid_sample() -> BsdfSample {
 // and pdf there; invalid where the pdf is not positive and finite or the
 // weight is not finite.
 fn reflected_sample(l: vec3<f32>, lp: LobesPdf, flags: u32) -> BsdfSample {
+    return scattered_sample(l, lp, flags, 1.0);
+}
+
+// brdf::scattered_sample: the same crossing the relative index `eta`.
+fn scattered_sample(l: vec3<f32>, lp: LobesPdf, flags: u32, eta: f32) -> BsdfSample {
     let pdf = lp.pdf;
     if (!(pdf > 0.0 && pdf < f32_inf())) {
         return invalid_sample();
@@ -68,7 +73,7 @@ fn reflected_sample(l: vec3<f32>, lp: LobesPdf, flags: u32) -> BsdfSample {
     if (!is_finite3(weight)) {
         return invalid_sample();
     }
-    return BsdfSample(l, pdf, weight, flags, 1.0, true);
+    return BsdfSample(l, pdf, weight, flags, eta, true);
 }
 
 // brdf::Bsdf: the material's model under the context (the G1_FORM and

@@ -102,12 +102,7 @@ fn cook_torrance_sample(ct: CookTorrance, n: vec3<f32>, v: vec3<f32>, u: vec3<f3
         l = frame_to_world(frame, sample_cosine_hemisphere(u.y, u.z));
         flags = BSDF_DIFFUSE | BSDF_REFLECTION;
     } else {
-        let sin2 = phong_ndf_sample_sin2(phong_ndf_new(ct.alpha, ct.g1), 1.0 - u.y);
-        let cos_t = sqrt(1.0 - sin2);
-        let sin_t = sqrt(sin2);
-        let phi = TWO_PI * u.z;
-        let sc = sin_cos_glint(phi);
-        let m = frame_to_world(frame, vec3<f32>(sin_t * sc.y, sin_t * sc.x, cos_t));
+        let m = phong_ndf_sample_normal(phong_ndf_new(ct.alpha, ct.g1), frame, u.y, u.z);
         let v_dot_m = dot3(v, m);
         if (v_dot_m <= 0.0) {
             return invalid_sample();

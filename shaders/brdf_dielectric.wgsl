@@ -143,13 +143,7 @@ fn dielectric_sample(d: RoughDielectric, n: vec3<f32>, v: vec3<f32>, u: vec3<f32
         }
         return BsdfSample(r.xyz, 1.0 - f, d.transmittance / (eta * eta), BSDF_SPECULAR | BSDF_TRANSMISSION, eta, true);
     }
-    let frame = frame_from_normal(n);
-    let sin2 = phong_ndf_sample_sin2(phong_ndf_new(d.alpha, d.g1), 1.0 - u.y);
-    let cos_t = sqrt(1.0 - sin2);
-    let sin_t = sqrt(sin2);
-    let phi = TWO_PI * u.z;
-    let sc = sin_cos_glint(phi);
-    let m = frame_to_world(frame, vec3<f32>(sin_t * sc.y, sin_t * sc.x, cos_t));
+    let m = phong_ndf_sample_normal(phong_ndf_new(d.alpha, d.g1), frame_from_normal(n), u.y, u.z);
     let v_dot_m = dot3(v, m);
     if (v_dot_m <= 0.0) {
         return invalid_sample();
@@ -176,14 +170,5 @@ fn dielectric_sample(d: RoughDielectric, n: vec3<f32>, v: vec3<f32>, u: vec3<f32
         flags = BSDF_GLOSSY | BSDF_TRANSMISSION;
         eta_crossed = eta;
     }
-    let lp = dielectric_eval_pdf_lobes(d, n, l, v);
-    let pdf = lp.pdf;
-    if (!(pdf > 0.0 && pdf < f32_inf())) {
-        return invalid_sample();
-    }
-    let weight = (lp.lobes.diffuse + lp.lobes.specular) / pdf;
-    if (!is_finite3(weight)) {
-        return invalid_sample();
-    }
-    return BsdfSample(l, pdf, weight, flags, eta_crossed, true);
+    return scattered_sample(l, dielectric_eval_pdf_lobes(d, n, l, v), flags, eta_crossed);
 }

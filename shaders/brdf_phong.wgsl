@@ -94,6 +94,16 @@ fn phong_ndf_pdf_reflected_given_d(ndf: PhongNdf, d: f32, n: vec3<f32>, m: vec3<
     return d * m_dot_n / (4.0 * v_dot_m);
 }
 
+// PhongNdf::sample_normal: a microfacet normal from D(m)(m·N) in `frame`.
+fn phong_ndf_sample_normal(ndf: PhongNdf, frame: Frame, u1: f32, u2: f32) -> vec3<f32> {
+    let sin2 = phong_ndf_sample_sin2(ndf, 1.0 - u1);
+    let cos_t = sqrt(1.0 - sin2);
+    let sin_t = sqrt(sin2);
+    let phi = TWO_PI * u2;
+    let sc = sin_cos_glint(phi);
+    return frame_to_world(frame, vec3<f32>(sin_t * sc.y, sin_t * sc.x, cos_t));
+}
+
 fn phong_ndf_sample_sin2(ndf: PhongNdf, xi: f32) -> f32 {
     let s = -expm1_glint(2.0 / (ndf.alpha + 2.0) * log_glint(xi));
     return clamp(s, 0.0, 1.0);

@@ -344,21 +344,37 @@ fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
             }
         }
     }
-    for i in 0..20_000u32 {
-        let (n, l, v) = random_triple(82, i);
-        let m = mats[(i as usize) % mats.len()];
-        let mut r = SampleStream::new(83, i, 0);
-        out.push(ModelParityIn {
-            n: n.into(),
-            model: m.kind() as u32,
-            l: l.into(),
-            v: v.into(),
-            u: [r.next_f32(), r.next_f32(), r.next_f32()],
-            payload: payload_at(&m, n),
-            ..Default::default()
-        });
-    }
+    out.extend(random_model_inputs(&mats, 82, payload_at));
     out
+}
+
+/// 20 000 random (N, L, V) triples on the sphere (`random_triple` from
+/// `seed`), each for the next of `mats` in turn with its payload at that N
+/// and three uniforms (from `seed + 1`).
+fn random_model_inputs(
+    mats: &[glint_core::brdf::Model],
+    seed: u32,
+    payload_at: impl Fn(
+        &glint_core::brdf::Model,
+        Vec3,
+    ) -> [f32; glint_core::brdf::MATERIAL_PAYLOAD_WORDS],
+) -> Vec<ModelParityIn> {
+    (0..20_000u32)
+        .map(|i| {
+            let (n, l, v) = random_triple(seed, i);
+            let m = &mats[(i as usize) % mats.len()];
+            let mut r = SampleStream::new(seed + 1, i, 0);
+            ModelParityIn {
+                n: n.into(),
+                model: m.kind() as u32,
+                l: l.into(),
+                v: v.into(),
+                u: [r.next_f32(), r.next_f32(), r.next_f32()],
+                payload: payload_at(m, n),
+                ..Default::default()
+            }
+        })
+        .collect()
 }
 
 /// The CPU's values of the model kernel's input `x` under `ctx` (the
@@ -561,20 +577,7 @@ fn dielectric_inputs() -> Vec<ModelParityIn> {
             }
         }
     }
-    for i in 0..20_000u32 {
-        let (n, l, v) = random_triple(92, i);
-        let m = mats[(i as usize) % mats.len()];
-        let mut r = SampleStream::new(93, i, 0);
-        out.push(ModelParityIn {
-            n: n.into(),
-            model: m.kind() as u32,
-            l: l.into(),
-            v: v.into(),
-            u: [r.next_f32(), r.next_f32(), r.next_f32()],
-            payload: m.gpu_payload(),
-            ..Default::default()
-        });
-    }
+    out.extend(random_model_inputs(&mats, 92, |m, _| m.gpu_payload()));
     out
 }
 

@@ -251,12 +251,7 @@ impl CookTorrance {
                 BsdfFlags::DIFFUSE_REFLECTION,
             )
         } else {
-            let sin2 = PhongNdf::new(self.alpha).sample_sin2(1.0 - u[1]);
-            let cos_t = (1.0 - sin2).sqrt();
-            let sin_t = sin2.sqrt();
-            let phi = 2.0 * PI * u[2];
-            let (sin_phi, cos_phi) = crate::math::sin_cos(phi);
-            let m = frame.to_world(Vec3::new(sin_t * cos_phi, sin_t * sin_phi, cos_t));
+            let m = PhongNdf::new(self.alpha).sample_normal(&frame, u[1], u[2]);
             let v_dot_m = v.dot(m);
             if v_dot_m <= 0.0 {
                 return None;

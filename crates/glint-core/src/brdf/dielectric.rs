@@ -32,11 +32,10 @@
 //! | `transmittance` | colour ≥ 0 | tint of the refracted light |
 
 use glam::Vec3;
-use std::f32::consts::PI;
 
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 use super::phong::{ALPHA_MAX, G1Form, PhongNdf, clamp_alpha};
-use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector};
+use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector, scattered_sample};
 use crate::sampling::Frame;
 
 /// The rough dielectric's parameters; `g1` is the trace's (as
@@ -294,13 +293,7 @@ impl RoughDielectric {
                 eta,
             });
         }
-        let frame = Frame::from_normal(n);
-        let sin2 = self.ndf().sample_sin2(1.0 - u[1]);
-        let cos_t = (1.0 - sin2).sqrt();
-        let sin_t = sin2.sqrt();
-        let phi = 2.0 * PI * u[2];
-        let (sin_phi, cos_phi) = crate::math::sin_cos(phi);
-        let m = frame.to_world(Vec3::new(sin_t * cos_phi, sin_t * sin_phi, cos_t));
+        let m = self.ndf().sample_normal(&Frame::from_normal(n), u[1], u[2]);
         let v_dot_m = v.dot(m);
         if v_dot_m <= 0.0 {
             return None;
@@ -319,21 +312,7 @@ impl RoughDielectric {
             }
             (l, BsdfFlags::GLOSSY_TRANSMISSION, eta)
         };
-        let (lobes, pdf) = self.eval_pdf_lobes(n, l, v);
-        if !(pdf > 0.0 && pdf.is_finite()) {
-            return None;
-        }
-        let weight = lobes.total() / pdf;
-        if !weight.is_finite() {
-            return None;
-        }
-        Some(BsdfSample {
-            l,
-            pdf,
-            weight,
-            flags,
-            eta: eta_crossed,
-        })
+        scattered_sample(l, self.eval_pdf_lobes(n, l, v), flags, eta_crossed)
     }
 }
 

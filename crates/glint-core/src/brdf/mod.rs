@@ -503,12 +503,24 @@ pub struct BsdfSample {
 }
 
 /// A reflected direction `l` a model drew with the lobe `flags`, given its
-/// eval and pdf there: `None` where the pdf is not positive and finite or
-/// the weight `eval/pdf` is not finite (the sampler's invalid draws), η = 1.
+/// eval and pdf there ([`scattered_sample`] with η = 1).
 pub(crate) fn reflected_sample(
+    l: Vec3,
+    lobes_pdf: (Lobes, f32),
+    flags: BsdfFlags,
+) -> Option<BsdfSample> {
+    scattered_sample(l, lobes_pdf, flags, 1.0)
+}
+
+/// A direction `l` a model drew with the lobe `flags`, crossing the
+/// relative index `eta` (1 for reflection), given its eval and pdf there:
+/// `None` where the pdf is not positive and finite or the weight
+/// `eval/pdf` is not finite (the sampler's invalid draws).
+pub(crate) fn scattered_sample(
     l: Vec3,
     (lobes, pdf): (Lobes, f32),
     flags: BsdfFlags,
+    eta: f32,
 ) -> Option<BsdfSample> {
     if !(pdf > 0.0 && pdf.is_finite()) {
         return None;
@@ -522,7 +534,7 @@ pub(crate) fn reflected_sample(
         pdf,
         weight,
         flags,
-        eta: 1.0,
+        eta,
     })
 }
 

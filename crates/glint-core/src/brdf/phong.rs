@@ -15,6 +15,7 @@ use glam::Vec3;
 use std::f32::consts::PI;
 
 use crate::math;
+use crate::sampling::Frame;
 
 /// Largest Phong exponent the model distinguishes. Above it a lobe is this
 /// one: 0.008° wide, a mirror at any resolution a user renders, and still
@@ -210,5 +211,17 @@ impl PhongNdf {
     pub fn sample_sin2(&self, xi: f32) -> f32 {
         let s = -math::expm1(2.0 / (self.alpha + 2.0) * math::log(xi));
         s.clamp(0.0, 1.0)
+    }
+
+    /// A microfacet normal drawn from `D(m)(m·N)` in `frame` (N its z) from
+    /// two uniforms: `sin²θm` from [`Self::sample_sin2`] at `1 − u1`, `φ =
+    /// 2π·u2`.
+    pub fn sample_normal(&self, frame: &Frame, u1: f32, u2: f32) -> Vec3 {
+        let sin2 = self.sample_sin2(1.0 - u1);
+        let cos_t = (1.0 - sin2).sqrt();
+        let sin_t = sin2.sqrt();
+        let phi = 2.0 * PI * u2;
+        let (sin_phi, cos_phi) = math::sin_cos(phi);
+        frame.to_world(Vec3::new(sin_t * cos_phi, sin_t * sin_phi, cos_t))
     }
 }
