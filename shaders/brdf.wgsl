@@ -110,6 +110,22 @@ fn bsdf_at_hit(b: Bsdf, nc: vec3<f32>, front: bool) -> Bsdf {
     return b;
 }
 
+// Bsdf::absorption (Model::absorption): Beer-Lambert's sigma of the
+// volume behind the point; 0 but for the dielectric.
+fn bsdf_absorption(b: Bsdf) -> vec3<f32> {
+    switch b.mat.model {
+        case MODEL_DIELECTRIC: {
+            if (HAS_DIELECTRIC) {
+                return dielectric_absorption(dielectric_from_material(b.mat));
+            }
+        }
+        default: {
+            return vec3<f32>(0.0);
+        }
+    }
+    return vec3<f32>(0.0);
+}
+
 fn bsdf_eval_pdf(b: Bsdf, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> vec4<f32> {
     return eval_pdf(n, l, v, b.mat);
 }

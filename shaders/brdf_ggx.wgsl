@@ -57,6 +57,17 @@ fn ggx_ndf_pdf_visible_reflected_given_d(ndf: GgxNdf, d: f32, n_dot_v: f32) -> f
     return ggx_ndf_g1(ndf, n_dot_v) * d / (4.0 * n_dot_v);
 }
 
+// GgxNdf::sample_normal: a microfacet normal from D(m)(m·N) in `frame`.
+fn ggx_ndf_sample_normal(ndf: GgxNdf, frame: Frame, u1: f32, u2: f32) -> vec3<f32> {
+    let a2u = (ndf.alpha * ndf.alpha) * u1;
+    let sin2 = clamp(a2u / ((1.0 - u1) + a2u), 0.0, 1.0);
+    let cos_t = sqrt(1.0 - sin2);
+    let sin_t = sqrt(sin2);
+    let phi = TWO_PI * u2;
+    let sc = sin_cos_glint(phi);
+    return frame_to_world(frame, vec3<f32>(sin_t * sc.y, sin_t * sc.x, cos_t));
+}
+
 fn ggx_ndf_sample_visible_normal(ndf: GgxNdf, v_local: vec3<f32>, u1: f32, u2: f32) -> vec3<f32> {
     let a = ndf.alpha;
     let wi = unit_ggx(vec3<f32>(a * v_local.x, a * v_local.y, v_local.z));

@@ -80,8 +80,14 @@ const MATERIAL_PAYLOAD_WORDS: u32 = 20u;
 const GLTF_PBR_COAT_NORMAL_WORD: u32 = 16u;
 // brdf::dielectric::ENTERING_WORD: the dielectric's per-hit side (1: V
 // outside), past its parameters; and its IOR_MIN.
-const DIELECTRIC_ENTERING_WORD: u32 = 5u;
+const DIELECTRIC_ENTERING_WORD: u32 = 9u;
 const DIELECTRIC_IOR_MIN: f32 = 1.01;
+const ATTENUATION_DISTANCE_MIN: f32 = 1.0e-6;
+// brdf::dielectric::MicrofacetKind: the rough dielectric's distribution.
+const MICROFACET_PHONG: u32 = 0u;
+// f32::MAX: the absorption of a black attenuation channel.
+const F32_MAX: f32 = 3.40282347e38;
+const MICROFACET_GGX: u32 = 1u;
 
 // A material (glint-gpu's GpuMaterial): a header of the emitted radiance
 // and the model's tag, then the model's parameters in its parameter-list

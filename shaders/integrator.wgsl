@@ -48,13 +48,32 @@ fn clamp_sample(c: vec3<f32>, clamp_max: f32) -> vec3<f32> {
 }
 
 // integrator::Vertex: the hit point, its normals on the viewer's side, the
-// direction to the viewer and the point light sampling measures from.
+// direction to the viewer, the point light sampling measures from and the
+// side the viewer is on.
 struct Vertex {
     p: vec3<f32>,
     ng: vec3<f32>,
     ns: vec3<f32>,
     wo: vec3<f32>,
     reference: vec3<f32>,
+    front: bool,
+}
+
+// integrator::medium_beyond: the medium a ray leaving the point enters.
+fn medium_beyond(medium: vec3<f32>, towards_viewer: bool, front: bool, bsdf: Bsdf) -> vec3<f32> {
+    if (towards_viewer) {
+        return medium;
+    }
+    if (front) {
+        return bsdf_absorption(bsdf);
+    }
+    return vec3<f32>(0.0);
+}
+
+// integrator::medium_after: a transmission that bends crosses the volume.
+fn medium_after(medium: vec3<f32>, bs: BsdfSample, front: bool, bsdf: Bsdf) -> vec3<f32> {
+    let crosses = bsdf_flags_is_transmissive(bs.flags) && bs.eta != 1.0;
+    return medium_beyond(medium, !crosses, front, bsdf);
 }
 
 // integrator::PrevVertex; the camera ray's has mis = false (Rust's None).
@@ -73,7 +92,7 @@ fn hit_emitter_weight(prev: PrevVertex, light: u32, p: vec3<f32>, n: vec3<f32>) 
 }
 
 // integrator::direct_light: (contribution, 1), or 0 where it adds nothing.
-fn direct_light(bsdf: Bsdf, v: Vertex, throughput: vec3<f32>, u: vec3<f32>, sample_lights_here: bool) -> vec4<f32> {
+fn direct_light(bsdf: Bsdf, v: Vertex, throughput: vec3<f32>, u: vec3<f32>, sample_lights_here: bool, medium: vec3<f32>) -> vec4<f32> {
     let lobes = bsdf.flags;
     let ls = sample_light(v.reference, u);
     if (!ls.valid) {
@@ -94,7 +113,12 @@ fn direct_light(bsdf: Bsdf, v: Vertex, throughput: vec3<f32>, u: vec3<f32>, samp
     if (!ls.delta) {
         w = mis_weight(MIS_MODE, ls.pdf, fp.w);
     }
-    return vec4<f32>(throughput * f * ls.radiance * (w / ls.pdf), 1.0);
+    let sigma = medium_beyond(medium, dot3(ls.wi, v.ng) > 0.0, v.front, bsdf);
+    var absorbed = vec3<f32>(1.0);
+    if (any(sigma != vec3<f32>(0.0))) {
+        absorbed = beer_lambert(sigma, ls.dist);
+    }
+    return vec4<f32>(throughput * f * ls.radiance * (w / ls.pdf) * absorbed, 1.0);
 }
 
 fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
@@ -103,6 +127,8 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
     var throughput = vec3<f32>(1.0);
     // The product of η² over the interfaces crossed (pbrt-v4's etaScale).
     var eta_scale = 1.0;
+    // The absorption sigma of the volume the path is in (0 outside all).
+    var medium = vec3<f32>(0.0);
     var prev = PrevVertex(vec3<f32>(0.0), 0.0, false);
     let light_sampling = MIS_MODE != MIS_NONE;
     // A delta light is reached by light sampling only, so with MIS off
@@ -116,6 +142,9 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
             hit = scene_intersect_camera_ray(ray);
         } else {
             hit = scene_intersect(ray, 0.0, f32_inf());
+        }
+        if (any(medium != vec3<f32>(0.0))) {
+            throughput = throughput * beer_lambert(medium, select(f32_inf(), hit.t, hit.kind != 0u));
         }
         if (hit.kind == 0u) {
             let env = environment_radiance(ray.dir);
@@ -157,11 +186,11 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         }
         let base = DIMS_CAMERA + (depth - 1u) * DIMS_PER_BOUNCE;
         let lobes = bsdf.flags;
-        let v = Vertex(sp.p, ng, ns, wo, light_reference(sp.p, ng, lobes));
+        let v = Vertex(sp.p, ng, ns, wo, light_reference(sp.p, ng, lobes), front);
         let sample_lights_here = light_sampling && bsdf_flags_is_non_specular(lobes);
         if (delta_sampling) {
             let u = vec3<f32>(stream_f32(key, base), stream_f32(key, base + 1u), stream_f32(key, base + 2u));
-            let c = direct_light(bsdf, v, throughput, u, sample_lights_here);
+            let c = direct_light(bsdf, v, throughput, u, sample_lights_here, medium);
             if (c.w != 0.0) {
                 radiance = radiance + c.xyz;
             }
@@ -179,6 +208,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         if (bsdf_flags_is_transmissive(bs.flags)) {
             eta_scale = eta_scale * (bs.eta * bs.eta);
         }
+        medium = medium_after(medium, bs, front, bsdf);
         if (depth >= RR_DEPTH) {
             let rr = throughput * eta_scale;
             let q = min(max(rr.x, max(rr.y, rr.z)), 0.95);

@@ -10,11 +10,19 @@
 //! hits gets an MIS weight (not after a specular lobe), and the product of
 //! η² over the interfaces crossed, by which Russian roulette undoes the
 //! `1/η²` radiance scale a crossing leaves in the throughput.
+//!
+//! Media: a path that refracts into a closed mesh (η ≠ 1, from its front)
+//! is inside the material's volume until it refracts out (from its back),
+//! and every segment inside is attenuated by Beer–Lambert, `e^{−σ·t}`
+//! with σ the material's [`Bsdf::absorption`]. Media do not nest: leaving
+//! any volume puts the path outside all of them. Shadow rays do not cross
+//! interfaces (glass occludes them: caustics come from BSDF paths), so one
+//! from a point inside a volume is attenuated by that volume alone.
 
 use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
-use crate::brdf::{Bsdf, BsdfContext, BsdfFlags, G1Form, HitShading};
+use crate::brdf::{Bsdf, BsdfContext, BsdfFlags, BsdfSample, G1Form, HitShading, beer_lambert};
 use crate::mis::{MisMode, mis_weight};
 use crate::ray::Ray;
 use crate::rng::SampleStream;
@@ -146,14 +154,17 @@ pub fn clamp_sample(c: Vec3, clamp: f32) -> Vec3 {
 }
 
 /// A surface vertex of a path: the hit point, its geometric and shading
-/// normals on the viewer's side, the direction to the viewer, and the
-/// point light sampling measures from ([`light_reference`]).
+/// normals on the viewer's side, the direction to the viewer, the point
+/// light sampling measures from ([`light_reference`]) and the side the
+/// viewer is on.
 struct Vertex {
     p: Vec3,
     ng: Vec3,
     ns: Vec3,
     wo: Vec3,
     reference: Vec3,
+    /// The viewer is on the surface's front.
+    front: bool,
 }
 
 /// What an emitter hit by a BSDF ray needs of the vertex the ray left:
@@ -189,10 +200,34 @@ fn hit_emitter_weight(
     }
 }
 
+/// The absorption σ of the medium a ray leaving a surface point enters:
+/// `medium` (the one the path arrived through) on the viewer's side
+/// (`towards_viewer`); across it, the material's volume where the path
+/// arrived at its front, and outside all volumes where at its back.
+fn medium_beyond(medium: Vec3, towards_viewer: bool, front: bool, bsdf: &Bsdf) -> Vec3 {
+    if towards_viewer {
+        medium
+    } else if front {
+        bsdf.absorption()
+    } else {
+        Vec3::ZERO
+    }
+}
+
+/// The medium after the BSDF sample `bs`: a transmission that bends
+/// (η ≠ 1) crosses into or out of the volume ([`medium_beyond`]); a
+/// reflection or a thin wall's transmission stay where they were.
+fn medium_after(medium: Vec3, bs: &BsdfSample, front: bool, bsdf: &Bsdf) -> Vec3 {
+    let crosses = bs.flags.is_transmissive() && bs.eta != 1.0;
+    medium_beyond(medium, !crosses, front, bsdf)
+}
+
 /// One light sample at `v` with its shadow ray (next-event estimation):
-/// `throughput · f · Le · w / p_light`, weighted against the BSDF's pdf
-/// unless the light is a delta; `None` where it adds nothing. Non-delta
+/// `throughput · f · Le · w / p_light · e^{−σ·d}`, weighted against the
+/// BSDF's pdf unless the light is a delta, σ the medium the shadow ray
+/// crosses ([`medium_beyond`]); `None` where it adds nothing. Non-delta
 /// lights are sampled only where `sample_lights_here`.
+#[allow(clippy::too_many_arguments)]
 fn direct_light(
     scene: &Scene,
     mis: MisMode,
@@ -201,6 +236,7 @@ fn direct_light(
     throughput: Vec3,
     u: [f32; 3],
     sample_lights_here: bool,
+    medium: Vec3,
 ) -> Option<Vec3> {
     let lobes = bsdf.flags();
     let ls = scene.lights().sample(&scene.surfaces(), v.reference, u)?;
@@ -226,7 +262,13 @@ fn direct_light(
     } else {
         mis_weight(mis, ls.pdf, pdf_brdf)
     };
-    Some(throughput * f * ls.radiance * (w / ls.pdf))
+    let sigma = medium_beyond(medium, ls.wi.dot(v.ng) > 0.0, v.front, bsdf);
+    let absorbed = if sigma == Vec3::ZERO {
+        Vec3::ONE
+    } else {
+        beer_lambert(sigma, ls.dist)
+    };
+    Some(throughput * f * ls.radiance * (w / ls.pdf) * absorbed)
 }
 
 /// Radiance arriving along −`ray.dir` at its origin.
@@ -238,6 +280,8 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
     // the radiance scale 1/η² it undoes is in the throughput, not in what
     // roulette should weigh.
     let mut eta_scale = 1.0f32;
+    // The absorption σ of the volume the path is in (0 outside all).
+    let mut medium = Vec3::ZERO;
     // `None` for the camera ray (a delta: weight 1).
     let mut prev: Option<PrevVertex> = None;
     let light_sampling = s.mis != MisMode::None;
@@ -252,6 +296,9 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         } else {
             scene.intersect(&ray, 0.0, f32::INFINITY)
         };
+        if medium != Vec3::ZERO {
+            throughput *= beer_lambert(medium, hit.map_or(f32::INFINITY, |h| h.t));
+        }
         let Some(hit) = hit else {
             // The ray leaves the scene: the environment's radiance, weighed
             // against the light sampler's pdf of the same direction.
@@ -306,14 +353,22 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
             ns,
             wo,
             reference: light_reference(sp.p, ng, lobes),
+            front,
         };
         let sample_lights_here = light_sampling && lobes.is_non_specular();
         if delta_sampling {
             let u =
                 [rng.at(base), rng.at(base + 1), rng.at(base + 2)].map(crate::rng::u32_to_unit_f32);
-            if let Some(c) =
-                direct_light(scene, s.mis, &bsdf, &v, throughput, u, sample_lights_here)
-            {
+            if let Some(c) = direct_light(
+                scene,
+                s.mis,
+                &bsdf,
+                &v,
+                throughput,
+                u,
+                sample_lights_here,
+                medium,
+            ) {
                 radiance += c;
             }
         }
@@ -332,6 +387,7 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         if bs.flags.is_transmissive() {
             eta_scale *= bs.eta * bs.eta;
         }
+        medium = medium_after(medium, &bs, front, &bsdf);
         if depth >= s.rr_depth {
             let q = (throughput * eta_scale).max_element().min(0.95);
             if !(crate::rng::u32_to_unit_f32(rng.at(base + 6)) < q) {

@@ -13,7 +13,10 @@ use glint_core::progressive::render;
 use glint_core::scene::{Scene, SceneParts, Sphere, Triangle};
 
 mod support;
-use support::{channel_means, square_camera, test_data};
+use support::{
+    GLASS_FURNACES, GLASS_W, SLAB_SPP, SLAB_W, channel_means, check_glass_furnace, check_slab,
+    glass_furnace, glass_scene, glass_settings, square_camera, test_data,
+};
 
 fn quad(c: Vec3, u: Vec3, v: Vec3, m: u32) -> [Triangle; 2] {
     [
@@ -75,7 +78,7 @@ fn furnace_converges_to_le_over_one_minus_albedo() {
                 &scene,
                 &TraceSettings {
                     mis,
-                    seed: 7,
+                    seed: 41,
                     ..Default::default()
                 },
                 16,
@@ -460,68 +463,26 @@ fn environment_furnace_shows_kd_times_l() {
     }
 }
 
-/// The glass furnace: a closed, clear dielectric sphere (ior 1.5) under a
-/// constant coloured environment L = (1, 2, 0.5) lets through, reflects and
-/// traps nothing for good, so every pixel it covers shows L. A smooth
-/// sphere's paths each carry weight 1 (reflections 1, an entry's 1/η²
-/// undone by the exit's η²): the covered pixels' mean is L within 4
-/// standard errors (Russian roulette's noise). A rough one (alpha 100)
-/// loses what single scattering loses at each crossing (its microfacets'
-/// masked light): measured 0.992 ± 0.002 of L, held to [0.97, 1 + 4σ]. η taken from
-/// the wrong side (the material's ior inside as outside) darkens the
-/// smooth sphere to 0.20 of L and fails.
+/// The glass furnace on the CPU: `support::check_glass_furnace` says what
+/// it measures and why its bounds are what they are.
 #[test]
 fn glass_furnace_shows_the_environment_through_a_clear_sphere() {
-    let l = Vec3::new(1.0, 2.0, 0.5);
-    let (w, h) = (32usize, 32usize);
-    for (alpha, spp) in [(1e8f32, 64u32), (100.0, 256)] {
-        let toml = format!(
-            "[camera]\nposition = [0, 0, 3]\nlook_at = [0, 0, 0]\nyfov_deg = 30\n\
-             [environment]\nradiance = [{}, {}, {}]\n\
-             [materials.glass]\nmodel = \"dielectric\"\nalpha = {alpha:e}\nior = 1.5\n\
-             [[spheres]]\ncenter = [0, 0, 0]\nradius = 0.5\nmaterial = \"glass\"\n",
-            l.x, l.y, l.z
-        );
-        let scene = glint_core::io::scene_from_toml(
-            &toml,
-            "glass furnace",
-            &glint_core::io::Source::Builtin,
-        )
-        .expect("scene");
-        let s = TraceSettings {
-            seed: 37,
-            ..Default::default()
-        };
-        let film = render(&scene, &s, w as u32, h as u32, spp);
-        let (m, v) = (film.mean(), film.variance_of_mean());
-        let covered = pixels_where(&scene, w, h, |ray| {
-            (ray.origin + ray.dir * (-ray.origin.dot(ray.dir))).length() < 0.45
-        });
-        assert!(covered.len() > 100, "{} covered pixels", covered.len());
-        for ch in 0..3 {
-            let n = covered.len() as f64;
-            let mean = covered.iter().map(|&i| f64::from(m[i][ch])).sum::<f64>() / n;
-            let se =
-                ((covered.iter().map(|&i| f64::from(v[i][ch])).sum::<f64>()).sqrt() / n).max(1e-6);
-            let want = f64::from(l[ch]);
-            let ratio = mean / want;
-            eprintln!(
-                "alpha {alpha:e} ch {ch}: {mean:.5} vs {want:.5} ({ratio:.4} ± {:.4})",
-                se / want
-            );
-            if alpha >= 1e8 {
-                let t = (mean - want) / se;
-                assert!(
-                    t.abs() < 4.0,
-                    "smooth glass, channel {ch}: {mean} vs L = {want} (t = {t:.1})"
-                );
-            } else {
-                assert!(
-                    ratio > 0.97 && mean < want + 4.0 * se,
-                    "rough glass, channel {ch}: {ratio:.4} of L"
-                );
-            }
+    for (alpha, spp) in GLASS_FURNACES {
+        let scene = glass_furnace(alpha);
+        let film = render(&scene, &glass_settings(), GLASS_W, GLASS_W, spp);
+        if let Err(e) = check_glass_furnace(&scene, &film, alpha) {
+            panic!("{e}");
         }
+    }
+}
+
+/// The slab's closed form on the CPU (`support::check_slab`).
+#[test]
+fn smooth_slab_transmits_its_closed_form() {
+    let scene = glass_scene("slab.toml", &[]);
+    let film = render(&scene, &glass_settings(), SLAB_W, SLAB_W, SLAB_SPP);
+    if let Err(e) = check_slab(&film) {
+        panic!("{e}");
     }
 }
 

@@ -6,6 +6,8 @@
 mod parity;
 #[path = "../../glint-core/tests/sky/mod.rs"]
 mod sky;
+#[path = "../../glint-core/tests/support/mod.rs"]
+mod support;
 
 use glint_core::brdf::{
     BsdfContext, CookTorrance, Material, PhongNdf, eval_pdf, eval_scattering, fresnel_schlick,
@@ -961,6 +963,36 @@ fn gpu_film(ctx: &GpuContext, scene: &Scene, s: &TraceSettings, w: u32, h: u32, 
         r.add_pass().expect("pass");
     }
     r.readback().expect("readback")
+}
+
+/// The glass furnace (smooth and rough) and the absorbing slab's closed
+/// form hold on the GPU as on the CPU, with the same scenes, seeds and
+/// bounds (`glint-core/tests/support`: `check_glass_furnace`,
+/// `check_slab`, which say why the bounds are what they are).
+#[test]
+fn glass_furnace_and_slab_hold_on_the_gpu() {
+    let ctx = ctx();
+    for (alpha, spp) in support::GLASS_FURNACES {
+        let scene = support::glass_furnace(alpha);
+        let w = support::GLASS_W;
+        let film = gpu_film(&ctx, &scene, &support::glass_settings(), w, w, spp);
+        if let Err(e) = support::check_glass_furnace(&scene, &film, alpha) {
+            panic!("GPU: {e}");
+        }
+    }
+    let scene = support::glass_scene("slab.toml", &[]);
+    let w = support::SLAB_W;
+    let film = gpu_film(
+        &ctx,
+        &scene,
+        &support::glass_settings(),
+        w,
+        w,
+        support::SLAB_SPP,
+    );
+    if let Err(e) = support::check_slab(&film) {
+        panic!("GPU: {e}");
+    }
 }
 
 /// CPU and GPU render the same image: with the same seeds both trace the

@@ -102,6 +102,19 @@ fn wgsl_constants_are_the_rust_constants() {
             "DIELECTRIC_IOR_MIN",
             Value::F32(glint_core::brdf::dielectric::IOR_MIN),
         ),
+        (
+            "ATTENUATION_DISTANCE_MIN",
+            Value::F32(glint_core::brdf::dielectric::ATTENUATION_DISTANCE_MIN),
+        ),
+        ("F32_MAX", Value::F32(f32::MAX)),
+        (
+            "MICROFACET_PHONG",
+            Value::U32(glint_core::brdf::MicrofacetKind::Phong as u32),
+        ),
+        (
+            "MICROFACET_GGX",
+            Value::U32(glint_core::brdf::MicrofacetKind::Ggx as u32),
+        ),
         ("GGX_ALPHA_MIN", Value::F32(glint_core::brdf::GGX_ALPHA_MIN)),
         (
             "SHEEN_ROUGHNESS_MIN",

@@ -30,9 +30,24 @@
 //! | `alpha` | 0 … 1e8 | Phong exponent of the interface's roughness (1e8: smooth) |
 //! | `ior` | 1.01 … 4 | index of refraction inside (the side the normal points away from) |
 //! | `transmittance` | colour ≥ 0 | tint of the refracted light |
+//! | `attenuation_color` | colour in [0, 1] | the colour white light keeps after `attenuation_distance` inside |
+//! | `attenuation_distance` | > 0 | that distance, in scene units |
+//!
+//! The inside absorbs by Beer–Lambert, `σ = −ln(attenuation_color) /
+//! attenuation_distance` per channel ([`RoughDielectric::absorption`]), as
+//! KHR_materials_volume defines it; the integrator attenuates the path
+//! segments inside by `e^{−σ·t}`.
+//!
+//! The same interface serves glTF's transmission ([`super::GltfPbr`]) with
+//! glTF's GGX distribution in place of the chapter's Phong
+//! ([`Microfacet`]; `D(h)·(h·N)` sampled alike), and, thin-walled
+//! (KHR_materials_volume's thickness 0), without bending: the transmitted
+//! direction is the reflected one mirrored through the surface's plane,
+//! `L = R − 2(R·N)N`, weighed by `1 − F` with no radiance scale.
 
 use glam::Vec3;
 
+use super::ggx::{GGX_ALPHA_MIN, GgxNdf};
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 use super::phong::{ALPHA_MAX, G1Form, PhongNdf, clamp_alpha};
 use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector, scattered_sample};
@@ -46,7 +61,16 @@ pub struct RoughDielectric {
     pub alpha: f32,
     pub ior: f32,
     pub transmittance: Vec3,
+    pub attenuation_color: Vec3,
+    pub attenuation_distance: f32,
     pub g1: G1Form,
+    /// The distribution `alpha` is the width of: the chapter's Phong
+    /// (exponent, the model "dielectric") or glTF's GGX (α, glTF's
+    /// transmission). Not a parameter.
+    pub microfacet: MicrofacetKind,
+    /// Thin-walled: light crosses without bending (glTF's transmission
+    /// without a volume). Not a parameter.
+    pub thin: bool,
     /// V is outside (on the side the geometric normal points to): the
     /// light crosses into the material, `η = ior`; else `η = 1/ior`. Not
     /// a material parameter: the payload carries it at [`ENTERING_WORD`].
@@ -56,7 +80,7 @@ pub struct RoughDielectric {
 /// Where [`RoughDielectric::entering`] sits in the GPU material's payload,
 /// past the parameters (`DIELECTRIC_ENTERING_WORD` in
 /// `shaders/common.wgsl`): 1 entering, 0 leaving.
-pub const ENTERING_WORD: usize = 5;
+pub const ENTERING_WORD: usize = 9;
 
 /// The smallest `ior`: an index-matched interface (1) is no interface.
 pub const IOR_MIN: f32 = 1.01;
@@ -90,7 +114,75 @@ pub const PARAMS: &[Param] = &[
         kind: ParamKind::Colour { default: [1.0; 3] },
         doc: "Tint of the refracted light, linear RGB (1: clear).",
     },
+    Param {
+        name: "attenuation_color",
+        label: "attenuation colour",
+        kind: ParamKind::Colour { default: [1.0; 3] },
+        doc: "Colour white light keeps after attenuation_distance inside, linear RGB (1: no absorption; Beer–Lambert).",
+    },
+    Param {
+        name: "attenuation_distance",
+        label: "attenuation distance",
+        kind: ParamKind::Scalar {
+            default: 1.0,
+            min: ATTENUATION_DISTANCE_MIN,
+            max: 1.0e6,
+            scale: Scale::Log,
+        },
+        doc: "Distance inside, in scene units, after which light keeps attenuation_color.",
+    },
 ];
+
+/// The shortest attenuation distance: a parameter the user gives, kept
+/// clear of 0 (where `σ = −ln c / d` is not a number).
+pub const ATTENUATION_DISTANCE_MIN: f32 = 1.0e-6;
+
+/// Beer–Lambert's absorption coefficient of a volume whose light keeps
+/// `colour` after `distance`, `σ = −ln(c)/d` per channel (KHR_materials_volume),
+/// with `c` held to [0, 1]: 0 for white, `f32::MAX` for a black channel.
+/// Mirrored by `absorption_of_attenuation` in WGSL.
+pub fn absorption_of_attenuation(colour: Vec3, distance: f32) -> Vec3 {
+    let d = distance.max(ATTENUATION_DISTANCE_MIN);
+    let sigma = |c: f32| {
+        if c >= 1.0 {
+            0.0
+        } else if c > 0.0 {
+            -crate::math::log(c) / d
+        } else {
+            f32::MAX
+        }
+    };
+    Vec3::new(sigma(colour.x), sigma(colour.y), sigma(colour.z))
+}
+
+/// The fraction of light Beer–Lambert leaves after a distance `t` through
+/// absorption `sigma`, `e^{−σ·t}` per channel (1 where σ = 0, at any t,
+/// and 0 where σ > 0 and t is infinite). Mirrored by `beer_lambert` in
+/// WGSL.
+pub fn beer_lambert(sigma: Vec3, t: f32) -> Vec3 {
+    let f = |s: f32| {
+        if s > 0.0 {
+            crate::math::exp(-(s * t))
+        } else {
+            1.0
+        }
+    };
+    Vec3::new(f(sigma.x), f(sigma.y), f(sigma.z))
+}
+
+/// The microfacet distribution of a [`RoughDielectric`] (`alpha` its
+/// width): its `D`, the Smith `G1` of a direction about a microfacet, and
+/// the draw of a microfacet normal from `D(m)·(m·N)`.
+/// Its tags are `MICROFACET_PHONG` and `MICROFACET_GGX` in WGSL.
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum MicrofacetKind {
+    /// The chapter's Phong NDF with its G1 ([`PhongNdf`]).
+    #[default]
+    Phong = 0,
+    /// glTF's GGX with its separable Smith G1 ([`GgxNdf`]).
+    Ggx = 1,
+}
 
 impl Default for RoughDielectric {
     fn default() -> Self {
@@ -98,7 +190,11 @@ impl Default for RoughDielectric {
             alpha: 0.0,
             ior: 0.0,
             transmittance: Vec3::ZERO,
+            attenuation_color: Vec3::ZERO,
+            attenuation_distance: 0.0,
             g1: G1Form::Fit,
+            microfacet: MicrofacetKind::Phong,
+            thin: false,
             entering: true,
         };
         for (slot, v) in m
@@ -150,6 +246,8 @@ impl RoughDielectric {
             ParamValue::Scalar(self.alpha),
             ParamValue::Scalar(self.ior),
             ParamValue::Colour(self.transmittance),
+            ParamValue::Colour(self.attenuation_color),
+            ParamValue::Scalar(self.attenuation_distance),
         ]
     }
 
@@ -159,6 +257,8 @@ impl RoughDielectric {
             ParamMut::Scalar(&mut self.alpha),
             ParamMut::Scalar(&mut self.ior),
             ParamMut::Colour(&mut self.transmittance),
+            ParamMut::Colour(&mut self.attenuation_color),
+            ParamMut::Scalar(&mut self.attenuation_distance),
         ]
     }
 
@@ -167,17 +267,67 @@ impl RoughDielectric {
         Self { g1: ctx.g1, ..self }
     }
 
-    /// Whether the interface is smooth (`alpha ≥ ALPHA_MAX`): a specular
-    /// pair.
+    /// Whether the interface is smooth (Phong `alpha ≥ ALPHA_MAX`, GGX
+    /// `alpha ≤ GGX_ALPHA_MIN`, glTF's roughness 0.01 and below): a
+    /// specular pair.
     pub fn is_smooth(&self) -> bool {
-        clamp_alpha(self.alpha) >= ALPHA_MAX
+        match self.microfacet {
+            MicrofacetKind::Phong => clamp_alpha(self.alpha) >= ALPHA_MAX,
+            MicrofacetKind::Ggx => self.alpha <= GGX_ALPHA_MIN,
+        }
     }
 
     /// The relative index `η = η_t/η_i` seen from V: `ior` entering,
-    /// `1/ior` leaving, the `ior` held to [`IOR_MIN`] and above.
+    /// `1/ior` leaving (a thin wall is entered from either side), the
+    /// `ior` held to [`IOR_MIN`] and above.
     pub fn eta(&self) -> f32 {
         let ior = self.ior.max(IOR_MIN);
-        if self.entering { ior } else { 1.0 / ior }
+        if self.entering || self.thin {
+            ior
+        } else {
+            1.0 / ior
+        }
+    }
+
+    /// Beer–Lambert's σ of the inside ([`absorption_of_attenuation`]);
+    /// none for a thin wall, which has no inside.
+    pub fn absorption(&self) -> Vec3 {
+        if self.thin {
+            Vec3::ZERO
+        } else {
+            absorption_of_attenuation(self.attenuation_color, self.attenuation_distance)
+        }
+    }
+
+    /// `D(m)` of the distribution.
+    fn distribution(&self, n: Vec3, m: Vec3) -> f32 {
+        match self.microfacet {
+            MicrofacetKind::Phong => self.phong().distribution(n, m),
+            MicrofacetKind::Ggx => self.ggx().distribution(n, m),
+        }
+    }
+
+    /// Smith's `G1` of `w` about the microfacet `m`: 0 where `w` is below
+    /// the surface or the microfacet (GGX's `χ⁺`, as the Phong G1 has it).
+    fn g1(&self, n: Vec3, w: Vec3, m: Vec3) -> f32 {
+        match self.microfacet {
+            MicrofacetKind::Phong => self.phong().g1(n, w, m),
+            MicrofacetKind::Ggx => {
+                let w_dot_n = w.dot(n);
+                if w_dot_n <= 0.0 || w.dot(m) <= 0.0 {
+                    return 0.0;
+                }
+                self.ggx().g1(w_dot_n.min(1.0))
+            }
+        }
+    }
+
+    /// A microfacet normal from `D(m)·(m·N)` about `frame`'s normal.
+    fn sample_normal(&self, frame: &Frame, u1: f32, u2: f32) -> Vec3 {
+        match self.microfacet {
+            MicrofacetKind::Phong => self.phong().sample_normal(frame, u1, u2),
+            MicrofacetKind::Ggx => self.ggx().sample_normal(frame, u1, u2),
+        }
     }
 
     /// Glossy reflection and transmission, or the specular pair when
@@ -190,8 +340,12 @@ impl RoughDielectric {
         }
     }
 
-    fn ndf(&self) -> PhongNdf {
+    fn phong(&self) -> PhongNdf {
         PhongNdf::with_g1(self.alpha, self.g1)
+    }
+
+    fn ggx(&self) -> GgxNdf {
+        GgxNdf::new(self.alpha)
     }
 
     /// `f·|cos|`, all in [`Lobes::specular`].
@@ -215,22 +369,34 @@ impl RoughDielectric {
         if n_dot_v <= 0.0 || n_dot_l == 0.0 || self.is_smooth() {
             return none;
         }
-        let ndf = self.ndf();
         let eta = self.eta();
-        if n_dot_l > 0.0 {
-            let Some(h) = half_vector(l, v) else {
+        if n_dot_l > 0.0 || self.thin {
+            // A thin wall's transmission is the reflection mirrored below.
+            let lr = if n_dot_l > 0.0 {
+                l
+            } else {
+                l - (2.0 * n_dot_l) * n
+            };
+            let Some(h) = half_vector(lr, v) else {
                 return none;
             };
             let v_dot_h = v.dot(h);
-            let d = ndf.distribution(n, h);
+            let d = self.distribution(n, h);
             let f = fresnel_dielectric(v_dot_h, eta);
-            let g = ndf.g1(n, l, h) * ndf.g1(n, v, h);
-            let value = f * (d * g) / (4.0 * n_dot_v);
-            let pdf = f * ndf.pdf_reflected_given_d(d, n, h, v);
+            let g = self.g1(n, lr, h) * self.g1(n, v, h);
+            let share = if n_dot_l > 0.0 { f } else { 1.0 - f };
+            let value = share * (d * g) / (4.0 * n_dot_v);
+            // Phong's reflected pdf holds for any D sampled by D(m)·(m·N).
+            let pdf = share * self.phong().pdf_reflected_given_d(d, n, h, v);
+            let specular = if n_dot_l > 0.0 {
+                Vec3::splat(value)
+            } else {
+                self.transmittance * value
+            };
             return (
                 Lobes {
                     diffuse: Vec3::ZERO,
-                    specular: Vec3::splat(value),
+                    specular,
                 },
                 pdf,
             );
@@ -246,9 +412,9 @@ impl RoughDielectric {
         if v_dot_h <= 0.0 || l_dot_h >= 0.0 {
             return none;
         }
-        let d = ndf.distribution(n, h);
+        let d = self.distribution(n, h);
         let f = fresnel_dielectric(v_dot_h, eta);
-        let g = ndf.g1(n, v, h) * ndf.g1(-n, l, -h);
+        let g = self.g1(n, v, h) * self.g1(-n, l, -h);
         let denom = v_dot_h + eta * l_dot_h;
         let denom2 = denom * denom;
         let value = (v_dot_h * -l_dot_h) * ((1.0 - f) * (d * g)) / (n_dot_v * denom2);
@@ -264,9 +430,10 @@ impl RoughDielectric {
 
     /// A direction from three uniforms: `u[1]`, `u[2]` draw a microfacet
     /// normal from `D(m)·(m·N)` (the normal itself when smooth), `u[0] <
-    /// F(V·m)` reflects V about it, else V is refracted. A reflection below
-    /// the surface or a refraction above it is invalid (`None`, no
-    /// resampling), as is V below the surface.
+    /// F(V·m)` reflects V about it, else V is refracted (mirrored through
+    /// the plane, thin-walled). A reflection below the surface or a
+    /// transmission above it is invalid (`None`, no resampling), as is V
+    /// below the surface.
     pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
         let n_dot_v = v.dot(n);
         if n_dot_v <= 0.0 {
@@ -284,6 +451,15 @@ impl RoughDielectric {
                     eta: 1.0,
                 });
             }
+            if self.thin {
+                return Some(BsdfSample {
+                    l: -v,
+                    pdf: 1.0 - f,
+                    weight: self.transmittance,
+                    flags: BsdfFlags::SPECULAR_TRANSMISSION,
+                    eta: 1.0,
+                });
+            }
             let l = refract(v, n, eta)?;
             return Some(BsdfSample {
                 l,
@@ -293,7 +469,7 @@ impl RoughDielectric {
                 eta,
             });
         }
-        let m = self.ndf().sample_normal(&Frame::from_normal(n), u[1], u[2]);
+        let m = self.sample_normal(&Frame::from_normal(n), u[1], u[2]);
         let v_dot_m = v.dot(m);
         if v_dot_m <= 0.0 {
             return None;
@@ -305,6 +481,13 @@ impl RoughDielectric {
                 return None;
             }
             (l, BsdfFlags::GLOSSY_REFLECTION, 1.0)
+        } else if self.thin {
+            let r = 2.0 * v_dot_m * m - v;
+            let r_dot_n = r.dot(n);
+            if r_dot_n <= 0.0 {
+                return None;
+            }
+            (r - (2.0 * r_dot_n) * n, BsdfFlags::GLOSSY_TRANSMISSION, 1.0)
         } else {
             let l = refract(v, m, eta)?;
             if l.dot(n) >= 0.0 {

@@ -28,6 +28,7 @@ use glam::Vec3;
 use std::f32::consts::PI;
 
 use super::phong::sin2_between;
+use crate::sampling::Frame;
 
 /// The smallest GGX α the model distinguishes (glTF roughness 0.01): a
 /// smoother surface is this one. Its peak D is `1/(π·α²)` ≈ 3.2e7 and its
@@ -109,6 +110,21 @@ impl GgxNdf {
             return 0.0;
         }
         self.g1(n_dot_v) * d / (4.0 * n_dot_v)
+    }
+
+    /// A microfacet normal from `D(m)·(m·N)` about `frame`'s normal (Walter
+    /// et al. 2007, eqs. 35–36): `tan²θ = α²·u₁/(1 − u₁)`, written as
+    /// `sin²θ = α²·u₁/((1 − u₁) + α²·u₁)`, and `φ = 2π·u₂`. What the rough
+    /// dielectric draws, whose transmission the visible normals of V do
+    /// not serve.
+    pub fn sample_normal(&self, frame: &Frame, u1: f32, u2: f32) -> Vec3 {
+        let a2u = (self.alpha * self.alpha) * u1;
+        let sin2 = (a2u / ((1.0 - u1) + a2u)).clamp(0.0, 1.0);
+        let cos_t = (1.0 - sin2).sqrt();
+        let sin_t = sin2.sqrt();
+        let phi = 2.0 * PI * u2;
+        let (sin_phi, cos_phi) = crate::math::sin_cos(phi);
+        frame.to_world(Vec3::new(sin_t * cos_phi, sin_t * sin_phi, cos_t))
     }
 
     /// A visible normal of `v_local` (V in the frame of N, `z > 0`) from

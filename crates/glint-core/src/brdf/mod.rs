@@ -54,7 +54,7 @@ pub mod sheen;
 pub mod sheen_albedo;
 
 pub use cook_torrance::{CookTorrance, NV_EPSILON, fresnel_schlick};
-pub use dielectric::{RoughDielectric, fresnel_dielectric};
+pub use dielectric::{MicrofacetKind, RoughDielectric, beer_lambert, fresnel_dielectric};
 pub use flags::BsdfFlags;
 pub use ggx::{GGX_ALPHA_MIN, GgxNdf};
 pub use gltf_pbr::GltfPbr;
@@ -226,6 +226,18 @@ impl Model {
         }
     }
 
+    /// Beer–Lambert's absorption coefficient σ (per unit length, per
+    /// channel) of the volume a closed mesh of this material bounds, which
+    /// the integrator applies to the path segments inside: the
+    /// dielectric's ([`RoughDielectric::absorption`]); 0 for the others
+    /// and a thin wall.
+    pub fn absorption(&self) -> Vec3 {
+        match self {
+            Model::Dielectric(m) => m.absorption(),
+            Model::CookTorrance(_) | Model::GltfPbr(_) => Vec3::ZERO,
+        }
+    }
+
     /// The lobes these parameters give under `ctx`.
     pub fn lobes(&self, ctx: &BsdfContext) -> BsdfFlags {
         match self {
@@ -366,6 +378,11 @@ impl Bsdf {
             model: self.model.at_hit(hit),
             ..self
         }
+    }
+
+    /// Beer–Lambert's σ of the volume behind this point ([`Model::absorption`]).
+    pub fn absorption(&self) -> Vec3 {
+        self.model.absorption()
     }
 
     /// The lobes this point has.
