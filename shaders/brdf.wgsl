@@ -20,6 +20,7 @@ override GGX_COMPENSATION: u32 = 0u;
 override MODEL_KINDS: u32 = 0xffffffffu;
 override HAS_GLTF_PBR: bool = (MODEL_KINDS & (1u << MODEL_GLTF_PBR)) != 0u;
 override HAS_DIELECTRIC: bool = (MODEL_KINDS & (1u << MODEL_DIELECTRIC)) != 0u;
+override HAS_GLTF_TRANSMISSION: bool = (MODEL_KINDS & GLTF_TRANSMISSION_FEATURE) != 0u;
 
 // (m, 1) or (0, 0) where |L + V| is too small to give a direction.
 fn half_vector(l: vec3<f32>, v: vec3<f32>) -> vec4<f32> {
@@ -94,7 +95,7 @@ fn bsdf_at_hit(b: Bsdf, nc: vec3<f32>, front: bool) -> Bsdf {
     switch b.mat.model {
         case MODEL_GLTF_PBR: {
             if (HAS_GLTF_PBR) {
-                return Bsdf(gltf_pbr_material_with_coat_normal(b.mat, nc), b.flags);
+                return Bsdf(gltf_pbr_material_at_hit(b.mat, nc, front), b.flags);
             }
         }
         case MODEL_DIELECTRIC: {
@@ -111,9 +112,14 @@ fn bsdf_at_hit(b: Bsdf, nc: vec3<f32>, front: bool) -> Bsdf {
 }
 
 // Bsdf::absorption (Model::absorption): Beer-Lambert's sigma of the
-// volume behind the point; 0 but for the dielectric.
+// volume behind the point; 0 but for the dielectric and glTF's glass.
 fn bsdf_absorption(b: Bsdf) -> vec3<f32> {
     switch b.mat.model {
+        case MODEL_GLTF_PBR: {
+            if (HAS_GLTF_PBR) {
+                return gltf_pbr_absorption(gltf_pbr_from_material(b.mat));
+            }
+        }
         case MODEL_DIELECTRIC: {
             if (HAS_DIELECTRIC) {
                 return dielectric_absorption(dielectric_from_material(b.mat));

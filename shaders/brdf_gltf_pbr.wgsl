@@ -17,21 +17,36 @@ struct GltfPbr {
     clearcoat_roughness: f32,
     sheen_color: vec3<f32>,
     sheen_roughness: f32,
+    transmission: f32,
+    thickness: f32,
+    attenuation_color: vec3<f32>,
+    attenuation_distance: f32,
     // The trace's energy compensation (GGX_COMPENSATION), as
     // GltfPbr::energy_compensation.
     compensate: u32,
     // The hit's coat normal, 0 for n (GltfPbr::coat_normal).
     coat_normal: vec3<f32>,
+    // The hit's side (GltfPbr::entering).
+    entering: bool,
 }
 
 // The material's payload as `Model::gpu_payload` packs it (PARAMS order:
 // base_color, metallic, roughness, ior, specular, specular_color,
-// clearcoat, clearcoat_roughness, sheen_color, sheen_roughness, then the
-// hit's coat normal), under the context's energy compensation
+// clearcoat, clearcoat_roughness, sheen_color, sheen_roughness,
+// transmission, thickness, attenuation_color, attenuation_distance, then
+// the hit's coat normal and side), under the context's energy compensation
 // (`GltfPbr::in_context`).
 fn gltf_pbr_from_material(mat: Material) -> GltfPbr {
     let p = mat.payload;
-    return GltfPbr(vec3<f32>(p[0], p[1], p[2]), p[3], p[4], p[5], p[6], vec3<f32>(p[7], p[8], p[9]), p[10], p[11], vec3<f32>(p[12], p[13], p[14]), p[15], GGX_COMPENSATION, vec3<f32>(p[16], p[17], p[18]));
+    let c = GLTF_PBR_COAT_NORMAL_WORD;
+    return GltfPbr(vec3<f32>(p[0], p[1], p[2]), p[3], p[4], p[5], p[6], vec3<f32>(p[7], p[8], p[9]), p[10], p[11], vec3<f32>(p[12], p[13], p[14]), p[15], p[16], p[17], vec3<f32>(p[18], p[19], p[20]), p[21], GGX_COMPENSATION, vec3<f32>(p[c], p[c + 1u], p[c + 2u]), p[GLTF_PBR_ENTERING_WORD] != 0.0);
+}
+
+// Model::at_hit for this model: the payload's side set.
+fn gltf_pbr_material_at_hit(mat: Material, nc: vec3<f32>, front: bool) -> Material {
+    var m = gltf_pbr_material_with_coat_normal(mat, nc);
+    m.payload[GLTF_PBR_ENTERING_WORD] = select(0.0, 1.0, front);
+    return m;
 }
 
 // Model::with_coat_normal for this model: the payload's coat normal set.
@@ -62,9 +77,16 @@ fn gltf_pbr_material(g: GltfPbr, emission: vec3<f32>) -> Material {
     p[13] = g.sheen_color.y;
     p[14] = g.sheen_color.z;
     p[15] = g.sheen_roughness;
-    p[16] = g.coat_normal.x;
-    p[17] = g.coat_normal.y;
-    p[18] = g.coat_normal.z;
+    p[16] = g.transmission;
+    p[17] = g.thickness;
+    p[18] = g.attenuation_color.x;
+    p[19] = g.attenuation_color.y;
+    p[20] = g.attenuation_color.z;
+    p[21] = g.attenuation_distance;
+    p[GLTF_PBR_COAT_NORMAL_WORD] = g.coat_normal.x;
+    p[GLTF_PBR_COAT_NORMAL_WORD + 1u] = g.coat_normal.y;
+    p[GLTF_PBR_COAT_NORMAL_WORD + 2u] = g.coat_normal.z;
+    p[GLTF_PBR_ENTERING_WORD] = select(0.0, 1.0, g.entering);
     return Material(emission, MODEL_GLTF_PBR, p);
 }
 
@@ -92,6 +114,37 @@ fn gltf_pbr_specular_clamped(g: GltfPbr) -> f32 {
 
 fn gltf_pbr_clearcoat_clamped(g: GltfPbr) -> f32 {
     return clamp(g.clearcoat, 0.0, 1.0);
+}
+
+// GltfPbr::transmission_weight; 0 where the pipeline is specialised on a
+// scene without glTF transmission (HAS_GLTF_TRANSMISSION).
+fn gltf_pbr_transmission_weight(g: GltfPbr) -> f32 {
+    if (!HAS_GLTF_TRANSMISSION) {
+        return 0.0;
+    }
+    return (1.0 - gltf_pbr_metallic_clamped(g)) * clamp(g.transmission, 0.0, 1.0);
+}
+
+fn gltf_pbr_glass(g: GltfPbr) -> RoughDielectric {
+    return RoughDielectric(gltf_pbr_ndf(g).alpha, g.ior, g.base_color, g.attenuation_color, g.attenuation_distance, G1_FIT, MICROFACET_GGX, g.thickness <= 0.0, g.entering);
+}
+
+fn gltf_pbr_glass_probability(g: GltfPbr, n_dot_v: f32, nc_dot_v: f32) -> f32 {
+    let tau = gltf_pbr_transmission_weight(g);
+    if (tau <= 0.0) {
+        return 0.0;
+    }
+    if (tau >= 1.0 || !gltf_pbr_lobe_probabilities(g, n_dot_v, nc_dot_v).valid) {
+        return 1.0;
+    }
+    return tau;
+}
+
+fn gltf_pbr_absorption(g: GltfPbr) -> vec3<f32> {
+    if (gltf_pbr_transmission_weight(g) > 0.0) {
+        return dielectric_absorption(gltf_pbr_glass(g));
+    }
+    return vec3<f32>(0.0);
 }
 
 fn gltf_pbr_ndf(g: GltfPbr) -> GgxNdf {
@@ -167,6 +220,18 @@ fn gltf_pbr_narrow(a: f32) -> bool {
 }
 
 fn gltf_pbr_lobes(g: GltfPbr) -> u32 {
+    let tau = gltf_pbr_transmission_weight(g);
+    var opaque = BSDF_EMPTY;
+    if (tau < 1.0) {
+        opaque = gltf_pbr_opaque_lobes(g);
+    }
+    if (tau > 0.0) {
+        return opaque | dielectric_lobes(gltf_pbr_glass(g));
+    }
+    return opaque;
+}
+
+fn gltf_pbr_opaque_lobes(g: GltfPbr) -> u32 {
     let metallic = gltf_pbr_metallic_clamped(g);
     let has_coat = gltf_pbr_clearcoat_clamped(g) > 0.0;
     let has_sheen = gltf_pbr_has_sheen(g);
@@ -221,6 +286,23 @@ fn gltf_pbr_pdf(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> f32 {
 }
 
 fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> LobesPdf {
+    let opaque = gltf_pbr_opaque_eval_pdf_lobes(g, n, l, v);
+    let tau = gltf_pbr_transmission_weight(g);
+    if (tau <= 0.0) {
+        return opaque;
+    }
+    let n_dot_v = dot3(v, n);
+    if (n_dot_v <= 0.0) {
+        return LobesPdf(Lobes(vec3<f32>(0.0), vec3<f32>(0.0)), 0.0);
+    }
+    let p_glass = gltf_pbr_glass_probability(g, n_dot_v, dot3(v, gltf_pbr_coat_normal_or(g, n)));
+    let glass = dielectric_eval_pdf_lobes(gltf_pbr_glass(g), n, l, v);
+    let lobes = Lobes((1.0 - tau) * opaque.lobes.diffuse, (1.0 - tau) * opaque.lobes.specular + tau * glass.lobes.specular);
+    let pdf = (1.0 - p_glass) * opaque.pdf + p_glass * glass.pdf;
+    return LobesPdf(lobes, pdf);
+}
+
+fn gltf_pbr_opaque_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> LobesPdf {
     let n_dot_l = dot3(l, n);
     let n_dot_v = dot3(v, n);
     let none = LobesPdf(Lobes(vec3<f32>(0.0), vec3<f32>(0.0)), 0.0);
@@ -299,9 +381,43 @@ fn gltf_pbr_sample(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> Bsdf
         return invalid_sample();
     }
     let nc = gltf_pbr_coat_normal_or(g, n);
-    let p = gltf_pbr_lobe_probabilities(g, n_dot_v, dot3(v, nc));
-    if (!p.valid) {
+    let p_glass = gltf_pbr_glass_probability(g, n_dot_v, dot3(v, nc));
+    if (u.x < p_glass) {
+        var s = dielectric_sample(gltf_pbr_glass(g), n, v, vec3<f32>(u.x / p_glass, u.y, u.z));
+        if (!s.valid) {
+            return s;
+        }
+        if (bsdf_flags_is_specular(s.flags)) {
+            let tau = gltf_pbr_transmission_weight(g);
+            s.pdf = p_glass * s.pdf;
+            s.weight = s.weight * (tau / p_glass);
+            return s;
+        }
+        return scattered_sample(s.l, gltf_pbr_eval_pdf_lobes(g, n, s.l, v), s.flags, s.eta);
+    }
+    var u0 = u.x;
+    if (p_glass > 0.0) {
+        u0 = (u.x - p_glass) / (1.0 - p_glass);
+    }
+    let d = gltf_pbr_opaque_direction(g, n, v, nc, vec3<f32>(u0, u.y, u.z));
+    if (!d.valid) {
         return invalid_sample();
+    }
+    return scattered_sample(d.l, gltf_pbr_eval_pdf_lobes(g, n, d.l, v), d.flags, 1.0);
+}
+
+// GltfPbr::opaque_direction: (L, flags), valid false for Rust's None.
+struct OpaqueDirection {
+    l: vec3<f32>,
+    flags: u32,
+    valid: bool,
+}
+
+fn gltf_pbr_opaque_direction(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, nc: vec3<f32>, u: vec3<f32>) -> OpaqueDirection {
+    let none = OpaqueDirection(vec3<f32>(0.0), 0u, false);
+    let p = gltf_pbr_lobe_probabilities(g, dot3(v, n), dot3(v, nc));
+    if (!p.valid) {
+        return none;
     }
     let frame = frame_from_normal(n);
     let to_specular = p.diffuse + p.specular;
@@ -321,7 +437,7 @@ fn gltf_pbr_sample(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> Bsdf
         let m = frame_to_world(lobe_frame, ggx_ndf_sample_visible_normal(ndf, frame_to_local(lobe_frame, v), u.y, u.z));
         let v_dot_m = dot3(v, m);
         if (v_dot_m <= 0.0) {
-            return invalid_sample();
+            return none;
         }
         l = 2.0 * v_dot_m * m - v;
         flags = BSDF_GLOSSY | BSDF_REFLECTION;
@@ -330,7 +446,7 @@ fn gltf_pbr_sample(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> Bsdf
         flags = BSDF_GLOSSY | BSDF_REFLECTION;
     }
     if (dot3(l, n) <= 0.0) {
-        return invalid_sample();
+        return none;
     }
-    return reflected_sample(l, gltf_pbr_eval_pdf_lobes(g, n, l, v), flags);
+    return OpaqueDirection(l, flags, true);
 }

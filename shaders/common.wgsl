@@ -10,6 +10,7 @@ const TWO_PI: f32 = 6.28318548;
 const ALPHA_MAX: f32 = 1.0e8;
 const NV_EPSILON: f32 = 1.0e-4;
 const G1_FIT_LIMIT: f32 = 1.6;
+const G1_FIT: u32 = 0u;
 const G1_EXACT: u32 = 1u;
 const SQRT_PI: f32 = 1.7724539;
 const NO_LIGHT: u32 = 0xffffffffu;
@@ -28,7 +29,7 @@ const LIGHT_DIRECTIONAL: u32 = 5u;
 const LIGHT_ENVIRONMENT_MAP: u32 = 6u;
 const NO_TEXTURE: u32 = 0xffffffffu;
 // texture::Slot and its sizes.
-const SLOTS: u32 = 11u;
+const SLOTS: u32 = 12u;
 const UV_ROWS: u32 = 6u;
 const ROW_WORDS: u32 = 2u;
 const ROW_BITS: u32 = 3u;
@@ -44,6 +45,7 @@ const SLOT_CLEARCOAT_ROUGHNESS: u32 = 7u;
 const SLOT_SHEEN_COLOR: u32 = 8u;
 const SLOT_SHEEN_ROUGHNESS: u32 = 9u;
 const SLOT_CLEARCOAT_NORMAL: u32 = 10u;
+const SLOT_TRANSMISSION: u32 = 11u;
 const NO_UV: u32 = 0xffffffffu;
 const NO_COLOR: u32 = 0xffffffffu;
 // How many surfaces a ray passes through at most (glint-core's
@@ -73,11 +75,17 @@ const BSDF_TRANSMISSION: u32 = 2u;
 const BSDF_DIFFUSE: u32 = 4u;
 const BSDF_GLOSSY: u32 = 8u;
 const BSDF_SPECULAR: u32 = 16u;
+const BSDF_EMPTY: u32 = 0u;
 // brdf::MATERIAL_PAYLOAD_WORDS: room for any model's parameters and per-hit inputs.
-const MATERIAL_PAYLOAD_WORDS: u32 = 20u;
+const MATERIAL_PAYLOAD_WORDS: u32 = 28u;
 // brdf::gltf_pbr::COAT_NORMAL_WORD: glTF's per-hit coat normal, past its
 // parameters.
-const GLTF_PBR_COAT_NORMAL_WORD: u32 = 16u;
+const GLTF_PBR_COAT_NORMAL_WORD: u32 = 22u;
+// brdf::gltf_pbr::ENTERING_WORD: its per-hit side (1: V on the front).
+const GLTF_PBR_ENTERING_WORD: u32 = 25u;
+// scene::GLTF_TRANSMISSION_FEATURE: the bit of MODEL_KINDS set where a
+// glTF material transmits.
+const GLTF_TRANSMISSION_FEATURE: u32 = 65536u;
 // brdf::dielectric::ENTERING_WORD: the dielectric's per-hit side (1: V
 // outside), past its parameters; and its IOR_MIN.
 const DIELECTRIC_ENTERING_WORD: u32 = 9u;
@@ -167,6 +175,8 @@ struct MaterialTextures {
     specular_color_roughness: vec4<f32>,
     // KHR_materials_sheen's colour factor (rgb) and roughness factor.
     sheen_color_roughness: vec4<f32>,
+    // KHR_materials_volume's attenuation colour (rgb) and distance.
+    attenuation: vec4<f32>,
     // Each slot's texture (SLOT_* indices) or NO_TEXTURE.
     slots: array<u32, SLOTS>,
     // Each slot's UV row, 3 bits per slot from slot 0 up, ten a word.
@@ -180,6 +190,10 @@ struct MaterialTextures {
     clearcoat: f32,
     clearcoat_roughness: f32,
     clearcoat_normal_scale: f32,
+    // KHR_materials_transmission's factor, KHR_materials_volume's thickness.
+    transmission: f32,
+    thickness: f32,
+    _pad: u32,
 }
 
 // The UV rows (a texCoord set under one KHR_texture_transform) its

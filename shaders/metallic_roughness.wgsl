@@ -36,7 +36,8 @@ fn textured_material(m: MaterialTextures, uv: HitUvs, emission: vec3<f32>) -> Ma
     let clearcoat_roughness = m.clearcoat_roughness * sample_material_slot(m, SLOT_CLEARCOAT_ROUGHNESS, uv).y;
     let sheen_color = m.sheen_color_roughness.xyz * sample_material_slot(m, SLOT_SHEEN_COLOR, uv).xyz;
     let sheen_roughness = m.sheen_color_roughness.w * sample_material_slot(m, SLOT_SHEEN_ROUGHNESS, uv).w;
-    let g = GltfPbr(base, metallic, roughness, m.ior, specular, specular_color, clearcoat, clearcoat_roughness, sheen_color, sheen_roughness, 0u, vec3<f32>(0.0));
+    let transmission = m.transmission * sample_material_slot(m, SLOT_TRANSMISSION, uv).x;
+    let g = GltfPbr(base, metallic, roughness, m.ior, specular, specular_color, clearcoat, clearcoat_roughness, sheen_color, sheen_roughness, transmission, m.thickness, m.attenuation.xyz, m.attenuation.w, 0u, vec3<f32>(0.0), true);
     let uv_e = hit_uvs_of(uv, m, SLOT_EMISSIVE);
     return metallic_roughness_material(g, m.model, textured_emission(m, uv_e, emission));
 }

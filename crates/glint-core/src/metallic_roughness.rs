@@ -23,6 +23,7 @@ use crate::texture::{
 /// are, the chapter's model through the mapping of the module's doc.
 fn metallic_roughness_material(g: GltfPbr, model: u32, emission: Vec3) -> Material {
     if model == MODEL_COOK_TORRANCE {
+        // The chapter's model has no transmission (the loader warns).
         let f0 = f0_of_ior(g.ior) * g.specular * g.specular_color;
         let kd = g.base_color * (1.0 - g.metallic);
         let ks = f0 + (g.base_color - f0) * g.metallic;
@@ -51,8 +52,13 @@ impl MaterialTextures {
             clearcoat_roughness: self.clearcoat_roughness,
             sheen_color: Vec4::from(self.sheen_color_roughness).truncate(),
             sheen_roughness: self.sheen_color_roughness[3],
+            transmission: self.transmission,
+            thickness: self.thickness,
+            attenuation_color: Vec4::from(self.attenuation).truncate(),
+            attenuation_distance: self.attenuation[3],
             energy_compensation: false,
             coat_normal: Vec3::ZERO,
+            entering: true,
         };
         metallic_roughness_material(g, self.model, emission)
     }
@@ -75,7 +81,7 @@ pub fn alpha_from_roughness(r: f32) -> f32 {
 /// factor times its texel (the base colour's RGB, the metallic-roughness
 /// texel's B and G, the specular texture's alpha, the specular colour
 /// texture's RGB, the clear coat's R and its roughness's G, the sheen
-/// colour's RGB and the sheen roughness's alpha, as their extensions
+/// colour's RGB, the sheen roughness's alpha and the transmission's R, as their extensions
 /// define them), as the model [`MaterialTextures::model`] names;
 /// `emission` is the material's own.
 pub fn textured_material(
@@ -97,6 +103,7 @@ pub fn textured_material(
     let sheen_color =
         Vec4::from(m.sheen_color_roughness).truncate() * texel(Slot::SheenColor).truncate();
     let sheen_roughness = m.sheen_color_roughness[3] * texel(Slot::SheenRoughness).w;
+    let transmission = m.transmission * texel(Slot::Transmission).x;
     let g = GltfPbr {
         base_color: base,
         metallic,
@@ -108,8 +115,13 @@ pub fn textured_material(
         clearcoat_roughness,
         sheen_color,
         sheen_roughness,
+        transmission,
+        thickness: m.thickness,
+        attenuation_color: Vec4::from(m.attenuation).truncate(),
+        attenuation_distance: m.attenuation[3],
         energy_compensation: false,
         coat_normal: Vec3::ZERO,
+        entering: true,
     };
     let uv_e = uv.of(m, Slot::Emissive);
     metallic_roughness_material(g, m.model, textured_emission(tex, m, uv_e, emission))

@@ -154,10 +154,13 @@ pub enum Slot {
     /// tangent-space normals, with `clearcoat_normal_scale` (without it
     /// the coat takes the interpolated vertex normal, not `Normal`'s).
     ClearcoatNormal = 10,
+    /// KHR_materials_transmission's transmissionTexture: R scales the
+    /// transmission.
+    Transmission = 11,
 }
 
 /// The number of [`Slot`]s.
-pub const SLOTS: usize = 11;
+pub const SLOTS: usize = 12;
 
 /// The most distinct UV mappings (a `texCoord` set under one
 /// `KHR_texture_transform`) a material's slots may use: the rows of a
@@ -203,6 +206,7 @@ impl Slot {
             Slot::SheenColor => "sheen colour",
             Slot::SheenRoughness => "sheen roughness",
             Slot::ClearcoatNormal => "coat normal",
+            Slot::Transmission => "transmission",
         }
     }
 
@@ -218,6 +222,7 @@ impl Slot {
         Slot::SheenColor,
         Slot::SheenRoughness,
         Slot::ClearcoatNormal,
+        Slot::Transmission,
     ];
 }
 
@@ -295,6 +300,10 @@ pub struct MaterialTextures {
     /// KHR_materials_sheen's sheenColorFactor (rgb) and
     /// sheenRoughnessFactor (black and 0 without it: no sheen).
     pub sheen_color_roughness: [f32; 4],
+    /// KHR_materials_volume's attenuationColor (rgb) and
+    /// attenuationDistance (white and 1 without it: no absorption; an
+    /// infinite distance is written as white).
+    pub attenuation: [f32; 4],
     /// Each [`Slot`]'s texture, or [`NO_TEXTURE`].
     pub slots: [u32; SLOTS],
     /// Each slot's UV row, 3 bits per slot from slot 0 up, ten slots a
@@ -317,6 +326,11 @@ pub struct MaterialTextures {
     pub clearcoat_roughness: f32,
     /// clearcoatNormalTexture's scale.
     pub clearcoat_normal_scale: f32,
+    /// KHR_materials_transmission's transmissionFactor (0 without it).
+    pub transmission: f32,
+    /// KHR_materials_volume's thicknessFactor (0 without it: thin-walled).
+    pub thickness: f32,
+    pub _pad: u32,
 }
 
 impl Default for MaterialTextures {
@@ -334,6 +348,7 @@ impl MaterialTextures {
             base_metallic: base.extend(metallic).into(),
             specular_color_roughness: Vec3::ONE.extend(roughness).into(),
             sheen_color_roughness: [0.0; 4],
+            attenuation: [1.0; 4],
             slots: [NO_TEXTURE; SLOTS],
             slot_rows: [0; ROW_WORDS],
             normal_scale: 1.0,
@@ -343,6 +358,26 @@ impl MaterialTextures {
             clearcoat: 0.0,
             clearcoat_roughness: 0.0,
             clearcoat_normal_scale: 1.0,
+            transmission: 0.0,
+            thickness: 0.0,
+            _pad: 0,
+        }
+    }
+
+    /// The same with KHR_materials_transmission's factor and
+    /// KHR_materials_volume's thickness and attenuation.
+    pub fn with_transmission(
+        self,
+        transmission: f32,
+        thickness: f32,
+        attenuation_color: Vec3,
+        attenuation_distance: f32,
+    ) -> Self {
+        Self {
+            transmission,
+            thickness,
+            attenuation: attenuation_color.extend(attenuation_distance).into(),
+            ..self
         }
     }
 

@@ -500,3 +500,96 @@ fn dielectric_sampler_matches_its_pdf_chi2() {
         format!("alpha={} eta={} theta={theta}", d.alpha, d.eta())
     });
 }
+
+/// glTF's transmission ([`glint_core::brdf::GltfPbr::glass`]): the rough
+/// dielectric over GGX (`D(m)·(m·N)` sampled), alone (transmission 1) as a
+/// volume from outside and inside (η = 1.5 and 1/1.5, past the critical
+/// angle at 80°) and thin-walled (the reflection mirrored below), and half
+/// of it over a coloured plastic (the mixture of the glass with the four
+/// opaque lobes), at roughness 0.15 and 0.5 (smooth glass is a delta, not
+/// a density), from normal to grazing view, against its pdf over the
+/// whole sphere. The family rejects a correct sampler with probability
+/// 0.01; measured p in [7.8e-3, 0.98] over the 30 cases. GGX's `D·cos`
+/// draw with a wrong normalisation (`sin²θ = α²u/(1 + α²u)`) fails every
+/// case (p = 0).
+#[test]
+fn gltf_transmission_sampler_matches_its_pdf_chi2() {
+    use glint_core::brdf::dielectric::refract;
+    use glint_core::brdf::{GltfPbr, Model};
+    let glass = GltfPbr {
+        base_color: Vec3::new(0.9, 0.7, 0.4),
+        metallic: 0.0,
+        ior: 1.5,
+        transmission: 1.0,
+        thickness: 1.0,
+        ..GltfPbr::default()
+    };
+    let mut cases = Vec::new();
+    for (g, sides) in [
+        (glass, &[true, false][..]),
+        (
+            GltfPbr {
+                thickness: 0.0,
+                ..glass
+            },
+            &[true][..],
+        ),
+        (
+            GltfPbr {
+                transmission: 0.5,
+                base_color: Vec3::new(0.8, 0.5, 0.2),
+                ..glass
+            },
+            &[true, false][..],
+        ),
+    ] {
+        for roughness in [0.15f32, 0.5] {
+            for &entering in sides {
+                for theta in [0.0f32, 45.0, 80.0] {
+                    let m = GltfPbr {
+                        roughness,
+                        entering,
+                        ..g
+                    };
+                    cases.push((m, theta));
+                }
+            }
+        }
+    }
+    let level = sidak(0.01, cases.len());
+    let n = Vec3::Z;
+    let results: Vec<_> = cases
+        .par_iter()
+        .enumerate()
+        .map(|(k, (g, theta))| {
+            let mat = Material {
+                model: Model::GltfPbr(*g),
+                emission: Vec3::ZERO,
+            };
+            let v = view(*theta);
+            let d = g.glass();
+            let through = if d.thin {
+                -v
+            } else {
+                refract(v, n, d.eta()).unwrap_or(-n)
+            };
+            let alpha = g.ndf().alpha;
+            let phong = (2.0 / (alpha * alpha) - 2.0).clamp(0.0, 1e8);
+            let binning =
+                Chi2Binning::for_lobe(Vec3::new(-v.x, -v.y, v.z), phong).with_transmitted(through);
+            let r = chi2_test(
+                &|i| sample_brdf(n, v, &mat, uniforms(4000 + k as u32, i)).map(|s| s.l),
+                &|l| pdf_brdf(n, l, v, &mat),
+                &binning,
+                SAMPLES,
+            );
+            (*g, *theta, r)
+        })
+        .collect();
+    assert_family_passes("gltf transmission chi2", &results, level, |g, theta| {
+        format!(
+            "transmission={} thickness={} roughness={} entering={} theta={theta}",
+            g.transmission, g.thickness, g.roughness, g.entering
+        )
+    });
+}

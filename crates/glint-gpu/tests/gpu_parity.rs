@@ -311,8 +311,37 @@ fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
             })
         })
         .collect();
+    // glTF's transmission: clear and tinted glass, thin-walled and a
+    // volume, smooth, rough and in between, fully and partly transmissive
+    // (over a coloured plastic, under a coat, and a metal's share), each
+    // seen from outside and from inside (`entering`).
+    let mut glass = Vec::new();
+    for (transmission, thickness, base, metallic, clearcoat) in [
+        (1.0f32, 1.0f32, Vec3::ONE, 0.0f32, 0.0f32),
+        (1.0, 0.0, Vec3::new(0.9, 0.6, 0.3), 0.0, 0.0),
+        (0.6, 0.5, Vec3::new(0.8, 0.5, 0.2), 0.0, 0.0),
+        (0.5, 0.0, Vec3::splat(0.7), 0.3, 0.8),
+    ] {
+        for roughness in [0.0f32, 0.05, 0.3, 0.8] {
+            for entering in [true, false] {
+                glass.push(Model::GltfPbr(GltfPbr {
+                    base_color: base,
+                    metallic,
+                    roughness,
+                    ior: 1.5,
+                    clearcoat,
+                    transmission,
+                    thickness,
+                    attenuation_color: Vec3::new(0.9, 0.5, 0.2),
+                    entering,
+                    ..GltfPbr::default()
+                }));
+            }
+        }
+    }
     mats.extend(layered);
     mats.extend(tilted);
+    mats.extend(glass);
     let payload_at = |m: &Model, n: Vec3| match m {
         Model::GltfPbr(g) if g.coat_normal != Vec3::ZERO => Model::GltfPbr(GltfPbr {
             coat_normal: glint_core::sampling::Frame::from_normal(n).to_world(g.coat_normal),
@@ -463,13 +492,19 @@ fn gltf_brdf_parity(bsdf: &BsdfContext) {
                 && c.sample_flags == glint_core::brdf::BsdfFlags::GLOSSY_REFLECTION.0
         })
         .count();
+    let glossy_t = sampled(glint_core::brdf::BsdfFlags::GLOSSY_TRANSMISSION);
+    let specular_t = sampled(glint_core::brdf::BsdfFlags::SPECULAR_TRANSMISSION);
     eprintln!(
-        "{} inputs: {positive} with pdf > 0, {diffuse_samples} diffuse and {glossy_samples} glossy samples",
+        "{} inputs: {positive} with pdf > 0, {diffuse_samples} diffuse and {glossy_samples} glossy samples, transmitted {glossy_t} glossy and {specular_t} specular",
         cpu.len()
     );
     assert!(
-        positive > 7_000 && diffuse_samples > 3_000 && glossy_samples > 8_000,
-        "a vacuous battery: {positive} positive pdfs, {diffuse_samples} diffuse and {glossy_samples} glossy samples"
+        positive > 7_000
+            && diffuse_samples > 3_000
+            && glossy_samples > 8_000
+            && glossy_t > 1_000
+            && specular_t > 300,
+        "a vacuous battery: {positive} positive pdfs, {diffuse_samples} diffuse and {glossy_samples} glossy samples, {glossy_t} and {specular_t} transmitted"
     );
 }
 
@@ -1756,10 +1791,11 @@ fn texture_functions_match_cpu_bit_for_bit() {
     }
     let mut slots = MaterialTextures::factors(Vec3::new(0.9, 0.7, 0.5), 0.8, 0.6)
         .with_specular(0.7, Vec3::new(1.0, 1.25, 1.5), 1.6)
-        .with_layers(0.8, 0.4, Vec3::new(0.9, 0.6, 0.3), 0.7);
+        .with_layers(0.8, 0.4, Vec3::new(0.9, 0.6, 0.3), 0.7)
+        .with_transmission(0.6, 0.5, Vec3::new(0.8, 0.5, 0.3), 2.0);
     // Every slot textured, slot k reading UV row k mod 6 (of the six the
     // kernel builds).
-    slots.slots = [1, 2, 0, 1, 2, 1, 0, 2, 1, 0, 2];
+    slots.slots = [1, 2, 0, 1, 2, 1, 0, 2, 1, 0, 2, 1];
     slots.slot_rows = pack_rows(&std::array::from_fn(|k| k % 6));
     slots.normal_scale = 0.8;
     slots.clearcoat_normal_scale = 1.3;

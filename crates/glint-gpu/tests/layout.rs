@@ -68,6 +68,7 @@ fn wgsl_constants_are_the_rust_constants() {
         ("ALPHA_MAX", Value::F32(ALPHA_MAX)),
         ("NV_EPSILON", Value::F32(NV_EPSILON)),
         ("G1_FIT_LIMIT", Value::F32(G1_FIT_LIMIT)),
+        ("G1_FIT", Value::U32(G1Form::Fit as u32)),
         ("G1_EXACT", Value::U32(G1Form::Exact as u32)),
         ("SQRT_PI", Value::F32(SQRT_PI)),
         ("NO_LIGHT", Value::U32(glint_core::scene::NO_LIGHT)),
@@ -169,6 +170,7 @@ fn wgsl_constants_are_the_rust_constants() {
             "SLOT_CLEARCOAT_NORMAL",
             Value::U32(Slot::ClearcoatNormal as u32),
         ),
+        ("SLOT_TRANSMISSION", Value::U32(Slot::Transmission as u32)),
         (
             "GLTF_PBR_COAT_NORMAL_WORD",
             Value::U32(glint_core::brdf::gltf_pbr::COAT_NORMAL_WORD as u32),
@@ -203,6 +205,18 @@ fn wgsl_constants_are_the_rust_constants() {
         ("BSDF_DIFFUSE", Value::U32(flags::FLAG_DIFFUSE)),
         ("BSDF_GLOSSY", Value::U32(flags::FLAG_GLOSSY)),
         ("BSDF_SPECULAR", Value::U32(flags::FLAG_SPECULAR)),
+        (
+            "BSDF_EMPTY",
+            Value::U32(glint_core::brdf::BsdfFlags::EMPTY.0),
+        ),
+        (
+            "GLTF_PBR_ENTERING_WORD",
+            Value::U32(glint_core::brdf::gltf_pbr::ENTERING_WORD as u32),
+        ),
+        (
+            "GLTF_TRANSMISSION_FEATURE",
+            Value::U32(glint_core::scene::GLTF_TRANSMISSION_FEATURE),
+        ),
         (
             "MATERIAL_PAYLOAD_WORDS",
             Value::U32(MATERIAL_PAYLOAD_WORDS as u32),
@@ -447,6 +461,7 @@ fn rust_structs_match_wgsl_reflection() {
                 base_metallic,
                 specular_color_roughness,
                 sheen_color_roughness,
+                attenuation,
                 slots,
                 slot_rows,
                 normal_scale,
@@ -455,7 +470,10 @@ fn rust_structs_match_wgsl_reflection() {
                 model,
                 clearcoat,
                 clearcoat_roughness,
-                clearcoat_normal_scale
+                clearcoat_normal_scale,
+                transmission,
+                thickness,
+                _pad
             ]
         ),
         layout!("TriangleUvs", TriangleUvs, [rows, tangent]),

@@ -42,12 +42,32 @@
 //! coat's Fresnel weight depends on `N·V` alone, as the extension defines
 //! it, so a coated material is not reciprocal; the rest is.
 //!
+//! KHR_materials_transmission replaces a share `τ = (1 − m)·transmission`
+//! of the material with glass (KHR_materials_ior's index, the base colour
+//! its tint):
+//!
+//! ```text
+//! f·cos = (1 − τ)·f_opaque·cos + τ·f_glass·cos
+//! ```
+//!
+//! with `f_opaque` all of the above and `f_glass` the rough dielectric of
+//! [`super::dielectric`] over GGX at `α = roughness²`: its exact Fresnel
+//! (not Schlick's, so that light leaving a volume meets total internal
+//! reflection), refracting where KHR_materials_volume's thickness is
+//! above 0, thin-walled (no bending) at 0, absorbing inside by its
+//! attenuation colour and distance. As the spec defines the mix for a
+//! metalness of 0 (`mix(diffuse, btdf, transmission)` under one Fresnel
+//! mix); where a material is both metallic and transmissive the metal's
+//! share is `m·(1 − τ)` rather than `m`, and the coat and the sheen lie
+//! over the opaque share only (docs/model.md, "glTF's transmission").
+//!
 //! Sampled as a four-lobe mixture: a cosine lobe, a GGX visible normal of
 //! the base reflected (Dupuy & Benyoub 2023), one of the coat, or a
 //! uniform direction for the sheen (whose `f·cos` does not vanish at
 //! grazing `L`), chosen with the probabilities
 //! [`GltfPbr::lobe_probabilities`] estimates from each lobe's albedo at
-//! `N·V`; the pdf is the exact mixture. Mirrored by
+//! `N·V` (the glass drawn first, with probability `τ`, or 1 where the
+//! opaque share scatters nothing); the pdf is the exact mixture. Mirrored by
 //! `shaders/brdf_gltf_pbr.wgsl`, function for function.
 //!
 //! | parameter | range | meaning |
@@ -62,14 +82,20 @@
 //! | `clearcoat_roughness` | 0 … 1 | the coat's GGX `α = clearcoat_roughness²` |
 //! | `sheen_color` | colour ≥ 0 | the sheen's colour; black: no sheen (KHR_materials_sheen) |
 //! | `sheen_roughness` | 0 … 1 | the sheen's `α = sheen_roughness²` (held to 1/32 and above) |
+//! | `transmission` | 0 … 1 | the share of glass (KHR_materials_transmission) |
+//! | `thickness` | ≥ 0 | 0: a thin wall; above: the mesh bounds a volume (KHR_materials_volume) |
+//! | `attenuation_color` | colour in [0, 1] | what the volume leaves of white light after `attenuation_distance` |
+//! | `attenuation_distance` | > 0 | that distance, in scene units |
 
 use glam::Vec3;
 use std::f32::consts::PI;
 
+use super::dielectric::{ATTENUATION_DISTANCE_MIN, MicrofacetKind, RoughDielectric};
 use super::ggx::{GgxNdf, ggx_albedo, ggx_alpha_from_roughness};
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
+use super::phong::G1Form;
 use super::sheen::{CharlieSheen, sheen_albedo};
-use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector, reflected_sample};
+use super::{BsdfContext, BsdfFlags, BsdfSample, Lobes, half_vector, scattered_sample};
 use crate::sampling::{Frame, sample_cosine_hemisphere, sample_uniform_cone};
 
 /// glTF's metallic-roughness parameters (their names are glTF's);
@@ -88,6 +114,10 @@ pub struct GltfPbr {
     pub clearcoat_roughness: f32,
     pub sheen_color: Vec3,
     pub sheen_roughness: f32,
+    pub transmission: f32,
+    pub thickness: f32,
+    pub attenuation_color: Vec3,
+    pub attenuation_distance: f32,
     pub energy_compensation: bool,
     /// The clear coat's own shading normal at this hit, on the viewer's
     /// side, or `ZERO` for the shading normal `n` the BSDF is given:
@@ -96,12 +126,20 @@ pub struct GltfPbr {
     /// ([`super::Bsdf::at_hit`]). Not a material parameter: the
     /// payload carries it at [`COAT_NORMAL_WORD`].
     pub coat_normal: Vec3,
+    /// V is on the front of the surface: the glass's η is the ior (else
+    /// its reciprocal), as [`RoughDielectric::entering`]. The payload
+    /// carries it at [`ENTERING_WORD`].
+    pub entering: bool,
 }
 
 /// Where [`GltfPbr::coat_normal`] sits in the GPU material's payload, past
 /// the parameters (`GLTF_PBR_COAT_NORMAL_WORD` in
 /// `shaders/common.wgsl`).
-pub const COAT_NORMAL_WORD: usize = 16;
+pub const COAT_NORMAL_WORD: usize = 22;
+
+/// Where [`GltfPbr::entering`] sits in the GPU material's payload, past the
+/// coat normal (`GLTF_PBR_ENTERING_WORD` in `shaders/common.wgsl`).
+pub const ENTERING_WORD: usize = 25;
 
 /// The parameters, in the order of [`GltfPbr::values`]; defaults are
 /// glTF's (a white rough metal, as an empty `pbrMetallicRoughness` is).
@@ -201,6 +239,45 @@ pub const PARAMS: &[Param] = &[
         },
         doc: "Roughness of the sheen's fibres: Charlie alpha = sheen_roughness² (1/32 and below are one).",
     },
+    Param {
+        name: "transmission",
+        label: "transmission",
+        kind: ParamKind::Scalar {
+            default: 0.0,
+            min: 0.0,
+            max: 1.0,
+            scale: Scale::Linear,
+        },
+        doc: "Share of the dielectric that is glass, refracting light through the surface (KHR_materials_transmission).",
+    },
+    Param {
+        name: "thickness",
+        label: "thickness",
+        kind: ParamKind::Scalar {
+            default: 0.0,
+            min: 0.0,
+            max: 1.0e6,
+            scale: Scale::Linear,
+        },
+        doc: "0: the glass is a thin wall (no bending); above 0 the mesh bounds a volume that refracts and absorbs (KHR_materials_volume; glint traces the real thickness).",
+    },
+    Param {
+        name: "attenuation_color",
+        label: "attenuation colour",
+        kind: ParamKind::Colour { default: [1.0; 3] },
+        doc: "Colour white light keeps after attenuation_distance inside the volume, linear RGB (KHR_materials_volume).",
+    },
+    Param {
+        name: "attenuation_distance",
+        label: "attenuation distance",
+        kind: ParamKind::Scalar {
+            default: 1.0,
+            min: ATTENUATION_DISTANCE_MIN,
+            max: 1.0e6,
+            scale: Scale::Log,
+        },
+        doc: "Distance inside the volume, in scene units, after which light keeps attenuation_color.",
+    },
 ];
 
 impl Default for GltfPbr {
@@ -216,8 +293,13 @@ impl Default for GltfPbr {
             clearcoat_roughness: 0.0,
             sheen_color: Vec3::ZERO,
             sheen_roughness: 0.0,
+            transmission: 0.0,
+            thickness: 0.0,
+            attenuation_color: Vec3::ZERO,
+            attenuation_distance: 0.0,
             energy_compensation: false,
             coat_normal: Vec3::ZERO,
+            entering: true,
         };
         for (slot, v) in m
             .values_mut()
@@ -268,6 +350,10 @@ impl GltfPbr {
             ParamValue::Scalar(self.clearcoat_roughness),
             ParamValue::Colour(self.sheen_color),
             ParamValue::Scalar(self.sheen_roughness),
+            ParamValue::Scalar(self.transmission),
+            ParamValue::Scalar(self.thickness),
+            ParamValue::Colour(self.attenuation_color),
+            ParamValue::Scalar(self.attenuation_distance),
         ]
     }
 
@@ -284,6 +370,10 @@ impl GltfPbr {
             ParamMut::Scalar(&mut self.clearcoat_roughness),
             ParamMut::Colour(&mut self.sheen_color),
             ParamMut::Scalar(&mut self.sheen_roughness),
+            ParamMut::Scalar(&mut self.transmission),
+            ParamMut::Scalar(&mut self.thickness),
+            ParamMut::Colour(&mut self.attenuation_color),
+            ParamMut::Scalar(&mut self.attenuation_distance),
         ]
     }
 
@@ -306,6 +396,52 @@ impl GltfPbr {
 
     fn clearcoat_clamped(&self) -> f32 {
         self.clearcoat.clamp(0.0, 1.0)
+    }
+
+    /// The glass's share `τ = (1 − m)·transmission`, both held to [0, 1].
+    pub fn transmission_weight(&self) -> f32 {
+        (1.0 - self.metallic_clamped()) * self.transmission.clamp(0.0, 1.0)
+    }
+
+    /// The glass of its transmission: the rough dielectric over GGX at
+    /// `α = roughness²` with the ior, the base colour as its tint, thin
+    /// where the thickness is 0, on the hit's side.
+    pub fn glass(&self) -> RoughDielectric {
+        RoughDielectric {
+            alpha: self.ndf().alpha,
+            ior: self.ior,
+            transmittance: self.base_color,
+            attenuation_color: self.attenuation_color,
+            attenuation_distance: self.attenuation_distance,
+            g1: G1Form::Fit,
+            microfacet: MicrofacetKind::Ggx,
+            thin: self.thickness <= 0.0,
+            entering: self.entering,
+        }
+    }
+
+    /// The probability of drawing the glass at this view: `τ`, or 1 where
+    /// the opaque share scatters nothing (no lobe probabilities), 0
+    /// without transmission.
+    pub fn glass_probability(&self, n_dot_v: f32, nc_dot_v: f32) -> f32 {
+        let tau = self.transmission_weight();
+        if tau <= 0.0 {
+            0.0
+        } else if tau >= 1.0 || self.lobe_probabilities(n_dot_v, nc_dot_v).is_none() {
+            1.0
+        } else {
+            tau
+        }
+    }
+
+    /// Beer–Lambert's σ of the volume its glass bounds (0 without
+    /// transmission, or thin-walled).
+    pub fn absorption(&self) -> Vec3 {
+        if self.transmission_weight() > 0.0 {
+            self.glass().absorption()
+        } else {
+            Vec3::ZERO
+        }
     }
 
     /// The GGX distribution of its roughness.
@@ -394,8 +530,24 @@ impl GltfPbr {
     /// lobes (the base's, and the coat's if it has one) are each as narrow
     /// as a Phong lobe of exponent ≥ the context's (Walter's `αp = 2/α² −
     /// 2`), with no sheen, counts as specular. A black, non-specular
-    /// material has none.
+    /// material has none. With transmission, the glass's lobes join
+    /// (alone at `τ = 1`).
     pub fn lobes(&self, ctx: &BsdfContext) -> BsdfFlags {
+        let tau = self.transmission_weight();
+        let opaque = if tau < 1.0 {
+            self.opaque_lobes(ctx)
+        } else {
+            BsdfFlags::EMPTY
+        };
+        if tau > 0.0 {
+            opaque.union(self.glass().lobes(ctx))
+        } else {
+            opaque
+        }
+    }
+
+    /// The lobes of the opaque share.
+    fn opaque_lobes(&self, ctx: &BsdfContext) -> BsdfFlags {
         let metallic = self.metallic_clamped();
         let has_coat = self.clearcoat_clamped() > 0.0;
         let has_sheen = self.sheen().is_some();
@@ -468,9 +620,38 @@ impl GltfPbr {
     }
 
     /// The one body of eval, pdf and eval+pdf (`gltf_pbr_eval_pdf_lobes` in
-    /// WGSL, which computes both): `EVAL` and `PDF` only skip work.
+    /// WGSL, which computes both): `EVAL` and `PDF` only skip work. The
+    /// opaque share's (zero below the surface), mixed with the glass's by
+    /// `τ` in value and by [`Self::glass_probability`] in pdf.
     #[inline(always)]
     fn eval_pdf_parts<const EVAL: bool, const PDF: bool>(
+        &self,
+        n: Vec3,
+        l: Vec3,
+        v: Vec3,
+    ) -> (Lobes, f32) {
+        let opaque = self.opaque_eval_pdf_parts::<EVAL, PDF>(n, l, v);
+        let tau = self.transmission_weight();
+        if tau <= 0.0 {
+            return opaque;
+        }
+        let n_dot_v = v.dot(n);
+        if n_dot_v <= 0.0 {
+            return (Lobes::default(), 0.0);
+        }
+        let p_glass = self.glass_probability(n_dot_v, v.dot(self.coat_normal_or(n)));
+        let (glass, glass_pdf) = self.glass().eval_pdf_lobes(n, l, v);
+        let lobes = Lobes {
+            diffuse: (1.0 - tau) * opaque.0.diffuse,
+            specular: (1.0 - tau) * opaque.0.specular + tau * glass.specular,
+        };
+        let pdf = (1.0 - p_glass) * opaque.1 + p_glass * glass_pdf;
+        (lobes, pdf)
+    }
+
+    /// The opaque share's eval and pdf: everything but the glass.
+    #[inline(always)]
+    fn opaque_eval_pdf_parts<const EVAL: bool, const PDF: bool>(
         &self,
         n: Vec3,
         l: Vec3,
@@ -555,7 +736,42 @@ impl GltfPbr {
         (lobes, pdf)
     }
 
-    /// A direction from four lobes, `u` three uniforms in [0, 1): `u[0]`
+    /// A direction from the glass or the four opaque lobes, `u` three
+    /// uniforms in [0, 1): `u[0] <` [`Self::glass_probability`] draws the
+    /// glass ([`RoughDielectric::sample`] with `u[0]` rescaled; a smooth
+    /// glass's specular sample keeps its weight, `τ` over that
+    /// probability); else [`Self::opaque_direction`] with `u[0]` rescaled
+    /// past it. A rough draw's pdf and weight are the whole mixture's.
+    pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
+        let n_dot_v = v.dot(n);
+        if n_dot_v <= 0.0 {
+            return None;
+        }
+        let nc = self.coat_normal_or(n);
+        let p_glass = self.glass_probability(n_dot_v, v.dot(nc));
+        if u[0] < p_glass {
+            let s = self.glass().sample(n, v, [u[0] / p_glass, u[1], u[2]])?;
+            if s.flags.is_specular() {
+                let tau = self.transmission_weight();
+                return Some(BsdfSample {
+                    pdf: p_glass * s.pdf,
+                    weight: s.weight * (tau / p_glass),
+                    ..s
+                });
+            }
+            return scattered_sample(s.l, self.eval_pdf_lobes(n, s.l, v), s.flags, s.eta);
+        }
+        let u0 = if p_glass > 0.0 {
+            (u[0] - p_glass) / (1.0 - p_glass)
+        } else {
+            u[0]
+        };
+        let (l, flags) = self.opaque_direction(n, v, nc, [u0, u[1], u[2]])?;
+        scattered_sample(l, self.eval_pdf_lobes(n, l, v), flags, 1.0)
+    }
+
+    /// The opaque share's direction from four lobes (V above the surface),
+    /// `u` three uniforms in [0, 1): `u[0]`
     /// picks the lobe by [`Self::lobe_probabilities`] (diffuse, specular,
     /// coat, sheen in that order), then the cosine lobe, a visible normal
     /// of the base's GGX or of the coat's (about its own normal) with V
@@ -563,13 +779,14 @@ impl GltfPbr {
     /// hemisphere. A reflection below the surface is invalid (`None`, no
     /// resampling), as are V below the surface and a material that
     /// scatters nothing.
-    pub fn sample(&self, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSample> {
-        let n_dot_v = v.dot(n);
-        if n_dot_v <= 0.0 {
-            return None;
-        }
-        let nc = self.coat_normal_or(n);
-        let p = self.lobe_probabilities(n_dot_v, v.dot(nc))?;
+    fn opaque_direction(
+        &self,
+        n: Vec3,
+        v: Vec3,
+        nc: Vec3,
+        u: [f32; 3],
+    ) -> Option<(Vec3, BsdfFlags)> {
+        let p = self.lobe_probabilities(v.dot(n), v.dot(nc))?;
         let frame = Frame::from_normal(n);
         // The last lobe with a probability takes what rounding leaves above
         // the sum.
@@ -600,7 +817,7 @@ impl GltfPbr {
         if l.dot(n) <= 0.0 {
             return None;
         }
-        reflected_sample(l, self.eval_pdf_lobes(n, l, v), flags)
+        Some((l, flags))
     }
 }
 

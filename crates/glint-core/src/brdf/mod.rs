@@ -172,7 +172,8 @@ impl Model {
     /// The parameters as the GPU material's payload holds them: the
     /// values in [`Self::params`] order, a colour as three words (its
     /// red, green, blue), then the model's per-hit inputs (glTF's coat
-    /// normal at [`gltf_pbr::COAT_NORMAL_WORD`]), the rest 0. The model's
+    /// normal at [`gltf_pbr::COAT_NORMAL_WORD`], the side V is on at its
+    /// and the dielectric's `ENTERING_WORD`), the rest 0. The model's
     /// WGSL file reads them back in `MODEL_from_material`.
     pub fn gpu_payload(&self) -> [f32; MATERIAL_PAYLOAD_WORDS] {
         let mut words = [0.0; MATERIAL_PAYLOAD_WORDS];
@@ -190,6 +191,7 @@ impl Model {
             Model::GltfPbr(m) => {
                 let at = gltf_pbr::COAT_NORMAL_WORD;
                 words[at..at + 3].copy_from_slice(&m.coat_normal.to_array());
+                words[gltf_pbr::ENTERING_WORD] = f32::from(u8::from(m.entering));
             }
             Model::Dielectric(m) => {
                 words[dielectric::ENTERING_WORD] = f32::from(u8::from(m.entering));
@@ -210,13 +212,15 @@ impl Model {
     }
 
     /// The model at a hit ([`HitShading`]): glTF's coat takes its own
-    /// normal ([`GltfPbr::coat_normal`]), the dielectric the side V is on
-    /// ([`RoughDielectric::entering`]); the chapter's model takes nothing.
+    /// normal ([`GltfPbr::coat_normal`]), glTF's glass and the dielectric
+    /// the side V is on ([`RoughDielectric::entering`]); the chapter's
+    /// model takes nothing.
     pub fn at_hit(self, hit: &HitShading) -> Self {
         match self {
             Model::CookTorrance(m) => Model::CookTorrance(m),
             Model::GltfPbr(m) => Model::GltfPbr(GltfPbr {
                 coat_normal: hit.coat_normal,
+                entering: hit.front,
                 ..m
             }),
             Model::Dielectric(m) => Model::Dielectric(RoughDielectric {
@@ -229,12 +233,14 @@ impl Model {
     /// Beer–Lambert's absorption coefficient σ (per unit length, per
     /// channel) of the volume a closed mesh of this material bounds, which
     /// the integrator applies to the path segments inside: the
-    /// dielectric's ([`RoughDielectric::absorption`]); 0 for the others
-    /// and a thin wall.
+    /// dielectric's ([`RoughDielectric::absorption`]) and glTF's glass's
+    /// ([`GltfPbr::absorption`]); 0 for the chapter's model and a thin
+    /// wall.
     pub fn absorption(&self) -> Vec3 {
         match self {
             Model::Dielectric(m) => m.absorption(),
-            Model::CookTorrance(_) | Model::GltfPbr(_) => Vec3::ZERO,
+            Model::GltfPbr(m) => m.absorption(),
+            Model::CookTorrance(_) => Vec3::ZERO,
         }
     }
 
@@ -269,6 +275,7 @@ impl Model {
             Model::GltfPbr(m) => {
                 let at = gltf_pbr::COAT_NORMAL_WORD;
                 m.coat_normal = Vec3::from_slice(&payload[at..at + 3]);
+                m.entering = payload[gltf_pbr::ENTERING_WORD] != 0.0;
             }
             Model::Dielectric(m) => m.entering = payload[dielectric::ENTERING_WORD] != 0.0,
             Model::CookTorrance(_) => {}
@@ -320,8 +327,8 @@ pub fn albedo_tables() -> Vec<f32> {
 /// The words of the GPU material's payload (`MATERIAL_PAYLOAD_WORDS` in
 /// `shaders/common.wgsl`): room for any model's parameter list, a colour
 /// taking three, and its per-hit inputs (glint-gpu's layout test checks
-/// every model fits); 20 keeps the GPU material a multiple of 16 bytes.
-pub const MATERIAL_PAYLOAD_WORDS: usize = 20;
+/// every model fits); 28 keeps the GPU material a multiple of 16 bytes.
+pub const MATERIAL_PAYLOAD_WORDS: usize = 28;
 
 /// What the trace tells every BSDF it builds, beside the material's own
 /// parameters (Mitsuba 3's `BSDFContext`).

@@ -46,6 +46,11 @@ impl Studio {
     pub const WARNING: &'static str = "no light in the scene: lit by glint's studio, a key and a fill sphere light placed from its bounds under a dim grey environment (give a material an `emission` or the scene an [environment], in the file or a `base` tweak, to light it yourself)";
 }
 
+/// The bit of [`Scene::model_kinds_mask`] (past the model kinds' bits) set
+/// where a glTF material has transmission (`GLTF_TRANSMISSION_FEATURE` in
+/// `shaders/common.wgsl`).
+pub const GLTF_TRANSMISSION_FEATURE: u32 = 1 << 16;
+
 /// A scene ready to render. Built by [`Scene::new`], which validates it;
 /// read through its accessors (`access.rs`) and changed through the
 /// methods that keep its derived state (the light set, the texel means) in
@@ -218,13 +223,23 @@ impl Scene {
     }
 
     /// The scattering models its materials use, one bit per
-    /// [`crate::brdf::ModelKind`] tag (the GPU's `MODEL_KINDS`, on which its
-    /// pipeline is specialised: no transmission code without a
-    /// dielectric).
+    /// [`crate::brdf::ModelKind`] tag, and [`GLTF_TRANSMISSION_FEATURE`]
+    /// where a glTF material transmits (the GPU's `MODEL_KINDS`, on which
+    /// its pipeline is specialised: no transmission code without a
+    /// dielectric or a transmissive glTF material).
     pub fn model_kinds_mask(&self) -> u32 {
-        self.materials
-            .iter()
-            .fold(0, |mask, m| mask | 1 << m.model.kind() as u32)
+        self.materials.iter().fold(0, |mask, m| {
+            let transmits = m
+                .model
+                .as_gltf_pbr()
+                .is_some_and(|g| g.transmission_weight() > 0.0);
+            mask | 1 << m.model.kind() as u32
+                | if transmits {
+                    GLTF_TRANSMISSION_FEATURE
+                } else {
+                    0
+                }
+        })
     }
 
     pub fn material_index(&self, name: &str) -> Option<usize> {

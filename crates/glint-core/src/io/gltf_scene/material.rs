@@ -130,9 +130,19 @@ pub(super) fn map_material(
             "{path}: material '{name}': occlusionTexture is ignored: the path tracer computes occlusion"
         ));
     }
-    if m.transmission().is_some() {
+    let transmission = m.transmission();
+    let volume = m.volume();
+    if model == ModelKind::CookTorrance && transmission.is_some() {
         b.warn_once(format!(
-            "{path}: material '{name}': KHR_materials_transmission is ignored (glint has no BTDF)"
+            "{path}: material '{name}': its transmission is ignored under --gltf-brdf phong (the chapter's model is opaque)"
+        ));
+    }
+    if volume
+        .as_ref()
+        .is_some_and(|v| v.thickness_texture().is_some())
+    {
+        b.warn_once(format!(
+            "{path}: material '{name}': KHR_materials_volume's thicknessTexture is not read: the path tracer measures the real distance through the mesh"
         ));
     }
     let mut emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
@@ -209,6 +219,26 @@ pub(super) fn map_material(
                     .unwrap_or_default();
             }
             slots.clearcoat_normal_scale = layers.clearcoat_normal_scale;
+            if let Some(t) = &transmission {
+                // KHR_materials_volume: an infinite attenuation distance
+                // (its default) absorbs nothing, written as white.
+                let (thickness, colour, distance) = match &volume {
+                    Some(v) if v.attenuation_distance().is_finite() => (
+                        v.thickness_factor(),
+                        Vec3::from(v.attenuation_color()),
+                        v.attenuation_distance(),
+                    ),
+                    Some(v) => (v.thickness_factor(), Vec3::ONE, 1.0),
+                    None => (0.0, Vec3::ONE, 1.0),
+                };
+                slots =
+                    slots.with_transmission(t.transmission_factor(), thickness, colour, distance);
+                if let Some(tex) = t.transmission_texture() {
+                    let what = format!("material '{name}' transmissionTexture");
+                    refs[Slot::Transmission as usize] =
+                        loader.slot(&tex, false, &what, b).unwrap_or_default();
+                }
+            }
             (slots, refs, pbr.base_color_factor()[3])
         }
     };

@@ -3,9 +3,10 @@
 //! windings flipped under a negative determinant, triangle primitives only,
 //! perspective cameras, and metallic-roughness materials on glTF's own BRDF
 //! (the `gltf-pbr` model: [`crate::brdf::gltf_pbr`]) with their
-//! `KHR_materials_specular`, `KHR_materials_ior`, `KHR_materials_clearcoat`
-//! and `KHR_materials_sheen` factors, or under `--gltf-brdf phong` mapped
-//! onto the chapter's model (which has no coat or sheen):
+//! `KHR_materials_specular`, `KHR_materials_ior`, `KHR_materials_clearcoat`,
+//! `KHR_materials_sheen`, `KHR_materials_transmission` and
+//! `KHR_materials_volume` factors, or under `--gltf-brdf phong` mapped
+//! onto the chapter's model (which has no coat, sheen or transmission):
 //!
 //! - `Kd = baseColor · (1 − metallic)`
 //! - `Ks = lerp(F0, baseColor, metallic)`, `F0 = 0.04 · specularFactor · specularColorFactor`
@@ -17,7 +18,7 @@
 //!
 //! The textures multiply their factors per texel ([`crate::texture`]).
 //! Every feature it ignores (occlusion textures, the specular-glossiness
-//! texture, transmission, unknown extensions, alpha blending) is reported
+//! texture, the volume's thickness texture, unknown extensions, alpha blending) is reported
 //! once, by name, in the scene's warnings.
 
 mod instancing;
@@ -38,10 +39,12 @@ use nodes::{Append, append_document, choose_camera};
 use validate::{check_accessors, check_asset_version, check_required_extensions};
 
 /// Extensions whose meaning is implemented.
-const SUPPORTED_EXTENSIONS: [&str; 10] = [
+const SUPPORTED_EXTENSIONS: [&str; 12] = [
     "EXT_mesh_gpu_instancing",
     "KHR_materials_specular",
     "KHR_materials_ior",
+    "KHR_materials_transmission",
+    "KHR_materials_volume",
     "KHR_materials_clearcoat",
     "KHR_materials_sheen",
     "KHR_materials_unlit",

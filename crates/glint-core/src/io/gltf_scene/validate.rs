@@ -150,6 +150,38 @@ pub(super) fn check_material_ranges<'a>(
             "0 or at least 1",
         ));
     }
+    if let Some(t) = m.transmission() {
+        checks.push((
+            "KHR_materials_transmission.transmissionFactor",
+            vec![t.transmission_factor()],
+            unit,
+            "in [0, 1]",
+        ));
+    }
+    if let Some(v) = m.volume() {
+        checks.push((
+            "KHR_materials_volume.thicknessFactor",
+            vec![v.thickness_factor()],
+            |v| v >= 0.0,
+            "≥ 0",
+        ));
+        // Absent, it is +∞ (no absorption), which the checks' finiteness
+        // test would refuse.
+        if v.attenuation_distance() != f32::INFINITY {
+            checks.push((
+                "KHR_materials_volume.attenuationDistance",
+                vec![v.attenuation_distance()],
+                |v| v > 0.0,
+                "> 0 (absent for no absorption)",
+            ));
+        }
+        checks.push((
+            "KHR_materials_volume.attenuationColor",
+            v.attenuation_color().to_vec(),
+            unit,
+            "each component in [0, 1]",
+        ));
+    }
     if let Some(sg) = m.pbr_specular_glossiness() {
         checks.push((
             "KHR_materials_pbrSpecularGlossiness.diffuseFactor",
