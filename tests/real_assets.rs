@@ -26,8 +26,8 @@ fn every_real_asset_renders_finite_and_lit_on_both_backends() {
     let files = assets();
     assert_eq!(
         files.len(),
-        16,
-        "the sixteen assets of tests/data/gltf: {files:?}"
+        21,
+        "the twenty-one assets of tests/data/gltf: {files:?}"
     );
     let out = std::env::temp_dir().join(format!("glint-assets-{}", std::process::id()));
     std::fs::create_dir_all(&out).unwrap();

@@ -5,7 +5,7 @@ use clap::builder::PossibleValuesParser;
 use clap::error::ErrorKind;
 use clap::{Arg, ArgMatches, Args, ValueEnum};
 use glint_core::brdf::{
-    Material, Model, ModelKind, Param, ParamKind, ParamValue, directional_albedo,
+    Material, Model, ModelKind, Param, ParamKind, ParamValue, directional_albedo_by_side,
 };
 use glint_core::glam::Vec3;
 
@@ -133,6 +133,8 @@ struct Row {
     diffuse: f32,
     specular: f32,
     total: f32,
+    reflected: f32,
+    transmitted: f32,
     stderr: f32,
 }
 
@@ -152,25 +154,34 @@ pub fn run(args: &BrdfArgs) -> Result<()> {
     }
     let mut rows = Vec::new();
     for &theta in &args.theta {
-        let (lobes, se) = directional_albedo(&mat, theta.to_radians(), args.samples, args.seed);
+        let a = directional_albedo_by_side(&mat, theta.to_radians(), args.samples, args.seed);
         for (c, channel) in ["r", "g", "b"].into_iter().enumerate() {
             rows.push(Row {
                 theta,
                 channel,
-                diffuse: lobes.diffuse[c],
-                specular: lobes.specular[c],
-                total: lobes.total()[c],
-                stderr: se[c],
+                diffuse: a.lobes.diffuse[c],
+                specular: a.lobes.specular[c],
+                total: a.lobes.total()[c],
+                reflected: a.reflected[c],
+                transmitted: a.transmitted[c],
+                stderr: a.stderr[c],
             });
         }
     }
     match args.format {
         Format::Csv => {
-            println!("theta_v_deg,channel,diffuse,specular,total,stderr");
+            println!("theta_v_deg,channel,diffuse,specular,total,reflected,transmitted,stderr");
             for r in &rows {
                 println!(
-                    "{},{},{:.6},{:.6},{:.6},{:.6}",
-                    r.theta, r.channel, r.diffuse, r.specular, r.total, r.stderr
+                    "{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6}",
+                    r.theta,
+                    r.channel,
+                    r.diffuse,
+                    r.specular,
+                    r.total,
+                    r.reflected,
+                    r.transmitted,
+                    r.stderr
                 );
             }
         }
@@ -179,8 +190,8 @@ pub fn run(args: &BrdfArgs) -> Result<()> {
                 .iter()
                 .map(|r| {
                     format!(
-                        "{{\"theta_v_deg\":{},\"channel\":\"{}\",\"diffuse\":{},\"specular\":{},\"total\":{},\"stderr\":{}}}",
-                        r.theta, r.channel, r.diffuse, r.specular, r.total, r.stderr
+                        "{{\"theta_v_deg\":{},\"channel\":\"{}\",\"diffuse\":{},\"specular\":{},\"total\":{},\"reflected\":{},\"transmitted\":{},\"stderr\":{}}}",
+                        r.theta, r.channel, r.diffuse, r.specular, r.total, r.reflected, r.transmitted, r.stderr
                     )
                 })
                 .collect();
@@ -201,13 +212,27 @@ pub fn run(args: &BrdfArgs) -> Result<()> {
                 args.samples
             );
             println!(
-                "{:>8} {:>3} {:>9} {:>9} {:>9} {:>9}",
-                "θv (°)", "ch", "diffuse", "specular", "total", "± stderr"
+                "{:>8} {:>3} {:>9} {:>9} {:>9} {:>9} {:>11} {:>9}",
+                "θv (°)",
+                "ch",
+                "diffuse",
+                "specular",
+                "total",
+                "reflected",
+                "transmitted",
+                "± stderr"
             );
             for r in &rows {
                 println!(
-                    "{:>8} {:>3} {:>9.4} {:>9.4} {:>9.4} {:>9.4}",
-                    r.theta, r.channel, r.diffuse, r.specular, r.total, r.stderr
+                    "{:>8} {:>3} {:>9.4} {:>9.4} {:>9.4} {:>9.4} {:>11.4} {:>9.4}",
+                    r.theta,
+                    r.channel,
+                    r.diffuse,
+                    r.specular,
+                    r.total,
+                    r.reflected,
+                    r.transmitted,
+                    r.stderr
                 );
             }
         }

@@ -80,7 +80,8 @@ impl Inspector {
 
     /// A textured material's glTF factors, which multiply its texels: base
     /// colour, metallic, roughness, F0 (0.04 × the specular factors), the
-    /// clear coat and the sheen, the normal scale and the emission; and a
+    /// clear coat and the sheen, the transmission with its volume's
+    /// thickness and attenuation, the normal scale and the emission; and a
     /// toggle that shows the factors alone.
     fn factor_widgets(&mut self, ui: &mut egui::Ui, mt: MaterialTextures, emission: Vec3) {
         ui.label("textured (glTF): these factors multiply its textures");
@@ -115,6 +116,19 @@ impl Inspector {
             egui::Slider::new(&mut f.sheen_color_roughness[3], 0.0..=1.0)
                 .text("sheen roughness factor"),
         );
+        ui.add(egui::Slider::new(&mut f.transmission, 0.0..=1.0).text("transmission factor"));
+        if f.transmission > 0.0 {
+            ui.add(
+                egui::Slider::new(&mut f.thickness, 0.0..=10.0)
+                    .text("thickness factor (0: thin-walled)"),
+            );
+            colour_factor(ui, "attenuation colour", &mut f.attenuation);
+            ui.add(
+                egui::Slider::new(&mut f.attenuation[3], 1e-4..=1e4)
+                    .logarithmic(true)
+                    .text("attenuation distance"),
+            );
+        }
         let factors_only = self.doc.factors_alone();
         if mt.slot(Slot::Normal) != NO_TEXTURE || factors_only {
             ui.add(egui::Slider::new(&mut f.normal_scale, 0.0..=2.0).text("normal scale"));

@@ -4,41 +4,67 @@
 
 use eframe::egui;
 use egui_plot::{Legend, Line, Plot, PlotPoints};
-use glint_core::brdf::{Material, directional_albedo, eval_scattering};
+use glint_core::brdf::{Material, directional_albedo_by_side, eval_scattering};
 use glint_core::glam::Vec3;
 
-/// f·cos in the plane of incidence for view angle `theta_in` (radians), as
-/// a polar curve (x = r·sin θ, y = r·cos θ) normalised to its peak, so that
-/// sharp and broad lobes both show their shape; the peak is in the legend.
+/// f·|cos| in the plane of incidence for view angle `theta_in` (radians),
+/// over the whole circle of directions: the reflected lobe above the
+/// surface and, for a material that transmits, the transmitted lobe below
+/// it (with its `1/η²` radiance scale, seen from outside). Polar curves (x
+/// = r·sin θ, y = r·cos θ) normalised to their common peak, so that sharp
+/// and broad lobes both show their shape and the two their proportion; the
+/// peak is in the legend, and the surface is drawn as a line.
 pub fn lobe(ui: &mut egui::Ui, m: &Material, theta_in: f32) {
     let v = Vec3::new(theta_in.sin(), 0.0, theta_in.cos());
-    let samples: Vec<(f64, f64)> = (0..=720)
-        .map(|i| {
-            let a = -std::f32::consts::FRAC_PI_2 + std::f32::consts::PI * i as f32 / 720.0;
-            let l = Vec3::new(a.sin(), 0.0, a.cos());
-            let f = eval_scattering(Vec3::Z, l, v, m).element_sum() / 3.0;
-            (f64::from(a), f64::from(f))
-        })
-        .collect();
-    let peak = samples.iter().map(|s| s.1).fold(0.0, f64::max);
-    let scale = if peak > 0.0 { 1.0 / peak } else { 0.0 };
-    let pts: Vec<[f64; 2]> = samples
+    let curve = |from: f32| -> Vec<(f64, f64)> {
+        (0..=720)
+            .map(|i| {
+                let a = from + std::f32::consts::PI * i as f32 / 720.0;
+                let l = Vec3::new(a.sin(), 0.0, a.cos());
+                let f = eval_scattering(Vec3::Z, l, v, m).element_sum() / 3.0;
+                (f64::from(a), f64::from(f))
+            })
+            .collect()
+    };
+    let reflected = curve(-std::f32::consts::FRAC_PI_2);
+    let transmitted = curve(std::f32::consts::FRAC_PI_2);
+    let peak = reflected
         .iter()
-        .map(|&(a, f)| [f * scale * a.sin(), f * scale * a.cos()])
-        .collect();
+        .chain(&transmitted)
+        .map(|s| s.1)
+        .fold(0.0, f64::max);
+    let scale = if peak > 0.0 { 1.0 / peak } else { 0.0 };
+    let polar = |samples: &[(f64, f64)]| -> Vec<[f64; 2]> {
+        samples
+            .iter()
+            .map(|&(a, f)| [f * scale * a.sin(), f * scale * a.cos()])
+            .collect()
+    };
+    let transmits = transmitted.iter().any(|s| s.1 > 0.0);
     let view = vec![[0.0, 0.0], [v.x.into(), v.z.into()]];
     Plot::new("lobe")
-        .height(150.0)
+        .height(if transmits { 220.0 } else { 150.0 })
         .data_aspect(1.0)
         .include_x(-1.0)
         .include_x(1.0)
         .include_y(1.0)
+        .include_y(if transmits { -1.0 } else { 0.0 })
         .legend(Legend::default())
         .show(ui, |p| {
             p.line(Line::new(
                 format!("f·cos (peak {})", three_digits(peak)),
-                PlotPoints::from(pts),
+                PlotPoints::from(polar(&reflected)),
             ));
+            if transmits {
+                p.line(Line::new(
+                    "transmitted",
+                    PlotPoints::from(polar(&transmitted)),
+                ));
+                p.line(Line::new(
+                    "surface",
+                    PlotPoints::from(vec![[-1.0, 0.0], [1.0, 0.0]]),
+                ));
+            }
             p.line(Line::new("view", PlotPoints::from(view)));
         });
 }
@@ -62,6 +88,8 @@ pub struct AlbedoCurve {
     diffuse: Vec<[f64; 2]>,
     specular: Vec<[f64; 2]>,
     total: Vec<[f64; 2]>,
+    /// The transmitted flux's fraction (empty for an opaque material).
+    transmitted: Vec<[f64; 2]>,
 }
 
 impl AlbedoCurve {
@@ -71,14 +99,20 @@ impl AlbedoCurve {
             self.diffuse.clear();
             self.specular.clear();
             self.total.clear();
+            self.transmitted.clear();
             for deg in ALBEDO_ANGLES {
-                let (lobes, _) = directional_albedo(m, deg.to_radians(), ALBEDO_SAMPLES, 7);
-                let d = f64::from(lobes.diffuse.element_sum() / 3.0);
-                let s = f64::from(lobes.specular.element_sum() / 3.0);
+                let a = directional_albedo_by_side(m, deg.to_radians(), ALBEDO_SAMPLES, 7);
+                let d = f64::from(a.lobes.diffuse.element_sum() / 3.0);
+                let s = f64::from(a.lobes.specular.element_sum() / 3.0);
                 let x = f64::from(deg);
                 self.diffuse.push([x, d]);
                 self.specular.push([x, s]);
                 self.total.push([x, d + s]);
+                self.transmitted
+                    .push([x, f64::from(a.transmitted.element_sum() / 3.0)]);
+            }
+            if self.transmitted.iter().all(|p| p[1] == 0.0) {
+                self.transmitted.clear();
             }
         }
         Plot::new("albedo")
@@ -95,6 +129,12 @@ impl AlbedoCurve {
                     PlotPoints::from(self.specular.clone()),
                 ));
                 p.line(Line::new("total", PlotPoints::from(self.total.clone())));
+                if !self.transmitted.is_empty() {
+                    p.line(Line::new(
+                        "transmitted (flux)",
+                        PlotPoints::from(self.transmitted.clone()),
+                    ));
+                }
             });
     }
 }

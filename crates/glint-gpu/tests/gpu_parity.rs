@@ -1048,8 +1048,9 @@ fn glass_furnace_and_slab_hold_on_the_gpu() {
 /// back-face culling, alpha modes and vertex colours, an orthographic
 /// camera, instanced meshes, and every material class (diffuse,
 /// glossy, near-mirror, coloured glossy floor, glTF's BRDF with its clear
-/// coat and sheen, with and without the energy compensation, and smooth,
-/// rough and tinted glass).
+/// coat and sheen, with and without the energy compensation, smooth,
+/// rough and tinted glass, and glTF's transmission with absorbing
+/// volumes and a thin wall).
 #[test]
 fn images_match_cpu_within_noise() {
     let ctx = ctx();
@@ -1077,6 +1078,7 @@ fn images_match_cpu_within_noise() {
         ("layers", 64, MisMode::Power),
         ("layers-compensated", 64, MisMode::Power),
         ("glass", 64, MisMode::Power),
+        ("gltf-glass", 64, MisMode::Power),
     ] {
         let scene = match name {
             "mirrors-lamp" => mirrors_with_a_sphere_lamp(),
@@ -1211,6 +1213,16 @@ fn images_match_cpu_within_noise() {
                 let path = concat!(
                     env!("CARGO_MANIFEST_DIR"),
                     "/../../tests/data/glass/glass.toml"
+                );
+                load_scene(path, &LoadOptions::default()).unwrap()
+            }
+            "gltf-glass" => {
+                // glTF's transmission (GGX glass: a smooth volume
+                // absorbing, rough, a thin-walled shell) and an absorbing
+                // Phong dielectric: Beer–Lambert inside on both backends.
+                let path = concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../tests/data/glass/gltf-glass.toml"
                 );
                 load_scene(path, &LoadOptions::default()).unwrap()
             }

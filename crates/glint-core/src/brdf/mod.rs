@@ -629,21 +629,59 @@ fn model_sample(model: &Model, n: Vec3, v: Vec3, u: [f32; 3]) -> Option<BsdfSamp
 /// Directional albedo `∫ f·cos dL` of each lobe for view angle `theta_v`
 /// (radians from N), estimated with [`sample_brdf`] from `samples` draws of
 /// a fixed-seed stream (sums in f64). Returns the mean of each lobe and the
-/// standard error of the total.
+/// standard error of the total ([`directional_albedo_by_side`] also splits
+/// it into reflected and transmitted light).
 pub fn directional_albedo(mat: &Material, theta_v: f32, samples: u32, seed: u32) -> (Lobes, Vec3) {
+    let a = directional_albedo_by_side(mat, theta_v, samples, seed);
+    (a.lobes, a.stderr)
+}
+
+/// What [`directional_albedo_by_side`] measures.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Albedo {
+    /// `∫ f·|cos| dL` lobe by lobe (a transmitted lobe's with its `1/η²`
+    /// radiance scale, as the contract's `eval`).
+    pub lobes: Lobes,
+    /// The fraction of the light arriving along V that leaves above the
+    /// surface, and below it (the transmitted flux: `η²` undoes the
+    /// radiance scale, so a smooth clear interface gives R + T = 1).
+    pub reflected: Vec3,
+    pub transmitted: Vec3,
+    /// The standard error of the lobes' total.
+    pub stderr: Vec3,
+}
+
+/// [`directional_albedo`] with the light split by side: a sample's weight
+/// `f·|cos|/pdf` (a delta lobe's carried by the sample, its eval being 0)
+/// counts as reflected where L is above the surface, and times `η²` as
+/// transmitted where it is below.
+pub fn directional_albedo_by_side(mat: &Material, theta_v: f32, samples: u32, seed: u32) -> Albedo {
     let n = Vec3::Z;
     let v = Vec3::new(theta_v.sin(), 0.0, theta_v.cos()).normalize();
     let (mut sd, mut ss, mut s2) = (DVec3::ZERO, DVec3::ZERO, DVec3::ZERO);
+    let (mut sr, mut st) = (DVec3::ZERO, DVec3::ZERO);
     for i in 0..samples {
         let mut rng = crate::rng::SampleStream::new(seed, i, 0);
         let u = [rng.next_f32(), rng.next_f32(), rng.next_f32()];
         if let Some(s) = sample_brdf(n, v, mat, u) {
-            let lobes = eval_scattering_lobes(n, s.l, v, mat);
+            let lobes = if s.flags.is_specular() {
+                Lobes {
+                    diffuse: Vec3::ZERO,
+                    specular: s.weight * s.pdf,
+                }
+            } else {
+                eval_scattering_lobes(n, s.l, v, mat)
+            };
             let d = (lobes.diffuse / s.pdf).as_dvec3();
             let sp = (lobes.specular / s.pdf).as_dvec3();
             sd += d;
             ss += sp;
             s2 += (d + sp) * (d + sp);
+            if s.l.dot(n) > 0.0 {
+                sr += d + sp;
+            } else {
+                st += (d + sp) * f64::from(s.eta * s.eta);
+            }
         }
     }
     let n_s = f64::from(samples.max(2));
@@ -653,5 +691,10 @@ pub fn directional_albedo(mat: &Material, theta_v: f32, samples: u32, seed: u32)
     };
     let m = (sd + ss) / n_s;
     let var = (s2 / n_s - m * m).max(DVec3::ZERO) * (n_s / (n_s - 1.0));
-    (mean, (var / n_s).map(f64::sqrt).as_vec3())
+    Albedo {
+        lobes: mean,
+        reflected: (sr / n_s).as_vec3(),
+        transmitted: (st / n_s).as_vec3(),
+        stderr: (var / n_s).map(f64::sqrt).as_vec3(),
+    }
 }

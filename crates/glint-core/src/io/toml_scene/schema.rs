@@ -216,6 +216,13 @@ pub struct FactorsDesc {
     /// sheenRoughnessFactor (in [0, 1]).
     pub sheen_color: Option<Vec3>,
     pub sheen_roughness: Option<f32>,
+    /// KHR_materials_transmission's transmissionFactor, in [0, 1].
+    pub transmission: Option<f32>,
+    /// KHR_materials_volume's thicknessFactor (≥ 0; 0: thin-walled),
+    /// attenuationColor (each in [0, 1]) and attenuationDistance (> 0).
+    pub thickness: Option<f32>,
+    pub attenuation_color: Option<Vec3>,
+    pub attenuation_distance: Option<f32>,
     /// `false`: the factors alone, the textures off.
     pub textures: Option<bool>,
     /// The material's `emission` (emissiveFactor × strength), when its
@@ -224,7 +231,7 @@ pub struct FactorsDesc {
 }
 
 impl FactorsDesc {
-    const KEYS: [&str; 13] = [
+    const KEYS: [&str; 17] = [
         "base_color",
         "metallic",
         "roughness",
@@ -237,6 +244,10 @@ impl FactorsDesc {
         "clearcoat_normal_scale",
         "sheen_color",
         "sheen_roughness",
+        "transmission",
+        "thickness",
+        "attenuation_color",
+        "attenuation_distance",
         "textures",
     ];
 
@@ -257,6 +268,10 @@ impl FactorsDesc {
             clearcoat_normal_scale: Some(mt.clearcoat_normal_scale),
             sheen_color: Some(Vec4::from(mt.sheen_color_roughness).truncate()),
             sheen_roughness: Some(mt.sheen_color_roughness[3]),
+            transmission: Some(mt.transmission),
+            thickness: Some(mt.thickness),
+            attenuation_color: Some(Vec4::from(mt.attenuation).truncate()),
+            attenuation_distance: Some(mt.attenuation[3]),
             textures: Some(textures),
             emission: Some(emission),
         }
@@ -301,6 +316,18 @@ impl FactorsDesc {
         }
         if let Some(r) = self.sheen_roughness {
             mt.sheen_color_roughness[3] = r;
+        }
+        if let Some(t) = self.transmission {
+            mt.transmission = t;
+        }
+        if let Some(t) = self.thickness {
+            mt.thickness = t;
+        }
+        if let Some(c) = self.attenuation_color {
+            mt.attenuation[..3].copy_from_slice(&c.to_array());
+        }
+        if let Some(d) = self.attenuation_distance {
+            mt.attenuation[3] = d;
         }
         mt
     }
@@ -355,6 +382,22 @@ impl FactorsDesc {
                 "clearcoat_roughness" => f.clearcoat_roughness = Some(unit(key, value)?),
                 "sheen_color" => f.sheen_color = Some(unit_colour(key, value)?),
                 "sheen_roughness" => f.sheen_roughness = Some(unit(key, value)?),
+                "transmission" => f.transmission = Some(unit(key, value)?),
+                "thickness" => {
+                    f.thickness = Some(
+                        number(value)
+                            .filter(|x| x.is_finite() && *x >= 0.0)
+                            .ok_or("`factors.thickness` must be a number ≥ 0 (0: thin-walled)")?,
+                    )
+                }
+                "attenuation_color" => f.attenuation_color = Some(unit_colour(key, value)?),
+                "attenuation_distance" => {
+                    f.attenuation_distance = Some(
+                        number(value)
+                            .filter(|x| x.is_finite() && *x > 0.0)
+                            .ok_or("`factors.attenuation_distance` must be a number > 0")?,
+                    )
+                }
                 "normal_scale" => f.normal_scale = Some(finite(key, value)?),
                 "clearcoat_normal_scale" => f.clearcoat_normal_scale = Some(finite(key, value)?),
                 "textures" => {
@@ -412,6 +455,18 @@ impl FactorsDesc {
         }
         if let Some(r) = self.sheen_roughness {
             t.insert("sheen_roughness".into(), scalar(r));
+        }
+        if let Some(x) = self.transmission {
+            t.insert("transmission".into(), scalar(x));
+        }
+        if let Some(x) = self.thickness {
+            t.insert("thickness".into(), scalar(x));
+        }
+        if let Some(c) = self.attenuation_color {
+            t.insert("attenuation_color".into(), colour_value(c));
+        }
+        if let Some(x) = self.attenuation_distance {
+            t.insert("attenuation_distance".into(), scalar(x));
         }
         if let Some(on) = self.textures {
             t.insert("textures".into(), on.into());
