@@ -1053,7 +1053,8 @@ fn specular_textures_of_the_real_asset_are_read() {
 /// emitter (the views are rebuilt); a brighter one of two emitters moves
 /// only the choice between them (new probabilities are uploaded); an
 /// untextured material's factors-alone toggle changes nothing; a material
-/// turned glass (and back) changes the scene's model kinds. A wrong answer
+/// turned glass (and back), or glTF with its transmission turned on and
+/// off, changes the scene's model kinds. A wrong answer
 /// here leaves a GPU light table or pipeline stale.
 #[test]
 fn an_edit_says_what_it_changed() {
@@ -1083,6 +1084,27 @@ fn an_edit_says_what_it_changed() {
         scene.model_kinds_mask(),
         before | 1 << glint_core::brdf::MODEL_DIELECTRIC
     );
+    assert!(scene.set_material(metal, tinted).unwrap().models);
+    assert_eq!(scene.model_kinds_mask(), before);
+    // So does glTF's BRDF, and its transmission turned on (the GPU
+    // compiles the glass branch only then), and off.
+    let gltf = |transmission| Material {
+        model: glint_core::brdf::Model::GltfPbr(glint_core::brdf::GltfPbr {
+            metallic: 0.0,
+            transmission,
+            ..Default::default()
+        }),
+        emission: Vec3::ZERO,
+    };
+    assert!(scene.set_material(metal, gltf(0.0)).unwrap().models);
+    let opaque_gltf = scene.model_kinds_mask();
+    assert_eq!(opaque_gltf, before | 1 << glint_core::brdf::MODEL_GLTF_PBR);
+    assert!(scene.set_material(metal, gltf(0.5)).unwrap().models);
+    assert_eq!(
+        scene.model_kinds_mask(),
+        opaque_gltf | glint_core::scene::GLTF_TRANSMISSION_FEATURE
+    );
+    assert!(scene.set_material(metal, gltf(0.0)).unwrap().models);
     assert!(scene.set_material(metal, tinted).unwrap().models);
     assert_eq!(scene.model_kinds_mask(), before);
     let glowing = tinted.with_emission(Vec3::splat(0.5));
