@@ -59,7 +59,7 @@ fn brdf_prints_the_csv_table() {
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(
         lines[0],
-        "theta_v_deg,channel,diffuse,specular,total,stderr"
+        "theta_v_deg,channel,diffuse,specular,total,reflected,transmitted,stderr"
     );
     assert_eq!(
         lines.len(),
@@ -73,6 +73,49 @@ fn brdf_prints_the_csv_table() {
         (total - 1.0).abs() < 1e-3,
         "alpha 100, Ks = 1 at normal incidence reflects everything: {total}"
     );
+    let (reflected, transmitted): (f32, f32) = (row[5].parse().unwrap(), row[6].parse().unwrap());
+    assert!(
+        (reflected - total).abs() < 1e-6 && transmitted == 0.0,
+        "an opaque material reflects all it scatters: {text}"
+    );
+}
+
+/// `glint brdf --model dielectric` splits smooth glass's light into the
+/// reflected and the transmitted flux: at normal incidence R = 0.04 (the
+/// Fresnel reflectance of ior 1.5) and R + T = 1, each to 3 standard
+/// errors of the sampled Fresnel choice (20 000 samples: ±0.0042 on R).
+/// Counting the transmitted radiance (with its 1/η²) as flux, or delta
+/// samples by their eval (0), fails it.
+#[test]
+fn brdf_prints_the_reflected_and_transmitted_albedo_of_glass() {
+    let o = glint(
+        &[
+            "brdf",
+            "--model",
+            "dielectric",
+            "--format",
+            "csv",
+            "--theta",
+            "0",
+            "--samples",
+            "20000",
+        ],
+        &[],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    let row: Vec<f32> = text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .skip(5)
+        .take(2)
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let (r, t) = (row[0], row[1]);
+    assert!((r - 0.04).abs() < 0.0042, "R = {r}:\n{text}");
+    assert!((r + t - 1.0).abs() < 1e-5, "R + T = {}:\n{text}", r + t);
 }
 
 fn last_line_fields(text: &str) -> (u32, f64, f64) {
