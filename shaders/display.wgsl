@@ -1,7 +1,8 @@
 // Tonemapping of the accumulation buffer into the Rgba8Unorm texture the
 // inspector shows, on the GPU (no readback): mean = sum / samples, scaled by
-// 2^exposure, clipped to 1 and encoded with the sRGB transfer function
-// (IEC 61966-2-1), as glint-core::image_io::to_srgb8 does for PNGs.
+// 2^exposure, tone mapped (display_tonemap.wgsl) and encoded with the sRGB
+// transfer function (IEC 61966-2-1), as glint-core::image_io::to_srgb8_with
+// does for PNGs, its power through math.wgsl's exp_glint/log_glint.
 
 struct DisplayParams {
     width: u32,
@@ -11,7 +12,8 @@ struct DisplayParams {
     row_cursor: u32,
     preview_stride: u32,
     preview_rows: u32,
-    _pad0: u32,
+    // TONEMAP_* (glint-core's Tonemap).
+    tonemap: u32,
 }
 
 // Storage, not uniform, for the reason given in pathtrace_bindings.wgsl:
@@ -26,7 +28,7 @@ fn linear_to_srgb(x: f32) -> f32 {
     if (x <= 0.0031308) {
         return 12.92 * max(x, 0.0);
     }
-    return 1.055 * pow(min(x, 1.0), 1.0 / 2.4) - 0.055;
+    return 1.055 * exp_glint(log_glint(min(x, 1.0)) / 2.4) - 0.055;
 }
 
 @compute @workgroup_size(8, 8, 1)
@@ -51,6 +53,7 @@ fn tonemap(@builtin(global_invocation_id) gid: vec3<u32>) {
         let s = display_accum[gid.y * display.width + gid.x].xyz;
         c = s / f32(samples) * display.scale;
     }
-    let rgb = vec3<f32>(linear_to_srgb(c.x), linear_to_srgb(c.y), linear_to_srgb(c.z));
+    let t = tonemap_apply(display.tonemap, c);
+    let rgb = vec3<f32>(linear_to_srgb(t.x), linear_to_srgb(t.y), linear_to_srgb(t.z));
     textureStore(display_out, vec2<i32>(gid.xy), vec4<f32>(rgb, 1.0));
 }

@@ -73,6 +73,11 @@ pub fn exposure(s: &str) -> Result<Exposure, String> {
     }
 }
 
+/// A tone mapper by name (`glint_core::tonemap::Tonemap`).
+pub fn tonemap(s: &str) -> Result<glint_core::tonemap::Tonemap, String> {
+    s.trim().parse()
+}
+
 /// A finite number ≥ `min` (NaN and Inf rejected).
 pub fn at_least(s: &str, min: f32) -> Result<f32, String> {
     let v: f32 = s

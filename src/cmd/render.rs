@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use glint_core::brdf::G1Form;
 use glint_core::film::{Film, MAX_FILM_BYTES, MAX_SIDE, film_bytes};
-use glint_core::image_io::{auto_exposure, save_image};
+use glint_core::image_io::{auto_exposure, save_image, save_image_tonemapped};
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
 use glint_core::io::{EnvironmentChoice, LoadOptions, load_scene};
 use glint_core::light::{Environment, environment_map};
@@ -81,6 +81,11 @@ pub struct RenderArgs {
     /// at middle grey 0.18 (the EXR is always linear and unscaled).
     #[arg(long, default_value = "0", allow_hyphen_values = true, value_parser = super::parse::exposure)]
     pub exposure: Exposure,
+    /// The PNG's tone mapper, after the exposure: clamp (each channel held
+    /// to 1), neutral (Khronos PBR Neutral), agx (AgX) or aces (Hill's ACES
+    /// fit); docs/cli.md. The EXR stays linear.
+    #[arg(long, default_value = "clamp", value_parser = super::parse::tonemap)]
+    pub tonemap: glint_core::tonemap::Tonemap,
     /// The glTF camera to use (node or camera name), or `auto` to frame the
     /// scene's bounds (what a scene without a camera gets).
     #[arg(long)]
@@ -366,7 +371,7 @@ fn progress_bar(budget: Option<Duration>, target_spp: u32) -> ProgressBar {
 fn write_image(args: &RenderArgs, film: &Film, width: u32, height: u32) -> Result<()> {
     let mean = film.mean();
     let exposure = png_exposure(args, &mean);
-    if let Err(e) = save_image(&args.out, width, height, &mean, exposure) {
+    if let Err(e) = save_image_tonemapped(&args.out, width, height, &mean, exposure, args.tonemap) {
         // The render is not lost: keep it as a linear EXR where a file can
         // be written, and say where.
         let keep = std::env::temp_dir().join(format!("glint-render-{}.exr", std::process::id()));

@@ -127,6 +127,8 @@ pub struct Inspector {
     /// The divider, as a fraction of the width.
     split: f32,
     exposure: f32,
+    /// The display's tone mapper (and a saved PNG's).
+    tonemap: glint_core::tonemap::Tonemap,
     paused: bool,
     /// The render size (width, height).
     size: (u32, u32),
@@ -184,6 +186,7 @@ impl Inspector {
             mis_b: MisMode::Equal,
             split: 0.5,
             exposure: 0.0,
+            tonemap: glint_core::tonemap::Tonemap::Clamp,
             paused: false,
             size,
             theta_in_deg: 45.0,
@@ -426,12 +429,13 @@ impl Inspector {
     fn save_image(&mut self) {
         let path = PathBuf::from(&self.doc.image_path);
         let result = self.whole_passes().and_then(|film| {
-            glint_core::image_io::save_image(
+            glint_core::image_io::save_image_tonemapped(
                 &path,
                 film.width,
                 film.height,
                 &film.mean(),
                 self.exposure,
+                self.tonemap,
             )
             .map_err(|e| e.to_string())
         });
@@ -493,9 +497,9 @@ impl Inspector {
             return;
         }
         self.a
-            .register(frame, self.exposure, &mut self.stale_textures);
+            .register(frame, self.exposure, self.tonemap, &mut self.stale_textures);
         if let Some(b) = &mut self.b {
-            b.register(frame, self.exposure, &mut self.stale_textures);
+            b.register(frame, self.exposure, self.tonemap, &mut self.stale_textures);
         }
     }
 

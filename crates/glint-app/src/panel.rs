@@ -184,6 +184,13 @@ impl Inspector {
                 self.auto_exposure();
             }
         });
+        egui::ComboBox::from_label("tone mapper")
+            .selected_text(self.tonemap.name())
+            .show_ui(ui, |ui| {
+                for t in glint_core::tonemap::Tonemap::ALL {
+                    ui.selectable_value(&mut self.tonemap, t, t.name());
+                }
+            });
         ui.horizontal(|ui| {
             ui.checkbox(&mut self.paused, "pause");
             if ui.button("reset").clicked() {

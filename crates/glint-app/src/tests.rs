@@ -71,6 +71,10 @@ fn temp_dir(name: &str) -> PathBuf {
     d
 }
 
+/// An alpha edit reaches the GPU's materials and resets; exposure, its
+/// "auto" and the tone mapper are display-only, and the texture shown
+/// under the tone mapper picked in its combo is what a PNG of the same
+/// passes gets, to 1/255 (the texture left at `clamp` is 73/255 off).
 #[test]
 fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
     let mut h = harness();
@@ -131,6 +135,40 @@ fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
         app.message.starts_with("exposure auto: "),
         "{}",
         app.message
+    );
+    // The tone mapper is display-only too, and the texture the inspector
+    // shows is the bytes a PNG of the same passes gets under it.
+    let passes = h.state().a.renderer.passes;
+    h.get_by_label("tone mapper").click();
+    h.run_steps(3);
+    h.get_by_label("neutral").click();
+    // The texture is registered before the panel runs: one frame more
+    // shows the choice.
+    h.run_steps(2);
+    let app = h.state_mut();
+    assert_eq!(app.tonemap, glint_core::tonemap::Tonemap::Neutral);
+    assert_eq!(
+        app.a.renderer.passes, passes,
+        "the tone mapper reset the accumulation"
+    );
+    let shown = app.a.renderer.read_display().unwrap();
+    let film = app.a.renderer.readback().unwrap();
+    let want = glint_core::image_io::to_srgb8_with(
+        &film.mean(),
+        app.exposure,
+        glint_core::tonemap::Tonemap::Neutral,
+    );
+    let worst = shown
+        .chunks_exact(4)
+        .zip(want.chunks_exact(3))
+        .flat_map(|(a, b)| (0..3).map(move |c| (i32::from(a[c]) - i32::from(b[c])).abs()))
+        .max()
+        .unwrap();
+    // Within 1/255: the display divides the f32 sums, the read-back mean
+    // adds their Kahan compensation. The texture left at clamp is 73/255 off.
+    assert!(
+        worst <= 1,
+        "the display differs from the PNG's bytes by {worst}/255"
     );
 }
 

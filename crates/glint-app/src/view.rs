@@ -81,6 +81,7 @@ impl View {
         &mut self,
         frame: &eframe::Frame,
         exposure: f32,
+        tonemap: glint_core::tonemap::Tonemap,
         stale: &mut Vec<egui::TextureId>,
     ) {
         let Some(rs) = frame.wgpu_render_state() else {
@@ -88,7 +89,7 @@ impl View {
         };
         let view = self
             .renderer
-            .update_display(exposure)
+            .update_display_tonemapped(exposure, tonemap)
             .create_view(&Default::default());
         let mut renderer = rs.renderer.write();
         for stale in stale.drain(..) {

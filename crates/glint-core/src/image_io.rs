@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 
 use crate::atomic_write::{WriteError, write_atomic};
+use crate::tonemap::Tonemap;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ImageError {
@@ -17,12 +18,15 @@ pub enum ImageError {
     Read { path: PathBuf, message: String },
 }
 
-/// Linear to sRGB transfer (IEC 61966-2-1).
+/// Linear to sRGB transfer (IEC 61966-2-1), the power `x^(1/2.4)` as
+/// `e^{ln x / 2.4}` with glint's own `exp` and `log` ([`crate::math`]), so
+/// that the inspector's display shader (`display.wgsl`) gives the same
+/// bytes.
 pub fn linear_to_srgb(x: f32) -> f32 {
     if x <= 0.003_130_8 {
         12.92 * x.max(0.0)
     } else {
-        1.055 * x.min(1.0).powf(1.0 / 2.4) - 0.055
+        1.055 * crate::math::exp(crate::math::log(x.min(1.0)) / 2.4) - 0.055
     }
 }
 
@@ -93,10 +97,20 @@ pub fn auto_exposure(pixels: &[[f32; 3]]) -> Option<AutoExposure> {
 
 /// 8-bit sRGB bytes of a linear image scaled by 2^exposure, clipped to 1.
 pub fn to_srgb8(pixels: &[[f32; 3]], exposure: f32) -> Vec<u8> {
+    to_srgb8_with(pixels, exposure, Tonemap::Clamp)
+}
+
+/// 8-bit sRGB bytes of a linear image scaled by 2^exposure and tone mapped
+/// by `tonemap` ([`crate::tonemap`]).
+pub fn to_srgb8_with(pixels: &[[f32; 3]], exposure: f32, tonemap: Tonemap) -> Vec<u8> {
     let scale = exposure.exp2();
     pixels
         .iter()
-        .flat_map(|p| p.map(|c| (linear_to_srgb(c * scale) * 255.0 + 0.5).clamp(0.0, 255.0) as u8))
+        .flat_map(|p| {
+            let c = tonemap.apply(glam::Vec3::from(*p) * scale);
+            c.to_array()
+                .map(|c| (linear_to_srgb(c) * 255.0 + 0.5).clamp(0.0, 255.0) as u8)
+        })
         .collect()
 }
 
@@ -108,13 +122,26 @@ pub fn save_image(
     pixels: &[[f32; 3]],
     exposure: f32,
 ) -> Result<(), ImageError> {
+    save_image_tonemapped(path, width, height, pixels, exposure, Tonemap::Clamp)
+}
+
+/// [`save_image`] with a PNG's tone mapper (an EXR stays linear: neither
+/// the exposure nor the tone mapper touch it).
+pub fn save_image_tonemapped(
+    path: &Path,
+    width: u32,
+    height: u32,
+    pixels: &[[f32; 3]],
+    exposure: f32,
+    tonemap: Tonemap,
+) -> Result<(), ImageError> {
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("png") => Ok(write_atomic(path, |tmp| {
-            let bytes = to_srgb8(pixels, exposure);
+            let bytes = to_srgb8_with(pixels, exposure, tonemap);
             image::save_buffer_with_format(
                 tmp,
                 &bytes,

@@ -46,6 +46,7 @@ pub mod rng;
 pub mod sampling;
 pub mod scene;
 pub mod texture;
+pub mod tonemap;
 pub mod transform;
 
 pub use glam;

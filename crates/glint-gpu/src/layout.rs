@@ -125,5 +125,6 @@ pub struct DisplayParams {
     pub preview_stride: u32,
     /// Rows of preview blocks done.
     pub preview_rows: u32,
-    pub _pad0: u32,
+    /// The tone mapper (`glint_core::tonemap::Tonemap` as its tag).
+    pub tonemap: u32,
 }

@@ -68,6 +68,7 @@ pub const METALLIC_ROUGHNESS: ShaderFile = wgsl!("metallic_roughness.wgsl");
 pub const TEXTURE_PARITY: ShaderFile = wgsl!("texture_parity.wgsl");
 pub const ENVIRONMENT_MAP_PARITY: ShaderFile = wgsl!("environment_map_parity.wgsl");
 pub const DISPLAY: ShaderFile = wgsl!("display.wgsl");
+pub const DISPLAY_TONEMAP: ShaderFile = wgsl!("display_tonemap.wgsl");
 pub const PARITY: ShaderFile = wgsl!("brdf_parity.wgsl");
 pub const MODEL_PARITY: ShaderFile = wgsl!("model_parity.wgsl");
 pub const RNG_PARITY: ShaderFile = wgsl!("rng_parity.wgsl");
@@ -209,9 +210,10 @@ pub fn rng_parity_source() -> String {
     compose(&[RNG_SET, &[RNG_PARITY]])
 }
 
-/// The display kernel (`tonemap`): accumulation → sRGB Rgba8Unorm texture.
+/// The display kernel (`tonemap`): accumulation → tone mapped sRGB
+/// Rgba8Unorm texture, its powers through glint's own exp and log.
 pub fn display_source() -> String {
-    compose(&[&[DISPLAY]])
+    compose(&[&[COMMON, MATH, DISPLAY_TONEMAP, DISPLAY]])
 }
 
 /// Test kernel: plain against Kahan f32 accumulation (`accumulate_demo`).

@@ -1463,27 +1463,38 @@ fn srgb_worst(rgba: &[u8], srgb: &[u8], pixels: std::ops::Range<usize>) -> i32 {
         .unwrap()
 }
 
-/// The inspector's texture: the GPU tonemaps the accumulation into sRGB
-/// bytes equal (within 1/255: the GPU's pow differs by a few ULP) to what
-/// glint-core writes into a PNG from the read-back mean.
+/// The inspector's texture: the GPU tone maps the accumulation into sRGB
+/// bytes equal to what glint-core writes into a PNG from the read-back
+/// mean, bit for bit, under every tone mapper (`glint_core::tonemap`) and
+/// at two exposures (1 and 4 stops: the Cornell box's lamp and walls
+/// pushed into every operator's compression). Both sides take the sRGB
+/// power and AgX's through glint's own exp and log; the GPU's `pow` was 1/255
+/// off before.
 #[test]
 fn display_texture_matches_cpu_tonemapping() {
+    use glint_core::tonemap::Tonemap;
     let ctx = ctx();
     let scene = load_scene("cornell", &LoadOptions::default()).unwrap();
     let mut r = default_renderer(&ctx, &scene, 40, 30);
     for _ in 0..4 {
         r.add_pass().unwrap();
     }
-    r.update_display(1.0);
-    let rgba = r.read_display().unwrap();
     let film = r.readback().unwrap();
-    let srgb = glint_core::image_io::to_srgb8(&film.mean(), 1.0);
-    assert!(rgba.chunks_exact(4).all(|px| px[3] == 255));
-    let worst = srgb_worst(&rgba, &srgb, 0..rgba.len() / 4);
-    assert!(
-        worst <= 1,
-        "display texture differs from the CPU tonemap by {worst}/255"
-    );
+    for t in Tonemap::ALL {
+        for exposure in [1.0f32, 4.0] {
+            r.update_display_tonemapped(exposure, t);
+            let rgba = r.read_display().unwrap();
+            let srgb = glint_core::image_io::to_srgb8_with(&film.mean(), exposure, t);
+            assert!(rgba.chunks_exact(4).all(|px| px[3] == 255));
+            let worst = srgb_worst(&rgba, &srgb, 0..rgba.len() / 4);
+            assert_eq!(
+                worst,
+                0,
+                "{} at exposure {exposure}: the display texture differs from the CPU's bytes by {worst}/255",
+                t.name()
+            );
+        }
+    }
 }
 
 /// Mid-pass, the rows the pass in progress has reached hold one sample more

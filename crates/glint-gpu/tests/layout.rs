@@ -415,7 +415,7 @@ fn display_params_match_wgsl_reflection() {
                 row_cursor,
                 preview_stride,
                 preview_rows,
-                _pad0
+                tonemap
             ]
         )],
     );
@@ -689,4 +689,31 @@ fn check(source: &str, expected: Vec<RustLayout>) {
             );
         }
     }
+}
+
+/// display_tonemap.wgsl's `TONEMAP_*` tags are glint-core's `Tonemap`
+/// discriminants, one for each operator.
+#[test]
+fn tonemap_tags_are_the_rust_ones() {
+    use glint_core::tonemap::Tonemap;
+    let module =
+        naga::front::wgsl::parse_str(&glint_gpu::shader::display_source()).expect("parses");
+    let mut seen = 0;
+    for (_, c) in module.constants.iter() {
+        let name = c.name.clone().expect("named constant");
+        let Some(op) = name.strip_prefix("TONEMAP_") else {
+            continue;
+        };
+        let naga::Expression::Literal(naga::Literal::U32(tag)) = module.global_expressions[c.init]
+        else {
+            panic!("{name} is not a u32 literal");
+        };
+        let t = Tonemap::ALL
+            .into_iter()
+            .find(|t| t.name().eq_ignore_ascii_case(op))
+            .unwrap_or_else(|| panic!("{name} names no Tonemap"));
+        assert_eq!(t as u32, tag, "{name}");
+        seen += 1;
+    }
+    assert_eq!(seen, Tonemap::ALL.len(), "a TONEMAP_ tag per operator");
 }

@@ -5,6 +5,7 @@
 use super::{GpuRenderer, PARAMS_USAGE, PREVIEW_STRIDE};
 use crate::device::GpuError;
 use crate::layout::DisplayParams;
+use glint_core::tonemap::Tonemap;
 
 /// The tonemapped texture the inspector registers with egui.
 pub(super) struct Display {
@@ -23,6 +24,12 @@ impl GpuRenderer {
     /// blocks where it has reached them and else keep the previous image, so
     /// an edit sweeps over the old picture instead of black.
     pub fn update_display(&mut self, exposure: f32) -> &wgpu::Texture {
+        self.update_display_tonemapped(exposure, Tonemap::Clamp)
+    }
+
+    /// [`Self::update_display`] through the tone mapper `tonemap`
+    /// (`display_tonemap.wgsl`, glint-core's `Tonemap` bit for bit).
+    pub fn update_display_tonemapped(&mut self, exposure: f32, tonemap: Tonemap) -> &wgpu::Texture {
         if self.display.is_none() {
             self.display = Some(self.create_display());
         }
@@ -39,7 +46,7 @@ impl GpuRenderer {
             } else {
                 0
             },
-            ..Default::default()
+            tonemap: tonemap as u32,
         };
         self.ctx
             .queue
