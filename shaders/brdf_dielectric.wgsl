@@ -42,7 +42,7 @@ fn absorption_channel(c: f32, d: f32) -> f32 {
 }
 
 fn absorption_of_attenuation(colour: vec3<f32>, distance: f32) -> vec3<f32> {
-    let d = max(distance, ATTENUATION_DISTANCE_MIN);
+    let d = clamp(distance, ATTENUATION_DISTANCE_MIN, ATTENUATION_DISTANCE_MAX);
     return vec3<f32>(absorption_channel(colour.x, d), absorption_channel(colour.y, d), absorption_channel(colour.z, d));
 }
 

@@ -91,6 +91,7 @@ const GLTF_TRANSMISSION_FEATURE: u32 = 65536u;
 const DIELECTRIC_ENTERING_WORD: u32 = 9u;
 const DIELECTRIC_IOR_MIN: f32 = 1.01;
 const ATTENUATION_DISTANCE_MIN: f32 = 1.0e-6;
+const ATTENUATION_DISTANCE_MAX: f32 = 1.0e6;
 // brdf::dielectric::MicrofacetKind: the rough dielectric's distribution.
 const MICROFACET_PHONG: u32 = 0u;
 // f32::MAX: the absorption of a black attenuation channel.

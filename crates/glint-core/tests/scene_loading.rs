@@ -1157,3 +1157,24 @@ fn an_edit_says_what_it_changed() {
         LightsChange::Emitters
     );
 }
+
+/// A glass whose metalness comes from its metallicRoughnessTexture with
+/// glTF's default metallicFactor 1 (GlassHurricaneCandleHolder's): its
+/// factors alone give τ = (1 − 1)·1 = 0, its texels metal 0 and τ = 1, so
+/// the scene must ask for the GPU's glass branch by the transmission
+/// factor. Deciding it by the factors' τ compiled the glass out and drew
+/// the holder opaque on the GPU only.
+#[test]
+fn a_textured_glass_asks_for_the_glass_pipeline() {
+    let path = format!(
+        "{}/../../tests/data/gltf/GlassHurricaneCandleHolder/GlassHurricaneCandleHolder.gltf",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let scene = load_scene(&path, &LoadOptions::default()).unwrap();
+    assert_ne!(
+        scene.model_kinds_mask() & glint_core::scene::GLTF_TRANSMISSION_FEATURE,
+        0,
+        "mask {:#x}",
+        scene.model_kinds_mask()
+    );
+}

@@ -107,6 +107,10 @@ fn wgsl_constants_are_the_rust_constants() {
             "ATTENUATION_DISTANCE_MIN",
             Value::F32(glint_core::brdf::dielectric::ATTENUATION_DISTANCE_MIN),
         ),
+        (
+            "ATTENUATION_DISTANCE_MAX",
+            Value::F32(glint_core::brdf::dielectric::ATTENUATION_DISTANCE_MAX),
+        ),
         ("F32_MAX", Value::F32(f32::MAX)),
         (
             "MICROFACET_PHONG",

@@ -126,7 +126,7 @@ pub const PARAMS: &[Param] = &[
         kind: ParamKind::Scalar {
             default: 1.0,
             min: ATTENUATION_DISTANCE_MIN,
-            max: 1.0e6,
+            max: ATTENUATION_DISTANCE_MAX,
             scale: Scale::Log,
         },
         doc: "Distance inside, in scene units, after which light keeps attenuation_color.",
@@ -136,13 +136,17 @@ pub const PARAMS: &[Param] = &[
 /// The shortest attenuation distance: a parameter the user gives, kept
 /// clear of 0 (where `σ = −ln c / d` is not a number).
 pub const ATTENUATION_DISTANCE_MIN: f32 = 1.0e-6;
+/// The longest: beyond it a volume's absorption is below f32's resolution
+/// over any scene's size, and the parameter is treated as it.
+pub const ATTENUATION_DISTANCE_MAX: f32 = 1.0e6;
 
 /// Beer–Lambert's absorption coefficient of a volume whose light keeps
 /// `colour` after `distance`, `σ = −ln(c)/d` per channel (KHR_materials_volume),
-/// with `c` held to [0, 1]: 0 for white, `f32::MAX` for a black channel.
-/// Mirrored by `absorption_of_attenuation` in WGSL.
+/// with `c` held to [0, 1] and `d` to [`ATTENUATION_DISTANCE_MIN`,
+/// `ATTENUATION_DISTANCE_MAX`]: 0 for white, `f32::MAX` for a black
+/// channel. Mirrored by `absorption_of_attenuation` in WGSL.
 pub fn absorption_of_attenuation(colour: Vec3, distance: f32) -> Vec3 {
-    let d = distance.max(ATTENUATION_DISTANCE_MIN);
+    let d = distance.clamp(ATTENUATION_DISTANCE_MIN, ATTENUATION_DISTANCE_MAX);
     let sigma = |c: f32| {
         if c >= 1.0 {
             0.0

@@ -90,7 +90,9 @@
 use glam::Vec3;
 use std::f32::consts::PI;
 
-use super::dielectric::{ATTENUATION_DISTANCE_MIN, MicrofacetKind, RoughDielectric};
+use super::dielectric::{
+    ATTENUATION_DISTANCE_MAX, ATTENUATION_DISTANCE_MIN, MicrofacetKind, RoughDielectric,
+};
 use super::ggx::{GgxNdf, ggx_albedo, ggx_alpha_from_roughness};
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 use super::phong::G1Form;
@@ -273,7 +275,7 @@ pub const PARAMS: &[Param] = &[
         kind: ParamKind::Scalar {
             default: 1.0,
             min: ATTENUATION_DISTANCE_MIN,
-            max: 1.0e6,
+            max: ATTENUATION_DISTANCE_MAX,
             scale: Scale::Log,
         },
         doc: "Distance inside the volume, in scene units, after which light keeps attenuation_color.",

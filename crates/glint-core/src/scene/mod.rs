@@ -224,15 +224,15 @@ impl Scene {
 
     /// The scattering models its materials use, one bit per
     /// [`crate::brdf::ModelKind`] tag, and [`GLTF_TRANSMISSION_FEATURE`]
-    /// where a glTF material transmits (the GPU's `MODEL_KINDS`, on which
+    /// where a glTF material's transmission factor is above 0 (the GPU's `MODEL_KINDS`, on which
     /// its pipeline is specialised: no transmission code without a
     /// dielectric or a transmissive glTF material).
     pub fn model_kinds_mask(&self) -> u32 {
         self.materials.iter().fold(0, |mask, m| {
-            let transmits = m
-                .model
-                .as_gltf_pbr()
-                .is_some_and(|g| g.transmission_weight() > 0.0);
+            // The factor, not τ: a texture may lower the metalness the
+            // factor gives (glTF's default metallicFactor is 1), never
+            // raise the transmission.
+            let transmits = m.model.as_gltf_pbr().is_some_and(|g| g.transmission > 0.0);
             mask | 1 << m.model.kind() as u32
                 | if transmits {
                     GLTF_TRANSMISSION_FEATURE

@@ -148,6 +148,11 @@ pub(super) fn map_material(
     let mut emission = Vec3::from(m.emissive_factor()) * m.emissive_strength().unwrap_or(1.0);
     let (mut slots, mut refs, alpha) = match m.pbr_specular_glossiness() {
         Some(sg) => {
+            if transmission.is_some() {
+                b.warn_once(format!(
+                    "{path}: material '{name}': its transmission is ignored: it is a KHR_materials_pbrSpecularGlossiness material, which glint maps without one"
+                ));
+            }
             if sg.specular_glossiness_texture().is_some() {
                 b.warn_once(format!(
                     "{path}: material '{name}': the specularGlossinessTexture is not read yet; its factors are used"
@@ -223,10 +228,15 @@ pub(super) fn map_material(
                 // KHR_materials_volume: an infinite attenuation distance
                 // (its default) absorbs nothing, written as white.
                 let (thickness, colour, distance) = match &volume {
+                    // Held to the model's range (validation refused ≤ 0),
+                    // where the absorption is the same to f32.
                     Some(v) if v.attenuation_distance().is_finite() => (
                         v.thickness_factor(),
                         Vec3::from(v.attenuation_color()),
-                        v.attenuation_distance(),
+                        v.attenuation_distance().clamp(
+                            crate::brdf::dielectric::ATTENUATION_DISTANCE_MIN,
+                            crate::brdf::dielectric::ATTENUATION_DISTANCE_MAX,
+                        ),
                     ),
                     Some(v) => (v.thickness_factor(), Vec3::ONE, 1.0),
                     None => (0.0, Vec3::ONE, 1.0),
