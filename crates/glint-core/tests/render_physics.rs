@@ -15,7 +15,7 @@ use glint_core::scene::{Scene, SceneParts, Sphere, Triangle};
 mod support;
 use support::{
     GLASS_FURNACES, GLASS_W, SLAB_SPP, SLAB_W, channel_means, check_glass_furnace, check_slab,
-    glass_furnace, glass_scene, glass_settings, square_camera, test_data,
+    glass_furnace, glass_scene, glass_settings, pixels_where, square_camera, test_data,
 };
 
 fn quad(c: Vec3, u: Vec3, v: Vec3, m: u32) -> [Triangle; 2] {
@@ -275,28 +275,6 @@ fn mirrors_films() -> (Scene, Vec<(MisMode, Film)>) {
         })
         .collect();
     (scene, films)
-}
-
-/// The pixels of a `w × h` image whose ray through the pixel centre
-/// satisfies `keep`, by index.
-fn pixels_where(
-    scene: &Scene,
-    w: usize,
-    h: usize,
-    keep: impl Fn(&glint_core::ray::Ray) -> bool,
-) -> Vec<usize> {
-    let aspect = w as f32 / h as f32;
-    (0..w * h)
-        .filter(|&i| {
-            let (x, y) = (i % w, i / w);
-            let ray = scene.camera().ray(
-                (x as f32 + 0.5) / w as f32,
-                (y as f32 + 0.5) / h as f32,
-                aspect,
-            );
-            keep(&ray)
-        })
-        .collect()
 }
 
 /// Pixels whose primary ray (through the centre) hits one of `materials`.

@@ -114,24 +114,31 @@ pub const PARAMS: &[Param] = &[
         kind: ParamKind::Colour { default: [1.0; 3] },
         doc: "Tint of the refracted light, linear RGB (1: clear).",
     },
-    Param {
-        name: "attenuation_color",
-        label: "attenuation colour",
-        kind: ParamKind::Colour { default: [1.0; 3] },
-        doc: "Colour white light keeps after attenuation_distance inside, linear RGB (1: no absorption; Beer–Lambert).",
-    },
-    Param {
-        name: "attenuation_distance",
-        label: "attenuation distance",
-        kind: ParamKind::Scalar {
-            default: 1.0,
-            min: ATTENUATION_DISTANCE_MIN,
-            max: ATTENUATION_DISTANCE_MAX,
-            scale: Scale::Log,
-        },
-        doc: "Distance inside, in scene units, after which light keeps attenuation_color.",
-    },
+    ATTENUATION_COLOR,
+    ATTENUATION_DISTANCE,
 ];
+
+/// The volume's attenuation colour, declared once for every model with a
+/// volume (this one and glTF's glass).
+pub const ATTENUATION_COLOR: Param = Param {
+    name: "attenuation_color",
+    label: "attenuation colour",
+    kind: ParamKind::Colour { default: [1.0; 3] },
+    doc: "Colour white light keeps after attenuation_distance inside the volume, linear RGB (1: no absorption; Beer–Lambert, KHR_materials_volume).",
+};
+
+/// The distance [`ATTENUATION_COLOR`] is measured at.
+pub const ATTENUATION_DISTANCE: Param = Param {
+    name: "attenuation_distance",
+    label: "attenuation distance",
+    kind: ParamKind::Scalar {
+        default: 1.0,
+        min: ATTENUATION_DISTANCE_MIN,
+        max: ATTENUATION_DISTANCE_MAX,
+        scale: Scale::Log,
+    },
+    doc: "Distance inside the volume, in scene units, after which light keeps attenuation_color.",
+};
 
 /// The shortest attenuation distance: a parameter the user gives, kept
 /// clear of 0 (where `σ = −ln c / d` is not a number).

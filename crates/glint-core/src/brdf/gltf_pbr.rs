@@ -90,9 +90,7 @@
 use glam::Vec3;
 use std::f32::consts::PI;
 
-use super::dielectric::{
-    ATTENUATION_DISTANCE_MAX, ATTENUATION_DISTANCE_MIN, MicrofacetKind, RoughDielectric,
-};
+use super::dielectric::{ATTENUATION_COLOR, ATTENUATION_DISTANCE, MicrofacetKind, RoughDielectric};
 use super::ggx::{GgxNdf, ggx_albedo, ggx_alpha_from_roughness};
 use super::params::{Param, ParamKind, ParamMut, ParamValue, Scale};
 use super::phong::G1Form;
@@ -263,23 +261,8 @@ pub const PARAMS: &[Param] = &[
         },
         doc: "0: the glass is a thin wall (no bending); above 0 the mesh bounds a volume that refracts and absorbs (KHR_materials_volume; glint traces the real thickness).",
     },
-    Param {
-        name: "attenuation_color",
-        label: "attenuation colour",
-        kind: ParamKind::Colour { default: [1.0; 3] },
-        doc: "Colour white light keeps after attenuation_distance inside the volume, linear RGB (KHR_materials_volume).",
-    },
-    Param {
-        name: "attenuation_distance",
-        label: "attenuation distance",
-        kind: ParamKind::Scalar {
-            default: 1.0,
-            min: ATTENUATION_DISTANCE_MIN,
-            max: ATTENUATION_DISTANCE_MAX,
-            scale: Scale::Log,
-        },
-        doc: "Distance inside the volume, in scene units, after which light keeps attenuation_color.",
-    },
+    ATTENUATION_COLOR,
+    ATTENUATION_DISTANCE,
 ];
 
 impl Default for GltfPbr {

@@ -81,18 +81,9 @@ pub const FURNACE_L: Vec3 = Vec3::new(1.0, 2.0, 0.5);
 pub fn check_glass_furnace(scene: &Scene, film: &Film, alpha: f32) -> Result<(), String> {
     let (w, h) = (film.width as usize, film.height as usize);
     let (m, v) = (film.mean(), film.variance_of_mean());
-    let aspect = w as f32 / h as f32;
-    let covered: Vec<usize> = (0..w * h)
-        .filter(|&i| {
-            let (x, y) = (i % w, i / w);
-            let ray = scene.camera().ray(
-                (x as f32 + 0.5) / w as f32,
-                (y as f32 + 0.5) / h as f32,
-                aspect,
-            );
-            (ray.origin + ray.dir * (-ray.origin.dot(ray.dir))).length() < 0.45
-        })
-        .collect();
+    let covered = pixels_where(scene, w, h, |ray| {
+        (ray.origin + ray.dir * (-ray.origin.dot(ray.dir))).length() < 0.45
+    });
     if covered.len() <= 100 {
         return Err(format!("{} covered pixels", covered.len()));
     }
@@ -157,4 +148,26 @@ pub fn check_slab(film: &Film) -> Result<(), String> {
         }
     }
     Ok(())
+}
+
+/// The pixels of a `w × h` image whose ray through the pixel centre
+/// satisfies `keep`, by index.
+pub fn pixels_where(
+    scene: &Scene,
+    w: usize,
+    h: usize,
+    keep: impl Fn(&glint_core::ray::Ray) -> bool,
+) -> Vec<usize> {
+    let aspect = w as f32 / h as f32;
+    (0..w * h)
+        .filter(|&i| {
+            let (x, y) = (i % w, i / w);
+            let ray = scene.camera().ray(
+                (x as f32 + 0.5) / w as f32,
+                (y as f32 + 0.5) / h as f32,
+                aspect,
+            );
+            keep(&ray)
+        })
+        .collect()
 }
