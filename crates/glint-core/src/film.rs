@@ -32,6 +32,24 @@ pub fn film_bytes(width: u32, height: u32) -> u64 {
     u64::from(width) * u64::from(height) * 48
 }
 
+/// A sample as the film takes it, and whether it was dropped: a
+/// non-finite one counts as 0 (and is counted).
+pub fn finite_sample(c: Vec3) -> (Vec3, u64) {
+    if c.is_finite() {
+        (c, 0)
+    } else {
+        (Vec3::ZERO, 1)
+    }
+}
+
+fn add_sample(s: &mut [f64; 3], s2: &mut [f64; 3], c: Vec3) {
+    for k in 0..3 {
+        let v = f64::from(c[k]);
+        s[k] += v;
+        s2[k] += v * v;
+    }
+}
+
 impl Film {
     pub fn new(width: u32, height: u32) -> Self {
         let n = (width as usize) * (height as usize);
@@ -57,23 +75,25 @@ impl Film {
             .map(|(y, (row, row_sq))| {
                 let mut dropped = 0;
                 for x in 0..w {
-                    let c = radiance(x, y as u32);
-                    let c = if c.is_finite() {
-                        c
-                    } else {
-                        dropped += 1;
-                        Vec3::ZERO
-                    };
-                    let (s, s2) = (&mut row[x as usize], &mut row_sq[x as usize]);
-                    for k in 0..3 {
-                        let v = f64::from(c[k]);
-                        s[k] += v;
-                        s2[k] += v * v;
-                    }
+                    let (c, d) = finite_sample(radiance(x, y as u32));
+                    dropped += d;
+                    add_sample(&mut row[x as usize], &mut row_sq[x as usize], c);
                 }
                 dropped
             })
             .sum();
+        self.dropped += dropped;
+        self.passes += 1;
+    }
+
+    /// Adds one pass traced elsewhere (`samples` row by row, already
+    /// through [`finite_sample`], `dropped` of them non-finite): the sums
+    /// are those [`Film::accumulate_pass`] makes of the same samples.
+    pub fn add_pass(&mut self, samples: &[Vec3], dropped: u64) {
+        assert_eq!(samples.len(), self.sum.len(), "a pass covers the film");
+        for ((s, s2), &c) in self.sum.iter_mut().zip(&mut self.sum_sq).zip(samples) {
+            add_sample(s, s2, c);
+        }
         self.dropped += dropped;
         self.passes += 1;
     }

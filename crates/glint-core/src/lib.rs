@@ -19,6 +19,7 @@
 //! - [`process`]: the process's resident memory.
 
 pub mod atomic_write;
+pub mod background;
 pub mod brdf;
 pub mod builder;
 pub mod builtin;

@@ -423,6 +423,40 @@ impl Scene {
         Ok(change)
     }
 
+    /// Makes this copy of `source` follow an edit `source` reported as
+    /// `change` (a renderer that holds its own copy of the document's
+    /// scene, as the inspector's CPU backend does): the edited material,
+    /// its factors and slots, the environment's radiance and the light
+    /// set's probabilities are copied, nothing else. False, copying
+    /// nothing, when emitters appeared or went: the triangles' and spheres'
+    /// light indices moved, so the copy is to be made again.
+    pub fn follow(&mut self, source: &Scene, change: &SceneChange) -> bool {
+        if change.lights == LightsChange::Emitters {
+            return false;
+        }
+        if let Some(i) = change.material {
+            self.materials[i].clone_from(&source.materials[i]);
+            if let (Some(mine), Some(theirs)) = (
+                self.material_textures.get_mut(i),
+                source.material_textures.get(i),
+            ) {
+                if mine.slot(Slot::Emissive) != theirs.slot(Slot::Emissive) {
+                    self.emissive_texel_means
+                        .clone_from(&source.emissive_texel_means);
+                }
+                *mine = *theirs;
+            }
+            self.textures_off.clone_from(&source.textures_off);
+        }
+        if change.environment {
+            self.environment = source.environment;
+        }
+        if change.lights == LightsChange::Weights {
+            self.lights.clone_from(&source.lights);
+        }
+        true
+    }
+
     /// Takes the studio away (a `base` tweak brought light of its own): its
     /// two spheres, its warning, and its environment unless `keep_environment`
     /// (the tweak's replaced it). The scene must then still have light.
