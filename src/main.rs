@@ -52,6 +52,19 @@ struct ViewArgs {
     /// BRDF has none).
     #[arg(long)]
     ggx_compensation: bool,
+    /// Which renderer traces: `cpu`, the reference on worker threads;
+    /// `gpu`, the WGSL mirror; `auto`, the CPU where the only adapter is
+    /// a software one (lavapipe: the mirror runs at a fifth of the CPU's
+    /// speed there), else the GPU.
+    #[arg(long, value_enum, default_value = "auto")]
+    backend: ViewBackend,
+}
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum ViewBackend {
+    Auto,
+    Cpu,
+    Gpu,
 }
 
 fn view(args: ViewArgs) -> anyhow::Result<()> {
@@ -62,6 +75,11 @@ fn view(args: ViewArgs) -> anyhow::Result<()> {
         sweep_alpha: args.sweep_alpha,
         gltf_brdf: args.gltf_brdf.into(),
         ggx_compensation: args.ggx_compensation,
+        backend: match args.backend {
+            ViewBackend::Auto => glint_app::Backend::Auto,
+            ViewBackend::Cpu => glint_app::Backend::Cpu,
+            ViewBackend::Gpu => glint_app::Backend::Gpu,
+        },
     })
     .map_err(anyhow::Error::msg)
 }
@@ -82,6 +100,7 @@ fn main() {
             sweep_alpha: false,
             gltf_brdf: cmd::render::GltfBrdfArg::Ggx,
             ggx_compensation: false,
+            backend: ViewBackend::Auto,
         }),
         Some(Command::View(args)) => view(args),
         Some(Command::Brdf(args)) => cmd::brdf::run(&args),

@@ -40,6 +40,7 @@ use glint_gpu::GpuContext;
 use document::Document;
 use script::Script;
 use telemetry::{INTERACTION_HOLD, Telemetry};
+pub use view::Backend;
 use view::View;
 
 /// What `glint view` was asked to do.
@@ -59,6 +60,8 @@ pub struct ViewerOptions {
     pub gltf_brdf: glint_core::io::GltfBrdf,
     /// The GGX energy compensation (`--ggx-compensation`).
     pub ggx_compensation: bool,
+    /// Which renderer traces (`--backend`).
+    pub backend: Backend,
 }
 
 /// Rows of the inspector's render; the width follows the camera's aspect.
@@ -115,6 +118,9 @@ pub fn request_adapter_limits(setup: &mut egui_wgpu::WgpuSetup, label: &'static 
 pub struct Inspector {
     doc: Document,
     ctx: GpuContext,
+    /// The renderer the views trace with ([`Backend::Cpu`] or
+    /// [`Backend::Gpu`]: resolved from the adapter).
+    backend: Backend,
     /// The trace settings; `settings.mis` is the main view's MIS mode.
     settings: TraceSettings,
     /// The BRDF of glTF files' materials, for the files opened later.
@@ -142,6 +148,10 @@ pub struct Inspector {
     picked: String,
     /// When the accumulation last restarted (the noise plot's zero).
     restarted: Instant,
+    /// When the edit being applied began: its latencies count from there,
+    /// the renderers' share of applying it included (the CPU backend
+    /// waits for the chunk in flight).
+    edit_began: Option<Instant>,
     telemetry: Telemetry,
     script: Script,
     /// The device is gone: no more GPU work; the scene is kept and saved.
@@ -174,11 +184,12 @@ impl Inspector {
             ggx_compensation: opts.ggx_compensation,
             ..TraceSettings::default()
         };
-        let a =
-            View::new(&ctx, &scene, &settings, settings.mis, size).map_err(|e| e.to_string())?;
+        let backend = opts.backend.resolve(&ctx);
+        let a = View::new(backend, &ctx, &scene, &settings, settings.mis, size)?;
         let mut app = Self {
             doc: Document::new(scene, scene_name),
             ctx,
+            backend,
             settings,
             gltf_brdf: opts.gltf_brdf,
             a,
@@ -195,6 +206,7 @@ impl Inspector {
             message: String::new(),
             picked: String::new(),
             restarted: Instant::now(),
+            edit_began: None,
             telemetry: Telemetry::default(),
             script: Script::new(opts),
             lost: false,
@@ -208,12 +220,12 @@ impl Inspector {
 
     /// Passes accumulated since the last reset.
     pub fn passes(&self) -> u32 {
-        self.a.renderer.passes
+        self.a.tracer.passes()
     }
 
     /// The accumulation starts again (edit, MIS switch, reset, new scene).
     fn restarted(&mut self) {
-        let now = Instant::now();
+        let now = self.edit_began.take().unwrap_or_else(Instant::now);
         self.restarted = now;
         self.a.noise.restart();
         if let Some(b) = &mut self.b {
@@ -225,10 +237,17 @@ impl Inspector {
     /// A view of the current scene and settings under `mis`. A failure is
     /// shown in the panel and gives no view.
     fn view_for(&mut self, mis: MisMode) -> Option<View> {
-        match View::new(&self.ctx, &self.doc.scene, &self.settings, mis, self.size) {
+        match View::new(
+            self.backend,
+            &self.ctx,
+            &self.doc.scene,
+            &self.settings,
+            mis,
+            self.size,
+        ) {
             Ok(v) => Some(v),
             Err(e) => {
-                self.message = e.to_string();
+                self.message = e;
                 None
             }
         }
@@ -261,7 +280,7 @@ impl Inspector {
         }
         if on {
             self.b = self.view_for(self.mis_b);
-            self.a.renderer.reset();
+            self.a.tracer.reset();
             self.restarted();
         }
     }
@@ -284,21 +303,23 @@ impl Inspector {
     /// environment) and, when it is taken, hands what changed to the
     /// views; a refused one says why.
     fn edit(&mut self, edit: impl FnOnce(&mut Document) -> Result<SceneChange, String>) {
+        self.edit_began = Some(Instant::now());
         match edit(&mut self.doc) {
             Ok(change) => self.scene_changed(&change),
             Err(e) => self.message = e,
         }
+        self.edit_began = None;
     }
 
-    /// Hands what an edit changed to both views (`GpuRenderer::apply`);
+    /// Hands what an edit changed to both views (`Tracer::apply`);
     /// they are rebuilt when emitters appeared or went.
     fn scene_changed(&mut self, change: &SceneChange) {
         if *change == SceneChange::NONE {
             return;
         }
         let scene = &self.doc.scene;
-        let applied = std::iter::once(&mut self.a.renderer)
-            .chain(self.b.as_mut().map(|b| &mut b.renderer))
+        let applied = std::iter::once(&mut self.a.tracer)
+            .chain(self.b.as_mut().map(|b| &mut b.tracer))
             .all(|r| r.apply(scene, change));
         if !applied {
             self.rebuild();
@@ -313,11 +334,12 @@ impl Inspector {
         let Some(camera) = orbit.camera() else {
             return;
         };
+        self.edit_began = Some(Instant::now());
         self.orbit = orbit;
         self.doc.scene.set_camera(camera);
-        self.a.renderer.set_camera(&camera);
+        self.a.tracer.set_camera(&camera);
         if let Some(b) = &mut self.b {
-            b.renderer.set_camera(&camera);
+            b.tracer.set_camera(&camera);
         }
         self.restarted();
     }
@@ -349,17 +371,18 @@ impl Inspector {
         let Some(rotation) = self.doc.scene.set_environment_rotation(deg) else {
             return;
         };
-        self.a.renderer.set_environment_rotation(rotation);
+        self.edit_began = Some(Instant::now());
+        self.a.tracer.set_environment_rotation(deg, rotation);
         if let Some(b) = &mut self.b {
-            b.renderer.set_environment_rotation(rotation);
+            b.tracer.set_environment_rotation(deg, rotation);
         }
         self.restarted();
     }
 
     fn reset(&mut self) {
-        self.a.renderer.reset();
+        self.a.tracer.reset();
         if let Some(b) = &mut self.b {
-            b.renderer.reset();
+            b.tracer.reset();
         }
         self.restarted();
     }
@@ -369,9 +392,9 @@ impl Inspector {
         let spec = path.to_string_lossy().into_owned();
         let opened = Document::load(&spec, self.gltf_brdf).and_then(|scene| {
             let size = render_size(&scene);
-            View::new(&self.ctx, &scene, &self.settings, self.settings.mis, size)
+            let mis = self.settings.mis;
+            View::new(self.backend, &self.ctx, &scene, &self.settings, mis, size)
                 .map(|v| (scene, v, size))
-                .map_err(|e| e.to_string())
         });
         match opened {
             Ok((scene, v, size)) => {
@@ -420,10 +443,8 @@ impl Inspector {
     /// The accumulation with the pass in progress finished first, so that
     /// every pixel has the same sample count.
     fn whole_passes(&mut self) -> Result<glint_core::film::Film, String> {
-        let r = &mut self.a.renderer;
-        r.complete_pass()
-            .and_then(|()| r.readback())
-            .map_err(|e| e.to_string())
+        let r = &mut self.a.tracer;
+        r.complete_pass().and_then(|()| r.readback())
     }
 
     fn save_image(&mut self) {
@@ -443,7 +464,7 @@ impl Inspector {
             Ok(()) => format!(
                 "saved {} ({} spp, MIS {})",
                 path.display(),
-                self.a.renderer.passes,
+                self.a.tracer.passes(),
                 self.settings.mis.name()
             ),
             Err(e) => format!("cannot save the image: {e}"),
@@ -463,34 +484,39 @@ impl Inspector {
         eprintln!("error: {}", self.message);
     }
 
-    /// One frame of GPU work: passes within the frame budget, the noise
-    /// probes and the display textures.
+    /// One frame's work: the GPU's passes within the frame budget (the
+    /// CPU's run on their own thread), the noise probes and the display
+    /// textures.
     fn render_frame(&mut self, frame: &eframe::Frame, budget: std::time::Duration) {
         if let Err(e) = self.ctx.check_lost() {
             self.on_device_lost(e.to_string());
             return;
         }
-        if !self.paused {
-            let t0 = Instant::now();
-            match self.a.renderer.advance(budget) {
-                Ok(true) => self.telemetry.pass_done(),
-                Ok(false) => {}
-                Err(e) => self.message = e.to_string(),
-            }
-            if let Some(b) = &mut self.b
-                && let Err(e) = b.renderer.advance(budget.saturating_sub(t0.elapsed()))
-            {
-                self.message = e.to_string();
-            }
+        let running = !self.paused;
+        let t0 = Instant::now();
+        match self.a.tracer.advance(budget, running) {
+            Ok(true) => self.telemetry.pass_done(),
+            Ok(false) => {}
+            Err(e) => self.message = e,
+        }
+        if let Some(b) = &mut self.b
+            && let Err(e) = b
+                .tracer
+                .advance(budget.saturating_sub(t0.elapsed()), running)
+        {
+            self.message = e;
+        }
+        if running {
             let t = self.restarted.elapsed().as_secs_f64();
-            if let Some(d) = self.a.noise.probe(&self.a.renderer, t) {
+            if let Some(d) = self.a.noise.probe(&self.a.tracer, t) {
                 self.telemetry.dropped = d;
             }
             if let Some(b) = &mut self.b {
-                b.noise.probe(&b.renderer, t);
+                b.noise.probe(&b.tracer, t);
             }
-            let r = &self.a.renderer;
-            self.telemetry.rows_drawn(r.preview_done() || r.passes > 0);
+            let r = &self.a.tracer;
+            self.telemetry
+                .rows_drawn(r.preview_done() || r.passes() > 0);
         }
         if let Err(e) = self.ctx.check_lost() {
             self.on_device_lost(e.to_string());
@@ -635,7 +661,10 @@ impl eframe::App for Inspector {
             .show(ui, |ui| self.image(ui));
         self.script.frames += 1;
         self.script
-            .finish(&ctx, self.a.renderer.passes, &self.telemetry.latency);
-        ctx.request_repaint();
+            .finish(&ctx, self.a.tracer.passes(), &self.telemetry);
+        match (&self.a.tracer, interacting) {
+            (view::Tracer::Cpu { .. }, false) => ctx.request_repaint_after(view::CPU_REFRESH),
+            _ => ctx.request_repaint(),
+        }
     }
 }

@@ -218,9 +218,17 @@ impl Inspector {
             }
         });
         ui.separator();
+        let on = match &self.a.tracer {
+            crate::view::Tracer::Gpu(_) => self.ctx.adapter_name.clone(),
+            crate::view::Tracer::Cpu { .. } => format!(
+                "the CPU reference ({} threads; display on {})",
+                std::thread::available_parallelism().map_or(1, |n| n.get()),
+                self.ctx.adapter_name
+            ),
+        };
         ui.label(
             self.telemetry
-                .status(self.a.renderer.passes, self.size, &self.ctx.adapter_name),
+                .status(self.a.tracer.passes(), self.size, &on),
         );
         if !self.message.is_empty() {
             ui.colored_label(egui::Color32::LIGHT_RED, &self.message);

@@ -9,7 +9,7 @@ use std::time::Instant;
 use eframe::egui;
 
 use crate::ViewerOptions;
-use crate::telemetry::Latency;
+use crate::telemetry::Telemetry;
 
 pub struct Script {
     opts: ViewerOptions,
@@ -48,14 +48,16 @@ impl Script {
 
     /// After `--frames N`: prints the figures and closes the window (with
     /// a screenshot when asked). `passes` is the main view's.
-    pub fn finish(&self, ctx: &egui::Context, passes: u32, latency: &Latency) {
+    pub fn finish(&self, ctx: &egui::Context, passes: u32, telemetry: &Telemetry) {
+        let latency = &telemetry.latency;
         let Some(n) = self.opts.frames.filter(|&n| self.frames == n) else {
             return;
         };
         let secs = self.started.elapsed().as_secs_f64();
         println!(
-            "frames={n} seconds={secs:.2} fps={:.1} passes={passes} resident_mb={}",
+            "frames={n} seconds={secs:.2} fps={:.1} passes={passes} last_pass_ms={:.0} resident_mb={}",
             f64::from(n) / secs,
+            telemetry.ms_per_pass,
             glint_core::process::resident_bytes()
                 .map_or("unknown".into(), |b| format!("{:.0}", b as f64 / 1e6))
         );

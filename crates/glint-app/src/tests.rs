@@ -23,8 +23,17 @@ fn harness_and_render_state() -> (Harness<'static, Inspector>, egui_wgpu::Render
     harness_for("mirrors")
 }
 
-/// The harness over the scene `spec` (a built-in name or a path).
+/// The harness over the scene `spec` (a built-in name or a path), on the
+/// GPU backend.
 fn harness_for(spec: &str) -> (Harness<'static, Inspector>, egui_wgpu::RenderState) {
+    harness_on(spec, Backend::Gpu)
+}
+
+/// The harness over the scene `spec` on `backend`.
+fn harness_on(
+    spec: &str,
+    backend: Backend,
+) -> (Harness<'static, Inspector>, egui_wgpu::RenderState) {
     let mut setup = egui_kittest::wgpu::default_wgpu_setup();
     request_adapter_limits(&mut setup, "glint kittest");
     let scene = load_scene(spec, &LoadOptions::default()).unwrap();
@@ -37,14 +46,18 @@ fn harness_for(spec: &str) -> (Harness<'static, Inspector>, egui_wgpu::RenderSta
             rs.clone(),
         ))
         .build_eframe(move |cc| {
-            Inspector::new(cc, scene, name, ViewerOptions::default()).expect("inspector")
+            let opts = ViewerOptions {
+                backend,
+                ..ViewerOptions::default()
+            };
+            Inspector::new(cc, scene, name, opts).expect("inspector")
         });
     (h, rs)
 }
 
 fn run_until_passes(h: &mut Harness<'static, Inspector>, n: u32) {
     for _ in 0..400 {
-        if h.state().a.renderer.passes >= n {
+        if h.state().a.tracer.passes() >= n {
             return;
         }
         h.step();
@@ -95,25 +108,25 @@ fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
     h.step();
     let app = h.state();
     assert_eq!(alpha(&app.doc.scene.materials()[metal]), 50.0);
-    let gpu = app.a.renderer.read_materials().unwrap();
+    let gpu = app.a.tracer.gpu().unwrap().read_materials().unwrap();
     assert_eq!(
         gpu[metal].payload[0], 50.0,
         "the GPU's material buffer was not updated"
     );
     assert!(
-        app.a.renderer.passes == 0,
+        app.a.tracer.passes() == 0,
         "the edit did not reset the accumulation ({} passes)",
-        app.a.renderer.passes
+        app.a.tracer.passes()
     );
     run_until_passes(&mut h, 2);
     // Display-only: exposure does not reset the accumulation.
-    let passes = h.state().a.renderer.passes;
+    let passes = h.state().a.tracer.passes();
     h.get_by_role_and_label(Role::Slider, "exposure (stops)")
         .set_value_accesskit(1.0);
     h.step();
     assert_eq!(h.state().exposure, 1.0);
     assert!(
-        h.state().a.renderer.passes >= passes,
+        h.state().a.tracer.passes() >= passes,
         "exposure reset the accumulation"
     );
     // "auto" sets it from the accumulation as `render --exposure auto`
@@ -122,8 +135,8 @@ fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
     h.get_by_label("auto").click_accesskit();
     h.step();
     let app = h.state_mut();
-    app.a.renderer.complete_pass().unwrap();
-    let film = app.a.renderer.readback().unwrap();
+    app.a.tracer.complete_pass().unwrap();
+    let film = app.a.tracer.readback().unwrap();
     let want = glint_core::image_io::auto_exposure(&film.mean()).unwrap();
     assert!(
         app.exposure == want.stops && app.exposure != 1.0,
@@ -138,7 +151,7 @@ fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
     );
     // The tone mapper is display-only too, and the texture the inspector
     // shows is the bytes a PNG of the same passes gets under it.
-    let passes = h.state().a.renderer.passes;
+    let passes = h.state().a.tracer.passes();
     h.get_by_label("tone mapper").click();
     h.run_steps(3);
     h.get_by_label("neutral").click();
@@ -148,11 +161,12 @@ fn alpha_slider_reaches_the_gpu_resets_and_the_accumulation_grows() {
     let app = h.state_mut();
     assert_eq!(app.tonemap, glint_core::tonemap::Tonemap::Neutral);
     assert_eq!(
-        app.a.renderer.passes, passes,
+        app.a.tracer.passes(),
+        passes,
         "the tone mapper reset the accumulation"
     );
-    let shown = app.a.renderer.read_display().unwrap();
-    let film = app.a.renderer.readback().unwrap();
+    let shown = app.a.tracer.read_display().unwrap();
+    let film = app.a.tracer.readback().unwrap();
     let want = glint_core::image_io::to_srgb8_with(
         &film.mean(),
         app.exposure,
@@ -182,14 +196,14 @@ fn mis_switch_split_view_and_reset_through_the_ui() {
     h.step();
     assert_eq!(h.state().settings.mis, MisMode::Equal);
     assert!(
-        h.state().a.renderer.passes <= 1,
+        h.state().a.tracer.passes() <= 1,
         "the MIS switch kept the old accumulation"
     );
     run_until_passes(&mut h, 1);
     h.get_by_label("reset").click();
     h.step();
     assert!(
-        h.state().a.renderer.passes <= 1,
+        h.state().a.tracer.passes() <= 1,
         "reset did not restart the accumulation"
     );
     h.get_by_label("A/B split view").click();
@@ -344,7 +358,7 @@ fn orbit_frame_and_save_the_camera() {
     );
     assert!(((target - after.position).normalize() - after.forward).length() < 1e-4);
     assert!(
-        h.state().a.renderer.passes <= 1,
+        h.state().a.tracer.passes() <= 1,
         "the camera move kept the old accumulation"
     );
     run_until_passes(&mut h, 1);
@@ -416,7 +430,7 @@ fn window_snapshot() {
     h.state_mut().paused = true;
     h.step();
     h.step();
-    assert_eq!(h.state().a.renderer.passes, 2);
+    assert_eq!(h.state().a.tracer.passes(), 2);
     // The status line's width follows its text: mask to the window edge.
     let status = h.get_by_label_contains("ms/pass").rect();
     h.mask(egui::Rect::from_min_max(
@@ -460,13 +474,20 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         app.doc.scene.material_textures()[emitter].specular_color_roughness[3],
         0.25
     );
-    let gpu = app.a.renderer.read_material_textures().unwrap();
+    let gpu = app
+        .a
+        .tracer
+        .gpu()
+        .unwrap()
+        .read_material_textures()
+        .unwrap();
     assert_eq!(
         gpu[emitter].specular_color_roughness[3], 0.25,
         "the GPU's factors were not updated"
     );
     assert_eq!(
-        app.a.renderer.passes, 0,
+        app.a.tracer.passes(),
+        0,
         "the edit did not reset the accumulation"
     );
     let emissive =
@@ -495,7 +516,12 @@ fn textured_factors_toggle_and_pick_through_the_ui() {
         "still shown with its factor widgets"
     );
     assert_eq!(
-        app.a.renderer.read_material_textures().unwrap()[emitter]
+        app.a
+            .tracer
+            .gpu()
+            .unwrap()
+            .read_material_textures()
+            .unwrap()[emitter]
             .slot(glint_core::texture::Slot::Emissive),
         glint_core::texture::NO_TEXTURE
     );
@@ -590,7 +616,7 @@ fn an_emission_edit_updates_the_gpu_light_choice() {
     h.state_mut().set_material(m);
     let app = h.state();
     assert_ne!(app.doc.scene.lights().lights, before, "the choice moved");
-    let gpu = app.a.renderer.read_lights().unwrap();
+    let gpu = app.a.tracer.gpu().unwrap().read_lights().unwrap();
     assert_eq!(
         gpu,
         app.doc.scene.lights().lights,
@@ -641,5 +667,124 @@ fn the_viewer_loads_gltf_materials_on_the_chosen_brdf() {
                 .all(|m| m.model.as_cook_torrance().is_some() == phong),
             "{brdf:?}"
         );
+    }
+}
+
+/// Steps the harness until the main view has `n` passes, letting the CPU
+/// backend's worker run between frames (a minute at most).
+fn wait_for_passes(h: &mut Harness<'static, Inspector>, n: u32) {
+    let t0 = Instant::now();
+    while h.state().a.tracer.passes() < n {
+        assert!(
+            t0.elapsed().as_secs() < 60,
+            "the accumulation did not reach {n} passes"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.step();
+    }
+}
+
+/// The CPU backend (`--backend cpu`) through the same widgets: an alpha
+/// edit reaches the worker's copy of the scene and restarts it; its film
+/// is the one `glint render --backend cpu` makes of the edited scene with
+/// the same seeds, bit for bit; the texture shown is the PNG writer's
+/// bytes exactly (the means go up as they are); the split view runs a
+/// second CPU view. Tracing the worker's unedited copy, or a display of
+/// another pass count, fails it.
+#[test]
+fn the_cpu_backend_renders_what_render_does_through_the_ui() {
+    let (mut h, _rs) = harness_on("mirrors", Backend::Cpu);
+    assert!(matches!(h.state().a.tracer, view::Tracer::Cpu { .. }));
+    wait_for_passes(&mut h, 1);
+    // Paused, the worker stops: the counts below are exact.
+    h.get_by_label("pause").click();
+    h.step();
+    h.get_by_label("metal").click_accesskit();
+    h.step();
+    h.get_by_role_and_label(Role::Slider, "alpha (Phong exponent)")
+        .set_value_accesskit(50.0);
+    h.step();
+    let app = h.state_mut();
+    let metal = app.doc.scene.material_index("metal").unwrap();
+    assert_eq!(alpha(&app.doc.scene.materials()[metal]), 50.0);
+    assert_eq!(
+        app.a.tracer.passes(),
+        0,
+        "the edit did not reset the CPU's accumulation"
+    );
+    app.a.tracer.complete_pass().unwrap();
+    let film = app.a.tracer.readback().unwrap();
+    assert_eq!(film.passes, 1, "paused, the worker went on");
+    let (w, hh) = app.size;
+    let want = glint_core::progressive::render(&app.doc.scene, &app.settings, w, hh, 1);
+    assert!(
+        film.sum == want.sum && film.sum_sq == want.sum_sq,
+        "the CPU view's pass is not `glint render --backend cpu`'s"
+    );
+    h.get_by_label("tone mapper").click();
+    h.run_steps(3);
+    h.get_by_label("agx").click();
+    h.run_steps(2);
+    let app = h.state();
+    assert_eq!(app.tonemap, glint_core::tonemap::Tonemap::Agx);
+    let shown = app.a.tracer.read_display().unwrap();
+    let want = glint_core::image_io::to_srgb8_with(&film.mean(), app.exposure, app.tonemap);
+    // Equal, but where the PNG's 255·sRGB lies within 1e-3 of a rounding
+    // tie: there the shader's few ulps of difference from the CPU (about
+    // 1.5e-5 each at 255·x ≈ 200: lavapipe fuses some of AgX's products)
+    // may round the other way. Measured: 11 of 129 600 pixels, each within
+    // 5e-5 of the tie and 1/255 off.
+    let mean = film.mean();
+    for (i, (a, b)) in shown.chunks_exact(4).zip(want.chunks_exact(3)).enumerate() {
+        let t = app
+            .tonemap
+            .apply(glint_core::glam::Vec3::from(mean[i]) * app.exposure.exp2());
+        for c in 0..3 {
+            if a[c] != b[c] {
+                let x = glint_core::image_io::linear_to_srgb(t[c]) * 255.0;
+                assert!(
+                    (x.fract() - 0.5).abs() < 1e-3 && a[c].abs_diff(b[c]) == 1,
+                    "pixel {i} channel {c}: shown {} against the PNG's {} (255·sRGB {x})",
+                    a[c],
+                    b[c]
+                );
+            }
+        }
+    }
+
+    h.get_by_label("pause").click();
+    h.get_by_label("A/B split view").click();
+    h.step();
+    h.step();
+    let b = h.state().b.as_ref().expect("the split view's second view");
+    assert!(matches!(b.tracer, view::Tracer::Cpu { .. }));
+    wait_for_passes(&mut h, 2);
+    let t0 = Instant::now();
+    while h.state().b.as_ref().unwrap().tracer.passes() < 1 {
+        assert!(
+            t0.elapsed().as_secs() < 60,
+            "the second CPU view made no pass"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.step();
+    }
+}
+
+/// `--backend auto` (the default) traces on the CPU where the adapter is a
+/// software one, and says so in the status line.
+#[test]
+fn auto_picks_the_cpu_on_a_software_adapter() {
+    let (mut h, _rs) = harness_on("mirrors", Backend::Auto);
+    h.step();
+    let app = h.state();
+    let software = app.ctx.is_software();
+    assert_eq!(
+        matches!(app.a.tracer, view::Tracer::Cpu { .. }),
+        software,
+        "auto on {} (software: {software})",
+        app.ctx.adapter_name
+    );
+    if software {
+        h.get_by_label_contains("on the CPU reference");
     }
 }

@@ -1,13 +1,205 @@
-//! A view: one GPU renderer of the scene under one MIS mode, its display
-//! texture in egui, and the noise it has converged to. The A/B split view
-//! is two views.
+//! A view: one renderer of the scene under one MIS mode (the WGSL mirror
+//! on the GPU, or the CPU reference on a worker thread: a [`Tracer`]), its
+//! display texture in egui, and the noise it has converged to. The A/B
+//! split view is two views.
+
+use std::time::Duration;
 
 use eframe::egui;
+use glint_core::background::BackgroundRenderer;
+use glint_core::camera::Camera;
+use glint_core::film::Film;
 use glint_core::integrator::TraceSettings;
 use glint_core::metrics::estimated_relmse;
 use glint_core::mis::MisMode;
-use glint_core::scene::Scene;
-use glint_gpu::{GpuContext, GpuError, GpuRenderer, Specialization};
+use glint_core::scene::{Scene, SceneChange};
+use glint_core::tonemap::Tonemap;
+use glint_gpu::{GpuContext, GpuRenderer, Specialization, UploadedDisplay};
+
+/// How long a frame waits for the CPU's preview after an edit, so that
+/// the frame shows it: the GPU traces its preview whole within the frame
+/// whatever the budget (1/64 of a pass: about 4 ms for 360² on two cores
+/// here), and this bounds the wait where a preview is slow.
+pub const PREVIEW_WAIT: Duration = Duration::from_millis(100);
+
+/// How often the window is redrawn for the CPU backend while nobody
+/// interacts (input redraws it at once): its passes run on the cores that
+/// draw the window, so a frame they do not need is a pass's time lost.
+pub const CPU_REFRESH: Duration = Duration::from_millis(100);
+
+/// Which renderer traces the inspector's views (`glint view --backend`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Backend {
+    /// The CPU where the adapter is a software one (the WGSL mirror on
+    /// lavapipe runs at about a fifth of the CPU reference's speed on the
+    /// same cores: docs/inspector.md), else the GPU.
+    #[default]
+    Auto,
+    Cpu,
+    Gpu,
+}
+
+impl Backend {
+    /// The backend `self` picks on `ctx`'s adapter: [`Backend::Cpu`] or
+    /// [`Backend::Gpu`].
+    pub fn resolve(self, ctx: &GpuContext) -> Backend {
+        match self {
+            Backend::Auto if ctx.is_software() => Backend::Cpu,
+            Backend::Auto => Backend::Gpu,
+            b => b,
+        }
+    }
+}
+
+/// A view's renderer: the GPU's, or the CPU reference adding passes on a
+/// worker thread with its accumulation uploaded to the same display
+/// shader. One interface, so the inspector does not ask which.
+pub enum Tracer {
+    Gpu(Box<GpuRenderer>),
+    Cpu {
+        renderer: BackgroundRenderer,
+        display: Box<UploadedDisplay>,
+    },
+}
+
+impl Tracer {
+    /// A renderer of `scene` under `settings` at `width × height`, with
+    /// the preview after each reset; `backend` is resolved.
+    fn new(
+        backend: Backend,
+        ctx: &GpuContext,
+        scene: &Scene,
+        settings: &TraceSettings,
+        (width, height): (u32, u32),
+    ) -> Result<Self, String> {
+        match backend.resolve(ctx) {
+            Backend::Cpu => Ok(Tracer::Cpu {
+                renderer: BackgroundRenderer::new(scene.clone(), settings, width, height, true),
+                display: Box::new(UploadedDisplay::new(ctx, width, height)),
+            }),
+            _ => {
+                let mut r =
+                    GpuRenderer::new(ctx, scene, settings, width, height, Specialization::Scene)
+                        .map_err(|e| e.to_string())?;
+                r.set_preview(true);
+                Ok(Tracer::Gpu(Box::new(r)))
+            }
+        }
+    }
+
+    /// The GPU renderer, when it is one (tests read its buffers).
+    #[cfg(test)]
+    pub fn gpu(&self) -> Option<&GpuRenderer> {
+        match self {
+            Tracer::Gpu(r) => Some(r),
+            Tracer::Cpu { .. } => None,
+        }
+    }
+
+    /// Whole passes accumulated since the last reset.
+    pub fn passes(&self) -> u32 {
+        match self {
+            Tracer::Gpu(r) => r.passes,
+            Tracer::Cpu { renderer, .. } => renderer.passes(),
+        }
+    }
+
+    /// Work within `budget` on the GPU (the CPU works on its own thread
+    /// and is asked to run or pause; a preview it owes is waited for, at
+    /// most [`PREVIEW_WAIT`]); true when a pass was completed.
+    pub fn advance(&mut self, budget: Duration, running: bool) -> Result<bool, String> {
+        match self {
+            Tracer::Gpu(r) if running => r.advance(budget).map_err(|e| e.to_string()),
+            Tracer::Gpu(_) => Ok(false),
+            Tracer::Cpu { renderer, .. } => {
+                renderer.set_running(running);
+                renderer.wait_for_preview(PREVIEW_WAIT);
+                Ok(renderer.advance())
+            }
+        }
+    }
+
+    /// Finishes the pass in progress (the GPU's) or waits for a whole
+    /// pass (the CPU's film holds whole passes only).
+    pub fn complete_pass(&mut self) -> Result<(), String> {
+        match self {
+            Tracer::Gpu(r) => r.complete_pass().map_err(|e| e.to_string()),
+            Tracer::Cpu { renderer, .. } => {
+                renderer.complete_pass();
+                Ok(())
+            }
+        }
+    }
+
+    /// The accumulation.
+    pub fn readback(&self) -> Result<Film, String> {
+        match self {
+            Tracer::Gpu(r) => r.readback().map_err(|e| e.to_string()),
+            Tracer::Cpu { renderer, .. } => Ok(renderer.film()),
+        }
+    }
+
+    /// Hands an edit of `scene` to the renderer; false when it needs a new
+    /// one ([`GpuRenderer::apply`], [`BackgroundRenderer::apply`]).
+    pub fn apply(&mut self, scene: &Scene, change: &SceneChange) -> bool {
+        match self {
+            Tracer::Gpu(r) => r.apply(scene, change),
+            Tracer::Cpu { renderer, .. } => renderer.apply(scene, change),
+        }
+    }
+
+    pub fn set_camera(&mut self, camera: &Camera) {
+        match self {
+            Tracer::Gpu(r) => r.set_camera(camera),
+            Tracer::Cpu { renderer, .. } => renderer.set_camera(*camera),
+        }
+    }
+
+    /// Turns the environment map by `deg` (whose cos and sin are
+    /// `rotation`).
+    pub fn set_environment_rotation(&mut self, deg: f32, rotation: [f32; 2]) {
+        match self {
+            Tracer::Gpu(r) => r.set_environment_rotation(rotation),
+            Tracer::Cpu { renderer, .. } => renderer.set_environment_rotation(deg),
+        }
+    }
+
+    pub fn reset(&mut self) {
+        match self {
+            Tracer::Gpu(r) => r.reset(),
+            Tracer::Cpu { renderer, .. } => renderer.reset(),
+        }
+    }
+
+    /// Whether the preview of the current accumulation covers the image.
+    pub fn preview_done(&self) -> bool {
+        match self {
+            Tracer::Gpu(r) => r.preview_done(),
+            Tracer::Cpu { renderer, .. } => renderer.preview_done(),
+        }
+    }
+
+    /// The display texture, tonemapped from the accumulation as it is.
+    pub fn update_display(&mut self, exposure: f32, tonemap: Tonemap) -> &wgpu::Texture {
+        match self {
+            Tracer::Gpu(r) => r.update_display_tonemapped(exposure, tonemap),
+            Tracer::Cpu { renderer, display } => {
+                let frame = renderer.display_frame();
+                display.update(frame.as_ref(), exposure, tonemap)
+            }
+        }
+    }
+
+    /// The display texture's bytes (tests).
+    #[cfg(test)]
+    pub fn read_display(&self) -> Result<Vec<u8>, String> {
+        match self {
+            Tracer::Gpu(r) => r.read_display(),
+            Tracer::Cpu { display, .. } => display.read_display(),
+        }
+        .map_err(|e| e.to_string())
+    }
+}
 
 /// The estimated relMSE of one renderer's accumulation against time since
 /// the last reset, read back at passes 1, 2, 3, 5, 8, … (cheap: a few
@@ -26,11 +218,12 @@ impl NoiseTrace {
 
     /// Reads the film back when `r` has reached the next probe; returns
     /// the samples the renderer has dropped as non-finite so far.
-    pub fn probe(&mut self, r: &GpuRenderer, seconds: f64) -> Option<u64> {
-        if r.passes < self.next_probe.max(1) {
+    pub fn probe(&mut self, r: &Tracer, seconds: f64) -> Option<u64> {
+        let passes = r.passes();
+        if passes < self.next_probe.max(1) {
             return None;
         }
-        self.next_probe = (r.passes + 1).max(r.passes * 3 / 2);
+        self.next_probe = (passes + 1).max(passes * 3 / 2);
         let film = r.readback().ok()?;
         let e = estimated_relmse(&film.mean(), &film.variance_of_mean());
         self.points.push([seconds, e]);
@@ -39,29 +232,30 @@ impl NoiseTrace {
 }
 
 pub struct View {
-    pub renderer: GpuRenderer,
+    pub tracer: Tracer,
     /// The renderer's display texture as egui knows it.
     pub texture: Option<egui::TextureId>,
     pub noise: NoiseTrace,
 }
 
 impl View {
-    /// A view as the inspector uses it: specialised to the scene, with the
-    /// preview after each reset, under `settings` with MIS `mis`.
+    /// A view as the inspector uses it: on `backend`, with the preview
+    /// after each reset (the GPU's specialised to the scene), under
+    /// `settings` with MIS `mis`.
     pub fn new(
+        backend: Backend,
         ctx: &GpuContext,
         scene: &Scene,
         settings: &TraceSettings,
         mis: MisMode,
-        (width, height): (u32, u32),
-    ) -> Result<Self, GpuError> {
+        size: (u32, u32),
+    ) -> Result<Self, String> {
         let s = TraceSettings { mis, ..*settings };
-        let mut renderer = GpuRenderer::new(ctx, scene, &s, width, height, Specialization::Scene)?;
-        renderer.set_preview(true);
+        let tracer = Tracer::new(backend, ctx, scene, &s, size)?;
         let mut noise = NoiseTrace::default();
         noise.restart();
         Ok(Self {
-            renderer,
+            tracer,
             texture: None,
             noise,
         })
@@ -81,15 +275,15 @@ impl View {
         &mut self,
         frame: &eframe::Frame,
         exposure: f32,
-        tonemap: glint_core::tonemap::Tonemap,
+        tonemap: Tonemap,
         stale: &mut Vec<egui::TextureId>,
     ) {
         let Some(rs) = frame.wgpu_render_state() else {
             return;
         };
         let view = self
-            .renderer
-            .update_display_tonemapped(exposure, tonemap)
+            .tracer
+            .update_display(exposure, tonemap)
             .create_view(&Default::default());
         let mut renderer = rs.renderer.write();
         for stale in stale.drain(..) {

@@ -1,7 +1,8 @@
 //! The inspector's resident memory stays flat over thousands of frames with
 //! edits: the real app in egui_kittest's headless harness on the software
 //! adapter, its alpha slider and exposure moved through the UI while the GPU
-//! renders, the A/B split view switched on and off.
+//! renders (and then while the CPU backend's worker does), the A/B split
+//! view switched on and off.
 //!
 //! Its own test binary with one test, so that no other test allocates in
 //! the process while it measures.
@@ -12,10 +13,10 @@ use eframe::egui;
 use egui::accesskit::Role;
 use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
-use glint_app::{Inspector, ViewerOptions};
+use glint_app::{Backend, Inspector, ViewerOptions};
 use glint_core::io::{LoadOptions, load_scene};
 
-fn harness() -> Harness<'static, Inspector> {
+fn harness(backend: Backend) -> Harness<'static, Inspector> {
     let mut setup = egui_kittest::wgpu::default_wgpu_setup();
     glint_app::request_adapter_limits(&mut setup, "glint kittest");
     let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
@@ -23,8 +24,11 @@ fn harness() -> Harness<'static, Inspector> {
         .with_size(egui::vec2(1000.0, 700.0))
         .wgpu_setup(setup)
         .build_eframe(move |cc| {
-            Inspector::new(cc, scene, "mirrors".into(), ViewerOptions::default())
-                .expect("inspector")
+            let opts = ViewerOptions {
+                backend,
+                ..ViewerOptions::default()
+            };
+            Inspector::new(cc, scene, "mirrors".into(), opts).expect("inspector")
         })
 }
 
@@ -70,26 +74,37 @@ fn work(h: &mut Harness<'static, Inspector>, frames: u32, edit0: u32) -> u32 {
 
 #[test]
 fn inspector_memory_is_flat_over_thousands_of_frames_with_edits() {
-    let mut h = harness();
+    // The CPU backend: edits copied into its worker's scene, resets,
+    // uploads of the accumulation, split views with their own workers.
+    // Measured alone over 3000 frames: −2.4 MB. 1500 frames cover its
+    // cycle of edits nine times.
+    memory_is_flat(Backend::Cpu, 1500);
+    memory_is_flat(Backend::Gpu, 3000);
+}
+
+fn memory_is_flat(backend: Backend, frames: u32) {
+    let mut h = harness(backend);
     // Warm-up: pipelines compiled (the split view's too), egui's font atlas
     // and tessellation buffers, wgpu's pools, the allocator's arenas.
     work(&mut h, 300, 0);
     let warm = resident_bytes();
-    const FRAMES: u32 = 3000;
-    let passes = work(&mut h, FRAMES, 1000);
+    let passes = work(&mut h, frames, 1000);
     let after = resident_bytes();
     let growth = after as i64 - warm as i64;
     eprintln!(
-        "inspector resident memory: {:.1} MB after warm-up, {:.1} MB after {FRAMES} more \
-         frames with {} alpha edits ({:+.2} MB); {passes} passes completed",
+        "inspector resident memory ({backend:?}): {:.1} MB after warm-up, {:.1} MB after \
+         {frames} more frames with {} alpha edits ({:+.2} MB); {passes} passes completed",
         warm as f64 / 1e6,
         after as f64 / 1e6,
-        (0..FRAMES).filter(|&i| is_alpha_edit(i)).count(),
+        (0..frames).filter(|&i| is_alpha_edit(i)).count(),
         growth as f64 / 1e6,
     );
     // The GPU worked between the edits (a paused renderer would pass the
     // memory check without testing it).
-    assert!(passes > 0, "no pass completed in {FRAMES} frames");
+    assert!(
+        passes > 0,
+        "no pass completed in {frames} frames ({backend:?})"
+    );
     // Measured here (lavapipe, 2 cores): +0.31 and +0.28 MB with the fix
     // (egui's and the noise plot's bounded buffers settling); +5724 MB with
     // the old `var<uniform>` params. 16 MB is fifty times the fixed figure
@@ -97,7 +112,7 @@ fn inspector_memory_is_flat_over_thousands_of_frames_with_edits() {
     const BOUND: i64 = 16 << 20;
     assert!(
         growth < BOUND,
-        "the inspector's resident memory grew by {:.1} MB over {FRAMES} frames after \
+        "the inspector's resident memory ({backend:?}) grew by {:.1} MB over {frames} frames after \
          warm-up ({:.1} → {:.1} MB): something is allocated per frame, pass or edit and \
          never freed (bound {} MB)",
         growth as f64 / 1e6,

@@ -12,7 +12,7 @@
 //! pixel, from the pass index [`PREVIEW_PASS`] no pass uses, shown until
 //! the first pass reaches its rows and never accumulated.
 
-use std::sync::{Arc, Condvar, Mutex, MutexGuard, PoisonError, RwLock};
+use std::sync::{Arc, Condvar, Mutex, MutexGuard, OnceLock, PoisonError, RwLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -101,6 +101,38 @@ impl State {
     }
 }
 
+/// The niceness of the worker's threads (Linux's 0 to 19 scale, 0 the
+/// default): a frame of the inspector (egui, drawn on lavapipe where the
+/// adapter is a software one, on the same cores) takes the cores it needs
+/// first, and the passes get the rest.
+pub const WORKER_NICENESS: i32 = 10;
+
+/// Lowers the calling thread's priority to [`WORKER_NICENESS`] (on Linux
+/// the niceness is per thread; elsewhere nothing).
+fn yield_to_the_ui() {
+    #[cfg(target_os = "linux")]
+    // SAFETY: setpriority only reads its arguments; who = 0 is the calling
+    // thread, and a refusal leaves the priority as it was.
+    unsafe {
+        libc::setpriority(libc::PRIO_PROCESS, 0, WORKER_NICENESS);
+    }
+}
+
+/// The threads that trace the chunks' rows, one per core, at
+/// [`WORKER_NICENESS`]: shared by every background renderer (the split
+/// view's two share the cores rather than ask for twice as many), made
+/// once and kept.
+fn row_pool() -> &'static rayon::ThreadPool {
+    static POOL: OnceLock<rayon::ThreadPool> = OnceLock::new();
+    POOL.get_or_init(|| {
+        rayon::ThreadPoolBuilder::new()
+            .thread_name(|i| format!("glint cpu rows {i}"))
+            .start_handler(|_| yield_to_the_ui())
+            .build()
+            .expect("the CPU backend's threads could not start")
+    })
+}
+
 struct Shared {
     /// The worker's copy of the scene, read for the length of a chunk.
     scene: RwLock<Scene>,
@@ -176,7 +208,10 @@ impl BackgroundRenderer {
             let shared = Arc::clone(&shared);
             std::thread::Builder::new()
                 .name("glint cpu passes".into())
-                .spawn(move || work(&shared))
+                .spawn(move || {
+                    yield_to_the_ui();
+                    work(&shared)
+                })
                 .expect("the CPU backend's worker thread could not start")
         };
         Self {
@@ -211,6 +246,28 @@ impl BackgroundRenderer {
     pub fn preview_done(&self) -> bool {
         let s = self.shared.lock();
         s.preview_on && s.preview_rows >= s.preview_block_rows()
+    }
+
+    /// Waits, at most `timeout`, for a pending preview (after a reset):
+    /// the frame that follows an edit can show it, as the GPU's does (it
+    /// traces its preview within the frame). True when it is done, or
+    /// none is pending.
+    pub fn wait_for_preview(&self, timeout: Duration) -> bool {
+        let deadline = Instant::now() + timeout;
+        let mut s = self.shared.lock();
+        while s.running && s.preview_pending() {
+            let left = deadline.saturating_duration_since(Instant::now());
+            if left.is_zero() {
+                return false;
+            }
+            s = self
+                .shared
+                .changed
+                .wait_timeout(s, left)
+                .unwrap_or_else(PoisonError::into_inner)
+                .0;
+        }
+        true
     }
 
     /// Pauses or resumes the worker (a pass in progress stays).
@@ -379,7 +436,7 @@ fn work(shared: &Shared) {
         let t0 = Instant::now();
         let samples = {
             let scene = shared.scene.read().unwrap_or_else(PoisonError::into_inner);
-            trace_chunk(&scene, &settings, chunk, size)
+            row_pool().install(|| trace_chunk(&scene, &settings, chunk, size))
         };
         let dt = t0.elapsed();
         let mut s = shared.lock();

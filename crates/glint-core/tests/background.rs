@@ -43,20 +43,20 @@ fn a_copy_that_follows_each_edit_equals_the_edited_scene() {
     let mut scene = load_scene("mirrors", &lit).unwrap();
     let mut copy = scene.clone();
     let metal = scene.material_index("metal").unwrap();
-    let mut m = scene.materials()[metal].clone();
+    let mut m = scene.materials()[metal];
     assert!(m.model.set("alpha", ParamValue::Scalar(77.0)));
     let change = scene.set_material(metal, m).unwrap();
     follow_and_compare(&mut copy, &scene, &change, "alpha");
     let lamp = (0..scene.materials().len())
         .find(|&i| scene.materials()[i].emission != Vec3::ZERO)
         .expect("mirrors has a lamp");
-    let mut m = scene.materials()[lamp].clone();
+    let mut m = scene.materials()[lamp];
     m.emission *= Vec3::new(2.0, 1.0, 0.5);
     let change = scene.set_material(lamp, m).unwrap();
     assert_eq!(change.lights, LightsChange::Weights);
     follow_and_compare(&mut copy, &scene, &change, "emission");
     // An emitter that appears moves the light indices: not followed.
-    let mut m = scene.materials()[metal].clone();
+    let mut m = scene.materials()[metal];
     m.emission = Vec3::ONE;
     let change = scene.set_material(metal, m).unwrap();
     assert_eq!(change.lights, LightsChange::Emitters);
@@ -131,7 +131,7 @@ fn background_passes_are_the_batch_renderers_across_edits() {
     );
 
     let metal = scene.material_index("metal").unwrap();
-    let mut m = scene.materials()[metal].clone();
+    let mut m = scene.materials()[metal];
     assert!(m.model.set("alpha", ParamValue::Scalar(9.0)));
     let change = scene.set_material(metal, m).unwrap();
     assert!(r.apply(&scene, &change));

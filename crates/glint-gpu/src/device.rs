@@ -144,6 +144,12 @@ impl GpuContext {
 }
 
 impl GpuContext {
+    /// Whether the adapter is a software one (a CPU adapter such as
+    /// Mesa's lavapipe).
+    pub fn is_software(&self) -> bool {
+        is_software(&self.adapter)
+    }
+
     /// Wraps a device created elsewhere; it must have compute-capable limits.
     /// Registers the device-lost callback that [`GpuContext::check_lost`]
     /// reports.

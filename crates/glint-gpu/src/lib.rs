@@ -15,4 +15,4 @@ pub mod renderer;
 pub mod shader;
 
 pub use device::{GpuContext, GpuError};
-pub use renderer::{GpuRenderer, Specialization};
+pub use renderer::{GpuRenderer, Specialization, UploadedDisplay};

@@ -435,7 +435,7 @@ impl Scene {
             return false;
         }
         if let Some(i) = change.material {
-            self.materials[i].clone_from(&source.materials[i]);
+            self.materials[i] = source.materials[i];
             if let (Some(mine), Some(theirs)) = (
                 self.material_textures.get_mut(i),
                 source.material_textures.get(i),

@@ -31,6 +31,7 @@ use crate::device::{GpuContext, GpuError};
 use crate::layout::{GpuMaterial, GpuParams, Light, MaterialTextures};
 use buffers::{PassBuffers, SceneBuffers};
 use display::Display;
+pub use display::UploadedDisplay;
 
 /// `@workgroup_size` of `pathtrace_pass` (checked against the WGSL by
 /// naga in `tests/layout.rs`): dispatches cover whole multiples of
