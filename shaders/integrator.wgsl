@@ -121,7 +121,29 @@ fn direct_light(bsdf: Bsdf, v: Vertex, throughput: vec3<f32>, u: vec3<f32>, samp
     return vec4<f32>(throughput * f * ls.radiance * (w / ls.pdf) * absorbed, 1.0);
 }
 
+// What a denoiser is told of a path besides its radiance (glint-core's
+// integrator::Features): at the first vertex with a non-specular lobe, the
+// shading normal on the viewer's side and the BSDF sample's weight times
+// the delta chain's throughput; the environment's radiance through the
+// chain (normal 0) for a path that leaves first; zeros for one that ends
+// on delta vertices.
+struct Features {
+    albedo: vec3<f32>,
+    normal: vec3<f32>,
+}
+
+struct TracedPath {
+    radiance: vec3<f32>,
+    features: Features,
+}
+
 fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
+    return trace_with_features(ray_in, key).radiance;
+}
+
+fn trace_with_features(ray_in: Ray, key: u32) -> TracedPath {
+    var features = Features(vec3<f32>(0.0), vec3<f32>(0.0));
+    var has_features = false;
     var ray = ray_in;
     var radiance = vec3<f32>(0.0);
     var throughput = vec3<f32>(1.0);
@@ -149,6 +171,10 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         if (hit.kind == 0u) {
             let env = environment_radiance(ray.dir);
             if (env.w != 0.0) {
+                if (!has_features) {
+                    features = Features(throughput * env.xyz, vec3<f32>(0.0));
+                    has_features = true;
+                }
                 let w = hit_emitter_weight(prev, params.environment_light, ray.dir, vec3<f32>(0.0));
                 if (depth == 1u) {
                     direct = env.xyz;
@@ -181,11 +207,18 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
                 radiance = radiance + throughput * mat.emission * w;
             }
         }
+        let lobes = bsdf.flags;
+        // Where the features are taken: a vertex the path ends at counts
+        // 0 (no sample), with its normal.
+        let features_here = !has_features && bsdf_flags_is_non_specular(lobes);
+        if (features_here) {
+            features = Features(vec3<f32>(0.0), ns);
+            has_features = true;
+        }
         if (depth == MAX_DEPTH) {
             break;
         }
         let base = DIMS_CAMERA + (depth - 1u) * DIMS_PER_BOUNCE;
-        let lobes = bsdf.flags;
         let v = Vertex(sp.p, ng, ns, wo, light_reference(sp.p, ng, lobes), front);
         let sample_lights_here = light_sampling && bsdf_flags_is_non_specular(lobes);
         if (delta_sampling) {
@@ -204,6 +237,9 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         if (!bsdf_flags_scatters_to(bs.flags, dot3(bs.l, ng))) {
             break;
         }
+        if (features_here) {
+            features.albedo = throughput * bs.weight;
+        }
         throughput = throughput * bs.weight;
         if (bsdf_flags_is_transmissive(bs.flags)) {
             eta_scale = eta_scale * (bs.eta * bs.eta);
@@ -220,7 +256,7 @@ fn trace(ray_in: Ray, key: u32) -> vec3<f32> {
         prev = PrevVertex(v.reference, bs.pdf, sample_lights_here && !bsdf_flags_is_specular(bs.flags));
         ray = Ray(leave(sp.p, ng, bs.l), bs.l);
     }
-    return direct + clamp_sample(radiance, CLAMP);
+    return TracedPath(direct + clamp_sample(radiance, CLAMP), features);
 }
 
 // 16 × 4 pixels: a dispatch is a multiple of 4 rows, short enough (about
@@ -247,7 +283,8 @@ fn pathtrace_pass(@builtin(global_invocation_id) gid: vec3<u32>) {
     let key = stream_key(params.seed, pixel, pass_index);
     let u = (f32(x) + stream_f32(key, 0u)) / f32(params.width);
     let v = (f32(y) + stream_f32(key, 1u)) / f32(params.height);
-    var c = trace(camera_ray(u, v, params.aspect), key);
+    let traced = trace_with_features(camera_ray(u, v, params.aspect), key);
+    var c = traced.radiance;
     // A non-finite sample is dropped (counted as 0), as on the CPU; w counts them.
     var dropped = 0.0;
     if (!is_finite3(c)) {
@@ -262,6 +299,14 @@ fn pathtrace_pass(@builtin(global_invocation_id) gid: vec3<u32>) {
     accum[pixel] = k.sum;
     accum_c[pixel] = k.c;
     accum_sq[pixel] = accum_sq[pixel] + vec4<f32>(c * c, 0.0);
+    if (FEATURES) {
+        // Non-finite features are dropped as 0, as on the CPU.
+        let f = traced.features;
+        let albedo = select(vec3<f32>(0.0), f.albedo, is_finite3(f.albedo));
+        let normal = select(vec3<f32>(0.0), f.normal, is_finite3(f.normal));
+        features[2u * pixel] = features[2u * pixel] + vec4<f32>(albedo, 0.0);
+        features[2u * pixel + 1u] = features[2u * pixel + 1u] + vec4<f32>(normal, 0.0);
+    }
 }
 
 // The preview's samples come from a stream no pass reaches.

@@ -21,6 +21,8 @@ override MAX_DEPTH: u32 = 65u;
 override RR_DEPTH: u32 = 5u;
 // Firefly clamp on a pixel sample's largest channel; 0 = off.
 override CLAMP: f32 = 0.0;
+// Whether the denoiser's features are accumulated (`features` below).
+override FEATURES: bool = false;
 // The BSDF context (TraceSettings::bsdf_context) is G1_FORM and
 // NEAR_MIRROR_ALPHA in brdf.wgsl.
 
@@ -79,3 +81,7 @@ override CLAMP: f32 = 0.0;
 // energy compensation's) and the sheen's (its albedo scaling's), which
 // brdf_ggx.wgsl's albedo_lookup reads.
 @group(0) @binding(20) var<storage, read> albedo_tables: array<f32>;
+// The denoiser's features (integrator.wgsl's Features), summed per pixel:
+// albedo at 2·pixel, normal at 2·pixel + 1; one unused element where
+// FEATURES is off.
+@group(0) @binding(21) var<storage, read_write> features: array<vec4<f32>>;

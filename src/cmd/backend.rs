@@ -16,28 +16,47 @@ pub enum Backend {
     Gpu,
 }
 
+/// What a renderer is asked for besides its settings.
+#[derive(Clone, Copy, Debug)]
+pub struct Options {
+    /// Accumulate the denoiser's features beside the radiance.
+    pub features: bool,
+    /// The GPU's pipeline specialised to the scene, or generic.
+    pub spec: Specialization,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            features: false,
+            spec: Specialization::Scene,
+        }
+    }
+}
+
 /// The renderer `backend` names for `scene` at `width × height` (the GPU
-/// one specialised to the scene, on `gpu`).
+/// one on `gpu`), as `opts` asks.
 pub fn open<'a>(
     backend: Backend,
     scene: &'a Scene,
     settings: &TraceSettings,
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
     gpu: Option<&GpuContext>,
+    opts: Options,
 ) -> Result<Box<dyn Progressive + 'a>> {
-    Ok(match backend {
-        Backend::Cpu => Box::new(CpuRenderer::new(scene, settings, width, height)),
-        Backend::Gpu => {
+    Ok(match (backend, opts.features) {
+        (Backend::Cpu, false) => Box::new(CpuRenderer::new(scene, settings, width, height)),
+        (Backend::Cpu, true) => {
+            Box::new(CpuRenderer::with_features(scene, settings, width, height))
+        }
+        (Backend::Gpu, features) => {
             let ctx = gpu.context("the GPU backend needs a GPU context")?;
-            Box::new(GpuRenderer::new(
-                ctx,
-                scene,
-                settings,
-                width,
-                height,
-                Specialization::Scene,
-            )?)
+            let new = if features {
+                GpuRenderer::with_features
+            } else {
+                GpuRenderer::new
+            };
+            Box::new(new(ctx, scene, settings, width, height, opts.spec)?)
         }
     })
 }

@@ -322,7 +322,14 @@ fn run_config(
     r: &Reference,
 ) -> Result<Vec<Point>> {
     let mut points = Vec::new();
-    let mut renderer = backend::open(c.backend, scene, &c.settings, w, h, gpu)?;
+    let mut renderer = backend::open(
+        c.backend,
+        scene,
+        &c.settings,
+        (w, h),
+        gpu,
+        backend::Options::default(),
+    )?;
     progressive::run(renderer.as_mut(), |g, seconds| {
         if is_ladder(g.passes(), c.spp_max) {
             points.push(point(&*g.film()?, r, seconds));

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use glint_core::brdf::G1Form;
-use glint_core::film::{Film, MAX_FILM_BYTES, MAX_SIDE, film_bytes};
+use glint_core::film::{FeatureFilms, MAX_FILM_BYTES, MAX_SIDE, film_bytes};
 use glint_core::image_io::{auto_exposure, save_image, save_image_tonemapped};
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
 use glint_core::io::{EnvironmentChoice, LoadOptions, load_scene};
@@ -122,6 +122,16 @@ pub struct RenderArgs {
     /// to the scene (for measuring what specialisation buys).
     #[arg(long)]
     pub no_specialize: bool,
+    /// Write the image denoised by Intel Open Image Denoise 2.x (its `RT`
+    /// filter, given the albedo and normal features): the library is
+    /// loaded at run time (`scripts/install-oidn.sh`; docs/denoising.md).
+    #[arg(long)]
+    pub denoise: bool,
+    /// Also write the denoiser's features beside `--out`: NAME-albedo.EXT
+    /// and NAME-normal.EXT (a PNG's normal as n/2 + 1/2); with --denoise,
+    /// NAME-raw.EXT too (the image before denoising).
+    #[arg(long)]
+    pub aux: bool,
 }
 
 /// Fails before any rendering when `out` cannot be written: its directory
@@ -217,6 +227,12 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let (settings, target_spp) = trace_settings(args);
     let budget = args.time.map(Duration::from_secs_f64);
 
+    // The denoiser is loaded before the render: a missing library is an
+    // error now, not after the render.
+    let oidn = match args.denoise {
+        true => Some(glint_core::denoise::Oidn::load()?),
+        false => None,
+    };
     let bar = progress_bar(budget, target_spp);
     let gpu = match args.backend {
         Backend::Gpu => {
@@ -226,7 +242,21 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         }
         Backend::Cpu => None,
     };
-    let mut renderer = backend::open(args.backend, &scene, &settings, width, height, gpu.as_ref())?;
+    let opts = backend::Options {
+        features: args.denoise || args.aux,
+        spec: match args.no_specialize {
+            true => glint_gpu::Specialization::Generic,
+            false => glint_gpu::Specialization::Scene,
+        },
+    };
+    let mut renderer = backend::open(
+        args.backend,
+        &scene,
+        &settings,
+        (width, height),
+        gpu.as_ref(),
+        opts,
+    )?;
     // Off a terminal (a CI log, a pipe) a line every few seconds says the
     // render is alive, with its progress and an estimate of the time left.
     let log_lines = !std::io::stderr().is_terminal();
@@ -258,9 +288,36 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             }
         })
     })?;
+    let features = renderer.features()?;
     let film = renderer.into_film()?;
     bar.finish_and_clear();
-    write_image(args, &film, width, height)?;
+    let mean = film.mean();
+    match (&oidn, &features) {
+        (Some(oidn), Some(f)) => {
+            let (color, albedo, normal) = glint_core::denoise::denoiser_inputs(&film, f);
+            let t0 = Instant::now();
+            let denoised = oidn.denoise(width, height, &color, Some((&albedo, &normal)))?;
+            println!(
+                "denoised in {:.3} s by {}",
+                t0.elapsed().as_secs_f64(),
+                oidn.path().display()
+            );
+            write_image(args, &args.out, &denoised, film.passes, (width, height))?;
+            if args.aux {
+                write_image(
+                    args,
+                    &beside(&args.out, "raw"),
+                    &mean,
+                    film.passes,
+                    (width, height),
+                )?;
+            }
+        }
+        _ => write_image(args, &args.out, &mean, film.passes, (width, height))?,
+    }
+    if let (true, Some(f)) = (args.aux, &features) {
+        write_features(args, f, (width, height))?;
+    }
     if film.dropped > 0 {
         eprintln!(
             "warning: {} non-finite samples were dropped (counted as black)",
@@ -366,28 +423,67 @@ fn progress_bar(budget: Option<Duration>, target_spp: u32) -> ProgressBar {
     }
 }
 
-/// Saves the film's mean to `--out`; where that fails the render is kept
-/// as a linear EXR in the temporary directory, and the error says where.
-fn write_image(args: &RenderArgs, film: &Film, width: u32, height: u32) -> Result<()> {
-    let mean = film.mean();
-    let exposure = png_exposure(args, &mean);
-    if let Err(e) = save_image_tonemapped(&args.out, width, height, &mean, exposure, args.tonemap) {
+/// Saves `pixels` (an image of `passes` spp) to `out`; where that fails
+/// the render is kept as a linear EXR in the temporary directory, and the
+/// error says where.
+fn write_image(
+    args: &RenderArgs,
+    out: &std::path::Path,
+    pixels: &[[f32; 3]],
+    passes: u32,
+    (width, height): (u32, u32),
+) -> Result<()> {
+    let exposure = png_exposure(args, pixels);
+    if let Err(e) = save_image_tonemapped(out, width, height, pixels, exposure, args.tonemap) {
         // The render is not lost: keep it as a linear EXR where a file can
         // be written, and say where.
         let keep = std::env::temp_dir().join(format!("glint-render-{}.exr", std::process::id()));
-        return match save_image(&keep, width, height, &mean, 0.0) {
+        return match save_image(&keep, width, height, pixels, 0.0) {
             Ok(()) => Err(anyhow::Error::from(e).context(format!(
-                "cannot write {}; the render ({} spp) is kept in {}",
-                args.out.display(),
-                film.passes,
+                "cannot write {}; the render ({passes} spp) is kept in {}",
+                out.display(),
                 keep.display()
             ))),
             Err(e2) => Err(anyhow::Error::from(e).context(format!(
                 "cannot write {}, nor keep the render in {} ({e2})",
-                args.out.display(),
+                out.display(),
                 keep.display()
             ))),
         };
+    }
+    Ok(())
+}
+
+/// `out` with `-what` before its extension.
+fn beside(out: &std::path::Path, what: &str) -> PathBuf {
+    let stem = out
+        .file_stem()
+        .map_or_else(Default::default, |s| s.to_string_lossy());
+    let ext = out
+        .extension()
+        .map_or_else(Default::default, |s| s.to_string_lossy());
+    out.with_file_name(format!("{stem}-{what}.{ext}"))
+}
+
+/// `--aux`: the features' means beside `--out` (the albedo as it is, the
+/// normal as n/2 + 1/2 in a PNG, raw in an EXR), unscaled.
+fn write_features(args: &RenderArgs, f: &FeatureFilms, (w, h): (u32, u32)) -> Result<()> {
+    let png = !args
+        .out
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
+    let albedo = f.albedo.mean();
+    let normal: Vec<[f32; 3]> = f
+        .normal
+        .mean()
+        .into_iter()
+        .map(|n| if png { n.map(|c| c * 0.5 + 0.5) } else { n })
+        .collect();
+    for (what, px) in [("albedo", albedo), ("normal", normal)] {
+        let path = beside(&args.out, what);
+        save_image(&path, w, h, &px, 0.0)
+            .with_context(|| format!("cannot write the {what} feature to {}", path.display()))?;
+        println!("wrote {}", path.display());
     }
     Ok(())
 }

@@ -32,6 +32,47 @@ pub fn film_bytes(width: u32, height: u32) -> u64 {
     u64::from(width) * u64::from(height) * 48
 }
 
+/// The denoiser's features ([`crate::integrator::Features`]) accumulated
+/// beside a film, one sample per pixel per pass as the radiance: their
+/// means are the albedo and normal images a denoiser is given.
+#[derive(Clone, Debug)]
+pub struct FeatureFilms {
+    pub albedo: Film,
+    pub normal: Film,
+}
+
+impl FeatureFilms {
+    pub fn new(width: u32, height: u32) -> Self {
+        Self {
+            albedo: Film::new(width, height),
+            normal: Film::new(width, height),
+        }
+    }
+
+    /// Adds one pass of features (row by row), non-finite ones dropped as
+    /// the radiance's are.
+    pub fn add_pass(&mut self, features: &[crate::integrator::Features]) {
+        for (film, get) in [
+            (
+                &mut self.albedo,
+                (|f: &crate::integrator::Features| f.albedo) as fn(&_) -> Vec3,
+            ),
+            (&mut self.normal, |f| f.normal),
+        ] {
+            let mut dropped = 0;
+            let v: Vec<Vec3> = features
+                .iter()
+                .map(|f| {
+                    let (c, d) = finite_sample(get(f));
+                    dropped += d;
+                    c
+                })
+                .collect();
+            film.add_pass(&v, dropped);
+        }
+    }
+}
+
 /// A sample as the film takes it, and whether it was dropped: a
 /// non-finite one counts as 0 (and is counted).
 pub fn finite_sample(c: Vec3) -> (Vec3, u64) {

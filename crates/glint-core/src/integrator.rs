@@ -143,6 +143,23 @@ pub fn trace_pixel(
     trace(scene, s, ray, &mut rng)
 }
 
+/// [`trace_pixel`] with the path's [`Features`].
+pub fn trace_pixel_with_features(
+    scene: &Scene,
+    s: &TraceSettings,
+    x: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    pass: u32,
+) -> (Vec3, Features) {
+    let mut rng = SampleStream::new(s.seed, y * width + x, pass);
+    let u = (x as f32 + rng.next_f32()) / width as f32;
+    let v = (y as f32 + rng.next_f32()) / height as f32;
+    let ray = scene.camera().ray(u, v, width as f32 / height as f32);
+    trace_with_features(scene, s, ray, &mut rng)
+}
+
 /// The firefly clamp: `c · min(1, clamp / max(c))`, off for `clamp ≤ 0`.
 pub fn clamp_sample(c: Vec3, clamp: f32) -> Vec3 {
     let m = c.max_element();
@@ -272,8 +289,38 @@ fn direct_light(
 }
 
 /// Radiance arriving along −`ray.dir` at its origin.
-pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStream) -> Vec3 {
+pub fn trace(scene: &Scene, s: &TraceSettings, ray: Ray, rng: &mut SampleStream) -> Vec3 {
+    trace_with_features(scene, s, ray, rng).0
+}
+
+/// What a denoiser is told of a path besides its radiance (Intel Open
+/// Image Denoise's auxiliary `albedo` and `normal` images): at the first
+/// vertex with a non-specular lobe, reached through any chain of delta
+/// (mirror, smooth glass) vertices as OIDN's documentation asks, the
+/// shading normal on the viewer's side and the BSDF sample's weight
+/// `f·cos/pdf` times the chain's throughput. The weight's mean over
+/// samples is the directional albedo ρ(ωo) (reflected and transmitted),
+/// tinted by the chain, so the accumulated feature converges to the
+/// albedo without a query of its own. A path that leaves the scene first
+/// has the environment's radiance through the chain as its albedo and a
+/// zero normal; one that ends on delta vertices has zeros. The
+/// radiance's random numbers are untouched: `trace` is this function's
+/// radiance.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Features {
+    pub albedo: Vec3,
+    pub normal: Vec3,
+}
+
+/// [`trace`] with the path's [`Features`].
+pub fn trace_with_features(
+    scene: &Scene,
+    s: &TraceSettings,
+    mut ray: Ray,
+    rng: &mut SampleStream,
+) -> (Vec3, Features) {
     let ctx = s.bsdf_context();
+    let mut features: Option<Features> = None;
     let mut radiance = Vec3::ZERO;
     let mut throughput = Vec3::ONE;
     // The product of η² over the interfaces crossed (pbrt-v4's `etaScale`):
@@ -307,6 +354,10 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
                 .environment_radiance(&scene.surfaces(), ray.dir)
             {
                 let env = scene.lights().environment;
+                features.get_or_insert(Features {
+                    albedo: throughput * le,
+                    normal: Vec3::ZERO,
+                });
                 let w = hit_emitter_weight(scene, s.mis, prev, env, ray.dir, Vec3::ZERO);
                 if depth == 1 {
                     direct = le;
@@ -342,11 +393,20 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
                 radiance += throughput * mat.emission * w;
             }
         }
+        let lobes = bsdf.flags();
+        // Where the features are taken: a vertex the path ends at counts
+        // 0 (no sample), with its normal.
+        let features_here = features.is_none() && lobes.is_non_specular();
+        if features_here {
+            features = Some(Features {
+                albedo: Vec3::ZERO,
+                normal: ns,
+            });
+        }
         if depth == s.max_depth {
             break;
         }
         let base = DIMS_CAMERA + (depth - 1) * DIMS_PER_BOUNCE;
-        let lobes = bsdf.flags();
         let v = Vertex {
             p: sp.p,
             ng,
@@ -383,6 +443,9 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
         if !bs.flags.scatters_to(bs.l.dot(ng)) {
             break;
         }
+        if features_here && let Some(f) = features.as_mut() {
+            f.albedo = throughput * bs.weight;
+        }
         throughput *= bs.weight;
         if bs.flags.is_transmissive() {
             eta_scale *= bs.eta * bs.eta;
@@ -405,5 +468,8 @@ pub fn trace(scene: &Scene, s: &TraceSettings, mut ray: Ray, rng: &mut SampleStr
             dir: bs.l,
         };
     }
-    direct + clamp_sample(radiance, s.clamp)
+    (
+        direct + clamp_sample(radiance, s.clamp),
+        features.unwrap_or_default(),
+    )
 }

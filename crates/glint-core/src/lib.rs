@@ -28,6 +28,7 @@ pub mod camera;
 #[cfg(feature = "chi2")]
 pub mod chi2;
 pub mod coverage;
+pub mod denoise;
 pub mod error;
 pub mod film;
 pub mod geometry;

@@ -8,9 +8,11 @@ use std::borrow::Cow;
 use std::time::Instant;
 
 use anyhow::Result;
+use glam::Vec3;
+use rayon::prelude::*;
 
-use crate::film::Film;
-use crate::integrator::{TraceSettings, trace_pixel};
+use crate::film::{FeatureFilms, Film, finite_sample};
+use crate::integrator::{Features, TraceSettings, trace_pixel, trace_pixel_with_features};
 use crate::scene::Scene;
 
 /// A renderer that adds one sample per pixel per pass.
@@ -23,11 +25,16 @@ pub trait Progressive {
     fn film(&self) -> Result<Cow<'_, Film>>;
     /// The accumulation as a [`Film`], without a copy where there is one.
     fn into_film(self: Box<Self>) -> Result<Film>;
+    /// The denoiser's features' accumulation ([`Features`]), where the
+    /// renderer keeps them (made to: `CpuRenderer::with_features`,
+    /// glint-gpu's `GpuRenderer::with_features`).
+    fn features(&self) -> Result<Option<FeatureFilms>>;
 }
 
 /// The CPU reference: the integrator's samples accumulated in a film.
 pub struct CpuRenderer<'a> {
     film: Film,
+    features: Option<FeatureFilms>,
     scene: &'a Scene,
     settings: TraceSettings,
 }
@@ -37,8 +44,23 @@ impl<'a> CpuRenderer<'a> {
     pub fn new(scene: &'a Scene, settings: &TraceSettings, width: u32, height: u32) -> Self {
         Self {
             film: Film::new(width, height),
+            features: None,
             scene,
             settings: *settings,
+        }
+    }
+
+    /// [`CpuRenderer::new`] that also accumulates the denoiser's
+    /// [`Features`]; the radiance is the same.
+    pub fn with_features(
+        scene: &'a Scene,
+        settings: &TraceSettings,
+        width: u32,
+        height: u32,
+    ) -> Self {
+        Self {
+            features: Some(FeatureFilms::new(width, height)),
+            ..Self::new(scene, settings, width, height)
         }
     }
 
@@ -47,8 +69,29 @@ impl<'a> CpuRenderer<'a> {
     pub fn add_pass(&mut self) {
         let (w, h, pass) = (self.film.width, self.film.height, self.film.passes);
         let (scene, settings) = (self.scene, &self.settings);
-        self.film
-            .accumulate_pass(|x, y| trace_pixel(scene, settings, x, y, w, h, pass));
+        let Some(features) = self.features.as_mut() else {
+            self.film
+                .accumulate_pass(|x, y| trace_pixel(scene, settings, x, y, w, h, pass));
+            return;
+        };
+        let traced: Vec<(Vec3, Features)> = (0..h)
+            .into_par_iter()
+            .flat_map_iter(|y| {
+                (0..w).map(move |x| trace_pixel_with_features(scene, settings, x, y, w, h, pass))
+            })
+            .collect();
+        let mut dropped = 0;
+        let radiance: Vec<Vec3> = traced
+            .iter()
+            .map(|&(c, _)| {
+                let (c, d) = finite_sample(c);
+                dropped += d;
+                c
+            })
+            .collect();
+        self.film.add_pass(&radiance, dropped);
+        let f: Vec<Features> = traced.into_iter().map(|(_, f)| f).collect();
+        features.add_pass(&f);
     }
 
     /// The accumulation.
@@ -70,6 +113,9 @@ impl Progressive for CpuRenderer<'_> {
     }
     fn into_film(self: Box<Self>) -> Result<Film> {
         Ok(self.film)
+    }
+    fn features(&self) -> Result<Option<FeatureFilms>> {
+        Ok(self.features.clone())
     }
 }
 

@@ -35,10 +35,11 @@ pub enum Binding {
     TriangleColors = 18,
     Instances = 19,
     AlbedoTables = 20,
+    Features = 21,
 }
 
 impl Binding {
-    pub const ALL: [Binding; 21] = [
+    pub const ALL: [Binding; 22] = [
         Binding::Params,
         Binding::Materials,
         Binding::TriangleWords,
@@ -60,6 +61,7 @@ impl Binding {
         Binding::TriangleColors,
         Binding::Instances,
         Binding::AlbedoTables,
+        Binding::Features,
     ];
 
     pub const fn index(self) -> u32 {
@@ -90,15 +92,19 @@ impl Binding {
             Binding::TriangleColors => "triangle_colors",
             Binding::Instances => "instances",
             Binding::AlbedoTables => "albedo_tables",
+            Binding::Features => "features",
         }
     }
 
-    /// The accumulation and the preview are written; the scene is read.
+    /// The accumulation, the preview and the features are written; the
+    /// scene is read.
     pub const fn access(self) -> Access {
         match self {
-            Binding::Accum | Binding::AccumSq | Binding::AccumC | Binding::Preview => {
-                Access::ReadWrite
-            }
+            Binding::Accum
+            | Binding::AccumSq
+            | Binding::AccumC
+            | Binding::Preview
+            | Binding::Features => Access::ReadWrite,
             _ => Access::Read,
         }
     }

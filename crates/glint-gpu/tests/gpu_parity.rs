@@ -2216,3 +2216,55 @@ fn traversal_matches_cpu_bit_for_bit(scene: &Scene, seed: u32) {
     }
     assert_eq!((wrong_hit, wrong_value, wrong_shadow), (0, 0, 0));
 }
+
+/// The denoiser's features (glint-core's `integrator::Features`) on the
+/// GPU equal the CPU's, bit for bit after one pass, where both hold the
+/// same f32 samples (after more, the GPU's f32 sums round where the CPU's
+/// f64 ones do not): the chapter's room (glossy, diffuse and lamp
+/// vertices), the glTF glass scene (delta chains through absorbing, thin
+/// and rough glass, escapes to the studio environment) and a textured
+/// asset. The GPU's radiance with the features kept is the same as
+/// without. Dropping the delta-chain rule on one side, or the chain's
+/// throughput, fails it.
+#[test]
+fn features_match_cpu_bit_for_bit() {
+    let ctx = ctx();
+    let (w, h) = (40u32, 30u32);
+    let s = TraceSettings::default();
+    let specular_test = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/gltf/SpecularTest/SpecularTest.gltf"
+    );
+    let gltf_glass = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/glass/gltf-glass.toml"
+    );
+    for spec in ["mirrors", gltf_glass, specular_test] {
+        let scene = load_scene(spec, &LoadOptions::default()).unwrap();
+        let mut cpu = glint_core::progressive::CpuRenderer::with_features(&scene, &s, w, h);
+        cpu.add_pass();
+        let mut gpu = GpuRenderer::with_features(&ctx, &scene, &s, w, h, Specialization::Scene)
+            .expect("renderer");
+        gpu.add_pass().unwrap();
+        let want = glint_core::progressive::Progressive::features(&cpu)
+            .unwrap()
+            .unwrap();
+        let got = gpu.read_features().unwrap().expect("kept");
+        let differ = |a: &Film, b: &Film| a.sum.iter().zip(&b.sum).filter(|(x, y)| x != y).count();
+        let (da, dn) = (
+            differ(&got.albedo, &want.albedo),
+            differ(&got.normal, &want.normal),
+        );
+        assert!(
+            da == 0 && dn == 0,
+            "{spec}: {da} albedo and {dn} normal pixels of {} differ from the CPU's",
+            w * h
+        );
+        assert!(want.albedo.sum.iter().any(|a| a != &[0.0; 3]));
+        let plain = gpu_film(&ctx, &scene, &s, w, h, 1);
+        assert!(
+            gpu.readback().unwrap().sum == plain.sum,
+            "{spec}: keeping the features changed the GPU's radiance"
+        );
+    }
+}

@@ -101,17 +101,20 @@ impl SceneBuffers {
 }
 
 /// The per-pixel sums (`accum`, `accum_sq`, their Kahan compensation
-/// `accum_c`), the preview's blocks, and the per-dispatch parameters.
+/// `accum_c`), the preview's blocks, the denoiser's features (two vec4
+/// sums a pixel, albedo then normal, where they are kept; else one unused
+/// element), and the per-dispatch parameters.
 pub(super) struct PassBuffers {
     pub params: wgpu::Buffer,
     pub accum: wgpu::Buffer,
     pub accum_sq: wgpu::Buffer,
     pub accum_c: wgpu::Buffer,
     pub preview: wgpu::Buffer,
+    pub features: wgpu::Buffer,
 }
 
 impl PassBuffers {
-    pub fn new(ctx: &GpuContext, params: &GpuParams) -> Result<Self, GpuError> {
+    pub fn new(ctx: &GpuContext, params: &GpuParams, features: bool) -> Result<Self, GpuError> {
         let (width, height) = (params.width, params.height);
         let n_pix = u64::from(width) * u64::from(height);
         check_size(ctx, "accum", n_pix * 16)?;
@@ -140,6 +143,12 @@ impl PassBuffers {
             accum_sq: buffer("accum_sq", n_pix * 16),
             accum_c: buffer("accum_c", n_pix * 16),
             preview: buffer("preview", preview_px * 16),
+            features: if features {
+                check_size(ctx, "features", n_pix * 32)?;
+                buffer("features", n_pix * 32)
+            } else {
+                buffer("features (not kept)", 32)
+            },
         })
     }
 }
@@ -148,7 +157,7 @@ impl PassBuffers {
 pub(super) fn bindings<'a>(
     scene: &'a SceneBuffers,
     pass: &'a PassBuffers,
-) -> [(Binding, &'a wgpu::Buffer); 21] {
+) -> [(Binding, &'a wgpu::Buffer); 22] {
     [
         (Binding::Params, &pass.params),
         (Binding::Materials, &scene.materials),
@@ -171,6 +180,7 @@ pub(super) fn bindings<'a>(
         (Binding::TriangleColors, &scene.triangle_colors),
         (Binding::Instances, &scene.instances),
         (Binding::AlbedoTables, &scene.albedo_tables),
+        (Binding::Features, &pass.features),
     ]
 }
 

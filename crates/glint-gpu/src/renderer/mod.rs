@@ -78,6 +78,9 @@ pub struct GpuRenderer {
     accum: wgpu::Buffer,
     accum_sq: wgpu::Buffer,
     accum_c: wgpu::Buffer,
+    /// The denoiser's features' sums, where they are kept
+    /// ([`GpuRenderer::with_features`]).
+    features_buf: Option<wgpu::Buffer>,
     params: GpuParams,
     pub width: u32,
     pub height: u32,
@@ -147,6 +150,31 @@ impl GpuRenderer {
         height: u32,
         spec: Specialization,
     ) -> Result<Self, GpuError> {
+        Self::build(ctx, scene, settings, (width, height), spec, false)
+    }
+
+    /// [`GpuRenderer::new`] that also accumulates the denoiser's features
+    /// (glint-core's `integrator::Features`: albedo and normal), read by
+    /// [`GpuRenderer::read_features`]; the radiance is the same.
+    pub fn with_features(
+        ctx: &GpuContext,
+        scene: &Scene,
+        settings: &TraceSettings,
+        width: u32,
+        height: u32,
+        spec: Specialization,
+    ) -> Result<Self, GpuError> {
+        Self::build(ctx, scene, settings, (width, height), spec, true)
+    }
+
+    fn build(
+        ctx: &GpuContext,
+        scene: &Scene,
+        settings: &TraceSettings,
+        (width, height): (u32, u32),
+        spec: Specialization,
+        features: bool,
+    ) -> Result<Self, GpuError> {
         let scene_bufs = SceneBuffers::upload(ctx, scene)?;
         let params = GpuParams::new(
             &scene.camera(),
@@ -156,8 +184,8 @@ impl GpuRenderer {
             scene.lights(),
             (scene.environment(), scene.environment_map()),
         );
-        let pass_bufs = PassBuffers::new(ctx, &params)?;
-        let pipeline = pipeline::pathtrace_pipeline(ctx, scene, settings, spec);
+        let pass_bufs = PassBuffers::new(ctx, &params, features)?;
+        let pipeline = pipeline::pathtrace_pipeline(ctx, scene, settings, spec, features);
         let bind_group = bind_group(
             &ctx.device,
             &pipeline.get_bind_group_layout(0),
@@ -174,6 +202,7 @@ impl GpuRenderer {
             accum: pass_bufs.accum,
             accum_sq: pass_bufs.accum_sq,
             accum_c: pass_bufs.accum_c,
+            features_buf: features.then_some(pass_bufs.features),
             params,
             width,
             height,
@@ -199,6 +228,9 @@ impl GpuRenderer {
         enc.clear_buffer(&self.accum, 0, None);
         enc.clear_buffer(&self.accum_sq, 0, None);
         enc.clear_buffer(&self.accum_c, 0, None);
+        if let Some(f) = &self.features_buf {
+            enc.clear_buffer(f, 0, None);
+        }
         self.ctx.queue.submit([enc.finish()]);
         self.passes = 0;
         self.sweep.cursor = 0;
@@ -434,5 +466,8 @@ impl glint_core::progressive::Progressive for GpuRenderer {
     }
     fn into_film(self: Box<Self>) -> anyhow::Result<Film> {
         Ok(self.readback()?)
+    }
+    fn features(&self) -> anyhow::Result<Option<glint_core::film::FeatureFilms>> {
+        Ok(self.read_features()?)
     }
 }

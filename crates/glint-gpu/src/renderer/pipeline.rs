@@ -18,6 +18,7 @@ pub(super) fn constants(
     scene: &Scene,
     settings: &TraceSettings,
     spec: Specialization,
+    features: bool,
 ) -> Vec<(&'static str, f64)> {
     let b = |v: bool| if v { 1.0 } else { 0.0 };
     let generic = spec == Specialization::Generic;
@@ -59,6 +60,7 @@ pub(super) fn constants(
         ("MAX_DEPTH", f64::from(settings.max_depth)),
         ("RR_DEPTH", f64::from(settings.rr_depth)),
         ("CLAMP", f64::from(settings.clamp)),
+        ("FEATURES", b(features)),
         ("NEAR_MIRROR_ALPHA", f64::from(ctx.near_mirror_alpha)),
         ("G1_FORM", f64::from(ctx.g1.index())),
         (
@@ -75,6 +77,7 @@ pub(super) fn pathtrace_pipeline(
     scene: &Scene,
     settings: &TraceSettings,
     spec: Specialization,
+    features: bool,
 ) -> wgpu::ComputePipeline {
     let depth = glint_core::bvh::instances::deepest_tree(scene.bvh(), scene.instances());
     let module = ctx
@@ -83,7 +86,7 @@ pub(super) fn pathtrace_pipeline(
             label: Some("pathtrace"),
             source: wgpu::ShaderSource::Wgsl(pathtrace_source_for(depth).into()),
         });
-    let constants = constants(scene, settings, spec);
+    let constants = constants(scene, settings, spec, features);
     ctx.device
         .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("pathtrace"),

@@ -68,4 +68,22 @@ impl GpuRenderer {
         }
         Ok(film)
     }
+
+    /// Copies the denoiser's features back, where they are kept: their
+    /// f32 sums (no squares: their `sum_sq` is 0).
+    pub fn read_features(&self) -> Result<Option<glint_core::film::FeatureFilms>, GpuError> {
+        let Some(buf) = &self.features_buf else {
+            return Ok(None);
+        };
+        let size = u64::from(self.width) * u64::from(self.height) * 32;
+        let words: Vec<[f32; 4]> = bytemuck::pod_collect_to_vec(&self.read_buffer(buf, size)?);
+        let mut f = glint_core::film::FeatureFilms::new(self.width, self.height);
+        f.albedo.passes = self.passes;
+        f.normal.passes = self.passes;
+        for (i, pair) in words.chunks_exact(2).enumerate() {
+            f.albedo.sum[i] = [pair[0][0], pair[0][1], pair[0][2]].map(f64::from);
+            f.normal.sum[i] = [pair[1][0], pair[1][1], pair[1][2]].map(f64::from);
+        }
+        Ok(Some(f))
+    }
 }
