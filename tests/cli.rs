@@ -547,3 +547,89 @@ fn an_auto_exposure_is_chosen_from_the_image_and_said() {
         "auto exposure did not brighten the image: {err}"
     );
 }
+
+/// `--denoise` writes the image Open Image Denoise makes of the render and
+/// its features (`.ci/run` installs the library: a missing one fails
+/// here), and `--aux` the raw image and the features beside it: the
+/// albedo in [0, 1], the normals of unit length or 0, the denoised image
+/// another than the raw one and smoother (its pixel-to-pixel differences
+/// less than half the raw's; measured 0.17×).
+#[test]
+fn render_denoise_writes_the_denoised_image_and_the_features() {
+    let dir = out_dir();
+    let out = dir.join("denoised.exr");
+    let args = [
+        "render",
+        "mirrors",
+        "--spp",
+        "4",
+        "--width",
+        "96",
+        "--denoise",
+        "--aux",
+    ];
+    let o = glint(
+        &[&args[..], &["--out", out.to_str().unwrap()]].concat(),
+        &[],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("denoised in"), "{}", stdout(&o));
+    let read = |what: &str| {
+        let p = match what {
+            "" => out.clone(),
+            w => dir.join(format!("denoised-{w}.exr")),
+        };
+        read_exr(&p)
+            .unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+            .2
+    };
+    let (denoised, raw, albedo, normal) = (read(""), read("raw"), read("albedo"), read("normal"));
+    assert!(albedo.iter().flatten().all(|c| (0.0..=1.0).contains(c)));
+    for n in &normal {
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        assert!(len <= 1.0 + 1e-5, "normal {n:?}");
+    }
+    let roughness = |img: &[[f32; 3]]| -> f64 {
+        img.windows(2)
+            .map(|p| {
+                (0..3)
+                    .map(|c| f64::from((p[1][c] - p[0][c]).abs()))
+                    .sum::<f64>()
+            })
+            .sum()
+    };
+    let (rd, rr) = (roughness(&denoised), roughness(&raw));
+    eprintln!("pixel-to-pixel differences: denoised {rd:.1}, raw {rr:.1}");
+    assert!(
+        denoised != raw && rd < rr / 2.0,
+        "denoised {rd} against raw {rr}"
+    );
+}
+
+/// Without the library `--denoise` is a one-line error that says how to
+/// get it, before any rendering (GLINT_OIDN, when set, is the only place
+/// looked in).
+#[test]
+fn render_denoise_without_the_library_says_how_to_get_it() {
+    let out = out_dir().join("never.png");
+    let o = glint(
+        &[
+            "render",
+            "mirrors",
+            "--spp",
+            "1",
+            "--denoise",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        &[("GLINT_OIDN", "/nonexistent/libOpenImageDenoise.so.2")],
+    );
+    let err = stderr(&o);
+    assert!(!o.status.success());
+    assert!(
+        err.contains("Open Image Denoise") && err.contains("scripts/install-oidn.sh"),
+        "{err}"
+    );
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(!out.exists());
+}

@@ -7,7 +7,7 @@ use std::time::{Duration, Instant};
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use glint_core::brdf::G1Form;
-use glint_core::film::{FeatureFilms, MAX_FILM_BYTES, MAX_SIDE, film_bytes};
+use glint_core::film::{FeatureFilms, Film, MAX_FILM_BYTES, MAX_SIDE, film_bytes};
 use glint_core::image_io::{auto_exposure, save_image, save_image_tonemapped};
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
 use glint_core::io::{EnvironmentChoice, LoadOptions, load_scene};
@@ -294,9 +294,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
     let mean = film.mean();
     match (&oidn, &features) {
         (Some(oidn), Some(f)) => {
-            let (color, albedo, normal) = glint_core::denoise::denoiser_inputs(&film, f);
+            let inputs = glint_core::denoise::DenoiserInputs::new(&film, f);
             let t0 = Instant::now();
-            let denoised = oidn.denoise(width, height, &color, Some((&albedo, &normal)))?;
+            let denoised = inputs.denoise(oidn)?;
             println!(
                 "denoised in {:.3} s by {}",
                 t0.elapsed().as_secs_f64(),
@@ -316,7 +316,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         _ => write_image(args, &args.out, &mean, film.passes, (width, height))?,
     }
     if let (true, Some(f)) = (args.aux, &features) {
-        write_features(args, f, (width, height))?;
+        write_features(args, &film, f)?;
     }
     if film.dropped > 0 {
         eprintln!(
@@ -465,17 +465,19 @@ fn beside(out: &std::path::Path, what: &str) -> PathBuf {
     out.with_file_name(format!("{stem}-{what}.{ext}"))
 }
 
-/// `--aux`: the features' means beside `--out` (the albedo as it is, the
-/// normal as n/2 + 1/2 in a PNG, raw in an EXR), unscaled.
-fn write_features(args: &RenderArgs, f: &FeatureFilms, (w, h): (u32, u32)) -> Result<()> {
+/// `--aux`: the features as the denoiser is given them, beside `--out`
+/// (the albedo held to [0, 1], the normal as n/2 + 1/2 in a PNG and as it
+/// is in an EXR), unscaled.
+fn write_features(args: &RenderArgs, film: &Film, f: &FeatureFilms) -> Result<()> {
     let png = !args
         .out
         .extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("exr"));
-    let albedo = f.albedo.mean();
-    let normal: Vec<[f32; 3]> = f
+    let inputs = glint_core::denoise::DenoiserInputs::new(film, f);
+    let (w, h) = (inputs.width, inputs.height);
+    let albedo = inputs.albedo;
+    let normal: Vec<[f32; 3]> = inputs
         .normal
-        .mean()
         .into_iter()
         .map(|n| if png { n.map(|c| c * 0.5 + 0.5) } else { n })
         .collect();

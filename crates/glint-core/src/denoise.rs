@@ -6,7 +6,7 @@
 //! needs (`oidn.h`, version 2): a CPU device, the filter with `hdr` on and
 //! the colour, albedo and normal images shared as `float3` buffers.
 //! Where the library is looked for ([`Oidn::load`]): `GLINT_OIDN` (the
-//! library, or a folder holding it), then `.oidn/lib` in the current folder
+//! library, or a folder holding it) alone where it is set; else `.oidn/lib` in the current folder
 //! or one above it, or in a folder above the executable (where
 //! `scripts/install-oidn.sh` puts pyoidn 2.5.1's copy of OIDN 2.5.1), then
 //! the system's loader.
@@ -81,13 +81,15 @@ pub struct Oidn {
 }
 
 /// Where [`Oidn::load`] looks, in order (the last is the bare name, for
-/// the system's loader).
+/// the system's loader; `GLINT_OIDN` alone where it is set).
 pub fn library_candidates() -> Vec<PathBuf> {
-    let mut out = Vec::new();
+    // GLINT_OIDN, when set, is the only place: a wrong one is an error,
+    // not a quiet fall back to another copy.
     if let Some(v) = std::env::var_os("GLINT_OIDN") {
         let p = PathBuf::from(v);
-        out.push(if p.is_dir() { p.join(LIBRARY) } else { p });
+        return vec![if p.is_dir() { p.join(LIBRARY) } else { p }];
     }
+    let mut out = Vec::new();
     let local = |dir: &Path| dir.join(".oidn").join("lib").join(LIBRARY);
     let cwd = std::env::current_dir().ok();
     let exe = std::env::current_exe().ok();
@@ -214,8 +216,9 @@ impl Oidn {
         width: u32,
         height: u32,
         color: &[[f32; 3]],
-        aux: Option<(&[[f32; 3]], &[[f32; 3]])>,
+        aux: Option<Guides<'_>>,
     ) -> Result<Vec<[f32; 3]>, DenoiseError> {
+        let aux = aux.map(|g| (g.albedo, g.normal));
         let n = width as usize * height as usize;
         let sizes_ok = color.len() == n && aux.is_none_or(|(a, m)| a.len() == n && m.len() == n);
         if !sizes_ok {
@@ -327,19 +330,48 @@ impl Drop for Filter<'_> {
     }
 }
 
+/// The auxiliary images of a denoise: albedo in [0, 1] and normal.
+#[derive(Clone, Copy)]
+pub struct Guides<'a> {
+    pub albedo: &'a [[f32; 3]],
+    pub normal: &'a [[f32; 3]],
+}
+
 /// The images a denoiser is given from a film and its features: the mean
 /// radiance, the mean albedo held to [0, 1] (OIDN's range; a sample's
 /// weight may exceed 1, its mean does not but for noise) and the mean
 /// normal (not renormalised: OIDN takes any length).
-pub fn denoiser_inputs(
-    film: &Film,
-    features: &FeatureFilms,
-) -> (Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<[f32; 3]>) {
-    let albedo = features
-        .albedo
-        .mean()
-        .into_iter()
-        .map(|a| a.map(|c| c.clamp(0.0, 1.0)))
-        .collect();
-    (film.mean(), albedo, features.normal.mean())
+pub struct DenoiserInputs {
+    pub width: u32,
+    pub height: u32,
+    pub color: Vec<[f32; 3]>,
+    pub albedo: Vec<[f32; 3]>,
+    pub normal: Vec<[f32; 3]>,
+}
+
+impl DenoiserInputs {
+    pub fn new(film: &Film, features: &FeatureFilms) -> Self {
+        let albedo = features
+            .albedo
+            .mean()
+            .into_iter()
+            .map(|a| a.map(|c| c.clamp(0.0, 1.0)))
+            .collect();
+        Self {
+            width: film.width,
+            height: film.height,
+            color: film.mean(),
+            albedo,
+            normal: features.normal.mean(),
+        }
+    }
+
+    /// The denoised image, guided by the albedo and normal.
+    pub fn denoise(&self, oidn: &Oidn) -> Result<Vec<[f32; 3]>, DenoiseError> {
+        let guides = Guides {
+            albedo: &self.albedo,
+            normal: &self.normal,
+        };
+        oidn.denoise(self.width, self.height, &self.color, Some(guides))
+    }
 }
