@@ -13,7 +13,7 @@ dir=.oidn
 python3 -m venv "$dir/venv"
 "$dir/venv/bin/pip" install -q --disable-pip-version-check --no-deps pyoidn==2.5.1
 if [[ "${1:-}" == "--flip" ]]; then
-    "$dir/venv/bin/pip" install -q --disable-pip-version-check flip-evaluator
+    "$dir/venv/bin/pip" install -q --disable-pip-version-check flip-evaluator numpy
 fi
 lib=$("$dir/venv/bin/python" - <<'PY'
 import importlib.util, pathlib

@@ -111,3 +111,48 @@ fn converge_writes_csv_table_and_plot() {
         });
     assert!(cached, "the reference is cached, keyed by the scene's hash");
 }
+
+/// `converge --denoise` measures the denoised image beside the raw one at
+/// each ladder point (relMSE, FLIP through flip-evaluator, the bias of the
+/// mean) and draws raw | denoised | reference; `.ci/run` installs the
+/// library and FLIP, so a missing one fails here. At 4 spp the denoised
+/// image's relMSE is below the raw one's (measured 80× lower on the
+/// 128² study in docs/denoising.md; here at 48² well over 2×).
+#[test]
+fn converge_denoise_measures_the_denoiser() {
+    let dir = std::env::temp_dir().join(format!("glint-converge-dn-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_glint"))
+        .args(["converge", "mirrors", "--width", "48", "--spp-max", "4"])
+        .args(["--reference-spp", "256", "--mis", "power", "--denoise"])
+        .args(["--out-dir", dir.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = std::fs::read_to_string(dir.join("converge-mirrors-denoise.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = csv
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').skip(1).map(|v| v.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), 3, "the ladder 1, 2, 4: {csv}");
+    for r in &rows {
+        // spp, seconds raw and denoised, relMSE raw and denoised, FLIP raw
+        // and denoised, biases.
+        assert!(r[2] >= r[1], "the denoised time includes the passes'");
+        assert!(
+            (0.0..1.0).contains(&r[5]) && (0.0..1.0).contains(&r[6]),
+            "FLIP {r:?}"
+        );
+    }
+    let last = &rows[2];
+    assert!(
+        last[4] < last[3] / 2.0,
+        "denoised relMSE {} against raw {}",
+        last[4],
+        last[3]
+    );
+    let md = std::fs::read_to_string(dir.join("converge-mirrors.md")).unwrap();
+    assert!(md.contains("### Denoised"), "{md}");
+    let strip = image::open(dir.join("converge-mirrors-cpu-power-strip-4spp.png")).unwrap();
+    assert_eq!((strip.width(), strip.height()), (3 * 48, 48));
+}

@@ -8,8 +8,9 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 use glint_core::brdf::G1Form;
+use glint_core::denoise::{DenoiserInputs, Oidn};
 use glint_core::film::Film;
-use glint_core::image_io::{read_exr, save_image};
+use glint_core::image_io::{read_exr, save_image, save_image_tonemapped};
 use glint_core::integrator::TraceSettings;
 use glint_core::io::{LoadOptions, load_scene};
 use glint_core::metrics::{ErrorMetrics, compare, reference_noise, relative_bias_stderr};
@@ -89,6 +90,13 @@ pub struct ConvergeArgs {
     /// File stem of the CSV, table and plot (default: converge-SCENE).
     #[arg(long)]
     pub name: Option<String>,
+    /// Also denoise every ladder point with Open Image Denoise (its
+    /// features kept) and measure it beside the raw image: relMSE, HDR-FLIP
+    /// (NVIDIA's flip-evaluator) and the bias of the mean, in
+    /// STEM-denoise.csv, the table and the plot, with a raw | denoised |
+    /// reference picture per point (`scripts/install-oidn.sh --flip`).
+    #[arg(long)]
+    pub denoise: bool,
 }
 
 /// One configuration of the sweep.
@@ -294,15 +302,23 @@ struct Reference<'a> {
     region: Option<&'a [usize]>,
 }
 
-fn point(film: &Film, r: &Reference, seconds: f64) -> Point {
+/// The error of `image` against the reference, with the reference's own
+/// noise removed from the squared errors (unbiased against the truth;
+/// floored at 1e-12 so that log plots stay finite).
+fn image_metrics(image: &[[f32; 3]], r: &Reference) -> ErrorMetrics {
     let region = r.region;
     let (reference, ref_var) = (&pick(r.mean, region)[..], &pick(r.variance, region)[..]);
-    let mut m = compare(&pick(&film.mean(), region), reference);
-    // Remove the reference's own noise from the squared errors (unbiased
-    // against the truth); floored at 1e-12 so that log plots stay finite.
+    let mut m = compare(&pick(image, region), reference);
     let (rel_noise, mse_noise) = reference_noise(reference, ref_var);
     m.relmse = (m.relmse - rel_noise).max(1e-12);
     m.rmse = (m.rmse * m.rmse - mse_noise).max(1e-24).sqrt();
+    m
+}
+
+fn point(film: &Film, r: &Reference, seconds: f64) -> Point {
+    let region = r.region;
+    let (reference, ref_var) = (&pick(r.mean, region)[..], &pick(r.variance, region)[..]);
+    let m = image_metrics(&film.mean(), r);
     let se = relative_bias_stderr(&pick(&film.variance_of_mean(), region), reference);
     let se_ref = relative_bias_stderr(ref_var, reference);
     Point {
@@ -313,30 +329,208 @@ fn point(film: &Film, r: &Reference, seconds: f64) -> Point {
     }
 }
 
+/// A ladder point denoised: the time to it (the passes' and the
+/// denoise's), its error, and both images (for FLIP and the pictures).
+struct Denoised {
+    spp: u32,
+    seconds: f64,
+    m: ErrorMetrics,
+    raw: Image,
+    denoised: Image,
+}
+
 fn run_config(
     c: &Config,
     scene: &Scene,
     gpu: Option<&GpuContext>,
-    w: u32,
-    h: u32,
+    (w, h): (u32, u32),
     r: &Reference,
-) -> Result<Vec<Point>> {
+    oidn: Option<&Oidn>,
+) -> Result<(Vec<Point>, Vec<Denoised>)> {
     let mut points = Vec::new();
-    let mut renderer = backend::open(
-        c.backend,
-        scene,
-        &c.settings,
-        (w, h),
-        gpu,
-        backend::Options::default(),
-    )?;
+    let mut denoised = Vec::new();
+    let opts = backend::Options {
+        features: oidn.is_some(),
+        ..backend::Options::default()
+    };
+    let mut renderer = backend::open(c.backend, scene, &c.settings, (w, h), gpu, opts)?;
     progressive::run(renderer.as_mut(), |g, seconds| {
         if is_ladder(g.passes(), c.spp_max) {
-            points.push(point(&*g.film()?, r, seconds));
+            let film = g.film()?;
+            points.push(point(&film, r, seconds));
+            if let (Some(oidn), Some(f)) = (oidn, g.features()?) {
+                let inputs = DenoiserInputs::new(&film, &f);
+                let t0 = Instant::now();
+                let image = inputs.denoise(oidn)?;
+                denoised.push(Denoised {
+                    spp: film.passes,
+                    seconds: seconds + t0.elapsed().as_secs_f64(),
+                    m: image_metrics(&image, r),
+                    raw: inputs.color,
+                    denoised: image,
+                });
+            }
         }
         Ok(g.passes() < c.spp_max)
     })?;
-    Ok(points)
+    Ok((points, denoised))
+}
+
+/// NVIDIA's FLIP (the pip package flip-evaluator, in `.oidn/venv` from
+/// `scripts/install-oidn.sh --flip`, or the Python `GLINT_FLIP_PYTHON`
+/// names): mean HDR-FLIP of each test image against the reference, all
+/// under the exposures FLIP picks for the reference. The images go to it
+/// as raw little-endian f32 RGB.
+fn flip(
+    oidn: &Oidn,
+    dir: &Path,
+    (w, h): (u32, u32),
+    reference: &[[f32; 3]],
+    tests: &[&[[f32; 3]]],
+) -> Result<Vec<f64>> {
+    const SCRIPT: &str = r#"
+import sys, numpy as np, flip_evaluator as flip
+w, h = int(sys.argv[1]), int(sys.argv[2])
+load = lambda p: np.fromfile(p, dtype="<f4").reshape(h, w, 3)
+ref = load(sys.argv[3])
+params = {}
+for t in sys.argv[4:]:
+    _, mean, params = flip.evaluate(ref, load(t), "HDR", applyMagma=False, parameters=params)
+    print(mean)
+"#;
+    let python = match std::env::var_os("GLINT_FLIP_PYTHON") {
+        Some(p) => PathBuf::from(p),
+        // .oidn/lib/libOpenImageDenoise.so.2 → .oidn/venv/bin/python
+        None => oidn
+            .path()
+            .parent()
+            .and_then(Path::parent)
+            .map(|d| d.join("venv").join("bin").join("python"))
+            .unwrap_or_default(),
+    };
+    let raw = |name: String, img: &[[f32; 3]]| -> Result<PathBuf> {
+        let p = dir.join(name);
+        let bytes: Vec<u8> = img.iter().flatten().flat_map(|c| c.to_le_bytes()).collect();
+        std::fs::write(&p, bytes)?;
+        Ok(p)
+    };
+    let mut args = vec![raw("flip-reference.f32".into(), reference)?];
+    for (i, t) in tests.iter().enumerate() {
+        args.push(raw(format!("flip-test-{i}.f32"), t)?);
+    }
+    let out = std::process::Command::new(&python)
+        .args(["-c", SCRIPT, &w.to_string(), &h.to_string()])
+        .args(&args)
+        .output()
+        .with_context(|| format!("FLIP needs {}: run scripts/install-oidn.sh --flip, or set GLINT_FLIP_PYTHON to a Python with flip-evaluator and numpy", python.display()))?;
+    for p in &args {
+        let _ = std::fs::remove_file(p);
+    }
+    if !out.status.success() {
+        bail!(
+            "FLIP ({}) failed: {}; scripts/install-oidn.sh --flip installs flip-evaluator",
+            python.display(),
+            String::from_utf8_lossy(&out.stderr).trim()
+        );
+    }
+    let means: Vec<f64> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| l.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .context("FLIP printed something else than its means")?;
+    if means.len() != tests.len() {
+        bail!(
+            "FLIP printed {} means for {} images",
+            means.len(),
+            tests.len()
+        );
+    }
+    Ok(means)
+}
+
+/// `--denoise`'s report: STEM-denoise.csv, a raw | denoised | reference
+/// picture per ladder point (STEM-strip-Nspp.png), and the table's section
+/// (per point: relMSE and FLIP raw and denoised, the bias of each image's
+/// mean against the raw's ±σ), which it returns.
+fn denoise_report(
+    oidn: &Oidn,
+    args: &ConvergeArgs,
+    stem: &str,
+    (w, h): (u32, u32),
+    r: &Reference,
+    runs: &[(Config, Vec<Point>, Vec<Denoised>)],
+) -> Result<String> {
+    let tests: Vec<&[[f32; 3]]> = runs
+        .iter()
+        .flat_map(|(_, _, d)| d.iter().flat_map(|d| [&d.raw[..], &d.denoised[..]]))
+        .collect();
+    let reference = pick(r.mean, None);
+    let flips = flip(oidn, &args.out_dir, (w, h), &reference, &tests)?;
+    let mut flips = flips.chunks_exact(2);
+    let mut csv = String::from(
+        "config,spp,seconds_raw,seconds_denoised,relmse_raw,relmse_denoised,flip_raw,flip_denoised,relative_bias_raw,relative_bias_denoised,bias_stderr_raw\n",
+    );
+    let mut md = format!(
+        "\n### Denoised (Open Image Denoise, {})\n\n| config | spp | relMSE raw | relMSE denoised | FLIP raw | FLIP denoised | bias raw | bias denoised (±σ of the raw mean) |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n",
+        oidn.path().display()
+    );
+    for (c, points, denoised) in runs {
+        for (p, d) in points.iter().zip(denoised) {
+            let f = flips.next().context("a FLIP pair per point")?;
+            writeln!(
+                csv,
+                "{},{},{:.6},{:.6},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e},{:.6e}",
+                c.label,
+                d.spp,
+                p.seconds,
+                d.seconds,
+                p.m.relmse,
+                d.m.relmse,
+                f[0],
+                f[1],
+                p.m.relative_bias,
+                d.m.relative_bias,
+                p.bias_stderr
+            )
+            .ok();
+            writeln!(
+                md,
+                "| {} | {} | {:.2e} | {:.2e} | {:.4} | {:.4} | {:+.2}% | {:+.2}% ± {:.2}% |",
+                c.label,
+                d.spp,
+                p.m.relmse,
+                d.m.relmse,
+                f[0],
+                f[1],
+                100.0 * p.m.relative_bias,
+                100.0 * d.m.relative_bias,
+                100.0 * p.bias_stderr
+            )
+            .ok();
+            // The picture: raw | denoised | reference, side by side.
+            let mut strip = Vec::with_capacity((3 * w * h) as usize);
+            for y in 0..h as usize {
+                for img in [&d.raw[..], &d.denoised[..], &reference[..]] {
+                    strip.extend_from_slice(&img[y * w as usize..(y + 1) * w as usize]);
+                }
+            }
+            let label = c.label.replace(' ', "-");
+            let png = args
+                .out_dir
+                .join(format!("{stem}-{label}-strip-{}spp.png", d.spp));
+            save_image_tonemapped(
+                &png,
+                3 * w,
+                h,
+                &strip,
+                0.0,
+                glint_core::tonemap::Tonemap::Clamp,
+            )?;
+        }
+    }
+    std::fs::write(args.out_dir.join(format!("{stem}-denoise.csv")), csv)?;
+    md.push_str("\nFLIP: mean HDR-FLIP (NVIDIA, flip-evaluator) against the reference, under the exposures FLIP picks for it; relMSE as above. The denoised image's time adds its denoise to the passes'.\n");
+    Ok(md)
 }
 
 /// Time at which relMSE first reaches `target`, interpolated log-log
@@ -441,6 +635,12 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
         Some(material) => Some(region_pixels(&scene, material, w, h)?),
         None => None,
     };
+    // The denoiser (and FLIP's Python, checked when it runs) before any
+    // rendering: a missing library is an error now.
+    let oidn = match args.denoise {
+        true => Some(Oidn::load()?),
+        false => None,
+    };
     let gpu = if args.backend.contains(&Backend::Gpu) {
         let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
         println!("adapter: {}", ctx.adapter_description());
@@ -456,13 +656,15 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
         "| {name} ({w}×{h}) | time to relMSE 1e-2 | time to relMSE 1e-3 | relMSE at max spp | fireflies | bias (±1σ) | samples/s |\n| --- | --- | --- | --- | --- | --- | --- |\n"
     );
     let mut series = Vec::new();
+    let mut denoised_runs = Vec::new();
     for c in configs(args) {
         let against = Reference {
             mean: &reference,
             variance: &ref_var,
             region: region.as_deref(),
         };
-        let points = run_config(&c, &scene, gpu.as_ref(), w, h, &against)?;
+        let (points, denoised) =
+            run_config(&c, &scene, gpu.as_ref(), (w, h), &against, oidn.as_ref())?;
         let last = points.last().context("no points")?;
         csv_rows(&mut csv, &name, &c, &points);
         table.push_str(&table_row(&c, &points, w, h));
@@ -483,6 +685,17 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
                 .map(|p| (f64::from(p.spp), p.m.relmse))
                 .collect(),
         });
+        if !denoised.is_empty() {
+            series.push(Series {
+                label: format!("{} denoised", c.label),
+                points_time: denoised.iter().map(|d| (d.seconds, d.m.relmse)).collect(),
+                points_spp: denoised
+                    .iter()
+                    .map(|d| (f64::from(d.spp), d.m.relmse))
+                    .collect(),
+            });
+            denoised_runs.push((c, points, denoised));
+        }
     }
     writeln!(
         table,
@@ -500,6 +713,15 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
     let csv_path = args.out_dir.join(format!("{stem}.csv"));
     let md_path = args.out_dir.join(format!("{stem}.md"));
     std::fs::write(&csv_path, csv)?;
+    if let Some(oidn) = &oidn {
+        let against = Reference {
+            mean: &reference,
+            variance: &ref_var,
+            region: region.as_deref(),
+        };
+        let section = denoise_report(oidn, args, &stem, (w, h), &against, &denoised_runs)?;
+        table.push_str(&section);
+    }
     std::fs::write(&md_path, &table)?;
     let plot = args.out_dir.join(&stem);
     error_plot(
