@@ -58,6 +58,12 @@ struct ViewArgs {
     /// speed there), else the GPU.
     #[arg(long, value_enum, default_value = "auto")]
     backend: ViewBackend,
+    /// Start with the denoiser on (Open Image Denoise: docs/denoising.md).
+    #[arg(long)]
+    denoise: bool,
+    /// Start with the denoiser on and the raw | denoised split.
+    #[arg(long)]
+    denoise_split: bool,
 }
 
 #[derive(Clone, Copy, clap::ValueEnum)]
@@ -80,6 +86,8 @@ fn view(args: ViewArgs) -> anyhow::Result<()> {
             ViewBackend::Cpu => glint_app::Backend::Cpu,
             ViewBackend::Gpu => glint_app::Backend::Gpu,
         },
+        denoise: args.denoise,
+        denoise_split: args.denoise_split,
     })
     .map_err(anyhow::Error::msg)
 }
@@ -101,6 +109,8 @@ fn main() {
             gltf_brdf: cmd::render::GltfBrdfArg::Ggx,
             ggx_compensation: false,
             backend: ViewBackend::Auto,
+            denoise: false,
+            denoise_split: false,
         }),
         Some(Command::View(args)) => view(args),
         Some(Command::Brdf(args)) => cmd::brdf::run(&args),

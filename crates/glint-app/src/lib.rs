@@ -13,6 +13,7 @@
 //! [`script`] (`--frames`, `--sweep-alpha`, `--screenshot`). The
 //! [`Inspector`] here ties them together frame by frame.
 
+mod denoise;
 mod document;
 mod panel;
 mod plots;
@@ -62,6 +63,10 @@ pub struct ViewerOptions {
     pub ggx_compensation: bool,
     /// Which renderer traces (`--backend`).
     pub backend: Backend,
+    /// Start with the denoiser on (`--denoise`), and its raw | denoised
+    /// split (`--denoise-split`).
+    pub denoise: bool,
+    pub denoise_split: bool,
 }
 
 /// Rows of the inspector's render; the width follows the camera's aspect.
@@ -80,6 +85,10 @@ pub fn run(opts: ViewerOptions) -> Result<(), String> {
     }
     let scene = Document::load(&opts.scene, opts.gltf_brdf)
         .map_err(|e| format!("cannot load scene '{}': {e}", opts.scene))?;
+    if opts.denoise || opts.denoise_split {
+        // Asked for on the command line: a missing library stops here.
+        glint_core::denoise::Oidn::load().map_err(|e| e.to_string())?;
+    }
     let mut native = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
             .with_inner_size([1200.0, 760.0])
@@ -156,6 +165,9 @@ pub struct Inspector {
     script: Script,
     /// The device is gone: no more GPU work; the scene is kept and saved.
     lost: bool,
+    /// Open Image Denoise over the main view, when turned on (the views
+    /// then keep the denoiser's features).
+    denoiser: Option<denoise::Denoiser>,
     /// Where the noise plot was drawn (masked in the snapshot test).
     noise_plot_rect: egui::Rect,
     /// The camera controls' state (the scene's camera is its `camera()`).
@@ -185,7 +197,15 @@ impl Inspector {
             ..TraceSettings::default()
         };
         let backend = opts.backend.resolve(&ctx);
-        let a = View::new(backend, &ctx, &scene, &settings, settings.mis, size)?;
+        let opts_denoise = (opts.denoise, opts.denoise_split);
+        let a = View::new(
+            backend,
+            &ctx,
+            &scene,
+            (&settings, settings.mis),
+            size,
+            false,
+        )?;
         let mut app = Self {
             doc: Document::new(scene, scene_name),
             ctx,
@@ -210,11 +230,18 @@ impl Inspector {
             telemetry: Telemetry::default(),
             script: Script::new(opts),
             lost: false,
+            denoiser: None,
             noise_plot_rect: egui::Rect::NOTHING,
             orbit: Orbit::around(&scene_camera, scene_centre),
             fitted: false,
         };
         app.restarted();
+        if opts_denoise.0 || opts_denoise.1 {
+            app.set_denoise(true);
+            if let Some(d) = &mut app.denoiser {
+                d.split = opts_denoise.1;
+            }
+        }
         Ok(app)
     }
 
@@ -231,19 +258,23 @@ impl Inspector {
         if let Some(b) = &mut self.b {
             b.noise.restart();
         }
+        if let Some(d) = &mut self.denoiser {
+            d.restarted();
+        }
         self.telemetry.restarted(now);
     }
 
     /// A view of the current scene and settings under `mis`. A failure is
     /// shown in the panel and gives no view.
     fn view_for(&mut self, mis: MisMode) -> Option<View> {
+        let features = self.denoiser.is_some();
         match View::new(
             self.backend,
             &self.ctx,
             &self.doc.scene,
-            &self.settings,
-            mis,
+            (&self.settings, mis),
             self.size,
+            features,
         ) {
             Ok(v) => Some(v),
             Err(e) => {
@@ -283,6 +314,30 @@ impl Inspector {
             self.a.tracer.reset();
             self.restarted();
         }
+    }
+
+    /// Turns the denoiser on (loading Open Image Denoise: a missing library
+    /// says how to get it, and the toggle stays off) or off; the views are
+    /// made again, keeping the features or not.
+    pub(crate) fn set_denoise(&mut self, on: bool) {
+        if on == self.denoiser.is_some() {
+            return;
+        }
+        if on {
+            match denoise::Denoiser::new(&self.ctx, self.size) {
+                Ok(d) => {
+                    self.message = format!("denoising with {}", d.library());
+                    self.denoiser = Some(d);
+                }
+                Err(e) => {
+                    self.message = e;
+                    return;
+                }
+            }
+        } else if let Some(mut d) = self.denoiser.take() {
+            d.retire(&mut self.stale_textures);
+        }
+        self.rebuild();
     }
 
     fn set_material(&mut self, m: Material) {
@@ -393,7 +448,9 @@ impl Inspector {
         let opened = Document::load(&spec, self.gltf_brdf).and_then(|scene| {
             let size = render_size(&scene);
             let mis = self.settings.mis;
-            View::new(self.backend, &self.ctx, &scene, &self.settings, mis, size)
+            let features = self.denoiser.is_some();
+            let settings = (&self.settings, mis);
+            View::new(self.backend, &self.ctx, &scene, settings, size, features)
                 .map(|v| (scene, v, size))
         });
         match opened {
@@ -404,6 +461,16 @@ impl Inspector {
                 }
                 self.orbit = Orbit::around(&scene.camera(), centre(&scene));
                 self.doc.replace(scene, spec);
+                if self.size != size
+                    && let Some(mut d) = self.denoiser.take()
+                {
+                    // The denoiser's display is sized to the render.
+                    d.retire(&mut self.stale_textures);
+                    match denoise::Denoiser::new(&self.ctx, size) {
+                        Ok(d) => self.denoiser = Some(d),
+                        Err(e) => self.message.push_str(&format!("\n{e}")),
+                    }
+                }
                 self.size = size;
                 self.install(v);
             }
@@ -494,11 +561,17 @@ impl Inspector {
         }
         let running = !self.paused;
         let t0 = Instant::now();
-        match self.a.tracer.advance(budget, running) {
-            Ok(true) => self.telemetry.pass_done(),
-            Ok(false) => {}
-            Err(e) => self.message = e,
+        let completed = match self.a.tracer.advance(budget, running) {
+            Ok(done) => done,
+            Err(e) => {
+                self.message = e;
+                false
+            }
+        };
+        if completed {
+            self.telemetry.pass_done();
         }
+        self.offer_denoise(completed);
         if let Some(b) = &mut self.b
             && let Err(e) = b
                 .tracer
@@ -527,6 +600,46 @@ impl Inspector {
         if let Some(b) = &mut self.b {
             b.register(frame, self.exposure, self.tonemap, &mut self.stale_textures);
         }
+        if let Some(d) = &mut self.denoiser {
+            d.poll();
+            d.register(frame, self.exposure, self.tonemap);
+        }
+    }
+
+    /// Hands the main view's accumulation to the denoiser when it has
+    /// passes the shown image lacks and none is being denoised: between
+    /// passes (`completed`: the GPU's pass just ended; the CPU's film
+    /// always holds whole passes).
+    fn offer_denoise(&mut self, completed: bool) {
+        let Some(d) = &mut self.denoiser else {
+            return;
+        };
+        let passes = self.a.tracer.passes();
+        let wanted = !d.busy() && passes > 0 && d.shown_passes < Some(passes);
+        if !wanted || !(completed || self.a.tracer.holds_whole_passes()) {
+            return;
+        }
+        match self.a.tracer.film_and_features() {
+            Ok((film, Some(features))) => d.offer(&film, &features),
+            Ok((_, None)) => {}
+            Err(e) => self.message = e,
+        }
+    }
+
+    /// The textures the image shows: the main view's (and the split
+    /// view's); with the denoiser, its image alone, or the raw and the
+    /// denoised side by side.
+    fn shown_textures(&self) -> (Option<egui::TextureId>, Option<egui::TextureId>) {
+        if self.lost {
+            return (None, None);
+        }
+        match &self.denoiser {
+            Some(d) if d.ready() && d.texture.is_some() => match d.split {
+                true => (self.a.texture, d.texture),
+                false => (d.texture, None),
+            },
+            _ => (self.a.texture, self.b.as_ref().and_then(|b| b.texture)),
+        }
     }
 
     /// `--sweep-alpha`: the edit a slider drag makes, once a frame.
@@ -541,10 +654,7 @@ impl Inspector {
 
     fn image(&mut self, ui: &mut egui::Ui) {
         let aspect = self.size.0 as f32 / self.size.1 as f32;
-        let (a, b) = match self.lost {
-            true => (None, None),
-            false => (self.a.texture, self.b.as_ref().and_then(|b| b.texture)),
-        };
+        let (a, b) = self.shown_textures();
         let input = viewport::show(ui, a, b, self.split, aspect);
         if let Some((u, v)) = input.clicked {
             let scene = &self.doc.scene;

@@ -191,6 +191,24 @@ impl Inspector {
                     ui.selectable_value(&mut self.tonemap, t, t.name());
                 }
             });
+        let mut denoise = self.denoiser.is_some();
+        if ui
+            .checkbox(&mut denoise, "denoise (Open Image Denoise)")
+            .changed()
+        {
+            self.set_denoise(denoise);
+        }
+        if let Some(d) = &mut self.denoiser {
+            ui.checkbox(&mut d.split, "raw | denoised split");
+            let state = match (&d.error, d.shown_passes) {
+                (Some(e), _) => format!("the denoise failed: {e}"),
+                (None, Some(spp)) => {
+                    format!("denoised at {spp} spp in {:.0} ms", d.last_seconds * 1e3)
+                }
+                (None, None) => "denoising after the first pass …".into(),
+            };
+            ui.label(state);
+        }
         ui.horizontal(|ui| {
             ui.checkbox(&mut self.paused, "pause");
             if ui.button("reset").clicked() {

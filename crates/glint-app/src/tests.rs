@@ -670,6 +670,36 @@ fn the_viewer_loads_gltf_materials_on_the_chosen_brdf() {
     }
 }
 
+/// The texture bytes `shown` (RGBA) are the PNG writer's of `linear`
+/// under `exposure` and `tonemap`: equal, but where the PNG's 255·sRGB
+/// lies within 1e-3 of a rounding tie, where the shader's few ulps of
+/// difference from the CPU (about 1.5e-5 each at 255·x ≈ 200: lavapipe
+/// fuses some of AgX's products) may round the other way. Measured: 11 of
+/// 129 600 pixels, each within 5e-5 of the tie and 1/255 off.
+fn assert_png_bytes(
+    shown: &[u8],
+    linear: &[[f32; 3]],
+    exposure: f32,
+    tonemap: glint_core::tonemap::Tonemap,
+) {
+    let want = glint_core::image_io::to_srgb8_with(linear, exposure, tonemap);
+    assert_eq!(shown.len() / 4, want.len() / 3);
+    for (i, (a, b)) in shown.chunks_exact(4).zip(want.chunks_exact(3)).enumerate() {
+        let t = tonemap.apply(glint_core::glam::Vec3::from(linear[i]) * exposure.exp2());
+        for c in 0..3 {
+            if a[c] != b[c] {
+                let x = glint_core::image_io::linear_to_srgb(t[c]) * 255.0;
+                assert!(
+                    (x.fract() - 0.5).abs() < 1e-3 && a[c].abs_diff(b[c]) == 1,
+                    "pixel {i} channel {c}: shown {} against the PNG's {} (255·sRGB {x})",
+                    a[c],
+                    b[c]
+                );
+            }
+        }
+    }
+}
+
 /// Steps the harness until the main view has `n` passes, letting the CPU
 /// backend's worker run between frames (a minute at most).
 fn wait_for_passes(h: &mut Harness<'static, Inspector>, n: u32) {
@@ -729,28 +759,7 @@ fn the_cpu_backend_renders_what_render_does_through_the_ui() {
     assert_eq!(app.tonemap, glint_core::tonemap::Tonemap::Agx);
     let shown = app.a.tracer.read_display().unwrap();
     let want = glint_core::image_io::to_srgb8_with(&film.mean(), app.exposure, app.tonemap);
-    // Equal, but where the PNG's 255·sRGB lies within 1e-3 of a rounding
-    // tie: there the shader's few ulps of difference from the CPU (about
-    // 1.5e-5 each at 255·x ≈ 200: lavapipe fuses some of AgX's products)
-    // may round the other way. Measured: 11 of 129 600 pixels, each within
-    // 5e-5 of the tie and 1/255 off.
-    let mean = film.mean();
-    for (i, (a, b)) in shown.chunks_exact(4).zip(want.chunks_exact(3)).enumerate() {
-        let t = app
-            .tonemap
-            .apply(glint_core::glam::Vec3::from(mean[i]) * app.exposure.exp2());
-        for c in 0..3 {
-            if a[c] != b[c] {
-                let x = glint_core::image_io::linear_to_srgb(t[c]) * 255.0;
-                assert!(
-                    (x.fract() - 0.5).abs() < 1e-3 && a[c].abs_diff(b[c]) == 1,
-                    "pixel {i} channel {c}: shown {} against the PNG's {} (255·sRGB {x})",
-                    a[c],
-                    b[c]
-                );
-            }
-        }
-    }
+    assert_png_bytes(&shown, &film.mean(), app.exposure, app.tonemap);
 
     h.get_by_label("pause").click();
     h.get_by_label("A/B split view").click();
@@ -787,4 +796,59 @@ fn auto_picks_the_cpu_on_a_software_adapter() {
     if software {
         h.get_by_label_contains("on the CPU reference");
     }
+}
+
+/// The denoiser through the UI, on the CPU backend: its toggle makes views
+/// that keep the features; a denoised image of the main view arrives and
+/// is shown alone, and it is Open Image Denoise's of the same passes
+/// (`CpuRenderer::with_features`, the same seeds) as the PNG writer would
+/// write it; the split shows raw | denoised; turning it off shows the raw
+/// image again. Showing the raw image, or denoising another pass count,
+/// fails it.
+#[test]
+fn the_denoise_toggle_and_split_through_the_ui() {
+    let (mut h, _rs) = harness_on("mirrors", Backend::Cpu);
+    wait_for_passes(&mut h, 1);
+    h.get_by_label("denoise (Open Image Denoise)").click();
+    h.step();
+    assert!(h.state().denoiser.is_some(), "{}", h.state().message);
+    let t0 = Instant::now();
+    while !h.state().denoiser.as_ref().unwrap().ready() {
+        assert!(t0.elapsed().as_secs() < 60, "no denoised image came");
+        std::thread::sleep(std::time::Duration::from_millis(5));
+        h.step();
+    }
+    h.get_by_label("pause").click();
+    h.run_steps(2);
+    let app = h.state();
+    let d = app.denoiser.as_ref().unwrap();
+    assert_eq!(app.shown_textures(), (d.texture, None));
+    let passes = d.shown_passes.unwrap();
+    let mut r = glint_core::progressive::CpuRenderer::with_features(
+        &app.doc.scene,
+        &app.settings,
+        app.size.0,
+        app.size.1,
+    );
+    for _ in 0..passes {
+        r.add_pass();
+    }
+    let features = glint_core::progressive::Progressive::features(&r)
+        .unwrap()
+        .unwrap();
+    let inputs = glint_core::denoise::DenoiserInputs::new(&r.into_film(), &features);
+    let oidn = glint_core::denoise::Oidn::load().unwrap();
+    let want = inputs.denoise(&oidn).unwrap();
+    assert_png_bytes(&d.read_display().unwrap(), &want, app.exposure, app.tonemap);
+
+    h.get_by_label("raw | denoised split").click();
+    h.step();
+    let app = h.state();
+    let d = app.denoiser.as_ref().unwrap();
+    assert_eq!(app.shown_textures(), (app.a.texture, d.texture));
+    h.get_by_label("denoise (Open Image Denoise)").click();
+    h.step();
+    let app = h.state();
+    assert!(app.denoiser.is_none());
+    assert_eq!(app.shown_textures().1, None);
 }

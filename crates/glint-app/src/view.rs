@@ -8,7 +8,7 @@ use std::time::Duration;
 use eframe::egui;
 use glint_core::background::BackgroundRenderer;
 use glint_core::camera::Camera;
-use glint_core::film::Film;
+use glint_core::film::{FeatureFilms, Film};
 use glint_core::integrator::TraceSettings;
 use glint_core::metrics::estimated_relmse;
 use glint_core::mis::MisMode;
@@ -71,16 +71,26 @@ impl Tracer {
         scene: &Scene,
         settings: &TraceSettings,
         (width, height): (u32, u32),
+        features: bool,
     ) -> Result<Self, String> {
         match backend.resolve(ctx) {
-            Backend::Cpu => Ok(Tracer::Cpu {
-                renderer: BackgroundRenderer::new(scene.clone(), settings, width, height, true),
-                display: Box::new(UploadedDisplay::new(ctx, width, height)),
-            }),
+            Backend::Cpu => {
+                let new = match features {
+                    true => BackgroundRenderer::with_features,
+                    false => BackgroundRenderer::new,
+                };
+                Ok(Tracer::Cpu {
+                    renderer: new(scene.clone(), settings, width, height, true),
+                    display: Box::new(UploadedDisplay::new(ctx, width, height)),
+                })
+            }
             _ => {
-                let mut r =
-                    GpuRenderer::new(ctx, scene, settings, width, height, Specialization::Scene)
-                        .map_err(|e| e.to_string())?;
+                let new = match features {
+                    true => GpuRenderer::with_features,
+                    false => GpuRenderer::new,
+                };
+                let mut r = new(ctx, scene, settings, width, height, Specialization::Scene)
+                    .map_err(|e| e.to_string())?;
                 r.set_preview(true);
                 Ok(Tracer::Gpu(Box::new(r)))
             }
@@ -128,6 +138,29 @@ impl Tracer {
                 renderer.complete_pass();
                 Ok(())
             }
+        }
+    }
+
+    /// The accumulation and its features (where kept). The GPU's rows
+    /// the pass in progress has reached hold a sample more: call it
+    /// between passes ([`Tracer::holds_whole_passes`]).
+    pub fn film_and_features(&self) -> Result<(Film, Option<FeatureFilms>), String> {
+        match self {
+            Tracer::Gpu(r) => {
+                let film = r.readback().map_err(|e| e.to_string())?;
+                Ok((film, r.read_features().map_err(|e| e.to_string())?))
+            }
+            Tracer::Cpu { renderer, .. } => Ok(renderer.film_and_features()),
+        }
+    }
+
+    /// Whether [`Tracer::readback`] now has the same samples in every
+    /// pixel: always on the CPU (its film holds whole passes), between
+    /// passes on the GPU.
+    pub fn holds_whole_passes(&self) -> bool {
+        match self {
+            Tracer::Gpu(r) => r.between_passes(),
+            Tracer::Cpu { .. } => true,
         }
     }
 
@@ -241,17 +274,18 @@ pub struct View {
 impl View {
     /// A view as the inspector uses it: on `backend`, with the preview
     /// after each reset (the GPU's specialised to the scene), under
-    /// `settings` with MIS `mis`.
+    /// `settings` with MIS `mis`, keeping the denoiser's features when
+    /// `features`.
     pub fn new(
         backend: Backend,
         ctx: &GpuContext,
         scene: &Scene,
-        settings: &TraceSettings,
-        mis: MisMode,
+        (settings, mis): (&TraceSettings, MisMode),
         size: (u32, u32),
+        features: bool,
     ) -> Result<Self, String> {
         let s = TraceSettings { mis, ..*settings };
-        let tracer = Tracer::new(backend, ctx, scene, &s, size)?;
+        let tracer = Tracer::new(backend, ctx, scene, &s, size, features)?;
         let mut noise = NoiseTrace::default();
         noise.restart();
         Ok(Self {

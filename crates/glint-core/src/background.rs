@@ -20,8 +20,8 @@ use glam::Vec3;
 use rayon::prelude::*;
 
 use crate::camera::Camera;
-use crate::film::{Film, finite_sample};
-use crate::integrator::{TraceSettings, trace_pixel};
+use crate::film::{FeatureFilms, Film, finite_sample};
+use crate::integrator::{Features, TraceSettings, trace_pixel, trace_pixel_with_features};
 use crate::scene::{Scene, SceneChange};
 
 /// Block size of the preview (glint-gpu's `PREVIEW_STRIDE`, the same).
@@ -64,6 +64,10 @@ pub struct DisplayFrame {
 struct State {
     settings: TraceSettings,
     film: Film,
+    /// The denoiser's features, where they are kept, and the pass in
+    /// progress's.
+    features: Option<FeatureFilms>,
+    pass_features: Vec<Features>,
     /// The pass in progress: its samples for the rows before `cursor`.
     pass: Vec<Vec3>,
     pass_dropped: u64,
@@ -178,10 +182,38 @@ impl BackgroundRenderer {
         height: u32,
         preview: bool,
     ) -> Self {
+        Self::build(scene, settings, (width, height), preview, false)
+    }
+
+    /// [`BackgroundRenderer::new`] that also accumulates the denoiser's
+    /// features ([`Self::features`]); the radiance is the same.
+    pub fn with_features(
+        scene: Scene,
+        settings: &TraceSettings,
+        width: u32,
+        height: u32,
+        preview: bool,
+    ) -> Self {
+        Self::build(scene, settings, (width, height), preview, true)
+    }
+
+    fn build(
+        scene: Scene,
+        settings: &TraceSettings,
+        (width, height): (u32, u32),
+        preview: bool,
+        features: bool,
+    ) -> Self {
         let n = (width as usize) * (height as usize);
         let state = State {
             settings: *settings,
             film: Film::new(width, height),
+            features: features.then(|| FeatureFilms::new(width, height)),
+            pass_features: if features {
+                vec![Features::default(); n]
+            } else {
+                Vec::new()
+            },
             pass: vec![Vec3::ZERO; n],
             pass_dropped: 0,
             cursor: 0,
@@ -349,6 +381,12 @@ impl BackgroundRenderer {
         self.shared.lock().film.clone()
     }
 
+    /// The accumulation and its features (where kept), of the same passes.
+    pub fn film_and_features(&self) -> (Film, Option<FeatureFilms>) {
+        let s = self.shared.lock();
+        (s.film.clone(), s.features.clone())
+    }
+
     /// What the display shows now, when it changed since the last call
     /// (else `None`): whole passes' means, the rows of the pass in progress
     /// with one sample more, and the preview during the first pass.
@@ -408,6 +446,9 @@ impl Drop for BackgroundRenderer {
 
 fn reset(s: &mut State) {
     s.film = Film::new(s.film.width, s.film.height);
+    if let Some(f) = s.features.as_mut() {
+        *f = FeatureFilms::new(s.film.width, s.film.height);
+    }
     s.pass_dropped = 0;
     s.cursor = 0;
     s.preview_rows = 0;
@@ -430,7 +471,7 @@ fn work(shared: &Shared) {
             if s.quit {
                 return;
             }
-            let size = (s.film.width, s.film.height);
+            let size = (s.film.width, s.film.height, s.features.is_some());
             (next_chunk(&s), s.generation, s.settings, size)
         };
         let t0 = Instant::now();
@@ -463,47 +504,77 @@ fn next_chunk(s: &State) -> Chunk {
     }
 }
 
-/// The chunk's samples, row by row (non-finite ones as 0), and how many
-/// were dropped, for a `width × height` image.
+/// A traced chunk: its samples row by row (non-finite ones as 0), their
+/// features where kept (a pass's chunk; else empty), and how many samples
+/// were dropped.
+struct Traced {
+    samples: Vec<Vec3>,
+    features: Vec<Features>,
+    dropped: u64,
+}
+
+/// The chunk's samples for a `width × height` image, with their features
+/// when `features`.
 fn trace_chunk(
     scene: &Scene,
     settings: &TraceSettings,
     chunk: Chunk,
-    (width, height): (u32, u32),
-) -> (Vec<Vec3>, u64) {
+    (width, height, features): (u32, u32, bool),
+) -> Traced {
     // Pixels of one row: a pass's, or the preview's blocks' centres.
     let (rows, stride, pass) = match chunk {
         Chunk::Preview { rows } => (rows, PREVIEW_STRIDE, PREVIEW_PASS),
         Chunk::Pass { pass, rows } => (rows, 1, pass),
     };
+    let features = features && stride == 1;
     let cols = width.div_ceil(stride);
-    let traced: Vec<(Vec<Vec3>, u64)> = (rows.0..rows.1)
+    let traced: Vec<Traced> = (rows.0..rows.1)
         .into_par_iter()
         .map(|gy| {
             let y = (gy * stride + stride / 2).min(height - 1);
-            let mut dropped = 0;
-            let row = (0..cols)
-                .map(|gx| {
-                    let x = (gx * stride + stride / 2).min(width - 1);
-                    let (c, d) =
-                        finite_sample(trace_pixel(scene, settings, x, y, width, height, pass));
-                    dropped += d;
+            let mut row = Traced {
+                samples: Vec::with_capacity(cols as usize),
+                features: Vec::new(),
+                dropped: 0,
+            };
+            for gx in 0..cols {
+                let x = (gx * stride + stride / 2).min(width - 1);
+                let c = if features {
+                    let (c, f) =
+                        trace_pixel_with_features(scene, settings, x, y, width, height, pass);
+                    row.features.push(f);
                     c
-                })
-                .collect();
-            (row, dropped)
+                } else {
+                    trace_pixel(scene, settings, x, y, width, height, pass)
+                };
+                let (c, d) = finite_sample(c);
+                row.dropped += d;
+                row.samples.push(c);
+            }
+            row
         })
         .collect();
-    let dropped = traced.iter().map(|(_, d)| d).sum();
-    (
-        traced.into_iter().flat_map(|(row, _)| row).collect(),
-        dropped,
-    )
+    let mut out = Traced {
+        samples: Vec::with_capacity(traced.len() * cols as usize),
+        features: Vec::new(),
+        dropped: 0,
+    };
+    for row in traced {
+        out.samples.extend(row.samples);
+        out.features.extend(row.features);
+        out.dropped += row.dropped;
+    }
+    out
 }
 
 /// Stores a traced chunk: the preview's blocks, or a pass's rows (a pass
 /// whole, it joins the film); the next chunk is sized from this one's time.
-fn store(s: &mut State, chunk: Chunk, (samples, dropped): (Vec<Vec3>, u64), dt: Duration) {
+fn store(s: &mut State, chunk: Chunk, traced: Traced, dt: Duration) {
+    let Traced {
+        samples,
+        features,
+        dropped,
+    } = traced;
     let w = s.film.width as usize;
     match chunk {
         Chunk::Preview { rows } => {
@@ -512,7 +583,11 @@ fn store(s: &mut State, chunk: Chunk, (samples, dropped): (Vec<Vec3>, u64), dt: 
             s.preview_rows = rows.1;
         }
         Chunk::Pass { rows, .. } => {
-            s.pass[rows.0 as usize * w..rows.1 as usize * w].copy_from_slice(&samples);
+            let range = rows.0 as usize * w..rows.1 as usize * w;
+            s.pass[range.clone()].copy_from_slice(&samples);
+            if !features.is_empty() {
+                s.pass_features[range].copy_from_slice(&features);
+            }
             s.pass_dropped += dropped;
             s.cursor = rows.1;
             let per_row = dt.as_secs_f64() / f64::from(rows.1 - rows.0);
@@ -523,9 +598,14 @@ fn store(s: &mut State, chunk: Chunk, (samples, dropped): (Vec<Vec3>, u64), dt: 
                     film,
                     pass,
                     pass_dropped,
+                    features,
+                    pass_features,
                     ..
                 } = s;
                 film.add_pass(pass, *pass_dropped);
+                if let Some(f) = features.as_mut() {
+                    f.add_pass(pass_features);
+                }
                 s.pass_dropped = 0;
                 s.cursor = 0;
             }

@@ -198,3 +198,27 @@ fn the_preview_is_the_block_centres_from_the_preview_stream() {
         }
     }
 }
+
+/// With the features kept, the worker's film and features are the batch
+/// renderer's with features (`CpuRenderer::with_features`), bit for bit.
+#[test]
+fn background_features_are_the_batch_renderers() {
+    let (w, h) = (20, 14);
+    let settings = TraceSettings::default();
+    let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
+    let mut r = BackgroundRenderer::with_features(scene.clone(), &settings, w, h, true);
+    wait_for_passes(&r, 2);
+    r.set_running(false);
+    let (film, features) = r.film_and_features();
+    let features = features.expect("kept");
+    let mut want = glint_core::progressive::CpuRenderer::with_features(&scene, &settings, w, h);
+    for _ in 0..film.passes {
+        want.add_pass();
+    }
+    let want_features = glint_core::progressive::Progressive::features(&want)
+        .unwrap()
+        .unwrap();
+    assert_same_film(&film, &want.into_film(), "features kept");
+    assert!(features.albedo.sum == want_features.albedo.sum);
+    assert!(features.normal.sum == want_features.normal.sum);
+}

@@ -290,4 +290,12 @@ impl UploadedDisplay {
     pub fn read_display(&self) -> Result<Vec<u8>, GpuError> {
         self.display.read(&self.ctx)
     }
+
+    pub fn width(&self) -> u32 {
+        self.display.width
+    }
+
+    pub fn height(&self) -> u32 {
+        self.display.height
+    }
 }

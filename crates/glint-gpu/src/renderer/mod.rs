@@ -247,6 +247,12 @@ impl GpuRenderer {
         self.preview_on && self.passes == 0 && !self.preview_sweep.done()
     }
 
+    /// Whether no pass is in progress: a readback now has the same
+    /// samples in every pixel.
+    pub fn between_passes(&self) -> bool {
+        self.sweep.cursor == 0
+    }
+
     /// Whether the preview of the current accumulation covers the image.
     pub fn preview_done(&self) -> bool {
         self.preview_on && self.preview_sweep.done()
