@@ -76,9 +76,11 @@ fn work(h: &mut Harness<'static, Inspector>, frames: u32, edit0: u32) -> u32 {
 fn inspector_memory_is_flat_over_thousands_of_frames_with_edits() {
     // The CPU backend: edits copied into its worker's scene, resets,
     // uploads of the accumulation, split views with their own workers.
-    // Measured alone over 3000 frames: −2.4 MB. 1500 frames cover its
-    // cycle of edits nine times.
-    memory_is_flat(Backend::Cpu, 1500);
+    // Measured alone over 3000 frames: −2.4 MB; +1.5 MB over 1000 after
+    // the GPU's leg. 800 frames cover its cycle of edits five times (its
+    // frames cost more here: the passes share the cores with egui's
+    // drawing).
+    memory_is_flat(Backend::Cpu, 800);
     memory_is_flat(Backend::Gpu, 3000);
 }
 

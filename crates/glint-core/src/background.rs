@@ -186,7 +186,7 @@ impl BackgroundRenderer {
     }
 
     /// [`BackgroundRenderer::new`] that also accumulates the denoiser's
-    /// features ([`Self::features`]); the radiance is the same.
+    /// features ([`Self::film_and_features`]); the radiance is the same.
     pub fn with_features(
         scene: Scene,
         settings: &TraceSettings,
