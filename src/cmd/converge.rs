@@ -376,6 +376,38 @@ fn run_config(
     Ok((points, denoised))
 }
 
+/// The Python that runs FLIP: `GLINT_FLIP_PYTHON`, else the one of the
+/// virtual environment beside the loaded OIDN (`.oidn/lib/…` →
+/// `.oidn/venv/bin/python`).
+fn flip_python(oidn: &Oidn) -> PathBuf {
+    match std::env::var_os("GLINT_FLIP_PYTHON") {
+        Some(p) => PathBuf::from(p),
+        None => oidn
+            .path()
+            .parent()
+            .and_then(Path::parent)
+            .map(|d| d.join("venv").join("bin").join("python"))
+            .unwrap_or_else(|| PathBuf::from("python3")),
+    }
+}
+
+/// Fails, before any rendering, where FLIP's Python cannot import
+/// flip-evaluator and numpy.
+fn check_flip(oidn: &Oidn) -> Result<()> {
+    let python = flip_python(oidn);
+    let ok = std::process::Command::new(&python)
+        .args(["-c", "import flip_evaluator, numpy"])
+        .output()
+        .is_ok_and(|o| o.status.success());
+    if !ok {
+        bail!(
+            "--denoise measures FLIP with {}, which cannot import flip_evaluator and numpy: run scripts/install-oidn.sh --flip, or set GLINT_FLIP_PYTHON to a Python that has them",
+            python.display()
+        );
+    }
+    Ok(())
+}
+
 /// NVIDIA's FLIP (the pip package flip-evaluator, in `.oidn/venv` from
 /// `scripts/install-oidn.sh --flip`, or the Python `GLINT_FLIP_PYTHON`
 /// names): mean HDR-FLIP of each test image against the reference, all
@@ -398,16 +430,7 @@ for t in sys.argv[4:]:
     _, mean, params = flip.evaluate(ref, load(t), "HDR", applyMagma=False, parameters=params)
     print(mean)
 "#;
-    let python = match std::env::var_os("GLINT_FLIP_PYTHON") {
-        Some(p) => PathBuf::from(p),
-        // .oidn/lib/libOpenImageDenoise.so.2 → .oidn/venv/bin/python
-        None => oidn
-            .path()
-            .parent()
-            .and_then(Path::parent)
-            .map(|d| d.join("venv").join("bin").join("python"))
-            .unwrap_or_default(),
-    };
+    let python = flip_python(oidn);
     let raw = |name: String, img: &[[f32; 3]]| -> Result<PathBuf> {
         let p = dir.join(name);
         let bytes: Vec<u8> = img.iter().flatten().flat_map(|c| c.to_le_bytes()).collect();
@@ -635,10 +658,14 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
         Some(material) => Some(region_pixels(&scene, material, w, h)?),
         None => None,
     };
-    // The denoiser (and FLIP's Python, checked when it runs) before any
-    // rendering: a missing library is an error now.
+    // The denoiser and FLIP's Python before any rendering: a missing one
+    // is an error now.
     let oidn = match args.denoise {
-        true => Some(Oidn::load()?),
+        true => {
+            let oidn = Oidn::load()?;
+            check_flip(&oidn)?;
+            Some(oidn)
+        }
         false => None,
     };
     let gpu = if args.backend.contains(&Backend::Gpu) {

@@ -128,8 +128,9 @@ pub struct RenderArgs {
     #[arg(long)]
     pub denoise: bool,
     /// Also write the denoiser's features beside `--out`: NAME-albedo.EXT
-    /// and NAME-normal.EXT (a PNG's normal as n/2 + 1/2); with --denoise,
-    /// NAME-raw.EXT too (the image before denoising).
+    /// and NAME-normal.EXT (in a PNG the normal as n/2 + 1/2, sRGB-encoded
+    /// as every PNG; an EXR holds the values); with --denoise, NAME-raw.EXT
+    /// too (the image before denoising).
     #[arg(long)]
     pub aux: bool,
 }
@@ -466,8 +467,8 @@ fn beside(out: &std::path::Path, what: &str) -> PathBuf {
 }
 
 /// `--aux`: the features as the denoiser is given them, beside `--out`
-/// (the albedo held to [0, 1], the normal as n/2 + 1/2 in a PNG and as it
-/// is in an EXR), unscaled.
+/// (the albedo held to [0, 1], the normal as n/2 + 1/2 in a PNG, which is
+/// sRGB-encoded as every PNG, and as it is in an EXR), unscaled.
 fn write_features(args: &RenderArgs, film: &Film, f: &FeatureFilms) -> Result<()> {
     let png = !args
         .out

@@ -48,6 +48,10 @@ pub struct Denoiser {
     /// The raw | denoised split (else the denoised image alone).
     pub split: bool,
     pub error: Option<String>,
+    /// The spp whose denoise failed: not asked for again.
+    failed_passes: Option<u32>,
+    /// The thread is gone (it panicked): nothing more is asked of it.
+    stopped: bool,
 }
 
 impl Denoiser {
@@ -89,6 +93,8 @@ impl Denoiser {
             texture: None,
             split: false,
             error: None,
+            failed_passes: None,
+            stopped: false,
         })
     }
 
@@ -108,12 +114,17 @@ impl Denoiser {
         self.generation += 1;
         self.frame = None;
         self.shown_passes = None;
+        self.failed_passes = None;
+        if !self.stopped {
+            self.error = None;
+        }
     }
 
     /// Asks for a denoise of `film` and its `features` when none is out
     /// and it has more passes than the one shown.
     pub fn offer(&mut self, film: &Film, features: &FeatureFilms) {
-        if self.in_flight || film.passes == 0 || self.shown_passes >= Some(film.passes) {
+        let done = self.shown_passes.max(self.failed_passes);
+        if self.in_flight || film.passes == 0 || done >= Some(film.passes) {
             return;
         }
         let job = Job {
@@ -126,7 +137,17 @@ impl Denoiser {
 
     /// Takes a finished denoise of the current accumulation.
     pub fn poll(&mut self) {
-        while let Ok(done) = self.done.try_recv() {
+        loop {
+            let done = match self.done.try_recv() {
+                Ok(done) => done,
+                Err(std::sync::mpsc::TryRecvError::Empty) => return,
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                    self.stopped = true;
+                    self.in_flight = true;
+                    self.error = Some("the denoiser's thread stopped: turn it off and on".into());
+                    return;
+                }
+            };
             self.in_flight = false;
             if done.generation != self.generation {
                 continue;
@@ -148,7 +169,10 @@ impl Denoiser {
                     self.last_seconds = done.seconds;
                     self.error = None;
                 }
-                Err(e) => self.error = Some(e),
+                Err(e) => {
+                    self.failed_passes = Some(done.passes);
+                    self.error = Some(e);
+                }
             }
         }
     }

@@ -569,7 +569,7 @@ impl Inspector {
             }
         };
         if completed {
-            self.telemetry.pass_done();
+            self.telemetry.pass_done(self.a.tracer.last_pass_time());
         }
         self.offer_denoise(completed);
         if let Some(b) = &mut self.b

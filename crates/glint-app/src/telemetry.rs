@@ -139,9 +139,12 @@ impl Telemetry {
         self.gpu_ms = ms_since(frame_start);
     }
 
-    /// A pass completed.
-    pub fn pass_done(&mut self) {
-        self.ms_per_pass = ms_since(self.last_pass);
+    /// A pass completed; `measured` is its time where the renderer
+    /// measured it (the CPU's worker: frames may see several passes at
+    /// once), else the time since the last one is.
+    pub fn pass_done(&mut self, measured: Option<Duration>) {
+        self.ms_per_pass =
+            measured.map_or_else(|| ms_since(self.last_pass), |d| d.as_secs_f64() * 1e3);
         self.last_pass = Instant::now();
         if let Some(t) = self.latency.pass_pending.take() {
             self.latency.first_pass_ms.push(ms_since(t));

@@ -758,7 +758,6 @@ fn the_cpu_backend_renders_what_render_does_through_the_ui() {
     let app = h.state();
     assert_eq!(app.tonemap, glint_core::tonemap::Tonemap::Agx);
     let shown = app.a.tracer.read_display().unwrap();
-    let want = glint_core::image_io::to_srgb8_with(&film.mean(), app.exposure, app.tonemap);
     assert_png_bytes(&shown, &film.mean(), app.exposure, app.tonemap);
 
     h.get_by_label("pause").click();

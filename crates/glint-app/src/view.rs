@@ -134,10 +134,7 @@ impl Tracer {
     pub fn complete_pass(&mut self) -> Result<(), String> {
         match self {
             Tracer::Gpu(r) => r.complete_pass().map_err(|e| e.to_string()),
-            Tracer::Cpu { renderer, .. } => {
-                renderer.complete_pass();
-                Ok(())
-            }
+            Tracer::Cpu { renderer, .. } => renderer.complete_pass(),
         }
     }
 
@@ -161,6 +158,15 @@ impl Tracer {
         match self {
             Tracer::Gpu(r) => r.between_passes(),
             Tracer::Cpu { .. } => true,
+        }
+    }
+
+    /// How long the last pass took where the renderer measures it itself
+    /// (the CPU's worker; the GPU's passes end within a frame, timed there).
+    pub fn last_pass_time(&self) -> Option<Duration> {
+        match self {
+            Tracer::Gpu(_) => None,
+            Tracer::Cpu { renderer, .. } => renderer.last_pass_time(),
         }
     }
 

@@ -80,6 +80,10 @@ struct State {
     /// Counts what changed the display (chunks, resets).
     version: u64,
     rows_per_chunk: u32,
+    /// When the last pass ended (or the accumulation restarted), and how
+    /// long the last whole pass took, as the worker measured it.
+    pass_began: Instant,
+    last_pass: Option<Duration>,
     running: bool,
     /// The owner waits for a whole pass ([`BackgroundRenderer::complete_pass`]),
     /// paused or not.
@@ -227,6 +231,8 @@ impl BackgroundRenderer {
             generation: 0,
             version: 0,
             rows_per_chunk: 1,
+            pass_began: Instant::now(),
+            last_pass: None,
             running: true,
             pass_wanted: false,
             quit: false,
@@ -264,6 +270,12 @@ impl BackgroundRenderer {
     /// Rows the pass in progress has reached.
     pub fn row_cursor(&self) -> u32 {
         self.shared.lock().cursor
+    }
+
+    /// How long the last whole pass took, measured by the worker (not at
+    /// the owner's frames, which may see several passes at once).
+    pub fn last_pass_time(&self) -> Option<Duration> {
+        self.shared.lock().last_pass
     }
 
     /// Whether a pass was completed since the last call.
@@ -361,18 +373,23 @@ impl BackgroundRenderer {
     /// Waits until the accumulation holds a whole pass (paused or not):
     /// [`Self::film`] then has the same sample count in every pixel, as
     /// it always has.
-    pub fn complete_pass(&mut self) {
+    pub fn complete_pass(&mut self) -> Result<(), String> {
         let mut s = self.shared.lock();
         s.pass_wanted = true;
         self.shared.changed.notify_all();
         while s.film.passes == 0 {
+            if self.worker.as_ref().is_none_or(JoinHandle::is_finished) {
+                return Err("the CPU backend's worker has stopped (see the error printed above): reopen the scene".into());
+            }
             s = self
                 .shared
                 .changed
-                .wait(s)
-                .unwrap_or_else(PoisonError::into_inner);
+                .wait_timeout(s, Duration::from_millis(100))
+                .unwrap_or_else(PoisonError::into_inner)
+                .0;
         }
         s.pass_wanted = false;
+        Ok(())
     }
 
     /// The accumulation: whole passes only (the pass in progress is
@@ -445,6 +462,8 @@ impl Drop for BackgroundRenderer {
 }
 
 fn reset(s: &mut State) {
+    s.pass_began = Instant::now();
+    s.last_pass = None;
     s.film = Film::new(s.film.width, s.film.height);
     if let Some(f) = s.features.as_mut() {
         *f = FeatureFilms::new(s.film.width, s.film.height);
@@ -608,6 +627,11 @@ fn store(s: &mut State, chunk: Chunk, traced: Traced, dt: Duration) {
                 }
                 s.pass_dropped = 0;
                 s.cursor = 0;
+                // A pass begins where the last ended, or at the reset (the
+                // preview included, as on the GPU).
+                let now = Instant::now();
+                s.last_pass = Some(now - s.pass_began);
+                s.pass_began = now;
             }
         }
     }

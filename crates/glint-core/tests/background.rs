@@ -149,7 +149,7 @@ fn background_passes_are_the_batch_renderers_across_edits() {
 
     r.set_running(false);
     r.reset();
-    r.complete_pass();
+    r.complete_pass().unwrap();
     let film = r.film();
     assert_eq!(
         film.passes, 1,
