@@ -177,10 +177,17 @@ fn image_size(args: &RenderArgs, aspect: f32) -> Result<(u32, u32)> {
     if w == 0 || h == 0 || w > MAX_SIDE || h > MAX_SIDE {
         bail!("image size {w}×{h} is out of range: width and height must be in 1..={MAX_SIDE}");
     }
-    let bytes = film_bytes(w, h);
+    // The denoiser's features are two more films of the same size.
+    let films = if args.denoise || args.aux { 3 } else { 1 };
+    let bytes = films * film_bytes(w, h);
     if bytes > MAX_FILM_BYTES {
         bail!(
-            "a {w}×{h} render needs {:.1} GiB of accumulation memory, over glint's limit of {} GiB: render fewer pixels",
+            "a {w}×{h} render{} needs {:.1} GiB of accumulation memory, over glint's limit of {} GiB: render fewer pixels",
+            if films > 1 {
+                " with the denoiser's features"
+            } else {
+                ""
+            },
             bytes as f64 / f64::from(1u32 << 30),
             MAX_FILM_BYTES >> 30
         );
@@ -303,18 +310,27 @@ pub fn run(args: &RenderArgs) -> Result<()> {
                 t0.elapsed().as_secs_f64(),
                 oidn.path().display()
             );
-            write_image(args, &args.out, &denoised, film.passes, (width, height))?;
+            // One exposure for both (`auto`'s from the raw image), so
+            // that the denoised and raw PNGs compare side by side.
+            let exposure = png_exposure(args, &mean);
+            let size = (width, height);
+            write_image(args, &args.out, &denoised, film.passes, size, exposure)?;
             if args.aux {
-                write_image(
-                    args,
-                    &beside(&args.out, "raw"),
-                    &mean,
-                    film.passes,
-                    (width, height),
-                )?;
+                let raw = beside(&args.out, "raw");
+                write_image(args, &raw, &mean, film.passes, size, exposure)?;
             }
         }
-        _ => write_image(args, &args.out, &mean, film.passes, (width, height))?,
+        _ => {
+            let exposure = png_exposure(args, &mean);
+            write_image(
+                args,
+                &args.out,
+                &mean,
+                film.passes,
+                (width, height),
+                exposure,
+            )?
+        }
     }
     if let (true, Some(f)) = (args.aux, &features) {
         write_features(args, &film, f)?;
@@ -424,17 +440,17 @@ fn progress_bar(budget: Option<Duration>, target_spp: u32) -> ProgressBar {
     }
 }
 
-/// Saves `pixels` (an image of `passes` spp) to `out`; where that fails
-/// the render is kept as a linear EXR in the temporary directory, and the
-/// error says where.
+/// Saves `pixels` (an image of `passes` spp) to `out` (a PNG at
+/// `exposure` stops); where that fails the render is kept as a linear EXR
+/// in the temporary directory, and the error says where.
 fn write_image(
     args: &RenderArgs,
     out: &std::path::Path,
     pixels: &[[f32; 3]],
     passes: u32,
     (width, height): (u32, u32),
+    exposure: f32,
 ) -> Result<()> {
-    let exposure = png_exposure(args, pixels);
     if let Err(e) = save_image_tonemapped(out, width, height, pixels, exposure, args.tonemap) {
         // The render is not lost: keep it as a linear EXR where a file can
         // be written, and say where.

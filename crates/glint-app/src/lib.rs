@@ -264,10 +264,11 @@ impl Inspector {
         self.telemetry.restarted(now);
     }
 
-    /// A view of the current scene and settings under `mis`. A failure is
-    /// shown in the panel and gives no view.
-    fn view_for(&mut self, mis: MisMode) -> Option<View> {
-        let features = self.denoiser.is_some();
+    /// A view of the current scene and settings under `mis`, keeping the
+    /// denoiser's features when it is the `main` view and the denoiser is
+    /// on. A failure is shown in the panel and gives no view.
+    fn view_for(&mut self, mis: MisMode, main: bool) -> Option<View> {
+        let features = main && self.denoiser.is_some();
         match View::new(
             self.backend,
             &self.ctx,
@@ -286,7 +287,7 @@ impl Inspector {
 
     /// New views for the current scene and settings.
     fn rebuild(&mut self) {
-        match self.view_for(self.settings.mis) {
+        match self.view_for(self.settings.mis, true) {
             Some(v) => self.install(v),
             None => self.restarted(),
         }
@@ -298,7 +299,7 @@ impl Inspector {
         self.a = v;
         if let Some(mut b) = self.b.take() {
             b.retire_texture(&mut self.stale_textures);
-            self.b = self.view_for(self.mis_b);
+            self.b = self.view_for(self.mis_b, false);
         }
         self.restarted();
     }
@@ -310,7 +311,7 @@ impl Inspector {
             b.retire_texture(&mut self.stale_textures);
         }
         if on {
-            self.b = self.view_for(self.mis_b);
+            self.b = self.view_for(self.mis_b, false);
             self.a.tracer.reset();
             self.restarted();
         }
