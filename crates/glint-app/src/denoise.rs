@@ -205,21 +205,7 @@ impl Denoiser {
             .update(new.as_ref(), exposure, tonemap)
             .create_view(&Default::default());
         let mut renderer = rs.renderer.write();
-        match self.texture {
-            Some(tid) => renderer.update_egui_texture_from_wgpu_texture(
-                &rs.device,
-                &view,
-                wgpu::FilterMode::Nearest,
-                tid,
-            ),
-            None => {
-                self.texture = Some(renderer.register_native_texture(
-                    &rs.device,
-                    &view,
-                    wgpu::FilterMode::Nearest,
-                ))
-            }
-        }
+        crate::view::show_in_egui(&mut renderer, &rs.device, &view, &mut self.texture);
     }
 
     /// The denoised texture's bytes (tests).

@@ -329,20 +329,26 @@ impl View {
         for stale in stale.drain(..) {
             renderer.free_texture(&stale);
         }
-        match self.texture {
-            Some(tid) => renderer.update_egui_texture_from_wgpu_texture(
-                &rs.device,
-                &view,
-                wgpu::FilterMode::Nearest,
-                tid,
-            ),
-            None => {
-                self.texture = Some(renderer.register_native_texture(
-                    &rs.device,
-                    &view,
-                    wgpu::FilterMode::Nearest,
-                ))
-            }
+        show_in_egui(&mut renderer, &rs.device, &view, &mut self.texture);
+    }
+}
+
+/// Points egui's texture `id` at `view`, registering it the first time.
+pub fn show_in_egui(
+    renderer: &mut egui_wgpu::Renderer,
+    device: &wgpu::Device,
+    view: &wgpu::TextureView,
+    id: &mut Option<egui::TextureId>,
+) {
+    match *id {
+        Some(tid) => renderer.update_egui_texture_from_wgpu_texture(
+            device,
+            view,
+            wgpu::FilterMode::Nearest,
+            tid,
+        ),
+        None => {
+            *id = Some(renderer.register_native_texture(device, view, wgpu::FilterMode::Nearest))
         }
     }
 }
