@@ -56,7 +56,13 @@ pub fn open<'a>(
             } else {
                 GpuRenderer::new
             };
-            Box::new(new(ctx, scene, settings, width, height, opts.spec)?)
+            let r = new(ctx, scene, settings, width, height, opts.spec)?;
+            println!(
+                "GPU scene data: {:.1} MB ({:.1} bytes per stored triangle)",
+                r.scene_bytes() as f64 / 1e6,
+                r.scene_bytes() as f64 / scene.triangles().len().max(1) as f64
+            );
+            Box::new(r)
         }
     })
 }

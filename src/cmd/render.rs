@@ -213,7 +213,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         eprintln!("warning: {w}");
     }
     let (width, height) = image_size(args, scene.camera().aspect)?;
-    let bvh_nodes = scene.bvh().map_or(0, |b| b.nodes.len());
+    let bvh_nodes = scene.bvh().map_or(0, |b| b.binary_nodes);
     let instanced = match scene.instances() {
         Some(i) => format!(
             " ({} stored, {} instances of {} meshes)",

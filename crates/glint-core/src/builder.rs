@@ -4,6 +4,7 @@
 
 use std::path::PathBuf;
 
+use rayon::prelude::*;
 use glam::Vec3;
 
 use crate::brdf::Material;
@@ -197,6 +198,12 @@ impl Builder {
         }
     }
 
+    /// Room for `n` more triangles (a loader that knows its count pushes
+    /// a large mesh without copying the array as it grows).
+    pub fn reserve_triangles(&mut self, n: usize) {
+        self.triangles.reserve(n);
+    }
+
     pub fn push_triangle(&mut self, p: [Vec3; 3], n: Option<[Vec3; 3]>, material: u32) {
         self.triangles.push(self.triangle(p, n, material));
     }
@@ -225,10 +232,27 @@ impl Builder {
 
     /// A triangle of `material`, with its faces' rules.
     fn triangle(&self, p: [Vec3; 3], n: Option<[Vec3; 3]>, material: u32) -> Triangle {
+        self.triangle_maker(material)(p, n)
+    }
+
+    /// What [`Builder::push_triangle`] pushes for material `material`, as
+    /// a function that a loader can run on several threads.
+    pub fn triangle_maker(
+        &self,
+        material: u32,
+    ) -> impl Fn([Vec3; 3], Option<[Vec3; 3]>) -> Triangle + Sync + use<> {
         let m = material as usize;
-        let mut t = Triangle::new(p, n, material, self.double_sided[m]);
-        t.camera_culls_back = u32::from(self.camera_culls_back[m]);
-        t
+        let (double_sided, culls) = (self.double_sided[m], self.camera_culls_back[m]);
+        move |p, n| {
+            let mut t = Triangle::new(p, n, material, double_sided);
+            t.camera_culls_back = u32::from(culls);
+            t
+        }
+    }
+
+    /// Appends triangles made on several threads, in their order.
+    pub fn extend_triangles(&mut self, tris: impl IndexedParallelIterator<Item = Triangle>) {
+        self.triangles.par_extend(tris);
     }
 
     /// The validated scene. Without a camera the scene's bounds are framed

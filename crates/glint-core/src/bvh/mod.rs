@@ -15,19 +15,26 @@ use wide::WideBvh;
 
 #[derive(Clone, Debug)]
 pub struct Bvh {
-    /// The binary tree as built, before [`Bvh::wide`] collapses it.
-    pub nodes: Vec<BvhNode>,
-    /// The same tree collapsed to four children per node, as both
-    /// backends traverse it.
+    /// The tree collapsed to four children per node, as both backends
+    /// traverse it.
     pub wide: WideBvh,
+    /// How many nodes the binary tree had before the collapse (which
+    /// frees it).
+    pub binary_nodes: usize,
 }
 
 impl Bvh {
-    /// Builds the tree; returns it and the triangle order it expects.
-    pub fn build(tris: &[Triangle]) -> (Bvh, Vec<u32>) {
+    /// Builds the tree over `tris` and puts them in the order its leaves
+    /// name them (so that the collapse packs each leaf's triangles from
+    /// consecutive memory).
+    pub fn build_in_order(tris: &mut [Triangle]) -> Bvh {
         let (nodes, order) = binary::build(tris);
-        let wide = WideBvh::collapse(&nodes, tris, &order);
-        (Bvh { nodes, wide }, order)
+        put_in_order(tris, order);
+        let wide = WideBvh::collapse(&nodes, tris);
+        Bvh {
+            wide,
+            binary_nodes: nodes.len(),
+        }
     }
 
     /// The nearest triangle hit in (t_min, t_max), among the triangles
@@ -42,12 +49,43 @@ impl Bvh {
     }
 }
 
+/// Puts `items` in the tree's `order` in place (`items'[k] =
+/// items[order[k]]`), following each cycle of the permutation: no second
+/// copy of the scene's triangles at load.
+pub fn put_in_order<T>(items: &mut [T], mut order: Vec<u32>) {
+    assert_eq!(items.len(), order.len(), "an order of another length");
+    for start in 0..items.len() {
+        let mut k = start;
+        loop {
+            let next = order[k] as usize;
+            order[k] = k as u32;
+            if next == start {
+                break;
+            }
+            items.swap(k, next);
+            k = next;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use crate::io::{LoadOptions, load_scene};
     use crate::ray::Ray;
     use crate::rng::SampleStream;
     use glam::vec3;
+
+    /// In-place reordering gives what indexing gives, for a permutation
+    /// of several cycles and fixed points.
+    #[test]
+    fn put_in_order_is_indexing() {
+        let order: Vec<u32> = vec![3, 0, 2, 5, 1, 4, 7, 6];
+        let items: Vec<u32> = (10..18).collect();
+        let indexed: Vec<u32> = order.iter().map(|&i| items[i as usize]).collect();
+        let mut in_place = items.clone();
+        super::put_in_order(&mut in_place, order);
+        assert_eq!(in_place, indexed);
+    }
 
     /// The BVH finds exactly the nearest triangle brute force finds, for rays
     /// through the bunny and teapot scene from everywhere.

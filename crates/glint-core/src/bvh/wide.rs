@@ -19,6 +19,7 @@ use glam::{BVec4A, Vec3, Vec4};
 
 use super::binary::{BVH_STACK, BvhNode};
 use crate::geometry::Triangle;
+use rayon::prelude::*;
 use crate::ray::{Hit, HitKind, NO_INSTANCE, Ray};
 
 /// Marks a [`WideNode::child`] that is a leaf: the rest is its index in
@@ -179,13 +180,13 @@ impl TrianglePacket {
 }
 
 impl WideBvh {
-    /// Collapses the binary tree `nodes`, built over `tris` with leaf
-    /// order `order` ([`crate::bvh::Bvh::build`]'s), so that each node
+    /// Collapses the binary tree `nodes`, built over `tris` and with
+    /// `tris` put in its leaf order ([`crate::bvh::Bvh::build_in_order`]), so that each node
     /// takes the children of its largest-area interior children until it
     /// has four (the collapse of Wald et al. 2008, "Getting rid of
-    /// packets"). Hits name triangles by their place in `order`.
-    pub fn collapse(nodes: &[BvhNode], tris: &[Triangle], order: &[u32]) -> WideBvh {
-        Self::collapse_over(nodes, Some((tris, order)))
+    /// packets"). Hits name triangles by their place in `tris`.
+    pub fn collapse(nodes: &[BvhNode], tris: &[Triangle]) -> WideBvh {
+        Self::collapse_over(nodes, Some(tris))
     }
 
     /// [`Self::collapse`] of a tree over boxes that are not triangles (the
@@ -196,10 +197,17 @@ impl WideBvh {
         Self::collapse_over(nodes, None)
     }
 
-    fn collapse_over(nodes: &[BvhNode], tris: Option<(&[Triangle], &[u32])>) -> WideBvh {
+    fn collapse_over(nodes: &[BvhNode], tris: Option<&[Triangle]>) -> WideBvh {
         let mut w = WideBvh::default();
+        let leaves = nodes.iter().filter(|n| n.count > 0).count();
+        w.leaf_triangles.reserve(leaves);
+        w.nodes.reserve(nodes.len() / 2);
         if !nodes.is_empty() {
-            w.emit(nodes, tris, 0, 1);
+            w.emit(nodes, 0, 1);
+        }
+        match tris {
+            Some(tris) => w.pack_leaves(tris),
+            None => w.leaves.clone_from(&w.leaf_triangles),
         }
         assert!(
             w.depth < BVH_STACK,
@@ -211,13 +219,7 @@ impl WideBvh {
     /// Emits the wide node holding binary node `n`'s children (or `n`
     /// itself, at the root of a tree that is one leaf) at `depth` (1 at
     /// the root); returns its index.
-    fn emit(
-        &mut self,
-        nodes: &[BvhNode],
-        tris: Option<(&[Triangle], &[u32])>,
-        n: usize,
-        depth: usize,
-    ) -> u32 {
+    fn emit(&mut self, nodes: &[BvhNode], n: usize, depth: usize) -> u32 {
         self.depth = self.depth.max(depth);
         let area = |i: usize| nodes[i].surface_area();
         let interior = |i: usize| nodes[i].count == 0;
@@ -254,47 +256,50 @@ impl WideBvh {
                 node.max[a][lane] = nodes[k].max[a];
             }
             node.child[lane] = if interior(k) {
-                self.emit(nodes, tris, k, depth + 1)
+                self.emit(nodes, k, depth + 1)
             } else {
-                LEAF | self.leaf(tris, nodes[k].left_first, nodes[k].count)
+                self.leaf_triangles
+                    .push([nodes[k].left_first, nodes[k].count]);
+                LEAF | (self.leaf_triangles.len() as u32 - 1)
             };
         }
         self.nodes[index] = node;
         index as u32
     }
 
-    /// Packs triangles `first .. first + count` (places in the leaf
-    /// order) four to a packet.
-    fn leaf(&mut self, tris: Option<(&[Triangle], &[u32])>, first: u32, count: u32) -> u32 {
-        let Some((tris, order)) = tris else {
-            self.leaves.push([first, count]);
-            self.leaf_triangles.push([first, count]);
-            return self.leaves.len() as u32 - 1;
-        };
-        let first_packet = self.packets.len() as u32;
-        for start in (first..first + count).step_by(4) {
-            let mut p = TrianglePacket {
-                p0: [Vec4::ZERO; 3],
-                e1: [Vec4::ZERO; 3],
-                e2: [Vec4::ZERO; 3],
-                index: [u32::MAX; 4],
-            };
-            for (lane, i) in (start..(start + 4).min(first + count)).enumerate() {
-                let [p0, p1, p2] = tris[order[i as usize] as usize].vertices();
-                let (e1, e2) = (p1 - p0, p2 - p0);
-                for a in 0..3 {
-                    p.p0[a][lane] = p0[a];
-                    p.e1[a][lane] = e1[a];
-                    p.e2[a][lane] = e2[a];
-                }
-                p.index[lane] = i;
-            }
-            self.packets.push(p);
+    /// Packs each leaf's triangles four to a packet, the leaves' packets
+    /// in leaf order (in parallel: each packet is one leaf's range).
+    fn pack_leaves(&mut self, tris: &[Triangle]) {
+        let mut ranges = Vec::new();
+        self.leaves.reserve(self.leaf_triangles.len());
+        for &[first, count] in &self.leaf_triangles {
+            self.leaves.push([ranges.len() as u32, count.div_ceil(4)]);
+            ranges.extend((first..first + count).step_by(4).map(|start| {
+                start..(start + 4).min(first + count)
+            }));
         }
-        self.leaves
-            .push([first_packet, self.packets.len() as u32 - first_packet]);
-        self.leaf_triangles.push([first, count]);
-        self.leaves.len() as u32 - 1
+        self.packets = ranges
+            .into_par_iter()
+            .map(|range| {
+                let mut p = TrianglePacket {
+                    p0: [Vec4::ZERO; 3],
+                    e1: [Vec4::ZERO; 3],
+                    e2: [Vec4::ZERO; 3],
+                    index: [u32::MAX; 4],
+                };
+                for (lane, i) in range.enumerate() {
+                    let [p0, p1, p2] = tris[i as usize].vertices();
+                    let (e1, e2) = (p1 - p0, p2 - p0);
+                    for a in 0..3 {
+                        p.p0[a][lane] = p0[a];
+                        p.e1[a][lane] = e1[a];
+                        p.e2[a][lane] = e2[a];
+                    }
+                    p.index[lane] = i;
+                }
+                p
+            })
+            .collect();
     }
 
     /// Nodes on the longest path from the root: a traversal's stack needs
@@ -495,7 +500,7 @@ mod tests {
     use glam::{Vec3, vec3};
 
     use super::{EMPTY_CHILD, LEAF, SHALLOW, WideBvh};
-    use crate::bvh::Bvh;
+    use crate::bvh::{Bvh, binary};
     use crate::geometry::Triangle;
     use crate::ray::{HitKind, Ray, intersect_triangle};
     use crate::rng::SampleStream;
@@ -508,9 +513,8 @@ mod tests {
     /// barycentrics of brute force over the scalar Möller–Trumbore test,
     /// and the same occlusion; returns how many hit and the tree's depth.
     fn matches_brute_force(tris: &[Triangle], rays: u32) -> (u32, usize) {
-        let (bvh, order) = Bvh::build(tris);
-        let bvh = WideBvh::collapse(&bvh.nodes, tris, &order);
-        let tris: Vec<Triangle> = order.iter().map(|&i| tris[i as usize]).collect();
+        let mut tris = tris.to_vec();
+        let bvh = Bvh::build_in_order(&mut tris).wide;
         let mut hits = 0;
         for i in 0..rays {
             let mut r = SampleStream::new(3, i, 0);
@@ -645,12 +649,12 @@ mod tests {
     #[test]
     fn the_wide_traversal_finds_the_scalar_hits() {
         let one_leaf = soup(3, 1, 1.0, 0.1);
-        assert_eq!(Bvh::build(&one_leaf).0.nodes.len(), 1);
+        assert_eq!(binary::build(&one_leaf).0.len(), 1);
         assert!(matches_brute_force(&one_leaf, 4000).0 > 400);
 
         let overlapping = same_box(9);
-        let (bvh, _) = Bvh::build(&overlapping);
-        assert!(bvh.nodes.iter().any(|n| n.count > 4), "{:?}", bvh.nodes);
+        let (nodes, _) = binary::build(&overlapping);
+        assert!(nodes.iter().any(|n| n.count > 4), "{nodes:?}");
         assert!(matches_brute_force(&overlapping, 4000).0 > 400);
 
         // Both stacks: a tree within the short one's depth and one beyond.

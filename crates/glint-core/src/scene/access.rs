@@ -75,7 +75,7 @@ impl Scene {
             .instances
             .iter()
             .flat_map(|i| &i.boxes)
-            .flat_map(|b| [b.min, b.max])
+            .flat_map(|b| [b.min.into(), b.max.into()])
             .collect();
         crate::geometry::bounding_sphere_of(own, &self.spheres, &corners)
     }

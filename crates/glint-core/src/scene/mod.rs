@@ -161,9 +161,9 @@ impl Scene {
         let (bvh, mut triangles) = if kept.is_empty() {
             (None, kept)
         } else {
-            let (bvh, order) = Bvh::build(&kept);
-            let ordered = order.iter().map(|&i| kept[i as usize]).collect();
-            (Some(bvh), ordered)
+            let mut kept = kept;
+            let bvh = Bvh::build_in_order(&mut kept);
+            (Some(bvh), kept)
         };
         let own_triangles = triangles.len();
         let instances = instanced(
@@ -607,13 +607,13 @@ fn instanced(
     let mut index_of = vec![None; meshes.len()];
     let mut kept_meshes = Vec::new();
     for (m, tris) in meshes.into_iter().enumerate() {
-        let kept = kept_triangles(tris, materials, warnings)?;
+        let mut kept = kept_triangles(tris, materials, warnings)?;
         if kept.is_empty() {
             continue;
         }
-        let (bvh, order) = Bvh::build(&kept);
+        let bvh = Bvh::build_in_order(&mut kept);
         let first = triangles.len() as u32;
-        triangles.extend(order.iter().map(|&i| kept[i as usize]));
+        triangles.extend_from_slice(&kept);
         index_of[m] = Some(kept_meshes.len() as u32);
         kept_meshes.push(InstancedMesh {
             first,

@@ -1,6 +1,7 @@
 //! The checks [`Scene::build`](super::Scene::build) and its edits make
 //! before they take a part.
 
+use rayon::prelude::*;
 use glam::Vec3;
 
 use crate::brdf::Material;
@@ -64,54 +65,60 @@ pub(super) fn check_spheres(spheres: &[Sphere], n_mat: u32) -> Result<(), SceneE
 /// a non-finite vertex or a material beyond the `n_mat` there are is
 /// refused.
 pub(super) fn kept_triangles(
-    triangles: Vec<Triangle>,
+    mut triangles: Vec<Triangle>,
     n_mat: u32,
     warnings: &mut Vec<String>,
 ) -> Result<Vec<Triangle>, SceneError> {
-    let mut kept = Vec::with_capacity(triangles.len());
-    let mut degenerate = 0usize;
-    for t in triangles {
-        let finite = t.vertices().iter().all(|p| p.is_finite());
-        if !finite {
-            return Err(SceneError::Invalid(format!(
-                "a triangle has a non-finite vertex ({:?}, {:?}, {:?})",
-                t.p0, t.p1, t.p2
-            )));
-        }
-        if t.material >= n_mat {
-            return Err(SceneError::Invalid(format!(
-                "triangle refers to material #{} of {n_mat}",
-                t.material
-            )));
-        }
-        let an = t.area_normal();
+    // In place and on all threads: a second copy of a large mesh's
+    // triangles would double the load's peak memory. The first refused
+    // triangle (in order) is the one named.
+    let refused = triangles
+        .par_iter_mut()
+        .filter_map(|t| {
+            if !t.vertices().iter().all(|p| p.is_finite()) {
+                return Some(format!(
+                    "a triangle has a non-finite vertex ({:?}, {:?}, {:?})",
+                    t.p0, t.p1, t.p2
+                ));
+            }
+            if t.material >= n_mat {
+                return Some(format!(
+                    "triangle refers to material #{} of {n_mat}",
+                    t.material
+                ));
+            }
+            let an = t.area_normal();
+            for n in [&mut t.n0, &mut t.n1, &mut t.n2] {
+                let v = Vec3::from(*n);
+                *n = if v.is_finite() && v.length_squared() > 0.0 {
+                    v.normalize()
+                } else {
+                    an.normalize()
+                }
+                .into();
+            }
+            None
+        })
+        .find_first(|_| true);
+    if let Some(why) = refused {
+        return Err(SceneError::Invalid(why));
+    }
+    let before = triangles.len();
+    triangles.retain(|t| {
         let scale = t
             .vertices()
             .iter()
             .map(|p| p.abs().max_element())
             .fold(1e-30f32, f32::max);
-        if !(an.length() > 1e-12 * scale * scale) {
-            degenerate += 1;
-            continue;
-        }
-        let mut t = t;
-        for n in [&mut t.n0, &mut t.n1, &mut t.n2] {
-            let v = Vec3::from(*n);
-            *n = if v.is_finite() && v.length_squared() > 0.0 {
-                v.normalize()
-            } else {
-                an.normalize()
-            }
-            .into();
-        }
-        kept.push(t);
-    }
+        t.area_normal().length() > 1e-12 * scale * scale
+    });
+    let degenerate = before - triangles.len();
     if degenerate > 0 {
         warnings.push(format!(
             "dropped {degenerate} zero-area or degenerate triangle(s)"
         ));
     }
-    Ok(kept)
+    Ok(triangles)
 }
 
 /// Refuses the first punctual light that is not valid, by its index.

@@ -37,6 +37,31 @@ pub(super) struct SceneBuffers {
 }
 
 impl SceneBuffers {
+    /// The bytes the scene's arrays take on the GPU.
+    pub fn bytes(&self) -> u64 {
+        [
+            &self.materials,
+            &self.triangles,
+            &self.wide_nodes,
+            &self.wide_leaves,
+            &self.spheres,
+            &self.lights,
+            &self.punctual_lights,
+            &self.environment_map,
+            &self.texels,
+            &self.texture_infos,
+            &self.material_textures,
+            &self.triangle_uvs,
+            &self.coverage,
+            &self.triangle_colors,
+            &self.instances,
+            &self.albedo_tables,
+        ]
+        .iter()
+        .map(|b| b.size())
+        .sum()
+    }
+
     /// Uploads `scene`; an array over the adapter's binding limit is a
     /// [`GpuError::BufferTooLarge`] naming it.
     pub fn upload(ctx: &GpuContext, scene: &Scene) -> Result<Self, GpuError> {

@@ -94,6 +94,7 @@ pub struct GpuRenderer {
     /// Longest dispatch so far.
     pub max_dispatch: Duration,
     display: Option<Display>,
+    scene_bytes: u64,
 }
 
 /// Progress of a sweep of dispatches down the image (a pass, or the
@@ -176,6 +177,7 @@ impl GpuRenderer {
         features: bool,
     ) -> Result<Self, GpuError> {
         let scene_bufs = SceneBuffers::upload(ctx, scene)?;
+        let scene_bytes = scene_bufs.bytes();
         let params = GpuParams::new(
             &scene.camera(),
             width,
@@ -213,6 +215,7 @@ impl GpuRenderer {
             preview_buf: pass_bufs.preview,
             max_dispatch: Duration::ZERO,
             display: None,
+            scene_bytes,
         };
         r.reset();
         Ok(r)
@@ -220,6 +223,12 @@ impl GpuRenderer {
 
     pub fn adapter_name(&self) -> &str {
         &self.ctx.adapter_name
+    }
+
+    /// The bytes its copy of the scene takes on the GPU (every scene
+    /// array it binds; not the accumulation).
+    pub fn scene_bytes(&self) -> u64 {
+        self.scene_bytes
     }
 
     /// Clears the accumulation; the next pass is pass 0 again.

@@ -3,6 +3,7 @@
 //! each checked, then pushed transformed with its material's UV rows.
 
 use glam::{Vec2, Vec3, Vec4};
+use rayon::prelude::*;
 
 use super::gerr;
 use crate::builder::Builder;
@@ -154,6 +155,10 @@ impl Primitive {
     /// Pushes the triangles transformed by `xf` with `material`, and the
     /// UV rows of its slots (`refs`, [`uv_rows`]) where the primitive has
     /// texture coordinates.
+    pub fn triangle_count(&self) -> usize {
+        self.indices.len() / 3
+    }
+
     pub fn push_triangles(
         &self,
         xf: &MeshTransform,
@@ -163,29 +168,38 @@ impl Primitive {
     ) {
         // The material's loader has reported rows past UV_ROWS.
         let rows = refs.map(|r| uv_rows(r).rows);
+        let (Some(sets), Some(rows)) = (&self.uvs, &rows) else {
+            // Untextured: each triangle on its own, on all threads.
+            let make = b.triangle_maker(material);
+            b.extend_triangles(self.indices.par_chunks_exact(3).map(|f| {
+                let (p, n) = self.wound_face(xf, f);
+                make(p, n)
+            }));
+            return;
+        };
         for (fi, f) in self.indices.chunks_exact(3).enumerate() {
-            let p = [0, 1, 2].map(|k| xf.point(self.positions[f[k] as usize]));
-            let n = self
-                .normals
-                .as_ref()
-                .map(|ns| [0, 1, 2].map(|k| xf.normal(ns[f[k] as usize])));
-            let wound = xf.wind(p, n);
-            match (&self.uvs, &rows) {
-                (Some(sets), Some(rows)) => {
-                    let tuv = self.triangle_uvs(sets, rows, xf, fi, f);
-                    b.push_triangle_with_uvs(wound.0, wound.1, tuv, material);
-                    if let Some(c) = &self.colors {
-                        let mut rgba = [0, 1, 2].map(|k| c[f[k] as usize]);
-                        // The winding flip swaps vertices 1 and 2.
-                        if xf.flip {
-                            rgba.swap(1, 2);
-                        }
-                        b.color_last_triangle(TriangleColors { rgba });
-                    }
+            let (p, n) = self.wound_face(xf, f);
+            let tuv = self.triangle_uvs(sets, rows, xf, fi, f);
+            b.push_triangle_with_uvs(p, n, tuv, material);
+            if let Some(c) = &self.colors {
+                let mut rgba = [0, 1, 2].map(|k| c[f[k] as usize]);
+                // The winding flip swaps vertices 1 and 2.
+                if xf.flip {
+                    rgba.swap(1, 2);
                 }
-                _ => b.push_triangle(wound.0, wound.1, material),
+                b.color_last_triangle(TriangleColors { rgba });
             }
         }
+    }
+
+    /// Face `f`'s vertices and normals under `xf`, wound for its sign.
+    fn wound_face(&self, xf: &MeshTransform, f: &[u32]) -> ([Vec3; 3], Option<[Vec3; 3]>) {
+        let p = [0, 1, 2].map(|k| xf.point(self.positions[f[k] as usize]));
+        let n = self
+            .normals
+            .as_ref()
+            .map(|ns| [0, 1, 2].map(|k| xf.normal(ns[f[k] as usize])));
+        xf.wind(p, n)
     }
 
     /// Face `fi`'s (vertices `f`) UVs of every row, transformed at the

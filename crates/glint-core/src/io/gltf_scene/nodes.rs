@@ -314,6 +314,7 @@ impl DocumentImport<'_> {
             }
             let (material, refs) = self.primitive_material(&prim, b);
             let p = Primitive::read(&prim, self.buffers, refs.as_ref(), &at, path, b)?;
+            b.reserve_triangles(p.triangle_count() * xfs.len());
             for xf in xfs {
                 p.push_triangles(xf, refs.as_ref(), material, b);
             }
