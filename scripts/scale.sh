@@ -44,14 +44,14 @@ while read -r name nodes inst; do
             --spp "$spp" --instancing "$inst" --backend "$backend" --out "$out/$name-$backend.png" >"$log" 2>&1; then
             note=""
         else
-            note=$(grep -m1 -i "error" "$log" | tr ',' ';' | cut -c1-200)
+            note=$(grep -m1 -i "error" "$log" | tr ',' ';' | cut -c1-200 || true)
         fi
         drawn=$(sed -n 's/^scene [^:]*: \([0-9]*\) triangles.*/\1/p' "$log")
         stored=$(sed -n 's/.*triangles (\([0-9]*\) stored.*/\1/p' "$log")
         load=$(sed -n 's/.*loaded in \([0-9.]*\) s.*/\1/p' "$log")
         rss=$(sed -n 's/^peak_rss_kb=//p' "$log")
         gpu_mb=$(sed -n 's/^GPU scene data: \([0-9.]*\) MB.*/\1/p' "$log")
-        sps=$(grep -o 'samples_per_second=[0-9.e+]*' "$log" | tail -1 | cut -d= -f2)
+        sps=$(grep -o 'samples_per_second=[0-9.e+]*' "$log" | tail -1 | cut -d= -f2 || true)
         echo "$name,$backend,${drawn:-},${stored:-$drawn},${load:-},$((${rss:-0} / 1024)),${gpu_mb:-},${sps:-},$note" >>"$csv"
     done
 done <<<"$cases"

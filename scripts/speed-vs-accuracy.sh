@@ -19,3 +19,9 @@ $g converge mirrors --mis none,power --spp-max 256 --out-dir "$out" --name none-
 $g converge mirrors --mis power --g1 fit,exact --spp-max 512 --out-dir "$out" --name g1-mirrors
 $g converge mirrors --mis power --near-mirror-alpha 0,1000 --spp-max 512 --out-dir "$out" --name near-mirror-mirrors
 $g converge mirrors --mis power --near-mirror-alpha 0,1000 --region metal --spp-max 512 --out-dir "$out" --name near-mirror-metal
+# The environment's share of the light samples (docs: "Choosing the
+# environment"): the Cornell variant opened to a constant environment, and
+# a glTF lamp under the studio environment.
+shared=${GLINT_SHARED:-../shared}
+$g converge "$shared/refs/cornell-variant/cornell-variant.gltf" --env 0.5,0.5,0.5 --mis power --env-share power,half,auto --spp-max 512 --out-dir "$out" --name env-share-cornell
+$g converge "$shared/data/gltf/LightsPunctualLamp/LightsPunctualLamp.gltf" --mis power --env-share power,half,auto --spp-max 256 --out-dir "$out" --name env-share-lamp

@@ -13,6 +13,7 @@ use glint_core::film::Film;
 use glint_core::image_io::{read_exr, save_image, save_image_tonemapped};
 use glint_core::integrator::TraceSettings;
 use glint_core::io::{LoadOptions, load_scene};
+use glint_core::light::EnvironmentShare;
 use glint_core::metrics::{ErrorMetrics, compare, reference_noise, relative_bias_stderr};
 use glint_core::mis::MisMode;
 use glint_core::scene::Scene;
@@ -74,6 +75,13 @@ pub struct ConvergeArgs {
     /// (e.g. `metal`, the seed's α = 5000 sphere), not the whole image.
     #[arg(long)]
     pub region: Option<String>,
+    /// An environment replacing the scene's own (as `render --env`).
+    #[arg(long, value_parser = super::parse::env, value_name = "FILE|R,G,B|studio|none")]
+    pub env: Option<super::parse::EnvArg>,
+    /// Environment shares of the light samples to sweep (`auto`, `half`,
+    /// `power` or probabilities in (0, 1); as `render --env-share`).
+    #[arg(long, value_delimiter = ',', value_parser = super::parse::env_share, default_value = "auto")]
+    pub env_share: Vec<EnvironmentShare>,
     /// Presets to measure (each replaces the MIS/depth/clamp sweep for its row).
     #[arg(long, value_delimiter = ',', value_enum)]
     pub preset: Vec<Preset>,
@@ -106,6 +114,7 @@ struct Config {
     backend: Backend,
     settings: TraceSettings,
     spp_max: u32,
+    env_share: EnvironmentShare,
 }
 
 /// One point of a configuration's convergence curve.
@@ -135,6 +144,7 @@ fn configs(args: &ConvergeArgs) -> Vec<Config> {
                     backend,
                     settings,
                     spp_max: spp,
+                    env_share: args.env_share[0],
                 });
             }
             continue;
@@ -144,8 +154,20 @@ fn configs(args: &ConvergeArgs) -> Vec<Config> {
                 for &rr_depth in &args.rr_depth {
                     for &clamp in &args.clamp {
                         for &g1 in &args.g1 {
-                            for &near_mirror_alpha in &args.near_mirror_alpha {
+                            for (&near_mirror_alpha, &env_share) in args
+                                .near_mirror_alpha
+                                .iter()
+                                .flat_map(|a| args.env_share.iter().map(move |s| (a, s)))
+                            {
                                 let mut label = format!("{} {}", backend_name(backend), mis.name());
+                                if args.env_share.len() > 1 || env_share != EnvironmentShare::Auto {
+                                    write!(
+                                        label,
+                                        " env-share {}",
+                                        super::parse::env_share_name(env_share)
+                                    )
+                                    .ok();
+                                }
                                 if args.max_depth.len() > 1 || max_depth != 65 {
                                     write!(label, " depth {max_depth}").ok();
                                 }
@@ -176,6 +198,7 @@ fn configs(args: &ConvergeArgs) -> Vec<Config> {
                                     backend,
                                     settings,
                                     spp_max: args.spp_max,
+                                    env_share,
                                 });
                             }
                         }
@@ -208,11 +231,18 @@ fn reference(
         }
         return Ok((px, vec![[0.0; 3]; (w * h) as usize]));
     }
-    // The cache key includes a hash of the scene's source, so an edited
-    // scene never reuses a stale reference.
+    // The cache key includes a hash of the scene's source and of `--env`,
+    // so an edited scene or another environment never reuses a stale
+    // reference.
     let stem = args.out_dir.join(format!(
         "reference-{name}-{:08x}-{w}x{h}-{}spp",
-        scene_hash(&args.scene),
+        scene_hash(
+            &args.scene,
+            &args
+                .env
+                .as_ref()
+                .map_or(String::new(), |e| format!("{e:?}"))
+        ),
         args.reference_spp
     ));
     let (img, var) = (
@@ -244,12 +274,14 @@ fn reference(
     Ok((mean, v))
 }
 
-/// FNV-1a of the scene's source text (built-in) or file bytes.
-fn scene_hash(spec: &str) -> u32 {
-    let bytes: Vec<u8> = match glint_core::builtin::scene(spec) {
+/// FNV-1a of the scene's source text (built-in) or file bytes, then of
+/// `extra`.
+fn scene_hash(spec: &str, extra: &str) -> u32 {
+    let mut bytes: Vec<u8> = match glint_core::builtin::scene(spec) {
         Some((_, text)) => text.as_bytes().to_vec(),
         None => std::fs::read(spec).unwrap_or_default(),
     };
+    bytes.extend_from_slice(extra.as_bytes());
     bytes.iter().fold(0x811c_9dc5u32, |h, &b| {
         (h ^ u32::from(b)).wrapping_mul(0x0100_0193)
     })
@@ -638,7 +670,11 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
     if args.spp_max == 0 || args.reference_spp == 0 {
         bail!("--spp-max and --reference-spp must be at least 1");
     }
-    let scene = load_scene(&args.scene, &LoadOptions::default())
+    let opts = LoadOptions {
+        environment: super::render::environment_choice(args.env.as_ref())?,
+        ..LoadOptions::default()
+    };
+    let scene = load_scene(&args.scene, &opts)
         .with_context(|| format!("cannot load scene '{}'", args.scene))?;
     let w = args.width;
     let h = args
@@ -690,8 +726,17 @@ pub fn run(args: &ConvergeArgs) -> Result<()> {
             variance: &ref_var,
             region: region.as_deref(),
         };
+        let shared;
+        let scene = if c.env_share == scene.environment_share() {
+            &scene
+        } else {
+            let mut s = scene.clone();
+            s.set_environment_share(c.env_share);
+            shared = s;
+            &shared
+        };
         let (points, denoised) =
-            run_config(&c, &scene, gpu.as_ref(), (w, h), &against, oidn.as_ref())?;
+            run_config(&c, scene, gpu.as_ref(), (w, h), &against, oidn.as_ref())?;
         let last = points.last().context("no points")?;
         csv_rows(&mut csv, &name, &c, &points);
         table.push_str(&table_row(&c, &points, w, h));

@@ -113,6 +113,35 @@ pub fn non_negative(s: &str) -> Result<f32, String> {
     }
 }
 
+/// `--env-share`: `auto`, `half`, `power` or a probability strictly between
+/// 0 and 1.
+pub fn env_share(s: &str) -> Result<glint_core::light::EnvironmentShare, String> {
+    use glint_core::light::EnvironmentShare;
+    match s.trim().to_ascii_lowercase().as_str() {
+        "auto" => return Ok(EnvironmentShare::Auto),
+        "half" => return Ok(EnvironmentShare::Half),
+        "power" => return Ok(EnvironmentShare::Power),
+        _ => {}
+    }
+    match s.trim().parse::<f32>() {
+        Ok(p) if p > 0.0 && p < 1.0 => Ok(EnvironmentShare::Fixed(p)),
+        _ => Err(format!(
+            "'{s}' is not an environment share: give `auto`, `half`, `power` or a probability between 0 and 1 (exclusive)"
+        )),
+    }
+}
+
+/// The name `--env-share` takes for it.
+pub fn env_share_name(share: glint_core::light::EnvironmentShare) -> String {
+    use glint_core::light::EnvironmentShare;
+    match share {
+        EnvironmentShare::Auto => "auto".into(),
+        EnvironmentShare::Half => "half".into(),
+        EnvironmentShare::Power => "power".into(),
+        EnvironmentShare::Fixed(p) => format!("{p}"),
+    }
+}
+
 /// A whole number ≥ 1 (samples, pixels): "-1" gets this message rather than
 /// clap's advice to write `-- -1`.
 pub fn count(s: &str) -> Result<u32, String> {

@@ -112,6 +112,12 @@ pub struct RenderArgs {
     /// light then gets no studio lights, unless `none`.
     #[arg(long, value_parser = super::parse::env, value_name = "FILE|R,G,B|studio|none")]
     pub env: Option<super::parse::EnvArg>,
+    /// How often a light sample goes to the environment when the scene has
+    /// other lights too: `auto` (measured where the camera looks, at load),
+    /// `half` (pbrt-v4's rule), `power` (by its power π·L·4πr², like every
+    /// other emitter), or a probability in (0, 1).
+    #[arg(long, value_parser = super::parse::env_share, default_value = "auto", value_name = "auto|half|power|P")]
+    pub env_share: glint_core::light::EnvironmentShare,
     #[arg(long, value_enum, default_value = "cpu")]
     pub backend: Backend,
     /// A quality preset (draft, preview, final): sets spp, depth and clamp
@@ -198,7 +204,7 @@ fn image_size(args: &RenderArgs, aspect: f32) -> Result<(u32, u32)> {
 pub fn run(args: &RenderArgs) -> Result<()> {
     check_args(args)?;
     let t_load = Instant::now();
-    let scene = load_scene(
+    let mut scene = load_scene(
         &args.scene,
         &LoadOptions {
             camera: args.camera.clone(),
@@ -209,6 +215,9 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         },
     )
     .with_context(|| format!("cannot load scene '{}'", args.scene))?;
+    if args.env_share != scene.environment_share() {
+        scene.set_environment_share(args.env_share);
+    }
     for w in scene.warnings() {
         eprintln!("warning: {w}");
     }
@@ -232,6 +241,17 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         bvh_nodes,
         t_load.elapsed().as_secs_f64()
     );
+    let lights = scene.lights();
+    if let Some(env) = lights.lights.get(lights.environment as usize)
+        && lights.lights.len() > 1
+    {
+        println!(
+            "light samples: {:.3} to the environment ({}), the rest to {} other emitters by power",
+            env.pmf,
+            super::parse::env_share_name(scene.environment_share()),
+            lights.lights.len() - 1
+        );
+    }
     let (settings, target_spp) = trace_settings(args);
     let budget = args.time.map(Duration::from_secs_f64);
 

@@ -4,8 +4,8 @@
 
 use std::path::PathBuf;
 
-use rayon::prelude::*;
 use glam::Vec3;
+use rayon::prelude::*;
 
 use crate::brdf::Material;
 use crate::camera::Camera;

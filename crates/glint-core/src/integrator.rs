@@ -23,6 +23,7 @@ use glam::Vec3;
 use serde::{Deserialize, Serialize};
 
 use crate::brdf::{Bsdf, BsdfContext, BsdfFlags, BsdfSample, G1Form, HitShading, beer_lambert};
+use crate::light::luminance;
 use crate::mis::{MisMode, mis_weight};
 use crate::ray::Ray;
 use crate::rng::SampleStream;
@@ -472,4 +473,64 @@ pub fn trace_with_features(
         direct + clamp_sample(radiance, s.clamp),
         features.unwrap_or_default(),
     )
+}
+
+/// The pilot image: `PILOT_WIDTH × PILOT_HEIGHT` pixels, `PILOT_PASSES`
+/// samples each.
+const PILOT_WIDTH: u32 = 32;
+const PILOT_HEIGHT: u32 = 24;
+const PILOT_PASSES: u32 = 8;
+/// The environment shares the pilot compares besides the power share.
+pub const PILOT_SHARES: [f32; 8] = [0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 0.9];
+
+/// The sums `(Σ lum(L̂), Σ lum(L̂)²)` of each pixel's samples in a small
+/// image (the pilot of [`crate::light::EnvironmentShare::Auto`]): the whole
+/// path tracer at its default settings, with the scene's light
+/// probabilities as they are, from the pilot's own seed, so that two light
+/// tables are compared on the same random numbers. It depends on the
+/// scene and its camera alone, on the CPU, so both backends then read the
+/// same light probabilities ([`pilot_relative_moment`] scores it).
+pub fn pilot_pixel_moments(scene: &Scene) -> Vec<(f64, f64)> {
+    use rayon::prelude::*;
+    let settings = TraceSettings {
+        seed: 0x9110_7000,
+        ..TraceSettings::default()
+    };
+    (0..PILOT_WIDTH * PILOT_HEIGHT)
+        .into_par_iter()
+        .map(|pixel| {
+            let (x, y) = (pixel % PILOT_WIDTH, pixel / PILOT_WIDTH);
+            (0..PILOT_PASSES).fold((0.0, 0.0), |(s, s2), pass| {
+                let c = trace_pixel(scene, &settings, x, y, PILOT_WIDTH, PILOT_HEIGHT, pass);
+                let v = f64::from(luminance(c));
+                match v.is_finite() {
+                    true => (s + v, s2 + v * v),
+                    false => (s, s2),
+                }
+            })
+        })
+        .collect()
+}
+
+/// The pilot's score of each light table whose [`pilot_pixel_moments`]
+/// are `runs`: its summed relative second moment `Σ_pixels E[L̂²] / (m² +
+/// ε)`, with `m` each pixel's mean over every run (all of them render the
+/// same mean) and `ε = 10⁻²` (the relMSE of `glint converge`). Relative,
+/// because an image is judged by its noise against its brightness: an
+/// absolute moment follows the brightest pixels (LightsPunctualLamp's
+/// bulb chose a share 3.5× noisier in relMSE than another).
+pub fn pilot_relative_moment(runs: &[Vec<(f64, f64)>]) -> Vec<f64> {
+    let samples = f64::from(PILOT_PASSES) * runs.len() as f64;
+    let pixels = runs.first().map_or(0, Vec::len);
+    let mean: Vec<f64> = (0..pixels)
+        .map(|p| runs.iter().map(|r| r[p].0).sum::<f64>() / samples)
+        .collect();
+    runs.iter()
+        .map(|r| {
+            r.iter()
+                .zip(&mean)
+                .map(|(&(_, s2), &m)| s2 / f64::from(PILOT_PASSES) / (m * m + 1e-2))
+                .sum()
+        })
+        .collect()
 }

@@ -4,9 +4,12 @@
 
 use std::path::Path;
 
+use glam::Vec3;
+use glint_core::builder::EnvironmentChoice;
 use glint_core::image_io::read_exr;
 use glint_core::integrator::TraceSettings;
 use glint_core::io::{LoadOptions, load_scene};
+use glint_core::light::{Environment, EnvironmentShare};
 use glint_core::progressive::render;
 
 const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/cornell-variant");
@@ -165,4 +168,101 @@ fn cpu_render_matches_mitsuba_reference() {
 /// file by default.
 fn no_environment() -> LoadOptions {
     LoadOptions::own_light()
+}
+
+/// The Cornell variant lit by a constant environment as well, which its
+/// open side lets in: the scene of docs/speed-vs-accuracy.md, "Choosing
+/// the environment".
+fn open_to(radiance: f32, share: EnvironmentShare) -> glint_core::scene::Scene {
+    let path = Path::new(DIR).join("cornell-variant.gltf");
+    let opts = LoadOptions {
+        environment: EnvironmentChoice::Replace(Environment::constant(Vec3::splat(radiance))),
+        ..LoadOptions::default()
+    };
+    let mut scene = load_scene(path.to_str().unwrap(), &opts).expect("scene loads");
+    scene.set_environment_share(share);
+    scene
+}
+
+fn environment_pmf(scene: &glint_core::scene::Scene) -> f32 {
+    let lights = scene.lights();
+    lights.lights[lights.environment as usize].pmf
+}
+
+/// The automatic share follows what the camera sees: the box's inside,
+/// which the environment reaches through the opening only, under a dim
+/// environment (0.5: the pilot picks 0.02, where by power it would get
+/// 0.92), and the environment's under a bright one (5: 0.7). The bounds
+/// leave the pilot room either side; the power share, or a pilot that
+/// modelled the first vertex's light samples without their MIS weights
+/// (0.85), fails the first.
+#[test]
+fn the_automatic_environment_share_follows_the_receivers() {
+    let dim = environment_pmf(&open_to(0.5, EnvironmentShare::Auto));
+    let bright = environment_pmf(&open_to(5.0, EnvironmentShare::Auto));
+    let by_power = environment_pmf(&open_to(0.5, EnvironmentShare::Power));
+    assert!(dim <= 0.3, "dim environment: share {dim}");
+    assert!(bright >= 0.5, "bright environment: share {bright}");
+    assert!(by_power > 0.9, "by power: {by_power}");
+}
+
+/// The share changes the noise, not the picture: under the dim
+/// environment, the automatic share, a tenth and the power share render
+/// the same channel means (within 4 standard errors of their difference),
+/// and the automatic one with at most half the power share's per-pixel
+/// variance, the light and its border masked as the reference's README
+/// asks (their anti-aliased edge is noise no share changes). Measured:
+/// 0.264 of it here (32 spp), 0.26 at 256 spp over 4 seeds in
+/// `scripts/noise-vs-mitsuba.py` (1.8× Mitsuba 3's RMSE by power, 0.92×
+/// automatic); a pilot that kept the power share fails it.
+#[test]
+fn the_environment_share_changes_the_noise_not_the_mean() {
+    let spp = 32;
+    let keep: Vec<bool> = mask().iter().map(|&m| !m).collect();
+    let settings = TraceSettings::default();
+    let films = [
+        EnvironmentShare::Auto,
+        EnvironmentShare::Fixed(0.1),
+        EnvironmentShare::Power,
+    ]
+    .map(|share| render(&open_to(0.5, share), &settings, W, H, spp));
+    let stats = |f: &glint_core::film::Film| {
+        let (mean, var) = (f.mean(), f.variance_of_mean());
+        let kept = |img: &[[f32; 3]]| {
+            img.iter()
+                .zip(&keep)
+                .filter(|(_, k)| **k)
+                .map(|(p, _)| p.map(f64::from))
+                .collect::<Vec<_>>()
+        };
+        let (mean, var) = (kept(&mean), kept(&var));
+        let n = mean.len() as f64;
+        let m: [f64; 3] = std::array::from_fn(|k| mean.iter().map(|p| p[k]).sum::<f64>() / n);
+        // The variance of the image mean, and the mean per-pixel variance.
+        let vm: [f64; 3] = std::array::from_fn(|k| var.iter().map(|p| p[k]).sum::<f64>() / (n * n));
+        let pixel = var.iter().map(|p| p[0] + p[1] + p[2]).sum::<f64>() / n;
+        (m, vm, pixel)
+    };
+    let (m0, v0, auto) = stats(&films[0]);
+    for f in &films[1..] {
+        let (m, v, _) = stats(f);
+        for k in 0..3 {
+            let z = (m[k] - m0[k]) / (v[k] + v0[k]).sqrt();
+            assert!(
+                z.abs() < 4.0,
+                "channel {k}: mean {} vs {} ({z:.1}σ)",
+                m[k],
+                m0[k]
+            );
+        }
+    }
+    let (_, _, power) = stats(&films[2]);
+    eprintln!(
+        "automatic share's per-pixel variance: {:.3} of the power share's",
+        auto / power
+    );
+    assert!(
+        auto < 0.5 * power,
+        "automatic share's variance {auto:.3e}, by power {power:.3e}"
+    );
 }

@@ -217,7 +217,12 @@ fn build_serial(boxes: &mut [Aabb], order: &mut [u32], base: usize, depth0: usiz
         let split = if count <= MAX_LEAF || depth + 2 >= BVH_STACK {
             None
         } else {
-            best_split(&bin(&boxes[range.clone()], &cbounds), &cbounds, &bounds, count)
+            best_split(
+                &bin(&boxes[range.clone()], &cbounds),
+                &cbounds,
+                &bounds,
+                count,
+            )
         };
         match split {
             None => {
@@ -357,7 +362,11 @@ mod tests {
     /// many nodes it has.
     fn same_tree(a: &[BvhNode], i: usize, b: &[BvhNode], j: usize) -> usize {
         let (x, y) = (a[i], b[j]);
-        assert_eq!((x.min, x.max, x.count), (y.min, y.max, y.count), "nodes {i} and {j}");
+        assert_eq!(
+            (x.min, x.max, x.count),
+            (y.min, y.max, y.count),
+            "nodes {i} and {j}"
+        );
         if x.count > 0 {
             assert_eq!(x.left_first, y.left_first, "leaf ranges of {i} and {j}");
             return 1;

@@ -19,8 +19,8 @@ use glam::{BVec4A, Vec3, Vec4};
 
 use super::binary::{BVH_STACK, BvhNode};
 use crate::geometry::Triangle;
-use rayon::prelude::*;
 use crate::ray::{Hit, HitKind, NO_INSTANCE, Ray};
+use rayon::prelude::*;
 
 /// Marks a [`WideNode::child`] that is a leaf: the rest is its index in
 /// [`WideBvh::leaves`].
@@ -274,9 +274,11 @@ impl WideBvh {
         self.leaves.reserve(self.leaf_triangles.len());
         for &[first, count] in &self.leaf_triangles {
             self.leaves.push([ranges.len() as u32, count.div_ceil(4)]);
-            ranges.extend((first..first + count).step_by(4).map(|start| {
-                start..(start + 4).min(first + count)
-            }));
+            ranges.extend(
+                (first..first + count)
+                    .step_by(4)
+                    .map(|start| start..(start + 4).min(first + count)),
+            );
         }
         self.packets = ranges
             .into_par_iter()

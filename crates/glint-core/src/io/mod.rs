@@ -24,7 +24,12 @@ pub const MAX_BASE_DEPTH: u32 = 8;
 
 /// Loads a built-in scene by name, or a `.toml`, `.gltf` or `.glb` file.
 pub fn load_scene(spec: &str, opts: &LoadOptions) -> Result<Scene, SceneError> {
-    load_scene_nested(spec, opts, 0)
+    let mut scene = load_scene_nested(spec, opts, 0)?;
+    // Once the scene is complete: the pilot renders it.
+    if scene.environment_share() == crate::light::EnvironmentShare::Auto {
+        scene.measure_environment_share();
+    }
+    Ok(scene)
 }
 
 /// `--camera` on a scene of glint's own format: `auto` frames its bounds;

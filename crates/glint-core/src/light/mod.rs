@@ -43,6 +43,51 @@ pub struct Emitters<'a> {
     pub radius: f32,
 }
 
+/// The probability with which light sampling chooses the environment when
+/// the scene has other emitters too (they share the rest in proportion to
+/// their power).
+///
+/// By power, the environment's `π·L·4πr²` counts the flux through the
+/// whole bounding sphere, most of which a receiver inside the scene never
+/// sees, and outweighs the local lights: on the Cornell variant opened to
+/// a constant environment of 0.5 it took 92% of the light samples, and the
+/// image was 1.8× noisier than Mitsuba 3's, which chooses uniformly between
+/// its two emitters (docs/speed-vs-accuracy.md, "Choosing the
+/// environment").
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum EnvironmentShare {
+    /// Measured where the camera looks, at load: of the power share and a
+    /// ladder of others, the one whose small pilot render is the least
+    /// noisy ([`crate::integrator::pilot_relative_moment`]). A scene built
+    /// without the loader keeps the power share until
+    /// `Scene::measure_environment_share` runs.
+    #[default]
+    Auto,
+    /// One half: pbrt-v4's `BVHLightSampler` rule for one infinite light
+    /// (`n_inf / (n_inf + 1)`), and Mitsuba's uniform choice between two
+    /// emitters.
+    Half,
+    /// By its power, like every other emitter.
+    Power,
+    /// This probability, in (0, 1).
+    Fixed(f32),
+}
+
+/// Each light's probability in proportion to its weight, and the CDF the
+/// sampler searches (its last entry exactly 1).
+fn set_probabilities(lights: &mut [Light], weight: &[f64]) {
+    let total: f64 = weight.iter().sum();
+    let mut acc = 0.0f64;
+    for (l, &w) in lights.iter_mut().zip(weight) {
+        l.pmf = (w / total) as f32;
+        acc += w / total;
+        l.cdf = acc as f32;
+    }
+    if let Some(last) = lights.last_mut() {
+        last.cdf = 1.0;
+    }
+}
+
 /// What light sampling reads of a scene: its surfaces and their materials
 /// (`Scene::surfaces`).
 #[derive(Clone, Copy, Debug)]
@@ -268,22 +313,38 @@ impl LightSet {
                 add(kind, i, p);
             }
         }
-        let total: f64 = power.iter().map(|&p| f64::from(p)).sum();
-        let mut acc = 0.0f64;
-        for (l, &p) in lights.iter_mut().zip(&power) {
-            l.pmf = (f64::from(p) / total) as f32;
-            acc += f64::from(p) / total;
-            l.cdf = acc as f32;
-        }
-        if let Some(last) = lights.last_mut() {
-            last.cdf = 1.0;
-        }
+        let weight: Vec<f64> = power.iter().map(|&p| f64::from(p)).collect();
+        set_probabilities(&mut lights, &weight);
         let mut set = Self {
             lights,
             environment,
             deltas: false,
         };
         set.deltas = set.kinds_mask() & LightKind::DELTA_BITS != 0;
+        set
+    }
+
+    /// The same emitters with the environment chosen with probability
+    /// `share` and the others sharing the rest as they share theirs now
+    /// ([`EnvironmentShare`]); unchanged without an environment or
+    /// without other emitters.
+    pub fn with_environment_share(&self, share: f64) -> LightSet {
+        let mut set = self.clone();
+        let env = self.environment as usize;
+        let Some(e) = self.lights.get(env) else {
+            return set;
+        };
+        let others = 1.0 - f64::from(e.pmf);
+        if self.lights.len() < 2 || !(others > 0.0) {
+            return set;
+        }
+        let weight: Vec<f64> = (0..self.lights.len())
+            .map(|k| match k == env {
+                true => share,
+                false => f64::from(self.lights[k].pmf) / others * (1.0 - share),
+            })
+            .collect();
+        set_probabilities(&mut set.lights, &weight);
         set
     }
 
@@ -301,8 +362,13 @@ impl LightSet {
     /// the emitter, `u[1..]` sample it.
     pub fn sample(&self, s: &Surfaces, p: Vec3, u: [f32; 3]) -> Option<LightSample> {
         let light = self.choose(u[0])?;
+        Self::sample_light(s, light, p, [u[1], u[2]])
+    }
+
+    /// Samples a direction towards the emitter `light` from `p` (its pdf
+    /// includes `light.pmf`).
+    pub fn sample_light(s: &Surfaces, light: &Light, p: Vec3, u: [f32; 2]) -> Option<LightSample> {
         let i = light.index as usize;
-        let u = [u[1], u[2]];
         match light.kind()? {
             LightKind::Triangle => triangle::sample(s, &s.triangles[i], light.pmf, p, u),
             LightKind::Sphere => {
@@ -457,7 +523,8 @@ mod tests {
     /// a fine grid of u, each emitter is chosen with its pmf.
     #[test]
     fn selection_is_proportional_to_power_and_cdf_matches_pmf() {
-        let scene = every_kind();
+        let mut scene = every_kind();
+        scene.set_environment_share(EnvironmentShare::Power);
         let lights = &scene.lights().lights;
         assert_eq!(
             lights.len(),
@@ -504,6 +571,29 @@ mod tests {
             let f = f64::from(*h) / f64::from(n);
             // The grid resolves a pmf to 1/n; f32 cdfs to ~1e-7.
             assert!((f - e).abs() < 2e-6, "chosen {f} of the time, pmf {e}");
+        }
+
+        // A share of the environment: it gets that probability, the others
+        // the rest in proportion to their power (the environment is
+        // light 3); the CDF ends at 1.
+        for (share, p) in [
+            (EnvironmentShare::Fixed(0.3), 0.3),
+            (EnvironmentShare::Half, 0.5),
+        ] {
+            scene.set_environment_share(share);
+            let lights = &scene.lights().lights;
+            let others = 1.0 - expected[3];
+            for (k, (l, e)) in lights.iter().zip(expected).enumerate() {
+                let want = if k == 3 { p } else { e / others * (1.0 - p) };
+                assert!(
+                    (f64::from(l.pmf) - want).abs() < 1e-6,
+                    "{share:?}: light {k} pmf {} ≠ {want}",
+                    l.pmf
+                );
+            }
+            assert_eq!(lights.last().unwrap().cdf, 1.0);
+            let sum: f64 = lights.iter().map(|l| f64::from(l.pmf)).sum();
+            assert!((sum - 1.0).abs() < 1e-6, "{share:?}: Σ pmf {sum}");
         }
     }
 

@@ -14,7 +14,8 @@ use crate::coverage::Coverage;
 use crate::error::SceneError;
 pub use crate::geometry::{NO_LIGHT, NO_UV, Sphere, Triangle, TriangleColors, TriangleUvs};
 use crate::light::{
-    Emitters, Environment, EnvironmentLight, EnvironmentMap, LightSet, PunctualLight, Surfaces,
+    Emitters, Environment, EnvironmentLight, EnvironmentMap, EnvironmentShare, LightSet,
+    PunctualLight, Surfaces,
 };
 use crate::texture::{MaterialTextures, Slot, Textures, mean_emissive_texels};
 
@@ -106,6 +107,11 @@ pub struct Scene {
     /// toggle, a tweak's `textures = false`): each one's slots, set aside
     /// for [`Scene::set_factors_alone`] to give back.
     textures_off: BTreeMap<usize, MaterialTextures>,
+    /// How light sampling shares its samples between the environment and
+    /// the other emitters.
+    environment_share: EnvironmentShare,
+    /// The share [`Scene::measure_environment_share`] found.
+    measured_share: Option<f64>,
 }
 
 impl Scene {
@@ -199,6 +205,8 @@ impl Scene {
             },
             triangle_colors,
             textures_off: BTreeMap::new(),
+            environment_share: EnvironmentShare::default(),
+            measured_share: None,
         };
         scene.lights = scene.build_lights();
         if scene.lights.is_empty() {
@@ -478,6 +486,20 @@ impl Scene {
         Ok(())
     }
 
+    /// Chooses the environment for light samples as `share` says (the
+    /// light set's probabilities, which both backends read, are rebuilt).
+    pub fn set_environment_share(&mut self, share: EnvironmentShare) {
+        self.environment_share = share;
+        match share {
+            EnvironmentShare::Auto => self.measure_environment_share(),
+            _ => self.lights = self.build_lights(),
+        }
+    }
+
+    pub fn environment_share(&self) -> EnvironmentShare {
+        self.environment_share
+    }
+
     /// Adds punctual lights (a `base` tweak's `[[lights]]`).
     pub fn add_punctual_lights(&mut self, lights: Vec<PunctualLight>) -> Result<(), SceneError> {
         if lights.is_empty() {
@@ -528,6 +550,61 @@ impl Scene {
     }
 
     fn build_lights(&mut self) -> LightSet {
+        let by_power = self.lights_by_power();
+        let share = match self.environment_share {
+            // Until the pilot has measured it (once the scene is loaded,
+            // [`Scene::measure_environment_share`]): by power.
+            EnvironmentShare::Auto => match self.measured_share {
+                Some(share) => share,
+                None => return by_power,
+            },
+            EnvironmentShare::Half => 0.5,
+            EnvironmentShare::Power => return by_power,
+            EnvironmentShare::Fixed(p) => f64::from(p),
+        };
+        by_power.with_environment_share(share)
+    }
+
+    /// Measures [`EnvironmentShare::Auto`]'s share and rebuilds the
+    /// lights with it: of the power share and the pilot's candidates
+    /// ([`crate::integrator::PILOT_SHARES`]), the one whose pilot image has
+    /// the least relative second moment
+    /// ([`crate::integrator::pilot_relative_moment`]).
+    /// The loader calls it once the scene is complete (textures, studio,
+    /// environment, camera); edits keep the share it found.
+    pub fn measure_environment_share(&mut self) {
+        if self.environment.is_none() || self.lights.lights.len() < 2 {
+            return;
+        }
+        let by_power = self.lights_by_power();
+        let Some(env) = by_power.lights.get(by_power.environment as usize) else {
+            return;
+        };
+        if by_power.lights.len() < 2 {
+            return;
+        }
+        let shares: Vec<f64> = std::iter::once(f64::from(env.pmf))
+            .chain(crate::integrator::PILOT_SHARES.map(f64::from))
+            .collect();
+        let saved = std::mem::replace(&mut self.lights, by_power.clone());
+        let runs: Vec<_> = shares
+            .iter()
+            .map(|&share| {
+                self.lights = by_power.with_environment_share(share);
+                crate::integrator::pilot_pixel_moments(self)
+            })
+            .collect();
+        self.lights = saved;
+        let scores = crate::integrator::pilot_relative_moment(&runs);
+        let best = (0..shares.len())
+            .filter(|&k| scores[k].is_finite())
+            .min_by(|&a, &b| scores[a].total_cmp(&scores[b]))
+            .map_or(shares[0], |k| shares[k]);
+        self.measured_share = Some(best);
+        self.lights = self.build_lights();
+    }
+
+    fn lights_by_power(&mut self) -> LightSet {
         let radius = match self.environment {
             Some(env) => env.radius,
             None => self.bounding_radius(),

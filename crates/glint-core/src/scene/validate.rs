@@ -1,8 +1,8 @@
 //! The checks [`Scene::build`](super::Scene::build) and its edits make
 //! before they take a part.
 
-use rayon::prelude::*;
 use glam::Vec3;
+use rayon::prelude::*;
 
 use crate::brdf::Material;
 use crate::error::SceneError;
