@@ -3,7 +3,7 @@
 # vectorising JIT, and scalar_rgb) on the shared Cornell variant, in one
 # run on this machine: 160×120 (the shared bench's size), SPP samples per
 # pixel (default 256), max depth 65, Russian roulette from depth 5 (glint's
-# defaults). Each figure is the median of 3 runs; the table gives ratios to
+# defaults), its ceiling light alone (`--env none`). Each figure is the median of 3 runs; the table gives ratios to
 # Mitsuba llvm. Needs ../shared (override with GLINT_SHARED); the first run
 # prepares Mitsuba in a scratch venv (a few minutes).
 set -euo pipefail
@@ -22,8 +22,11 @@ median3() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
 glint_sps() {
     local runs=()
     for _ in 1 2 3; do
+        # --env none: the variant's own light alone, the scene Mitsuba
+        # renders (its README's black background), not glint's studio
+        # environment a glTF file gets by default.
         runs+=("$($g render "$SCENE" --backend "$1" --spp "$SPP" --width 160 --height 120 \
-            --out "$out/cornell.exr" 2>/dev/null | sps)")
+            --env none --out "$out/cornell.exr" 2>/dev/null | sps)")
     done
     median3 "${runs[@]}"
 }
@@ -35,10 +38,14 @@ adapter=$($g render "$SCENE" --backend gpu --spp 1 --width 8 --height 8 --out "$
     sed -n 's/^adapter: //p' | head -1)
 rm -rf "$out"
 python3 - "$mi_llvm" "$mi_scalar" "$cpu" "$gpu" "$adapter" "$SPP" <<'PY'
-import sys
+import platform, subprocess, sys
 llvm, scalar, cpu, gpu = map(float, sys.argv[1:5])
 adapter, spp = sys.argv[5], sys.argv[6]
-print(f"Cornell variant, 160×120, {spp} spp, max depth 65, RR from 5 (median of 3 runs each)\n")
+lscpu = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
+model = next((l.split(":", 1)[1].strip() for l in lscpu.splitlines() if l.startswith("Model name")), platform.processor())
+flags = open("/proc/cpuinfo").read()
+width = "AVX-512" if " avx512f" in flags else "AVX2" if " avx2" in flags else "SSE"
+print(f"Cornell variant, 160×120, {spp} spp, max depth 65, RR from 5 (median of 3 runs each); CPU: {model}, widest vectors {width}\n")
 print("| renderer | samples/s | vs Mitsuba llvm |")
 print("| --- | --- | --- |")
 for name, v in [("Mitsuba 3 llvm_ad_rgb", llvm), ("Mitsuba 3 scalar_rgb", scalar),
