@@ -323,20 +323,29 @@ fn best_split(bins: &Bins, cbounds: &Aabb, bounds: &Aabb, count: usize) -> Optio
             continue;
         }
         let scale = BINS as f32 / (hi - lo);
+        // An empty bin (its box is EMPTY) changes neither side: the sweeps
+        // pass over it, and the split after it is the split before it,
+        // whose equal cost the strict `<` below keeps.
         let mut right_area = [0.0f32; BINS];
         let mut right_count = [0usize; BINS];
-        let (mut acc, mut n) = (Aabb::EMPTY, 0);
+        let (mut acc, mut n, mut area) = (Aabb::EMPTY, 0, 0.0);
         for k in (1..BINS).rev() {
-            acc.merge(&bins[k].0);
-            n += bins[k].1;
-            right_area[k] = acc.area();
+            if bins[k].1 > 0 {
+                acc.merge(&bins[k].0);
+                n += bins[k].1;
+                area = acc.area();
+            }
+            right_area[k] = area;
             right_count[k] = n;
         }
         let (mut acc, mut n) = (Aabb::EMPTY, 0);
         for k in 1..BINS {
+            if bins[k - 1].1 == 0 {
+                continue;
+            }
             acc.merge(&bins[k - 1].0);
             n += bins[k - 1].1;
-            if n == 0 || right_count[k] == 0 {
+            if right_count[k] == 0 {
                 continue;
             }
             let cost = acc.area() * n as f32 + right_area[k] * right_count[k] as f32;
