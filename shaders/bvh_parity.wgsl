@@ -3,6 +3,10 @@
 // hit and the shadow test of each query ray.
 
 @group(0) @binding(0) var<storage, read> triangle_words: array<vec4<u32>>;
+// One binding holds them all here (triangle_words.wgsl reads through it).
+fn triangle_word(w: u32) -> vec4<u32> {
+    return triangle_words[w];
+}
 @group(0) @binding(1) var<storage, read> wide_nodes: array<WideNode>;
 @group(0) @binding(2) var<storage, read> wide_leaves: array<vec2<u32>>;
 @group(0) @binding(3) var<storage, read> bvh_queries: array<BvhQuery>;

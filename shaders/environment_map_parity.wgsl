@@ -10,6 +10,10 @@ override HAS_TEXTURES: bool = false;
 @group(0) @binding(1) var<storage, read> materials: array<Material>;
 // Read by triangle_words.wgsl's `triangle`, as in the path tracer.
 @group(0) @binding(2) var<storage, read> triangle_words: array<vec4<u32>>;
+// One binding holds them all here (triangle_words.wgsl reads through it).
+fn triangle_word(w: u32) -> vec4<u32> {
+    return triangle_words[w];
+}
 @group(0) @binding(3) var<storage, read> spheres: array<Sphere>;
 @group(0) @binding(4) var<storage, read> lights: array<Light>;
 @group(0) @binding(5) var<storage, read> punctual_lights: array<PunctualLight>;

@@ -45,6 +45,31 @@ override FEATURES: bool = false;
 // texture (textureLoad) measured no faster: lavapipe gathers a texel lane
 // by lane too. The wide BVH's nodes are all vec4 fields.
 @group(0) @binding(2) var<storage, read> triangle_words: array<vec4<u32>>;
+// The triangles past what one binding holds (glint-gpu's
+// TRIANGLE_BINDINGS, split_triangles): TRIANGLE_WORDS_PER_BINDING words
+// each, in order; TRIANGLE_BINDINGS_USED of the four hold triangles (one:
+// the others hold a dummy, and `triangle_word` folds to the first).
+@group(0) @binding(22) var<storage, read> triangle_words_1: array<vec4<u32>>;
+@group(0) @binding(23) var<storage, read> triangle_words_2: array<vec4<u32>>;
+@group(0) @binding(24) var<storage, read> triangle_words_3: array<vec4<u32>>;
+override TRIANGLE_WORDS_PER_BINDING: u32 = 4294967295u;
+override TRIANGLE_BINDINGS_USED: u32 = 1u;
+
+// Word `w` of the triangles (triangle_words.wgsl's `triangle` reads them).
+fn triangle_word(w: u32) -> vec4<u32> {
+    if (TRIANGLE_BINDINGS_USED == 1u || w < TRIANGLE_WORDS_PER_BINDING) {
+        return triangle_words[w];
+    }
+    let r = w - TRIANGLE_WORDS_PER_BINDING;
+    if (TRIANGLE_BINDINGS_USED == 2u || r < TRIANGLE_WORDS_PER_BINDING) {
+        return triangle_words_1[r];
+    }
+    let r2 = r - TRIANGLE_WORDS_PER_BINDING;
+    if (TRIANGLE_BINDINGS_USED == 3u || r2 < TRIANGLE_WORDS_PER_BINDING) {
+        return triangle_words_2[r2];
+    }
+    return triangle_words_3[r2 - TRIANGLE_WORDS_PER_BINDING];
+}
 // The wide BVH (glint-core::bvh::wide, bvh.wgsl): nodes, root first.
 @group(0) @binding(3) var<storage, read> wide_nodes: array<WideNode>;
 @group(0) @binding(4) var<storage, read> spheres: array<Sphere>;

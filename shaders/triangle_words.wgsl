@@ -1,15 +1,16 @@
-// The triangles as their 16-byte words (`triangle_words`, bound by the
-// kernel that includes this file; pathtrace_bindings.wgsl says why words).
+// The triangles as their 16-byte words (`triangle_word(w)`, defined by the
+// kernel that includes this file over its bindings; pathtrace_bindings.wgsl
+// says why words, and how they spread over several bindings).
 
 // Triangle `i`.
 fn triangle(i: u32) -> Triangle {
     let w = TRIANGLE_WORDS * i;
-    let w0 = triangle_words[w];
-    let w1 = triangle_words[w + 1u];
-    let w2 = triangle_words[w + 2u];
-    let w3 = triangle_words[w + 3u];
-    let w4 = triangle_words[w + 4u];
-    let w5 = triangle_words[w + 5u];
+    let w0 = triangle_word(w);
+    let w1 = triangle_word(w + 1u);
+    let w2 = triangle_word(w + 2u);
+    let w3 = triangle_word(w + 3u);
+    let w4 = triangle_word(w + 4u);
+    let w5 = triangle_word(w + 5u);
     return Triangle(
         bitcast<vec3<f32>>(w0.xyz), w0.w,
         bitcast<vec3<f32>>(w1.xyz), w1.w,

@@ -36,10 +36,20 @@ pub enum Binding {
     Instances = 19,
     AlbedoTables = 20,
     Features = 21,
+    /// The triangles past the first binding's, in up to three more
+    /// ([`TRIANGLE_BINDINGS`]).
+    TriangleWords1 = 22,
+    TriangleWords2 = 23,
+    TriangleWords3 = 24,
 }
 
+/// How many bindings the triangles may spread over: a scene whose
+/// triangles exceed one storage binding (lavapipe's 128 MiB holds 1.4 M)
+/// fills them in order.
+pub const TRIANGLE_BINDINGS: usize = 4;
+
 impl Binding {
-    pub const ALL: [Binding; 22] = [
+    pub const ALL: [Binding; 25] = [
         Binding::Params,
         Binding::Materials,
         Binding::TriangleWords,
@@ -62,6 +72,9 @@ impl Binding {
         Binding::Instances,
         Binding::AlbedoTables,
         Binding::Features,
+        Binding::TriangleWords1,
+        Binding::TriangleWords2,
+        Binding::TriangleWords3,
     ];
 
     pub const fn index(self) -> u32 {
@@ -74,6 +87,9 @@ impl Binding {
             Binding::Params => "params",
             Binding::Materials => "materials",
             Binding::TriangleWords => "triangle_words",
+            Binding::TriangleWords1 => "triangle_words_1",
+            Binding::TriangleWords2 => "triangle_words_2",
+            Binding::TriangleWords3 => "triangle_words_3",
             Binding::WideNodes => "wide_nodes",
             Binding::Spheres => "spheres",
             Binding::Lights => "lights",

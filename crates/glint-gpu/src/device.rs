@@ -43,6 +43,9 @@ pub struct GpuContext {
     pub adapter_name: String,
     /// Set by wgpu's device-lost callback: why the device is gone.
     lost: Arc<Mutex<Option<String>>>,
+    /// A cap on the bytes of one of the triangles' bindings, below the
+    /// adapter's limit ([`GpuContext::with_triangle_binding_limit`]).
+    triangle_binding_cap: Option<u64>,
 }
 
 /// What `GLINT_ADAPTER` asks for.
@@ -168,7 +171,31 @@ impl GpuContext {
             queue,
             adapter_name,
             lost,
+            triangle_binding_cap: None,
         }
+    }
+
+    /// The largest storage binding the adapter allows, in bytes.
+    pub fn binding_limit(&self) -> u64 {
+        let limits = self.device.limits();
+        limits
+            .max_storage_buffer_binding_size
+            .min(limits.max_buffer_size)
+    }
+
+    /// The bytes one of the triangles' bindings may hold: the adapter's
+    /// limit, or the cap [`GpuContext::with_triangle_binding_limit`] set.
+    pub fn triangle_binding_limit(&self) -> u64 {
+        let limit = self.binding_limit();
+        self.triangle_binding_cap.map_or(limit, |c| c.min(limit))
+    }
+
+    /// The same context with the triangles' bindings held to `bytes`
+    /// each: a small scene then spreads its triangles over several, as one
+    /// over the adapter's limit does (the parity test of the split).
+    pub fn with_triangle_binding_limit(mut self, bytes: u64) -> Self {
+        self.triangle_binding_cap = Some(bytes);
+        self
     }
 
     /// The adapter's name and, where the driver gives one, its version

@@ -2268,3 +2268,35 @@ fn features_match_cpu_bit_for_bit() {
         );
     }
 }
+
+/// Triangles over the binding limit spread over up to four bindings
+/// (`split_triangles`, `triangle_word`): `mirrors-meshes` with each
+/// binding held to a quarter of its triangles (rounded up, so all four
+/// are used, the last one part full) renders bit for bit what one binding
+/// renders; with a cap that four bindings cannot hold, the renderer
+/// refuses the scene and says how much it needs. Reading a word from the
+/// wrong binding (an off-by-one in the split) fails the first.
+#[test]
+fn triangles_split_over_bindings_render_as_one() {
+    let ctx = ctx();
+    let scene = load_scene("mirrors-meshes", &LoadOptions::default()).expect("scene");
+    let s = TraceSettings::default();
+    let n = scene.triangles().len() as u64;
+    let size = std::mem::size_of::<glint_core::geometry::Triangle>() as u64;
+    let one = gpu_film(&ctx, &scene, &s, 32, 24, 2);
+    let split = ctx
+        .clone()
+        .with_triangle_binding_limit(n.div_ceil(4) * size);
+    let four = gpu_film(&split, &scene, &s, 32, 24, 2);
+    assert!(one.mean().iter().any(|p| p.iter().any(|&c| c > 0.0)));
+    assert_eq!(one.mean(), four.mean(), "{n} triangles over four bindings");
+    let too_small = ctx.with_triangle_binding_limit(n / 5 * size);
+    let err = GpuRenderer::new(&too_small, &scene, &s, 32, 24, Specialization::Scene)
+        .err()
+        .expect("refused");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("over 4 bindings") && msg.contains(&(n * size).to_string()),
+        "{msg}"
+    );
+}

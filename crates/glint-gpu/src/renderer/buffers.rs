@@ -7,7 +7,7 @@ use glint_core::scene::Scene;
 use wgpu::util::DeviceExt;
 
 use super::{PARAMS_USAGE, PREVIEW_STRIDE};
-use crate::bindings::Binding;
+use crate::bindings::{Binding, TRIANGLE_BINDINGS};
 use crate::device::{GpuContext, GpuError};
 use crate::layout::{
     Coverage, GpuMaterial, GpuParams, Instance, Light, MaterialTextures, PunctualLight, Sphere,
@@ -17,7 +17,9 @@ use crate::layout::{
 /// The scene's arrays on the GPU, one buffer per binding.
 pub(super) struct SceneBuffers {
     pub materials: wgpu::Buffer,
-    pub triangles: wgpu::Buffer,
+    /// The triangles, in order over up to [`TRIANGLE_BINDINGS`] bindings
+    /// ([`triangles_per_binding`] each; the unused ones hold one dummy).
+    pub triangles: [wgpu::Buffer; TRIANGLE_BINDINGS],
     pub wide_nodes: wgpu::Buffer,
     pub wide_leaves: wgpu::Buffer,
     pub spheres: wgpu::Buffer,
@@ -41,7 +43,10 @@ impl SceneBuffers {
     pub fn bytes(&self) -> u64 {
         [
             &self.materials,
-            &self.triangles,
+            &self.triangles[0],
+            &self.triangles[1],
+            &self.triangles[2],
+            &self.triangles[3],
             &self.wide_nodes,
             &self.wide_leaves,
             &self.spheres,
@@ -76,7 +81,7 @@ impl SceneBuffers {
             .map_or_else(Vec::new, |m| m.gpu_words());
         Ok(Self {
             materials: storage(ctx, "materials", &materials, edited)?,
-            triangles: storage::<Triangle>(ctx, "triangles", scene.triangles(), copy_dst)?,
+            triangles: split_triangles(ctx, scene.triangles())?,
             wide_nodes: storage(ctx, "wide_nodes", &packed.nodes, copy_dst)?,
             wide_leaves: storage::<[u32; 2]>(ctx, "wide_leaves", &packed.leaves, copy_dst)?,
             instances: storage::<Instance>(ctx, "instances", &packed.instances, copy_dst)?,
@@ -182,11 +187,14 @@ impl PassBuffers {
 pub(super) fn bindings<'a>(
     scene: &'a SceneBuffers,
     pass: &'a PassBuffers,
-) -> [(Binding, &'a wgpu::Buffer); 22] {
+) -> [(Binding, &'a wgpu::Buffer); 25] {
     [
         (Binding::Params, &pass.params),
         (Binding::Materials, &scene.materials),
-        (Binding::TriangleWords, &scene.triangles),
+        (Binding::TriangleWords, &scene.triangles[0]),
+        (Binding::TriangleWords1, &scene.triangles[1]),
+        (Binding::TriangleWords2, &scene.triangles[2]),
+        (Binding::TriangleWords3, &scene.triangles[3]),
         (Binding::WideNodes, &scene.wide_nodes),
         (Binding::Spheres, &scene.spheres),
         (Binding::Lights, &scene.lights),
@@ -207,6 +215,44 @@ pub(super) fn bindings<'a>(
         (Binding::AlbedoTables, &scene.albedo_tables),
         (Binding::Features, &pass.features),
     ]
+}
+
+/// How many triangles one of the triangles' bindings holds: as many as
+/// the adapter's binding limit allows (or the context's cap).
+pub(crate) fn triangles_per_binding(ctx: &GpuContext) -> u64 {
+    (ctx.triangle_binding_limit() / std::mem::size_of::<Triangle>() as u64).max(1)
+}
+
+/// The triangles over [`TRIANGLE_BINDINGS`] bindings, in order,
+/// [`triangles_per_binding`] each; more than they hold together is a
+/// [`GpuError::BufferTooLarge`] that counts them all.
+fn split_triangles(
+    ctx: &GpuContext,
+    triangles: &[Triangle],
+) -> Result<[wgpu::Buffer; TRIANGLE_BINDINGS], GpuError> {
+    let per = triangles_per_binding(ctx);
+    let size = std::mem::size_of::<Triangle>() as u64;
+    if triangles.len() as u64 > per * TRIANGLE_BINDINGS as u64 {
+        return Err(GpuError::BufferTooLarge {
+            buffer: "triangles (over 4 bindings)",
+            size: triangles.len() as u64 * size,
+            limit: per * size,
+            adapter: ctx.adapter_name.clone(),
+        });
+    }
+    let mut chunks = triangles.chunks(per as usize);
+    let names = ["triangles", "triangles_1", "triangles_2", "triangles_3"];
+    let mut out = Vec::with_capacity(TRIANGLE_BINDINGS);
+    for name in names {
+        let chunk = chunks.next().unwrap_or(&[]);
+        out.push(storage::<Triangle>(
+            ctx,
+            name,
+            chunk,
+            wgpu::BufferUsages::COPY_DST,
+        )?);
+    }
+    Ok(out.try_into().expect("four bindings"))
 }
 
 /// A storage buffer holding `data` (one default element when it is
@@ -232,10 +278,7 @@ fn storage<T: Pod + Default>(
 
 /// The adapter's binding limit, as an error that names the buffer.
 fn check_size(ctx: &GpuContext, name: &'static str, size: u64) -> Result<(), GpuError> {
-    let limits = ctx.device.limits();
-    let limit = limits
-        .max_storage_buffer_binding_size
-        .min(limits.max_buffer_size);
+    let limit = ctx.binding_limit();
     if size > limit {
         return Err(GpuError::BufferTooLarge {
             buffer: name,
