@@ -48,7 +48,11 @@ override FEATURES: bool = false;
 // The triangles past what one binding holds (glint-gpu's
 // TRIANGLE_BINDINGS, split_triangles): TRIANGLE_WORDS_PER_BINDING words
 // each, in order; TRIANGLE_BINDINGS_USED of the four hold triangles (one:
-// the others hold a dummy, and `triangle_word` folds to the first).
+// the others hold a dummy, and `triangle_word` folds to the first). The
+// first test is of the override alone: folded with the second's
+// `|| w < …` it cost lavapipe 10–12% samples/s on the Cornell variant;
+// alone it measured 1.03–1.08× the kernel before the split (2
+// alternating runs).
 @group(0) @binding(22) var<storage, read> triangle_words_1: array<vec4<u32>>;
 @group(0) @binding(23) var<storage, read> triangle_words_2: array<vec4<u32>>;
 @group(0) @binding(24) var<storage, read> triangle_words_3: array<vec4<u32>>;
@@ -57,7 +61,10 @@ override TRIANGLE_BINDINGS_USED: u32 = 1u;
 
 // Word `w` of the triangles (triangle_words.wgsl's `triangle` reads them).
 fn triangle_word(w: u32) -> vec4<u32> {
-    if (TRIANGLE_BINDINGS_USED == 1u || w < TRIANGLE_WORDS_PER_BINDING) {
+    if (TRIANGLE_BINDINGS_USED == 1u) {
+        return triangle_words[w];
+    }
+    if (w < TRIANGLE_WORDS_PER_BINDING) {
         return triangle_words[w];
     }
     let r = w - TRIANGLE_WORDS_PER_BINDING;
