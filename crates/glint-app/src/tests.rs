@@ -703,12 +703,19 @@ fn assert_png_bytes(
 /// Steps the harness until the main view has `n` passes, letting the CPU
 /// backend's worker run between frames (a minute at most).
 fn wait_for_passes(h: &mut Harness<'static, Inspector>, n: u32) {
+    step_until(
+        h,
+        &format!("the accumulation did not reach {n} passes"),
+        |app| app.a.tracer.passes() >= n,
+    );
+}
+
+/// Steps the harness until `done` holds of the inspector, letting the CPU
+/// backend's worker run between frames; fails with `what` after a minute.
+fn step_until(h: &mut Harness<'static, Inspector>, what: &str, done: impl Fn(&Inspector) -> bool) {
     let t0 = Instant::now();
-    while h.state().a.tracer.passes() < n {
-        assert!(
-            t0.elapsed().as_secs() < 60,
-            "the accumulation did not reach {n} passes"
-        );
+    while !done(h.state()) {
+        assert!(t0.elapsed().as_secs() < 60, "{what}");
         std::thread::sleep(std::time::Duration::from_millis(5));
         h.step();
     }
@@ -767,15 +774,9 @@ fn the_cpu_backend_renders_what_render_does_through_the_ui() {
     let b = h.state().b.as_ref().expect("the split view's second view");
     assert!(matches!(b.tracer, view::Tracer::Cpu { .. }));
     wait_for_passes(&mut h, 2);
-    let t0 = Instant::now();
-    while h.state().b.as_ref().unwrap().tracer.passes() < 1 {
-        assert!(
-            t0.elapsed().as_secs() < 60,
-            "the second CPU view made no pass"
-        );
-        std::thread::sleep(std::time::Duration::from_millis(5));
-        h.step();
-    }
+    step_until(&mut h, "the second CPU view made no pass", |app| {
+        app.b.as_ref().unwrap().tracer.passes() >= 1
+    });
 }
 
 /// `--backend auto` (the default) traces on the CPU where the adapter is a
@@ -811,12 +812,9 @@ fn the_denoise_toggle_and_split_through_the_ui() {
     h.get_by_label("denoise (Open Image Denoise)").click();
     h.step();
     assert!(h.state().denoiser.is_some(), "{}", h.state().message);
-    let t0 = Instant::now();
-    while !h.state().denoiser.as_ref().unwrap().ready() {
-        assert!(t0.elapsed().as_secs() < 60, "no denoised image came");
-        std::thread::sleep(std::time::Duration::from_millis(5));
-        h.step();
-    }
+    step_until(&mut h, "no denoised image came", |app| {
+        app.denoiser.as_ref().unwrap().ready()
+    });
     h.get_by_label("pause").click();
     h.run_steps(2);
     let app = h.state();

@@ -137,11 +137,26 @@ pub fn trace_pixel(
     height: u32,
     pass: u32,
 ) -> Vec3 {
+    let (ray, mut rng) = pixel_ray(scene, s, x, y, width, height, pass);
+    trace(scene, s, ray, &mut rng)
+}
+
+/// The primary ray of pixel `(x, y)` in pass `pass`, through a point of
+/// the pixel from its own first two random numbers, and the pixel's
+/// stream after them.
+fn pixel_ray(
+    scene: &Scene,
+    s: &TraceSettings,
+    x: u32,
+    y: u32,
+    width: u32,
+    height: u32,
+    pass: u32,
+) -> (Ray, SampleStream) {
     let mut rng = SampleStream::new(s.seed, y * width + x, pass);
     let u = (x as f32 + rng.next_f32()) / width as f32;
     let v = (y as f32 + rng.next_f32()) / height as f32;
-    let ray = scene.camera().ray(u, v, width as f32 / height as f32);
-    trace(scene, s, ray, &mut rng)
+    (scene.camera().ray(u, v, width as f32 / height as f32), rng)
 }
 
 /// [`trace_pixel`] with the path's [`Features`].
@@ -154,10 +169,7 @@ pub fn trace_pixel_with_features(
     height: u32,
     pass: u32,
 ) -> (Vec3, Features) {
-    let mut rng = SampleStream::new(s.seed, y * width + x, pass);
-    let u = (x as f32 + rng.next_f32()) / width as f32;
-    let v = (y as f32 + rng.next_f32()) / height as f32;
-    let ray = scene.camera().ray(u, v, width as f32 / height as f32);
+    let (ray, mut rng) = pixel_ray(scene, s, x, y, width, height, pass);
     trace_with_features(scene, s, ray, &mut rng)
 }
 

@@ -92,12 +92,16 @@ fn a_copy_that_follows_each_edit_equals_the_edited_scene() {
 
 /// Waits (a minute at most) for `n` whole passes.
 fn wait_for_passes(r: &BackgroundRenderer, n: u32) {
+    wait_until(&format!("the worker did not reach {n} passes"), || {
+        r.passes() >= n
+    });
+}
+
+/// Polls `done` until it holds; fails with `what` after a minute.
+fn wait_until(what: &str, mut done: impl FnMut() -> bool) {
     let t0 = Instant::now();
-    while r.passes() < n {
-        assert!(
-            t0.elapsed() < Duration::from_secs(60),
-            "the worker did not reach {n} passes"
-        );
+    while !done() {
+        assert!(t0.elapsed() < Duration::from_secs(60), "{what}");
         std::thread::sleep(Duration::from_millis(1));
     }
 }
@@ -178,11 +182,7 @@ fn the_preview_is_the_block_centres_from_the_preview_stream() {
     let settings = TraceSettings::default();
     let scene = load_scene("mirrors", &LoadOptions::default()).unwrap();
     let mut r = BackgroundRenderer::new(scene.clone(), &settings, w, h, true);
-    let t0 = Instant::now();
-    while !r.preview_done() {
-        assert!(t0.elapsed() < Duration::from_secs(60), "no preview");
-        std::thread::sleep(Duration::from_millis(1));
-    }
+    wait_until("no preview", || r.preview_done());
     r.set_running(false);
     let frame = r.display_frame().unwrap();
     assert_eq!(frame.preview_stride, PREVIEW_STRIDE);

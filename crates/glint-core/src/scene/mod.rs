@@ -551,6 +551,12 @@ impl Scene {
 
     fn build_lights(&mut self) -> LightSet {
         let by_power = self.lights_by_power();
+        self.with_share(by_power)
+    }
+
+    /// The lights chosen by power, `by_power`, with the environment's share
+    /// [`Scene::environment_share`] asks for.
+    fn with_share(&self, by_power: LightSet) -> LightSet {
         let share = match self.environment_share {
             // Until the pilot has measured it (once the scene is loaded,
             // [`Scene::measure_environment_share`]): by power.
@@ -580,13 +586,11 @@ impl Scene {
         let Some(env) = by_power.lights.get(by_power.environment as usize) else {
             return;
         };
-        if by_power.lights.len() < 2 {
-            return;
-        }
         let shares: Vec<f64> = std::iter::once(f64::from(env.pmf))
             .chain(crate::integrator::PILOT_SHARES.map(f64::from))
             .collect();
-        let saved = std::mem::replace(&mut self.lights, by_power.clone());
+        // The pilot traces the scene under each candidate table in turn;
+        // the last line sets the one it keeps.
         let runs: Vec<_> = shares
             .iter()
             .map(|&share| {
@@ -594,14 +598,13 @@ impl Scene {
                 crate::integrator::pilot_pixel_moments(self)
             })
             .collect();
-        self.lights = saved;
         let scores = crate::integrator::pilot_relative_moment(&runs);
         let best = (0..shares.len())
             .filter(|&k| scores[k].is_finite())
             .min_by(|&a, &b| scores[a].total_cmp(&scores[b]))
             .map_or(shares[0], |k| shares[k]);
         self.measured_share = Some(best);
-        self.lights = self.build_lights();
+        self.lights = self.with_share(by_power);
     }
 
     fn lights_by_power(&mut self) -> LightSet {
