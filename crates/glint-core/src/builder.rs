@@ -199,9 +199,23 @@ impl Builder {
     }
 
     /// Room for `n` more triangles (a loader that knows its count pushes
-    /// a large mesh without copying the array as it grows).
+    /// a large mesh without copying the array as it grows). A larger array
+    /// is a new one (at least twice the old), advised onto huge pages
+    /// ([`crate::huge_pages`]) before the old one is moved in. Room that
+    /// cannot be had is not reserved: `n` may be an estimate from a file's
+    /// counts, and the pushes meet the real limit.
     pub fn reserve_triangles(&mut self, n: usize) {
-        self.triangles.reserve(n);
+        let len = self.triangles.len();
+        if self.triangles.capacity() - len >= n {
+            return;
+        }
+        let room = len
+            .saturating_add(n)
+            .max(self.triangles.capacity().saturating_mul(2));
+        if let Some(mut grown) = crate::huge_pages::try_with_capacity(room) {
+            grown.append(&mut self.triangles);
+            self.triangles = grown;
+        }
     }
 
     pub fn push_triangle(&mut self, p: [Vec3; 3], n: Option<[Vec3; 3]>, material: u32) {
@@ -448,7 +462,30 @@ pub fn framing_camera(center: Vec3, radius: f32) -> Option<Camera> {
 
 #[cfg(test)]
 mod tests {
-    use super::{INSTANCING_MIN_COPIES, Instancing};
+    use super::{Builder, INSTANCING_MIN_COPIES, Instancing};
+    use glam::Vec3;
+
+    /// Room reserved from a file's counts, which a file can inflate, is
+    /// skipped where it cannot be had (64 TiB of triangles here), and
+    /// the builder goes on; room that can be had keeps what was pushed,
+    /// in order, and grows at least twofold.
+    #[test]
+    fn reserving_triangles_never_aborts_and_keeps_them() {
+        let mut b = Builder::default();
+        let m = b.add_material("m".into(), crate::brdf::Material::default(), false);
+        let tri = |k: f32| [Vec3::ZERO, Vec3::X, Vec3::new(0.0, k, 1.0)];
+        b.push_triangle(tri(1.0), None, m);
+        b.reserve_triangles((1usize << 46) / size_of::<crate::geometry::Triangle>());
+        assert_eq!(b.triangles.len(), 1);
+        b.reserve_triangles(10);
+        let cap = b.triangles.capacity();
+        assert!(cap >= 11);
+        b.reserve_triangles(cap);
+        assert!(b.triangles.capacity() >= 2 * cap);
+        b.push_triangle(tri(2.0), None, m);
+        let ys: Vec<f32> = b.triangles.iter().map(|t| t.p2[1]).collect();
+        assert_eq!(ys, [1.0, 2.0]);
+    }
 
     /// `Auto` instances a mesh where flattening would copy at least
     /// 65,536 triangles (SimpleInstancing's 12-triangle cube drawn 125 times

@@ -32,6 +32,7 @@ pub mod denoise;
 pub mod error;
 pub mod film;
 pub mod geometry;
+pub mod huge_pages;
 pub mod image_io;
 pub mod instance;
 pub mod integrator;

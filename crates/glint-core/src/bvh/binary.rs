@@ -71,14 +71,14 @@ impl Aabb {
 /// Builds the tree over `tris`; returns its nodes and the triangle order
 /// they expect.
 pub fn build(tris: &[Triangle]) -> (Vec<BvhNode>, Vec<u32>) {
-    let boxes: Vec<Aabb> = tris
-        .par_iter()
+    let mut boxes = crate::huge_pages::with_capacity(tris.len());
+    tris.par_iter()
         .map(|t| {
             let mut b = Aabb::EMPTY;
             t.vertices().iter().for_each(|&p| b.grow(p));
             b
         })
-        .collect();
+        .collect_into_vec(&mut boxes);
     build_owned(boxes)
 }
 
@@ -97,11 +97,12 @@ const PARALLEL_BOXES: usize = 16 * 1024;
 const CHUNK: usize = 4096;
 
 fn build_owned(mut boxes: Vec<Aabb>) -> (Vec<BvhNode>, Vec<u32>) {
-    let mut order: Vec<u32> = (0..boxes.len() as u32).collect();
+    let mut order = crate::huge_pages::with_capacity(boxes.len());
+    order.extend(0..boxes.len() as u32);
     let tree = build_subtree(&mut boxes, &mut order, 0, 0);
     drop(boxes);
     let len = tree.len();
-    let mut nodes = Vec::with_capacity(len);
+    let mut nodes = crate::huge_pages::with_capacity(len);
     nodes.push(BvhNode::default());
     tree.flatten_into(&mut nodes, 0);
     debug_assert_eq!(nodes.len(), len);

@@ -201,7 +201,7 @@ impl WideBvh {
         let mut w = WideBvh::default();
         let leaves = nodes.iter().filter(|n| n.count > 0).count();
         w.leaf_triangles.reserve(leaves);
-        w.nodes.reserve(nodes.len() / 2);
+        w.nodes = crate::huge_pages::with_capacity(nodes.len() / 2);
         if !nodes.is_empty() {
             w.emit(nodes, 0, 1);
         }
@@ -280,7 +280,8 @@ impl WideBvh {
                     .map(|start| start..(start + 4).min(first + count)),
             );
         }
-        self.packets = ranges
+        self.packets = crate::huge_pages::with_capacity(ranges.len());
+        ranges
             .into_par_iter()
             .map(|range| {
                 let mut p = TrianglePacket {
@@ -301,7 +302,7 @@ impl WideBvh {
                 }
                 p
             })
-            .collect();
+            .collect_into_vec(&mut self.packets);
     }
 
     /// Nodes on the longest path from the root: a traversal's stack needs

@@ -80,6 +80,9 @@ pub(super) fn append_document(
         Source::Builtin => None,
     };
     let mut loader = TextureLoader::new(buffers, base, path);
+    let (instance, flattened) = instanced_meshes(doc, append.instancing);
+    // Once for every copy, not node by node as the traversal meets them.
+    b.reserve_triangles(flattened);
     let mut import = DocumentImport {
         doc,
         buffers,
@@ -89,7 +92,7 @@ pub(super) fn append_document(
         materials: Vec::new(),
         default_mat: None,
         cameras: Vec::new(),
-        instance: instanced_meshes(doc, append.instancing),
+        instance,
         instanced: HashMap::new(),
     };
     if append.override_mat.is_none() {
@@ -146,15 +149,19 @@ pub(super) fn append_document(
 
 /// Per mesh of `doc`: whether `instancing` stores it once, from its
 /// triangles (its primitives' indices, or vertices, over 3) and how many
-/// times the document's nodes draw it (instances included).
-fn instanced_meshes(doc: &gltf::Document, instancing: Instancing) -> Vec<bool> {
+/// times the document's nodes draw it (instances included); and how many
+/// triangles the copies of the others hold (the nodes of every scene:
+/// room to reserve, not a count to check).
+fn instanced_meshes(doc: &gltf::Document, instancing: Instancing) -> (Vec<bool>, usize) {
     let mut draws = vec![0u64; doc.meshes().len()];
     for node in doc.nodes() {
         if let Some(mesh) = node.mesh() {
             draws[mesh.index()] += draws_of(&node, doc) as u64;
         }
     }
-    doc.meshes()
+    let mut flattened = 0u64;
+    let instance = doc
+        .meshes()
         .map(|m| {
             let triangles: usize = m
                 .primitives()
@@ -163,9 +170,15 @@ fn instanced_meshes(doc: &gltf::Document, instancing: Instancing) -> Vec<bool> {
                     None => p.get(&gltf::Semantic::Positions).map_or(0, |a| a.count()),
                 } / 3)
                 .sum();
-            instancing.instances(triangles as u64, draws[m.index()])
+            let draws = draws[m.index()];
+            let instanced = instancing.instances(triangles as u64, draws);
+            if !instanced {
+                flattened = flattened.saturating_add(triangles as u64 * draws);
+            }
+            instanced
         })
-        .collect()
+        .collect();
+    (instance, usize::try_from(flattened).unwrap_or(usize::MAX))
 }
 
 /// The scene `index` of the file, or its default scene (the first without
