@@ -203,6 +203,16 @@ fn image_size(args: &RenderArgs, aspect: f32) -> Result<(u32, u32)> {
 
 pub fn run(args: &RenderArgs) -> Result<()> {
     check_args(args)?;
+    // The adapter first: a glTF scene its bindings cannot hold is refused
+    // from the file's counts, before the load makes it.
+    let gpu = match args.backend {
+        Backend::Gpu => {
+            let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
+            println!("adapter: {}", ctx.adapter_description());
+            Some(ctx)
+        }
+        Backend::Cpu => None,
+    };
     let t_load = Instant::now();
     let mut scene = load_scene(
         &args.scene,
@@ -212,6 +222,7 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             scene: args.scene_index,
             instancing: args.instancing.into(),
             gltf_brdf: args.gltf_brdf.into(),
+            triangle_capacity: gpu.as_ref().map(GpuContext::triangle_capacity),
         },
     )
     .with_context(|| format!("cannot load scene '{}'", args.scene))?;
@@ -262,14 +273,6 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         false => None,
     };
     let bar = progress_bar(budget, target_spp);
-    let gpu = match args.backend {
-        Backend::Gpu => {
-            let ctx = GpuContext::new(&AdapterChoice::from_env(AdapterChoice::Any))?;
-            println!("adapter: {}", ctx.adapter_description());
-            Some(ctx)
-        }
-        Backend::Cpu => None,
-    };
     let opts = backend::Options {
         features: args.denoise || args.aux,
         spec: match args.no_specialize {

@@ -12,8 +12,15 @@ use std::f32::consts::{PI, TAU};
 /// A UV sphere of `rings` × `segments` quads (two triangles each) at `c`.
 fn sphere(c: Vec3, rings: u32, segments: u32, out: &mut Vec<Triangle>) {
     let at = |i: u32, j: u32| {
-        let (theta, phi) = (PI * i as f32 / rings as f32, TAU * j as f32 / segments as f32);
-        c + Vec3::new(theta.sin() * phi.cos(), theta.cos(), theta.sin() * phi.sin())
+        let (theta, phi) = (
+            PI * i as f32 / rings as f32,
+            TAU * j as f32 / segments as f32,
+        );
+        c + Vec3::new(
+            theta.sin() * phi.cos(),
+            theta.cos(),
+            theta.sin() * phi.sin(),
+        )
     };
     for i in 0..rings {
         for j in 0..segments {
@@ -28,7 +35,12 @@ fn bench(c: &mut Criterion) {
     let mut tris = Vec::new();
     for x in 0..8 {
         for z in 0..8 {
-            sphere(Vec3::new(2.5 * x as f32, 0.0, 2.5 * z as f32), 31, 64, &mut tris);
+            sphere(
+                Vec3::new(2.5 * x as f32, 0.0, 2.5 * z as f32),
+                31,
+                64,
+                &mut tris,
+            );
         }
     }
     let mut g = c.benchmark_group("bvh");

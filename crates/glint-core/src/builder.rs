@@ -58,6 +58,22 @@ pub struct LoadOptions {
     pub instancing: Instancing,
     /// The BRDF glTF materials render with (`--gltf-brdf`).
     pub gltf_brdf: GltfBrdf,
+    /// The most triangles the renderer can hold (the GPU's bindings): a
+    /// glTF scene that stores more is refused once its triangles are made,
+    /// before its BVH is built ([`SceneParts::triangle_capacity`]).
+    pub triangle_capacity: Option<TriangleCapacity>,
+}
+
+/// How many triangles a renderer holds, and what holds them (for the
+/// error that refuses a larger scene).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TriangleCapacity {
+    pub triangles: u64,
+    /// What one triangle takes there.
+    pub bytes_per_triangle: u64,
+    /// What holds them, as the error names it: "the GPU adapter 'X' (four
+    /// storage bindings of 128 MiB)".
+    pub holder: String,
 }
 
 /// The BRDF a glTF asset's metallic-roughness materials render with.
@@ -180,6 +196,8 @@ pub(crate) struct Builder {
     pub meshes: Vec<Vec<Triangle>>,
     /// Their instances: a mesh and its world transform.
     pub instances: Vec<(u32, glam::Mat4)>,
+    /// [`SceneParts::triangle_capacity`].
+    pub triangle_capacity: Option<TriangleCapacity>,
 }
 
 impl Builder {
@@ -339,6 +357,7 @@ impl Builder {
             meshes: self.meshes,
             instances: self.instances,
             warnings: self.warnings,
+            triangle_capacity: self.triangle_capacity,
             ..SceneParts::new(camera)
         })?;
         scene.set_studio(studio);

@@ -8,7 +8,8 @@ use glint_core::brdf::{ALPHA_MAX, CookTorrance, Material};
 use glint_core::error::SceneError;
 use glint_core::glam::{Vec3, vec3};
 use glint_core::io::{
-    EnvironmentChoice, GltfBrdf, LoadOptions, SceneFile, load_scene, save_scene_text, tweaks_toml,
+    EnvironmentChoice, GltfBrdf, Instancing, LoadOptions, SceneFile, TriangleCapacity, load_scene,
+    save_scene_text, tweaks_toml,
 };
 use glint_core::metallic_roughness::alpha_from_roughness;
 use glint_core::texture::Slot;
@@ -1177,4 +1178,78 @@ fn a_textured_glass_asks_for_the_glass_pipeline() {
         "mask {:#x}",
         scene.model_kinds_mask()
     );
+}
+
+/// A renderer's triangle capacity ([`LoadOptions::triangle_capacity`], the
+/// GPU's bindings) refuses a scene that stores more triangles, before its
+/// BVH is built, and never one that fits. Assets that store other than
+/// they declare each load under a capacity of exactly what they store,
+/// and not under one of none, the error naming what the scene stores, what
+/// holds less and what to do: MetalRoughSpheresNoTextures (its spheres'
+/// poles are degenerate triangles the load drops), NegativeScaleTest
+/// (meshes drawn mirrored and not: two windings stored), SimpleInstancing
+/// (a 12-triangle cube drawn 125 times by `EXT_mesh_gpu_instancing`:
+/// 1,500 triangles copied, 12 instanced), and Box. One below the
+/// cube's count is refused with that count.
+#[test]
+fn a_scene_over_the_triangle_capacity_is_refused_before_its_bvh() {
+    let capacity = |triangles: u64| TriangleCapacity {
+        triangles,
+        bytes_per_triangle: 96,
+        holder: "the test's renderer".into(),
+    };
+    let load = |path: &std::path::Path, cap: Option<u64>, instancing: Instancing| {
+        let opts = LoadOptions {
+            triangle_capacity: cap.map(capacity),
+            instancing,
+            ..LoadOptions::default()
+        };
+        load_scene(path.to_str().unwrap(), &opts)
+    };
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/data/gltf");
+    let mut dropping = 0;
+    for name in [
+        "MetalRoughSpheresNoTextures",
+        "NegativeScaleTest",
+        "SimpleInstancing",
+        "Box",
+    ] {
+        let file = root.join(format!("{name}/{name}.gltf"));
+        let scene = load(&file, None, Instancing::Auto).unwrap();
+        dropping += usize::from(scene.warnings().iter().any(|w| w.contains("degenerate")));
+        let stored = scene.triangles().len() as u64;
+        if let Err(e) = load(&file, Some(stored), Instancing::Auto) {
+            panic!("{name}: refused under a capacity of the {stored} triangles it stores: {e}");
+        }
+        let e = load(&file, Some(0), Instancing::Auto)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            e.contains(&format!("the scene stores {stored} triangles"))
+                && e.contains("more than the test's renderer holds: 0 triangles")
+                && e.contains("--backend cpu"),
+            "{name}: {e}"
+        );
+    }
+    assert_eq!(
+        dropping, 1,
+        "MetalRoughSpheresNoTextures drops degenerate triangles"
+    );
+    let cube = root.join("SimpleInstancing/SimpleInstancing.gltf");
+    for (instancing, stored) in [(Instancing::Never, 1500), (Instancing::Always, 12)] {
+        assert_eq!(
+            load(&cube, None, instancing).unwrap().triangles().len(),
+            stored
+        );
+        assert!(load(&cube, Some(stored as u64), instancing).is_ok());
+        let e = load(&cube, Some(stored as u64 - 1), instancing)
+            .err()
+            .unwrap()
+            .to_string();
+        assert!(
+            e.contains(&format!("the scene stores {stored} triangles")),
+            "{e}"
+        );
+    }
 }

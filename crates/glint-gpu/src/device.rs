@@ -190,6 +190,24 @@ impl GpuContext {
         self.triangle_binding_cap.map_or(limit, |c| c.min(limit))
     }
 
+    /// How many triangles its triangle bindings hold together, for the
+    /// loader to refuse a larger glTF scene before making it
+    /// ([`glint_core::io::LoadOptions::triangle_capacity`]).
+    pub fn triangle_capacity(&self) -> glint_core::io::TriangleCapacity {
+        let size = std::mem::size_of::<glint_core::geometry::Triangle>() as u64;
+        let per = crate::renderer::triangles_per_binding(self);
+        glint_core::io::TriangleCapacity {
+            triangles: per * crate::bindings::TRIANGLE_BINDINGS as u64,
+            bytes_per_triangle: size,
+            holder: format!(
+                "the GPU adapter '{}' ({} storage bindings of {:.0} MiB)",
+                self.adapter_name,
+                crate::bindings::TRIANGLE_BINDINGS,
+                (per * size) as f64 / f64::from(1 << 20)
+            ),
+        }
+    }
+
     /// The same context with the triangles' bindings held to `bytes`
     /// each: a small scene then spreads its triangles over several, as one
     /// over the adapter's limit does (the parity test of the split).

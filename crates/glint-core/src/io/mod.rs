@@ -8,7 +8,9 @@ pub mod toml_scene;
 
 use std::path::Path;
 
-pub use crate::builder::{EnvironmentChoice, GltfBrdf, Instancing, LoadOptions, Source};
+pub use crate::builder::{
+    EnvironmentChoice, GltfBrdf, Instancing, LoadOptions, Source, TriangleCapacity,
+};
 use crate::error::SceneError;
 use crate::scene::Scene;
 pub use gltf_scene::load_gltf;

@@ -7,6 +7,7 @@ use std::collections::BTreeMap;
 use glam::{Mat4, Vec3};
 
 use crate::brdf::Material;
+use crate::builder::TriangleCapacity;
 use crate::bvh::Bvh;
 use crate::bvh::instances::{InstancedMesh, Instances};
 use crate::camera::Camera;
@@ -149,6 +150,7 @@ impl Scene {
             meshes,
             instances,
             mut warnings,
+            triangle_capacity,
         } = parts;
         check_punctual_lights(&punctual_lights)?;
         if let Some(env) = environment {
@@ -163,6 +165,13 @@ impl Scene {
         check_materials(&materials, &mut warnings)?;
         check_spheres(&spheres, materials.len() as u32)?;
         let kept = kept_triangles(triangles, materials.len() as u32, &mut warnings)?;
+        let meshes = meshes
+            .into_iter()
+            .map(|tris| kept_triangles(tris, materials.len() as u32, &mut warnings))
+            .collect::<Result<Vec<_>, _>>()?;
+        if let Some(cap) = &triangle_capacity {
+            check_capacity(kept.len() + meshes.iter().map(Vec::len).sum::<usize>(), cap)?;
+        }
         let (names, materials): (Vec<String>, Vec<Material>) = materials.into_iter().unzip();
         let (bvh, mut triangles) = if kept.is_empty() {
             (None, kept)
@@ -172,13 +181,7 @@ impl Scene {
             (Some(bvh), kept)
         };
         let own_triangles = triangles.len();
-        let instances = instanced(
-            meshes,
-            &instances,
-            materials.len() as u32,
-            &mut triangles,
-            &mut warnings,
-        )?;
+        let instances = instanced(meshes, &instances, &mut triangles)?;
         let mut scene = Scene {
             camera,
             materials,
@@ -651,6 +654,10 @@ pub struct SceneParts {
     /// Instances: a mesh of `meshes` and its world transform.
     pub instances: Vec<(u32, Mat4)>,
     pub warnings: Vec<String>,
+    /// The most triangles the renderer holds: more, once the degenerate
+    /// ones are dropped, is refused before any BVH is built (the time of
+    /// most of a large scene's load).
+    pub triangle_capacity: Option<TriangleCapacity>,
 }
 
 impl SceneParts {
@@ -669,25 +676,40 @@ impl SceneParts {
             coverage: Vec::new(),
             triangle_colors: Vec::new(),
             warnings: Vec::new(),
+            triangle_capacity: None,
         }
     }
 }
 
-/// The instanced meshes appended to `triangles` (each validated as the
-/// scene's own are, and in its own tree's order) and the top tree over
+/// Refuses `stored` triangles where `cap` holds fewer: what they take,
+/// what holds less, and what to do.
+fn check_capacity(stored: usize, cap: &TriangleCapacity) -> Result<(), SceneError> {
+    let stored = stored as u64;
+    if stored <= cap.triangles {
+        return Ok(());
+    }
+    let mb = |n: u64| n.saturating_mul(cap.bytes_per_triangle) as f64 / 1e6;
+    Err(SceneError::Invalid(format!(
+        "the scene stores {stored} triangles ({:.0} MB), more than {} holds: {} triangles ({:.0} MB); render it with `--backend cpu`",
+        mb(stored),
+        cap.holder,
+        cap.triangles,
+        mb(cap.triangles),
+    )))
+}
+
+/// The instanced meshes (validated as the scene's own triangles are)
+/// appended to `triangles`, each in its own tree's order, and the top tree over
 /// their instances; an instance of a mesh with no triangle left, or with
 /// a singular transform (a zero scale), draws nothing and is dropped.
 fn instanced(
     meshes: Vec<Vec<Triangle>>,
     instances: &[(u32, Mat4)],
-    materials: u32,
     triangles: &mut Vec<Triangle>,
-    warnings: &mut Vec<String>,
 ) -> Result<Option<Instances>, SceneError> {
     let mut index_of = vec![None; meshes.len()];
     let mut kept_meshes = Vec::new();
-    for (m, tris) in meshes.into_iter().enumerate() {
-        let mut kept = kept_triangles(tris, materials, warnings)?;
+    for (m, mut kept) in meshes.into_iter().enumerate() {
         if kept.is_empty() {
             continue;
         }

@@ -161,7 +161,10 @@ fn load_gltf_unguarded(
     opts: &LoadOptions,
 ) -> Result<Scene, SceneError> {
     let (doc, buffers) = open(bytes, path, source)?;
-    let mut b = Builder::default();
+    let mut b = Builder {
+        triangle_capacity: opts.triangle_capacity.clone(),
+        ..Builder::default()
+    };
     let append = Append {
         xf: Mat4::IDENTITY,
         override_mat: None,

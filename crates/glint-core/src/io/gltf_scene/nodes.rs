@@ -147,6 +147,19 @@ pub(super) fn append_document(
     Ok(import.cameras)
 }
 
+/// Triangles `mesh` declares: its primitives' indices, or vertices,
+/// over 3.
+fn declared_triangles(mesh: &gltf::Mesh) -> u64 {
+    mesh.primitives()
+        .map(|p| {
+            (match p.indices() {
+                Some(i) => i.count(),
+                None => p.get(&gltf::Semantic::Positions).map_or(0, |a| a.count()),
+            } / 3) as u64
+        })
+        .sum()
+}
+
 /// Per mesh of `doc`: whether `instancing` stores it once, from its
 /// triangles (its primitives' indices, or vertices, over 3) and how many
 /// times the document's nodes draw it (instances included); and how many
@@ -163,17 +176,11 @@ fn instanced_meshes(doc: &gltf::Document, instancing: Instancing) -> (Vec<bool>,
     let instance = doc
         .meshes()
         .map(|m| {
-            let triangles: usize = m
-                .primitives()
-                .map(|p| match p.indices() {
-                    Some(i) => i.count(),
-                    None => p.get(&gltf::Semantic::Positions).map_or(0, |a| a.count()),
-                } / 3)
-                .sum();
+            let triangles = declared_triangles(&m);
             let draws = draws[m.index()];
-            let instanced = instancing.instances(triangles as u64, draws);
+            let instanced = instancing.instances(triangles, draws);
             if !instanced {
-                flattened = flattened.saturating_add(triangles as u64 * draws);
+                flattened = flattened.saturating_add(triangles.saturating_mul(draws));
             }
             instanced
         })
