@@ -252,6 +252,13 @@ pub fn run(args: &RenderArgs) -> Result<()> {
         bvh_nodes,
         t_load.elapsed().as_secs_f64()
     );
+    if !scene.triangles().is_empty() {
+        println!(
+            "CPU triangle data: {:.1} MB ({:.1} bytes per stored triangle: faces, vertices, BVH)",
+            scene.triangle_bytes() as f64 / 1e6,
+            scene.triangle_bytes() as f64 / scene.triangles().len() as f64
+        );
+    }
     let lights = scene.lights();
     if let Some(env) = lights.lights.get(lights.environment as usize)
         && lights.lights.len() > 1

@@ -122,7 +122,7 @@ impl Document {
         let HitKind::Triangle(i) = hit.kind else {
             return s;
         };
-        let t = &scene.triangles()[i as usize];
+        let t = &scene.triangles().faces[i as usize];
         let Some(mt) = scene.material_textures().get(t.material as usize) else {
             return s;
         };

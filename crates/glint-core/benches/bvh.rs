@@ -1,11 +1,11 @@
 //! ms per BVH build (`Bvh::build_in_order`: boxes, the binned SAH tree,
-//! the reorder and the collapse to four children) over 64 UV spheres of
+//! the reorder of the faces and the collapse to four children) over 64 UV spheres of
 //! 3,968 triangles each in an 8 × 8 grid (253,952 triangles), the shape of
 //! `scripts/make-instanced-grid.py`'s scenes at a quarter million.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use glint_core::bvh::Bvh;
-use glint_core::geometry::Triangle;
+use glint_core::geometry::{Geometry, Triangle};
 use glint_core::glam::Vec3;
 use std::f32::consts::{PI, TAU};
 
@@ -43,6 +43,7 @@ fn bench(c: &mut Criterion) {
             );
         }
     }
+    let tris = Geometry::from_triangles(&tris);
     let mut g = c.benchmark_group("bvh");
     g.sample_size(20);
     g.bench_function(format!("build {} triangles", tris.len()), |b| {

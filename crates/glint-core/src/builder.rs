@@ -11,7 +11,9 @@ use crate::brdf::Material;
 use crate::camera::Camera;
 use crate::coverage::Coverage;
 use crate::error::SceneError;
-use crate::geometry::{Sphere, Triangle, TriangleColors, TriangleUvs};
+use crate::geometry::{
+    FACE_FLAT, Face, Geometry, Sphere, Triangle, TriangleColors, TriangleUvs, Vertex,
+};
 use crate::light::{Environment, EnvironmentLight, PunctualLight};
 use crate::scene::{Scene, SceneParts, Studio};
 use crate::texture::{MaterialTextures, TextureImage};
@@ -180,7 +182,8 @@ pub(crate) struct Builder {
     pub camera_culls_back: Vec<bool>,
     /// Per material: its coverage (glTF's `alphaMode`).
     pub coverage: Vec<Coverage>,
-    pub triangles: Vec<Triangle>,
+    /// The triangles, as faces over shared vertices.
+    pub geometry: Geometry,
     pub spheres: Vec<Sphere>,
     /// The environment, when the scene has one.
     pub environment: Option<Environment>,
@@ -193,7 +196,7 @@ pub(crate) struct Builder {
     pub triangle_uvs: Vec<TriangleUvs>,
     pub triangle_colors: Vec<TriangleColors>,
     /// Instanced meshes, in their own frames ([`SceneParts::meshes`]).
-    pub meshes: Vec<Vec<Triangle>>,
+    pub meshes: Vec<Geometry>,
     /// Their instances: a mesh and its world transform.
     pub instances: Vec<(u32, glam::Mat4)>,
     /// [`SceneParts::triangle_capacity`].
@@ -216,75 +219,82 @@ impl Builder {
         }
     }
 
-    /// Room for `n` more triangles (a loader that knows its count pushes
-    /// a large mesh without copying the array as it grows). A larger array
-    /// is a new one (at least twice the old), advised onto huge pages
-    /// ([`crate::huge_pages`]) before the old one is moved in. Room that
-    /// cannot be had is not reserved: `n` may be an estimate from a file's
-    /// counts, and the pushes meet the real limit.
-    pub fn reserve_triangles(&mut self, n: usize) {
-        let len = self.triangles.len();
-        if self.triangles.capacity() - len >= n {
-            return;
-        }
-        let room = len
-            .saturating_add(n)
-            .max(self.triangles.capacity().saturating_mul(2));
-        if let Some(mut grown) = crate::huge_pages::try_with_capacity(room) {
-            grown.append(&mut self.triangles);
-            self.triangles = grown;
-        }
+    /// Room for `faces` more triangles over `vertices` more vertices (a
+    /// loader that knows its counts pushes a large mesh without copying
+    /// the arrays as they grow). A larger array is a new one (at least
+    /// twice the old), advised onto huge pages ([`crate::huge_pages`])
+    /// before the old one is moved in. Room that cannot be had is not
+    /// reserved: the counts may be estimates from a file's, and the pushes
+    /// meet the real limit.
+    pub fn reserve_geometry(&mut self, faces: usize, vertices: usize) {
+        reserve_huge(&mut self.geometry.faces, faces);
+        reserve_huge(&mut self.geometry.vertices, vertices);
     }
 
     pub fn push_triangle(&mut self, p: [Vec3; 3], n: Option<[Vec3; 3]>, material: u32) {
-        self.triangles.push(self.triangle(p, n, material));
+        let t = self.triangle(p, n, material);
+        self.geometry.push(&t);
     }
 
-    /// [`Builder::push_triangle`] with texture coordinates (both sets).
-    pub fn push_triangle_with_uvs(
+    /// Appends vertices made on several threads, in their order; returns
+    /// the first one's index, which faces over them count from.
+    pub fn push_vertices(&mut self, vertices: impl IndexedParallelIterator<Item = Vertex>) -> u32 {
+        let base = self.geometry.vertices.len() as u32;
+        self.geometry.vertices.par_extend(vertices);
+        base
+    }
+
+    /// Appends faces of `material` over the vertices their indices name
+    /// (made on several threads, in their order), with its faces' rules;
+    /// `flat` ones ([`FACE_FLAT`]) where the mesh has no normals.
+    pub fn push_faces(
         &mut self,
-        p: [Vec3; 3],
-        n: Option<[Vec3; 3]>,
-        uvs: TriangleUvs,
+        faces: impl IndexedParallelIterator<Item = [u32; 3]>,
         material: u32,
+        flat: bool,
     ) {
-        let mut t = self.triangle(p, n, material);
-        t.uvs = self.triangle_uvs.len() as u32;
+        let face = self.face_of(material, flat);
+        self.geometry
+            .faces
+            .par_extend(faces.map(|v| Face { v, ..face }));
+    }
+
+    /// A face of `material` over vertices `v`, with texture coordinates
+    /// (both sets).
+    pub fn push_face_with_uvs(&mut self, v: [u32; 3], uvs: TriangleUvs, material: u32, flat: bool) {
+        let face = Face {
+            v,
+            uvs: self.triangle_uvs.len() as u32,
+            ..self.face_of(material, flat)
+        };
         self.triangle_uvs.push(uvs);
-        self.triangles.push(t);
+        self.geometry.faces.push(face);
     }
 
     /// Gives the last triangle pushed its vertex colours.
     pub fn color_last_triangle(&mut self, colors: TriangleColors) {
-        if let Some(t) = self.triangles.last_mut() {
-            t.colors = self.triangle_colors.len() as u32;
+        if let Some(f) = self.geometry.faces.last_mut() {
+            f.colors = self.triangle_colors.len() as u32;
             self.triangle_colors.push(colors);
         }
     }
 
     /// A triangle of `material`, with its faces' rules.
     fn triangle(&self, p: [Vec3; 3], n: Option<[Vec3; 3]>, material: u32) -> Triangle {
-        self.triangle_maker(material)(p, n)
-    }
-
-    /// What [`Builder::push_triangle`] pushes for material `material`, as
-    /// a function that a loader can run on several threads.
-    pub fn triangle_maker(
-        &self,
-        material: u32,
-    ) -> impl Fn([Vec3; 3], Option<[Vec3; 3]>) -> Triangle + Sync + use<> {
         let m = material as usize;
-        let (double_sided, culls) = (self.double_sided[m], self.camera_culls_back[m]);
-        move |p, n| {
-            let mut t = Triangle::new(p, n, material, double_sided);
-            t.camera_culls_back = u32::from(culls);
-            t
-        }
+        let mut t = Triangle::new(p, n, material, self.double_sided[m]);
+        t.camera_culls_back = u32::from(self.camera_culls_back[m]);
+        t
     }
 
-    /// Appends triangles made on several threads, in their order.
-    pub fn extend_triangles(&mut self, tris: impl IndexedParallelIterator<Item = Triangle>) {
-        self.triangles.par_extend(tris);
+    /// A face of `material` (over vertex 0), with its faces' rules, flat
+    /// or not.
+    fn face_of(&self, material: u32, flat: bool) -> Face {
+        let f = Face::of(&self.triangle([Vec3::ZERO; 3], None, material), [0; 3]);
+        Face {
+            flags: f.flags | if flat { FACE_FLAT } else { 0 },
+            ..f
+        }
     }
 
     /// The validated scene. Without a camera the scene's bounds are framed
@@ -306,7 +316,7 @@ impl Builder {
             }
             (None, None) => return Err(SceneError::NoCamera),
         };
-        if self.triangles.is_empty() && self.instances.is_empty() && self.spheres.is_empty() {
+        if self.geometry.is_empty() && self.instances.is_empty() && self.spheres.is_empty() {
             return Err(SceneError::Invalid(
                 "the scene has no geometry (no triangles or spheres): nothing to render".into(),
             ));
@@ -348,7 +358,7 @@ impl Builder {
         let mut scene = Scene::build(SceneParts {
             materials: self.materials,
             spheres: self.spheres,
-            triangles: self.triangles,
+            geometry: self.geometry,
             environment,
             environment_map: map,
             punctual_lights: self.punctual_lights,
@@ -377,8 +387,12 @@ impl Builder {
                 .punctual_lights
                 .iter()
                 .any(|l| Vec3::from(l.intensity).max_element() > 0.0)
-            || self.triangles.iter().any(|t| emits(t.material))
-            || self.meshes.iter().flatten().any(|t| emits(t.material))
+            || self.geometry.faces.iter().any(|f| emits(f.material))
+            || self
+                .meshes
+                .iter()
+                .flat_map(|m| &m.faces)
+                .any(|f| emits(f.material))
             || self.spheres.iter().any(|s| emits(s.material))
     }
 
@@ -390,9 +404,9 @@ impl Builder {
             .instances
             .iter()
             .flat_map(|(m, xf)| {
-                self.meshes[*m as usize]
-                    .iter()
-                    .flat_map(|t| t.vertices())
+                let mesh = &self.meshes[*m as usize];
+                (0..mesh.len())
+                    .flat_map(|i| mesh.positions(i))
                     .map(|p| xf.transform_point3(p))
             })
             .filter(|p| p.is_finite())
@@ -404,7 +418,8 @@ impl Builder {
         } else {
             &[lo, hi]
         };
-        crate::geometry::bounding_sphere_of(&self.triangles, &self.spheres, corners)
+        let g = &self.geometry;
+        crate::geometry::bounding_sphere_of(&g.faces, g, &self.spheres, corners)
     }
 
     /// glint's studio for a scene without light: a key sphere light up and
@@ -479,6 +494,19 @@ pub fn framing_camera(center: Vec3, radius: f32) -> Option<Camera> {
     Camera::look_at(position, center, Vec3::Y, yfov, 4.0 / 3.0)
 }
 
+/// [`Builder::reserve_geometry`] of one array.
+fn reserve_huge<T>(v: &mut Vec<T>, n: usize) {
+    let len = v.len();
+    if v.capacity() - len >= n {
+        return;
+    }
+    let room = len.saturating_add(n).max(v.capacity().saturating_mul(2));
+    if let Some(mut grown) = crate::huge_pages::try_with_capacity(room) {
+        grown.append(v);
+        *v = grown;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::{Builder, INSTANCING_MIN_COPIES, Instancing};
@@ -494,15 +522,16 @@ mod tests {
         let m = b.add_material("m".into(), crate::brdf::Material::default(), false);
         let tri = |k: f32| [Vec3::ZERO, Vec3::X, Vec3::new(0.0, k, 1.0)];
         b.push_triangle(tri(1.0), None, m);
-        b.reserve_triangles((1usize << 46) / size_of::<crate::geometry::Triangle>());
-        assert_eq!(b.triangles.len(), 1);
-        b.reserve_triangles(10);
-        let cap = b.triangles.capacity();
-        assert!(cap >= 11);
-        b.reserve_triangles(cap);
-        assert!(b.triangles.capacity() >= 2 * cap);
+        let huge = (1usize << 46) / size_of::<crate::geometry::Face>();
+        b.reserve_geometry(huge, huge);
+        assert_eq!(b.geometry.len(), 1);
+        b.reserve_geometry(10, 30);
+        let cap = b.geometry.faces.capacity();
+        assert!(cap >= 11 && b.geometry.vertices.capacity() >= 33);
+        b.reserve_geometry(cap, 0);
+        assert!(b.geometry.faces.capacity() >= 2 * cap);
         b.push_triangle(tri(2.0), None, m);
-        let ys: Vec<f32> = b.triangles.iter().map(|t| t.p2[1]).collect();
+        let ys: Vec<f32> = b.geometry.triangles().map(|t| t.p2[1]).collect();
         assert_eq!(ys, [1.0, 2.0]);
     }
 

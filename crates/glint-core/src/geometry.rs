@@ -122,6 +122,164 @@ impl Triangle {
     }
 }
 
+/// A vertex a mesh's triangles share: its position and normal (in the
+/// scene's frame, or an instanced mesh's own).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Vertex {
+    pub p: [f32; 3],
+    pub n: [f32; 3],
+}
+
+/// [`Face::flags`]: emission leaves the back face too
+/// ([`Triangle::double_sided`]).
+pub const FACE_DOUBLE_SIDED: u32 = 1;
+/// [`Face::flags`]: camera rays pass through the back face
+/// ([`Triangle::camera_culls_back`]).
+pub const FACE_CULLS_CAMERA: u32 = 2;
+/// [`Face::flags`]: flat, its normal the face's at every vertex (a mesh
+/// without normals, whose vertices' normals go unread).
+pub const FACE_FLAT: u32 = 4;
+
+/// A stored triangle: its vertices' indices in [`Geometry::vertices`] and
+/// the rest of what a [`Triangle`] carries (32 bytes where a `Triangle`
+/// is 96: a closed mesh has about half as many vertices as triangles).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
+pub struct Face {
+    pub v: [u32; 3],
+    pub material: u32,
+    pub light: u32,
+    pub uvs: u32,
+    pub colors: u32,
+    /// [`FACE_DOUBLE_SIDED`] | [`FACE_CULLS_CAMERA`] | [`FACE_FLAT`].
+    pub flags: u32,
+}
+
+/// Triangles as indexed vertices: each [`Face`] names three of
+/// `vertices`, which the faces of a mesh share. [`Geometry::triangle`]
+/// gives face `i` as the [`Triangle`] it stands for, bit for bit the
+/// values the triangle held.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Geometry {
+    pub faces: Vec<Face>,
+    pub vertices: Vec<Vertex>,
+}
+
+impl Geometry {
+    pub fn len(&self) -> usize {
+        self.faces.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.faces.is_empty()
+    }
+
+    /// The vertices of face `i`.
+    #[inline]
+    pub fn positions(&self, i: usize) -> [Vec3; 3] {
+        self.faces[i]
+            .v
+            .map(|v| Vec3::from(self.vertices[v as usize].p))
+    }
+
+    /// Face `i` as a [`Triangle`]. A flat face's normal is
+    /// [`Triangle::new`]'s, made unit once more as the load makes every
+    /// vertex normal ([`Geometry::flat_normal`]).
+    #[inline]
+    pub fn triangle(&self, i: usize) -> Triangle {
+        let f = &self.faces[i];
+        let [mut a, mut b, mut c] = f.v.map(|v| self.vertices[v as usize]);
+        if f.flags & FACE_FLAT != 0 {
+            let n = Self::flat_normal([a.p, b.p, c.p].map(Vec3::from)).to_array();
+            (a.n, b.n, c.n) = (n, n, n);
+        }
+        Triangle {
+            p0: a.p,
+            material: f.material,
+            p1: b.p,
+            light: f.light,
+            p2: c.p,
+            double_sided: u32::from(f.flags & FACE_DOUBLE_SIDED != 0),
+            n0: a.n,
+            uvs: f.uvs,
+            n1: b.n,
+            camera_culls_back: u32::from(f.flags & FACE_CULLS_CAMERA != 0),
+            n2: c.n,
+            colors: f.colors,
+        }
+    }
+
+    /// A flat face's normal: `normalize(normalize_or_zero((p1 − p0) ×
+    /// (p2 − p0)))`, the value a triangle made without normals held once
+    /// loaded.
+    pub fn flat_normal(p: [Vec3; 3]) -> Vec3 {
+        (p[1] - p[0])
+            .cross(p[2] - p[0])
+            .normalize_or_zero()
+            .normalize()
+    }
+
+    /// Every face as a [`Triangle`], in order.
+    pub fn triangles(&self) -> impl ExactSizeIterator<Item = Triangle> + '_ {
+        (0..self.len()).map(|i| self.triangle(i))
+    }
+
+    /// Appends `t` as a face of three vertices of its own.
+    pub fn push(&mut self, t: &Triangle) {
+        let v = self.vertices.len() as u32;
+        self.vertices
+            .extend([(t.p0, t.n0), (t.p1, t.n1), (t.p2, t.n2)].map(|(p, n)| Vertex { p, n }));
+        self.faces.push(Face::of(t, [v, v + 1, v + 2]));
+    }
+
+    /// Appends `other`'s faces and vertices (its indices moved past ours).
+    pub fn append(&mut self, other: &Geometry) {
+        let base = self.vertices.len() as u32;
+        self.vertices.extend_from_slice(&other.vertices);
+        self.faces.extend(other.faces.iter().map(|f| Face {
+            v: f.v.map(|v| v + base),
+            ..*f
+        }));
+    }
+
+    /// The triangles, each a face of three vertices of its own.
+    pub fn from_triangles(tris: &[Triangle]) -> Geometry {
+        let mut g = Geometry::default();
+        g.faces.reserve(tris.len());
+        g.vertices.reserve(3 * tris.len());
+        tris.iter().for_each(|t| g.push(t));
+        g
+    }
+
+    /// The bytes its arrays hold (their lengths, not capacities).
+    pub fn bytes(&self) -> usize {
+        self.faces.len() * size_of::<Face>() + self.vertices.len() * size_of::<Vertex>()
+    }
+}
+
+impl Face {
+    /// `t`'s face over vertices `v`.
+    pub fn of(t: &Triangle, v: [u32; 3]) -> Face {
+        Face {
+            v,
+            material: t.material,
+            light: t.light,
+            uvs: t.uvs,
+            colors: t.colors,
+            flags: if t.double_sided != 0 {
+                FACE_DOUBLE_SIDED
+            } else {
+                0
+            } | if t.camera_culls_back != 0 {
+                FACE_CULLS_CAMERA
+            } else {
+                0
+            },
+        }
+    }
+}
+
 /// An analytic sphere; emission leaves its outside.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
@@ -136,14 +294,15 @@ pub struct Sphere {
 /// The centre and radius of the sphere around the bounding box of every
 /// finite triangle vertex and sphere; `None` for an empty scene. (A flat
 /// or point-like scene gets radius 1.)
-pub fn bounding_sphere(triangles: &[Triangle], spheres: &[Sphere]) -> Option<(Vec3, f32)> {
-    bounding_sphere_of(triangles, spheres, &[])
+pub fn bounding_sphere(triangles: &Geometry, spheres: &[Sphere]) -> Option<(Vec3, f32)> {
+    bounding_sphere_of(&triangles.faces, triangles, spheres, &[])
 }
 
-/// [`bounding_sphere`] with more points (the corners of instances' world
-/// boxes).
+/// [`bounding_sphere`] of `faces` (of `geometry`'s) with more points (the
+/// corners of instances' world boxes).
 pub fn bounding_sphere_of(
-    triangles: &[Triangle],
+    faces: &[Face],
+    geometry: &Geometry,
     spheres: &[Sphere],
     points: &[Vec3],
 ) -> Option<(Vec3, f32)> {
@@ -155,9 +314,9 @@ pub fn bounding_sphere_of(
             hi = hi.max(p + r);
         }
     };
-    for t in triangles {
-        for p in [t.p0, t.p1, t.p2] {
-            add(Vec3::from(p), 0.0);
+    for f in faces {
+        for v in f.v {
+            add(Vec3::from(geometry.vertices[v as usize].p), 0.0);
         }
     }
     for s in spheres {

@@ -698,7 +698,7 @@ fn camera_rays_pass_the_back_of_single_sided_faces_and_light_does_not() {
     let kd = Vec3::new(0.8, 0.5, 0.2);
     let l = Vec3::new(0.2, 0.3, 0.4);
     let window = single_sided(0, l);
-    for t in window.triangles() {
+    for t in window.triangles().triangles() {
         let name = &window.material_names()[t.material as usize];
         assert_eq!(t.camera_culls_back, u32::from(name == "window"), "{name}");
     }
@@ -997,7 +997,7 @@ fn alpha_blend_mode_test_cuts_at_its_arrows() {
         // edge, pointing at it).
         let arrow: Vec<Vec3> = scene
             .triangles()
-            .iter()
+            .triangles()
             .filter(|t| t.material == opaque)
             .map(|t| t.vertices())
             .filter(|v| {
@@ -1014,7 +1014,7 @@ fn alpha_blend_mode_test_cuts_at_its_arrows() {
                 dir: Vec3::NEG_Z,
             };
             scene.intersect_camera_ray(&ray).is_some_and(|h| {
-                matches!(h.kind, HitKind::Triangle(i) if scene.triangles()[i as usize].material == bar)
+                matches!(h.kind, HitKind::Triangle(i) if scene.triangles().faces[i as usize].material == bar)
             })
         };
         let heights: Vec<f32> = (0..1870).map(|k| 0.1 + 0.001 * k as f32).collect();

@@ -140,7 +140,7 @@ fn gltf_import_maps_transforms_camera_and_materials() {
     // World = parent · child: p ↦ T(0,0,−5) · R_y(90°) · (T(1,0,0) · S(2) · p).
     // R_y(90°) maps +X to −Z and +Y to +Y: (0,0,0) ↦ (1,0,0) ↦ (0,0,−1) ↦
     // (0,0,−6); (1,0,0) ↦ (3,0,0) ↦ (0,0,−8); (0,1,0) ↦ (1,2,0) ↦ (0,2,−6).
-    let t = &scene.triangles()[0];
+    let t = &scene.triangles().triangle(0);
     let [a, b, c] = t.vertices();
     assert!(close(a, vec3(0.0, 0.0, -6.0)), "{a}");
     assert!(close(b, vec3(0.0, 0.0, -8.0)), "{b}");
@@ -756,7 +756,7 @@ fn layer_textures_load_into_their_slots_and_rows() {
     ] {
         assert_eq!((mt.slot(slot), mt.row(slot)), (texture, row), "{slot:?}");
     }
-    let uv = scene.triangle_uvs()[scene.triangles()[0].uvs as usize];
+    let uv = scene.triangle_uvs()[scene.triangles().faces[0].uvs as usize];
     // TEXCOORD_0 = (0, 0), (1, 0), (0, 1); TEXCOORD_1 starts at (0.1, 0.2).
     assert_eq!(uv.rows[0][1], [1.0, 0.0]);
     assert_eq!(uv.rows[1][0], [0.1, 0.2]);
@@ -793,7 +793,7 @@ fn gltf_textures_transforms_and_specular_glossiness_load() {
     assert_eq!(scene.material_textures()[tex].slot(Slot::BaseColor), 0);
     let t = scene
         .triangles()
-        .iter()
+        .triangles()
         .find(|t| t.material == tex as u32)
         .unwrap();
     let mt = scene.material_textures()[tex];

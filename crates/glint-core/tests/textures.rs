@@ -241,7 +241,7 @@ fn an_emissive_texture_emits_exactly_its_texels() {
     };
     let lights: Vec<_> = scene
         .triangles()
-        .iter()
+        .triangles()
         .filter(|t| t.light != glint_core::scene::NO_LIGHT)
         .collect();
     assert_eq!(
@@ -441,7 +441,9 @@ fn real_normal_maps_stay_in_the_geometric_hemisphere() {
                 };
                 let sp = scene.surface(&ray, &hit);
                 let t = match hit.kind {
-                    glint_core::ray::HitKind::Triangle(i) => &scene.triangles()[i as usize],
+                    glint_core::ray::HitKind::Triangle(i) => {
+                        &scene.triangles().triangle(i as usize)
+                    }
                     _ => continue,
                 };
                 if scene.material_textures()[t.material as usize].slot(Slot::Normal)

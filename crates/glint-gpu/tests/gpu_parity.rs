@@ -1202,7 +1202,12 @@ fn images_match_cpu_within_noise() {
                     ..LoadOptions::default()
                 };
                 let scene = load_scene(path, &opts).unwrap();
-                assert!(scene.triangles().iter().any(|t| t.camera_culls_back != 0));
+                assert!(
+                    scene
+                        .triangles()
+                        .triangles()
+                        .any(|t| t.camera_culls_back != 0)
+                );
                 scene
             }
             "glass" => {
@@ -2075,8 +2080,11 @@ fn traversal_matches_cpu_bit_for_bit(scene: &Scene, seed: u32) {
     use glint_core::ray::{HitKind, NO_INSTANCE, Ray};
     let ctx = ctx();
     // The drawn triangles in world space, for the rays' targets.
-    let mut drawn: Vec<glint_core::scene::Triangle> =
-        scene.triangles()[..scene.own_triangles()].to_vec();
+    let mut drawn: Vec<glint_core::scene::Triangle> = scene
+        .triangles()
+        .triangles()
+        .take(scene.own_triangles())
+        .collect();
     if let Some(inst) = scene.instances() {
         for (k, i) in inst.instances.iter().enumerate() {
             let m = &inst.meshes[i.mesh as usize];
@@ -2128,6 +2136,7 @@ fn traversal_matches_cpu_bit_for_bit(scene: &Scene, seed: u32) {
         &packed.instances[..]
     };
     let b = |v: bool| if v { 1.0 } else { 0.0 };
+    let triangles: Vec<glint_core::scene::Triangle> = scene.triangles().triangles().collect();
     let out = glint_gpu::compute::run_kernel_specialised(
         &ctx,
         &glint_gpu::shader::bvh_parity_source(glint_core::bvh::instances::deepest_tree(
@@ -2136,7 +2145,7 @@ fn traversal_matches_cpu_bit_for_bit(scene: &Scene, seed: u32) {
         )),
         "bvh_parity",
         &[
-            bytemuck::cast_slice(scene.triangles()),
+            bytemuck::cast_slice(&triangles),
             bytemuck::cast_slice(&packed.nodes),
             bytemuck::cast_slice(&packed.leaves),
             bytemuck::cast_slice(&queries),

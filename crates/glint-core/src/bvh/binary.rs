@@ -8,7 +8,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::Vec3A;
 use rayon::prelude::*;
 
-use crate::geometry::Triangle;
+use crate::geometry::Geometry;
 
 /// A flattened node. Interior (`count == 0`): children at `left_first` and
 /// `left_first + 1`. Leaf: triangles `left_first .. left_first + count`.
@@ -70,12 +70,13 @@ impl Aabb {
 
 /// Builds the tree over `tris`; returns its nodes and the triangle order
 /// they expect.
-pub fn build(tris: &[Triangle]) -> (Vec<BvhNode>, Vec<u32>) {
+pub fn build(tris: &Geometry) -> (Vec<BvhNode>, Vec<u32>) {
     let mut boxes = crate::huge_pages::with_capacity(tris.len());
-    tris.par_iter()
-        .map(|t| {
+    (0..tris.len())
+        .into_par_iter()
+        .map(|i| {
             let mut b = Aabb::EMPTY;
-            t.vertices().iter().for_each(|&p| b.grow(p));
+            tris.positions(i).iter().for_each(|&p| b.grow(p));
             b
         })
         .collect_into_vec(&mut boxes);

@@ -10,12 +10,10 @@
 //! The GPU traverses the same trees (`shaders/bvh_instances.wgsl`'s
 //! `instances_intersect`), from one node array that [`pack`] lays out.
 
-use glam::Vec3;
-
 use super::Bvh;
 use super::binary::{Aabb, build_over_boxes};
 use super::wide::{GpuWideNode, LEAF, WideBvh, stack_for};
-use crate::geometry::Triangle;
+use crate::geometry::Geometry;
 use crate::instance::{Instance, affine_apply};
 use crate::ray::{Hit, HitKind, Ray};
 
@@ -51,7 +49,7 @@ impl Instances {
     pub fn build(
         meshes: Vec<InstancedMesh>,
         instances: Vec<Instance>,
-        triangles: &[Triangle],
+        triangles: &Geometry,
     ) -> Option<Self> {
         if instances.is_empty() {
             return None;
@@ -125,12 +123,11 @@ impl Instances {
 
 /// The world box of an instance: its mesh's vertices through the instance
 /// transform (tighter than the transformed corners of the mesh's box).
-fn world_box(inst: &Instance, mesh: &InstancedMesh, triangles: &[Triangle]) -> Aabb {
+fn world_box(inst: &Instance, mesh: &InstancedMesh, triangles: &Geometry) -> Aabb {
     let mut b = Aabb::EMPTY;
-    let tris = &triangles[mesh.first as usize..(mesh.first + mesh.count) as usize];
-    for t in tris {
-        for p in [t.p0, t.p1, t.p2] {
-            b.grow(affine_apply(&inst.world_from_object, Vec3::from(p), 1.0));
+    for i in mesh.first as usize..(mesh.first + mesh.count) as usize {
+        for p in triangles.positions(i) {
+            b.grow(affine_apply(&inst.world_from_object, p, 1.0));
         }
     }
     b

@@ -9,7 +9,7 @@ pub mod wide;
 
 pub use binary::{BVH_STACK, BvhNode};
 
-use crate::geometry::Triangle;
+use crate::geometry::Geometry;
 use crate::ray::{Hit, Ray};
 use wide::WideBvh;
 
@@ -27,9 +27,9 @@ impl Bvh {
     /// Builds the tree over `tris` and puts them in the order its leaves
     /// name them (so that the collapse packs each leaf's triangles from
     /// consecutive memory).
-    pub fn build_in_order(tris: &mut [Triangle]) -> Bvh {
+    pub fn build_in_order(tris: &mut Geometry) -> Bvh {
         let (nodes, order) = binary::build(tris);
-        put_in_order(tris, order);
+        put_in_order(&mut tris.faces, order);
         let wide = WideBvh::collapse(&nodes, tris);
         Bvh {
             wide,
@@ -112,10 +112,10 @@ mod tests {
             };
             let brute = scene
                 .triangles()
-                .iter()
+                .triangles()
                 .enumerate()
                 .filter_map(|(k, t)| {
-                    crate::ray::intersect_triangle(&ray, t, 0.0, f32::INFINITY).map(|h| (h.0, k))
+                    crate::ray::intersect_triangle(&ray, &t, 0.0, f32::INFINITY).map(|h| (h.0, k))
                 })
                 .min_by(|a, b| a.0.total_cmp(&b.0));
             let fast = bvh.intersect(&ray, 0.0, f32::INFINITY);

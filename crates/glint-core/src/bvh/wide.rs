@@ -18,7 +18,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::{BVec4A, Vec3, Vec4};
 
 use super::binary::{BVH_STACK, BvhNode};
-use crate::geometry::Triangle;
+use crate::geometry::Geometry;
 use crate::ray::{Hit, HitKind, NO_INSTANCE, Ray};
 use rayon::prelude::*;
 
@@ -185,7 +185,7 @@ impl WideBvh {
     /// takes the children of its largest-area interior children until it
     /// has four (the collapse of Wald et al. 2008, "Getting rid of
     /// packets"). Hits name triangles by their place in `tris`.
-    pub fn collapse(nodes: &[BvhNode], tris: &[Triangle]) -> WideBvh {
+    pub fn collapse(nodes: &[BvhNode], tris: &Geometry) -> WideBvh {
         Self::collapse_over(nodes, Some(tris))
     }
 
@@ -197,7 +197,7 @@ impl WideBvh {
         Self::collapse_over(nodes, None)
     }
 
-    fn collapse_over(nodes: &[BvhNode], tris: Option<&[Triangle]>) -> WideBvh {
+    fn collapse_over(nodes: &[BvhNode], tris: Option<&Geometry>) -> WideBvh {
         let mut w = WideBvh::default();
         let leaves = nodes.iter().filter(|n| n.count > 0).count();
         w.leaf_triangles.reserve(leaves);
@@ -269,7 +269,7 @@ impl WideBvh {
 
     /// Packs each leaf's triangles four to a packet, the leaves' packets
     /// in leaf order (in parallel: each packet is one leaf's range).
-    fn pack_leaves(&mut self, tris: &[Triangle]) {
+    fn pack_leaves(&mut self, tris: &Geometry) {
         let mut ranges = Vec::new();
         self.leaves.reserve(self.leaf_triangles.len());
         for &[first, count] in &self.leaf_triangles {
@@ -291,7 +291,7 @@ impl WideBvh {
                     index: [u32::MAX; 4],
                 };
                 for (lane, i) in range.enumerate() {
-                    let [p0, p1, p2] = tris[i as usize].vertices();
+                    let [p0, p1, p2] = tris.positions(i as usize);
                     let (e1, e2) = (p1 - p0, p2 - p0);
                     for a in 0..3 {
                         p.p0[a][lane] = p0[a];
@@ -313,6 +313,13 @@ impl WideBvh {
 
     pub fn node_count(&self) -> usize {
         self.nodes.len()
+    }
+
+    /// The bytes its arrays hold: nodes, leaf ranges and packets.
+    pub fn bytes(&self) -> usize {
+        self.nodes.len() * size_of::<WideNode>()
+            + (self.leaves.len() + self.leaf_triangles.len()) * size_of::<[u32; 2]>()
+            + self.packets.len() * size_of::<TrianglePacket>()
     }
 
     /// The nodes as the GPU reads them, root first.
@@ -504,7 +511,7 @@ mod tests {
 
     use super::{EMPTY_CHILD, LEAF, SHALLOW, WideBvh};
     use crate::bvh::{Bvh, binary};
-    use crate::geometry::Triangle;
+    use crate::geometry::{Geometry, Triangle};
     use crate::ray::{HitKind, Ray, intersect_triangle};
     use crate::rng::SampleStream;
 
@@ -516,8 +523,9 @@ mod tests {
     /// barycentrics of brute force over the scalar Möller–Trumbore test,
     /// and the same occlusion; returns how many hit and the tree's depth.
     fn matches_brute_force(tris: &[Triangle], rays: u32) -> (u32, usize) {
-        let mut tris = tris.to_vec();
-        let bvh = Bvh::build_in_order(&mut tris).wide;
+        let mut geometry = Geometry::from_triangles(tris);
+        let bvh = Bvh::build_in_order(&mut geometry).wide;
+        let tris: Vec<Triangle> = geometry.triangles().collect();
         let mut hits = 0;
         for i in 0..rays {
             let mut r = SampleStream::new(3, i, 0);
@@ -652,11 +660,14 @@ mod tests {
     #[test]
     fn the_wide_traversal_finds_the_scalar_hits() {
         let one_leaf = soup(3, 1, 1.0, 0.1);
-        assert_eq!(binary::build(&one_leaf).0.len(), 1);
+        assert_eq!(
+            binary::build(&Geometry::from_triangles(&one_leaf)).0.len(),
+            1
+        );
         assert!(matches_brute_force(&one_leaf, 4000).0 > 400);
 
         let overlapping = same_box(9);
-        let (nodes, _) = binary::build(&overlapping);
+        let (nodes, _) = binary::build(&Geometry::from_triangles(&overlapping));
         assert!(nodes.iter().any(|n| n.count > 4), "{nodes:?}");
         assert!(matches_brute_force(&overlapping, 4000).0 > 400);
 

@@ -24,7 +24,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
 use crate::brdf::Material;
-use crate::geometry::{NO_LIGHT, Sphere, Triangle, TriangleUvs};
+use crate::geometry::{Geometry, NO_LIGHT, Sphere, TriangleUvs};
 use crate::texture::{MaterialTextures, Textures};
 pub use environment_map::EnvironmentMap;
 pub use punctual::PunctualLight;
@@ -92,7 +92,7 @@ fn set_probabilities(lights: &mut [Light], weight: &[f64]) {
 /// (`Scene::surfaces`).
 #[derive(Clone, Copy, Debug)]
 pub struct Surfaces<'a> {
-    pub triangles: &'a [Triangle],
+    pub triangles: &'a Geometry,
     pub spheres: &'a [Sphere],
     pub materials: &'a [Material],
     pub punctual: &'a [PunctualLight],
@@ -265,7 +265,12 @@ impl LightSet {
     /// `emitters.triangle_emission`, each one's mean radiance) and sphere,
     /// writing each one's light index back into it, the environment and the
     /// punctual lights.
-    pub fn build(triangles: &mut [Triangle], spheres: &mut [Sphere], emitters: &Emitters) -> Self {
+    pub fn build(
+        triangles: &mut Geometry,
+        own: usize,
+        spheres: &mut [Sphere],
+        emitters: &Emitters,
+    ) -> Self {
         let Emitters {
             triangle_emission,
             materials,
@@ -288,9 +293,10 @@ impl LightSet {
             power.push(p);
             (lights.len() - 1) as u32
         };
-        for (i, t) in triangles.iter_mut().enumerate() {
+        for i in 0..own {
             let e = triangle_emission[i];
-            t.light = add(LightKind::Triangle, i, triangle::power(t, luminance(e)));
+            let p = triangle::power(&triangles.triangle(i), luminance(e));
+            triangles.faces[i].light = add(LightKind::Triangle, i, p);
         }
         for (i, s) in spheres.iter_mut().enumerate() {
             let e = materials[s.material as usize].emission;
@@ -370,7 +376,7 @@ impl LightSet {
     pub fn sample_light(s: &Surfaces, light: &Light, p: Vec3, u: [f32; 2]) -> Option<LightSample> {
         let i = light.index as usize;
         match light.kind()? {
-            LightKind::Triangle => triangle::sample(s, &s.triangles[i], light.pmf, p, u),
+            LightKind::Triangle => triangle::sample(s, &s.triangles.triangle(i), light.pmf, p, u),
             LightKind::Sphere => {
                 let sph = &s.spheres[i];
                 let e = s.materials[sph.material as usize].emission;
@@ -397,7 +403,7 @@ impl LightSet {
         };
         let i = l.index as usize;
         match l.kind() {
-            Some(LightKind::Triangle) => triangle::pdf(&s.triangles[i], l.pmf, p, y, ng),
+            Some(LightKind::Triangle) => triangle::pdf(&s.triangles.triangle(i), l.pmf, p, y, ng),
             Some(LightKind::Sphere) => sphere::pdf(&s.spheres[i], l.pmf, p),
             Some(LightKind::Environment) => environment::pdf(l.pmf),
             Some(LightKind::Point | LightKind::Spot | LightKind::Directional) => punctual::pdf(),
@@ -642,7 +648,9 @@ mod tests {
                 ls.wi
             };
             let ng = match kind {
-                LightKind::Triangle => scene.triangles()[chosen.index as usize]
+                LightKind::Triangle => scene
+                    .triangles()
+                    .triangle(chosen.index as usize)
                     .area_normal()
                     .normalize(),
                 LightKind::Sphere => {

@@ -11,7 +11,7 @@ use crate::coverage::Coverage;
 use crate::light::{EnvironmentLight, EnvironmentMap, LightSet, PunctualLight};
 use crate::texture::{MaterialTextures, Textures};
 
-use super::{Scene, Sphere, Studio, Triangle, TriangleColors, TriangleUvs};
+use super::{Geometry, Scene, Sphere, Studio, TriangleColors, TriangleUvs};
 
 impl Scene {
     pub fn camera(&self) -> Camera {
@@ -36,9 +36,22 @@ impl Scene {
         &self.spheres
     }
 
-    /// In BVH order.
-    pub fn triangles(&self) -> &[Triangle] {
+    /// In BVH order, as faces over shared vertices
+    /// ([`Geometry::triangle`] gives one as a [`super::Triangle`]).
+    pub fn triangles(&self) -> &Geometry {
         &self.triangles
+    }
+
+    /// The bytes the CPU holds of its triangles: the faces, the vertices
+    /// and the trees over them (the scene's own and the instanced
+    /// meshes', with the top tree), not the per-triangle texture
+    /// coordinates and colours of textured meshes.
+    pub fn triangle_bytes(&self) -> usize {
+        self.triangles.bytes()
+            + self.bvh.as_ref().map_or(0, |b| b.wide.bytes())
+            + self.instances.as_ref().map_or(0, |i| {
+                i.top.bytes() + i.meshes.iter().map(|m| m.bvh.wide.bytes()).sum::<usize>()
+            })
     }
 
     /// The tree over the scene's own triangles; `None` without any.
@@ -70,14 +83,14 @@ impl Scene {
     /// The centre and radius of the sphere around the bounds of everything
     /// drawn (instances where they stand); `None` for an empty scene.
     pub fn bounding_sphere(&self) -> Option<(glam::Vec3, f32)> {
-        let own = &self.triangles[..self.own_triangles];
+        let own = &self.triangles.faces[..self.own_triangles];
         let corners: Vec<glam::Vec3> = self
             .instances
             .iter()
             .flat_map(|i| &i.boxes)
             .flat_map(|b| [b.min.into(), b.max.into()])
             .collect();
-        crate::geometry::bounding_sphere_of(own, &self.spheres, &corners)
+        crate::geometry::bounding_sphere_of(own, &self.triangles, &self.spheres, &corners)
     }
 
     /// The emitters light sampling chooses from.

@@ -13,7 +13,9 @@ use crate::bvh::instances::{InstancedMesh, Instances};
 use crate::camera::Camera;
 use crate::coverage::Coverage;
 use crate::error::SceneError;
-pub use crate::geometry::{NO_LIGHT, NO_UV, Sphere, Triangle, TriangleColors, TriangleUvs};
+pub use crate::geometry::{
+    Geometry, NO_LIGHT, NO_UV, Sphere, Triangle, TriangleColors, TriangleUvs,
+};
 use crate::light::{
     Emitters, Environment, EnvironmentLight, EnvironmentMap, EnvironmentShare, LightSet,
     PunctualLight, Surfaces,
@@ -67,7 +69,7 @@ pub struct Scene {
     /// The scene's own triangles in world space, in BVH order (the first
     /// `own_triangles`), then each instanced mesh's in its own frame
     /// ([`Instances`]).
-    triangles: Vec<Triangle>,
+    triangles: Geometry,
     own_triangles: usize,
     /// `None` for a scene without triangles of its own: no BVH is built.
     bvh: Option<Bvh>,
@@ -148,6 +150,7 @@ impl Scene {
             coverage,
             triangle_colors,
             meshes,
+            geometry,
             instances,
             mut warnings,
             triangle_capacity,
@@ -164,13 +167,21 @@ impl Scene {
         }
         check_materials(&materials, &mut warnings)?;
         check_spheres(&spheres, materials.len() as u32)?;
-        let kept = kept_triangles(triangles, materials.len() as u32, &mut warnings)?;
+        let mut geometry = geometry;
+        if !triangles.is_empty() {
+            geometry.append(&Geometry::from_triangles(&triangles));
+        }
+        drop(triangles);
+        let kept = kept_triangles(geometry, materials.len() as u32, &mut warnings)?;
         let meshes = meshes
             .into_iter()
             .map(|tris| kept_triangles(tris, materials.len() as u32, &mut warnings))
             .collect::<Result<Vec<_>, _>>()?;
         if let Some(cap) = &triangle_capacity {
-            check_capacity(kept.len() + meshes.iter().map(Vec::len).sum::<usize>(), cap)?;
+            check_capacity(
+                kept.len() + meshes.iter().map(Geometry::len).sum::<usize>(),
+                cap,
+            )?;
         }
         let (names, materials): (Vec<String>, Vec<Material>) = materials.into_iter().unzip();
         let (bvh, mut triangles) = if kept.is_empty() {
@@ -524,6 +535,7 @@ impl Scene {
     fn update_emissive_texel_means(&mut self) {
         self.emissive_texel_means = self
             .triangles
+            .faces
             .iter()
             .map(|t| match self.material_textures.get(t.material as usize) {
                 Some(mt) if t.uvs != NO_UV => mean_emissive_texels(
@@ -540,7 +552,7 @@ impl Scene {
     /// its emissive texels' mean; none where no ray ever meets it
     /// ([`Coverage::is_invisible`]), so the light choice skips it.
     fn mean_triangle_emission(&self, i: usize) -> Vec3 {
-        let m = self.triangles[i].material as usize;
+        let m = self.triangles.faces[i].material as usize;
         if self.coverage.get(m).is_some_and(Coverage::is_invisible) {
             return Vec3::ZERO;
         }
@@ -629,7 +641,8 @@ impl Scene {
             radius,
         };
         LightSet::build(
-            &mut self.triangles[..self.own_triangles],
+            &mut self.triangles,
+            self.own_triangles,
             &mut self.spheres,
             &emitters,
         )
@@ -641,7 +654,11 @@ pub struct SceneParts {
     pub camera: Camera,
     pub materials: Vec<(String, Material)>,
     pub spheres: Vec<Sphere>,
+    /// Triangles given one by one (each stored over three vertices of
+    /// its own), after `geometry`'s.
     pub triangles: Vec<Triangle>,
+    /// Triangles as faces over shared vertices.
+    pub geometry: Geometry,
     pub environment: Option<EnvironmentLight>,
     pub environment_map: Option<EnvironmentMap>,
     pub punctual_lights: Vec<PunctualLight>,
@@ -650,7 +667,7 @@ pub struct SceneParts {
     pub triangle_colors: Vec<TriangleColors>,
     /// Instanced meshes, each's triangles in its own frame (wound for the
     /// sign of its instances' determinant).
-    pub meshes: Vec<Vec<Triangle>>,
+    pub meshes: Vec<Geometry>,
     /// Instances: a mesh of `meshes` and its world transform.
     pub instances: Vec<(u32, Mat4)>,
     pub warnings: Vec<String>,
@@ -668,6 +685,7 @@ impl SceneParts {
             materials: Vec::new(),
             spheres: Vec::new(),
             triangles: Vec::new(),
+            geometry: Geometry::default(),
             meshes: Vec::new(),
             instances: Vec::new(),
             environment: None,
@@ -703,9 +721,9 @@ fn check_capacity(stored: usize, cap: &TriangleCapacity) -> Result<(), SceneErro
 /// their instances; an instance of a mesh with no triangle left, or with
 /// a singular transform (a zero scale), draws nothing and is dropped.
 fn instanced(
-    meshes: Vec<Vec<Triangle>>,
+    meshes: Vec<Geometry>,
     instances: &[(u32, Mat4)],
-    triangles: &mut Vec<Triangle>,
+    triangles: &mut Geometry,
 ) -> Result<Option<Instances>, SceneError> {
     let mut index_of = vec![None; meshes.len()];
     let mut kept_meshes = Vec::new();
@@ -715,7 +733,7 @@ fn instanced(
         }
         let bvh = Bvh::build_in_order(&mut kept);
         let first = triangles.len() as u32;
-        triangles.extend_from_slice(&kept);
+        triangles.append(&kept);
         index_of[m] = Some(kept_meshes.len() as u32);
         kept_meshes.push(InstancedMesh {
             first,

@@ -65,7 +65,7 @@ impl Scene {
         let HitKind::Triangle(i) = hit.kind else {
             return false;
         };
-        let tri = &self.triangles[i as usize];
+        let tri = &self.triangles.faces[i as usize];
         let Some(c) = self.coverage.get(tri.material as usize) else {
             return false;
         };
@@ -130,12 +130,12 @@ impl Scene {
     /// Triangle `i` in world space: as stored for the scene's own, through
     /// its instance's transform for an instanced mesh's.
     pub fn hit_triangle(&self, i: u32, instance: u32) -> Triangle {
-        let t = &self.triangles[i as usize];
+        let t = self.triangles.triangle(i as usize);
         match &self.instances {
             Some(inst) if instance != NO_INSTANCE => {
-                inst.instances[instance as usize].world_triangle(t)
+                inst.instances[instance as usize].world_triangle(&t)
             }
-            _ => *t,
+            _ => t,
         }
     }
 
@@ -173,7 +173,7 @@ impl Scene {
         let HitKind::Triangle(i) = hit.kind else {
             return m;
         };
-        let t = &self.triangles[i as usize];
+        let t = &self.triangles.faces[i as usize];
         if t.uvs == NO_UV || !mt.is_textured() {
             return m;
         }

@@ -3,6 +3,7 @@
 
 use bytemuck::Pod;
 use glint_core::bvh::instances::pack;
+use glint_core::geometry::Geometry;
 use glint_core::scene::Scene;
 use wgpu::util::DeviceExt;
 
@@ -224,31 +225,34 @@ pub(crate) fn triangles_per_binding(ctx: &GpuContext) -> u64 {
 }
 
 /// The triangles over [`TRIANGLE_BINDINGS`] bindings, in order,
-/// [`triangles_per_binding`] each; more than they hold together is a
-/// [`GpuError::BufferTooLarge`] that counts them all.
+/// [`triangles_per_binding`] each, as the kernel's `Triangle`s (each
+/// binding's made from the faces and vertices as it is uploaded); more
+/// than they hold together is a [`GpuError::BufferTooLarge`] that counts
+/// them all.
 fn split_triangles(
     ctx: &GpuContext,
-    triangles: &[Triangle],
+    triangles: &Geometry,
 ) -> Result<[wgpu::Buffer; TRIANGLE_BINDINGS], GpuError> {
     let per = triangles_per_binding(ctx);
     let size = std::mem::size_of::<Triangle>() as u64;
-    if triangles.len() as u64 > per * TRIANGLE_BINDINGS as u64 {
+    let n = triangles.len() as u64;
+    if n > per * TRIANGLE_BINDINGS as u64 {
         return Err(GpuError::BufferTooLarge {
             buffer: "triangles (over 4 bindings)",
-            size: triangles.len() as u64 * size,
+            size: n * size,
             limit: per * size,
             adapter: ctx.adapter_name.clone(),
         });
     }
-    let mut chunks = triangles.chunks(per as usize);
     let names = ["triangles", "triangles_1", "triangles_2", "triangles_3"];
     let mut out = Vec::with_capacity(TRIANGLE_BINDINGS);
-    for name in names {
-        let chunk = chunks.next().unwrap_or(&[]);
+    for (k, name) in names.into_iter().enumerate() {
+        let range = (k as u64 * per).min(n) as usize..((k as u64 + 1) * per).min(n) as usize;
+        let chunk: Vec<Triangle> = range.map(|i| triangles.triangle(i)).collect();
         out.push(storage::<Triangle>(
             ctx,
             name,
-            chunk,
+            &chunk,
             wgpu::BufferUsages::COPY_DST,
         )?);
     }

@@ -37,7 +37,11 @@ pub(super) fn constants(
         ("HAS_COVERAGE", b(!scene.coverage().is_empty())),
         (
             "HAS_CAMERA_CULLING",
-            b(scene.triangles().iter().any(|t| t.camera_culls_back != 0)),
+            b(scene
+                .triangles()
+                .faces
+                .iter()
+                .any(|f| f.flags & glint_core::geometry::FACE_CULLS_CAMERA != 0)),
         ),
         ("HAS_VERTEX_COLORS", b(!scene.triangle_colors().is_empty())),
         (

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use super::gerr;
 use crate::builder::Builder;
 use crate::error::SceneError;
-use crate::geometry::{TriangleColors, TriangleUvs};
+use crate::geometry::{TriangleColors, TriangleUvs, Vertex};
 use crate::texture::{NO_TEXTURE, SLOTS, Slot, TextureRef, UV_ROWS, uv_rows};
 use crate::transform::MeshTransform;
 
@@ -48,6 +48,16 @@ impl Primitive {
             return Err(gerr(path, format!("{at}: position {bad} is not finite")));
         }
         let normals: Option<Vec<Vec3>> = reader.read_normals().map(|n| n.map(Vec3::from).collect());
+        if let Some(n) = normals.as_ref().filter(|n| n.len() != positions.len()) {
+            return Err(gerr(
+                path,
+                format!(
+                    "{at}: NORMAL has {} elements and POSITION {}: a primitive's attributes must have one each per vertex",
+                    n.len(),
+                    positions.len()
+                ),
+            ));
+        }
         let uvs = if refs.is_some() {
             let read = |set: u32| -> Option<Vec<[f32; 2]>> {
                 reader
@@ -152,13 +162,19 @@ impl Primitive {
         }
     }
 
-    /// Pushes the triangles transformed by `xf` with `material`, and the
-    /// UV rows of its slots (`refs`, [`uv_rows`]) where the primitive has
-    /// texture coordinates.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
     }
 
+    /// The vertices [`Self::push_triangles`] pushes: its positions.
+    pub fn vertex_count(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Pushes the triangles transformed by `xf` with `material`, and the
+    /// UV rows of its slots (`refs`, [`uv_rows`]) where the primitive has
+    /// texture coordinates: the vertices once, then the faces over them,
+    /// flat where it has no normals.
     pub fn push_triangles(
         &self,
         xf: &MeshTransform,
@@ -166,21 +182,23 @@ impl Primitive {
         material: u32,
         b: &mut Builder,
     ) {
+        let base = self.push_vertices(xf, b);
+        let flat = self.normals.is_none();
+        // The face over vertices `f`, wound for `xf`'s sign.
+        let face = |f: &[u32]| {
+            let [v0, v1, v2] = [f[0], f[1], f[2]].map(|v| base + v);
+            if xf.flip { [v0, v2, v1] } else { [v0, v1, v2] }
+        };
         // The material's loader has reported rows past UV_ROWS.
         let rows = refs.map(|r| uv_rows(r).rows);
         let (Some(sets), Some(rows)) = (&self.uvs, &rows) else {
-            // Untextured: each triangle on its own, on all threads.
-            let make = b.triangle_maker(material);
-            b.extend_triangles(self.indices.par_chunks_exact(3).map(|f| {
-                let (p, n) = self.wound_face(xf, f);
-                make(p, n)
-            }));
+            // Untextured: the faces on all threads.
+            b.push_faces(self.indices.par_chunks_exact(3).map(face), material, flat);
             return;
         };
         for (fi, f) in self.indices.chunks_exact(3).enumerate() {
-            let (p, n) = self.wound_face(xf, f);
             let tuv = self.triangle_uvs(sets, rows, xf, fi, f);
-            b.push_triangle_with_uvs(p, n, tuv, material);
+            b.push_face_with_uvs(face(f), tuv, material, flat);
             if let Some(c) = &self.colors {
                 let mut rgba = [0, 1, 2].map(|k| c[f[k] as usize]);
                 // The winding flip swaps vertices 1 and 2.
@@ -192,14 +210,17 @@ impl Primitive {
         }
     }
 
-    /// Face `f`'s vertices and normals under `xf`, wound for its sign.
-    fn wound_face(&self, xf: &MeshTransform, f: &[u32]) -> ([Vec3; 3], Option<[Vec3; 3]>) {
-        let p = [0, 1, 2].map(|k| xf.point(self.positions[f[k] as usize]));
-        let n = self
-            .normals
-            .as_ref()
-            .map(|ns| [0, 1, 2].map(|k| xf.normal(ns[f[k] as usize])));
-        xf.wind(p, n)
+    /// Pushes the positions under `xf` with their normals (none, unread,
+    /// without normals), on all threads; returns the first one's index.
+    fn push_vertices(&self, xf: &MeshTransform, b: &mut Builder) -> u32 {
+        let normal = |k: usize| match &self.normals {
+            Some(ns) => xf.normal(ns[k]).into(),
+            None => [0.0; 3],
+        };
+        b.push_vertices(self.positions.par_iter().enumerate().map(|(k, &p)| Vertex {
+            p: xf.point(p).into(),
+            n: normal(k),
+        }))
     }
 
     /// Face `fi`'s (vertices `f`) UVs of every row, transformed at the

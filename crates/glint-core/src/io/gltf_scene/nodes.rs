@@ -80,9 +80,9 @@ pub(super) fn append_document(
         Source::Builtin => None,
     };
     let mut loader = TextureLoader::new(buffers, base, path);
-    let (instance, flattened) = instanced_meshes(doc, append.instancing);
+    let (instance, (faces, vertices)) = instanced_meshes(doc, append.instancing);
     // Once for every copy, not node by node as the traversal meets them.
-    b.reserve_triangles(flattened);
+    b.reserve_geometry(faces, vertices);
     let mut import = DocumentImport {
         doc,
         buffers,
@@ -147,45 +147,46 @@ pub(super) fn append_document(
     Ok(import.cameras)
 }
 
-/// Triangles `mesh` declares: its primitives' indices, or vertices,
-/// over 3.
-fn declared_triangles(mesh: &gltf::Mesh) -> u64 {
+/// The triangles `mesh` declares (its primitives' indices, or vertices,
+/// over 3) and the vertices they are stored over.
+fn declared(mesh: &gltf::Mesh) -> (u64, u64) {
     mesh.primitives()
         .map(|p| {
-            (match p.indices() {
-                Some(i) => i.count(),
-                None => p.get(&gltf::Semantic::Positions).map_or(0, |a| a.count()),
-            } / 3) as u64
+            let positions = p.get(&gltf::Semantic::Positions).map_or(0, |a| a.count());
+            let faces = p.indices().map_or(positions, |i| i.count()) / 3;
+            (faces as u64, positions as u64)
         })
-        .sum()
+        .fold((0, 0), |(f, v), (pf, pv)| (f + pf, v + pv))
 }
 
 /// Per mesh of `doc`: whether `instancing` stores it once, from its
 /// triangles (its primitives' indices, or vertices, over 3) and how many
 /// times the document's nodes draw it (instances included); and how many
-/// triangles the copies of the others hold (the nodes of every scene:
-/// room to reserve, not a count to check).
-fn instanced_meshes(doc: &gltf::Document, instancing: Instancing) -> (Vec<bool>, usize) {
+/// triangles and vertices the copies of the others hold (the nodes of
+/// every scene: room to reserve, not a count to check).
+fn instanced_meshes(doc: &gltf::Document, instancing: Instancing) -> (Vec<bool>, (usize, usize)) {
     let mut draws = vec![0u64; doc.meshes().len()];
     for node in doc.nodes() {
         if let Some(mesh) = node.mesh() {
             draws[mesh.index()] += draws_of(&node, doc) as u64;
         }
     }
-    let mut flattened = 0u64;
+    let (mut faces, mut vertices) = (0u64, 0u64);
     let instance = doc
         .meshes()
         .map(|m| {
-            let triangles = declared_triangles(&m);
+            let (triangles, corners) = declared(&m);
             let draws = draws[m.index()];
             let instanced = instancing.instances(triangles, draws);
             if !instanced {
-                flattened = flattened.saturating_add(triangles.saturating_mul(draws));
+                faces = faces.saturating_add(triangles.saturating_mul(draws));
+                vertices = vertices.saturating_add(corners.saturating_mul(draws));
             }
             instanced
         })
         .collect();
-    (instance, usize::try_from(flattened).unwrap_or(usize::MAX))
+    let room = |n: u64| usize::try_from(n).unwrap_or(usize::MAX);
+    (instance, (room(faces), room(vertices)))
 }
 
 /// The scene `index` of the file, or its default scene (the first without
@@ -300,11 +301,11 @@ impl DocumentImport<'_> {
         let id = if emits {
             None
         } else {
-            let own = std::mem::take(&mut b.triangles);
+            let own = std::mem::take(&mut b.geometry);
             let stored = self.primitives(mesh, &[MeshTransform::object_space(flip)], b);
-            let triangles = std::mem::replace(&mut b.triangles, own);
+            let geometry = std::mem::replace(&mut b.geometry, own);
             stored?;
-            b.meshes.push(triangles);
+            b.meshes.push(geometry);
             Some(b.meshes.len() as u32 - 1)
         };
         self.instanced.insert((mesh.index(), flip), id);
@@ -334,7 +335,7 @@ impl DocumentImport<'_> {
             }
             let (material, refs) = self.primitive_material(&prim, b);
             let p = Primitive::read(&prim, self.buffers, refs.as_ref(), &at, path, b)?;
-            b.reserve_triangles(p.triangle_count() * xfs.len());
+            b.reserve_geometry(p.triangle_count() * xfs.len(), p.vertex_count() * xfs.len());
             for xf in xfs {
                 p.push_triangles(xf, refs.as_ref(), material, b);
             }
