@@ -293,8 +293,7 @@ impl LightSet {
             power.push(p);
             (lights.len() - 1) as u32
         };
-        for i in 0..own {
-            let e = triangle_emission[i];
+        for (i, &e) in triangle_emission.iter().enumerate().take(own) {
             let p = triangle::power(&triangles.triangle(i), luminance(e));
             triangles.faces[i].light = add(LightKind::Triangle, i, p);
         }
