@@ -243,6 +243,24 @@ fn gltf_pbr_opaque_lobes(g: GltfPbr) -> u32 {
     return bsdf_flags_reflection(diffuse, glossy, near_mirror);
 }
 
+// GltfPbr::has_specular: some metal, or a dielectric specular factor above 0.
+fn gltf_pbr_has_specular(g: GltfPbr) -> bool {
+    return gltf_pbr_metallic_clamped(g) > 0.0 || gltf_pbr_specular_clamped(g) > 0.0;
+}
+
+// GltfPbr::specular_tint: `(1 − m)·s·Fd + m·Fm`, each term scaled by
+// Turquin 2019's `1 + F0·(1 − E)/E` where energy is compensated.
+fn gltf_pbr_specular_tint(g: GltfPbr, n_dot_v: f32, metallic: f32, s: f32, fd: vec3<f32>, fm: vec3<f32>) -> vec3<f32> {
+    if (g.compensate != 0u) {
+        let e = ggx_albedo(n_dot_v, g.roughness);
+        let k = (1.0 - e) / e;
+        let f0 = gltf_pbr_dielectric_f0(g);
+        return (1.0 - metallic) * s * (fd * (vec3<f32>(1.0) + f0 * k))
+            + metallic * (fm * (vec3<f32>(1.0) + g.base_color * k));
+    }
+    return (1.0 - metallic) * s * fd + metallic * fm;
+}
+
 // GltfPbr's LobeProbabilities; `valid` false is Rust's `None`.
 struct LobeProbabilities {
     diffuse: f32,
@@ -324,7 +342,12 @@ fn gltf_pbr_opaque_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec
     let metallic = gltf_pbr_metallic_clamped(g);
     let s = gltf_pbr_specular_clamped(g);
     let ndf = gltf_pbr_ndf(g);
-    let d = ggx_ndf_distribution(ndf, n, h);
+    // Without a specular lobe its D, visibility and tint are not computed.
+    let has_specular = gltf_pbr_has_specular(g);
+    var d = 0.0;
+    if (has_specular) {
+        d = ggx_ndf_distribution(ndf, n, h);
+    }
     let has_coat = gltf_pbr_clearcoat_clamped(g) > 0.0;
     let coat_ndf = gltf_pbr_coat_ndf(g);
     var dc = 0.0;
@@ -334,20 +357,13 @@ fn gltf_pbr_opaque_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec
     let fr = gltf_pbr_fresnels(g, schlick_weight(dot3(v, h)));
     let fd = fr.dielectric;
     let fm = fr.metal;
-    let dv = d * ggx_ndf_visibility(ndf, n_dot_l, n_dot_v);
     let base = (1.0 - metallic) * (1.0 - s * max_element3(fd));
-    var tint: vec3<f32>;
-    if (g.compensate != 0u) {
-        let e = ggx_albedo(n_dot_v, g.roughness);
-        let k = (1.0 - e) / e;
-        let f0 = gltf_pbr_dielectric_f0(g);
-        tint = (1.0 - metallic) * s * (fd * (vec3<f32>(1.0) + f0 * k))
-            + metallic * (fm * (vec3<f32>(1.0) + g.base_color * k));
-    } else {
-        tint = (1.0 - metallic) * s * fd + metallic * fm;
-    }
     var diffuse = n_dot_l * (base * g.base_color / PI);
-    var specular = n_dot_l * (dv * tint);
+    var specular = vec3<f32>(0.0);
+    if (has_specular) {
+        let dv = d * ggx_ndf_visibility(ndf, n_dot_l, n_dot_v);
+        specular = n_dot_l * (dv * gltf_pbr_specular_tint(g, n_dot_v, metallic, s, fd, fm));
+    }
     if (gltf_pbr_has_sheen(g)) {
         let sheen = gltf_pbr_sheen(g);
         let scale = gltf_pbr_sheen_albedo_scaling(g, n_dot_l, n_dot_v);
@@ -364,8 +380,10 @@ fn gltf_pbr_opaque_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec
         diffuse = (1.0 - wc) * diffuse;
         specular = (1.0 - wc) * specular + vec3<f32>(wc * coat);
     }
-    var pdf = p.diffuse * (n_dot_l / PI)
-        + p.specular * ggx_ndf_pdf_visible_reflected_given_d(ndf, d, n_dot_v);
+    var pdf = p.diffuse * (n_dot_l / PI);
+    if (has_specular) {
+        pdf = pdf + p.specular * ggx_ndf_pdf_visible_reflected_given_d(ndf, d, n_dot_v);
+    }
     if (has_coat) {
         pdf = pdf + p.clearcoat * ggx_ndf_pdf_visible_reflected_given_d(coat_ndf, dc, nc_dot_v);
     }

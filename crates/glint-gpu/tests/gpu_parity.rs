@@ -249,6 +249,9 @@ fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
         (Vec3::splat(0.7), 0.4, 0.5, Vec3::new(1.0, 0.5, 2.0), 1.8),
         (Vec3::ZERO, 0.0, 1.0, Vec3::new(0.9, 0.6, 0.3), 0.0),
         (Vec3::ZERO, 0.0, 0.0, Vec3::ONE, 1.5),
+        // The diffuse base alone (KHR_materials_specular's 0, no metal:
+        // the Cornell variant's walls), where the specular lobe is skipped.
+        (Vec3::new(0.3, 0.45, 0.75), 0.0, 0.0, Vec3::ONE, 1.5),
     ] {
         for roughness in [0.0f32, 0.005, 0.01, 0.05, 0.2, 0.5, 0.8, 1.0] {
             mats.push(Model::GltfPbr(GltfPbr {
@@ -453,13 +456,14 @@ fn cpu_model_parity(x: &ModelParityIn, ctx: &BsdfContext) -> ModelParityOut {
 }
 
 /// glTF's BRDF on the adapter, bit for bit against the CPU's, over the
-/// extreme battery (42 518 inputs): D, V, G1, both lobes, eval, pdf,
+/// extreme battery (48 998 inputs): D, V, G1, both lobes, eval, pdf,
 /// eval+pdf, the lobe flags, and the sample (validity, direction, pdf,
 /// weight, flags, η). Changing one operation on either side breaks it: D
 /// as `α²/(π·t²)` was 1–2 ULP off, and the cap sampler's `z + wi.z` up to
 /// 45 000 ULP in the sampled pdf at α's floor (ggx.rs says why). The
-/// battery is checked not to be vacuous (measured: 8 291 inputs with a
-/// non-zero pdf, 3 458 diffuse and 9 173 glossy samples).
+/// battery is checked not to be vacuous (measured: 27 948 inputs with a
+/// non-zero pdf, 9 046 diffuse and 22 475 glossy samples). A WGSL
+/// `gltf_pbr_has_specular` that forgets the specular factor fails it.
 #[test]
 fn gltf_brdf_matches_cpu_bit_for_bit() {
     gltf_brdf_parity(&BsdfContext::default());

@@ -419,6 +419,28 @@ impl GltfPbr {
         }
     }
 
+    /// Whether it has a specular lobe: some metal, or a dielectric
+    /// specular factor above 0 (KHR_materials_specular's 0 leaves the
+    /// diffuse base alone).
+    pub fn has_specular(&self) -> bool {
+        self.metallic_clamped() > 0.0 || self.specular_clamped() > 0.0
+    }
+
+    /// The specular lobe's tint at this view, `(1 − m)·s·Fd + m·Fm`, each
+    /// term scaled by Turquin 2019's `1 + F0·(1 − E)/E` (E its albedo with
+    /// F = 1 at this view) where energy is compensated.
+    fn specular_tint(&self, n_dot_v: f32, metallic: f32, s: f32, fd: Vec3, fm: Vec3) -> Vec3 {
+        if self.energy_compensation {
+            let e = ggx_albedo(n_dot_v, self.roughness);
+            let k = (1.0 - e) / e;
+            let f0 = self.dielectric_f0();
+            (1.0 - metallic) * s * (fd * (Vec3::ONE + f0 * k))
+                + metallic * (fm * (Vec3::ONE + self.base_color * k))
+        } else {
+            (1.0 - metallic) * s * fd + metallic * fm
+        }
+    }
+
     /// Beer–Lambert's σ of the volume its glass bounds (0 without
     /// transmission, or thin-walled).
     pub fn absorption(&self) -> Vec3 {
@@ -658,7 +680,15 @@ impl GltfPbr {
         let metallic = self.metallic_clamped();
         let s = self.specular_clamped();
         let ndf = self.ndf();
-        let d = ndf.distribution(n, h);
+        // Without a specular lobe (no metal, KHR_materials_specular's
+        // factor 0) its D, visibility and tint are not computed: they would
+        // be multiplied by a weight of 0.
+        let has_specular = self.has_specular();
+        let d = if has_specular {
+            ndf.distribution(n, h)
+        } else {
+            0.0
+        };
         let has_coat = self.clearcoat_clamped() > 0.0;
         let coat_ndf = self.coat_ndf();
         let dc = if has_coat {
@@ -668,21 +698,14 @@ impl GltfPbr {
         };
         let lobes = if EVAL {
             let (fd, fm) = self.fresnels(schlick_weight(v.dot(h)));
-            let dv = d * ndf.visibility(n_dot_l, n_dot_v);
             let base = (1.0 - metallic) * (1.0 - s * fd.max_element());
-            let tint = if self.energy_compensation {
-                // Turquin 2019: each GGX lobe scaled by 1 + F0·(1 − E)/E,
-                // E its albedo with F = 1 at this view.
-                let e = ggx_albedo(n_dot_v, self.roughness);
-                let k = (1.0 - e) / e;
-                let f0 = self.dielectric_f0();
-                (1.0 - metallic) * s * (fd * (Vec3::ONE + f0 * k))
-                    + metallic * (fm * (Vec3::ONE + self.base_color * k))
-            } else {
-                (1.0 - metallic) * s * fd + metallic * fm
-            };
             let mut diffuse = n_dot_l * (base * self.base_color / PI);
-            let mut specular = n_dot_l * (dv * tint);
+            let mut specular = if has_specular {
+                let dv = d * ndf.visibility(n_dot_l, n_dot_v);
+                n_dot_l * (dv * self.specular_tint(n_dot_v, metallic, s, fd, fm))
+            } else {
+                Vec3::ZERO
+            };
             if let Some(sheen) = self.sheen() {
                 let scale = self.sheen_albedo_scaling(n_dot_l, n_dot_v);
                 let ds = sheen.distribution(n, h) * sheen.visibility(n_dot_l, n_dot_v);
@@ -706,8 +729,10 @@ impl GltfPbr {
             Lobes::default()
         };
         let pdf = if PDF {
-            let mut pdf = p.diffuse * (n_dot_l / PI)
-                + p.specular * ndf.pdf_visible_reflected_given_d(d, n_dot_v);
+            let mut pdf = p.diffuse * (n_dot_l / PI);
+            if has_specular {
+                pdf += p.specular * ndf.pdf_visible_reflected_given_d(d, n_dot_v);
+            }
             if has_coat {
                 pdf += p.clearcoat * coat_ndf.pdf_visible_reflected_given_d(dc, nc_dot_v);
             }
