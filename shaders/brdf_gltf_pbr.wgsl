@@ -304,7 +304,18 @@ fn gltf_pbr_pdf(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> f32 {
 }
 
 fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> LobesPdf {
-    let opaque = gltf_pbr_opaque_eval_pdf_lobes(g, n, l, v);
+    return gltf_pbr_eval_pdf_lobes_given(g, n, l, v, no_lobe_probabilities());
+}
+
+// The lobe probabilities of no view: `given` as Rust's None.
+fn no_lobe_probabilities() -> LobeProbabilities {
+    return LobeProbabilities(0.0, 0.0, 0.0, 0.0, false);
+}
+
+// GltfPbr::eval_pdf_parts: `given`, where valid, is the lobe probabilities
+// at this view the caller has (gltf_pbr_sample chose its lobe by them).
+fn gltf_pbr_eval_pdf_lobes_given(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, given: LobeProbabilities) -> LobesPdf {
+    let opaque = gltf_pbr_opaque_eval_pdf_lobes(g, n, l, v, given);
     let tau = gltf_pbr_transmission_weight(g);
     if (tau <= 0.0) {
         return opaque;
@@ -320,7 +331,7 @@ fn gltf_pbr_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>)
     return LobesPdf(lobes, pdf);
 }
 
-fn gltf_pbr_opaque_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>) -> LobesPdf {
+fn gltf_pbr_opaque_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, given: LobeProbabilities) -> LobesPdf {
     let n_dot_l = dot3(l, n);
     let n_dot_v = dot3(v, n);
     let none = LobesPdf(Lobes(vec3<f32>(0.0), vec3<f32>(0.0)), 0.0);
@@ -330,7 +341,10 @@ fn gltf_pbr_opaque_eval_pdf_lobes(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec
     let nc = gltf_pbr_coat_normal_or(g, n);
     let nc_dot_l = dot3(l, nc);
     let nc_dot_v = dot3(v, nc);
-    let p = gltf_pbr_lobe_probabilities(g, n_dot_v, nc_dot_v);
+    var p = given;
+    if (!p.valid) {
+        p = gltf_pbr_lobe_probabilities(g, n_dot_v, nc_dot_v);
+    }
     if (!p.valid) {
         return none;
     }
@@ -421,18 +435,21 @@ fn gltf_pbr_sample(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> Bsdf
     if (!d.valid) {
         return invalid_sample();
     }
-    return scattered_sample(d.l, gltf_pbr_eval_pdf_lobes(g, n, d.l, v), d.flags, 1.0);
+    // The lobe probabilities the direction was drawn by weigh its pdf too.
+    return scattered_sample(d.l, gltf_pbr_eval_pdf_lobes_given(g, n, d.l, v, d.p), d.flags, 1.0);
 }
 
-// GltfPbr::opaque_direction: (L, flags), valid false for Rust's None.
+// GltfPbr::opaque_direction: (L, flags, the lobe probabilities), valid
+// false for Rust's None.
 struct OpaqueDirection {
     l: vec3<f32>,
     flags: u32,
+    p: LobeProbabilities,
     valid: bool,
 }
 
 fn gltf_pbr_opaque_direction(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, nc: vec3<f32>, u: vec3<f32>) -> OpaqueDirection {
-    let none = OpaqueDirection(vec3<f32>(0.0), 0u, false);
+    let none = OpaqueDirection(vec3<f32>(0.0), 0u, no_lobe_probabilities(), false);
     let p = gltf_pbr_lobe_probabilities(g, dot3(v, n), dot3(v, nc));
     if (!p.valid) {
         return none;
@@ -466,5 +483,5 @@ fn gltf_pbr_opaque_direction(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, nc: vec3<f3
     if (dot3(l, n) <= 0.0) {
         return none;
     }
-    return OpaqueDirection(l, flags, true);
+    return OpaqueDirection(l, flags, p, true);
 }

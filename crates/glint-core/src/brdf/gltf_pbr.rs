@@ -609,7 +609,7 @@ impl GltfPbr {
     /// `f·cos` lobe by lobe: the diffuse base (under the coat and the
     /// sheen) and the rest. Zero when L or V is below the surface.
     pub fn eval_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> Lobes {
-        self.eval_pdf_parts::<true, false>(n, l, v).0
+        self.eval_pdf_parts::<true, false>(n, l, v, None).0
     }
 
     /// The solid-angle pdf of [`Self::sample`]: `pd·(N·L)/π +
@@ -617,27 +617,30 @@ impl GltfPbr {
     /// coat's terms about its normal `Nc`), not renormalised for the
     /// reflected visible normals that land below the surface.
     pub fn pdf(&self, n: Vec3, l: Vec3, v: Vec3) -> f32 {
-        self.eval_pdf_parts::<false, true>(n, l, v).1
+        self.eval_pdf_parts::<false, true>(n, l, v, None).1
     }
 
     /// [`Self::eval_lobes`] and [`Self::pdf`] together, sharing H and D:
     /// bit for bit the values of the two.
     pub fn eval_pdf_lobes(&self, n: Vec3, l: Vec3, v: Vec3) -> (Lobes, f32) {
-        self.eval_pdf_parts::<true, true>(n, l, v)
+        self.eval_pdf_parts::<true, true>(n, l, v, None)
     }
 
-    /// The one body of eval, pdf and eval+pdf (`gltf_pbr_eval_pdf_lobes` in
-    /// WGSL, which computes both): `EVAL` and `PDF` only skip work. The
+    /// The one body of eval, pdf and eval+pdf (`gltf_pbr_eval_pdf_lobes_given`
+    /// in WGSL, which computes both): `EVAL` and `PDF` only skip work. The
     /// opaque share's (zero below the surface), mixed with the glass's by
-    /// `τ` in value and by [`Self::glass_probability`] in pdf.
+    /// `τ` in value and by [`Self::glass_probability`] in pdf. `given` is
+    /// [`Self::lobe_probabilities`] at this view where the caller has it
+    /// ([`Self::sample`] chose its lobe by it), else it is computed.
     #[inline(always)]
     fn eval_pdf_parts<const EVAL: bool, const PDF: bool>(
         &self,
         n: Vec3,
         l: Vec3,
         v: Vec3,
+        given: Option<LobeProbabilities>,
     ) -> (Lobes, f32) {
-        let opaque = self.opaque_eval_pdf_parts::<EVAL, PDF>(n, l, v);
+        let opaque = self.opaque_eval_pdf_parts::<EVAL, PDF>(n, l, v, given);
         let tau = self.transmission_weight();
         if tau <= 0.0 {
             return opaque;
@@ -663,6 +666,7 @@ impl GltfPbr {
         n: Vec3,
         l: Vec3,
         v: Vec3,
+        given: Option<LobeProbabilities>,
     ) -> (Lobes, f32) {
         let n_dot_l = l.dot(n);
         let n_dot_v = v.dot(n);
@@ -671,7 +675,7 @@ impl GltfPbr {
         }
         let nc = self.coat_normal_or(n);
         let (nc_dot_l, nc_dot_v) = (l.dot(nc), v.dot(nc));
-        let Some(p) = self.lobe_probabilities(n_dot_v, nc_dot_v) else {
+        let Some(p) = given.or_else(|| self.lobe_probabilities(n_dot_v, nc_dot_v)) else {
             return (Lobes::default(), 0.0);
         };
         let Some(h) = half_vector(l, v) else {
@@ -776,8 +780,15 @@ impl GltfPbr {
         } else {
             u[0]
         };
-        let (l, flags) = self.opaque_direction(n, v, nc, [u0, u[1], u[2]])?;
-        scattered_sample(l, self.eval_pdf_lobes(n, l, v), flags, 1.0)
+        // The lobe probabilities the direction was drawn by, at this same
+        // view, weigh its pdf too: computed once, not twice.
+        let (l, flags, p) = self.opaque_direction(n, v, nc, [u0, u[1], u[2]])?;
+        scattered_sample(
+            l,
+            self.eval_pdf_parts::<true, true>(n, l, v, Some(p)),
+            flags,
+            1.0,
+        )
     }
 
     /// The opaque share's direction from four lobes (V above the surface),
@@ -788,14 +799,14 @@ impl GltfPbr {
     /// reflected (`L = 2(V·m)m − V`), or a uniform direction of the
     /// hemisphere. A reflection below the surface is invalid (`None`, no
     /// resampling), as are V below the surface and a material that
-    /// scatters nothing.
+    /// scatters nothing. With the lobe probabilities it chose by.
     fn opaque_direction(
         &self,
         n: Vec3,
         v: Vec3,
         nc: Vec3,
         u: [f32; 3],
-    ) -> Option<(Vec3, BsdfFlags)> {
+    ) -> Option<(Vec3, BsdfFlags, LobeProbabilities)> {
         let p = self.lobe_probabilities(v.dot(n), v.dot(nc))?;
         let frame = Frame::from_normal(n);
         // The last lobe with a probability takes what rounding leaves above
@@ -827,7 +838,7 @@ impl GltfPbr {
         if l.dot(n) <= 0.0 {
             return None;
         }
-        Some((l, flags))
+        Some((l, flags, p))
     }
 }
 
