@@ -399,16 +399,17 @@ impl Builder {
     /// The bounds of everything drawn: instanced meshes' vertices where
     /// their instances place them.
     fn bounding_sphere(&self) -> Option<(Vec3, f32)> {
-        // The box of the placed vertices, without holding them.
+        // The box of the placed vertices, without holding them: each
+        // mesh's vertices once, through each of its instances.
+        let points: Vec<Vec<Vec3>> = self
+            .meshes
+            .iter()
+            .map(|m| m.referenced_positions(0..m.len()))
+            .collect();
         let (lo, hi) = self
             .instances
             .iter()
-            .flat_map(|(m, xf)| {
-                let mesh = &self.meshes[*m as usize];
-                (0..mesh.len())
-                    .flat_map(|i| mesh.positions(i))
-                    .map(|p| xf.transform_point3(p))
-            })
+            .flat_map(|(m, xf)| points[*m as usize].iter().map(|&p| xf.transform_point3(p)))
             .filter(|p| p.is_finite())
             .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
                 (lo.min(p), hi.max(p))

@@ -220,6 +220,22 @@ impl Geometry {
             .normalize()
     }
 
+    /// The positions of the vertices `faces` name, each once, in vertex
+    /// order: what a box or bound over those faces' vertices reads (a
+    /// mesh's vertex is shared by about six of its faces' corners).
+    pub fn referenced_positions(&self, faces: std::ops::Range<usize>) -> Vec<Vec3> {
+        let mut used = vec![false; self.vertices.len()];
+        for f in &self.faces[faces] {
+            for v in f.v {
+                used[v as usize] = true;
+            }
+        }
+        (self.vertices.iter().zip(used))
+            .filter(|(_, u)| *u)
+            .map(|(v, _)| Vec3::from(v.p))
+            .collect()
+    }
+
     /// Every face as a [`Triangle`], in order.
     pub fn triangles(&self) -> impl ExactSizeIterator<Item = Triangle> + '_ {
         (0..self.len()).map(|i| self.triangle(i))

@@ -54,9 +54,13 @@ impl Instances {
         if instances.is_empty() {
             return None;
         }
+        let points: Vec<Vec<glam::Vec3>> = meshes
+            .iter()
+            .map(|m| triangles.referenced_positions(m.first as usize..(m.first + m.count) as usize))
+            .collect();
         let boxes: Vec<Aabb> = instances
             .iter()
-            .map(|i| world_box(i, &meshes[i.mesh as usize], triangles))
+            .map(|i| world_box(i, &points[i.mesh as usize]))
             .collect();
         let (nodes, order) = build_over_boxes(&boxes);
         let top = WideBvh::collapse_boxes(&nodes);
@@ -121,14 +125,13 @@ impl Instances {
     }
 }
 
-/// The world box of an instance: its mesh's vertices through the instance
-/// transform (tighter than the transformed corners of the mesh's box).
-fn world_box(inst: &Instance, mesh: &InstancedMesh, triangles: &Geometry) -> Aabb {
+/// The world box of an instance: its mesh's vertices (`points`, each
+/// once) through the instance transform (tighter than the transformed
+/// corners of the mesh's box).
+fn world_box(inst: &Instance, points: &[glam::Vec3]) -> Aabb {
     let mut b = Aabb::EMPTY;
-    for i in mesh.first as usize..(mesh.first + mesh.count) as usize {
-        for p in triangles.positions(i) {
-            b.grow(affine_apply(&inst.world_from_object, p, 1.0));
-        }
+    for &p in points {
+        b.grow(affine_apply(&inst.world_from_object, p, 1.0));
     }
     b
 }
