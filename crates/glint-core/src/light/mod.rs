@@ -294,7 +294,14 @@ impl LightSet {
             (lights.len() - 1) as u32
         };
         for (i, &e) in triangle_emission.iter().enumerate().take(own) {
-            let p = triangle::power(&triangles.triangle(i), luminance(e));
+            // A triangle that emits nothing has no power: its area (a
+            // decode of its vertices) is not needed.
+            let lum = luminance(e);
+            let p = if lum > 0.0 {
+                triangle::power(&triangles.triangle(i), lum)
+            } else {
+                0.0
+            };
             triangles.faces[i].light = add(LightKind::Triangle, i, p);
         }
         for (i, s) in spheres.iter_mut().enumerate() {
