@@ -12,7 +12,8 @@ use crate::camera::Camera;
 use crate::coverage::Coverage;
 use crate::error::SceneError;
 use crate::geometry::{
-    FACE_FLAT, Face, Geometry, Sphere, Triangle, TriangleColors, TriangleUvs, Vertex,
+    FACE_CULLS_CAMERA, FACE_DOUBLE_SIDED, FACE_FLAT, Face, Geometry, NO_COLOR, NO_LIGHT, NO_UV,
+    Sphere, Triangle, TriangleColors, TriangleUvs, Vertex,
 };
 use crate::light::{Environment, EnvironmentLight, PunctualLight};
 use crate::scene::{Scene, SceneParts, Studio};
@@ -287,13 +288,20 @@ impl Builder {
         t
     }
 
-    /// A face of `material` (over vertex 0), with its faces' rules, flat
-    /// or not.
+    /// A face of `material` (over vertex 0), with its faces' rules (the
+    /// ones [`Builder::triangle`] gives a triangle), flat or not.
     fn face_of(&self, material: u32, flat: bool) -> Face {
-        let f = Face::of(&self.triangle([Vec3::ZERO; 3], None, material), [0; 3]);
+        let m = material as usize;
+        let flag = |on: bool, bit: u32| if on { bit } else { 0 };
         Face {
-            flags: f.flags | if flat { FACE_FLAT } else { 0 },
-            ..f
+            v: [0; 3],
+            material,
+            light: NO_LIGHT,
+            uvs: NO_UV,
+            colors: NO_COLOR,
+            flags: flag(self.double_sided[m], FACE_DOUBLE_SIDED)
+                | flag(self.camera_culls_back[m], FACE_CULLS_CAMERA)
+                | flag(flat, FACE_FLAT),
         }
     }
 

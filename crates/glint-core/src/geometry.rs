@@ -222,15 +222,25 @@ impl Geometry {
 
     /// The positions of the vertices `faces` name, each once, in vertex
     /// order: what a box or bound over those faces' vertices reads (a
-    /// mesh's vertex is shared by about six of its faces' corners).
+    /// mesh's vertex is shared by about six of its faces' corners). The
+    /// marks span the faces' own vertex range, which for a mesh appended
+    /// whole is its vertices, not the scene's.
     pub fn referenced_positions(&self, faces: std::ops::Range<usize>) -> Vec<Vec3> {
-        let mut used = vec![false; self.vertices.len()];
-        for f in &self.faces[faces] {
-            for v in f.v {
-                used[v as usize] = true;
-            }
+        let faces = &self.faces[faces];
+        let Some((lo, hi)) = faces
+            .iter()
+            .flat_map(|f| f.v)
+            .fold(None, |r: Option<(u32, u32)>, v| {
+                Some(r.map_or((v, v), |(lo, hi)| (lo.min(v), hi.max(v))))
+            })
+        else {
+            return Vec::new();
+        };
+        let mut used = vec![false; (hi - lo) as usize + 1];
+        for v in faces.iter().flat_map(|f| f.v) {
+            used[(v - lo) as usize] = true;
         }
-        (self.vertices.iter().zip(used))
+        (self.vertices[lo as usize..=hi as usize].iter().zip(used))
             .filter(|(_, u)| *u)
             .map(|(v, _)| Vec3::from(v.p))
             .collect()
@@ -346,4 +356,44 @@ pub fn bounding_sphere_of(
     }
     let r = 0.5 * (hi - lo).length();
     Some((0.5 * (lo + hi), if r > 0.0 { r } else { 1.0 }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A mesh's referenced positions are its faces' vertices, each once in
+    /// vertex order: not a vertex no face names, not another mesh's. Two
+    /// meshes appended, the second with an unreferenced vertex between
+    /// its used ones and a vertex two faces share.
+    #[test]
+    fn referenced_positions_are_the_faces_vertices_once() {
+        let vertex = |x: f32| Vertex {
+            p: [x, 0.0, 0.0],
+            n: [0.0, 0.0, 1.0],
+        };
+        let mesh = |xs: &[f32], faces: &[[u32; 3]]| Geometry {
+            vertices: xs.iter().map(|&x| vertex(x)).collect(),
+            faces: faces
+                .iter()
+                .map(|&v| Face {
+                    v,
+                    ..Face::default()
+                })
+                .collect(),
+        };
+        let mut g = mesh(&[0.0, 1.0, 2.0], &[[0, 1, 2]]);
+        g.append(&mesh(
+            &[10.0, 11.0, 12.0, 13.0, 14.0],
+            &[[0, 2, 3], [3, 2, 4]],
+        ));
+        let xs = |ps: Vec<Vec3>| ps.iter().map(|p| p.x).collect::<Vec<_>>();
+        assert_eq!(xs(g.referenced_positions(1..3)), [10.0, 12.0, 13.0, 14.0]);
+        assert_eq!(xs(g.referenced_positions(0..1)), [0.0, 1.0, 2.0]);
+        assert_eq!(
+            xs(g.referenced_positions(0..3)),
+            [0.0, 1.0, 2.0, 10.0, 12.0, 13.0, 14.0]
+        );
+        assert!(g.referenced_positions(1..1).is_empty());
+    }
 }
