@@ -1,5 +1,6 @@
 // Mirror of glint-core::bvh::wide: the scene's BVH collapsed to four
-// children per node, as the CPU builds it (WideBvh::gpu_nodes). Each lane
+// children per node, as the CPU builds it, its boxes quantised
+// (WideBvh::gpu_nodes). Each lane
 // runs one ray and tests a node's four boxes as vec4 operations in the
 // CPU's order. A leaf is a range of triangles (WideBvh::leaf_triangles),
 // tested one by one with ray.wgsl's intersect_triangle, whose operations
@@ -43,14 +44,25 @@ struct Entry {
     entered: vec4<bool>,
 }
 
-// WideNode::enter: the slab test on the four children, each lane's entry
-// distance and which lanes the ray enters within (t_min, t_max).
+// GpuWideNode::planes: the four lanes' planes whose bytes are `q`,
+// `origin + 2^(e − 127)·q` (a step of 0 for e = 0); `step·q` is exact, so
+// each is one rounding from exact, as the CPU's quantiser checked it.
+fn wide_node_planes(origin: f32, e: u32, q: u32) -> vec4<f32> {
+    let step = bitcast<f32>(e << 23u);
+    let bytes = (vec4<u32>(q) >> vec4<u32>(0u, 8u, 16u, 24u)) & vec4<u32>(255u);
+    return vec4<f32>(origin) + step * vec4<f32>(bytes);
+}
+
+// WideNode::enter: the slab test on the four children's quantised boxes
+// (which hold the CPU's exact ones), each lane's entry distance and which
+// lanes the ray enters within (t_min, t_max).
 fn wide_node_enter(node: WideNode, r: Ray4, t_min: f32, t_max: f32) -> Entry {
     var near = vec4<f32>(t_min);
     var far = vec4<f32>(t_max);
     for (var a = 0u; a < 3u; a = a + 1u) {
-        let t0 = (node.min[a] - r.o[a]) * r.inv[a];
-        let t1 = (node.max[a] - r.o[a]) * r.inv[a];
+        let e = (node.exponents >> (8u * a)) & 255u;
+        let t0 = (wide_node_planes(node.origin[a], e, node.lo[a]) - r.o[a]) * r.inv[a];
+        let t1 = (wide_node_planes(node.origin[a], e, node.hi[a]) - r.o[a]) * r.inv[a];
         near = max(near, min(t0, t1));
         far = min(far, max(t0, t1));
     }

@@ -4,8 +4,12 @@
 // `crates/glint-gpu/tests/layout.rs`: change both sides together.
 
 const PI: f32 = 3.14159274;
-// 16-byte words in a Triangle (triangle_words.wgsl reads it word by word).
-const TRIANGLE_WORDS: u32 = 6u;
+// geometry::FACE_WORDS: the 16-byte words of a face in the triangles'
+// words (triangle_words.wgsl), and its flags (geometry::FACE_*).
+const FACE_WORDS: u32 = 2u;
+const FACE_DOUBLE_SIDED: u32 = 1u;
+const FACE_CULLS_CAMERA: u32 = 2u;
+const FACE_FLAT: u32 = 4u;
 const TWO_PI: f32 = 6.28318548;
 const ALPHA_MAX: f32 = 1.0e8;
 const NV_EPSILON: f32 = 1.0e-4;
@@ -146,12 +150,15 @@ struct Sphere {
     _pad: vec2<u32>,
 }
 
-// glint-core's bvh::wide::GpuWideNode: four children's boxes, one lane per
-// child, per axis.
+// glint-core's bvh::wide::GpuWideNode: four children's boxes quantised to
+// a byte a plane on a grid over the node's box (bvh.wgsl's
+// wide_node_planes), one byte lane per child, per axis.
 struct WideNode {
-    min: array<vec4<f32>, 3>,
-    max: array<vec4<f32>, 3>,
+    origin: vec3<f32>,
+    exponents: u32,
     child: vec4<u32>,
+    lo: vec4<u32>,
+    hi: vec4<u32>,
 }
 
 struct Light {

@@ -61,19 +61,19 @@ pub struct LoadOptions {
     pub instancing: Instancing,
     /// The BRDF glTF materials render with (`--gltf-brdf`).
     pub gltf_brdf: GltfBrdf,
-    /// The most triangles the renderer can hold (the GPU's bindings): a
+    /// The most geometry the renderer can hold (the GPU's bindings): a
     /// glTF scene that stores more is refused once its triangles are made,
     /// before its BVH is built ([`SceneParts::triangle_capacity`]).
     pub triangle_capacity: Option<TriangleCapacity>,
 }
 
-/// How many triangles a renderer holds, and what holds them (for the
-/// error that refuses a larger scene).
+/// How much geometry a renderer holds, and what holds it (for the error
+/// that refuses a larger scene).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TriangleCapacity {
-    pub triangles: u64,
-    /// What one triangle takes there.
-    pub bytes_per_triangle: u64,
+    /// The 16-byte words of the GPU's form of the triangles
+    /// ([`crate::geometry::Geometry::gpu_words`]) it holds.
+    pub words: u64,
     /// What holds them, as the error names it: "the GPU adapter 'X' (four
     /// storage bindings of 128 MiB)".
     pub holder: String,

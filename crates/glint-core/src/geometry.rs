@@ -1,5 +1,6 @@
-//! The primitives a scene is made of, as flat `#[repr(C)]` structs that the
-//! GPU uploads as they are: triangles and spheres. A leaf module: rays,
+//! The primitives a scene is made of, as flat `#[repr(C)]` structs:
+//! triangles (as faces over shared vertices, which the GPU uploads as
+//! words, [`Geometry::gpu_word`]) and spheres. A leaf module: rays,
 //! the BVH, lights and the scene build on it.
 
 use bytemuck::{Pod, Zeroable};
@@ -284,6 +285,68 @@ impl Geometry {
     }
 }
 
+/// [`Geometry::gpu_word`]: the 16-byte words a face takes.
+pub const FACE_WORDS: u32 = 2;
+
+impl Geometry {
+    /// The first word of the vertices in [`Geometry::gpu_word`]'s stream:
+    /// past the faces, at a multiple of three.
+    pub fn gpu_vertex_words_at(&self) -> u64 {
+        (u64::from(FACE_WORDS) * self.faces.len() as u64).next_multiple_of(3)
+    }
+
+    /// How many 16-byte words the GPU's form takes.
+    pub fn gpu_words(&self) -> u64 {
+        Self::gpu_words_of(self.faces.len() as u64, self.vertices.len() as u64)
+    }
+
+    /// [`Geometry::gpu_words`] of `faces` faces over `vertices` vertices.
+    pub fn gpu_words_of(faces: u64, vertices: u64) -> u64 {
+        (u64::from(FACE_WORDS) * faces).next_multiple_of(3) + 3 * vertices.div_ceil(2)
+    }
+
+    /// Word `w` of the GPU's form (`triangle_words.wgsl`'s `triangle`
+    /// rebuilds a [`Geometry::triangle`] from it): the faces first,
+    /// [`FACE_WORDS`] each, `(v0, v1, v2, material)` and `(light, uvs,
+    /// colors, flags)` with each `v` its vertex's word; then the vertices
+    /// from [`Geometry::gpu_vertex_words_at`], three words a pair:
+    /// `(p.xyz, n.x)` of the even vertex, of the odd, and `(n.yz)` of both.
+    /// A position is then one word `w` and the rest of its normal half of
+    /// word `w − w mod 3 + 2` (the half `w mod 3`): 16 bytes a face and 24
+    /// a vertex, against a [`Triangle`]'s 96, and a hit test reads a
+    /// face's first word and its three positions.
+    pub fn gpu_word(&self, w: u64) -> [u32; 4] {
+        let at = self.gpu_vertex_words_at();
+        let faces = u64::from(FACE_WORDS) * self.faces.len() as u64;
+        if w < faces {
+            let f = &self.faces[(w / 2) as usize];
+            return if w.is_multiple_of(2) {
+                let [a, b, c] = f.v.map(|v| {
+                    u32::try_from(at + 3 * u64::from(v / 2) + u64::from(v % 2))
+                        .expect("the GPU's words are counted in u32")
+                });
+                [a, b, c, f.material]
+            } else {
+                [f.light, f.uvs, f.colors, f.flags]
+            };
+        }
+        if w < at {
+            return [0; 4];
+        }
+        let (pair, r) = ((w - at) / 3, (w - at) % 3);
+        let vertex = |k: u64| self.vertices.get(k as usize).copied().unwrap_or_default();
+        let (even, odd) = (vertex(2 * pair), vertex(2 * pair + 1));
+        let bits = |x: f32| x.to_bits();
+        match r {
+            0 | 1 => {
+                let v = if r == 0 { even } else { odd };
+                [bits(v.p[0]), bits(v.p[1]), bits(v.p[2]), bits(v.n[0])]
+            }
+            _ => [even.n[1], even.n[2], odd.n[1], odd.n[2]].map(bits),
+        }
+    }
+}
+
 impl Face {
     /// `t`'s face over vertices `v`.
     pub fn of(t: &Triangle, v: [u32; 3]) -> Face {
@@ -361,6 +424,89 @@ pub fn bounding_sphere_of(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `triangle_words.wgsl`'s `triangle`, over [`Geometry::gpu_word`]'s
+    /// words: the faces' words name their vertices' positions, each
+    /// normal's rest in its pair's third word.
+    fn triangle_from_words(words: &[[u32; 4]], i: usize) -> Triangle {
+        let (f0, f1) = (words[2 * i], words[2 * i + 1]);
+        let f = |x: u32| f32::from_bits(x);
+        let vertex = |w: u32| {
+            let word = words[w as usize];
+            let yz = words[(w - w % 3 + 2) as usize];
+            let (y, z) = if w.is_multiple_of(3) {
+                (yz[0], yz[1])
+            } else {
+                (yz[2], yz[3])
+            };
+            (
+                [f(word[0]), f(word[1]), f(word[2])],
+                [f(word[3]), f(y), f(z)],
+            )
+        };
+        let [(p0, mut n0), (p1, mut n1), (p2, mut n2)] = [f0[0], f0[1], f0[2]].map(vertex);
+        if f1[3] & FACE_FLAT != 0 {
+            let n = Geometry::flat_normal([p0, p1, p2].map(Vec3::from)).to_array();
+            (n0, n1, n2) = (n, n, n);
+        }
+        Triangle {
+            p0,
+            material: f0[3],
+            p1,
+            light: f1[0],
+            p2,
+            double_sided: u32::from(f1[3] & FACE_DOUBLE_SIDED != 0),
+            n0,
+            uvs: f1[1],
+            n1,
+            camera_culls_back: u32::from(f1[3] & FACE_CULLS_CAMERA != 0),
+            n2,
+            colors: f1[2],
+        }
+    }
+
+    /// The GPU's words rebuild every face's triangle bit for bit: faces
+    /// over even and odd vertices (an odd count, so the last pair is half
+    /// empty), one face flat, flags, lights, UV and colour rows; an odd
+    /// number of faces, so the vertices start past a word of padding. A
+    /// vertex named by its index instead of its word, or a normal's half
+    /// swapped, fails it.
+    #[test]
+    fn gpu_words_rebuild_the_triangles() {
+        let vertices: Vec<Vertex> = (0..7)
+            .map(|k| {
+                let x = k as f32;
+                Vertex {
+                    p: [x, x * x * 0.5, 1.0 - x],
+                    n: [0.1 * x, 0.5 + 0.01 * x, -0.3 * x],
+                }
+            })
+            .collect();
+        let faces = [[0, 1, 2], [3, 5, 6], [6, 4, 1], [2, 3, 4], [5, 0, 6]]
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| Face {
+                v,
+                material: i as u32,
+                light: if i == 1 { 9 } else { NO_LIGHT },
+                uvs: if i == 2 { 4 } else { NO_UV },
+                colors: if i == 3 { 7 } else { NO_COLOR },
+                flags: [0, FACE_DOUBLE_SIDED, FACE_FLAT, FACE_CULLS_CAMERA, 7][i],
+            })
+            .collect();
+        let g = Geometry { faces, vertices };
+        assert_eq!(g.gpu_vertex_words_at(), 12);
+        assert_eq!(g.gpu_words(), 12 + 3 * 4);
+        let words: Vec<[u32; 4]> = (0..g.gpu_words()).map(|w| g.gpu_word(w)).collect();
+        for i in 0..g.len() {
+            let (gpu, cpu) = (triangle_from_words(&words, i), g.triangle(i));
+            assert_eq!(
+                bytemuck::bytes_of(&gpu),
+                bytemuck::bytes_of(&cpu),
+                "face {i}"
+            );
+        }
+    }
 
     /// A mesh's referenced positions are its faces' vertices, each once in
     /// vertex order: not a vertex no face names, not another mesh's. Two

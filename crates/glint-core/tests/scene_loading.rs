@@ -1189,13 +1189,12 @@ fn a_textured_glass_asks_for_the_glass_pipeline() {
 /// poles are degenerate triangles the load drops), NegativeScaleTest
 /// (meshes drawn mirrored and not: two windings stored), SimpleInstancing
 /// (a 12-triangle cube drawn 125 times by `EXT_mesh_gpu_instancing`:
-/// 1,500 triangles copied, 12 instanced), and Box. One below the
-/// cube's count is refused with that count.
+/// 1,500 triangles copied, 12 instanced), and Box. One word below the
+/// cube's is refused with its count.
 #[test]
 fn a_scene_over_the_triangle_capacity_is_refused_before_its_bvh() {
-    let capacity = |triangles: u64| TriangleCapacity {
-        triangles,
-        bytes_per_triangle: 96,
+    let capacity = |words: u64| TriangleCapacity {
+        words,
         holder: "the test's renderer".into(),
     };
     let load = |path: &std::path::Path, cap: Option<u64>, instancing: Instancing| {
@@ -1218,8 +1217,9 @@ fn a_scene_over_the_triangle_capacity_is_refused_before_its_bvh() {
         let scene = load(&file, None, Instancing::Auto).unwrap();
         dropping += usize::from(scene.warnings().iter().any(|w| w.contains("degenerate")));
         let stored = scene.triangles().len() as u64;
-        if let Err(e) = load(&file, Some(stored), Instancing::Auto) {
-            panic!("{name}: refused under a capacity of the {stored} triangles it stores: {e}");
+        let words = scene.triangles().gpu_words();
+        if let Err(e) = load(&file, Some(words), Instancing::Auto) {
+            panic!("{name}: refused under a capacity of the {words} words it stores: {e}");
         }
         let e = load(&file, Some(0), Instancing::Auto)
             .err()
@@ -1227,7 +1227,7 @@ fn a_scene_over_the_triangle_capacity_is_refused_before_its_bvh() {
             .to_string();
         assert!(
             e.contains(&format!("the scene stores {stored} triangles"))
-                && e.contains("more than the test's renderer holds: 0 triangles")
+                && e.contains("more than the test's renderer holds (0.0 MB)")
                 && e.contains("--backend cpu"),
             "{name}: {e}"
         );
@@ -1238,12 +1238,11 @@ fn a_scene_over_the_triangle_capacity_is_refused_before_its_bvh() {
     );
     let cube = root.join("SimpleInstancing/SimpleInstancing.gltf");
     for (instancing, stored) in [(Instancing::Never, 1500), (Instancing::Always, 12)] {
-        assert_eq!(
-            load(&cube, None, instancing).unwrap().triangles().len(),
-            stored
-        );
-        assert!(load(&cube, Some(stored as u64), instancing).is_ok());
-        let e = load(&cube, Some(stored as u64 - 1), instancing)
+        let scene = load(&cube, None, instancing).unwrap();
+        assert_eq!(scene.triangles().len(), stored);
+        let words = scene.triangles().gpu_words();
+        assert!(load(&cube, Some(words), instancing).is_ok());
+        let e = load(&cube, Some(words - 1), instancing)
             .err()
             .unwrap()
             .to_string();

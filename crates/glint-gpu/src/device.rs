@@ -190,20 +190,19 @@ impl GpuContext {
         self.triangle_binding_cap.map_or(limit, |c| c.min(limit))
     }
 
-    /// How many triangles its triangle bindings hold together, for the
-    /// loader to refuse a larger glTF scene before making it
+    /// How many words of triangles (glint-core's `Geometry::gpu_words`) its
+    /// triangle bindings hold together, for the loader to refuse a larger
+    /// glTF scene before making it
     /// ([`glint_core::io::LoadOptions::triangle_capacity`]).
     pub fn triangle_capacity(&self) -> glint_core::io::TriangleCapacity {
-        let size = std::mem::size_of::<glint_core::geometry::Triangle>() as u64;
-        let per = crate::renderer::triangles_per_binding(self);
+        let per = crate::renderer::triangle_words_per_binding(self);
         glint_core::io::TriangleCapacity {
-            triangles: per * crate::bindings::TRIANGLE_BINDINGS as u64,
-            bytes_per_triangle: size,
+            words: per * crate::bindings::TRIANGLE_BINDINGS as u64,
             holder: format!(
                 "the GPU adapter '{}' ({} storage bindings of {:.0} MiB)",
                 self.adapter_name,
                 crate::bindings::TRIANGLE_BINDINGS,
-                (per * size) as f64 / f64::from(1 << 20)
+                (per * 16) as f64 / f64::from(1 << 20)
             ),
         }
     }

@@ -2140,7 +2140,8 @@ fn traversal_matches_cpu_bit_for_bit(scene: &Scene, seed: u32) {
         &packed.instances[..]
     };
     let b = |v: bool| if v { 1.0 } else { 0.0 };
-    let triangles: Vec<glint_core::scene::Triangle> = scene.triangles().triangles().collect();
+    let g = scene.triangles();
+    let triangles: Vec<[u32; 4]> = (0..g.gpu_words()).map(|w| g.gpu_word(w)).collect();
     let out = glint_gpu::compute::run_kernel_specialised(
         &ctx,
         &glint_gpu::shader::bvh_parity_source(glint_core::bvh::instances::deepest_tree(
@@ -2284,8 +2285,8 @@ fn features_match_cpu_bit_for_bit() {
 
 /// Triangles over the binding limit spread over up to four bindings
 /// (`split_triangles`, `triangle_word`): `mirrors-meshes` with each
-/// binding held to a quarter of its triangles (rounded up, so all four
-/// are used, the last one part full) renders bit for bit what one binding
+/// binding held to a quarter of its triangles' words (rounded up, so all
+/// four are used, the last one part full) renders bit for bit what one binding
 /// renders; with a cap that four bindings cannot hold, the renderer
 /// refuses the scene and says how much it needs. Reading a word from the
 /// wrong binding (an off-by-one in the split) fails the first.
@@ -2294,15 +2295,15 @@ fn triangles_split_over_bindings_render_as_one() {
     let ctx = ctx();
     let scene = load_scene("mirrors-meshes", &LoadOptions::default()).expect("scene");
     let s = TraceSettings::default();
-    let n = scene.triangles().len() as u64;
-    let size = std::mem::size_of::<glint_core::geometry::Triangle>() as u64;
+    let n = scene.triangles().gpu_words();
+    let size = 16;
     let one = gpu_film(&ctx, &scene, &s, 32, 24, 2);
     let split = ctx
         .clone()
         .with_triangle_binding_limit(n.div_ceil(4) * size);
     let four = gpu_film(&split, &scene, &s, 32, 24, 2);
     assert!(one.mean().iter().any(|p| p.iter().any(|&c| c > 0.0)));
-    assert_eq!(one.mean(), four.mean(), "{n} triangles over four bindings");
+    assert_eq!(one.mean(), four.mean(), "{n} words over four bindings");
     let too_small = ctx.with_triangle_binding_limit(n / 5 * size);
     let err = GpuRenderer::new(&too_small, &scene, &s, 32, 24, Specialization::Scene)
         .err()

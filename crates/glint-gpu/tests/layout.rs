@@ -60,10 +60,16 @@ fn wgsl_constants_are_the_rust_constants() {
     use std::f32::consts::{PI, TAU};
     let rust = [
         ("PI", Value::F32(PI)),
+        ("FACE_WORDS", Value::U32(glint_core::geometry::FACE_WORDS)),
         (
-            "TRIANGLE_WORDS",
-            Value::U32((size_of::<Triangle>() / 16) as u32),
+            "FACE_DOUBLE_SIDED",
+            Value::U32(glint_core::geometry::FACE_DOUBLE_SIDED),
         ),
+        (
+            "FACE_CULLS_CAMERA",
+            Value::U32(glint_core::geometry::FACE_CULLS_CAMERA),
+        ),
+        ("FACE_FLAT", Value::U32(glint_core::geometry::FACE_FLAT)),
         ("TWO_PI", Value::F32(TAU)),
         ("ALPHA_MAX", Value::F32(ALPHA_MAX)),
         ("NV_EPSILON", Value::F32(NV_EPSILON)),
@@ -450,7 +456,7 @@ fn rust_structs_match_wgsl_reflection() {
         layout!("Sphere", Sphere, [center, radius, material, light, _pad]),
         layout!("Coverage", Coverage, [mode, cutoff, alpha, texture]),
         layout!("TriangleColors", TriangleColors, [rgba]),
-        layout!("WideNode", GpuWideNode, [min, max, child]),
+        layout!("WideNode", GpuWideNode, [origin, exponents, child, lo, hi]),
         layout!(
             "Instance",
             Instance,

@@ -57,23 +57,139 @@ struct WideNode {
 }
 
 /// A [`WideNode`] as the GPU reads it (`WideNode` in `common.wgsl`): the
-/// unused lanes' children are [`EMPTY_CHILD`] instead of a mask. The
-/// default is a node with no children, which a traversal leaves at once.
+/// four children's boxes quantised to a byte a plane on a grid over the
+/// node's own box, each plane rounded outward (the compressed wide BVH of
+/// Ylitie, Karras & Laine 2017, "Efficient incoherent ray traversal on
+/// GPUs through compressed wide BVHs", §3.1). A plane on axis `a` is
+/// [`GpuWideNode::planes`]: `origin[a] + 2^(e[a] − 127)·q` for a byte
+/// `q`; the step is a power of two, so `step·q` is exact and the plane one
+/// rounding from exact, which the quantiser checks in `f32` as the kernel
+/// computes it. A decoded box holds its child's, so the GPU finds the hits
+/// the CPU's exact boxes find (it may enter a few more nodes), in 64 bytes
+/// where the exact boxes take 112. The unused lanes' children are
+/// [`EMPTY_CHILD`] instead of a mask. The default is a node with no
+/// children, which a traversal leaves at once.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct GpuWideNode {
-    pub min: [[f32; 4]; 3],
-    pub max: [[f32; 4]; 3],
+    /// The node's box's lower corner, where the grid starts.
+    pub origin: [f32; 3],
+    /// Per axis, the grid step's biased exponent `e`, a byte an axis (x
+    /// lowest); 0 is a step of 0 (every child flat at `origin` there).
+    pub exponents: u32,
     pub child: [u32; 4],
+    /// Per axis (x, y, z; the fourth unused), each lane's lower plane's
+    /// `q`, a byte a lane (lane 0 lowest).
+    pub lo: [u32; 4],
+    /// The upper planes', as `lo`.
+    pub hi: [u32; 4],
 }
 
 impl Default for GpuWideNode {
     fn default() -> Self {
         GpuWideNode {
-            min: [[0.0; 4]; 3],
-            max: [[0.0; 4]; 3],
+            origin: [0.0; 3],
+            exponents: 0,
             child: [EMPTY_CHILD; 4],
+            lo: [0; 4],
+            hi: [0; 4],
         }
+    }
+}
+
+impl GpuWideNode {
+    /// Writes its decoded boxes into `node`'s used lanes: the CPU traverses
+    /// the boxes the GPU does, so both enter the same nodes (and find a
+    /// hit on a box's face that an exact box's slab test may round away).
+    fn decode_into(&self, node: &mut WideNode) {
+        for a in 0..3 {
+            let (lo, hi) = (self.planes(a, self.lo[a]), self.planes(a, self.hi[a]));
+            for l in (0..4).filter(|&l| node.used.test(l)) {
+                node.min[a][l] = lo[l];
+                node.max[a][l] = hi[l];
+            }
+        }
+    }
+
+    /// The grid step of biased exponent `e`: `2^(e − 127)`, 0 for `e = 0`.
+    fn step(e: u32) -> f32 {
+        f32::from_bits(e << 23)
+    }
+
+    /// The four lanes' planes on axis `a` whose bytes are `q` (`lo[a]` or
+    /// `hi[a]`): `origin[a] + step·q` (`wide_node_planes` in bvh.wgsl).
+    pub fn planes(&self, a: usize, q: u32) -> [f32; 4] {
+        let step = Self::step((self.exponents >> (8 * a)) & 255);
+        [0, 8, 16, 24].map(|shift| self.origin[a] + step * ((q >> shift) & 255) as f32)
+    }
+
+    /// `node` quantised: per axis, the smallest step whose 255th plane
+    /// reaches the node's box, then each lane's lower plane the highest at
+    /// or below its box, the upper the lowest at or above, checked as
+    /// [`Self::planes`] computes them. The planes' own boxes quantise to
+    /// the same bytes (the lowest plane is `origin`, the highest needs the
+    /// same step): the CPU keeps the decoded boxes, and the GPU's node is
+    /// made from them again.
+    fn quantise(node: &WideNode) -> GpuWideNode {
+        let mut out = GpuWideNode::default();
+        let lanes = || (0..4).filter(|&l| node.used.test(l));
+        if lanes().next().is_none() {
+            return out;
+        }
+        for a in 0..3 {
+            let lo = lanes()
+                .map(|l| node.min[a][l])
+                .fold(f32::INFINITY, f32::min);
+            let hi = lanes()
+                .map(|l| node.max[a][l])
+                .fold(f32::NEG_INFINITY, f32::max);
+            out.origin[a] = lo;
+            let plane = |e: u32, q: u32| lo + Self::step(e) * q as f32;
+            let mut e = 0;
+            if hi > lo {
+                let guess = ((f64::from(hi) - f64::from(lo)) / 255.0).log2().ceil() as i32 + 127;
+                e = guess.clamp(1, 254) as u32;
+                while e > 1 && plane(e - 1, 255) >= hi {
+                    e -= 1;
+                }
+                while e < 254 && plane(e, 255) < hi {
+                    e += 1;
+                }
+            }
+            out.exponents |= e << (8 * a);
+            let step = f64::from(Self::step(e));
+            for l in lanes() {
+                let (cmin, cmax) = (node.min[a][l], node.max[a][l]);
+                let (mut q_lo, mut q_hi) = if e == 0 {
+                    (0, 0)
+                } else {
+                    let at = |x: f32| (f64::from(x) - f64::from(lo)) / step;
+                    (
+                        at(cmin).floor().clamp(0.0, 255.0) as u32,
+                        at(cmax).ceil().clamp(0.0, 255.0) as u32,
+                    )
+                };
+                while q_lo > 0 && plane(e, q_lo) > cmin {
+                    q_lo -= 1;
+                }
+                while q_lo < 255 && plane(e, q_lo + 1) <= cmin {
+                    q_lo += 1;
+                }
+                while q_hi < 255 && plane(e, q_hi) < cmax {
+                    q_hi += 1;
+                }
+                while q_hi > 0 && plane(e, q_hi - 1) >= cmax {
+                    q_hi -= 1;
+                }
+                debug_assert!(plane(e, q_lo) <= cmin && plane(e, q_hi) >= cmax);
+                out.lo[a] |= q_lo << (8 * l);
+                out.hi[a] |= q_hi << (8 * l);
+            }
+        }
+        for l in lanes() {
+            out.child[l] = node.child[l];
+        }
+        out
     }
 }
 
@@ -263,6 +379,7 @@ impl WideBvh {
                 LEAF | (self.leaf_triangles.len() as u32 - 1)
             };
         }
+        GpuWideNode::quantise(&node).decode_into(&mut node);
         self.nodes[index] = node;
         index as u32
     }
@@ -324,20 +441,7 @@ impl WideBvh {
 
     /// The nodes as the GPU reads them, root first.
     pub fn gpu_nodes(&self) -> Vec<GpuWideNode> {
-        self.nodes
-            .iter()
-            .map(|n| GpuWideNode {
-                min: n.min.map(|v| v.to_array()),
-                max: n.max.map(|v| v.to_array()),
-                child: [0, 1, 2, 3].map(|lane| {
-                    if n.used.test(lane) {
-                        n.child[lane]
-                    } else {
-                        EMPTY_CHILD
-                    }
-                }),
-            })
-            .collect()
+        self.nodes.par_iter().map(GpuWideNode::quantise).collect()
     }
 
     /// Per leaf (the [`LEAF`] children's index), as the GPU reads it: its
@@ -569,12 +673,14 @@ mod tests {
         let ranges = bvh.leaf_triangles();
         assert_eq!(ranges.len(), bvh.leaves.len());
         for (node, gpu) in bvh.nodes.iter().zip(bvh.gpu_nodes()) {
-            assert_eq!(gpu.min, node.min.map(|v| v.to_array()));
-            assert_eq!(gpu.max, node.max.map(|v| v.to_array()));
             for lane in 0..4 {
                 if !node.used.test(lane) {
                     assert_eq!(gpu.child[lane], EMPTY_CHILD);
                     continue;
+                }
+                for a in 0..3 {
+                    assert_eq!(gpu.planes(a, gpu.lo[a])[lane], node.min[a][lane]);
+                    assert_eq!(gpu.planes(a, gpu.hi[a])[lane], node.max[a][lane]);
                 }
                 let child = gpu.child[lane];
                 assert_eq!(child, node.child[lane]);
@@ -598,6 +704,104 @@ mod tests {
             }
         }
         assert!(covered.iter().all(|&c| c == 1), "{covered:?}");
+    }
+
+    /// The GPU's quantised box of `lane` holds the exact box, each plane
+    /// within one grid step of it (and an ulp of the rounding): the
+    /// tightest planes on the grid, which a quantiser that rounds a step
+    /// too far, or inward, fails.
+    fn holds_tightly(node: &super::WideNode, gpu: &super::GpuWideNode, lane: usize) {
+        for a in 0..3 {
+            let (lo, hi) = (
+                gpu.planes(a, gpu.lo[a])[lane],
+                gpu.planes(a, gpu.hi[a])[lane],
+            );
+            let (min, max) = (node.min[a][lane], node.max[a][lane]);
+            assert!(
+                lo <= min && hi >= max,
+                "axis {a}: [{lo}, {hi}] misses [{min}, {max}]"
+            );
+            let step = super::GpuWideNode::step((gpu.exponents >> (8 * a)) & 255);
+            let slack = |x: f32| step + 2.0 * (x.abs() * f32::EPSILON);
+            assert!(
+                min - lo <= slack(min) && hi - max <= slack(max),
+                "axis {a}: [{lo}, {hi}] loose around [{min}, {max}] (step {step})"
+            );
+        }
+    }
+
+    /// Random nodes' quantised boxes hold their boxes tightly, and the
+    /// decoded boxes quantise to the same node (what the CPU keeps is what
+    /// the GPU reads): one to four lanes, boxes of every size from flat to
+    /// the node's, near the origin and at 10⁴ with extents of a few ulps.
+    #[test]
+    fn quantised_boxes_hold_their_boxes_tightly() {
+        use super::{GpuWideNode, WideNode};
+        use glam::{BVec4A, Vec4};
+        for i in 0..4000u32 {
+            let mut r = SampleStream::new(17, i, 0);
+            let mut next = || r.next_f32();
+            let lanes = 1 + (i % 4) as usize;
+            let (offset, scale) = match i % 5 {
+                0 => (1.0e4, 1.0e-3),
+                1 => (-3.0, 0.0),
+                _ => (10.0 * next() - 5.0, 10.0 * next()),
+            };
+            let mut node = WideNode {
+                min: [Vec4::ZERO; 3],
+                max: [Vec4::ZERO; 3],
+                child: [0, 1, 2, 3],
+                used: BVec4A::from_array([0, 1, 2, 3].map(|l| l < lanes)),
+            };
+            for a in 0..3 {
+                for l in 0..lanes {
+                    let lo = offset + scale * next();
+                    node.min[a][l] = lo;
+                    node.max[a][l] = if next() < 0.2 {
+                        lo
+                    } else {
+                        lo + scale * next()
+                    };
+                }
+            }
+            let gpu = GpuWideNode::quantise(&node);
+            for l in 0..lanes {
+                holds_tightly(&node, &gpu, l);
+            }
+            let mut decoded = node;
+            gpu.decode_into(&mut decoded);
+            assert_eq!(GpuWideNode::quantise(&decoded), gpu, "node {i}");
+        }
+    }
+
+    /// The grid's step is the smallest power of two whose 255 steps span
+    /// the node: halved, its last plane falls short of the node's box.
+    #[test]
+    fn quantised_nodes_use_the_finest_grid() {
+        let mut geometry = Geometry::from_triangles(&soup(3000, 5, 0.3, 20.0));
+        let bvh = Bvh::build_in_order(&mut geometry).wide;
+        let mut finest = 0;
+        for (node, gpu) in bvh.nodes.iter().zip(bvh.gpu_nodes()) {
+            for a in 0..3 {
+                let e = (gpu.exponents >> (8 * a)) & 255;
+                let hi = (0..4)
+                    .filter(|&l| node.used.test(l))
+                    .map(|l| node.max[a][l])
+                    .fold(f32::NEG_INFINITY, f32::max);
+                let reach = |e: u32| gpu.origin[a] + super::GpuWideNode::step(e) * 255.0;
+                assert!(reach(e) >= hi);
+                assert!(
+                    e <= 1 || reach(e - 1) < hi,
+                    "axis {a}: exponent {e} not the finest"
+                );
+                finest += usize::from(e > 1);
+            }
+        }
+        assert!(
+            finest > 3 * bvh.nodes.len() / 2,
+            "{finest} axes of {} nodes",
+            bvh.nodes.len()
+        );
     }
 
     fn soup(n: u32, seed: u32, scale: f32, spread: f32) -> Vec<Triangle> {

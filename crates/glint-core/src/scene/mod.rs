@@ -1,6 +1,8 @@
 //! The scene a renderer sees: a camera, materials, spheres, triangles (with
 //! a BVH only when there are triangles) and the emitters, all in flat
-//! arrays of `#[repr(C)]` structs that the GPU uploads as they are.
+//! arrays of `#[repr(C)]` structs that the GPU uploads as they are (the
+//! triangles and the BVH's nodes in a compact form of their own:
+//! [`crate::geometry::Geometry::gpu_word`], `WideBvh::gpu_nodes`).
 
 use std::collections::BTreeMap;
 
@@ -178,10 +180,10 @@ impl Scene {
             .map(|tris| kept_triangles(tris, materials.len() as u32, &mut warnings))
             .collect::<Result<Vec<_>, _>>()?;
         if let Some(cap) = &triangle_capacity {
-            check_capacity(
-                kept.len() + meshes.iter().map(Geometry::len).sum::<usize>(),
-                cap,
-            )?;
+            let faces = kept.len() + meshes.iter().map(Geometry::len).sum::<usize>();
+            let vertices =
+                kept.vertices.len() + meshes.iter().map(|m| m.vertices.len()).sum::<usize>();
+            check_capacity(faces as u64, vertices as u64, cap)?;
         }
         let (names, materials): (Vec<String>, Vec<Material>) = materials.into_iter().unzip();
         let (bvh, mut triangles) = if kept.is_empty() {
@@ -699,20 +701,20 @@ impl SceneParts {
     }
 }
 
-/// Refuses `stored` triangles where `cap` holds fewer: what they take,
-/// what holds less, and what to do.
-fn check_capacity(stored: usize, cap: &TriangleCapacity) -> Result<(), SceneError> {
-    let stored = stored as u64;
-    if stored <= cap.triangles {
+/// Refuses `faces` triangles over `vertices` vertices where `cap` holds
+/// less than their GPU form: what they take, what holds less, and what to
+/// do.
+fn check_capacity(faces: u64, vertices: u64, cap: &TriangleCapacity) -> Result<(), SceneError> {
+    let words = Geometry::gpu_words_of(faces, vertices);
+    if words <= cap.words {
         return Ok(());
     }
-    let mb = |n: u64| n.saturating_mul(cap.bytes_per_triangle) as f64 / 1e6;
+    let mb = |words: u64| words.saturating_mul(16) as f64 / 1e6;
     Err(SceneError::Invalid(format!(
-        "the scene stores {stored} triangles ({:.0} MB), more than {} holds: {} triangles ({:.0} MB); render it with `--backend cpu`",
-        mb(stored),
+        "the scene stores {faces} triangles over {vertices} vertices ({:.1} MB as the GPU holds them), more than {} holds ({:.1} MB); render it with `--backend cpu`",
+        mb(words),
         cap.holder,
-        cap.triangles,
-        mb(cap.triangles),
+        mb(cap.words),
     )))
 }
 

@@ -5,6 +5,7 @@ use bytemuck::Pod;
 use glint_core::bvh::instances::pack;
 use glint_core::geometry::Geometry;
 use glint_core::scene::Scene;
+use rayon::prelude::*;
 use wgpu::util::DeviceExt;
 
 use super::{PARAMS_USAGE, PREVIEW_STRIDE};
@@ -12,14 +13,15 @@ use crate::bindings::{Binding, TRIANGLE_BINDINGS};
 use crate::device::{GpuContext, GpuError};
 use crate::layout::{
     Coverage, GpuMaterial, GpuParams, Instance, Light, MaterialTextures, PunctualLight, Sphere,
-    TextureInfo, Triangle, TriangleColors, TriangleUvs,
+    TextureInfo, TriangleColors, TriangleUvs,
 };
 
 /// The scene's arrays on the GPU, one buffer per binding.
 pub(super) struct SceneBuffers {
     pub materials: wgpu::Buffer,
-    /// The triangles, in order over up to [`TRIANGLE_BINDINGS`] bindings
-    /// ([`triangles_per_binding`] each; the unused ones hold one dummy).
+    /// The triangles' words, in order over up to [`TRIANGLE_BINDINGS`]
+    /// bindings ([`triangle_words_per_binding`] each; the unused ones hold
+    /// one dummy).
     pub triangles: [wgpu::Buffer; TRIANGLE_BINDINGS],
     pub wide_nodes: wgpu::Buffer,
     pub wide_leaves: wgpu::Buffer,
@@ -218,38 +220,39 @@ pub(super) fn bindings<'a>(
     ]
 }
 
-/// How many triangles one of the triangles' bindings holds: as many as
+/// How many 16-byte words one of the triangles' bindings holds: as many as
 /// the adapter's binding limit allows (or the context's cap).
-pub(crate) fn triangles_per_binding(ctx: &GpuContext) -> u64 {
-    (ctx.triangle_binding_limit() / std::mem::size_of::<Triangle>() as u64).max(1)
+pub(crate) fn triangle_words_per_binding(ctx: &GpuContext) -> u64 {
+    (ctx.triangle_binding_limit() / 16).max(1)
 }
 
-/// The triangles over [`TRIANGLE_BINDINGS`] bindings, in order,
-/// [`triangles_per_binding`] each, as the kernel's `Triangle`s (each
-/// binding's made from the faces and vertices as it is uploaded); more
-/// than they hold together is a [`GpuError::BufferTooLarge`] that counts
-/// them all.
+/// The triangles' words (glint-core's `Geometry::gpu_word`: faces, then
+/// the vertices they share) over [`TRIANGLE_BINDINGS`] bindings, in
+/// order, [`triangle_words_per_binding`] each; more than they hold
+/// together is a [`GpuError::BufferTooLarge`] that counts them all.
 fn split_triangles(
     ctx: &GpuContext,
     triangles: &Geometry,
 ) -> Result<[wgpu::Buffer; TRIANGLE_BINDINGS], GpuError> {
-    let per = triangles_per_binding(ctx);
-    let size = std::mem::size_of::<Triangle>() as u64;
-    let n = triangles.len() as u64;
-    if n > per * TRIANGLE_BINDINGS as u64 {
+    let per = triangle_words_per_binding(ctx);
+    let n = triangles.gpu_words();
+    if n > per * TRIANGLE_BINDINGS as u64 || n > u64::from(u32::MAX) {
         return Err(GpuError::BufferTooLarge {
             buffer: "triangles (over 4 bindings)",
-            size: n * size,
-            limit: per * size,
+            size: n * 16,
+            limit: per * 16,
             adapter: ctx.adapter_name.clone(),
         });
     }
     let names = ["triangles", "triangles_1", "triangles_2", "triangles_3"];
     let mut out = Vec::with_capacity(TRIANGLE_BINDINGS);
     for (k, name) in names.into_iter().enumerate() {
-        let range = (k as u64 * per).min(n) as usize..((k as u64 + 1) * per).min(n) as usize;
-        let chunk: Vec<Triangle> = range.map(|i| triangles.triangle(i)).collect();
-        out.push(storage::<Triangle>(
+        let range = (k as u64 * per).min(n)..((k as u64 + 1) * per).min(n);
+        let chunk: Vec<[u32; 4]> = range
+            .into_par_iter()
+            .map(|w| triangles.gpu_word(w))
+            .collect();
+        out.push(storage::<[u32; 4]>(
             ctx,
             name,
             &chunk,

@@ -29,7 +29,7 @@ use glint_core::scene::{LightsChange, Scene, SceneChange};
 use crate::bindings::bind_group;
 use crate::device::{GpuContext, GpuError};
 use crate::layout::{GpuMaterial, GpuParams, Light, MaterialTextures};
-pub(crate) use buffers::triangles_per_binding;
+pub(crate) use buffers::triangle_words_per_binding;
 use buffers::{PassBuffers, SceneBuffers};
 use display::Display;
 pub use display::UploadedDisplay;

@@ -91,12 +91,11 @@ pub(super) fn pathtrace_pipeline(
             source: wgpu::ShaderSource::Wgsl(pathtrace_source_for(depth).into()),
         });
     let mut constants = constants(scene, settings, spec, features);
-    let per = super::buffers::triangles_per_binding(ctx);
-    let used = (scene.triangles().len() as u64).div_ceil(per).max(1);
-    let words = per * (std::mem::size_of::<glint_core::geometry::Triangle>() / 16) as u64;
+    let per = super::buffers::triangle_words_per_binding(ctx);
+    let used = scene.triangles().gpu_words().div_ceil(per).max(1);
     constants.push((
         "TRIANGLE_WORDS_PER_BINDING",
-        words.min(u64::from(u32::MAX)) as f64,
+        per.min(u64::from(u32::MAX)) as f64,
     ));
     constants.push(("TRIANGLE_BINDINGS_USED", used as f64));
     ctx.device
