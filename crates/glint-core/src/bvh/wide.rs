@@ -132,61 +132,69 @@ impl GpuWideNode {
     /// made from them again.
     fn quantise(node: &WideNode) -> GpuWideNode {
         let mut out = GpuWideNode::default();
-        let lanes = || (0..4).filter(|&l| node.used.test(l));
-        if lanes().next().is_none() {
+        if !node.used.any() {
             return out;
         }
+        let (zero, one, last) = (Vec4::ZERO, Vec4::ONE, Vec4::splat(255.0));
         for a in 0..3 {
-            let lo = lanes()
-                .map(|l| node.min[a][l])
-                .fold(f32::INFINITY, f32::min);
-            let hi = lanes()
-                .map(|l| node.max[a][l])
-                .fold(f32::NEG_INFINITY, f32::max);
+            let (min, max) = (node.min[a], node.max[a]);
+            let lo = Vec4::select(node.used, min, Vec4::INFINITY).min_element();
+            let hi = Vec4::select(node.used, max, Vec4::NEG_INFINITY).max_element();
             out.origin[a] = lo;
-            let plane = |e: u32, q: u32| lo + Self::step(e) * q as f32;
+            let reach = |e: u32| lo + Self::step(e) * 255.0;
             let mut e = 0;
             if hi > lo {
-                let guess = ((f64::from(hi) - f64::from(lo)) / 255.0).log2().ceil() as i32 + 127;
-                e = guess.clamp(1, 254) as u32;
-                while e > 1 && plane(e - 1, 255) >= hi {
+                // The exponent of (hi − lo)/255 rounded up to a power of
+                // two, then the smallest that reaches `hi` as the kernel
+                // computes the plane.
+                let x = ((hi - lo) * (1.0 / 255.0)).to_bits();
+                e = ((x >> 23) + u32::from(x & 0x7f_ffff != 0)).clamp(1, 254);
+                while e > 1 && reach(e - 1) >= hi {
                     e -= 1;
                 }
-                while e < 254 && plane(e, 255) < hi {
+                while e < 254 && reach(e) < hi {
                     e += 1;
                 }
             }
             out.exponents |= e << (8 * a);
-            let step = f64::from(Self::step(e));
-            for l in lanes() {
-                let (cmin, cmax) = (node.min[a][l], node.max[a][l]);
-                let (mut q_lo, mut q_hi) = if e == 0 {
-                    (0, 0)
-                } else {
-                    let at = |x: f32| (f64::from(x) - f64::from(lo)) / step;
-                    (
-                        at(cmin).floor().clamp(0.0, 255.0) as u32,
-                        at(cmax).ceil().clamp(0.0, 255.0) as u32,
-                    )
-                };
-                while q_lo > 0 && plane(e, q_lo) > cmin {
-                    q_lo -= 1;
+            let step = Vec4::splat(Self::step(e));
+            let plane = |q: Vec4| Vec4::splat(lo) + step * q;
+            // 1/step, exact (a power of two): each byte's first guess,
+            // which the loops make the tightest on every lane at once.
+            let inv_step = if e == 0 {
+                0.0
+            } else {
+                f32::from_bits((254 - e) << 23)
+            };
+            let at = |x: Vec4| (x - Vec4::splat(lo)) * inv_step;
+            let mut q_lo = at(min).floor().clamp(zero, last);
+            let mut q_hi = at(max).ceil().clamp(zero, last);
+            let step_where = |m: BVec4A| Vec4::select(m, one, zero);
+            loop {
+                let down = plane(q_lo).cmpgt(min) & q_lo.cmpgt(zero);
+                let up = plane(q_lo + one).cmple(min) & q_lo.cmplt(last);
+                if !(down | up).any() {
+                    break;
                 }
-                while q_lo < 255 && plane(e, q_lo + 1) <= cmin {
-                    q_lo += 1;
-                }
-                while q_hi < 255 && plane(e, q_hi) < cmax {
-                    q_hi += 1;
-                }
-                while q_hi > 0 && plane(e, q_hi - 1) >= cmax {
-                    q_hi -= 1;
-                }
-                debug_assert!(plane(e, q_lo) <= cmin && plane(e, q_hi) >= cmax);
-                out.lo[a] |= q_lo << (8 * l);
-                out.hi[a] |= q_hi << (8 * l);
+                q_lo += step_where(up) - step_where(down);
             }
+            loop {
+                let up = plane(q_hi).cmplt(max) & q_hi.cmplt(last);
+                let down = plane(q_hi - one).cmpge(max) & q_hi.cmpgt(zero);
+                if !(down | up).any() {
+                    break;
+                }
+                q_hi += step_where(up) - step_where(down);
+            }
+            debug_assert!((!node.used | (plane(q_lo).cmple(min) & plane(q_hi).cmpge(max))).all());
+            let bytes = |q: Vec4| {
+                let q = Vec4::select(node.used, q, zero).to_array();
+                (0..4).fold(0, |w, l| w | (q[l] as u32) << (8 * l))
+            };
+            out.lo[a] = bytes(q_lo);
+            out.hi[a] = bytes(q_hi);
         }
-        for l in lanes() {
+        for l in (0..4).filter(|&l| node.used.test(l)) {
             out.child[l] = node.child[l];
         }
         out
@@ -321,6 +329,9 @@ impl WideBvh {
         if !nodes.is_empty() {
             w.emit(nodes, 0, 1);
         }
+        w.nodes
+            .par_iter_mut()
+            .for_each(|n| GpuWideNode::quantise(n).decode_into(n));
         match tris {
             Some(tris) => w.pack_leaves(tris),
             None => w.leaves.clone_from(&w.leaf_triangles),
@@ -379,7 +390,6 @@ impl WideBvh {
                 LEAF | (self.leaf_triangles.len() as u32 - 1)
             };
         }
-        GpuWideNode::quantise(&node).decode_into(&mut node);
         self.nodes[index] = node;
         index as u32
     }
