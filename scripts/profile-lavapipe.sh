@@ -22,7 +22,7 @@ export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 cargo build --release --quiet
 out=$(mktemp -d)
 # More passes than the profile lasts; the render is stopped after it.
-./target/release/glint render "$SCENE" --backend gpu --spp 1000000 --width 160 --height 120 \
+"${CARGO_TARGET_DIR:-target}"/release/glint render "$SCENE" --backend gpu --spp 1000000 --width 160 --height 120 \
     --out "$out/profile.exr" "$@" >"$out/render.log" 2>&1 &
 pid=$!
 trap 'kill "$pid" 2>/dev/null || true; rm -rf "$out"' EXIT

@@ -9,7 +9,7 @@
 # check on a software adapter: FULL="192 108 4" INSPECTOR="96 72 1").
 set -euo pipefail
 cd "$(dirname "$0")/.."
-g=./target/release/glint
+g=${CARGO_TARGET_DIR:-target}/release/glint
 out=$(mktemp -d)
 sps() { grep -o 'spp=[0-9]* seconds=[0-9.]* samples_per_second=[0-9.e+]*' | tail -1; }
 adapter=$($g render cornell --backend gpu --spp 1 --width 8 --height 8 --out "$out/a.exr" 2>&1 |

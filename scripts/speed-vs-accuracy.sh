@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 export GLINT_ADAPTER="${GLINT_ADAPTER:-software}"
 cargo build --release --quiet
-g=./target/release/glint
+g=${CARGO_TARGET_DIR:-target}/release/glint
 out=docs/data
 for scene in mirrors mirrors-meshes two-spheres; do
     $g converge "$scene" --mis equal,balance,power --spp-max 1024 --out-dir "$out" --name "mis-$scene"

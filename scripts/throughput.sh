@@ -15,7 +15,7 @@ SCENE="$SHARED/refs/cornell-variant/cornell-variant.gltf"
 export GLINT_ADAPTER="${GLINT_ADAPTER:-software}"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 cargo build --release --quiet
-g=./target/release/glint
+g=${CARGO_TARGET_DIR:-target}/release/glint
 out=$(mktemp -d)
 sps() { grep -o 'samples_per_second=[0-9.e+]*' | tail -1 | cut -d= -f2; }
 median3() { printf '%s\n' "$@" | sort -g | sed -n 2p; }
