@@ -12,12 +12,16 @@ fn vertex_normal_yz(w: u32) -> vec2<f32> {
     return bitcast<vec2<f32>>(select(yz.xy, yz.zw, r == 1u));
 }
 
-// Geometry::flat_normal: normalize(normalize_or_zero((p1 − p0) × (p2 − p0))).
+// Geometry::flat_normal: normalize(normalize_or_zero((p1 − p0) × (p2 − p0))),
+// in glam's order of operations (common.wgsl's cross3, dot3, normalize3).
 fn flat_normal(p0: vec3<f32>, p1: vec3<f32>, p2: vec3<f32>) -> vec3<f32> {
-    let c = cross(p1 - p0, p2 - p0);
-    let r = 1.0 / length(c);
-    let n = select(vec3<f32>(0.0), c * r, r > 0.0 && r <= 3.40282347e38);
-    return normalize(n);
+    let c = cross3(p1 - p0, p2 - p0);
+    let rcp = 1.0 / sqrt(dot3(c, c));
+    var n = vec3<f32>(0.0);
+    if (rcp < f32_inf() && rcp > 0.0) {
+        n = c * rcp;
+    }
+    return normalize3(n);
 }
 
 // Geometry::triangle: face `i` as the Triangle it stands for.

@@ -313,8 +313,9 @@ impl Geometry {
     /// `(p.xyz, n.x)` of the even vertex, of the odd, and `(n.yz)` of both.
     /// A position is then one word `w` and the rest of its normal half of
     /// word `w − w mod 3 + 2` (the half `w mod 3`): 16 bytes a face and 24
-    /// a vertex, against a [`Triangle`]'s 96, and a hit test reads a
-    /// face's first word and its three positions.
+    /// a vertex, against a [`Triangle`]'s 96; a hit test uses a face's
+    /// first word and its three positions (a shader compiler may drop the
+    /// normals' reads where only the positions are used).
     pub fn gpu_word(&self, w: u64) -> [u32; 4] {
         let at = self.gpu_vertex_words_at();
         let faces = u64::from(FACE_WORDS) * self.faces.len() as u64;

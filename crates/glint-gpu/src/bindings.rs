@@ -44,8 +44,9 @@ pub enum Binding {
 }
 
 /// How many bindings the triangles may spread over: a scene whose
-/// triangles exceed one storage binding (lavapipe's 128 MiB holds 1.4 M)
-/// fills them in order.
+/// triangles' words exceed one storage binding (lavapipe's 128 MiB holds
+/// about 2.3 M triangles of a closed mesh, 57 bytes each) fills them in
+/// order.
 pub const TRIANGLE_BINDINGS: usize = 4;
 
 impl Binding {

@@ -197,7 +197,8 @@ impl GpuContext {
     pub fn triangle_capacity(&self) -> glint_core::io::TriangleCapacity {
         let per = crate::renderer::triangle_words_per_binding(self);
         glint_core::io::TriangleCapacity {
-            words: per * crate::bindings::TRIANGLE_BINDINGS as u64,
+            // The kernel indexes the words with u32.
+            words: (per * crate::bindings::TRIANGLE_BINDINGS as u64).min(u64::from(u32::MAX)),
             holder: format!(
                 "the GPU adapter '{}' ({} storage bindings of {:.0} MiB)",
                 self.adapter_name,

@@ -1,8 +1,10 @@
 //! Structs shared with WGSL: `#[repr(C)]` + bytemuck on the Rust side is
 //! the one source of truth; `tests/layout.rs` reflects the WGSL with naga
 //! and asserts every size, alignment and field offset. The scene's own
-//! arrays (triangles, spheres, BVH nodes, lights, punctual lights) are uploaded as glint-core
-//! stores them.
+//! arrays (spheres, lights, punctual lights) are uploaded as glint-core
+//! stores them; the triangles and the BVH's nodes in the compact forms
+//! glint-core makes for the GPU (`Geometry::gpu_word`,
+//! `WideBvh::gpu_nodes`).
 
 use bytemuck::{Pod, Zeroable};
 use glint_core::brdf::{MATERIAL_PAYLOAD_WORDS, Material};

@@ -8,7 +8,8 @@
 //! The GPU traverses the same tree (`shaders/bvh.wgsl`): it uploads
 //! [`WideBvh::gpu_nodes`] and, for the leaves, the triangle ranges of
 //! [`WideBvh::leaf_triangles`], which it tests one by one. The boxes are the
-//! binary tree's, and a packet runs [`crate::ray::intersect_triangle`]'s
+//! binary tree's quantised outward as the GPU stores them
+//! ([`GpuWideNode`]), so both traverse the same boxes, and a packet runs [`crate::ray::intersect_triangle`]'s
 //! Möller–Trumbore operations in the same order on each lane, so `t` and
 //! the barycentrics are bit for bit the scalar test's (`tests` below checks
 //! them against brute force), and both backends find the same hits. glam
@@ -157,15 +158,15 @@ impl GpuWideNode {
                 }
             }
             out.exponents |= e << (8 * a);
+            if e == 0 {
+                // Every lane flat at `origin`: all bytes 0.
+                continue;
+            }
             let step = Vec4::splat(Self::step(e));
             let plane = |q: Vec4| Vec4::splat(lo) + step * q;
             // 1/step, exact (a power of two): each byte's first guess,
             // which the loops make the tightest on every lane at once.
-            let inv_step = if e == 0 {
-                0.0
-            } else {
-                f32::from_bits((254 - e) << 23)
-            };
+            let inv_step = 1.0 / Self::step(e);
             let at = |x: Vec4| (x - Vec4::splat(lo)) * inv_step;
             let mut q_lo = at(min).floor().clamp(zero, last);
             let mut q_hi = at(max).ceil().clamp(zero, last);
