@@ -9,7 +9,8 @@
 //! [`WideBvh::gpu_nodes`] and, for the leaves, the triangle ranges of
 //! [`WideBvh::leaf_triangles`], which it tests one by one. The boxes are the
 //! binary tree's quantised outward as the GPU stores them
-//! ([`GpuWideNode`]), so both traverse the same boxes, and a packet runs [`crate::ray::intersect_triangle`]'s
+//! ([`GpuWideNode`]), so both traverse the same boxes, and a packet runs
+//! [`crate::ray::intersect_triangle`]'s
 //! Möller–Trumbore operations in the same order on each lane, so `t` and
 //! the barycentrics are bit for bit the scalar test's (`tests` below checks
 //! them against brute force), and both backends find the same hits. glam
@@ -65,9 +66,9 @@ struct WideNode {
 /// [`GpuWideNode::planes`]: `origin[a] + 2^(e[a] − 127)·q` for a byte
 /// `q`; the step is a power of two, so `step·q` is exact and the plane one
 /// rounding from exact, which the quantiser checks in `f32` as the kernel
-/// computes it. A decoded box holds its child's, so the GPU finds the hits
-/// the CPU's exact boxes find (it may enter a few more nodes), in 64 bytes
-/// where the exact boxes take 112. The unused lanes' children are
+/// computes it. A decoded box holds its child's, and the CPU's nodes keep
+/// the decoded boxes too, so both backends enter the same nodes; 64 bytes
+/// where exact boxes take 112. The unused lanes' children are
 /// [`EMPTY_CHILD`] instead of a mask. The default is a node with no
 /// children, which a traversal leaves at once.
 #[repr(C)]
