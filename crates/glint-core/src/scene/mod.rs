@@ -180,9 +180,10 @@ impl Scene {
             .map(|tris| kept_triangles(tris, materials.len() as u32, &mut warnings))
             .collect::<Result<Vec<_>, _>>()?;
         if let Some(cap) = &triangle_capacity {
-            let faces = kept.len() + meshes.iter().map(Geometry::len).sum::<usize>();
-            let vertices =
-                kept.vertices.len() + meshes.iter().map(|m| m.vertices.len()).sum::<usize>();
+            // What `instanced` appends: the meshes with a face left.
+            let stored = || meshes.iter().filter(|m| !m.is_empty());
+            let faces = kept.len() + stored().map(Geometry::len).sum::<usize>();
+            let vertices = kept.vertices.len() + stored().map(|m| m.vertices.len()).sum::<usize>();
             check_capacity(faces as u64, vertices as u64, cap)?;
         }
         let (names, materials): (Vec<String>, Vec<Material>) = materials.into_iter().unzip();
