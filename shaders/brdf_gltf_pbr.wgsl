@@ -248,6 +248,23 @@ fn gltf_pbr_has_specular(g: GltfPbr) -> bool {
     return gltf_pbr_metallic_clamped(g) > 0.0 || gltf_pbr_specular_clamped(g) > 0.0;
 }
 
+// GltfPbr::is_lambertian: the diffuse base its only lobe.
+fn gltf_pbr_is_lambertian(g: GltfPbr) -> bool {
+    return !gltf_pbr_has_specular(g)
+        && !(gltf_pbr_clearcoat_clamped(g) > 0.0)
+        && !gltf_pbr_has_sheen(g)
+        && gltf_pbr_transmission_weight(g) <= 0.0;
+}
+
+// GltfPbr::lambertian_eval_pdf: `(N·L)·base/π` and `(N·L)/π`; zero where
+// L or V is below the surface or the base is black.
+fn gltf_pbr_lambertian_eval_pdf(g: GltfPbr, n_dot_l: f32, n_dot_v: f32) -> LobesPdf {
+    if (n_dot_l <= 0.0 || n_dot_v <= 0.0 || !(mean3(g.base_color) > 0.0)) {
+        return LobesPdf(Lobes(vec3<f32>(0.0), vec3<f32>(0.0)), 0.0);
+    }
+    return LobesPdf(Lobes(n_dot_l * (g.base_color / PI), vec3<f32>(0.0)), n_dot_l / PI);
+}
+
 // GltfPbr::specular_tint: `(1 − m)·s·Fd + m·Fm`, each term scaled by
 // Turquin 2019's `1 + F0·(1 − E)/E` where energy is compensated.
 fn gltf_pbr_specular_tint(g: GltfPbr, n_dot_v: f32, metallic: f32, s: f32, fd: vec3<f32>, fm: vec3<f32>) -> vec3<f32> {
@@ -315,6 +332,9 @@ fn no_lobe_probabilities() -> LobeProbabilities {
 // GltfPbr::eval_pdf_parts: `given`, where valid, is the lobe probabilities
 // at this view the caller has (gltf_pbr_sample chose its lobe by them).
 fn gltf_pbr_eval_pdf_lobes_given(g: GltfPbr, n: vec3<f32>, l: vec3<f32>, v: vec3<f32>, given: LobeProbabilities) -> LobesPdf {
+    if (gltf_pbr_is_lambertian(g)) {
+        return gltf_pbr_lambertian_eval_pdf(g, dot3(l, n), dot3(v, n));
+    }
     let opaque = gltf_pbr_opaque_eval_pdf_lobes(g, n, l, v, given);
     let tau = gltf_pbr_transmission_weight(g);
     if (tau <= 0.0) {
@@ -411,6 +431,11 @@ fn gltf_pbr_sample(g: GltfPbr, n: vec3<f32>, v: vec3<f32>, u: vec3<f32>) -> Bsdf
     let n_dot_v = dot3(v, n);
     if (n_dot_v <= 0.0) {
         return invalid_sample();
+    }
+    if (gltf_pbr_is_lambertian(g)) {
+        let l = frame_to_world(frame_from_normal(n), sample_cosine_hemisphere(u.y, u.z));
+        let lobes = gltf_pbr_lambertian_eval_pdf(g, dot3(l, n), n_dot_v);
+        return scattered_sample(l, lobes, BSDF_DIFFUSE | BSDF_REFLECTION, 1.0);
     }
     let nc = gltf_pbr_coat_normal_or(g, n);
     let p_glass = gltf_pbr_glass_probability(g, n_dot_v, dot3(v, nc));

@@ -250,7 +250,7 @@ fn gltf_pbr_inputs() -> Vec<ModelParityIn> {
         (Vec3::ZERO, 0.0, 1.0, Vec3::new(0.9, 0.6, 0.3), 0.0),
         (Vec3::ZERO, 0.0, 0.0, Vec3::ONE, 1.5),
         // The diffuse base alone (KHR_materials_specular's 0, no metal:
-        // the Cornell variant's walls), where the specular lobe is skipped.
+        // the Cornell variant's walls): GltfPbr::is_lambertian's shortcut.
         (Vec3::new(0.3, 0.45, 0.75), 0.0, 0.0, Vec3::ONE, 1.5),
     ] {
         for roughness in [0.0f32, 0.005, 0.01, 0.05, 0.2, 0.5, 0.8, 1.0] {

@@ -426,6 +426,35 @@ impl GltfPbr {
         self.metallic_clamped() > 0.0 || self.specular_clamped() > 0.0
     }
 
+    /// Whether its diffuse base is its only lobe: no specular lobe
+    /// ([`Self::has_specular`]), coat, sheen or glass. Such a material is
+    /// Lambertian, and [`Self::sample`] and [`Self::eval_pdf_lobes`]
+    /// compute that lobe alone ([`Self::lambertian_eval_pdf`]), as the
+    /// Cornell variant's materials (`KHR_materials_specular` 0) need.
+    pub fn is_lambertian(&self) -> bool {
+        !self.has_specular()
+            && !(self.clearcoat_clamped() > 0.0)
+            && self.sheen().is_none()
+            && self.transmission_weight() <= 0.0
+    }
+
+    /// A Lambertian material's ([`Self::is_lambertian`]) `f·cos =
+    /// (N·L)·base/π` and pdf `(N·L)/π`: the general body's values where
+    /// every other lobe's weight is 0, in its order of operations and so
+    /// bit for bit the same (its diffuse probability is `x/x = 1` and its
+    /// diffuse weight `(1 − 0)·(1 − 0·max(Fd)) = 1`). Zero where L or V is
+    /// below the surface or the base is black (no lobe probabilities).
+    fn lambertian_eval_pdf(&self, n_dot_l: f32, n_dot_v: f32) -> (Lobes, f32) {
+        if n_dot_l <= 0.0 || n_dot_v <= 0.0 || !(mean(self.base_color) > 0.0) {
+            return (Lobes::default(), 0.0);
+        }
+        let lobes = Lobes {
+            diffuse: n_dot_l * (self.base_color / PI),
+            specular: Vec3::ZERO,
+        };
+        (lobes, n_dot_l / PI)
+    }
+
     /// The specular lobe's tint at this view, `(1 − m)·s·Fd + m·Fm`, each
     /// term scaled by Turquin 2019's `1 + F0·(1 − E)/E` (E its albedo with
     /// F = 1 at this view) where energy is compensated.
@@ -640,6 +669,9 @@ impl GltfPbr {
         v: Vec3,
         given: Option<LobeProbabilities>,
     ) -> (Lobes, f32) {
+        if self.is_lambertian() {
+            return self.lambertian_eval_pdf(l.dot(n), v.dot(n));
+        }
         let opaque = self.opaque_eval_pdf_parts::<EVAL, PDF>(n, l, v, given);
         let tau = self.transmission_weight();
         if tau <= 0.0 {
@@ -760,6 +792,11 @@ impl GltfPbr {
         let n_dot_v = v.dot(n);
         if n_dot_v <= 0.0 {
             return None;
+        }
+        if self.is_lambertian() {
+            let l = Frame::from_normal(n).to_world(sample_cosine_hemisphere(u[1], u[2]));
+            let lobes = self.lambertian_eval_pdf(l.dot(n), n_dot_v);
+            return scattered_sample(l, lobes, BsdfFlags::DIFFUSE_REFLECTION, 1.0);
         }
         let nc = self.coat_normal_or(n);
         let p_glass = self.glass_probability(n_dot_v, v.dot(nc));
@@ -942,6 +979,116 @@ mod tests {
         // Both directions up in 1/4 of the 90 000 draws, a black material
         // in 6 of 45: ~19 500. The bound says the sweep is not vacuous.
         assert!(checked > 16_000, "only {checked} inputs had a non-zero pdf");
+    }
+
+    /// A Lambertian material's shortcut ([`GltfPbr::is_lambertian`]) is
+    /// the general body it skips, bit for bit: eval and pdf against
+    /// [`GltfPbr::opaque_eval_pdf_parts`], and a sample against the
+    /// general sampler's direction and eval (no glass: its probability is
+    /// 0), over the Cornell variant's colours, black, a pure red and every
+    /// roughness (which the diffuse lobe ignores), with tilted normals and
+    /// L and V anywhere on the sphere. Exact, as the two compute the same
+    /// operations; `f/π` written as `f·(1/π)`, or the pdf's `1/π` left
+    /// out, fails. Any other lobe turns the shortcut off.
+    #[test]
+    fn the_lambertian_shortcut_is_the_general_body() {
+        let bits = |(lobes, pdf): (Lobes, f32)| {
+            let [a, b] = [lobes.diffuse, lobes.specular].map(|c| c.to_array().map(f32::to_bits));
+            (a, b, pdf.to_bits())
+        };
+        let sample_bits = |s: Option<BsdfSample>| {
+            s.map(|s| {
+                (
+                    s.l.to_array().map(f32::to_bits),
+                    s.pdf.to_bits(),
+                    s.weight.to_array().map(f32::to_bits),
+                    s.flags,
+                )
+            })
+        };
+        let (mut scattered, mut sampled) = (0, 0);
+        for (k, base) in [
+            Vec3::new(0.3, 0.45, 0.75),
+            Vec3::new(0.85, 0.45, 0.1),
+            Vec3::splat(0.8),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::ZERO,
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            for roughness in [0.0, 0.5, 1.0] {
+                let g = GltfPbr {
+                    base_color: base,
+                    metallic: 0.0,
+                    roughness,
+                    specular: 0.0,
+                    ..GltfPbr::default()
+                };
+                assert!(g.is_lambertian(), "{g:?}");
+                for i in 0..4000 {
+                    let mut r = SampleStream::new(17, i, k as u32);
+                    let mut dir = || {
+                        let z = 2.0 * r.next_f32() - 1.0;
+                        let phi = 2.0 * PI * r.next_f32();
+                        let s = (1.0 - z * z).max(0.0).sqrt();
+                        Vec3::new(s * phi.cos(), s * phi.sin(), z)
+                    };
+                    let (n, l, v) = (dir(), dir(), dir());
+                    let fast = g.eval_pdf_lobes(n, l, v);
+                    let general = g.opaque_eval_pdf_parts::<true, true>(n, l, v, None);
+                    assert_eq!(bits(fast), bits(general), "{g:?} n {n} l {l} v {v}");
+                    scattered += usize::from(fast.1 > 0.0);
+                    let u = [r.next_f32(), r.next_f32(), r.next_f32()];
+                    let fast = g.sample(n, v, u);
+                    let general = g.opaque_direction(n, v, n, u).and_then(|(l, flags, p)| {
+                        let lp = g.opaque_eval_pdf_parts::<true, true>(n, l, v, Some(p));
+                        scattered_sample(l, lp, flags, 1.0)
+                    });
+                    assert_eq!(
+                        sample_bits(fast),
+                        sample_bits(general),
+                        "{g:?} n {n} v {v} u {u:?}"
+                    );
+                    sampled += usize::from(fast.is_some());
+                }
+            }
+        }
+        // L and V both above N in 1/4 of 60 000 draws, V above in half of
+        // them, black in 1 of 5: ~12 000 and ~24 000. Not vacuous.
+        assert!(
+            scattered > 10_000 && sampled > 20_000,
+            "{scattered} evals, {sampled} samples"
+        );
+        let lambertian = GltfPbr {
+            metallic: 0.0,
+            specular: 0.0,
+            ..GltfPbr::default()
+        };
+        for other in [
+            GltfPbr {
+                specular: 1e-3,
+                ..lambertian
+            },
+            GltfPbr {
+                metallic: 1e-3,
+                ..lambertian
+            },
+            GltfPbr {
+                clearcoat: 1e-3,
+                ..lambertian
+            },
+            GltfPbr {
+                sheen_color: Vec3::new(0.0, 1e-3, 0.0),
+                ..lambertian
+            },
+            GltfPbr {
+                transmission: 1e-3,
+                ..lambertian
+            },
+        ] {
+            assert!(!other.is_lambertian(), "{other:?}");
+        }
     }
 
     /// The lobes by hand: a dielectric is diffuse and glossy, a metal
