@@ -20,6 +20,10 @@ fn triangle_word(w: u32) -> vec4<u32> {
 @group(0) @binding(6) var<storage, read> environment_map: array<f32>;
 @group(0) @binding(7) var<storage, read> map_queries: array<MapQuery>;
 @group(0) @binding(8) var<storage, read> texels: array<vec4<f32>>;
+// texture.wgsl's texel, over this one binding.
+fn texel(k: u32) -> vec4<f32> {
+    return texels[k];
+}
 @group(0) @binding(9) var<storage, read> texture_infos: array<TextureInfo>;
 @group(0) @binding(10) var<storage, read> material_textures: array<MaterialTextures>;
 @group(0) @binding(11) var<storage, read> triangle_uvs: array<TriangleUvs>;

@@ -1,8 +1,10 @@
 // Mirror of glint-core::texture: glTF textures (wrap, nearest or bilinear,
 // texCoord, KHR_texture_transform); what their texels mean for a material
-// is metallic_roughness.wgsl. It reads the globals `texels` and `texture_infos`
-// (bindings 12–13 of the path tracer; scene.wgsl's shading_material calls
-// it only when the pipeline has HAS_TEXTURES).
+// is metallic_roughness.wgsl. It reads the texels through `texel(k)`,
+// which the kernel that includes it defines over its bindings (the path
+// tracer's spread over several: pathtrace_bindings.wgsl), and the global
+// `texture_infos` (scene.wgsl's shading_material calls it only when the
+// pipeline has HAS_TEXTURES).
 
 // wrap_texel: repeat, clamp to edge, or mirrored repeat into 0..n.
 fn wrap_texel(i: i32, n: u32, mode: u32) -> u32 {
@@ -32,7 +34,7 @@ fn rem_euclid_i32(a: i32, n: i32) -> i32 {
 fn fetch_texel(t: TextureInfo, i: i32, j: i32) -> vec4<f32> {
     let x = wrap_texel(i, t.width, t.sampler & 3u);
     let y = wrap_texel(j, t.height, (t.sampler >> 2u) & 3u);
-    return texels[t.offset + y * t.width + x];
+    return texel(t.offset + y * t.width + x);
 }
 
 fn sample_texture(t: TextureInfo, uv: vec2<f32>) -> vec4<f32> {

@@ -4,6 +4,10 @@
 
 @group(0) @binding(0) var<storage, read> texture_queries: array<TextureQuery>;
 @group(0) @binding(1) var<storage, read> texels: array<vec4<f32>>;
+// texture.wgsl's texel, over this one binding.
+fn texel(k: u32) -> vec4<f32> {
+    return texels[k];
+}
 @group(0) @binding(2) var<storage, read> texture_infos: array<TextureInfo>;
 @group(0) @binding(3) var<storage, read> texture_slots: array<MaterialTextures>;
 // One triangle's UV rows per query, built by the test from its UVs.

@@ -848,9 +848,11 @@ pub fn halve_box<const N: usize>(
     (w, h, out)
 }
 
-/// The most bytes the texel array may take: wgpu's default (and
-/// lavapipe's) storage-binding limit of 128 MiB.
-pub const MAX_TEXEL_BYTES: usize = 128 << 20;
+/// The most bytes the texel array may take: the GPU spreads it over four
+/// storage bindings (glint-gpu's `TEXEL_BINDINGS`) of wgpu's default (and
+/// lavapipe's) limit of 128 MiB, 512 MiB in all: 32 M texels at 16 bytes,
+/// eight 2048² textures.
+pub const MAX_TEXEL_BYTES: usize = 4 * (128 << 20);
 
 /// Packs `images` into one texel array of at most `max_bytes`, halving the
 /// largest texture until they fit; a warning names each one downsampled.
@@ -871,7 +873,7 @@ pub fn pack(mut images: Vec<TextureImage>, max_bytes: usize) -> (Textures, Vec<S
     for (t, (w0, h0)) in images.iter().zip(original) {
         if (t.width, t.height) != (w0, h0) {
             warnings.push(format!(
-                "texture {}: the scene's textures exceed the GPU's {} MiB binding limit; downsampled from {w0}×{h0} to {}×{}",
+                "texture {}: the scene's textures exceed the {} MiB the GPU's texel bindings hold; downsampled from {w0}×{h0} to {}×{}",
                 t.name,
                 max_bytes >> 20,
                 t.width,
@@ -925,5 +927,50 @@ mod normal_map_tests {
             at(3, ng)
         );
         assert_eq!(at(3, Vec3::Y), s, "exactly in the plane is not above it");
+    }
+}
+
+#[cfg(test)]
+mod pack_tests {
+    use super::*;
+
+    fn image(name: &str, w: u32, h: u32) -> TextureImage {
+        TextureImage {
+            name: name.into(),
+            width: w,
+            height: h,
+            texels: (0..w * h).map(|k| [k as f32, 1.0, 0.5, 1.0]).collect(),
+            sampler: 0,
+        }
+    }
+
+    /// Textures that fit are packed as they are, one after another; one
+    /// byte less halves the largest alone (8×8 to 4×4, its mean kept by
+    /// the box filter), names it in a warning and leaves the other. A
+    /// limit compared with `≥`, or halving the first texture instead of
+    /// the largest, fails.
+    #[test]
+    fn the_largest_texture_is_halved_until_they_fit() {
+        let images = vec![image("small", 4, 4), image("big", 8, 8)];
+        // 16 + 64 texels of 16 bytes.
+        let (fits, warnings) = pack(images.clone(), 1280);
+        assert!(warnings.is_empty(), "{warnings:?}");
+        assert_eq!(fits.texels.len(), 80);
+        assert_eq!((fits.infos[1].offset, fits.infos[1].width), (16, 8));
+        let (packed, warnings) = pack(images, 1279);
+        assert_eq!(packed.texels.len(), 32);
+        let sizes: Vec<_> = packed
+            .infos
+            .iter()
+            .map(|t| (t.offset, t.width, t.height))
+            .collect();
+        assert_eq!(sizes, [(0, 4, 4), (16, 4, 4)]);
+        let mean = |t: &[[f32; 4]]| t.iter().map(|c| c[0]).sum::<f32>() / t.len() as f32;
+        assert_eq!(mean(&packed.texels[16..]), mean(&image("big", 8, 8).texels));
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(
+            warnings[0].contains("texture big") && warnings[0].contains("8×8 to 4×4"),
+            "{warnings:?}"
+        );
     }
 }

@@ -41,6 +41,11 @@ pub enum Binding {
     TriangleWords1 = 22,
     TriangleWords2 = 23,
     TriangleWords3 = 24,
+    /// The texels past the first binding's, in up to three more
+    /// ([`TEXEL_BINDINGS`]).
+    Texels1 = 25,
+    Texels2 = 26,
+    Texels3 = 27,
 }
 
 /// How many bindings the triangles may spread over: a scene whose
@@ -49,8 +54,14 @@ pub enum Binding {
 /// order.
 pub const TRIANGLE_BINDINGS: usize = 4;
 
+/// How many bindings the texels may spread over, as the triangles do:
+/// glint-core's `texture::MAX_TEXEL_BYTES` is what four of wgpu's default
+/// (and lavapipe's) 128 MiB bindings hold, three 2048² textures at 16
+/// bytes a texel being more than one.
+pub const TEXEL_BINDINGS: usize = 4;
+
 impl Binding {
-    pub const ALL: [Binding; 25] = [
+    pub const ALL: [Binding; 28] = [
         Binding::Params,
         Binding::Materials,
         Binding::TriangleWords,
@@ -76,6 +87,9 @@ impl Binding {
         Binding::TriangleWords1,
         Binding::TriangleWords2,
         Binding::TriangleWords3,
+        Binding::Texels1,
+        Binding::Texels2,
+        Binding::Texels3,
     ];
 
     pub const fn index(self) -> u32 {
@@ -101,6 +115,9 @@ impl Binding {
             Binding::PunctualLights => "punctual_lights",
             Binding::EnvironmentMap => "environment_map",
             Binding::Texels => "texels",
+            Binding::Texels1 => "texels_1",
+            Binding::Texels2 => "texels_2",
+            Binding::Texels3 => "texels_3",
             Binding::TextureInfos => "texture_infos",
             Binding::MaterialTextures => "material_textures",
             Binding::TriangleUvs => "triangle_uvs",

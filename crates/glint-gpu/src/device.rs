@@ -46,6 +46,8 @@ pub struct GpuContext {
     /// A cap on the bytes of one of the triangles' bindings, below the
     /// adapter's limit ([`GpuContext::with_triangle_binding_limit`]).
     triangle_binding_cap: Option<u64>,
+    /// The same for the texels' bindings ([`GpuContext::with_texel_binding_limit`]).
+    texel_binding_cap: Option<u64>,
 }
 
 /// What `GLINT_ADAPTER` asks for.
@@ -172,6 +174,7 @@ impl GpuContext {
             adapter_name,
             lost,
             triangle_binding_cap: None,
+            texel_binding_cap: None,
         }
     }
 
@@ -188,6 +191,13 @@ impl GpuContext {
     pub fn triangle_binding_limit(&self) -> u64 {
         let limit = self.binding_limit();
         self.triangle_binding_cap.map_or(limit, |c| c.min(limit))
+    }
+
+    /// The bytes one of the texels' bindings may hold: the adapter's
+    /// limit, or the cap [`GpuContext::with_texel_binding_limit`] set.
+    pub fn texel_binding_limit(&self) -> u64 {
+        let limit = self.binding_limit();
+        self.texel_binding_cap.map_or(limit, |c| c.min(limit))
     }
 
     /// How many words of triangles (glint-core's `Geometry::gpu_words`) its
@@ -213,6 +223,13 @@ impl GpuContext {
     /// over the adapter's limit does (the parity test of the split).
     pub fn with_triangle_binding_limit(mut self, bytes: u64) -> Self {
         self.triangle_binding_cap = Some(bytes);
+        self
+    }
+
+    /// The same context with the texels' bindings held to `bytes` each,
+    /// as [`GpuContext::with_triangle_binding_limit`] holds the triangles'.
+    pub fn with_texel_binding_limit(mut self, bytes: u64) -> Self {
+        self.texel_binding_cap = Some(bytes);
         self
     }
 

@@ -2283,6 +2283,41 @@ fn features_match_cpu_bit_for_bit() {
     }
 }
 
+/// Texels over the binding limit spread over up to four bindings
+/// (`split_texels`, `texel`), as the triangles do: Avocado (three 2048²
+/// textures, 201 MB, which one 128 MiB binding cannot hold) with each
+/// binding held to a quarter of its texels (rounded up: all four used,
+/// textures straddling them) renders bit for bit what the adapter's own
+/// limit renders; a cap four cannot hold is refused with what it needs. A
+/// texel read from the wrong binding, or one texel off, fails the first.
+#[test]
+fn texels_split_over_bindings_render_as_one() {
+    let ctx = ctx();
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../tests/data/gltf/Avocado/Avocado.gltf"
+    );
+    let scene = load_scene(path, &LoadOptions::default()).expect("scene");
+    let s = TraceSettings::default();
+    let n = scene.textures().texels.len() as u64;
+    assert!(n > 4 && scene.textures().infos.len() > 1, "{n} texels");
+    let size = 16;
+    let one = gpu_film(&ctx, &scene, &s, 48, 48, 1);
+    let split = ctx.clone().with_texel_binding_limit(n.div_ceil(4) * size);
+    let four = gpu_film(&split, &scene, &s, 48, 48, 1);
+    assert!(one.mean().iter().any(|p| p.iter().any(|&c| c > 0.0)));
+    assert_eq!(one.mean(), four.mean(), "{n} texels over four bindings");
+    let too_small = ctx.with_texel_binding_limit(n / 5 * size);
+    let err = GpuRenderer::new(&too_small, &scene, &s, 48, 48, Specialization::Scene)
+        .err()
+        .expect("refused");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("texels (over 4 bindings)") && msg.contains(&(n * size).to_string()),
+        "{msg}"
+    );
+}
+
 /// Triangles over the binding limit spread over up to four bindings
 /// (`split_triangles`, `triangle_word`): `mirrors-meshes` with each
 /// binding held to a quarter of its triangles' words (rounded up, so all

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 use wgpu::util::DeviceExt;
 
 use super::{PARAMS_USAGE, PREVIEW_STRIDE};
-use crate::bindings::{Binding, TRIANGLE_BINDINGS};
+use crate::bindings::{Binding, TEXEL_BINDINGS, TRIANGLE_BINDINGS};
 use crate::device::{GpuContext, GpuError};
 use crate::layout::{
     Coverage, GpuMaterial, GpuParams, Instance, Light, MaterialTextures, PunctualLight, Sphere,
@@ -29,7 +29,9 @@ pub(super) struct SceneBuffers {
     pub lights: wgpu::Buffer,
     pub punctual_lights: wgpu::Buffer,
     pub environment_map: wgpu::Buffer,
-    pub texels: wgpu::Buffer,
+    /// The texels, in order over up to [`TEXEL_BINDINGS`] bindings
+    /// ([`texel_words_per_binding`] each), as the triangles.
+    pub texels: [wgpu::Buffer; TEXEL_BINDINGS],
     pub texture_infos: wgpu::Buffer,
     pub material_textures: wgpu::Buffer,
     pub triangle_uvs: wgpu::Buffer,
@@ -56,7 +58,10 @@ impl SceneBuffers {
             &self.lights,
             &self.punctual_lights,
             &self.environment_map,
-            &self.texels,
+            &self.texels[0],
+            &self.texels[1],
+            &self.texels[2],
+            &self.texels[3],
             &self.texture_infos,
             &self.material_textures,
             &self.triangle_uvs,
@@ -103,7 +108,7 @@ impl SceneBuffers {
                 copy_dst,
             )?,
             environment_map: storage::<f32>(ctx, "environment_map", &env_words, copy_dst)?,
-            texels: storage::<[f32; 4]>(ctx, "texels", &scene.textures().texels, copy_dst)?,
+            texels: split_texels(ctx, &scene.textures().texels)?,
             texture_infos: storage::<TextureInfo>(
                 ctx,
                 "texture_infos",
@@ -190,7 +195,7 @@ impl PassBuffers {
 pub(super) fn bindings<'a>(
     scene: &'a SceneBuffers,
     pass: &'a PassBuffers,
-) -> [(Binding, &'a wgpu::Buffer); 25] {
+) -> [(Binding, &'a wgpu::Buffer); 28] {
     [
         (Binding::Params, &pass.params),
         (Binding::Materials, &scene.materials),
@@ -207,7 +212,10 @@ pub(super) fn bindings<'a>(
         (Binding::Preview, &pass.preview),
         (Binding::PunctualLights, &scene.punctual_lights),
         (Binding::EnvironmentMap, &scene.environment_map),
-        (Binding::Texels, &scene.texels),
+        (Binding::Texels, &scene.texels[0]),
+        (Binding::Texels1, &scene.texels[1]),
+        (Binding::Texels2, &scene.texels[2]),
+        (Binding::Texels3, &scene.texels[3]),
         (Binding::TextureInfos, &scene.texture_infos),
         (Binding::MaterialTextures, &scene.material_textures),
         (Binding::TriangleUvs, &scene.triangle_uvs),
@@ -226,40 +234,81 @@ pub(crate) fn triangle_words_per_binding(ctx: &GpuContext) -> u64 {
     (ctx.triangle_binding_limit() / 16).max(1)
 }
 
+/// How many texels one of the texels' bindings holds, as
+/// [`triangle_words_per_binding`].
+pub(crate) fn texel_words_per_binding(ctx: &GpuContext) -> u64 {
+    (ctx.texel_binding_limit() / 16).max(1)
+}
+
 /// The triangles' words (glint-core's `Geometry::gpu_word`: faces, then
-/// the vertices they share) over [`TRIANGLE_BINDINGS`] bindings, in
-/// order, [`triangle_words_per_binding`] each; more than they hold
-/// together is a [`GpuError::BufferTooLarge`] that counts them all.
+/// the vertices they share) over [`TRIANGLE_BINDINGS`] bindings
+/// ([`split_words`]).
 fn split_triangles(
     ctx: &GpuContext,
     triangles: &Geometry,
 ) -> Result<[wgpu::Buffer; TRIANGLE_BINDINGS], GpuError> {
-    let per = triangle_words_per_binding(ctx);
-    let n = triangles.gpu_words();
-    if n > per * TRIANGLE_BINDINGS as u64 || n > u64::from(u32::MAX) {
+    split_words(
+        ctx,
+        ["triangles", "triangles_1", "triangles_2", "triangles_3"],
+        "triangles (over 4 bindings)",
+        triangle_words_per_binding(ctx),
+        triangles.gpu_words(),
+        |w| triangles.gpu_word(w),
+    )
+}
+
+/// The texture array's texels over [`TEXEL_BINDINGS`] bindings
+/// ([`split_words`]): a texture may straddle two.
+fn split_texels(
+    ctx: &GpuContext,
+    texels: &[[f32; 4]],
+) -> Result<[wgpu::Buffer; TEXEL_BINDINGS], GpuError> {
+    split_words(
+        ctx,
+        ["texels", "texels_1", "texels_2", "texels_3"],
+        "texels (over 4 bindings)",
+        texel_words_per_binding(ctx),
+        texels.len() as u64,
+        |k| texels[k as usize],
+    )
+}
+
+/// `n` 16-byte words, `word(i)` the i-th, over four bindings in order,
+/// `per` each (the kernel's `triangle_word` and `texel` find a word's
+/// binding by the same division; a binding left empty holds one dummy);
+/// more than they hold together, or than a u32 indexes, is a
+/// [`GpuError::BufferTooLarge`] that counts them all.
+fn split_words<T: Pod + Default + Send>(
+    ctx: &GpuContext,
+    names: [&'static str; 4],
+    what: &'static str,
+    per: u64,
+    n: u64,
+    word: impl Fn(u64) -> T + Sync,
+) -> Result<[wgpu::Buffer; 4], GpuError> {
+    const { assert!(size_of::<T>() == 16, "a word is 16 bytes") };
+    if n > per * 4 || n > u64::from(u32::MAX) {
         return Err(GpuError::BufferTooLarge {
-            buffer: "triangles (over 4 bindings)",
+            buffer: what,
             size: n * 16,
             limit: per * 16,
             adapter: ctx.adapter_name.clone(),
         });
     }
-    let names = ["triangles", "triangles_1", "triangles_2", "triangles_3"];
-    let mut out = Vec::with_capacity(TRIANGLE_BINDINGS);
+    let mut out = Vec::with_capacity(4);
     for (k, name) in names.into_iter().enumerate() {
         let range = (k as u64 * per).min(n)..((k as u64 + 1) * per).min(n);
-        let chunk: Vec<[u32; 4]> = range
-            .into_par_iter()
-            .map(|w| triangles.gpu_word(w))
-            .collect();
-        out.push(storage::<[u32; 4]>(
+        let chunk: Vec<T> = range.into_par_iter().map(&word).collect();
+        out.push(storage::<T>(
             ctx,
             name,
             &chunk,
             wgpu::BufferUsages::COPY_DST,
         )?);
     }
-    Ok(out.try_into().expect("four bindings"))
+    Ok(out
+        .try_into()
+        .unwrap_or_else(|_| unreachable!("four bindings")))
 }
 
 /// A storage buffer holding `data` (one default element when it is

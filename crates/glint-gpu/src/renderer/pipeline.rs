@@ -98,6 +98,13 @@ pub(super) fn pathtrace_pipeline(
         per.min(u64::from(u32::MAX)) as f64,
     ));
     constants.push(("TRIANGLE_BINDINGS_USED", used as f64));
+    let per = super::buffers::texel_words_per_binding(ctx);
+    let used = (scene.textures().texels.len() as u64).div_ceil(per).max(1);
+    constants.push((
+        "TEXEL_WORDS_PER_BINDING",
+        per.min(u64::from(u32::MAX)) as f64,
+    ));
+    constants.push(("TEXEL_BINDINGS_USED", used as f64));
     ctx.device
         .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("pathtrace"),
