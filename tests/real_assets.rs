@@ -51,12 +51,13 @@ fn every_real_asset_renders_finite_and_lit_on_both_backends() {
             // A dim asset under its own lights is still far above 1e-3.
             assert!(mean > 1e-3, "{name} ({backend}) is black: mean {mean}");
             if name == "LightsPunctualLamp" {
-                // Five point lights and the 536 triangles (of 6000) under
-                // which the emissive texture has a texel above black: the
-                // bulb, and specks of JPEG ringing elsewhere, each weighed
-                // by its texels' power; and the studio environment.
+                // Five point lights and the 524 triangles (of 6000) under
+                // which the 2048² emissive texture has a texel above black:
+                // the bulb, and specks of JPEG ringing elsewhere, each
+                // weighed by its texels' power; and the studio environment.
+                // (536 when the texture was halved to fit one binding.)
                 assert!(
-                    stdout.contains(" 542 emitters")
+                    stdout.contains(" 530 emitters")
                         && stderr.contains("its own lights and emitters add to it"),
                     "the lamp is lit by its five point lights, its emissive texture and the studio environment:\n{stdout}\n{stderr}"
                 );
