@@ -2283,32 +2283,110 @@ fn features_match_cpu_bit_for_bit() {
     }
 }
 
+/// A quad filling the view under a constant environment, its two
+/// triangles in two textures of random texels (every texel unlike its
+/// neighbours): 37×23 bilinear and repeated, 29×31 nearest and mirrored,
+/// their UVs running past [0, 1] so that both wrap.
+fn noise_textured_quad() -> Scene {
+    use glint_core::brdf::Material;
+    use glint_core::light::EnvironmentLight;
+    use glint_core::scene::{SceneParts, Triangle, TriangleUvs};
+    use glint_core::texture::{
+        MaterialTextures, Slot, TextureInfo, Textures, UV_ROWS, WRAP_MIRROR, WRAP_REPEAT,
+    };
+    let corners = [
+        Vec3::new(-1.0, 0.0, -1.0),
+        Vec3::new(1.0, 0.0, -1.0),
+        Vec3::new(1.0, 0.0, 1.0),
+        Vec3::new(-1.0, 0.0, 1.0),
+    ];
+    let uv = [[-0.5, -0.3], [2.5, -0.3], [2.5, 1.7], [-0.5, 1.7]];
+    let (mut tris, mut uvs) = (Vec::new(), Vec::new());
+    for (k, f) in [[0usize, 3, 2], [0, 2, 1]].iter().enumerate() {
+        let mut t = Triangle::new(f.map(|i| corners[i]), None, k as u32, false);
+        t.uvs = k as u32;
+        tris.push(t);
+        uvs.push(TriangleUvs {
+            rows: [f.map(|i| uv[i]); UV_ROWS],
+            tangent: [[1.0, 0.0, 0.0, 1.0]; 3],
+        });
+    }
+    let camera = support::square_camera(Vec3::new(0.0, 2.6, 0.0), Vec3::ZERO, Vec3::NEG_Z, 0.7);
+    let diffuse = Material::cook_torrance(Vec3::ONE, Vec3::ZERO, 0.0);
+    let mut scene = Scene::build(SceneParts {
+        materials: vec![("a".into(), diffuse), ("b".into(), diffuse)],
+        triangles: tris,
+        environment: Some(EnvironmentLight {
+            radiance: Vec3::new(1.0, 0.8, 0.6),
+            radius: 2.0,
+        }),
+        ..SceneParts::new(camera)
+    })
+    .expect("the quad");
+    let mut tex = Textures::default();
+    let noise = |seed: u32, n: u32| -> Vec<[f32; 4]> {
+        (0..n)
+            .map(|k| {
+                let h = glint_core::rng::pcg_hash(seed ^ glint_core::rng::pcg_hash(k));
+                let c = |s: u32| ((h >> s) & 0xff) as f32 / 255.0;
+                [c(0), c(8), c(16), 1.0]
+            })
+            .collect()
+    };
+    tex.push(
+        37,
+        23,
+        &noise(1, 37 * 23),
+        TextureInfo::sampler_bits(WRAP_REPEAT, WRAP_REPEAT, true),
+    );
+    tex.push(
+        29,
+        31,
+        &noise(2, 29 * 31),
+        TextureInfo::sampler_bits(WRAP_MIRROR, WRAP_MIRROR, false),
+    );
+    let slots: Vec<MaterialTextures> = (0..2)
+        .map(|k| {
+            let mut m =
+                MaterialTextures::factors(Vec3::ONE, 0.0, 1.0).with_specular(0.0, Vec3::ONE, 1.5);
+            m.slots[Slot::BaseColor as usize] = k;
+            m
+        })
+        .collect();
+    scene.set_textures(tex, slots, uvs);
+    scene
+}
+
 /// Texels over the binding limit spread over up to four bindings
-/// (`split_texels`, `texel`), as the triangles do: Avocado (three 2048²
-/// textures, 201 MB, which one 128 MiB binding cannot hold) with each
-/// binding held to a quarter of its texels (rounded up: all four used,
-/// textures straddling them) renders bit for bit what the adapter's own
-/// limit renders; a cap four cannot hold is refused with what it needs. A
-/// texel read from the wrong binding, or one texel off, fails the first.
+/// (`split_texels`, `texel`), as the triangles do: [`noise_textured_quad`]
+/// with each binding held to a quarter of its texels (rounded up: all four
+/// used, both textures straddling a boundary) renders bit for bit what
+/// one binding renders, which is the CPU's; a cap four cannot hold is
+/// refused with what it needs. A texel read from the wrong binding, or
+/// one texel off, fails the split's comparison; leaving out the model the
+/// textures name (`Scene::model_kinds_mask`) rendered the quad black. (Avocado's three 2048² textures, 201 MB, which one 128 MiB
+/// binding cannot hold, render over two in the real-asset parity.)
 #[test]
 fn texels_split_over_bindings_render_as_one() {
     let ctx = ctx();
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../tests/data/gltf/Avocado/Avocado.gltf"
-    );
-    let scene = load_scene(path, &LoadOptions::default()).expect("scene");
+    let scene = noise_textured_quad();
     let s = TraceSettings::default();
     let n = scene.textures().texels.len() as u64;
-    assert!(n > 4 && scene.textures().infos.len() > 1, "{n} texels");
     let size = 16;
-    let one = gpu_film(&ctx, &scene, &s, 48, 48, 1);
+    let one = gpu_film(&ctx, &scene, &s, 64, 64, 1);
     let split = ctx.clone().with_texel_binding_limit(n.div_ceil(4) * size);
-    let four = gpu_film(&split, &scene, &s, 48, 48, 1);
+    let four = gpu_film(&split, &scene, &s, 64, 64, 1);
     assert!(one.mean().iter().any(|p| p.iter().any(|&c| c > 0.0)));
+    // The chapter's materials shading with glTF's BRDF where textured
+    // (MaterialTextures::model): the GPU compiles that model in.
+    assert_eq!(
+        one.mean(),
+        render(&scene, &s, 64, 64, 1).mean(),
+        "GPU against CPU"
+    );
     assert_eq!(one.mean(), four.mean(), "{n} texels over four bindings");
     let too_small = ctx.with_texel_binding_limit(n / 5 * size);
-    let err = GpuRenderer::new(&too_small, &scene, &s, 48, 48, Specialization::Scene)
+    let err = GpuRenderer::new(&too_small, &scene, &s, 64, 64, Specialization::Scene)
         .err()
         .expect("refused");
     let msg = err.to_string();

@@ -251,20 +251,35 @@ impl Scene {
     /// [`crate::brdf::ModelKind`] tag, and [`GLTF_TRANSMISSION_FEATURE`]
     /// where a glTF material's transmission factor is above 0 (the GPU's `MODEL_KINDS`, on which
     /// its pipeline is specialised: no transmission code without a
-    /// dielectric or a transmissive glTF material).
+    /// dielectric or a transmissive glTF material). A textured material
+    /// shades with the model its
+    /// [`crate::texture::MaterialTextures::model`] names
+    /// (`textured_material`), which counts too: a scene built with the
+    /// chapter's materials and textures mapped to glTF's BRDF rendered
+    /// black on the GPU, its glTF code left out.
     pub fn model_kinds_mask(&self) -> u32 {
-        self.materials.iter().fold(0, |mask, m| {
-            // The factor, not τ: a texture may lower the metalness the
-            // factor gives (glTF's default metallicFactor is 1), never
-            // raise the transmission.
-            let transmits = m.model.as_gltf_pbr().is_some_and(|g| g.transmission > 0.0);
-            mask | 1 << m.model.kind() as u32
+        let bit = |kind: u32, transmits: bool| {
+            1 << kind
                 | if transmits {
                     GLTF_TRANSMISSION_FEATURE
                 } else {
                     0
                 }
-        })
+        };
+        let own = self.materials.iter().fold(0, |mask, m| {
+            // The factor, not τ: a texture may lower the metalness the
+            // factor gives (glTF's default metallicFactor is 1), never
+            // raise the transmission.
+            let transmits = m.model.as_gltf_pbr().is_some_and(|g| g.transmission > 0.0);
+            mask | bit(m.model.kind() as u32, transmits)
+        });
+        self.material_textures
+            .iter()
+            .filter(|mt| mt.is_textured())
+            .fold(own, |mask, mt| {
+                let transmits = mt.model == crate::brdf::MODEL_GLTF_PBR && mt.transmission > 0.0;
+                mask | bit(mt.model, transmits)
+            })
     }
 
     pub fn material_index(&self, name: &str) -> Option<usize> {
