@@ -1020,6 +1020,52 @@ fn obj_loads_directly_with_its_mtl() {
     );
 }
 
+/// An OBJ's faces share its vertices, as a glTF mesh's do: a quad of four
+/// vertices and two faces stores four vertices, not six, with or without
+/// normals, and each face reads back as the triangle the file and the
+/// mesh's transform make: under a mirror (`scale = [-1, 1, 1]`) its
+/// winding is turned so that its front still faces the file's normal
+/// (+Z), and without normals its normal is its face's. Faces naming their
+/// vertices by corner (three each) fail the count; a mirror that keeps
+/// the winding fails the front.
+#[test]
+fn obj_faces_share_their_vertices() {
+    let dir = temp_dir("obj-shared");
+    let positions = "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\n";
+    for (file, obj) in [
+        ("flat.obj", format!("{positions}f 1 2 3\nf 1 3 4\n")),
+        (
+            "normals.obj",
+            format!("{positions}vn 0 0 1\nf 1//1 2//1 3//1\nf 1//1 3//1 4//1\n"),
+        ),
+    ] {
+        std::fs::write(dir.join(file), obj).unwrap();
+        let toml = dir.join("quad.toml");
+        std::fs::write(
+            &toml,
+            format!(
+                "[materials.white]\nkd = [0.8, 0.8, 0.8]\n[[meshes]]\nfile = \"{file}\"\nmaterial = \"white\"\nscale = [-1, 1, 1]\n"
+            ),
+        )
+        .unwrap();
+        let scene = load_scene(toml.to_str().unwrap(), &LoadOptions::default()).unwrap();
+        let g = scene.triangles();
+        assert_eq!((g.len(), g.vertices.len()), (2, 4), "{file}");
+        for i in 0..2 {
+            let t = g.triangle(i);
+            let front = t.area_normal().normalize();
+            assert!(
+                front.abs_diff_eq(Vec3::Z, 1e-6),
+                "{file}: face {i} faces {front}"
+            );
+            for n in [t.n0, t.n1, t.n2] {
+                assert_eq!(Vec3::from(n), Vec3::Z, "{file}: face {i}");
+            }
+            assert!(t.vertices().iter().all(|p| p.x <= 0.0), "{file}: mirrored");
+        }
+    }
+}
+
 /// The real SpecularTest asset reads its `KHR_materials_specular` textures
 /// (its "specular texture" and "color texture" rows), with no warning
 /// left about them: the texture rows then render like the factor rows, as

@@ -4,12 +4,14 @@
 use std::path::Path;
 
 use glam::{Mat4, Vec3};
+use rayon::prelude::*;
 
 use super::with_camera_option;
 use crate::brdf::Material;
 use crate::builder::Builder;
 use crate::builder::{EnvironmentChoice, LoadOptions};
 use crate::error::SceneError;
+use crate::geometry::Vertex;
 use crate::scene::Scene;
 use crate::transform::MeshTransform;
 
@@ -86,7 +88,16 @@ fn push_obj_models(
         let m = &model.mesh;
         let material = material_of(m.material_id, b);
         let nverts = m.positions.len() / 3;
-        let pos = |i: u32| -> Result<Vec3, SceneError> {
+        let position = |i: usize| {
+            Vec3::new(
+                m.positions[3 * i],
+                m.positions[3 * i + 1],
+                m.positions[3 * i + 2],
+            )
+        };
+        // Every corner names a vertex there is, at a finite position; the
+        // first (in face order) that does not is named.
+        for &i in &m.indices {
             let i = i as usize;
             if i >= nverts {
                 return Err(SceneError::Obj {
@@ -94,35 +105,33 @@ fn push_obj_models(
                     message: format!("face index {} is beyond the {nverts} vertices", i + 1),
                 });
             }
-            let p = Vec3::new(
-                m.positions[3 * i],
-                m.positions[3 * i + 1],
-                m.positions[3 * i + 2],
-            );
-            if !p.is_finite() {
+            if !position(i).is_finite() {
                 return Err(SceneError::Obj {
                     path: name.to_string(),
                     message: format!("vertex {} is not finite", i + 1),
                 });
             }
-            Ok(xf.point(p))
-        };
-        let has_n = m.normals.len() == m.positions.len();
-        for f in m.indices.chunks_exact(3) {
-            let p = [pos(f[0])?, pos(f[1])?, pos(f[2])?];
-            let n = has_n.then(|| {
-                [f[0], f[1], f[2]].map(|i| {
-                    let i = i as usize;
-                    xf.normal(Vec3::new(
-                        m.normals[3 * i],
-                        m.normals[3 * i + 1],
-                        m.normals[3 * i + 2],
-                    ))
-                })
-            });
-            let (p, n) = xf.wind(p, n);
-            b.push_triangle(p, n, material);
         }
+        // The faces share the model's vertices (tobj's single index: one
+        // per distinct position and normal), as a glTF mesh's do, flat
+        // (their normal made when read) where the file has no normals.
+        let has_n = m.normals.len() == m.positions.len();
+        let base = b.push_vertices((0..nverts).into_par_iter().map(|i| Vertex {
+            p: xf.point(position(i)).into(),
+            n: if has_n {
+                let n = Vec3::new(m.normals[3 * i], m.normals[3 * i + 1], m.normals[3 * i + 2]);
+                xf.normal(n).into()
+            } else {
+                [0.0; 3]
+            },
+        }));
+        let face = |f: &[u32]| {
+            let [v0, v1, v2] = [f[0], f[1], f[2]].map(|v| base + v);
+            // A mirroring transform's winding made counter-clockwise again
+            // (MeshTransform::wind).
+            if xf.flip { [v0, v2, v1] } else { [v0, v1, v2] }
+        };
+        b.push_faces(m.indices.par_chunks_exact(3).map(face), material, !has_n);
     }
     Ok(())
 }
