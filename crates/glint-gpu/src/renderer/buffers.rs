@@ -1,6 +1,8 @@
 //! The GPU's copies of a scene and the accumulation: every storage buffer
 //! the path tracer binds, uploaded as glint-core stores the scene.
 
+use std::borrow::Cow;
+
 use bytemuck::Pod;
 use glint_core::bvh::instances::pack;
 use glint_core::geometry::Geometry;
@@ -253,7 +255,14 @@ fn split_triangles(
         "triangles (over 4 bindings)",
         triangle_words_per_binding(ctx),
         triangles.gpu_words(),
-        |w| triangles.gpu_word(w),
+        |words| {
+            Cow::Owned(
+                words
+                    .into_par_iter()
+                    .map(|w| triangles.gpu_word(w))
+                    .collect(),
+            )
+        },
     )
 }
 
@@ -269,22 +278,23 @@ fn split_texels(
         "texels (over 4 bindings)",
         texel_words_per_binding(ctx),
         texels.len() as u64,
-        |k| texels[k as usize],
+        |k| Cow::Borrowed(&texels[k.start as usize..k.end as usize]),
     )
 }
 
-/// `n` 16-byte words, `word(i)` the i-th, over four bindings in order,
-/// `per` each (the kernel's `triangle_word` and `texel` find a word's
-/// binding by the same division; a binding left empty holds one dummy);
-/// more than they hold together, or than a u32 indexes, is a
+/// `n` 16-byte words over four bindings in order, `per` each (the
+/// kernel's `triangle_word` and `texel` find a word's binding by the same
+/// division; a binding left empty holds one dummy), `words(range)` the
+/// words of a range (made, or borrowed where they are stored so); more
+/// than they hold together, or than a u32 indexes, is a
 /// [`GpuError::BufferTooLarge`] that counts them all.
-fn split_words<T: Pod + Default + Send>(
+fn split_words<'a, T: Pod + Default>(
     ctx: &GpuContext,
     names: [&'static str; 4],
     what: &'static str,
     per: u64,
     n: u64,
-    word: impl Fn(u64) -> T + Sync,
+    words: impl Fn(std::ops::Range<u64>) -> Cow<'a, [T]>,
 ) -> Result<[wgpu::Buffer; 4], GpuError> {
     const { assert!(size_of::<T>() == 16, "a word is 16 bytes") };
     if n > per * 4 || n > u64::from(u32::MAX) {
@@ -298,11 +308,10 @@ fn split_words<T: Pod + Default + Send>(
     let mut out = Vec::with_capacity(4);
     for (k, name) in names.into_iter().enumerate() {
         let range = (k as u64 * per).min(n)..((k as u64 + 1) * per).min(n);
-        let chunk: Vec<T> = range.into_par_iter().map(&word).collect();
         out.push(storage::<T>(
             ctx,
             name,
-            &chunk,
+            &words(range),
             wgpu::BufferUsages::COPY_DST,
         )?);
     }
