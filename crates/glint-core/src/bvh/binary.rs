@@ -211,10 +211,11 @@ fn build_subtree(boxes: &mut [Aabb], order: &mut [u32], first: usize, depth: usi
 fn build_serial(boxes: &mut [Aabb], order: &mut [u32], base: usize, depth0: usize) -> Vec<BvhNode> {
     let mut nodes = Vec::with_capacity(boxes.len());
     nodes.push(BvhNode::default());
-    let mut stack = vec![(0usize, 0usize, boxes.len(), depth0)];
-    while let Some((node, first, count, depth)) = stack.pop() {
+    // Each node's bounds come with it: its parent's partition gathered
+    // them ([`partition_with_bounds`]), a pass over its boxes fewer.
+    let mut stack = vec![(0usize, 0usize, boxes.len(), depth0, bounds_of(boxes))];
+    while let Some((node, first, count, depth, (bounds, cbounds))) = stack.pop() {
         let range = first..first + count;
-        let (bounds, cbounds) = bounds_of(&boxes[range.clone()]);
         nodes[node] = node_box(&bounds);
         let split = if count <= MAX_LEAF || depth + 2 >= BVH_STACK {
             None
@@ -232,13 +233,14 @@ fn build_serial(boxes: &mut [Aabb], order: &mut [u32], base: usize, depth0: usiz
                 nodes[node].count = count as u32;
             }
             Some((axis, pos)) => {
-                let mid = partition(&mut boxes[range.clone()], &mut order[range], axis, pos);
+                let (mid, lb, rb) =
+                    partition_with_bounds(&mut boxes[range.clone()], &mut order[range], axis, pos);
                 let left = nodes.len();
                 nodes.push(BvhNode::default());
                 nodes.push(BvhNode::default());
                 nodes[node].left_first = left as u32;
-                stack.push((left, first, mid, depth + 1));
-                stack.push((left + 1, first + mid, count - mid, depth + 1));
+                stack.push((left, first, mid, depth + 1, lb));
+                stack.push((left + 1, first + mid, count - mid, depth + 1, rb));
             }
         }
     }
@@ -287,6 +289,37 @@ fn partition(boxes: &mut [Aabb], order: &mut [u32], axis: usize, pos: f32) -> us
         mid = boxes.len() / 2;
     }
     mid
+}
+
+/// [`partition`], with each side's [`bounds_of`] gathered as the boxes
+/// are moved (unions, which any order gives exactly).
+fn partition_with_bounds(
+    boxes: &mut [Aabb],
+    order: &mut [u32],
+    axis: usize,
+    pos: f32,
+) -> (usize, (Aabb, Aabb), (Aabb, Aabb)) {
+    let (mut left, mut right) = ((Aabb::EMPTY, Aabb::EMPTY), (Aabb::EMPTY, Aabb::EMPTY));
+    let mut mid = 0;
+    for k in 0..boxes.len() {
+        let b = boxes[k];
+        let c = centroid(&b);
+        if c[axis] < pos {
+            boxes.swap(k, mid);
+            order.swap(k, mid);
+            mid += 1;
+            left.0.merge(&b);
+            left.1.grow(c);
+        } else {
+            right.0.merge(&b);
+            right.1.grow(c);
+        }
+    }
+    if mid == 0 || mid == boxes.len() {
+        mid = boxes.len() / 2;
+        return (mid, bounds_of(&boxes[..mid]), bounds_of(&boxes[mid..]));
+    }
+    (mid, left, right)
 }
 
 /// Per axis, each bin's union of boxes and count: `BINS` equal slabs of
@@ -389,7 +422,9 @@ mod tests {
     /// The parallel builder (several threads above `PARALLEL_BOXES`) makes
     /// the one-thread builder's tree and order exactly: 100 000 random
     /// boxes of mixed sizes, and 20 000 coincident ones (a node the SAH
-    /// cannot split, so a leaf above the parallel threshold).
+    /// cannot split, so a leaf above the parallel threshold); and each
+    /// node's box is the union of its boxes, neither looser nor tighter
+    /// (a side's bounds gathered from the wrong boxes fail).
     #[test]
     fn the_parallel_build_is_the_serial_tree() {
         let mut boxes: Vec<Aabb> = (0..100_000u32)
@@ -416,5 +451,24 @@ mod tests {
         assert_eq!(nodes.len(), serial.len());
         assert_eq!(same_tree(&nodes, 0, &serial, 0), nodes.len());
         assert!(nodes.iter().any(|n| n.count == 20_000));
+        // Every node's box is exactly the union of the boxes under it:
+        // the bounds a partition gathers for its children are theirs.
+        fn union_under(nodes: &[BvhNode], i: usize, boxes: &[Aabb], order: &[u32]) -> Aabb {
+            let n = nodes[i];
+            let mut u = Aabb::EMPTY;
+            if n.count > 0 {
+                let range = n.left_first as usize..(n.left_first + n.count) as usize;
+                order[range]
+                    .iter()
+                    .for_each(|&k| u.merge(&boxes[k as usize]));
+            } else {
+                let l = n.left_first as usize;
+                u.merge(&union_under(nodes, l, boxes, order));
+                u.merge(&union_under(nodes, l + 1, boxes, order));
+            }
+            assert_eq!((n.min, n.max), (u.min.into(), u.max.into()), "node {i}");
+            u
+        }
+        union_under(&serial, 0, &boxes, &serial_order);
     }
 }
