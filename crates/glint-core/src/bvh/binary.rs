@@ -100,7 +100,11 @@ const CHUNK: usize = 4096;
 fn build_owned(mut boxes: Vec<Aabb>) -> (Vec<BvhNode>, Vec<u32>) {
     let mut order = crate::huge_pages::with_capacity(boxes.len());
     order.extend(0..boxes.len() as u32);
-    let tree = build_subtree(&mut boxes, &mut order, 0, 0);
+    let bounds = boxes
+        .par_chunks(CHUNK)
+        .map(bounds_of)
+        .reduce(|| (Aabb::EMPTY, Aabb::EMPTY), merge_bounds);
+    let tree = build_subtree(&mut boxes, &mut order, 0, 0, bounds);
     drop(boxes);
     let len = tree.len();
     let mut nodes = crate::huge_pages::with_capacity(len);
@@ -166,17 +170,20 @@ impl Subtree {
     }
 }
 
-/// The tree over `boxes` (their `order` permuted along with them); leaves
-/// name boxes from `first`, the slice's place in the whole.
-fn build_subtree(boxes: &mut [Aabb], order: &mut [u32], first: usize, depth: usize) -> Subtree {
+/// The tree over `boxes` (their `order` permuted along with them), whose
+/// [`bounds_of`] are `(bounds, cbounds)`; leaves name boxes from `first`,
+/// the slice's place in the whole.
+fn build_subtree(
+    boxes: &mut [Aabb],
+    order: &mut [u32],
+    first: usize,
+    depth: usize,
+    (bounds, cbounds): (Aabb, Aabb),
+) -> Subtree {
     let count = boxes.len();
     if count < PARALLEL_BOXES {
-        return Subtree::Flat(build_serial(boxes, order, first, depth));
+        return Subtree::Flat(build_serial(boxes, order, first, depth, (bounds, cbounds)));
     }
-    let (bounds, cbounds) = boxes
-        .par_chunks(CHUNK)
-        .map(bounds_of)
-        .reduce(|| (Aabb::EMPTY, Aabb::EMPTY), merge_bounds);
     let split = if depth + 2 >= BVH_STACK {
         None
     } else {
@@ -192,12 +199,12 @@ fn build_subtree(boxes: &mut [Aabb], order: &mut [u32], first: usize, depth: usi
         root.count = count as u32;
         return Subtree::Flat(vec![root]);
     };
-    let mid = partition(boxes, order, axis, pos);
+    let (mid, lb, rb) = partition(boxes, order, axis, pos);
     let (left_boxes, right_boxes) = boxes.split_at_mut(mid);
     let (left_order, right_order) = order.split_at_mut(mid);
     let (left, right) = rayon::join(
-        || build_subtree(left_boxes, left_order, first, depth + 1),
-        || build_subtree(right_boxes, right_order, first + mid, depth + 1),
+        || build_subtree(left_boxes, left_order, first, depth + 1, lb),
+        || build_subtree(right_boxes, right_order, first + mid, depth + 1, rb),
     );
     Subtree::Split {
         root,
@@ -208,12 +215,16 @@ fn build_subtree(boxes: &mut [Aabb], order: &mut [u32], first: usize, depth: usi
 
 /// [`build_subtree`] on one thread, depth first from a stack, each
 /// node's two children side by side.
-fn build_serial(boxes: &mut [Aabb], order: &mut [u32], base: usize, depth0: usize) -> Vec<BvhNode> {
+fn build_serial(
+    boxes: &mut [Aabb],
+    order: &mut [u32],
+    base: usize,
+    depth0: usize,
+    bounds: (Aabb, Aabb),
+) -> Vec<BvhNode> {
     let mut nodes = Vec::with_capacity(boxes.len());
     nodes.push(BvhNode::default());
-    // Each node's bounds come with it: its parent's partition gathered
-    // them ([`partition_with_bounds`]), a pass over its boxes fewer.
-    let mut stack = vec![(0usize, 0usize, boxes.len(), depth0, bounds_of(boxes))];
+    let mut stack = vec![(0usize, 0usize, boxes.len(), depth0, bounds)];
     while let Some((node, first, count, depth, (bounds, cbounds))) = stack.pop() {
         let range = first..first + count;
         nodes[node] = node_box(&bounds);
@@ -234,7 +245,7 @@ fn build_serial(boxes: &mut [Aabb], order: &mut [u32], base: usize, depth0: usiz
             }
             Some((axis, pos)) => {
                 let (mid, lb, rb) =
-                    partition_with_bounds(&mut boxes[range.clone()], &mut order[range], axis, pos);
+                    partition(&mut boxes[range.clone()], &mut order[range], axis, pos);
                 let left = nodes.len();
                 nodes.push(BvhNode::default());
                 nodes.push(BvhNode::default());
@@ -275,25 +286,11 @@ fn merge_bounds(mut a: (Aabb, Aabb), b: (Aabb, Aabb)) -> (Aabb, Aabb) {
 
 /// Moves the boxes whose centroid lies below `pos` on `axis` to the front
 /// (their order with them); returns how many, or half the count where
-/// that puts every box on one side.
-fn partition(boxes: &mut [Aabb], order: &mut [u32], axis: usize, pos: f32) -> usize {
-    let mut mid = 0;
-    for k in 0..boxes.len() {
-        if centroid(&boxes[k])[axis] < pos {
-            boxes.swap(k, mid);
-            order.swap(k, mid);
-            mid += 1;
-        }
-    }
-    if mid == 0 || mid == boxes.len() {
-        mid = boxes.len() / 2;
-    }
-    mid
-}
-
-/// [`partition`], with each side's [`bounds_of`] gathered as the boxes
-/// are moved (unions, which any order gives exactly).
-fn partition_with_bounds(
+/// that puts every box on one side, and each side's [`bounds_of`],
+/// gathered as the boxes are moved (unions, which any order gives
+/// exactly): a node's bounds come from its parent's partition, not from
+/// a pass of its own.
+fn partition(
     boxes: &mut [Aabb],
     order: &mut [u32],
     axis: usize,
@@ -446,7 +443,8 @@ mod tests {
         let (nodes, order) = build_over_boxes(&boxes);
         let mut serial_boxes = boxes.clone();
         let mut serial_order: Vec<u32> = (0..boxes.len() as u32).collect();
-        let serial = build_serial(&mut serial_boxes, &mut serial_order, 0, 0);
+        let bounds = bounds_of(&serial_boxes);
+        let serial = build_serial(&mut serial_boxes, &mut serial_order, 0, 0, bounds);
         assert_eq!(order, serial_order);
         assert_eq!(nodes.len(), serial.len());
         assert_eq!(same_tree(&nodes, 0, &serial, 0), nodes.len());
