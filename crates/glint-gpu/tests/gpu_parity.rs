@@ -2359,24 +2359,22 @@ fn noise_textured_quad() -> Scene {
 
 /// Texels over the binding limit spread over up to four bindings
 /// (`split_texels`, `texel`), as the triangles do: [`noise_textured_quad`]
-/// with each binding held to a quarter of its texels (rounded up: all four
-/// used, both textures straddling a boundary) renders bit for bit what
-/// one binding renders, which is the CPU's; a cap four cannot hold is
-/// refused with what it needs. A texel read from the wrong binding, or
-/// one texel off, fails the split's comparison; leaving out the model the
-/// textures name (`Scene::model_kinds_mask`) rendered the quad black. (Avocado's three 2048² textures, 201 MB, which one 128 MiB
-/// binding cannot hold, render over two in the real-asset parity.)
+/// passes [`split_renders_as_one`] (both textures straddle a binding's
+/// end), and its one-binding render is the CPU's. A texel read from the
+/// wrong binding, or one texel off, fails the split's comparison; leaving
+/// out the model the textures name (`Scene::model_kinds_mask`) rendered
+/// the quad black. (Avocado's three 2048² textures, 201 MB, which one
+/// 128 MiB binding cannot hold, render over two in the real-asset
+/// parity.)
 #[test]
 fn texels_split_over_bindings_render_as_one() {
     let ctx = ctx();
     let scene = noise_textured_quad();
     let s = TraceSettings::default();
     let n = scene.textures().texels.len() as u64;
-    let size = 16;
-    let one = gpu_film(&ctx, &scene, &s, 64, 64, 1);
-    let split = ctx.clone().with_texel_binding_limit(n.div_ceil(4) * size);
-    let four = gpu_film(&split, &scene, &s, 64, 64, 1);
-    assert!(one.mean().iter().any(|p| p.iter().any(|&c| c > 0.0)));
+    let one = split_renders_as_one(&ctx, &scene, (64, 64, 1), n, "texels", |c, bytes| {
+        c.with_texel_binding_limit(bytes)
+    });
     // The chapter's materials shading with glTF's BRDF where textured
     // (MaterialTextures::model): the GPU compiles that model in.
     assert_eq!(
@@ -2384,46 +2382,61 @@ fn texels_split_over_bindings_render_as_one() {
         render(&scene, &s, 64, 64, 1).mean(),
         "GPU against CPU"
     );
-    assert_eq!(one.mean(), four.mean(), "{n} texels over four bindings");
-    let too_small = ctx.with_texel_binding_limit(n / 5 * size);
-    let err = GpuRenderer::new(&too_small, &scene, &s, 64, 64, Specialization::Scene)
+}
+
+/// The check both splits pass: `scene` at `(w, h, spp)` with each binding
+/// of the array `what` (`n` 16-byte words) held to a quarter of them by
+/// `limit` (rounded up, so all four are used, the last part full) renders
+/// bit for bit what the adapter's own limit renders, not black; with a cap
+/// four cannot hold the renderer refuses the scene, naming the array and
+/// the bytes it needs. Returns the film of the adapter's own limit.
+fn split_renders_as_one(
+    ctx: &GpuContext,
+    scene: &Scene,
+    (w, h, spp): (u32, u32, u32),
+    n: u64,
+    what: &str,
+    limit: impl Fn(GpuContext, u64) -> GpuContext,
+) -> Film {
+    let s = TraceSettings::default();
+    let size = 16;
+    let one = gpu_film(ctx, scene, &s, w, h, spp);
+    let four = gpu_film(
+        &limit(ctx.clone(), n.div_ceil(4) * size),
+        scene,
+        &s,
+        w,
+        h,
+        spp,
+    );
+    assert!(one.mean().iter().any(|p| p.iter().any(|&c| c > 0.0)));
+    assert_eq!(
+        one.mean(),
+        four.mean(),
+        "{n} words of {what} over four bindings"
+    );
+    let too_small = limit(ctx.clone(), n / 5 * size);
+    let err = GpuRenderer::new(&too_small, scene, &s, w, h, Specialization::Scene)
         .err()
         .expect("refused");
     let msg = err.to_string();
     assert!(
-        msg.contains("texels (over 4 bindings)") && msg.contains(&(n * size).to_string()),
+        msg.contains(&format!("{what} (over 4 bindings)")) && msg.contains(&(n * size).to_string()),
         "{msg}"
     );
+    one
 }
 
 /// Triangles over the binding limit spread over up to four bindings
-/// (`split_triangles`, `triangle_word`): `mirrors-meshes` with each
-/// binding held to a quarter of its triangles' words (rounded up, so all
-/// four are used, the last one part full) renders bit for bit what one binding
-/// renders; with a cap that four bindings cannot hold, the renderer
-/// refuses the scene and says how much it needs. Reading a word from the
-/// wrong binding (an off-by-one in the split) fails the first.
+/// (`split_triangles`, `triangle_word`): `mirrors-meshes` passes
+/// [`split_renders_as_one`] over its triangles' words. Reading a word from
+/// the wrong binding (an off-by-one in the split) fails its comparison.
 #[test]
 fn triangles_split_over_bindings_render_as_one() {
     let ctx = ctx();
     let scene = load_scene("mirrors-meshes", &LoadOptions::default()).expect("scene");
-    let s = TraceSettings::default();
     let n = scene.triangles().gpu_words();
-    let size = 16;
-    let one = gpu_film(&ctx, &scene, &s, 32, 24, 2);
-    let split = ctx
-        .clone()
-        .with_triangle_binding_limit(n.div_ceil(4) * size);
-    let four = gpu_film(&split, &scene, &s, 32, 24, 2);
-    assert!(one.mean().iter().any(|p| p.iter().any(|&c| c > 0.0)));
-    assert_eq!(one.mean(), four.mean(), "{n} words over four bindings");
-    let too_small = ctx.with_triangle_binding_limit(n / 5 * size);
-    let err = GpuRenderer::new(&too_small, &scene, &s, 32, 24, Specialization::Scene)
-        .err()
-        .expect("refused");
-    let msg = err.to_string();
-    assert!(
-        msg.contains("over 4 bindings") && msg.contains(&(n * size).to_string()),
-        "{msg}"
-    );
+    split_renders_as_one(&ctx, &scene, (32, 24, 2), n, "triangles", |c, bytes| {
+        c.with_triangle_binding_limit(bytes)
+    });
 }

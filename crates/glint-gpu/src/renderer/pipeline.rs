@@ -91,20 +91,16 @@ pub(super) fn pathtrace_pipeline(
             source: wgpu::ShaderSource::Wgsl(pathtrace_source_for(depth).into()),
         });
     let mut constants = constants(scene, settings, spec, features);
-    let per = super::buffers::triangle_words_per_binding(ctx);
-    let used = scene.triangles().gpu_words().div_ceil(per).max(1);
-    constants.push((
-        "TRIANGLE_WORDS_PER_BINDING",
-        per.min(u64::from(u32::MAX)) as f64,
+    constants.extend(split_constants(
+        ["TRIANGLE_WORDS_PER_BINDING", "TRIANGLE_BINDINGS_USED"],
+        super::buffers::triangle_words_per_binding(ctx),
+        scene.triangles().gpu_words(),
     ));
-    constants.push(("TRIANGLE_BINDINGS_USED", used as f64));
-    let per = super::buffers::texel_words_per_binding(ctx);
-    let used = (scene.textures().texels.len() as u64).div_ceil(per).max(1);
-    constants.push((
-        "TEXEL_WORDS_PER_BINDING",
-        per.min(u64::from(u32::MAX)) as f64,
+    constants.extend(split_constants(
+        ["TEXEL_WORDS_PER_BINDING", "TEXEL_BINDINGS_USED"],
+        super::buffers::texel_words_per_binding(ctx),
+        scene.textures().texels.len() as u64,
     ));
-    constants.push(("TEXEL_BINDINGS_USED", used as f64));
     ctx.device
         .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("pathtrace"),
@@ -117,6 +113,17 @@ pub(super) fn pathtrace_pipeline(
             },
             cache: None,
         })
+}
+
+/// The overrides of an array `split_words` spread over bindings of `per`
+/// words: the words a binding holds, and how many of them `n` words use
+/// (at least one; `triangle_word` and `texel` fold to the first binding
+/// where it is one).
+fn split_constants(names: [&'static str; 2], per: u64, n: u64) -> [(&'static str, f64); 2] {
+    [
+        (names[0], per.min(u64::from(u32::MAX)) as f64),
+        (names[1], n.div_ceil(per).max(1) as f64),
+    ]
 }
 
 /// The top tree's root in the GPU's node array (0 without instances).
