@@ -62,6 +62,14 @@ const ALPHA_BLEND: u32 = 2u;
 const WRAP_REPEAT: u32 = 0u;
 const WRAP_CLAMP: u32 = 1u;
 const WRAP_MIRROR: u32 = 2u;
+// texture::TEXELS_*: how a texture's texels are stored (TextureInfo's
+// sampler bits 5-6), and where each table starts in texel_decode
+// (texture::{SRGB,LINEAR}_DECODE).
+const TEXELS_RGBA32F: u32 = 0u;
+const TEXELS_RGBA8: u32 = 1u;
+const TEXELS_RGBA8_SRGB: u32 = 2u;
+const SRGB_DECODE: u32 = 0u;
+const LINEAR_DECODE: u32 = 256u;
 const DIMS_CAMERA: u32 = 2u;
 const DIMS_PER_BOUNCE: u32 = 7u;
 // bvh::wide::{LEAF, EMPTY_CHILD}: a WideNode child that is a leaf (the rest
@@ -174,7 +182,7 @@ struct TextureInfo {
     offset: u32,
     width: u32,
     height: u32,
-    // wrap_s | wrap_t << 2 | linear << 4
+    // wrap_s | wrap_t << 2 | linear << 4 | format << 5 (a TEXELS_*)
     sampler: u32,
 }
 

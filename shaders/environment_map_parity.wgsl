@@ -19,15 +19,16 @@ fn triangle_word(w: u32) -> vec4<u32> {
 @group(0) @binding(5) var<storage, read> punctual_lights: array<PunctualLight>;
 @group(0) @binding(6) var<storage, read> environment_map: array<f32>;
 @group(0) @binding(7) var<storage, read> map_queries: array<MapQuery>;
-@group(0) @binding(8) var<storage, read> texels: array<vec4<f32>>;
-// texture.wgsl's texel, over this one binding.
-fn texel(k: u32) -> vec4<f32> {
+@group(0) @binding(8) var<storage, read> texels: array<vec4<u32>>;
+// texture.wgsl's texel_word, over this one binding.
+fn texel_word(k: u32) -> vec4<u32> {
     return texels[k];
 }
 @group(0) @binding(9) var<storage, read> texture_infos: array<TextureInfo>;
 @group(0) @binding(10) var<storage, read> material_textures: array<MaterialTextures>;
 @group(0) @binding(11) var<storage, read> triangle_uvs: array<TriangleUvs>;
-@group(0) @binding(12) var<storage, read_write> map_results: array<MapResult>;
+@group(0) @binding(12) var<storage, read> texel_decode: array<f32>;
+@group(0) @binding(13) var<storage, read_write> map_results: array<MapResult>;
 
 struct MapQuery {
     u: vec2<f32>,
@@ -57,7 +58,7 @@ fn environment_map_parity(@builtin(global_invocation_id) gid: vec3<u32>) {
     let bound = arrayLength(&materials) + arrayLength(&triangle_words) + arrayLength(&spheres)
         + arrayLength(&lights) + arrayLength(&punctual_lights) + params.width
         + arrayLength(&texels) + arrayLength(&texture_infos) + arrayLength(&material_textures)
-        + arrayLength(&triangle_uvs);
+        + arrayLength(&triangle_uvs) + arrayLength(&texel_decode);
     if (bound == 0u) {
         return;
     }

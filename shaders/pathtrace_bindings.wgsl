@@ -95,18 +95,18 @@ fn triangle_word(w: u32) -> vec4<u32> {
 @group(0) @binding(11) var<storage, read> environment_map: array<f32>;
 // Textures (texture.wgsl): texels, their table, each material's slots and
 // the triangles' texture coordinates.
-@group(0) @binding(12) var<storage, read> texels: array<vec4<f32>>;
+@group(0) @binding(12) var<storage, read> texels: array<vec4<u32>>;
 // The texels past what one binding holds, as the triangles' words above
 // (glint-gpu's TEXEL_BINDINGS, split_texels): TEXEL_WORDS_PER_BINDING
 // each, in order; TEXEL_BINDINGS_USED of the four hold texels.
-@group(0) @binding(25) var<storage, read> texels_1: array<vec4<f32>>;
-@group(0) @binding(26) var<storage, read> texels_2: array<vec4<f32>>;
-@group(0) @binding(27) var<storage, read> texels_3: array<vec4<f32>>;
+@group(0) @binding(25) var<storage, read> texels_1: array<vec4<u32>>;
+@group(0) @binding(26) var<storage, read> texels_2: array<vec4<u32>>;
+@group(0) @binding(27) var<storage, read> texels_3: array<vec4<u32>>;
 override TEXEL_WORDS_PER_BINDING: u32 = 4294967295u;
 override TEXEL_BINDINGS_USED: u32 = 1u;
 
-// Texel `k` of the texture array (texture.wgsl's `fetch_texel` reads it).
-fn texel(k: u32) -> vec4<f32> {
+// Word `k` of the texture array (texture.wgsl's `texel` reads it).
+fn texel_word(k: u32) -> vec4<u32> {
     if (TEXEL_BINDINGS_USED == 1u) {
         return texels[k];
     }
@@ -123,6 +123,8 @@ fn texel(k: u32) -> vec4<f32> {
     }
     return texels_3[r2 - TEXEL_WORDS_PER_BINDING];
 }
+// The 8-bit texels' decoding tables (glint-core's texture::texel_decode).
+@group(0) @binding(28) var<storage, read> texel_decode: array<f32>;
 @group(0) @binding(13) var<storage, read> texture_infos: array<TextureInfo>;
 @group(0) @binding(14) var<storage, read> material_textures: array<MaterialTextures>;
 @group(0) @binding(15) var<storage, read> triangle_uvs: array<TriangleUvs>;

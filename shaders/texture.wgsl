@@ -1,7 +1,8 @@
 // Mirror of glint-core::texture: glTF textures (wrap, nearest or bilinear,
 // texCoord, KHR_texture_transform); what their texels mean for a material
-// is metallic_roughness.wgsl. It reads the texels through `texel(k)`,
-// which the kernel that includes it defines over its bindings (the path
+// is metallic_roughness.wgsl. It reads the texel words through
+// `texel_word(k)`, which the kernel that includes it defines over its
+// bindings, the global `texel_decode` (the path
 // tracer's spread over several: pathtrace_bindings.wgsl), and the global
 // `texture_infos` (scene.wgsl's shading_material calls it only when the
 // pipeline has HAS_TEXTURES).
@@ -31,32 +32,55 @@ fn rem_euclid_i32(a: i32, n: i32) -> i32 {
     return select(r, r + n, r < 0);
 }
 
+// Textures::texel: an f32 texel's word, or an 8-bit texel's bytes each
+// through its table (one word read either way, and no branch: this is
+// inlined at every fetch, and lavapipe's compile time grows with it).
+fn texel(t: TextureInfo, k: u32) -> vec4<f32> {
+    let format = (t.sampler >> 5u) & 3u;
+    let wide = format == TEXELS_RGBA32F;
+    let word = texel_word(t.offset + select(k / 4u, k, wide));
+    let bytes = word[k % 4u];
+    let colour = select(LINEAR_DECODE, SRGB_DECODE, format == TEXELS_RGBA8_SRGB);
+    let decoded = vec4<f32>(
+        texel_decode[colour + (bytes & 255u)],
+        texel_decode[colour + ((bytes >> 8u) & 255u)],
+        texel_decode[colour + ((bytes >> 16u) & 255u)],
+        texel_decode[LINEAR_DECODE + (bytes >> 24u)],
+    );
+    return select(decoded, bitcast<vec4<f32>>(word), wide);
+}
+
 fn fetch_texel(t: TextureInfo, i: i32, j: i32) -> vec4<f32> {
     let x = wrap_texel(i, t.width, t.sampler & 3u);
     let y = wrap_texel(j, t.height, (t.sampler >> 2u) & 3u);
-    return texel(t.offset + y * t.width + x);
+    return texel(t, y * t.width + x);
 }
 
+// One fetch in a loop over the texels read (one, or four corners): the
+// kernel inlines every call of this, and a fetch written out five times
+// made lavapipe's compile of a textured scene up to twice as long.
 fn sample_texture(t: TextureInfo, uv: vec2<f32>) -> vec4<f32> {
     let x = uv.x * f32(t.width);
     let y = uv.y * f32(t.height);
-    if (((t.sampler >> 4u) & 1u) == 0u) {
-        return fetch_texel(t, i32(floor(x)), i32(floor(y)));
-    }
-    let xs = x - 0.5;
-    let ys = y - 0.5;
+    let linear = ((t.sampler >> 4u) & 1u) != 0u;
+    let xs = select(x, x - 0.5, linear);
+    let ys = select(y, y - 0.5, linear);
     let x0 = floor(xs);
     let y0 = floor(ys);
-    let fx = xs - x0;
-    let fy = ys - y0;
     let i = i32(x0);
     let j = i32(y0);
-    let a = fetch_texel(t, i, j);
-    let b = fetch_texel(t, i + 1, j);
-    let c = fetch_texel(t, i, j + 1);
-    let d = fetch_texel(t, i + 1, j + 1);
-    let top = a * (1.0 - fx) + b * fx;
-    let bottom = c * (1.0 - fx) + d * fx;
+    var corner: array<vec4<f32>, 4>;
+    let n = select(1u, 4u, linear);
+    for (var c = 0u; c < n; c++) {
+        corner[c] = fetch_texel(t, i + i32(c & 1u), j + i32(c >> 1u));
+    }
+    if (!linear) {
+        return corner[0];
+    }
+    let fx = xs - x0;
+    let fy = ys - y0;
+    let top = corner[0] * (1.0 - fx) + corner[1] * fx;
+    let bottom = corner[2] * (1.0 - fx) + corner[3] * fx;
     return top * (1.0 - fy) + bottom * fy;
 }
 

@@ -3,16 +3,17 @@
 // glint-core::metallic_roughness (crates/glint-gpu/tests/gpu_parity.rs).
 
 @group(0) @binding(0) var<storage, read> texture_queries: array<TextureQuery>;
-@group(0) @binding(1) var<storage, read> texels: array<vec4<f32>>;
-// texture.wgsl's texel, over this one binding.
-fn texel(k: u32) -> vec4<f32> {
+@group(0) @binding(1) var<storage, read> texels: array<vec4<u32>>;
+// texture.wgsl's texel_word, over this one binding.
+fn texel_word(k: u32) -> vec4<u32> {
     return texels[k];
 }
 @group(0) @binding(2) var<storage, read> texture_infos: array<TextureInfo>;
 @group(0) @binding(3) var<storage, read> texture_slots: array<MaterialTextures>;
 // One triangle's UV rows per query, built by the test from its UVs.
 @group(0) @binding(4) var<storage, read> triangle_uvs: array<TriangleUvs>;
-@group(0) @binding(5) var<storage, read_write> texture_results: array<TextureResult>;
+@group(0) @binding(5) var<storage, read> texel_decode: array<f32>;
+@group(0) @binding(6) var<storage, read_write> texture_results: array<TextureResult>;
 
 struct TextureQuery {
     uv0: vec2<f32>,

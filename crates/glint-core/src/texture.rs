@@ -1,5 +1,7 @@
-//! Textures as glTF defines them for the metallic-roughness model: linear
-//! RGBA texels (colour textures decoded from sRGB when loaded), the
+//! Textures as glTF defines them for the metallic-roughness model: RGBA
+//! texels (8-bit images as their bytes, decoded through one table per
+//! transfer function at each fetch; 16-bit and float ones as linear
+//! `f32`), the
 //! sampler's wrap modes and filter, a `texCoord` set and
 //! `KHR_texture_transform`. What the texels mean for a material (the
 //! factors times the texels, mapped onto a model) is
@@ -23,15 +25,37 @@ pub const WRAP_REPEAT: u32 = 0;
 pub const WRAP_CLAMP: u32 = 1;
 pub const WRAP_MIRROR: u32 = 2;
 
+/// How a texture's texels are stored in [`Textures::words`]
+/// ([`TextureInfo::format`]): one 16-byte word a texel, its four linear
+/// `f32` (16-bit and float images, and the texels made in code).
+pub const TEXELS_RGBA32F: u32 = 0;
+/// Four texels a word, a byte a channel (lowest byte red), each byte `b`
+/// read as the linear table's `b/255` (8-bit images of non-colour data:
+/// normals, metallic-roughness, occlusion).
+pub const TEXELS_RGBA8: u32 = 1;
+/// As [`TEXELS_RGBA8`], with red, green and blue through the sRGB table
+/// ([`srgb_to_linear`]`(b/255)`) and alpha linear, as glTF's colour
+/// textures are coded. A quarter of the `f32` texel's bytes; a table
+/// lookup gives the GPU the CPU's decoded value bit for bit, which its own
+/// `pow` and division would not.
+pub const TEXELS_RGBA8_SRGB: u32 = 2;
+
+/// Where each decoding table starts in [`texel_decode`] (the GPU's
+/// `texel_decode` binding): byte `b` of an sRGB colour channel is entry
+/// `SRGB_DECODE + b`, any other byte `LINEAR_DECODE + b`.
+pub const SRGB_DECODE: u32 = 0;
+pub const LINEAR_DECODE: u32 = 256;
+
 /// One texture in the texel array (`TextureInfo` in `shaders/common.wgsl`):
-/// its first texel, size, and sampler (`wrap_s`, `wrap_t`, `linear`).
+/// its first 16-byte word, size, and sampler (`wrap_s`, `wrap_t`,
+/// `linear`) with its texels' format.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct TextureInfo {
     pub offset: u32,
     pub width: u32,
     pub height: u32,
-    /// `wrap_s | wrap_t << 2 | linear << 4`.
+    /// `wrap_s | wrap_t << 2 | linear << 4 | format << 5` (a `TEXELS_*`).
     pub sampler: u32,
 }
 
@@ -44,6 +68,10 @@ impl TextureInfo {
     }
     pub fn linear(&self) -> bool {
         (self.sampler >> 4) & 1 != 0
+    }
+    /// The `TEXELS_*` its texels are stored in.
+    pub fn format(&self) -> u32 {
+        (self.sampler >> 5) & 3
     }
     pub fn sampler_bits(wrap_s: u32, wrap_t: u32, linear: bool) -> u32 {
         wrap_s | wrap_t << 2 | u32::from(linear) << 4
@@ -461,30 +489,164 @@ impl MaterialTextures {
     }
 }
 
-/// The scene's textures: every texel in one array, and each texture's
-/// place and sampler in it.
+/// A texture's texels as decoded, before packing: linear `f32`, or 8-bit
+/// channels (sRGB-coded colour or linear), row-major from the top.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Texels {
+    Rgba32F(Vec<[f32; 4]>),
+    Rgba8 { bytes: Vec<[u8; 4]>, srgb: bool },
+}
+
+impl Texels {
+    pub fn len(&self) -> usize {
+        match self {
+            Texels::Rgba32F(t) => t.len(),
+            Texels::Rgba8 { bytes, .. } => bytes.len(),
+        }
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The `TEXELS_*` they are stored in.
+    pub fn format(&self) -> u32 {
+        match self {
+            Texels::Rgba32F(_) => TEXELS_RGBA32F,
+            Texels::Rgba8 { srgb: false, .. } => TEXELS_RGBA8,
+            Texels::Rgba8 { srgb: true, .. } => TEXELS_RGBA8_SRGB,
+        }
+    }
+
+    /// The 16-byte words they take in [`Textures::words`].
+    pub fn words(&self) -> usize {
+        match self {
+            Texels::Rgba32F(t) => t.len(),
+            Texels::Rgba8 { bytes, .. } => bytes.len().div_ceil(4),
+        }
+    }
+
+    /// Texel `k`, decoded as a fetch decodes it.
+    pub fn linear(&self, k: usize) -> [f32; 4] {
+        match self {
+            Texels::Rgba32F(t) => t[k],
+            Texels::Rgba8 { bytes, srgb } => {
+                let (colour, alpha) = (decode_table(*srgb), decode_table(false));
+                let b = bytes[k];
+                [
+                    colour[b[0] as usize],
+                    colour[b[1] as usize],
+                    colour[b[2] as usize],
+                    alpha[b[3] as usize],
+                ]
+            }
+        }
+    }
+}
+
+/// The two decoding tables ([`TEXELS_RGBA8`], [`TEXELS_RGBA8_SRGB`]) in
+/// one array, as the GPU's `texel_decode` binding holds them: byte `b` as
+/// [`srgb_to_linear`]`(b/255)` from [`SRGB_DECODE`] and as `b/255` from
+/// [`LINEAR_DECODE`], the values 8-bit images had when they were decoded
+/// to `f32` at load.
+pub fn texel_decode() -> &'static [f32; 512] {
+    static DECODE: std::sync::LazyLock<[f32; 512]> = std::sync::LazyLock::new(|| {
+        const { assert!(SRGB_DECODE == 0 && LINEAR_DECODE == 256) };
+        std::array::from_fn(|k| {
+            let c = f32::from((k % 256) as u8) / 255.0;
+            if k < 256 { srgb_to_linear(c) } else { c }
+        })
+    });
+    &DECODE
+}
+
+/// The decoding table of a channel: sRGB's or the linear one.
+fn decode_table(srgb: bool) -> &'static [f32] {
+    let start = if srgb { SRGB_DECODE } else { LINEAR_DECODE } as usize;
+    &texel_decode()[start..start + 256]
+}
+
+/// The byte whose decoded value (by the sRGB or linear table) is nearest
+/// `x`: how a texture halved in linear light is coded again.
+fn nearest_byte(x: f32, srgb: bool) -> u8 {
+    let table = decode_table(srgb);
+    let above = table.partition_point(|&v| v < x).min(255);
+    if above > 0 && x - table[above - 1] <= table[above] - x {
+        (above - 1) as u8
+    } else {
+        above as u8
+    }
+}
+
+/// The scene's textures: every texture's texels in one array of 16-byte
+/// words (the GPU's texel bindings hold them as they are), each texture
+/// from a word of its own, and each texture's place, format and sampler
+/// in it.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Textures {
     pub infos: Vec<TextureInfo>,
-    pub texels: Vec<[f32; 4]>,
+    pub words: Vec<[u32; 4]>,
 }
 
 impl Textures {
-    /// Appends a `width × height` texture (row-major from the top) and
-    /// returns its index.
+    /// Appends a `width × height` texture of linear texels (row-major from
+    /// the top) and returns its index.
     pub fn push(&mut self, width: u32, height: u32, texels: &[[f32; 4]], sampler: u32) -> u32 {
+        self.push_texels(width, height, &Texels::Rgba32F(texels.to_vec()), sampler)
+    }
+
+    /// Appends a `width × height` texture stored as `texels` are; `sampler`
+    /// is [`TextureInfo::sampler_bits`] (their format is added).
+    pub fn push_texels(&mut self, width: u32, height: u32, texels: &Texels, sampler: u32) -> u32 {
+        assert_eq!(texels.len(), (width * height) as usize, "texel count");
         self.infos.push(TextureInfo {
-            offset: self.texels.len() as u32,
+            offset: self.words.len() as u32,
             width,
             height,
-            sampler,
+            sampler: (sampler & 31) | texels.format() << 5,
         });
-        self.texels.extend_from_slice(texels);
+        match texels {
+            Texels::Rgba32F(t) => self.words.extend(t.iter().map(|c| c.map(f32::to_bits))),
+            Texels::Rgba8 { bytes, .. } => self.words.extend(
+                bytes
+                    .chunks(4)
+                    .map(|c| std::array::from_fn(|l| c.get(l).map_or(0, |&b| u32::from_le_bytes(b)))),
+            ),
+        }
         (self.infos.len() - 1) as u32
     }
 
     pub fn is_empty(&self) -> bool {
         self.infos.is_empty()
+    }
+
+    /// The bytes the texel array takes.
+    pub fn bytes(&self) -> usize {
+        self.words.len() * 16
+    }
+
+    /// Texel `k` (row-major) of texture `t`, decoded: an `f32` texel's
+    /// word, or an 8-bit texel's bytes each through its table (one word
+    /// read either way: the GPU's code for it is inlined at every fetch).
+    pub fn texel(&self, t: &TextureInfo, k: u32) -> Vec4 {
+        let wide = t.format() == TEXELS_RGBA32F;
+        let word = self.words[(t.offset + if wide { k } else { k / 4 }) as usize];
+        if wide {
+            return Vec4::from(word.map(f32::from_bits));
+        }
+        let bytes = word[(k % 4) as usize];
+        let colour = if t.format() == TEXELS_RGBA8_SRGB {
+            SRGB_DECODE
+        } else {
+            LINEAR_DECODE
+        };
+        let decode = texel_decode();
+        Vec4::new(
+            decode[(colour + (bytes & 255)) as usize],
+            decode[(colour + ((bytes >> 8) & 255)) as usize],
+            decode[(colour + ((bytes >> 16) & 255)) as usize],
+            decode[(LINEAR_DECODE + (bytes >> 24)) as usize],
+        )
     }
 }
 
@@ -508,27 +670,32 @@ pub fn wrap_texel(i: i32, n: u32, mode: u32) -> u32 {
 pub fn fetch_texel(tex: &Textures, t: &TextureInfo, i: i32, j: i32) -> Vec4 {
     let x = wrap_texel(i, t.width, t.wrap_s());
     let y = wrap_texel(j, t.height, t.wrap_t());
-    Vec4::from(tex.texels[(t.offset + y * t.width + x) as usize])
+    tex.texel(t, y * t.width + x)
 }
 
 /// Texture `t` at `uv`: nearest, or bilinear between the four texel
 /// centres around it, `(1−fy)·((1−fx)·a + fx·b) + fy·((1−fx)·c + fx·d)`.
+/// The texels are read by one fetch in a loop over them (one, or the four
+/// corners `a, b, c, d` in that order), as the GPU does (texture.wgsl says
+/// why).
 pub fn sample_texture(tex: &Textures, t: &TextureInfo, uv: Vec2) -> Vec4 {
     let x = uv.x * t.width as f32;
     let y = uv.y * t.height as f32;
-    if !t.linear() {
-        return fetch_texel(tex, t, x.floor() as i32, y.floor() as i32);
-    }
-    let (xs, ys) = (x - 0.5, y - 0.5);
+    let linear = t.linear();
+    let (xs, ys) = if linear { (x - 0.5, y - 0.5) } else { (x, y) };
     let (x0, y0) = (xs.floor(), ys.floor());
-    let (fx, fy) = (xs - x0, ys - y0);
     let (i, j) = (x0 as i32, y0 as i32);
-    let a = fetch_texel(tex, t, i, j);
-    let b = fetch_texel(tex, t, i + 1, j);
-    let c = fetch_texel(tex, t, i, j + 1);
-    let d = fetch_texel(tex, t, i + 1, j + 1);
-    let top = a * (1.0 - fx) + b * fx;
-    let bottom = c * (1.0 - fx) + d * fx;
+    let mut corner = [Vec4::ZERO; 4];
+    let n = if linear { 4 } else { 1 };
+    for (c, texel) in corner.iter_mut().enumerate().take(n) {
+        *texel = fetch_texel(tex, t, i + (c & 1) as i32, j + (c >> 1) as i32);
+    }
+    if !linear {
+        return corner[0];
+    }
+    let (fx, fy) = (xs - x0, ys - y0);
+    let top = corner[0] * (1.0 - fx) + corner[1] * fx;
+    let bottom = corner[2] * (1.0 - fx) + corner[3] * fx;
     top * (1.0 - fy) + bottom * fy
 }
 
@@ -800,21 +967,33 @@ mod tests {
 }
 
 /// A decoded texture before packing: its name (for warnings), size,
-/// linear texels (row-major from the top) and sampler bits.
+/// texels (row-major from the top) and sampler bits.
 #[derive(Clone, Debug)]
 pub struct TextureImage {
     pub name: String,
     pub width: u32,
     pub height: u32,
-    pub texels: Vec<[f32; 4]>,
+    pub texels: Texels,
     pub sampler: u32,
 }
 
 impl TextureImage {
-    /// Half the size, each texel the mean of a 2 × 2 block (a box filter,
-    /// which keeps the mean; an odd last row or column is dropped).
+    /// Half the size, each texel the mean of a 2 × 2 block in linear light
+    /// (a box filter, which keeps the mean; an odd last row or column is
+    /// dropped); 8-bit texels are coded again to the nearest byte.
     fn halved(&self) -> Self {
-        let (width, height, texels) = halve_box(self.width, self.height, &self.texels);
+        let linear: Vec<[f32; 4]> = (0..self.texels.len()).map(|k| self.texels.linear(k)).collect();
+        let (width, height, mean) = halve_box(self.width, self.height, &linear);
+        let texels = match self.texels {
+            Texels::Rgba32F(_) => Texels::Rgba32F(mean),
+            Texels::Rgba8 { srgb, .. } => Texels::Rgba8 {
+                bytes: mean
+                    .iter()
+                    .map(|c| std::array::from_fn(|l| nearest_byte(c[l], srgb && l < 3)))
+                    .collect(),
+                srgb,
+            },
+        };
         Self {
             name: self.name.clone(),
             width,
@@ -850,19 +1029,19 @@ pub fn halve_box<const N: usize>(
 
 /// The most bytes the texel array may take: the GPU spreads it over four
 /// storage bindings (glint-gpu's `TEXEL_BINDINGS`) of wgpu's default (and
-/// lavapipe's) limit of 128 MiB, 512 MiB in all: 32 M texels at 16 bytes,
-/// eight 2048² textures.
+/// lavapipe's) limit of 128 MiB, 512 MiB in all: 128 M 8-bit texels,
+/// eight 4096² textures (or 32 M `f32` ones).
 pub const MAX_TEXEL_BYTES: usize = 4 * (128 << 20);
 
 /// Packs `images` into one texel array of at most `max_bytes`, halving the
 /// largest texture until they fit; a warning names each one downsampled.
 pub fn pack(mut images: Vec<TextureImage>, max_bytes: usize) -> (Textures, Vec<String>) {
     let original: Vec<(u32, u32)> = images.iter().map(|t| (t.width, t.height)).collect();
-    let bytes = |images: &[TextureImage]| images.iter().map(|t| t.texels.len() * 16).sum::<usize>();
+    let bytes = |images: &[TextureImage]| images.iter().map(|t| t.texels.words() * 16).sum::<usize>();
     while bytes(&images) > max_bytes {
         let Some(largest) = (0..images.len())
             .filter(|&i| images[i].texels.len() > 1)
-            .max_by_key(|&i| images[i].texels.len())
+            .max_by_key(|&i| images[i].texels.words())
         else {
             break;
         };
@@ -880,7 +1059,7 @@ pub fn pack(mut images: Vec<TextureImage>, max_bytes: usize) -> (Textures, Vec<S
                 t.height
             ));
         }
-        textures.push(t.width, t.height, &t.texels, t.sampler);
+        textures.push_texels(t.width, t.height, &t.texels, t.sampler);
     }
     (textures, warnings)
 }
@@ -939,38 +1118,95 @@ mod pack_tests {
             name: name.into(),
             width: w,
             height: h,
-            texels: (0..w * h).map(|k| [k as f32, 1.0, 0.5, 1.0]).collect(),
+            texels: Texels::Rgba32F((0..w * h).map(|k| [k as f32, 1.0, 0.5, 1.0]).collect()),
             sampler: 0,
         }
     }
 
+    fn texels_of(t: &Textures, i: usize) -> Vec<Vec4> {
+        let info = t.infos[i];
+        (0..info.width * info.height).map(|k| t.texel(&info, k)).collect()
+    }
+
     /// Textures that fit are packed as they are, one after another; one
-    /// byte less halves the largest alone (8×8 to 4×4, its mean kept by
-    /// the box filter), names it in a warning and leaves the other. A
-    /// limit compared with `≥`, or halving the first texture instead of
-    /// the largest, fails.
+    /// byte less halves the largest alone (8×8 to
+    /// 4×4, its mean kept by the box filter), names it in a warning and
+    /// leaves the other. A limit compared with `≥`, or halving the first
+    /// texture instead of the largest, fails.
     #[test]
     fn the_largest_texture_is_halved_until_they_fit() {
         let images = vec![image("small", 4, 4), image("big", 8, 8)];
         // 16 + 64 texels of 16 bytes.
         let (fits, warnings) = pack(images.clone(), 1280);
         assert!(warnings.is_empty(), "{warnings:?}");
-        assert_eq!(fits.texels.len(), 80);
+        assert_eq!(fits.bytes(), 1280);
         assert_eq!((fits.infos[1].offset, fits.infos[1].width), (16, 8));
         let (packed, warnings) = pack(images, 1279);
-        assert_eq!(packed.texels.len(), 32);
+        assert_eq!(packed.words.len(), 32);
         let sizes: Vec<_> = packed
             .infos
             .iter()
             .map(|t| (t.offset, t.width, t.height))
             .collect();
         assert_eq!(sizes, [(0, 4, 4), (16, 4, 4)]);
-        let mean = |t: &[[f32; 4]]| t.iter().map(|c| c[0]).sum::<f32>() / t.len() as f32;
-        assert_eq!(mean(&packed.texels[16..]), mean(&image("big", 8, 8).texels));
+        let mean = |t: &[Vec4]| t.iter().map(|c| c.x).sum::<f32>() / t.len() as f32;
+        let mut big = Textures::default();
+        big.push_texels(8, 8, &image("big", 8, 8).texels, 0);
+        assert_eq!(mean(&texels_of(&packed, 1)), mean(&texels_of(&big, 0)));
         assert_eq!(warnings.len(), 1, "{warnings:?}");
         assert!(
             warnings[0].contains("texture big") && warnings[0].contains("8×8 to 4×4"),
             "{warnings:?}"
         );
+    }
+
+    /// 8-bit texels take a quarter of an `f32` texel's bytes (a 5×3
+    /// texture, 15 texels, four words, the last one texel short), and
+    /// decode as 8-bit images did when they were stored as `f32`: colour
+    /// bytes through sRGB, alpha and non-colour bytes as `b/255`. Halved,
+    /// they are coded again within half a byte's step of the linear mean
+    /// (sRGB's step is widest at 255, about 0.0089). A table read from the
+    /// wrong entry, alpha through sRGB, or the bytes' lanes swapped, fails.
+    #[test]
+    fn eight_bit_texels_decode_as_their_images_did() {
+        let bytes: Vec<[u8; 4]> = (0..15u8)
+            .map(|k| [17 * k, 255 - 13 * k, 3 * k + 1, 200 - 7 * k])
+            .collect();
+        let mut t = Textures::default();
+        let srgb = t.push_texels(5, 3, &Texels::Rgba8 { bytes: bytes.clone(), srgb: true }, 0);
+        let lin = t.push_texels(5, 3, &Texels::Rgba8 { bytes: bytes.clone(), srgb: false }, 0);
+        assert_eq!(t.words.len(), 4 + 4);
+        assert_eq!(t.infos[srgb as usize].format(), TEXELS_RGBA8_SRGB);
+        let f = |b: u8| f32::from(b) / 255.0;
+        for (k, b) in bytes.iter().enumerate() {
+            let want_srgb = Vec4::new(
+                srgb_to_linear(f(b[0])),
+                srgb_to_linear(f(b[1])),
+                srgb_to_linear(f(b[2])),
+                f(b[3]),
+            );
+            assert_eq!(t.texel(&t.infos[srgb as usize], k as u32), want_srgb, "texel {k}");
+            let want_lin = Vec4::new(f(b[0]), f(b[1]), f(b[2]), f(b[3]));
+            assert_eq!(t.texel(&t.infos[lin as usize], k as u32), want_lin, "texel {k}");
+        }
+        let image = TextureImage {
+            name: "colour".into(),
+            width: 4,
+            height: 2,
+            texels: Texels::Rgba8 { bytes: bytes[..8].to_vec(), srgb: true },
+            sampler: 0,
+        };
+        let half = image.halved();
+        let Texels::Rgba8 { srgb: true, .. } = half.texels else {
+            panic!("halved 8-bit sRGB texels stay so: {:?}", half.texels)
+        };
+        for k in 0..2 {
+            let block = [0, 1, 4, 5].map(|o| image.texels.linear(2 * k + o));
+            for l in 0..4 {
+                let want = block.iter().map(|c| c[l]).sum::<f32>() * 0.25;
+                let got = half.texels.linear(k)[l];
+                assert!((got - want).abs() <= 0.0045, "texel {k} channel {l}: {got} against {want}");
+            }
+        }
     }
 }

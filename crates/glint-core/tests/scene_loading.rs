@@ -784,11 +784,14 @@ fn gltf_textures_transforms_and_specular_glossiness_load() {
     let info = scene.textures().infos[0];
     assert_eq!((info.width, info.height), (2, 2));
     assert_eq!(
-        info.sampler,
+        info.sampler & 31,
         TextureInfo::sampler_bits(WRAP_MIRROR, WRAP_CLAMP, false)
     );
-    assert_eq!(scene.textures().texels[1][1], srgb_to_linear(128.0 / 255.0));
-    assert_eq!(scene.textures().texels[0], [1.0, 0.0, 0.0, 1.0]);
+    // An 8-bit PNG: its bytes, decoded through sRGB at each fetch.
+    assert_eq!(info.format(), glint_core::texture::TEXELS_RGBA8_SRGB);
+    let tex = scene.textures();
+    assert_eq!(tex.texel(&info, 1).y, srgb_to_linear(128.0 / 255.0));
+    assert_eq!(tex.texel(&info, 0).to_array(), [1.0, 0.0, 0.0, 1.0]);
     let tex = scene.material_index("tex").unwrap();
     assert_eq!(scene.material_textures()[tex].slot(Slot::BaseColor), 0);
     let t = scene

@@ -46,6 +46,9 @@ pub enum Binding {
     Texels1 = 25,
     Texels2 = 26,
     Texels3 = 27,
+    /// glint-core's `texture::texel_decode()`: the 8-bit texels' decoding
+    /// tables.
+    TexelDecode = 28,
 }
 
 /// How many bindings the triangles may spread over: a scene whose
@@ -61,7 +64,7 @@ pub const TRIANGLE_BINDINGS: usize = 4;
 pub const TEXEL_BINDINGS: usize = 4;
 
 impl Binding {
-    pub const ALL: [Binding; 28] = [
+    pub const ALL: [Binding; 29] = [
         Binding::Params,
         Binding::Materials,
         Binding::TriangleWords,
@@ -90,6 +93,7 @@ impl Binding {
         Binding::Texels1,
         Binding::Texels2,
         Binding::Texels3,
+        Binding::TexelDecode,
     ];
 
     pub const fn index(self) -> u32 {
@@ -118,6 +122,7 @@ impl Binding {
             Binding::Texels1 => "texels_1",
             Binding::Texels2 => "texels_2",
             Binding::Texels3 => "texels_3",
+            Binding::TexelDecode => "texel_decode",
             Binding::TextureInfos => "texture_infos",
             Binding::MaterialTextures => "material_textures",
             Binding::TriangleUvs => "triangle_uvs",

@@ -1787,7 +1787,8 @@ fn complete_pass_after_a_partial_pass_gives_whole_passes() {
     );
 }
 
-/// Texel fetch, the three wrap modes, nearest and bilinear filtering and
+/// Texel fetch in the three formats (`f32`, 8-bit linear and 8-bit sRGB
+/// through the decoding tables), the three wrap modes, nearest and bilinear filtering and
 /// the metallic-roughness mapping (with both specular slots), the
 /// emission and the normal-mapped shading normals (the base's and the
 /// clear coat's, at their own scales) of a textured material (every slot
@@ -1806,20 +1807,27 @@ fn texture_functions_match_cpu_bit_for_bit() {
         WRAP_REPEAT, pack_rows, sample_texture,
     };
     let ctx = ctx();
+    use glint_core::texture::Texels;
     let mut tex = Textures::default();
-    let texel = |k: u32| {
-        let h = glint_core::rng::pcg_hash(k.wrapping_mul(2654435761));
-        let f = |s: u32| ((h >> s) & 0xff) as f32 / 255.0;
-        [f(0), f(8), f(16), f(24)]
-    };
-    for (w, h, s, t, linear) in [
-        (5u32, 3u32, WRAP_REPEAT, WRAP_CLAMP, false),
-        (4, 4, WRAP_MIRROR, WRAP_REPEAT, true),
-        (7, 2, WRAP_CLAMP, WRAP_MIRROR, true),
+    let bytes = |k: u32| glint_core::rng::pcg_hash(k.wrapping_mul(2654435761)).to_le_bytes();
+    // Odd sizes, so that a texture's last word is part-filled and the next
+    // starts on a word of its own.
+    for (w, h, s, t, linear, format) in [
+        (5u32, 3u32, WRAP_REPEAT, WRAP_CLAMP, false, 0),
+        (4, 4, WRAP_MIRROR, WRAP_REPEAT, true, 1),
+        (7, 2, WRAP_CLAMP, WRAP_MIRROR, true, 2),
     ] {
-        let base = tex.texels.len() as u32;
-        let texels: Vec<[f32; 4]> = (0..w * h).map(|k| texel(base + k)).collect();
-        tex.push(w, h, &texels, TextureInfo::sampler_bits(s, t, linear));
+        let b: Vec<[u8; 4]> = (0..w * h).map(|k| bytes(1000 * w + k)).collect();
+        let texels = match format {
+            0 => Texels::Rgba32F(
+                b.iter()
+                    .map(|c| c.map(|x| f32::from(x) / 255.0 * 1.7 - 0.2))
+                    .collect(),
+            ),
+            1 => Texels::Rgba8 { bytes: b, srgb: false },
+            _ => Texels::Rgba8 { bytes: b, srgb: true },
+        };
+        tex.push_texels(w, h, &texels, TextureInfo::sampler_bits(s, t, linear));
     }
     let mut slots = MaterialTextures::factors(Vec3::new(0.9, 0.7, 0.5), 0.8, 0.6)
         .with_specular(0.7, Vec3::new(1.0, 1.25, 1.5), 1.6)
@@ -1884,10 +1892,11 @@ fn texture_functions_match_cpu_bit_for_bit() {
         "texture_parity",
         &[
             bytemuck::cast_slice(&queries),
-            bytemuck::cast_slice(&tex.texels),
+            bytemuck::cast_slice(&tex.words),
             bytemuck::cast_slice(&tex.infos),
             bytemuck::cast_slice(&slot_list),
             bytemuck::cast_slice(&triangle_uvs),
+            bytemuck::cast_slice(glint_core::texture::texel_decode()),
         ],
         (queries.len() * size_of::<TextureResult>()) as u64,
         queries.len() as u32,
@@ -1993,6 +2002,7 @@ fn environment_map_functions_match_cpu() {
             bytemuck::bytes_of(&glint_core::texture::TextureInfo::default()),
             bytemuck::bytes_of(&glint_core::texture::MaterialTextures::default()),
             bytemuck::bytes_of(&glint_core::scene::TriangleUvs::default()),
+            bytemuck::cast_slice(glint_core::texture::texel_decode()),
         ],
         (queries.len() * size_of::<MapResult>()) as u64,
         queries.len() as u32,
@@ -2339,10 +2349,15 @@ fn noise_textured_quad() -> Scene {
         &noise(1, 37 * 23),
         TextureInfo::sampler_bits(WRAP_REPEAT, WRAP_REPEAT, true),
     );
-    tex.push(
-        29,
-        31,
-        &noise(2, 29 * 31),
+    // 8-bit sRGB texels, four a word: with the f32 texture's 851 words and
+    // the tables' 128, 1788 words, whose quarters end within each texture.
+    let bytes: Vec<[u8; 4]> = (0..61 * 53)
+        .map(|k| glint_core::rng::pcg_hash(3 ^ glint_core::rng::pcg_hash(k)).to_le_bytes())
+        .collect();
+    tex.push_texels(
+        61,
+        53,
+        &glint_core::texture::Texels::Rgba8 { bytes, srgb: true },
         TextureInfo::sampler_bits(WRAP_MIRROR, WRAP_MIRROR, false),
     );
     let slots: Vec<MaterialTextures> = (0..2)
@@ -2358,9 +2373,10 @@ fn noise_textured_quad() -> Scene {
 }
 
 /// Texels over the binding limit spread over up to four bindings
-/// (`split_texels`, `texel`), as the triangles do: [`noise_textured_quad`]
-/// passes [`split_renders_as_one`] (both textures straddle a binding's
-/// end), and its one-binding render is the CPU's. A texel read from the
+/// (`split_texels`, `texel_word`), as the triangles do: [`noise_textured_quad`]
+/// passes [`split_renders_as_one`] (both textures, one of `f32` texels and
+/// one of 8-bit sRGB ones, straddle a binding's end), and its one-binding
+/// render is the CPU's. A texel read from the
 /// wrong binding, or one texel off, fails the split's comparison; leaving
 /// out the model the textures name (`Scene::model_kinds_mask`) rendered
 /// the quad black. (Avocado's three 2048² textures, 201 MB, which one
@@ -2371,7 +2387,7 @@ fn texels_split_over_bindings_render_as_one() {
     let ctx = ctx();
     let scene = noise_textured_quad();
     let s = TraceSettings::default();
-    let n = scene.textures().texels.len() as u64;
+    let n = scene.textures().words.len() as u64;
     let one = split_renders_as_one(&ctx, &scene, (64, 64, 1), n, "texels", |c, bytes| {
         c.with_texel_binding_limit(bytes)
     });

@@ -189,6 +189,14 @@ fn wgsl_constants_are_the_rust_constants() {
         ("WRAP_REPEAT", Value::U32(glint_core::texture::WRAP_REPEAT)),
         ("WRAP_CLAMP", Value::U32(glint_core::texture::WRAP_CLAMP)),
         ("WRAP_MIRROR", Value::U32(glint_core::texture::WRAP_MIRROR)),
+        ("TEXELS_RGBA32F", Value::U32(glint_core::texture::TEXELS_RGBA32F)),
+        ("TEXELS_RGBA8", Value::U32(glint_core::texture::TEXELS_RGBA8)),
+        (
+            "TEXELS_RGBA8_SRGB",
+            Value::U32(glint_core::texture::TEXELS_RGBA8_SRGB),
+        ),
+        ("SRGB_DECODE", Value::U32(glint_core::texture::SRGB_DECODE)),
+        ("LINEAR_DECODE", Value::U32(glint_core::texture::LINEAR_DECODE)),
         (
             "LIGHT_ENVIRONMENT_MAP",
             Value::U32(LightKind::EnvironmentMap as u32),

@@ -43,6 +43,8 @@ pub(super) struct SceneBuffers {
     /// glint-core's `brdf::albedo_tables()`: GGX's albedo, for the energy
     /// compensation, and the sheen's, for its albedo scaling.
     pub albedo_tables: wgpu::Buffer,
+    /// glint-core's `texture::texel_decode()`.
+    pub texel_decode: wgpu::Buffer,
 }
 
 impl SceneBuffers {
@@ -71,6 +73,7 @@ impl SceneBuffers {
             &self.triangle_colors,
             &self.instances,
             &self.albedo_tables,
+            &self.texel_decode,
         ]
         .iter()
         .map(|b| b.size())
@@ -101,6 +104,12 @@ impl SceneBuffers {
                 &glint_core::brdf::albedo_tables(),
                 copy_dst,
             )?,
+            texel_decode: storage::<f32>(
+                ctx,
+                "texel_decode",
+                glint_core::texture::texel_decode(),
+                copy_dst,
+            )?,
             spheres: storage::<Sphere>(ctx, "spheres", scene.spheres(), copy_dst)?,
             lights: storage::<Light>(ctx, "lights", &scene.lights().lights, edited)?,
             punctual_lights: storage::<PunctualLight>(
@@ -110,7 +119,7 @@ impl SceneBuffers {
                 copy_dst,
             )?,
             environment_map: storage::<f32>(ctx, "environment_map", &env_words, copy_dst)?,
-            texels: split_texels(ctx, &scene.textures().texels)?,
+            texels: split_texels(ctx, &scene.textures().words)?,
             texture_infos: storage::<TextureInfo>(
                 ctx,
                 "texture_infos",
@@ -197,7 +206,7 @@ impl PassBuffers {
 pub(super) fn bindings<'a>(
     scene: &'a SceneBuffers,
     pass: &'a PassBuffers,
-) -> [(Binding, &'a wgpu::Buffer); 28] {
+) -> [(Binding, &'a wgpu::Buffer); 29] {
     [
         (Binding::Params, &pass.params),
         (Binding::Materials, &scene.materials),
@@ -218,6 +227,7 @@ pub(super) fn bindings<'a>(
         (Binding::Texels1, &scene.texels[1]),
         (Binding::Texels2, &scene.texels[2]),
         (Binding::Texels3, &scene.texels[3]),
+        (Binding::TexelDecode, &scene.texel_decode),
         (Binding::TextureInfos, &scene.texture_infos),
         (Binding::MaterialTextures, &scene.material_textures),
         (Binding::TriangleUvs, &scene.triangle_uvs),
@@ -266,11 +276,12 @@ fn split_triangles(
     )
 }
 
-/// The texture array's texels over [`TEXEL_BINDINGS`] bindings
-/// ([`split_words`]): a texture may straddle two.
+/// The texture array's words (its decoding tables and texels) over
+/// [`TEXEL_BINDINGS`] bindings ([`split_words`]): a texture may straddle
+/// two.
 fn split_texels(
     ctx: &GpuContext,
-    texels: &[[f32; 4]],
+    texels: &[[u32; 4]],
 ) -> Result<[wgpu::Buffer; TEXEL_BINDINGS], GpuError> {
     split_words(
         ctx,

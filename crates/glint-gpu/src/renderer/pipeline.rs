@@ -99,7 +99,7 @@ pub(super) fn pathtrace_pipeline(
     constants.extend(split_constants(
         ["TEXEL_WORDS_PER_BINDING", "TEXEL_BINDINGS_USED"],
         super::buffers::texel_words_per_binding(ctx),
-        scene.textures().texels.len() as u64,
+        scene.textures().words.len() as u64,
     ));
     ctx.device
         .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {

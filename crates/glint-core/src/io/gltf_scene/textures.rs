@@ -1,7 +1,8 @@
 //! glTF textures for the metallic-roughness model: each texture a material
 //! slot uses is decoded once (the gltf crate's image import: PNG, JPEG,
-//! data URIs, buffer views), made linear (colour textures from sRGB), and
-//! kept with its sampler ([`crate::texture`]).
+//! data URIs, buffer views), kept as its bytes where it has 8-bit
+//! channels and as linear `f32` otherwise (colour textures decoded from
+//! sRGB, at load or at each fetch), with its sampler ([`crate::texture`]).
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -10,7 +11,7 @@ use glam::Vec2;
 
 use crate::builder::Builder;
 use crate::texture::{
-    TextureImage, TextureInfo, TextureRef, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT, srgb_to_linear,
+    Texels, TextureImage, TextureInfo, TextureRef, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT, srgb_to_linear,
 };
 
 /// Decodes the textures of one glTF file, each once per colour space.
@@ -197,7 +198,7 @@ impl<'a> TextureLoader<'a> {
                 return None;
             }
         };
-        let texels = to_linear_rgba(&data, srgb);
+        let texels = to_texels(&data, srgb);
         let Some(texels) = texels else {
             b.warn_once(format!(
                 "{}: {what}: image '{name}' has pixel format {:?}, which glint does not read; its factor is used alone",
@@ -224,10 +225,12 @@ impl<'a> TextureLoader<'a> {
     }
 }
 
-/// Linear RGBA from decoded pixels: 8- and 16-bit channels normalised,
-/// grey replicated to RGB, a missing alpha 1; the colour channels of an
-/// sRGB texture through [`srgb_to_linear`].
-fn to_linear_rgba(d: &gltf::image::Data, srgb: bool) -> Option<Vec<[f32; 4]>> {
+/// The texels of decoded pixels: 8-bit images as their bytes (grey
+/// replicated to RGB, a missing alpha 255), whose colour channels a fetch
+/// decodes through sRGB where `srgb`; 16-bit and float images as linear
+/// `f32` (16-bit channels normalised, the colour channels of an sRGB
+/// texture through [`srgb_to_linear`]).
+fn to_texels(d: &gltf::image::Data, srgb: bool) -> Option<Texels> {
     use gltf::image::Format;
     let n = (d.width * d.height) as usize;
     let (channels, bytes) = match d.format {
@@ -245,16 +248,28 @@ fn to_linear_rgba(d: &gltf::image::Data, srgb: bool) -> Option<Vec<[f32; 4]>> {
     if d.pixels.len() < n * channels * bytes {
         return None;
     }
+    if bytes == 1 {
+        let rgba = |p: &[u8]| match *p {
+            [g] => [g, g, g, 255],
+            [g, a] => [g, g, g, a],
+            [r, g, b] => [r, g, b, 255],
+            [r, g, b, a, ..] => [r, g, b, a],
+            [] => unreachable!("a pixel has a channel"),
+        };
+        return Some(Texels::Rgba8 {
+            bytes: d.pixels[..n * channels].chunks_exact(channels).map(rgba).collect(),
+            srgb,
+        });
+    }
     let value = |k: usize| -> f32 {
         let at = k * bytes;
         match bytes {
-            1 => f32::from(d.pixels[at]) / 255.0,
             2 => f32::from(u16::from_le_bytes([d.pixels[at], d.pixels[at + 1]])) / 65535.0,
             _ => f32::from_le_bytes(d.pixels[at..at + 4].try_into().unwrap()),
         }
     };
     let colour = |c: f32| if srgb { srgb_to_linear(c) } else { c };
-    Some(
+    Some(Texels::Rgba32F(
         (0..n)
             .map(|p| {
                 let c = |i: usize| value(p * channels + i);
@@ -272,5 +287,5 @@ fn to_linear_rgba(d: &gltf::image::Data, srgb: bool) -> Option<Vec<[f32; 4]>> {
                 }
             })
             .collect(),
-    )
+    ))
 }
