@@ -177,7 +177,7 @@ struct Light {
 }
 
 // glint-core's texture::{TextureInfo, MaterialTextures} and
-// geometry::TriangleUvs (texture.wgsl).
+// the UV blocks of geometry::UvStore (texture.wgsl).
 struct TextureInfo {
     offset: u32,
     width: u32,
@@ -212,13 +212,12 @@ struct MaterialTextures {
     _pad: u32,
 }
 
-// The UV rows (a texCoord set under one KHR_texture_transform) its
-// material's slots read, at the three vertices.
-struct TriangleUvs {
-    rows: array<array<vec2<f32>, 3>, UV_ROWS>,
-    // xyz and the bitangent's handedness w (TANGENT or MikkTSpace).
-    tangent: array<vec4<f32>, 3>,
-}
+// geometry::{UV_ROW_WORDS, UV_TANGENT_WORDS, UV_HAS_TANGENTS}: a UV
+// block's words per row and for the tangents, and its layout word's
+// tangents bit (texture.wgsl's triangle_uv_row reads a block).
+const UV_ROW_WORDS: u32 = 6u;
+const UV_TANGENT_WORDS: u32 = 12u;
+const UV_HAS_TANGENTS: u32 = 8u;
 
 // glint-core's light::PunctualLight: intensity in candela (point, spot) or
 // lux (directional); `direction` is where the light travels.

@@ -48,7 +48,7 @@ fn passes_through(ray: Ray, hit: Hit) -> bool {
     let b0 = 1.0 - hit.b1 - hit.b2;
     if (tri.uvs != NO_UV && c.texture != NO_TEXTURE) {
         let row = material_row(material_textures[tri.material], SLOT_BASE_COLOR);
-        alpha = coverage_alpha_at(c, triangle_uvs[tri.uvs].rows[row], b0, hit.b1, hit.b2);
+        alpha = coverage_alpha_at(c, triangle_uv_row(tri.uvs, row), b0, hit.b1, hit.b2);
     }
     if (HAS_VERTEX_COLORS && tri.colors != NO_COLOR) {
         alpha = alpha * triangle_color_at(tri.colors, b0, hit.b1, hit.b2).w;

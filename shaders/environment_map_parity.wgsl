@@ -26,7 +26,7 @@ fn texel_word(k: u32) -> vec4<u32> {
 }
 @group(0) @binding(9) var<storage, read> texture_infos: array<TextureInfo>;
 @group(0) @binding(10) var<storage, read> material_textures: array<MaterialTextures>;
-@group(0) @binding(11) var<storage, read> triangle_uvs: array<TriangleUvs>;
+@group(0) @binding(11) var<storage, read> triangle_uvs: array<u32>;
 @group(0) @binding(12) var<storage, read> texel_decode: array<f32>;
 @group(0) @binding(13) var<storage, read_write> map_results: array<MapResult>;
 

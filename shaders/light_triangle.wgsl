@@ -15,7 +15,7 @@ fn triangle_emission(t: Triangle, b0: f32, b1: f32, b2: f32) -> vec3<f32> {
     if (mt.slots[SLOT_EMISSIVE] == NO_TEXTURE) {
         return e;
     }
-    let uv = interpolate_uv(triangle_uvs[t.uvs].rows[material_row(mt, SLOT_EMISSIVE)], b0, b1, b2);
+    let uv = interpolate_uv(triangle_uv_row(t.uvs, material_row(mt, SLOT_EMISSIVE)), b0, b1, b2);
     return textured_emission(mt, uv, e);
 }
 

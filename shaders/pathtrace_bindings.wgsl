@@ -127,7 +127,8 @@ fn texel_word(k: u32) -> vec4<u32> {
 @group(0) @binding(28) var<storage, read> texel_decode: array<f32>;
 @group(0) @binding(13) var<storage, read> texture_infos: array<TextureInfo>;
 @group(0) @binding(14) var<storage, read> material_textures: array<MaterialTextures>;
-@group(0) @binding(15) var<storage, read> triangle_uvs: array<TriangleUvs>;
+// Each textured triangle's UV block (glint-core's geometry::UvStore).
+@group(0) @binding(15) var<storage, read> triangle_uvs: array<u32>;
 // The wide BVH's leaves: (first triangle, triangles).
 @group(0) @binding(16) var<storage, read> wide_leaves: array<vec2<u32>>;
 // Per material, its coverage (coverage.wgsl; one opaque entry when every

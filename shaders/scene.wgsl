@@ -144,21 +144,21 @@ fn mapped_normals(t: Triangle, hit: Hit, s: vec3<f32>, ng: vec3<f32>) -> MappedN
     if (t.uvs == NO_UV || !(has_base || has_coat)) {
         return MappedNormals(s, vec3<f32>(0.0));
     }
-    let uv = triangle_uvs[t.uvs];
+    let tangents = triangle_uv_tangents(t.uvs);
     let b0 = 1.0 - hit.b1 - hit.b2;
-    var tangent3 = uv.tangent[0].xyz * b0 + uv.tangent[1].xyz * hit.b1 + uv.tangent[2].xyz * hit.b2;
+    var tangent3 = tangents[0].xyz * b0 + tangents[1].xyz * hit.b1 + tangents[2].xyz * hit.b2;
     if (HAS_INSTANCES && hit.instance != NO_INSTANCE) {
         tangent3 = instance_world_vector(instances[hit.instance], tangent3);
     }
-    let tangent = vec4<f32>(tangent3, uv.tangent[0].w);
+    let tangent = vec4<f32>(tangent3, tangents[0].w);
     var base = s;
     if (has_base) {
-        let uv_n = interpolate_uv(uv.rows[material_row(mt, SLOT_NORMAL)], b0, hit.b1, hit.b2);
+        let uv_n = interpolate_uv(triangle_uv_row(t.uvs, material_row(mt, SLOT_NORMAL)), b0, hit.b1, hit.b2);
         base = normal_mapped(mt, SLOT_NORMAL, uv_n, s, tangent, ng);
     }
     var coat = s;
     if (has_coat) {
-        let uv_c = interpolate_uv(uv.rows[material_row(mt, SLOT_CLEARCOAT_NORMAL)], b0, hit.b1, hit.b2);
+        let uv_c = interpolate_uv(triangle_uv_row(t.uvs, material_row(mt, SLOT_CLEARCOAT_NORMAL)), b0, hit.b1, hit.b2);
         coat = normal_mapped(mt, SLOT_CLEARCOAT_NORMAL, uv_c, s, tangent, ng);
     }
     return MappedNormals(base, coat);
@@ -182,7 +182,6 @@ fn shading_material(hit: Hit, material: u32) -> Material {
     if (t.uvs == NO_UV || !is_textured(mt)) {
         return m;
     }
-    let uv = triangle_uvs[t.uvs];
     let b0 = 1.0 - hit.b1 - hit.b2;
     // Vertex colours multiply the base colour factor.
     var mtc = mt;

@@ -118,7 +118,36 @@ fn material_normal_scale_of(m: MaterialTextures, slot: u32) -> f32 {
     return 1.0;
 }
 
-// texture::HitUvs: a textured triangle's UV rows (its index in
+// UvStore::row: row `row` of the UV block at `at` at the three vertices
+// (a row past the block's reads its first).
+fn triangle_uv_row(at: u32, row: u32) -> array<vec2<f32>, 3> {
+    let rows = triangle_uvs[at] & (UV_HAS_TANGENTS - 1u);
+    let r = select(row, 0u, row >= rows);
+    let w = at + 1u + UV_ROW_WORDS * r;
+    var s: array<vec2<f32>, 3>;
+    for (var k = 0u; k < 3u; k++) {
+        s[k] = bitcast<vec2<f32>>(vec2<u32>(triangle_uvs[w + 2u * k], triangle_uvs[w + 2u * k + 1u]));
+    }
+    return s;
+}
+
+// UvStore::tangents: the block's vertex tangents (zero where it has none).
+fn triangle_uv_tangents(at: u32) -> array<vec4<f32>, 3> {
+    let block_layout = triangle_uvs[at];
+    if ((block_layout & UV_HAS_TANGENTS) == 0u) {
+        return array<vec4<f32>, 3>(vec4<f32>(0.0), vec4<f32>(0.0), vec4<f32>(0.0));
+    }
+    let w = at + 1u + UV_ROW_WORDS * (block_layout & (UV_HAS_TANGENTS - 1u));
+    var t: array<vec4<f32>, 3>;
+    for (var k = 0u; k < 3u; k++) {
+        let v = w + 4u * k;
+        t[k] = bitcast<vec4<f32>>(vec4<u32>(
+            triangle_uvs[v], triangle_uvs[v + 1u], triangle_uvs[v + 2u], triangle_uvs[v + 3u]));
+    }
+    return t;
+}
+
+// texture::HitUvs: a textured triangle's UV rows (its block in
 // triangle_uvs, read in place) at a hit's barycentrics.
 struct HitUvs {
     uvs: u32,
@@ -131,7 +160,7 @@ fn interpolate_uv(s: array<vec2<f32>, 3>, b0: f32, b1: f32, b2: f32) -> vec2<f32
 
 // HitUvs::of: a slot's UV, its row interpolated.
 fn hit_uvs_of(uv: HitUvs, m: MaterialTextures, slot: u32) -> vec2<f32> {
-    return interpolate_uv(triangle_uvs[uv.uvs].rows[material_row(m, slot)], uv.b.x, uv.b.y, uv.b.z);
+    return interpolate_uv(triangle_uv_row(uv.uvs, material_row(m, slot)), uv.b.x, uv.b.y, uv.b.z);
 }
 
 // sample_material_slot: a slot's texel at the hit, 1 for an empty slot.

@@ -8,6 +8,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use glint_core::brdf::G1Form;
 use glint_core::film::{FeatureFilms, Film, MAX_FILM_BYTES, MAX_SIDE, film_bytes};
+use glint_core::geometry::NO_UV;
 use glint_core::image_io::{auto_exposure, save_image, save_image_tonemapped};
 use glint_core::integrator::{DEFAULT_MAX_DEPTH, DEFAULT_RR_DEPTH, TraceSettings};
 use glint_core::io::{EnvironmentChoice, LoadOptions, load_scene};
@@ -257,6 +258,20 @@ pub fn run(args: &RenderArgs) -> Result<()> {
             "CPU triangle data: {:.1} MB ({:.1} bytes per stored triangle: faces, vertices, BVH)",
             scene.triangle_bytes() as f64 / 1e6,
             scene.triangle_bytes() as f64 / scene.triangles().len() as f64
+        );
+    }
+    if !scene.textures().is_empty() {
+        let textured = scene
+            .triangles()
+            .faces
+            .iter()
+            .filter(|f| f.uvs != NO_UV)
+            .count();
+        println!(
+            "CPU texture data: {:.1} MB of texels, {:.1} MB of UVs ({:.1} bytes per textured triangle)",
+            scene.textures().bytes() as f64 / 1e6,
+            scene.triangle_uvs().bytes() as f64 / 1e6,
+            scene.triangle_uvs().bytes() as f64 / textured.max(1) as f64
         );
     }
     let lights = scene.lights();

@@ -129,7 +129,7 @@ impl Document {
         if t.uvs == NO_UV {
             return s;
         }
-        let uv = &scene.triangle_uvs()[t.uvs as usize];
+        let uv = scene.triangle_uvs().triangle(t.uvs);
         let b0 = 1.0 - hit.b1 - hit.b2;
         for slot in Slot::ALL {
             let index = mt.slot(slot);

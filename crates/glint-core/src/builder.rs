@@ -13,7 +13,7 @@ use crate::coverage::Coverage;
 use crate::error::SceneError;
 use crate::geometry::{
     FACE_CULLS_CAMERA, FACE_DOUBLE_SIDED, FACE_FLAT, Face, Geometry, NO_COLOR, NO_LIGHT, NO_UV,
-    Sphere, Triangle, TriangleColors, TriangleUvs, Vertex,
+    Sphere, Triangle, TriangleColors, TriangleUvs, UvStore, Vertex,
 };
 use crate::light::{Environment, EnvironmentLight, PunctualLight};
 use crate::scene::{Scene, SceneParts, Studio};
@@ -194,7 +194,7 @@ pub(crate) struct Builder {
     pub texture_images: Vec<TextureImage>,
     /// Per material: its glTF inputs and texture slots, if it has any.
     pub material_textures: Vec<Option<MaterialTextures>>,
-    pub triangle_uvs: Vec<TriangleUvs>,
+    pub triangle_uvs: UvStore,
     pub triangle_colors: Vec<TriangleColors>,
     /// Instanced meshes, in their own frames ([`SceneParts::meshes`]).
     pub meshes: Vec<Geometry>,
@@ -260,15 +260,22 @@ impl Builder {
             .par_extend(faces.map(|v| Face { v, ..face }));
     }
 
-    /// A face of `material` over vertices `v`, with texture coordinates
-    /// (both sets).
-    pub fn push_face_with_uvs(&mut self, v: [u32; 3], uvs: TriangleUvs, material: u32, flat: bool) {
+    /// A face of `material` over vertices `v`, with texture coordinates:
+    /// the first `rows` of `uvs` and, with `tangents`, its tangents
+    /// ([`UvStore::push`]).
+    pub fn push_face_with_uvs(
+        &mut self,
+        v: [u32; 3],
+        uvs: &TriangleUvs,
+        (rows, tangents): (usize, bool),
+        material: u32,
+        flat: bool,
+    ) {
         let face = Face {
             v,
-            uvs: self.triangle_uvs.len() as u32,
+            uvs: self.triangle_uvs.push(uvs, rows, tangents),
             ..self.face_of(material, flat)
         };
-        self.triangle_uvs.push(uvs);
         self.geometry.faces.push(face);
     }
 

@@ -17,7 +17,8 @@ pub const NO_UV: u32 = u32::MAX;
 /// a `KHR_texture_transform` applied, [`crate::texture::uv_rows`]), so
 /// slots that share a mapping share a row; and the vertex tangents a
 /// normal texture is read in (xyz, and w = ±1, the bitangent's
-/// handedness: glTF's `TANGENT`, or MikkTSpace's); `Scene::triangle_uvs`.
+/// handedness: glTF's `TANGENT`, or MikkTSpace's); a hit's, as
+/// `Scene::triangle_uvs` ([`UvStore`]) stores it.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Default, PartialEq, Pod, Zeroable)]
 pub struct TriangleUvs {
@@ -26,6 +27,106 @@ pub struct TriangleUvs {
     /// [`crate::texture::MaterialTextures::row`] names.
     pub rows: [[[f32; 2]; 3]; crate::texture::UV_ROWS],
     pub tangent: [[f32; 4]; 3],
+}
+
+/// Words a [`UvStore`] block takes per UV row (three vertices' `(u, v)`)
+/// and for the tangents (three vertices' `(x, y, z, w)`); its layout word's
+/// bit that says it has tangents (the rest is its row count).
+pub const UV_ROW_WORDS: u32 = 6;
+pub const UV_TANGENT_WORDS: u32 = 12;
+pub const UV_HAS_TANGENTS: u32 = 1 << 3;
+
+/// The scene's texture coordinates (`triangle_uvs` on the GPU): each
+/// textured triangle's block of words (`f32` bits), which its
+/// [`Triangle::uvs`] names by its first word. A block is a layout word
+/// (`rows | UV_HAS_TANGENTS` where it has tangents), then its material's
+/// UV rows ([`crate::texture::uv_rows`]: as many as its slots have distinct
+/// mappings) at the three vertices, [`UV_ROW_WORDS`] a row, then the three
+/// vertex tangents where a normal texture reads them. A material whose
+/// slots share one mapping stores 7 words (28 bytes) a triangle, 19 (76
+/// bytes) with a normal texture, where a [`TriangleUvs`] of every row and
+/// the tangents took 192.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct UvStore {
+    pub words: Vec<u32>,
+}
+
+impl UvStore {
+    /// Appends the block of `uvs`' first `rows` rows (at least one) and,
+    /// with `tangents`, its tangents; returns its first word, the
+    /// triangle's `uvs`.
+    pub fn push(&mut self, uvs: &TriangleUvs, rows: usize, tangents: bool) -> u32 {
+        let rows = rows.clamp(1, crate::texture::UV_ROWS);
+        let at = self.words.len();
+        assert!(
+            at + 1 + rows * 6 + 12 < NO_UV as usize,
+            "the texture coordinates exceed 16 GiB"
+        );
+        let layout = rows as u32 | if tangents { UV_HAS_TANGENTS } else { 0 };
+        self.words.push(layout);
+        let bits = |x: &f32| x.to_bits();
+        for row in &uvs.rows[..rows] {
+            self.words.extend(row.iter().flatten().map(bits));
+        }
+        if tangents {
+            self.words.extend(uvs.tangent.iter().flatten().map(bits));
+        }
+        at as u32
+    }
+
+    /// A store of each of `uvs` with every row and its tangents, and each
+    /// one's first word (for scenes made in code).
+    pub fn of_every_row(uvs: &[TriangleUvs]) -> (Self, Vec<u32>) {
+        let mut store = Self::default();
+        let at = uvs
+            .iter()
+            .map(|u| store.push(u, crate::texture::UV_ROWS, true))
+            .collect();
+        (store, at)
+    }
+
+    fn f(&self, w: u32) -> f32 {
+        f32::from_bits(self.words[w as usize])
+    }
+
+    /// Row `row` of the block at `at` at the three vertices; a row past
+    /// the block's reads its first (as a slot past [`crate::texture::UV_ROWS`]
+    /// mappings does).
+    pub fn row(&self, at: u32, row: usize) -> [[f32; 2]; 3] {
+        let rows = self.words[at as usize] & (UV_HAS_TANGENTS - 1);
+        let r = if row as u32 >= rows { 0 } else { row as u32 };
+        let w = at + 1 + UV_ROW_WORDS * r;
+        [0, 1, 2].map(|k| [self.f(w + 2 * k), self.f(w + 2 * k + 1)])
+    }
+
+    /// The block's vertex tangents (zero where it has none).
+    pub fn tangents(&self, at: u32) -> [[f32; 4]; 3] {
+        let layout = self.words[at as usize];
+        if layout & UV_HAS_TANGENTS == 0 {
+            return [[0.0; 4]; 3];
+        }
+        let w = at + 1 + UV_ROW_WORDS * (layout & (UV_HAS_TANGENTS - 1));
+        [0, 1, 2].map(|k| std::array::from_fn(|c| self.f(w + 4 * k + c as u32)))
+    }
+
+    /// The block at `at` as a [`TriangleUvs`] (the rows it lacks zero).
+    pub fn triangle(&self, at: u32) -> TriangleUvs {
+        let rows = (self.words[at as usize] & (UV_HAS_TANGENTS - 1)) as usize;
+        TriangleUvs {
+            rows: std::array::from_fn(|r| {
+                if r < rows {
+                    self.row(at, r)
+                } else {
+                    [[0.0; 2]; 3]
+                }
+            }),
+            tangent: self.tangents(at),
+        }
+    }
+
+    pub fn bytes(&self) -> usize {
+        self.words.len() * 4
+    }
 }
 
 /// A triangle in world space with its vertex normals (the geometric normal
@@ -44,7 +145,8 @@ pub struct Triangle {
     pub p2: [f32; 3],
     pub double_sided: u32,
     pub n0: [f32; 3],
-    /// Its index in `Scene::triangle_uvs`, or [`NO_UV`].
+    /// Its block's first word in `Scene::triangle_uvs` ([`UvStore`]), or
+    /// [`NO_UV`].
     pub uvs: u32,
     pub n1: [f32; 3],
     pub camera_culls_back: u32,
@@ -542,5 +644,57 @@ mod tests {
             [0.0, 1.0, 2.0, 10.0, 12.0, 13.0, 14.0]
         );
         assert!(g.referenced_positions(1..1).is_empty());
+    }
+
+    /// Blocks of every layout (one to six rows, with and without tangents)
+    /// give back the rows and tangents pushed, each at its own first word
+    /// and in its own size (1 + 6·rows + 12 words); a row past a block's
+    /// reads its first, and a block without tangents reads zero ones. A
+    /// row read at the wrong stride, tangents read before the rows, or
+    /// the row count taken with the tangents bit, fails.
+    #[test]
+    fn uv_blocks_give_back_what_was_pushed() {
+        let uvs = |seed: f32| TriangleUvs {
+            rows: std::array::from_fn(|r| {
+                std::array::from_fn(|k| [seed + r as f32 + 0.1 * k as f32, -seed - 0.01 * r as f32])
+            }),
+            tangent: std::array::from_fn(|k| {
+                [seed, k as f32, 0.5, if k == 1 { -1.0 } else { 1.0 }]
+            }),
+        };
+        let mut store = UvStore::default();
+        let mut blocks = Vec::new();
+        for rows in 1..=crate::texture::UV_ROWS {
+            for tangents in [false, true] {
+                let t = uvs(10.0 * blocks.len() as f32);
+                let before = store.words.len();
+                let at = store.push(&t, rows, tangents);
+                assert_eq!(at as usize, before);
+                let size = 1 + 6 * rows + if tangents { 12 } else { 0 };
+                assert_eq!(
+                    store.words.len() - before,
+                    size,
+                    "{rows} rows, tangents {tangents}"
+                );
+                blocks.push((at, t, rows, tangents));
+            }
+        }
+        for (at, t, rows, tangents) in blocks {
+            for r in 0..crate::texture::UV_ROWS {
+                let want = if r < rows { t.rows[r] } else { t.rows[0] };
+                assert_eq!(store.row(at, r), want, "block at {at}, row {r}");
+            }
+            let want = if tangents { t.tangent } else { [[0.0; 4]; 3] };
+            assert_eq!(store.tangents(at), want, "block at {at}");
+            let whole = store.triangle(at);
+            assert_eq!(whole.rows[..rows], t.rows[..rows]);
+            assert!(
+                whole.rows[rows..]
+                    .iter()
+                    .flatten()
+                    .flatten()
+                    .all(|&x| x == 0.0)
+            );
+        }
     }
 }

@@ -131,16 +131,21 @@ pub fn textured_material(
 mod tests {
     use super::*;
     use crate::brdf::ModelKind;
-    use crate::geometry::TriangleUvs;
+    use crate::geometry::{TriangleUvs, UvStore};
     use crate::texture::{TextureInfo, WRAP_CLAMP};
 
     /// A hit on a triangle whose UV rows are all 0 (the 1 × 1 textures
     /// read the same texel anywhere).
-    fn at_a_hit(uvs: &TriangleUvs) -> HitUvs<'_> {
+    fn at_a_hit(store: &UvStore) -> HitUvs<'_> {
         HitUvs {
-            uvs,
+            store,
+            at: 0,
             b: [0.2, 0.3, 0.5],
         }
+    }
+
+    fn zero_uvs() -> UvStore {
+        UvStore::of_every_row(&[TriangleUvs::default()]).0
     }
 
     /// One 1 × 1 texture per texel, and their indices.
@@ -165,7 +170,7 @@ mod tests {
             .with_model(ModelKind::CookTorrance);
         m.slots[Slot::Specular as usize] = spec;
         m.slots[Slot::SpecularColor as usize] = colour;
-        let mat = textured_material(&tex, &m, &at_a_hit(&TriangleUvs::default()), Vec3::ZERO);
+        let mat = textured_material(&tex, &m, &at_a_hit(&zero_uvs()), Vec3::ZERO);
         let ct = mat.model.as_cook_torrance().unwrap();
         let want = f0 * Vec3::new(1.0, 0.5, 0.25) * 0.5;
         assert!(
@@ -192,7 +197,7 @@ mod tests {
             .with_model(ModelKind::CookTorrance);
         m.slots[Slot::BaseColor as usize] = base;
         m.slots[Slot::MetallicRoughness as usize] = mr;
-        let mat = textured_material(&tex, &m, &at_a_hit(&TriangleUvs::default()), Vec3::ZERO);
+        let mat = textured_material(&tex, &m, &at_a_hit(&zero_uvs()), Vec3::ZERO);
         let ct = mat.model.as_cook_torrance().unwrap();
         let close = |a: Vec3, b: Vec3| (a - b).abs().max_element() < 1e-6;
         assert!(close(ct.kd, Vec3::new(0.24, 0.36, 0.06)), "Kd {}", ct.kd);
@@ -236,7 +241,7 @@ mod tests {
         ] {
             m.slots[slot as usize] = t;
         }
-        let mat = textured_material(&tex, &m, &at_a_hit(&TriangleUvs::default()), Vec3::ZERO);
+        let mat = textured_material(&tex, &m, &at_a_hit(&zero_uvs()), Vec3::ZERO);
         let g = mat.model.as_gltf_pbr().expect("glTF's BRDF by default");
         let close = |a: Vec3, b: Vec3| (a - b).abs().max_element() < 1e-7;
         assert!(close(g.base_color, Vec3::new(0.4, 0.6, 0.1)), "{g:?}");

@@ -259,6 +259,8 @@ impl Slot {
 pub struct UvRows {
     /// Each row's mapping (the set and transform of its first slot).
     pub rows: [TextureRef; UV_ROWS],
+    /// How many rows are used (the triangles store these).
+    pub count: usize,
     /// Each slot's row, as [`MaterialTextures::slot_rows`] holds it.
     pub packed: [u32; ROW_WORDS],
     /// More distinct mappings than [`UV_ROWS`]: the slots past them read
@@ -273,6 +275,7 @@ pub struct UvRows {
 pub fn uv_rows(refs: &[TextureRef; SLOTS]) -> UvRows {
     let mut out = UvRows {
         rows: [TextureRef::none(); UV_ROWS],
+        count: 0,
         packed: [0; ROW_WORDS],
         overflow: false,
     };
@@ -299,6 +302,7 @@ pub fn uv_rows(refs: &[TextureRef; SLOTS]) -> UvRows {
         rows[k] = row;
     }
     out.packed = pack_rows(&rows);
+    out.count = used;
     out
 }
 
@@ -607,11 +611,11 @@ impl Textures {
         });
         match texels {
             Texels::Rgba32F(t) => self.words.extend(t.iter().map(|c| c.map(f32::to_bits))),
-            Texels::Rgba8 { bytes, .. } => self.words.extend(
-                bytes
-                    .chunks(4)
-                    .map(|c| std::array::from_fn(|l| c.get(l).map_or(0, |&b| u32::from_le_bytes(b)))),
-            ),
+            Texels::Rgba8 { bytes, .. } => {
+                self.words.extend(bytes.chunks(4).map(|c| {
+                    std::array::from_fn(|l| c.get(l).map_or(0, |&b| u32::from_le_bytes(b)))
+                }))
+            }
         }
         (self.infos.len() - 1) as u32
     }
@@ -761,11 +765,13 @@ pub fn mean_emissive_texels(tex: &Textures, m: &MaterialTextures, uv_e: &[[f32; 
 /// which leaves the render unbiased (sampling within a triangle is by area).
 pub const EMISSION_QUADRATURE_MAX: u32 = 64;
 
-/// A textured triangle's UV rows at a hit's barycentrics `(b0, b1, b2)`:
-/// where each slot's texel is read ([`Self::of`]).
+/// A textured triangle's UV rows (its block `at` in `store`, read in
+/// place) at a hit's barycentrics `(b0, b1, b2)`: where each slot's texel
+/// is read ([`Self::of`]).
 #[derive(Clone, Copy, Debug)]
 pub struct HitUvs<'a> {
-    pub uvs: &'a crate::geometry::TriangleUvs,
+    pub store: &'a crate::geometry::UvStore,
+    pub at: u32,
     pub b: [f32; 3],
 }
 
@@ -773,7 +779,7 @@ impl HitUvs<'_> {
     /// `slot`'s UV: its row interpolated ([`interpolate_uv`]).
     pub fn of(&self, m: &MaterialTextures, slot: Slot) -> Vec2 {
         let [b0, b1, b2] = self.b;
-        interpolate_uv(&self.uvs.rows[m.row(slot)], b0, b1, b2)
+        interpolate_uv(&self.store.row(self.at, m.row(slot)), b0, b1, b2)
     }
 }
 
@@ -858,10 +864,12 @@ mod tests {
         refs[Slot::ClearcoatNormal as usize] = at(4, 1, 0.0);
         let UvRows {
             rows,
+            count,
             packed,
             overflow,
         } = uv_rows(&refs);
         assert!(!overflow, "three mappings");
+        assert_eq!(count, 3, "the rows a triangle stores");
         let read = |packed| {
             move |s: Slot| {
                 MaterialTextures {
@@ -890,6 +898,7 @@ mod tests {
         }
         let rows = uv_rows(&refs);
         assert!(rows.overflow, "eleven mappings");
+        assert_eq!(rows.count, UV_ROWS);
         let row = read(rows.packed);
         assert_eq!(row(Slot::SpecularColor), 5);
         assert_eq!(row(Slot::Clearcoat), 0, "past the rows: row 0");
@@ -982,7 +991,9 @@ impl TextureImage {
     /// (a box filter, which keeps the mean; an odd last row or column is
     /// dropped); 8-bit texels are coded again to the nearest byte.
     fn halved(&self) -> Self {
-        let linear: Vec<[f32; 4]> = (0..self.texels.len()).map(|k| self.texels.linear(k)).collect();
+        let linear: Vec<[f32; 4]> = (0..self.texels.len())
+            .map(|k| self.texels.linear(k))
+            .collect();
         let (width, height, mean) = halve_box(self.width, self.height, &linear);
         let texels = match self.texels {
             Texels::Rgba32F(_) => Texels::Rgba32F(mean),
@@ -1037,7 +1048,8 @@ pub const MAX_TEXEL_BYTES: usize = 4 * (128 << 20);
 /// largest texture until they fit; a warning names each one downsampled.
 pub fn pack(mut images: Vec<TextureImage>, max_bytes: usize) -> (Textures, Vec<String>) {
     let original: Vec<(u32, u32)> = images.iter().map(|t| (t.width, t.height)).collect();
-    let bytes = |images: &[TextureImage]| images.iter().map(|t| t.texels.words() * 16).sum::<usize>();
+    let bytes =
+        |images: &[TextureImage]| images.iter().map(|t| t.texels.words() * 16).sum::<usize>();
     while bytes(&images) > max_bytes {
         let Some(largest) = (0..images.len())
             .filter(|&i| images[i].texels.len() > 1)
@@ -1125,7 +1137,9 @@ mod pack_tests {
 
     fn texels_of(t: &Textures, i: usize) -> Vec<Vec4> {
         let info = t.infos[i];
-        (0..info.width * info.height).map(|k| t.texel(&info, k)).collect()
+        (0..info.width * info.height)
+            .map(|k| t.texel(&info, k))
+            .collect()
     }
 
     /// Textures that fit are packed as they are, one after another; one
@@ -1173,8 +1187,24 @@ mod pack_tests {
             .map(|k| [17 * k, 255 - 13 * k, 3 * k + 1, 200 - 7 * k])
             .collect();
         let mut t = Textures::default();
-        let srgb = t.push_texels(5, 3, &Texels::Rgba8 { bytes: bytes.clone(), srgb: true }, 0);
-        let lin = t.push_texels(5, 3, &Texels::Rgba8 { bytes: bytes.clone(), srgb: false }, 0);
+        let srgb = t.push_texels(
+            5,
+            3,
+            &Texels::Rgba8 {
+                bytes: bytes.clone(),
+                srgb: true,
+            },
+            0,
+        );
+        let lin = t.push_texels(
+            5,
+            3,
+            &Texels::Rgba8 {
+                bytes: bytes.clone(),
+                srgb: false,
+            },
+            0,
+        );
         assert_eq!(t.words.len(), 4 + 4);
         assert_eq!(t.infos[srgb as usize].format(), TEXELS_RGBA8_SRGB);
         let f = |b: u8| f32::from(b) / 255.0;
@@ -1185,15 +1215,26 @@ mod pack_tests {
                 srgb_to_linear(f(b[2])),
                 f(b[3]),
             );
-            assert_eq!(t.texel(&t.infos[srgb as usize], k as u32), want_srgb, "texel {k}");
+            assert_eq!(
+                t.texel(&t.infos[srgb as usize], k as u32),
+                want_srgb,
+                "texel {k}"
+            );
             let want_lin = Vec4::new(f(b[0]), f(b[1]), f(b[2]), f(b[3]));
-            assert_eq!(t.texel(&t.infos[lin as usize], k as u32), want_lin, "texel {k}");
+            assert_eq!(
+                t.texel(&t.infos[lin as usize], k as u32),
+                want_lin,
+                "texel {k}"
+            );
         }
         let image = TextureImage {
             name: "colour".into(),
             width: 4,
             height: 2,
-            texels: Texels::Rgba8 { bytes: bytes[..8].to_vec(), srgb: true },
+            texels: Texels::Rgba8 {
+                bytes: bytes[..8].to_vec(),
+                srgb: true,
+            },
             sampler: 0,
         };
         let half = image.halved();
@@ -1205,7 +1246,10 @@ mod pack_tests {
             for l in 0..4 {
                 let want = block.iter().map(|c| c[l]).sum::<f32>() * 0.25;
                 let got = half.texels.linear(k)[l];
-                assert!((got - want).abs() <= 0.0045, "texel {k} channel {l}: {got} against {want}");
+                assert!(
+                    (got - want).abs() <= 0.0045,
+                    "texel {k} channel {l}: {got} against {want}"
+                );
             }
         }
     }

@@ -756,7 +756,9 @@ fn layer_textures_load_into_their_slots_and_rows() {
     ] {
         assert_eq!((mt.slot(slot), mt.row(slot)), (texture, row), "{slot:?}");
     }
-    let uv = scene.triangle_uvs()[scene.triangles().faces[0].uvs as usize];
+    let uv = scene
+        .triangle_uvs()
+        .triangle(scene.triangles().faces[0].uvs);
     // TEXCOORD_0 = (0, 0), (1, 0), (0, 1); TEXCOORD_1 starts at (0.1, 0.2).
     assert_eq!(uv.rows[0][1], [1.0, 0.0]);
     assert_eq!(uv.rows[1][0], [0.1, 0.2]);
@@ -800,7 +802,7 @@ fn gltf_textures_transforms_and_specular_glossiness_load() {
         .find(|t| t.material == tex as u32)
         .unwrap();
     let mt = scene.material_textures()[tex];
-    let uv = scene.triangle_uvs()[t.uvs as usize].rows[mt.row(Slot::BaseColor)];
+    let uv = scene.triangle_uvs().row(t.uvs, mt.row(Slot::BaseColor));
     // TEXCOORD_1 (0.1, 0.2) scaled by (2, 1) and offset by (0.5, 0).
     let want = [[0.7, 0.2], [1.1, 0.4], [1.5, 0.6]];
     for (got, want) in uv.iter().zip(want) {

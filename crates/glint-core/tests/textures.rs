@@ -8,7 +8,7 @@ use glint_core::integrator::TraceSettings;
 use glint_core::light::EnvironmentLight;
 use glint_core::mis::MisMode;
 use glint_core::progressive::render;
-use glint_core::scene::{Scene, SceneParts, Triangle, TriangleUvs};
+use glint_core::scene::{Scene, SceneParts, Triangle, TriangleUvs, UvStore};
 use glint_core::texture::{MaterialTextures, Slot, TextureInfo, Textures, WRAP_CLAMP};
 
 mod support;
@@ -32,9 +32,8 @@ fn checker_quad(linear: bool) -> Scene {
     let uv = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
     let mut tris = Vec::new();
     let mut uvs = Vec::new();
-    for (k, f) in [[0usize, 3, 2], [0, 2, 1]].iter().enumerate() {
-        let mut t = Triangle::new(f.map(|i| corners[i]), None, 0, false);
-        t.uvs = k as u32;
+    for f in [[0usize, 3, 2], [0, 2, 1]] {
+        let t = Triangle::new(f.map(|i| corners[i]), None, 0, false);
         assert!(t.area_normal().y > 0.0, "faces up");
         tris.push(t);
         let set = f.map(|i| uv[i]);
@@ -42,6 +41,10 @@ fn checker_quad(linear: bool) -> Scene {
             rows: [set; glint_core::texture::UV_ROWS],
             tangent: [[1.0, 0.0, 0.0, 1.0]; 3],
         });
+    }
+    let (uvs, at) = UvStore::of_every_row(&uvs);
+    for (t, at) in tris.iter_mut().zip(at) {
+        t.uvs = at;
     }
     let cam = square_camera(
         Vec3::new(0.0, 3.0, 0.0),
@@ -257,7 +260,7 @@ fn an_emissive_texture_emits_exactly_its_texels() {
     let pmf = |t: &glint_core::scene::Triangle| scene.lights().lights[t.light as usize].pmf;
     let (lower, upper) = (texel_power(false), texel_power(true));
     for t in &lights {
-        let uv = scene.triangle_uvs()[t.uvs as usize].rows[0];
+        let uv = scene.triangle_uvs().row(t.uvs, 0);
         let is_upper = uv.iter().any(|v| v[0] + v[1] > 1.5);
         let want = if is_upper { upper } else { lower } / (lower + upper);
         let got = f64::from(pmf(t));

@@ -1824,8 +1824,14 @@ fn texture_functions_match_cpu_bit_for_bit() {
                     .map(|c| c.map(|x| f32::from(x) / 255.0 * 1.7 - 0.2))
                     .collect(),
             ),
-            1 => Texels::Rgba8 { bytes: b, srgb: false },
-            _ => Texels::Rgba8 { bytes: b, srgb: true },
+            1 => Texels::Rgba8 {
+                bytes: b,
+                srgb: false,
+            },
+            _ => Texels::Rgba8 {
+                bytes: b,
+                srgb: true,
+            },
         };
         tex.push_texels(w, h, &texels, TextureInfo::sampler_bits(s, t, linear));
     }
@@ -1845,7 +1851,7 @@ fn texture_functions_match_cpu_bit_for_bit() {
         slots.with_model(glint_core::brdf::ModelKind::CookTorrance),
         MaterialTextures::default(),
     ];
-    let queries: Vec<TextureQuery> = (0..8192u32)
+    let mut queries: Vec<TextureQuery> = (0..8192u32)
         .map(|i| {
             let u = -2.3 + 5.5 * ((i * 37 % 8192) as f32 / 8192.0);
             let v = -2.3 + 5.5 * (i as f32 / 8192.0);
@@ -1863,10 +1869,14 @@ fn texture_functions_match_cpu_bit_for_bit() {
                     .normalize()
                     .extend(0.0)
                     .into(),
+                ..Default::default()
             }
         })
         .collect();
-    // Six UV rows per query from its three UVs.
+    // Six UV rows per query from its three UVs, stored as a loaded
+    // triangle's are: query i's block keeps 1 + i mod 6 of them (a slot
+    // whose row is past them reads its first) and its tangents for even i.
+    let mut store = glint_core::geometry::UvStore::default();
     let triangle_uvs: Vec<TriangleUvs> = queries
         .iter()
         .map(|q| {
@@ -1882,10 +1892,17 @@ fn texture_functions_match_cpu_bit_for_bit() {
             .map(|r| r.map(|uv| uv.to_array()));
             TriangleUvs {
                 rows,
-                tangent: [[0.0; 4]; 3],
+                tangent: [
+                    [0.3, -0.2, 0.9, 1.0],
+                    [0.1, 0.5, 0.7, 1.0],
+                    [-0.4, 0.2, 0.6, 1.0],
+                ],
             }
         })
         .collect();
+    for (i, (q, uvs)) in queries.iter_mut().zip(&triangle_uvs).enumerate() {
+        q.uvs = store.push(uvs, 1 + i % 6, i % 2 == 0);
+    }
     let out = glint_gpu::compute::run_kernel_with(
         &ctx,
         &glint_gpu::shader::texture_parity_source(),
@@ -1895,7 +1912,7 @@ fn texture_functions_match_cpu_bit_for_bit() {
             bytemuck::cast_slice(&tex.words),
             bytemuck::cast_slice(&tex.infos),
             bytemuck::cast_slice(&slot_list),
-            bytemuck::cast_slice(&triangle_uvs),
+            bytemuck::cast_slice(&store.words),
             bytemuck::cast_slice(glint_core::texture::texel_decode()),
         ],
         (queries.len() * size_of::<TextureResult>()) as u64,
@@ -1904,10 +1921,11 @@ fn texture_functions_match_cpu_bit_for_bit() {
     .unwrap();
     let gpu: Vec<TextureResult> = bytemuck::pod_collect_to_vec(&out);
     let mut worst = 0u64;
-    for ((q, g), tuv) in queries.iter().zip(&gpu).zip(&triangle_uvs) {
+    for (q, g) in queries.iter().zip(&gpu) {
         let s = sample_texture(&tex, &tex.infos[q.texture as usize], Vec2::from(q.uv0));
         let uvs = HitUvs {
-            uvs: tuv,
+            store: &store,
+            at: q.uvs,
             b: [0.2, 0.3, 0.5],
         };
         let m = textured_material(
@@ -2001,7 +2019,7 @@ fn environment_map_functions_match_cpu() {
             bytemuck::bytes_of(&[0f32; 4]),
             bytemuck::bytes_of(&glint_core::texture::TextureInfo::default()),
             bytemuck::bytes_of(&glint_core::texture::MaterialTextures::default()),
-            bytemuck::bytes_of(&glint_core::scene::TriangleUvs::default()),
+            bytemuck::bytes_of(&0u32),
             bytemuck::cast_slice(glint_core::texture::texel_decode()),
         ],
         (queries.len() * size_of::<MapResult>()) as u64,
@@ -2311,15 +2329,15 @@ fn noise_textured_quad() -> Scene {
         Vec3::new(-1.0, 0.0, 1.0),
     ];
     let uv = [[-0.5, -0.3], [2.5, -0.3], [2.5, 1.7], [-0.5, 1.7]];
-    let (mut tris, mut uvs) = (Vec::new(), Vec::new());
+    let (mut tris, mut uvs) = (Vec::new(), glint_core::scene::UvStore::default());
     for (k, f) in [[0usize, 3, 2], [0, 2, 1]].iter().enumerate() {
         let mut t = Triangle::new(f.map(|i| corners[i]), None, k as u32, false);
-        t.uvs = k as u32;
-        tris.push(t);
-        uvs.push(TriangleUvs {
+        let rows = TriangleUvs {
             rows: [f.map(|i| uv[i]); UV_ROWS],
-            tangent: [[1.0, 0.0, 0.0, 1.0]; 3],
-        });
+            tangent: [[0.0; 4]; 3],
+        };
+        t.uvs = uvs.push(&rows, 1, false);
+        tris.push(t);
     }
     let camera = support::square_camera(Vec3::new(0.0, 2.6, 0.0), Vec3::ZERO, Vec3::NEG_Z, 0.7);
     let diffuse = Material::cook_torrance(Vec3::ONE, Vec3::ZERO, 0.0);

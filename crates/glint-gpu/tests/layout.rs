@@ -9,7 +9,7 @@ use std::mem::{offset_of, size_of};
 
 use glint_gpu::layout::{
     Coverage, DisplayParams, GpuMaterial, GpuParams, GpuWideNode, Instance, Light,
-    MaterialTextures, PunctualLight, Sphere, TextureInfo, Triangle, TriangleColors, TriangleUvs,
+    MaterialTextures, PunctualLight, Sphere, TextureInfo, Triangle, TriangleColors,
 };
 use glint_gpu::shader::{display_source, pathtrace_source};
 
@@ -189,14 +189,35 @@ fn wgsl_constants_are_the_rust_constants() {
         ("WRAP_REPEAT", Value::U32(glint_core::texture::WRAP_REPEAT)),
         ("WRAP_CLAMP", Value::U32(glint_core::texture::WRAP_CLAMP)),
         ("WRAP_MIRROR", Value::U32(glint_core::texture::WRAP_MIRROR)),
-        ("TEXELS_RGBA32F", Value::U32(glint_core::texture::TEXELS_RGBA32F)),
-        ("TEXELS_RGBA8", Value::U32(glint_core::texture::TEXELS_RGBA8)),
+        (
+            "TEXELS_RGBA32F",
+            Value::U32(glint_core::texture::TEXELS_RGBA32F),
+        ),
+        (
+            "TEXELS_RGBA8",
+            Value::U32(glint_core::texture::TEXELS_RGBA8),
+        ),
         (
             "TEXELS_RGBA8_SRGB",
             Value::U32(glint_core::texture::TEXELS_RGBA8_SRGB),
         ),
         ("SRGB_DECODE", Value::U32(glint_core::texture::SRGB_DECODE)),
-        ("LINEAR_DECODE", Value::U32(glint_core::texture::LINEAR_DECODE)),
+        (
+            "LINEAR_DECODE",
+            Value::U32(glint_core::texture::LINEAR_DECODE),
+        ),
+        (
+            "UV_ROW_WORDS",
+            Value::U32(glint_core::geometry::UV_ROW_WORDS),
+        ),
+        (
+            "UV_TANGENT_WORDS",
+            Value::U32(glint_core::geometry::UV_TANGENT_WORDS),
+        ),
+        (
+            "UV_HAS_TANGENTS",
+            Value::U32(glint_core::geometry::UV_HAS_TANGENTS),
+        ),
         (
             "LIGHT_ENVIRONMENT_MAP",
             Value::U32(LightKind::EnvironmentMap as u32),
@@ -494,7 +515,6 @@ fn rust_structs_match_wgsl_reflection() {
                 _pad
             ]
         ),
-        layout!("TriangleUvs", TriangleUvs, [rows, tangent]),
         layout!(
             "PunctualLight",
             PunctualLight,
@@ -579,7 +599,7 @@ fn parity_kernel_structs_match_wgsl_reflection() {
             layout!(
                 "TextureQuery",
                 TextureQuery,
-                [uv0, uv1, uv2, texture, slots, s, tangent, ng]
+                [uv0, uv1, uv2, texture, slots, uvs, s, tangent, ng]
             ),
             layout!(
                 "TextureResult",

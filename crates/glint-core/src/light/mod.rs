@@ -24,7 +24,7 @@ use bytemuck::{Pod, Zeroable};
 use glam::Vec3;
 
 use crate::brdf::Material;
-use crate::geometry::{Geometry, NO_LIGHT, Sphere, TriangleUvs};
+use crate::geometry::{Geometry, NO_LIGHT, Sphere, UvStore};
 use crate::texture::{MaterialTextures, Textures};
 pub use environment_map::EnvironmentMap;
 pub use punctual::PunctualLight;
@@ -102,7 +102,7 @@ pub struct Surfaces<'a> {
     pub environment_map: Option<&'a EnvironmentMap>,
     pub textures: &'a Textures,
     pub material_textures: &'a [MaterialTextures],
-    pub triangle_uvs: &'a [TriangleUvs],
+    pub triangle_uvs: &'a UvStore,
 }
 
 /// The kinds of emitter. The discriminant is [`Light::kind`] as stored and

@@ -22,8 +22,8 @@ pub fn triangle_emission(s: &Surfaces, t: &Triangle, b0: f32, b1: f32, b2: f32) 
     let e = s.materials[t.material as usize].emission;
     match s.material_textures.get(t.material as usize) {
         Some(mt) if t.uvs != NO_UV && mt.slot(Slot::Emissive) != NO_TEXTURE => {
-            let row = &s.triangle_uvs[t.uvs as usize].rows[mt.row(Slot::Emissive)];
-            let uv = interpolate_uv(row, b0, b1, b2);
+            let row = s.triangle_uvs.row(t.uvs, mt.row(Slot::Emissive));
+            let uv = interpolate_uv(&row, b0, b1, b2);
             textured_emission(s.textures, mt, uv, e)
         }
         _ => e,

@@ -11,7 +11,7 @@ use crate::coverage::Coverage;
 use crate::light::{EnvironmentLight, EnvironmentMap, LightSet, PunctualLight};
 use crate::texture::{MaterialTextures, Textures};
 
-use super::{Geometry, Scene, Sphere, Studio, TriangleColors, TriangleUvs};
+use super::{Geometry, Scene, Sphere, Studio, TriangleColors, UvStore};
 
 impl Scene {
     pub fn camera(&self) -> Camera {
@@ -142,8 +142,8 @@ impl Scene {
         &self.material_textures
     }
 
-    /// Indexed by [`Triangle::uvs`].
-    pub fn triangle_uvs(&self) -> &[TriangleUvs] {
+    /// Each textured triangle's block, at its [`Triangle::uvs`].
+    pub fn triangle_uvs(&self) -> &UvStore {
         &self.triangle_uvs
     }
 

@@ -16,7 +16,7 @@ use crate::camera::Camera;
 use crate::coverage::Coverage;
 use crate::error::SceneError;
 pub use crate::geometry::{
-    Geometry, NO_LIGHT, NO_UV, Sphere, Triangle, TriangleColors, TriangleUvs,
+    Geometry, NO_LIGHT, NO_UV, Sphere, Triangle, TriangleColors, TriangleUvs, UvStore,
 };
 use crate::light::{
     Emitters, Environment, EnvironmentLight, EnvironmentMap, EnvironmentShare, LightSet,
@@ -95,8 +95,8 @@ pub struct Scene {
     /// scene: then `material_textures` is empty, else one per material.
     textures: Textures,
     material_textures: Vec<MaterialTextures>,
-    /// Indexed by [`Triangle::uvs`].
-    triangle_uvs: Vec<TriangleUvs>,
+    /// Each textured triangle's block, at its [`Triangle::uvs`].
+    triangle_uvs: UvStore,
     /// Per triangle, the mean of its emissive texture's RGB over it
     /// ([`mean_emissive_texels`]; 1 without one), which times its
     /// material's emission weighs it as a light. Kept so that an emission
@@ -213,7 +213,7 @@ impl Scene {
             studio: None,
             textures: Textures::default(),
             material_textures: Vec::new(),
-            triangle_uvs: Vec::new(),
+            triangle_uvs: UvStore::default(),
             emissive_texel_means: Vec::new(),
             coverage: if coverage.iter().all(Coverage::is_opaque) {
                 Vec::new()
@@ -382,8 +382,8 @@ impl Scene {
     }
 
     /// Gives the scene its textures ([`crate::texture`]: the texels, one
-    /// [`MaterialTextures`] per material, and the UVs its triangles'
-    /// [`Triangle::uvs`] index) and rebuilds the light set, since an
+    /// [`MaterialTextures`] per material, and the UVs whose blocks its
+    /// triangles' [`Triangle::uvs`] name) and rebuilds the light set, since an
     /// emissive texture weighs its triangles as lights (and one whose
     /// texels are all black makes them none, which a warning names when
     /// no light is left).
@@ -391,7 +391,7 @@ impl Scene {
         &mut self,
         textures: Textures,
         material_textures: Vec<MaterialTextures>,
-        triangle_uvs: Vec<TriangleUvs>,
+        triangle_uvs: UvStore,
     ) {
         self.textures = textures;
         self.material_textures = material_textures;
@@ -559,7 +559,7 @@ impl Scene {
                 Some(mt) if t.uvs != NO_UV => mean_emissive_texels(
                     &self.textures,
                     mt,
-                    &self.triangle_uvs[t.uvs as usize].rows[mt.row(Slot::Emissive)],
+                    &self.triangle_uvs.row(t.uvs, mt.row(Slot::Emissive)),
                 ),
                 _ => Vec3::ONE,
             })

@@ -83,8 +83,8 @@ impl Scene {
                 .material_textures
                 .get(tri.material as usize)
                 .map_or(0, |m| m.row(Slot::BaseColor));
-            let uvs = &self.triangle_uvs[tri.uvs as usize].rows[row];
-            alpha = c.alpha_at(&self.textures, uvs, Vec3::new(b0, hit.b1, hit.b2));
+            let uvs = self.triangle_uvs.row(tri.uvs, row);
+            alpha = c.alpha_at(&self.textures, &uvs, Vec3::new(b0, hit.b1, hit.b2));
         }
         if let Some(vc) = self.triangle_colors.get(tri.colors as usize) {
             alpha *= vc.at(b0, hit.b1, hit.b2).w;
@@ -177,7 +177,6 @@ impl Scene {
         if t.uvs == NO_UV || !mt.is_textured() {
             return m;
         }
-        let uv = &self.triangle_uvs[t.uvs as usize];
         let b0 = 1.0 - hit.b1 - hit.b2;
         // Vertex colours multiply the base colour factor (glTF 2.0
         // §3.9.2: factor × texel × COLOR_0).
@@ -189,7 +188,8 @@ impl Scene {
             }
         }
         let at = HitUvs {
-            uvs: uv,
+            store: &self.triangle_uvs,
+            at: t.uvs,
             b: [b0, hit.b1, hit.b2],
         };
         textured_material(&self.textures, &mt, &at, m.emission)
@@ -210,9 +210,8 @@ impl Scene {
         if t.uvs == NO_UV || !(has(Slot::Normal) || has(Slot::ClearcoatNormal)) {
             return (s, Vec3::ZERO);
         }
-        let uv = &self.triangle_uvs[t.uvs as usize];
         let b0 = 1.0 - hit.b1 - hit.b2;
-        let [t0, t1, t2] = uv.tangent.map(Vec4::from);
+        let [t0, t1, t2] = self.triangle_uvs.tangents(t.uvs).map(Vec4::from);
         let mut tangent = t0.truncate() * b0 + t1.truncate() * hit.b1 + t2.truncate() * hit.b2;
         if let Some(inst) = &self.instances
             && hit.instance != NO_INSTANCE
@@ -224,7 +223,12 @@ impl Scene {
             if !has(slot) {
                 return s;
             }
-            let uv_n = interpolate_uv(&uv.rows[mt.row(slot)], b0, hit.b1, hit.b2);
+            let uv_n = interpolate_uv(
+                &self.triangle_uvs.row(t.uvs, mt.row(slot)),
+                b0,
+                hit.b1,
+                hit.b2,
+            );
             normal_mapped(&self.textures, mt, slot, uv_n, s, tangent, ng)
         };
         (mapped(Slot::Normal), mapped(Slot::ClearcoatNormal))

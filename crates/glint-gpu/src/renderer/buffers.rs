@@ -15,7 +15,7 @@ use crate::bindings::{Binding, TEXEL_BINDINGS, TRIANGLE_BINDINGS};
 use crate::device::{GpuContext, GpuError};
 use crate::layout::{
     Coverage, GpuMaterial, GpuParams, Instance, Light, MaterialTextures, PunctualLight, Sphere,
-    TextureInfo, TriangleColors, TriangleUvs,
+    TextureInfo, TriangleColors,
 };
 
 /// The scene's arrays on the GPU, one buffer per binding.
@@ -132,10 +132,10 @@ impl SceneBuffers {
                 scene.material_textures(),
                 edited,
             )?,
-            triangle_uvs: storage::<TriangleUvs>(
+            triangle_uvs: storage::<u32>(
                 ctx,
                 "triangle_uvs",
-                scene.triangle_uvs(),
+                &scene.triangle_uvs().words,
                 copy_dst,
             )?,
             coverage: storage::<Coverage>(ctx, "coverage", scene.coverage(), copy_dst)?,

@@ -53,6 +53,9 @@ pub struct TextureQuery {
     pub uv2: [f32; 2],
     pub texture: u32,
     pub slots: u32,
+    /// Its UV block's first word.
+    pub uvs: u32,
+    pub _pad: [u32; 3],
     pub s: [f32; 4],
     pub tangent: [f32; 4],
     pub ng: [f32; 4],

@@ -190,15 +190,16 @@ impl Primitive {
             if xf.flip { [v0, v2, v1] } else { [v0, v1, v2] }
         };
         // The material's loader has reported rows past UV_ROWS.
-        let rows = refs.map(|r| uv_rows(r).rows);
+        let rows = refs.map(uv_rows);
         let (Some(sets), Some(rows)) = (&self.uvs, &rows) else {
             // Untextured: the faces on all threads.
             b.push_faces(self.indices.par_chunks_exact(3).map(face), material, flat);
             return;
         };
+        let tangents = self.tangents.is_some();
         for (fi, f) in self.indices.chunks_exact(3).enumerate() {
-            let tuv = self.triangle_uvs(sets, rows, xf, fi, f);
-            b.push_face_with_uvs(face(f), tuv, material, flat);
+            let tuv = self.triangle_uvs(sets, &rows.rows, xf, fi, f);
+            b.push_face_with_uvs(face(f), &tuv, (rows.count, tangents), material, flat);
             if let Some(c) = &self.colors {
                 let mut rgba = [0, 1, 2].map(|k| c[f[k] as usize]);
                 // The winding flip swaps vertices 1 and 2.

@@ -11,7 +11,8 @@ use glam::Vec2;
 
 use crate::builder::Builder;
 use crate::texture::{
-    Texels, TextureImage, TextureInfo, TextureRef, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT, srgb_to_linear,
+    Texels, TextureImage, TextureInfo, TextureRef, WRAP_CLAMP, WRAP_MIRROR, WRAP_REPEAT,
+    srgb_to_linear,
 };
 
 /// Decodes the textures of one glTF file, each once per colour space.
@@ -257,7 +258,10 @@ fn to_texels(d: &gltf::image::Data, srgb: bool) -> Option<Texels> {
             [] => unreachable!("a pixel has a channel"),
         };
         return Some(Texels::Rgba8 {
-            bytes: d.pixels[..n * channels].chunks_exact(channels).map(rgba).collect(),
+            bytes: d.pixels[..n * channels]
+                .chunks_exact(channels)
+                .map(rgba)
+                .collect(),
             srgb,
         });
     }
