@@ -2,10 +2,10 @@
 // texCoord, KHR_texture_transform); what their texels mean for a material
 // is metallic_roughness.wgsl. It reads the texel words through
 // `texel_word(k)`, which the kernel that includes it defines over its
-// bindings, the global `texel_decode` (the path
-// tracer's spread over several: pathtrace_bindings.wgsl), and the global
-// `texture_infos` (scene.wgsl's shading_material calls it only when the
-// pipeline has HAS_TEXTURES).
+// bindings (the path tracer's spread over several:
+// pathtrace_bindings.wgsl), and the globals `texel_decode`,
+// `texture_infos` and `triangle_uvs` (scene.wgsl's shading_material calls
+// it only when the pipeline has HAS_TEXTURES).
 
 // wrap_texel: repeat, clamp to edge, or mirrored repeat into 0..n.
 fn wrap_texel(i: i32, n: u32, mode: u32) -> u32 {

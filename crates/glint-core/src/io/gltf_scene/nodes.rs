@@ -56,6 +56,11 @@ struct DocumentImport<'a> {
     /// its instanced mesh in the builder, or `None` where it is flattened
     /// (a mesh that emits: instanced meshes are never lights).
     instanced: HashMap<(usize, bool), Option<u32>>,
+    /// Per glTF mesh: how many nodes draw it. A mesh several nodes draw as
+    /// copies has its primitives read once, kept in `read` (its accessors
+    /// decoded and its MikkTSpace tangents built once, not once a node).
+    nodes_drawing: Vec<u32>,
+    read: HashMap<(usize, usize), std::rc::Rc<Primitive>>,
 }
 
 /// Appends the chosen scene of `doc` to `b`; returns its perspective
@@ -81,6 +86,10 @@ pub(super) fn append_document(
     };
     let mut loader = TextureLoader::new(buffers, base, path);
     let (instance, (faces, vertices)) = instanced_meshes(doc, append.instancing);
+    let mut nodes_drawing = vec![0u32; doc.meshes().len()];
+    for mesh in doc.nodes().filter_map(|n| n.mesh()) {
+        nodes_drawing[mesh.index()] += 1;
+    }
     // Once for every copy, not node by node as the traversal meets them.
     b.reserve_geometry(faces, vertices);
     let mut import = DocumentImport {
@@ -94,6 +103,8 @@ pub(super) fn append_document(
         cameras: Vec::new(),
         instance,
         instanced: HashMap::new(),
+        nodes_drawing,
+        read: HashMap::new(),
     };
     if append.override_mat.is_none() {
         for (i, m) in doc.materials().enumerate() {
@@ -313,7 +324,7 @@ impl DocumentImport<'_> {
     }
 
     /// Appends `mesh`'s primitives under each of `xfs`, each primitive
-    /// read once.
+    /// read once (once for all the nodes that draw the mesh).
     fn primitives(
         &mut self,
         mesh: &gltf::Mesh,
@@ -334,7 +345,24 @@ impl DocumentImport<'_> {
                 });
             }
             let (material, refs) = self.primitive_material(&prim, b);
-            let p = Primitive::read(&prim, self.buffers, refs.as_ref(), &at, path, b)?;
+            let key = (mesh.index(), pi);
+            let p = match self.read.get(&key) {
+                Some(p) => p.clone(),
+                None => {
+                    let p = std::rc::Rc::new(Primitive::read(
+                        &prim,
+                        self.buffers,
+                        refs.as_ref(),
+                        &at,
+                        path,
+                        b,
+                    )?);
+                    if self.nodes_drawing[mesh.index()] > 1 {
+                        self.read.insert(key, p.clone());
+                    }
+                    p
+                }
+            };
             b.reserve_geometry(p.triangle_count() * xfs.len(), p.vertex_count() * xfs.len());
             for xf in xfs {
                 p.push_triangles(xf, refs.as_ref(), material, b);
