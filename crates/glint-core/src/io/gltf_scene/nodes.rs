@@ -56,10 +56,12 @@ struct DocumentImport<'a> {
     /// its instanced mesh in the builder, or `None` where it is flattened
     /// (a mesh that emits: instanced meshes are never lights).
     instanced: HashMap<(usize, bool), Option<u32>>,
-    /// Per glTF mesh: how many nodes draw it. A mesh several nodes draw as
-    /// copies has its primitives read once, kept in `read` (its accessors
-    /// decoded and its MikkTSpace tangents built once, not once a node).
-    nodes_drawing: Vec<u32>,
+    /// Per glTF mesh: how many nodes are left to draw it. A mesh several
+    /// nodes draw as copies has its primitives read once, kept in `read`
+    /// until the last of them (its accessors decoded and its MikkTSpace
+    /// tangents built once, not once a node); an instanced mesh is read
+    /// once anyway, and kept by no one.
+    nodes_left: Vec<u32>,
     read: HashMap<(usize, usize), std::rc::Rc<Primitive>>,
 }
 
@@ -86,9 +88,9 @@ pub(super) fn append_document(
     };
     let mut loader = TextureLoader::new(buffers, base, path);
     let (instance, (faces, vertices)) = instanced_meshes(doc, append.instancing);
-    let mut nodes_drawing = vec![0u32; doc.meshes().len()];
+    let mut nodes_left = vec![0u32; doc.meshes().len()];
     for mesh in doc.nodes().filter_map(|n| n.mesh()) {
-        nodes_drawing[mesh.index()] += 1;
+        nodes_left[mesh.index()] += 1;
     }
     // Once for every copy, not node by node as the traversal meets them.
     b.reserve_geometry(faces, vertices);
@@ -103,7 +105,7 @@ pub(super) fn append_document(
         cameras: Vec::new(),
         instance,
         instanced: HashMap::new(),
-        nodes_drawing,
+        nodes_left,
         read: HashMap::new(),
     };
     if append.override_mat.is_none() {
@@ -277,6 +279,8 @@ impl DocumentImport<'_> {
         b: &mut Builder,
     ) -> Result<(), SceneError> {
         let mut copies = Vec::new();
+        let left = &mut self.nodes_left[mesh.index()];
+        *left = left.saturating_sub(1);
         for world in placements {
             let flip = world.determinant() < 0.0;
             let instanced = match self.instance[mesh.index()] {
@@ -357,7 +361,8 @@ impl DocumentImport<'_> {
                         path,
                         b,
                     )?);
-                    if self.nodes_drawing[mesh.index()] > 1 {
+                    let copied = !self.instance[mesh.index()];
+                    if copied && self.nodes_left[mesh.index()] > 0 {
                         self.read.insert(key, p.clone());
                     }
                     p
@@ -366,6 +371,9 @@ impl DocumentImport<'_> {
             b.reserve_geometry(p.triangle_count() * xfs.len(), p.vertex_count() * xfs.len());
             for xf in xfs {
                 p.push_triangles(xf, refs.as_ref(), material, b);
+            }
+            if self.nodes_left[mesh.index()] == 0 {
+                self.read.remove(&key);
             }
         }
         Ok(())
