@@ -212,11 +212,10 @@ struct MaterialTextures {
     _pad: u32,
 }
 
-// geometry::{UV_ROW_WORDS, UV_TANGENT_WORDS, UV_HAS_TANGENTS}: a UV
-// block's words per row and for the tangents, and its layout word's
-// tangents bit (texture.wgsl's triangle_uv_row reads a block).
+// geometry::{UV_ROW_WORDS, UV_HAS_TANGENTS}: a UV block's words per row
+// and its layout word's tangents bit (texture.wgsl's triangle_uv_row
+// reads a block).
 const UV_ROW_WORDS: u32 = 6u;
-const UV_TANGENT_WORDS: u32 = 12u;
 const UV_HAS_TANGENTS: u32 = 8u;
 
 // glint-core's light::PunctualLight: intensity in candela (point, spot) or

@@ -58,8 +58,9 @@ impl UvStore {
     pub fn push(&mut self, uvs: &TriangleUvs, rows: usize, tangents: bool) -> u32 {
         let rows = rows.clamp(1, crate::texture::UV_ROWS);
         let at = self.words.len();
+        let most = 1 + rows * UV_ROW_WORDS as usize + UV_TANGENT_WORDS as usize;
         assert!(
-            at + 1 + rows * 6 + 12 < NO_UV as usize,
+            at + most < NO_UV as usize,
             "the texture coordinates exceed 16 GiB"
         );
         let layout = rows as u32 | if tangents { UV_HAS_TANGENTS } else { 0 };
@@ -89,29 +90,37 @@ impl UvStore {
         f32::from_bits(self.words[w as usize])
     }
 
+    /// How many UV rows the block at `at` holds (its layout word without
+    /// the tangents bit).
+    fn rows_of(&self, at: u32) -> u32 {
+        self.words[at as usize] & (UV_HAS_TANGENTS - 1)
+    }
+
     /// Row `row` of the block at `at` at the three vertices; a row past
     /// the block's reads its first (as a slot past [`crate::texture::UV_ROWS`]
     /// mappings does).
     pub fn row(&self, at: u32, row: usize) -> [[f32; 2]; 3] {
-        let rows = self.words[at as usize] & (UV_HAS_TANGENTS - 1);
-        let r = if row as u32 >= rows { 0 } else { row as u32 };
+        let r = if row as u32 >= self.rows_of(at) {
+            0
+        } else {
+            row as u32
+        };
         let w = at + 1 + UV_ROW_WORDS * r;
         [0, 1, 2].map(|k| [self.f(w + 2 * k), self.f(w + 2 * k + 1)])
     }
 
     /// The block's vertex tangents (zero where it has none).
     pub fn tangents(&self, at: u32) -> [[f32; 4]; 3] {
-        let layout = self.words[at as usize];
-        if layout & UV_HAS_TANGENTS == 0 {
+        if self.words[at as usize] & UV_HAS_TANGENTS == 0 {
             return [[0.0; 4]; 3];
         }
-        let w = at + 1 + UV_ROW_WORDS * (layout & (UV_HAS_TANGENTS - 1));
+        let w = at + 1 + UV_ROW_WORDS * self.rows_of(at);
         [0, 1, 2].map(|k| std::array::from_fn(|c| self.f(w + 4 * k + c as u32)))
     }
 
     /// The block at `at` as a [`TriangleUvs`] (the rows it lacks zero).
     pub fn triangle(&self, at: u32) -> TriangleUvs {
-        let rows = (self.words[at as usize] & (UV_HAS_TANGENTS - 1)) as usize;
+        let rows = self.rows_of(at) as usize;
         TriangleUvs {
             rows: std::array::from_fn(|r| {
                 if r < rows {

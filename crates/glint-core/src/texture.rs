@@ -534,16 +534,7 @@ impl Texels {
     pub fn linear(&self, k: usize) -> [f32; 4] {
         match self {
             Texels::Rgba32F(t) => t[k],
-            Texels::Rgba8 { bytes, srgb } => {
-                let (colour, alpha) = (decode_table(*srgb), decode_table(false));
-                let b = bytes[k];
-                [
-                    colour[b[0] as usize],
-                    colour[b[1] as usize],
-                    colour[b[2] as usize],
-                    alpha[b[3] as usize],
-                ]
-            }
+            Texels::Rgba8 { bytes, srgb } => decode_rgba8(bytes[k], *srgb),
         }
     }
 }
@@ -562,6 +553,18 @@ pub fn texel_decode() -> &'static [f32; 512] {
         })
     });
     &DECODE
+}
+
+/// An 8-bit texel's bytes `b` (red first) decoded: red, green and blue
+/// through the sRGB table where `srgb`, else the linear one; alpha linear.
+fn decode_rgba8(b: [u8; 4], srgb: bool) -> [f32; 4] {
+    let (colour, alpha) = (decode_table(srgb), decode_table(false));
+    [
+        colour[b[0] as usize],
+        colour[b[1] as usize],
+        colour[b[2] as usize],
+        alpha[b[3] as usize],
+    ]
 }
 
 /// The decoding table of a channel: sRGB's or the linear one.
@@ -638,19 +641,8 @@ impl Textures {
         if wide {
             return Vec4::from(word.map(f32::from_bits));
         }
-        let bytes = word[(k % 4) as usize];
-        let colour = if t.format() == TEXELS_RGBA8_SRGB {
-            SRGB_DECODE
-        } else {
-            LINEAR_DECODE
-        };
-        let decode = texel_decode();
-        Vec4::new(
-            decode[(colour + (bytes & 255)) as usize],
-            decode[(colour + ((bytes >> 8) & 255)) as usize],
-            decode[(colour + ((bytes >> 16) & 255)) as usize],
-            decode[(LINEAR_DECODE + (bytes >> 24)) as usize],
-        )
+        let bytes = word[(k % 4) as usize].to_le_bytes();
+        Vec4::from(decode_rgba8(bytes, t.format() == TEXELS_RGBA8_SRGB))
     }
 }
 

@@ -211,10 +211,6 @@ fn wgsl_constants_are_the_rust_constants() {
             Value::U32(glint_core::geometry::UV_ROW_WORDS),
         ),
         (
-            "UV_TANGENT_WORDS",
-            Value::U32(glint_core::geometry::UV_TANGENT_WORDS),
-        ),
-        (
             "UV_HAS_TANGENTS",
             Value::U32(glint_core::geometry::UV_HAS_TANGENTS),
         ),

@@ -276,8 +276,7 @@ fn split_triangles(
     )
 }
 
-/// The texture array's words (its decoding tables and texels) over
-/// [`TEXEL_BINDINGS`] bindings ([`split_words`]): a texture may straddle
+/// The texture array's words over [`TEXEL_BINDINGS`] bindings ([`split_words`]): a texture may straddle
 /// two.
 fn split_texels(
     ctx: &GpuContext,
